@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.16)
+# C is enabled on purpose: Debian 12's PCL config pulls VTK, whose config needs
+# MPI::MPI_C ("language C is not enabled" with project(... CXX) alone).
+project(pcl_shape_motif VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PCL_SHAPE_MOTIF_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PCL_SHAPE_MOTIF_BUILD_APPS "Build the sample apps" ON)
+option(PCL_SHAPE_MOTIF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(PCL_SHAPE_MOTIF_PCL_COMPONENTS common io search kdtree features filters segmentation sample_consensus)
+find_package(PCL 1.13 REQUIRED COMPONENTS ${PCL_SHAPE_MOTIF_PCL_COMPONENTS})
+if(NOT "${PCL_VERSION_MAJOR}.${PCL_VERSION_MINOR}" VERSION_EQUAL "1.13")
+  message(WARNING "pcl_shape_motif is developed against PCL 1.13, found ${PCL_VERSION}")
+endif()
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+if(PCL_SHAPE_MOTIF_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+include(GenerateExportHeader)
+
+add_subdirectory(src)
+if(PCL_SHAPE_MOTIF_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(PCL_SHAPE_MOTIF_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()
+
+# ---- install and export (find_package(pcl_shape_motif)) ----
+include(CMakePackageConfigHelpers)
+set(PCL_SHAPE_MOTIF_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_shape_motif)
+install(TARGETS pcl_shape_motif EXPORT pcl_shape_motifTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/pcl_shape_motif DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/pcl_shape_motif/export.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pcl_shape_motif)
+install(EXPORT pcl_shape_motifTargets NAMESPACE pcl_shape_motif:: DESTINATION ${PCL_SHAPE_MOTIF_CMAKE_DIR})
+configure_package_config_file(cmake/pcl_shape_motifConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/pcl_shape_motifConfig.cmake
+  INSTALL_DESTINATION ${PCL_SHAPE_MOTIF_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pcl_shape_motifConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pcl_shape_motifConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/pcl_shape_motifConfigVersion.cmake
+  DESTINATION ${PCL_SHAPE_MOTIF_CMAKE_DIR})

@@ -1,0 +1,27 @@
+#pragma once
+/// \file atomic_file.h
+/// Crash-safe file output: write to a temporary file in the target's folder,
+/// fsync, then rename over the target, so that a failed or interrupted save
+/// never leaves a half-written file nor destroys the previous one.
+
+#include <pcl_shape_motif/export.h>
+
+#include <string>
+
+namespace pcl
+{
+namespace shape_motif
+{
+/// Atomically replace \a path with \a bytes. On failure returns false, leaves
+/// any existing file untouched, removes the temporary and describes the
+/// problem in \a error (if given).
+PCL_SHAPE_MOTIF_EXPORT bool
+writeFileAtomic (const std::string& path, const std::string& bytes, std::string* error = nullptr);
+
+/// Read a whole file into \a bytes. Returns false with a message in \a error
+/// if it cannot be opened or read.
+PCL_SHAPE_MOTIF_EXPORT bool
+readFile (const std::string& path, std::string& bytes, std::string* error = nullptr);
+
+} // namespace shape_motif
+} // namespace pcl

@@ -1,0 +1,103 @@
+#include <gtest/gtest.h>
+
+#include <pcl_shape_motif/atomic_file.h>
+#include <pcl_shape_motif/common.h>
+#include <pcl_shape_motif/object_graph.h>
+#include <pcl_shape_motif/segment_graph.h>
+
+#include "common/binary_io.h"
+
+#include <cstdio>
+#include <string>
+#include <sys/stat.h>
+
+using namespace pcl::shape_motif;
+
+TEST (Common, VersionString)
+{
+  EXPECT_FALSE (getVersionString ().empty ());
+}
+
+TEST (SegmentGraph, BuildAndQuery)
+{
+  SegmentGraph g;
+  EXPECT_TRUE (g.empty ());
+  EXPECT_EQ (g.addSegment ({5, 1, 3}), 0u);
+  EXPECT_EQ (g.addSegment ({0, 2}), 1u);
+  EXPECT_EQ (g.addSegment ({4}), 2u);
+  EXPECT_EQ (g.segment (0), (pcl::Indices{1, 3, 5}));
+  EXPECT_TRUE (g.addEdge (1, 0, {2}, {3}));
+  EXPECT_TRUE (g.addEdge (0, 1, {3}, {2})); // same edge, no duplicate
+  EXPECT_FALSE (g.addEdge (1, 1));
+  EXPECT_FALSE (g.addEdge (1, 7));
+  EXPECT_TRUE (g.addEdge (1, 2));
+  EXPECT_EQ (g.numEdges (), 2u);
+  EXPECT_TRUE (g.adjacent (0, 1));
+  EXPECT_FALSE (g.adjacent (0, 2));
+  EXPECT_EQ (g.neighbors (1), (std::vector<std::uint32_t>{0, 2}));
+  ASSERT_NE (g.edge (1, 0), nullptr);
+  EXPECT_EQ (g.edge (1, 0)->border_u, (pcl::Indices{3})); // side of segment 0
+  EXPECT_EQ (g.edge (1, 0)->border_v, (pcl::Indices{2}));
+  EXPECT_EQ (g.edge (0, 2), nullptr);
+  const auto labels = g.labels (7);
+  EXPECT_EQ (labels, (std::vector<int>{1, 0, 1, 0, 2, 0, -1}));
+  EXPECT_EQ (g.numPoints (), 6u);
+}
+
+TEST (ObjectGraph, DescribeUnionFromSums)
+{
+  ObjectGraph o;
+  o.adjacency = {{1}, {0}};
+  Description a = Description::Zero (), b = Description::Zero ();
+  a[0] = 2.0; // two points, all mass in bin 0
+  b[1] = 1.0; // one point, all mass in bin 1
+  o.description_sums = {a, b};
+  o.point_counts = {2, 1};
+  Description d;
+  ASSERT_TRUE (o.describe ({0, 1}, d));
+  EXPECT_NEAR (d[0], 2.0 / 3.0, 1e-15);
+  EXPECT_NEAR (d[1], 1.0 / 3.0, 1e-15);
+  EXPECT_NEAR (d.sum (), 1.0, 1e-15);
+  EXPECT_FALSE (o.describe ({2}, d));
+  o.point_counts = {0, 0};
+  EXPECT_FALSE (o.describe ({0}, d));
+}
+
+TEST (BinaryIO, RoundTripAndBounds)
+{
+  internal::BinaryWriter w;
+  w.write<std::uint32_t> (42);
+  w.writeVector (std::vector<double>{1.5, -2.0});
+  w.writeString ("box");
+  internal::BinaryReader r (w.bytes ());
+  EXPECT_EQ (r.read<std::uint32_t> ("u32"), 42u);
+  EXPECT_EQ (r.readVector<double> ("vec"), (std::vector<double>{1.5, -2.0}));
+  EXPECT_EQ (r.readString ("name"), "box");
+  EXPECT_EQ (r.remaining (), 0u);
+  EXPECT_THROW (r.read<std::uint8_t> ("past end"), internal::FormatError);
+
+  // A corrupted length must not allocate: it is checked against what remains.
+  internal::BinaryWriter bad;
+  bad.write<std::uint64_t> (std::uint64_t (1) << 60);
+  internal::BinaryReader rb (bad.bytes ());
+  EXPECT_THROW (rb.readVector<double> ("huge"), internal::FormatError);
+}
+
+TEST (AtomicFile, WriteReplaceAndFailureKeepsOld)
+{
+  const std::string dir = std::string (PCL_SHAPE_MOTIF_BINARY_DIR) + "/atomic_file_test";
+  ::mkdir (dir.c_str (), 0755);
+  const std::string path = dir + "/model.bin";
+  std::string err;
+  ASSERT_TRUE (writeFileAtomic (path, "first", &err)) << err;
+  ASSERT_TRUE (writeFileAtomic (path, "second", &err)) << err;
+  std::string bytes;
+  ASSERT_TRUE (readFile (path, bytes, &err)) << err;
+  EXPECT_EQ (bytes, "second");
+  // Writing into a folder that does not exist fails and names the problem.
+  EXPECT_FALSE (writeFileAtomic (dir + "/no/such/dir/model.bin", "x", &err));
+  EXPECT_NE (err.find ("temporary"), std::string::npos);
+  EXPECT_FALSE (readFile (dir + "/missing.bin", bytes, &err));
+  ASSERT_TRUE (readFile (path, bytes, &err));
+  EXPECT_EQ (bytes, "second");
+}
