@@ -8,6 +8,7 @@
 #include "common/binary_io.h"
 
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <sys/stat.h>
 
@@ -100,4 +101,45 @@ TEST (AtomicFile, WriteReplaceAndFailureKeepsOld)
   EXPECT_FALSE (readFile (dir + "/missing.bin", bytes, &err));
   ASSERT_TRUE (readFile (path, bytes, &err));
   EXPECT_EQ (bytes, "second");
+}
+
+#include <pcl_shape_motif/labeled_scene.h>
+#include "test_utils.h"
+
+TEST (LabeledScene, ExtractDropsTableNaNAndSmallObjects)
+{
+  pcl::PointCloud<pcl::PointXYZRGBL> scene;
+  auto add = [&] (float x, std::uint32_t label) {
+    pcl::PointXYZRGBL p;
+    p.x = x; p.y = 0.f; p.z = 1.f; p.label = label;
+    scene.push_back (p);
+  };
+  add (0.f, 0);   // invalid
+  add (0.f, 3);   // table
+  add (1.f, 21);  // object 2
+  add (2.f, 22);  // object 2, other part
+  add (3.f, 35);  // object 3
+  add (std::numeric_limits<float>::quiet_NaN (), 21);
+  const auto objs = extractLabeledObjects (scene, 1);
+  ASSERT_EQ (objs.size (), 2u);
+  EXPECT_EQ (objs[0].id, 2u);
+  EXPECT_EQ (objs[0].indices, (pcl::Indices{2, 3}));
+  EXPECT_EQ (objs[0].part_labels, (std::vector<std::uint32_t>{21, 22}));
+  EXPECT_EQ (objs[1].id, 3u);
+  EXPECT_EQ (extractLabeledObjects (scene, 2).size (), 1u);
+}
+
+TEST (LabeledScene, LoadRealSceneAndRejectBadFiles)
+{
+  pcl::PointCloud<pcl::PointXYZRGBL> scene;
+  std::string err;
+  EXPECT_FALSE (loadLabeledScene ("/nonexistent/scene.pcd", scene, &err));
+  EXPECT_NE (err.find ("not a readable PCD"), std::string::npos);
+  SHAPE_MOTIF_REQUIRE_MOSD ();
+  ASSERT_TRUE (loadLabeledScene (pcl::shape_motif::test::mosdDir () + "/learn0.pcd", scene, &err)) << err;
+  EXPECT_EQ (scene.size (), 640u * 480u);
+  const auto objs = extractLabeledObjects (scene, 500);
+  EXPECT_GE (objs.size (), 1u);
+  for (const auto& o : objs)
+    EXPECT_GE (o.indices.size (), 500u);
 }

@@ -1,0 +1,68 @@
+#include <pcl_shape_motif/labeled_scene.h>
+
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/conversions.h>
+#include <pcl/io/pcd_io.h>
+
+#include <cmath>
+#include <map>
+
+namespace pcl
+{
+namespace shape_motif
+{
+std::vector<LabeledObject>
+extractLabeledObjects (const pcl::PointCloud<pcl::PointXYZRGBL>& scene, std::size_t min_points)
+{
+  std::map<std::uint32_t, LabeledObject> objects;
+  for (std::size_t i = 0; i < scene.size (); ++i)
+  {
+    const auto& p = scene[i];
+    if (p.label < 20 || !std::isfinite (p.x) || !std::isfinite (p.y) || !std::isfinite (p.z))
+      continue;
+    auto& obj = objects[p.label / 10];
+    obj.id = p.label / 10;
+    obj.indices.push_back (static_cast<pcl::index_t> (i));
+    obj.part_labels.push_back (p.label);
+  }
+  std::vector<LabeledObject> out;
+  for (auto& kv : objects)
+    if (kv.second.indices.size () >= min_points)
+      out.push_back (std::move (kv.second));
+  return out;
+}
+
+bool
+loadLabeledScene (const std::string& path, pcl::PointCloud<pcl::PointXYZRGBL>& scene, std::string* error)
+{
+  scene.clear ();
+  pcl::PCLPointCloud2 blob;
+  pcl::PCDReader reader;
+  // Read the header first: PCDReader logs and fails on garbage, but it does not
+  // say which fields are missing.
+  if (reader.read (path, blob) < 0)
+  {
+    if (error)
+      *error = "'" + path + "' is not a readable PCD file";
+    return false;
+  }
+  bool has_x = false, has_y = false, has_z = false, has_label = false;
+  for (const auto& f : blob.fields)
+  {
+    has_x |= f.name == "x";
+    has_y |= f.name == "y";
+    has_z |= f.name == "z";
+    has_label |= f.name == "label";
+  }
+  if (!has_x || !has_y || !has_z || !has_label)
+  {
+    if (error)
+      *error = "'" + path + "' lacks the " + std::string (!has_label ? "label" : "x/y/z") + " field";
+    return false;
+  }
+  pcl::fromPCLPointCloud2 (blob, scene);
+  return true;
+}
+
+} // namespace shape_motif
+} // namespace pcl
