@@ -7,7 +7,8 @@
 add_library(pcl_shape_motif SHARED
   common/version.cpp
   common/atomic_file.cpp
-  common/labeled_scene.cpp)
+  common/labeled_scene.cpp
+  common/model_container.cpp)
 add_library(pcl_shape_motif::pcl_shape_motif ALIAS pcl_shape_motif)
 set_target_properties(pcl_shape_motif PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}

@@ -143,3 +143,31 @@ TEST (LabeledScene, LoadRealSceneAndRejectBadFiles)
   for (const auto& o : objs)
     EXPECT_GE (o.indices.size (), 500u);
 }
+
+#include "common/model_container.h"
+
+TEST (ModelContainer, RoundTripAndEveryKindOfDamage)
+{
+  const std::string payload = "dictionary+hierarchies";
+  const std::string file = internal::wrapModel (payload);
+  std::string out, err;
+  ASSERT_TRUE (internal::unwrapModel (file, out, &err)) << err;
+  EXPECT_EQ (out, payload);
+
+  EXPECT_FALSE (internal::unwrapModel ("", out, &err));
+  EXPECT_NE (err.find ("empty"), std::string::npos);
+  EXPECT_FALSE (internal::unwrapModel ("# .PCD v0.7", out, &err));
+  EXPECT_NE (err.find ("magic"), std::string::npos);
+  for (std::size_t cut = 0; cut < file.size (); ++cut)
+    EXPECT_FALSE (internal::unwrapModel (file.substr (0, cut), out, &err)) << cut;
+  // Every single bit flip is detected (magic, version, size or checksum).
+  for (std::size_t byte = 0; byte < file.size (); ++byte)
+    for (int bit = 0; bit < 8; ++bit)
+    {
+      std::string bad = file;
+      bad[byte] = static_cast<char> (bad[byte] ^ (1 << bit));
+      EXPECT_FALSE (internal::unwrapModel (bad, out, &err)) << byte << ":" << bit;
+    }
+  EXPECT_FALSE (internal::unwrapModel (internal::wrapModel (payload, internal::kModelFormatVersion + 1), out, &err));
+  EXPECT_NE (err.find ("newer"), std::string::npos);
+}
