@@ -1,2 +1,6 @@
 target_sources(pcl_shape_motif PRIVATE
-  segment_graph.cpp)
+  segment_graph.cpp
+  segment_graph_builder.cpp
+  over_segmentation.cpp
+  segment_refinement.cpp
+  object_segmentation.cpp)

@@ -1,0 +1,112 @@
+#pragma once
+
+#include <pcl_shape_motif/over_segmentation.h>
+#include <pcl_shape_motif/impl/point_copy.hpp>
+#include <pcl_shape_motif/segment_graph_builder.h>
+
+#include <pcl/common/point_tests.h>
+#include <pcl/console/print.h>
+
+#include <algorithm>
+
+#include <cmath>
+
+namespace pcl
+{
+namespace shape_motif
+{
+
+template <typename PointT, typename PointNT>
+bool
+OverSegmentation<PointT, PointNT>::segment (std::vector<pcl::Indices>& patches)
+{
+  patches.clear ();
+  used_normals_.clear ();
+  if (!input_ || input_->empty ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::%s::segment] Input cloud is missing or empty.\n", getClassName ().c_str ());
+    return false;
+  }
+  if (!(normal_radius_ > 0.f) || !(contact_radius_ > 0.f))
+  {
+    PCL_ERROR ("[pcl::shape_motif::%s::segment] Normal and contact radius must be > 0.\n", getClassName ().c_str ());
+    return false;
+  }
+  if (normals_ && normals_->size () != input_->size ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::%s::segment] %zu normals given for %zu points.\n", getClassName ().c_str (),
+               normals_->size (), input_->size ());
+    return false;
+  }
+  if (!this->initCompute ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::%s::segment] initCompute failed.\n", getClassName ().c_str ());
+    return false;
+  }
+  for (const auto idx : *indices_)
+    if (idx < 0 || static_cast<std::size_t> (idx) >= input_->size ())
+    {
+      PCL_ERROR ("[pcl::shape_motif::%s::segment] Index %d out of range [0, %zu).\n", getClassName ().c_str (),
+                 static_cast<int> (idx), input_->size ());
+      this->deinitCompute ();
+      return false;
+    }
+
+  xyz_ = internal::copyXYZ (*input_);
+  pcl::Indices finite;
+  finite.reserve (indices_->size ());
+  for (const auto idx : *indices_)
+    if (pcl::isFinite ((*xyz_)[idx]))
+      finite.push_back (idx);
+  std::sort (finite.begin (), finite.end ());
+  finite.erase (std::unique (finite.begin (), finite.end ()), finite.end ());
+
+  if (normals_)
+    internal::copyNormals (*normals_, used_normals_);
+  else if (!finite.empty ())
+    internal::computeNormals (xyz_, finite, normal_radius_, used_normals_);
+
+  pcl::Indices valid;
+  valid.reserve (finite.size ());
+  for (const auto idx : finite)
+    if (internal::finiteNormal (used_normals_[idx]))
+      valid.push_back (idx);
+  if (valid.empty ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::%s::segment] No point with a finite position and normal.\n",
+               getClassName ().c_str ());
+    this->deinitCompute ();
+    return false;
+  }
+
+  pcl::PointCloud<pcl::Normal>::Ptr normals (new pcl::PointCloud<pcl::Normal> (used_normals_));
+  const bool ok = applySegmentation (xyz_, normals, valid, patches);
+  this->deinitCompute ();
+  if (!ok)
+  {
+    patches.clear ();
+    PCL_ERROR ("[pcl::shape_motif::%s::segment] Back-end produced no patches.\n", getClassName ().c_str ());
+    return false;
+  }
+  internal::canonicalizePatches (patches);
+  return !patches.empty ();
+}
+
+template <typename PointT, typename PointNT>
+bool
+OverSegmentation<PointT, PointNT>::segment (SegmentGraph& graph)
+{
+  graph.clear ();
+  std::vector<pcl::Indices> patches;
+  if (!segment (patches))
+    return false;
+  return buildSegmentGraph (*xyz_, patches, contact_radius_, graph);
+}
+
+} // namespace shape_motif
+} // namespace pcl
+
+#define PCL_INSTANTIATE_OverSegmentation(T, NT)                                                   \
+  template class PCL_SHAPE_MOTIF_EXPORT pcl::shape_motif::OverSegmentation<T, NT>;                \
+  template class PCL_SHAPE_MOTIF_EXPORT pcl::shape_motif::RegionGrowingOverSegmentation<T, NT>;   \
+  template class PCL_SHAPE_MOTIF_EXPORT pcl::shape_motif::SupervoxelOverSegmentation<T, NT>;

@@ -1,0 +1,74 @@
+#pragma once
+/// \file object_segmentation.h
+/// One call from an object candidate to its refined segment graph g^os:
+/// normals (PCL, if absent) -> over-segmentation into patches -> adjacency
+/// graph with border regions -> SegmentRefinement (paper Alg. 1).
+/// This is the entry point the later stages (description, classifier) use.
+///
+/// Working point the defaults were measured at: the candidate downsampled with
+/// a 5 mm voxel grid (pcl::VoxelGrid), normals r = 1.5 cm, contact r = 1 cm.
+
+#include <pcl_shape_motif/export.h>
+#include <pcl_shape_motif/over_segmentation.h>
+#include <pcl_shape_motif/segment_graph.h>
+#include <pcl_shape_motif/segment_refinement.h>
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+namespace pcl
+{
+namespace shape_motif
+{
+struct ObjectSegmentationParameters
+{
+  OverSegmentationMethod method = OverSegmentationMethod::SUPERVOXELS;
+  OverSegmentationParameters over_segmentation;
+  RefinementParameters refinement;
+  /// Radius of the normals computed when none are given [m].
+  float normal_radius = 0.015f;
+  /// Two segments touch when points of both lie within this radius [m].
+  float contact_radius = 0.01f;
+};
+
+/// Everything segmentObjectCandidate produces.
+struct ObjectSegmentation
+{
+  /// Patches of the over-segmentation with their adjacency (before Alg. 1).
+  SegmentGraph patches;
+  /// Refined segments g^os (after Alg. 1): dense ids, sorted indices, borders.
+  SegmentGraph segments;
+  /// Normals used (given or computed), one per cloud point, NaN where invalid.
+  pcl::PointCloud<pcl::Normal> normals;
+  std::size_t merges = 0;
+  double over_segmentation_ms = 0.0; ///< normals + patches + graph
+  double refinement_ms = 0.0;        ///< Alg. 1 only
+};
+
+/// Segments the candidate \a cloud (restricted to \a indices when not null;
+/// \a normals optional, one per point). All indices in \a result refer to
+/// \a cloud. Returns false (PCL_ERROR, result cleared) on bad input.
+template <typename PointT>
+PCL_SHAPE_MOTIF_EXPORT bool
+segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
+                        const pcl::IndicesConstPtr& indices,
+                        const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
+                        const ObjectSegmentationParameters& params,
+                        ObjectSegmentation& result);
+
+/// Convenience overload without indices and normals.
+template <typename PointT>
+bool
+segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
+                        const ObjectSegmentationParameters& params,
+                        ObjectSegmentation& result)
+{
+  return segmentObjectCandidate<PointT> (cloud, nullptr, nullptr, params, result);
+}
+
+} // namespace shape_motif
+} // namespace pcl
+
+#ifdef PCL_NO_PRECOMPILE
+#include <pcl_shape_motif/impl/object_segmentation.hpp>
+#endif

@@ -1,0 +1,215 @@
+#pragma once
+/// \file over_segmentation.h
+/// Over-segmentation front-end: splits one object candidate into small surface
+/// patches (the input of the segment graph and of SegmentRefinement, paper
+/// Alg. 1). One interface, two PCL back-ends:
+///  - RegionGrowingOverSegmentation: pcl::RegionGrowing with a tight
+///    smoothness angle (patches follow the surface normals);
+///  - SupervoxelOverSegmentation: pcl::SupervoxelClustering (VCCS); the cloud
+///    is copied to PointXYZ first, since PCL 1.13 precompiles supervoxels for
+///    XYZ/XYZRGB/XYZRGBA only, and colour is not used (shape only).
+///
+/// Defaults were chosen on the mOSD learn objects at the working point
+/// "5 mm voxel grid, normals r = 1.5 cm" (README, "Segmentation and refinement").
+/// NaN policy: points with a non-finite position or normal are left out of
+/// every patch.
+
+#include <pcl_shape_motif/export.h>
+#include <pcl_shape_motif/segment_graph.h>
+
+#include <pcl/pcl_base.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <string>
+#include <vector>
+
+namespace pcl
+{
+namespace shape_motif
+{
+/// Which over-segmentation back-end to use (see ObjectSegmentationParameters).
+enum class OverSegmentationMethod
+{
+  REGION_GROWING,
+  SUPERVOXELS
+};
+
+/// Parameters of the two back-ends (lengths in metres, angles in radians).
+struct OverSegmentationParameters
+{
+  // pcl::RegionGrowing
+  float rg_smoothness_angle = 0.0698f; ///< 4 deg between neighbour normals
+  float rg_curvature_threshold = 0.02f; ///< points above do not grow regions
+  unsigned rg_neighbours = 12;
+  // pcl::SupervoxelClustering
+  float sv_voxel_resolution = 0.005f;
+  float sv_seed_resolution = 0.02f;
+  float sv_spatial_importance = 1.0f;
+  float sv_normal_importance = 4.0f;
+};
+
+namespace internal
+{
+/// Normals of radius \a radius for the points \a valid of \a cloud, scattered
+/// back to a cloud of cloud.size() normals (NaN for points not in \a valid).
+/// \a search (may be null -> KdTree) is used for the neighbourhoods.
+PCL_SHAPE_MOTIF_EXPORT void
+computeNormals (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
+                const pcl::Indices& valid,
+                float radius,
+                pcl::PointCloud<pcl::Normal>& normals);
+
+/// Region-growing patches of the points \a valid (finite point and normal).
+PCL_SHAPE_MOTIF_EXPORT bool
+regionGrowingPatches (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
+                      const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
+                      const pcl::Indices& valid,
+                      const OverSegmentationParameters& params,
+                      std::vector<pcl::Indices>& patches);
+
+/// Supervoxel patches of the points \a valid; points VCCS leaves unlabeled
+/// join the patch of their nearest labeled point.
+PCL_SHAPE_MOTIF_EXPORT bool
+supervoxelPatches (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
+                   const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
+                   const pcl::Indices& valid,
+                   const OverSegmentationParameters& params,
+                   std::vector<pcl::Indices>& patches);
+
+/// Sorts each patch and the patches by their first index, drops empty ones.
+PCL_SHAPE_MOTIF_EXPORT void
+canonicalizePatches (std::vector<pcl::Indices>& patches);
+} // namespace internal
+
+/// Abstract over-segmentation of an object candidate into patches.
+///
+/// Inputs: setInputCloud (N points), optional setIndices (the object's points),
+/// optional setInputNormals (N normals, consistently oriented; computed with
+/// pcl::NormalEstimation of radius getNormalRadius() when absent).
+/// Output of segment(): patches as sorted index lists into the input cloud,
+/// ordered by their first index; or directly a SegmentGraph with borders.
+template <typename PointT, typename PointNT = pcl::Normal>
+class PCL_SHAPE_MOTIF_EXPORT OverSegmentation : public pcl::PCLBase<PointT>
+{
+public:
+  using Ptr = std::shared_ptr<OverSegmentation<PointT, PointNT>>;
+  using ConstPtr = std::shared_ptr<const OverSegmentation<PointT, PointNT>>;
+  using PointCloudN = pcl::PointCloud<PointNT>;
+  using PointCloudNConstPtr = typename PointCloudN::ConstPtr;
+
+  OverSegmentation () = default;
+  ~OverSegmentation () override = default;
+
+  void
+  setInputNormals (const PointCloudNConstPtr& normals) { normals_ = normals; }
+
+  PointCloudNConstPtr
+  getInputNormals () const { return normals_; }
+
+  /// Radius of the normals computed when none are given (default 1.5 cm).
+  void
+  setNormalRadius (float radius) { normal_radius_ = radius; }
+
+  float
+  getNormalRadius () const { return normal_radius_; }
+
+  /// Contact radius of the adjacency graph built by segment(SegmentGraph&) (default 1 cm).
+  void
+  setContactRadius (float radius) { contact_radius_ = radius; }
+
+  float
+  getContactRadius () const { return contact_radius_; }
+
+  void
+  setParameters (const OverSegmentationParameters& params) { params_ = params; }
+
+  const OverSegmentationParameters&
+  getParameters () const { return params_; }
+
+  /// Splits the input into patches. Returns false (PCL_ERROR, patches
+  /// cleared) on missing/empty input, indices out of range, normals of the
+  /// wrong size, or no point with a finite position and normal.
+  bool
+  segment (std::vector<pcl::Indices>& patches);
+
+  /// Patches plus their adjacency graph (contact radius getContactRadius()).
+  bool
+  segment (SegmentGraph& graph);
+
+  /// Normals used by the last segment() call (given or computed), N entries.
+  const pcl::PointCloud<pcl::Normal>&
+  getUsedNormals () const { return used_normals_; }
+
+protected:
+  virtual std::string
+  getClassName () const = 0;
+
+  virtual bool
+  applySegmentation (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
+                     const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
+                     const pcl::Indices& valid,
+                     std::vector<pcl::Indices>& patches) = 0;
+
+  using pcl::PCLBase<PointT>::input_;
+  using pcl::PCLBase<PointT>::indices_;
+  using pcl::PCLBase<PointT>::use_indices_;
+
+  PointCloudNConstPtr normals_;
+  float normal_radius_ = 0.015f;
+  float contact_radius_ = 0.01f;
+  OverSegmentationParameters params_;
+  pcl::PointCloud<pcl::Normal> used_normals_;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz_;
+};
+
+/// pcl::RegionGrowing back-end (min cluster size 1: every valid point ends in a patch).
+template <typename PointT, typename PointNT = pcl::Normal>
+class PCL_SHAPE_MOTIF_EXPORT RegionGrowingOverSegmentation : public OverSegmentation<PointT, PointNT>
+{
+public:
+  using Ptr = std::shared_ptr<RegionGrowingOverSegmentation<PointT, PointNT>>;
+  using ConstPtr = std::shared_ptr<const RegionGrowingOverSegmentation<PointT, PointNT>>;
+
+protected:
+  std::string
+  getClassName () const override { return "RegionGrowingOverSegmentation"; }
+
+  bool
+  applySegmentation (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
+                     const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
+                     const pcl::Indices& valid,
+                     std::vector<pcl::Indices>& patches) override
+  {
+    return internal::regionGrowingPatches (cloud, normals, valid, this->params_, patches);
+  }
+};
+
+/// pcl::SupervoxelClustering back-end on a PointXYZ copy (colour ignored).
+template <typename PointT, typename PointNT = pcl::Normal>
+class PCL_SHAPE_MOTIF_EXPORT SupervoxelOverSegmentation : public OverSegmentation<PointT, PointNT>
+{
+public:
+  using Ptr = std::shared_ptr<SupervoxelOverSegmentation<PointT, PointNT>>;
+  using ConstPtr = std::shared_ptr<const SupervoxelOverSegmentation<PointT, PointNT>>;
+
+protected:
+  std::string
+  getClassName () const override { return "SupervoxelOverSegmentation"; }
+
+  bool
+  applySegmentation (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
+                     const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
+                     const pcl::Indices& valid,
+                     std::vector<pcl::Indices>& patches) override
+  {
+    return internal::supervoxelPatches (cloud, normals, valid, this->params_, patches);
+  }
+};
+
+} // namespace shape_motif
+} // namespace pcl
+
+#ifdef PCL_NO_PRECOMPILE
+#include <pcl_shape_motif/impl/over_segmentation.hpp>
+#endif

@@ -1,0 +1,54 @@
+#pragma once
+/// \file segment_graph_builder.h
+/// Segment adjacency graph g^os from point patches: two patches are adjacent
+/// when some of their points lie within a contact radius; each edge stores the
+/// border region of both sides (points of one patch within that radius of the
+/// other).
+
+#include <pcl_shape_motif/export.h>
+#include <pcl_shape_motif/segment_graph.h>
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <cmath>
+#include <vector>
+
+namespace pcl
+{
+namespace shape_motif
+{
+/// Builds \a graph from \a patches (point indices into \a cloud).
+///
+/// Inputs:  cloud (N points, may hold NaN points), patches (P index lists,
+///          disjoint, every index < N and finite), contact_radius > 0 [m].
+/// Output:  graph with P segments (segment i = patches[i], sorted), one edge
+///          per touching pair with both border regions (sorted).
+/// Uses one pcl::search::KdTree radius search per patch point.
+/// Returns false (PCL_ERROR, graph cleared) on an empty patch list, an empty
+/// patch, an index out of range or of a non-finite point, a point in two
+/// patches, or a non-positive radius.
+PCL_SHAPE_MOTIF_EXPORT bool
+buildSegmentGraph (const pcl::PointCloud<pcl::PointXYZ>& cloud,
+                   const std::vector<pcl::Indices>& patches,
+                   float contact_radius,
+                   SegmentGraph& graph);
+
+/// Same for any point type with x, y, z (copied to PointXYZ, index for index).
+template <typename PointT>
+bool
+buildSegmentGraph (const pcl::PointCloud<PointT>& cloud,
+                   const std::vector<pcl::Indices>& patches,
+                   float contact_radius,
+                   SegmentGraph& graph)
+{
+  pcl::PointCloud<pcl::PointXYZ> xyz;
+  xyz.resize (cloud.size ());
+  for (std::size_t i = 0; i < cloud.size (); ++i)
+    xyz[i].getVector3fMap () = cloud[i].getVector3fMap ();
+  xyz.is_dense = false;
+  return buildSegmentGraph (xyz, patches, contact_radius, graph);
+}
+
+} // namespace shape_motif
+} // namespace pcl

@@ -1,0 +1,357 @@
+#include <pcl_shape_motif/segment_refinement.h>
+#include <pcl_shape_motif/impl/segment_refinement.hpp>
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <map>
+#include <set>
+#include <tuple>
+
+namespace pcl
+{
+namespace shape_motif
+{
+const char*
+refinementModeName (RefinementMode mode)
+{
+  switch (mode)
+  {
+  case RefinementMode::BORDER_NORMALS:
+    return "border";
+  case RefinementMode::SEGMENT_NORMALS:
+    return "segment";
+  case RefinementMode::GUARDED_BORDER_NORMALS:
+    return "guarded";
+  }
+  return "unknown";
+}
+
+namespace internal
+{
+namespace
+{
+/// Normal sums over all finite normals and over the "flat" ones.
+struct NormalSum
+{
+  Eigen::Vector3d all = Eigen::Vector3d::Zero ();
+  Eigen::Vector3d flat = Eigen::Vector3d::Zero ();
+  std::size_t n_all = 0;
+  std::size_t n_flat = 0;
+
+  NormalSum&
+  operator+= (const NormalSum& o)
+  {
+    all += o.all;
+    flat += o.flat;
+    n_all += o.n_all;
+    n_flat += o.n_flat;
+    return *this;
+  }
+};
+
+struct Side
+{
+  pcl::Indices points;
+  NormalSum sum;
+};
+
+/// Edge between segments key.first < key.second; side[0] belongs to key.first.
+struct Edge
+{
+  Side side[2];
+};
+
+using Key = std::pair<std::uint32_t, std::uint32_t>;
+
+inline Key
+makeKey (std::uint32_t a, std::uint32_t b)
+{
+  return a < b ? Key (a, b) : Key (b, a);
+}
+
+class Refiner
+{
+public:
+  Refiner (const pcl::PointCloud<pcl::Normal>& normals, const RefinementParameters& params)
+  : normals_ (normals), params_ (params), finite_ (normals.size (), 0), flat_ (normals.size (), 0)
+  {
+    for (std::size_t i = 0; i < normals.size (); ++i)
+    {
+      const auto& n = normals[i];
+      finite_[i] = std::isfinite (n.normal_x) && std::isfinite (n.normal_y) && std::isfinite (n.normal_z);
+      flat_[i] = finite_[i] && std::isfinite (n.curvature) && n.curvature <= params.curvature_threshold;
+    }
+  }
+
+  NormalSum
+  accumulate (const pcl::Indices& pts) const
+  {
+    NormalSum s;
+    for (const auto i : pts)
+    {
+      if (!finite_[i])
+        continue;
+      const Eigen::Vector3d n (normals_[i].normal_x, normals_[i].normal_y, normals_[i].normal_z);
+      s.all += n;
+      ++s.n_all;
+      if (flat_[i])
+      {
+        s.flat += n;
+        ++s.n_flat;
+      }
+    }
+    return s;
+  }
+
+  void
+  load (const SegmentGraph& g)
+  {
+    const std::size_t n = g.size ();
+    points_.resize (n);
+    sums_.resize (n);
+    alive_.assign (n, 1);
+    nbrs_.assign (n, {});
+    for (std::uint32_t s = 0; s < n; ++s)
+    {
+      points_[s] = g.segment (s);
+      std::sort (points_[s].begin (), points_[s].end ());
+      sums_[s] = accumulate (points_[s]);
+    }
+    for (auto [it, end] = boost::edges (g.graph ()); it != end; ++it)
+    {
+      auto a = static_cast<std::uint32_t> (boost::source (*it, g.graph ()));
+      auto b = static_cast<std::uint32_t> (boost::target (*it, g.graph ()));
+      const SegmentEdge& e = g.graph ()[*it];
+      // border_u is the side of min(a, b).
+      Edge edge;
+      edge.side[0].points = e.border_u;
+      edge.side[1].points = e.border_v;
+      for (auto& side : edge.side)
+      {
+        std::sort (side.points.begin (), side.points.end ());
+        side.sum = accumulate (side.points);
+      }
+      edges_[makeKey (a, b)] = std::move (edge);
+      nbrs_[a].insert (b);
+      nbrs_[b].insert (a);
+    }
+  }
+
+  /// mu of segment s on its side of an edge (see RefinementMode).
+  Eigen::Vector3d
+  mu (std::uint32_t s, const Side& side) const
+  {
+    switch (params_.mode)
+    {
+    case RefinementMode::BORDER_NORMALS:
+      return side.sum.n_all > 0 ? side.sum.all : sums_[s].all;
+    case RefinementMode::SEGMENT_NORMALS:
+      return sums_[s].all;
+    case RefinementMode::GUARDED_BORDER_NORMALS:
+    default:
+      if (side.sum.n_flat > 0)
+        return side.sum.flat;
+      return sums_[s].n_flat > 0 ? sums_[s].flat : sums_[s].all;
+    }
+  }
+
+  double
+  sigma (const Key& k, const Edge& e) const
+  {
+    const Eigen::Vector3d a = mu (k.first, e.side[0]);
+    const Eigen::Vector3d b = mu (k.second, e.side[1]);
+    const double na = a.norm (), nb = b.norm ();
+    double c = 0.0; // undefined mean normal: treat as perpendicular
+    if (na > 1e-12 && nb > 1e-12)
+      c = std::max (-1.0, std::min (1.0, a.dot (b) / (na * nb)));
+    return 0.5 * (1.0 - c);
+  }
+
+  /// Merges segment g into segment k and moves g's borders onto k.
+  void
+  merge (std::uint32_t k, std::uint32_t g)
+  {
+    edges_.erase (makeKey (k, g));
+    nbrs_[k].erase (g);
+    nbrs_[g].erase (k);
+    for (const std::uint32_t c : nbrs_[g])
+    {
+      auto it_gc = edges_.find (makeKey (g, c));
+      Side& side_g = it_gc->second.side[g < c ? 0 : 1];
+      Side& side_cg = it_gc->second.side[g < c ? 1 : 0];
+      auto it_kc = edges_.find (makeKey (k, c));
+      if (it_kc != edges_.end ())
+      {
+        Side& side_k = it_kc->second.side[k < c ? 0 : 1];
+        Side& side_ck = it_kc->second.side[k < c ? 1 : 0];
+        // k's and g's points are disjoint: a sorted merge, sums add up.
+        pcl::Indices merged;
+        merged.reserve (side_k.points.size () + side_g.points.size ());
+        std::merge (side_k.points.begin (), side_k.points.end (), side_g.points.begin (), side_g.points.end (),
+                    std::back_inserter (merged));
+        side_k.points.swap (merged);
+        side_k.sum += side_g.sum;
+        // c's points near k and near g may overlap: union, sum of the union.
+        pcl::Indices united;
+        united.reserve (side_ck.points.size () + side_cg.points.size ());
+        std::set_union (side_ck.points.begin (), side_ck.points.end (), side_cg.points.begin (),
+                        side_cg.points.end (), std::back_inserter (united));
+        if (united.size () != side_ck.points.size () + side_cg.points.size ())
+          side_ck.sum = accumulate (united);
+        else
+          side_ck.sum += side_cg.sum;
+        side_ck.points.swap (united);
+      }
+      else
+      {
+        Edge e;
+        e.side[k < c ? 0 : 1] = std::move (side_g);
+        e.side[k < c ? 1 : 0] = std::move (side_cg);
+        edges_.emplace (makeKey (k, c), std::move (e));
+        nbrs_[k].insert (c);
+        nbrs_[c].insert (k);
+      }
+      edges_.erase (it_gc);
+      nbrs_[c].erase (g);
+    }
+    nbrs_[g].clear ();
+    pcl::Indices merged;
+    merged.reserve (points_[k].size () + points_[g].size ());
+    std::merge (points_[k].begin (), points_[k].end (), points_[g].begin (), points_[g].end (),
+                std::back_inserter (merged));
+    points_[k].swap (merged);
+    points_[g].clear ();
+    sums_[k] += sums_[g];
+    alive_[g] = 0;
+  }
+
+  std::size_t
+  run ()
+  {
+    std::size_t merges = 0;
+    std::vector<std::tuple<std::size_t, std::size_t, std::uint32_t, std::uint32_t>> order;
+    for (;;)
+    {
+      // Gamma: edges ascending by the smaller segment's size (ties: larger size, ids).
+      order.clear ();
+      for (const auto& kv : edges_)
+      {
+        const std::size_t sa = points_[kv.first.first].size (), sb = points_[kv.first.second].size ();
+        order.emplace_back (std::min (sa, sb), std::max (sa, sb), kv.first.first, kv.first.second);
+      }
+      std::sort (order.begin (), order.end ());
+      bool merged = false;
+      for (const auto& [smin, smax, a, b] : order)
+      {
+        (void) smax;
+        const Key key (a, b);
+        if (sigma (key, edges_.at (key)) < params_.merge_threshold)
+        {
+          // The larger segment survives (ties: the lower id).
+          const bool a_keeps = points_[a].size () >= points_[b].size ();
+          merge (a_keeps ? a : b, a_keeps ? b : a);
+          ++merges;
+          merged = true;
+          break;
+        }
+        (void) smin;
+      }
+      if (!merged)
+        break;
+    }
+    return merges;
+  }
+
+  void
+  write (SegmentGraph& out) const
+  {
+    out.clear ();
+    std::vector<std::uint32_t> live;
+    for (std::uint32_t s = 0; s < alive_.size (); ++s)
+      if (alive_[s] && !points_[s].empty ())
+        live.push_back (s);
+    std::sort (live.begin (), live.end (),
+               [this] (std::uint32_t a, std::uint32_t b) { return points_[a].front () < points_[b].front (); });
+    std::vector<std::uint32_t> new_id (alive_.size (), 0);
+    for (std::uint32_t i = 0; i < live.size (); ++i)
+    {
+      new_id[live[i]] = i;
+      out.addSegment (points_[live[i]]);
+    }
+    for (const auto& kv : edges_)
+      out.addEdge (new_id[kv.first.first], new_id[kv.first.second], kv.second.side[0].points,
+                   kv.second.side[1].points);
+  }
+
+private:
+  const pcl::PointCloud<pcl::Normal>& normals_;
+  RefinementParameters params_;
+  std::vector<char> finite_;
+  std::vector<char> flat_;
+  std::vector<pcl::Indices> points_;
+  std::vector<NormalSum> sums_;
+  std::vector<char> alive_;
+  std::vector<std::set<std::uint32_t>> nbrs_;
+  std::map<Key, Edge> edges_;
+};
+} // namespace
+
+bool
+refineSegmentGraph (const pcl::PointCloud<pcl::Normal>& normals,
+                    const SegmentGraph& input,
+                    const RefinementParameters& params,
+                    SegmentGraph& output,
+                    std::size_t* merges)
+{
+  output.clear ();
+  if (merges)
+    *merges = 0;
+  if (input.empty ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::refineSegmentGraph] Segment graph is empty.\n");
+    return false;
+  }
+  if (!(params.merge_threshold >= 0.0 && params.merge_threshold <= 1.0))
+  {
+    PCL_ERROR ("[pcl::shape_motif::refineSegmentGraph] Merge threshold %g outside [0, 1].\n", params.merge_threshold);
+    return false;
+  }
+  auto in_range = [&normals] (const pcl::Indices& v) {
+    return std::all_of (v.begin (), v.end (), [&normals] (pcl::index_t i) {
+      return i >= 0 && static_cast<std::size_t> (i) < normals.size ();
+    });
+  };
+  for (std::uint32_t s = 0; s < input.size (); ++s)
+    if (!in_range (input.segment (s)))
+    {
+      PCL_ERROR ("[pcl::shape_motif::refineSegmentGraph] Segment %u has an index outside the %zu normals.\n", s,
+                 normals.size ());
+      return false;
+    }
+  for (auto [it, end] = boost::edges (input.graph ()); it != end; ++it)
+    if (!in_range (input.graph ()[*it].border_u) || !in_range (input.graph ()[*it].border_v))
+    {
+      PCL_ERROR ("[pcl::shape_motif::refineSegmentGraph] A border region has an index outside the normals.\n");
+      return false;
+    }
+  Refiner refiner (normals, params);
+  refiner.load (input);
+  const std::size_t m = refiner.run ();
+  refiner.write (output);
+  if (merges)
+    *merges = m;
+  return true;
+}
+} // namespace internal
+} // namespace shape_motif
+} // namespace pcl
+
+#ifndef PCL_NO_PRECOMPILE
+#include <pcl/impl/instantiate.hpp>
+PCL_INSTANTIATE_PRODUCT (SegmentRefinement,
+                         ((pcl::PointXYZ)(pcl::PointXYZRGB)(pcl::PointXYZRGBA)(pcl::PointXYZRGBL)(pcl::PointNormal))
+                         ((pcl::Normal)(pcl::PointNormal)))
+#endif
