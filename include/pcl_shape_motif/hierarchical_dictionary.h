@@ -1,0 +1,184 @@
+#pragma once
+/// \file hierarchical_dictionary.h
+/// The hierarchical dictionary D = {d_1, ..., d_n} of the paper (Sec.
+/// "Hierarchical Description of Object Segments", Table "Nomenclature --
+/// Hierarchical Dictionary"): description level f holds 2^f visual words
+/// (cluster centres) obtained by divisive k-means with k = 2.
+
+#include <pcl_shape_motif/common.h>
+#include <pcl_shape_motif/export.h>
+#include <pcl_shape_motif/object_graph.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pcl
+{
+namespace shape_motif
+{
+namespace internal
+{
+class BinaryWriter;
+class BinaryReader;
+} // namespace internal
+
+/** \brief Divisive binary k-means dictionary of segment descriptions.
+  *
+  * Training (train()): the whole set is split by k-means (k = 2, L2,
+  * k-means++ seeding, Lloyd iterations until no assignment changes or
+  * getMaxIterations()); each child's members are split again, recursively,
+  * down to getNumberOfLevels() levels. Word j of level f (0-based j) has the
+  * children 2j and 2j+1 at level f+1, so level f holds exactly 2^f words.
+  *
+  * Degenerate nodes are carried down unchanged: a node with fewer than 2
+  * members, or whose members are all identical, gets two children that are
+  * both copies of its centre; all its members (if any) go to child 2j, child
+  * 2j+1 has none. An empty node's centre is its parent's centre. Nearest-word
+  * ties are broken towards the lower word index, so such a copy 2j+1 is
+  * never preferred over 2j. If Lloyd's iteration empties one of the two
+  * clusters, that cluster is re-seeded with the member farthest from the
+  * other centre; a split that still leaves a side empty is carried down.
+  *
+  * Input rows with a non-finite value are rejected (PCL_WARN with their
+  * count) and ignored; training fails (PCL_ERROR, returns false, dictionary
+  * left untrained) when no valid row remains. Fewer descriptions than 2^n
+  * are fine: the deep nodes are carried down.
+  *
+  * Deterministic: the random generator of each node is seeded from
+  * (getSeed(), level, word), so the result depends only on the data, the seed
+  * and the parameters.
+  *
+  * Word assignment omega_f(p) (getWord()): by default the nearest word of
+  * level f by L2, as the paper states; WordAssignment::TREE_DESCENT descends
+  * from level 1, choosing the nearer of the two children at each level
+  * (vocabulary-tree style, 2 distances per level instead of 2^f).
+  */
+class PCL_SHAPE_MOTIF_EXPORT HierarchicalDictionary
+{
+public:
+  using Ptr = std::shared_ptr<HierarchicalDictionary>;
+  using ConstPtr = std::shared_ptr<const HierarchicalDictionary>;
+
+  enum class WordAssignment : std::uint8_t
+  {
+    NEAREST = 0,     ///< nearest word of the level (paper)
+    TREE_DESCENT = 1 ///< nearest child, level by level
+  };
+
+  /// Word of a segment that has no description (point count 0).
+  static constexpr std::uint32_t kNoWord = std::numeric_limits<std::uint32_t>::max ();
+  /// Largest supported number of levels (2^16 words at the deepest level).
+  static constexpr unsigned int kMaxLevels = 16;
+  static constexpr unsigned int kDefaultLevels = 7;
+
+  HierarchicalDictionary () = default;
+
+  /// Number of description levels n (1..kMaxLevels; default 7, as the paper's
+  /// trained dictionary). Takes effect at the next train().
+  void
+  setNumberOfLevels (unsigned int n) { levels_requested_ = n; }
+
+  /// Levels of the trained dictionary (0 if untrained), else the requested number.
+  unsigned int
+  getNumberOfLevels () const { return isTrained () ? static_cast<unsigned int> (words_.size ()) : levels_requested_; }
+
+  void
+  setSeed (std::uint64_t seed) { seed_ = seed; }
+
+  std::uint64_t
+  getSeed () const { return seed_; }
+
+  /// Maximum Lloyd iterations per split (default 100).
+  void
+  setMaxIterations (unsigned int n) { max_iterations_ = n; }
+
+  unsigned int
+  getMaxIterations () const { return max_iterations_; }
+
+  void
+  setWordAssignment (WordAssignment a) { assignment_ = a; }
+
+  WordAssignment
+  getWordAssignment () const { return assignment_; }
+
+  /** \brief Train on \a descriptions (rows with non-finite values ignored).
+    * \return false (PCL_ERROR, dictionary cleared) if the level count is out of
+    * range or no valid description is given.
+    */
+  bool
+  train (const std::vector<Description>& descriptions);
+
+  bool
+  isTrained () const { return !words_.empty (); }
+
+  void
+  clear ();
+
+  /// Words (centres) of level f (1-based); empty if f is out of range.
+  const std::vector<Description>&
+  getWords (unsigned int f) const;
+
+  /// Training descriptions that ended in each word of level f (1-based).
+  const std::vector<std::uint32_t>&
+  getWordSizes (unsigned int f) const;
+
+  /// omega_f(p): word of \a p at level f (1-based), by getWordAssignment().
+  /// kNoWord if untrained, f out of range or \a p non-finite.
+  std::uint32_t
+  getWord (const Description& p, unsigned int f) const;
+
+  /// Words of \a p at levels 1..n (element f-1 is level f).
+  std::vector<std::uint32_t>
+  getWords (const Description& p) const;
+
+  /** \brief Fill graph.words[f-1][s] for every level f and segment s, from the
+    * single-segment descriptions description_sums[s] / point_counts[s]
+    * (never describe_union). Segments with count 0 get kNoWord.
+    * \return false (PCL_ERROR, graph.words cleared) if untrained or the sums and
+    * counts do not match the adjacency size.
+    */
+  bool
+  assign (ObjectGraph& graph) const;
+
+  /** \brief Category distribution of the words of levels 1..max_level (Fig. 5a).
+    * result[f-1][w][c] = number of \a descriptions with category \a labels[i] == c
+    * assigned to word w of level f. Rows with a non-finite value or a label
+    * >= num_categories are not counted. Empty if untrained or the sizes differ.
+    */
+  std::vector<std::vector<std::vector<std::size_t>>>
+  categoryDistribution (const std::vector<Description>& descriptions, const std::vector<std::uint32_t>& labels,
+                        std::size_t num_categories, unsigned int max_level = 3) const;
+
+  /// Append the dictionary (parameters, words, word sizes) to \a out.
+  void
+  serialize (internal::BinaryWriter& out) const;
+
+  /// Read a dictionary written by serialize(). On failure returns false, sets
+  /// \a error (if given) and leaves this dictionary unchanged.
+  bool
+  deserialize (internal::BinaryReader& in, std::string* error = nullptr);
+
+  std::string
+  getClassName () const { return "HierarchicalDictionary"; }
+
+private:
+  std::uint32_t
+  nearest (const Description& p, unsigned int f) const;
+
+  unsigned int levels_requested_ = kDefaultLevels;
+  std::uint64_t seed_ = 42;
+  unsigned int max_iterations_ = 100;
+  WordAssignment assignment_ = WordAssignment::NEAREST;
+
+  /// words_[f-1]: the 2^f centres of level f.
+  std::vector<std::vector<Description>> words_;
+  /// word_sizes_[f-1][w]: training members of word w of level f.
+  std::vector<std::vector<std::uint32_t>> word_sizes_;
+};
+
+} // namespace shape_motif
+} // namespace pcl

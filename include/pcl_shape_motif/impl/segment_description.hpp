@@ -1,0 +1,248 @@
+#pragma once
+
+#include <pcl_shape_motif/segment_description.h>
+
+#include <pcl/common/io.h> // copyPointCloud
+#include <pcl/common/point_tests.h>
+#include <pcl/features/fpfh_omp.h>
+#include <pcl/features/normal_3d_omp.h>
+#include <pcl/search/kdtree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace pcl
+{
+namespace shape_motif
+{
+namespace internal
+{
+/// What the literal-mode closure needs, shared so that it outlives the estimator.
+template <typename PointT, typename PointNT>
+struct LiteralUnionData
+{
+  typename pcl::PointCloud<PointT>::ConstPtr cloud; // points with finite position and normal
+  typename pcl::PointCloud<PointNT>::ConstPtr normals;
+  std::vector<pcl::Indices> segment_points; // per segment: indices into cloud
+  double fpfh_radius = 0.0;
+  unsigned int threads = 1;
+
+  bool
+  describe (const std::vector<std::uint32_t>& segments, Description& out) const
+  {
+    out.setZero ();
+    pcl::Indices idx;
+    for (const auto s : segments)
+    {
+      if (s >= segment_points.size ())
+        return false;
+      idx.insert (idx.end (), segment_points[s].begin (), segment_points[s].end ());
+    }
+    if (idx.empty ())
+      return false;
+    std::sort (idx.begin (), idx.end ());
+    idx.erase (std::unique (idx.begin (), idx.end ()), idx.end ());
+    auto merged = pcl::make_shared<pcl::PointCloud<PointT>> ();
+    auto merged_normals = pcl::make_shared<pcl::PointCloud<PointNT>> ();
+    pcl::copyPointCloud (*cloud, idx, *merged);
+    pcl::copyPointCloud (*normals, idx, *merged_normals);
+    pcl::FPFHEstimationOMP<PointT, PointNT, pcl::FPFHSignature33> fpfh (threads);
+    fpfh.setInputCloud (merged);
+    fpfh.setInputNormals (merged_normals);
+    fpfh.setSearchMethod (pcl::make_shared<pcl::search::KdTree<PointT>> ());
+    fpfh.setRadiusSearch (fpfh_radius);
+    pcl::PointCloud<pcl::FPFHSignature33> hist;
+    fpfh.compute (hist);
+    std::size_t n = 0;
+    Description h;
+    for (const auto& p : hist)
+      if (normalizeHistogram (p.histogram, h))
+      {
+        out += h;
+        ++n;
+      }
+    if (n == 0)
+      return false;
+    out /= static_cast<double> (n);
+    return true;
+  }
+};
+} // namespace internal
+
+template <typename PointT, typename PointNT> void
+SegmentDescriptionEstimation<PointT, PointNT>::clearResults (ObjectGraph& output)
+{
+  output.adjacency.clear ();
+  output.description_sums.clear ();
+  output.point_counts.clear ();
+  output.words.clear ();
+  output.describe_union = nullptr;
+  undescribed_.clear ();
+  described_indices_.clear ();
+  point_histograms_.clear ();
+  skipped_points_ = 0;
+}
+
+template <typename PointT, typename PointNT> bool
+SegmentDescriptionEstimation<PointT, PointNT>::compute (ObjectGraph& output)
+{
+  clearResults (output);
+  const std::string name = "[pcl::shape_motif::" + getClassName () + "::compute] ";
+  if (!input_ || input_->empty ())
+  {
+    PCL_ERROR ("%sNo input cloud or empty input cloud.\n", name.c_str ());
+    return false;
+  }
+  if (!graph_)
+  {
+    PCL_ERROR ("%sNo segment graph given.\n", name.c_str ());
+    return false;
+  }
+  if (!(normal_radius_ > 0.0) || !(fpfh_radius_ > 0.0) || !std::isfinite (normal_radius_) ||
+      !std::isfinite (fpfh_radius_))
+  {
+    PCL_ERROR ("%sRadii must be positive (normal %g, FPFH %g).\n", name.c_str (), normal_radius_, fpfh_radius_);
+    return false;
+  }
+  if (normals_ && normals_->size () != input_->size ())
+  {
+    PCL_ERROR ("%sThe number of normals (%zu) differs from the number of points (%zu).\n", name.c_str (),
+               static_cast<std::size_t> (normals_->size ()), static_cast<std::size_t> (input_->size ()));
+    return false;
+  }
+  if (!this->initCompute ())
+  {
+    PCL_ERROR ("%sInvalid indices.\n", name.c_str ());
+    return false;
+  }
+  const std::size_t cloud_size = input_->size ();
+  const std::size_t num_segments = graph_->size ();
+  for (std::uint32_t s = 0; s < num_segments; ++s)
+    for (const auto i : graph_->segment (s))
+      if (i < 0 || static_cast<std::size_t> (i) >= cloud_size)
+      {
+        PCL_ERROR ("%sSegment %u holds index %d outside the cloud of %zu points.\n", name.c_str (), s,
+                   static_cast<int> (i), cloud_size);
+        this->deinitCompute ();
+        return false;
+      }
+
+  // Object points with a finite position, ascending and unique.
+  pcl::Indices object (indices_->begin (), indices_->end ());
+  std::sort (object.begin (), object.end ());
+  object.erase (std::unique (object.begin (), object.end ()), object.end ());
+  object.erase (std::remove_if (object.begin (), object.end (),
+                                [&] (pcl::index_t i) {
+                                  return i < 0 || static_cast<std::size_t> (i) >= cloud_size ||
+                                         !pcl::isXYZFinite ((*input_)[i]);
+                                }),
+                object.end ());
+  this->deinitCompute ();
+  const std::size_t num_requested = indices_->size ();
+
+  auto xyz = pcl::make_shared<PointCloud> ();
+  pcl::copyPointCloud (*input_, object, *xyz);
+  auto normals = pcl::make_shared<NormalCloud> ();
+  if (normals_)
+    pcl::copyPointCloud (*normals_, object, *normals);
+  else if (!xyz->empty ())
+  {
+    pcl::NormalEstimationOMP<PointT, PointNT> ne (threads_);
+    ne.setInputCloud (xyz);
+    ne.setSearchMethod (pcl::make_shared<pcl::search::KdTree<PointT>> ());
+    ne.setRadiusSearch (normal_radius_);
+    ne.compute (*normals);
+  }
+
+  // Keep points with finite normals; they are the FPFH input and search surface.
+  pcl::Indices valid; // positions in xyz
+  valid.reserve (xyz->size ());
+  for (std::size_t k = 0; k < xyz->size (); ++k)
+    if (pcl::isNormalFinite ((*normals)[k]))
+      valid.push_back (static_cast<pcl::index_t> (k));
+  auto surface = pcl::make_shared<PointCloud> ();
+  auto surface_normals = pcl::make_shared<NormalCloud> ();
+  pcl::copyPointCloud (*xyz, valid, *surface);
+  pcl::copyPointCloud (*normals, valid, *surface_normals);
+
+  pcl::PointCloud<pcl::FPFHSignature33> fpfh_out;
+  if (!surface->empty ())
+  {
+    pcl::FPFHEstimationOMP<PointT, PointNT, pcl::FPFHSignature33> fpfh (threads_);
+    fpfh.setInputCloud (surface);
+    fpfh.setInputNormals (surface_normals);
+    fpfh.setSearchMethod (pcl::make_shared<pcl::search::KdTree<PointT>> ());
+    fpfh.setRadiusSearch (fpfh_radius_);
+    fpfh.compute (fpfh_out);
+  }
+
+  // cloud index -> row in point_histograms_ (-1: not described).
+  std::vector<int> row_of (cloud_size, -1);
+  std::vector<int> surface_pos (cloud_size, -1); // cloud index -> position in surface
+  described_indices_.reserve (fpfh_out.size ());
+  point_histograms_.reserve (fpfh_out.size ());
+  Description h;
+  for (std::size_t k = 0; k < fpfh_out.size (); ++k)
+  {
+    const pcl::index_t cloud_idx = object[static_cast<std::size_t> (valid[k])];
+    surface_pos[static_cast<std::size_t> (cloud_idx)] = static_cast<int> (k);
+    if (!internal::normalizeHistogram (fpfh_out[k].histogram, h))
+      continue;
+    row_of[static_cast<std::size_t> (cloud_idx)] = static_cast<int> (point_histograms_.size ());
+    described_indices_.push_back (cloud_idx);
+    point_histograms_.push_back (h);
+  }
+  skipped_points_ = num_requested - described_indices_.size ();
+
+  output.adjacency.resize (num_segments);
+  output.description_sums.assign (num_segments, Description::Zero ());
+  output.point_counts.assign (num_segments, 0u);
+  std::vector<pcl::Indices> literal_points (literal_unions_ ? num_segments : 0);
+  for (std::uint32_t s = 0; s < num_segments; ++s)
+  {
+    output.adjacency[s] = graph_->neighbors (s);
+    for (const auto i : graph_->segment (s))
+    {
+      const int r = row_of[static_cast<std::size_t> (i)];
+      if (r >= 0)
+      {
+        output.description_sums[s] += point_histograms_[static_cast<std::size_t> (r)];
+        ++output.point_counts[s];
+      }
+      if (literal_unions_ && surface_pos[static_cast<std::size_t> (i)] >= 0)
+        literal_points[s].push_back (surface_pos[static_cast<std::size_t> (i)]);
+    }
+    if (output.point_counts[s] == 0)
+      undescribed_.push_back (s);
+  }
+  if (!undescribed_.empty ())
+  {
+    std::string list;
+    for (const auto s : undescribed_)
+      list += " " + std::to_string (s);
+    PCL_WARN ("%s%zu of %zu segments have no described point (too few finite neighbours within the "
+              "radii); their count is 0:%s\n",
+              name.c_str (), undescribed_.size (), num_segments, list.c_str ());
+  }
+
+  if (literal_unions_)
+  {
+    auto data = std::make_shared<internal::LiteralUnionData<PointT, PointNT>> ();
+    data->cloud = surface;
+    data->normals = surface_normals;
+    data->segment_points = std::move (literal_points);
+    data->fpfh_radius = fpfh_radius_;
+    data->threads = threads_;
+    output.describe_union = [data] (const std::vector<std::uint32_t>& segments, Description& out) {
+      return data->describe (segments, out);
+    };
+  }
+  return true;
+}
+
+} // namespace shape_motif
+} // namespace pcl
+
+#define PCL_INSTANTIATE_SegmentDescriptionEstimation(T)                                               \
+  template class PCL_SHAPE_MOTIF_EXPORT pcl::shape_motif::SegmentDescriptionEstimation<T, pcl::Normal>;

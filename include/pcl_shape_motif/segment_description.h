@@ -1,0 +1,188 @@
+#pragma once
+/// \file segment_description.h
+/// Segment descriptions kappa (paper Sec. "Hierarchical Description of Object
+/// Segments"): the mean normalized FPFH histogram of a segment's points.
+/// Per-point FPFH is computed once per object; the ObjectGraph keeps the
+/// per-segment sums and counts, from which the description of any union of
+/// segments costs O(33) (ObjectGraph::describe).
+
+#include <pcl_shape_motif/common.h>
+#include <pcl_shape_motif/export.h>
+#include <pcl_shape_motif/object_graph.h>
+#include <pcl_shape_motif/segment_graph.h>
+
+#include <pcl/pcl_base.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pcl
+{
+namespace shape_motif
+{
+/** \brief Fills an ObjectGraph (adjacency, per-segment FPFH sums and counts)
+  * from an object cloud and its SegmentGraph.
+  *
+  * Pipeline of compute():
+  *  1. the object's points are the input cloud restricted to the indices
+  *     (setIndices; default all points); non-finite points are dropped;
+  *  2. normals: the ones given with setInputNormals (same size as the cloud),
+  *     else pcl::NormalEstimationOMP with radius getNormalRadius();
+  *  3. points whose normal is non-finite are dropped (they are "undescribed");
+  *  4. one pass of pcl::FPFHEstimationOMP (radius getFPFHRadius(),
+  *     pcl::search::KdTree) over the remaining points, which are also the
+  *     search surface (so no neighbour with a NaN normal enters a histogram);
+  *  5. each point's 33-bin histogram is divided by its own sum (PCL's three
+  *     sub-histograms each sum to 100, so this is /300 up to rounding); points
+  *     whose histogram is non-finite or all zero are skipped;
+  *  6. per segment: sum of the normalized histograms of its described points
+  *     and their count. Points of a segment outside the indices are ignored.
+  *
+  * The input cloud is used as is: downsample it (e.g. 5 mm voxel grid) before
+  * segmenting, because the segment indices refer to it.
+  *
+  * A segment with no described point gets a zero sum and count 0, is listed
+  * in getUndescribedSegments(), and a PCL_WARN names it; ObjectGraph::describe
+  * returns false for it. compute() still returns true (the other segments are
+  * valid); check hasUndescribedSegments().
+  *
+  * Literal mode (setLiteralUnions(true)): ObjectGraph::describe_union is set
+  * to a closure that recomputes FPFH on the merged cloud of the union alone
+  * (the union's described points as both input and search surface, with the
+  * normals of step 2), as the paper does. The closure holds shared copies of
+  * what it needs, so it stays valid after this estimator and the input cloud
+  * are destroyed. It is much slower; it exists to measure what the sums cost.
+  *
+  * Deterministic: the result does not depend on the number of threads.
+  */
+template <typename PointT, typename PointNT = pcl::Normal>
+class SegmentDescriptionEstimation : public pcl::PCLBase<PointT>
+{
+public:
+  using Ptr = std::shared_ptr<SegmentDescriptionEstimation<PointT, PointNT>>;
+  using ConstPtr = std::shared_ptr<const SegmentDescriptionEstimation<PointT, PointNT>>;
+  using PointCloud = pcl::PointCloud<PointT>;
+  using PointCloudConstPtr = typename PointCloud::ConstPtr;
+  using NormalCloud = pcl::PointCloud<PointNT>;
+  using NormalCloudConstPtr = typename NormalCloud::ConstPtr;
+
+  using pcl::PCLBase<PointT>::input_;
+  using pcl::PCLBase<PointT>::indices_;
+
+  /// Default radii (metres), chosen on mOSD learn objects at a 5 mm voxel
+  /// grid; see README "Segment descriptions and dictionary (measured)".
+  static constexpr double kDefaultNormalRadius = 0.015;
+  static constexpr double kDefaultFPFHRadius = 0.03;
+
+  SegmentDescriptionEstimation () = default;
+
+  /// Normals of the input cloud (one per point). If not set (or reset with
+  /// nullptr), compute() estimates them.
+  void
+  setInputNormals (const NormalCloudConstPtr& normals) { normals_ = normals; }
+
+  NormalCloudConstPtr
+  getInputNormals () const { return normals_; }
+
+  /// Segments (point indices into the input cloud) and their adjacency.
+  void
+  setSegmentGraph (const SegmentGraph::ConstPtr& graph) { graph_ = graph; }
+
+  SegmentGraph::ConstPtr
+  getSegmentGraph () const { return graph_; }
+
+  /// Radius (m) of the normal estimation used when no normals are given.
+  void
+  setNormalRadius (double r) { normal_radius_ = r; }
+
+  double
+  getNormalRadius () const { return normal_radius_; }
+
+  /// Radius (m) of the FPFH neighbourhoods.
+  void
+  setFPFHRadius (double r) { fpfh_radius_ = r; }
+
+  double
+  getFPFHRadius () const { return fpfh_radius_; }
+
+  /// Threads for normals and FPFH (0 = as many as processors). Default 1.
+  void
+  setNumberOfThreads (unsigned int n) { threads_ = n; }
+
+  unsigned int
+  getNumberOfThreads () const { return threads_; }
+
+  /// Literal mode for unions (see class comment). Default false.
+  void
+  setLiteralUnions (bool on) { literal_unions_ = on; }
+
+  bool
+  getLiteralUnions () const { return literal_unions_; }
+
+  /** \brief Fill \a output (adjacency, description_sums, point_counts; words
+    * cleared; describe_union set in literal mode, else cleared).
+    * \return false (with PCL_ERROR, \a output cleared) for: no input cloud,
+    * empty cloud or indices, no segment graph, normals of the wrong size,
+    * non-positive radius, or a segment index outside the cloud.
+    */
+  bool
+  compute (ObjectGraph& output);
+
+  /// Segments that got no described point in the last compute().
+  const std::vector<std::uint32_t>&
+  getUndescribedSegments () const { return undescribed_; }
+
+  bool
+  hasUndescribedSegments () const { return !undescribed_.empty (); }
+
+  /// Cloud index of every described point of the last compute(), ascending.
+  const pcl::Indices&
+  getDescribedIndices () const { return described_indices_; }
+
+  /// Normalized (sum 1) FPFH histogram of getDescribedIndices()[i].
+  const std::vector<Description>&
+  getPointHistograms () const { return point_histograms_; }
+
+  /// Number of points dropped in the last compute() for a non-finite
+  /// position, normal or histogram.
+  std::size_t
+  getNumberOfSkippedPoints () const { return skipped_points_; }
+
+  std::string
+  getClassName () const { return "SegmentDescriptionEstimation"; }
+
+private:
+  void
+  clearResults (ObjectGraph& output);
+
+  NormalCloudConstPtr normals_;
+  SegmentGraph::ConstPtr graph_;
+  double normal_radius_ = kDefaultNormalRadius;
+  double fpfh_radius_ = kDefaultFPFHRadius;
+  unsigned int threads_ = 1;
+  bool literal_unions_ = false;
+
+  std::vector<std::uint32_t> undescribed_;
+  pcl::Indices described_indices_;
+  std::vector<Description> point_histograms_;
+  std::size_t skipped_points_ = 0;
+};
+
+namespace internal
+{
+/// Normalize a 33-bin FPFH histogram to sum 1. Returns false (and leaves
+/// \a out unspecified) if a bin is non-finite or the sum is not positive.
+PCL_SHAPE_MOTIF_EXPORT bool
+normalizeHistogram (const float* histogram, Description& out);
+} // namespace internal
+
+} // namespace shape_motif
+} // namespace pcl
+
+#ifdef PCL_NO_PRECOMPILE
+#include <pcl_shape_motif/impl/segment_description.hpp>
+#endif

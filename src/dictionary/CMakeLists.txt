@@ -1,0 +1,2 @@
+target_sources(pcl_shape_motif PRIVATE
+  hierarchical_dictionary.cpp)
