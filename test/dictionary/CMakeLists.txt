@@ -1,0 +1,1 @@
+shape_motif_add_gtest(test_hierarchical_dictionary test_hierarchical_dictionary.cpp)
