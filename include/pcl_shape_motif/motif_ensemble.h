@@ -1,0 +1,183 @@
+#pragma once
+/// \file motif_ensemble.h
+/// Shape motif hierarchy ensemble HE = {H_f : f in description levels}
+/// (paper Sec. "Shape Motif Hierarchy Ensemble", Alg. 3, Eqs. 4-5), PCL-free,
+/// on pcl::shape_motif::ObjectGraph whose words[f - 1] are filled for every
+/// description level f of the ensemble.
+///
+/// - y* = argmax_y  sum_i gamma_i(y) / sum_y' sum_i gamma_i(y')   (Eq. 4);
+///   EnsembleVoting::MAJORITY: every hierarchy votes for its argmax gamma,
+///   most votes wins, ties broken by the Eq. 4 score, then by the lower label.
+/// - confidence = the normalized Eq. 4 score of y* (both votings).
+/// - responses r_y = 1/|D| sum_i gamma_i(y)  (Eq. 5, not normalized over y).
+/// - A query that activates no motif vertex in any hierarchy (e.g. its words
+///   never occurred in training) gets all responses 0, label -1 ("unknown")
+///   and confidence 0. Exact ties of Eq. 4 go to the lower label index.
+///
+/// Every hierarchy propagates the same segment sets (they depend on the
+/// adjacency only), so an object is propagated once and its occurrence
+/// descriptions are shared; each hierarchy adds its own word motif keys.
+///
+/// Determinism: training propagates objects in parallel and inserts them in
+/// object order, so the serialized bytes do not depend on the thread count;
+/// train(A) + addTrainingInstances(B) and merge of models trained on A and B
+/// give the same model as train(A u B) (same bytes when B's categories are
+/// the same). Batch classification runs objects in parallel; every result is
+/// computed independently, so it does not depend on the thread count.
+
+#include <pcl_shape_motif/export.h>
+#include <pcl_shape_motif/motif_hierarchy.h>
+#include <pcl_shape_motif/object_graph.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pcl
+{
+namespace shape_motif
+{
+enum class EnsembleVoting : std::uint8_t
+{
+  SUM = 0,     ///< Eq. 4: argmax of the normalized sum of gamma
+  MAJORITY = 1 ///< hard majority vote of the hierarchies' argmax gamma
+};
+
+struct PCL_SHAPE_MOTIF_EXPORT MotifEnsembleResult
+{
+  int label = -1;                 ///< y*, -1 = unknown
+  std::string name = "unknown";   ///< category name of y*
+  double confidence = 0.0;        ///< normalized Eq. 4 score of y*
+  std::vector<double> scores;     ///< normalized Eq. 4 score per label (all 0 if unknown)
+  std::vector<double> responses;  ///< r_y (Eq. 5) per label
+  /// Per hierarchy (same order as getDescriptionLevels()): beta per motif
+  /// level and label (Eq. 2), gamma per label (Eq. 3).
+  std::vector<MotifHierarchyResponse> hierarchies;
+};
+
+class PCL_SHAPE_MOTIF_EXPORT MotifEnsemble
+{
+public:
+  using Ptr = std::shared_ptr<MotifEnsemble>;
+  using ConstPtr = std::shared_ptr<const MotifEnsemble>;
+
+  MotifEnsemble ();
+
+  /// Description levels f (>= 1, distinct), one hierarchy each; default {1, 2, 3}.
+  /// Only before training.
+  bool
+  setDescriptionLevels (const std::vector<unsigned>& levels);
+  const std::vector<unsigned>&
+  getDescriptionLevels () const { return levels_; }
+
+  /// Category names; labels passed to train() index this list. Only before
+  /// training (or with the identical list).
+  bool
+  setCategoryNames (const std::vector<std::string>& names);
+  const std::vector<std::string>&
+  getCategoryNames () const { return names_; }
+  /// Index of a category name, -1 if absent.
+  int
+  getCategoryIndex (const std::string& name) const;
+
+  // Structural parameters of every hierarchy (only before training).
+  bool
+  setMaxLevel (unsigned max_level);
+  unsigned
+  getMaxLevel () const { return max_level_; }
+  bool
+  setMaxOccurrencesPerLevel (unsigned k);
+  unsigned
+  getMaxOccurrencesPerLevel () const { return max_occurrences_; }
+  bool
+  setIdentity (MotifIdentity identity);
+  MotifIdentity
+  getIdentity () const { return identity_; }
+
+  // Inference parameters of every hierarchy (any time).
+  void
+  setSigma (double sigma);
+  double
+  getSigma () const { return sigma_; }
+  void
+  setPooling (ActivationPooling pooling);
+  void
+  setKernelTolerance (double tolerance);
+  void
+  setUseIndex (bool use_index);
+  void
+  setVoting (EnsembleVoting voting) { voting_ = voting; }
+  EnsembleVoting
+  getVoting () const { return voting_; }
+
+  /// Threads for training and batch classification (0 = OpenMP default).
+  void
+  setNumberOfThreads (unsigned threads) { threads_ = threads; }
+
+  /// Clears the hierarchies and trains on \a objects with \a labels (indices
+  /// into the category names). False (model cleared) on any invalid input.
+  bool
+  train (const std::vector<ObjectGraph>& objects, const std::vector<int>& labels);
+  /// Incremental learning (Alg. 2 on top of the current model).
+  bool
+  addTrainingInstance (const ObjectGraph& object, int label);
+  /// Several objects; all are validated first, none is added if one is invalid.
+  bool
+  addTrainingInstances (const std::vector<ObjectGraph>& objects, const std::vector<int>& labels);
+  /// Adds a model trained on another shard (same description levels, category
+  /// names and structural parameters; the caller guarantees the same
+  /// dictionary). Equivalent to adding the other shard's objects after ours.
+  bool
+  merge (const MotifEnsemble& other, std::string* error = nullptr);
+  void
+  clear ();
+
+  bool
+  isTrained () const;
+
+  /// Alg. 3 / Eqs. 4-5 for one object. False (result reset to unknown) on an
+  /// untrained model, an invalid graph or missing words.
+  bool
+  classify (const ObjectGraph& object, MotifEnsembleResult& result) const;
+  /// Batch, in parallel (results[i] as classify (objects[i], results[i])).
+  /// Returns true if all succeeded.
+  bool
+  classify (const std::vector<ObjectGraph>& objects, std::vector<MotifEnsembleResult>& results) const;
+
+  std::size_t
+  getNumberOfHierarchies () const { return hierarchies_.size (); }
+  const MotifHierarchy&
+  getHierarchy (std::size_t i) const { return hierarchies_.at (i); }
+
+  /// Exact blob of the whole ensemble (parameters, names, every hierarchy).
+  void
+  serialize (internal::BinaryWriter& writer) const;
+  /// Replaces *this on success; unchanged on failure, with \a error set.
+  bool
+  deserialize (internal::BinaryReader& reader, std::string* error = nullptr);
+
+private:
+  void
+  rebuildHierarchies ();
+  bool
+  validate (const ObjectGraph& object, std::string& error) const;
+  void
+  finalizeIndexes ();
+
+  std::vector<unsigned> levels_{1, 2, 3};
+  std::vector<std::string> names_;
+  unsigned max_level_ = 5;
+  unsigned max_occurrences_ = 256;
+  MotifIdentity identity_ = MotifIdentity::LABELED_GRAPH;
+  double sigma_ = 0.025;
+  ActivationPooling pooling_ = ActivationPooling::MAX;
+  double tolerance_ = 1e-12;
+  bool use_index_ = true;
+  EnsembleVoting voting_ = EnsembleVoting::SUM;
+  unsigned threads_ = 0;
+  std::vector<MotifHierarchy> hierarchies_;
+};
+
+} // namespace shape_motif
+} // namespace pcl

@@ -1,0 +1,238 @@
+#pragma once
+/// \file motif_hierarchy.h
+/// One shape motif hierarchy H_f = {h^1, h^2, ...} for description level f
+/// (paper Sec. "Shape Motif Hierarchy", Alg. 2, Eqs. 1-3). PCL-free: it
+/// operates on pcl::shape_motif::ObjectGraph (adjacency, per-segment
+/// description sums, words per description level).
+///
+/// Training (Alg. 2, "UNTIL E != {}" read as "until E = {}"):
+/// - level 1: every segment is an occurrence with word motif {w};
+/// - level l -> l+1: instance edges join occurrences that are adjacent
+///   (l = 1) or share segments (l >= 2); each instance edge yields the
+///   occurrence whose segment set is the union and whose word motif is the
+///   union constellation; only unique occurrences (by segment set) are kept;
+/// - every occurrence finds or creates the motif vertex of its word motif in
+///   h^l and adds kappa(segment set) as a prototype of label y; motif edges
+///   join the motif vertices of the two ends of every instance edge (self
+///   loops, i.e. both ends with the same word motif, are kept and counted);
+/// - propagation stops when a level has no instance edge or at max level.
+///
+/// Word motif identity (MotifIdentity::LABELED_GRAPH, default): the
+/// vertex-labelled graph of the occurrence (segments labelled with words,
+/// edges = adjacency inside the occurrence); two occurrences share a motif
+/// vertex iff the graphs are isomorphic, decided by an exact canonical form
+/// (colour refinement + individualization with automorphism pruning).
+/// WORD_MULTISET is the ablation: the multiset of words only.
+///
+/// Bounded combinatorics: at most getMaxLevel() levels, and at most
+/// getMaxOccurrencesPerLevel() occurrences per level. When a level has more
+/// unique candidate segment sets than that, the ones with the smallest value
+/// of a fixed 64-bit hash of the sorted segment ids are kept (ties by the ids):
+/// deterministic, independent of generation order and thread count, and
+/// spread over the object instead of favouring low segment ids. Cost per
+/// object is then O(max_level * K^2 * motif size) worst case.
+///
+/// Counts kept (no probabilities are stored): per motif vertex and label, the
+/// prototypes and n_y(v) = number of training objects that activated v; per
+/// level and label, N_y(l) = number of training objects that reached level l;
+/// per label N_y = number of training objects.
+///
+/// Inference (Eqs. 1-3), the query propagated the same way, H unchanged:
+/// - alpha(v,g,y) = 1/|P_y(v)| sum_i exp(-JS(p_i,q)^2 / (2 sigma^2)), JS the
+///   Jensen-Shannon divergence with log base 2 (in [0,1]); 0 when v is not
+///   activated or has no prototype of y. Several query occurrences activating
+///   v: the maximum of their alphas (ActivationPooling::MEAN: the mean).
+///   Occurrences without a description (no described point) activate but
+///   give no stimulus.
+/// - P(y|v) = (n_y(v)/N_y) / sum_y' (n_y'(v)/N_y')   (class-balanced reading
+///   of "probabilities computed during training"; labels with N_y = 0 get 0).
+/// - P(y|l) = (N_y(l)/N_y) / sum_y' (N_y'(l)/N_y')   (the fraction of training
+///   objects of y that reached level l, i.e. the "distribution of motif
+///   orders" per category, normalized over y).
+/// - beta(g,y,l) = sum_v alpha P(y|v) / sum_y' sum_v alpha P(y'|v)  (Eq. 2);
+///   a level with zero denominator gives beta = 0 for all y.
+/// - gamma(g,y) = sum_l beta P(y|l) / sum_y' sum_l beta P(y'|l)  (Eq. 3);
+///   zero denominator (no activation at all) gives gamma = 0 for all y.
+///
+/// Prototype search: prototypes farther than a proven bound are skipped; the
+/// skipped kernel values are each < getKernelTolerance() (default 1e-12), so
+/// alpha differs from the brute-force sum by less than that tolerance (plus
+/// rounding). See src/motif/prototype_index.h for the bound
+/// (JS_2 >= squared Hellinger). setUseIndex(false) gives the brute-force reference.
+///
+/// Thread safety: const methods (classify, sizes, serialize) are safe to call
+/// concurrently; training methods are not.
+
+#include <pcl_shape_motif/export.h>
+#include <pcl_shape_motif/object_graph.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pcl
+{
+namespace shape_motif
+{
+namespace internal
+{
+class BinaryWriter;
+class BinaryReader;
+struct Propagation;
+struct MotifHierarchyData;
+} // namespace internal
+
+enum class MotifIdentity : std::uint8_t
+{
+  LABELED_GRAPH = 0, ///< exact: isomorphism of word-labelled graphs (the paper)
+  WORD_MULTISET = 1  ///< ablation: multiset of words
+};
+
+enum class ActivationPooling : std::uint8_t
+{
+  MAX = 0, ///< several occurrences activate v: the largest alpha
+  MEAN = 1 ///< the mean alpha
+};
+
+/// Per-level response of one hierarchy to one query.
+struct PCL_SHAPE_MOTIF_EXPORT MotifHierarchyResponse
+{
+  /// beta[l - 1][y] (Eq. 2); one entry per level of the hierarchy.
+  std::vector<std::vector<double>> beta;
+  /// gamma[y] (Eq. 3).
+  std::vector<double> gamma;
+  /// activated[l - 1]: number of distinct motif vertices activated at level l.
+  std::vector<std::uint32_t> activated;
+};
+
+/// Size of one motif level (paper Fig. 6b).
+struct MotifLevelSize
+{
+  std::size_t vertices = 0;
+  std::size_t edges = 0;
+  std::size_t prototypes = 0;
+};
+
+class PCL_SHAPE_MOTIF_EXPORT MotifHierarchy
+{
+public:
+  using Ptr = std::shared_ptr<MotifHierarchy>;
+  using ConstPtr = std::shared_ptr<const MotifHierarchy>;
+
+  /// \param description_level f >= 1: words are taken from ObjectGraph::words[f - 1].
+  explicit MotifHierarchy (unsigned description_level = 1);
+  MotifHierarchy (const MotifHierarchy& other);
+  MotifHierarchy&
+  operator= (const MotifHierarchy& other);
+  MotifHierarchy (MotifHierarchy&&) noexcept;
+  MotifHierarchy&
+  operator= (MotifHierarchy&&) noexcept;
+  ~MotifHierarchy ();
+
+  // ---- structural parameters (fixed once trained; must match for merge) ----
+  unsigned
+  getDescriptionLevel () const;
+  /// Maximum motif level m (default 5, the paper's deepest). Only before training.
+  bool
+  setMaxLevel (unsigned max_level);
+  unsigned
+  getMaxLevel () const;
+  /// Maximum occurrences per level K (default 256). Only before training.
+  bool
+  setMaxOccurrencesPerLevel (unsigned k);
+  unsigned
+  getMaxOccurrencesPerLevel () const;
+  /// Word motif identity (default LABELED_GRAPH). Only before training.
+  bool
+  setIdentity (MotifIdentity identity);
+  MotifIdentity
+  getIdentity () const;
+
+  // ---- inference parameters (may change at any time; serialized) ----
+  /// Kernel bandwidth sigma of Eq. 1 (default 0.025, > 0).
+  void
+  setSigma (double sigma);
+  double
+  getSigma () const;
+  void
+  setPooling (ActivationPooling pooling);
+  ActivationPooling
+  getPooling () const;
+  /// Kernel values below this are skipped by the prototype index (default
+  /// 1e-12; 0 disables pruning).
+  void
+  setKernelTolerance (double tolerance);
+  double
+  getKernelTolerance () const;
+  /// false: brute-force scan of every prototype (reference).
+  void
+  setUseIndex (bool use_index);
+  bool
+  getUseIndex () const;
+
+  // ---- training ----
+  /// Alg. 2 for one labelled object (label >= 0). Returns false (and leaves
+  /// H unchanged) on an invalid object graph or missing words.
+  bool
+  addTrainingInstance (const ObjectGraph& object, int label);
+  /// Adds all motif vertices, prototypes, edges and counts of \a other (same
+  /// description level and structural parameters), as if its training objects
+  /// had been added after ours.
+  bool
+  merge (const MotifHierarchy& other, std::string* error = nullptr);
+  /// Removes everything learned (parameters are kept).
+  void
+  clear ();
+
+  // ---- inference ----
+  /// Eqs. 1-3 for one query. Returns false on an invalid object graph or
+  /// missing words (response cleared). A query activating nothing gives
+  /// gamma = 0 for every label.
+  bool
+  classify (const ObjectGraph& object, MotifHierarchyResponse& response) const;
+
+  // ---- introspection ----
+  /// Number of labels seen (max label + 1).
+  std::size_t
+  getNumberOfLabels () const;
+  /// N_y per label.
+  std::vector<std::uint32_t>
+  getTrainingCounts () const;
+  /// Number of motif levels that exist (<= max level).
+  std::size_t
+  getNumberOfLevels () const;
+  /// Vertices, edges and prototypes of level l (1-based); zeros beyond.
+  MotifLevelSize
+  getLevelSize (std::size_t level) const;
+  /// alpha(v,q,y) of one query description q at motif vertex v (index in level
+  /// l): for tests and diagnostics. Returns 0 for out-of-range indices.
+  double
+  stimulus (std::size_t level, std::size_t vertex, int label, const Description& q) const;
+  /// Index of the motif vertex of the word motif key, or -1 (diagnostics).
+  long
+  findVertex (std::size_t level, const std::vector<std::uint32_t>& key) const;
+
+  // ---- persistence ----
+  void
+  serialize (internal::BinaryWriter& writer) const;
+  /// Replaces *this on success; on failure *this is unchanged and \a error says why.
+  bool
+  deserialize (internal::BinaryReader& reader, std::string* error = nullptr);
+
+private:
+  friend class MotifEnsemble;
+  bool
+  addPropagated (const ObjectGraph& object, const internal::Propagation& prop, int label);
+  bool
+  classifyPropagated (const ObjectGraph& object, const internal::Propagation& prop,
+                      MotifHierarchyResponse& response) const;
+  void
+  insert (const internal::Propagation& prop, const std::vector<std::vector<std::vector<std::uint32_t>>>& keys,
+          int label);
+
+  std::unique_ptr<internal::MotifHierarchyData> d_;
+};
+
+} // namespace shape_motif
+} // namespace pcl

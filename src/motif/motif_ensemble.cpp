@@ -1,0 +1,485 @@
+#include <pcl_shape_motif/motif_ensemble.h>
+
+#include "common/binary_io.h"
+#include "motif/motif_hierarchy_data.h"
+#include "motif/propagation.h"
+
+#include <pcl/console/print.h>
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace pcl
+{
+namespace shape_motif
+{
+namespace
+{
+constexpr std::uint32_t kEnsembleTag = 0x31454D53; // "SME1"
+constexpr std::uint32_t kEnsembleVersion = 1;
+constexpr std::size_t kTrainChunk = 64; // objects propagated in parallel before in-order insertion
+
+void
+fail (std::string* error, const std::string& message)
+{
+  if (error)
+    *error = message;
+}
+
+int
+threadCount (unsigned threads)
+{
+  return threads > 0 ? static_cast<int> (threads) : omp_get_max_threads ();
+}
+} // namespace
+
+MotifEnsemble::MotifEnsemble () { rebuildHierarchies (); }
+
+void
+MotifEnsemble::rebuildHierarchies ()
+{
+  hierarchies_.clear ();
+  for (const auto f : levels_)
+  {
+    MotifHierarchy h (f);
+    h.setMaxLevel (max_level_);
+    h.setMaxOccurrencesPerLevel (max_occurrences_);
+    h.setIdentity (identity_);
+    h.setSigma (sigma_);
+    h.setPooling (pooling_);
+    h.setKernelTolerance (tolerance_);
+    h.setUseIndex (use_index_);
+    hierarchies_.push_back (std::move (h));
+  }
+}
+
+bool
+MotifEnsemble::isTrained () const
+{
+  for (const auto& h : hierarchies_)
+    if (h.getNumberOfLabels () > 0)
+      return true;
+  return false;
+}
+
+void
+MotifEnsemble::clear ()
+{
+  rebuildHierarchies ();
+}
+
+bool
+MotifEnsemble::setDescriptionLevels (const std::vector<unsigned>& levels)
+{
+  std::set<unsigned> unique (levels.begin (), levels.end ());
+  if (levels.empty () || unique.size () != levels.size () || unique.count (0) || isTrained ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifEnsemble::setDescriptionLevels] need distinct levels >= 1, before training\n");
+    return false;
+  }
+  levels_ = levels;
+  rebuildHierarchies ();
+  return true;
+}
+
+bool
+MotifEnsemble::setCategoryNames (const std::vector<std::string>& names)
+{
+  if (isTrained () && names != names_)
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifEnsemble::setCategoryNames] cannot rename categories of a trained model\n");
+    return false;
+  }
+  std::set<std::string> unique (names.begin (), names.end ());
+  if (unique.size () != names.size ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifEnsemble::setCategoryNames] duplicate category name\n");
+    return false;
+  }
+  names_ = names;
+  return true;
+}
+
+int
+MotifEnsemble::getCategoryIndex (const std::string& name) const
+{
+  const auto it = std::find (names_.begin (), names_.end (), name);
+  return it == names_.end () ? -1 : static_cast<int> (it - names_.begin ());
+}
+
+bool
+MotifEnsemble::setMaxLevel (unsigned max_level)
+{
+  if (max_level == 0 || isTrained ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifEnsemble::setMaxLevel] max level must be >= 1, before training\n");
+    return false;
+  }
+  max_level_ = max_level;
+  rebuildHierarchies ();
+  return true;
+}
+
+bool
+MotifEnsemble::setMaxOccurrencesPerLevel (unsigned k)
+{
+  if (k == 0 || isTrained ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifEnsemble::setMaxOccurrencesPerLevel] K must be >= 1, before training\n");
+    return false;
+  }
+  max_occurrences_ = k;
+  rebuildHierarchies ();
+  return true;
+}
+
+bool
+MotifEnsemble::setIdentity (MotifIdentity identity)
+{
+  if (isTrained ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifEnsemble::setIdentity] identity must be set before training\n");
+    return false;
+  }
+  identity_ = identity;
+  rebuildHierarchies ();
+  return true;
+}
+
+void
+MotifEnsemble::setSigma (double sigma)
+{
+  if (!(sigma > 0.0) || !std::isfinite (sigma))
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifEnsemble::setSigma] sigma must be finite and > 0\n");
+    return;
+  }
+  sigma_ = sigma;
+  for (auto& h : hierarchies_)
+    h.setSigma (sigma);
+}
+
+void
+MotifEnsemble::setPooling (ActivationPooling pooling)
+{
+  pooling_ = pooling;
+  for (auto& h : hierarchies_)
+    h.setPooling (pooling);
+}
+
+void
+MotifEnsemble::setKernelTolerance (double tolerance)
+{
+  if (!(tolerance >= 0.0) || tolerance >= 1.0)
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifEnsemble::setKernelTolerance] tolerance must be in [0, 1)\n");
+    return;
+  }
+  tolerance_ = tolerance;
+  for (auto& h : hierarchies_)
+    h.setKernelTolerance (tolerance);
+}
+
+void
+MotifEnsemble::setUseIndex (bool use_index)
+{
+  use_index_ = use_index;
+  for (auto& h : hierarchies_)
+    h.setUseIndex (use_index);
+}
+
+bool
+MotifEnsemble::validate (const ObjectGraph& object, std::string& error) const
+{
+  for (const auto f : levels_)
+    if (!internal::validateObjectGraph (object, f, error))
+      return false;
+  return true;
+}
+
+void
+MotifEnsemble::finalizeIndexes ()
+{
+  std::vector<internal::PrototypeSet*> dirty;
+  for (auto& h : hierarchies_)
+    for (auto& lv : h.d_->levels)
+      for (auto& v : lv.vertices)
+        for (auto& p : v.prototypes)
+          if (!p.indexed ())
+            dirty.push_back (&p);
+  const long n = static_cast<long> (dirty.size ());
+#pragma omp parallel for schedule(dynamic, 16) num_threads(threadCount (threads_))
+  for (long i = 0; i < n; ++i)
+    dirty[i]->buildIndex ();
+}
+
+bool
+MotifEnsemble::addTrainingInstances (const std::vector<ObjectGraph>& objects, const std::vector<int>& labels)
+{
+  if (objects.size () != labels.size ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifEnsemble::addTrainingInstances] %zu objects but %zu labels\n",
+               objects.size (), labels.size ());
+    return false;
+  }
+  if (names_.empty ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifEnsemble::addTrainingInstances] set the category names first\n");
+    return false;
+  }
+  for (std::size_t i = 0; i < objects.size (); ++i)
+  {
+    std::string error;
+    if (labels[i] < 0 || static_cast<std::size_t> (labels[i]) >= names_.size ())
+      error = "label " + std::to_string (labels[i]) + " is not a category index";
+    else
+      validate (objects[i], error);
+    if (!error.empty ())
+    {
+      PCL_ERROR ("[pcl::shape_motif::MotifEnsemble::addTrainingInstances] object %zu: %s\n", i, error.c_str ());
+      return false;
+    }
+  }
+  const std::size_t num_h = hierarchies_.size ();
+  const bool labeled = identity_ == MotifIdentity::LABELED_GRAPH;
+  for (std::size_t start = 0; start < objects.size (); start += kTrainChunk)
+  {
+    const std::size_t end = std::min (objects.size (), start + kTrainChunk);
+    std::vector<internal::Propagation> props (end - start);
+    std::vector<std::vector<std::vector<internal::MotifKey>>> keys ((end - start) * num_h);
+    const long count = static_cast<long> (end - start);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threadCount (threads_))
+    for (long i = 0; i < count; ++i)
+    {
+      const auto& obj = objects[start + i];
+      internal::propagate (obj, max_level_, max_occurrences_, props[i]);
+      for (std::size_t h = 0; h < num_h; ++h)
+        internal::computeKeys (obj, props[i], levels_[h], labeled, keys[i * num_h + h]);
+    }
+    for (long i = 0; i < count; ++i)
+      for (std::size_t h = 0; h < num_h; ++h)
+        hierarchies_[h].insert (props[i], keys[i * num_h + h], labels[start + i]);
+  }
+  // Every hierarchy knows every category, even one absent from this shard.
+  for (auto& h : hierarchies_)
+    if (h.d_->objects.size () < names_.size ())
+      h.d_->objects.resize (names_.size (), 0);
+  finalizeIndexes ();
+  return true;
+}
+
+bool
+MotifEnsemble::train (const std::vector<ObjectGraph>& objects, const std::vector<int>& labels)
+{
+  rebuildHierarchies ();
+  if (!addTrainingInstances (objects, labels))
+  {
+    rebuildHierarchies ();
+    return false;
+  }
+  return true;
+}
+
+bool
+MotifEnsemble::addTrainingInstance (const ObjectGraph& object, int label)
+{
+  return addTrainingInstances (std::vector<ObjectGraph>{object}, std::vector<int>{label});
+}
+
+bool
+MotifEnsemble::merge (const MotifEnsemble& other, std::string* error)
+{
+  if (other.levels_ != levels_)
+  {
+    fail (error, "models have different description levels");
+    return false;
+  }
+  if (other.names_ != names_)
+  {
+    fail (error, "models have different category names");
+    return false;
+  }
+  if (other.max_level_ != max_level_ || other.max_occurrences_ != max_occurrences_ || other.identity_ != identity_)
+  {
+    fail (error, "models differ in max level, max occurrences per level or motif identity");
+    return false;
+  }
+  std::vector<MotifHierarchy> merged (hierarchies_);
+  for (std::size_t h = 0; h < merged.size (); ++h)
+    if (!merged[h].merge (other.hierarchies_[h], error))
+      return false;
+  hierarchies_.swap (merged);
+  return true;
+}
+
+bool
+MotifEnsemble::classify (const ObjectGraph& object, MotifEnsembleResult& result) const
+{
+  result = MotifEnsembleResult ();
+  const std::size_t num_labels = names_.size ();
+  result.scores.assign (num_labels, 0.0);
+  result.responses.assign (num_labels, 0.0);
+  if (!isTrained ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifEnsemble::classify] the model is not trained\n");
+    return false;
+  }
+  std::string error;
+  if (!validate (object, error))
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifEnsemble::classify] %s\n", error.c_str ());
+    return false;
+  }
+  internal::Propagation prop;
+  internal::propagate (object, max_level_, max_occurrences_, prop);
+  result.hierarchies.resize (hierarchies_.size ());
+  std::vector<double> sum (num_labels, 0.0);
+  std::vector<unsigned> votes (num_labels, 0);
+  for (std::size_t h = 0; h < hierarchies_.size (); ++h)
+  {
+    auto& r = result.hierarchies[h];
+    hierarchies_[h].classifyPropagated (object, prop, r);
+    r.gamma.resize (num_labels, 0.0);
+    for (auto& b : r.beta)
+      b.resize (num_labels, 0.0);
+    int best = -1;
+    for (std::size_t y = 0; y < num_labels; ++y)
+    {
+      sum[y] += r.gamma[y];
+      if (r.gamma[y] > 0.0 && (best < 0 || r.gamma[y] > r.gamma[best]))
+        best = static_cast<int> (y);
+    }
+    if (best >= 0)
+      ++votes[best];
+  }
+  double total = 0.0;
+  for (std::size_t y = 0; y < num_labels; ++y)
+  {
+    total += sum[y];
+    result.responses[y] = sum[y] / static_cast<double> (hierarchies_.size ());
+  }
+  if (!(total > 0.0))
+    return true; // unknown: nothing activated
+  for (std::size_t y = 0; y < num_labels; ++y)
+    result.scores[y] = sum[y] / total;
+  int best = 0;
+  for (std::size_t y = 1; y < num_labels; ++y)
+  {
+    const bool better = voting_ == EnsembleVoting::MAJORITY
+                          ? (votes[y] > votes[best] || (votes[y] == votes[best] && result.scores[y] > result.scores[best]))
+                          : result.scores[y] > result.scores[best];
+    if (better)
+      best = static_cast<int> (y);
+  }
+  result.label = best;
+  result.name = names_[best];
+  result.confidence = result.scores[best];
+  return true;
+}
+
+bool
+MotifEnsemble::classify (const std::vector<ObjectGraph>& objects, std::vector<MotifEnsembleResult>& results) const
+{
+  results.assign (objects.size (), MotifEnsembleResult ());
+  const long n = static_cast<long> (objects.size ());
+  int failures = 0;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threadCount (threads_)) reduction(+ : failures)
+  for (long i = 0; i < n; ++i)
+    if (!classify (objects[i], results[i]))
+      ++failures;
+  return failures == 0;
+}
+
+void
+MotifEnsemble::serialize (internal::BinaryWriter& w) const
+{
+  w.write<std::uint32_t> (kEnsembleTag);
+  w.write<std::uint32_t> (kEnsembleVersion);
+  w.writeVector (std::vector<std::uint32_t> (levels_.begin (), levels_.end ()));
+  w.write<std::uint64_t> (names_.size ());
+  for (const auto& n : names_)
+    w.writeString (n);
+  w.write<std::uint32_t> (max_level_);
+  w.write<std::uint32_t> (max_occurrences_);
+  w.write<std::uint8_t> (static_cast<std::uint8_t> (identity_));
+  w.write<std::uint8_t> (static_cast<std::uint8_t> (pooling_));
+  w.write<std::uint8_t> (static_cast<std::uint8_t> (voting_));
+  w.write<std::uint8_t> (use_index_ ? 1 : 0);
+  w.write<double> (sigma_);
+  w.write<double> (tolerance_);
+  for (const auto& h : hierarchies_)
+    h.serialize (w);
+}
+
+bool
+MotifEnsemble::deserialize (internal::BinaryReader& r, std::string* error)
+{
+  try
+  {
+    if (r.read<std::uint32_t> ("ensemble tag") != kEnsembleTag)
+    {
+      fail (error, "not a motif ensemble blob (bad tag)");
+      return false;
+    }
+    const auto version = r.read<std::uint32_t> ("ensemble version");
+    if (version != kEnsembleVersion)
+    {
+      fail (error, "unsupported motif ensemble version " + std::to_string (version));
+      return false;
+    }
+    MotifEnsemble e;
+    const auto levels = r.readVector<std::uint32_t> ("description levels");
+    const auto num_names = r.readCount (8, "category names");
+    std::vector<std::string> names;
+    for (std::uint64_t i = 0; i < num_names; ++i)
+      names.push_back (r.readString ("category name"));
+    e.max_level_ = r.read<std::uint32_t> ("max level");
+    e.max_occurrences_ = r.read<std::uint32_t> ("max occurrences");
+    const auto identity = r.read<std::uint8_t> ("identity");
+    const auto pooling = r.read<std::uint8_t> ("pooling");
+    const auto voting = r.read<std::uint8_t> ("voting");
+    const auto use_index = r.read<std::uint8_t> ("use index");
+    e.sigma_ = r.read<double> ("sigma");
+    e.tolerance_ = r.read<double> ("tolerance");
+    std::set<std::uint32_t> unique (levels.begin (), levels.end ());
+    std::set<std::string> unique_names (names.begin (), names.end ());
+    if (levels.empty () || unique.size () != levels.size () || unique.count (0) ||
+        unique_names.size () != names.size () || e.max_level_ == 0 || e.max_occurrences_ == 0 || identity > 1 ||
+        pooling > 1 || voting > 1 || use_index > 1 || !(e.sigma_ > 0.0) || !std::isfinite (e.sigma_) ||
+        !(e.tolerance_ >= 0.0) || e.tolerance_ >= 1.0)
+      throw internal::FormatError ("invalid ensemble parameters");
+    e.levels_.assign (levels.begin (), levels.end ());
+    e.names_ = names;
+    e.identity_ = static_cast<MotifIdentity> (identity);
+    e.pooling_ = static_cast<ActivationPooling> (pooling);
+    e.voting_ = static_cast<EnsembleVoting> (voting);
+    e.use_index_ = use_index != 0;
+    e.hierarchies_.clear ();
+    for (const auto f : e.levels_)
+    {
+      MotifHierarchy h;
+      std::string herror;
+      if (!h.deserialize (r, &herror))
+        throw internal::FormatError (herror);
+      if (h.getDescriptionLevel () != f || h.getMaxLevel () != e.max_level_ ||
+          h.getMaxOccurrencesPerLevel () != e.max_occurrences_ || h.getIdentity () != e.identity_ ||
+          h.getNumberOfLabels () > e.names_.size ())
+        throw internal::FormatError ("hierarchy inconsistent with the ensemble parameters");
+      e.hierarchies_.push_back (std::move (h));
+    }
+    e.threads_ = threads_;
+    *this = std::move (e);
+    return true;
+  }
+  catch (const internal::FormatError& ex)
+  {
+    fail (error, std::string ("motif ensemble: ") + ex.what ());
+    return false;
+  }
+}
+
+} // namespace shape_motif
+} // namespace pcl

@@ -1,0 +1,630 @@
+#include <pcl_shape_motif/motif_hierarchy.h>
+
+#include "common/binary_io.h"
+#include "motif/motif_hierarchy_data.h"
+#include "motif/propagation.h"
+
+#include <pcl/console/print.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace pcl
+{
+namespace shape_motif
+{
+using internal::MotifHierarchyData;
+using internal::MotifKey;
+using internal::MotifLevel;
+using internal::MotifVertex;
+
+namespace
+{
+constexpr std::uint32_t kHierarchyTag = 0x31484D53; // "SMH1"
+constexpr std::uint32_t kHierarchyVersion = 1;
+
+template <typename T>
+T
+at (const std::vector<T>& v, std::size_t i)
+{
+  return i < v.size () ? v[i] : T (0);
+}
+
+// Class-balanced share of label y: (c_y / N_y) / sum_y' (c_y' / N_y').
+void
+balancedDistribution (const std::vector<std::uint32_t>& counts, const std::vector<std::uint32_t>& objects,
+                      std::vector<double>& out)
+{
+  const std::size_t n = objects.size ();
+  out.assign (n, 0.0);
+  double sum = 0.0;
+  for (std::size_t y = 0; y < n; ++y)
+    if (objects[y] > 0)
+    {
+      out[y] = static_cast<double> (at (counts, y)) / objects[y];
+      sum += out[y];
+    }
+  if (sum > 0.0)
+    for (auto& x : out)
+      x /= sum;
+}
+
+void
+fail (std::string* error, const std::string& message)
+{
+  if (error)
+    *error = message;
+}
+} // namespace
+
+MotifHierarchy::MotifHierarchy (unsigned description_level) : d_ (new MotifHierarchyData)
+{
+  d_->description_level = std::max (1u, description_level);
+}
+
+MotifHierarchy::MotifHierarchy (const MotifHierarchy& other) : d_ (new MotifHierarchyData (*other.d_)) {}
+
+MotifHierarchy&
+MotifHierarchy::operator= (const MotifHierarchy& other)
+{
+  if (this != &other)
+    d_.reset (new MotifHierarchyData (*other.d_));
+  return *this;
+}
+
+MotifHierarchy::MotifHierarchy (MotifHierarchy&&) noexcept = default;
+MotifHierarchy&
+MotifHierarchy::operator= (MotifHierarchy&&) noexcept = default;
+MotifHierarchy::~MotifHierarchy () = default;
+
+unsigned
+MotifHierarchy::getDescriptionLevel () const { return d_->description_level; }
+
+bool
+MotifHierarchy::setMaxLevel (unsigned max_level)
+{
+  if (max_level == 0 || !d_->objects.empty ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifHierarchy::setMaxLevel] max level must be >= 1 and set before training\n");
+    return false;
+  }
+  d_->max_level = max_level;
+  return true;
+}
+
+unsigned
+MotifHierarchy::getMaxLevel () const { return d_->max_level; }
+
+bool
+MotifHierarchy::setMaxOccurrencesPerLevel (unsigned k)
+{
+  if (k == 0 || !d_->objects.empty ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifHierarchy::setMaxOccurrencesPerLevel] K must be >= 1 and set before training\n");
+    return false;
+  }
+  d_->max_occurrences = k;
+  return true;
+}
+
+unsigned
+MotifHierarchy::getMaxOccurrencesPerLevel () const { return d_->max_occurrences; }
+
+bool
+MotifHierarchy::setIdentity (MotifIdentity identity)
+{
+  if (!d_->objects.empty ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifHierarchy::setIdentity] identity must be set before training\n");
+    return false;
+  }
+  d_->identity = identity;
+  return true;
+}
+
+MotifIdentity
+MotifHierarchy::getIdentity () const { return d_->identity; }
+
+void
+MotifHierarchy::setSigma (double sigma)
+{
+  if (!(sigma > 0.0) || !std::isfinite (sigma))
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifHierarchy::setSigma] sigma must be finite and > 0 (got %g)\n", sigma);
+    return;
+  }
+  d_->sigma = sigma;
+}
+
+double
+MotifHierarchy::getSigma () const { return d_->sigma; }
+
+void
+MotifHierarchy::setPooling (ActivationPooling pooling) { d_->pooling = pooling; }
+
+ActivationPooling
+MotifHierarchy::getPooling () const { return d_->pooling; }
+
+void
+MotifHierarchy::setKernelTolerance (double tolerance)
+{
+  if (!(tolerance >= 0.0) || tolerance >= 1.0)
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifHierarchy::setKernelTolerance] tolerance must be in [0, 1)\n");
+    return;
+  }
+  d_->tolerance = tolerance;
+}
+
+double
+MotifHierarchy::getKernelTolerance () const { return d_->tolerance; }
+
+void
+MotifHierarchy::setUseIndex (bool use_index) { d_->use_index = use_index; }
+
+bool
+MotifHierarchy::getUseIndex () const { return d_->use_index; }
+
+void
+MotifHierarchy::clear ()
+{
+  d_->objects.clear ();
+  d_->levels.clear ();
+}
+
+std::size_t
+MotifHierarchy::getNumberOfLabels () const { return d_->objects.size (); }
+
+std::vector<std::uint32_t>
+MotifHierarchy::getTrainingCounts () const { return d_->objects; }
+
+std::size_t
+MotifHierarchy::getNumberOfLevels () const { return d_->levels.size (); }
+
+MotifLevelSize
+MotifHierarchy::getLevelSize (std::size_t level) const
+{
+  MotifLevelSize size;
+  if (level == 0 || level > d_->levels.size ())
+    return size;
+  const auto& lv = d_->levels[level - 1];
+  size.vertices = lv.vertices.size ();
+  size.edges = lv.edges.size ();
+  for (const auto& v : lv.vertices)
+    for (const auto& p : v.prototypes)
+      size.prototypes += p.size ();
+  return size;
+}
+
+long
+MotifHierarchy::findVertex (std::size_t level, const std::vector<std::uint32_t>& key) const
+{
+  if (level == 0 || level > d_->levels.size ())
+    return -1;
+  const auto& lookup = d_->levels[level - 1].lookup;
+  const auto it = lookup.find (key);
+  return it == lookup.end () ? -1 : static_cast<long> (it->second);
+}
+
+double
+MotifHierarchy::stimulus (std::size_t level, std::size_t vertex, int label, const Description& q) const
+{
+  if (level == 0 || level > d_->levels.size () || label < 0)
+    return 0.0;
+  const auto& lv = d_->levels[level - 1];
+  if (vertex >= lv.vertices.size () || static_cast<std::size_t> (label) >= lv.vertices[vertex].prototypes.size ())
+    return 0.0;
+  const auto& set = lv.vertices[vertex].prototypes[label];
+  if (set.size () == 0)
+    return 0.0;
+  const internal::KernelQuery kq (q);
+  return set.kernelSum (kq, d_->sigma, internal::kernelRadius (d_->sigma, d_->tolerance), d_->use_index) /
+         static_cast<double> (set.size ());
+}
+
+// ---------------------------------------------------------------- training
+
+void
+MotifHierarchy::insert (const internal::Propagation& prop,
+                        const std::vector<std::vector<std::vector<std::uint32_t>>>& keys, int label)
+{
+  const auto y = static_cast<std::size_t> (label);
+  if (d_->objects.size () <= y)
+    d_->objects.resize (y + 1, 0);
+  ++d_->objects[y];
+  std::vector<std::uint32_t> vid;
+  for (std::size_t l = 0; l < prop.levels.size () && l < d_->max_level; ++l)
+  {
+    const auto& pl = prop.levels[l];
+    if (pl.occurrences.empty ())
+      break;
+    if (d_->levels.size () <= l)
+      d_->levels.emplace_back ();
+    auto& lv = d_->levels[l];
+    if (lv.reached.size () <= y)
+      lv.reached.resize (y + 1, 0);
+    ++lv.reached[y];
+    vid.resize (pl.occurrences.size ());
+    for (std::size_t i = 0; i < pl.occurrences.size (); ++i)
+    {
+      const auto& key = keys[l][i];
+      auto it = lv.lookup.find (key);
+      if (it == lv.lookup.end ())
+      {
+        it = lv.lookup.emplace (key, static_cast<std::uint32_t> (lv.vertices.size ())).first;
+        lv.vertices.emplace_back ();
+        lv.vertices.back ().key = key;
+      }
+      vid[i] = it->second;
+      auto& v = lv.vertices[it->second];
+      if (v.prototypes.size () <= y)
+        v.prototypes.resize (y + 1);
+      if (pl.occurrences[i].described)
+        v.prototypes[y].add (pl.occurrences[i].description);
+    }
+    // n_y(v) counts objects, not occurrences.
+    std::vector<std::uint32_t> activated (vid);
+    std::sort (activated.begin (), activated.end ());
+    activated.erase (std::unique (activated.begin (), activated.end ()), activated.end ());
+    for (const auto v_id : activated)
+    {
+      auto& v = lv.vertices[v_id];
+      if (v.activations.size () <= y)
+        v.activations.resize (y + 1, 0);
+      ++v.activations[y];
+    }
+    for (const auto& e : pl.instance_edges)
+    {
+      const std::uint64_t a = std::min (vid[e.first], vid[e.second]);
+      const std::uint64_t b = std::max (vid[e.first], vid[e.second]);
+      lv.edges.insert ((a << 32) | b);
+    }
+  }
+}
+
+namespace
+{
+void
+buildIndexes (MotifHierarchyData& d)
+{
+  for (auto& lv : d.levels)
+    for (auto& v : lv.vertices)
+      for (auto& p : v.prototypes)
+        if (!p.indexed ())
+          p.buildIndex ();
+}
+} // namespace
+
+bool
+MotifHierarchy::addPropagated (const ObjectGraph& object, const internal::Propagation& prop, int label)
+{
+  std::vector<std::vector<MotifKey>> keys;
+  internal::computeKeys (object, prop, d_->description_level, d_->identity == MotifIdentity::LABELED_GRAPH, keys);
+  insert (prop, keys, label);
+  return true;
+}
+
+bool
+MotifHierarchy::addTrainingInstance (const ObjectGraph& object, int label)
+{
+  std::string error;
+  if (label < 0)
+    error = "negative label";
+  else
+    internal::validateObjectGraph (object, d_->description_level, error);
+  if (!error.empty ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifHierarchy::addTrainingInstance] %s\n", error.c_str ());
+    return false;
+  }
+  internal::Propagation prop;
+  internal::propagate (object, d_->max_level, d_->max_occurrences, prop);
+  addPropagated (object, prop, label);
+  buildIndexes (*d_);
+  return true;
+}
+
+bool
+MotifHierarchy::merge (const MotifHierarchy& other_in, std::string* error)
+{
+  const MotifHierarchy other_copy (other_in); // safe for merge (*this)
+  const auto& o = *other_copy.d_;
+  if (o.description_level != d_->description_level || o.max_level != d_->max_level ||
+      o.max_occurrences != d_->max_occurrences || o.identity != d_->identity)
+  {
+    fail (error, "hierarchies differ in description level, max level, max occurrences or identity");
+    return false;
+  }
+  if (d_->objects.size () < o.objects.size ())
+    d_->objects.resize (o.objects.size (), 0);
+  for (std::size_t y = 0; y < o.objects.size (); ++y)
+    d_->objects[y] += o.objects[y];
+  for (std::size_t l = 0; l < o.levels.size (); ++l)
+  {
+    if (d_->levels.size () <= l)
+      d_->levels.emplace_back ();
+    auto& lv = d_->levels[l];
+    const auto& ol = o.levels[l];
+    if (lv.reached.size () < ol.reached.size ())
+      lv.reached.resize (ol.reached.size (), 0);
+    for (std::size_t y = 0; y < ol.reached.size (); ++y)
+      lv.reached[y] += ol.reached[y];
+    std::vector<std::uint32_t> map (ol.vertices.size ());
+    for (std::size_t i = 0; i < ol.vertices.size (); ++i)
+    {
+      const auto& ov = ol.vertices[i];
+      auto it = lv.lookup.find (ov.key);
+      if (it == lv.lookup.end ())
+      {
+        it = lv.lookup.emplace (ov.key, static_cast<std::uint32_t> (lv.vertices.size ())).first;
+        lv.vertices.emplace_back ();
+        lv.vertices.back ().key = ov.key;
+      }
+      map[i] = it->second;
+      auto& v = lv.vertices[it->second];
+      if (v.activations.size () < ov.activations.size ())
+        v.activations.resize (ov.activations.size (), 0);
+      for (std::size_t y = 0; y < ov.activations.size (); ++y)
+        v.activations[y] += ov.activations[y];
+      if (v.prototypes.size () < ov.prototypes.size ())
+        v.prototypes.resize (ov.prototypes.size ());
+      for (std::size_t y = 0; y < ov.prototypes.size (); ++y)
+        if (ov.prototypes[y].size () > 0)
+          v.prototypes[y].append (ov.prototypes[y]);
+    }
+    for (const auto e : ol.edges)
+    {
+      const std::uint64_t a = map[e >> 32], b = map[e & 0xFFFFFFFFull];
+      lv.edges.insert ((std::min (a, b) << 32) | std::max (a, b));
+    }
+  }
+  buildIndexes (*d_);
+  return true;
+}
+
+// ---------------------------------------------------------------- inference
+
+bool
+MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::Propagation& prop,
+                                    MotifHierarchyResponse& response) const
+{
+  const auto& d = *d_;
+  const std::size_t num_labels = d.objects.size ();
+  const std::size_t num_levels = d.levels.size ();
+  response.beta.assign (num_levels, std::vector<double> (num_labels, 0.0));
+  response.gamma.assign (num_labels, 0.0);
+  response.activated.assign (num_levels, 0);
+  if (num_labels == 0)
+    return true;
+  std::vector<std::vector<MotifKey>> keys;
+  internal::computeKeys (object, prop, d.description_level, d.identity == MotifIdentity::LABELED_GRAPH, keys);
+  const double radius = internal::kernelRadius (d.sigma, d.tolerance);
+  std::vector<double> p_y_v, alpha (num_labels), num (num_labels);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> hits; // (vertex, occurrence)
+  const std::size_t levels = std::min (num_levels, prop.levels.size ());
+  for (std::size_t l = 0; l < levels; ++l)
+  {
+    const auto& lv = d.levels[l];
+    const auto& occs = prop.levels[l].occurrences;
+    hits.clear ();
+    for (std::size_t i = 0; i < occs.size (); ++i)
+    {
+      const auto it = lv.lookup.find (keys[l][i]);
+      if (it != lv.lookup.end ())
+        hits.emplace_back (it->second, static_cast<std::uint32_t> (i));
+    }
+    std::sort (hits.begin (), hits.end ());
+    std::fill (num.begin (), num.end (), 0.0);
+    for (std::size_t a = 0; a < hits.size ();)
+    {
+      std::size_t b = a;
+      while (b < hits.size () && hits[b].first == hits[a].first)
+        ++b;
+      const auto& v = lv.vertices[hits[a].first];
+      ++response.activated[l];
+      std::fill (alpha.begin (), alpha.end (), 0.0);
+      std::size_t described = 0;
+      for (std::size_t h = a; h < b; ++h)
+      {
+        const auto& occ = occs[hits[h].second];
+        if (!occ.described)
+          continue;
+        ++described;
+        const internal::KernelQuery q (occ.description);
+        for (std::size_t y = 0; y < num_labels && y < v.prototypes.size (); ++y)
+        {
+          const auto& set = v.prototypes[y];
+          if (set.size () == 0)
+            continue;
+          const double s = set.kernelSum (q, d.sigma, radius, d.use_index) / static_cast<double> (set.size ());
+          if (d.pooling == ActivationPooling::MAX)
+            alpha[y] = std::max (alpha[y], s);
+          else
+            alpha[y] += s;
+        }
+      }
+      if (d.pooling == ActivationPooling::MEAN && described > 0)
+        for (auto& x : alpha)
+          x /= static_cast<double> (described);
+      balancedDistribution (v.activations, d.objects, p_y_v);
+      for (std::size_t y = 0; y < num_labels; ++y)
+        num[y] += alpha[y] * p_y_v[y];
+      a = b;
+    }
+    double denom = 0.0;
+    for (const auto x : num)
+      denom += x;
+    if (denom > 0.0)
+      for (std::size_t y = 0; y < num_labels; ++y)
+        response.beta[l][y] = num[y] / denom;
+  }
+  std::vector<double> p_y_l, g (num_labels, 0.0);
+  for (std::size_t l = 0; l < num_levels; ++l)
+  {
+    balancedDistribution (d.levels[l].reached, d.objects, p_y_l);
+    for (std::size_t y = 0; y < num_labels; ++y)
+      g[y] += response.beta[l][y] * p_y_l[y];
+  }
+  double denom = 0.0;
+  for (const auto x : g)
+    denom += x;
+  if (denom > 0.0)
+    for (std::size_t y = 0; y < num_labels; ++y)
+      response.gamma[y] = g[y] / denom;
+  return true;
+}
+
+bool
+MotifHierarchy::classify (const ObjectGraph& object, MotifHierarchyResponse& response) const
+{
+  response = MotifHierarchyResponse ();
+  std::string error;
+  if (!internal::validateObjectGraph (object, d_->description_level, error))
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifHierarchy::classify] %s\n", error.c_str ());
+    return false;
+  }
+  internal::Propagation prop;
+  internal::propagate (object, d_->max_level, d_->max_occurrences, prop);
+  return classifyPropagated (object, prop, response);
+}
+
+// ---------------------------------------------------------------- persistence
+
+void
+MotifHierarchy::serialize (internal::BinaryWriter& w) const
+{
+  const auto& d = *d_;
+  const std::size_t num_labels = d.objects.size ();
+  w.write<std::uint32_t> (kHierarchyTag);
+  w.write<std::uint32_t> (kHierarchyVersion);
+  w.write<std::uint32_t> (d.description_level);
+  w.write<std::uint32_t> (d.max_level);
+  w.write<std::uint32_t> (d.max_occurrences);
+  w.write<std::uint8_t> (static_cast<std::uint8_t> (d.identity));
+  w.write<std::uint8_t> (static_cast<std::uint8_t> (d.pooling));
+  w.write<std::uint8_t> (d.use_index ? 1 : 0);
+  w.write<double> (d.sigma);
+  w.write<double> (d.tolerance);
+  w.writeVector (d.objects);
+  w.write<std::uint32_t> (static_cast<std::uint32_t> (d.levels.size ()));
+  for (const auto& lv : d.levels)
+  {
+    std::vector<std::uint32_t> reached (num_labels, 0);
+    for (std::size_t y = 0; y < num_labels; ++y)
+      reached[y] = at (lv.reached, y);
+    w.writeVector (reached);
+    w.write<std::uint64_t> (lv.vertices.size ());
+    for (const auto& v : lv.vertices)
+    {
+      w.writeVector (v.key);
+      std::vector<std::uint32_t> act (num_labels, 0);
+      for (std::size_t y = 0; y < num_labels; ++y)
+        act[y] = at (v.activations, y);
+      w.writeVector (act);
+      static const std::vector<float> empty;
+      for (std::size_t y = 0; y < num_labels; ++y)
+        w.writeVector (y < v.prototypes.size () ? v.prototypes[y].sqrt_values : empty);
+    }
+    w.writeVector (std::vector<std::uint64_t> (lv.edges.begin (), lv.edges.end ()));
+  }
+}
+
+bool
+MotifHierarchy::deserialize (internal::BinaryReader& r, std::string* error)
+{
+  try
+  {
+    if (r.read<std::uint32_t> ("hierarchy tag") != kHierarchyTag)
+    {
+      fail (error, "not a motif hierarchy blob (bad tag)");
+      return false;
+    }
+    const auto version = r.read<std::uint32_t> ("hierarchy version");
+    if (version != kHierarchyVersion)
+    {
+      fail (error, "unsupported motif hierarchy version " + std::to_string (version));
+      return false;
+    }
+    MotifHierarchyData d;
+    d.description_level = r.read<std::uint32_t> ("description level");
+    d.max_level = r.read<std::uint32_t> ("max level");
+    d.max_occurrences = r.read<std::uint32_t> ("max occurrences");
+    const auto identity = r.read<std::uint8_t> ("identity");
+    const auto pooling = r.read<std::uint8_t> ("pooling");
+    const auto use_index = r.read<std::uint8_t> ("use index");
+    d.sigma = r.read<double> ("sigma");
+    d.tolerance = r.read<double> ("tolerance");
+    if (d.description_level == 0 || d.max_level == 0 || d.max_occurrences == 0 || identity > 1 || pooling > 1 ||
+        use_index > 1 || !(d.sigma > 0.0) || !std::isfinite (d.sigma) || !(d.tolerance >= 0.0) || d.tolerance >= 1.0)
+      throw internal::FormatError ("invalid hierarchy parameters");
+    d.identity = static_cast<MotifIdentity> (identity);
+    d.pooling = static_cast<ActivationPooling> (pooling);
+    d.use_index = use_index != 0;
+    d.objects = r.readVector<std::uint32_t> ("training counts");
+    const std::size_t num_labels = d.objects.size ();
+    const auto num_levels = r.read<std::uint32_t> ("number of levels");
+    if (num_levels > d.max_level)
+      throw internal::FormatError ("more levels than the max level");
+    const bool labeled = d.identity == MotifIdentity::LABELED_GRAPH;
+    for (std::uint32_t l = 0; l < num_levels; ++l)
+    {
+      d.levels.emplace_back ();
+      auto& lv = d.levels.back ();
+      lv.reached = r.readVector<std::uint32_t> ("level counts");
+      if (lv.reached.size () != num_labels)
+        throw internal::FormatError ("level counts size mismatch");
+      for (std::size_t y = 0; y < num_labels; ++y)
+        if (lv.reached[y] > d.objects[y])
+          throw internal::FormatError ("level count exceeds training count");
+      // Every vertex needs at least a key length, activations and prototype lengths.
+      const auto num_vertices = r.readCount (8 * (2 + num_labels), "number of motif vertices");
+      lv.vertices.resize (static_cast<std::size_t> (num_vertices));
+      for (std::size_t i = 0; i < lv.vertices.size (); ++i)
+      {
+        auto& v = lv.vertices[i];
+        v.key = r.readVector<std::uint32_t> ("motif key");
+        if (!internal::isWellFormedKey (v.key, labeled) || v.key[0] < l + 1)
+          throw internal::FormatError ("malformed motif key");
+        if (!lv.lookup.emplace (v.key, static_cast<std::uint32_t> (i)).second)
+          throw internal::FormatError ("duplicate motif key");
+        v.activations = r.readVector<std::uint32_t> ("activation counts");
+        if (v.activations.size () != num_labels)
+          throw internal::FormatError ("activation counts size mismatch");
+        for (std::size_t y = 0; y < num_labels; ++y)
+          if (v.activations[y] > d.objects[y])
+            throw internal::FormatError ("activation count exceeds training count");
+        v.prototypes.resize (num_labels);
+        for (std::size_t y = 0; y < num_labels; ++y)
+        {
+          v.prototypes[y].sqrt_values = r.readVector<float> ("prototypes");
+          const auto& s = v.prototypes[y].sqrt_values;
+          if (s.size () % internal::kBins != 0)
+            throw internal::FormatError ("prototype length is not a multiple of 33");
+          for (const auto x : s)
+            if (!(x >= 0.0f) || !std::isfinite (x))
+              throw internal::FormatError ("invalid prototype value");
+        }
+      }
+      const auto edges = r.readVector<std::uint64_t> ("motif edges");
+      for (std::size_t k = 0; k < edges.size (); ++k)
+      {
+        const std::uint64_t a = edges[k] >> 32, b = edges[k] & 0xFFFFFFFFull;
+        if (a > b || b >= lv.vertices.size () || (k > 0 && edges[k] <= edges[k - 1]))
+          throw internal::FormatError ("invalid motif edge");
+      }
+      lv.edges.insert (edges.begin (), edges.end ());
+    }
+    buildIndexes (d);
+    *d_ = std::move (d);
+    return true;
+  }
+  catch (const internal::FormatError& e)
+  {
+    fail (error, std::string ("motif hierarchy: ") + e.what ());
+    return false;
+  }
+}
+
+} // namespace shape_motif
+} // namespace pcl

@@ -1,0 +1,52 @@
+#pragma once
+// Internal: the state of one MotifHierarchy.
+
+#include <pcl_shape_motif/motif_hierarchy.h>
+
+#include "motif/canonical_form.h"
+#include "motif/prototype_index.h"
+
+#include <cstdint>
+#include <set>
+#include <unordered_map>
+#include <vector>
+
+namespace pcl
+{
+namespace shape_motif
+{
+namespace internal
+{
+struct MotifVertex
+{
+  MotifKey key;
+  std::vector<std::uint32_t> activations; ///< n_y(v), indexed by label (may be shorter: 0)
+  std::vector<PrototypeSet> prototypes;   ///< P_y(v), indexed by label (may be shorter: empty)
+};
+
+struct MotifLevel
+{
+  std::vector<MotifVertex> vertices; ///< in creation order
+  std::unordered_map<MotifKey, std::uint32_t, MotifKeyHash> lookup;
+  std::set<std::uint64_t> edges;     ///< (a << 32) | b with a <= b
+  std::vector<std::uint32_t> reached; ///< N_y(l), indexed by label
+};
+
+struct MotifHierarchyData
+{
+  unsigned description_level = 1;
+  unsigned max_level = 5;
+  unsigned max_occurrences = 256;
+  MotifIdentity identity = MotifIdentity::LABELED_GRAPH;
+  double sigma = 0.025;
+  ActivationPooling pooling = ActivationPooling::MAX;
+  double tolerance = 1e-12;
+  bool use_index = true;
+
+  std::vector<std::uint32_t> objects; ///< N_y
+  std::vector<MotifLevel> levels;
+};
+
+} // namespace internal
+} // namespace shape_motif
+} // namespace pcl
