@@ -1,0 +1,291 @@
+#pragma once
+/// \file shape_motif_hierarchy.h
+/// The shape motif hierarchy ensemble classifier of Mueller & Birk, as one
+/// PCL stage: an object candidate (cloud, optional normals, optional
+/// pre-computed segments) -> voxel grid -> over-segmentation -> SegmentRefinement
+/// (Alg. 1) -> per-point FPFH once, per-segment sums (kappa) -> words of the
+/// HierarchicalDictionary -> one motif hierarchy per description level
+/// (Alg. 2, Eqs. 1-3) -> ensemble (Alg. 3, Eqs. 4-5): label, confidence and
+/// soft responses over the trained categories.
+///
+/// Usage:
+/// \code
+///   pcl::shape_motif::ShapeMotifHierarchy<pcl::PointXYZ> smh;
+///   smh.train (clouds, labels, {"sack", "can", "box", ...});
+///   smh.save ("model.smh");
+///   smh.setInputCloud (candidate);
+///   pcl::shape_motif::ShapeMotifResult result;
+///   if (smh.classify (result))
+///     std::cout << result.name << " " << result.confidence << "\n";
+/// \endcode
+///
+/// The template is a thin front door: the point type only matters for
+/// reading x, y, z (and the normals, when given). Everything else is the
+/// non-template ShapeMotifModel, so instantiating a new point type is cheap.
+
+#include <pcl_shape_motif/export.h>
+#include <pcl_shape_motif/hierarchical_dictionary.h>
+#include <pcl_shape_motif/motif_ensemble.h>
+#include <pcl_shape_motif/object_graph.h>
+#include <pcl_shape_motif/object_segmentation.h>
+#include <pcl_shape_motif/segment_graph.h>
+
+#include <pcl/pcl_base.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pcl
+{
+namespace shape_motif
+{
+/// Every parameter of the pipeline. All of it is stored in the model file, so
+/// a loaded model describes queries exactly as its training objects were.
+struct ShapeMotifParameters
+{
+  /// Voxel grid leaf [m] applied to every candidate first; 0 disables it.
+  /// The segmentation and description defaults were measured at 5 mm.
+  float voxel_leaf = 0.005f;
+  /// Over-segmentation, contact radius, normals and Alg. 1.
+  ObjectSegmentationParameters segmentation;
+  /// Refine pre-computed segments (a label field) with Alg. 1 too.
+  bool refine_given_segments = true;
+  /// FPFH radius [m] of the per-point descriptors.
+  double fpfh_radius = 0.03;
+  /// Paper-literal descriptions of segment unions (FPFH recomputed on the
+  /// merged cloud) instead of the O(33) sums. Much slower.
+  bool literal_unions = false;
+  /// Description levels of the dictionary (level f has 2^f words).
+  unsigned dictionary_levels = 7;
+  HierarchicalDictionary::WordAssignment word_assignment = HierarchicalDictionary::WordAssignment::NEAREST;
+  /// One motif hierarchy per description level listed here.
+  std::vector<unsigned> description_levels{1, 2, 3};
+  unsigned max_motif_level = 5;
+  unsigned max_occurrences_per_level = 256;
+  MotifIdentity identity = MotifIdentity::LABELED_GRAPH;
+  double sigma = 0.025;
+  ActivationPooling pooling = ActivationPooling::MAX;
+  EnsembleVoting voting = EnsembleVoting::SUM;
+  /// Seed of the dictionary's k-means++.
+  std::uint64_t seed = 1;
+};
+
+/// Wall time of the stages for one object [ms].
+struct ShapeMotifTimings
+{
+  double downsample_ms = 0.0;
+  double segmentation_ms = 0.0; ///< normals + over-segmentation + graph
+  double refinement_ms = 0.0;   ///< Alg. 1
+  double description_ms = 0.0;  ///< per-point FPFH + per-segment sums
+  double words_ms = 0.0;        ///< dictionary assignment
+  double motif_ms = 0.0;        ///< propagation, stimuli and fusion
+};
+
+/// One object candidate as the front end describes it.
+struct ObjectDescription
+{
+  /// The downsampled cloud the segments index.
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;
+  /// Number of over-segmentation patches before Alg. 1.
+  std::size_t patches = 0;
+  /// Refined segments g^os.
+  SegmentGraph segments;
+  /// The symbolic graph g^o: adjacency, FPFH sums; words once assigned.
+  ObjectGraph graph;
+  ShapeMotifTimings timings;
+};
+
+/// Classification of one object candidate.
+struct PCL_SHAPE_MOTIF_EXPORT ShapeMotifResult : MotifEnsembleResult
+{
+  /// Number of refined segments of the candidate.
+  std::size_t segments = 0;
+  ShapeMotifTimings timings;
+};
+
+/// Non-template core: parameters, dictionary, ensemble, persistence.
+class PCL_SHAPE_MOTIF_EXPORT ShapeMotifModel
+{
+public:
+  using Ptr = std::shared_ptr<ShapeMotifModel>;
+  using ConstPtr = std::shared_ptr<const ShapeMotifModel>;
+
+  ShapeMotifModel () = default;
+  virtual ~ShapeMotifModel () = default;
+
+  /// Pipeline parameters; structural ones are fixed once trained (false then).
+  bool
+  setParameters (const ShapeMotifParameters& params);
+  const ShapeMotifParameters&
+  getParameters () const { return params_; }
+
+  /// Threads for batch work (training, batch classification); 0 = OpenMP default.
+  /// Results do not depend on it.
+  void
+  setNumberOfThreads (unsigned threads) { threads_ = threads; }
+  unsigned
+  getNumberOfThreads () const { return threads_; }
+
+  /// Front end on one candidate: voxel grid, segmentation, refinement,
+  /// descriptions; words assigned too when the dictionary is trained.
+  /// \a segment_labels: optional pre-computed segment label per point of
+  /// \a cloud (same size); \a normals: optional, one per point.
+  /// Returns false (PCL_ERROR naming the problem) on bad input.
+  bool
+  describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
+            const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
+            const std::vector<std::uint32_t>* segment_labels,
+            ObjectDescription& out) const;
+
+  /// Trains dictionary and ensemble on described objects (labels index
+  /// \a categories). Objects that cannot be described are reported and
+  /// skipped; false if fewer than one usable object per given label remains
+  /// or on invalid labels.
+  bool
+  train (std::vector<ObjectDescription>& objects, const std::vector<int>& labels,
+         const std::vector<std::string>& categories);
+
+  /// Trains the ensemble only, keeping the current dictionary (shards that
+  /// will be merged must share one dictionary).
+  bool
+  trainWithCurrentDictionary (std::vector<ObjectDescription>& objects, const std::vector<int>& labels,
+                              const std::vector<std::string>& categories);
+
+  /// Incremental learning on a trained model: the dictionary stays fixed.
+  bool
+  addTrainingInstance (ObjectDescription& object, int label);
+
+  /// Merges a model trained on another shard with the same dictionary and
+  /// parameters. False (this model unchanged) with a reason otherwise.
+  bool
+  merge (const ShapeMotifModel& other, std::string* error = nullptr);
+
+  /// Copies the dictionary (and the pipeline parameters) of \a other; the
+  /// ensemble is cleared. For training shards that will be merged.
+  bool
+  adoptDictionary (const ShapeMotifModel& other);
+
+  /// Classifies a described object (words are assigned here). Const and
+  /// thread-safe.
+  bool
+  classify (ObjectDescription& object, ShapeMotifResult& result) const;
+
+  bool
+  isTrained () const { return dictionary_.isTrained () && ensemble_.isTrained (); }
+
+  const std::vector<std::string>&
+  getCategoryNames () const { return ensemble_.getCategoryNames (); }
+
+  const HierarchicalDictionary&
+  getDictionary () const { return dictionary_; }
+
+  const MotifEnsemble&
+  getEnsemble () const { return ensemble_; }
+
+  /// Single-file persistence (magic, format version, CRC-32). save() writes a
+  /// temporary file and renames it, so a failed save never destroys an
+  /// existing model. load() leaves the model unchanged on failure.
+  bool
+  save (const std::string& path, std::string* error = nullptr) const;
+  bool
+  load (const std::string& path, std::string* error = nullptr);
+
+  /// The model file image (what save() writes) and its inverse.
+  std::string
+  toBytes () const;
+  bool
+  fromBytes (const std::string& bytes, std::string* error = nullptr);
+
+protected:
+  bool
+  trainEnsemble (std::vector<ObjectDescription>& objects, const std::vector<int>& labels,
+                 const std::vector<std::string>& categories);
+  void
+  configureEnsemble (MotifEnsemble& ensemble) const;
+
+  ShapeMotifParameters params_;
+  unsigned threads_ = 0;
+  HierarchicalDictionary dictionary_;
+  MotifEnsemble ensemble_;
+};
+
+/** \brief PCL front door of the classifier for point type \a PointT.
+  *
+  * Input: setInputCloud (one object candidate, plane removed), optional
+  * setIndices, setInputNormals (one per point) and setInputSegments
+  * (pre-computed segment label per point). classify() runs the whole
+  * pipeline; the overload taking a cloud is const and thread-safe.
+  */
+template <typename PointT>
+class ShapeMotifHierarchy : public pcl::PCLBase<PointT>, public ShapeMotifModel
+{
+public:
+  using Ptr = std::shared_ptr<ShapeMotifHierarchy<PointT>>;
+  using ConstPtr = std::shared_ptr<const ShapeMotifHierarchy<PointT>>;
+  using PointCloud = pcl::PointCloud<PointT>;
+  using PointCloudConstPtr = typename PointCloud::ConstPtr;
+  using NormalCloudConstPtr = pcl::PointCloud<pcl::Normal>::ConstPtr;
+  using SegmentLabels = std::vector<std::uint32_t>;
+  using SegmentLabelsConstPtr = std::shared_ptr<const SegmentLabels>;
+
+  ShapeMotifHierarchy () = default;
+
+  /// Normals of the input cloud (same size), optional.
+  void
+  setInputNormals (const NormalCloudConstPtr& normals) { normals_ = normals; }
+  /// Pre-computed segments: one label per input point (same size), optional.
+  void
+  setInputSegments (const SegmentLabelsConstPtr& labels) { segment_labels_ = labels; }
+
+  /// Classifies the input candidate. False (result "unknown") on bad input or
+  /// an untrained model, with a PCL_ERROR naming the problem.
+  bool
+  classify (ShapeMotifResult& result);
+
+  /// Const, thread-safe: classifies \a cloud (all its points).
+  bool
+  classify (const PointCloudConstPtr& cloud, ShapeMotifResult& result,
+            const NormalCloudConstPtr& normals = nullptr,
+            const SegmentLabelsConstPtr& segment_labels = nullptr) const;
+
+  /// Describes \a cloud (front end only; words assigned if trained).
+  bool
+  describe (const PointCloudConstPtr& cloud, ObjectDescription& out,
+            const NormalCloudConstPtr& normals = nullptr,
+            const SegmentLabelsConstPtr& segment_labels = nullptr) const;
+  using ShapeMotifModel::describe;
+
+  /// Trains on labeled candidates (labels index \a categories), in parallel
+  /// over objects; the model does not depend on the thread count.
+  bool
+  train (const std::vector<PointCloudConstPtr>& clouds, const std::vector<int>& labels,
+         const std::vector<std::string>& categories);
+  using ShapeMotifModel::train;
+
+  /// Incremental learning of one more labeled candidate.
+  bool
+  addTrainingInstance (const PointCloudConstPtr& cloud, int label);
+  using ShapeMotifModel::addTrainingInstance;
+
+  const std::string&
+  getClassName () const { return class_name_; }
+
+protected:
+  using pcl::PCLBase<PointT>::input_;
+  using pcl::PCLBase<PointT>::indices_;
+
+  NormalCloudConstPtr normals_;
+  SegmentLabelsConstPtr segment_labels_;
+  std::string class_name_ = "ShapeMotifHierarchy";
+};
+
+} // namespace shape_motif
+} // namespace pcl
+
+#ifdef PCL_NO_PRECOMPILE
+#include <pcl_shape_motif/impl/shape_motif_hierarchy.hpp>
+#endif

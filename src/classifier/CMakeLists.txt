@@ -1,0 +1,3 @@
+target_sources(pcl_shape_motif PRIVATE
+  shape_motif_model.cpp
+  shape_motif_hierarchy.cpp)

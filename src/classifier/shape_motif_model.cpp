@@ -1,0 +1,709 @@
+#include <pcl_shape_motif/atomic_file.h>
+#include <pcl_shape_motif/segment_description.h>
+#include <pcl_shape_motif/segment_graph_builder.h>
+#include <pcl_shape_motif/shape_motif_hierarchy.h>
+
+#include "common/binary_io.h"
+#include "common/model_container.h"
+
+#include <pcl/console/print.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+namespace pcl
+{
+namespace shape_motif
+{
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+double
+msSince (Clock::time_point t0)
+{
+  return std::chrono::duration<double, std::milli> (Clock::now () - t0).count ();
+}
+
+/// Voxel-grid downsampling by sorting 64-bit voxel keys. pcl::VoxelGrid packs
+/// voxel coordinates into 32-bit ints and silently returns the input unchanged
+/// when a wide candidate (a wall, a floor) overflows them at a 5 mm leaf; this
+/// keeps the cost bounded for any extent. Points of one voxel (and, when
+/// \a labels is given, of one label) are averaged; normals likewise, then
+/// re-normalized. Output order: by (label, voxel key), hence deterministic.
+void
+voxelize (const pcl::PointCloud<pcl::PointXYZ>& in, const pcl::PointCloud<pcl::Normal>* normals,
+          const std::vector<std::uint32_t>* labels, float leaf, pcl::PointCloud<pcl::PointXYZ>& out,
+          pcl::PointCloud<pcl::Normal>* out_normals, std::vector<std::uint32_t>* out_labels)
+{
+  struct Entry
+  {
+    std::uint32_t label;
+    std::int64_t x, y, z;
+    std::uint32_t index;
+  };
+  std::vector<Entry> entries;
+  entries.reserve (in.size ());
+  const double inv = 1.0 / static_cast<double> (leaf);
+  for (std::uint32_t i = 0; i < in.size (); ++i)
+  {
+    const auto& p = in[i];
+    entries.push_back ({labels ? (*labels)[i] : 0u, static_cast<std::int64_t> (std::floor (p.x * inv)),
+                        static_cast<std::int64_t> (std::floor (p.y * inv)),
+                        static_cast<std::int64_t> (std::floor (p.z * inv)), i});
+  }
+  auto key_less = [] (const Entry& a, const Entry& b) {
+    return std::tie (a.label, a.x, a.y, a.z, a.index) < std::tie (b.label, b.x, b.y, b.z, b.index);
+  };
+  std::sort (entries.begin (), entries.end (), key_less);
+  out.clear ();
+  if (out_normals)
+    out_normals->clear ();
+  if (out_labels)
+    out_labels->clear ();
+  for (std::size_t b = 0; b < entries.size ();)
+  {
+    std::size_t e = b;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero ();
+    Eigen::Vector3d nsum = Eigen::Vector3d::Zero ();
+    std::size_t nvalid = 0;
+    while (e < entries.size () && entries[e].label == entries[b].label && entries[e].x == entries[b].x &&
+           entries[e].y == entries[b].y && entries[e].z == entries[b].z)
+    {
+      sum += in[entries[e].index].getVector3fMap ().cast<double> ();
+      if (normals)
+      {
+        const auto& n = (*normals)[entries[e].index];
+        if (std::isfinite (n.normal_x) && std::isfinite (n.normal_y) && std::isfinite (n.normal_z))
+        {
+          nsum += Eigen::Vector3d (n.normal_x, n.normal_y, n.normal_z);
+          ++nvalid;
+        }
+      }
+      ++e;
+    }
+    pcl::PointXYZ p;
+    p.getVector3fMap () = (sum / static_cast<double> (e - b)).cast<float> ();
+    out.push_back (p);
+    if (out_normals)
+    {
+      pcl::Normal n;
+      const double len = nsum.norm ();
+      if (nvalid > 0 && len > 1e-9)
+      {
+        n.getNormalVector3fMap () = (nsum / len).cast<float> ();
+        n.curvature = 0.f;
+      }
+      else
+      {
+        n.normal_x = n.normal_y = n.normal_z = n.curvature = std::numeric_limits<float>::quiet_NaN ();
+      }
+      out_normals->push_back (n);
+    }
+    if (out_labels)
+      out_labels->push_back (entries[b].label);
+    b = e;
+  }
+  out.width = static_cast<std::uint32_t> (out.size ());
+  out.height = 1;
+  out.is_dense = true;
+}
+
+/// Removes segments without a described point from both graphs (they would
+/// get no word), re-indexing the remaining ones densely.
+void
+dropUndescribed (ObjectGraph& graph, SegmentGraph& segments)
+{
+  const std::size_t n = graph.size ();
+  std::vector<std::int64_t> remap (n, -1);
+  std::uint32_t next = 0;
+  for (std::size_t s = 0; s < n; ++s)
+    if (graph.point_counts[s] > 0)
+      remap[s] = next++;
+  if (next == n)
+    return;
+  ObjectGraph g;
+  g.describe_union = graph.describe_union;
+  SegmentGraph sg;
+  for (std::size_t s = 0; s < n; ++s)
+  {
+    if (remap[s] < 0)
+      continue;
+    std::vector<std::uint32_t> adj;
+    for (const auto t : graph.adjacency[s])
+      if (remap[t] >= 0)
+        adj.push_back (static_cast<std::uint32_t> (remap[t]));
+    g.adjacency.push_back (std::move (adj));
+    g.description_sums.push_back (graph.description_sums[s]);
+    g.point_counts.push_back (graph.point_counts[s]);
+    sg.addSegment (segments.segment (static_cast<std::uint32_t> (s)));
+  }
+  for (const auto& [u, v] : segments.edges ())
+    if (remap[u] >= 0 && remap[v] >= 0)
+    {
+      const SegmentEdge* e = segments.edge (u, v);
+      sg.addEdge (static_cast<std::uint32_t> (remap[u]), static_cast<std::uint32_t> (remap[v]), e->border_u,
+                  e->border_v);
+    }
+  graph = std::move (g);
+  segments = std::move (sg);
+}
+
+void
+writeParameters (const ShapeMotifParameters& p, internal::BinaryWriter& w)
+{
+  w.write<float> (p.voxel_leaf);
+  const auto& s = p.segmentation;
+  w.write<std::uint8_t> (static_cast<std::uint8_t> (s.method));
+  w.write<float> (s.over_segmentation.rg_smoothness_angle);
+  w.write<float> (s.over_segmentation.rg_curvature_threshold);
+  w.write<std::uint32_t> (s.over_segmentation.rg_neighbours);
+  w.write<float> (s.over_segmentation.sv_voxel_resolution);
+  w.write<float> (s.over_segmentation.sv_seed_resolution);
+  w.write<float> (s.over_segmentation.sv_spatial_importance);
+  w.write<float> (s.over_segmentation.sv_normal_importance);
+  w.write<std::uint8_t> (static_cast<std::uint8_t> (s.refinement.mode));
+  w.write<double> (s.refinement.merge_threshold);
+  w.write<float> (s.refinement.curvature_threshold);
+  w.write<float> (s.normal_radius);
+  w.write<float> (s.contact_radius);
+  w.write<std::uint8_t> (p.refine_given_segments ? 1 : 0);
+  w.write<double> (p.fpfh_radius);
+  w.write<std::uint8_t> (p.literal_unions ? 1 : 0);
+  w.write<std::uint32_t> (p.dictionary_levels);
+  w.write<std::uint8_t> (static_cast<std::uint8_t> (p.word_assignment));
+  w.writeVector (p.description_levels);
+  w.write<std::uint32_t> (p.max_motif_level);
+  w.write<std::uint32_t> (p.max_occurrences_per_level);
+  w.write<std::uint8_t> (static_cast<std::uint8_t> (p.identity));
+  w.write<double> (p.sigma);
+  w.write<std::uint8_t> (static_cast<std::uint8_t> (p.pooling));
+  w.write<std::uint8_t> (static_cast<std::uint8_t> (p.voting));
+  w.write<std::uint64_t> (p.seed);
+}
+
+template <typename E>
+E
+readEnum (internal::BinaryReader& r, std::uint8_t max, const char* what)
+{
+  const auto v = r.read<std::uint8_t> (what);
+  if (v > max)
+    throw internal::FormatError (std::string ("invalid value of ") + what);
+  return static_cast<E> (v);
+}
+
+ShapeMotifParameters
+readParameters (internal::BinaryReader& r)
+{
+  ShapeMotifParameters p;
+  p.voxel_leaf = r.read<float> ("voxel leaf");
+  auto& s = p.segmentation;
+  s.method = readEnum<OverSegmentationMethod> (r, 1, "over-segmentation method");
+  s.over_segmentation.rg_smoothness_angle = r.read<float> ("smoothness angle");
+  s.over_segmentation.rg_curvature_threshold = r.read<float> ("curvature threshold");
+  s.over_segmentation.rg_neighbours = r.read<std::uint32_t> ("neighbours");
+  s.over_segmentation.sv_voxel_resolution = r.read<float> ("voxel resolution");
+  s.over_segmentation.sv_seed_resolution = r.read<float> ("seed resolution");
+  s.over_segmentation.sv_spatial_importance = r.read<float> ("spatial importance");
+  s.over_segmentation.sv_normal_importance = r.read<float> ("normal importance");
+  s.refinement.mode = readEnum<RefinementMode> (r, 2, "refinement mode");
+  s.refinement.merge_threshold = r.read<double> ("merge threshold");
+  s.refinement.curvature_threshold = r.read<float> ("refinement curvature threshold");
+  s.normal_radius = r.read<float> ("normal radius");
+  s.contact_radius = r.read<float> ("contact radius");
+  p.refine_given_segments = r.read<std::uint8_t> ("refine given segments") != 0;
+  p.fpfh_radius = r.read<double> ("FPFH radius");
+  p.literal_unions = r.read<std::uint8_t> ("literal unions") != 0;
+  p.dictionary_levels = r.read<std::uint32_t> ("dictionary levels");
+  p.word_assignment = readEnum<HierarchicalDictionary::WordAssignment> (r, 1, "word assignment");
+  p.description_levels = r.readVector<unsigned> ("description levels");
+  p.max_motif_level = r.read<std::uint32_t> ("max motif level");
+  p.max_occurrences_per_level = r.read<std::uint32_t> ("max occurrences");
+  p.identity = readEnum<MotifIdentity> (r, 1, "motif identity");
+  p.sigma = r.read<double> ("sigma");
+  p.pooling = readEnum<ActivationPooling> (r, 1, "pooling");
+  p.voting = readEnum<EnsembleVoting> (r, 1, "voting");
+  p.seed = r.read<std::uint64_t> ("seed");
+  return p;
+}
+
+std::string
+parameterBytes (const ShapeMotifParameters& p)
+{
+  internal::BinaryWriter w;
+  writeParameters (p, w);
+  return w.bytes ();
+}
+
+bool
+checkParameters (const ShapeMotifParameters& p, std::string& why)
+{
+  auto finite_pos = [] (double v) { return std::isfinite (v) && v > 0.0; };
+  if (!(std::isfinite (p.voxel_leaf) && p.voxel_leaf >= 0.f))
+    why = "voxel_leaf must be >= 0";
+  else if (!finite_pos (p.fpfh_radius))
+    why = "fpfh_radius must be > 0";
+  else if (!finite_pos (p.segmentation.normal_radius) || !finite_pos (p.segmentation.contact_radius))
+    why = "normal and contact radii must be > 0";
+  else if (p.dictionary_levels < 1 || p.dictionary_levels > HierarchicalDictionary::kMaxLevels)
+    why = "dictionary_levels must be in [1, " + std::to_string (HierarchicalDictionary::kMaxLevels) + "]";
+  else if (p.description_levels.empty ())
+    why = "description_levels is empty";
+  else if (!finite_pos (p.sigma))
+    why = "sigma must be > 0";
+  else if (p.max_motif_level < 1)
+    why = "max_motif_level must be >= 1";
+  else if (p.max_occurrences_per_level < 1)
+    why = "max_occurrences_per_level must be >= 1";
+  else
+  {
+    for (const auto f : p.description_levels)
+      if (f < 1 || f > p.dictionary_levels)
+      {
+        why = "description level " + std::to_string (f) + " is outside the dictionary's 1.." +
+              std::to_string (p.dictionary_levels);
+        return false;
+      }
+    return true;
+  }
+  return false;
+}
+} // namespace
+
+bool
+ShapeMotifModel::setParameters (const ShapeMotifParameters& params)
+{
+  std::string why;
+  if (!checkParameters (params, why))
+  {
+    PCL_ERROR ("[pcl::shape_motif::ShapeMotifModel::setParameters] %s.\n", why.c_str ());
+    return false;
+  }
+  if (dictionary_.isTrained () && parameterBytes (params) != parameterBytes (params_))
+  {
+    PCL_ERROR ("[pcl::shape_motif::ShapeMotifModel::setParameters] The model is trained; its pipeline "
+               "parameters are fixed (clear it by training anew).\n");
+    return false;
+  }
+  params_ = params;
+  return true;
+}
+
+bool
+ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
+                           const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
+                           const std::vector<std::uint32_t>* segment_labels, ObjectDescription& out) const
+{
+  out = ObjectDescription ();
+  const char* cls = "[pcl::shape_motif::ShapeMotifModel::describe]";
+  if (!cloud || cloud->empty ())
+  {
+    PCL_ERROR ("%s The object candidate is empty.\n", cls);
+    return false;
+  }
+  if (normals && normals->size () != cloud->size ())
+  {
+    PCL_ERROR ("%s %zu normals given for %zu points.\n", cls, normals->size (), cloud->size ());
+    return false;
+  }
+  if (segment_labels && segment_labels->size () != cloud->size ())
+  {
+    PCL_ERROR ("%s %zu segment labels given for %zu points.\n", cls, segment_labels->size (), cloud->size ());
+    return false;
+  }
+  auto t0 = Clock::now ();
+  // Finite points only (NaN points of organized clouds, sensor dropouts).
+  pcl::PointCloud<pcl::PointXYZ> finite;
+  pcl::PointCloud<pcl::Normal> finite_normals;
+  std::vector<std::uint32_t> finite_labels;
+  finite.reserve (cloud->size ());
+  for (std::size_t i = 0; i < cloud->size (); ++i)
+  {
+    const auto& p = (*cloud)[i];
+    if (!std::isfinite (p.x) || !std::isfinite (p.y) || !std::isfinite (p.z))
+      continue;
+    finite.push_back (p);
+    if (normals)
+      finite_normals.push_back ((*normals)[i]);
+    if (segment_labels)
+      finite_labels.push_back ((*segment_labels)[i]);
+  }
+  if (finite.size () < 3)
+  {
+    PCL_ERROR ("%s The object candidate has %zu finite points; at least 3 are needed.\n", cls, finite.size ());
+    return false;
+  }
+  auto ds = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
+  auto ds_normals = std::make_shared<pcl::PointCloud<pcl::Normal>> ();
+  std::vector<std::uint32_t> ds_labels;
+  if (params_.voxel_leaf > 0.f)
+    voxelize (finite, normals ? &finite_normals : nullptr, segment_labels ? &finite_labels : nullptr,
+              params_.voxel_leaf, *ds, normals ? ds_normals.get () : nullptr,
+              segment_labels ? &ds_labels : nullptr);
+  else
+  {
+    *ds = finite;
+    *ds_normals = finite_normals;
+    ds_labels = finite_labels;
+  }
+  out.timings.downsample_ms = msSince (t0);
+  if (ds->size () < 3)
+  {
+    PCL_ERROR ("%s Only %zu points remain after the %.4f m voxel grid.\n", cls, ds->size (), params_.voxel_leaf);
+    return false;
+  }
+
+  // Segments: over-segmentation + Alg. 1, or the given labels (+ Alg. 1).
+  pcl::PointCloud<pcl::Normal>::Ptr used_normals;
+  if (!segment_labels)
+  {
+    ObjectSegmentation seg;
+    if (!segmentObjectCandidate<pcl::PointXYZ> (ds, nullptr, normals ? ds_normals : nullptr, params_.segmentation,
+                                                seg))
+      return false;
+    out.patches = seg.patches.size ();
+    out.segments = std::move (seg.segments);
+    out.timings.segmentation_ms = seg.over_segmentation_ms;
+    out.timings.refinement_ms = seg.refinement_ms;
+    used_normals = std::make_shared<pcl::PointCloud<pcl::Normal>> (std::move (seg.normals));
+  }
+  else
+  {
+    t0 = Clock::now ();
+    if (normals)
+      used_normals = ds_normals;
+    else
+    {
+      used_normals = std::make_shared<pcl::PointCloud<pcl::Normal>> ();
+      pcl::Indices all (ds->size ());
+      std::iota (all.begin (), all.end (), 0);
+      internal::computeNormals (ds, all, params_.segmentation.normal_radius, *used_normals);
+    }
+    std::map<std::uint32_t, pcl::Indices> by_label;
+    for (std::size_t i = 0; i < ds_labels.size (); ++i)
+      by_label[ds_labels[i]].push_back (static_cast<pcl::index_t> (i));
+    std::vector<pcl::Indices> patches;
+    for (auto& kv : by_label)
+      patches.push_back (std::move (kv.second));
+    SegmentGraph patch_graph;
+    if (!buildSegmentGraph (*ds, patches, params_.segmentation.contact_radius, patch_graph))
+      return false;
+    out.patches = patch_graph.size ();
+    out.timings.segmentation_ms = msSince (t0);
+    t0 = Clock::now ();
+    if (params_.refine_given_segments)
+    {
+      SegmentRefinement<pcl::PointXYZ, pcl::Normal> refinement;
+      refinement.setInputCloud (ds);
+      refinement.setInputNormals (used_normals);
+      refinement.setParameters (params_.segmentation.refinement);
+      refinement.setContactRadius (params_.segmentation.contact_radius);
+      if (!refinement.refine (patch_graph, out.segments))
+        return false;
+    }
+    else
+      out.segments = std::move (patch_graph);
+    out.timings.refinement_ms = msSince (t0);
+  }
+
+  // Descriptions: per-point FPFH once, per-segment sums.
+  t0 = Clock::now ();
+  SegmentDescriptionEstimation<pcl::PointXYZ, pcl::Normal> est;
+  est.setInputCloud (ds);
+  est.setInputNormals (used_normals);
+  est.setSegmentGraph (std::make_shared<const SegmentGraph> (out.segments));
+  est.setNormalRadius (params_.segmentation.normal_radius);
+  est.setFPFHRadius (params_.fpfh_radius);
+  est.setNumberOfThreads (1);
+  est.setLiteralUnions (params_.literal_unions);
+  if (!est.compute (out.graph))
+  {
+    PCL_ERROR ("%s The segment descriptions could not be computed.\n", cls);
+    return false;
+  }
+  dropUndescribed (out.graph, out.segments);
+  out.timings.description_ms = msSince (t0);
+  if (out.graph.size () == 0)
+  {
+    PCL_ERROR ("%s No segment of the candidate could be described (no finite normal/FPFH).\n", cls);
+    return false;
+  }
+  out.cloud = ds;
+
+  if (dictionary_.isTrained ())
+  {
+    t0 = Clock::now ();
+    if (!dictionary_.assign (out.graph))
+      return false;
+    out.timings.words_ms = msSince (t0);
+  }
+  return true;
+}
+
+void
+ShapeMotifModel::configureEnsemble (MotifEnsemble& ensemble) const
+{
+  ensemble.setDescriptionLevels (params_.description_levels);
+  ensemble.setMaxLevel (params_.max_motif_level);
+  ensemble.setMaxOccurrencesPerLevel (params_.max_occurrences_per_level);
+  ensemble.setIdentity (params_.identity);
+  ensemble.setSigma (params_.sigma);
+  ensemble.setPooling (params_.pooling);
+  ensemble.setVoting (params_.voting);
+  ensemble.setNumberOfThreads (threads_);
+}
+
+bool
+ShapeMotifModel::trainEnsemble (std::vector<ObjectDescription>& objects, const std::vector<int>& labels,
+                                const std::vector<std::string>& categories)
+{
+  std::vector<ObjectGraph> graphs;
+  graphs.reserve (objects.size ());
+  for (auto& o : objects)
+  {
+    if (!dictionary_.assign (o.graph))
+      return false;
+    graphs.push_back (o.graph);
+  }
+  MotifEnsemble ensemble;
+  configureEnsemble (ensemble);
+  if (!ensemble.setCategoryNames (categories) || !ensemble.train (graphs, labels))
+  {
+    PCL_ERROR ("[pcl::shape_motif::ShapeMotifModel::train] Training the motif hierarchies failed.\n");
+    return false;
+  }
+  ensemble_ = std::move (ensemble);
+  return true;
+}
+
+bool
+ShapeMotifModel::train (std::vector<ObjectDescription>& objects, const std::vector<int>& labels,
+                        const std::vector<std::string>& categories)
+{
+  const char* cls = "[pcl::shape_motif::ShapeMotifModel::train]";
+  std::string why;
+  if (!checkParameters (params_, why))
+  {
+    PCL_ERROR ("%s %s.\n", cls, why.c_str ());
+    return false;
+  }
+  if (objects.empty () || objects.size () != labels.size ())
+  {
+    PCL_ERROR ("%s %zu objects and %zu labels given.\n", cls, objects.size (), labels.size ());
+    return false;
+  }
+  if (categories.empty ())
+  {
+    PCL_ERROR ("%s No category names given.\n", cls);
+    return false;
+  }
+  for (const int y : labels)
+    if (y < 0 || static_cast<std::size_t> (y) >= categories.size ())
+    {
+      PCL_ERROR ("%s Label %d is not an index into the %zu categories.\n", cls, y, categories.size ());
+      return false;
+    }
+  // The dictionary is trained on every training segment's description kappa.
+  std::vector<Description> descriptions;
+  for (const auto& o : objects)
+    for (std::size_t s = 0; s < o.graph.size (); ++s)
+      if (o.graph.point_counts[s] > 0)
+        descriptions.push_back (o.graph.description_sums[s] / static_cast<double> (o.graph.point_counts[s]));
+  HierarchicalDictionary dictionary;
+  dictionary.setNumberOfLevels (params_.dictionary_levels);
+  dictionary.setSeed (params_.seed);
+  dictionary.setWordAssignment (params_.word_assignment);
+  if (!dictionary.train (descriptions))
+  {
+    PCL_ERROR ("%s Training the dictionary on %zu segment descriptions failed.\n", cls, descriptions.size ());
+    return false;
+  }
+  HierarchicalDictionary previous = dictionary_;
+  dictionary_ = std::move (dictionary);
+  if (!trainEnsemble (objects, labels, categories))
+  {
+    dictionary_ = std::move (previous);
+    return false;
+  }
+  return true;
+}
+
+bool
+ShapeMotifModel::trainWithCurrentDictionary (std::vector<ObjectDescription>& objects, const std::vector<int>& labels,
+                                             const std::vector<std::string>& categories)
+{
+  if (!dictionary_.isTrained ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::ShapeMotifModel::trainWithCurrentDictionary] No dictionary to keep.\n");
+    return false;
+  }
+  if (objects.empty () || objects.size () != labels.size ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::ShapeMotifModel::trainWithCurrentDictionary] %zu objects and %zu labels.\n",
+               objects.size (), labels.size ());
+    return false;
+  }
+  return trainEnsemble (objects, labels, categories);
+}
+
+bool
+ShapeMotifModel::addTrainingInstance (ObjectDescription& object, int label)
+{
+  if (!isTrained ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::ShapeMotifModel::addTrainingInstance] The model is not trained.\n");
+    return false;
+  }
+  if (!dictionary_.assign (object.graph))
+    return false;
+  return ensemble_.addTrainingInstance (object.graph, label);
+}
+
+bool
+ShapeMotifModel::merge (const ShapeMotifModel& other, std::string* error)
+{
+  auto fail = [&] (const std::string& why) {
+    if (error)
+      *error = why;
+    PCL_ERROR ("[pcl::shape_motif::ShapeMotifModel::merge] %s.\n", why.c_str ());
+    return false;
+  };
+  if (!isTrained () || !other.isTrained ())
+    return fail ("both models must be trained");
+  if (parameterBytes (params_) != parameterBytes (other.params_))
+    return fail ("the models were trained with different pipeline parameters");
+  internal::BinaryWriter a, b;
+  dictionary_.serialize (a);
+  other.dictionary_.serialize (b);
+  if (a.bytes () != b.bytes ())
+    return fail ("the models have different dictionaries (train shards with --dictionary-from one model)");
+  std::string why;
+  if (!ensemble_.merge (other.ensemble_, &why))
+    return fail (why);
+  return true;
+}
+
+bool
+ShapeMotifModel::adoptDictionary (const ShapeMotifModel& other)
+{
+  if (!other.dictionary_.isTrained ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::ShapeMotifModel::adoptDictionary] The other model has no dictionary.\n");
+    return false;
+  }
+  params_ = other.params_;
+  dictionary_ = other.dictionary_;
+  ensemble_.clear ();
+  return true;
+}
+
+bool
+ShapeMotifModel::classify (ObjectDescription& object, ShapeMotifResult& result) const
+{
+  result = ShapeMotifResult ();
+  if (!isTrained ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::ShapeMotifModel::classify] The model is not trained (train or load one).\n");
+    return false;
+  }
+  auto t0 = Clock::now ();
+  if (object.graph.words.size () < params_.dictionary_levels)
+  {
+    if (!dictionary_.assign (object.graph))
+      return false;
+    object.timings.words_ms = msSince (t0);
+  }
+  t0 = Clock::now ();
+  const bool ok = ensemble_.classify (object.graph, result);
+  object.timings.motif_ms = msSince (t0);
+  result.segments = object.graph.size ();
+  result.timings = object.timings;
+  return ok;
+}
+
+std::string
+ShapeMotifModel::toBytes () const
+{
+  internal::BinaryWriter w;
+  writeParameters (params_, w);
+  internal::BinaryWriter dict;
+  dictionary_.serialize (dict);
+  w.writeString (dict.bytes ());
+  internal::BinaryWriter ens;
+  ensemble_.serialize (ens);
+  w.writeString (ens.bytes ());
+  return internal::wrapModel (w.bytes ());
+}
+
+bool
+ShapeMotifModel::fromBytes (const std::string& bytes, std::string* error)
+{
+  std::string payload;
+  if (!internal::unwrapModel (bytes, payload, error))
+    return false;
+  try
+  {
+    internal::BinaryReader r (payload);
+    ShapeMotifParameters params = readParameters (r);
+    std::string why;
+    if (!checkParameters (params, why))
+      throw internal::FormatError ("invalid parameters: " + why);
+    const std::string dict_bytes = r.readString ("dictionary");
+    const std::string ens_bytes = r.readString ("motif hierarchies");
+    if (r.remaining () != 0)
+      throw internal::FormatError ("trailing bytes after the model");
+    HierarchicalDictionary dictionary;
+    internal::BinaryReader dr (dict_bytes);
+    if (!dictionary.deserialize (dr, &why))
+      throw internal::FormatError ("dictionary: " + why);
+    MotifEnsemble ensemble;
+    internal::BinaryReader er (ens_bytes);
+    if (!ensemble.deserialize (er, &why))
+      throw internal::FormatError ("motif hierarchies: " + why);
+    params_ = std::move (params);
+    dictionary_ = std::move (dictionary);
+    ensemble_ = std::move (ensemble);
+    ensemble_.setNumberOfThreads (threads_);
+    return true;
+  }
+  catch (const internal::FormatError& e)
+  {
+    if (error)
+      *error = std::string ("corrupt model: ") + e.what ();
+    return false;
+  }
+}
+
+bool
+ShapeMotifModel::save (const std::string& path, std::string* error) const
+{
+  if (!isTrained ())
+  {
+    if (error)
+      *error = "the model is not trained";
+    return false;
+  }
+  return writeFileAtomic (path, toBytes (), error);
+}
+
+bool
+ShapeMotifModel::load (const std::string& path, std::string* error)
+{
+  std::string bytes;
+  if (!readFile (path, bytes, error))
+    return false;
+  std::string why;
+  if (!fromBytes (bytes, &why))
+  {
+    if (error)
+      *error = "'" + path + "': " + why;
+    return false;
+  }
+  return true;
+}
+
+} // namespace shape_motif
+} // namespace pcl

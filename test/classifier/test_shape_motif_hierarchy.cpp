@@ -1,0 +1,379 @@
+// ShapeMotifHierarchy end to end on small generated shapes: training, save
+// and load, determinism, shards and merge, incremental learning, bad input.
+#include <gtest/gtest.h>
+
+#include <pcl_shape_motif/atomic_file.h>
+#include <pcl_shape_motif/shape_motif_hierarchy.h>
+
+#include <pcl/point_types.h>
+
+#include <cmath>
+#include <random>
+#include <sys/stat.h>
+
+using namespace pcl::shape_motif;
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+namespace
+{
+// Camera at the origin looking along +z; the object about 0.8 m away. Only
+// surface points facing the camera are kept (a 2.5D view), with 1 mm noise.
+void
+keepVisible (Cloud& out, const Eigen::Vector3f& p, const Eigen::Vector3f& n, std::mt19937& rng)
+{
+  if (n.dot (-p.normalized ()) < 0.15f)
+    return;
+  std::normal_distribution<float> noise (0.f, 0.001f);
+  out.push_back (pcl::PointXYZ (p.x () + noise (rng), p.y () + noise (rng), p.z () + noise (rng)));
+}
+
+Eigen::Matrix3f
+randomRotation (std::mt19937& rng)
+{
+  std::uniform_real_distribution<float> a (-0.6f, 0.6f);
+  return (Eigen::AngleAxisf (a (rng), Eigen::Vector3f::UnitX ()) * Eigen::AngleAxisf (3.f * a (rng), Eigen::Vector3f::UnitY ()))
+      .toRotationMatrix ();
+}
+
+Cloud::Ptr
+makeBox (std::mt19937& rng)
+{
+  std::uniform_real_distribution<float> size (0.08f, 0.2f);
+  const Eigen::Vector3f half (size (rng) / 2, size (rng) / 2, size (rng) / 2);
+  const Eigen::Matrix3f R = randomRotation (rng);
+  const Eigen::Vector3f c (0.f, 0.f, 0.8f);
+  auto cloud = std::make_shared<Cloud> ();
+  const float step = 0.003f;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int sign = -1; sign <= 1; sign += 2)
+    {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      for (float a = -half[u]; a <= half[u]; a += step)
+        for (float b = -half[v]; b <= half[v]; b += step)
+        {
+          Eigen::Vector3f q;
+          q[axis] = sign * half[axis];
+          q[u] = a;
+          q[v] = b;
+          Eigen::Vector3f n = Eigen::Vector3f::Zero ();
+          n[axis] = static_cast<float> (sign);
+          keepVisible (*cloud, c + R * q, R * n, rng);
+        }
+    }
+  return cloud;
+}
+
+Cloud::Ptr
+makeBall (std::mt19937& rng)
+{
+  std::uniform_real_distribution<float> radius (0.05f, 0.1f);
+  const float r = radius (rng);
+  const Eigen::Vector3f c (0.f, 0.f, 0.8f);
+  auto cloud = std::make_shared<Cloud> ();
+  const int rings = static_cast<int> (M_PI * r / 0.003f);
+  for (int i = 0; i <= rings; ++i)
+  {
+    const float theta = static_cast<float> (M_PI) * i / rings;
+    const int around = std::max (1, static_cast<int> (2 * M_PI * r * std::sin (theta) / 0.003f));
+    for (int j = 0; j < around; ++j)
+    {
+      const float phi = 2.f * static_cast<float> (M_PI) * j / around;
+      const Eigen::Vector3f n (std::sin (theta) * std::cos (phi), std::sin (theta) * std::sin (phi), std::cos (theta));
+      keepVisible (*cloud, c + r * n, n, rng);
+    }
+  }
+  return cloud;
+}
+
+Cloud::Ptr
+makeCan (std::mt19937& rng)
+{
+  std::uniform_real_distribution<float> radius (0.03f, 0.06f), height (0.08f, 0.2f);
+  const float r = radius (rng), h = height (rng);
+  const Eigen::Matrix3f R = randomRotation (rng) * Eigen::AngleAxisf (-1.2f, Eigen::Vector3f::UnitX ()).toRotationMatrix ();
+  const Eigen::Vector3f c (0.f, 0.f, 0.8f);
+  auto cloud = std::make_shared<Cloud> ();
+  const int around = static_cast<int> (2 * M_PI * r / 0.003f);
+  for (int j = 0; j < around; ++j)
+  {
+    const float phi = 2.f * static_cast<float> (M_PI) * j / around;
+    const Eigen::Vector3f n (std::cos (phi), std::sin (phi), 0.f);
+    for (float z = -h / 2; z <= h / 2; z += 0.003f)
+      keepVisible (*cloud, c + R * (r * n + Eigen::Vector3f (0, 0, z)), R * n, rng);
+  }
+  for (float x = -r; x <= r; x += 0.003f)
+    for (float y = -r; y <= r; y += 0.003f)
+      if (x * x + y * y <= r * r)
+        keepVisible (*cloud, c + R * Eigen::Vector3f (x, y, h / 2), R * Eigen::Vector3f::UnitZ (), rng);
+  return cloud;
+}
+
+struct Data
+{
+  std::vector<Cloud::ConstPtr> clouds;
+  std::vector<int> labels;
+};
+
+Data
+makeData (unsigned per_category, unsigned seed)
+{
+  std::mt19937 rng (seed);
+  Data d;
+  for (unsigned i = 0; i < per_category; ++i)
+  {
+    d.clouds.push_back (makeBox (rng));
+    d.labels.push_back (0);
+    d.clouds.push_back (makeBall (rng));
+    d.labels.push_back (1);
+    d.clouds.push_back (makeCan (rng));
+    d.labels.push_back (2);
+  }
+  return d;
+}
+
+const std::vector<std::string> kCategories{"box", "ball", "can"};
+
+std::string
+tempPath (const std::string& name)
+{
+  const std::string dir = std::string (PCL_SHAPE_MOTIF_BINARY_DIR) + "/classifier_test";
+  ::mkdir (dir.c_str (), 0755);
+  return dir + "/" + name;
+}
+
+class ShapeMotifHierarchyTest : public ::testing::Test
+{
+protected:
+  static void
+  SetUpTestSuite ()
+  {
+    train_ = new Data (makeData (6, 1));
+    test_ = new Data (makeData (4, 2));
+    model_ = new ShapeMotifHierarchy<pcl::PointXYZ> ();
+    model_->setNumberOfThreads (2);
+    ASSERT_TRUE (model_->train (train_->clouds, train_->labels, kCategories));
+  }
+  static void
+  TearDownTestSuite ()
+  {
+    delete train_;
+    delete test_;
+    delete model_;
+  }
+  static Data* train_;
+  static Data* test_;
+  static ShapeMotifHierarchy<pcl::PointXYZ>* model_;
+};
+Data* ShapeMotifHierarchyTest::train_ = nullptr;
+Data* ShapeMotifHierarchyTest::test_ = nullptr;
+ShapeMotifHierarchy<pcl::PointXYZ>* ShapeMotifHierarchyTest::model_ = nullptr;
+} // namespace
+
+TEST_F (ShapeMotifHierarchyTest, ClassifiesHeldOutShapesWellAboveChance)
+{
+  std::size_t correct = 0;
+  for (std::size_t i = 0; i < test_->clouds.size (); ++i)
+  {
+    ShapeMotifResult r;
+    ASSERT_TRUE (model_->classify (test_->clouds[i], r));
+    ASSERT_EQ (r.responses.size (), 3u);
+    EXPECT_GE (r.confidence, 0.0);
+    EXPECT_LE (r.confidence, 1.0);
+    EXPECT_GE (r.segments, 1u);
+    correct += r.label == test_->labels[i];
+  }
+  const double accuracy = static_cast<double> (correct) / test_->clouds.size ();
+  std::cout << "held-out accuracy on box/ball/can: " << accuracy << " (" << correct << "/" << test_->clouds.size ()
+            << ")\n";
+  EXPECT_GE (accuracy, 0.75);
+}
+
+TEST_F (ShapeMotifHierarchyTest, SetInputCloudPathMatchesConstPath)
+{
+  ShapeMotifHierarchy<pcl::PointXYZ> copy;
+  ASSERT_TRUE (copy.fromBytes (model_->toBytes ()));
+  copy.setInputCloud (test_->clouds[0]);
+  ShapeMotifResult a, b;
+  ASSERT_TRUE (copy.classify (a));
+  ASSERT_TRUE (model_->classify (test_->clouds[0], b));
+  EXPECT_EQ (a.label, b.label);
+  EXPECT_EQ (a.responses, b.responses);
+}
+
+TEST_F (ShapeMotifHierarchyTest, SaveLoadRoundTripGivesIdenticalResponses)
+{
+  const std::string path = tempPath ("roundtrip.smh");
+  std::string err;
+  ASSERT_TRUE (model_->save (path, &err)) << err;
+  ShapeMotifHierarchy<pcl::PointXYZ> loaded;
+  ASSERT_TRUE (loaded.load (path, &err)) << err;
+  EXPECT_EQ (loaded.toBytes (), model_->toBytes ());
+  EXPECT_EQ (loaded.getCategoryNames (), kCategories);
+  for (std::size_t i = 0; i < 3; ++i)
+  {
+    ShapeMotifResult a, b;
+    ASSERT_TRUE (model_->classify (test_->clouds[i], a));
+    ASSERT_TRUE (loaded.classify (test_->clouds[i], b));
+    EXPECT_EQ (a.label, b.label);
+    EXPECT_EQ (a.responses, b.responses);
+    EXPECT_EQ (a.confidence, b.confidence);
+  }
+}
+
+TEST_F (ShapeMotifHierarchyTest, CorruptModelFilesFailCleanlyAndLeaveModelUnchanged)
+{
+  const std::string bytes = model_->toBytes ();
+  ShapeMotifHierarchy<pcl::PointXYZ> m;
+  ASSERT_TRUE (m.fromBytes (bytes));
+  std::string err;
+  EXPECT_FALSE (m.fromBytes (bytes.substr (0, bytes.size () / 2), &err));
+  EXPECT_FALSE (err.empty ());
+  std::string flipped = bytes;
+  flipped[flipped.size () / 3] ^= 0x10;
+  EXPECT_FALSE (m.fromBytes (flipped, &err));
+  EXPECT_NE (err.find ("checksum"), std::string::npos) << err;
+  EXPECT_FALSE (m.load (tempPath ("does_not_exist.smh"), &err));
+  EXPECT_EQ (m.toBytes (), bytes); // unchanged by the failed loads
+}
+
+TEST_F (ShapeMotifHierarchyTest, TrainingIsDeterministicWhateverTheThreadCount)
+{
+  ShapeMotifHierarchy<pcl::PointXYZ> one;
+  one.setNumberOfThreads (1);
+  ASSERT_TRUE (one.train (train_->clouds, train_->labels, kCategories));
+  EXPECT_EQ (one.toBytes (), model_->toBytes ());
+}
+
+TEST_F (ShapeMotifHierarchyTest, ShardsWithSharedDictionaryMergeToUnion)
+{
+  // Shards A and B trained with the dictionary of the full model, merged,
+  // equal the full data trained with that same dictionary.
+  Data a, b;
+  for (std::size_t i = 0; i < train_->clouds.size (); ++i)
+  {
+    Data& d = i % 2 ? b : a;
+    d.clouds.push_back (train_->clouds[i]);
+    d.labels.push_back (train_->labels[i]);
+  }
+  auto describeAll = [&] (const ShapeMotifHierarchy<pcl::PointXYZ>& m, const Data& d) {
+    std::vector<ObjectDescription> out (d.clouds.size ());
+    for (std::size_t i = 0; i < d.clouds.size (); ++i)
+      EXPECT_TRUE (m.describe (d.clouds[i], out[i]));
+    return out;
+  };
+  ShapeMotifHierarchy<pcl::PointXYZ> shard_a, shard_b, full;
+  ASSERT_TRUE (shard_a.adoptDictionary (*model_));
+  ASSERT_TRUE (shard_b.adoptDictionary (*model_));
+  ASSERT_TRUE (full.adoptDictionary (*model_));
+  auto da = describeAll (shard_a, a), db = describeAll (shard_b, b);
+  ASSERT_TRUE (shard_a.trainWithCurrentDictionary (da, a.labels, kCategories));
+  ASSERT_TRUE (shard_b.trainWithCurrentDictionary (db, b.labels, kCategories));
+  Data ab = a;
+  ab.clouds.insert (ab.clouds.end (), b.clouds.begin (), b.clouds.end ());
+  ab.labels.insert (ab.labels.end (), b.labels.begin (), b.labels.end ());
+  auto dab = describeAll (full, ab);
+  ASSERT_TRUE (full.trainWithCurrentDictionary (dab, ab.labels, kCategories));
+  std::string err;
+  ASSERT_TRUE (shard_a.merge (shard_b, &err)) << err;
+  for (std::size_t i = 0; i < test_->clouds.size (); ++i)
+  {
+    ShapeMotifResult r1, r2;
+    ASSERT_TRUE (shard_a.classify (test_->clouds[i], r1));
+    ASSERT_TRUE (full.classify (test_->clouds[i], r2));
+    EXPECT_EQ (r1.label, r2.label);
+    for (std::size_t y = 0; y < r1.responses.size (); ++y)
+      EXPECT_NEAR (r1.responses[y], r2.responses[y], 1e-12);
+  }
+  // Incremental: A, then B's objects one by one, equals the union.
+  ShapeMotifHierarchy<pcl::PointXYZ> inc;
+  ASSERT_TRUE (inc.adoptDictionary (*model_));
+  auto da2 = describeAll (inc, a);
+  ASSERT_TRUE (inc.trainWithCurrentDictionary (da2, a.labels, kCategories));
+  for (std::size_t i = 0; i < b.clouds.size (); ++i)
+    ASSERT_TRUE (inc.addTrainingInstance (b.clouds[i], b.labels[i]));
+  for (std::size_t i = 0; i < test_->clouds.size (); ++i)
+  {
+    ShapeMotifResult r1, r2;
+    ASSERT_TRUE (inc.classify (test_->clouds[i], r1));
+    ASSERT_TRUE (full.classify (test_->clouds[i], r2));
+    for (std::size_t y = 0; y < r1.responses.size (); ++y)
+      EXPECT_NEAR (r1.responses[y], r2.responses[y], 1e-12);
+  }
+  // Different dictionaries refuse to merge.
+  ShapeMotifHierarchy<pcl::PointXYZ> other;
+  ShapeMotifParameters p = other.getParameters ();
+  p.seed = 99;
+  ASSERT_TRUE (other.setParameters (p));
+  ASSERT_TRUE (other.train (b.clouds, b.labels, kCategories));
+  EXPECT_FALSE (shard_b.merge (other, &err));
+  EXPECT_FALSE (err.empty ());
+}
+
+TEST_F (ShapeMotifHierarchyTest, PrecomputedSegmentsAreUsed)
+{
+  // Label the points of a box by octant of x: two given segments.
+  const auto& cloud = test_->clouds[0];
+  auto labels = std::make_shared<std::vector<std::uint32_t>> ();
+  for (const auto& p : *cloud)
+    labels->push_back (p.x < 0.f ? 1u : 2u);
+  ShapeMotifHierarchy<pcl::PointXYZ> m;
+  ASSERT_TRUE (m.fromBytes (model_->toBytes ()));
+  ShapeMotifParameters p = m.getParameters ();
+  ObjectDescription d;
+  ASSERT_TRUE (m.describe (cloud, d, nullptr, labels));
+  EXPECT_LE (d.graph.size (), 2u);
+  EXPECT_EQ (d.patches, 2u);
+  ShapeMotifResult r;
+  EXPECT_TRUE (m.classify (cloud, r, nullptr, labels));
+  auto bad = std::make_shared<std::vector<std::uint32_t>> (3, 0u);
+  EXPECT_FALSE (m.classify (cloud, r, nullptr, bad));
+  EXPECT_EQ (r.label, -1);
+}
+
+TEST (ShapeMotifHierarchyBadInput, UntrainedEmptyNaNAndMismatches)
+{
+  ShapeMotifHierarchy<pcl::PointXYZ> m;
+  ShapeMotifResult r;
+  std::mt19937 rng (3);
+  auto box = makeBox (rng);
+  EXPECT_FALSE (m.classify (box, r)); // untrained
+  EXPECT_EQ (r.label, -1);
+  EXPECT_EQ (r.name, "unknown");
+  EXPECT_FALSE (m.classify (r)); // no input
+  std::string err;
+  EXPECT_FALSE (m.save (tempPath ("untrained.smh"), &err));
+
+  ObjectDescription d;
+  EXPECT_FALSE (m.describe (std::make_shared<Cloud> (), d)); // empty
+  auto nan = std::make_shared<Cloud> ();
+  for (int i = 0; i < 100; ++i)
+    nan->push_back (pcl::PointXYZ (NAN, NAN, NAN));
+  EXPECT_FALSE (m.describe (nan, d)); // all NaN
+  auto two = std::make_shared<Cloud> ();
+  two->push_back (pcl::PointXYZ (0, 0, 1));
+  two->push_back (pcl::PointXYZ (0.01f, 0, 1));
+  EXPECT_FALSE (m.describe (two, d)); // fewer than 3 finite points
+  auto normals = std::make_shared<pcl::PointCloud<pcl::Normal>> (5, 1);
+  EXPECT_FALSE (m.describe (box, d, normals)); // wrong size
+  EXPECT_TRUE (m.describe (box, d)); // a real candidate describes fine untrained
+  EXPECT_GE (d.graph.size (), 1u);
+  EXPECT_TRUE (d.graph.words.empty ());
+
+  m.setInputCloud (box);
+  auto idx = std::make_shared<pcl::Indices> (pcl::Indices{0, 1, static_cast<int> (box->size ())});
+  m.setIndices (idx);
+  EXPECT_FALSE (m.classify (r)); // untrained and index out of range
+
+  ShapeMotifParameters p;
+  p.description_levels = {9};
+  p.dictionary_levels = 7;
+  EXPECT_FALSE (m.setParameters (p));
+  p = ShapeMotifParameters ();
+  p.fpfh_radius = -1;
+  EXPECT_FALSE (m.setParameters (p));
+
+  Data d2 = makeData (1, 5);
+  EXPECT_FALSE (m.train (d2.clouds, {0, 1}, kCategories)); // sizes differ
+  EXPECT_FALSE (m.train (d2.clouds, {0, 1, 7}, kCategories)); // label out of range
+  EXPECT_FALSE (m.isTrained ());
+}
