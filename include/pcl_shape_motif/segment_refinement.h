@@ -71,7 +71,7 @@ struct RefinementParameters
   double merge_threshold = 0.3;
   /// Points with a normal curvature (surface variation) above this are not
   /// "flat" and do not enter mu in GUARDED_BORDER_NORMALS mode.
-  float curvature_threshold = 0.02f;
+  float curvature_threshold = 0.01f;
 };
 
 namespace internal
@@ -140,7 +140,7 @@ public:
   Mode
   getMode () const { return params_.mode; }
 
-  /// Crease guard of GUARDED_BORDER_NORMALS (default 0.02).
+  /// Crease guard of GUARDED_BORDER_NORMALS (default 0.01).
   void
   setCurvatureThreshold (float c) { params_.curvature_threshold = c; }
 

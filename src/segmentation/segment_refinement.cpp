@@ -337,6 +337,20 @@ refineSegmentGraph (const pcl::PointCloud<pcl::Normal>& normals,
       PCL_ERROR ("[pcl::shape_motif::refineSegmentGraph] A border region has an index outside the normals.\n");
       return false;
     }
+  bool any_finite = false;
+  for (std::uint32_t s = 0; s < input.size () && !any_finite; ++s)
+    for (const auto i : input.segment (s))
+      if (std::isfinite (normals[i].normal_x) && std::isfinite (normals[i].normal_y) &&
+          std::isfinite (normals[i].normal_z))
+      {
+        any_finite = true;
+        break;
+      }
+  if (!any_finite)
+  {
+    PCL_ERROR ("[pcl::shape_motif::refineSegmentGraph] No segment point has a finite normal.\n");
+    return false;
+  }
   Refiner refiner (normals, params);
   refiner.load (input);
   const std::size_t m = refiner.run ();

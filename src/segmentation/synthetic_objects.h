@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <vector>
 
 namespace pcl
 {
@@ -22,10 +23,11 @@ namespace internal
 /// face the camera; faces sampled on a \a step grid; \a noise = depth sigma [m].
 inline void
 makeNoisyBox (pcl::PointCloud<pcl::PointXYZ>& out, const Eigen::Vector3f& centre, const Eigen::Vector3f& size,
-              float step, float noise, std::uint32_t seed)
+              float step, float noise, std::uint32_t seed, std::vector<int>* part = nullptr)
 {
   std::mt19937 rng (seed);
   std::normal_distribution<float> gauss (0.f, noise);
+  int face = 0;
   const Eigen::Matrix3f rot = (Eigen::AngleAxisf (0.6f, Eigen::Vector3f::UnitX ()) *
                                Eigen::AngleAxisf (0.75f, Eigen::Vector3f::UnitY ()))
                                   .toRotationMatrix ();
@@ -38,6 +40,7 @@ makeNoisyBox (pcl::PointCloud<pcl::PointXYZ>& out, const Eigen::Vector3f& centre
       const Eigen::Vector3f face_centre = centre + rot * (n_local.cwiseProduct (size) * 0.5f);
       if (n.dot (-face_centre) <= 0.f) // faces away from the camera
         continue;
+      ++face;
       const int u = (axis + 1) % 3, v = (axis + 2) % 3;
       const int nu = static_cast<int> (size[u] / step), nv = static_cast<int> (size[v] / step);
       for (int i = 0; i <= nu; ++i)
@@ -49,6 +52,8 @@ makeNoisyBox (pcl::PointCloud<pcl::PointXYZ>& out, const Eigen::Vector3f& centre
           Eigen::Vector3f p = centre + rot * p_local;
           p *= 1.f + gauss (rng) / p.norm (); // noise along the viewing ray
           out.push_back (pcl::PointXYZ (p.x (), p.y (), p.z ()));
+          if (part)
+            part->push_back (face);
         }
     }
   out.width = static_cast<std::uint32_t> (out.size ());
@@ -59,10 +64,11 @@ makeNoisyBox (pcl::PointCloud<pcl::PointXYZ>& out, const Eigen::Vector3f& centre
 /// \a centre, axis tilted towards the camera so lid and side are visible.
 inline void
 makeNoisyCan (pcl::PointCloud<pcl::PointXYZ>& out, const Eigen::Vector3f& centre, float radius, float height,
-              float step, float noise, std::uint32_t seed)
+              float step, float noise, std::uint32_t seed, std::vector<int>* part = nullptr)
 {
   std::mt19937 rng (seed);
   std::normal_distribution<float> gauss (0.f, noise);
+  int current = 0; // 1 side, 2 lid
   // Local axis z' = cylinder axis, tilted 50 deg from -y (up) towards the camera.
   const Eigen::Matrix3f rot = Eigen::AngleAxisf (0.87f, Eigen::Vector3f::UnitX ()).toRotationMatrix () *
                               Eigen::AngleAxisf (static_cast<float> (M_PI / 2), Eigen::Vector3f::UnitX ())
@@ -73,9 +79,12 @@ makeNoisyCan (pcl::PointCloud<pcl::PointXYZ>& out, const Eigen::Vector3f& centre
       return;
     p *= 1.f + gauss (rng) / p.norm ();
     out.push_back (pcl::PointXYZ (p.x (), p.y (), p.z ()));
+    if (part)
+      part->push_back (current);
   };
   const int na = static_cast<int> (2.f * static_cast<float> (M_PI) * radius / step);
   const int nh = static_cast<int> (height / step);
+  current = 1;
   for (int i = 0; i < na; ++i)
   {
     const float a = 2.f * static_cast<float> (M_PI) * static_cast<float> (i) / static_cast<float> (na);
@@ -83,6 +92,7 @@ makeNoisyCan (pcl::PointCloud<pcl::PointXYZ>& out, const Eigen::Vector3f& centre
     for (int j = 0; j <= nh; ++j)
       emit (Eigen::Vector3f (radius * n.x (), radius * n.y (), -0.5f * height + static_cast<float> (j) * step), n);
   }
+  current = 2;
   for (float x = -radius; x <= radius; x += step)
     for (float y = -radius; y <= radius; y += step)
       if (x * x + y * y <= radius * radius)

@@ -129,6 +129,8 @@ SegmentRefinement<PointT, PointNT>::refine (const SegmentGraph& input, SegmentGr
 
   const bool ok = internal::refineSegmentGraph (used_normals_, *graph, params_, output, &merges_);
   this->deinitCompute ();
+  if (!ok)
+    PCL_ERROR ("[pcl::shape_motif::%s::refine] Refinement failed (see above).\n", name.c_str ());
   return ok;
 }
 

@@ -1,0 +1,2 @@
+shape_motif_add_gtest(test_segmentation test_segmentation.cpp)
+shape_motif_add_gtest(test_segmentation_mosd test_segmentation_mosd.cpp)

@@ -1,0 +1,648 @@
+// Synthetic and bad-input tests of the segmentation stage: over-segmentation,
+// segment graph, SegmentRefinement (paper Alg. 1), segmentObjectCandidate.
+#include <gtest/gtest.h>
+
+#include <pcl_shape_motif/object_segmentation.h>
+#include <pcl_shape_motif/over_segmentation.h>
+#include <pcl_shape_motif/segment_graph_builder.h>
+#include <pcl_shape_motif/segment_refinement.h>
+
+#include <segmentation/synthetic_objects.h>
+
+#include <pcl/common/point_tests.h>
+#include <pcl/console/print.h>
+#include <pcl/filters/voxel_grid.h>
+
+#include <algorithm>
+#include <limits>
+#include <map>
+#include <random>
+#include <set>
+
+using namespace pcl::shape_motif;
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+using Normals = pcl::PointCloud<pcl::Normal>;
+
+namespace
+{
+const float kNaN = std::numeric_limits<float>::quiet_NaN ();
+
+/// Noisy box (three visible faces) or can, voxelized to 5 mm, with the
+/// generator's part label (face / lid / side) of each remaining point.
+struct Shape
+{
+  Cloud::Ptr cloud{new Cloud};
+  std::vector<int> part;
+};
+
+Shape
+voxelize (const Cloud& raw, const std::vector<int>& part)
+{
+  // Keep one generator point per 5 mm voxel (first one wins) so labels stay known.
+  std::map<std::tuple<int, int, int>, std::size_t> cell;
+  Shape s;
+  for (std::size_t i = 0; i < raw.size (); ++i)
+  {
+    const auto key = std::make_tuple (static_cast<int> (std::floor (raw[i].x / 0.005f)),
+                                      static_cast<int> (std::floor (raw[i].y / 0.005f)),
+                                      static_cast<int> (std::floor (raw[i].z / 0.005f)));
+    if (cell.emplace (key, i).second)
+    {
+      s.cloud->push_back (raw[i]);
+      s.part.push_back (part[i]);
+    }
+  }
+  return s;
+}
+
+Shape
+box (std::uint32_t seed = 1)
+{
+  Cloud raw;
+  std::vector<int> part;
+  internal::makeNoisyBox (raw, Eigen::Vector3f (0.f, 0.f, 0.8f), Eigen::Vector3f (0.2f, 0.15f, 0.12f), 0.0025f,
+                          0.0015f, seed, &part);
+  return voxelize (raw, part);
+}
+
+Shape
+can (std::uint32_t seed = 2)
+{
+  Cloud raw;
+  std::vector<int> part;
+  internal::makeNoisyCan (raw, Eigen::Vector3f (0.f, 0.f, 0.8f), 0.045f, 0.12f, 0.0025f, 0.0015f, seed, &part);
+  return voxelize (raw, part);
+}
+
+/// Over-segmentation into roughly 30 patches (coarse supervoxel seeds).
+SegmentGraph
+patchesOf (const Shape& s, float seed_resolution, Normals& normals)
+{
+  SupervoxelOverSegmentation<pcl::PointXYZ> over;
+  OverSegmentationParameters p;
+  p.sv_seed_resolution = seed_resolution;
+  over.setParameters (p);
+  over.setInputCloud (s.cloud);
+  SegmentGraph g;
+  EXPECT_TRUE (over.segment (g));
+  normals = over.getUsedNormals ();
+  return g;
+}
+
+/// Fraction of the points whose segment's majority part equals their own part.
+double
+purity (const SegmentGraph& g, const std::vector<int>& part)
+{
+  std::size_t good = 0, total = 0;
+  for (std::uint32_t s = 0; s < g.size (); ++s)
+  {
+    std::map<int, std::size_t> votes;
+    for (const auto i : g.segment (s))
+      ++votes[part[i]];
+    std::size_t best = 0;
+    for (const auto& kv : votes)
+      best = std::max (best, kv.second);
+    good += best;
+    total += g.segment (s).size ();
+  }
+  return total ? static_cast<double> (good) / static_cast<double> (total) : 0.0;
+}
+
+SegmentGraph
+refined (const Shape& s, const SegmentGraph& patches, const Normals& normals, RefinementMode mode, double theta,
+         std::size_t* merges = nullptr)
+{
+  SegmentRefinement<pcl::PointXYZ> ref;
+  ref.setInputCloud (s.cloud);
+  ref.setInputNormals (Normals::ConstPtr (new Normals (normals)));
+  ref.setMode (mode);
+  ref.setMergeThreshold (theta);
+  SegmentGraph out;
+  EXPECT_TRUE (ref.refine (patches, out));
+  if (merges)
+    *merges = ref.getNumberOfMerges ();
+  return out;
+}
+
+/// Structural invariants of a refined graph; its borders must equal the ones
+/// the builder derives from its segments (so incremental updates are exact).
+void
+expectConsistent (const Cloud& cloud, const SegmentGraph& in, const SegmentGraph& out)
+{
+  EXPECT_EQ (in.numPoints (), out.numPoints ());
+  std::set<pcl::index_t> a, b;
+  for (std::uint32_t s = 0; s < in.size (); ++s)
+    a.insert (in.segment (s).begin (), in.segment (s).end ());
+  for (std::uint32_t s = 0; s < out.size (); ++s)
+  {
+    const auto& seg = out.segment (s);
+    ASSERT_FALSE (seg.empty ());
+    EXPECT_TRUE (std::is_sorted (seg.begin (), seg.end ()));
+    if (s > 0)
+      EXPECT_LT (out.segment (s - 1).front (), seg.front ()); // ordered by first index
+    b.insert (seg.begin (), seg.end ());
+  }
+  EXPECT_EQ (a, b);
+  std::vector<pcl::Indices> segs;
+  for (std::uint32_t s = 0; s < out.size (); ++s)
+    segs.push_back (out.segment (s));
+  SegmentGraph rebuilt;
+  ASSERT_TRUE (buildSegmentGraph (cloud, segs, 0.01f, rebuilt));
+  ASSERT_EQ (rebuilt.edges (), out.edges ());
+  for (const auto& [u, v] : out.edges ())
+  {
+    EXPECT_EQ (rebuilt.edge (u, v)->border_u, out.edge (u, v)->border_u) << u << "-" << v;
+    EXPECT_EQ (rebuilt.edge (u, v)->border_v, out.edge (u, v)->border_v) << u << "-" << v;
+  }
+}
+} // namespace
+
+// ---------------------------------------------------------------- graph builder
+
+TEST (SegmentGraphBuilder, TwoTouchingPatchesAndOneApart)
+{
+  Cloud cloud;
+  for (int i = 0; i < 10; ++i)
+    cloud.push_back (pcl::PointXYZ (0.005f * i, 0.f, 1.f)); // patches 0 (i<5) and 1 (i>=5) touch at i=4,5
+  for (int i = 0; i < 5; ++i)
+    cloud.push_back (pcl::PointXYZ (1.f + 0.005f * i, 0.f, 1.f)); // patch 2, far away
+  std::vector<pcl::Indices> patches = {{4, 3, 2, 1, 0}, {5, 6, 7, 8, 9}, {10, 11, 12, 13, 14}};
+  SegmentGraph g;
+  ASSERT_TRUE (buildSegmentGraph (cloud, patches, 0.007f, g));
+  ASSERT_EQ (g.size (), 3u);
+  EXPECT_EQ (g.segment (0), (pcl::Indices{0, 1, 2, 3, 4}));
+  ASSERT_EQ (g.numEdges (), 1u);
+  ASSERT_TRUE (g.adjacent (0, 1));
+  EXPECT_EQ (g.edge (0, 1)->border_u, (pcl::Indices{4}));
+  EXPECT_EQ (g.edge (0, 1)->border_v, (pcl::Indices{5}));
+  ASSERT_TRUE (buildSegmentGraph (cloud, patches, 0.011f, g));
+  EXPECT_EQ (g.edge (0, 1)->border_u, (pcl::Indices{3, 4}));
+  EXPECT_EQ (g.edge (0, 1)->border_v, (pcl::Indices{5, 6}));
+}
+
+TEST (SegmentGraphBuilder, BadInput)
+{
+  Cloud cloud;
+  cloud.push_back (pcl::PointXYZ (0.f, 0.f, 1.f));
+  cloud.push_back (pcl::PointXYZ (kNaN, kNaN, kNaN));
+  SegmentGraph g;
+  g.addSegment ({0});
+  EXPECT_FALSE (buildSegmentGraph (cloud, {}, 0.01f, g));
+  EXPECT_TRUE (g.empty ());
+  EXPECT_FALSE (buildSegmentGraph (cloud, {{0}}, 0.f, g));
+  EXPECT_FALSE (buildSegmentGraph (cloud, {{0}, {}}, 0.01f, g));
+  EXPECT_FALSE (buildSegmentGraph (cloud, {{0, 5}}, 0.01f, g));
+  EXPECT_FALSE (buildSegmentGraph (cloud, {{-1}}, 0.01f, g));
+  EXPECT_FALSE (buildSegmentGraph (cloud, {{1}}, 0.01f, g)); // NaN point
+  EXPECT_FALSE (buildSegmentGraph (cloud, {{0}, {0}}, 0.01f, g)); // point in two patches
+  EXPECT_TRUE (g.empty ());
+  EXPECT_TRUE (buildSegmentGraph (cloud, {{0}}, 0.01f, g));
+  EXPECT_EQ (g.size (), 1u);
+}
+
+// ---------------------------------------------------------------- over-segmentation
+
+TEST (OverSegmentation, BothBackEndsCoverEveryValidPointOnce)
+{
+  const Shape s = box ();
+  SupervoxelOverSegmentation<pcl::PointXYZ> sv;
+  RegionGrowingOverSegmentation<pcl::PointXYZ> rg;
+  for (OverSegmentation<pcl::PointXYZ>* over : {static_cast<OverSegmentation<pcl::PointXYZ>*> (&sv),
+                                                static_cast<OverSegmentation<pcl::PointXYZ>*> (&rg)})
+  {
+    over->setInputCloud (s.cloud);
+    std::vector<pcl::Indices> patches;
+    ASSERT_TRUE (over->segment (patches));
+    EXPECT_GT (patches.size (), 10u);
+    std::vector<int> count (s.cloud->size (), 0);
+    for (std::size_t p = 0; p < patches.size (); ++p)
+    {
+      ASSERT_FALSE (patches[p].empty ());
+      EXPECT_TRUE (std::is_sorted (patches[p].begin (), patches[p].end ()));
+      if (p > 0)
+        EXPECT_LT (patches[p - 1].front (), patches[p].front ());
+      for (const auto i : patches[p])
+        ++count[i];
+    }
+    const auto& normals = over->getUsedNormals ();
+    ASSERT_EQ (normals.size (), s.cloud->size ());
+    for (std::size_t i = 0; i < count.size (); ++i)
+    {
+      const bool valid = std::isfinite (normals[i].normal_x);
+      EXPECT_EQ (count[i], valid ? 1 : 0) << "point " << i;
+    }
+  }
+}
+
+TEST (OverSegmentation, IndicesRestrictThePatches)
+{
+  const Shape s = box ();
+  pcl::IndicesPtr half (new pcl::Indices);
+  for (std::size_t i = 0; i < s.cloud->size (); i += 2)
+    half->push_back (static_cast<pcl::index_t> (i));
+  SupervoxelOverSegmentation<pcl::PointXYZ> sv;
+  sv.setInputCloud (s.cloud);
+  sv.setIndices (half);
+  std::vector<pcl::Indices> patches;
+  ASSERT_TRUE (sv.segment (patches));
+  for (const auto& p : patches)
+    for (const auto i : p)
+      EXPECT_EQ (i % 2, 0);
+}
+
+TEST (OverSegmentation, BadInput)
+{
+  SupervoxelOverSegmentation<pcl::PointXYZ> sv;
+  std::vector<pcl::Indices> patches = {{1, 2}};
+  EXPECT_FALSE (sv.segment (patches)); // no input
+  EXPECT_TRUE (patches.empty ());
+  Cloud::Ptr empty (new Cloud);
+  sv.setInputCloud (empty);
+  EXPECT_FALSE (sv.segment (patches));
+
+  Cloud::Ptr nan (new Cloud);
+  nan->resize (50, pcl::PointXYZ (kNaN, kNaN, kNaN));
+  nan->is_dense = false;
+  sv.setInputCloud (nan);
+  EXPECT_FALSE (sv.segment (patches));
+
+  const Shape s = box ();
+  sv.setInputCloud (s.cloud);
+  Normals::Ptr wrong (new Normals);
+  wrong->resize (s.cloud->size () - 1);
+  sv.setInputNormals (wrong);
+  EXPECT_FALSE (sv.segment (patches));
+
+  Normals::Ptr nan_normals (new Normals);
+  pcl::Normal n;
+  n.normal_x = n.normal_y = n.normal_z = n.curvature = kNaN;
+  nan_normals->resize (s.cloud->size (), n);
+  sv.setInputNormals (nan_normals);
+  EXPECT_FALSE (sv.segment (patches));
+
+  sv.setInputNormals (nullptr);
+  sv.setIndices (pcl::IndicesPtr (new pcl::Indices{0, 1, static_cast<pcl::index_t> (s.cloud->size ())}));
+  EXPECT_FALSE (sv.segment (patches));
+  sv.setIndices (pcl::IndicesPtr (new pcl::Indices{-3}));
+  EXPECT_FALSE (sv.segment (patches));
+
+  // A single point has no normal of radius 1.5 cm -> nothing to segment.
+  Cloud::Ptr one (new Cloud);
+  one->push_back (pcl::PointXYZ (0.f, 0.f, 1.f));
+  RegionGrowingOverSegmentation<pcl::PointXYZ> rg;
+  rg.setInputCloud (one);
+  SegmentGraph g;
+  g.addSegment ({0});
+  EXPECT_FALSE (rg.segment (g));
+  EXPECT_TRUE (g.empty ());
+  // With a given normal it is one patch.
+  Normals::Ptr one_normal (new Normals);
+  pcl::Normal up;
+  up.normal_x = 0.f;
+  up.normal_y = 0.f;
+  up.normal_z = -1.f;
+  up.curvature = 0.f;
+  one_normal->push_back (up);
+  rg.setInputNormals (one_normal);
+  ASSERT_TRUE (rg.segment (g));
+  EXPECT_EQ (g.size (), 1u);
+  EXPECT_EQ (g.numEdges (), 0u);
+}
+
+// ---------------------------------------------------------------- refinement (Alg. 1)
+
+TEST (SegmentRefinement, NoisyBoxRefinesToItsThreeFaces)
+{
+  const Shape s = box ();
+  Normals normals;
+  const SegmentGraph patches = patchesOf (s, 0.07f, normals);
+  std::printf ("box: %zu points, %zu patches, %zu edges\n", s.cloud->size (), patches.size (), patches.numEdges ());
+  EXPECT_GE (patches.size (), 20u);
+  EXPECT_LE (patches.size (), 45u);
+  std::size_t merges = 0;
+  const SegmentGraph out = refined (s, patches, normals, RefinementMode::GUARDED_BORDER_NORMALS, 0.3, &merges);
+  EXPECT_EQ (out.size (), 3u);
+  EXPECT_EQ (merges, patches.size () - out.size ());
+  EXPECT_EQ (out.numEdges (), 3u); // three faces meet pairwise
+  EXPECT_GT (purity (out, s.part), 0.9);
+  expectConsistent (*s.cloud, patches, out);
+}
+
+TEST (SegmentRefinement, CanWithLidRefinesToLidAndSide)
+{
+  const Shape s = can ();
+  Normals normals;
+  const SegmentGraph patches = patchesOf (s, 0.04f, normals);
+  std::printf ("can: %zu points, %zu patches\n", s.cloud->size (), patches.size ());
+  EXPECT_GE (patches.size (), 15u);
+  const SegmentGraph out = refined (s, patches, normals, RefinementMode::GUARDED_BORDER_NORMALS, 0.3);
+  ASSERT_EQ (out.size (), 2u);
+  EXPECT_TRUE (out.adjacent (0, 1));
+  EXPECT_GT (purity (out, s.part), 0.9);
+  expectConsistent (*s.cloud, patches, out);
+}
+
+TEST (SegmentRefinement, SegmentNormalsModeKeepsBoxFaces)
+{
+  const Shape s = box ();
+  Normals normals;
+  const SegmentGraph patches = patchesOf (s, 0.07f, normals);
+  const SegmentGraph out = refined (s, patches, normals, RefinementMode::SEGMENT_NORMALS, 0.2);
+  EXPECT_EQ (out.size (), 3u);
+  expectConsistent (*s.cloud, patches, out);
+}
+
+TEST (SegmentRefinement, ThetaZeroMergesNothing)
+{
+  const Shape s = box ();
+  Normals normals;
+  const SegmentGraph patches = patchesOf (s, 0.07f, normals);
+  for (auto mode : {RefinementMode::BORDER_NORMALS, RefinementMode::SEGMENT_NORMALS,
+                    RefinementMode::GUARDED_BORDER_NORMALS})
+  {
+    std::size_t merges = 1;
+    const SegmentGraph out = refined (s, patches, normals, mode, 0.0, &merges);
+    EXPECT_EQ (merges, 0u);
+    ASSERT_EQ (out.size (), patches.size ());
+    EXPECT_EQ (out.edges (), patches.edges ()); // patches are already in canonical order
+    for (std::uint32_t i = 0; i < out.size (); ++i)
+      EXPECT_EQ (out.segment (i), patches.segment (i));
+  }
+}
+
+TEST (SegmentRefinement, ThetaOneMergesEachConnectedPart)
+{
+  // Box and can far apart: theta = 1 merges all but opposite normals -> one segment each.
+  Shape s = box ();
+  const Shape c = can ();
+  const std::size_t offset = s.cloud->size ();
+  for (auto p : *c.cloud)
+  {
+    p.x += 0.5f;
+    s.cloud->push_back (p);
+  }
+  Normals normals;
+  const SegmentGraph patches = patchesOf (s, 0.07f, normals);
+  const SegmentGraph out = refined (s, patches, normals, RefinementMode::GUARDED_BORDER_NORMALS, 1.0);
+  ASSERT_EQ (out.size (), 2u);
+  EXPECT_EQ (out.numEdges (), 0u);
+  EXPECT_EQ (out.segment (0).size (), offset);
+}
+
+TEST (SegmentRefinement, TerminatesOnRandomNormalsAndIsDeterministic)
+{
+  // Random unit normals on a random patch graph: every pass merges one pair or
+  // stops, so at most n - 1 merges.
+  std::mt19937 rng (7);
+  std::uniform_real_distribution<float> u (-1.f, 1.f);
+  Cloud::Ptr cloud (new Cloud);
+  Normals::Ptr normals (new Normals);
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 40; ++j)
+    {
+      cloud->push_back (pcl::PointXYZ (0.005f * i, 0.005f * j, 1.f));
+      pcl::Normal n;
+      Eigen::Vector3f v (u (rng), u (rng), u (rng));
+      v.normalize ();
+      n.normal_x = v.x ();
+      n.normal_y = v.y ();
+      n.normal_z = v.z ();
+      n.curvature = 0.5f * (u (rng) + 1.f) * 0.02f;
+      normals->push_back (n);
+    }
+  std::vector<pcl::Indices> patches (100);
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 40; ++j)
+      patches[(i / 4) * 10 + j / 4].push_back (i * 40 + j);
+  SegmentGraph g;
+  ASSERT_TRUE (buildSegmentGraph (*cloud, patches, 0.01f, g));
+  for (auto mode : {RefinementMode::BORDER_NORMALS, RefinementMode::SEGMENT_NORMALS,
+                    RefinementMode::GUARDED_BORDER_NORMALS})
+    for (double theta : {0.1, 0.3, 0.5, 0.9})
+    {
+      SegmentRefinement<pcl::PointXYZ> ref;
+      ref.setInputCloud (cloud);
+      ref.setInputNormals (normals);
+      ref.setMode (mode);
+      ref.setMergeThreshold (theta);
+      SegmentGraph a, b;
+      ASSERT_TRUE (ref.refine (g, a));
+      EXPECT_LE (ref.getNumberOfMerges (), g.size () - 1);
+      EXPECT_EQ (a.size () + ref.getNumberOfMerges (), g.size ());
+      ASSERT_TRUE (ref.refine (g, b));
+      ASSERT_EQ (a.size (), b.size ());
+      for (std::uint32_t i = 0; i < a.size (); ++i)
+        EXPECT_EQ (a.segment (i), b.segment (i));
+      expectConsistent (*cloud, g, a);
+    }
+}
+
+TEST (SegmentRefinement, ComputesNormalsWhenAbsentAndRespectsIndices)
+{
+  const Shape s = box ();
+  Normals normals;
+  const SegmentGraph patches = patchesOf (s, 0.07f, normals);
+  SegmentRefinement<pcl::PointXYZ> ref;
+  ref.setInputCloud (s.cloud);
+  SegmentGraph out;
+  ASSERT_TRUE (ref.refine (patches, out)); // normals computed with PCL (r = 1.5 cm)
+  EXPECT_EQ (out.size (), 3u);
+  EXPECT_EQ (ref.getUsedNormals ().size (), s.cloud->size ());
+
+  // Only face 1: the other faces' points drop out of the segments.
+  pcl::IndicesPtr face (new pcl::Indices);
+  for (std::size_t i = 0; i < s.part.size (); ++i)
+    if (s.part[i] == 1)
+      face->push_back (static_cast<pcl::index_t> (i));
+  ref.setIndices (face);
+  ASSERT_TRUE (ref.refine (patches, out));
+  EXPECT_EQ (out.numPoints (), face->size ());
+  EXPECT_LE (out.size (), 2u);
+}
+
+TEST (SegmentRefinement, BadInput)
+{
+  const Shape s = box ();
+  Normals normals;
+  const SegmentGraph patches = patchesOf (s, 0.07f, normals);
+  SegmentGraph out;
+  out.addSegment ({0});
+  SegmentRefinement<pcl::PointXYZ> ref;
+  EXPECT_FALSE (ref.refine (patches, out)); // no input
+  EXPECT_TRUE (out.empty ());
+  ref.setInputCloud (Cloud::Ptr (new Cloud));
+  EXPECT_FALSE (ref.refine (patches, out)); // empty cloud
+  ref.setInputCloud (s.cloud);
+  EXPECT_FALSE (ref.refine (SegmentGraph (), out)); // empty graph
+
+  Normals::Ptr wrong (new Normals);
+  wrong->resize (3);
+  ref.setInputNormals (wrong);
+  EXPECT_FALSE (ref.refine (patches, out));
+  Normals::Ptr nan_normals (new Normals);
+  pcl::Normal n;
+  n.normal_x = n.normal_y = n.normal_z = n.curvature = kNaN;
+  nan_normals->resize (s.cloud->size (), n);
+  ref.setInputNormals (nan_normals);
+  EXPECT_FALSE (ref.refine (patches, out));
+  EXPECT_TRUE (out.empty ());
+
+  ref.setInputNormals (Normals::ConstPtr (new Normals (normals)));
+  ref.setMergeThreshold (1.5);
+  EXPECT_FALSE (ref.refine (patches, out));
+  ref.setMergeThreshold (-0.1);
+  EXPECT_FALSE (ref.refine (patches, out));
+  ref.setMergeThreshold (0.3);
+
+  SegmentGraph bad;
+  bad.addSegment ({0, 1, static_cast<pcl::index_t> (s.cloud->size () + 10)});
+  EXPECT_FALSE (ref.refine (bad, out));
+  ref.setIndices (pcl::IndicesPtr (new pcl::Indices{0, static_cast<pcl::index_t> (s.cloud->size ())}));
+  EXPECT_FALSE (ref.refine (patches, out));
+  EXPECT_TRUE (out.empty ());
+
+  // All-NaN cloud: no normal can be computed.
+  Cloud::Ptr nan (new Cloud);
+  nan->resize (20, pcl::PointXYZ (kNaN, kNaN, kNaN));
+  nan->is_dense = false;
+  SegmentRefinement<pcl::PointXYZ> ref2;
+  ref2.setInputCloud (nan);
+  SegmentGraph g;
+  g.addSegment ({0, 1, 2});
+  EXPECT_FALSE (ref2.refine (g, out));
+
+  // Single point with a normal: one segment, nothing to merge.
+  Cloud::Ptr one (new Cloud);
+  one->push_back (pcl::PointXYZ (0.f, 0.f, 1.f));
+  Normals::Ptr one_normal (new Normals);
+  pcl::Normal up;
+  up.normal_x = up.normal_y = 0.f;
+  up.normal_z = -1.f;
+  up.curvature = 0.f;
+  one_normal->push_back (up);
+  SegmentRefinement<pcl::PointXYZ> ref3;
+  ref3.setInputCloud (one);
+  ref3.setInputNormals (one_normal);
+  SegmentGraph single;
+  single.addSegment ({0});
+  ASSERT_TRUE (ref3.refine (single, out));
+  EXPECT_EQ (out.size (), 1u);
+  // ... and without a normal (none can be estimated from one point): false.
+  ref3.setInputNormals (nullptr);
+  EXPECT_FALSE (ref3.refine (single, out));
+}
+
+TEST (SegmentRefinement, RederivesBordersWhenTheGraphHasNone)
+{
+  const Shape s = box ();
+  Normals normals;
+  const SegmentGraph patches = patchesOf (s, 0.07f, normals);
+  SegmentGraph bare; // segments only, no edges / borders
+  for (std::uint32_t i = 0; i < patches.size (); ++i)
+    bare.addSegment (patches.segment (i));
+  bare.addEdge (0, 1); // an edge without borders triggers re-derivation
+  const SegmentGraph a = refined (s, patches, normals, RefinementMode::GUARDED_BORDER_NORMALS, 0.3);
+  const SegmentGraph b = refined (s, bare, normals, RefinementMode::GUARDED_BORDER_NORMALS, 0.3);
+  ASSERT_EQ (a.size (), b.size ());
+  for (std::uint32_t i = 0; i < a.size (); ++i)
+    EXPECT_EQ (a.segment (i), b.segment (i));
+}
+
+// ---------------------------------------------------------------- point types
+
+template <typename T>
+class SegmentationPointTypes : public ::testing::Test
+{};
+using PointTypes = ::testing::Types<std::pair<pcl::PointXYZ, pcl::Normal>, std::pair<pcl::PointXYZRGB, pcl::Normal>,
+                                    std::pair<pcl::PointXYZRGBA, pcl::Normal>,
+                                    std::pair<pcl::PointXYZRGBL, pcl::PointNormal>,
+                                    std::pair<pcl::PointNormal, pcl::PointNormal>>;
+TYPED_TEST_SUITE (SegmentationPointTypes, PointTypes);
+
+TYPED_TEST (SegmentationPointTypes, BoxRefinesToThreeFaces)
+{
+  using PointT = typename TypeParam::first_type;
+  using PointNT = typename TypeParam::second_type;
+  const Shape s = box ();
+  typename pcl::PointCloud<PointT>::Ptr cloud (new pcl::PointCloud<PointT>);
+  for (const auto& p : *s.cloud)
+  {
+    PointT q;
+    q.x = p.x;
+    q.y = p.y;
+    q.z = p.z;
+    cloud->push_back (q);
+  }
+  SupervoxelOverSegmentation<PointT, PointNT> over;
+  OverSegmentationParameters op;
+  op.sv_seed_resolution = 0.05f;
+  over.setParameters (op);
+  over.setInputCloud (cloud);
+  SegmentGraph patches;
+  ASSERT_TRUE (over.segment (patches));
+  typename pcl::PointCloud<PointNT>::Ptr normals (new pcl::PointCloud<PointNT>);
+  for (const auto& n : over.getUsedNormals ())
+  {
+    PointNT m;
+    m.normal_x = n.normal_x;
+    m.normal_y = n.normal_y;
+    m.normal_z = n.normal_z;
+    m.curvature = n.curvature;
+    normals->push_back (m);
+  }
+  SegmentRefinement<PointT, PointNT> ref;
+  ref.setInputCloud (cloud);
+  ref.setInputNormals (normals);
+  SegmentGraph out;
+  ASSERT_TRUE (ref.refine (patches, out));
+  EXPECT_EQ (out.size (), 3u);
+
+  ObjectSegmentationParameters params;
+  params.over_segmentation.sv_seed_resolution = 0.05f;
+  ObjectSegmentation result;
+  ASSERT_TRUE (segmentObjectCandidate<PointT> (cloud, params, result));
+  EXPECT_EQ (result.segments.size (), 3u);
+}
+
+// ---------------------------------------------------------------- convenience call
+
+TEST (SegmentObjectCandidate, BoxAndCanWithDefaults)
+{
+  for (const bool is_box : {true, false})
+  {
+    const Shape s = is_box ? box (11) : can (12);
+    for (auto method : {OverSegmentationMethod::SUPERVOXELS, OverSegmentationMethod::REGION_GROWING})
+    {
+      ObjectSegmentationParameters params;
+      params.method = method;
+      ObjectSegmentation result;
+      ASSERT_TRUE (segmentObjectCandidate<pcl::PointXYZ> (s.cloud, params, result));
+      std::printf ("%s %s: %zu patches -> %zu segments (%.1f ms + %.2f ms)\n", is_box ? "box" : "can",
+                   method == OverSegmentationMethod::SUPERVOXELS ? "supervoxels" : "region growing",
+                   result.patches.size (), result.segments.size (), result.over_segmentation_ms,
+                   result.refinement_ms);
+      EXPECT_EQ (result.segments.size (), is_box ? 3u : 2u);
+      EXPECT_EQ (result.normals.size (), s.cloud->size ());
+      EXPECT_EQ (result.merges, result.patches.size () - result.segments.size ());
+      EXPECT_GT (purity (result.segments, s.part), 0.9);
+    }
+  }
+}
+
+TEST (SegmentObjectCandidate, BadInput)
+{
+  ObjectSegmentationParameters params;
+  ObjectSegmentation result;
+  result.merges = 5;
+  EXPECT_FALSE (segmentObjectCandidate<pcl::PointXYZ> (Cloud::Ptr (new Cloud), params, result));
+  EXPECT_EQ (result.merges, 0u);
+  EXPECT_TRUE (result.segments.empty ());
+  const Shape s = box ();
+  Normals::Ptr wrong (new Normals);
+  wrong->resize (2);
+  EXPECT_FALSE (segmentObjectCandidate<pcl::PointXYZ> (s.cloud, nullptr, wrong, params, result));
+  EXPECT_FALSE (segmentObjectCandidate<pcl::PointXYZ> (
+      s.cloud, pcl::IndicesConstPtr (new pcl::Indices{static_cast<pcl::index_t> (s.cloud->size ())}), nullptr,
+      params, result));
+  EXPECT_TRUE (result.patches.empty ());
+}

@@ -1,0 +1,106 @@
+// Real data: the box (learn0-24) and cylinder (learn33-44) objects of the mOSD
+// learn scenes, segmented with the defaults at the working point (5 mm voxel
+// grid, normals r = 1.5 cm). Skipped with a message when the data is absent.
+#include <gtest/gtest.h>
+
+#include <pcl_shape_motif/labeled_scene.h>
+#include <pcl_shape_motif/object_segmentation.h>
+#include <pcl_shape_motif/segment_refinement.h>
+
+#include <test_utils.h>
+
+#include <pcl/filters/voxel_grid.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+using namespace pcl::shape_motif;
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+namespace
+{
+std::string
+histogram (const std::vector<std::size_t>& counts)
+{
+  std::map<std::size_t, int> h;
+  for (auto c : counts)
+    ++h[c];
+  std::string s;
+  for (const auto& kv : h)
+    s += std::to_string (kv.first) + ":" + std::to_string (kv.second) + " ";
+  return s;
+}
+
+double
+median (std::vector<double> v)
+{
+  std::sort (v.begin (), v.end ());
+  return v.empty () ? 0.0 : v[v.size () / 2];
+}
+} // namespace
+
+TEST (SegmentationMosd, BoxesKeepFacesCansKeepLidAndSide)
+{
+  SHAPE_MOTIF_REQUIRE_MOSD ();
+  const ObjectSegmentationParameters params; // the defaults under test
+  std::vector<std::size_t> box_before, box_after, can_before, can_after, box_literal, can_literal;
+  std::vector<double> over_ms, refine_ms;
+  for (int scene = 0; scene <= 44; ++scene)
+  {
+    if (scene > 24 && scene < 33)
+      continue; // mixed / occluded scenes carry no category
+    const bool is_box = scene <= 24;
+    pcl::PointCloud<pcl::PointXYZRGBL> labeled;
+    std::string error;
+    ASSERT_TRUE (loadLabeledScene (test::mosdDir () + "/learn" + std::to_string (scene) + ".pcd", labeled, &error))
+        << error;
+    for (const auto& obj : extractLabeledObjects (labeled))
+    {
+      Cloud::Ptr raw (new Cloud);
+      for (const auto idx : obj.indices)
+        raw->push_back (pcl::PointXYZ (labeled[idx].x, labeled[idx].y, labeled[idx].z));
+      Cloud::Ptr cloud (new Cloud);
+      pcl::VoxelGrid<pcl::PointXYZ> vg;
+      vg.setInputCloud (raw);
+      vg.setLeafSize (0.005f, 0.005f, 0.005f);
+      vg.filter (*cloud);
+      ObjectSegmentation result;
+      ASSERT_TRUE (segmentObjectCandidate<pcl::PointXYZ> (cloud, params, result))
+          << "scene " << scene << " object " << obj.id;
+      over_ms.push_back (result.over_segmentation_ms);
+      refine_ms.push_back (result.refinement_ms);
+      (is_box ? box_before : can_before).push_back (result.patches.size ());
+      (is_box ? box_after : can_after).push_back (result.segments.size ());
+
+      // The paper-literal reading on the same patches, for the record.
+      SegmentRefinement<pcl::PointXYZ> literal;
+      literal.setInputCloud (cloud);
+      literal.setInputNormals (pcl::PointCloud<pcl::Normal>::ConstPtr (new pcl::PointCloud<pcl::Normal> (result.normals)));
+      literal.setMode (RefinementMode::BORDER_NORMALS);
+      SegmentGraph out;
+      ASSERT_TRUE (literal.refine (result.patches, out));
+      (is_box ? box_literal : can_literal).push_back (out.size ());
+    }
+  }
+  ASSERT_FALSE (box_after.empty ());
+  ASSERT_FALSE (can_after.empty ());
+  const auto box_ok = std::count_if (box_after.begin (), box_after.end (), [] (std::size_t c) { return c >= 2 && c <= 4; });
+  const auto can_ok = std::count_if (can_after.begin (), can_after.end (), [] (std::size_t c) { return c >= 1 && c <= 3; });
+  std::printf ("boxes: %zu objects, patches median %zu; segments after refinement (%s, theta %.2f) [count:objects] %s-> "
+               "%ld in 2-4\n",
+               box_after.size (), [&] { auto v = box_before; std::sort (v.begin (), v.end ()); return v[v.size () / 2]; }(),
+               refinementModeName (params.refinement.mode), params.refinement.merge_threshold,
+               histogram (box_after).c_str (), static_cast<long> (box_ok));
+  std::printf ("cans:  %zu objects, patches median %zu; segments after refinement %s-> %ld in 1-3\n", can_after.size (),
+               [&] { auto v = can_before; std::sort (v.begin (), v.end ()); return v[v.size () / 2]; }(),
+               histogram (can_after).c_str (), static_cast<long> (can_ok));
+  std::printf ("paper-literal border normals: boxes %s| cans %s\n", histogram (box_literal).c_str (),
+               histogram (can_literal).c_str ());
+  std::printf ("median over-segmentation %.1f ms, median refinement %.2f ms per object\n", median (over_ms),
+               median (refine_ms));
+  EXPECT_GE (static_cast<double> (box_ok), 0.8 * static_cast<double> (box_after.size ()));
+  EXPECT_GE (static_cast<double> (can_ok), 0.8 * static_cast<double> (can_after.size ()));
+}
