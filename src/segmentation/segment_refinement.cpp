@@ -59,12 +59,17 @@ struct Side
 };
 
 /// Edge between segments key.first < key.second; side[0] belongs to key.first.
+using Key = std::pair<std::uint32_t, std::uint32_t>;
+/// Position in Gamma: (smaller size, larger size, lower id, higher id).
+using Order = std::tuple<std::size_t, std::size_t, std::uint32_t, std::uint32_t>;
+
 struct Edge
 {
   Side side[2];
+  /// Order under which the edge sits in the candidate set (if it does).
+  Order order;
+  bool candidate = false;
 };
-
-using Key = std::pair<std::uint32_t, std::uint32_t>;
 
 inline Key
 makeKey (std::uint32_t a, std::uint32_t b)
@@ -172,8 +177,34 @@ public:
 
   /// Merges segment g into segment k and moves g's borders onto k.
   void
+  uncandidate (Edge& e)
+  {
+    if (e.candidate)
+      candidates_.erase (e.order);
+    e.candidate = false;
+  }
+
+  /// Re-derives the edge's place in Gamma and whether it passes theta.
+  void
+  evaluate (const Key& key, Edge& e)
+  {
+    uncandidate (e);
+    const std::size_t sa = points_[key.first].size (), sb = points_[key.second].size ();
+    e.order = Order (std::min (sa, sb), std::max (sa, sb), key.first, key.second);
+    if (sigma (key, e) < params_.merge_threshold)
+    {
+      candidates_.insert (e.order);
+      e.candidate = true;
+    }
+  }
+
+  void
   merge (std::uint32_t k, std::uint32_t g)
   {
+    for (const std::uint32_t c : nbrs_[k])
+      uncandidate (edges_.at (makeKey (k, c)));
+    for (const std::uint32_t c : nbrs_[g])
+      uncandidate (edges_.at (makeKey (g, c)));
     edges_.erase (makeKey (k, g));
     nbrs_[k].erase (g);
     nbrs_[g].erase (k);
@@ -226,41 +257,36 @@ public:
     points_[g].clear ();
     sums_[k] += sums_[g];
     alive_[g] = 0;
+    // Only edges at k changed size, borders or mean normals; all others keep
+    // their place in Gamma and their verdict.
+    for (const std::uint32_t c : nbrs_[k])
+    {
+      const Key key = makeKey (k, c);
+      evaluate (key, edges_.at (key));
+    }
   }
 
+  /// Alg. 1. Walking Gamma (edges ascending by the smaller segment's size)
+  /// from the start after every merge and taking the first edge with
+  /// sigma < theta is the same as taking the smallest element of the set of
+  /// passing edges in Gamma's order; a merge only changes the edges at the
+  /// merged segment, so only those are re-evaluated.
   std::size_t
   run ()
   {
+    candidates_.clear ();
+    for (auto& kv : edges_)
+      evaluate (kv.first, kv.second);
     std::size_t merges = 0;
-    std::vector<std::tuple<std::size_t, std::size_t, std::uint32_t, std::uint32_t>> order;
-    for (;;)
+    while (!candidates_.empty ())
     {
-      // Gamma: edges ascending by the smaller segment's size (ties: larger size, ids).
-      order.clear ();
-      for (const auto& kv : edges_)
-      {
-        const std::size_t sa = points_[kv.first.first].size (), sb = points_[kv.first.second].size ();
-        order.emplace_back (std::min (sa, sb), std::max (sa, sb), kv.first.first, kv.first.second);
-      }
-      std::sort (order.begin (), order.end ());
-      bool merged = false;
-      for (const auto& [smin, smax, a, b] : order)
-      {
-        (void) smax;
-        const Key key (a, b);
-        if (sigma (key, edges_.at (key)) < params_.merge_threshold)
-        {
-          // The larger segment survives (ties: the lower id).
-          const bool a_keeps = points_[a].size () >= points_[b].size ();
-          merge (a_keeps ? a : b, a_keeps ? b : a);
-          ++merges;
-          merged = true;
-          break;
-        }
-        (void) smin;
-      }
-      if (!merged)
-        break;
+      const auto [smin, smax, a, b] = *candidates_.begin ();
+      (void) smin;
+      (void) smax;
+      // The larger segment survives (ties: the lower id).
+      const bool a_keeps = points_[a].size () >= points_[b].size ();
+      merge (a_keeps ? a : b, a_keeps ? b : a);
+      ++merges;
     }
     return merges;
   }
@@ -296,6 +322,7 @@ private:
   std::vector<char> alive_;
   std::vector<std::set<std::uint32_t>> nbrs_;
   std::map<Key, Edge> edges_;
+  std::set<Order> candidates_;
 };
 } // namespace
 
