@@ -526,7 +526,9 @@ MotifHierarchy::serialize (internal::BinaryWriter& w) const
       for (std::size_t y = 0; y < num_labels; ++y)
         w.writeVector (y < v.prototypes.size () ? v.prototypes[y].sqrt_values : empty);
     }
-    w.writeVector (std::vector<std::uint64_t> (lv.edges.begin (), lv.edges.end ()));
+    std::vector<std::uint64_t> edges (lv.edges.begin (), lv.edges.end ());
+    std::sort (edges.begin (), edges.end ());
+    w.writeVector (edges);
   }
 }
 

@@ -7,7 +7,7 @@
 #include "motif/prototype_index.h"
 
 #include <cstdint>
-#include <set>
+#include <unordered_set>
 #include <unordered_map>
 #include <vector>
 
@@ -28,7 +28,7 @@ struct MotifLevel
 {
   std::vector<MotifVertex> vertices; ///< in creation order
   std::unordered_map<MotifKey, std::uint32_t, MotifKeyHash> lookup;
-  std::set<std::uint64_t> edges;     ///< (a << 32) | b with a <= b
+  std::unordered_set<std::uint64_t> edges; ///< (a << 32) | b with a <= b (sorted when serialized)
   std::vector<std::uint32_t> reached; ///< N_y(l), indexed by label
 };
 

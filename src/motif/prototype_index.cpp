@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 
 namespace pcl
@@ -18,7 +19,7 @@ constexpr double kRadiusSlack = 1e-9; // float storage / rounding margin of the 
 inline double
 xlog2x (double x)
 {
-  return x > 0.0 ? x * std::log2 (x) : 0.0;
+  return x > 0.0 ? x * fastLog2 (x) : 0.0;
 }
 } // namespace
 
@@ -74,10 +75,11 @@ PrototypeSet::js (std::size_t i, const KernelQuery& q) const
 {
   const float* s = &sqrt_values[i * kBins];
   double mlogm = 0.0;
+  // Branch-free so that the loop vectorizes: fastLog2 (0) is finite and 0 * it = 0.
   for (int k = 0; k < kBins; ++k)
   {
-    const double v = static_cast<double> (s[k]) * s[k];
-    mlogm += xlog2x (0.5 * (v + q.p[k]));
+    const double m = 0.5 * (static_cast<double> (s[k]) * s[k] + q.p[k]);
+    mlogm += m * fastLog2 (m);
   }
   const double hp = indexed () ? plogp_[i] : halfPlogp (i);
   const double js = hp + q.half_plogp - mlogm;
