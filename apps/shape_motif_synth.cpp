@@ -1,0 +1,168 @@
+// shape_motif_synth: writes a synthetic OSCD-like dataset of Kinect v1 scans
+// of the paper's seven shape categories. Exit codes: 0 ok, 2 bad usage or
+// input, 1 other failure.
+
+#include <pcl_shape_motif/synthetic_dataset.h>
+
+#include <pcl/console/print.h>
+
+#include <boost/program_options.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+namespace po = boost::program_options;
+using namespace pcl::shape_motif;
+
+namespace
+{
+std::atomic<bool> g_interrupted (false);
+
+void
+onSignal (int)
+{
+  g_interrupted.store (true);
+}
+
+std::string
+allNames ()
+{
+  std::string s;
+  for (const ShapeCategory c : allShapeCategories ())
+    s += (s.empty () ? "" : ",") + shapeCategoryName (c);
+  return s;
+}
+
+int
+fail (int code, const std::string& message)
+{
+  std::cerr << "shape_motif_synth: " << message << std::endl;
+  return code;
+}
+} // namespace
+
+int
+main (int argc, char** argv)
+{
+  SyntheticDatasetOptions opt;
+  std::string categories = allNames ();
+  po::options_description desc (
+      "Usage: shape_motif_synth --out DIR [options]\n\n"
+      "Writes synthetic single-view 2.5D scans of the seven shape categories of Mueller & Birk's OSCD\n"
+      "(sack, can, box, teddy, ball, amphora, plate), rendered by exact ray casting through a Kinect v1\n"
+      "camera (640x480, f = 525 px) with the Nguyen-Izadi-Lovell 2012 noise model, from viewpoints on\n"
+      "the upper hemisphere at 0.6-1.5 m; the supporting plane is removed.\n\n"
+      "Output: DIR/<category>/<category>_<instance>_<view>.pcd (binary PCD, pcl::PointXYZ, camera frame),\n"
+      "DIR/index.csv (file, category, instance, view, camera-to-world pose cam_tx..cam_qz, visible points,\n"
+      "occluded fraction) and DIR/synth_manifest.txt. Scan s of a category shows instance\n"
+      "s % instances-per-category from view s / instances-per-category.\n\n"
+      "The dataset is written into a hidden temporary folder beside DIR and renamed onto DIR when complete.\n"
+      "DIR may be missing, empty, or a previous shape_motif_synth dataset (it has synth_manifest.txt),\n"
+      "which is then replaced; any other non-empty DIR is refused (exit 2). Same arguments give\n"
+      "byte-identical files whatever --threads.\n\n"
+      "Exit codes: 0 ok, 2 bad usage or input, 1 other failure.\n\nOptions");
+  // clang-format off
+  desc.add_options ()
+    ("help,h", "print this help and exit")
+    ("out,o", po::value<std::string> (&opt.output_dir), "output dataset folder (required)")
+    ("scans-per-category", po::value<int> (&opt.scans_per_category)->default_value (66), "scans per category (>= 1)")
+    ("instances-per-category", po::value<int> (&opt.instances_per_category)->default_value (10), "object instances per category (>= 1)")
+    ("seed", po::value<std::uint64_t> (&opt.seed)->default_value (1), "random seed")
+    ("categories", po::value<std::string> (&categories)->default_value (categories), "comma-separated categories")
+    ("occlusion", po::value<double> (&opt.occlusion)->default_value (0.3), "max fraction of the object an occluder hides in [0, 0.9]; half of the views get one; 0 disables")
+    ("threads", po::value<int> (&opt.threads)->default_value (0), "worker threads (0: all cores)")
+    ("preview", po::value<std::string> (&opt.preview_png), "also write a PNG contact sheet (rows: categories, columns: scans)");
+  // clang-format on
+  po::variables_map vm;
+  try
+  {
+    po::store (po::command_line_parser (argc, argv).options (desc).run (), vm);
+    po::notify (vm);
+  }
+  catch (const std::exception& e)
+  {
+    return fail (2, std::string (e.what ()) + " (see --help)");
+  }
+  if (vm.count ("help"))
+  {
+    std::cout << desc << std::endl;
+    return 0;
+  }
+  if (opt.output_dir.empty ())
+    return fail (2, "--out DIR is required (see --help)");
+
+  opt.categories.clear ();
+  std::stringstream ss (categories);
+  std::string name;
+  while (std::getline (ss, name, ','))
+  {
+    name.erase (std::remove_if (name.begin (), name.end (), ::isspace), name.end ());
+    if (name.empty ())
+      continue;
+    ShapeCategory c;
+    if (!parseShapeCategory (name, c))
+      return fail (2, "unknown category '" + name + "' (expected some of " + allNames () + ")");
+    opt.categories.push_back (c);
+  }
+
+  std::signal (SIGINT, onSignal);
+  std::signal (SIGTERM, onSignal);
+  const bool tty = ::isatty (STDERR_FILENO) != 0;
+  const auto start = std::chrono::steady_clock::now ();
+  bool drew = false;
+  auto progress = [&] (std::size_t done, std::size_t total) {
+    if (g_interrupted.load ())
+      return false;
+    if (!tty)
+      return true;
+    const double elapsed = std::chrono::duration<double> (std::chrono::steady_clock::now () - start).count ();
+    // Only work that takes more than a second gets a bar.
+    if (elapsed < 1.0 && done < total)
+      return true;
+    if (elapsed < 1.0 && !drew)
+      return true;
+    const int width = 40, filled = static_cast<int> (width * done / std::max<std::size_t> (1, total));
+    std::fprintf (stderr, "\r[%s%s] %zu/%zu scans %.0f s", std::string (filled, '#').c_str (),
+                  std::string (width - filled, ' ').c_str (), done, total, elapsed);
+    if (done == total)
+      std::fprintf (stderr, "\n");
+    std::fflush (stderr);
+    drew = true;
+    return true;
+  };
+
+  // The library's per-scan diagnostics are not for the console of a batch tool.
+  pcl::console::setVerbosityLevel (pcl::console::L_ERROR);
+  std::string error;
+  SyntheticDatasetSummary summary;
+  const SyntheticDatasetStatus status = writeSyntheticDataset (opt, error, &summary, progress);
+  if (drew && tty && status != SyntheticDatasetStatus::OK)
+    std::fprintf (stderr, "\n");
+  if (status == SyntheticDatasetStatus::BAD_INPUT)
+    return fail (2, error);
+  if (status != SyntheticDatasetStatus::OK)
+    return fail (1, g_interrupted.load () ? std::string ("interrupted; nothing was written") : error);
+
+  const double seconds = std::chrono::duration<double> (std::chrono::steady_clock::now () - start).count ();
+  std::printf ("wrote %zu scans to %s in %.1f s\n", summary.scans, opt.output_dir.c_str (), seconds);
+  std::printf ("%-8s %8s %8s %8s   visible points per scan\n", "category", "min", "median", "max");
+  for (std::size_t c = 0; c < summary.categories.size (); ++c)
+  {
+    std::vector<std::size_t> p = summary.points[c];
+    std::sort (p.begin (), p.end ());
+    std::printf ("%-8s %8zu %8zu %8zu\n", shapeCategoryName (summary.categories[c]).c_str (), p.front (),
+                 p[p.size () / 2], p.back ());
+  }
+  if (!opt.preview_png.empty ())
+    std::printf ("preview: %s\n", opt.preview_png.c_str ());
+  return 0;
+}

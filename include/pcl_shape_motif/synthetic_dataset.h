@@ -1,0 +1,92 @@
+#pragma once
+/// \file synthetic_dataset.h
+/// Writes a whole synthetic OSCD-like dataset (what shape_motif_synth does):
+///
+///   DIR/<category>/<category>_<instance>_<view>.pcd   binary PCD, pcl::PointXYZ, camera frame
+///   DIR/index.csv            one row per scan (columns: kSyntheticIndexHeader)
+///   DIR/synth_manifest.txt   the arguments; marks DIR as a synthetic dataset
+///
+/// The dataset is built in a hidden temporary sibling folder and renamed onto
+/// DIR only when complete, so a failed or interrupted run never leaves a
+/// half-written folder that claims to be a dataset. An existing DIR is
+/// replaced only if it is empty or is itself a synthetic dataset (has the
+/// manifest); any other non-empty DIR is refused.
+
+#include <pcl_shape_motif/export.h>
+#include <pcl_shape_motif/synthetic_scan.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace pcl
+{
+namespace shape_motif
+{
+/// Header line of index.csv. The camera pose is camera-to-world (world: the
+/// supporting plane z = 0, z up, object centred on the origin): translation
+/// in metres and a unit quaternion with qw >= 0.
+constexpr const char* kSyntheticIndexHeader =
+    "file,category,instance,view,cam_tx,cam_ty,cam_tz,cam_qw,cam_qx,cam_qy,cam_qz,visible_points,occluded_fraction";
+
+/// File name of the manifest that marks a folder as a synthetic dataset.
+constexpr const char* kSyntheticManifestName = "synth_manifest.txt";
+
+struct SyntheticDatasetOptions
+{
+  std::string output_dir;
+  int scans_per_category = 66;
+  int instances_per_category = 10;
+  std::uint64_t seed = 1;
+  std::vector<ShapeCategory> categories = allShapeCategories ();
+  double occlusion = 0.3;  ///< maximum occluded fraction, in [0, 0.9]
+  int threads = 0;         ///< 0: all available cores
+  std::string preview_png; ///< empty: no preview
+};
+
+enum class SyntheticDatasetStatus
+{
+  OK = 0,
+  FAILURE = 1,  ///< e.g. disk full, cancelled
+  BAD_INPUT = 2 ///< invalid options or an output folder that may not be written
+};
+
+/// Visible-point counts of the written scans, per category (in options order).
+struct SyntheticDatasetSummary
+{
+  std::vector<ShapeCategory> categories;
+  std::vector<std::vector<std::size_t>> points; ///< [category][scan]
+  std::size_t scans = 0;
+};
+
+/// Scan number \a scan of a category shows instance scan % instances from
+/// view scan / instances, so every instance is seen from several views.
+PCL_SHAPE_MOTIF_EXPORT SyntheticScanId
+syntheticScanId (ShapeCategory category, int scan, int instances_per_category);
+
+/// Path of a scan relative to the dataset folder: "<category>/<category>_<instance>_<view>.pcd".
+PCL_SHAPE_MOTIF_EXPORT std::string
+syntheticScanPath (const SyntheticScanId& id);
+
+/// True if \a dir holds a synthetic dataset's manifest.
+PCL_SHAPE_MOTIF_EXPORT bool
+isSyntheticDataset (const std::string& dir);
+
+/// Binary PCD file contents (fields x y z, viewpoint identity) of \a cloud.
+PCL_SHAPE_MOTIF_EXPORT std::string
+pcdBinaryBytes (const pcl::PointCloud<pcl::PointXYZ>& cloud);
+
+/// Generates and writes the dataset (in parallel over scans; the bytes do not
+/// depend on the thread count). \a progress is called after every scan with
+/// (done, total) and may return false to cancel. On anything but OK, \a error
+/// holds a one-line description and nothing is left at options.output_dir
+/// that was not there before.
+PCL_SHAPE_MOTIF_EXPORT SyntheticDatasetStatus
+writeSyntheticDataset (const SyntheticDatasetOptions& options, std::string& error,
+                       SyntheticDatasetSummary* summary = nullptr,
+                       const std::function<bool (std::size_t, std::size_t)>& progress = {});
+
+} // namespace shape_motif
+} // namespace pcl

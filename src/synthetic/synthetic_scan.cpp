@@ -1,0 +1,939 @@
+#include <pcl_shape_motif/synthetic_scan.h>
+
+#include "synthetic/ray_geometry.h"
+#include "synthetic/synthetic_random.h"
+
+#include <pcl/console/print.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace pcl
+{
+namespace shape_motif
+{
+using internal::Aabb;
+using internal::Hit;
+using internal::Mat3;
+using internal::Random;
+using internal::Ray;
+using internal::SolidPtr;
+using internal::SolidUnion;
+using internal::Vec3;
+
+namespace
+{
+constexpr double kPi = 3.14159265358979323846;
+// Stream identifiers of hashIds: the instance's shape, the view, the sensor noise.
+constexpr std::uint64_t kInstanceStream = 1, kViewStream = 2, kNoiseStream = 3, kPlaneStream = 4;
+// Height above the supporting plane below which a (noisy) point counts as
+// plane and is removed, as a RANSAC plane segmentation with 5 mm would.
+constexpr double kPlaneRemovalThreshold = 0.005;
+// Working range of the Kinect v1 depth camera (m).
+constexpr double kMinRange = 0.4, kMaxRange = 4.5;
+
+const char* const kNames[kNumShapeCategories] = {"sack", "can", "box", "teddy", "ball", "amphora", "plate"};
+
+Mat3
+rotZ (double a)
+{
+  return Eigen::AngleAxisd (a, Vec3::UnitZ ()).toRotationMatrix ();
+}
+Mat3
+rotY (double a)
+{
+  return Eigen::AngleAxisd (a, Vec3::UnitY ()).toRotationMatrix ();
+}
+Mat3
+rotX (double a)
+{
+  return Eigen::AngleAxisd (a, Vec3::UnitX ()).toRotationMatrix ();
+}
+/// Rotation taking the local z axis onto \a dir (limbs are ellipsoids long in z).
+Mat3
+alongZ (const Vec3& dir)
+{
+  return Eigen::Quaterniond::FromTwoVectors (Vec3::UnitZ (), dir.normalized ()).toRotationMatrix ();
+}
+
+/// Monotone cubic (Fritsch-Carlson) interpolation through (x_i, y_i): no
+/// overshoot, so an amphora's profile never pinches or bulges between knots.
+double
+monotoneCubic (const std::vector<double>& x, const std::vector<double>& y, double t)
+{
+  const std::size_t n = x.size ();
+  if (t <= x.front ())
+    return y.front ();
+  if (t >= x.back ())
+    return y.back ();
+  std::vector<double> d (n - 1), m (n);
+  for (std::size_t i = 0; i + 1 < n; ++i)
+    d[i] = (y[i + 1] - y[i]) / (x[i + 1] - x[i]);
+  m[0] = d[0];
+  m[n - 1] = d[n - 2];
+  for (std::size_t i = 1; i + 1 < n; ++i)
+    m[i] = (d[i - 1] * d[i] <= 0.0) ? 0.0 : 2.0 / (1.0 / d[i - 1] + 1.0 / d[i]);
+  std::size_t k = 0;
+  while (k + 2 < n && t > x[k + 1])
+    ++k;
+  const double h = x[k + 1] - x[k], s = (t - x[k]) / h;
+  const double h00 = (1 + 2 * s) * (1 - s) * (1 - s), h10 = s * (1 - s) * (1 - s), h01 = s * s * (3 - 2 * s),
+               h11 = s * s * (s - 1);
+  return h00 * y[k] + h10 * h * m[k] + h01 * y[k + 1] + h11 * h * m[k + 1];
+}
+
+/// Everything that defines an instance's shape (drawn once per instance).
+struct InstanceShape
+{
+  SyntheticInstance info;
+  // ball, can, plate, amphora
+  double radius = 0.0, height = 0.0;
+  // can
+  double bulge = 0.0, lip = 0.0, lip_height = 0.0, recess = 0.0, rim_width = 0.0;
+  // box
+  Vec3 box_half = Vec3::Zero ();
+  double lid_overhang = 0.0, lid_height = 0.0;
+  // plate
+  double well_radius = 0.0, thickness = 0.0;
+  // amphora
+  std::vector<double> knot_z, knot_r;
+  double lip_radius = 0.0, mouth_depth = 0.0, handle_radius = 0.0, handle_reach = 0.0;
+  double handle_low = 0.0, handle_high = 0.0;
+  // sack
+  internal::SackShape sack;
+  // teddy (lengths in units of scale)
+  double scale = 0.0;
+  int pose = 0; // 0 sitting, 1 standing, 2 lying on its back
+  double lean = 0.0, head_scale = 1.0, head_yaw = 0.0, head_pitch = 0.0, ear_scale = 1.0;
+  double arm_pitch[2] = {0.0, 0.0}, arm_spread[2] = {0.0, 0.0}, leg_spread = 0.0, limb_scale = 1.0;
+  Vec3 body_radii = Vec3::Zero ();
+};
+
+InstanceShape
+drawInstance (std::uint64_t seed, ShapeCategory category, int instance)
+{
+  Random rng (internal::hashIds ({seed, kInstanceStream, static_cast<std::uint64_t> (category),
+                                  static_cast<std::uint64_t> (instance)}));
+  InstanceShape s;
+  s.info.category = category;
+  s.info.instance = instance;
+  char text[256];
+  switch (category)
+  {
+  case ShapeCategory::BALL:
+  {
+    s.radius = rng.logUniform (0.035, 0.15);
+    s.info.radius = s.radius;
+    s.info.extent = Vec3::Constant (2.0 * s.radius);
+    std::snprintf (text, sizeof text, "ball r=%.3f", s.radius);
+    break;
+  }
+  case ShapeCategory::CAN:
+  {
+    s.radius = rng.logUniform (0.03, 0.09);
+    // Short (tuna) to tall (chips) cans: height over diameter 0.35 .. 2.8.
+    s.height = std::clamp (2.0 * s.radius * rng.logUniform (0.35, 2.8), 0.04, 0.35);
+    s.bulge = rng.chance (0.35) ? rng.uniform (0.02, 0.06) : 0.0; // barrels
+    if (rng.chance (0.7))
+    {
+      s.lip = rng.uniform (0.001, 0.003);
+      s.lip_height = rng.uniform (0.003, 0.006);
+      s.recess = rng.uniform (0.002, 0.006);
+      s.rim_width = rng.uniform (0.002, 0.005);
+    }
+    s.info.radius = s.radius * (1.0 + s.bulge * 2.0 / kPi);
+    s.info.extent = Vec3 (2.0 * (s.radius * (1 + s.bulge) + s.lip), 2.0 * (s.radius * (1 + s.bulge) + s.lip), s.height);
+    std::snprintf (text, sizeof text, "can r=%.3f h=%.3f bulge=%.3f lip=%.4f", s.radius, s.height, s.bulge, s.lip);
+    break;
+  }
+  case ShapeCategory::BOX:
+  {
+    if (rng.chance (0.3))
+    {
+      // Flat boxes (pizza boxes, books): the hard pair with plates.
+      s.box_half = 0.5 * Vec3 (rng.uniform (0.12, 0.40), rng.uniform (0.10, 0.32), rng.uniform (0.015, 0.05));
+    }
+    else
+    {
+      s.box_half = 0.5 * Vec3 (rng.logUniform (0.05, 0.35), rng.logUniform (0.05, 0.30), rng.logUniform (0.05, 0.30));
+    }
+    if (rng.chance (0.35))
+    {
+      s.lid_overhang = rng.uniform (0.002, 0.004);
+      s.lid_height = std::max (0.008, 2.0 * s.box_half.z () * rng.uniform (0.15, 0.3));
+    }
+    s.info.extent = 2.0 * s.box_half + Vec3 (2 * s.lid_overhang, 2 * s.lid_overhang, 0.0);
+    std::snprintf (text, sizeof text, "box %.3fx%.3fx%.3f lid=%.3f", 2 * s.box_half.x (), 2 * s.box_half.y (),
+                   2 * s.box_half.z (), s.lid_height);
+    break;
+  }
+  case ShapeCategory::PLATE:
+  {
+    s.radius = rng.uniform (0.08, 0.16);
+    s.height = rng.chance (0.25) ? rng.uniform (0.03, 0.05) : rng.uniform (0.012, 0.03);
+    s.thickness = rng.uniform (0.003, 0.006);
+    s.well_radius = s.radius * rng.uniform (0.5, 0.75);
+    s.info.radius = s.radius;
+    s.info.extent = Vec3 (2 * s.radius, 2 * s.radius, s.height);
+    std::snprintf (text, sizeof text, "plate r=%.3f h=%.3f well=%.3f", s.radius, s.height, s.well_radius);
+    break;
+  }
+  case ShapeCategory::AMPHORA:
+  {
+    const double H = rng.uniform (0.15, 0.45);
+    const double rb = H * rng.uniform (0.2, 0.34);
+    const double zb = H * rng.uniform (0.3, 0.5);
+    const double rf = rb * rng.uniform (0.35, 0.6);
+    const double rn = rb * rng.uniform (0.25, 0.45);
+    const double zn = H * rng.uniform (0.72, 0.85);
+    const double zs = zb + (zn - zb) * rng.uniform (0.45, 0.65);
+    const double rs = rn + (rb - rn) * rng.uniform (0.35, 0.65);
+    s.height = H;
+    s.radius = rb;
+    s.lip_radius = rn * rng.uniform (1.1, 1.5);
+    s.knot_z = {0.0, 0.06 * H, zb, zs, zn, 0.97 * H, H};
+    s.knot_r = {rf, rf * 0.9, rb, rs, rn, rn * 1.04, s.lip_radius};
+    s.mouth_depth = std::min (0.06, 0.3 * H);
+    s.info.handles = rng.chance (0.5) ? 2 : 1;
+    s.handle_radius = rng.uniform (0.006, 0.012) * H / 0.3;
+    s.handle_reach = H * rng.uniform (0.06, 0.14);
+    s.handle_low = zs - (zs - zb) * rng.uniform (0.0, 0.3);
+    s.handle_high = zn + (H - zn) * rng.uniform (0.3, 0.7);
+    s.info.radius = rb;
+    const double reach = std::max (rb, rs + s.handle_reach + s.handle_radius);
+    s.info.extent = Vec3 (2 * reach, 2 * reach, H);
+    std::snprintf (text, sizeof text, "amphora h=%.3f body r=%.3f neck r=%.3f handles=%d", H, rb, rn, s.info.handles);
+    break;
+  }
+  case ShapeCategory::SACK:
+  {
+    internal::SackShape& k = s.sack;
+    const double a = rng.uniform (0.08, 0.22);
+    k.semi_axes = Vec3 (a, a * rng.uniform (0.5, 1.0), rng.uniform (0.05, 0.18));
+    k.exponent = rng.uniform (2.3, 4.0);
+    k.slump = rng.uniform (0.0, 0.3);
+    // The centre sits below the top of a half axis: the sack slumps onto the plane.
+    k.center = Vec3 (0.0, 0.0, k.semi_axes.z () * rng.uniform (0.75, 0.92));
+    // Folds of cloth: a few long, shallow waves, mostly running around the
+    // sack (wave vectors near the vertical), plus finer creases.
+    const int n = 3 + rng.index (4);
+    for (int i = 0; i < n; ++i)
+    {
+      Vec3 dir (0.6 * rng.normal (), 0.6 * rng.normal (), rng.normal ());
+      dir.normalize ();
+      const bool crease = i >= 2;
+      const double wavelength = crease ? rng.uniform (0.03, 0.06) : rng.uniform (0.06, 0.14);
+      const double amplitude = crease ? rng.uniform (0.0005, 0.0015) : rng.uniform (0.0015, 0.004);
+      k.wrinkles.push_back ({dir * (2 * kPi / wavelength), rng.uniform (0, 2 * kPi), amplitude});
+    }
+    s.info.extent = Vec3 (2 * k.semi_axes.x () * (1 + k.slump), 2 * k.semi_axes.y () * (1 + k.slump),
+                          k.center.z () + k.semi_axes.z ());
+    std::snprintf (text, sizeof text, "sack %.3fx%.3fx%.3f n=%.2f slump=%.2f wrinkles=%d", 2 * k.semi_axes.x (),
+                   2 * k.semi_axes.y (), 2 * k.semi_axes.z (), k.exponent, k.slump, n);
+    break;
+  }
+  case ShapeCategory::TEDDY:
+  {
+    s.scale = rng.uniform (0.15, 0.40);
+    const double p = rng.uniform ();
+    s.pose = p < 0.6 ? 0 : (p < 0.8 ? 1 : 2);
+    s.lean = rng.uniform (-0.35, 0.15);
+    s.body_radii = Vec3 (0.20, 0.22, 0.28).cwiseProduct (Vec3 (rng.uniform (0.9, 1.15), rng.uniform (0.9, 1.15), rng.uniform (0.9, 1.1)));
+    s.head_scale = rng.uniform (0.85, 1.2);
+    s.head_yaw = rng.uniform (-0.5, 0.5);
+    s.head_pitch = rng.uniform (-0.3, 0.3);
+    s.ear_scale = rng.uniform (0.7, 1.3);
+    for (int i = 0; i < 2; ++i)
+    {
+      s.arm_pitch[i] = rng.uniform (-0.1, 1.6);
+      s.arm_spread[i] = rng.uniform (0.1, 0.8);
+    }
+    s.leg_spread = rng.uniform (0.1, 0.5);
+    s.limb_scale = rng.uniform (0.85, 1.2);
+    const char* poses[3] = {"sitting", "standing", "lying"};
+    std::snprintf (text, sizeof text, "teddy scale=%.3f %s lean=%.2f head=%.2f", s.scale, poses[s.pose], s.lean, s.head_scale);
+    break;
+  }
+  }
+  s.info.description = text;
+  return s;
+}
+
+std::vector<SolidPtr>
+buildParts (const InstanceShape& s, Random& view_rng)
+{
+  std::vector<SolidPtr> parts;
+  switch (s.info.category)
+  {
+  case ShapeCategory::BALL:
+    parts.push_back (internal::makeEllipsoid (Vec3 (0, 0, s.radius), Mat3::Identity (), Vec3::Constant (s.radius)));
+    break;
+  case ShapeCategory::CAN:
+  {
+    const double r = s.radius, h = s.height;
+    std::vector<Eigen::Vector2d> prof;
+    const bool lips = s.lip > 0.0;
+    const double body_top = lips ? h - s.lip_height : h, body_bottom = lips ? s.lip_height : 0.0;
+    if (lips)
+    {
+      // Recessed lid inside a rolled rim.
+      prof.emplace_back (0.0, h - s.recess);
+      prof.emplace_back (r - s.rim_width, h - s.recess);
+      prof.emplace_back (r - s.rim_width, h);
+      prof.emplace_back (r + s.lip, h);
+      prof.emplace_back (r + s.lip, body_top);
+    }
+    else
+    {
+      prof.emplace_back (0.0, h);
+    }
+    const int n = s.bulge > 0.0 ? 12 : 1;
+    for (int i = 0; i <= n; ++i)
+    {
+      const double z = body_top + (body_bottom - body_top) * i / n;
+      prof.emplace_back (r * (1.0 + s.bulge * std::sin (kPi * z / h)), z);
+    }
+    if (lips)
+    {
+      prof.emplace_back (r + s.lip, body_bottom);
+      prof.emplace_back (r + s.lip, 0.0);
+    }
+    prof.emplace_back (0.0, 0.0);
+    parts.push_back (internal::makeRevolution (Vec3::Zero (), prof));
+    break;
+  }
+  case ShapeCategory::BOX:
+  {
+    const Vec3 h = s.box_half;
+    parts.push_back (internal::makeBox (Vec3 (0, 0, h.z ()), Mat3::Identity (), h));
+    if (s.lid_height > 0.0)
+    {
+      // A lid slipped over the top: a slightly larger box.
+      const Vec3 lid (h.x () + s.lid_overhang, h.y () + s.lid_overhang, 0.5 * s.lid_height);
+      parts.push_back (internal::makeBox (Vec3 (0, 0, 2 * h.z () + s.lid_overhang - lid.z ()), Mat3::Identity (), lid));
+    }
+    break;
+  }
+  case ShapeCategory::PLATE:
+  {
+    const double R = s.radius, h = s.height, th = s.thickness, rw = s.well_radius;
+    // Top: flat well, then the rim rising smoothly to the lip; underside: the
+    // same curve offset down by the thickness, down to the foot.
+    const int n = 8;
+    std::vector<Eigen::Vector2d> curve;
+    for (int i = 0; i <= n; ++i)
+    {
+      const double t = static_cast<double> (i) / n;
+      curve.emplace_back (rw + (R - rw) * t, th + (h - th) * 0.5 * (1.0 - std::cos (kPi * t)));
+    }
+    std::vector<Eigen::Vector2d> prof;
+    prof.emplace_back (0.0, th);
+    for (const auto& c : curve)
+      prof.push_back (c);
+    prof.emplace_back (R, h - 0.6 * th);
+    for (int i = n; i >= 0; --i)
+      prof.emplace_back (curve[i].x () - (i == n ? 0.0 : 0.0), curve[i].y () - th);
+    prof.emplace_back (0.0, 0.0);
+    // The outer edge above: keep the lip edge vertical.
+    prof[n + 2] = Eigen::Vector2d (R, h - 0.6 * th);
+    parts.push_back (internal::makeRevolution (Vec3::Zero (), prof));
+    break;
+  }
+  case ShapeCategory::AMPHORA:
+  {
+    const double H = s.height, wall = 0.004;
+    auto outer = [&s] (double z) { return monotoneCubic (s.knot_z, s.knot_r, z); };
+    std::vector<Eigen::Vector2d> prof;
+    // Mouth: floor at the mouth depth, inner wall up to the lip.
+    const double z_floor = H - s.mouth_depth;
+    const int ni = 6;
+    prof.emplace_back (0.0, z_floor);
+    for (int i = 0; i <= ni; ++i)
+    {
+      const double z = z_floor + (H - z_floor) * i / ni;
+      prof.emplace_back (std::max (0.002, outer (z) - wall), z);
+    }
+    const int no = 40;
+    for (int i = 0; i <= no; ++i)
+    {
+      const double z = H * (1.0 - static_cast<double> (i) / no);
+      prof.emplace_back (outer (z), z);
+    }
+    prof.emplace_back (0.0, 0.0);
+    parts.push_back (internal::makeRevolution (Vec3::Zero (), prof));
+    // Handles: quadratic Bezier loops from the shoulder up to the neck, each a
+    // chain of capsules in a vertical plane through the axis.
+    const double az0 = 0.0;
+    for (int k = 0; k < s.info.handles; ++k)
+    {
+      const double az = az0 + k * kPi;
+      const Vec3 radial (std::cos (az), std::sin (az), 0.0);
+      const Eigen::Vector2d A (outer (s.handle_low) - 0.5 * s.handle_radius, s.handle_low);
+      const Eigen::Vector2d B (outer (s.handle_high) - 0.5 * s.handle_radius, s.handle_high);
+      const Eigen::Vector2d C (std::max (A.x (), B.x ()) + 2.0 * s.handle_reach, B.y () + 0.3 * (B.y () - A.y ()));
+      const int m = 10;
+      Vec3 prev;
+      for (int i = 0; i <= m; ++i)
+      {
+        const double t = static_cast<double> (i) / m;
+        const Eigen::Vector2d q = (1 - t) * (1 - t) * A + 2 * (1 - t) * t * C + t * t * B;
+        const Vec3 p = radial * q.x () + Vec3::UnitZ () * q.y ();
+        if (i > 0)
+          parts.push_back (internal::makeCapsule (prev, p, s.handle_radius));
+        prev = p;
+      }
+    }
+    break;
+  }
+  case ShapeCategory::SACK:
+    parts.push_back (internal::makeSack (s.sack));
+    break;
+  case ShapeCategory::TEDDY:
+  {
+    const double S = s.scale;
+    // A soft toy is re-posed between views: small per-view changes of head and arms.
+    const double head_yaw = s.head_yaw + view_rng.uniform (-0.2, 0.2);
+    const double arm_jitter[2] = {view_rng.uniform (-0.15, 0.15), view_rng.uniform (-0.15, 0.15)};
+    struct Part
+    {
+      Vec3 c;
+      Mat3 R;
+      Vec3 r;
+    };
+    std::vector<Part> upper, lower;
+    const Vec3 br = s.body_radii;
+    upper.push_back ({Vec3 (0, 0, 0.32), Mat3::Identity (), br});
+    const Vec3 neck (0, 0, 0.32 + 0.9 * br.z ());
+    const double hs = s.head_scale;
+    const Mat3 Rh = rotZ (head_yaw) * rotY (s.head_pitch);
+    const Vec3 head_c = neck + Vec3 (0, 0, 0.15 * hs);
+    upper.push_back ({head_c, Rh, Vec3 (0.17, 0.18, 0.16) * hs});
+    upper.push_back ({head_c + Rh * Vec3 (0.15, 0, -0.04) * hs, Rh, Vec3 (0.07, 0.08, 0.06) * hs});
+    for (int side = -1; side <= 1; side += 2)
+      upper.push_back ({head_c + Rh * Vec3 (-0.02, side * 0.12, 0.12) * hs, Rh * rotX (-side * 0.5),
+                        Vec3 (0.035, 0.065, 0.065) * hs * s.ear_scale});
+    const double ls = s.limb_scale;
+    for (int i = 0; i < 2; ++i)
+    {
+      const double side = i == 0 ? -1.0 : 1.0;
+      const double pitch = s.arm_pitch[i] + arm_jitter[i], spread = s.arm_spread[i];
+      // pitch 0: hanging down along the body; pi/2: pointing forward.
+      const Vec3 dir (std::sin (pitch), side * std::sin (spread), -std::cos (pitch));
+      const Vec3 shoulder (0, side * 0.85 * br.y (), 0.32 + 0.55 * br.z ());
+      upper.push_back ({shoulder + dir.normalized () * 0.11 * ls, alongZ (dir), Vec3 (0.065, 0.065, 0.15) * ls});
+    }
+    for (int i = 0; i < 2; ++i)
+    {
+      const double side = i == 0 ? -1.0 : 1.0;
+      const Vec3 dir = s.pose == 1 ? Vec3 (0.1, side * 0.3 * s.leg_spread, -1.0)
+                                   : Vec3 (1.0, side * s.leg_spread, -0.15);
+      const Vec3 hip (0.04, side * 0.5 * br.y (), 0.32 - 0.55 * br.z ());
+      lower.push_back ({hip + dir.normalized () * 0.12 * ls, alongZ (dir), Vec3 (0.08, 0.08, 0.16) * ls});
+    }
+    // Lean the upper body about the hips; lay the whole toy on its back for pose 2.
+    const Vec3 pivot (0, 0, 0.32 - 0.6 * br.z ());
+    const Mat3 Rl = rotY (s.lean);
+    const Mat3 Rg = s.pose == 2 ? rotY (-0.5 * kPi + 0.15) : Mat3::Identity ();
+    for (const Part& p : upper)
+      parts.push_back (internal::makeEllipsoid (S * (Rg * (pivot + Rl * (p.c - pivot))), Rg * Rl * p.R, S * p.r));
+    for (const Part& p : lower)
+      parts.push_back (internal::makeEllipsoid (S * (Rg * p.c), Rg * p.R, S * p.r));
+    break;
+  }
+  }
+  return parts;
+}
+
+/// The object standing on the plane z = 0, centred on the origin in x and y.
+SolidUnion
+buildObject (const InstanceShape& s, Random& view_rng)
+{
+  SolidUnion u;
+  for (const SolidPtr& p : buildParts (s, view_rng))
+    u.add (p);
+  const Aabb& b = u.bounds ();
+  const Vec3 offset (-0.5 * (b.lo.x () + b.hi.x ()), -0.5 * (b.lo.y () + b.hi.y ()), -b.lo.z ());
+  return u.translated (offset);
+}
+
+struct Camera
+{
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity (); // camera to world
+  Vec3 ray (const KinectIntrinsics& k, double u, double v) const
+  {
+    return pose.linear () * Vec3 ((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0).normalized ();
+  }
+  bool
+  project (const KinectIntrinsics& k, const Vec3& world, double& u, double& v) const
+  {
+    const Vec3 c = pose.inverse () * world;
+    if (c.z () <= 1e-6)
+      return false;
+    u = k.fx * c.x () / c.z () + k.cx;
+    v = k.fy * c.y () / c.z () + k.cy;
+    return true;
+  }
+};
+
+Camera
+lookAt (const Vec3& eye, const Vec3& target, double roll)
+{
+  const Vec3 f = (target - eye).normalized ();
+  Vec3 right = f.cross (Vec3::UnitZ ());
+  if (right.norm () < 1e-9)
+    right = Vec3::UnitX ();
+  right.normalize ();
+  const Vec3 down = f.cross (right);
+  Mat3 R;
+  R.col (0) = right;
+  R.col (1) = down;
+  R.col (2) = f;
+  Camera cam;
+  cam.pose.linear () = R * Eigen::AngleAxisd (roll, Vec3::UnitZ ()).toRotationMatrix ();
+  cam.pose.translation () = eye;
+  return cam;
+}
+
+/// Pixel rectangle [u0, u1) x [v0, v1) containing the projection of \a box, or false if it is not fully in view.
+bool
+projectBox (const KinectIntrinsics& k, const Camera& cam, const Aabb& box, int margin, int& u0, int& u1, int& v0,
+            int& v1)
+{
+  double umin = 1e30, umax = -1e30, vmin = 1e30, vmax = -1e30;
+  for (int i = 0; i < 8; ++i)
+  {
+    const Vec3 c ((i & 1) ? box.hi.x () : box.lo.x (), (i & 2) ? box.hi.y () : box.lo.y (),
+                  (i & 4) ? box.hi.z () : box.lo.z ());
+    double u, v;
+    if (!cam.project (k, c, u, v))
+      return false;
+    umin = std::min (umin, u);
+    umax = std::max (umax, u);
+    vmin = std::min (vmin, v);
+    vmax = std::max (vmax, v);
+  }
+  const bool inside = umin >= margin && vmin >= margin && umax <= k.width - 1 - margin && vmax <= k.height - 1 - margin;
+  u0 = std::max (0, static_cast<int> (std::floor (umin)) - margin);
+  v0 = std::max (0, static_cast<int> (std::floor (vmin)) - margin);
+  u1 = std::min (k.width, static_cast<int> (std::ceil (umax)) + margin + 1);
+  v1 = std::min (k.height, static_cast<int> (std::ceil (vmax)) + margin + 1);
+  return inside;
+}
+
+/// What a pixel of the noise-free render sees.
+enum PixelState : std::uint8_t
+{
+  EMPTY = 0,     // background (table or nothing): removed
+  OBJECT = 1,    // measured object surface
+  OCCLUDED = 2,  // the occluder is in front: segmented away
+  SHADOWED = 3   // projector cannot illuminate it: no depth
+};
+
+struct RenderInput
+{
+  const SolidUnion* object = nullptr;
+  const SolidUnion* occluder = nullptr;
+  Camera camera;
+  int u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+  bool remove_plane = true;
+  double occlusion_target = 0.0;
+  // Occluder placement (world): a box standing on the plane, slid sideways
+  // until the target fraction of the object's pixels is hidden.
+  bool has_occluder = false;
+  Vec3 occluder_base = Vec3::Zero ();
+  Vec3 occluder_side = Vec3::UnitX ();
+  Vec3 occluder_half = Vec3::Zero ();
+  double occluder_yaw = 0.0;
+  double occluder_slide = 0.0;
+};
+
+struct RenderOutput
+{
+  std::size_t object_pixels = 0;
+  std::size_t occluded_pixels = 0;
+};
+
+/// Noise-free buffers of the render rectangle, then the Kinect noise model.
+void
+render (const KinectIntrinsics& K, const KinectNoiseModel& noise, RenderInput in, Random& rng,
+        pcl::PointCloud<pcl::PointXYZ>& cloud, std::vector<std::pair<std::uint16_t, std::uint16_t>>& pixels,
+        RenderOutput& out)
+{
+  cloud.clear ();
+  pixels.clear ();
+  const int W = in.u1 - in.u0, Hh = in.v1 - in.v0;
+  if (W <= 0 || Hh <= 0)
+    return;
+  const std::size_t n = static_cast<std::size_t> (W) * Hh;
+  std::vector<std::uint8_t> state (n, EMPTY);
+  std::vector<float> depth (n, 0.f), theta (n, 0.f);
+  std::vector<Vec3> point (n, Vec3::Zero ());
+  const Vec3 eye = in.camera.pose.translation ();
+  const Vec3 optical = in.camera.pose.linear ().col (2);
+
+  for (int v = in.v0; v < in.v1; ++v)
+    for (int u = in.u0; u < in.u1; ++u)
+    {
+      const std::size_t i = static_cast<std::size_t> (v - in.v0) * W + (u - in.u0);
+      const Ray ray (eye, in.camera.ray (K, u, v));
+      Hit hit;
+      if (!in.object->intersect (ray, 1e-6, 1e3, hit))
+        continue;
+      state[i] = OBJECT;
+      point[i] = ray.o + hit.t * ray.d;
+      depth[i] = static_cast<float> (hit.t * ray.d.dot (optical));
+      const double c = std::min (1.0, std::abs (hit.n.dot (ray.d)));
+      theta[i] = static_cast<float> (std::acos (c));
+      ++out.object_pixels;
+    }
+
+  // Occluder: slide it sideways (bisection on its offset) until it hides the
+  // target fraction; the hidden fraction grows monotonically with the offset.
+  internal::SolidUnion occluder_storage;
+  if (in.has_occluder && out.object_pixels > 0)
+  {
+    auto hiddenBy = [&] (double slide, std::vector<std::uint8_t>* mark) {
+      internal::SolidUnion occ;
+      occ.add (internal::makeBox (in.occluder_base + in.occluder_side * slide, rotZ (in.occluder_yaw), in.occluder_half));
+      std::size_t hidden = 0;
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        if (state[i] != OBJECT)
+          continue;
+        const Vec3 to = point[i] - eye;
+        const double len = to.norm ();
+        if (occ.occludes (Ray (eye, to / len), 1e-6, len - 1e-6))
+        {
+          ++hidden;
+          if (mark)
+            (*mark)[i] = 1;
+        }
+      }
+      return static_cast<double> (hidden) / static_cast<double> (out.object_pixels);
+    };
+    // Start far to the side (nothing hidden) and move towards the centre.
+    double lo = in.occluder_slide, hi = 0.0;
+    if (hiddenBy (hi, nullptr) > in.occlusion_target)
+      for (int it = 0; it < 22; ++it)
+      {
+        const double mid = 0.5 * (lo + hi);
+        (hiddenBy (mid, nullptr) >= in.occlusion_target ? hi : lo) = mid;
+      }
+    std::vector<std::uint8_t> mark (n, 0);
+    hiddenBy (hi, &mark);
+    for (std::size_t i = 0; i < n; ++i)
+      if (mark[i])
+      {
+        state[i] = OCCLUDED;
+        ++out.occluded_pixels;
+      }
+    // Keep the placed occluder for the projector shadows below.
+    occluder_storage.add (internal::makeBox (in.occluder_base + in.occluder_side * hi, rotZ (in.occluder_yaw), in.occluder_half));
+    in.occluder = &occluder_storage;
+  }
+
+  // Projector shadows: the IR projector sits one baseline to the camera's
+  // right; surfaces it cannot see carry no speckle and get no depth.
+  if (noise.enabled && noise.projector_shadow)
+  {
+    const Vec3 projector = eye + in.camera.pose.linear ().col (0) * noise.baseline;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      if (state[i] != OBJECT)
+        continue;
+      const Vec3 to = projector - point[i];
+      const double len = to.norm ();
+      const Ray ray (point[i], to / len);
+      if (in.object->occludes (ray, 1e-4, len) || (in.occluder && in.occluder->occludes (ray, 1e-4, len)))
+        state[i] = SHADOWED;
+    }
+  }
+
+  const double focal = K.fx;
+  const Mat3 Rwc = in.camera.pose.linear ();
+  auto emit = [&] (int u, int v, double z) {
+    if (z < kMinRange || z > kMaxRange)
+      return;
+    const Vec3 pc ((u - K.cx) * z / K.fx, (v - K.cy) * z / K.fy, z);
+    if (in.remove_plane && (Rwc * pc + eye).z () < kPlaneRemovalThreshold)
+      return;
+    cloud.push_back (pcl::PointXYZ (static_cast<float> (pc.x ()), static_cast<float> (pc.y ()), static_cast<float> (pc.z ())));
+    pixels.emplace_back (static_cast<std::uint16_t> (u), static_cast<std::uint16_t> (v));
+  };
+
+  if (!noise.enabled)
+  {
+    for (int v = in.v0; v < in.v1; ++v)
+      for (int u = in.u0; u < in.u1; ++u)
+      {
+        const std::size_t i = static_cast<std::size_t> (v - in.v0) * W + (u - in.u0);
+        if (state[i] == OBJECT)
+          emit (u, v, depth[i]);
+      }
+    return;
+  }
+
+  auto at = [&] (int u, int v) -> std::size_t {
+    if (u < in.u0 || u >= in.u1 || v < in.v0 || v >= in.v1)
+      return n;
+    return static_cast<std::size_t> (v - in.v0) * W + (u - in.u0);
+  };
+  for (int v = in.v0; v < in.v1; ++v)
+    for (int u = in.u0; u < in.u1; ++u)
+    {
+      // Four draws per pixel, always, so the streams of neighbouring pixels never shift.
+      const double gu = rng.normal (), gv = rng.normal (), drop = rng.uniform (), gz = rng.normal ();
+      const std::size_t self = at (u, v);
+      const double th0 = state[self] == OBJECT ? theta[self] : 0.0;
+      // Lateral noise: the pixel measures the surface at a jittered position.
+      const double sl = KinectNoiseModel::lateralSigmaPixels (th0);
+      const double fu = u + sl * gu, fv = v + sl * gv;
+      const int iu = static_cast<int> (std::floor (fu)), iv = static_cast<int> (std::floor (fv));
+      const std::size_t c00 = at (iu, iv), c10 = at (iu + 1, iv), c01 = at (iu, iv + 1), c11 = at (iu + 1, iv + 1);
+      double z, th;
+      const bool all = c00 < n && c10 < n && c01 < n && c11 < n && state[c00] == OBJECT && state[c10] == OBJECT &&
+                       state[c01] == OBJECT && state[c11] == OBJECT;
+      if (all && std::max ({depth[c00], depth[c10], depth[c01], depth[c11]}) -
+                         std::min ({depth[c00], depth[c10], depth[c01], depth[c11]}) < 0.02f)
+      {
+        // On one surface: interpolate.
+        const double a = fu - iu, b = fv - iv;
+        z = (1 - a) * (1 - b) * depth[c00] + a * (1 - b) * depth[c10] + (1 - a) * b * depth[c01] + a * b * depth[c11];
+        th = (1 - a) * (1 - b) * theta[c00] + a * (1 - b) * theta[c10] + (1 - a) * b * theta[c01] + a * b * theta[c11];
+      }
+      else
+      {
+        // At a depth edge the nearest sample wins: silhouettes fray by a pixel or so.
+        const std::size_t c = at (static_cast<int> (std::lround (fu)), static_cast<int> (std::lround (fv)));
+        if (c >= n || state[c] != OBJECT)
+          continue;
+        z = depth[c];
+        th = theta[c];
+      }
+      // Dropout at grazing angles.
+      if (th >= noise.dropout_end)
+        continue;
+      if (th > noise.dropout_begin && drop < (th - noise.dropout_begin) / (noise.dropout_end - noise.dropout_begin))
+        continue;
+      // Axial noise. The model's sigma was fit to real (quantized) Kinect
+      // depth, so the Gaussian part is reduced by the quantization's own
+      // variance (dz^2 / 12): the total then follows the model.
+      const double sigma = KinectNoiseModel::axialSigma (z, th);
+      const double step = noise.depthStep (z, focal);
+      const double sg = std::sqrt (std::max (sigma * sigma - step * step / 12.0, 0.25 * sigma * sigma));
+      const double zn = z + sg * gz;
+      if (zn <= 0.0)
+        continue;
+      double zq = zn;
+      if (noise.disparity_step > 0.0)
+      {
+        const double fb = focal * noise.baseline;
+        const double d = std::round (fb / zn / noise.disparity_step) * noise.disparity_step;
+        if (d <= 0.0)
+          continue;
+        zq = fb / d;
+      }
+      emit (u, v, zq);
+    }
+}
+} // namespace
+
+// ---------------------------------------------------------------------------
+
+const std::vector<ShapeCategory>&
+allShapeCategories ()
+{
+  static const std::vector<ShapeCategory> all = {ShapeCategory::SACK,  ShapeCategory::CAN,     ShapeCategory::BOX,
+                                                 ShapeCategory::TEDDY, ShapeCategory::BALL,    ShapeCategory::AMPHORA,
+                                                 ShapeCategory::PLATE};
+  return all;
+}
+
+std::string
+shapeCategoryName (ShapeCategory category)
+{
+  const auto i = static_cast<std::size_t> (category);
+  return i < kNumShapeCategories ? kNames[i] : "unknown";
+}
+
+bool
+parseShapeCategory (const std::string& name, ShapeCategory& category)
+{
+  for (std::size_t i = 0; i < kNumShapeCategories; ++i)
+    if (name == kNames[i])
+    {
+      category = static_cast<ShapeCategory> (i);
+      return true;
+    }
+  return false;
+}
+
+double
+KinectNoiseModel::axialSigma (double z, double theta)
+{
+  const double t = std::min (std::abs (theta), 0.5 * kPi - 1e-3);
+  const double g = t / (0.5 * kPi - t);
+  return 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4) + 0.0001 / std::sqrt (std::max (z, 1e-3)) * g * g;
+}
+
+double
+KinectNoiseModel::lateralSigmaPixels (double theta)
+{
+  const double t = std::min (std::abs (theta), 0.5 * kPi - 1e-3);
+  return 0.8 + 0.035 * t / (0.5 * kPi - t);
+}
+
+double
+KinectNoiseModel::depthStep (double z, double focal) const
+{
+  return z * z / (focal * baseline) * disparity_step;
+}
+
+bool
+SyntheticScanGenerator::checkSettings (const std::string& method) const
+{
+  const char* problem = nullptr;
+  if (!(min_distance_ > 0.0 && max_distance_ >= min_distance_))
+    problem = "the distance range must satisfy 0 < min <= max";
+  else if (!(min_elevation_ > 0.0 && max_elevation_ >= min_elevation_ && max_elevation_ < 0.5 * kPi))
+    problem = "the elevation range must satisfy 0 < min <= max < pi/2";
+  else if (!(max_occlusion_ >= 0.0 && max_occlusion_ < 1.0))
+    problem = "the maximum occlusion must be in [0, 1)";
+  else if (intrinsics_.width <= 0 || intrinsics_.height <= 0 || intrinsics_.width > 65535 ||
+           intrinsics_.height > 65535 || !(intrinsics_.fx > 0.0) || !(intrinsics_.fy > 0.0))
+    problem = "invalid intrinsics";
+  else if (noise_.enabled && !(noise_.baseline > 0.0 && noise_.disparity_step >= 0.0 &&
+                               noise_.dropout_begin < noise_.dropout_end))
+    problem = "invalid noise model";
+  if (problem)
+  {
+    PCL_ERROR ("[pcl::shape_motif::%s::%s] %s\n", getClassName ().c_str (), method.c_str (), problem);
+    return false;
+  }
+  return true;
+}
+
+SyntheticInstance
+SyntheticScanGenerator::getInstance (ShapeCategory category, int instance) const
+{
+  return drawInstance (seed_, category, instance).info;
+}
+
+bool
+SyntheticScanGenerator::generate (const SyntheticScanId& id, SyntheticScan& scan) const
+{
+  scan = SyntheticScan ();
+  scan.id = id;
+  scan.cloud.reset (new pcl::PointCloud<pcl::PointXYZ>);
+  if (!checkSettings ("generate"))
+    return false;
+  if (id.instance < 0 || id.view < 0 || static_cast<std::size_t> (id.category) >= kNumShapeCategories)
+  {
+    PCL_ERROR ("[pcl::shape_motif::%s::generate] invalid scan id (instance %d, view %d)\n", getClassName ().c_str (),
+               id.instance, id.view);
+    return false;
+  }
+  const InstanceShape shape = drawInstance (seed_, id.category, id.instance);
+  scan.instance = shape.info;
+  const auto cat = static_cast<std::uint64_t> (id.category), inst = static_cast<std::uint64_t> (id.instance),
+             view = static_cast<std::uint64_t> (id.view);
+  Random view_rng (internal::hashIds ({seed_, kViewStream, cat, inst, view}));
+  Random noise_rng (internal::hashIds ({seed_, kNoiseStream, cat, inst, view}));
+
+  const SolidUnion object = buildObject (shape, view_rng);
+  const Aabb& box = object.bounds ();
+  const Vec3 centre = 0.5 * (box.lo + box.hi);
+  const double height = box.hi.z ();
+
+  // Viewpoint on the upper hemisphere around the object.
+  const double azimuth = view_rng.uniform (0.0, 2.0 * kPi);
+  const double elevation = view_rng.uniform (min_elevation_, max_elevation_);
+  double distance = view_rng.uniform (min_distance_, max_distance_);
+  const double roll = std::clamp (view_rng.normal () * 0.05, -0.15, 0.15);
+  const Vec3 jitter (view_rng.uniform (-0.03, 0.03), view_rng.uniform (-0.03, 0.03), view_rng.uniform (-0.25, 0.25) * height);
+  const Vec3 dir (std::cos (elevation) * std::cos (azimuth), std::cos (elevation) * std::sin (azimuth), std::sin (elevation));
+  // Occluder draws (always made, so the stream does not depend on the outcome).
+  const bool occ_wanted = view_rng.chance (0.5);
+  const double occ_target = view_rng.uniform () * max_occlusion_;
+  const double occ_height = view_rng.chance (0.5) ? height * view_rng.uniform (1.1, 1.6) : height * view_rng.uniform (0.4, 0.9);
+  const double occ_thick = view_rng.uniform (0.02, 0.05);
+  const double occ_gap = view_rng.uniform (0.05, 0.15);
+  const double occ_side = view_rng.chance (0.5) ? 1.0 : -1.0;
+
+  // Keep the whole object in view: back off (beyond the range if need be) until it fits.
+  Camera cam;
+  int u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+  for (int attempt = 0; attempt < 40; ++attempt)
+  {
+    const Vec3 target = centre + (attempt == 0 ? jitter : Vec3 (0, 0, 0));
+    cam = lookAt (target + dir * distance, target, roll);
+    if (projectBox (intrinsics_, cam, box, 3, u0, u1, v0, v1))
+      break;
+    if (attempt > 0)
+      distance *= 1.05;
+  }
+  scan.camera_pose = cam.pose;
+
+  RenderInput in;
+  in.object = &object;
+  in.camera = cam;
+  in.u0 = u0;
+  in.u1 = u1;
+  in.v0 = v0;
+  in.v1 = v1;
+  in.remove_plane = true;
+  // The occluder stands on the table between camera and object, facing the camera.
+  const Vec3 horiz = Vec3 (dir.x (), dir.y (), 0.0).normalized ();
+  const double obj_radius = 0.5 * std::hypot (box.hi.x () - box.lo.x (), box.hi.y () - box.lo.y ());
+  const double gap = obj_radius + occ_gap + occ_thick;
+  const double cam_horizontal = distance * std::cos (elevation);
+  if (max_occlusion_ > 0.0 && occ_wanted && occ_target > 0.0 && gap < cam_horizontal - 0.1)
+  {
+    in.has_occluder = true;
+    in.occlusion_target = occ_target;
+    const double width = 0.5;
+    in.occluder_half = Vec3 (0.5 * occ_thick, 0.5 * width, 0.5 * occ_height);
+    in.occluder_yaw = std::atan2 (horiz.y (), horiz.x ());
+    in.occluder_side = Vec3 (-horiz.y (), horiz.x (), 0.0) * occ_side;
+    in.occluder_base = Vec3 (centre.x (), centre.y (), 0.0) + horiz * gap + Vec3 (0, 0, 0.5 * occ_height);
+    in.occluder_slide = -(0.5 * width + 2.0 * obj_radius + 0.1);
+  }
+  RenderOutput out;
+  render (intrinsics_, noise_, in, noise_rng, *scan.cloud, scan.pixels, out);
+  scan.occluded_fraction =
+      out.object_pixels > 0 ? static_cast<double> (out.occluded_pixels) / static_cast<double> (out.object_pixels) : 0.0;
+  return true;
+}
+
+bool
+SyntheticScanGenerator::generatePlane (double distance, double tilt, std::uint64_t seed,
+                                       pcl::PointCloud<pcl::PointXYZ>& cloud) const
+{
+  cloud.clear ();
+  if (!checkSettings ("generatePlane"))
+    return false;
+  if (!(distance > 0.0) || !(std::abs (tilt) < 0.5 * kPi))
+  {
+    PCL_ERROR ("[pcl::shape_motif::%s::generatePlane] need distance > 0 and |tilt| < pi/2\n", getClassName ().c_str ());
+    return false;
+  }
+  SolidUnion plane;
+  const Mat3 R = rotY (tilt);
+  plane.add (internal::makeBox (Vec3 (0, 0, distance) + R * Vec3 (0, 0, 0.05), R, Vec3 (20.0, 20.0, 0.05)));
+  RenderInput in;
+  in.object = &plane;
+  in.u1 = intrinsics_.width;
+  in.v1 = intrinsics_.height;
+  in.remove_plane = false;
+  Random rng (internal::hashIds ({seed, kPlaneStream}));
+  std::vector<std::pair<std::uint16_t, std::uint16_t>> pixels;
+  RenderOutput out;
+  render (intrinsics_, noise_, in, rng, cloud, pixels, out);
+  return true;
+}
+
+} // namespace shape_motif
+} // namespace pcl
