@@ -7,6 +7,7 @@ packages=(
   libpcl-dev libeigen3-dev libflann-dev
   libboost-dev libboost-graph-dev libboost-program-options-dev
   libgtest-dev
+  nlohmann-json3-dev
 )
 missing=()
 for p in "${packages[@]}"; do

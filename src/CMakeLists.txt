@@ -28,7 +28,7 @@ target_link_libraries(pcl_shape_motif
          pcl_segmentation pcl_sample_consensus OpenMP::OpenMP_CXX)
 target_compile_definitions(pcl_shape_motif PRIVATE PCL_SHAPE_MOTIF_VERSION_STRING="${PROJECT_VERSION}")
 
-foreach(stage segmentation description dictionary motif synthetic)
+foreach(stage segmentation description dictionary motif synthetic evaluation)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
     add_subdirectory(${stage})
   endif()

@@ -21,7 +21,7 @@ endfunction()
 
 shape_motif_add_gtest(test_common common/test_common.cpp)
 
-foreach(stage segmentation description dictionary motif synthetic apps)
+foreach(stage segmentation description dictionary motif synthetic evaluation apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
     add_subdirectory(${stage})
   endif()

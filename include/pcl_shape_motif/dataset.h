@@ -1,0 +1,91 @@
+#pragma once
+/// \file dataset.h
+/// Object datasets in the layout the apps share: DIR/<category>/*.pcd, one
+/// object candidate per file (any point type with x/y/z; an optional `label`
+/// field holds pre-computed segment labels).
+
+#include <pcl_shape_motif/export.h>
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pcl
+{
+namespace shape_motif
+{
+/// One object candidate of a dataset.
+struct DatasetObject
+{
+  /// Path of the PCD file.
+  std::string path;
+  /// Index into Dataset::categories.
+  std::size_t category = 0;
+  /// The object's finite points (non-finite points are dropped on load).
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;
+  /// Segment label of each point of \a cloud (the file's `label` field), or
+  /// empty when the file has no label field.
+  std::vector<std::uint32_t> labels;
+};
+
+/// A loaded dataset. Categories are the sub-folder names in sorted order
+/// (std::string comparison); objects are ordered by category, then by file
+/// name, so that the same folder always gives the same object indices.
+struct Dataset
+{
+  std::vector<std::string> categories;
+  std::vector<DatasetObject> objects;
+  /// One line per skipped file or folder (see DatasetLoadOptions).
+  std::vector<std::string> warnings;
+
+  /// Category index of every object, in object order.
+  PCL_SHAPE_MOTIF_EXPORT std::vector<std::size_t>
+  getLabels () const;
+  /// Number of objects per category.
+  PCL_SHAPE_MOTIF_EXPORT std::vector<std::size_t>
+  getCategoryCounts () const;
+};
+
+/// How bad input is treated by loadDataset.
+///
+/// Always an error (false, message): \a dir missing or not a folder, no
+/// category folder with at least one object, fewer categories than
+/// \a min_categories.
+/// Always skipped with a warning: a category folder without .pcd files
+/// (the category is left out of Dataset::categories).
+/// Ignored silently: files not ending in ".pcd" (README, images, ...) and
+/// hidden entries (names starting with '.').
+/// A bad .pcd file (unreadable, truncated, not PCD, no x/y/z field, fewer
+/// than \a min_points finite points): an error naming the file and the
+/// problem by default; with \a skip_bad_files it is left out with a warning.
+struct DatasetLoadOptions
+{
+  bool skip_bad_files = false;
+  std::size_t min_points = 1;
+  std::size_t min_categories = 1;
+};
+
+/// Loads one object file: converts any point type with x/y/z to PointXYZ,
+/// drops non-finite points and keeps the `label` field (if any) aligned with
+/// the kept points. Returns false with "'<path>': <problem>" in \a error.
+PCL_SHAPE_MOTIF_EXPORT bool
+loadObjectCloud (const std::string& path,
+                 pcl::PointCloud<pcl::PointXYZ>& cloud,
+                 std::vector<std::uint32_t>& labels,
+                 std::string* error = nullptr);
+
+/// Loads DIR/<category>/*.pcd. On failure returns false, leaves \a dataset
+/// empty and puts one line naming the file (or folder) and the problem into
+/// \a error.
+PCL_SHAPE_MOTIF_EXPORT bool
+loadDataset (const std::string& dir,
+             Dataset& dataset,
+             const DatasetLoadOptions& options = DatasetLoadOptions (),
+             std::string* error = nullptr);
+
+} // namespace shape_motif
+} // namespace pcl

@@ -1,0 +1,137 @@
+#pragma once
+/// \file method.h
+/// A categorization method as the evaluation sees it, and the runner that
+/// evaluates several methods on the same splits.
+///
+/// Object ids: a method is bound at construction to a pool of objects (its
+/// own per-object inputs: clouds, segment description sets, object graphs,
+/// ...). The runner refers to objects only by their index in that pool. The
+/// main dataset comes first (ids 0..N-1); the objects of a second ("extra
+/// test") dataset may follow (ids N..N+M-1) so the same trained method can
+/// classify them.
+
+#include <pcl_shape_motif/evaluation/metrics.h>
+#include <pcl_shape_motif/export.h>
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pcl
+{
+namespace shape_motif
+{
+namespace evaluation
+{
+/// Interface of a method under evaluation.
+class PCL_SHAPE_MOTIF_EXPORT Method
+{
+public:
+  using Ptr = std::shared_ptr<Method>;
+  using ConstPtr = std::shared_ptr<const Method>;
+
+  virtual ~Method ();
+
+  /// Name used in reports ("shape_motif", "vfh_nn", ...).
+  virtual std::string
+  getName () const = 0;
+
+  /// Per-object work that does not depend on the training set (e.g. global
+  /// descriptors), done once for all given objects before the repetitions.
+  /// Its time is charged to seconds_per_object. Default: nothing.
+  virtual bool
+  prepare (const std::vector<std::size_t>& objects, std::string* error);
+
+  /// Trains on \a objects with category \a labels (same length, values <
+  /// num_categories). Called once per repetition; must forget the previous
+  /// training. Must be deterministic for the same inputs.
+  virtual bool
+  train (const std::vector<std::size_t>& objects,
+         const std::vector<std::size_t>& labels,
+         std::size_t num_categories,
+         std::string* error) = 0;
+
+  /// Scores of \a object over the training categories (size num_categories),
+  /// higher = better. For soft-response methods (shape_motif) these are the
+  /// category responses r_i (paper Eq. 6), used as the stimuli-response
+  /// space. Returns false when the method has no result for the object
+  /// (counted as an error, prediction "none").
+  virtual bool
+  score (std::size_t object, Eigen::VectorXd& scores) = 0;
+};
+
+/// The outcome of one test object in one repetition.
+struct TestRecord
+{
+  std::size_t repetition = 0;
+  std::size_t object = 0;
+  std::size_t truth = 0;
+  /// argmaxScore of scores, -1 when the method gave no result.
+  int predicted = -1;
+  /// Empty when the method gave no result.
+  Eigen::VectorXd scores;
+};
+
+/// Everything the report needs about one method.
+struct MethodResult
+{
+  std::string name;
+  /// Test error of each repetition (fraction).
+  std::vector<double> errors;
+  double error_mean = 0.0;
+  double error_std = 0.0;
+  /// Summed over repetitions.
+  ConfusionMatrix confusion;
+  /// Fraction of test outcomes (over all repetitions) whose true category is
+  /// the best (rank 1) resp. among the two best (rank 2) scores.
+  double rank1_rate = 0.0;
+  double rank2_rate = 0.0;
+  /// prepare time / prepared objects + mean score() time per test object.
+  double seconds_per_object = 0.0;
+  /// Mean train() time per repetition.
+  double train_seconds = 0.0;
+  std::vector<TestRecord> records;
+
+  /// Extra-test dataset (empty when none): classified by the model of each
+  /// repetition; rows of the confusion are the extra-test categories mapped
+  /// to training categories by name (see runEvaluation).
+  ConfusionMatrix extra_confusion;
+  std::vector<double> extra_errors;
+  double extra_error_mean = 0.0;
+  double extra_error_std = 0.0;
+  std::vector<TestRecord> extra_records;
+};
+
+/// Input of runEvaluation.
+struct EvaluationSetup
+{
+  /// Category of each object of the main dataset (object ids 0..N-1).
+  std::vector<std::size_t> labels;
+  std::size_t num_categories = 0;
+  std::vector<Split> splits;
+  /// Extra-test objects: ids in the method's pool and the training-category
+  /// index of each (or -1 when its category is not a training category: it
+  /// is classified and recorded, but not counted in the extra error).
+  std::vector<std::size_t> extra_objects;
+  std::vector<int> extra_labels;
+  /// Called after each scored test object (for a progress bar); may be empty.
+  std::function<void (std::size_t done, std::size_t total)> progress;
+};
+
+/// Evaluates \a method on every split of \a setup (prepare once on all
+/// objects, then per repetition train + score every test object and every
+/// extra-test object). Returns false with "<method>: <problem>" in \a error
+/// when prepare or train fails; a failed score() is recorded as rejected.
+PCL_SHAPE_MOTIF_EXPORT bool
+runEvaluation (Method& method,
+               const EvaluationSetup& setup,
+               MethodResult& result,
+               std::string* error = nullptr);
+
+} // namespace evaluation
+} // namespace shape_motif
+} // namespace pcl

@@ -1,0 +1,107 @@
+#pragma once
+/// \file report.h
+/// The evaluation report: JSON in the schema of the eval app and one
+/// self-contained HTML file (inline SVG, no network, no scripts).
+///
+/// JSON schema (errors and rates as fractions in [0, 1]; NaN as null):
+/// {"categories": [...],
+///  "protocol": {"repetitions", "test_fraction", "seed", "dataset"},
+///  "methods": {"<name>": {"error_mean", "error_std", "errors": [per repetition],
+///                        "per_category": {category: rate},
+///                        "confusion": [[row-normalized rates, rows = true]],
+///                        "confusion_counts": [[summed over repetitions]],
+///                        "rank1_rate", "rank2_rate", "rejected",
+///                        "seconds_per_object", "train_seconds"}, ...},
+///  "levels": {"<method>": {"description_levels": [...], "motif_levels": [...],
+///                          "error": [[...]], "confidence": [[...]]}},
+///  "extra_test": {} or {"dataset", "categories": [...],
+///                       "methods": {"<name>": {"error_mean", "error_std",
+///                                  "confusion": [[rates, rows = extra categories,
+///                                                 cols = training categories]],
+///                                  "confusion_counts": [[...]]}}}}
+
+#include <pcl_shape_motif/evaluation/method.h>
+#include <pcl_shape_motif/export.h>
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace pcl
+{
+namespace shape_motif
+{
+namespace evaluation
+{
+/// Error and mean confidence per description level x motif level (paper
+/// Fig. 8); NaN = no result (drawn grey).
+struct LevelTable
+{
+  std::vector<int> description_levels;
+  std::vector<int> motif_levels;
+  /// description_levels.size () x motif_levels.size ().
+  Eigen::MatrixXd error;
+  Eigen::MatrixXd confidence;
+};
+
+/// Counts of training segments per word per category for one description
+/// level (paper Fig. 5a): counts[word][category].
+struct WordDistribution
+{
+  int level = 0;
+  std::vector<std::vector<std::size_t>> counts;
+};
+
+/// Points of the stimuli-response space (paper Fig. 11): response vectors of
+/// test objects (and of extra-test objects, drawn smaller), embedded by
+/// t-SNE when the HTML is rendered.
+struct ResponseSpace
+{
+  std::string title;
+  /// n x num_categories response (score) vectors.
+  Eigen::MatrixXd responses;
+  /// True category per row (index into EvaluationReport::categories), or -1
+  /// for an extra-test object whose category is not a training category.
+  std::vector<int> truth;
+  /// Per row: true = extra-test object.
+  std::vector<bool> extra;
+};
+
+struct EvaluationReport
+{
+  std::vector<std::string> categories;
+  std::string dataset;
+  std::size_t repetitions = 0;
+  double test_fraction = 0.0;
+  std::uint64_t seed = 0;
+  std::vector<MethodResult> methods;
+  std::map<std::string, LevelTable> levels;
+  /// Extra-test dataset; empty name = none.
+  std::string extra_dataset;
+  std::vector<std::string> extra_categories;
+  /// HTML only.
+  std::vector<WordDistribution> word_distributions;
+  std::vector<ResponseSpace> response_spaces;
+  /// Free-text lines shown at the top of the HTML (e.g. methods not run).
+  std::vector<std::string> notes;
+};
+
+/// The JSON report (pretty-printed, 2 spaces).
+PCL_SHAPE_MOTIF_EXPORT std::string
+toJson (const EvaluationReport& report);
+
+/// The HTML report. t-SNE of each ResponseSpace is computed here
+/// (perplexity 30; k of the region grid = 5 % of the points, at least 1).
+PCL_SHAPE_MOTIF_EXPORT std::string
+toHtml (const EvaluationReport& report);
+
+/// Fixed category palette (10 colours, then repeating), "#rrggbb".
+PCL_SHAPE_MOTIF_EXPORT std::string
+categoryColor (std::size_t category);
+
+} // namespace evaluation
+} // namespace shape_motif
+} // namespace pcl

@@ -1,0 +1,434 @@
+// The HTML report: one self-contained file, inline SVG and CSS, no scripts,
+// no network.
+
+#include <pcl_shape_motif/evaluation/report.h>
+#include <pcl_shape_motif/evaluation/tsne.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace pcl
+{
+namespace shape_motif
+{
+namespace evaluation
+{
+namespace
+{
+std::string
+esc (const std::string& s)
+{
+  std::string o;
+  for (char c : s)
+    switch (c)
+    {
+    case '&': o += "&amp;"; break;
+    case '<': o += "&lt;"; break;
+    case '>': o += "&gt;"; break;
+    case '"': o += "&quot;"; break;
+    default: o += c;
+    }
+  return o;
+}
+
+std::string
+fmt (const char* f, double v)
+{
+  char buf[64];
+  std::snprintf (buf, sizeof buf, f, v);
+  return buf;
+}
+
+std::string
+pct (double v)
+{
+  return std::isfinite (v) ? fmt ("%.1f", 100.0 * v) + " %" : "&ndash;";
+}
+
+/// Sequential white -> dark blue for v in [0, 1]; grey for NaN.
+std::string
+heat (double v)
+{
+  if (!std::isfinite (v))
+    return "#c8c8c8";
+  v = std::min (1.0, std::max (0.0, v));
+  const int r = static_cast<int> (std::lround (247 - v * (247 - 8)));
+  const int g = static_cast<int> (std::lround (251 - v * (251 - 48)));
+  const int b = static_cast<int> (std::lround (255 - v * (255 - 107)));
+  char buf[8];
+  std::snprintf (buf, sizeof buf, "#%02x%02x%02x", r, g, b);
+  return buf;
+}
+
+std::string
+textOn (double v)
+{
+  return std::isfinite (v) && v > 0.55 ? "#ffffff" : "#111111";
+}
+
+/// A heat-map matrix with row and column labels.
+std::string
+heatMap (const Eigen::MatrixXd& m,
+         const std::vector<std::string>& row_labels,
+         const std::vector<std::string>& col_labels,
+         const std::string& row_title,
+         const std::string& col_title,
+         bool percent,
+         double scale_max = 1.0)
+{
+  const int cell = 46, left = 100, top = 70;
+  const int w = left + cell * static_cast<int> (m.cols ()) + 10;
+  const int h = top + cell * static_cast<int> (m.rows ()) + 10;
+  std::ostringstream s;
+  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' font-family='sans-serif'>";
+  s << "<text x='" << left + cell * m.cols () / 2 << "' y='12' font-size='12' text-anchor='middle' fill='#444'>"
+    << esc (col_title) << " &#8594;</text>";
+  s << "<text x='12' y='" << top + cell * m.rows () / 2 << "' font-size='12' text-anchor='middle' fill='#444' transform='rotate(-90 12 "
+    << top + cell * m.rows () / 2 << ")'>" << esc (row_title) << " &#8594;</text>";
+  for (Eigen::Index c = 0; c < m.cols (); ++c)
+  {
+    const int x = left + static_cast<int> (c) * cell + cell / 2;
+    s << "<text x='" << x << "' y='" << top - 6 << "' font-size='11' text-anchor='start' transform='rotate(-40 " << x
+      << ' ' << top - 6 << ")'>" << esc (c < static_cast<Eigen::Index> (col_labels.size ()) ? col_labels[c] : "") << "</text>";
+  }
+  for (Eigen::Index r = 0; r < m.rows (); ++r)
+  {
+    const int y = top + static_cast<int> (r) * cell;
+    s << "<text x='" << left - 6 << "' y='" << y + cell / 2 + 4 << "' font-size='11' text-anchor='end'>"
+      << esc (r < static_cast<Eigen::Index> (row_labels.size ()) ? row_labels[r] : "") << "</text>";
+    for (Eigen::Index c = 0; c < m.cols (); ++c)
+    {
+      const double v = m (r, c);
+      const double t = std::isfinite (v) ? v / scale_max : v;
+      const int x = left + static_cast<int> (c) * cell;
+      s << "<rect x='" << x << "' y='" << y << "' width='" << cell << "' height='" << cell << "' fill='" << heat (t)
+        << "' stroke='#fff'/>";
+      const std::string label = !std::isfinite (v) ? "" : percent ? fmt ("%.0f", 100.0 * v) : fmt ("%.2f", v);
+      s << "<text x='" << x + cell / 2 << "' y='" << y + cell / 2 + 4 << "' font-size='11' text-anchor='middle' fill='"
+        << textOn (t) << "'>" << label << "</text>";
+    }
+  }
+  s << "</svg>";
+  return s.str ();
+}
+
+std::string
+legend (const std::vector<std::string>& categories)
+{
+  std::ostringstream s;
+  s << "<div class='legend'>";
+  for (std::size_t c = 0; c < categories.size (); ++c)
+    s << "<span><i style='background:" << categoryColor (c) << "'></i>" << esc (categories[c]) << "</span>";
+  s << "</div>";
+  return s.str ();
+}
+
+/// Horizontal bars of the mean error with a +-std whisker.
+std::string
+errorBars (const std::vector<MethodResult>& methods)
+{
+  const int left = 140, bar_h = 22, gap = 8, width = 420;
+  const int h = 30 + static_cast<int> (methods.size ()) * (bar_h + gap);
+  double max_e = 0.0;
+  for (const auto& m : methods)
+    if (std::isfinite (m.error_mean))
+      max_e = std::max (max_e, m.error_mean + (std::isfinite (m.error_std) ? m.error_std : 0.0));
+  max_e = max_e > 0.0 ? std::min (1.0, std::ceil (max_e * 10.0 + 1e-9) / 10.0) : 0.1;
+  std::ostringstream s;
+  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << left + width + 80 << "' height='" << h + 20
+    << "' font-family='sans-serif' font-size='12'>";
+  for (int t = 0; t <= 5; ++t)
+  {
+    const double v = max_e * t / 5.0;
+    const int x = left + static_cast<int> (width * t / 5.0);
+    s << "<line x1='" << x << "' y1='20' x2='" << x << "' y2='" << h << "' stroke='#ddd'/>";
+    s << "<text x='" << x << "' y='14' text-anchor='middle' fill='#555'>" << fmt ("%.0f", 100 * v) << " %</text>";
+  }
+  for (std::size_t i = 0; i < methods.size (); ++i)
+  {
+    const auto& m = methods[i];
+    const int y = 26 + static_cast<int> (i) * (bar_h + gap);
+    s << "<text x='" << left - 8 << "' y='" << y + bar_h / 2 + 4 << "' text-anchor='end'>" << esc (m.name) << "</text>";
+    if (!std::isfinite (m.error_mean))
+      continue;
+    const double bw = width * m.error_mean / max_e;
+    s << "<rect x='" << left << "' y='" << y << "' width='" << fmt ("%.1f", bw) << "' height='" << bar_h
+      << "' fill='#3b6fb6'/>";
+    const double sd = std::isfinite (m.error_std) ? m.error_std : 0.0;
+    const double x0 = left + width * std::max (0.0, m.error_mean - sd) / max_e;
+    const double x1 = left + width * std::min (1.0, m.error_mean + sd) / max_e;
+    const int yc = y + bar_h / 2;
+    s << "<line x1='" << fmt ("%.1f", x0) << "' y1='" << yc << "' x2='" << fmt ("%.1f", x1) << "' y2='" << yc
+      << "' stroke='#111' stroke-width='1.5'/>";
+    s << "<line x1='" << fmt ("%.1f", x0) << "' y1='" << yc - 5 << "' x2='" << fmt ("%.1f", x0) << "' y2='" << yc + 5
+      << "' stroke='#111'/>";
+    s << "<line x1='" << fmt ("%.1f", x1) << "' y1='" << yc - 5 << "' x2='" << fmt ("%.1f", x1) << "' y2='" << yc + 5
+      << "' stroke='#111'/>";
+    s << "<text x='" << fmt ("%.1f", x1 + 6) << "' y='" << yc + 4 << "'>" << pct (m.error_mean) << "</text>";
+  }
+  s << "</svg>";
+  return s.str ();
+}
+
+/// Stacked bars per word: the category distribution of its training segments.
+std::string
+wordBars (const WordDistribution& wd, std::size_t num_categories)
+{
+  const std::size_t nw = wd.counts.size ();
+  const int bar_w = nw > 40 ? 8 : nw > 16 ? 16 : 30, gap = 3, h = 160, left = 40, top = 10;
+  const int w = left + static_cast<int> (nw) * (bar_w + gap) + 20;
+  std::ostringstream s;
+  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << std::max (w, 200) << "' height='" << h + top + 40
+    << "' font-family='sans-serif' font-size='10'>";
+  for (int t = 0; t <= 4; ++t)
+  {
+    const int y = top + h - h * t / 4;
+    s << "<line x1='" << left - 3 << "' y1='" << y << "' x2='" << w - 15 << "' y2='" << y << "' stroke='#e4e4e4'/>";
+    s << "<text x='" << left - 5 << "' y='" << y + 3 << "' text-anchor='end' fill='#555'>" << 25 * t << "%</text>";
+  }
+  for (std::size_t wi = 0; wi < nw; ++wi)
+  {
+    const auto& cnt = wd.counts[wi];
+    std::size_t total = 0;
+    for (auto c : cnt)
+      total += c;
+    const int x = left + static_cast<int> (wi) * (bar_w + gap);
+    double acc = 0.0;
+    if (total > 0)
+      for (std::size_t c = 0; c < cnt.size () && c < num_categories; ++c)
+      {
+        const double frac = static_cast<double> (cnt[c]) / static_cast<double> (total);
+        if (frac <= 0.0)
+          continue;
+        const double y0 = top + h - h * (acc + frac);
+        s << "<rect x='" << x << "' y='" << fmt ("%.2f", y0) << "' width='" << bar_w << "' height='"
+          << fmt ("%.2f", h * frac) << "' fill='" << categoryColor (c) << "'><title>word " << wi << ": "
+          << cnt[c] << " of " << total << "</title></rect>";
+        acc += frac;
+      }
+    else
+      s << "<rect x='" << x << "' y='" << top << "' width='" << bar_w << "' height='" << h << "' fill='#c8c8c8'/>";
+    if (nw <= 40 || wi % 5 == 0)
+      s << "<text x='" << x + bar_w / 2 << "' y='" << top + h + 12 << "' text-anchor='middle'>" << wi << "</text>";
+    if (nw <= 16)
+      s << "<text x='" << x + bar_w / 2 << "' y='" << top + h + 24 << "' text-anchor='middle' fill='#777'>n=" << total
+        << "</text>";
+  }
+  s << "<text x='" << left << "' y='" << top + h + 36 << "' fill='#444'>word index (n = training segments)</text>";
+  s << "</svg>";
+  return s.str ();
+}
+
+/// The stimuli-response space (paper Fig. 11).
+std::string
+responseSpace (const ResponseSpace& rs, std::size_t num_categories, std::string& note)
+{
+  const Eigen::Index n = rs.responses.rows ();
+  Eigen::MatrixXd data = rs.responses;
+  // -inf scores (no neighbour of a category) would break t-SNE: clamp to the
+  // smallest finite value of the whole matrix.
+  double lo = std::numeric_limits<double>::infinity ();
+  for (Eigen::Index i = 0; i < data.size (); ++i)
+    if (std::isfinite (data.data ()[i]))
+      lo = std::min (lo, data.data ()[i]);
+  for (Eigen::Index i = 0; i < data.size (); ++i)
+    if (!std::isfinite (data.data ()[i]))
+      data.data ()[i] = std::isfinite (lo) ? lo : 0.0;
+  Eigen::MatrixXd y;
+  std::string err;
+  if (n < 2 || !computeTsne (data, y, TsneParameters (), &err))
+  {
+    note = n < 2 ? "fewer than 2 objects" : err;
+    return "";
+  }
+  std::vector<std::size_t> labels (static_cast<std::size_t> (n));
+  // Regions from the objects with a known training category only.
+  std::vector<Eigen::Index> known;
+  for (Eigen::Index i = 0; i < n; ++i)
+  {
+    const int t = i < static_cast<Eigen::Index> (rs.truth.size ()) ? rs.truth[i] : -1;
+    labels[i] = t < 0 ? num_categories : static_cast<std::size_t> (t);
+    if (t >= 0 && static_cast<std::size_t> (t) < num_categories)
+      known.push_back (i);
+  }
+  Eigen::MatrixXd yk (static_cast<Eigen::Index> (known.size ()), 2);
+  std::vector<std::size_t> lk;
+  for (std::size_t a = 0; a < known.size (); ++a)
+  {
+    yk.row (static_cast<Eigen::Index> (a)) = y.row (known[a]);
+    lk.push_back (labels[known[a]]);
+  }
+  const std::size_t k = std::max<std::size_t> (1, static_cast<std::size_t> (std::lround (0.05 * known.size ())));
+  const int grid = 50;
+  RegionGrid g = computeRegionGrid (yk, lk, num_categories, k, grid, grid);
+
+  const int size = 560, pad = 20;
+  const Eigen::Vector2d ylo = y.colwise ().minCoeff ().transpose ();
+  const Eigen::Vector2d yhi = y.colwise ().maxCoeff ().transpose ();
+  const Eigen::Vector2d span = (yhi - ylo).cwiseMax (1e-9);
+  const double bx = ylo.x () - 0.05 * span.x (), by = ylo.y () - 0.05 * span.y ();
+  const double sx = (size - 2 * pad) / (1.1 * span.x ()), sy = (size - 2 * pad) / (1.1 * span.y ());
+  auto px = [&] (double x) { return pad + (x - bx) * sx; };
+  auto py = [&] (double v) { return size - pad - (v - by) * sy; };
+  std::ostringstream s;
+  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << size << "' height='" << size
+    << "' font-family='sans-serif' font-size='11'>";
+  s << "<rect x='0' y='0' width='" << size << "' height='" << size << "' fill='#ffffff' stroke='#999'/>";
+  for (int r = 0; r < g.rows; ++r)
+    for (int c = 0; c < g.cols; ++c)
+    {
+      const std::size_t cell = static_cast<std::size_t> (r) * g.cols + c;
+      const double x0 = px (g.min_x + c * g.cell_w), x1 = px (g.min_x + (c + 1) * g.cell_w);
+      const double y0 = py (g.min_y + (r + 1) * g.cell_h), y1 = py (g.min_y + r * g.cell_h);
+      s << "<rect x='" << fmt ("%.1f", x0) << "' y='" << fmt ("%.1f", y0) << "' width='" << fmt ("%.1f", x1 - x0 + 0.6)
+        << "' height='" << fmt ("%.1f", y1 - y0 + 0.6) << "' fill='" << categoryColor (g.majority[cell])
+        << "' fill-opacity='" << fmt ("%.2f", 0.45 * g.share[cell]) << "'/>";
+    }
+  for (Eigen::Index i = 0; i < n; ++i)
+  {
+    const bool extra = i < static_cast<Eigen::Index> (rs.extra.size ()) && rs.extra[i];
+    const std::string fill = labels[i] < num_categories ? categoryColor (labels[i]) : "#777777";
+    s << "<circle cx='" << fmt ("%.1f", px (y (i, 0))) << "' cy='" << fmt ("%.1f", py (y (i, 1))) << "' r='"
+      << (extra ? 3 : 5) << "' fill='" << fill << "' stroke='" << (extra ? "#000" : "#fff") << "' stroke-width='"
+      << (extra ? 0.8 : 1.2) << "'/>";
+  }
+  s << "</svg>";
+  return s.str ();
+}
+} // namespace
+
+std::string
+categoryColor (std::size_t category)
+{
+  // Tableau 10: distinguishable, colour-blind friendlier than primaries.
+  static const char* palette[] = {"#4e79a7", "#f28e2b", "#e15759", "#76b7b2", "#59a14f",
+                                  "#edc948", "#b07aa1", "#ff9da7", "#9c755f", "#bab0ac"};
+  return palette[category % 10];
+}
+
+std::string
+toHtml (const EvaluationReport& report)
+{
+  const std::size_t nc = report.categories.size ();
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'><title>pcl_shape_motif evaluation</title>\n"
+       "<style>body{font-family:sans-serif;margin:24px;color:#111;max-width:1300px}"
+       "h1{font-size:22px}h2{font-size:18px;margin-top:32px;border-bottom:1px solid #ccc}"
+       "h3{font-size:14px;margin:8px 0}table.t{border-collapse:collapse;font-size:13px}"
+       "table.t td,table.t th{border:1px solid #ccc;padding:4px 10px;text-align:right}"
+       "table.t th{background:#f0f0f0}table.t td:first-child{text-align:left}"
+       ".row{display:flex;flex-wrap:wrap;gap:28px}.legend span{margin-right:16px;font-size:13px}"
+       ".legend i{display:inline-block;width:12px;height:12px;margin-right:5px;vertical-align:-1px;border-radius:2px}"
+       ".note{color:#555;font-size:13px}.warn{color:#9a4a00;font-size:13px}</style></head><body>\n";
+  h << "<h1>pcl_shape_motif &mdash; evaluation report</h1>\n";
+  h << "<p class='note'>Dataset <b>" << esc (report.dataset) << "</b>: " << nc << " categories; "
+    << report.repetitions << " stratified random splits, test fraction " << fmt ("%.2f", report.test_fraction)
+    << ", seed " << report.seed << ". Errors are the mean &plusmn; std over the repetitions.</p>\n";
+  for (const auto& n : report.notes)
+    h << "<p class='warn'>" << esc (n) << "</p>\n";
+  h << legend (report.categories) << "\n";
+
+  h << "<h2>Test error</h2>\n<table class='t'><tr><th>method</th><th>error</th><th>rank-1 rate</th><th>rank-2 rate</th>"
+       "<th>rejected</th><th>s / object</th><th>train s / split</th>";
+  if (!report.extra_dataset.empty ())
+    h << "<th>extra-test error</th>";
+  h << "</tr>\n";
+  for (const auto& m : report.methods)
+  {
+    std::size_t rej = 0;
+    for (auto r : m.confusion.rejected)
+      rej += r;
+    h << "<tr><td>" << esc (m.name) << "</td><td>" << pct (m.error_mean) << " &plusmn; " << pct (m.error_std)
+      << "</td><td>" << pct (m.rank1_rate) << "</td><td>" << pct (m.rank2_rate) << "</td><td>" << rej << "</td><td>"
+      << fmt ("%.4f", m.seconds_per_object) << "</td><td>" << fmt ("%.3f", m.train_seconds) << "</td>";
+    if (!report.extra_dataset.empty ())
+      h << "<td>" << pct (m.extra_error_mean) << " &plusmn; " << pct (m.extra_error_std) << "</td>";
+    h << "</tr>\n";
+  }
+  h << "</table>\n" << errorBars (report.methods) << "\n";
+
+  h << "<h2>Confusion matrices</h2>\n<p class='note'>Rows: true category, columns: predicted; cells: % of the row's "
+       "test objects over all repetitions (grey: no test object).</p>\n<div class='row'>";
+  for (const auto& m : report.methods)
+    h << "<div><h3>" << esc (m.name) << " (error " << pct (m.error_mean) << ")</h3>"
+      << heatMap (m.confusion.getRates (), report.categories, report.categories, "true", "predicted", true)
+      << "</div>";
+  h << "</div>\n";
+
+  h << "<h2>Per-category rates</h2>\n<table class='t'><tr><th>category</th>";
+  for (const auto& m : report.methods)
+    h << "<th>" << esc (m.name) << "</th>";
+  h << "</tr>\n";
+  for (std::size_t c = 0; c < nc; ++c)
+  {
+    h << "<tr><td><i style='display:inline-block;width:10px;height:10px;background:" << categoryColor (c)
+      << "'></i> " << esc (report.categories[c]) << "</td>";
+    for (const auto& m : report.methods)
+    {
+      const auto r = m.confusion.getPerCategoryRates ();
+      h << "<td>" << pct (c < r.size () ? r[c] : NAN) << "</td>";
+    }
+    h << "</tr>\n";
+  }
+  h << "</table>\n";
+
+  if (!report.extra_dataset.empty ())
+  {
+    h << "<h2>Extra test: " << esc (report.extra_dataset) << "</h2>\n<p class='note'>Classified by the models of "
+         "each repetition; rows: true category mapped to the training categories by name.</p><div class='row'>";
+    for (const auto& m : report.methods)
+      h << "<div><h3>" << esc (m.name) << " (error " << pct (m.extra_error_mean) << ")</h3>"
+        << heatMap (m.extra_confusion.getRates (), report.categories, report.categories, "true", "predicted", true)
+        << "</div>";
+    h << "</div>\n";
+  }
+
+  if (!report.levels.empty ())
+  {
+    h << "<h2>Description level &times; motif level</h2>\n<p class='note'>Grey: no result.</p><div class='row'>";
+    for (const auto& kv : report.levels)
+    {
+      std::vector<std::string> rl, cl;
+      for (int l : kv.second.description_levels)
+        rl.push_back (std::to_string (l));
+      for (int l : kv.second.motif_levels)
+        cl.push_back (std::to_string (l));
+      h << "<div><h3>" << esc (kv.first) << ": error</h3>"
+        << heatMap (kv.second.error, rl, cl, "description level", "motif level", true) << "</div>";
+      if (kv.second.confidence.size () > 0)
+        h << "<div><h3>" << esc (kv.first) << ": mean confidence</h3>"
+          << heatMap (kv.second.confidence, rl, cl, "description level", "motif level", false) << "</div>";
+    }
+    h << "</div>\n";
+  }
+
+  if (!report.word_distributions.empty ())
+  {
+    h << "<h2>Word&ndash;category distributions (paper Fig. 5a)</h2>\n<p class='note'>For every word of a description "
+         "level: the share of its training segments per category.</p>\n";
+    for (const auto& wd : report.word_distributions)
+      h << "<h3>description level " << wd.level << " (" << wd.counts.size () << " words)</h3>" << wordBars (wd, nc)
+        << "\n";
+  }
+
+  for (const auto& rs : report.response_spaces)
+  {
+    h << "<h2>Stimuli-response space: " << esc (rs.title) << "</h2>\n<p class='note'>t-SNE (perplexity 30) of the "
+         "score vectors; points: test objects coloured by true category (small, black-rimmed: extra-test objects); "
+         "background: majority category of the 5 % nearest objects, opacity = majority share.</p>\n";
+    std::string note;
+    const std::string svg = responseSpace (rs, nc, note);
+    if (svg.empty ())
+      h << "<p class='warn'>not drawn: " << esc (note) << "</p>\n";
+    else
+      h << svg << legend (report.categories) << "\n";
+  }
+  h << "<p class='note'>Generated by pcl_shape_motif.</p></body></html>\n";
+  return h.str ();
+}
+
+} // namespace evaluation
+} // namespace shape_motif
+} // namespace pcl

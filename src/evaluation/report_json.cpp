@@ -1,0 +1,132 @@
+#include <pcl_shape_motif/evaluation/report.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+
+namespace pcl
+{
+namespace shape_motif
+{
+namespace evaluation
+{
+namespace
+{
+using nlohmann::json;
+
+/// NaN and infinities become null (JSON has no NaN).
+json
+number (double v)
+{
+  return std::isfinite (v) ? json (v) : json (nullptr);
+}
+
+json
+matrix (const Eigen::MatrixXd& m)
+{
+  json rows = json::array ();
+  for (Eigen::Index r = 0; r < m.rows (); ++r)
+  {
+    json row = json::array ();
+    for (Eigen::Index c = 0; c < m.cols (); ++c)
+      row.push_back (number (m (r, c)));
+    rows.push_back (row);
+  }
+  return rows;
+}
+
+json
+counts (const ConfusionMatrix& cm)
+{
+  json rows = json::array ();
+  for (Eigen::Index r = 0; r < cm.counts.rows (); ++r)
+  {
+    json row = json::array ();
+    for (Eigen::Index c = 0; c < cm.counts.cols (); ++c)
+      row.push_back (cm.counts (r, c));
+    rows.push_back (row);
+  }
+  return rows;
+}
+
+json
+errors (const std::vector<double>& e)
+{
+  json a = json::array ();
+  for (double v : e)
+    a.push_back (number (v));
+  return a;
+}
+
+std::size_t
+sum (const std::vector<std::size_t>& v)
+{
+  std::size_t s = 0;
+  for (auto x : v)
+    s += x;
+  return s;
+}
+} // namespace
+
+std::string
+toJson (const EvaluationReport& report)
+{
+  json j;
+  j["categories"] = report.categories;
+  j["protocol"] = {{"dataset", report.dataset},
+                   {"repetitions", report.repetitions},
+                   {"test_fraction", report.test_fraction},
+                   {"seed", report.seed}};
+  json methods = json::object ();
+  for (const MethodResult& m : report.methods)
+  {
+    json o;
+    o["error_mean"] = number (m.error_mean);
+    o["error_std"] = number (m.error_std);
+    o["errors"] = errors (m.errors);
+    json per = json::object ();
+    const auto rates = m.confusion.getPerCategoryRates ();
+    for (std::size_t c = 0; c < report.categories.size () && c < rates.size (); ++c)
+      per[report.categories[c]] = number (rates[c]);
+    o["per_category"] = per;
+    o["confusion"] = matrix (m.confusion.getRates ());
+    o["confusion_counts"] = counts (m.confusion);
+    o["rejected"] = sum (m.confusion.rejected);
+    o["rank1_rate"] = number (m.rank1_rate);
+    o["rank2_rate"] = number (m.rank2_rate);
+    o["seconds_per_object"] = number (m.seconds_per_object);
+    o["train_seconds"] = number (m.train_seconds);
+    methods[m.name] = o;
+  }
+  j["methods"] = methods;
+
+  json levels = json::object ();
+  for (const auto& kv : report.levels)
+    levels[kv.first] = {{"description_levels", kv.second.description_levels},
+                        {"motif_levels", kv.second.motif_levels},
+                        {"error", matrix (kv.second.error)},
+                        {"confidence", matrix (kv.second.confidence)}};
+  j["levels"] = levels;
+
+  json extra = json::object ();
+  if (!report.extra_dataset.empty ())
+  {
+    extra["dataset"] = report.extra_dataset;
+    extra["categories"] = report.extra_categories;
+    json em = json::object ();
+    for (const MethodResult& m : report.methods)
+      em[m.name] = {{"error_mean", number (m.extra_error_mean)},
+                    {"error_std", number (m.extra_error_std)},
+                    {"errors", errors (m.extra_errors)},
+                    {"confusion", matrix (m.extra_confusion.getRates ())},
+                    {"confusion_counts", counts (m.extra_confusion)},
+                    {"objects", m.extra_errors.empty () ? 0 : m.extra_records.size () / m.extra_errors.size ()}};
+    extra["methods"] = em;
+  }
+  j["extra_test"] = extra;
+  return j.dump (2) + "\n";
+}
+
+} // namespace evaluation
+} // namespace shape_motif
+} // namespace pcl
