@@ -6,3 +6,5 @@ function(shape_motif_add_app name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
+
+shape_motif_add_app(shape_motif_extract shape_motif_extract.cpp)

@@ -69,6 +69,13 @@ struct DatasetLoadOptions
   std::size_t min_categories = 1;
 };
 
+/// Checks that \a path looks like a PCD file (header with FIELDS, SIZE,
+/// TYPE, WIDTH, POINTS and DATA lines). pcl::PCDReader 1.13 accepts other
+/// text files and then crashes in read(), so call this before any PCD read
+/// of untrusted input. Returns false with "'<path>': <problem>".
+PCL_SHAPE_MOTIF_EXPORT bool
+checkPcdFile (const std::string& path, std::string* error = nullptr);
+
 /// Loads one object file: converts any point type with x/y/z to PointXYZ,
 /// drops non-finite points and keeps the `label` field (if any) aligned with
 /// the kept points. Returns false with "'<path>': <problem>" in \a error.

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <dirent.h>
 #include <sys/stat.h>
@@ -108,6 +109,67 @@ fail (std::string* error, const std::string& message)
 }
 } // namespace
 
+bool
+checkPcdFile (const std::string& path, std::string* error)
+{
+  const std::string where = "'" + path + "': ";
+  if (!isRegularFile (path))
+    return fail (error, where + "no such file");
+  std::FILE* f = std::fopen (path.c_str (), "rb");
+  if (!f)
+    return fail (error, where + "cannot be opened");
+  // PCDReader 1.13 accepts a header without FIELDS/DATA (e.g. any text file)
+  // and then crashes in read(): check the header lines ourselves first.
+  std::string header;
+  char buf[4096];
+  bool have_data = false;
+  std::vector<std::string> keys;
+  std::size_t n_fields = 0, n_size = 0, n_type = 0;
+  while (!have_data && header.size () < (1u << 16) && std::fgets (buf, sizeof buf, f))
+  {
+    std::string line (buf);
+    header += line;
+    while (!line.empty () && (line.back () == '\n' || line.back () == '\r'))
+      line.pop_back ();
+    if (line.empty () || line[0] == '#')
+      continue;
+    const std::string key = line.substr (0, line.find (' '));
+    auto count = [&line] {
+      std::size_t c = 0;
+      bool in = false;
+      for (std::size_t i = line.find (' '); i < line.size (); ++i)
+      {
+        const bool sp = line[i] == ' ' || line[i] == '\t';
+        c += (!sp && !in) ? 1 : 0;
+        in = !sp;
+      }
+      return c;
+    };
+    if (key == "FIELDS" || key == "COLUMNS")
+      n_fields = count ();
+    else if (key == "SIZE")
+      n_size = count ();
+    else if (key == "TYPE")
+      n_type = count ();
+    else if (key == "DATA")
+      have_data = true;
+    else if (key != "VERSION" && key != "COUNT" && key != "WIDTH" && key != "HEIGHT" && key != "VIEWPOINT" &&
+             key != "POINTS")
+    {
+      std::fclose (f);
+      return fail (error, where + "not a PCD file (unexpected header line '" + line.substr (0, 40) + "')");
+    }
+    keys.push_back (key);
+  }
+  std::fclose (f);
+  auto has = [&keys] (const char* k) { return std::find (keys.begin (), keys.end (), k) != keys.end (); };
+  if (!have_data || n_fields == 0 || !has ("WIDTH") || !has ("POINTS"))
+    return fail (error, where + "not a PCD file (header without FIELDS, WIDTH, POINTS or DATA)");
+  if (n_size != n_fields || n_type != n_fields)
+    return fail (error, where + "corrupt PCD header (FIELDS, SIZE and TYPE differ in length)");
+  return true;
+}
+
 std::vector<std::size_t>
 Dataset::getLabels () const
 {
@@ -137,8 +199,8 @@ loadObjectCloud (const std::string& path,
   cloud.clear ();
   labels.clear ();
   const std::string where = "'" + path + "': ";
-  if (!isRegularFile (path))
-    return fail (error, where + "no such file");
+  if (!checkPcdFile (path, error))
+    return false;
 
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;

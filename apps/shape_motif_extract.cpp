@@ -1,0 +1,269 @@
+// shape_motif_extract: split labeled scenes (mOSD label scheme) into one PCD
+// per object, in the dataset layout DIR/<category>/<scene>_<object>.pcd.
+
+#include "common/app_util.h"
+
+#include <pcl_shape_motif/atomic_file.h>
+#include <pcl_shape_motif/dataset.h>
+#include <pcl_shape_motif/labeled_scene.h>
+
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/io/pcd_io.h>
+
+#include <boost/program_options.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <dirent.h>
+#include <iostream>
+#include <regex>
+#include <sys/stat.h>
+
+namespace po = boost::program_options;
+using namespace shape_motif_apps;
+
+namespace
+{
+const char* kApp = "shape_motif_extract";
+
+bool
+exists (const std::string& p)
+{
+  struct stat st;
+  return ::stat (p.c_str (), &st) == 0;
+}
+
+bool
+isDir (const std::string& p)
+{
+  struct stat st;
+  return ::stat (p.c_str (), &st) == 0 && S_ISDIR (st.st_mode);
+}
+
+/// mkdir -p; false with a message on failure.
+bool
+makeDirs (const std::string& path, std::string& error)
+{
+  std::string cur;
+  for (std::size_t i = 0; i <= path.size (); ++i)
+  {
+    if (i == path.size () || path[i] == '/')
+    {
+      if (!cur.empty () && !isDir (cur) && ::mkdir (cur.c_str (), 0777) != 0 && errno != EEXIST)
+      {
+        error = "cannot create folder '" + cur + "': " + std::strerror (errno);
+        return false;
+      }
+    }
+    if (i < path.size ())
+      cur += path[i];
+  }
+  return true;
+}
+
+std::string
+stem (const std::string& path)
+{
+  std::string name = path.substr (path.find_last_of ('/') + 1);
+  const auto dot = name.rfind ('.');
+  return dot == std::string::npos ? name : name.substr (0, dot);
+}
+
+bool
+validCategory (const std::string& c)
+{
+  return !c.empty () && c != "." && c != ".." && c.find ('/') == std::string::npos && c[0] != '.';
+}
+
+/// The category of an mOSD learn scene per the dataset README (learn0-24
+/// boxes, learn33-44 cylindric objects); empty for learn25-32 (mixed,
+/// unlabeled) and for names that are not learn scenes.
+std::string
+mosdLearnCategory (const std::string& scene)
+{
+  static const std::regex re ("learn([0-9]+)");
+  std::smatch m;
+  if (!std::regex_match (scene, m, re))
+    return "";
+  const int n = std::stoi (m[1].str ());
+  if (n >= 0 && n <= 24)
+    return "box";
+  if (n >= 33 && n <= 44)
+    return "can";
+  return "";
+}
+
+/// Binary PCD bytes with FIELDS x y z rgb label (the object's points and
+/// part labels, so that pre-computed segments survive).
+std::string
+objectPcd (const pcl::PointCloud<pcl::PointXYZRGBL>& scene, const pcl::shape_motif::LabeledObject& obj)
+{
+  pcl::PCLPointCloud2 blob;
+  blob.width = static_cast<std::uint32_t> (obj.indices.size ());
+  blob.height = 1;
+  blob.is_dense = true;
+  const char* names[] = {"x", "y", "z", "rgb", "label"};
+  for (std::uint32_t f = 0; f < 5; ++f)
+  {
+    pcl::PCLPointField field;
+    field.name = names[f];
+    field.offset = 4 * f;
+    field.datatype = f == 4 ? pcl::PCLPointField::UINT32 : pcl::PCLPointField::FLOAT32;
+    field.count = 1;
+    blob.fields.push_back (field);
+  }
+  blob.point_step = 20;
+  blob.row_step = blob.point_step * blob.width;
+  blob.data.resize (blob.row_step);
+  for (std::size_t i = 0; i < obj.indices.size (); ++i)
+  {
+    const auto& p = scene[obj.indices[i]];
+    std::uint8_t* d = blob.data.data () + 20 * i;
+    std::memcpy (d, &p.x, 4);
+    std::memcpy (d + 4, &p.y, 4);
+    std::memcpy (d + 8, &p.z, 4);
+    std::memcpy (d + 12, &p.rgb, 4);
+    const std::uint32_t label = obj.part_labels[i];
+    std::memcpy (d + 16, &label, 4);
+  }
+  pcl::PCDWriter writer;
+  // generateHeaderBinary stops after POINTS; writeBinary adds the DATA line.
+  std::string bytes = writer.generateHeaderBinary (blob, scene.sensor_origin_, scene.sensor_orientation_);
+  bytes += "DATA binary\n";
+  bytes.append (reinterpret_cast<const char*> (blob.data.data ()), blob.data.size ());
+  return bytes;
+}
+
+struct Job
+{
+  std::string scene_path;
+  std::string category;
+};
+} // namespace
+
+int
+main (int argc, char** argv)
+{
+  po::options_description desc (
+      "Usage: shape_motif_extract (--scene FILE.pcd | --scenes DIR) --out DIR [options]\n"
+      "Splits labeled scenes (mOSD scheme: object id = label/10 for labels >= 20; table labels 1-9\n"
+      "and NaN points dropped) into one binary PCD per object (FIELDS x y z rgb label, the part\n"
+      "labels kept as pre-computed segments), written to DIR/<category>/<scene>_<object>.pcd.\n"
+      "Existing files are never overwritten (exit 2). Exit codes: 0 ok, 2 bad usage or input, 1 other.\n"
+      "Options");
+  desc.add_options () ("help,h", "show this help") ("scene", po::value<std::string> (), "one labeled scene (PCD)") (
+      "scenes", po::value<std::string> (), "a folder of labeled scenes (*.pcd, sorted)") (
+      "out", po::value<std::string> (), "dataset folder to write into (created if missing)") (
+      "category", po::value<std::string> (), "category folder of the objects (default: unknown)") (
+      "mosd-categories",
+      "category from the mOSD learn README: learn0-24 -> box, learn33-44 -> can; other scenes "
+      "(learn25-32: mixed, unlabeled) are skipped unless --category is given") (
+      "min-points", po::value<std::size_t> ()->default_value (500), "drop objects with fewer finite points");
+  po::variables_map vm;
+  try
+  {
+    po::store (po::parse_command_line (argc, argv, desc), vm);
+    po::notify (vm);
+  }
+  catch (const std::exception& e)
+  {
+    return fail (kApp, std::string (e.what ()) + " (see --help)", kExitBadInput);
+  }
+  if (vm.count ("help"))
+  {
+    std::cout << desc << "\n";
+    return kExitOk;
+  }
+  if (vm.count ("scene") == vm.count ("scenes"))
+    return fail (kApp, "give exactly one of --scene FILE or --scenes DIR (see --help)", kExitBadInput);
+  if (!vm.count ("out"))
+    return fail (kApp, "--out DIR is required (see --help)", kExitBadInput);
+  const std::string out = vm["out"].as<std::string> ();
+  const bool mosd = vm.count ("mosd-categories") > 0;
+  const std::string fixed_category = vm.count ("category") ? vm["category"].as<std::string> () : "";
+  if (vm.count ("category") && !validCategory (fixed_category))
+    return fail (kApp, "--category '" + fixed_category + "' is not a valid folder name", kExitBadInput);
+  const std::size_t min_points = vm["min-points"].as<std::size_t> ();
+
+  std::vector<std::string> scenes;
+  if (vm.count ("scene"))
+    scenes.push_back (vm["scene"].as<std::string> ());
+  else
+  {
+    const std::string dir = vm["scenes"].as<std::string> ();
+    DIR* d = ::opendir (dir.c_str ());
+    if (!d)
+      return fail (kApp, "'" + dir + "': not a readable folder", kExitBadInput);
+    while (const dirent* e = ::readdir (d))
+    {
+      const std::string name = e->d_name;
+      if (name.size () > 4 && name.compare (name.size () - 4, 4, ".pcd") == 0 && name[0] != '.')
+        scenes.push_back (dir + "/" + name);
+    }
+    ::closedir (d);
+    std::sort (scenes.begin (), scenes.end ());
+    if (scenes.empty ())
+      return fail (kApp, "'" + dir + "': no .pcd scenes", kExitBadInput);
+  }
+
+  std::vector<Job> jobs;
+  for (const auto& s : scenes)
+  {
+    std::string cat = fixed_category;
+    if (cat.empty () && mosd)
+    {
+      cat = mosdLearnCategory (stem (s));
+      if (cat.empty ())
+      {
+        std::cerr << kApp << ": skipping '" << s << "': no mOSD learn category (learn25-32 are mixed)\n";
+        continue;
+      }
+    }
+    jobs.push_back ({s, cat.empty () ? "unknown" : cat});
+  }
+
+  // Load everything and check every target first, so that bad input or an
+  // existing file stops the app before anything is written.
+  struct Output
+  {
+    std::string path, category;
+    std::string bytes;
+  };
+  std::vector<Output> outputs;
+  ProgressBar bar ("extract");
+  for (std::size_t j = 0; j < jobs.size (); ++j)
+  {
+    pcl::PointCloud<pcl::PointXYZRGBL> scene;
+    std::string error;
+    // checkPcdFile first: PCDReader crashes on some non-PCD files.
+    if (!pcl::shape_motif::checkPcdFile (jobs[j].scene_path, &error) ||
+        !pcl::shape_motif::loadLabeledScene (jobs[j].scene_path, scene, &error))
+      return fail (kApp, error, kExitBadInput);
+    const auto objects = pcl::shape_motif::extractLabeledObjects (scene, min_points);
+    for (const auto& obj : objects)
+    {
+      Output o;
+      o.category = jobs[j].category;
+      o.path = out + "/" + o.category + "/" + stem (jobs[j].scene_path) + "_" + std::to_string (obj.id) + ".pcd";
+      if (exists (o.path))
+        return fail (kApp, "'" + o.path + "' exists (never overwritten; choose another --out)", kExitBadInput);
+      o.bytes = objectPcd (scene, obj);
+      outputs.push_back (std::move (o));
+    }
+    bar.update (j + 1, jobs.size ());
+  }
+  bar.finish ();
+  for (const auto& o : outputs)
+  {
+    std::string error;
+    if (!makeDirs (out + "/" + o.category, error))
+      return fail (kApp, error, kExitFailure);
+    if (!pcl::shape_motif::writeFileAtomic (o.path, o.bytes, &error))
+      return fail (kApp, error, kExitFailure);
+    std::cout << o.path << "\n";
+  }
+  std::cerr << kApp << ": wrote " << outputs.size () << " object(s) from " << jobs.size () << " scene(s) (min "
+            << min_points << " points)\n";
+  return kExitOk;
+}

@@ -1,0 +1,324 @@
+// Protocol, metrics, JSON schema, t-SNE.
+
+#include <gtest/gtest.h>
+
+#include <pcl_shape_motif/evaluation/method.h>
+#include <pcl_shape_motif/evaluation/metrics.h>
+#include <pcl_shape_motif/evaluation/report.h>
+#include <pcl_shape_motif/evaluation/tsne.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <random>
+#include <set>
+
+using namespace pcl::shape_motif::evaluation;
+
+namespace
+{
+std::vector<std::size_t>
+makeLabels (const std::vector<std::size_t>& counts)
+{
+  std::vector<std::size_t> labels;
+  for (std::size_t c = 0; c < counts.size (); ++c)
+    labels.insert (labels.end (), counts[c], c);
+  return labels;
+}
+} // namespace
+
+TEST (StratifiedSplit, StratifiedDisjointAndComplete)
+{
+  const auto labels = makeLabels ({20, 8, 13, 2});
+  std::vector<Split> splits;
+  std::string error;
+  ASSERT_TRUE (makeStratifiedSplits (labels, 4, 0.25, 5, 7, splits, &error)) << error;
+  ASSERT_EQ (splits.size (), 5u);
+  const std::size_t expected_test[] = {5, 2, 3, 1}; // round(0.25 n), at least 1, at most n-1
+  for (const auto& s : splits)
+  {
+    std::vector<std::size_t> per (4, 0);
+    std::set<std::size_t> all (s.train.begin (), s.train.end ());
+    for (std::size_t i : s.test)
+    {
+      EXPECT_EQ (all.count (i), 0u) << "object in train and test";
+      all.insert (i);
+      ++per[labels[i]];
+    }
+    EXPECT_EQ (all.size (), labels.size ());
+    for (std::size_t c = 0; c < 4; ++c)
+      EXPECT_EQ (per[c], expected_test[c]) << "category " << c;
+    EXPECT_TRUE (std::is_sorted (s.test.begin (), s.test.end ()));
+  }
+  EXPECT_NE (splits[0].test, splits[1].test) << "repetitions should differ";
+}
+
+TEST (StratifiedSplit, DeterministicPerSeed)
+{
+  const auto labels = makeLabels ({30, 30, 30});
+  std::vector<Split> a, b, c;
+  ASSERT_TRUE (makeStratifiedSplits (labels, 3, 0.25, 5, 42, a));
+  ASSERT_TRUE (makeStratifiedSplits (labels, 3, 0.25, 5, 42, b));
+  ASSERT_TRUE (makeStratifiedSplits (labels, 3, 0.25, 5, 43, c));
+  for (std::size_t r = 0; r < 5; ++r)
+  {
+    EXPECT_EQ (a[r].test, b[r].test);
+    EXPECT_EQ (a[r].train, b[r].train);
+  }
+  EXPECT_NE (a[0].test, c[0].test);
+}
+
+TEST (StratifiedSplit, BadInput)
+{
+  std::vector<Split> s;
+  std::string error;
+  std::vector<std::string> warnings;
+  EXPECT_FALSE (makeStratifiedSplits (makeLabels ({10}), 1, 0.25, 5, 1, s, &error));
+  EXPECT_NE (error.find ("at least 2 categories"), std::string::npos) << error;
+  EXPECT_TRUE (s.empty ());
+  EXPECT_FALSE (makeStratifiedSplits (makeLabels ({10, 10}), 2, 0.0, 5, 1, s, &error));
+  EXPECT_FALSE (makeStratifiedSplits (makeLabels ({10, 10}), 2, 1.0, 5, 1, s, &error));
+  EXPECT_FALSE (makeStratifiedSplits (makeLabels ({10, 10}), 2, 0.25, 0, 1, s, &error));
+  EXPECT_FALSE (makeStratifiedSplits ({0, 5}, 2, 0.25, 1, 1, s, &error));
+  // A category with one object: training only, with a warning.
+  ASSERT_TRUE (makeStratifiedSplits (makeLabels ({10, 1}), 2, 0.25, 2, 1, s, &error, &warnings));
+  ASSERT_EQ (warnings.size (), 1u);
+  for (const auto& sp : s)
+  {
+    EXPECT_EQ (std::count (sp.train.begin (), sp.train.end (), 10u), 1);
+    EXPECT_EQ (sp.test.size (), 3u);
+  }
+}
+
+TEST (Metrics, ConfusionOnHandMadeData)
+{
+  ConfusionMatrix cm (3);
+  // truth 0: 3 right, 1 -> 1; truth 1: 2 right, 1 rejected; truth 2: none.
+  cm.add (0, 0);
+  cm.add (0, 0);
+  cm.add (0, 0);
+  cm.add (0, 1);
+  cm.add (1, 1);
+  cm.add (1, 1);
+  cm.add (1, -1);
+  EXPECT_EQ (cm.getTotal (), 7u);
+  EXPECT_NEAR (cm.getError (), 2.0 / 7.0, 1e-12);
+  const auto rates = cm.getPerCategoryRates ();
+  EXPECT_NEAR (rates[0], 0.75, 1e-12);
+  EXPECT_NEAR (rates[1], 2.0 / 3.0, 1e-12);
+  EXPECT_TRUE (std::isnan (rates[2]));
+  const Eigen::MatrixXd r = cm.getRates ();
+  EXPECT_NEAR (r (0, 1), 0.25, 1e-12);
+  EXPECT_NEAR (r (1, 1), 2.0 / 3.0, 1e-12);
+  EXPECT_TRUE (std::isnan (r (2, 2)));
+  EXPECT_TRUE (std::isnan (ConfusionMatrix (2).getError ()));
+
+  double mean, sd;
+  meanStd ({0.1, 0.2, 0.3}, mean, sd);
+  EXPECT_NEAR (mean, 0.2, 1e-12);
+  EXPECT_NEAR (sd, 0.1, 1e-12);
+  meanStd ({0.4}, mean, sd);
+  EXPECT_EQ (sd, 0.0);
+}
+
+TEST (Metrics, RanksAndArgmax)
+{
+  Eigen::VectorXd s (4);
+  s << 0.1, 0.7, 0.7, -std::numeric_limits<double>::infinity ();
+  EXPECT_EQ (argmaxScore (s), 1); // tie -> lower index
+  EXPECT_EQ (rankOf (s, 1), 1u);
+  EXPECT_EQ (rankOf (s, 2), 2u);
+  EXPECT_EQ (rankOf (s, 0), 3u);
+  EXPECT_EQ (rankOf (s, 3), 4u);
+  Eigen::VectorXd nan = Eigen::VectorXd::Constant (2, std::nan (""));
+  EXPECT_EQ (argmaxScore (nan), -1);
+}
+
+namespace
+{
+/// A method that knows the truth for some objects: predicts the true
+/// category of even object ids and category 0 for odd ones; rejects id 3.
+class OracleMethod : public Method
+{
+public:
+  explicit OracleMethod (std::vector<std::size_t> truth) : truth_ (std::move (truth)) {}
+  std::string
+  getName () const override { return "oracle"; }
+  bool
+  train (const std::vector<std::size_t>& objects, const std::vector<std::size_t>&, std::size_t nc, std::string*) override
+  {
+    nc_ = nc;
+    ++trained_;
+    return !objects.empty ();
+  }
+  bool
+  score (std::size_t object, Eigen::VectorXd& scores) override
+  {
+    if (object == 3)
+      return false;
+    scores = Eigen::VectorXd::Zero (static_cast<Eigen::Index> (nc_));
+    scores[object % 2 == 0 ? truth_[object] : 0] = 1.0;
+    return true;
+  }
+  int trained_ = 0;
+
+private:
+  std::vector<std::size_t> truth_;
+  std::size_t nc_ = 0;
+};
+} // namespace
+
+TEST (Runner, CountsAgreeWithRecords)
+{
+  EvaluationSetup setup;
+  setup.labels = makeLabels ({12, 12});
+  setup.num_categories = 2;
+  ASSERT_TRUE (makeStratifiedSplits (setup.labels, 2, 0.25, 3, 5, setup.splits));
+  OracleMethod m (setup.labels);
+  MethodResult res;
+  std::string error;
+  ASSERT_TRUE (runEvaluation (m, setup, res, &error)) << error;
+  EXPECT_EQ (m.trained_, 3);
+  EXPECT_EQ (res.errors.size (), 3u);
+  EXPECT_EQ (res.records.size (), 3u * 6u);
+  std::size_t wrong = 0;
+  for (const auto& r : res.records)
+  {
+    const bool expect_right = r.object != 3 && (r.object % 2 == 0 || setup.labels[r.object] == 0);
+    EXPECT_EQ (r.predicted == static_cast<int> (r.truth), expect_right) << "object " << r.object;
+    wrong += expect_right ? 0 : 1;
+  }
+  EXPECT_NEAR (res.confusion.getError (), static_cast<double> (wrong) / res.records.size (), 1e-12);
+  EXPECT_NEAR (res.error_mean, (res.errors[0] + res.errors[1] + res.errors[2]) / 3.0, 1e-12);
+  EXPECT_GE (res.rank2_rate, res.rank1_rate);
+}
+
+TEST (Report, JsonSchema)
+{
+  EvaluationReport rep;
+  rep.categories = {"box", "can"};
+  rep.dataset = "data";
+  rep.repetitions = 2;
+  rep.test_fraction = 0.25;
+  rep.seed = 9;
+  MethodResult m;
+  m.name = "esf_nn";
+  m.errors = {0.1, 0.3};
+  m.error_mean = 0.2;
+  m.error_std = std::sqrt (0.02);
+  m.confusion = ConfusionMatrix (2);
+  m.confusion.add (0, 0);
+  m.confusion.add (1, 0);
+  m.seconds_per_object = 0.01;
+  rep.methods.push_back (m);
+  LevelTable lt;
+  lt.description_levels = {1, 2};
+  lt.motif_levels = {1};
+  lt.error = Eigen::MatrixXd::Constant (2, 1, 0.5);
+  lt.error (1, 0) = std::nan ("");
+  lt.confidence = lt.error;
+  rep.levels["shape_motif"] = lt;
+
+  const auto j = nlohmann::json::parse (toJson (rep));
+  ASSERT_TRUE (j.contains ("categories"));
+  EXPECT_EQ (j["categories"], nlohmann::json ({"box", "can"}));
+  const auto& e = j["methods"]["esf_nn"];
+  for (const char* key : {"error_mean", "error_std", "per_category", "confusion", "seconds_per_object"})
+    EXPECT_TRUE (e.contains (key)) << key;
+  EXPECT_DOUBLE_EQ (e["error_mean"].get<double> (), 0.2);
+  EXPECT_DOUBLE_EQ (e["per_category"]["box"].get<double> (), 1.0);
+  EXPECT_DOUBLE_EQ (e["per_category"]["can"].get<double> (), 0.0);
+  EXPECT_DOUBLE_EQ (e["confusion"][1][0].get<double> (), 1.0);
+  EXPECT_TRUE (j["levels"]["shape_motif"]["error"][1][0].is_null ()) << "NaN must be null";
+  EXPECT_TRUE (j.contains ("extra_test"));
+  EXPECT_TRUE (j["extra_test"].empty ());
+}
+
+TEST (Tsne, SeparatesThreeGaussianClustersDeterministically)
+{
+  std::mt19937 rng (3);
+  std::normal_distribution<double> noise (0.0, 0.3);
+  const int per = 40;
+  Eigen::MatrixXd x (3 * per, 5);
+  std::vector<std::size_t> labels;
+  for (int c = 0; c < 3; ++c)
+    for (int i = 0; i < per; ++i)
+    {
+      for (int d = 0; d < 5; ++d)
+        x (c * per + i, d) = (d == c ? 5.0 : 0.0) + noise (rng);
+      labels.push_back (c);
+    }
+  Eigen::MatrixXd y1, y2;
+  TsneParameters p;
+  p.iterations = 500;
+  std::string error;
+  ASSERT_TRUE (computeTsne (x, y1, p, &error)) << error;
+  ASSERT_TRUE (computeTsne (x, y2, p, &error));
+  ASSERT_EQ (y1.rows (), 3 * per);
+  ASSERT_EQ (y1.cols (), 2);
+  EXPECT_TRUE (y1.allFinite ());
+  EXPECT_EQ ((y1 - y2).cwiseAbs ().maxCoeff (), 0.0) << "not deterministic";
+  EXPECT_GE (knnPurity (y1, labels, 5), 0.95);
+
+  const RegionGrid g = computeRegionGrid (y1, labels, 3, 6, 20, 20);
+  ASSERT_EQ (g.majority.size (), 400u);
+  std::set<std::size_t> seen (g.majority.begin (), g.majority.end ());
+  EXPECT_EQ (seen.size (), 3u);
+}
+
+TEST (Tsne, EdgeCases)
+{
+  Eigen::MatrixXd y;
+  EXPECT_TRUE (computeTsne (Eigen::MatrixXd (0, 3), y));
+  EXPECT_EQ (y.rows (), 0);
+  EXPECT_TRUE (computeTsne (Eigen::MatrixXd::Ones (1, 3), y));
+  EXPECT_EQ (y.rows (), 1);
+  Eigen::MatrixXd bad = Eigen::MatrixXd::Zero (4, 2);
+  bad (2, 1) = std::nan ("");
+  std::string error;
+  EXPECT_FALSE (computeTsne (bad, y, TsneParameters (), &error));
+  EXPECT_FALSE (error.empty ());
+  // Identical points and tiny n must not produce NaN.
+  TsneParameters p;
+  p.iterations = 100;
+  ASSERT_TRUE (computeTsne (Eigen::MatrixXd::Ones (5, 3), y, p));
+  EXPECT_TRUE (y.allFinite ());
+}
+
+TEST (Report, HtmlIsSelfContained)
+{
+  EvaluationReport rep;
+  rep.categories = {"box", "can"};
+  MethodResult m;
+  m.name = "vfh_nn";
+  m.confusion = ConfusionMatrix (2);
+  m.confusion.add (0, 0);
+  m.confusion.add (1, 1);
+  rep.methods.push_back (m);
+  WordDistribution wd;
+  wd.level = 1;
+  wd.counts = {{3, 1}, {0, 5}};
+  rep.word_distributions.push_back (wd);
+  ResponseSpace rs;
+  rs.title = "vfh_nn";
+  rs.responses = Eigen::MatrixXd::Random (12, 2);
+  for (int i = 0; i < 12; ++i)
+  {
+    rs.truth.push_back (i % 2);
+    rs.extra.push_back (i >= 10);
+  }
+  rep.response_spaces.push_back (rs);
+  const std::string html = toHtml (rep);
+  EXPECT_EQ (html.find ("<script"), std::string::npos);
+  // No network: the only URLs are the SVG namespace.
+  auto count = [&html] (const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t pos = html.find (what); pos != std::string::npos; pos = html.find (what, pos + 1))
+      ++n;
+    return n;
+  };
+  EXPECT_EQ (count ("http"), count ("http://www.w3.org/2000/svg"));
+  EXPECT_NE (html.find ("<svg"), std::string::npos);
+  EXPECT_NE (html.find ("<circle"), std::string::npos);
+  EXPECT_NE (html.find ("</html>"), std::string::npos);
+}
