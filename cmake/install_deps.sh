@@ -8,6 +8,7 @@ packages=(
   libboost-dev libboost-graph-dev libboost-program-options-dev
   libgtest-dev
   zlib1g-dev
+  nlohmann-json3-dev
 )
 missing=()
 for p in "${packages[@]}"; do
