@@ -1,8 +1,10 @@
 # Sample apps. Exit codes (contract): 0 ok, 2 bad usage or bad input, 1 other failure.
 # shape_motif_add_app(<name> <sources>...)
+find_package(nlohmann_json 3 REQUIRED)
+
 function(shape_motif_add_app name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE pcl_shape_motif Boost::program_options)
+  target_link_libraries(${name} PRIVATE pcl_shape_motif Boost::program_options nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
@@ -11,3 +13,5 @@ shape_motif_add_app(shape_motif_segment_demo shape_motif_segment_demo.cpp)
 target_include_directories(shape_motif_segment_demo PRIVATE ${PROJECT_SOURCE_DIR}/src)
 shape_motif_add_app(shape_motif_synth shape_motif_synth.cpp)
 shape_motif_add_app(shape_motif_extract shape_motif_extract.cpp)
+shape_motif_add_app(shape_motif_train shape_motif_train.cpp)
+shape_motif_add_app(shape_motif_classify shape_motif_classify.cpp)

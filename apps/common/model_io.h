@@ -1,0 +1,119 @@
+#pragma once
+// Shared by the apps that read a dataset and train or use a model: parallel
+// description of dataset objects and the training summary JSON.
+
+#include "common/app_util.h"
+
+#include <pcl_shape_motif/dataset.h>
+#include <pcl_shape_motif/shape_motif_hierarchy.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace shape_motif_apps
+{
+using Classifier = pcl::shape_motif::ShapeMotifHierarchy<pcl::PointXYZ>;
+
+/// Parses "1,2,3" into levels; false on anything else.
+inline bool
+parseLevels (const std::string& text, std::vector<unsigned>& levels)
+{
+  levels.clear ();
+  std::stringstream ss (text);
+  std::string item;
+  while (std::getline (ss, item, ','))
+  {
+    if (item.empty () || item.find_first_not_of ("0123456789") != std::string::npos || item.size () > 3)
+      return false;
+    levels.push_back (static_cast<unsigned> (std::stoul (item)));
+  }
+  std::vector<unsigned> sorted = levels;
+  std::sort (sorted.begin (), sorted.end ());
+  return !levels.empty () && std::adjacent_find (sorted.begin (), sorted.end ()) == sorted.end ();
+}
+
+/// Describes every object of \a dataset (pre-computed segments from the
+/// `label` field when present) in parallel; ok[i] says whether object i could
+/// be described. Results do not depend on the thread count.
+inline std::vector<pcl::shape_motif::ObjectDescription>
+describeDataset (const Classifier& model, const pcl::shape_motif::Dataset& dataset, unsigned threads,
+                 std::vector<char>& ok, const char* label)
+{
+  const int n = static_cast<int> (dataset.objects.size ());
+  std::vector<pcl::shape_motif::ObjectDescription> out (dataset.objects.size ());
+  ok.assign (dataset.objects.size (), 0);
+  ProgressBar bar (label);
+  std::size_t done = 0;
+  const int nthreads = threads > 0 ? static_cast<int> (threads) : 0;
+#pragma omp parallel for schedule(dynamic) num_threads(nthreads > 0 ? nthreads : 2) if (nthreads != 1)
+  for (int i = 0; i < n; ++i)
+  {
+    const auto& obj = dataset.objects[static_cast<std::size_t> (i)];
+    std::shared_ptr<const std::vector<std::uint32_t>> labels;
+    if (!obj.labels.empty ())
+      labels = std::make_shared<const std::vector<std::uint32_t>> (obj.labels);
+    ok[static_cast<std::size_t> (i)] = model.describe (obj.cloud, out[static_cast<std::size_t> (i)], nullptr, labels);
+#pragma omp critical
+    bar.update (++done, dataset.objects.size ());
+  }
+  bar.finish ();
+  return out;
+}
+
+/// The training summary of issue 6: categories, object count, word category
+/// distributions per description level, hierarchy sizes per motif level.
+inline nlohmann::json
+trainingSummary (const Classifier& model, const std::vector<pcl::shape_motif::ObjectDescription>& objects,
+                 const std::vector<int>& labels)
+{
+  nlohmann::json j;
+  const auto& categories = model.getCategoryNames ();
+  j["categories"] = categories;
+  j["training_objects"] = objects.size ();
+  std::vector<pcl::shape_motif::Description> descriptions;
+  std::vector<std::uint32_t> description_labels;
+  for (std::size_t i = 0; i < objects.size (); ++i)
+    for (std::size_t s = 0; s < objects[i].graph.size (); ++s)
+      if (objects[i].graph.point_counts[s] > 0)
+      {
+        descriptions.push_back (objects[i].graph.description_sums[s] / objects[i].graph.point_counts[s]);
+        description_labels.push_back (static_cast<std::uint32_t> (labels[i]));
+      }
+  j["training_segments"] = descriptions.size ();
+  const auto& dict = model.getDictionary ();
+  const unsigned levels = dict.getNumberOfLevels ();
+  const auto dist = dict.categoryDistribution (descriptions, description_labels, categories.size (), levels);
+  nlohmann::json dl = nlohmann::json::array ();
+  for (unsigned f = 1; f <= levels; ++f)
+  {
+    nlohmann::json e;
+    e["level"] = f;
+    e["words"] = dict.getWords (f).size ();
+    e["category_distribution"] = f - 1 < dist.size () ? nlohmann::json (dist[f - 1]) : nlohmann::json::array ();
+    dl.push_back (e);
+  }
+  j["description_levels"] = dl;
+  nlohmann::json hs = nlohmann::json::array ();
+  const auto& ens = model.getEnsemble ();
+  for (std::size_t h = 0; h < ens.getNumberOfHierarchies (); ++h)
+  {
+    const auto& H = ens.getHierarchy (h);
+    nlohmann::json e;
+    e["description_level"] = H.getDescriptionLevel ();
+    nlohmann::json ml = nlohmann::json::array ();
+    for (std::size_t l = 1; l <= H.getNumberOfLevels (); ++l)
+    {
+      const auto size = H.getLevelSize (l);
+      ml.push_back ({{"level", l}, {"vertices", size.vertices}, {"edges", size.edges}, {"prototypes", size.prototypes}});
+    }
+    e["motif_levels"] = ml;
+    hs.push_back (e);
+  }
+  j["hierarchies"] = hs;
+  return j;
+}
+} // namespace shape_motif_apps

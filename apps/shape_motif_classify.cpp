@@ -1,0 +1,119 @@
+// shape_motif_classify: classify object candidates (PCD files) with a model.
+
+#include "common/model_io.h"
+
+#include <pcl/console/print.h>
+
+#include <boost/program_options.hpp>
+
+#include <iomanip>
+#include <iostream>
+
+namespace po = boost::program_options;
+using namespace shape_motif_apps;
+
+int
+main (int argc, char** argv)
+{
+  const char* kApp = "shape_motif_classify";
+  std::string model_path;
+  std::vector<std::string> files;
+  unsigned threads = 0;
+  bool json = false, verbose = false;
+  po::options_description opts ("Usage: shape_motif_classify --model FILE [--json] [--threads N] PCD...\n"
+                                "One line per input: file, label, confidence, segments (with --json one JSON object).\n"
+                                "A file's `label` field, if any, is used as pre-computed segments.\n"
+                                "Exit codes: 0 ok, 2 bad usage or input (any file), 1 other failure.\nOptions");
+  opts.add_options () ("help,h", "show this help") ("model", po::value (&model_path), "trained model file")
+    ("json", po::bool_switch (&json), "one JSON object per line")
+    ("threads", po::value (&threads)->default_value (0), "threads (0 = all cores); results do not depend on it")
+    ("verbose", po::bool_switch (&verbose), "show PCL's warnings");
+  po::options_description hidden;
+  hidden.add_options () ("input", po::value (&files));
+  po::options_description all;
+  all.add (opts).add (hidden);
+  po::positional_options_description pos;
+  pos.add ("input", -1);
+  po::variables_map vm;
+  try
+  {
+    po::store (po::command_line_parser (argc, argv).options (all).positional (pos).run (), vm);
+    po::notify (vm);
+  }
+  catch (const std::exception& e)
+  {
+    return fail (kApp, std::string (e.what ()) + " (see --help)", kExitBadInput);
+  }
+  if (vm.count ("help"))
+  {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  if (model_path.empty () || files.empty ())
+    return fail (kApp, "--model and at least one PCD file are required (see --help)", kExitBadInput);
+  pcl::console::setVerbosityLevel (verbose ? pcl::console::L_WARN : pcl::console::L_ERROR);
+
+  Classifier model;
+  std::string err;
+  if (!model.load (model_path, &err))
+    return fail (kApp, err, kExitBadInput);
+
+  struct Outcome
+  {
+    bool loaded = false, classified = false;
+    std::string error;
+    pcl::shape_motif::ShapeMotifResult result;
+  };
+  std::vector<Outcome> outcomes (files.size ());
+  ProgressBar bar ("classifying");
+  std::size_t done = 0;
+  const int n = static_cast<int> (files.size ());
+  const int nthreads = threads > 0 ? static_cast<int> (threads) : 2;
+#pragma omp parallel for schedule(dynamic) num_threads(nthreads)
+  for (int i = 0; i < n; ++i)
+  {
+    auto& o = outcomes[static_cast<std::size_t> (i)];
+    auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
+    auto labels = std::make_shared<std::vector<std::uint32_t>> ();
+    o.loaded = pcl::shape_motif::loadObjectCloud (files[static_cast<std::size_t> (i)], *cloud, *labels, &o.error);
+    if (o.loaded)
+    {
+      o.classified = model.classify (cloud, o.result, nullptr, labels->empty () ? nullptr : labels);
+      if (!o.classified)
+        o.error = "'" + files[static_cast<std::size_t> (i)] + "': could not be classified (too few valid points)";
+    }
+#pragma omp critical
+    bar.update (++done, files.size ());
+  }
+  bar.finish ();
+
+  int code = kExitOk;
+  const auto& cats = model.getCategoryNames ();
+  for (std::size_t i = 0; i < files.size (); ++i)
+  {
+    const auto& o = outcomes[i];
+    if (!o.loaded || !o.classified)
+    {
+      std::cerr << kApp << ": " << o.error << "\n";
+      code = kExitBadInput;
+      continue;
+    }
+    if (json)
+    {
+      nlohmann::json j;
+      j["file"] = files[i];
+      j["label"] = o.result.name;
+      j["confidence"] = o.result.confidence;
+      nlohmann::json r = nlohmann::json::object ();
+      for (std::size_t y = 0; y < cats.size (); ++y)
+        r[cats[y]] = y < o.result.responses.size () ? o.result.responses[y] : 0.0;
+      j["responses"] = r;
+      j["segments"] = o.result.segments;
+      std::cout << j.dump () << "\n";
+    }
+    else
+      std::cout << files[i] << " " << o.result.name << " " << std::fixed << std::setprecision (3)
+                << o.result.confidence << " segments=" << o.result.segments << "\n";
+  }
+  return code;
+}

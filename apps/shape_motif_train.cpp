@@ -1,0 +1,166 @@
+// shape_motif_train: train the dictionary and the motif hierarchy ensemble on
+// a dataset folder DIR/<category>/*.pcd and save the model (atomically).
+
+#include "common/model_io.h"
+
+#include <pcl_shape_motif/atomic_file.h>
+
+#include <pcl/console/print.h>
+
+#include <boost/program_options.hpp>
+
+#include <chrono>
+#include <iomanip>
+#include <iostream>
+
+namespace po = boost::program_options;
+using namespace shape_motif_apps;
+
+namespace
+{
+const char* kApp = "shape_motif_train";
+
+void
+printDistribution (const nlohmann::json& summary)
+{
+  const auto& cats = summary["categories"];
+  std::cout << "word category distribution (training segments per word):\n";
+  for (const auto& level : summary["description_levels"])
+  {
+    if (level["level"].get<unsigned> () > 3)
+      break;
+    std::cout << "  description level " << level["level"] << " (" << level["words"] << " words)\n";
+    std::size_t w = 0;
+    for (const auto& row : level["category_distribution"])
+    {
+      std::size_t total = 0;
+      for (const auto& c : row)
+        total += c.get<std::size_t> ();
+      std::cout << "    word " << std::setw (2) << w++ << " n=" << std::setw (5) << total << " ";
+      for (std::size_t c = 0; c < row.size (); ++c)
+        if (total > 0 && row[c].get<std::size_t> () > 0)
+          std::cout << " " << cats[c].get<std::string> () << " " << std::fixed << std::setprecision (1)
+                    << 100.0 * row[c].get<double> () / total << "%";
+      std::cout << "\n";
+    }
+  }
+}
+} // namespace
+
+int
+main (int argc, char** argv)
+{
+  std::string dataset_dir, model_path, levels_text, summary_path, dictionary_from;
+  unsigned threads = 0, dictionary_levels = 7;
+  std::uint64_t seed = 1;
+  bool skip_bad = false, verbose = false;
+  po::options_description opts ("Usage: shape_motif_train --dataset DIR --model FILE [options]\n"
+                                "Trains the hierarchical dictionary and one motif hierarchy per description level\n"
+                                "on DIR/<category>/*.pcd (one object candidate per file) and saves the model.\n"
+                                "Exit codes: 0 ok, 2 bad usage or input, 1 other failure.\nOptions");
+  opts.add_options () ("help,h", "show this help") ("dataset", po::value (&dataset_dir), "dataset folder DIR/<category>/*.pcd")
+    ("model", po::value (&model_path), "output model file (written atomically)")
+    ("description-levels", po::value (&levels_text)->default_value ("1,2,3"), "hierarchies of the ensemble, e.g. 1,2,3")
+    ("dictionary-levels", po::value (&dictionary_levels)->default_value (7), "levels of the dictionary (2^f words at level f)")
+    ("dictionary-from", po::value (&dictionary_from), "reuse the dictionary and parameters of this model (for shards to merge)")
+    ("threads", po::value (&threads)->default_value (0), "threads (0 = all cores); the model does not depend on it")
+    ("seed", po::value (&seed)->default_value (1), "seed of the dictionary's k-means++")
+    ("summary", po::value (&summary_path), "write the training summary JSON here")
+    ("skip-bad-files", po::bool_switch (&skip_bad), "skip unreadable PCD files with a warning instead of failing")
+    ("verbose", po::bool_switch (&verbose), "show PCL's warnings");
+  po::variables_map vm;
+  try
+  {
+    po::store (po::parse_command_line (argc, argv, opts), vm);
+    po::notify (vm);
+  }
+  catch (const std::exception& e)
+  {
+    return fail (kApp, std::string (e.what ()) + " (see --help)", kExitBadInput);
+  }
+  if (vm.count ("help"))
+  {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  if (dataset_dir.empty () || model_path.empty ())
+    return fail (kApp, "--dataset and --model are required (see --help)", kExitBadInput);
+  pcl::console::setVerbosityLevel (verbose ? pcl::console::L_WARN : pcl::console::L_ERROR);
+
+  Classifier model;
+  model.setNumberOfThreads (threads);
+  std::vector<unsigned> levels;
+  if (!parseLevels (levels_text, levels))
+    return fail (kApp, "--description-levels '" + levels_text + "' is not a list of distinct levels like 1,2,3", kExitBadInput);
+  if (!dictionary_from.empty ())
+  {
+    Classifier source;
+    std::string err;
+    if (!source.load (dictionary_from, &err))
+      return fail (kApp, err, kExitBadInput);
+    model.adoptDictionary (source);
+  }
+  else
+  {
+    pcl::shape_motif::ShapeMotifParameters params;
+    params.description_levels = levels;
+    params.dictionary_levels = dictionary_levels;
+    params.seed = seed;
+    if (!model.setParameters (params))
+      return fail (kApp, "invalid parameters (description levels must lie within the dictionary levels 1.." +
+                             std::to_string (dictionary_levels) + ")",
+                   kExitBadInput);
+  }
+
+  pcl::shape_motif::Dataset dataset;
+  pcl::shape_motif::DatasetLoadOptions load_options;
+  load_options.skip_bad_files = skip_bad;
+  load_options.min_points = 3;
+  std::string err;
+  const auto t0 = std::chrono::steady_clock::now ();
+  if (!pcl::shape_motif::loadDataset (dataset_dir, dataset, load_options, &err))
+    return fail (kApp, err, kExitBadInput);
+  for (const auto& w : dataset.warnings)
+    std::cerr << kApp << ": warning: " << w << "\n";
+
+  std::vector<char> ok;
+  auto described = describeDataset (model, dataset, threads, ok, "describing");
+  std::vector<pcl::shape_motif::ObjectDescription> objects;
+  std::vector<int> labels;
+  for (std::size_t i = 0; i < described.size (); ++i)
+  {
+    if (!ok[i])
+    {
+      std::cerr << kApp << ": warning: '" << dataset.objects[i].path
+                << "': could not be described (too few valid points or normals); skipped\n";
+      continue;
+    }
+    objects.push_back (std::move (described[i]));
+    labels.push_back (static_cast<int> (dataset.objects[i].category));
+  }
+  if (objects.empty ())
+    return fail (kApp, "'" + dataset_dir + "': no object could be described", kExitBadInput);
+  const bool trained = dictionary_from.empty () ? model.train (objects, labels, dataset.categories)
+                                                : model.trainWithCurrentDictionary (objects, labels, dataset.categories);
+  if (!trained)
+    return fail (kApp, "training failed on '" + dataset_dir + "'", kExitFailure);
+  const double seconds = std::chrono::duration<double> (std::chrono::steady_clock::now () - t0).count ();
+  if (!model.save (model_path, &err))
+    return fail (kApp, err, kExitFailure);
+
+  const nlohmann::json summary = trainingSummary (model, objects, labels);
+  std::cout << "trained on " << objects.size () << " objects (" << summary["training_segments"] << " segments) of "
+            << dataset.categories.size () << " categories in " << std::fixed << std::setprecision (1) << seconds
+            << " s; model written to " << model_path << "\n";
+  printDistribution (summary);
+  for (const auto& h : summary["hierarchies"])
+  {
+    std::cout << "hierarchy H_" << h["description_level"] << ":";
+    for (const auto& l : h["motif_levels"])
+      std::cout << " l" << l["level"] << " " << l["vertices"] << "v/" << l["edges"] << "e";
+    std::cout << "\n";
+  }
+  if (!summary_path.empty () && !pcl::shape_motif::writeFileAtomic (summary_path, summary.dump (2) + "\n", &err))
+    return fail (kApp, err, kExitFailure);
+  return kExitOk;
+}
