@@ -104,6 +104,8 @@ struct PCL_SHAPE_MOTIF_EXPORT MotifHierarchyResponse
   std::vector<double> gamma;
   /// activated[l - 1]: number of distinct motif vertices activated at level l.
   std::vector<std::uint32_t> activated;
+  /// Number of JS kernel evaluations (cost diagnostics of the prototype index).
+  std::uint64_t kernel_evaluations = 0;
 };
 
 /// Size of one motif level (paper Fig. 6b).

@@ -206,6 +206,9 @@ MotifEnsemble::finalizeIndexes ()
   std::vector<internal::PrototypeSet*> dirty;
   for (auto& h : hierarchies_)
     for (auto& lv : h.d_->levels)
+      lv.flushEdges ();
+  for (auto& h : hierarchies_)
+    for (auto& lv : h.d_->levels)
       for (auto& v : lv.vertices)
         for (auto& p : v.prototypes)
           if (!p.indexed ())
@@ -311,6 +314,10 @@ MotifEnsemble::merge (const MotifEnsemble& other, std::string* error)
   for (std::size_t h = 0; h < merged.size (); ++h)
     if (!merged[h].merge (other.hierarchies_[h], error))
       return false;
+  // Categories absent from both shards still have a slot.
+  for (auto& h : merged)
+    if (h.d_->objects.size () < names_.size ())
+      h.d_->objects.resize (names_.size (), 0);
   hierarchies_.swap (merged);
   return true;
 }

@@ -277,8 +277,10 @@ MotifHierarchy::insert (const internal::Propagation& prop,
     {
       const std::uint64_t a = std::min (vid[e.first], vid[e.second]);
       const std::uint64_t b = std::max (vid[e.first], vid[e.second]);
-      lv.edges.insert ((a << 32) | b);
+      lv.pending_edges.push_back ((a << 32) | b);
     }
+    if (lv.pending_edges.size () > (1u << 20))
+      lv.flushEdges (); // bounds the buffer during long training runs
   }
 }
 
@@ -287,6 +289,8 @@ namespace
 void
 buildIndexes (MotifHierarchyData& d)
 {
+  for (auto& lv : d.levels)
+    lv.flushEdges ();
   for (auto& lv : d.levels)
     for (auto& v : lv.vertices)
       for (auto& p : v.prototypes)
@@ -375,7 +379,7 @@ MotifHierarchy::merge (const MotifHierarchy& other_in, std::string* error)
     for (const auto e : ol.edges)
     {
       const std::uint64_t a = map[e >> 32], b = map[e & 0xFFFFFFFFull];
-      lv.edges.insert ((std::min (a, b) << 32) | std::max (a, b));
+      lv.pending_edges.push_back ((std::min (a, b) << 32) | std::max (a, b));
     }
   }
   buildIndexes (*d_);
@@ -436,7 +440,8 @@ MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::P
           const auto& set = v.prototypes[y];
           if (set.size () == 0)
             continue;
-          const double s = set.kernelSum (q, d.sigma, radius, d.use_index) / static_cast<double> (set.size ());
+          const double s = set.kernelSum (q, d.sigma, radius, d.use_index, &response.kernel_evaluations) /
+                           static_cast<double> (set.size ());
           if (d.pooling == ActivationPooling::MAX)
             alpha[y] = std::max (alpha[y], s);
           else
@@ -526,9 +531,20 @@ MotifHierarchy::serialize (internal::BinaryWriter& w) const
       for (std::size_t y = 0; y < num_labels; ++y)
         w.writeVector (y < v.prototypes.size () ? v.prototypes[y].sqrt_values : empty);
     }
-    std::vector<std::uint64_t> edges (lv.edges.begin (), lv.edges.end ());
-    std::sort (edges.begin (), edges.end ());
-    w.writeVector (edges);
+    // Sorted edges as LEB128 varints of the deltas (mostly 1-2 bytes each).
+    w.write<std::uint64_t> (lv.edges.size ());
+    std::uint64_t previous = 0;
+    for (const auto e : lv.edges)
+    {
+      std::uint64_t delta = e - previous;
+      previous = e;
+      do
+      {
+        const auto byte = static_cast<std::uint8_t> ((delta & 0x7F) | (delta > 0x7F ? 0x80 : 0));
+        w.write<std::uint8_t> (byte);
+        delta >>= 7;
+      } while (delta > 0);
+    }
   }
 }
 
@@ -608,14 +624,32 @@ MotifHierarchy::deserialize (internal::BinaryReader& r, std::string* error)
               throw internal::FormatError ("invalid prototype value");
         }
       }
-      const auto edges = r.readVector<std::uint64_t> ("motif edges");
-      for (std::size_t k = 0; k < edges.size (); ++k)
+      const auto num_edges = r.readCount (1, "motif edges");
+      lv.edges.resize (static_cast<std::size_t> (num_edges));
+      std::uint64_t previous = 0;
+      for (std::size_t k = 0; k < lv.edges.size (); ++k)
       {
-        const std::uint64_t a = edges[k] >> 32, b = edges[k] & 0xFFFFFFFFull;
-        if (a > b || b >= lv.vertices.size () || (k > 0 && edges[k] <= edges[k - 1]))
+        std::uint64_t delta = 0;
+        for (int shift = 0;; shift += 7)
+        {
+          const auto byte = r.read<std::uint8_t> ("motif edge");
+          if (shift > 63 || (shift == 63 && (byte & 0x7E)))
+            throw internal::FormatError ("invalid motif edge encoding");
+          delta |= static_cast<std::uint64_t> (byte & 0x7F) << shift;
+          if (!(byte & 0x80))
+            break;
+        }
+        if (k > 0 && delta == 0)
+          throw internal::FormatError ("duplicate motif edge");
+        const std::uint64_t e = previous + delta;
+        if (e < previous)
           throw internal::FormatError ("invalid motif edge");
+        previous = e;
+        const std::uint64_t a = e >> 32, b = e & 0xFFFFFFFFull;
+        if (a > b || b >= lv.vertices.size ())
+          throw internal::FormatError ("invalid motif edge");
+        lv.edges[k] = e;
       }
-      lv.edges.insert (edges.begin (), edges.end ());
     }
     buildIndexes (d);
     *d_ = std::move (d);

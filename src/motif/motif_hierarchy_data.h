@@ -7,7 +7,7 @@
 #include "motif/prototype_index.h"
 
 #include <cstdint>
-#include <unordered_set>
+#include <algorithm>
 #include <unordered_map>
 #include <vector>
 
@@ -28,7 +28,27 @@ struct MotifLevel
 {
   std::vector<MotifVertex> vertices; ///< in creation order
   std::unordered_map<MotifKey, std::uint32_t, MotifKeyHash> lookup;
-  std::unordered_set<std::uint64_t> edges; ///< (a << 32) | b with a <= b (sorted when serialized)
+  /// Motif edges (a << 32) | b with a <= b, sorted and unique; new edges are
+  /// appended to pending_edges and merged by flushEdges () (8 bytes per edge
+  /// instead of a node-based set).
+  std::vector<std::uint64_t> edges;
+  std::vector<std::uint64_t> pending_edges;
+
+  void
+  flushEdges ()
+  {
+    if (pending_edges.empty ())
+      return;
+    std::sort (pending_edges.begin (), pending_edges.end ());
+    pending_edges.erase (std::unique (pending_edges.begin (), pending_edges.end ()), pending_edges.end ());
+    std::vector<std::uint64_t> merged;
+    merged.reserve (edges.size () + pending_edges.size ());
+    std::set_union (edges.begin (), edges.end (), pending_edges.begin (), pending_edges.end (),
+                    std::back_inserter (merged));
+    edges.swap (merged);
+    pending_edges.clear ();
+    pending_edges.shrink_to_fit ();
+  }
   std::vector<std::uint32_t> reached; ///< N_y(l), indexed by label
 };
 

@@ -19,7 +19,7 @@ constexpr double kRadiusSlack = 1e-9; // float storage / rounding margin of the 
 inline double
 xlog2x (double x)
 {
-  return x > 0.0 ? x * fastLog2 (x) : 0.0;
+  return x > 0.0 ? x * std::log2 (x) : 0.0;
 }
 } // namespace
 
@@ -75,12 +75,8 @@ PrototypeSet::js (std::size_t i, const KernelQuery& q) const
 {
   const float* s = &sqrt_values[i * kBins];
   double mlogm = 0.0;
-  // Branch-free so that the loop vectorizes: fastLog2 (0) is finite and 0 * it = 0.
   for (int k = 0; k < kBins; ++k)
-  {
-    const double m = 0.5 * (static_cast<double> (s[k]) * s[k] + q.p[k]);
-    mlogm += m * fastLog2 (m);
-  }
+    mlogm += xlog2x (0.5 * (static_cast<double> (s[k]) * s[k] + q.p[k]));
   const double hp = indexed () ? plogp_[i] : halfPlogp (i);
   const double js = hp + q.half_plogp - mlogm;
   return std::min (1.0, std::max (0.0, js));
@@ -138,13 +134,14 @@ PrototypeSet::build (std::size_t lo, std::size_t hi)
 
 void
 PrototypeSet::search (std::size_t lo, std::size_t hi, const KernelQuery& q, double inv_two_sigma2, double radius,
-                      double& sum) const
+                      double& sum, std::uint64_t& evaluations) const
 {
   if (hi - lo <= kLeafSize)
   {
     for (std::size_t i = lo; i < hi; ++i)
       if (distance (order_[i], q.sqrt_p) <= radius + kRadiusSlack)
       {
+        ++evaluations;
         const double j = js (order_[i], q);
         sum += std::exp (-j * j * inv_two_sigma2);
       }
@@ -153,28 +150,35 @@ PrototypeSet::search (std::size_t lo, std::size_t hi, const KernelQuery& q, doub
   const double d = distance (order_[lo], q.sqrt_p);
   if (d <= radius + kRadiusSlack)
   {
+    ++evaluations;
     const double j = js (order_[lo], q);
     sum += std::exp (-j * j * inv_two_sigma2);
   }
   const std::size_t mid = lo + 1 + (hi - lo - 1) / 2;
   const double mu = mu_[lo];
   if (d - radius <= mu + kRadiusSlack)
-    search (lo + 1, mid, q, inv_two_sigma2, radius, sum);
+    search (lo + 1, mid, q, inv_two_sigma2, radius, sum, evaluations);
   if (d + radius >= mu - kRadiusSlack)
-    search (mid, hi, q, inv_two_sigma2, radius, sum);
+    search (mid, hi, q, inv_two_sigma2, radius, sum, evaluations);
 }
 
 double
-PrototypeSet::kernelSum (const KernelQuery& q, double sigma, double radius, bool use_index) const
+PrototypeSet::kernelSum (const KernelQuery& q, double sigma, double radius, bool use_index,
+                         std::uint64_t* evaluations) const
 {
   const double inv_two_sigma2 = 1.0 / (2.0 * sigma * sigma);
   double sum = 0.0;
   const std::size_t n = size ();
   if (use_index && radius > 0.0 && indexed () && order_.size () == n)
   {
-    search (0, n, q, inv_two_sigma2, radius, sum);
+    std::uint64_t count = 0;
+    search (0, n, q, inv_two_sigma2, radius, sum, count);
+    if (evaluations)
+      *evaluations += count;
     return sum;
   }
+  if (evaluations)
+    *evaluations += n;
   for (std::size_t i = 0; i < n; ++i)
   {
     const double j = js (i, q);

@@ -28,29 +28,6 @@ namespace internal
 {
 constexpr int kBins = static_cast<int> (kDescriptionSize);
 
-/// log2 for finite x >= 0 by exponent extraction and the atanh series on
-/// [sqrt(1/2), sqrt(2)) (absolute error < 1e-15 for normal x); inlinable and
-/// vectorizable, unlike libm. Returns a finite value (-1023) for x = 0 and
-/// subnormals, so x * fastLog2 (x) is 0 there.
-inline double
-fastLog2 (double x)
-{
-  std::uint64_t bits;
-  std::memcpy (&bits, &x, sizeof (bits));
-  double e = static_cast<double> (static_cast<std::int64_t> ((bits >> 52) & 0x7FF) - 1023);
-  bits = (bits & 0x000FFFFFFFFFFFFFull) | 0x3FF0000000000000ull;
-  double m;
-  std::memcpy (&m, &bits, sizeof (m));
-  const bool big = m > 1.4142135623730951;
-  m = big ? 0.5 * m : m;
-  e = big ? e + 1.0 : e;
-  const double s = (m - 1.0) / (m + 1.0);
-  const double s2 = s * s;
-  const double poly =
-    1.0 + s2 * (1.0 / 3 + s2 * (1.0 / 5 + s2 * (1.0 / 7 + s2 * (1.0 / 9 + s2 * (1.0 / 11 +
-    s2 * (1.0 / 13 + s2 * (1.0 / 15 + s2 * (1.0 / 17))))))));
-  return e + 2.8853900817779268 * s * poly; // 2 / ln 2
-}
 
 /// A query description prepared once for many kernel evaluations.
 struct KernelQuery
@@ -88,7 +65,8 @@ public:
   /// Sum over prototypes of exp(-JS^2 / (2 sigma^2)); with \a radius > 0 and a
   /// built index, only prototypes within radius (sqrt space) are visited.
   double
-  kernelSum (const KernelQuery& q, double sigma, double radius, bool use_index) const;
+  kernelSum (const KernelQuery& q, double sigma, double radius, bool use_index,
+             std::uint64_t* evaluations = nullptr) const;
 
   /// JS divergence (log base 2, in [0,1]) between prototype i and q.
   double
@@ -106,7 +84,7 @@ private:
 
   void
   search (std::size_t lo, std::size_t hi, const KernelQuery& q, double inv_two_sigma2, double radius,
-          double& sum) const;
+          double& sum, std::uint64_t& evaluations) const;
 
   std::vector<std::uint32_t> order_; ///< tree layout (positions -> prototype ids)
   std::vector<double> mu_;           ///< median radius of the node at each position

@@ -77,6 +77,7 @@ struct SyntheticWorld
 {
   std::vector<Description> type_base;
   std::vector<Description> category_shift;
+  double noise = 0.3; ///< relative per-bin noise of segment descriptions
 
   explicit SyntheticWorld (unsigned seed)
   {
@@ -113,7 +114,7 @@ struct SyntheticWorld
       words[0][s] = t / 4;
       words[1][s] = t / 2;
       words[2][s] = t;
-      desc[s] = noisy (0.8 * type_base[t] + 0.2 * category_shift[c], 0.3, rng);
+      desc[s] = noisy (0.8 * type_base[t] + 0.2 * category_shift[c], noise, rng);
     }
     return makeObject (n, edges, words, desc, 50);
   }

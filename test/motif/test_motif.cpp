@@ -8,7 +8,6 @@
 
 #include "common/binary_io.h"
 #include "motif/canonical_form.h"
-#include "motif/prototype_index.h"
 #include "motif_test_utils.h"
 
 #include <pcl/console/print.h>
@@ -369,19 +368,3 @@ TEST (MotifBadInput, RejectsInvalidGraphsCleanly)
   EXPECT_NE (error.find ("category"), std::string::npos);
 }
 
-TEST (MotifKernel, FastLog2IsAccurate)
-{
-  double max_err = 0.0;
-  for (double x = 1e-300; x < 1e300; x *= 1.0137)
-    max_err = std::max (max_err, std::abs (internal::fastLog2 (x) - std::log2 (x)) / std::max (1.0, std::abs (std::log2 (x))));
-  std::mt19937 rng (2);
-  std::uniform_real_distribution<double> u (0.0, 1.0);
-  for (int i = 0; i < 100000; ++i)
-  {
-    const double x = u (rng);
-    if (x > 0)
-      max_err = std::max (max_err, std::abs (internal::fastLog2 (x) - std::log2 (x)));
-  }
-  EXPECT_LT (max_err, 1e-14);
-  EXPECT_EQ (0.0 * internal::fastLog2 (0.0), 0.0);
-}

@@ -14,6 +14,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <random>
 
@@ -28,6 +29,13 @@ double
 msSince (Clock::time_point t0)
 {
   return std::chrono::duration<double, std::milli> (Clock::now () - t0).count ();
+}
+
+// Process CPU time in ms (the build machine is shared: wall time is noisy).
+double
+cpuMs ()
+{
+  return 1000.0 * static_cast<double> (std::clock ()) / CLOCKS_PER_SEC;
 }
 
 struct Dataset
@@ -127,13 +135,16 @@ TEST_F (SyntheticMotif, EnsembleBeatsChanceAndReportsSizes)
   ASSERT_TRUE (e.train (train_->objects, train_->labels));
   const double train_ms = msSince (t0);
   std::vector<MotifEnsembleResult> results;
-  t0 = Clock::now ();
+  const double c0 = cpuMs ();
+  std::uint64_t evaluations = 0;
   for (std::size_t i = 0; i < test_->objects.size (); ++i)
   {
     results.emplace_back ();
     ASSERT_TRUE (e.classify (test_->objects[i], results.back ()));
+    for (const auto& h : results.back ().hierarchies)
+      evaluations += h.kernel_evaluations;
   }
-  const double classify_ms = msSince (t0) / test_->objects.size ();
+  const double classify_ms = (cpuMs () - c0) / test_->objects.size ();
   std::size_t correct = 0;
   std::vector<std::size_t> correct_h (e.getNumberOfHierarchies (), 0);
   for (std::size_t i = 0; i < results.size (); ++i)
@@ -147,9 +158,10 @@ TEST_F (SyntheticMotif, EnsembleBeatsChanceAndReportsSizes)
     }
   }
   const double acc = static_cast<double> (correct) / results.size ();
-  std::printf ("[ measured ] train %zu objects: %.1f ms (%d threads); classify: %.3f ms/object (1 thread); "
-               "ensemble accuracy %.3f",
-               train_->objects.size (), train_ms, omp_get_max_threads (), classify_ms, acc);
+  std::printf ("[ measured ] train %zu objects: %.1f ms wall (%d threads); classify: %.3f ms CPU/object, %.0f JS "
+               "evaluations/object; ensemble accuracy %.3f",
+               train_->objects.size (), train_ms, omp_get_max_threads (), classify_ms,
+               static_cast<double> (evaluations) / results.size (), acc);
   for (std::size_t h = 0; h < correct_h.size (); ++h)
     std::printf (", H%u %.3f", e.getDescriptionLevels ()[h], static_cast<double> (correct_h[h]) / results.size ());
   std::printf ("\n");
