@@ -1,0 +1,27 @@
+# Installs the current build into a staging prefix, then configures, builds and
+# runs the consumer project against it (cmake -P script, run by CTest).
+# Inputs: BUILD_DIR (this package's build), SOURCE_DIR (test/find_package), WORK_DIR.
+foreach(var BUILD_DIR SOURCE_DIR WORK_DIR)
+  if(NOT DEFINED ${var})
+    message(FATAL_ERROR "run_consumer_test.cmake: ${var} is not set")
+  endif()
+endforeach()
+file(REMOVE_RECURSE "${WORK_DIR}")
+set(prefix "${WORK_DIR}/stage")
+
+function(run step)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${step} failed (${rc}):\n${out}\n${err}")
+  endif()
+  message(STATUS "${step}: ok")
+endfunction()
+
+run("install" ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
+if(NOT EXISTS "${prefix}/include/pcl_shape_motif/export.h")
+  message(FATAL_ERROR "export.h was not installed")
+endif()
+run("configure consumer" ${CMAKE_COMMAND} -S "${SOURCE_DIR}" -B "${WORK_DIR}/build"
+    -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}")
+run("build consumer" ${CMAKE_COMMAND} --build "${WORK_DIR}/build")
+run("run consumer" "${WORK_DIR}/build/consumer")
