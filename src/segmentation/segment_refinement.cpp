@@ -364,6 +364,33 @@ refineSegmentGraph (const pcl::PointCloud<pcl::Normal>& normals,
       PCL_ERROR ("[pcl::shape_motif::refineSegmentGraph] A border region has an index outside the normals.\n");
       return false;
     }
+  // Segments must be disjoint and every border point must lie in its own segment.
+  std::vector<std::int64_t> owner (normals.size (), -1);
+  for (std::uint32_t s = 0; s < input.size (); ++s)
+    for (const auto i : input.segment (s))
+    {
+      if (owner[i] != -1)
+      {
+        PCL_ERROR ("[pcl::shape_motif::refineSegmentGraph] Point %d is in segments %ld and %u.\n",
+                   static_cast<int> (i), static_cast<long> (owner[i]), s);
+        return false;
+      }
+      owner[i] = s;
+    }
+  for (auto [it, end] = boost::edges (input.graph ()); it != end; ++it)
+  {
+    const auto a = static_cast<std::int64_t> (std::min (boost::source (*it, input.graph ()), boost::target (*it, input.graph ())));
+    const auto b = static_cast<std::int64_t> (std::max (boost::source (*it, input.graph ()), boost::target (*it, input.graph ())));
+    const auto& e = input.graph ()[*it];
+    const bool ok_u = std::all_of (e.border_u.begin (), e.border_u.end (), [&] (pcl::index_t i) { return owner[i] == a; });
+    const bool ok_v = std::all_of (e.border_v.begin (), e.border_v.end (), [&] (pcl::index_t i) { return owner[i] == b; });
+    if (!ok_u || !ok_v)
+    {
+      PCL_ERROR ("[pcl::shape_motif::refineSegmentGraph] Border region of edge %ld-%ld holds points of other segments.\n",
+                 static_cast<long> (a), static_cast<long> (b));
+      return false;
+    }
+  }
   bool any_finite = false;
   for (std::uint32_t s = 0; s < input.size () && !any_finite; ++s)
     for (const auto i : input.segment (s))

@@ -532,6 +532,56 @@ TEST (SegmentRefinement, BadInput)
   EXPECT_FALSE (ref3.refine (single, out));
 }
 
+TEST (SegmentRefinement, RejectsOverlappingSegmentsAndForeignBorders)
+{
+  const Shape s = box ();
+  Normals normals;
+  const SegmentGraph patches = patchesOf (s, 0.07f, normals);
+  SegmentRefinement<pcl::PointXYZ> ref;
+  ref.setInputCloud (s.cloud);
+  ref.setInputNormals (Normals::ConstPtr (new Normals (normals)));
+  SegmentGraph overlap;
+  overlap.addSegment (patches.segment (0));
+  overlap.addSegment (patches.segment (0));
+  overlap.addEdge (0, 1, {patches.segment (0).front ()}, {patches.segment (0).front ()});
+  SegmentGraph out;
+  EXPECT_FALSE (ref.refine (overlap, out));
+  EXPECT_TRUE (out.empty ());
+  SegmentGraph foreign;
+  foreign.addSegment (patches.segment (0));
+  foreign.addSegment (patches.segment (1));
+  foreign.addEdge (0, 1, {patches.segment (1).front ()}, {patches.segment (0).front ()});
+  EXPECT_FALSE (ref.refine (foreign, out));
+}
+
+TEST (Segmentation, DegenerateCloudsDoNotCrash)
+{
+  // Identical points, a line, two points: whatever the normals, no crash and a consistent answer.
+  std::vector<Cloud::Ptr> clouds;
+  clouds.emplace_back (new Cloud);
+  clouds.back ()->resize (100, pcl::PointXYZ (0.1f, 0.2f, 1.f));
+  clouds.emplace_back (new Cloud);
+  for (int i = 0; i < 100; ++i)
+    clouds.back ()->push_back (pcl::PointXYZ (0.002f * i, 0.f, 1.f));
+  clouds.emplace_back (new Cloud);
+  clouds.back ()->push_back (pcl::PointXYZ (0.f, 0.f, 1.f));
+  clouds.back ()->push_back (pcl::PointXYZ (0.001f, 0.f, 1.f));
+  for (const auto& cloud : clouds)
+    for (auto method : {OverSegmentationMethod::SUPERVOXELS, OverSegmentationMethod::REGION_GROWING})
+    {
+      ObjectSegmentationParameters params;
+      params.method = method;
+      ObjectSegmentation result;
+      if (segmentObjectCandidate<pcl::PointXYZ> (cloud, params, result))
+      {
+        EXPECT_GE (result.segments.size (), 1u);
+        EXPECT_LE (result.segments.size (), result.patches.size ());
+      }
+      else
+        EXPECT_TRUE (result.segments.empty ());
+    }
+}
+
 TEST (SegmentRefinement, RederivesBordersWhenTheGraphHasNone)
 {
   const Shape s = box ();
