@@ -86,7 +86,8 @@ canonicalizePatches (std::vector<pcl::Indices>& patches);
 ///
 /// Inputs: setInputCloud (N points), optional setIndices (the object's points),
 /// optional setInputNormals (N normals, consistently oriented; computed with
-/// pcl::NormalEstimation of radius getNormalRadius() when absent).
+/// pcl::NormalEstimation of radius getNormalRadius() when absent, which
+/// orients them towards the sensor at the origin: pass camera-frame clouds).
 /// Output of segment(): patches as sorted index lists into the input cloud,
 /// ordered by their first index; or directly a SegmentGraph with borders.
 template <typename PointT, typename PointNT = pcl::Normal>
