@@ -139,7 +139,9 @@ expectConsistent (const Cloud& cloud, const SegmentGraph& in, const SegmentGraph
     ASSERT_FALSE (seg.empty ());
     EXPECT_TRUE (std::is_sorted (seg.begin (), seg.end ()));
     if (s > 0)
+    {
       EXPECT_LT (out.segment (s - 1).front (), seg.front ()); // ordered by first index
+    }
     b.insert (seg.begin (), seg.end ());
   }
   EXPECT_EQ (a, b);
@@ -220,7 +222,9 @@ TEST (OverSegmentation, BothBackEndsCoverEveryValidPointOnce)
       ASSERT_FALSE (patches[p].empty ());
       EXPECT_TRUE (std::is_sorted (patches[p].begin (), patches[p].end ()));
       if (p > 0)
+      {
         EXPECT_LT (patches[p - 1].front (), patches[p].front ());
+      }
       for (const auto i : patches[p])
         ++count[i];
     }
