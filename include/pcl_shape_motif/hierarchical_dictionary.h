@@ -30,7 +30,7 @@ class BinaryReader;
   *
   * Training (train()): the whole set is split by k-means (k = 2, L2,
   * k-means++ seeding, Lloyd iterations until no assignment changes or
-  * getMaxIterations()); each child's members are split again, recursively,
+  * getMaxIterations(), best of getNumberOfRestarts() runs by SSE); each child's members are split again, recursively,
   * down to getNumberOfLevels() levels. Word j of level f (0-based j) has the
   * children 2j and 2j+1 at level f+1, so level f holds exactly 2^f words.
   *
@@ -74,6 +74,7 @@ public:
   /// Largest supported number of levels (2^16 words at the deepest level).
   static constexpr unsigned int kMaxLevels = 16;
   static constexpr unsigned int kDefaultLevels = 7;
+  static constexpr unsigned int kDefaultRestarts = 10;
 
   HierarchicalDictionary () = default;
 
@@ -98,6 +99,17 @@ public:
 
   unsigned int
   getMaxIterations () const { return max_iterations_; }
+
+  /// k-means runs per split (each with its own k-means++ seeding); the run
+  /// with the lowest sum of squared distances is kept. Default 10: with a
+  /// single run (plain k-means, as in the paper) the level-1 split of mOSD
+  /// segments often cuts off a small outlier group instead of separating
+  /// planar from curved (README, "Segment descriptions and dictionary").
+  void
+  setNumberOfRestarts (unsigned int n) { restarts_ = n; }
+
+  unsigned int
+  getNumberOfRestarts () const { return restarts_; }
 
   void
   setWordAssignment (WordAssignment a) { assignment_ = a; }
@@ -172,6 +184,7 @@ private:
   unsigned int levels_requested_ = kDefaultLevels;
   std::uint64_t seed_ = 42;
   unsigned int max_iterations_ = 100;
+  unsigned int restarts_ = kDefaultRestarts;
   WordAssignment assignment_ = WordAssignment::NEAREST;
 
   /// words_[f-1]: the 2^f centres of level f.

@@ -48,23 +48,17 @@ struct Split
   bool ok = false; // false: carry the node down
   Description centre[2];
   std::vector<std::uint32_t> members[2];
+  double sse = 0.0; // sum of squared distances to the own centre
 };
 
-/// k-means, k = 2, k-means++ seeding, on data[members] (members ascending).
+/// One run of k-means, k = 2, k-means++ seeding, on data[members] (members
+/// ascending, at least 2 and not all identical).
 Split
-splitNode (const std::vector<Description>& data, const std::vector<std::uint32_t>& members,
+kMeansRun (const std::vector<Description>& data, const std::vector<std::uint32_t>& members,
            SplitMix64& rng, unsigned int max_iterations)
 {
   Split out;
   const std::size_t n = members.size ();
-  if (n < 2)
-    return out;
-  const Description& first = data[members[0]];
-  bool identical = true;
-  for (std::size_t i = 1; i < n && identical; ++i)
-    identical = data[members[i]] == first;
-  if (identical)
-    return out;
 
   // k-means++: first centre uniform, second with probability ~ D^2.
   Description c[2];
@@ -135,13 +129,41 @@ splitNode (const std::vector<Description>& data, const std::vector<std::uint32_t
       break;
   }
   for (std::size_t i = 0; i < n; ++i)
+  {
     out.members[label[i]].push_back (members[i]);
+    out.sse += (data[members[i]] - c[label[i]]).squaredNorm ();
+  }
   if (out.members[0].empty () || out.members[1].empty ())
     return out;
   out.centre[0] = c[0];
   out.centre[1] = c[1];
   out.ok = true;
   return out;
+}
+
+/// Best (lowest SSE, first on ties) of \a restarts k-means runs; not ok when
+/// the node is to be carried down.
+Split
+splitNode (const std::vector<Description>& data, const std::vector<std::uint32_t>& members, SplitMix64& rng,
+           unsigned int max_iterations, unsigned int restarts)
+{
+  const std::size_t n = members.size ();
+  if (n < 2)
+    return {};
+  const Description& first = data[members[0]];
+  bool identical = true;
+  for (std::size_t i = 1; i < n && identical; ++i)
+    identical = data[members[i]] == first;
+  if (identical)
+    return {};
+  Split best;
+  for (unsigned int r = 0; r < std::max (1u, restarts); ++r)
+  {
+    Split s = kMeansRun (data, members, rng, max_iterations);
+    if (s.ok && (!best.ok || s.sse < best.sse))
+      best = std::move (s);
+  }
+  return best;
 }
 
 const std::vector<Description> kNoWords;
@@ -198,7 +220,7 @@ HierarchicalDictionary::train (const std::vector<Description>& descriptions)
     {
       SplitMix64 rng{seed_ ^ (0xA24BAED4963EE407ull * (static_cast<std::uint64_t> (f) << 32 | j))};
       rng.next ();
-      Split s = splitNode (descriptions, nodes[j], rng, max_iterations_);
+      Split s = splitNode (descriptions, nodes[j], rng, max_iterations_, restarts_);
       if (s.ok)
       {
         for (int k = 0; k < 2; ++k)
@@ -359,6 +381,7 @@ HierarchicalDictionary::serialize (internal::BinaryWriter& out) const
   out.write<std::uint8_t> (static_cast<std::uint8_t> (assignment_));
   out.write<std::uint64_t> (seed_);
   out.write<std::uint32_t> (max_iterations_);
+  out.write<std::uint32_t> (restarts_);
   for (std::size_t f = 0; f < words_.size (); ++f)
   {
     std::vector<double> flat (words_[f].size () * kDescriptionSize);
@@ -389,6 +412,7 @@ HierarchicalDictionary::deserialize (internal::BinaryReader& in, std::string* er
     const auto assignment = in.read<std::uint8_t> ("word assignment");
     const auto seed = in.read<std::uint64_t> ("seed");
     const auto max_iterations = in.read<std::uint32_t> ("maximum iterations");
+    const auto restarts = in.read<std::uint32_t> ("restarts");
     if (levels > kMaxLevels || requested < 1 || requested > kMaxLevels)
       return fail ("number of levels out of range");
     if (assignment > static_cast<std::uint8_t> (WordAssignment::TREE_DESCENT))
@@ -418,6 +442,7 @@ HierarchicalDictionary::deserialize (internal::BinaryReader& in, std::string* er
     assignment_ = static_cast<WordAssignment> (assignment);
     seed_ = seed;
     max_iterations_ = max_iterations;
+    restarts_ = restarts;
     return true;
   }
   catch (const internal::FormatError& e)

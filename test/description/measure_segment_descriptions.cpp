@@ -239,8 +239,24 @@ main (int argc, char** argv)
       printDistribution ("  planar/curved distribution:", dg, geo_names);
       dict.setWordAssignment (HierarchicalDictionary::WordAssignment::TREE_DESCENT);
       const auto dt = dict.categoryDistribution (descriptions, cat, 2);
-      std::printf ("  tree descent: purity cat L1 L2 L3 %.3f %.3f %.3f\n", purity (dt[0]), purity (dt[1]),
-                   purity (dt[2]));
+      const auto dtg = dict.categoryDistribution (descriptions, geo, 2);
+      std::printf ("  tree descent: purity cat L1 L2 L3 %.3f %.3f %.3f, planar/curved %.3f %.3f %.3f\n",
+                   purity (dt[0]), purity (dt[1]), purity (dt[2]), purity (dtg[0]), purity (dtg[1]), purity (dtg[2]));
+      HierarchicalDictionary single;
+      single.setNumberOfRestarts (1);
+      const auto t_train = std::chrono::steady_clock::now ();
+      single.train (descriptions);
+      const double ms_single = msSince (t_train);
+      const auto ds = single.categoryDistribution (descriptions, cat, 2);
+      const auto dsg = single.categoryDistribution (descriptions, geo, 2);
+      std::printf ("  1 k-means run per split (instead of %u): purity cat L1 L2 L3 %.3f %.3f %.3f, balanced L1 "
+                   "%.3f; planar/curved %.3f %.3f %.3f, balanced L1 %.3f; train %.1f ms\n",
+                   HierarchicalDictionary::kDefaultRestarts, purity (ds[0]), purity (ds[1]), purity (ds[2]),
+                   balanced (ds[0]), purity (dsg[0]), purity (dsg[1]), purity (dsg[2]), balanced (dsg[0]), ms_single);
+      const auto t_train10 = std::chrono::steady_clock::now ();
+      dict.train (descriptions);
+      std::printf ("  train %zu descriptions x 7 levels, %u runs per split: %.1f ms\n", descriptions.size (),
+                   HierarchicalDictionary::kDefaultRestarts, msSince (t_train10));
 
       // Literal mode vs sums on every single segment and adjacent pair.
       double t_sum = 0.0, t_lit = 0.0, l1 = 0.0;

@@ -1,1 +1,2 @@
 shape_motif_add_gtest(test_hierarchical_dictionary test_hierarchical_dictionary.cpp)
+shape_motif_add_gtest(test_dictionary_real test_dictionary_real.cpp)

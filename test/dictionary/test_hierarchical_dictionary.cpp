@@ -252,6 +252,7 @@ TEST (HierarchicalDictionary, SerializationRoundTripAndCorruption)
   const auto data = twoBlobs (60);
   HierarchicalDictionary dict;
   dict.setSeed (99);
+  dict.setNumberOfRestarts (3);
   dict.setWordAssignment (HierarchicalDictionary::WordAssignment::TREE_DESCENT);
   ASSERT_TRUE (dict.train (data));
   internal::BinaryWriter w;
@@ -265,6 +266,7 @@ TEST (HierarchicalDictionary, SerializationRoundTripAndCorruption)
   EXPECT_EQ (r.remaining (), 0u);
   EXPECT_EQ (back.getNumberOfLevels (), dict.getNumberOfLevels ());
   EXPECT_EQ (back.getSeed (), 99u);
+  EXPECT_EQ (back.getNumberOfRestarts (), 3u);
   EXPECT_EQ (back.getWordAssignment (), HierarchicalDictionary::WordAssignment::TREE_DESCENT);
   for (unsigned int f = 1; f <= dict.getNumberOfLevels (); ++f)
   {
@@ -302,13 +304,13 @@ TEST (HierarchicalDictionary, SerializationRoundTripAndCorruption)
   corrupt (4, 0x09);  // version
   corrupt (8, 0x40);  // levels
   corrupt (16, 0x05); // assignment
-  corrupt (36, 0xFF); // length of level-1 words: huge, checked against what remains
-  corrupt (29, 0x01); // length: wrong word count
+  corrupt (40, 0xFF); // length of level-1 words: huge, checked against what remains
+  corrupt (33, 0x01); // length: wrong word count
   // A NaN word is rejected.
   {
     std::string b = bytes;
     const double nan = std::numeric_limits<double>::quiet_NaN ();
-    std::memcpy (&b[37], &nan, sizeof nan);
+    std::memcpy (&b[41], &nan, sizeof nan);
     HierarchicalDictionary t;
     internal::BinaryReader tr (b);
     std::string e;
