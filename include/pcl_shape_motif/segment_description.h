@@ -55,7 +55,9 @@ namespace shape_motif
   * (the union's described points as both input and search surface, with the
   * normals of step 2), as the paper does. The closure holds shared copies of
   * what it needs, so it stays valid after this estimator and the input cloud
-  * are destroyed. It is much slower; it exists to measure what the sums cost.
+  * are destroyed, and it may be called from several threads at once. It is
+  * much slower (about 50 ms per union on mOSD objects against microseconds);
+  * it exists to measure what the sums cost in accuracy.
   *
   * Deterministic: the result does not depend on the number of threads.
   */
@@ -147,8 +149,8 @@ public:
   const std::vector<Description>&
   getPointHistograms () const { return point_histograms_; }
 
-  /// Number of points dropped in the last compute() for a non-finite
-  /// position, normal or histogram.
+  /// Number of (distinct) object points not described in the last compute():
+  /// non-finite position, normal or histogram, or indices outside the cloud.
   std::size_t
   getNumberOfSkippedPoints () const { return skipped_points_; }
 

@@ -269,6 +269,14 @@ TEST (SegmentDescriptionEstimation, BadInputFailsCleanly)
   EXPECT_FALSE (est.compute (og)); // no graph
   EXPECT_TRUE (cleared ());
   est.setSegmentGraph (s.graph);
+  est.setIndices (pcl::make_shared<pcl::Indices> ());
+  fill ();
+  EXPECT_FALSE (est.compute (og)); // empty indices
+  EXPECT_TRUE (cleared ());
+  est.setIndices (pcl::IndicesPtr ()); // back to all points
+  est.setSegmentGraph (nullptr);
+  EXPECT_TRUE (cleared ());
+  est.setSegmentGraph (s.graph);
   auto few = pcl::make_shared<pcl::PointCloud<pcl::Normal>> ();
   few->resize (3);
   est.setInputNormals (few);

@@ -128,10 +128,17 @@ SegmentDescriptionEstimation<PointT, PointNT>::compute (ObjectGraph& output)
         return false;
       }
 
+  if (indices_->empty ())
+  {
+    PCL_ERROR ("%sEmpty indices: the object has no point.\n", name.c_str ());
+    this->deinitCompute ();
+    return false;
+  }
   // Object points with a finite position, ascending and unique.
   pcl::Indices object (indices_->begin (), indices_->end ());
   std::sort (object.begin (), object.end ());
   object.erase (std::unique (object.begin (), object.end ()), object.end ());
+  const std::size_t num_requested = object.size ();
   object.erase (std::remove_if (object.begin (), object.end (),
                                 [&] (pcl::index_t i) {
                                   return i < 0 || static_cast<std::size_t> (i) >= cloud_size ||
@@ -139,7 +146,6 @@ SegmentDescriptionEstimation<PointT, PointNT>::compute (ObjectGraph& output)
                                 }),
                 object.end ());
   this->deinitCompute ();
-  const std::size_t num_requested = indices_->size ();
 
   auto xyz = pcl::make_shared<PointCloud> ();
   pcl::copyPointCloud (*input_, object, *xyz);
