@@ -2,7 +2,7 @@
 // of the resulting words for a few normal / FPFH radii, on the mOSD learn box
 // and can objects segmented by region growing.
 //
-//   measure_segment_descriptions [MOSD_LEARN_DIR] [--quick]
+//   measure_segment_descriptions [MOSD_LEARN_DIR] [--quick] [--default-only]
 //
 // Prints, per radius pair: median compute() time per object with 1 and 2
 // threads, and the purity of dictionary words at levels 1..3 w.r.t. the
@@ -138,11 +138,13 @@ int
 main (int argc, char** argv)
 {
   std::string dir = PCL_SHAPE_MOTIF_MOSD_DEFAULT_DIR;
-  bool quick = false;
+  bool quick = false, default_only = false;
   for (int i = 1; i < argc; ++i)
   {
     if (std::strcmp (argv[i], "--quick") == 0)
       quick = true;
+    else if (std::strcmp (argv[i], "--default-only") == 0)
+      default_only = true;
     else
       dir = argv[i];
   }
@@ -180,7 +182,10 @@ main (int argc, char** argv)
   {
     double normal, fpfh;
   };
-  const std::vector<Radii> radii = {{0.01, 0.02}, {0.015, 0.02}, {0.015, 0.03}, {0.015, 0.04}, {0.02, 0.04}};
+  std::vector<Radii> radii = {{0.01, 0.02}, {0.015, 0.02}, {0.015, 0.03}, {0.015, 0.04}, {0.02, 0.04}};
+  if (default_only)
+    radii = {{SegmentDescriptionEstimation<pcl::PointXYZ>::kDefaultNormalRadius,
+              SegmentDescriptionEstimation<pcl::PointXYZ>::kDefaultFPFHRadius}};
   const char* cat_names[] = {"box", "can"};
   const char* geo_names[] = {"planar", "curved"};
   std::printf ("\n| normal r | FPFH r | ms/object 1 thr, CPU (median) | 1 thr wall | 2 thr wall | undescribed segs | "
