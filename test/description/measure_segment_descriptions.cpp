@@ -2,7 +2,7 @@
 // of the resulting words for a few normal / FPFH radii, on the mOSD learn box
 // and can objects segmented by region growing.
 //
-//   measure_segment_descriptions [MOSD_LEARN_DIR] [--quick]
+//   measure_segment_descriptions [MOSD_LEARN_DIR] [--quick] [--default-only]
 //
 // Prints, per radius pair: median compute() time per object with 1 and 2
 // threads, and the purity of dictionary words at levels 1..3 w.r.t. the
@@ -138,11 +138,13 @@ int
 main (int argc, char** argv)
 {
   std::string dir = PCL_SHAPE_MOTIF_MOSD_DEFAULT_DIR;
-  bool quick = false;
+  bool quick = false, default_only = false;
   for (int i = 1; i < argc; ++i)
   {
     if (std::strcmp (argv[i], "--quick") == 0)
       quick = true;
+    else if (std::strcmp (argv[i], "--default-only") == 0)
+      default_only = true;
     else
       dir = argv[i];
   }
@@ -180,7 +182,10 @@ main (int argc, char** argv)
   {
     double normal, fpfh;
   };
-  const std::vector<Radii> radii = {{0.01, 0.02}, {0.015, 0.02}, {0.015, 0.03}, {0.015, 0.04}, {0.02, 0.04}};
+  std::vector<Radii> radii = {{0.01, 0.02}, {0.015, 0.02}, {0.015, 0.03}, {0.015, 0.04}, {0.02, 0.04}};
+  if (default_only)
+    radii = {{SegmentDescriptionEstimation<pcl::PointXYZ>::kDefaultNormalRadius,
+              SegmentDescriptionEstimation<pcl::PointXYZ>::kDefaultFPFHRadius}};
   const char* cat_names[] = {"box", "can"};
   const char* geo_names[] = {"planar", "curved"};
   std::printf ("\n| normal r | FPFH r | ms/object 1 thr, CPU (median) | 1 thr wall | 2 thr wall | undescribed segs | "
@@ -239,8 +244,24 @@ main (int argc, char** argv)
       printDistribution ("  planar/curved distribution:", dg, geo_names);
       dict.setWordAssignment (HierarchicalDictionary::WordAssignment::TREE_DESCENT);
       const auto dt = dict.categoryDistribution (descriptions, cat, 2);
-      std::printf ("  tree descent: purity cat L1 L2 L3 %.3f %.3f %.3f\n", purity (dt[0]), purity (dt[1]),
-                   purity (dt[2]));
+      const auto dtg = dict.categoryDistribution (descriptions, geo, 2);
+      std::printf ("  tree descent: purity cat L1 L2 L3 %.3f %.3f %.3f, planar/curved %.3f %.3f %.3f\n",
+                   purity (dt[0]), purity (dt[1]), purity (dt[2]), purity (dtg[0]), purity (dtg[1]), purity (dtg[2]));
+      HierarchicalDictionary single;
+      single.setNumberOfRestarts (1);
+      const auto t_train = std::chrono::steady_clock::now ();
+      single.train (descriptions);
+      const double ms_single = msSince (t_train);
+      const auto ds = single.categoryDistribution (descriptions, cat, 2);
+      const auto dsg = single.categoryDistribution (descriptions, geo, 2);
+      std::printf ("  1 k-means run per split (instead of %u): purity cat L1 L2 L3 %.3f %.3f %.3f, balanced L1 "
+                   "%.3f; planar/curved %.3f %.3f %.3f, balanced L1 %.3f; train %.1f ms\n",
+                   HierarchicalDictionary::kDefaultRestarts, purity (ds[0]), purity (ds[1]), purity (ds[2]),
+                   balanced (ds[0]), purity (dsg[0]), purity (dsg[1]), purity (dsg[2]), balanced (dsg[0]), ms_single);
+      const auto t_train10 = std::chrono::steady_clock::now ();
+      dict.train (descriptions);
+      std::printf ("  train %zu descriptions x 7 levels, %u runs per split: %.1f ms\n", descriptions.size (),
+                   HierarchicalDictionary::kDefaultRestarts, msSince (t_train10));
 
       // Literal mode vs sums on every single segment and adjacent pair.
       double t_sum = 0.0, t_lit = 0.0, l1 = 0.0;
