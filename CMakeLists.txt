@@ -23,6 +23,10 @@ find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 if(PCL_SHAPE_MOTIF_SANITIZE)
+  # Eigen picks another allocator under ASan (Memory.h tests __SANITIZE_ADDRESS__),
+  # so memory allocated inside Debian's (uninstrumented) libpcl_* would be freed
+  # by the wrong routine; pin Eigen's allocator to the one PCL was built with.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
