@@ -858,9 +858,10 @@ SyntheticScanGenerator::generate (const SyntheticScanId& id, SyntheticScan& scan
   // Occluder draws (always made, so the stream does not depend on the outcome).
   const bool occ_wanted = view_rng.chance (0.5);
   const double occ_target = view_rng.uniform () * max_occlusion_;
-  const double occ_height = view_rng.chance (0.5) ? height * view_rng.uniform (1.1, 1.6) : height * view_rng.uniform (0.4, 0.9);
+  // Relative occluder height: > 1 blocks the line of sight to the object's top.
+  const double occ_rel_height = view_rng.chance (0.5) ? view_rng.uniform (1.0, 1.3) : view_rng.uniform (0.4, 0.9);
   const double occ_thick = view_rng.uniform (0.02, 0.05);
-  const double occ_gap = view_rng.uniform (0.05, 0.15);
+  const double occ_gap = view_rng.uniform (0.02, 0.08);
   const double occ_side = view_rng.chance (0.5) ? 1.0 : -1.0;
 
   // Keep the whole object in view: back off (beyond the range if need be) until it fits.
@@ -890,8 +891,14 @@ SyntheticScanGenerator::generate (const SyntheticScanId& id, SyntheticScan& scan
   const double obj_radius = 0.5 * std::hypot (box.hi.x () - box.lo.x (), box.hi.y () - box.lo.y ());
   const double gap = obj_radius + occ_gap + occ_thick;
   const double cam_horizontal = distance * std::cos (elevation);
-  if (max_occlusion_ > 0.0 && occ_wanted && occ_target > 0.0 && gap < cam_horizontal - 0.1)
+  // It stays in the object's half of the way to the camera and at most 2.5
+  // object heights tall (a wall next to the camera would cast a projector
+  // shadow over the whole object); the fraction it hides is what is reported.
+  if (max_occlusion_ > 0.0 && occ_wanted && occ_target > 0.0 && gap + occ_thick < 0.5 * cam_horizontal)
   {
+    // Height at which the line of sight to the object's top crosses the occluder.
+    const double sight = height + (gap + 0.5 * occ_thick) * std::tan (elevation);
+    const double occ_height = std::min (occ_rel_height * sight, std::max (2.5 * height, 0.15));
     in.has_occluder = true;
     in.occlusion_target = occ_target;
     const double width = 0.5;

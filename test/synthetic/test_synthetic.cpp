@@ -1,0 +1,537 @@
+#include <gtest/gtest.h>
+
+#include <pcl_shape_motif/synthetic_dataset.h>
+#include <pcl_shape_motif/synthetic_scan.h>
+
+#include <pcl/features/normal_3d.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <sys/wait.h>
+
+using namespace pcl::shape_motif;
+namespace fs = std::filesystem;
+
+namespace
+{
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+/// A fresh scratch folder per test, removed at the end.
+struct Scratch
+{
+  Scratch ()
+  {
+    std::string tmpl = (fs::temp_directory_path () / "shape_motif_synth_test_XXXXXX").string ();
+    path = ::mkdtemp (&tmpl[0]);
+  }
+  ~Scratch ()
+  {
+    std::error_code ec;
+    fs::remove_all (path, ec);
+  }
+  fs::path path;
+};
+
+std::string
+readBytes (const fs::path& p)
+{
+  std::ifstream in (p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf ();
+  return ss.str ();
+}
+
+/// Relative path -> bytes of every regular file below \a dir.
+std::map<std::string, std::string>
+folderBytes (const fs::path& dir)
+{
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator (dir))
+    if (e.is_regular_file ())
+      out[fs::relative (e.path (), dir).string ()] = readBytes (e.path ());
+  return out;
+}
+
+std::vector<std::string>
+split (const std::string& line, char sep)
+{
+  std::vector<std::string> parts;
+  std::stringstream ss (line);
+  std::string p;
+  while (std::getline (ss, p, sep))
+    parts.push_back (p);
+  return parts;
+}
+
+bool
+allFinite (const pcl::PointCloud<pcl::PointXYZ>& cloud)
+{
+  for (const auto& p : cloud)
+    if (!std::isfinite (p.x) || !std::isfinite (p.y) || !std::isfinite (p.z))
+      return false;
+  return true;
+}
+
+/// First instance of \a category whose parameters satisfy \a pred.
+template <typename Pred>
+int
+findInstance (const SyntheticScanGenerator& gen, ShapeCategory category, Pred pred)
+{
+  for (int i = 0; i < 200; ++i)
+    if (pred (gen.getInstance (category, i)))
+      return i;
+  return -1;
+}
+
+int
+runApp (const std::string& args)
+{
+  const std::string cmd = std::string ("'") + SHAPE_MOTIF_SYNTH_APP + "' " + args + " >/dev/null 2>&1";
+  const int status = std::system (cmd.c_str ());
+  return WIFEXITED (status) ? WEXITSTATUS (status) : -1;
+}
+
+/// Hidden temporaries a run may have left beside its output folder.
+int
+leftovers (const fs::path& parent)
+{
+  int n = 0;
+  for (const auto& e : fs::directory_iterator (parent))
+    if (e.path ().filename ().string ().find (".synth-") != std::string::npos)
+      ++n;
+  return n;
+}
+} // namespace
+
+TEST (SyntheticScan, CategoryNames)
+{
+  ASSERT_EQ (allShapeCategories ().size (), kNumShapeCategories);
+  const char* expected[] = {"sack", "can", "box", "teddy", "ball", "amphora", "plate"};
+  for (std::size_t i = 0; i < kNumShapeCategories; ++i)
+  {
+    EXPECT_EQ (shapeCategoryName (allShapeCategories ()[i]), expected[i]);
+    ShapeCategory c;
+    ASSERT_TRUE (parseShapeCategory (expected[i], c));
+    EXPECT_EQ (c, allShapeCategories ()[i]);
+  }
+  ShapeCategory c;
+  EXPECT_FALSE (parseShapeCategory ("mug", c));
+  EXPECT_FALSE (parseShapeCategory ("Ball", c));
+}
+
+TEST (SyntheticScan, EveryCategoryAtOneMetre)
+{
+  SyntheticScanGenerator gen;
+  gen.setDistanceRange (1.0, 1.0);
+  gen.setMaxOcclusion (0.0);
+  for (const ShapeCategory c : allShapeCategories ())
+    for (int inst = 0; inst < 3; ++inst)
+    {
+      SyntheticScan scan;
+      ASSERT_TRUE (gen.generate ({c, inst, 0}, scan));
+      SCOPED_TRACE (scan.instance.description);
+      ASSERT_TRUE (scan.cloud);
+      EXPECT_GE (scan.cloud->size (), 300u);
+      EXPECT_TRUE (allFinite (*scan.cloud));
+      EXPECT_EQ (scan.pixels.size (), scan.cloud->size ());
+      EXPECT_EQ (scan.occluded_fraction, 0.0);
+      // Camera frame: everything in front of the camera, within the object's reach of 1 m.
+      for (const auto& p : *scan.cloud)
+      {
+        ASSERT_GT (p.z, 0.5f);
+        ASSERT_LT (p.z, 1.5f);
+      }
+      // The camera is 1 m from the object's centre, above the plane.
+      EXPECT_GT (scan.camera_pose.translation ().z (), 0.0);
+    }
+}
+
+TEST (SyntheticScan, InstancesAndViewsDiffer)
+{
+  SyntheticScanGenerator gen;
+  for (const ShapeCategory c : allShapeCategories ())
+  {
+    EXPECT_NE (gen.getInstance (c, 0).description, gen.getInstance (c, 1).description);
+    EXPECT_EQ (gen.getInstance (c, 3).description, gen.getInstance (c, 3).description);
+  }
+  SyntheticScan a, b, a2;
+  ASSERT_TRUE (gen.generate ({ShapeCategory::BOX, 2, 0}, a));
+  ASSERT_TRUE (gen.generate ({ShapeCategory::BOX, 2, 1}, b));
+  ASSERT_TRUE (gen.generate ({ShapeCategory::BOX, 2, 0}, a2));
+  EXPECT_FALSE (a.camera_pose.isApprox (b.camera_pose));
+  ASSERT_EQ (a.cloud->size (), a2.cloud->size ());
+  for (std::size_t i = 0; i < a.cloud->size (); ++i)
+    ASSERT_EQ ((*a.cloud)[i].getVector3fMap (), (*a2.cloud)[i].getVector3fMap ());
+  // Another seed, other instances.
+  SyntheticScanGenerator other;
+  other.setSeed (2);
+  EXPECT_NE (other.getInstance (ShapeCategory::CAN, 0).description, gen.getInstance (ShapeCategory::CAN, 0).description);
+}
+
+TEST (SyntheticScan, PlaneNoiseFollowsTheModel)
+{
+  SyntheticScanGenerator gen;
+  for (const double d : {1.0, 2.0})
+  {
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    ASSERT_TRUE (gen.generatePlane (d, 0.0, 7, cloud));
+    ASSERT_GT (cloud.size (), 200000u);
+    double mean = 0.0;
+    for (const auto& p : cloud)
+      mean += p.z;
+    mean /= cloud.size ();
+    double var = 0.0;
+    for (const auto& p : cloud)
+      var += (p.z - mean) * (p.z - mean);
+    const double sd = std::sqrt (var / (cloud.size () - 1));
+    const double model = KinectNoiseModel::axialSigma (d, 0.0);
+    std::printf ("plane at %.1f m: %zu points, residual std %.5f m, model %.5f m (ratio %.3f)\n", d, cloud.size (), sd,
+                 model, sd / model);
+    SCOPED_TRACE ("distance " + std::to_string (d) + " std " + std::to_string (sd) + " model " + std::to_string (model));
+    EXPECT_NEAR (sd / model, 1.0, 0.2);
+    EXPECT_NEAR (mean, d, 0.2 * model);
+  }
+  // Quantization alone: noise-free depth is exact.
+  KinectNoiseModel off;
+  off.enabled = false;
+  gen.setNoiseModel (off);
+  pcl::PointCloud<pcl::PointXYZ> clean;
+  ASSERT_TRUE (gen.generatePlane (1.5, 0.0, 7, clean));
+  ASSERT_EQ (clean.size (), 640u * 480u);
+  for (const auto& p : clean)
+    ASSERT_NEAR (p.z, 1.5f, 1e-5f);
+}
+
+TEST (SyntheticScan, NoiseModelFormulas)
+{
+  EXPECT_NEAR (KinectNoiseModel::axialSigma (1.0, 0.0), 0.0012 + 0.0019 * 0.36, 1e-12);
+  EXPECT_NEAR (KinectNoiseModel::axialSigma (2.0, 0.0), 0.0012 + 0.0019 * 2.56, 1e-12);
+  const double t = 60 * kDeg, g = t / (90 * kDeg - t);
+  EXPECT_NEAR (KinectNoiseModel::axialSigma (1.0, t), 0.0012 + 0.0019 * 0.36 + 0.0001 * g * g, 1e-12);
+  EXPECT_NEAR (KinectNoiseModel::lateralSigmaPixels (0.0), 0.8, 1e-12);
+  EXPECT_NEAR (KinectNoiseModel::lateralSigmaPixels (t), 0.8 + 0.035 * g, 1e-12);
+  KinectNoiseModel m;
+  // d = f b / z quantized to 1/8 px: at 1 m the depth quantum is 1 / (525 * 0.075) / 8 m.
+  EXPECT_NEAR (m.depthStep (1.0, 525.0), 1.0 / (525.0 * 0.075) / 8.0, 1e-12);
+}
+
+TEST (SyntheticScan, BallRadiusBySphereFit)
+{
+  SyntheticScanGenerator gen;
+  gen.setMaxOcclusion (0.0);
+  gen.setDistanceRange (0.8, 1.2);
+  for (int inst = 0; inst < 3; ++inst)
+  {
+    SyntheticScan scan;
+    ASSERT_TRUE (gen.generate ({ShapeCategory::BALL, inst, 0}, scan));
+    const double r = scan.instance.radius;
+    pcl::SACSegmentation<pcl::PointXYZ> seg;
+    seg.setModelType (pcl::SACMODEL_SPHERE);
+    seg.setMethodType (pcl::SAC_RANSAC);
+    seg.setDistanceThreshold (0.004);
+    seg.setMaxIterations (2000);
+    seg.setRadiusLimits (0.02, 0.3);
+    seg.setInputCloud (scan.cloud);
+    pcl::PointIndices inliers;
+    pcl::ModelCoefficients coeff;
+    seg.segment (inliers, coeff);
+    ASSERT_EQ (coeff.values.size (), 4u);
+    std::printf ("%s: %zu points, fitted sphere radius %.4f (ratio %.3f)\n", scan.instance.description.c_str (),
+                 scan.cloud->size (), coeff.values[3], coeff.values[3] / r);
+    SCOPED_TRACE (scan.instance.description + " fitted " + std::to_string (coeff.values[3]));
+    EXPECT_GT (inliers.indices.size (), scan.cloud->size () / 2);
+    EXPECT_NEAR (coeff.values[3] / r, 1.0, 0.05);
+  }
+}
+
+TEST (SyntheticScan, CanRadiusByCylinderFit)
+{
+  SyntheticScanGenerator gen;
+  gen.setMaxOcclusion (0.0);
+  gen.setDistanceRange (0.7, 0.9);
+  gen.setElevationRange (15 * kDeg, 35 * kDeg);
+  int tested = 0;
+  for (int inst = 0; inst < 60 && tested < 2; ++inst)
+  {
+    const SyntheticInstance info = gen.getInstance (ShapeCategory::CAN, inst);
+    // Cans with a side tall enough to fit a cylinder to.
+    if (info.extent.z () < 2.0 * info.radius)
+      continue;
+    ++tested;
+    SyntheticScan scan;
+    ASSERT_TRUE (gen.generate ({ShapeCategory::CAN, inst, 0}, scan));
+    pcl::PointCloud<pcl::Normal>::Ptr normals (new pcl::PointCloud<pcl::Normal>);
+    pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
+    ne.setInputCloud (scan.cloud);
+    ne.setSearchMethod (pcl::search::KdTree<pcl::PointXYZ>::Ptr (new pcl::search::KdTree<pcl::PointXYZ>));
+    ne.setKSearch (30);
+    ne.compute (*normals);
+    pcl::SACSegmentationFromNormals<pcl::PointXYZ, pcl::Normal> seg;
+    seg.setModelType (pcl::SACMODEL_CYLINDER);
+    seg.setMethodType (pcl::SAC_RANSAC);
+    seg.setNormalDistanceWeight (0.1);
+    seg.setDistanceThreshold (0.005);
+    seg.setMaxIterations (3000);
+    seg.setRadiusLimits (0.01, 0.2);
+    seg.setInputCloud (scan.cloud);
+    seg.setInputNormals (normals);
+    pcl::PointIndices inliers;
+    pcl::ModelCoefficients coeff;
+    seg.segment (inliers, coeff);
+    ASSERT_EQ (coeff.values.size (), 7u);
+    std::printf ("%s (mean radius %.4f): %zu points, fitted cylinder radius %.4f (ratio %.3f)\n",
+                 info.description.c_str (), info.radius, scan.cloud->size (), coeff.values[6], coeff.values[6] / info.radius);
+    SCOPED_TRACE (info.description + " fitted " + std::to_string (coeff.values[6]));
+    EXPECT_NEAR (coeff.values[6] / info.radius, 1.0, 0.05);
+  }
+  EXPECT_EQ (tested, 2);
+}
+
+TEST (SyntheticScan, OccluderHidesUpToTheLimit)
+{
+  SyntheticScanGenerator free_view, occluded;
+  free_view.setMaxOcclusion (0.0);
+  occluded.setMaxOcclusion (0.6);
+  int seen = 0;
+  for (int view = 0; view < 12; ++view)
+  {
+    SyntheticScan a, b;
+    ASSERT_TRUE (free_view.generate ({ShapeCategory::BOX, 1, view}, a));
+    ASSERT_TRUE (occluded.generate ({ShapeCategory::BOX, 1, view}, b));
+    // The occluder setting never moves the camera.
+    EXPECT_TRUE (a.camera_pose.isApprox (b.camera_pose));
+    EXPECT_LE (b.occluded_fraction, 0.6 + 0.02);
+    if (b.occluded_fraction > 0.05)
+    {
+      ++seen;
+      EXPECT_LT (b.cloud->size (), a.cloud->size ());
+    }
+  }
+  EXPECT_GT (seen, 0);
+}
+
+TEST (SyntheticScan, RejectsBadSettings)
+{
+  SyntheticScanGenerator gen;
+  SyntheticScan scan;
+  EXPECT_FALSE (gen.generate ({ShapeCategory::BALL, -1, 0}, scan));
+  ASSERT_TRUE (scan.cloud);
+  EXPECT_TRUE (scan.cloud->empty ());
+  gen.setDistanceRange (1.0, 0.5);
+  EXPECT_FALSE (gen.generate ({ShapeCategory::BALL, 0, 0}, scan));
+  EXPECT_TRUE (scan.cloud->empty ());
+  gen.setDistanceRange (0.6, 1.5);
+  gen.setMaxOcclusion (1.0);
+  EXPECT_FALSE (gen.generate ({ShapeCategory::BALL, 0, 0}, scan));
+  pcl::PointCloud<pcl::PointXYZ> plane;
+  gen.setMaxOcclusion (0.3);
+  EXPECT_FALSE (gen.generatePlane (-1.0, 0.0, 1, plane));
+  EXPECT_TRUE (plane.empty ());
+}
+
+TEST (SyntheticDataset, DeterministicWhateverTheThreads)
+{
+  Scratch s;
+  SyntheticDatasetOptions opt;
+  opt.scans_per_category = 3;
+  opt.instances_per_category = 2;
+  std::string error;
+  opt.threads = 1;
+  opt.output_dir = (s.path / "one").string ();
+  ASSERT_EQ (writeSyntheticDataset (opt, error), SyntheticDatasetStatus::OK) << error;
+  opt.threads = 2;
+  opt.output_dir = (s.path / "two").string ();
+  ASSERT_EQ (writeSyntheticDataset (opt, error), SyntheticDatasetStatus::OK) << error;
+  const auto one = folderBytes (s.path / "one"), two = folderBytes (s.path / "two");
+  EXPECT_EQ (one.size (), 7u * 3u + 2u);
+  EXPECT_TRUE (one == two);
+  opt.seed = 2;
+  opt.output_dir = (s.path / "three").string ();
+  ASSERT_EQ (writeSyntheticDataset (opt, error), SyntheticDatasetStatus::OK) << error;
+  EXPECT_NE (folderBytes (s.path / "three").at ("index.csv"), one.at ("index.csv"));
+  EXPECT_EQ (leftovers (s.path), 0);
+}
+
+TEST (SyntheticDataset, IndexColumnsMatchTheFiles)
+{
+  Scratch s;
+  SyntheticDatasetOptions opt;
+  opt.scans_per_category = 5;
+  opt.instances_per_category = 2;
+  opt.categories = {ShapeCategory::PLATE, ShapeCategory::CAN};
+  opt.occlusion = 0.5;
+  opt.output_dir = (s.path / "data").string ();
+  opt.preview_png = (s.path / "preview.png").string ();
+  std::string error;
+  SyntheticDatasetSummary summary;
+  ASSERT_EQ (writeSyntheticDataset (opt, error, &summary), SyntheticDatasetStatus::OK) << error;
+  EXPECT_EQ (summary.scans, 10u);
+  EXPECT_TRUE (isSyntheticDataset (opt.output_dir));
+
+  std::ifstream in (s.path / "data" / "index.csv");
+  std::string line;
+  ASSERT_TRUE (std::getline (in, line));
+  EXPECT_EQ (line, kSyntheticIndexHeader);
+  const std::vector<std::string> header = split (line, ',');
+  ASSERT_EQ (header.size (), 13u);
+  EXPECT_EQ (header[0], "file");
+  EXPECT_EQ (header[1], "category");
+  EXPECT_EQ (header[2], "instance");
+  EXPECT_EQ (header[3], "view");
+  EXPECT_EQ (header[11], "visible_points");
+  EXPECT_EQ (header[12], "occluded_fraction");
+  int rows = 0;
+  while (std::getline (in, line))
+  {
+    const std::vector<std::string> f = split (line, ',');
+    ASSERT_EQ (f.size (), 13u) << line;
+    const int scan_in_category = rows % 5;
+    const SyntheticScanId id = syntheticScanId (opt.categories[rows / 5], scan_in_category, 2);
+    EXPECT_EQ (f[0], syntheticScanPath (id));
+    EXPECT_EQ (f[1], shapeCategoryName (id.category));
+    EXPECT_EQ (std::stoi (f[2]), id.instance);
+    EXPECT_EQ (std::stoi (f[3]), id.view);
+    EXPECT_EQ (f[0], f[1] + "/" + f[1] + "_" + f[2] + "_" + f[3] + ".pcd");
+    const double qn = std::hypot (std::hypot (std::stod (f[7]), std::stod (f[8])), std::hypot (std::stod (f[9]), std::stod (f[10])));
+    EXPECT_NEAR (qn, 1.0, 1e-5);
+    EXPECT_GE (std::stod (f[7]), 0.0);
+    const double dist = std::sqrt (std::pow (std::stod (f[4]), 2) + std::pow (std::stod (f[5]), 2));
+    EXPECT_GT (std::stod (f[6]), 0.0); // above the plane
+    EXPECT_LT (dist, 3.0);
+    const double occ = std::stod (f[12]);
+    EXPECT_GE (occ, 0.0);
+    EXPECT_LE (occ, 0.5 + 0.02);
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    ASSERT_EQ (pcl::io::loadPCDFile ((s.path / "data" / f[0]).string (), cloud), 0);
+    EXPECT_EQ (cloud.size (), static_cast<std::size_t> (std::stoul (f[11])));
+    EXPECT_EQ (summary.points[rows / 5][scan_in_category], cloud.size ());
+    EXPECT_TRUE (allFinite (cloud));
+    ++rows;
+  }
+  EXPECT_EQ (rows, 10);
+
+  // Preview: a valid PNG of 2 rows x 5 thumbnails (96 px, 2 px gaps, 104 px labels).
+  const std::string png = readBytes (opt.preview_png);
+  ASSERT_GT (png.size (), 33u);
+  EXPECT_EQ (png.substr (0, 8), std::string ("\x89PNG\r\n\x1a\n", 8));
+  auto be32 = [&png] (std::size_t at) {
+    return (static_cast<std::uint32_t> (static_cast<unsigned char> (png[at])) << 24) |
+           (static_cast<std::uint32_t> (static_cast<unsigned char> (png[at + 1])) << 16) |
+           (static_cast<std::uint32_t> (static_cast<unsigned char> (png[at + 2])) << 8) |
+           static_cast<std::uint32_t> (static_cast<unsigned char> (png[at + 3]));
+  };
+  EXPECT_EQ (png.substr (12, 4), "IHDR");
+  const std::uint32_t w = be32 (16), h = be32 (20);
+  EXPECT_EQ (w, 104u + 5u * 98u + 2u);
+  EXPECT_EQ (h, 2u * 98u + 2u);
+  // IDAT inflates to one filter byte plus RGB per row.
+  const std::size_t idat = 8 + 25;
+  ASSERT_EQ (png.substr (idat + 4, 4), "IDAT");
+  const std::uint32_t len = be32 (idat);
+  std::vector<Bytef> raw ((w * 3 + 1) * h + 16);
+  uLongf raw_len = raw.size ();
+  ASSERT_EQ (::uncompress (raw.data (), &raw_len, reinterpret_cast<const Bytef*> (png.data () + idat + 8), len), Z_OK);
+  EXPECT_EQ (raw_len, (w * 3 + 1) * h);
+}
+
+TEST (SyntheticDataset, ReplacesOnlyItsOwnDatasets)
+{
+  Scratch s;
+  SyntheticDatasetOptions opt;
+  opt.scans_per_category = 1;
+  opt.instances_per_category = 1;
+  opt.categories = {ShapeCategory::BOX};
+  opt.output_dir = (s.path / "data").string ();
+  std::string error;
+  ASSERT_EQ (writeSyntheticDataset (opt, error), SyntheticDatasetStatus::OK) << error;
+  // A second run over its own dataset replaces it.
+  opt.categories = {ShapeCategory::BALL};
+  ASSERT_EQ (writeSyntheticDataset (opt, error), SyntheticDatasetStatus::OK) << error;
+  EXPECT_TRUE (fs::exists (s.path / "data" / "ball" / "ball_0_0.pcd"));
+  EXPECT_FALSE (fs::exists (s.path / "data" / "box"));
+  EXPECT_EQ (leftovers (s.path), 0);
+  // A folder with other files is never touched.
+  fs::create_directory (s.path / "mine");
+  std::ofstream (s.path / "mine" / "notes.txt") << "keep me";
+  opt.output_dir = (s.path / "mine").string ();
+  EXPECT_EQ (writeSyntheticDataset (opt, error), SyntheticDatasetStatus::BAD_INPUT);
+  EXPECT_NE (error.find ("refusing"), std::string::npos) << error;
+  EXPECT_EQ (readBytes (s.path / "mine" / "notes.txt"), "keep me");
+  EXPECT_EQ (fs::directory_iterator (s.path / "mine") == fs::directory_iterator (), false);
+  EXPECT_EQ (leftovers (s.path), 0);
+  // An empty folder is fine.
+  fs::create_directory (s.path / "empty");
+  opt.output_dir = (s.path / "empty").string ();
+  EXPECT_EQ (writeSyntheticDataset (opt, error), SyntheticDatasetStatus::OK) << error;
+  EXPECT_TRUE (isSyntheticDataset (opt.output_dir));
+}
+
+TEST (SyntheticDataset, CancelLeavesNothing)
+{
+  Scratch s;
+  SyntheticDatasetOptions opt;
+  opt.scans_per_category = 4;
+  opt.instances_per_category = 2;
+  opt.categories = {ShapeCategory::CAN};
+  opt.threads = 1;
+  opt.output_dir = (s.path / "data").string ();
+  std::string error;
+  const auto status = writeSyntheticDataset (opt, error, nullptr, [] (std::size_t done, std::size_t) { return done < 2; });
+  EXPECT_EQ (status, SyntheticDatasetStatus::FAILURE);
+  EXPECT_FALSE (fs::exists (s.path / "data"));
+  EXPECT_EQ (leftovers (s.path), 0);
+}
+
+TEST (SyntheticApp, ExitCodesAndNothingHalfWritten)
+{
+  if (std::string (SHAPE_MOTIF_SYNTH_APP).empty ())
+    GTEST_SKIP () << "shape_motif_synth is not built (PCL_SHAPE_MOTIF_BUILD_APPS=OFF)";
+  Scratch s;
+  const fs::path out = s.path / "data";
+  EXPECT_EQ (runApp ("--help"), 0);
+  EXPECT_EQ (runApp (""), 2); // no --out
+  EXPECT_EQ (runApp ("--out '" + out.string () + "' --categories ball,mug"), 2);
+  EXPECT_EQ (runApp ("--out '" + out.string () + "' --scans-per-category 0"), 2);
+  EXPECT_EQ (runApp ("--out '" + out.string () + "' --instances-per-category 0"), 2);
+  EXPECT_EQ (runApp ("--out '" + out.string () + "' --occlusion 1.5"), 2);
+  EXPECT_EQ (runApp ("--out '" + out.string () + "' --bogus"), 2);
+  EXPECT_EQ (runApp ("--out '" + out.string () + "' --scans-per-category many"), 2);
+  EXPECT_EQ (runApp ("--out '" + out.string () + "' --categories ball,ball"), 2);
+  EXPECT_FALSE (fs::exists (out));
+  // Unwritable: the "parent folder" is a regular file.
+  std::ofstream (s.path / "file") << "x";
+  EXPECT_EQ (runApp ("--out '" + (s.path / "file" / "data").string () + "' --scans-per-category 1"), 2);
+  EXPECT_EQ (readBytes (s.path / "file"), "x");
+  EXPECT_EQ (runApp ("--out '" + (s.path / "file").string () + "' --scans-per-category 1"), 2);
+  EXPECT_EQ (runApp ("--out '" + out.string () + "' --scans-per-category 1 --preview '" +
+                     (s.path / "nofolder" / "p.png").string () + "'"),
+             2);
+  EXPECT_FALSE (fs::exists (out));
+  EXPECT_EQ (leftovers (s.path), 0);
+  // A good run, and a rerun over its own output.
+  const std::string good = "--out '" + out.string () + "' --scans-per-category 2 --instances-per-category 1 --categories can,plate --threads 2";
+  EXPECT_EQ (runApp (good), 0);
+  EXPECT_TRUE (fs::exists (out / "index.csv"));
+  EXPECT_TRUE (fs::exists (out / "can" / "can_0_1.pcd"));
+  EXPECT_TRUE (fs::exists (out / "plate" / "plate_0_0.pcd"));
+  const auto first = folderBytes (out);
+  EXPECT_EQ (runApp (good), 0);
+  EXPECT_TRUE (first == folderBytes (out));
+  EXPECT_EQ (leftovers (s.path), 0);
+}
