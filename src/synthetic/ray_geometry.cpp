@@ -459,25 +459,36 @@ public:
     if (!box_.clip (ray, tmin, tmax, t0, t1))
       return false;
     double t = t0;
-    const double eps = 5e-5;
+    // 0.2 mm: far below the sensor noise (>= 1.3 mm), and the march stops early.
+    const double eps = 2e-4;
     double base = 0.0;
     double f = field (ray.o + t * ray.d, &base);
-    // A ray that starts inside (a shadow ray leaving the surface at a grazing
-    // angle) first marches out.
-    if (f < 0.0)
+    // A ray starting on the surface (a shadow ray from a point of the sack):
+    // blocked if it heads into the sack, else it first steps off the surface.
+    if (f < 2.0 * eps)
     {
-      int guard = 0;
-      while (f < 0.0 && t < t1 && ++guard < 200)
+      const double dt = 1e-3;
+      const double f2 = field (ray.o + (t + dt) * ray.d, &base);
+      if (f2 <= f)
       {
-        t += std::max (-f / lipschitz_, 2e-4);
-        f = field (ray.o + t * ray.d);
+        hit.t = t;
+        hit.n = gradient (ray.o + t * ray.d);
+        return true;
       }
-      if (t >= t1)
-        return false;
-      // It left through the surface: the segment is blocked there.
-      hit.t = t;
-      hit.n = gradient (ray.o + t * ray.d);
-      return true;
+      t += dt;
+      f = f2;
+      for (int guard = 0; f < 2.0 * eps && t < t1 && guard < 64; ++guard)
+      {
+        t += dt;
+        f = field (ray.o + t * ray.d, &base);
+      }
+      if (f < 2.0 * eps)
+      {
+        // Still grazing the surface after the guard: count it as blocked.
+        hit.t = t;
+        hit.n = gradient (ray.o + t * ray.d);
+        return t < t1;
+      }
     }
     for (int it = 0; it < 256 && t < t1; ++it)
     {
@@ -524,18 +535,13 @@ public:
   }
 
 private:
+  /// Normal from a tetrahedral finite difference (4 field evaluations).
   Vec3
   gradient (const Vec3& p) const
   {
     const double h = 1e-4;
-    Vec3 g;
-    for (int i = 0; i < 3; ++i)
-    {
-      Vec3 a = p, b = p;
-      a[i] += h;
-      b[i] -= h;
-      g[i] = field (a) - field (b);
-    }
+    const Vec3 k0 (1, -1, -1), k1 (-1, -1, 1), k2 (-1, 1, -1), k3 (1, 1, 1);
+    const Vec3 g = k0 * field (p + h * k0) + k1 * field (p + h * k1) + k2 * field (p + h * k2) + k3 * field (p + h * k3);
     const double n = g.norm ();
     return n > 0.0 ? Vec3 (g / n) : Vec3 (Vec3::UnitZ ());
   }

@@ -335,10 +335,8 @@ buildParts (const InstanceShape& s, Random& view_rng)
       prof.push_back (c);
     prof.emplace_back (R, h - 0.6 * th);
     for (int i = n; i >= 0; --i)
-      prof.emplace_back (curve[i].x () - (i == n ? 0.0 : 0.0), curve[i].y () - th);
+      prof.emplace_back (curve[i].x (), curve[i].y () - th);
     prof.emplace_back (0.0, 0.0);
-    // The outer edge above: keep the lip edge vertical.
-    prof[n + 2] = Eigen::Vector2d (R, h - 0.6 * th);
     parts.push_back (internal::makeRevolution (Vec3::Zero (), prof));
     break;
   }
