@@ -159,8 +159,10 @@ main (int argc, char** argv)
   {
     std::vector<std::size_t> p = summary.points[c];
     std::sort (p.begin (), p.end ());
-    std::printf ("%-8s %8zu %8zu %8zu\n", shapeCategoryName (summary.categories[c]).c_str (), p.front (),
-                 p[p.size () / 2], p.back ());
+    const std::size_t m = p.size ();
+    const double median = m % 2 ? static_cast<double> (p[m / 2]) : 0.5 * static_cast<double> (p[m / 2 - 1] + p[m / 2]);
+    std::printf ("%-8s %8zu %8.0f %8zu\n", shapeCategoryName (summary.categories[c]).c_str (), p.front (), median,
+                 p.back ());
   }
   if (!opt.preview_png.empty ())
     std::printf ("preview: %s\n", opt.preview_png.c_str ());

@@ -96,7 +96,9 @@ struct SyntheticInstance
 {
   ShapeCategory category = ShapeCategory::BOX;
   int instance = 0;
-  /// Extent of the object's bounding box (x, y before the per-view turn; z = height).
+  /// Extent of the object's axis-aligned bounding box in the world frame
+  /// (z = height). For a sack it is a conservative box around the
+  /// sphere-traced surface; a teddy is re-posed a little per view (here: view 0).
   Eigen::Vector3d extent = Eigen::Vector3d::Zero ();
   /// Ball radius; mean body radius of a can; outer radius of a plate; widest
   /// body radius of an amphora; 0 for box, sack and teddy.

@@ -127,7 +127,6 @@ drawInstance (std::uint64_t seed, ShapeCategory category, int instance)
   {
     s.radius = rng.logUniform (0.035, 0.15);
     s.info.radius = s.radius;
-    s.info.extent = Vec3::Constant (2.0 * s.radius);
     std::snprintf (text, sizeof text, "ball r=%.3f", s.radius);
     break;
   }
@@ -145,7 +144,6 @@ drawInstance (std::uint64_t seed, ShapeCategory category, int instance)
       s.rim_width = rng.uniform (0.002, 0.005);
     }
     s.info.radius = s.radius * (1.0 + s.bulge * 2.0 / kPi);
-    s.info.extent = Vec3 (2.0 * (s.radius * (1 + s.bulge) + s.lip), 2.0 * (s.radius * (1 + s.bulge) + s.lip), s.height);
     std::snprintf (text, sizeof text, "can r=%.3f h=%.3f bulge=%.3f lip=%.4f", s.radius, s.height, s.bulge, s.lip);
     break;
   }
@@ -165,7 +163,6 @@ drawInstance (std::uint64_t seed, ShapeCategory category, int instance)
       s.lid_overhang = rng.uniform (0.002, 0.004);
       s.lid_height = std::max (0.008, 2.0 * s.box_half.z () * rng.uniform (0.15, 0.3));
     }
-    s.info.extent = 2.0 * s.box_half + Vec3 (2 * s.lid_overhang, 2 * s.lid_overhang, 0.0);
     std::snprintf (text, sizeof text, "box %.3fx%.3fx%.3f lid=%.3f", 2 * s.box_half.x (), 2 * s.box_half.y (),
                    2 * s.box_half.z (), s.lid_height);
     break;
@@ -177,7 +174,6 @@ drawInstance (std::uint64_t seed, ShapeCategory category, int instance)
     s.thickness = rng.uniform (0.003, 0.006);
     s.well_radius = s.radius * rng.uniform (0.5, 0.75);
     s.info.radius = s.radius;
-    s.info.extent = Vec3 (2 * s.radius, 2 * s.radius, s.height);
     std::snprintf (text, sizeof text, "plate r=%.3f h=%.3f well=%.3f", s.radius, s.height, s.well_radius);
     break;
   }
@@ -203,8 +199,6 @@ drawInstance (std::uint64_t seed, ShapeCategory category, int instance)
     s.handle_low = zs - (zs - zb) * rng.uniform (0.0, 0.3);
     s.handle_high = zn + (H - zn) * rng.uniform (0.3, 0.7);
     s.info.radius = rb;
-    const double reach = std::max (rb, rs + s.handle_reach + s.handle_radius);
-    s.info.extent = Vec3 (2 * reach, 2 * reach, H);
     std::snprintf (text, sizeof text, "amphora h=%.3f body r=%.3f neck r=%.3f handles=%d", H, rb, rn, s.info.handles);
     break;
   }
@@ -229,8 +223,6 @@ drawInstance (std::uint64_t seed, ShapeCategory category, int instance)
       const double amplitude = crease ? rng.uniform (0.0005, 0.0015) : rng.uniform (0.0015, 0.004);
       k.wrinkles.push_back ({dir * (2 * kPi / wavelength), rng.uniform (0, 2 * kPi), amplitude});
     }
-    s.info.extent = Vec3 (2 * k.semi_axes.x () * (1 + k.slump), 2 * k.semi_axes.y () * (1 + k.slump),
-                          k.center.z () + k.semi_axes.z ());
     std::snprintf (text, sizeof text, "sack %.3fx%.3fx%.3f n=%.2f slump=%.2f wrinkles=%d", 2 * k.semi_axes.x (),
                    2 * k.semi_axes.y (), 2 * k.semi_axes.z (), k.exponent, k.slump, n);
     break;
@@ -817,7 +809,14 @@ SyntheticScanGenerator::checkSettings (const std::string& method) const
 SyntheticInstance
 SyntheticScanGenerator::getInstance (ShapeCategory category, int instance) const
 {
-  return drawInstance (seed_, category, instance).info;
+  const InstanceShape shape = drawInstance (seed_, category, instance);
+  SyntheticInstance info = shape.info;
+  // The extent of the built object (a teddy's pose varies a little per view: view 0's).
+  Random view_rng (internal::hashIds ({seed_, kViewStream, static_cast<std::uint64_t> (category),
+                                       static_cast<std::uint64_t> (instance), 0}));
+  const Aabb box = buildObject (shape, view_rng).bounds ();
+  info.extent = box.hi - box.lo;
+  return info;
 }
 
 bool
@@ -843,6 +842,7 @@ SyntheticScanGenerator::generate (const SyntheticScanId& id, SyntheticScan& scan
 
   const SolidUnion object = buildObject (shape, view_rng);
   const Aabb& box = object.bounds ();
+  scan.instance.extent = box.hi - box.lo;
   const Vec3 centre = 0.5 * (box.lo + box.hi);
   const double height = box.hi.z ();
 

@@ -151,6 +151,8 @@ TEST (SyntheticScan, EveryCategoryAtOneMetre)
       EXPECT_TRUE (allFinite (*scan.cloud));
       EXPECT_EQ (scan.pixels.size (), scan.cloud->size ());
       EXPECT_EQ (scan.occluded_fraction, 0.0);
+      EXPECT_GT (scan.instance.extent.minCoeff (), 0.005);
+      EXPECT_LT (scan.instance.extent.maxCoeff (), 0.6);
       // Camera frame: everything in front of the camera, within the object's reach of 1 m.
       for (const auto& p : *scan.cloud)
       {
