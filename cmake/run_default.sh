@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# The README's main job on the embedded default: generate the synthetic
+# seven-category dataset (7 x 66 scans, the size of the paper's OSCD), run the
+# paper's evaluation protocol with every method, print the error table and
+# write the JSON and HTML reports. Usage: bash cmake/run_default.sh [BUILD_DIR]
+set -euo pipefail
+build=${1:-build}
+out="$build/default_run"
+mkdir -p "$out"
+"$build/apps/shape_motif_synth" --out "$out/dataset" --threads 2 --preview "$out/dataset_preview.png"
+"$build/apps/shape_motif_eval" --dataset "$out/dataset" --threads 2 \
+  --report "$out/report.json" --html "$out/report.html"
+echo "dataset preview: $out/dataset_preview.png"
+echo "JSON report:     $out/report.json"
+echo "HTML report:     $out/report.html"
