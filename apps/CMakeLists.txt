@@ -8,3 +8,4 @@ function(shape_motif_add_app name)
 endfunction()
 
 shape_motif_add_app(shape_motif_extract shape_motif_extract.cpp)
+shape_motif_add_app(shape_motif_eval shape_motif_eval.cpp)

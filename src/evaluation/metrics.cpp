@@ -77,6 +77,91 @@ makeStratifiedSplits (const std::vector<std::size_t>& labels,
   return true;
 }
 
+bool
+makeGroupedStratifiedSplits (const std::vector<std::size_t>& labels,
+                             const std::vector<std::size_t>& groups,
+                             std::size_t num_categories,
+                             double test_fraction,
+                             std::size_t repetitions,
+                             std::uint64_t seed,
+                             std::vector<Split>& splits,
+                             std::string* error,
+                             std::vector<std::string>* warnings)
+{
+  splits.clear ();
+  auto fail = [&] (const std::string& m) {
+    if (error)
+      *error = "makeGroupedStratifiedSplits: " + m;
+    return false;
+  };
+  if (groups.size () != labels.size ())
+    return fail ("one group id per object needed");
+  if (!(test_fraction > 0.0 && test_fraction < 1.0))
+    return fail ("test fraction must be in (0, 1), got " + std::to_string (test_fraction));
+  if (repetitions == 0)
+    return fail ("repetitions must be at least 1");
+  // Group members in first-appearance order; category of the first object.
+  std::vector<std::vector<std::size_t>> members;
+  std::vector<std::size_t> ids;
+  for (std::size_t i = 0; i < labels.size (); ++i)
+  {
+    if (labels[i] >= num_categories)
+      return fail ("label " + std::to_string (labels[i]) + " of object " + std::to_string (i) + " out of range");
+    auto it = std::find (ids.begin (), ids.end (), groups[i]);
+    if (it == ids.end ())
+    {
+      ids.push_back (groups[i]);
+      members.emplace_back ();
+      it = ids.end () - 1;
+    }
+    members[static_cast<std::size_t> (it - ids.begin ())].push_back (i);
+  }
+  std::vector<std::vector<std::size_t>> cat_groups (num_categories);
+  std::vector<std::size_t> cat_objects (num_categories, 0);
+  for (std::size_t g = 0; g < members.size (); ++g)
+  {
+    const std::size_t c = labels[members[g][0]];
+    cat_groups[c].push_back (g);
+    cat_objects[c] += members[g].size ();
+  }
+  std::size_t usable = 0;
+  for (std::size_t c = 0; c < num_categories; ++c)
+  {
+    if (cat_groups[c].size () >= 2)
+      ++usable;
+    else if (cat_groups[c].size () == 1 && warnings)
+      warnings->push_back ("category " + std::to_string (c) + " has a single group: it is used for training only");
+  }
+  if (usable < 2)
+    return fail ("at least 2 categories with 2 or more groups are needed, got " + std::to_string (usable));
+  std::mt19937_64 rng (seed);
+  for (std::size_t r = 0; r < repetitions; ++r)
+  {
+    Split split;
+    for (std::size_t c = 0; c < num_categories; ++c)
+    {
+      std::vector<std::size_t> g = cat_groups[c];
+      if (g.empty ())
+        continue;
+      for (std::size_t i = g.size () - 1; i > 0; --i)
+        std::swap (g[i], g[static_cast<std::size_t> (rng () % (i + 1))]);
+      const std::size_t want = std::max<std::size_t> (1, static_cast<std::size_t> (std::lround (test_fraction * cat_objects[c])));
+      std::size_t taken = 0, k = 0;
+      for (; g.size () >= 2 && k + 1 < g.size () && taken < want; ++k)
+      {
+        split.test.insert (split.test.end (), members[g[k]].begin (), members[g[k]].end ());
+        taken += members[g[k]].size ();
+      }
+      for (; k < g.size (); ++k)
+        split.train.insert (split.train.end (), members[g[k]].begin (), members[g[k]].end ());
+    }
+    std::sort (split.train.begin (), split.train.end ());
+    std::sort (split.test.begin (), split.test.end ());
+    splits.push_back (std::move (split));
+  }
+  return true;
+}
+
 int
 argmaxScore (const Eigen::VectorXd& scores)
 {

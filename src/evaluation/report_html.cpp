@@ -78,7 +78,7 @@ heatMap (const Eigen::MatrixXd& m,
          bool percent,
          double scale_max = 1.0)
 {
-  const int cell = 46, left = 100, top = 70;
+  const int cell = 46, left = 100, top = 58;
   const int w = left + cell * static_cast<int> (m.cols ()) + 10;
   const int h = top + cell * static_cast<int> (m.rows ()) + 10;
   std::ostringstream s;
@@ -177,7 +177,7 @@ std::string
 wordBars (const WordDistribution& wd, std::size_t num_categories)
 {
   const std::size_t nw = wd.counts.size ();
-  const int bar_w = nw > 40 ? 8 : nw > 16 ? 16 : 30, gap = 3, h = 160, left = 40, top = 10;
+  const int bar_w = nw > 40 ? 8 : nw > 16 ? 16 : 44, gap = 4, h = 160, left = 40, top = 10;
   const int w = left + static_cast<int> (nw) * (bar_w + gap) + 20;
   std::ostringstream s;
   s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << std::max (w, 200) << "' height='" << h + top + 40
@@ -276,16 +276,18 @@ responseSpace (const ResponseSpace& rs, std::size_t num_categories, std::string&
   s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << size << "' height='" << size
     << "' font-family='sans-serif' font-size='11'>";
   s << "<rect x='0' y='0' width='" << size << "' height='" << size << "' fill='#ffffff' stroke='#999'/>";
+  s << "<g shape-rendering='crispEdges'>";
   for (int r = 0; r < g.rows; ++r)
     for (int c = 0; c < g.cols; ++c)
     {
       const std::size_t cell = static_cast<std::size_t> (r) * g.cols + c;
       const double x0 = px (g.min_x + c * g.cell_w), x1 = px (g.min_x + (c + 1) * g.cell_w);
       const double y0 = py (g.min_y + (r + 1) * g.cell_h), y1 = py (g.min_y + r * g.cell_h);
-      s << "<rect x='" << fmt ("%.1f", x0) << "' y='" << fmt ("%.1f", y0) << "' width='" << fmt ("%.1f", x1 - x0 + 0.6)
-        << "' height='" << fmt ("%.1f", y1 - y0 + 0.6) << "' fill='" << categoryColor (g.majority[cell])
+      s << "<rect x='" << fmt ("%.1f", x0) << "' y='" << fmt ("%.1f", y0) << "' width='" << fmt ("%.1f", x1 - x0 + 1.0)
+        << "' height='" << fmt ("%.1f", y1 - y0 + 1.0) << "' fill='" << categoryColor (g.majority[cell])
         << "' fill-opacity='" << fmt ("%.2f", 0.45 * g.share[cell]) << "'/>";
     }
+  s << "</g>";
   for (Eigen::Index i = 0; i < n; ++i)
   {
     const bool extra = i < static_cast<Eigen::Index> (rs.extra.size ()) && rs.extra[i];

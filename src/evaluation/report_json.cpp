@@ -76,7 +76,8 @@ toJson (const EvaluationReport& report)
   j["protocol"] = {{"dataset", report.dataset},
                    {"repetitions", report.repetitions},
                    {"test_fraction", report.test_fraction},
-                   {"seed", report.seed}};
+                   {"seed", report.seed},
+                   {"notes", report.notes}};
   json methods = json::object ();
   for (const MethodResult& m : report.methods)
   {

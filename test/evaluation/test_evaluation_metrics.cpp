@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <fstream>
 #include <random>
 #include <set>
 
@@ -88,6 +89,49 @@ TEST (StratifiedSplit, BadInput)
     EXPECT_EQ (std::count (sp.train.begin (), sp.train.end (), 10u), 1);
     EXPECT_EQ (sp.test.size (), 3u);
   }
+}
+
+TEST (StratifiedSplit, GroupsStayTogether)
+{
+  // Category 0: groups 0..5 with 3 objects each; category 1: groups 10..13 with 2.
+  std::vector<std::size_t> labels, groups;
+  for (std::size_t g = 0; g < 6; ++g)
+    for (int i = 0; i < 3; ++i)
+    {
+      labels.push_back (0);
+      groups.push_back (g);
+    }
+  for (std::size_t g = 10; g < 14; ++g)
+    for (int i = 0; i < 2; ++i)
+    {
+      labels.push_back (1);
+      groups.push_back (g);
+    }
+  std::vector<Split> a, b;
+  std::string error;
+  ASSERT_TRUE (makeGroupedStratifiedSplits (labels, groups, 2, 0.25, 4, 3, a, &error)) << error;
+  ASSERT_TRUE (makeGroupedStratifiedSplits (labels, groups, 2, 0.25, 4, 3, b, &error));
+  for (std::size_t r = 0; r < a.size (); ++r)
+  {
+    EXPECT_EQ (a[r].test, b[r].test);
+    std::set<std::size_t> test_groups, train_groups;
+    std::size_t test_per[2] = {0, 0};
+    for (std::size_t i : a[r].test)
+    {
+      test_groups.insert (groups[i]);
+      ++test_per[labels[i]];
+    }
+    for (std::size_t i : a[r].train)
+      train_groups.insert (groups[i]);
+    for (std::size_t g : test_groups)
+      EXPECT_EQ (train_groups.count (g), 0u) << "group " << g << " on both sides";
+    EXPECT_EQ (a[r].test.size () + a[r].train.size (), labels.size ());
+    EXPECT_EQ (test_per[0], 6u); // round(0.25 * 18) = 5 -> two groups of 3
+    EXPECT_EQ (test_per[1], 2u); // round(0.25 * 8) = 2 -> one group of 2
+  }
+  // One group per category: nothing to test on.
+  EXPECT_FALSE (makeGroupedStratifiedSplits ({0, 0, 1}, {1, 1, 2}, 2, 0.25, 1, 1, a, &error));
+  EXPECT_FALSE (makeGroupedStratifiedSplits ({0, 1}, {1}, 2, 0.25, 1, 1, a, &error));
 }
 
 TEST (Metrics, ConfusionOnHandMadeData)
@@ -321,4 +365,74 @@ TEST (Report, HtmlIsSelfContained)
   EXPECT_NE (html.find ("<svg"), std::string::npos);
   EXPECT_NE (html.find ("<circle"), std::string::npos);
   EXPECT_NE (html.find ("</html>"), std::string::npos);
+}
+
+// Renders every section of the HTML report from synthetic inputs and writes
+// it to the build folder, for looking at it in a browser
+// (build/test_report_demo.html). Checks the structure only.
+TEST (Report, HtmlDemoWithAllSections)
+{
+  EvaluationReport rep;
+  rep.categories = {"amphora", "ball", "box", "can", "plate", "sack", "teddy"};
+  rep.dataset = "synthetic test input";
+  rep.repetitions = 5;
+  rep.test_fraction = 0.25;
+  rep.notes.push_back ("SYNTHETIC TEST INPUT (test_evaluation Report.HtmlDemoWithAllSections), not a measurement");
+  std::mt19937 rng (5);
+  std::uniform_real_distribution<double> u (0.0, 1.0);
+  const int nc = 7;
+  for (const char* name : {"method_a", "method_b"})
+  {
+    MethodResult m;
+    m.name = name;
+    m.confusion = ConfusionMatrix (nc);
+    for (int rep_i = 0; rep_i < 5; ++rep_i)
+      for (int c = 0; c < nc; ++c)
+        for (int i = 0; i < 6; ++i)
+          m.confusion.add (c, u (rng) < 0.8 ? c : static_cast<int> (u (rng) * nc));
+    m.errors = {0.1, 0.2, 0.15, 0.12, 0.18};
+    meanStd (m.errors, m.error_mean, m.error_std);
+    rep.methods.push_back (m);
+  }
+  LevelTable lt;
+  lt.description_levels = {1, 2, 3, 4};
+  lt.motif_levels = {1, 2, 3, 4, 5};
+  lt.error = Eigen::MatrixXd::Constant (4, 5, std::nan (""));
+  lt.confidence = lt.error;
+  for (int d = 0; d < 4; ++d)
+    for (int l = 0; l < 5 - (d == 3 ? 2 : 0); ++l)
+    {
+      lt.error (d, l) = 0.5 - 0.08 * d - 0.03 * l;
+      lt.confidence (d, l) = 0.3 + 0.1 * d;
+    }
+  rep.levels["method_a"] = lt;
+  for (int level = 1; level <= 3; ++level)
+  {
+    WordDistribution wd;
+    wd.level = level;
+    wd.counts.resize (static_cast<std::size_t> (1) << level);
+    for (auto& w : wd.counts)
+      for (int c = 0; c < nc; ++c)
+        w.push_back (static_cast<std::size_t> (u (rng) * u (rng) * 100));
+    rep.word_distributions.push_back (wd);
+  }
+  ResponseSpace rs;
+  rs.title = "method_a (synthetic responses)";
+  const int n = 160;
+  rs.responses.resize (n, nc);
+  for (int i = 0; i < n; ++i)
+  {
+    const int c = i % nc;
+    const bool extra = i >= 120;
+    for (int k = 0; k < nc; ++k)
+      rs.responses (i, k) = (k == c ? 0.7 : 0.05) + (extra ? 0.25 : 0.1) * u (rng);
+    rs.truth.push_back (c);
+    rs.extra.push_back (extra);
+  }
+  rep.response_spaces.push_back (rs);
+  const std::string html = toHtml (rep);
+  EXPECT_NE (html.find ("description level 3"), std::string::npos);
+  EXPECT_NE (html.find ("#c8c8c8"), std::string::npos) << "NaN cells are drawn grey";
+  EXPECT_EQ (html.find ("<script"), std::string::npos);
+  std::ofstream (std::string (PCL_SHAPE_MOTIF_BINARY_DIR) + "/test_report_demo.html") << html;
 }

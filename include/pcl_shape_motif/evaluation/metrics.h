@@ -44,6 +44,24 @@ makeStratifiedSplits (const std::vector<std::size_t>& labels,
                       std::string* error = nullptr,
                       std::vector<std::string>* warnings = nullptr);
 
+/// As makeStratifiedSplits, but objects of one group (e.g. the objects of
+/// one scene, seen under the same conditions) always fall on the same side:
+/// per category the groups are shuffled and taken into the test set until
+/// it holds at least round(test_fraction * n) objects, keeping at least one
+/// group for training. A group belongs to the category of its first object
+/// and moves as a whole. \a groups holds a group id per object. Fails (false,
+/// message) when fewer than 2 categories have 2 or more groups.
+PCL_SHAPE_MOTIF_EXPORT bool
+makeGroupedStratifiedSplits (const std::vector<std::size_t>& labels,
+                             const std::vector<std::size_t>& groups,
+                             std::size_t num_categories,
+                             double test_fraction,
+                             std::size_t repetitions,
+                             std::uint64_t seed,
+                             std::vector<Split>& splits,
+                             std::string* error = nullptr,
+                             std::vector<std::string>* warnings = nullptr);
+
 /// Index of the best (largest) score; ties go to the lower index; non-finite
 /// scores never win. Returns -1 when no score is finite.
 PCL_SHAPE_MOTIF_EXPORT int

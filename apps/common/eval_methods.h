@@ -1,0 +1,76 @@
+#pragma once
+// The method registry of shape_motif_eval: one entry per method name. A
+// method that needs inputs this build cannot produce reports why instead of
+// pretending (the app then exits 2 if it was asked for explicitly, and
+// leaves it out of the default list).
+//
+// To add a method: append a MethodEntry in registeredMethods() whose
+// factory builds an evaluation::Method bound to the object pool of the
+// context (object id i < main->objects.size () is main->objects[i]; the
+// extra-test objects follow).
+
+#include <pcl_shape_motif/dataset.h>
+#include <pcl_shape_motif/evaluation/baselines.h>
+#include <pcl_shape_motif/evaluation/method.h>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace shape_motif_apps
+{
+namespace ev = pcl::shape_motif::evaluation;
+
+struct EvalContext
+{
+  const pcl::shape_motif::Dataset* main = nullptr;
+  /// May be null (no --extra-test).
+  const pcl::shape_motif::Dataset* extra = nullptr;
+  /// Clouds of main then extra objects.
+  std::shared_ptr<const ev::CloudPool> clouds;
+  std::uint64_t seed = 42;
+  int threads = 0;
+  int k = 1;
+};
+
+struct MethodEntry
+{
+  std::string name;
+  /// Returns the method, or null with the reason in \a why_not.
+  std::function<ev::Method::Ptr (const EvalContext&, std::string& why_not)> make;
+};
+
+inline std::vector<MethodEntry>
+registeredMethods ()
+{
+  std::vector<MethodEntry> m;
+  m.push_back ({"shape_motif", [] (const EvalContext&, std::string& why) -> ev::Method::Ptr {
+                  why = "the shape-motif classifier is not integrated into shape_motif_eval yet";
+                  return nullptr;
+                }});
+  // fpfh_nn and vocabulary_tree take per-object sets of segment descriptions
+  // (ev::DescriptionPool); the description stage provides them.
+  m.push_back ({"fpfh_nn", [] (const EvalContext&, std::string& why) -> ev::Method::Ptr {
+                  why = "needs segment descriptions; the description stage is not integrated into shape_motif_eval yet";
+                  return nullptr;
+                }});
+  m.push_back ({"vocabulary_tree", [] (const EvalContext&, std::string& why) -> ev::Method::Ptr {
+                  why = "needs segment descriptions; the description stage is not integrated into shape_motif_eval yet";
+                  return nullptr;
+                }});
+  auto global = [] (ev::GlobalDescriptorNN::Descriptor d) {
+    return [d] (const EvalContext& ctx, std::string&) -> ev::Method::Ptr {
+      auto m = std::make_shared<ev::GlobalDescriptorNN> (d, ctx.clouds);
+      m->setK (ctx.k);
+      m->setSeed (static_cast<std::uint32_t> (ctx.seed));
+      m->setNumberOfThreads (ctx.threads);
+      return m;
+    };
+  };
+  m.push_back ({"vfh_nn", global (ev::GlobalDescriptorNN::Descriptor::VFH)});
+  m.push_back ({"esf_nn", global (ev::GlobalDescriptorNN::Descriptor::ESF)});
+  return m;
+}
+} // namespace shape_motif_apps

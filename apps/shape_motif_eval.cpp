@@ -1,0 +1,275 @@
+// shape_motif_eval: the paper's protocol on a PCD dataset, for every method of
+// the registry (apps/common/eval_methods.h) on the same stratified splits.
+
+#include "common/app_util.h"
+#include "common/eval_methods.h"
+
+#include <pcl_shape_motif/atomic_file.h>
+#include <pcl_shape_motif/evaluation/report.h>
+
+#include <boost/program_options.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+namespace po = boost::program_options;
+using namespace shape_motif_apps;
+namespace sm = pcl::shape_motif;
+
+namespace
+{
+const char* kApp = "shape_motif_eval";
+
+std::vector<std::string>
+splitList (const std::string& s)
+{
+  std::vector<std::string> out;
+  std::stringstream ss (s);
+  std::string item;
+  while (std::getline (ss, item, ','))
+    if (!item.empty ())
+      out.push_back (item);
+  return out;
+}
+
+std::string
+pct (double v)
+{
+  char buf[32];
+  std::snprintf (buf, sizeof buf, "%5.1f %%", 100.0 * v);
+  return buf;
+}
+} // namespace
+
+int
+main (int argc, char** argv)
+{
+  const auto registry = registeredMethods ();
+  std::string all_names;
+  for (const auto& e : registry)
+    all_names += (all_names.empty () ? "" : ",") + e.name;
+  po::options_description desc (
+      "Usage: shape_motif_eval --dataset DIR [options]\n"
+      "The paper's protocol: stratified random splits per category (repeated), test error mean +- std,\n"
+      "per-category rates, confusion matrices, rank-1/rank-2 rates, for every method on the same splits.\n"
+      "Dataset layout: DIR/<category>/*.pcd, one object per file. Methods: " + all_names + ".\n"
+      "Exit codes: 0 ok, 2 bad usage or bad input, 1 other failure.\nOptions");
+  desc.add_options () ("help,h", "show this help") ("dataset", po::value<std::string> (), "dataset folder") (
+      "repetitions", po::value<std::size_t> ()->default_value (5), "number of random splits") (
+      "test-fraction", po::value<double> ()->default_value (0.25), "test share of every category") (
+      "seed", po::value<std::uint64_t> ()->default_value (42), "seed of the splits and of the methods") (
+      "methods", po::value<std::string> (),
+      "comma-separated methods (default: every method available in this build)") (
+      "report", po::value<std::string> (), "write the JSON report here") (
+      "html", po::value<std::string> (), "write the self-contained HTML report here") (
+      "extra-test", po::value<std::string> (),
+      "a second dataset classified by the models trained on the first (categories matched by name)") (
+      "k", po::value<int> ()->default_value (1), "neighbours of vfh_nn/esf_nn") (
+      "threads", po::value<int> ()->default_value (0), "threads for descriptor computation (0: OpenMP default)") (
+      "skip-bad-files", "skip unreadable object files with a warning instead of failing") (
+      "group-by-scene",
+      "keep the objects of one scene on one side of every split: the scene of <scene>_<object>.pcd "
+      "(the names shape_motif_extract writes) is the file name up to its last '_'");
+  po::variables_map vm;
+  try
+  {
+    po::store (po::parse_command_line (argc, argv, desc), vm);
+    po::notify (vm);
+  }
+  catch (const std::exception& e)
+  {
+    return fail (kApp, std::string (e.what ()) + " (see --help)", kExitBadInput);
+  }
+  if (vm.count ("help"))
+  {
+    std::cout << desc << "\n";
+    return kExitOk;
+  }
+  if (!vm.count ("dataset"))
+    return fail (kApp, "--dataset DIR is required (see --help)", kExitBadInput);
+  if (vm["k"].as<int> () < 1)
+    return fail (kApp, "--k must be at least 1", kExitBadInput);
+
+  sm::DatasetLoadOptions lopt;
+  lopt.skip_bad_files = vm.count ("skip-bad-files") > 0;
+  lopt.min_points = 3;
+  lopt.min_categories = 2;
+  sm::Dataset main_ds, extra_ds;
+  std::string error;
+  if (!sm::loadDataset (vm["dataset"].as<std::string> (), main_ds, lopt, &error))
+    return fail (kApp, error, kExitBadInput);
+  for (const auto& w : main_ds.warnings)
+    std::cerr << kApp << ": warning: " << w << "\n";
+  const bool have_extra = vm.count ("extra-test") > 0;
+  if (have_extra)
+  {
+    sm::DatasetLoadOptions eopt = lopt;
+    eopt.min_categories = 1;
+    if (!sm::loadDataset (vm["extra-test"].as<std::string> (), extra_ds, eopt, &error))
+      return fail (kApp, error, kExitBadInput);
+    for (const auto& w : extra_ds.warnings)
+      std::cerr << kApp << ": warning: " << w << "\n";
+  }
+
+  // Methods: explicit list (all must be available) or every available one.
+  EvalContext ctx;
+  ctx.main = &main_ds;
+  ctx.extra = have_extra ? &extra_ds : nullptr;
+  auto pool = std::make_shared<ev::CloudPool> ();
+  for (const auto& o : main_ds.objects)
+    pool->push_back (o.cloud);
+  for (const auto& o : extra_ds.objects)
+    pool->push_back (o.cloud);
+  ctx.clouds = pool;
+  ctx.seed = vm["seed"].as<std::uint64_t> ();
+  ctx.threads = vm["threads"].as<int> ();
+  ctx.k = vm["k"].as<int> ();
+  std::vector<ev::Method::Ptr> methods;
+  std::vector<std::string> notes;
+  if (vm.count ("methods"))
+  {
+    const auto names = splitList (vm["methods"].as<std::string> ());
+    if (names.empty ())
+      return fail (kApp, "--methods is empty", kExitBadInput);
+    for (const auto& n : names)
+    {
+      const MethodEntry* entry = nullptr;
+      for (const auto& e : registry)
+        if (e.name == n)
+          entry = &e;
+      if (!entry)
+        return fail (kApp, "unknown method '" + n + "' (known: " + all_names + ")", kExitBadInput);
+      std::string why;
+      auto m = entry->make (ctx, why);
+      if (!m)
+        return fail (kApp, "method '" + n + "' is not available in this build: " + why, kExitBadInput);
+      methods.push_back (m);
+    }
+  }
+  else
+    for (const auto& e : registry)
+    {
+      std::string why;
+      if (auto m = e.make (ctx, why))
+        methods.push_back (m);
+      else
+      {
+        notes.push_back ("not run: " + e.name + " (" + why + ")");
+        std::cerr << kApp << ": note: " << notes.back () << "\n";
+      }
+    }
+
+  ev::EvaluationSetup setup;
+  setup.labels = main_ds.getLabels ();
+  setup.num_categories = main_ds.categories.size ();
+  std::vector<std::string> split_warnings;
+  bool split_ok = false;
+  if (vm.count ("group-by-scene"))
+  {
+    std::map<std::string, std::size_t> scene_ids;
+    std::vector<std::size_t> groups;
+    for (const auto& o : main_ds.objects)
+    {
+      const std::string name = o.path.substr (o.path.find_last_of ('/') + 1);
+      const auto us = name.find_last_of ('_');
+      const std::string scene = us == std::string::npos ? name : name.substr (0, us);
+      groups.push_back (scene_ids.emplace (scene, scene_ids.size ()).first->second);
+    }
+    split_ok = ev::makeGroupedStratifiedSplits (setup.labels, groups, setup.num_categories,
+                                                vm["test-fraction"].as<double> (), vm["repetitions"].as<std::size_t> (),
+                                                ctx.seed, setup.splits, &error, &split_warnings);
+  }
+  else
+    split_ok = ev::makeStratifiedSplits (setup.labels, setup.num_categories, vm["test-fraction"].as<double> (),
+                                         vm["repetitions"].as<std::size_t> (), ctx.seed, setup.splits, &error,
+                                         &split_warnings);
+  if (!split_ok)
+    return fail (kApp, "'" + vm["dataset"].as<std::string> () + "': " + error, kExitBadInput);
+  if (vm.count ("group-by-scene"))
+    notes.push_back ("splits keep the objects of one scene together (--group-by-scene)");
+  for (const auto& w : split_warnings)
+    std::cerr << kApp << ": warning: " << w << "\n";
+  for (std::size_t j = 0; j < extra_ds.objects.size (); ++j)
+  {
+    setup.extra_objects.push_back (main_ds.objects.size () + j);
+    const std::string& cat = extra_ds.categories[extra_ds.objects[j].category];
+    int label = -1;
+    for (std::size_t c = 0; c < main_ds.categories.size (); ++c)
+      if (main_ds.categories[c] == cat)
+        label = static_cast<int> (c);
+    setup.extra_labels.push_back (label);
+  }
+
+  ev::EvaluationReport report;
+  report.categories = main_ds.categories;
+  report.dataset = vm["dataset"].as<std::string> ();
+  report.repetitions = setup.splits.size ();
+  report.test_fraction = vm["test-fraction"].as<double> ();
+  report.seed = ctx.seed;
+  report.notes = notes;
+  if (have_extra)
+  {
+    report.extra_dataset = vm["extra-test"].as<std::string> ();
+    report.extra_categories = extra_ds.categories;
+  }
+  for (auto& m : methods)
+  {
+    ProgressBar bar (m->getName ());
+    setup.progress = [&bar] (std::size_t d, std::size_t t) { bar.update (d, t); };
+    ev::MethodResult res;
+    if (!ev::runEvaluation (*m, setup, res, &error))
+      return fail (kApp, error, kExitFailure);
+    bar.finish ();
+    report.methods.push_back (std::move (res));
+  }
+
+  // The error table.
+  std::printf ("%zu objects, %zu categories, %zu repetitions, test fraction %.2f, seed %llu\n",
+               main_ds.objects.size (), main_ds.categories.size (), setup.splits.size (), report.test_fraction,
+               static_cast<unsigned long long> (ctx.seed));
+  std::printf ("%-16s %-20s %-9s %-9s %-10s%s\n", "method", "error (mean +- std)", "rank-1", "rank-2", "s/object",
+               have_extra ? " extra-test error" : "");
+  for (const auto& r : report.methods)
+  {
+    std::printf ("%-16s %s +- %s  %s  %s  %-10.4f", r.name.c_str (), pct (r.error_mean).c_str (),
+                 pct (r.error_std).c_str (), pct (r.rank1_rate).c_str (), pct (r.rank2_rate).c_str (),
+                 r.seconds_per_object);
+    if (have_extra)
+      std::printf (" %s +- %s", pct (r.extra_error_mean).c_str (), pct (r.extra_error_std).c_str ());
+    std::printf ("\n");
+  }
+
+  if (vm.count ("report") && !sm::writeFileAtomic (vm["report"].as<std::string> (), ev::toJson (report), &error))
+    return fail (kApp, error, kExitFailure);
+  if (vm.count ("html"))
+  {
+    // Stimuli-response space of every method: the score vectors of the test
+    // objects of the first repetition (and of the extra-test objects).
+    for (const auto& r : report.methods)
+    {
+      ev::ResponseSpace rs;
+      rs.title = r.name + " (score vectors, repetition 1)";
+      std::vector<const ev::TestRecord*> recs;
+      for (const auto& t : r.records)
+        if (t.repetition == 0 && t.scores.size () > 0)
+          recs.push_back (&t);
+      for (const auto& t : r.extra_records)
+        if (t.repetition == 0 && t.scores.size () > 0)
+          recs.push_back (&t);
+      rs.responses.resize (static_cast<Eigen::Index> (recs.size ()), static_cast<Eigen::Index> (setup.num_categories));
+      for (std::size_t i = 0; i < recs.size (); ++i)
+      {
+        rs.responses.row (static_cast<Eigen::Index> (i)) = recs[i]->scores.transpose ();
+        const bool extra = recs[i]->object >= main_ds.objects.size ();
+        rs.extra.push_back (extra);
+        rs.truth.push_back (recs[i]->truth < setup.num_categories ? static_cast<int> (recs[i]->truth) : -1);
+      }
+      report.response_spaces.push_back (std::move (rs));
+    }
+    if (!sm::writeFileAtomic (vm["html"].as<std::string> (), ev::toHtml (report), &error))
+      return fail (kApp, error, kExitFailure);
+  }
+  return kExitOk;
+}
