@@ -4,7 +4,10 @@
 
 #include <pcl_shape_motif/dataset.h>
 
+#include "synthetic_shapes.h"
 #include "test_utils.h"
+
+#include <nlohmann/json.hpp>
 
 #include <pcl/io/pcd_io.h>
 
@@ -248,4 +251,78 @@ TEST (ExtractApp, SplitsAnMosdLearnScene)
   // Default category.
   ASSERT_EQ (run (extractApp () + " --scene " + scene + " --out " + d + "/u"), 0);
   EXPECT_TRUE (test::fileExists (d + "/u/unknown/learn0_" + std::to_string (ds.objects[0].labels[0] / 10) + ".pcd"));
+}
+
+// ------------------------------------------------------------ eval app
+
+namespace
+{
+std::string
+evalApp ()
+{
+  return std::string (PCL_SHAPE_MOTIF_BINARY_DIR) + "/apps/shape_motif_eval";
+}
+
+/// DIR/{ball,box}/<i>.pcd of generated spheres and boxes.
+std::string
+makeShapeDataset (int per_class, unsigned seed)
+{
+  const std::string d = makeTempDir ();
+  std::mt19937 rng (seed);
+  const char* names[] = {"ball", "box"};
+  for (int shape = 0; shape < 2; ++shape)
+  {
+    mkdirs (d + "/" + names[shape]);
+    for (int i = 0; i < per_class; ++i)
+      pcl::io::savePCDFileBinary (d + "/" + names[shape] + "/obj" + std::to_string (i) + ".pcd",
+                                  *shape_motif_test::makeObject (shape, rng, 800));
+  }
+  return d;
+}
+} // namespace
+
+TEST (EvalApp, BaselinesEndToEndWithJsonAndHtml)
+{
+  if (!test::fileExists (evalApp ()))
+    GTEST_SKIP () << "shape_motif_eval not built";
+  const std::string d = makeShapeDataset (8, 3);
+  const std::string out = makeTempDir ();
+  ASSERT_EQ (run (evalApp () + " --dataset " + d + " --repetitions 2 --extra-test " + d + " --report " + out +
+                  "/r.json --html " + out + "/r.html"),
+             0);
+  std::ifstream f (out + "/r.json");
+  const auto j = nlohmann::json::parse (f);
+  EXPECT_EQ (j["categories"], nlohmann::json ({"ball", "box"}));
+  for (const char* m : {"vfh_nn", "esf_nn"})
+  {
+    ASSERT_TRUE (j["methods"].contains (m)) << m;
+    const auto& r = j["methods"][m];
+    for (const char* key : {"error_mean", "error_std", "per_category", "confusion", "seconds_per_object"})
+      EXPECT_TRUE (r.contains (key)) << m << " " << key;
+    EXPECT_LT (r["error_mean"].get<double> (), 0.3) << m;
+    EXPECT_TRUE (j["extra_test"]["methods"].contains (m));
+  }
+  // Honest: methods this build cannot run are not in the report.
+  EXPECT_FALSE (j["methods"].contains ("shape_motif"));
+  EXPECT_TRUE (j.contains ("levels"));
+  EXPECT_TRUE (test::fileExists (out + "/r.html"));
+}
+
+TEST (EvalApp, BadUsageExitsTwo)
+{
+  if (!test::fileExists (evalApp ()))
+    GTEST_SKIP () << "shape_motif_eval not built";
+  const std::string d = makeShapeDataset (3, 4);
+  EXPECT_EQ (run (evalApp () + " --help"), 0);
+  EXPECT_EQ (run (evalApp ()), 2);
+  EXPECT_EQ (run (evalApp () + " --dataset /nonexistent"), 2);
+  EXPECT_EQ (run (evalApp () + " --dataset " + d + "/ball"), 2); // no category folders
+  EXPECT_EQ (run (evalApp () + " --dataset " + d + " --methods shape_motif"), 2);
+  EXPECT_EQ (run (evalApp () + " --dataset " + d + " --methods nope"), 2);
+  EXPECT_EQ (run (evalApp () + " --dataset " + d + " --test-fraction 1.5"), 2);
+  EXPECT_EQ (run (evalApp () + " --dataset " + d + " --repetitions 0"), 2);
+  EXPECT_EQ (run (evalApp () + " --dataset " + d + " --k 0"), 2);
+  writeText (d + "/box/bad.pcd", "not a cloud\n");
+  EXPECT_EQ (run (evalApp () + " --dataset " + d + " --methods esf_nn"), 2);
+  EXPECT_EQ (run (evalApp () + " --dataset " + d + " --methods esf_nn --repetitions 1 --skip-bad-files"), 0);
 }
