@@ -123,6 +123,8 @@ main (int argc, char** argv)
   for (const auto& o : extra_ds.objects)
     pool->push_back (o.cloud);
   ctx.clouds = pool;
+  // ctx.descriptions stays null: the description stage is not part of this
+  // app yet, so fpfh_nn and vocabulary_tree report themselves unavailable.
   ctx.seed = vm["seed"].as<std::uint64_t> ();
   ctx.threads = vm["threads"].as<int> ();
   ctx.k = vm["k"].as<int> ();

@@ -30,6 +30,11 @@ struct EvalContext
   const pcl::shape_motif::Dataset* extra = nullptr;
   /// Clouds of main then extra objects.
   std::shared_ptr<const ev::CloudPool> clouds;
+  /// Segment description sets of main then extra objects (same ids as
+  /// clouds), e.g. the mean FPFH of every segment; null when this build has
+  /// no description stage wired in (fpfh_nn and vocabulary_tree then report
+  /// themselves unavailable).
+  std::shared_ptr<const ev::DescriptionPool> descriptions;
   std::uint64_t seed = 42;
   int threads = 0;
   int k = 1;
@@ -50,13 +55,20 @@ registeredMethods ()
                   why = "the shape-motif classifier is not integrated into shape_motif_eval yet";
                   return nullptr;
                 }});
-  // fpfh_nn and vocabulary_tree take per-object sets of segment descriptions
-  // (ev::DescriptionPool); the description stage provides them.
-  m.push_back ({"fpfh_nn", [] (const EvalContext&, std::string& why) -> ev::Method::Ptr {
+  // fpfh_nn and vocabulary_tree take per-object sets of segment descriptions.
+  m.push_back ({"fpfh_nn", [] (const EvalContext& ctx, std::string& why) -> ev::Method::Ptr {
+                  if (ctx.descriptions)
+                    return std::make_shared<ev::FpfhNN> (ctx.descriptions);
                   why = "needs segment descriptions; the description stage is not integrated into shape_motif_eval yet";
                   return nullptr;
                 }});
-  m.push_back ({"vocabulary_tree", [] (const EvalContext&, std::string& why) -> ev::Method::Ptr {
+  m.push_back ({"vocabulary_tree", [] (const EvalContext& ctx, std::string& why) -> ev::Method::Ptr {
+                  if (ctx.descriptions)
+                  {
+                    ev::VocabularyTree::Parameters p; // depth 6, branching 8 (paper)
+                    p.seed = ctx.seed;
+                    return std::make_shared<ev::VocabularyTreeMethod> (ctx.descriptions, p);
+                  }
                   why = "needs segment descriptions; the description stage is not integrated into shape_motif_eval yet";
                   return nullptr;
                 }});

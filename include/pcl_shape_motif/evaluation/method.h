@@ -69,6 +69,8 @@ struct TestRecord
 {
   std::size_t repetition = 0;
   std::size_t object = 0;
+  /// True category; num_categories for an extra-test object whose category
+  /// is not a training category.
   std::size_t truth = 0;
   /// argmaxScore of scores, -1 when the method gave no result.
   int predicted = -1;
