@@ -86,15 +86,17 @@ FpfhNN::score (std::size_t object, Eigen::VectorXd& scores)
   {
     if (train_[c].cols () == 0)
       continue;
-    // |q - t|^2 = |q|^2 + |t|^2 - 2 q.t for all pairs in one product.
-    const Eigen::MatrixXd cross = q.transpose () * train_[c];
+    // |q - t|^2 = |q|^2 + |t|^2 - 2 q.t for all pairs in one product;
+    // lazyProduct: Eigen's GEMM would spawn OpenMP threads for these small
+    // products (slow on a busy machine) and the inner size is only 33.
+    const Eigen::MatrixXd cross = train_[c].transpose ().lazyProduct (q);
     double sum = 0.0;
-    for (Eigen::Index i = 0; i < cross.rows (); ++i)
+    for (Eigen::Index i = 0; i < cross.cols (); ++i)
     {
-      const double best = ((-2.0 * cross.row (i)).transpose () + train_sq_norms_[c]).minCoeff () + q_sq[i];
+      const double best = (train_sq_norms_[c] - 2.0 * cross.col (i)).minCoeff () + q_sq[i];
       sum += std::sqrt (std::max (0.0, best));
     }
-    scores[static_cast<Eigen::Index> (c)] = -sum / static_cast<double> (cross.rows ());
+    scores[static_cast<Eigen::Index> (c)] = -sum / static_cast<double> (cross.cols ());
   }
   return true;
 }
