@@ -14,11 +14,12 @@
 ///                        "seconds_per_object", "train_seconds"}, ...},
 ///  "levels": {"<method>": {"description_levels": [...], "motif_levels": [...],
 ///                          "error": [[...]], "confidence": [[...]]}},
-///  "extra_test": {} or {"dataset", "categories": [...],
-///                       "methods": {"<name>": {"error_mean", "error_std",
-///                                  "confusion": [[rates, rows = extra categories,
-///                                                 cols = training categories]],
-///                                  "confusion_counts": [[...]]}}}}
+///  "extra_test": {} or {"dataset", "categories": [extra-test categories],
+///                       "methods": {"<name>": {"error_mean", "error_std", "errors",
+///                                  "confusion": [[rates over the training categories;
+///                                                 extra objects mapped by category name,
+///                                                 unmatched ones not counted]],
+///                                  "confusion_counts": [[...]], "objects"}}}}
 
 #include <pcl_shape_motif/evaluation/method.h>
 #include <pcl_shape_motif/export.h>
