@@ -9,6 +9,8 @@
 
 #include <boost/program_options.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -58,6 +60,8 @@ main (int argc, char** argv)
       "Exit codes: 0 ok, 2 bad usage or bad input, 1 other failure.\nOptions");
   desc.add_options () ("help,h", "show this help") ("dataset", po::value<std::string> (), "dataset folder") (
       "repetitions", po::value<std::size_t> ()->default_value (5), "number of random splits") (
+      "description-levels", po::value<std::string> ()->default_value ("1,2,3"),
+      "shape_motif: one motif hierarchy per description level listed") (
       "test-fraction", po::value<double> ()->default_value (0.25), "test share of every category") (
       "seed", po::value<std::uint64_t> ()->default_value (42), "seed of the splits and of the methods") (
       "methods", po::value<std::string> (),
@@ -123,13 +127,48 @@ main (int argc, char** argv)
   for (const auto& o : extra_ds.objects)
     pool->push_back (o.cloud);
   ctx.clouds = pool;
-  // ctx.descriptions stays null: the description stage is not part of this
-  // app yet, so fpfh_nn and vocabulary_tree report themselves unavailable.
   ctx.seed = vm["seed"].as<std::uint64_t> ();
   ctx.threads = vm["threads"].as<int> ();
   ctx.k = vm["k"].as<int> ();
-  std::vector<ev::Method::Ptr> methods;
+  if (!parseLevels (vm["description-levels"].as<std::string> (), ctx.params.description_levels))
+    return fail (kApp, "--description-levels '" + vm["description-levels"].as<std::string> () +
+                           "' is not a list of distinct levels like 1,2,3",
+                 kExitBadInput);
+  for (const auto f : ctx.params.description_levels)
+    if (f < 1 || f > ctx.params.dictionary_levels)
+      return fail (kApp, "--description-levels: level " + std::to_string (f) + " is outside 1.." +
+                             std::to_string (ctx.params.dictionary_levels),
+                   kExitBadInput);
+  // shape_motif, fpfh_nn and vocabulary_tree share one front end: the same
+  // refined segments and descriptions kappa for all three. It runs once, up
+  // front; its time per object is added to each of the three methods.
+  const std::vector<std::string> requested =
+      vm.count ("methods") ? splitList (vm["methods"].as<std::string> ()) : std::vector<std::string>{};
+  auto wants = [&] (const std::string& n) {
+    return requested.empty () || std::find (requested.begin (), requested.end (), n) != requested.end ();
+  };
   std::vector<std::string> notes;
+  const bool need_front = wants ("shape_motif") || wants ("fpfh_nn") || wants ("vocabulary_tree");
+  std::shared_ptr<FrontEnd> front;
+  if (need_front)
+  {
+    front = std::make_shared<FrontEnd> ();
+    front->run (main_ds, have_extra ? &extra_ds : nullptr, static_cast<unsigned> (std::max (ctx.threads, 0)));
+    std::size_t failed = 0;
+    for (std::size_t i = 0; i < front->ok.size (); ++i)
+      if (!front->ok[i])
+      {
+        ++failed;
+        const auto& path = i < main_ds.objects.size () ? main_ds.objects[i].path
+                                                        : extra_ds.objects[i - main_ds.objects.size ()].path;
+        std::cerr << kApp << ": warning: '" << path << "': could not be segmented and described; counted as an error\n";
+      }
+    if (failed > 0)
+      notes.push_back (std::to_string (failed) + " objects could not be described (counted as errors)");
+    ctx.front = front;
+    ctx.descriptions = front->descriptions;
+  }
+  std::vector<ev::Method::Ptr> methods;
   if (vm.count ("methods"))
   {
     const auto names = splitList (vm["methods"].as<std::string> ());
@@ -216,6 +255,11 @@ main (int argc, char** argv)
     report.extra_dataset = vm["extra-test"].as<std::string> ();
     report.extra_categories = extra_ds.categories;
   }
+  std::vector<std::string> hierarchy_lines;
+  if (front)
+    report.notes.push_back ("front end (voxel grid, segmentation, refinement, FPFH, descriptions) shared by "
+                            "shape_motif, fpfh_nn and vocabulary_tree: " +
+                            std::to_string (front->seconds_per_object) + " s per object, included in their s/object");
   for (auto& m : methods)
   {
     ProgressBar bar (m->getName ());
@@ -224,6 +268,19 @@ main (int argc, char** argv)
     if (!ev::runEvaluation (*m, setup, res, &error))
       return fail (kApp, error, kExitFailure);
     bar.finish ();
+    if (front && (res.name == "shape_motif" || res.name == "fpfh_nn" || res.name == "vocabulary_tree"))
+      res.seconds_per_object += front->seconds_per_object;
+    if (auto* smm = dynamic_cast<ShapeMotifMethod*> (m.get ()))
+    {
+      report.levels["shape_motif"] = smm->levelTable ();
+      report.word_distributions = smm->wordDistributions ();
+      std::string line = "shape_motif single hierarchies (test error, all repetitions):";
+      for (const auto& [f, e] : smm->hierarchyErrors ())
+        line += " H" + std::to_string (f) + " " + pct (e);
+      line += "; ensemble " + pct (res.error_mean);
+      report.notes.push_back (line);
+      hierarchy_lines.push_back (line);
+    }
     report.methods.push_back (std::move (res));
   }
 
@@ -241,6 +298,27 @@ main (int argc, char** argv)
     if (have_extra)
       std::printf (" %s +- %s", pct (r.extra_error_mean).c_str (), pct (r.extra_error_std).c_str ());
     std::printf ("\n");
+  }
+
+  for (const auto& l : hierarchy_lines)
+    std::printf ("%s\n", l.c_str ());
+  if (report.levels.count ("shape_motif"))
+  {
+    const auto& t = report.levels.at ("shape_motif");
+    std::printf ("shape_motif test error per description level (rows) x motif level (columns), '-' = no result:\n   ");
+    for (const int l : t.motif_levels)
+      std::printf ("   l%-4d", l);
+    std::printf ("\n");
+    for (Eigen::Index r = 0; r < t.error.rows (); ++r)
+    {
+      std::printf ("d%-2d", t.description_levels[static_cast<std::size_t> (r)]);
+      for (Eigen::Index c = 0; c < t.error.cols (); ++c)
+        if (std::isnan (t.error (r, c)))
+          std::printf ("   %5s ", "-");
+        else
+          std::printf ("  %5.1f%%", 100.0 * t.error (r, c));
+      std::printf ("\n");
+    }
   }
 
   if (vm.count ("report") && !sm::writeFileAtomic (vm["report"].as<std::string> (), ev::toJson (report), &error))

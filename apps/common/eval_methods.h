@@ -9,6 +9,8 @@
 // context (object id i < main->objects.size () is main->objects[i]; the
 // extra-test objects follow).
 
+#include "common/shape_motif_method.h"
+
 #include <pcl_shape_motif/dataset.h>
 #include <pcl_shape_motif/evaluation/baselines.h>
 #include <pcl_shape_motif/evaluation/method.h>
@@ -35,6 +37,11 @@ struct EvalContext
   /// no description stage wired in (fpfh_nn and vocabulary_tree then report
   /// themselves unavailable).
   std::shared_ptr<const ev::DescriptionPool> descriptions;
+  /// The shared front end (segments, descriptions) of main then extra
+  /// objects; null when no method needing it was asked for.
+  std::shared_ptr<const FrontEnd> front;
+  /// Pipeline parameters of shape_motif.
+  pcl::shape_motif::ShapeMotifParameters params;
   std::uint64_t seed = 42;
   int threads = 0;
   int k = 1;
@@ -51,9 +58,15 @@ inline std::vector<MethodEntry>
 registeredMethods ()
 {
   std::vector<MethodEntry> m;
-  m.push_back ({"shape_motif", [] (const EvalContext&, std::string& why) -> ev::Method::Ptr {
-                  why = "the shape-motif classifier is not integrated into shape_motif_eval yet";
-                  return nullptr;
+  m.push_back ({"shape_motif", [] (const EvalContext& ctx, std::string& why) -> ev::Method::Ptr {
+                  if (!ctx.front || !ctx.main)
+                  {
+                    why = "the front end (segmentation and descriptions) was not run";
+                    return nullptr;
+                  }
+                  return std::make_shared<ShapeMotifMethod> (ctx.front, ctx.main->getLabels (), ctx.main->categories,
+                                                             static_cast<unsigned> (std::max (ctx.threads, 0)),
+                                                             ctx.params);
                 }});
   // fpfh_nn and vocabulary_tree take per-object sets of segment descriptions.
   m.push_back ({"fpfh_nn", [] (const EvalContext& ctx, std::string& why) -> ev::Method::Ptr {

@@ -251,6 +251,7 @@ public:
   classify (const PointCloudConstPtr& cloud, ShapeMotifResult& result,
             const NormalCloudConstPtr& normals = nullptr,
             const SegmentLabelsConstPtr& segment_labels = nullptr) const;
+  using ShapeMotifModel::classify;
 
   /// Describes \a cloud (front end only; words assigned if trained).
   bool
