@@ -1,0 +1,457 @@
+// shape_motif_scene: the paper's Fig. 1 on one scene. Remove the dominant
+// plane, cluster the rest into object candidates, classify each candidate with
+// a trained model, reject candidates under a confidence threshold (the paper
+// rejects background candidates, walls and floor, under 30 %), and write the
+// scene colored and labeled by category.
+
+#include "common/app_util.h"
+#include "common/model_io.h"
+
+#include <pcl_shape_motif/dataset.h>
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/PointIndices.h>
+#include <pcl/console/print.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include <boost/program_options.hpp>
+
+#include <omp.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace po = boost::program_options;
+using namespace shape_motif_apps;
+
+namespace
+{
+const char* kApp = "shape_motif_scene";
+
+/// Fixed colors per category index (wraps after 12); grey shades are reserved
+/// for points that are not an accepted candidate.
+const std::array<std::array<std::uint8_t, 3>, 12> kPalette{{{230, 25, 75},
+                                                            {60, 180, 75},
+                                                            {0, 130, 200},
+                                                            {245, 130, 48},
+                                                            {145, 30, 180},
+                                                            {70, 240, 240},
+                                                            {240, 50, 230},
+                                                            {210, 245, 60},
+                                                            {250, 190, 212},
+                                                            {0, 128, 128},
+                                                            {170, 110, 40},
+                                                            {128, 0, 0}}};
+const std::array<std::uint8_t, 3> kPlaneGrey{90, 90, 90};     ///< plane and points below it
+const std::array<std::uint8_t, 3> kRejectedGrey{170, 170, 170}; ///< rejected candidates
+const std::array<std::uint8_t, 3> kOtherGrey{50, 50, 50};     ///< not in any candidate
+
+/// What happens to one point of the scene.
+enum class PointRole : std::uint8_t
+{
+  OTHER,
+  PLANE,
+  CANDIDATE
+};
+
+struct Candidate
+{
+  pcl::Indices indices; ///< into the finite scene points
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero ();
+  bool classified = false;
+  bool accepted = false;
+  pcl::shape_motif::ShapeMotifResult result;
+};
+
+bool
+folderWritable (const std::string& path, std::string& problem)
+{
+  const auto slash = path.find_last_of ('/');
+  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr (0, slash));
+  struct stat st;
+  if (::stat (dir.c_str (), &st) != 0)
+  {
+    problem = "folder '" + dir + "' does not exist";
+    return false;
+  }
+  if (!S_ISDIR (st.st_mode))
+  {
+    problem = "'" + dir + "' is not a folder";
+    return false;
+  }
+  if (::access (dir.c_str (), W_OK) != 0)
+  {
+    problem = "folder '" + dir + "' is not writable";
+    return false;
+  }
+  if (::stat (path.c_str (), &st) == 0 && S_ISDIR (st.st_mode))
+  {
+    problem = "it is a folder";
+    return false;
+  }
+  return true;
+}
+
+/// Writes \a cloud as binary PCD to a temporary next to \a path and renames it
+/// over \a path, so that a failed write never leaves a partial file.
+bool
+writePcdAtomic (const std::string& path, const pcl::PointCloud<pcl::PointXYZRGBL>& cloud, std::string& problem)
+{
+  const std::string tmp = path + ".tmp" + std::to_string (::getpid ());
+  pcl::PCDWriter writer;
+  if (writer.writeBinary (tmp, cloud) != 0)
+  {
+    std::remove (tmp.c_str ());
+    problem = "cannot write '" + tmp + "'";
+    return false;
+  }
+  if (std::rename (tmp.c_str (), path.c_str ()) != 0)
+  {
+    problem = "cannot rename '" + tmp + "' to '" + path + "': " + std::strerror (errno);
+    std::remove (tmp.c_str ());
+    return false;
+  }
+  return true;
+}
+
+std::string
+formatVector (const Eigen::Vector3d& v)
+{
+  std::ostringstream s;
+  s << std::fixed << std::setprecision (3) << "(" << v.x () << ", " << v.y () << ", " << v.z () << ")";
+  return s.str ();
+}
+
+double
+round6 (double v)
+{
+  return std::round (v * 1e6) / 1e6;
+}
+} // namespace
+
+int
+main (int argc, char** argv)
+{
+  std::string model_path, scene_path, out_path;
+  double min_confidence = 0.3, plane_distance = 0.015, cluster_tolerance = 0.015, min_plane_fraction = 0.1;
+  int plane_iterations = 1000;
+  std::size_t min_points = 500, max_points = 200000;
+  unsigned threads = 0;
+  bool json = false, keep_below = false, no_plane = false, verbose = false;
+  // clang-format off
+  po::options_description opts (
+    "Usage: shape_motif_scene --model FILE --scene FILE.pcd --out FILE.pcd [options]\n"
+    "Categorizes the objects of one scene (paper Fig. 1): removes the dominant plane\n"
+    "(RANSAC, pcl::SACSegmentation) and the points below it (the side away from the\n"
+    "PCD's VIEWPOINT), clusters the rest (pcl::EuclideanClusterExtraction) into object\n"
+    "candidates, classifies every candidate and rejects those with a confidence under\n"
+    "--min-confidence as background.\n"
+    "\n"
+    "Input: any PCD with x/y/z fields, organized or not; non-finite points are dropped.\n"
+    "Output (--out, binary PCD, written atomically): the scene's finite points in input\n"
+    "order (unorganized, so as many points as the input has finite points) as\n"
+    "PointXYZRGBL:\n"
+    "  label = category index + 1 (index in the model's category list) for points of an\n"
+    "          accepted candidate; 0 for everything else (plane and below, rejected\n"
+    "          candidates, points in no candidate);\n"
+    "  rgb   = a fixed color per category index (12 colors, repeating); grey 90 for the\n"
+    "          plane and below, grey 170 for rejected candidates, grey 50 for the rest.\n"
+    "stdout: one line per candidate (largest first); with --json one JSON object:\n"
+    "  {\"candidate\": i, \"centroid\": [x, y, z], \"points\": n, \"label\": category or\n"
+    "   \"background\", \"best\": best category, \"confidence\": c, \"responses\":\n"
+    "   {category: r, ...}, \"segments\": n, \"accepted\": bool, \"point_label\": value}\n"
+    "\n"
+    "Exit codes: 0 ok (also with no candidates), 2 bad usage or input (missing or corrupt\n"
+    "model, scene not a PCD, no x/y/z, no finite points, --out folder missing or not\n"
+    "writable: checked before any work), 1 other failures (e.g. the output cannot be\n"
+    "written later). No partial --out file is ever left behind.\n"
+    "Options");
+  opts.add_options ()
+    ("help,h", "show this help")
+    ("model", po::value (&model_path), "trained model file (shape_motif_train)")
+    ("scene", po::value (&scene_path), "scene PCD file")
+    ("out", po::value (&out_path), "output PCD file (PointXYZRGBL)")
+    ("min-confidence", po::value (&min_confidence)->default_value (0.3), "reject candidates with a lower confidence, in [0, 1]")
+    ("json", po::bool_switch (&json), "one JSON object per candidate on stdout")
+    ("plane-distance", po::value (&plane_distance)->default_value (0.015), "RANSAC inlier distance of the plane [m]")
+    ("plane-iterations", po::value (&plane_iterations)->default_value (1000), "RANSAC iterations")
+    ("min-plane-fraction", po::value (&min_plane_fraction)->default_value (0.1), "a plane needs this fraction of the points as inliers")
+    ("keep-below-plane", po::bool_switch (&keep_below), "remove only the plane's inliers, keep the points below it")
+    ("no-plane", po::bool_switch (&no_plane), "do not remove a plane")
+    ("cluster-tolerance", po::value (&cluster_tolerance)->default_value (0.015), "Euclidean clustering distance [m]")
+    ("min-points", po::value (&min_points)->default_value (500), "smallest candidate (points)")
+    ("max-points", po::value (&max_points)->default_value (200000), "largest candidate (points); larger clusters are ignored")
+    ("threads", po::value (&threads)->default_value (0), "threads (0 = all cores); results do not depend on it")
+    ("verbose", po::bool_switch (&verbose), "show PCL's warnings");
+  // clang-format on
+  po::variables_map vm;
+  try
+  {
+    po::store (po::parse_command_line (argc, argv, opts), vm);
+    po::notify (vm);
+  }
+  catch (const std::exception& e)
+  {
+    return fail (kApp, std::string (e.what ()) + " (see --help)", kExitBadInput);
+  }
+  if (vm.count ("help"))
+  {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  if (model_path.empty () || scene_path.empty () || out_path.empty ())
+    return fail (kApp, "--model, --scene and --out are required (see --help)", kExitBadInput);
+  if (!(min_confidence >= 0.0 && min_confidence <= 1.0))
+    return fail (kApp, "--min-confidence must be in [0, 1]", kExitBadInput);
+  if (!(plane_distance > 0.0) || !(cluster_tolerance > 0.0) || plane_iterations < 1 ||
+      !(min_plane_fraction >= 0.0 && min_plane_fraction <= 1.0))
+    return fail (kApp, "--plane-distance and --cluster-tolerance must be > 0, --plane-iterations >= 1, "
+                       "--min-plane-fraction in [0, 1]", kExitBadInput);
+  if (min_points < 1 || max_points < min_points)
+    return fail (kApp, "need 1 <= --min-points <= --max-points", kExitBadInput);
+  pcl::console::setVerbosityLevel (verbose ? pcl::console::L_WARN : pcl::console::L_ERROR);
+
+  std::string problem;
+  if (!folderWritable (out_path, problem))
+    return fail (kApp, "cannot write --out '" + out_path + "': " + problem, kExitBadInput);
+
+  // The loaders return their own one-line reasons; PCL's messages on the way
+  // (PCDReader, model parsing) would only repeat them.
+  const auto level = pcl::console::getVerbosityLevel ();
+  if (!verbose)
+    pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);
+  Classifier model;
+  std::string err;
+  if (!model.load (model_path, &err))
+    return fail (kApp, err, kExitBadInput);
+  const auto& categories = model.getCategoryNames ();
+
+  // The scene: finite points only (loadObjectCloud drops the others and checks
+  // the file first; PCDReader crashes on some non-PCD text files).
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
+  std::vector<std::uint32_t> unused_labels;
+  if (!pcl::shape_motif::loadObjectCloud (scene_path, *cloud, unused_labels, &err))
+    return fail (kApp, err, kExitBadInput);
+  if (cloud->empty ())
+    return fail (kApp, "'" + scene_path + "': no finite points", kExitBadInput);
+  Eigen::Vector3d viewpoint = Eigen::Vector3d::Zero ();
+  {
+    pcl::PCLPointCloud2 header;
+    Eigen::Vector4f origin;
+    Eigen::Quaternionf orientation;
+    int version = 0, data_type = 0;
+    unsigned int data_idx = 0;
+    pcl::PCDReader reader;
+    if (reader.readHeader (scene_path, header, origin, orientation, version, data_type, data_idx) == 0)
+      viewpoint = origin.head<3> ().cast<double> ();
+  }
+  pcl::console::setVerbosityLevel (level);
+  const std::size_t n = cloud->size ();
+  std::vector<PointRole> role (n, PointRole::OTHER);
+
+  // Dominant plane.
+  std::size_t plane_points = 0;
+  if (!no_plane)
+  {
+    pcl::SACSegmentation<pcl::PointXYZ> seg;
+    seg.setOptimizeCoefficients (true);
+    seg.setModelType (pcl::SACMODEL_PLANE);
+    seg.setMethodType (pcl::SAC_RANSAC);
+    seg.setDistanceThreshold (plane_distance);
+    seg.setMaxIterations (plane_iterations);
+    seg.setInputCloud (cloud);
+    pcl::PointIndices inliers;
+    pcl::ModelCoefficients coefficients;
+    if (n >= 3)
+      seg.segment (inliers, coefficients);
+    const std::size_t needed = std::max<std::size_t> (3, static_cast<std::size_t> (std::ceil (min_plane_fraction * n)));
+    if (inliers.indices.size () < needed || coefficients.values.size () != 4)
+      std::cerr << kApp << ": no plane found (" << inliers.indices.size () << " inliers, " << needed
+                << " needed); clustering all " << n << " points\n";
+    else
+    {
+      Eigen::Vector3d normal (coefficients.values[0], coefficients.values[1], coefficients.values[2]);
+      double offset = coefficients.values[3];
+      const double norm = normal.norm ();
+      normal /= norm;
+      offset /= norm;
+      for (const auto i : inliers.indices)
+        role[static_cast<std::size_t> (i)] = PointRole::PLANE;
+      if (!keep_below)
+      {
+        // "Above" is the viewpoint's side; a viewpoint on the plane leaves
+        // the decision to the majority of the other points.
+        double side = normal.dot (viewpoint) + offset;
+        if (std::abs (side) < plane_distance)
+        {
+          std::size_t above = 0, below = 0;
+          for (std::size_t i = 0; i < n; ++i)
+            if (role[i] != PointRole::PLANE)
+              (normal.dot ((*cloud)[i].getVector3fMap ().cast<double> ()) + offset > 0.0 ? above : below)++;
+          side = above >= below ? 1.0 : -1.0;
+        }
+        if (side < 0.0)
+        {
+          normal = -normal;
+          offset = -offset;
+        }
+        for (std::size_t i = 0; i < n; ++i)
+          if (normal.dot ((*cloud)[i].getVector3fMap ().cast<double> ()) + offset < plane_distance)
+            role[i] = PointRole::PLANE;
+      }
+      plane_points = static_cast<std::size_t> (std::count (role.begin (), role.end (), PointRole::PLANE));
+      std::cerr << kApp << ": plane " << std::fixed << std::setprecision (4) << normal.x () << " " << normal.y ()
+                << " " << normal.z () << " " << offset << ": " << inliers.indices.size () << " inliers, "
+                << plane_points << " points removed" << (keep_below ? "" : " (plane and below)") << "\n";
+    }
+  }
+
+  // Euclidean clusters of what is left = object candidates.
+  auto remaining = std::make_shared<pcl::Indices> ();
+  for (std::size_t i = 0; i < n; ++i)
+    if (role[i] != PointRole::PLANE)
+      remaining->push_back (static_cast<pcl::index_t> (i));
+  std::vector<Candidate> candidates;
+  if (remaining->size () >= min_points)
+  {
+    auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>> ();
+    pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+    ec.setClusterTolerance (cluster_tolerance);
+    ec.setMinClusterSize (static_cast<pcl::uindex_t> (std::min<std::size_t> (min_points, 0xffffffffu)));
+    ec.setMaxClusterSize (static_cast<pcl::uindex_t> (std::min<std::size_t> (max_points, 0xffffffffu)));
+    ec.setSearchMethod (tree);
+    ec.setInputCloud (cloud);
+    ec.setIndices (remaining);
+    std::vector<pcl::PointIndices> clusters;
+    ec.extract (clusters);
+    for (auto& c : clusters)
+    {
+      Candidate cand;
+      cand.indices = std::move (c.indices);
+      std::sort (cand.indices.begin (), cand.indices.end ());
+      for (const auto i : cand.indices)
+      {
+        cand.centroid += (*cloud)[static_cast<std::size_t> (i)].getVector3fMap ().cast<double> ();
+        role[static_cast<std::size_t> (i)] = PointRole::CANDIDATE;
+      }
+      cand.centroid /= static_cast<double> (cand.indices.size ());
+      candidates.push_back (std::move (cand));
+    }
+    // A fixed order, whatever order the clustering gave: largest first.
+    std::sort (candidates.begin (), candidates.end (), [] (const Candidate& a, const Candidate& b) {
+      return a.indices.size () != b.indices.size () ? a.indices.size () > b.indices.size ()
+                                                    : a.indices.front () < b.indices.front ();
+    });
+  }
+
+  // Classify every candidate; one candidate per thread, results by index.
+  {
+    ProgressBar bar ("classifying candidates");
+    std::size_t done = 0;
+    const int count = static_cast<int> (candidates.size ());
+    const int nthreads = threads > 0 ? static_cast<int> (threads) : omp_get_max_threads ();
+#pragma omp parallel for schedule(dynamic) num_threads(nthreads)
+    for (int k = 0; k < count; ++k)
+    {
+      auto& cand = candidates[static_cast<std::size_t> (k)];
+      auto part = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
+      part->reserve (cand.indices.size ());
+      for (const auto i : cand.indices)
+        part->push_back ((*cloud)[static_cast<std::size_t> (i)]);
+      cand.classified = model.classify (part, cand.result);
+      cand.accepted = cand.classified && cand.result.label >= 0 && cand.result.confidence >= min_confidence;
+#pragma omp critical
+      bar.update (++done, candidates.size ());
+    }
+    bar.finish ();
+  }
+
+  // The labeled, colored scene.
+  pcl::PointCloud<pcl::PointXYZRGBL> out;
+  out.resize (n);
+  out.width = static_cast<std::uint32_t> (n);
+  out.height = 1;
+  out.is_dense = true;
+  out.sensor_origin_ = Eigen::Vector4f (static_cast<float> (viewpoint.x ()), static_cast<float> (viewpoint.y ()),
+                                        static_cast<float> (viewpoint.z ()), 0.0f);
+  auto paint = [&out] (std::size_t i, const std::array<std::uint8_t, 3>& c, std::uint32_t label) {
+    out[i].r = c[0];
+    out[i].g = c[1];
+    out[i].b = c[2];
+    out[i].a = 255;
+    out[i].label = label;
+  };
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    out[i].x = (*cloud)[i].x;
+    out[i].y = (*cloud)[i].y;
+    out[i].z = (*cloud)[i].z;
+    paint (i, role[i] == PointRole::PLANE ? kPlaneGrey : kOtherGrey, 0);
+  }
+  for (const auto& cand : candidates)
+    for (const auto i : cand.indices)
+    {
+      if (cand.accepted)
+        paint (static_cast<std::size_t> (i), kPalette[static_cast<std::size_t> (cand.result.label) % kPalette.size ()],
+               static_cast<std::uint32_t> (cand.result.label) + 1);
+      else
+        paint (static_cast<std::size_t> (i), kRejectedGrey, 0);
+    }
+  if (!writePcdAtomic (out_path, out, problem))
+    return fail (kApp, problem, kExitFailure);
+
+  // One line per candidate.
+  std::size_t accepted = 0;
+  for (std::size_t k = 0; k < candidates.size (); ++k)
+  {
+    const auto& cand = candidates[k];
+    accepted += cand.accepted ? 1 : 0;
+    const std::string best = cand.classified ? cand.result.name : "unknown";
+    const std::string label = cand.accepted ? cand.result.name : "background";
+    const double confidence = cand.classified ? cand.result.confidence : 0.0;
+    if (json)
+    {
+      nlohmann::json j;
+      j["candidate"] = k;
+      j["centroid"] = {round6 (cand.centroid.x ()), round6 (cand.centroid.y ()), round6 (cand.centroid.z ())};
+      j["points"] = cand.indices.size ();
+      j["label"] = label;
+      j["best"] = best;
+      j["confidence"] = confidence;
+      nlohmann::json r = nlohmann::json::object ();
+      for (std::size_t y = 0; y < categories.size (); ++y)
+        r[categories[y]] = y < cand.result.responses.size () ? cand.result.responses[y] : 0.0;
+      j["responses"] = r;
+      j["segments"] = cand.result.segments;
+      j["accepted"] = cand.accepted;
+      j["point_label"] = cand.accepted ? cand.result.label + 1 : 0;
+      std::cout << j.dump () << "\n";
+    }
+    else
+      std::cout << "candidate " << k << ": " << cand.indices.size () << " points at " << formatVector (cand.centroid)
+                << " -> " << label << " (best " << best << ", confidence " << std::fixed << std::setprecision (3)
+                << confidence << ", segments " << cand.result.segments << ")\n";
+  }
+  if (candidates.empty ())
+    std::cerr << kApp << ": no object candidates found (" << remaining->size ()
+              << " points left after the plane; clusters need " << min_points << "-" << max_points << " points)\n";
+  else
+    std::cerr << kApp << ": " << candidates.size () << " candidates, " << accepted << " accepted, "
+              << candidates.size () - accepted << " rejected as background (confidence < " << min_confidence
+              << "); wrote '" << out_path << "' (" << n << " points)\n";
+  return kExitOk;
+}

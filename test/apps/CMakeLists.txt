@@ -1,0 +1,13 @@
+# End-to-end tests of the shape_motif_scene app. They run the built apps
+# (synth + train build a tiny model once into this build folder).
+if(TARGET shape_motif_scene AND TARGET shape_motif_synth AND TARGET shape_motif_train)
+  find_package(nlohmann_json 3 REQUIRED)
+  shape_motif_add_gtest(test_scene_app test_scene_app.cpp)
+  target_link_libraries(test_scene_app PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_scene_app PRIVATE
+    SHAPE_MOTIF_SCENE_APP="$<TARGET_FILE:shape_motif_scene>"
+    SHAPE_MOTIF_SYNTH_APP="$<TARGET_FILE:shape_motif_synth>"
+    SHAPE_MOTIF_TRAIN_APP="$<TARGET_FILE:shape_motif_train>"
+    SHAPE_MOTIF_SCENE_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/scene_app_work")
+  add_dependencies(test_scene_app shape_motif_scene shape_motif_synth shape_motif_train)
+endif()

@@ -1,0 +1,565 @@
+// shape_motif_scene end to end: a tiny model (shape_motif_synth +
+// shape_motif_train, built once into the build folder), a composed synthetic
+// scene (plane + two training objects), mOSD learn scenes, bad usage.
+
+#include "test_utils.h"
+
+#include <pcl_shape_motif/dataset.h>
+
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <map>
+#include <random>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace
+{
+using pcl::shape_motif::test::fileExists;
+
+const std::string kWork = SHAPE_MOTIF_SCENE_WORK_DIR;
+
+std::string
+quote (const std::string& s)
+{
+  std::string q = "'";
+  for (char c : s)
+    q += c == '\'' ? std::string ("'\\''") : std::string (1, c);
+  return q + "'";
+}
+
+/// Runs \a cmd (stdout and stderr captured); returns its exit code.
+int
+run (const std::string& cmd, std::string* out = nullptr, std::string* err = nullptr)
+{
+  static int counter = 0;
+  const std::string base = kWork + "/run." + std::to_string (::getpid ()) + "." + std::to_string (counter++);
+  const int rc = std::system ((cmd + " >" + quote (base + ".out") + " 2>" + quote (base + ".err")).c_str ());
+  auto slurp = [] (const std::string& path) {
+    std::ifstream in (path);
+    std::stringstream ss;
+    ss << in.rdbuf ();
+    return ss.str ();
+  };
+  if (out)
+    *out = slurp (base + ".out");
+  if (err)
+    *err = slurp (base + ".err");
+  std::remove ((base + ".out").c_str ());
+  std::remove ((base + ".err").c_str ());
+  return WIFEXITED (rc) ? WEXITSTATUS (rc) : -1;
+}
+
+double
+mtime (const std::string& path)
+{
+  struct stat st;
+  if (::stat (path.c_str (), &st) != 0)
+    return -1.0;
+  return static_cast<double> (st.st_mtim.tv_sec) + 1e-9 * static_cast<double> (st.st_mtim.tv_nsec);
+}
+
+std::vector<nlohmann::json>
+parseLines (const std::string& text)
+{
+  std::vector<nlohmann::json> lines;
+  std::stringstream ss (text);
+  std::string line;
+  while (std::getline (ss, line))
+    if (!line.empty ())
+      lines.push_back (nlohmann::json::parse (line));
+  return lines;
+}
+
+/// The tiny model of all tests: box, can, ball, 6 scans each. Built once per
+/// build folder (per process in a private folder, then renamed into place, so
+/// parallel ctest processes do not race) and rebuilt when the apps change.
+class SceneApp : public ::testing::Test
+{
+protected:
+  static std::string
+  datasetDir ()
+  {
+    return kWork + "/dataset";
+  }
+  static std::string
+  modelPath ()
+  {
+    return kWork + "/tiny.smh";
+  }
+
+  static void
+  SetUpTestSuite ()
+  {
+    ::mkdir (kWork.c_str (), 0755);
+    const double apps = std::max (mtime (SHAPE_MOTIF_SYNTH_APP), mtime (SHAPE_MOTIF_TRAIN_APP));
+    if (mtime (modelPath ()) > apps && mtime (datasetDir () + "/index.csv") > apps)
+      return;
+    const std::string mine = kWork + "/build." + std::to_string (::getpid ());
+    std::system (("rm -rf " + quote (mine)).c_str ());
+    ::mkdir (mine.c_str (), 0755);
+    std::string err;
+    setup_error_.clear ();
+    if (run (quote (SHAPE_MOTIF_SYNTH_APP) + " --out " + quote (mine + "/dataset") +
+               " --scans-per-category 6 --instances-per-category 3 --categories box,can,ball --threads 2",
+             nullptr, &err) != 0)
+    {
+      setup_error_ = "shape_motif_synth failed: " + err;
+      return;
+    }
+    if (run (quote (SHAPE_MOTIF_TRAIN_APP) + " --dataset " + quote (mine + "/dataset") + " --model " +
+               quote (mine + "/tiny.smh") + " --threads 2",
+             nullptr, &err) != 0)
+    {
+      setup_error_ = "shape_motif_train failed: " + err;
+      return;
+    }
+    // Dataset first, model last: a model newer than the apps implies a dataset.
+    std::system (("rm -rf " + quote (datasetDir ())).c_str ());
+    std::rename ((mine + "/dataset").c_str (), datasetDir ().c_str ());
+    std::rename ((mine + "/tiny.smh").c_str (), modelPath ().c_str ());
+    std::system (("rm -rf " + quote (mine)).c_str ());
+  }
+
+  void
+  SetUp () override
+  {
+    ASSERT_TRUE (setup_error_.empty ()) << setup_error_;
+    ASSERT_TRUE (fileExists (modelPath ()));
+  }
+
+  static std::string
+  scene (const std::string& model, const std::string& scene_path, const std::string& out, const std::string& extra = "")
+  {
+    std::string cmd = quote (SHAPE_MOTIF_SCENE_APP);
+    if (!model.empty ())
+      cmd += " --model " + quote (model);
+    if (!scene_path.empty ())
+      cmd += " --scene " + quote (scene_path);
+    if (!out.empty ())
+      cmd += " --out " + quote (out);
+    return cmd + " " + extra;
+  }
+
+  static std::string setup_error_;
+};
+std::string SceneApp::setup_error_;
+
+/// Row of index.csv: scan file, category, camera-to-world pose, point count.
+struct IndexRow
+{
+  std::string file, category;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity ();
+  std::size_t points = 0;
+  double occluded = 0.0;
+};
+
+std::vector<IndexRow>
+readIndex (const std::string& dataset)
+{
+  std::vector<IndexRow> rows;
+  std::ifstream in (dataset + "/index.csv");
+  std::string line;
+  std::getline (in, line); // header
+  while (std::getline (in, line))
+  {
+    std::vector<std::string> f;
+    std::stringstream ss (line);
+    std::string item;
+    while (std::getline (ss, item, ','))
+      f.push_back (item);
+    if (f.size () < 13)
+      continue;
+    IndexRow r;
+    r.file = f[0];
+    r.category = f[1];
+    const Eigen::Quaterniond q (std::stod (f[7]), std::stod (f[8]), std::stod (f[9]), std::stod (f[10]));
+    r.pose.linear () = q.normalized ().toRotationMatrix ();
+    r.pose.translation () = Eigen::Vector3d (std::stod (f[4]), std::stod (f[5]), std::stod (f[6]));
+    r.points = std::stoul (f[11]);
+    r.occluded = std::stod (f[12]);
+    rows.push_back (r);
+  }
+  return rows;
+}
+
+/// Largest unoccluded scan of \a category.
+const IndexRow*
+pickScan (const std::vector<IndexRow>& rows, const std::string& category)
+{
+  const IndexRow* best = nullptr;
+  for (const auto& r : rows)
+    if (r.category == category && r.occluded == 0.0 && (!best || r.points > best->points))
+      best = &r;
+  return best;
+}
+
+/// Composes a scene in the camera frame of the first object's scan: a sampled
+/// table plane z = 0 (world) with two training objects moved apart on it,
+/// plus some NaN points. Returns the number of finite points.
+std::size_t
+composeScene (const std::string& dataset, const std::string& cat_a, const std::string& cat_b,
+              const std::string& path, std::vector<Eigen::Vector3d>& centroids_cam)
+{
+  const auto rows = readIndex (dataset);
+  const IndexRow* a = pickScan (rows, cat_a);
+  const IndexRow* b = pickScan (rows, cat_b);
+  if (!a || !b)
+    return 0;
+  std::vector<std::vector<Eigen::Vector3d>> objects;
+  for (const IndexRow* r : {a, b})
+  {
+    pcl::PointCloud<pcl::PointXYZ> c;
+    std::vector<std::uint32_t> labels;
+    if (!pcl::shape_motif::loadObjectCloud (dataset + "/" + r->file, c, labels))
+      return 0;
+    std::vector<Eigen::Vector3d> w;
+    for (const auto& p : c)
+      w.push_back (r->pose * p.getVector3fMap ().cast<double> ());
+    objects.push_back (w);
+  }
+  // Move A to x <= -0.1 and B to x >= +0.1 (a 20 cm gap), both centred in y.
+  Eigen::Vector3d lo (1e9, 1e9, 0), hi (-1e9, -1e9, 0);
+  for (std::size_t o = 0; o < 2; ++o)
+  {
+    double min_x = 1e9, max_x = -1e9, mean_y = 0.0;
+    for (const auto& p : objects[o])
+    {
+      min_x = std::min (min_x, p.x ());
+      max_x = std::max (max_x, p.x ());
+      mean_y += p.y () / static_cast<double> (objects[o].size ());
+    }
+    const Eigen::Vector3d shift (o == 0 ? -0.1 - max_x : 0.1 - min_x, -mean_y, 0.0);
+    for (auto& p : objects[o])
+    {
+      p += shift;
+      lo = lo.cwiseMin (p);
+      hi = hi.cwiseMax (p);
+    }
+  }
+  const Eigen::Isometry3d world_to_cam = a->pose.inverse ();
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::mt19937 rng (7);
+  std::uniform_real_distribution<double> jitter (-0.002, 0.002);
+  for (double x = lo.x () - 0.3; x <= hi.x () + 0.3; x += 0.005)
+    for (double y = lo.y () - 0.3; y <= hi.y () + 0.3; y += 0.005)
+    {
+      const Eigen::Vector3d p = world_to_cam * Eigen::Vector3d (x, y, jitter (rng));
+      cloud.push_back (pcl::PointXYZ (static_cast<float> (p.x ()), static_cast<float> (p.y ()), static_cast<float> (p.z ())));
+    }
+  centroids_cam.clear ();
+  for (const auto& o : objects)
+  {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero ();
+    for (const auto& pw : o)
+    {
+      const Eigen::Vector3d p = world_to_cam * pw;
+      c += p;
+      cloud.push_back (pcl::PointXYZ (static_cast<float> (p.x ()), static_cast<float> (p.y ()), static_cast<float> (p.z ())));
+    }
+    centroids_cam.push_back (c / static_cast<double> (o.size ()));
+  }
+  const std::size_t finite = cloud.size ();
+  const float nan = std::numeric_limits<float>::quiet_NaN ();
+  for (int i = 0; i < 50; ++i)
+    cloud.push_back (pcl::PointXYZ (nan, nan, nan));
+  cloud.width = static_cast<std::uint32_t> (cloud.size ());
+  cloud.height = 1;
+  cloud.is_dense = false;
+  if (pcl::io::savePCDFileBinary (path, cloud) != 0)
+    return 0;
+  return finite;
+}
+
+/// Loads the app's output: checks the label and rgb fields, returns the cloud.
+bool
+loadOutput (const std::string& path, pcl::PointCloud<pcl::PointXYZRGBL>& cloud, std::string& problem)
+{
+  pcl::PCLPointCloud2 blob;
+  if (!pcl::shape_motif::checkPcdFile (path, &problem))
+    return false;
+  if (pcl::io::loadPCDFile (path, blob) != 0)
+  {
+    problem = "cannot read";
+    return false;
+  }
+  std::set<std::string> fields;
+  for (const auto& f : blob.fields)
+    fields.insert (f.name);
+  for (const char* f : {"x", "y", "z", "rgba", "label"})
+    if (!fields.count (f) && !(std::string (f) == "rgba" && fields.count ("rgb")))
+    {
+      problem = std::string ("no field ") + f;
+      return false;
+    }
+  pcl::fromPCLPointCloud2 (blob, cloud);
+  return true;
+}
+
+/// Checks every JSON line against the schema and the output cloud's labels.
+void
+checkCandidates (const std::vector<nlohmann::json>& lines, const pcl::PointCloud<pcl::PointXYZRGBL>& out,
+                 const std::vector<std::string>& categories)
+{
+  std::map<std::uint32_t, std::size_t> expected;
+  for (const auto& j : lines)
+  {
+    ASSERT_TRUE (j.contains ("centroid") && j["centroid"].is_array () && j["centroid"].size () == 3) << j.dump ();
+    ASSERT_TRUE (j["points"].is_number_unsigned ()) << j.dump ();
+    ASSERT_TRUE (j["label"].is_string ()) << j.dump ();
+    ASSERT_TRUE (j["confidence"].is_number ()) << j.dump ();
+    ASSERT_TRUE (j["responses"].is_object ()) << j.dump ();
+    ASSERT_TRUE (j["accepted"].is_boolean ()) << j.dump ();
+    EXPECT_EQ (j["responses"].size (), categories.size ()) << j.dump ();
+    for (const auto& c : categories)
+      EXPECT_TRUE (j["responses"].contains (c)) << j.dump ();
+    EXPECT_GE (j["points"].get<std::size_t> (), 500u);
+    const double conf = j["confidence"].get<double> ();
+    if (j["accepted"].get<bool> ())
+    {
+      EXPECT_GE (conf, 0.3) << j.dump ();
+      const auto it = std::find (categories.begin (), categories.end (), j["label"].get<std::string> ());
+      ASSERT_NE (it, categories.end ()) << j.dump ();
+      const auto value = static_cast<std::uint32_t> (it - categories.begin ()) + 1;
+      EXPECT_EQ (j["point_label"].get<std::uint32_t> (), value);
+      expected[value] += j["points"].get<std::size_t> ();
+    }
+    else
+    {
+      EXPECT_EQ (j["label"].get<std::string> (), "background") << j.dump ();
+      EXPECT_EQ (j["point_label"].get<std::uint32_t> (), 0u);
+      if (j["best"].get<std::string> () != "unknown")
+      {
+        EXPECT_LT (conf, 0.3) << j.dump ();
+      }
+    }
+  }
+  std::map<std::uint32_t, std::size_t> seen;
+  for (const auto& p : out)
+    if (p.label != 0)
+      ++seen[p.label];
+  EXPECT_EQ (seen, expected);
+}
+
+const std::vector<std::string> kTinyCategories{"ball", "box", "can"}; // sorted folder names
+
+TEST_F (SceneApp, Help)
+{
+  std::string out;
+  EXPECT_EQ (run (quote (SHAPE_MOTIF_SCENE_APP) + " --help", &out), 0);
+  EXPECT_NE (out.find ("label = category index + 1"), std::string::npos) << out;
+}
+
+TEST_F (SceneApp, ComposedSceneTwoObjects)
+{
+  const std::string scene_path = kWork + "/composed.pcd", out_path = kWork + "/composed_out.pcd";
+  std::vector<Eigen::Vector3d> centroids;
+  const std::size_t finite = composeScene (datasetDir (), "box", "ball", scene_path, centroids);
+  ASSERT_GT (finite, 0u) << "could not compose the scene";
+  std::remove (out_path.c_str ());
+  std::string out, err;
+  ASSERT_EQ (run (scene (modelPath (), scene_path, out_path, "--json --threads 2"), &out, &err), 0) << err;
+  const auto lines = parseLines (out);
+  ASSERT_GE (lines.size (), 2u) << out << err;
+
+  pcl::PointCloud<pcl::PointXYZRGBL> cloud;
+  std::string problem;
+  ASSERT_TRUE (loadOutput (out_path, cloud, problem)) << problem;
+  EXPECT_EQ (cloud.size (), finite); // NaN points dropped, everything else kept
+  checkCandidates (lines, cloud, kTinyCategories);
+
+  // Each object is one candidate near its centroid, labeled with its category
+  // (both are training scans, so a working pipeline must recognize them).
+  const std::vector<std::string> truth{"box", "ball"};
+  for (std::size_t o = 0; o < 2; ++o)
+  {
+    const nlohmann::json* hit = nullptr;
+    for (const auto& j : lines)
+    {
+      const Eigen::Vector3d c (j["centroid"][0].get<double> (), j["centroid"][1].get<double> (),
+                               j["centroid"][2].get<double> ());
+      if ((c - centroids[o]).norm () < 0.05)
+        hit = &j;
+    }
+    ASSERT_NE (hit, nullptr) << "no candidate at object " << o << "\n" << out;
+    EXPECT_EQ ((*hit)["label"].get<std::string> (), truth[o]) << hit->dump ();
+    EXPECT_TRUE ((*hit)["accepted"].get<bool> ()) << hit->dump ();
+  }
+
+  // Deterministic whatever the thread count.
+  std::string out1;
+  ASSERT_EQ (run (scene (modelPath (), scene_path, kWork + "/composed_out1.pcd", "--json --threads 1"), &out1), 0);
+  EXPECT_EQ (out1, out);
+
+  // Human-readable mode: one line per candidate.
+  std::string text;
+  ASSERT_EQ (run (scene (modelPath (), scene_path, kWork + "/composed_out1.pcd", "--threads 2"), &text), 0);
+  EXPECT_EQ (static_cast<std::size_t> (std::count (text.begin (), text.end (), '\n')), lines.size ()) << text;
+  EXPECT_NE (text.find ("candidate 0:"), std::string::npos) << text;
+}
+
+TEST_F (SceneApp, PlaneOnlySceneHasNoCandidates)
+{
+  const std::string scene_path = kWork + "/plane_only.pcd", out_path = kWork + "/plane_only_out.pcd";
+  pcl::PointCloud<pcl::PointXYZ> plane;
+  for (int i = 0; i < 100; ++i)
+    for (int k = 0; k < 100; ++k)
+      plane.push_back (pcl::PointXYZ (0.01f * static_cast<float> (i) - 0.5f, 0.01f * static_cast<float> (k) - 0.5f, 1.0f));
+  ASSERT_EQ (pcl::io::savePCDFileBinary (scene_path, plane), 0);
+  std::remove (out_path.c_str ());
+  std::string out, err;
+  EXPECT_EQ (run (scene (modelPath (), scene_path, out_path, "--json"), &out, &err), 0) << err;
+  EXPECT_TRUE (out.empty ()) << out;
+  EXPECT_NE (err.find ("no object candidates"), std::string::npos) << err;
+  pcl::PointCloud<pcl::PointXYZRGBL> cloud;
+  std::string problem;
+  ASSERT_TRUE (loadOutput (out_path, cloud, problem)) << problem;
+  EXPECT_EQ (cloud.size (), plane.size ());
+}
+
+TEST_F (SceneApp, NoPlaneFoundContinues)
+{
+  // Two separated balls of points, no plane of 10 % of the points.
+  const std::string scene_path = kWork + "/no_plane.pcd", out_path = kWork + "/no_plane_out.pcd";
+  pcl::PointCloud<pcl::PointXYZ> blobs;
+  std::mt19937 rng (3);
+  std::normal_distribution<float> g (0.0f, 1.0f);
+  for (int o = 0; o < 2; ++o)
+    for (int i = 0; i < 1500; ++i)
+    {
+      Eigen::Vector3f d (g (rng), g (rng), g (rng));
+      d = d.normalized () * 0.08f;
+      blobs.push_back (pcl::PointXYZ (d.x () + (o ? 0.3f : -0.3f), d.y (), d.z () + 1.0f));
+    }
+  ASSERT_EQ (pcl::io::savePCDFileBinary (scene_path, blobs), 0);
+  std::string out, err;
+  ASSERT_EQ (run (scene (modelPath (), scene_path, out_path, "--json --min-plane-fraction 0.6"), &out, &err), 0) << err;
+  EXPECT_NE (err.find ("no plane found"), std::string::npos) << err;
+  const auto lines = parseLines (out);
+  EXPECT_EQ (lines.size (), 2u) << out;
+  pcl::PointCloud<pcl::PointXYZRGBL> cloud;
+  std::string problem;
+  ASSERT_TRUE (loadOutput (out_path, cloud, problem)) << problem;
+  EXPECT_EQ (cloud.size (), blobs.size ());
+  checkCandidates (lines, cloud, kTinyCategories);
+}
+
+TEST_F (SceneApp, MosdLearnScenes)
+{
+  SHAPE_MOTIF_REQUIRE_MOSD ();
+  for (const char* name : {"learn0", "learn35"})
+  {
+    const std::string scene_path = pcl::shape_motif::test::mosdDir () + "/" + name + ".pcd";
+    const std::string out_path = kWork + "/" + name + "_out.pcd";
+    std::remove (out_path.c_str ());
+    std::string out, err;
+    ASSERT_EQ (run (scene (modelPath (), scene_path, out_path, "--json --threads 2"), &out, &err), 0) << name << err;
+    const auto lines = parseLines (out);
+    EXPECT_GE (lines.size (), 1u) << name << "\n" << err;
+    pcl::PointCloud<pcl::PointXYZ> input;
+    std::vector<std::uint32_t> labels;
+    ASSERT_TRUE (pcl::shape_motif::loadObjectCloud (scene_path, input, labels));
+    pcl::PointCloud<pcl::PointXYZRGBL> cloud;
+    std::string problem;
+    ASSERT_TRUE (loadOutput (out_path, cloud, problem)) << problem;
+    EXPECT_EQ (cloud.size (), input.size ()) << name;
+    checkCandidates (lines, cloud, kTinyCategories);
+    // The table is removed: most of the scene is grey plane, label 0.
+    std::size_t labeled = 0;
+    for (const auto& p : cloud)
+      labeled += p.label != 0 ? 1 : 0;
+    EXPECT_LT (labeled, cloud.size () / 2) << name;
+  }
+}
+
+TEST_F (SceneApp, BadUsageExitsTwoWithoutOutput)
+{
+  const std::string out_path = kWork + "/bad_out.pcd";
+  std::vector<Eigen::Vector3d> centroids;
+  const std::string good_scene = kWork + "/bad_good_scene.pcd";
+  ASSERT_GT (composeScene (datasetDir (), "box", "can", good_scene, centroids), 0u);
+  const std::string corrupt_model = kWork + "/corrupt.smh";
+  {
+    std::ofstream f (corrupt_model);
+    f << "this is not a model\n";
+  }
+  const std::string truncated_model = kWork + "/truncated.smh";
+  {
+    std::ifstream in (modelPath (), std::ios::binary);
+    std::string bytes ((std::istreambuf_iterator<char> (in)), std::istreambuf_iterator<char> ());
+    std::ofstream f (truncated_model, std::ios::binary);
+    f.write (bytes.data (), static_cast<std::streamsize> (bytes.size () / 2));
+  }
+  const std::string text_scene = kWork + "/not_a_scene.pcd";
+  {
+    std::ofstream f (text_scene);
+    f << "hello\nFIELDS are green\nthis is not a point cloud\n";
+  }
+  const std::string no_xyz = kWork + "/no_xyz.pcd";
+  {
+    std::ofstream f (no_xyz);
+    f << "# .PCD v0.7\nVERSION 0.7\nFIELDS a b\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 2\nHEIGHT 1\n"
+         "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n1 2\n3 4\n";
+  }
+  const std::string all_nan = kWork + "/all_nan.pcd";
+  {
+    std::ofstream f (all_nan);
+    f << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+         "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\nnan nan nan\nnan nan nan\n";
+  }
+  struct Case
+  {
+    std::string what, cmd;
+  };
+  const std::vector<Case> cases{
+    {"missing --model", scene ("", good_scene, out_path)},
+    {"missing --scene", scene (modelPath (), "", out_path)},
+    {"missing --out", scene (modelPath (), good_scene, "")},
+    {"model file missing", scene (kWork + "/no_such_model.smh", good_scene, out_path)},
+    {"corrupt model", scene (corrupt_model, good_scene, out_path)},
+    {"truncated model", scene (truncated_model, good_scene, out_path)},
+    {"scene missing", scene (modelPath (), kWork + "/no_such_scene.pcd", out_path)},
+    {"scene not a PCD", scene (modelPath (), text_scene, out_path)},
+    {"scene without x/y/z", scene (modelPath (), no_xyz, out_path)},
+    {"scene without finite points", scene (modelPath (), all_nan, out_path)},
+    {"bad --min-confidence", scene (modelPath (), good_scene, out_path, "--min-confidence 1.5")},
+    {"unknown option", scene (modelPath (), good_scene, out_path, "--frobnicate")},
+  };
+  for (const auto& c : cases)
+  {
+    std::remove (out_path.c_str ());
+    std::string err;
+    EXPECT_EQ (run (c.cmd, nullptr, &err), 2) << c.what << ": " << err;
+    EXPECT_FALSE (fileExists (out_path)) << c.what;
+    // One line naming the problem.
+    EXPECT_EQ (std::count (err.begin (), err.end (), '\n'), 1) << c.what << ": " << err;
+  }
+  // --out in a missing folder: 2, checked before any work, nothing created.
+  std::string err;
+  EXPECT_EQ (run (scene (modelPath (), good_scene, kWork + "/no_such_dir/out.pcd"), nullptr, &err), 2) << err;
+  EXPECT_FALSE (fileExists (kWork + "/no_such_dir"));
+  EXPECT_NE (err.find ("no_such_dir"), std::string::npos) << err;
+}
+} // namespace
