@@ -316,7 +316,8 @@ main (int argc, char** argv)
       plane_points = static_cast<std::size_t> (std::count (role.begin (), role.end (), PointRole::PLANE));
       std::cerr << kApp << ": plane " << std::fixed << std::setprecision (4) << normal.x () << " " << normal.y ()
                 << " " << normal.z () << " " << offset << ": " << inliers.indices.size () << " inliers, "
-                << plane_points << " points removed" << (keep_below ? "" : " (plane and below)") << "\n";
+                << plane_points << " points removed" << (keep_below ? "" : " (plane and below)") << "\n"
+                << std::defaultfloat;
     }
   }
 
