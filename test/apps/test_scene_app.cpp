@@ -17,6 +17,8 @@
 
 #include <Eigen/Geometry>
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -94,8 +96,8 @@ parseLines (const std::string& text)
 }
 
 /// The tiny model of all tests: box, can, ball, 6 scans each. Built once per
-/// build folder (per process in a private folder, then renamed into place, so
-/// parallel ctest processes do not race) and rebuilt when the apps change.
+/// build folder (under a file lock, in a private folder, then renamed into
+/// place) and rebuilt when the synth or train app changes.
 class SceneApp : public ::testing::Test
 {
 protected:
@@ -114,6 +116,19 @@ protected:
   SetUpTestSuite ()
   {
     ::mkdir (kWork.c_str (), 0755);
+    // One builder at a time (ctest -j runs the tests as parallel processes);
+    // the others wait and then find the model in place.
+    const int lock = ::open ((kWork + "/.lock").c_str (), O_CREAT | O_RDWR, 0644);
+    if (lock >= 0)
+      ::flock (lock, LOCK_EX);
+    buildModel ();
+    if (lock >= 0)
+      ::close (lock); // releases the lock
+  }
+
+  static void
+  buildModel ()
+  {
     const double apps = std::max (mtime (SHAPE_MOTIF_SYNTH_APP), mtime (SHAPE_MOTIF_TRAIN_APP));
     if (mtime (modelPath ()) > apps && mtime (datasetDir () + "/index.csv") > apps)
       return;
