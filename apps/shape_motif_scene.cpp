@@ -185,14 +185,14 @@ main (int argc, char** argv)
     ("model", po::value (&model_path), "trained model file (shape_motif_train)")
     ("scene", po::value (&scene_path), "scene PCD file")
     ("out", po::value (&out_path), "output PCD file (PointXYZRGBL)")
-    ("min-confidence", po::value (&min_confidence)->default_value (0.3), "reject candidates with a lower confidence, in [0, 1]")
+    ("min-confidence", po::value (&min_confidence)->default_value (0.3, "0.3"), "reject candidates with a lower confidence, in [0, 1]")
     ("json", po::bool_switch (&json), "one JSON object per candidate on stdout")
-    ("plane-distance", po::value (&plane_distance)->default_value (0.015), "RANSAC inlier distance of the plane [m]")
+    ("plane-distance", po::value (&plane_distance)->default_value (0.015, "0.015"), "RANSAC inlier distance of the plane [m]")
     ("plane-iterations", po::value (&plane_iterations)->default_value (1000), "RANSAC iterations")
-    ("min-plane-fraction", po::value (&min_plane_fraction)->default_value (0.1), "a plane needs this fraction of the points as inliers")
+    ("min-plane-fraction", po::value (&min_plane_fraction)->default_value (0.1, "0.1"), "a plane needs this fraction of the points as inliers")
     ("keep-below-plane", po::bool_switch (&keep_below), "remove only the plane's inliers, keep the points below it")
     ("no-plane", po::bool_switch (&no_plane), "do not remove a plane")
-    ("cluster-tolerance", po::value (&cluster_tolerance)->default_value (0.015), "Euclidean clustering distance [m]")
+    ("cluster-tolerance", po::value (&cluster_tolerance)->default_value (0.015, "0.015"), "Euclidean clustering distance [m]")
     ("min-points", po::value (&min_points)->default_value (500), "smallest candidate (points)")
     ("max-points", po::value (&max_points)->default_value (200000), "largest candidate (points); larger clusters are ignored")
     ("threads", po::value (&threads)->default_value (0), "threads (0 = all cores); results do not depend on it")
@@ -221,6 +221,8 @@ main (int argc, char** argv)
       !(min_plane_fraction >= 0.0 && min_plane_fraction <= 1.0))
     return fail (kApp, "--plane-distance and --cluster-tolerance must be > 0, --plane-iterations >= 1, "
                        "--min-plane-fraction in [0, 1]", kExitBadInput);
+  if (threads > 1024)
+    return fail (kApp, "--threads must be in [0, 1024]", kExitBadInput);
   if (min_points < 1 || max_points < min_points)
     return fail (kApp, "need 1 <= --min-points <= --max-points", kExitBadInput);
   pcl::console::setVerbosityLevel (verbose ? pcl::console::L_WARN : pcl::console::L_ERROR);
