@@ -1,3 +1,4 @@
+#include <pcl_shape_motif/dataset.h>
 #include <pcl_shape_motif/labeled_scene.h>
 
 #include <pcl/PCLPointCloud2.h>
@@ -36,6 +37,10 @@ bool
 loadLabeledScene (const std::string& path, pcl::PointCloud<pcl::PointXYZRGBL>& scene, std::string* error)
 {
   scene.clear ();
+  // PCDReader 1.13 accepts some non-PCD text files and then crashes in read():
+  // check the header first.
+  if (!checkPcdFile (path, error))
+    return false;
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
   // Read the header first: PCDReader logs and fails on garbage, but it does not

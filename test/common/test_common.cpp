@@ -134,7 +134,7 @@ TEST (LabeledScene, LoadRealSceneAndRejectBadFiles)
   pcl::PointCloud<pcl::PointXYZRGBL> scene;
   std::string err;
   EXPECT_FALSE (loadLabeledScene ("/nonexistent/scene.pcd", scene, &err));
-  EXPECT_NE (err.find ("not a readable PCD"), std::string::npos);
+  EXPECT_NE (err.find ("no such file"), std::string::npos);
   SHAPE_MOTIF_REQUIRE_MOSD ();
   ASSERT_TRUE (loadLabeledScene (pcl::shape_motif::test::mosdDir () + "/learn0.pcd", scene, &err)) << err;
   EXPECT_EQ (scene.size (), 640u * 480u);
@@ -170,4 +170,15 @@ TEST (ModelContainer, RoundTripAndEveryKindOfDamage)
     }
   EXPECT_FALSE (internal::unwrapModel (internal::wrapModel (payload, internal::kModelFormatVersion + 1), out, &err));
   EXPECT_NE (err.find ("newer"), std::string::npos);
+}
+
+TEST (LabeledScene, NonPcdTextFileIsRejectedNotCrashing)
+{
+  const std::string path = std::string (PCL_SHAPE_MOTIF_BINARY_DIR) + "/not_a_scene.pcd";
+  ASSERT_TRUE (writeFileAtomic (path, "root:x:0:0:root:/root:/bin/bash\nhello world\n"));
+  pcl::PointCloud<pcl::PointXYZRGBL> scene;
+  std::string err;
+  EXPECT_FALSE (loadLabeledScene (path, scene, &err));
+  EXPECT_NE (err.find (path), std::string::npos) << err;
+  EXPECT_TRUE (scene.empty ());
 }
