@@ -11,3 +11,18 @@ if(TARGET shape_motif_scene AND TARGET shape_motif_synth AND TARGET shape_motif_
     SHAPE_MOTIF_SCENE_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/scene_app_work")
   add_dependencies(test_scene_app shape_motif_scene shape_motif_synth shape_motif_train)
 endif()
+
+# The train / classify / merge / eval apps end to end.
+if(TARGET shape_motif_synth AND TARGET shape_motif_train AND TARGET shape_motif_classify
+   AND TARGET shape_motif_merge AND TARGET shape_motif_eval)
+  find_package(nlohmann_json 3 REQUIRED)
+  shape_motif_add_gtest(test_pipeline_apps test_pipeline_apps.cpp)
+  target_link_libraries(test_pipeline_apps PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_pipeline_apps PRIVATE
+    SYNTH="$<TARGET_FILE:shape_motif_synth>" TRAIN="$<TARGET_FILE:shape_motif_train>"
+    CLASSIFY="$<TARGET_FILE:shape_motif_classify>" MERGE="$<TARGET_FILE:shape_motif_merge>"
+    EVAL="$<TARGET_FILE:shape_motif_eval>"
+    SHAPE_MOTIF_PIPELINE_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/pipeline_apps_work")
+  add_dependencies(test_pipeline_apps shape_motif_synth shape_motif_train shape_motif_classify
+    shape_motif_merge shape_motif_eval)
+endif()

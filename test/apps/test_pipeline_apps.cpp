@@ -1,0 +1,189 @@
+// End to end through the apps on a tiny synthetic dataset: synth -> train
+// (summary JSON schema) -> classify (JSON lines) -> shards + merge -> eval
+// (JSON report schema, HTML), and the bad-usage exit codes of each.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace
+{
+const std::string kWork = SHAPE_MOTIF_PIPELINE_WORK_DIR;
+
+std::string
+slurp (const std::string& path)
+{
+  std::ifstream in (path);
+  std::stringstream ss;
+  ss << in.rdbuf ();
+  return ss.str ();
+}
+
+bool
+exists (const std::string& path)
+{
+  struct stat st;
+  return ::stat (path.c_str (), &st) == 0;
+}
+
+/// Runs \a cmd with stdout/stderr captured; returns the exit code.
+int
+run (const std::string& cmd, std::string* out = nullptr, std::string* err = nullptr)
+{
+  static int counter = 0;
+  const std::string base = kWork + "/run." + std::to_string (counter++);
+  const int rc = std::system ((cmd + " >" + base + ".out 2>" + base + ".err").c_str ());
+  if (out)
+    *out = slurp (base + ".out");
+  if (err)
+    *err = slurp (base + ".err");
+  return WIFEXITED (rc) ? WEXITSTATUS (rc) : -1;
+}
+
+class PipelineApps : public ::testing::Test
+{
+protected:
+  static void
+  SetUpTestSuite ()
+  {
+    std::system (("rm -rf '" + kWork + "' && mkdir -p '" + kWork + "'").c_str ());
+    ASSERT_EQ (run (std::string (SYNTH) + " --out " + kWork + "/ds --scans-per-category 8 --categories box,ball,can "
+                    "--threads 2"),
+               0);
+  }
+};
+} // namespace
+
+TEST_F (PipelineApps, TrainClassifyMergeEval)
+{
+  const std::string ds = kWork + "/ds";
+  std::string out, err;
+  ASSERT_EQ (run (std::string (TRAIN) + " --dataset " + ds + " --model " + kWork + "/m.smh --summary " + kWork +
+                      "/summary.json --threads 2",
+                  &out, &err),
+             0)
+      << err;
+  EXPECT_NE (out.find ("word category distribution"), std::string::npos);
+  const auto summary = nlohmann::json::parse (slurp (kWork + "/summary.json"));
+  EXPECT_EQ (summary["categories"], nlohmann::json ({"ball", "box", "can"}));
+  EXPECT_EQ (summary["training_objects"], 24);
+  ASSERT_GE (summary["description_levels"].size (), 3u);
+  for (unsigned f = 1; f <= 3; ++f)
+  {
+    const auto& level = summary["description_levels"][f - 1];
+    EXPECT_EQ (level["level"], f);
+    EXPECT_EQ (level["words"], 1u << f);
+    EXPECT_EQ (level["category_distribution"].size (), 1u << f);
+    EXPECT_EQ (level["category_distribution"][0].size (), 3u);
+  }
+  ASSERT_EQ (summary["hierarchies"].size (), 3u);
+  EXPECT_GE (summary["hierarchies"][0]["motif_levels"].size (), 1u);
+  EXPECT_TRUE (summary["hierarchies"][0]["motif_levels"][0].contains ("vertices"));
+  EXPECT_TRUE (summary["hierarchies"][0]["motif_levels"][0].contains ("edges"));
+
+  // classify --json: one object per input with the documented keys.
+  const std::string files = ds + "/box/box_0_0.pcd " + ds + "/ball/ball_1_0.pcd";
+  ASSERT_EQ (run (std::string (CLASSIFY) + " --model " + kWork + "/m.smh --json " + files, &out, &err), 0) << err;
+  std::stringstream lines (out);
+  std::string line;
+  int n = 0;
+  while (std::getline (lines, line))
+  {
+    const auto j = nlohmann::json::parse (line);
+    for (const char* key : {"file", "label", "confidence", "responses", "segments"})
+      EXPECT_TRUE (j.contains (key)) << key;
+    EXPECT_EQ (j["responses"].size (), 3u);
+    ++n;
+  }
+  EXPECT_EQ (n, 2);
+  // Same output with 1 thread.
+  std::string out1;
+  ASSERT_EQ (run (std::string (CLASSIFY) + " --model " + kWork + "/m.smh --json --threads 1 " + files, &out1), 0);
+  EXPECT_EQ (out1, out);
+
+  // Shards with the dictionary of m.smh, merged.
+  for (const char* shard : {"a", "b"})
+  {
+    const std::string sd = kWork + "/shard_" + shard;
+    std::system (("mkdir -p " + sd + "/box " + sd + "/ball " + sd + "/can").c_str ());
+    for (const char* c : {"box", "ball", "can"})
+      for (int i = std::string (shard) == "a" ? 0 : 4; i < (std::string (shard) == "a" ? 4 : 8); ++i)
+        std::system (("cp " + ds + "/" + c + "/" + c + "_" + std::to_string (i % 10) + "_" + std::to_string (i / 10) +
+                      ".pcd " + sd + "/" + c + "/")
+                         .c_str ());
+    ASSERT_EQ (run (std::string (TRAIN) + " --dataset " + sd + " --model " + kWork + "/" + shard +
+                        ".smh --dictionary-from " + kWork + "/m.smh --threads 2",
+                    &out, &err),
+               0)
+        << err;
+  }
+  ASSERT_EQ (run (std::string (MERGE) + " --out " + kWork + "/merged.smh " + kWork + "/a.smh " + kWork + "/b.smh", &out,
+                  &err),
+             0)
+      << err;
+  ASSERT_EQ (run (std::string (CLASSIFY) + " --model " + kWork + "/merged.smh " + files, &out, &err), 0) << err;
+  // A model with another dictionary does not merge.
+  ASSERT_EQ (run (std::string (TRAIN) + " --dataset " + ds + " --model " + kWork + "/other.smh --seed 5 --threads 2"), 0);
+  EXPECT_EQ (run (std::string (MERGE) + " --out " + kWork + "/bad.smh " + kWork + "/a.smh " + kWork + "/other.smh",
+                  &out, &err),
+             2);
+  EXPECT_FALSE (exists (kWork + "/bad.smh"));
+  EXPECT_NE (err.find ("cannot be merged"), std::string::npos) << err;
+
+  // eval: the JSON report schema of issue 6, and an HTML file.
+  ASSERT_EQ (run (std::string (EVAL) + " --dataset " + ds + " --repetitions 1 --methods shape_motif,fpfh_nn,esf_nn "
+                      "--threads 2 --report " + kWork + "/report.json --html " + kWork + "/report.html",
+                  &out, &err),
+             0)
+      << err;
+  EXPECT_NE (out.find ("shape_motif"), std::string::npos);
+  const auto report = nlohmann::json::parse (slurp (kWork + "/report.json"));
+  EXPECT_EQ (report["categories"].size (), 3u);
+  for (const char* m : {"shape_motif", "fpfh_nn", "esf_nn"})
+  {
+    ASSERT_TRUE (report["methods"].contains (m)) << m;
+    const auto& r = report["methods"][m];
+    for (const char* key : {"error_mean", "error_std", "per_category", "confusion", "seconds_per_object"})
+      EXPECT_TRUE (r.contains (key)) << m << " " << key;
+    EXPECT_GE (r["error_mean"].get<double> (), 0.0);
+    EXPECT_LE (r["error_mean"].get<double> (), 1.0);
+  }
+  EXPECT_TRUE (report["levels"].contains ("shape_motif"));
+  const std::string html = slurp (kWork + "/report.html");
+  EXPECT_NE (html.find ("<svg"), std::string::npos);
+  // Self-contained: no external script, style sheet or image.
+  EXPECT_EQ (html.find ("<script src"), std::string::npos);
+  EXPECT_EQ (html.find ("<link"), std::string::npos);
+  EXPECT_EQ (html.find ("<img src=\"http"), std::string::npos);
+}
+
+TEST_F (PipelineApps, BadUsageExitsTwo)
+{
+  std::string out, err;
+  EXPECT_EQ (run (std::string (TRAIN) + " --model " + kWork + "/x.smh", &out, &err), 2);
+  EXPECT_EQ (run (std::string (TRAIN) + " --dataset " + kWork + "/no_such_dir --model " + kWork + "/x.smh", &out, &err), 2);
+  EXPECT_NE (err.find ("no_such_dir"), std::string::npos) << err;
+  EXPECT_FALSE (exists (kWork + "/x.smh"));
+  EXPECT_EQ (run (std::string (TRAIN) + " --dataset " + kWork + "/ds --model " + kWork +
+                      "/x.smh --description-levels 1,9",
+                  &out, &err),
+             2);
+  std::ofstream (kWork + "/corrupt.smh") << "PCLSMOTF garbage";
+  EXPECT_EQ (run (std::string (CLASSIFY) + " --model " + kWork + "/corrupt.smh " + kWork + "/ds/box/box_0_0.pcd", &out,
+                  &err),
+             2);
+  EXPECT_NE (err.find ("corrupt.smh"), std::string::npos) << err;
+  EXPECT_EQ (run (std::string (CLASSIFY) + " --model " + kWork + "/corrupt.smh", &out, &err), 2);
+  EXPECT_EQ (run (std::string (MERGE) + " " + kWork + "/corrupt.smh", &out, &err), 2);
+  EXPECT_EQ (run (std::string (EVAL) + " --dataset " + kWork + "/ds --methods nope", &out, &err), 2);
+  EXPECT_EQ (run (std::string (EVAL) + " --dataset " + kWork + "/ds --description-levels 0", &out, &err), 2);
+  for (const char* app : {TRAIN, CLASSIFY, MERGE, EVAL})
+    EXPECT_EQ (run (std::string (app) + " --help", &out, &err), 0) << app;
+}
