@@ -35,20 +35,8 @@ main (int argc, char** argv)
   po::positional_options_description pos;
   pos.add ("input", -1);
   po::variables_map vm;
-  try
-  {
-    po::store (po::command_line_parser (argc, argv).options (all).positional (pos).run (), vm);
-    po::notify (vm);
-  }
-  catch (const std::exception& e)
-  {
-    return fail (kApp, std::string (e.what ()) + " (see --help)", kExitBadInput);
-  }
-  if (vm.count ("help"))
-  {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
+  if (const int code = parseCommandLine (argc, argv, kApp, opts, vm, &all, &pos); code >= 0)
+    return code;
   if (model_path.empty () || files.empty ())
     return fail (kApp, "--model and at least one PCD file are required (see --help)", kExitBadInput);
   pcl::console::setVerbosityLevel (verbose ? pcl::console::L_WARN : pcl::console::L_ERROR);

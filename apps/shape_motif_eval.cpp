@@ -77,20 +77,8 @@ main (int argc, char** argv)
       "keep the objects of one scene on one side of every split: the scene of <scene>_<object>.pcd "
       "(the names shape_motif_extract writes) is the file name up to its last '_'");
   po::variables_map vm;
-  try
-  {
-    po::store (po::parse_command_line (argc, argv, desc), vm);
-    po::notify (vm);
-  }
-  catch (const std::exception& e)
-  {
-    return fail (kApp, std::string (e.what ()) + " (see --help)", kExitBadInput);
-  }
-  if (vm.count ("help"))
-  {
-    std::cout << desc << "\n";
-    return kExitOk;
-  }
+  if (const int code = parseCommandLine (argc, argv, kApp, desc, vm); code >= 0)
+    return code;
   if (!vm.count ("dataset"))
     return fail (kApp, "--dataset DIR is required (see --help)", kExitBadInput);
   if (vm["k"].as<int> () < 1)

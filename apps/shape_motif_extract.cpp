@@ -161,20 +161,8 @@ main (int argc, char** argv)
       "(learn25-32: mixed, unlabeled) are skipped unless --category is given") (
       "min-points", po::value<std::size_t> ()->default_value (500), "drop objects with fewer finite points");
   po::variables_map vm;
-  try
-  {
-    po::store (po::parse_command_line (argc, argv, desc), vm);
-    po::notify (vm);
-  }
-  catch (const std::exception& e)
-  {
-    return fail (kApp, std::string (e.what ()) + " (see --help)", kExitBadInput);
-  }
-  if (vm.count ("help"))
-  {
-    std::cout << desc << "\n";
-    return kExitOk;
-  }
+  if (const int code = parseCommandLine (argc, argv, kApp, desc, vm); code >= 0)
+    return code;
   if (vm.count ("scene") == vm.count ("scenes"))
     return fail (kApp, "give exactly one of --scene FILE or --scenes DIR (see --help)", kExitBadInput);
   if (!vm.count ("out"))

@@ -199,20 +199,8 @@ main (int argc, char** argv)
     ("verbose", po::bool_switch (&verbose), "show PCL's warnings");
   // clang-format on
   po::variables_map vm;
-  try
-  {
-    po::store (po::parse_command_line (argc, argv, opts), vm);
-    po::notify (vm);
-  }
-  catch (const std::exception& e)
-  {
-    return fail (kApp, std::string (e.what ()) + " (see --help)", kExitBadInput);
-  }
-  if (vm.count ("help"))
-  {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
+  if (const int code = parseCommandLine (argc, argv, kApp, opts, vm); code >= 0)
+    return code;
   if (model_path.empty () || scene_path.empty () || out_path.empty ())
     return fail (kApp, "--model, --scene and --out are required (see --help)", kExitBadInput);
   if (!(min_confidence >= 0.0 && min_confidence <= 1.0))

@@ -69,20 +69,8 @@ main (int argc, char** argv)
     ("skip-bad-files", po::bool_switch (&skip_bad), "skip unreadable PCD files with a warning instead of failing")
     ("verbose", po::bool_switch (&verbose), "show PCL's warnings");
   po::variables_map vm;
-  try
-  {
-    po::store (po::parse_command_line (argc, argv, opts), vm);
-    po::notify (vm);
-  }
-  catch (const std::exception& e)
-  {
-    return fail (kApp, std::string (e.what ()) + " (see --help)", kExitBadInput);
-  }
-  if (vm.count ("help"))
-  {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
+  if (const int code = parseCommandLine (argc, argv, kApp, opts, vm); code >= 0)
+    return code;
   if (dataset_dir.empty () || model_path.empty ())
     return fail (kApp, "--dataset and --model are required (see --help)", kExitBadInput);
   pcl::console::setVerbosityLevel (verbose ? pcl::console::L_WARN : pcl::console::L_ERROR);

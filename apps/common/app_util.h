@@ -2,7 +2,10 @@
 // Shared by the sample apps: exit codes, one-line errors, progress bar.
 // Exit codes (contract of all apps): 0 ok, 2 bad usage or bad input, 1 other failure.
 
+#include <boost/program_options.hpp>
+
 #include <chrono>
+#include <iostream>
 #include <cstdio>
 #include <string>
 #include <unistd.h>
@@ -19,6 +22,37 @@ fail (const char* app, const std::string& message, int code)
 {
   std::fprintf (stderr, "%s: %s\n", app, message.c_str ());
   return code;
+}
+
+/// Parses the command line of an app into \a vm. Returns -1 to go on, or the
+/// exit code to return at once: 0 after printing --help (the \a visible
+/// options), 2 after a one-line parse error. \a positional, when given, names
+/// a hidden option of \a visible_and_hidden that takes the positional args.
+inline int
+parseCommandLine (int argc, char** argv, const char* app, const boost::program_options::options_description& visible,
+                  boost::program_options::variables_map& vm,
+                  const boost::program_options::options_description* visible_and_hidden = nullptr,
+                  const boost::program_options::positional_options_description* positional = nullptr)
+{
+  namespace po = boost::program_options;
+  try
+  {
+    auto parser = po::command_line_parser (argc, argv).options (visible_and_hidden ? *visible_and_hidden : visible);
+    if (positional)
+      parser.positional (*positional);
+    po::store (parser.run (), vm);
+    po::notify (vm);
+  }
+  catch (const std::exception& e)
+  {
+    return fail (app, std::string (e.what ()) + " (see --help)", kExitBadInput);
+  }
+  if (vm.count ("help"))
+  {
+    std::cout << visible << "\n";
+    return kExitOk;
+  }
+  return -1;
 }
 
 /// A progress bar on stderr, shown only when stderr is a terminal and the

@@ -302,9 +302,11 @@ TEST (EvalApp, BaselinesEndToEndWithJsonAndHtml)
     EXPECT_LT (r["error_mean"].get<double> (), 0.3) << m;
     EXPECT_TRUE (j["extra_test"]["methods"].contains (m));
   }
-  // Honest: methods this build cannot run are not in the report.
-  EXPECT_FALSE (j["methods"].contains ("shape_motif"));
-  EXPECT_TRUE (j.contains ("levels"));
+  // Every method of the registry ran on the same splits, shape_motif with its
+  // description level x motif level table.
+  for (const char* m : {"shape_motif", "fpfh_nn", "vocabulary_tree"})
+    EXPECT_TRUE (j["methods"].contains (m)) << m;
+  EXPECT_TRUE (j["levels"].contains ("shape_motif"));
   EXPECT_TRUE (test::fileExists (out + "/r.html"));
 }
 
@@ -317,7 +319,7 @@ TEST (EvalApp, BadUsageExitsTwo)
   EXPECT_EQ (run (evalApp ()), 2);
   EXPECT_EQ (run (evalApp () + " --dataset /nonexistent"), 2);
   EXPECT_EQ (run (evalApp () + " --dataset " + d + "/ball"), 2); // no category folders
-  EXPECT_EQ (run (evalApp () + " --dataset " + d + " --methods shape_motif"), 2);
+  EXPECT_EQ (run (evalApp () + " --dataset " + d + " --methods shape_motif --description-levels 8"), 2);
   EXPECT_EQ (run (evalApp () + " --dataset " + d + " --methods nope"), 2);
   EXPECT_EQ (run (evalApp () + " --dataset " + d + " --test-fraction 1.5"), 2);
   EXPECT_EQ (run (evalApp () + " --dataset " + d + " --repetitions 0"), 2);
