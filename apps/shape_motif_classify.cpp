@@ -27,7 +27,7 @@ main (int argc, char** argv)
   opts.add_options () ("help,h", "show this help") ("model", po::value (&model_path), "trained model file")
     ("json", po::bool_switch (&json), "one JSON object per line")
     ("threads", po::value (&threads)->default_value (0), "threads (0 = all cores); results do not depend on it")
-    ("verbose", po::bool_switch (&verbose), "show PCL's warnings");
+    ("verbose", po::bool_switch (&verbose), "show PCL's errors and warnings (the details behind a failure)");
   po::options_description hidden;
   hidden.add_options () ("input", po::value (&files));
   po::options_description all;
@@ -51,7 +51,9 @@ main (int argc, char** argv)
   }
   if (model_path.empty () || files.empty ())
     return fail (kApp, "--model and at least one PCD file are required (see --help)", kExitBadInput);
-  pcl::console::setVerbosityLevel (verbose ? pcl::console::L_WARN : pcl::console::L_ERROR);
+  // Bad input gets one line of ours naming the file and the problem; PCL's own
+  // messages (several lines, no file name) only with --verbose.
+  pcl::console::setVerbosityLevel (verbose ? pcl::console::L_WARN : pcl::console::L_ALWAYS);
 
   Classifier model;
   std::string err;
@@ -80,7 +82,7 @@ main (int argc, char** argv)
     {
       o.classified = model.classify (cloud, o.result, nullptr, labels->empty () ? nullptr : labels);
       if (!o.classified)
-        o.error = "'" + files[static_cast<std::size_t> (i)] + "': could not be classified (too few valid points)";
+        o.error = "'" + files[static_cast<std::size_t> (i)] + "': could not be classified (too few valid points or normals; --verbose says more)";
     }
 #pragma omp critical
     bar.update (++done, files.size ());

@@ -67,7 +67,7 @@ main (int argc, char** argv)
     ("seed", po::value (&seed)->default_value (1), "seed of the dictionary's k-means++")
     ("summary", po::value (&summary_path), "write the training summary JSON here")
     ("skip-bad-files", po::bool_switch (&skip_bad), "skip unreadable PCD files with a warning instead of failing")
-    ("verbose", po::bool_switch (&verbose), "show PCL's warnings");
+    ("verbose", po::bool_switch (&verbose), "show PCL's errors and warnings (the details behind a failure)");
   po::variables_map vm;
   try
   {
@@ -85,7 +85,9 @@ main (int argc, char** argv)
   }
   if (dataset_dir.empty () || model_path.empty ())
     return fail (kApp, "--dataset and --model are required (see --help)", kExitBadInput);
-  pcl::console::setVerbosityLevel (verbose ? pcl::console::L_WARN : pcl::console::L_ERROR);
+  // Bad input gets one line of ours naming the file and the problem; PCL's own
+  // messages (several lines, no file name) only with --verbose.
+  pcl::console::setVerbosityLevel (verbose ? pcl::console::L_WARN : pcl::console::L_ALWAYS);
 
   Classifier model;
   model.setNumberOfThreads (threads);
@@ -143,7 +145,7 @@ main (int argc, char** argv)
   const bool trained = dictionary_from.empty () ? model.train (objects, labels, dataset.categories)
                                                 : model.trainWithCurrentDictionary (objects, labels, dataset.categories);
   if (!trained)
-    return fail (kApp, "training failed on '" + dataset_dir + "'", kExitFailure);
+    return fail (kApp, "training failed on '" + dataset_dir + "' (--verbose says why)", kExitFailure);
   const double seconds = std::chrono::duration<double> (std::chrono::steady_clock::now () - t0).count ();
   if (!model.save (model_path, &err))
     return fail (kApp, err, kExitFailure);

@@ -21,7 +21,7 @@ endfunction()
 
 shape_motif_add_gtest(test_common common/test_common.cpp)
 
-foreach(stage segmentation description dictionary motif classifier synthetic evaluation apps)
+foreach(stage segmentation description dictionary motif classifier synthetic evaluation apps reliability)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
     add_subdirectory(${stage})
   endif()

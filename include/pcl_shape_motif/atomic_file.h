@@ -14,12 +14,14 @@ namespace shape_motif
 {
 /// Atomically replace \a path with \a bytes. On failure returns false, leaves
 /// any existing file untouched, removes the temporary and describes the
-/// problem in \a error (if given).
+/// problem in \a error (if given). Test hook: the environment variable
+/// PCL_SHAPE_MOTIF_TEST_SAVE_PAUSE_MS=N makes it sleep N ms (< 60 s) after the
+/// temporary is complete and before the rename (test/reliability kills a save there).
 PCL_SHAPE_MOTIF_EXPORT bool
 writeFileAtomic (const std::string& path, const std::string& bytes, std::string* error = nullptr);
 
-/// Read a whole file into \a bytes. Returns false with a message in \a error
-/// if it cannot be opened or read.
+/// Read a whole regular file into \a bytes. Returns false with a message in
+/// \a error if it cannot be opened or read, or is not a regular file.
 PCL_SHAPE_MOTIF_EXPORT bool
 readFile (const std::string& path, std::string& bytes, std::string* error = nullptr);
 

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -75,6 +76,11 @@ writeFileAtomic (const std::string& path, const std::string& bytes, std::string*
     setError (error, "cannot flush '" + tmpl + "': " + why);
     return false;
   }
+  // Test hook (issue 8): PCL_SHAPE_MOTIF_TEST_SAVE_PAUSE_MS=N sleeps N ms
+  // between the complete temporary and the rename, so that a test can kill
+  // the process exactly there. Unset (always, outside tests) it costs a getenv.
+  if (const char* pause = std::getenv ("PCL_SHAPE_MOTIF_TEST_SAVE_PAUSE_MS"))
+    ::usleep (static_cast<useconds_t> (std::strtoul (pause, nullptr, 10) % 60000u) * 1000u);
   if (std::rename (tmpl.c_str (), path.c_str ()) != 0)
   {
     const std::string why = std::strerror (errno);
@@ -95,6 +101,13 @@ writeFileAtomic (const std::string& path, const std::string& bytes, std::string*
 bool
 readFile (const std::string& path, std::string& bytes, std::string* error)
 {
+  // Regular files only: a folder reads as empty and /dev/zero never ends.
+  struct stat st{};
+  if (::stat (path.c_str (), &st) == 0 && !S_ISREG (st.st_mode))
+  {
+    setError (error, "'" + path + "' is not a regular file");
+    return false;
+  }
   std::ifstream in (path, std::ios::binary);
   if (!in)
   {

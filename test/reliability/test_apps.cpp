@@ -1,0 +1,363 @@
+// Issue 8 on the apps: bad input exits 2 with one stderr line naming the file
+// and the problem, nothing is written besides the output path, a training run
+// killed during its save keeps the previous model, and training and
+// classification are byte-identical with 1 and 2 threads.
+#include <gtest/gtest.h>
+
+#include <pcl_shape_motif/atomic_file.h>
+
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <dirent.h>
+#include <fcntl.h>
+#include <fstream>
+#include <random>
+#include <set>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+namespace
+{
+struct AppRun
+{
+  int code = -1;
+  std::string out, err;
+};
+
+std::string
+slurp (const std::string& path)
+{
+  std::string b;
+  pcl::shape_motif::readFile (path, b);
+  return b;
+}
+
+/// fork/exec \a args; stdout and stderr go to files under \a dir. \a env:
+/// extra "NAME=value" entries. Returns the child's pid (not waited for).
+pid_t
+spawn (const std::vector<std::string>& args, const std::string& dir, const std::vector<std::string>& env = {})
+{
+  const pid_t pid = ::fork ();
+  if (pid == 0)
+  {
+    const int out = ::open ((dir + "/.stdout").c_str (), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = ::open ((dir + "/.stderr").c_str (), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2 (out, 1);
+    ::dup2 (err, 2);
+    for (const auto& e : env)
+      ::putenv (const_cast<char*> (e.c_str ()));
+    std::vector<char*> argv;
+    for (const auto& a : args)
+      argv.push_back (const_cast<char*> (a.c_str ()));
+    argv.push_back (nullptr);
+    ::execv (argv[0], argv.data ());
+    ::_exit (127);
+  }
+  return pid;
+}
+
+AppRun
+run (const std::vector<std::string>& args, const std::string& dir, const std::vector<std::string>& env = {})
+{
+  AppRun r;
+  const pid_t pid = spawn (args, dir, env);
+  int status = 0;
+  ::waitpid (pid, &status, 0);
+  r.code = WIFEXITED (status) ? WEXITSTATUS (status) : 128 + WTERMSIG (status);
+  r.out = slurp (dir + "/.stdout");
+  r.err = slurp (dir + "/.stderr");
+  return r;
+}
+
+std::size_t
+lines (const std::string& s)
+{
+  return static_cast<std::size_t> (std::count (s.begin (), s.end (), '\n'));
+}
+
+/// Names in \a dir (not starting with '.').
+std::set<std::string>
+listDir (const std::string& dir)
+{
+  std::set<std::string> names;
+  if (DIR* d = ::opendir (dir.c_str ()))
+  {
+    while (const dirent* e = ::readdir (d))
+      if (e->d_name[0] != '.')
+        names.insert (e->d_name);
+    ::closedir (d);
+  }
+  return names;
+}
+
+void
+writeText (const std::string& path, const std::string& text)
+{
+  std::ofstream f (path, std::ios::binary);
+  f << text;
+}
+
+void
+copyFile (const std::string& from, const std::string& to)
+{
+  writeText (to, slurp (from));
+}
+
+const std::string kSynth = SHAPE_MOTIF_SYNTH_APP;
+const std::string kTrain = SHAPE_MOTIF_TRAIN_APP;
+const std::string kClassify = SHAPE_MOTIF_CLASSIFY_APP;
+
+class Apps : public ::testing::Test
+{
+protected:
+  static void
+  SetUpTestSuite ()
+  {
+    char tmpl[] = "/tmp/shape_motif_apps_XXXXXX";
+    root_ = ::mkdtemp (tmpl);
+    dataset_ = root_ + "/dataset";
+    // Tiny dataset: 2 categories x 3 scans.
+    const AppRun s = run ({kSynth, "--out", dataset_, "--categories", "box,ball", "--scans-per-category", "3",
+                        "--instances-per-category", "2", "--occlusion", "0", "--seed", "3", "--threads", "1"},
+                       root_);
+    ASSERT_EQ (s.code, 0) << s.err;
+    for (const auto& c : listDir (dataset_))
+      for (const auto& f : listDir (dataset_ + "/" + c))
+        if (f.size () > 4 && f.substr (f.size () - 4) == ".pcd")
+          files_.push_back (dataset_ + "/" + c + "/" + f);
+    ASSERT_GE (files_.size (), 6u);
+    model_ = root_ + "/model.smh";
+    const AppRun t = run ({kTrain, "--dataset", dataset_, "--model", model_, "--threads", "2"}, root_);
+    ASSERT_EQ (t.code, 0) << t.err;
+  }
+  static void
+  TearDownTestSuite ()
+  {
+    std::system (("rm -rf '" + root_ + "'").c_str ());
+  }
+
+  static std::vector<std::string>
+  classifyArgs (const std::string& model, const std::vector<std::string>& files, const std::string& threads)
+  {
+    std::vector<std::string> a{kClassify, "--model", model, "--json", "--threads", threads};
+    a.insert (a.end (), files.begin (), files.end ());
+    return a;
+  }
+
+  /// A fresh empty folder under the suite's root.
+  static std::string
+  freshDir (const std::string& name)
+  {
+    const std::string d = root_ + "/" + name;
+    std::system (("rm -rf '" + d + "'").c_str ());
+    ::mkdir (d.c_str (), 0755);
+    return d;
+  }
+
+  static std::string root_, dataset_, model_;
+  static std::vector<std::string> files_;
+};
+std::string Apps::root_, Apps::dataset_, Apps::model_;
+std::vector<std::string> Apps::files_;
+
+void
+expectBadInput (const AppRun& r, const std::string& names, const char* what)
+{
+  EXPECT_EQ (r.code, 2) << what << ": " << r.err;
+  EXPECT_EQ (lines (r.err), 1u) << what << ": " << r.err;
+  EXPECT_NE (r.err.find (names), std::string::npos) << what << ": " << r.err;
+}
+} // namespace
+
+TEST_F (Apps, TrainingAndClassificationAreIdenticalWithOneAndTwoThreads)
+{
+  const std::string dir = freshDir ("determinism");
+  const AppRun t1 = run ({kTrain, "--dataset", dataset_, "--model", dir + "/t1.smh", "--threads", "1"}, dir);
+  const AppRun t2 = run ({kTrain, "--dataset", dataset_, "--model", dir + "/t2.smh", "--threads", "2"}, dir);
+  ASSERT_EQ (t1.code, 0) << t1.err;
+  ASSERT_EQ (t2.code, 0) << t2.err;
+  const std::string m1 = slurp (dir + "/t1.smh"), m2 = slurp (dir + "/t2.smh");
+  ASSERT_FALSE (m1.empty ());
+  EXPECT_TRUE (m1 == m2) << "model files differ between 1 and 2 threads";
+  EXPECT_TRUE (m1 == slurp (model_)) << "model differs from the suite's 2-thread model";
+  const AppRun c1 = run (classifyArgs (dir + "/t1.smh", files_, "1"), dir);
+  const AppRun c2 = run (classifyArgs (dir + "/t1.smh", files_, "2"), dir);
+  ASSERT_EQ (c1.code, 0) << c1.err;
+  ASSERT_EQ (c2.code, 0) << c2.err;
+  EXPECT_EQ (lines (c1.out), files_.size ());
+  EXPECT_EQ (c1.out, c2.out);
+  EXPECT_EQ (listDir (dir), (std::set<std::string>{"t1.smh", "t2.smh"})); // no temporaries left
+}
+
+TEST_F (Apps, BadDatasetsExitTwoAndWriteNothing)
+{
+  const std::string dir = freshDir ("bad_datasets");
+  const std::string out = dir + "/out";
+  ::mkdir (out.c_str (), 0755);
+  const std::string model = out + "/m.smh";
+  auto datasetWith = [&] (const std::string& name, const std::string& file, const std::string& bytes) {
+    const std::string ds = dir + "/" + name;
+    ::mkdir (ds.c_str (), 0755);
+    ::mkdir ((ds + "/box").c_str (), 0755);
+    ::mkdir ((ds + "/ball").c_str (), 0755);
+    copyFile (files_.front (), ds + "/box/a.pcd");
+    copyFile (files_.back (), ds + "/ball/a.pcd");
+    if (!file.empty ())
+      writeText (ds + "/" + file, bytes);
+    return ds;
+  };
+  const std::string good = slurp (files_.front ());
+  pcl::PointCloud<pcl::Normal> normals (20, 1);
+  pcl::io::savePCDFileASCII (dir + "/noxyz.tmp", normals);
+  struct Case
+  {
+    const char* what;
+    std::string dataset, names;
+  };
+  const std::vector<Case> cases{
+      {"missing folder", dir + "/no_such_dataset", "no_such_dataset"},
+      {"non-PCD file", datasetWith ("text", "box/notes.pcd", "just some text\n"), "notes.pcd"},
+      {"truncated PCD", datasetWith ("trunc", "box/cut.pcd", good.substr (0, good.size () * 2 / 3)), "cut.pcd"},
+      {"PCD without x/y/z", datasetWith ("noxyz", "ball/normals.pcd", slurp (dir + "/noxyz.tmp")), "normals.pcd"},
+  };
+  // A folder whose only category is empty.
+  const std::string empties = dir + "/empties";
+  ::mkdir (empties.c_str (), 0755);
+  ::mkdir ((empties + "/box").c_str (), 0755);
+  for (const auto& c : cases)
+  {
+    const AppRun r = run ({kTrain, "--dataset", c.dataset, "--model", model}, dir);
+    expectBadInput (r, c.names, c.what);
+    EXPECT_TRUE (listDir (out).empty ()) << c.what;
+  }
+  const AppRun e = run ({kTrain, "--dataset", empties, "--model", model}, dir);
+  EXPECT_EQ (e.code, 2) << e.err;
+  EXPECT_NE (e.err.find ("empties"), std::string::npos) << e.err;
+  EXPECT_TRUE (listDir (out).empty ());
+  const AppRun u = run ({kTrain, "--dataset", dataset_}, dir);
+  EXPECT_EQ (u.code, 2);
+  EXPECT_EQ (lines (u.err), 1u) << u.err;
+
+  // An empty category beside good ones: skipped with a warning, training
+  // succeeds, a category of one object is fine.
+  const std::string ds = datasetWith ("with_empty", "", "");
+  ::mkdir ((ds + "/zz_empty").c_str (), 0755);
+  const AppRun w = run ({kTrain, "--dataset", ds, "--model", model, "--threads", "1"}, dir);
+  EXPECT_EQ (w.code, 0) << w.err;
+  EXPECT_NE (w.err.find ("zz_empty"), std::string::npos) << w.err;
+  EXPECT_EQ (listDir (out), std::set<std::string>{"m.smh"});
+}
+
+TEST_F (Apps, BadModelsAndBadCloudsExitTwoNamingTheFile)
+{
+  const std::string dir = freshDir ("bad_classify");
+  const std::string model = slurp (model_);
+  writeText (dir + "/empty.smh", "");
+  writeText (dir + "/half.smh", model.substr (0, model.size () / 2));
+  std::string flipped = model;
+  flipped[flipped.size () / 2] ^= 0x04;
+  writeText (dir + "/flipped.smh", flipped);
+  writeText (dir + "/magic.smh", "NOTAMODEL" + model.substr (9));
+  writeText (dir + "/notes.txt", "hello\n");
+  for (const char* name : {"empty.smh", "half.smh", "flipped.smh", "magic.smh", "notes.txt", "missing.smh"})
+  {
+    const AppRun r = run (classifyArgs (dir + "/" + name, {files_.front ()}, "1"), dir);
+    expectBadInput (r, name, name);
+    EXPECT_TRUE (r.out.empty ()) << name;
+  }
+  const AppRun z = run (classifyArgs ("/dev/zero", {files_.front ()}, "1"), dir);
+  expectBadInput (z, "/dev/zero", "/dev/zero");
+
+  // Bad clouds: one line each, the good file still classified.
+  const std::string good = slurp (files_.front ());
+  writeText (dir + "/text.pcd", "not a point cloud\n");
+  writeText (dir + "/cut.pcd", good.substr (0, good.size () / 2));
+  pcl::PointCloud<pcl::Normal> normals (20, 1);
+  pcl::io::savePCDFileASCII (dir + "/noxyz.pcd", normals);
+  pcl::PointCloud<pcl::PointXYZ> nan (50, 1, pcl::PointXYZ (NAN, NAN, NAN));
+  nan.is_dense = false;
+  pcl::io::savePCDFileBinary (dir + "/nan.pcd", nan);
+  pcl::PointCloud<pcl::PointXYZ> two;
+  two.push_back (pcl::PointXYZ (0, 0, 1));
+  two.push_back (pcl::PointXYZ (0.01f, 0, 1));
+  pcl::io::savePCDFileBinary (dir + "/two.pcd", two);
+  writeText (dir + "/zero.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                                "WIDTH 0\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n");
+  for (const char* name : {"text.pcd", "cut.pcd", "noxyz.pcd", "nan.pcd", "two.pcd", "zero.pcd", "missing.pcd"})
+  {
+    const AppRun r = run (classifyArgs (model_, {dir + "/" + name, files_.front ()}, "1"), dir);
+    expectBadInput (r, name, name);
+    EXPECT_EQ (lines (r.out), 1u) << name << ": the good file is still classified";
+  }
+}
+
+TEST_F (Apps, TrainingKilledDuringTheSaveKeepsThePreviousModel)
+{
+  const std::string dir = freshDir ("kill");
+  const std::string model = dir + "/model.smh";
+  copyFile (model_, model);
+  const std::string before = slurp (model);
+  const AppRun ref = run (classifyArgs (model, files_, "1"), dir);
+  ASSERT_EQ (ref.code, 0) << ref.err;
+
+  // 1. Exactly between the complete temporary and the rename (test hook).
+  const pid_t pid = spawn ({kTrain, "--dataset", dataset_, "--model", model, "--seed", "2", "--threads", "1"}, dir,
+                           {"PCL_SHAPE_MOTIF_TEST_SAVE_PAUSE_MS=20000"});
+  std::string tmp;
+  const auto t0 = std::chrono::steady_clock::now ();
+  while (tmp.empty () && std::chrono::steady_clock::now () - t0 < std::chrono::seconds (120))
+  {
+    for (const auto& n : listDir (dir))
+      if (n.rfind ("model.smh.tmp.", 0) == 0)
+        tmp = dir + "/" + n;
+    std::this_thread::sleep_for (std::chrono::milliseconds (20));
+  }
+  ASSERT_FALSE (tmp.empty ()) << "the save never started";
+  // Wait until the temporary is complete (fsynced, same size for a while).
+  std::size_t last = 0;
+  for (int stable = 0; stable < 5;)
+  {
+    std::this_thread::sleep_for (std::chrono::milliseconds (50));
+    const std::size_t now = slurp (tmp).size ();
+    stable = now == last && now > 0 ? stable + 1 : 0;
+    last = now;
+  }
+  ::kill (pid, SIGKILL);
+  int status = 0;
+  ::waitpid (pid, &status, 0);
+  ASSERT_TRUE (WIFSIGNALED (status));
+  EXPECT_TRUE (slurp (model) == before) << "the previous model was changed";
+  const AppRun after = run (classifyArgs (model, files_, "1"), dir);
+  ASSERT_EQ (after.code, 0) << after.err;
+  EXPECT_EQ (after.out, ref.out);
+  ::unlink (tmp.c_str ()); // the leftover temporary of the killed run
+
+  // 2. Killed at random times of a whole run: the model file is always the
+  // old one or a complete new one, never a broken one.
+  const auto s0 = std::chrono::steady_clock::now ();
+  const AppRun full = run ({kTrain, "--dataset", dataset_, "--model", dir + "/new.smh", "--seed", "2", "--threads", "1"}, dir);
+  ASSERT_EQ (full.code, 0) << full.err;
+  const auto run_ms =
+      std::chrono::duration_cast<std::chrono::milliseconds> (std::chrono::steady_clock::now () - s0).count ();
+  const std::string fresh = slurp (dir + "/new.smh");
+  ASSERT_FALSE (fresh == before) << "seed 2 must give another model, else the kill above proves nothing";
+  std::mt19937 rng (1);
+  std::uniform_int_distribution<long> when (0, run_ms + 50);
+  for (int i = 0; i < 4; ++i)
+  {
+    const pid_t p = spawn ({kTrain, "--dataset", dataset_, "--model", model, "--seed", i % 2 ? "1" : "2", "--threads",
+                            "1"},
+                           dir);
+    std::this_thread::sleep_for (std::chrono::milliseconds (when (rng)));
+    ::kill (p, SIGKILL);
+    ::waitpid (p, &status, 0);
+    const std::string now = slurp (model);
+    EXPECT_TRUE (now == before || now == fresh) << "kill " << i << ": a model that is neither the old nor the new";
+  }
+}
