@@ -13,6 +13,7 @@ endif()
 option(PCL_SHAPE_MOTIF_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PCL_SHAPE_MOTIF_BUILD_APPS "Build the sample apps" ON)
 option(PCL_SHAPE_MOTIF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PCL_SHAPE_MOTIF_FUZZ "Build the libFuzzer targets in test/fuzz (clang only; implies PCL_SHAPE_MOTIF_SANITIZE)" OFF)
 
 set(PCL_SHAPE_MOTIF_PCL_COMPONENTS common io search kdtree features filters segmentation sample_consensus)
 find_package(PCL 1.13 REQUIRED COMPONENTS ${PCL_SHAPE_MOTIF_PCL_COMPONENTS})
@@ -22,6 +23,14 @@ endif()
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
+if(PCL_SHAPE_MOTIF_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PCL_SHAPE_MOTIF_FUZZ needs clang (e.g. CXX=clang++-14 CC=clang-14 from Debian's clang-14 and libclang-rt-14-dev)")
+  endif()
+  # Coverage instrumentation everywhere; only the fuzz targets link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  set(PCL_SHAPE_MOTIF_SANITIZE ON)
+endif()
 if(PCL_SHAPE_MOTIF_SANITIZE)
   # Eigen picks another allocator under ASan (Memory.h tests __SANITIZE_ADDRESS__),
   # so memory allocated inside Debian's (uninstrumented) libpcl_* would be freed
@@ -41,6 +50,9 @@ endif()
 if(PCL_SHAPE_MOTIF_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)
+endif()
+if(PCL_SHAPE_MOTIF_FUZZ)
+  add_subdirectory(test/fuzz)
 endif()
 
 # ---- install and export (find_package(pcl_shape_motif)) ----

@@ -9,6 +9,9 @@ packages=(
   libgtest-dev
   zlib1g-dev
   nlohmann-json3-dev
+  # CI's sanitizer + libFuzzer step (.ci/run, -DPCL_SHAPE_MOTIF_FUZZ=ON):
+  # clang, its sanitizer/fuzzer runtimes and its OpenMP runtime.
+  clang-14 libclang-rt-14-dev libomp-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -204,7 +204,8 @@ TEST_F (TrainedModel, TwoHundredTwentyFiveSegmentsFinishInBoundedTimeAndMemory)
   rusage after{};
   ::getrusage (RUSAGE_SELF, &after);
   std::cout << "wall: " << wall->size () << " points, " << r.segments << " segments, classified in " << seconds
-            << " s, peak RSS " << after.ru_maxrss / 1024 << " MB\n";
+            << " s (description " << r.timings.description_ms << " ms, motifs " << r.timings.motif_ms
+            << " ms), peak RSS " << after.ru_maxrss / 1024 << " MB\n";
   EXPECT_GE (r.segments, 200u);
   // Bounded by the per-level occurrence cap (max_occurrences_per_level): a few
   // seconds in Release; the bound leaves room for a loaded machine and ASan.
