@@ -54,6 +54,11 @@ struct PCL_SHAPE_MOTIF_EXPORT MotifEnsembleResult
   /// Per hierarchy (same order as getDescriptionLevels()): beta per motif
   /// level and label (Eq. 2), gamma per label (Eq. 3).
   std::vector<MotifHierarchyResponse> hierarchies;
+  /// Wall time [ms] of classify(): propagation of the query (once for all
+  /// hierarchies), per-hierarchy keys + stimuli + Eqs. 2-3, and Eqs. 4-5.
+  double propagation_ms = 0.0;
+  double stimulus_ms = 0.0;
+  double fusion_ms = 0.0;
 };
 
 class PCL_SHAPE_MOTIF_EXPORT MotifEnsemble

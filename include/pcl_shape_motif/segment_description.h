@@ -152,6 +152,11 @@ public:
   std::size_t
   getNumberOfSkippedPoints () const { return skipped_points_; }
 
+  /// Wall time [ms] of the per-point FPFH pass (normals, if estimated here,
+  /// not included) of the last compute().
+  double
+  getFPFHTime () const { return fpfh_ms_; }
+
   std::string
   getClassName () const { return "SegmentDescriptionEstimation"; }
 
@@ -170,6 +175,7 @@ private:
   pcl::Indices described_indices_;
   std::vector<Description> point_histograms_;
   std::size_t skipped_points_ = 0;
+  double fpfh_ms_ = 0.0;
 };
 
 namespace internal

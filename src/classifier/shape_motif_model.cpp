@@ -360,13 +360,24 @@ ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
   pcl::PointCloud<pcl::Normal>::Ptr used_normals;
   if (!segment_labels)
   {
+    // Normals once, here (timed apart); the over-segmentation, Alg. 1 and the
+    // descriptions all use them. Same call as the over-segmentation would make
+    // on the (dense) downsampled cloud, so the results are unchanged.
+    t0 = Clock::now ();
+    if (!normals)
+    {
+      pcl::Indices all (ds->size ());
+      std::iota (all.begin (), all.end (), 0);
+      internal::computeNormals (ds, all, params_.segmentation.normal_radius, *ds_normals);
+    }
+    out.timings.normals_ms = msSince (t0);
     ObjectSegmentation seg;
-    if (!segmentObjectCandidate<pcl::PointXYZ> (ds, nullptr, normals ? ds_normals : nullptr, params_.segmentation,
-                                                seg))
+    if (!segmentObjectCandidate<pcl::PointXYZ> (ds, nullptr, ds_normals, params_.segmentation, seg))
       return false;
     out.patches = seg.patches.size ();
     out.segments = std::move (seg.segments);
-    out.timings.segmentation_ms = seg.over_segmentation_ms;
+    out.timings.over_segmentation_ms = seg.over_segmentation_ms;
+    out.timings.segmentation_ms = out.timings.normals_ms + seg.over_segmentation_ms;
     out.timings.refinement_ms = seg.refinement_ms;
     used_normals = std::make_shared<pcl::PointCloud<pcl::Normal>> (std::move (seg.normals));
   }
@@ -382,6 +393,8 @@ ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
       std::iota (all.begin (), all.end (), 0);
       internal::computeNormals (ds, all, params_.segmentation.normal_radius, *used_normals);
     }
+    out.timings.normals_ms = msSince (t0);
+    const auto t_graph = Clock::now ();
     std::map<std::uint32_t, pcl::Indices> by_label;
     for (std::size_t i = 0; i < ds_labels.size (); ++i)
       by_label[ds_labels[i]].push_back (static_cast<pcl::index_t> (i));
@@ -392,6 +405,7 @@ ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
     if (!buildSegmentGraph (*ds, patches, params_.segmentation.contact_radius, patch_graph))
       return false;
     out.patches = patch_graph.size ();
+    out.timings.over_segmentation_ms = msSince (t_graph);
     out.timings.segmentation_ms = msSince (t0);
     t0 = Clock::now ();
     if (params_.refine_given_segments)
@@ -426,6 +440,7 @@ ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
   }
   dropUndescribed (out.graph, out.segments);
   out.timings.description_ms = msSince (t0);
+  out.timings.fpfh_ms = est.getFPFHTime ();
   if (out.graph.size () == 0)
   {
     PCL_ERROR ("%s No segment of the candidate could be described (no finite normal/FPFH).\n", cls);
@@ -619,6 +634,9 @@ ShapeMotifModel::classify (ObjectDescription& object, ShapeMotifResult& result) 
   t0 = Clock::now ();
   const bool ok = ensemble_.classify (object.graph, result);
   object.timings.motif_ms = msSince (t0);
+  object.timings.propagation_ms = result.propagation_ms;
+  object.timings.stimulus_ms = result.stimulus_ms;
+  object.timings.fusion_ms = result.fusion_ms;
   result.segments = object.graph.size ();
   result.timings = object.timings;
   return ok;

@@ -9,6 +9,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <set>
 
@@ -340,8 +341,15 @@ MotifEnsemble::classify (const ObjectGraph& object, MotifEnsembleResult& result)
     PCL_ERROR ("[pcl::shape_motif::MotifEnsemble::classify] %s\n", error.c_str ());
     return false;
   }
+  using Clock = std::chrono::steady_clock;
+  auto ms = [] (Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double, std::milli> (b - a).count ();
+  };
+  const auto t0 = Clock::now ();
   internal::Propagation prop;
   internal::propagate (object, max_level_, max_occurrences_, prop);
+  const auto t1 = Clock::now ();
+  result.propagation_ms = ms (t0, t1);
   result.hierarchies.resize (hierarchies_.size ());
   std::vector<double> sum (num_labels, 0.0);
   std::vector<unsigned> votes (num_labels, 0);
@@ -362,6 +370,14 @@ MotifEnsemble::classify (const ObjectGraph& object, MotifEnsembleResult& result)
     if (best >= 0)
       ++votes[best];
   }
+  const auto t2 = Clock::now ();
+  result.stimulus_ms = ms (t1, t2);
+  struct FusionTimer
+  {
+    MotifEnsembleResult& r;
+    Clock::time_point t;
+    ~FusionTimer () { r.fusion_ms = std::chrono::duration<double, std::milli> (Clock::now () - t).count (); }
+  } fusion_timer{result, t2};
   double total = 0.0;
   for (std::size_t y = 0; y < num_labels; ++y)
   {

@@ -4,11 +4,13 @@
 
 #include <pcl/common/io.h> // copyPointCloud
 #include <pcl/common/point_tests.h>
+#include <pcl/features/fpfh.h>
 #include <pcl/features/fpfh_omp.h>
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/search/kdtree.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <string>
 
@@ -68,6 +70,63 @@ struct LiteralUnionData
     return true;
   }
 };
+
+/// FPFH of every point of \a surface against \a surface: the same numbers as
+/// pcl::FPFHEstimation(OMP) with a KdTree and radius \a radius (PCL's own
+/// SPFH and weighting code, same neighbour order), but each neighbourhood is
+/// searched once and kept, where PCL searches twice (SPFH pass and
+/// weighting pass). Measured: the radius search is about half of the FPFH cost.
+template <typename PointT, typename PointNT>
+void
+computeFPFHOnce (const typename pcl::PointCloud<PointT>::ConstPtr& surface, const pcl::PointCloud<PointNT>& normals,
+                 double radius, unsigned int threads, pcl::PointCloud<pcl::FPFHSignature33>& out)
+{
+  const auto n = static_cast<std::ptrdiff_t> (surface->size ());
+  pcl::search::KdTree<PointT> tree;
+  tree.setInputCloud (surface);
+  std::vector<pcl::Indices> nn (static_cast<std::size_t> (n));
+  std::vector<std::vector<float>> nd (static_cast<std::size_t> (n));
+  pcl::FPFHEstimation<PointT, PointNT, pcl::FPFHSignature33> fpfh; // for its public SPFH/weighting steps
+  Eigen::MatrixXf f1 = Eigen::MatrixXf::Zero (n, 11), f2 = Eigen::MatrixXf::Zero (n, 11),
+                  f3 = Eigen::MatrixXf::Zero (n, 11);
+  std::vector<char> found (static_cast<std::size_t> (n), 0);
+  const int nt = static_cast<int> (std::max (1u, threads));
+#pragma omp parallel for schedule(dynamic, 64) num_threads(nt) firstprivate(fpfh) if (nt > 1)
+  for (std::ptrdiff_t i = 0; i < n; ++i)
+  {
+    const auto k = static_cast<std::size_t> (i);
+    if (!pcl::isFinite ((*surface)[k]) || tree.radiusSearch ((*surface)[k], radius, nn[k], nd[k], 0) == 0)
+      continue;
+    found[k] = 1;
+    fpfh.computePointSPFHSignature (*surface, normals, static_cast<int> (i), static_cast<int> (i), nn[k], f1, f2, f3);
+  }
+  out.resize (static_cast<std::size_t> (n));
+  out.width = static_cast<std::uint32_t> (n);
+  out.height = 1;
+  out.is_dense = true;
+  const float nan = std::numeric_limits<float>::quiet_NaN ();
+#pragma omp parallel for schedule(dynamic, 64) num_threads(nt) firstprivate(fpfh) if (nt > 1)
+  for (std::ptrdiff_t i = 0; i < n; ++i)
+  {
+    const auto k = static_cast<std::size_t> (i);
+    auto& h = out[k].histogram;
+    if (!found[k])
+    {
+      std::fill (h, h + 33, nan);
+      continue;
+    }
+    // Surface row == point index here, so no remapping is needed.
+    Eigen::VectorXf hist = Eigen::VectorXf::Zero (33);
+    fpfh.weightPointSPFHSignature (f1, f2, f3, nn[k], nd[k], hist);
+    for (int d = 0; d < 33; ++d)
+      h[d] = hist[d];
+    pcl::Indices ().swap (nn[k]);
+    std::vector<float> ().swap (nd[k]);
+  }
+  for (std::size_t k = 0; k < out.size (); ++k)
+    if (!found[k])
+      out.is_dense = false;
+}
 } // namespace internal
 
 template <typename PointT, typename PointNT> void
@@ -82,6 +141,7 @@ SegmentDescriptionEstimation<PointT, PointNT>::clearResults (ObjectGraph& output
   described_indices_.clear ();
   point_histograms_.clear ();
   skipped_points_ = 0;
+  fpfh_ms_ = 0.0;
 }
 
 template <typename PointT, typename PointNT> bool
@@ -167,15 +227,10 @@ SegmentDescriptionEstimation<PointT, PointNT>::compute (ObjectGraph& output)
   pcl::copyPointCloud (*normals, valid, *surface_normals);
 
   pcl::PointCloud<pcl::FPFHSignature33> fpfh_out;
+  const auto fpfh_start = std::chrono::steady_clock::now ();
   if (!surface->empty ())
-  {
-    pcl::FPFHEstimationOMP<PointT, PointNT, pcl::FPFHSignature33> fpfh (threads_);
-    fpfh.setInputCloud (surface);
-    fpfh.setInputNormals (surface_normals);
-    fpfh.setSearchMethod (pcl::make_shared<pcl::search::KdTree<PointT>> ());
-    fpfh.setRadiusSearch (fpfh_radius_);
-    fpfh.compute (fpfh_out);
-  }
+    internal::computeFPFHOnce<PointT, PointNT> (surface, *surface_normals, fpfh_radius_, threads_, fpfh_out);
+  fpfh_ms_ = std::chrono::duration<double, std::milli> (std::chrono::steady_clock::now () - fpfh_start).count ();
 
   // cloud index -> row in point_histograms_ (-1: not described).
   std::vector<int> row_of (cloud_size, -1);
