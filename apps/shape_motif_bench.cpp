@@ -126,6 +126,7 @@ struct ChildResult
 {
   bool ok = false;
   double seconds = 0.0;
+  double cpu_seconds = 0.0; ///< user + system time of the child
   double peak_mib = 0.0;
   std::string message;
 };
@@ -184,6 +185,8 @@ runInChild (Job job)
   rusage ru{};
   wait4 (pid, &status, 0, &ru);
   r.peak_mib = static_cast<double> (ru.ru_maxrss) / 1024.0;
+  r.cpu_seconds = static_cast<double> (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                  1e-6 * static_cast<double> (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
   std::istringstream is (text);
   is >> r.seconds;
   std::getline (is, r.message);
@@ -479,7 +482,8 @@ main (int argc, char** argv)
     train = trainInChild (tdir, tmodel, threads, train_params);
     if (!train.ok)
       return fail (kApp, "training benchmark: " + train.message, kExitFailure);
-    std::cerr << kApp << ": trained in " << fmt (train.seconds) << " s, peak " << fmt (train.peak_mib) << " MiB\n";
+    std::cerr << kApp << ": trained in " << fmt (train.seconds) << " s (CPU " << fmt (train.cpu_seconds) << " s), peak "
+              << fmt (train.peak_mib) << " MiB\n";
     for (const unsigned k : scaling)
     {
       const unsigned per = scaling_base * k;
@@ -636,7 +640,7 @@ main (int argc, char** argv)
     {
       const auto t = classifyTimed (m, clouds[sub[j]], labels[sub[j]]);
       if (t.ok)
-        v.push_back (t.total_ms);
+        v.push_back (t.cpu_ms); // CPU: the runs are minutes apart on a shared machine
       bar.update (j + 1, sub.size ());
     }
     bar.finish ();
@@ -647,11 +651,12 @@ main (int argc, char** argv)
   // graph, descriptions, words and motifs. Timed: graph + descriptions + classify.
   out["segments_ms_median"] = nlohmann::json::object ();
   std::map<unsigned, double> segments_actual, segments_motif;
+  std::map<unsigned, std::pair<double, double>> segments_split; // propagation, stimulus (wall)
   const auto& params = model.getParameters ();
   const unsigned max_k = segment_counts.empty () ? 0u : *std::max_element (segment_counts.begin (), segment_counts.end ());
   for (const unsigned k : segment_counts)
   {
-    std::vector<double> v, got, motif;
+    std::vector<double> v, got, motif, prop, stim;
     ProgressBar bar ("segments " + std::to_string (k));
     for (std::size_t j = 0; j < sub.size (); ++j)
     {
@@ -667,7 +672,7 @@ main (int argc, char** argv)
         if (std::isfinite (normals[i].normal_x))
           valid.push_back (i);
       const auto patches = kmeansPatches (*base.cloud, valid, k);
-      const auto ts = Clock::now ();
+      const double cs = threadCpuMs ();
       auto graph = std::make_shared<pcl::shape_motif::SegmentGraph> ();
       if (!pcl::shape_motif::buildSegmentGraph (*base.cloud, patches, params.segmentation.contact_radius, *graph))
         continue;
@@ -683,8 +688,10 @@ main (int argc, char** argv)
         continue;
       if (!model.ShapeMotifModel::classify (od, result))
         continue;
-      v.push_back (msSince (ts));
+      v.push_back (threadCpuMs () - cs);
       motif.push_back (od.timings.words_ms + od.timings.motif_ms);
+      prop.push_back (od.timings.propagation_ms);
+      stim.push_back (od.timings.stimulus_ms);
       got.push_back (static_cast<double> (od.graph.size ()));
       bar.update (j + 1, sub.size ());
     }
@@ -692,6 +699,7 @@ main (int argc, char** argv)
     out["segments_ms_median"][std::to_string (k)] = v.empty () ? nlohmann::json (nullptr) : nlohmann::json (median (v));
     segments_actual[k] = median (got);
     segments_motif[k] = median (motif);
+    segments_split[k] = {median (prop), median (stim)};
   }
   // ---- A/B: PCL's FPFH pass against the one-search pass used by the package.
   std::vector<double> pcl_fpfh, own_fpfh;
@@ -749,15 +757,18 @@ main (int argc, char** argv)
   std::cout << "model: " << fmt (model_mib, 2) << " MiB, load " << fmt (load_model_ms, 1) << " ms; peak RSS (this process) "
             << fmt (peak_mib, 1) << " MiB\n";
   if (!no_train)
-    std::cout << "training: " << fmt (train.seconds, 1) << " s with " << threads << " threads, peak RSS "
-              << fmt (train.peak_mib, 1) << " MiB\n";
+    std::cout << "training: " << fmt (train.seconds, 1) << " s wall with " << threads << " threads (CPU "
+              << fmt (train.cpu_seconds, 1) << " s: load + describe + train + save), peak RSS " << fmt (train.peak_mib, 1)
+              << " MiB\n";
   for (const auto& [k, v] : out["scaling_ms_median"].items ())
     std::cout << "scaling " << k << " (" << scaling_base * std::stoul (k) << " scans per category): classify median "
-              << fmt (v.get<double> (), 1) << " ms\n";
+              << fmt (v.get<double> (), 1) << " ms CPU\n";
   for (const auto& [k, v] : out["segments_ms_median"].items ())
     std::cout << "segments " << k << " (median " << fmt (segments_actual[static_cast<unsigned> (std::stoul (k))], 0)
               << " after graph): graph + descriptions + classify median " << (v.is_null () ? std::string ("n/a") : fmt (v.get<double> (), 1))
-              << " ms, of which words + motifs " << fmt (segments_motif[static_cast<unsigned> (std::stoul (k))], 2) << " ms\n";
+              << " ms CPU; words + motifs " << fmt (segments_motif[static_cast<unsigned> (std::stoul (k))], 2)
+              << " ms wall (propagation " << fmt (segments_split[static_cast<unsigned> (std::stoul (k))].first, 2)
+              << ", stimuli " << fmt (segments_split[static_cast<unsigned> (std::stoul (k))].second, 2) << ")\n";
 
   if (!pcl_fpfh.empty ())
     std::cout << "FPFH pass on " << pcl_fpfh.size () << " objects: pcl::FPFHEstimationOMP (1 thread) median "
