@@ -453,6 +453,21 @@ main (int argc, char** argv)
     return fail (kApp, "'" + model_path + "': no such model file", kExitBadInput);
   if (!fs::is_directory (dataset_dir))
     return fail (kApp, "'" + dataset_dir + "': no such dataset folder", kExitBadInput);
+  {
+    // Cheap check before minutes of training: some DIR/<category>/*.pcd exists.
+    bool any = false;
+    std::error_code dir_ec;
+    for (const auto& c : fs::directory_iterator (dataset_dir, dir_ec))
+      if (c.is_directory ())
+        for (const auto& f : fs::directory_iterator (c.path (), dir_ec))
+          if (f.path ().extension () == ".pcd")
+          {
+            any = true;
+            break;
+          }
+    if (!any)
+      return fail (kApp, "'" + dataset_dir + "': no DIR/<category>/*.pcd file", kExitBadInput);
+  }
   if (no_train)
     scaling.clear ();
   train_params.fpfh_radius = fpfh_radius;

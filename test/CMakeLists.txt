@@ -26,3 +26,19 @@ foreach(stage segmentation description dictionary motif classifier synthetic eva
     add_subdirectory(${stage})
   endif()
 endforeach()
+
+# shape_motif_bench: usage contract (the benchmark itself is run by hand, never timed in CI).
+if(TARGET shape_motif_bench)
+  foreach(case "help|--help|0" "no_args||2" "bad_option|--no-such-option|2"
+               "missing_model|--model,/nonexistent/m.smh,--dataset,/tmp,--no-train|2"
+               "missing_dataset|--model,/nonexistent/m.smh,--dataset,/nonexistent/dir|2"
+               "bad_scaling|--model,x,--dataset,/tmp,--scaling,1x4|2")
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 name)
+    list(GET parts 1 args)
+    list(GET parts 2 code)
+    add_test(NAME bench_app_${name}
+      COMMAND ${CMAKE_COMMAND} -DAPP=$<TARGET_FILE:shape_motif_bench> "-DARGS=${args}" -DEXPECTED=${code}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/segmentation/expect_exit_code.cmake)
+  endforeach()
+endif()
