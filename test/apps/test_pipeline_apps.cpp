@@ -15,7 +15,9 @@
 
 namespace
 {
-const std::string kWork = SHAPE_MOTIF_PIPELINE_WORK_DIR;
+// One folder per test process: ctest runs the tests of this file as separate
+// processes, possibly at the same time.
+const std::string kWork = std::string (SHAPE_MOTIF_PIPELINE_WORK_DIR) + "/" + std::to_string (::getpid ());
 
 std::string
 slurp (const std::string& path)
