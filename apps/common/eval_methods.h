@@ -72,7 +72,7 @@ registeredMethods ()
   m.push_back ({"fpfh_nn", [] (const EvalContext& ctx, std::string& why) -> ev::Method::Ptr {
                   if (ctx.descriptions)
                     return std::make_shared<ev::FpfhNN> (ctx.descriptions);
-                  why = "needs segment descriptions; the description stage is not integrated into shape_motif_eval yet";
+                  why = "needs segment descriptions; the shared front end (segmentation and descriptions) was not run";
                   return nullptr;
                 }});
   m.push_back ({"vocabulary_tree", [] (const EvalContext& ctx, std::string& why) -> ev::Method::Ptr {
@@ -82,7 +82,7 @@ registeredMethods ()
                     p.seed = ctx.seed;
                     return std::make_shared<ev::VocabularyTreeMethod> (ctx.descriptions, p);
                   }
-                  why = "needs segment descriptions; the description stage is not integrated into shape_motif_eval yet";
+                  why = "needs segment descriptions; the shared front end (segmentation and descriptions) was not run";
                   return nullptr;
                 }});
   auto global = [] (ev::GlobalDescriptorNN::Descriptor d) {
