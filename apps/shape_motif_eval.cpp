@@ -62,6 +62,8 @@ main (int argc, char** argv)
       "repetitions", po::value<std::size_t> ()->default_value (5), "number of random splits") (
       "description-levels", po::value<std::string> ()->default_value ("1,2,3"),
       "shape_motif: one motif hierarchy per description level listed") (
+      "sigma", po::value<double> ()->default_value (sm::ShapeMotifParameters ().sigma),
+      "shape_motif: kernel bandwidth of Eq. 1 (the paper: 0.025)") (
       "test-fraction", po::value<double> ()->default_value (0.25), "test share of every category") (
       "seed", po::value<std::uint64_t> ()->default_value (42), "seed of the splits and of the methods") (
       "methods", po::value<std::string> (),
@@ -122,6 +124,9 @@ main (int argc, char** argv)
     return fail (kApp, "--description-levels '" + vm["description-levels"].as<std::string> () +
                            "' is not a list of distinct levels like 1,2,3",
                  kExitBadInput);
+  ctx.params.sigma = vm["sigma"].as<double> ();
+  if (!(ctx.params.sigma > 0.0) || !std::isfinite (ctx.params.sigma))
+    return fail (kApp, "--sigma must be a positive number", kExitBadInput);
   for (const auto f : ctx.params.description_levels)
     if (f < 1 || f > ctx.params.dictionary_levels)
       return fail (kApp, "--description-levels: level " + std::to_string (f) + " is outside 1.." +
@@ -262,6 +267,9 @@ main (int argc, char** argv)
     {
       report.levels["shape_motif"] = smm->levelTable ();
       report.word_distributions = smm->wordDistributions ();
+      char sigma_text[32];
+      std::snprintf (sigma_text, sizeof (sigma_text), "%g", ctx.params.sigma);
+      report.notes.push_back (std::string ("shape_motif kernel bandwidth sigma (Eq. 1): ") + sigma_text);
       std::string line = "shape_motif single hierarchies (test error, all repetitions):";
       for (const auto& [f, e] : smm->hierarchyErrors ())
         line += " H" + std::to_string (f) + " " + pct (e);

@@ -10,6 +10,7 @@
 #include <boost/program_options.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 
@@ -52,6 +53,7 @@ main (int argc, char** argv)
 {
   std::string dataset_dir, model_path, levels_text, summary_path, dictionary_from;
   unsigned threads = 0, dictionary_levels = 7;
+  double sigma = pcl::shape_motif::ShapeMotifParameters ().sigma;
   std::uint64_t seed = 1;
   bool skip_bad = false, verbose = false;
   po::options_description opts ("Usage: shape_motif_train --dataset DIR --model FILE [options]\n"
@@ -65,6 +67,7 @@ main (int argc, char** argv)
     ("dictionary-from", po::value (&dictionary_from), "reuse the dictionary and parameters of this model (for shards to merge)")
     ("threads", po::value (&threads)->default_value (0), "threads (0 = all cores); the model does not depend on it")
     ("seed", po::value (&seed)->default_value (1), "seed of the dictionary's k-means++")
+    ("sigma", po::value (&sigma)->default_value (sigma), "kernel bandwidth of Eq. 1 (the paper: 0.025)")
     ("summary", po::value (&summary_path), "write the training summary JSON here")
     ("skip-bad-files", po::bool_switch (&skip_bad), "skip unreadable PCD files with a warning instead of failing")
     ("verbose", po::bool_switch (&verbose), "show PCL's errors and warnings (the details behind a failure)");
@@ -82,8 +85,13 @@ main (int argc, char** argv)
   std::vector<unsigned> levels;
   if (!parseLevels (levels_text, levels))
     return fail (kApp, "--description-levels '" + levels_text + "' is not a list of distinct levels like 1,2,3", kExitBadInput);
+  if (!(sigma > 0.0) || !std::isfinite (sigma))
+    return fail (kApp, "--sigma must be a positive number", kExitBadInput);
   if (!dictionary_from.empty ())
   {
+    if (!vm["sigma"].defaulted ())
+      return fail (kApp, "--sigma cannot be combined with --dictionary-from (the shard takes the source model's parameters)",
+                   kExitBadInput);
     Classifier source;
     std::string err;
     if (!source.load (dictionary_from, &err))
@@ -96,6 +104,7 @@ main (int argc, char** argv)
     params.description_levels = levels;
     params.dictionary_levels = dictionary_levels;
     params.seed = seed;
+    params.sigma = sigma;
     if (!model.setParameters (params))
       return fail (kApp, "invalid parameters (description levels must lie within the dictionary levels 1.." +
                              std::to_string (dictionary_levels) + ")",

@@ -115,7 +115,8 @@ public:
   {
     if (!model_ || object >= front_->objects.size () || !front_->ok[object])
       return false;
-    pcl::shape_motif::ObjectDescription d = front_->objects[object];
+    // const: the model assigns its words on a copy of the graph only.
+    const pcl::shape_motif::ObjectDescription& d = front_->objects[object];
     pcl::shape_motif::ShapeMotifResult r;
     if (!model_->classify (d, r) || r.label < 0)
       return false;
@@ -149,6 +150,8 @@ public:
           t.confidence (static_cast<Eigen::Index> (h), static_cast<Eigen::Index> (l)) =
               cells_[h][l].confidence / static_cast<double> (cells_[h][l].n);
         }
+    for (const auto& he : hierarchyErrors ())
+      t.hierarchy_error.push_back (he.second);
     return t;
   }
 

@@ -175,7 +175,7 @@ private:
   unsigned max_level_ = 5;
   unsigned max_occurrences_ = 256;
   MotifIdentity identity_ = MotifIdentity::LABELED_GRAPH;
-  double sigma_ = 0.025;
+  double sigma_ = 0.005; // see MotifHierarchy::setSigma
   ActivationPooling pooling_ = ActivationPooling::MAX;
   double tolerance_ = 1e-12;
   bool use_index_ = true;

@@ -67,7 +67,10 @@ struct ShapeMotifParameters
   unsigned max_motif_level = 5;
   unsigned max_occurrences_per_level = 256;
   MotifIdentity identity = MotifIdentity::LABELED_GRAPH;
-  double sigma = 0.025;
+  /// Kernel bandwidth of Eq. 1; 0.005 measured (the paper's 0.025 gives
+  /// 18.2 % instead of 4.9 % error on the default synthetic data, 4.8 % instead
+  /// of 0.8 % on mOSD boxes/cans): see MotifHierarchy::setSigma.
+  double sigma = 0.005;
   ActivationPooling pooling = ActivationPooling::MAX;
   EnsembleVoting voting = EnsembleVoting::SUM;
   /// Seed of the dictionary's k-means++.
@@ -103,6 +106,10 @@ struct ObjectDescription
   SegmentGraph segments;
   /// The symbolic graph g^o: adjacency, FPFH sums; words once assigned.
   ObjectGraph graph;
+  /// Fingerprint of the dictionary whose words graph.words holds (0: none).
+  /// A model classifying an object described by another model (another
+  /// dictionary) re-assigns the words instead of trusting foreign ones.
+  std::uint64_t words_dictionary = 0;
   ShapeMotifTimings timings;
 };
 
@@ -180,6 +187,11 @@ public:
   /// thread-safe.
   bool
   classify (ObjectDescription& object, ShapeMotifResult& result) const;
+  /// The same without touching \a object (its words are assigned on a copy
+  /// of the graph when they are not this model's); result.timings holds the
+  /// description timings of \a object plus the classification stages.
+  bool
+  classify (const ObjectDescription& object, ShapeMotifResult& result) const;
 
   bool
   isTrained () const { return dictionary_.isTrained () && ensemble_.isTrained (); }
@@ -214,9 +226,18 @@ protected:
   void
   configureEnsemble (MotifEnsemble& ensemble) const;
 
+  /// Recomputes dictionary_id_ after dictionary_ changed.
+  void
+  updateDictionaryId ();
+  /// true when \a object's words were assigned by this model's dictionary.
+  bool
+  hasOurWords (const ObjectDescription& object) const;
+
   ShapeMotifParameters params_;
   unsigned threads_ = 0;
   HierarchicalDictionary dictionary_;
+  /// FNV-1a fingerprint of the serialized dictionary (0: untrained).
+  std::uint64_t dictionary_id_ = 0;
   MotifEnsemble ensemble_;
 };
 

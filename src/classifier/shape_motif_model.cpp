@@ -453,6 +453,7 @@ ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
     t0 = Clock::now ();
     if (!dictionary_.assign (out.graph))
       return false;
+    out.words_dictionary = dictionary_id_;
     out.timings.words_ms = msSince (t0);
   }
   return true;
@@ -481,6 +482,7 @@ ShapeMotifModel::trainEnsemble (std::vector<ObjectDescription>& objects, const s
   {
     if (!dictionary_.assign (o.graph))
       return false;
+    o.words_dictionary = dictionary_id_;
     graphs.push_back (o.graph);
   }
   MotifEnsemble ensemble;
@@ -538,9 +540,11 @@ ShapeMotifModel::train (std::vector<ObjectDescription>& objects, const std::vect
   }
   HierarchicalDictionary previous = dictionary_;
   dictionary_ = std::move (dictionary);
+  updateDictionaryId ();
   if (!trainEnsemble (objects, labels, categories))
   {
     dictionary_ = std::move (previous);
+    updateDictionaryId ();
     return false;
   }
   return true;
@@ -574,6 +578,7 @@ ShapeMotifModel::addTrainingInstance (ObjectDescription& object, int label)
   }
   if (!dictionary_.assign (object.graph))
     return false;
+  object.words_dictionary = dictionary_id_;
   return ensemble_.addTrainingInstance (object.graph, label);
 }
 
@@ -611,6 +616,7 @@ ShapeMotifModel::adoptDictionary (const ShapeMotifModel& other)
   }
   params_ = other.params_;
   dictionary_ = other.dictionary_;
+  dictionary_id_ = other.dictionary_id_;
   ensemble_.clear ();
   return true;
 }
@@ -625,10 +631,11 @@ ShapeMotifModel::classify (ObjectDescription& object, ShapeMotifResult& result) 
     return false;
   }
   auto t0 = Clock::now ();
-  if (object.graph.words.size () < params_.dictionary_levels)
+  if (!hasOurWords (object))
   {
     if (!dictionary_.assign (object.graph))
       return false;
+    object.words_dictionary = dictionary_id_;
     object.timings.words_ms = msSince (t0);
   }
   t0 = Clock::now ();
@@ -640,6 +647,63 @@ ShapeMotifModel::classify (ObjectDescription& object, ShapeMotifResult& result) 
   result.segments = object.graph.size ();
   result.timings = object.timings;
   return ok;
+}
+
+bool
+ShapeMotifModel::classify (const ObjectDescription& object, ShapeMotifResult& result) const
+{
+  result = ShapeMotifResult ();
+  if (!isTrained ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::ShapeMotifModel::classify] The model is not trained (train or load one).\n");
+    return false;
+  }
+  ShapeMotifTimings timings = object.timings;
+  auto t0 = Clock::now ();
+  // Only the symbolic graph is copied, and only when its words are not ours.
+  ObjectGraph own;
+  const ObjectGraph* graph = &object.graph;
+  if (!hasOurWords (object))
+  {
+    own = object.graph;
+    if (!dictionary_.assign (own))
+      return false;
+    graph = &own;
+    timings.words_ms = msSince (t0);
+  }
+  t0 = Clock::now ();
+  const bool ok = ensemble_.classify (*graph, result);
+  timings.motif_ms = msSince (t0);
+  timings.propagation_ms = result.propagation_ms;
+  timings.stimulus_ms = result.stimulus_ms;
+  timings.fusion_ms = result.fusion_ms;
+  result.segments = graph->size ();
+  result.timings = timings;
+  return ok;
+}
+
+bool
+ShapeMotifModel::hasOurWords (const ObjectDescription& object) const
+{
+  return dictionary_id_ != 0 && object.words_dictionary == dictionary_id_ &&
+         object.graph.words.size () >= params_.dictionary_levels;
+}
+
+void
+ShapeMotifModel::updateDictionaryId ()
+{
+  dictionary_id_ = 0;
+  if (!dictionary_.isTrained ())
+    return;
+  internal::BinaryWriter w;
+  dictionary_.serialize (w);
+  std::uint64_t h = 1469598103934665603ull; // FNV-1a 64
+  for (const char c : w.bytes ())
+  {
+    h ^= static_cast<unsigned char> (c);
+    h *= 1099511628211ull;
+  }
+  dictionary_id_ = h == 0 ? 1 : h;
 }
 
 std::string
@@ -683,6 +747,7 @@ ShapeMotifModel::fromBytes (const std::string& bytes, std::string* error)
       throw internal::FormatError ("motif hierarchies: " + why);
     params_ = std::move (params);
     dictionary_ = std::move (dictionary);
+    updateDictionaryId ();
     ensemble_ = std::move (ensemble);
     ensemble_.setNumberOfThreads (threads_);
     return true;

@@ -402,6 +402,15 @@ toHtml (const EvaluationReport& report)
       if (kv.second.confidence.size () > 0)
         h << "<div><h3>" << esc (kv.first) << ": mean confidence</h3>"
           << heatMap (kv.second.confidence, rl, cl, "description level", "motif level", false) << "</div>";
+      if (kv.second.hierarchy_error.size () == rl.size () && !rl.empty ())
+      {
+        // Each hierarchy alone (Eq. 3), next to the ensemble's error in the table above.
+        Eigen::MatrixXd alone (static_cast<Eigen::Index> (rl.size ()), 1);
+        for (std::size_t i = 0; i < rl.size (); ++i)
+          alone (static_cast<Eigen::Index> (i), 0) = kv.second.hierarchy_error[i];
+        h << "<div><h3>" << esc (kv.first) << ": each hierarchy alone</h3>"
+          << heatMap (alone, rl, {"error"}, "description level", "", true) << "</div>";
+      }
     }
     h << "</div>\n";
   }

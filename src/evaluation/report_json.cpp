@@ -106,7 +106,8 @@ toJson (const EvaluationReport& report)
     levels[kv.first] = {{"description_levels", kv.second.description_levels},
                         {"motif_levels", kv.second.motif_levels},
                         {"error", matrix (kv.second.error)},
-                        {"confidence", matrix (kv.second.confidence)}};
+                        {"confidence", matrix (kv.second.confidence)},
+                        {"hierarchy_error", kv.second.hierarchy_error}};
   j["levels"] = levels;
 
   json extra = json::object ();

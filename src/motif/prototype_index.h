@@ -43,7 +43,9 @@ class PrototypeSet
 {
 public:
   /// Prototypes stored as float sqrt(p) (33 per prototype); p = s^2. Float
-  /// keeps ~7 significant digits of each bin, ample for a kernel of width 0.025.
+  /// keeps ~7 significant digits of each bin; that relative rounding
+  /// moves JS by ~1e-7 times |log2(p/q)|, far below the kernel width
+  /// (default sigma 0.005).
   std::vector<float> sqrt_values;
 
   std::size_t

@@ -26,3 +26,15 @@ if(TARGET shape_motif_synth AND TARGET shape_motif_train AND TARGET shape_motif_
   add_dependencies(test_pipeline_apps shape_motif_synth shape_motif_train shape_motif_classify
     shape_motif_merge shape_motif_eval)
 endif()
+
+# The ensemble beats every single hierarchy on the default synthetic dataset
+# (the paper's claim; ~2 min: the whole default evaluation of shape_motif).
+if(TARGET shape_motif_synth AND TARGET shape_motif_eval)
+  find_package(nlohmann_json 3 REQUIRED)
+  shape_motif_add_gtest(test_default_eval test_default_eval.cpp)
+  target_link_libraries(test_default_eval PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_default_eval PRIVATE
+    SYNTH="$<TARGET_FILE:shape_motif_synth>" EVAL="$<TARGET_FILE:shape_motif_eval>"
+    SHAPE_MOTIF_DEFAULT_EVAL_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/default_eval_work")
+  add_dependencies(test_default_eval shape_motif_synth shape_motif_eval)
+endif()

@@ -244,6 +244,36 @@ TEST_F (ShapeMotifHierarchyTest, TrainingIsDeterministicWhateverTheThreadCount)
   EXPECT_EQ (one.toBytes (), model_->toBytes ());
 }
 
+TEST_F (ShapeMotifHierarchyTest, ObjectDescribedByAnotherModelGetsThisModelsWords)
+{
+  // Model B (another dictionary seed) classifies a description made by A:
+  // B must use its own words, as if it had described the object itself, and
+  // the const overload must agree with the mutable one.
+  ShapeMotifHierarchy<pcl::PointXYZ> other;
+  ShapeMotifParameters p = model_->getParameters ();
+  p.seed = 7;
+  ASSERT_TRUE (other.setParameters (p));
+  ASSERT_TRUE (other.train (train_->clouds, train_->labels, kCategories));
+  for (std::size_t i = 0; i < 3; ++i)
+  {
+    ObjectDescription by_a, by_b;
+    ASSERT_TRUE (model_->describe (test_->clouds[i], by_a));
+    ASSERT_TRUE (other.describe (test_->clouds[i], by_b));
+    ASSERT_NE (by_a.words_dictionary, by_b.words_dictionary);
+    ShapeMotifResult own, foreign, foreign_const;
+    ASSERT_TRUE (other.classify (by_b, own));
+    const ObjectDescription& const_a = by_a;
+    ASSERT_TRUE (other.classify (const_a, foreign_const));
+    EXPECT_NE (by_a.words_dictionary, by_b.words_dictionary); // const: untouched
+    ASSERT_TRUE (other.classify (by_a, foreign));
+    EXPECT_EQ (by_a.words_dictionary, by_b.words_dictionary); // re-assigned with B's words
+    EXPECT_EQ (by_a.graph.words, by_b.graph.words);
+    EXPECT_EQ (foreign.responses, own.responses);
+    EXPECT_EQ (foreign_const.responses, own.responses);
+    EXPECT_EQ (foreign.label, own.label);
+  }
+}
+
 TEST_F (ShapeMotifHierarchyTest, ShardsWithSharedDictionaryMergeToUnion)
 {
   // Shards A and B trained with the dictionary of the full model, merged,

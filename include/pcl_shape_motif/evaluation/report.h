@@ -46,6 +46,9 @@ struct LevelTable
   /// description_levels.size () x motif_levels.size ().
   Eigen::MatrixXd error;
   Eigen::MatrixXd confidence;
+  /// Test error of each hierarchy alone (argmax gamma, Eq. 3), one per
+  /// description level; the ensemble (Eq. 4) should beat every one of them.
+  std::vector<double> hierarchy_error;
 };
 
 /// Counts of training segments per word per category for one description

@@ -75,6 +75,13 @@ bool
 ShapeMotifHierarchy<PointT>::classify (ShapeMotifResult& result)
 {
   result = ShapeMotifResult ();
+  // The model first: an untrained one cannot classify whatever the input is.
+  if (!isTrained ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::%s::classify] The model is not trained (train or load one).\n",
+               class_name_.c_str ());
+    return false;
+  }
   if (!input_)
   {
     PCL_ERROR ("[pcl::shape_motif::%s::classify] No input cloud given (setInputCloud).\n", class_name_.c_str ());
@@ -119,12 +126,6 @@ ShapeMotifHierarchy<PointT>::classify (ShapeMotifResult& result)
     labels = std::make_shared<SegmentLabels> ();
     for (std::size_t i = 0; i < xyz->size (); ++i)
       labels->push_back ((*segment_labels_)[indices ? static_cast<std::size_t> ((*indices)[i]) : i]);
-  }
-  if (!isTrained ())
-  {
-    PCL_ERROR ("[pcl::shape_motif::%s::classify] The model is not trained (train or load one).\n",
-               class_name_.c_str ());
-    return false;
   }
   ObjectDescription object;
   if (!ShapeMotifModel::describe (xyz, normals, labels.get (), object))

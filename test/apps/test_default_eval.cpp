@@ -1,0 +1,58 @@
+// The paper's claim on the embedded default, end to end through the apps:
+// generate the default synthetic seven-category dataset (7 x 66 scans, seed 1),
+// run shape_motif_eval (5 stratified splits, seed 42) and check that the
+// ensemble (Eq. 4) beats every one of its hierarchies alone (Eq. 3), and that
+// its error stays far below the 18 % the paper's sigma = 0.025 gave here.
+// About 2 minutes on 2 cores: the front end describes 462 objects.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace
+{
+int
+run (const std::string& cmd, const std::string& log)
+{
+  const int rc = std::system ((cmd + " >" + log + " 2>&1").c_str ());
+  return WIFEXITED (rc) ? WEXITSTATUS (rc) : -1;
+}
+} // namespace
+
+TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
+{
+  const std::string work = std::string (SHAPE_MOTIF_DEFAULT_EVAL_WORK_DIR) + "/" + std::to_string (::getpid ());
+  ASSERT_EQ (std::system (("rm -rf '" + work + "' && mkdir -p '" + work + "'").c_str ()), 0);
+  ASSERT_EQ (run (std::string (SYNTH) + " --out " + work + "/ds --threads 2", work + "/synth.log"), 0);
+  ASSERT_EQ (run (std::string (EVAL) + " --dataset " + work + "/ds --methods shape_motif --threads 2 --report " + work +
+                      "/report.json",
+                  work + "/eval.log"),
+             0);
+  std::ifstream in (work + "/report.json");
+  const auto report = nlohmann::json::parse (in);
+  const auto& counts = report.at ("methods").at ("shape_motif").at ("confusion_counts");
+  double total = 0.0, right = 0.0;
+  for (std::size_t i = 0; i < counts.size (); ++i)
+    for (std::size_t j = 0; j < counts[i].size (); ++j)
+    {
+      total += counts[i][j].get<double> ();
+      right += i == j ? counts[i][j].get<double> () : 0.0;
+    }
+  ASSERT_GT (total, 0.0);
+  const double ensemble = 1.0 - right / total; // pooled over all repetitions, like hierarchy_error
+  const auto& levels = report.at ("levels").at ("shape_motif");
+  const auto singles = levels.at ("hierarchy_error").get<std::vector<double>> ();
+  const auto description_levels = levels.at ("description_levels").get<std::vector<int>> ();
+  ASSERT_EQ (singles.size (), 3u);
+  ASSERT_EQ (description_levels, (std::vector<int>{1, 2, 3}));
+  for (std::size_t h = 0; h < singles.size (); ++h)
+    EXPECT_LT (ensemble, singles[h]) << "H" << description_levels[h] << " alone: " << singles[h]
+                                     << ", ensemble: " << ensemble;
+  EXPECT_LT (ensemble, 0.10);
+  std::system (("rm -rf '" + work + "'").c_str ());
+}
