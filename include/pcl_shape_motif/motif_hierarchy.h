@@ -154,9 +154,9 @@ public:
   // ---- inference parameters (may change at any time; serialized) ----
   /// Kernel bandwidth sigma of Eq. 1 (> 0). Default 0.005, chosen by
   /// measurement: the paper's 0.025 is wide for this package's segment
-  /// descriptions (the JS divergence between kappa of the same shape part is
-  /// mostly < 0.02), so broad categories (sack) collected stimuli from every
-  /// query; see the README, "Choosing sigma".
+  /// descriptions (means of many FPFH histograms, so small JS divergences):
+  /// broad categories (sack) collected stimuli from every query. See the
+  /// README, "Choosing sigma".
   void
   setSigma (double sigma);
   double
