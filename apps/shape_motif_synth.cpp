@@ -2,6 +2,8 @@
 // of the paper's seven shape categories. Exit codes: 0 ok, 2 bad usage or
 // input, 1 other failure.
 
+#include "common/app_util.h"
+
 #include <pcl_shape_motif/synthetic_dataset.h>
 
 #include <pcl/console/print.h>
@@ -42,11 +44,12 @@ allNames ()
   return s;
 }
 
+constexpr const char* kApp = "shape_motif_synth";
+
 int
 fail (int code, const std::string& message)
 {
-  std::cerr << "shape_motif_synth: " << message << std::endl;
-  return code;
+  return shape_motif_apps::fail (kApp, message, code);
 }
 } // namespace
 
@@ -83,20 +86,8 @@ main (int argc, char** argv)
     ("preview", po::value<std::string> (&opt.preview_png), "also write a PNG contact sheet (rows: categories, columns: scans)");
   // clang-format on
   po::variables_map vm;
-  try
-  {
-    po::store (po::command_line_parser (argc, argv).options (desc).run (), vm);
-    po::notify (vm);
-  }
-  catch (const std::exception& e)
-  {
-    return fail (2, std::string (e.what ()) + " (see --help)");
-  }
-  if (vm.count ("help"))
-  {
-    std::cout << desc << std::endl;
-    return 0;
-  }
+  if (const int code = shape_motif_apps::parseCommandLine (argc, argv, kApp, desc, vm); code >= 0)
+    return code;
   if (opt.output_dir.empty ())
     return fail (2, "--out DIR is required (see --help)");
 

@@ -86,7 +86,29 @@ trainingSummary (const Classifier& model, const std::vector<pcl::shape_motif::Ob
   j["training_segments"] = descriptions.size ();
   const auto& dict = model.getDictionary ();
   const unsigned levels = dict.getNumberOfLevels ();
-  const auto dist = dict.categoryDistribution (descriptions, description_labels, categories.size (), levels);
+  // The words the model trained on, when every object carries them (objects
+  // passed to train() do); otherwise the dictionary assigns them here.
+  bool have_words = true;
+  for (const auto& o : objects)
+    have_words = have_words && o.words_dictionary != 0 && o.graph.words.size () >= levels;
+  std::vector<std::vector<std::vector<std::size_t>>> dist;
+  if (have_words)
+  {
+    dist.resize (levels);
+    for (unsigned f = 1; f <= levels; ++f)
+      dist[f - 1].assign (dict.getWords (f).size (), std::vector<std::size_t> (categories.size (), 0));
+    for (std::size_t i = 0; i < objects.size (); ++i)
+      for (std::size_t s = 0; s < objects[i].graph.size (); ++s)
+        if (objects[i].graph.point_counts[s] > 0 && static_cast<std::size_t> (labels[i]) < categories.size ())
+          for (unsigned f = 1; f <= levels; ++f)
+          {
+            const auto w = objects[i].graph.words[f - 1][s];
+            if (w < dist[f - 1].size ())
+              ++dist[f - 1][w][static_cast<std::size_t> (labels[i])];
+          }
+  }
+  else
+    dist = dict.categoryDistribution (descriptions, description_labels, categories.size (), levels);
   nlohmann::json dl = nlohmann::json::array ();
   for (unsigned f = 1; f <= levels; ++f)
   {

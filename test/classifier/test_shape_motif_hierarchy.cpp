@@ -2,6 +2,8 @@
 // and load, determinism, shards and merge, incremental learning, bad input.
 #include <gtest/gtest.h>
 
+#include "common/test_shapes.h"
+
 #include <pcl_shape_motif/atomic_file.h>
 #include <pcl_shape_motif/shape_motif_hierarchy.h>
 
@@ -16,97 +18,9 @@ using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
 namespace
 {
-// Camera at the origin looking along +z; the object about 0.8 m away. Only
-// surface points facing the camera are kept (a 2.5D view), with 1 mm noise.
-void
-keepVisible (Cloud& out, const Eigen::Vector3f& p, const Eigen::Vector3f& n, std::mt19937& rng)
-{
-  if (n.dot (-p.normalized ()) < 0.15f)
-    return;
-  std::normal_distribution<float> noise (0.f, 0.001f);
-  out.push_back (pcl::PointXYZ (p.x () + noise (rng), p.y () + noise (rng), p.z () + noise (rng)));
-}
-
-Eigen::Matrix3f
-randomRotation (std::mt19937& rng)
-{
-  std::uniform_real_distribution<float> a (-0.6f, 0.6f);
-  return (Eigen::AngleAxisf (a (rng), Eigen::Vector3f::UnitX ()) * Eigen::AngleAxisf (3.f * a (rng), Eigen::Vector3f::UnitY ()))
-      .toRotationMatrix ();
-}
-
-Cloud::Ptr
-makeBox (std::mt19937& rng)
-{
-  std::uniform_real_distribution<float> size (0.08f, 0.2f);
-  const Eigen::Vector3f half (size (rng) / 2, size (rng) / 2, size (rng) / 2);
-  const Eigen::Matrix3f R = randomRotation (rng);
-  const Eigen::Vector3f c (0.f, 0.f, 0.8f);
-  auto cloud = std::make_shared<Cloud> ();
-  const float step = 0.003f;
-  for (int axis = 0; axis < 3; ++axis)
-    for (int sign = -1; sign <= 1; sign += 2)
-    {
-      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-      for (float a = -half[u]; a <= half[u]; a += step)
-        for (float b = -half[v]; b <= half[v]; b += step)
-        {
-          Eigen::Vector3f q;
-          q[axis] = sign * half[axis];
-          q[u] = a;
-          q[v] = b;
-          Eigen::Vector3f n = Eigen::Vector3f::Zero ();
-          n[axis] = static_cast<float> (sign);
-          keepVisible (*cloud, c + R * q, R * n, rng);
-        }
-    }
-  return cloud;
-}
-
-Cloud::Ptr
-makeBall (std::mt19937& rng)
-{
-  std::uniform_real_distribution<float> radius (0.05f, 0.1f);
-  const float r = radius (rng);
-  const Eigen::Vector3f c (0.f, 0.f, 0.8f);
-  auto cloud = std::make_shared<Cloud> ();
-  const int rings = static_cast<int> (M_PI * r / 0.003f);
-  for (int i = 0; i <= rings; ++i)
-  {
-    const float theta = static_cast<float> (M_PI) * i / rings;
-    const int around = std::max (1, static_cast<int> (2 * M_PI * r * std::sin (theta) / 0.003f));
-    for (int j = 0; j < around; ++j)
-    {
-      const float phi = 2.f * static_cast<float> (M_PI) * j / around;
-      const Eigen::Vector3f n (std::sin (theta) * std::cos (phi), std::sin (theta) * std::sin (phi), std::cos (theta));
-      keepVisible (*cloud, c + r * n, n, rng);
-    }
-  }
-  return cloud;
-}
-
-Cloud::Ptr
-makeCan (std::mt19937& rng)
-{
-  std::uniform_real_distribution<float> radius (0.03f, 0.06f), height (0.08f, 0.2f);
-  const float r = radius (rng), h = height (rng);
-  const Eigen::Matrix3f R = randomRotation (rng) * Eigen::AngleAxisf (-1.2f, Eigen::Vector3f::UnitX ()).toRotationMatrix ();
-  const Eigen::Vector3f c (0.f, 0.f, 0.8f);
-  auto cloud = std::make_shared<Cloud> ();
-  const int around = static_cast<int> (2 * M_PI * r / 0.003f);
-  for (int j = 0; j < around; ++j)
-  {
-    const float phi = 2.f * static_cast<float> (M_PI) * j / around;
-    const Eigen::Vector3f n (std::cos (phi), std::sin (phi), 0.f);
-    for (float z = -h / 2; z <= h / 2; z += 0.003f)
-      keepVisible (*cloud, c + R * (r * n + Eigen::Vector3f (0, 0, z)), R * n, rng);
-  }
-  for (float x = -r; x <= r; x += 0.003f)
-    for (float y = -r; y <= r; y += 0.003f)
-      if (x * x + y * y <= r * r)
-        keepVisible (*cloud, c + R * Eigen::Vector3f (x, y, h / 2), R * Eigen::Vector3f::UnitZ (), rng);
-  return cloud;
-}
+using test::makeBall;
+using test::makeBox;
+using test::makeCan;
 
 struct Data
 {

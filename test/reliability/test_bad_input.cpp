@@ -253,7 +253,7 @@ TEST (UntrainedModel, ClassifyFailsWithUnknownAndSaveFails)
 {
   Classifier m;
   std::mt19937 rng (3);
-  auto box = test::makeBox (rng);
+  auto box = test::makeBox (rng, test::reliabilityGrid ());
   ShapeMotifResult r;
   r.label = 5;
   EXPECT_FALSE (m.classify (box, r));
@@ -405,7 +405,7 @@ TEST (DatasetBadInput, FilesAndFolders)
   EXPECT_FALSE (checkPcdFile (dir + "/text.pcd", &err));
   EXPECT_NE (err.find ("text.pcd"), std::string::npos) << err;
   std::mt19937 rng (1);
-  auto box = test::makeBox (rng);
+  auto box = test::makeBox (rng, test::reliabilityGrid ());
   ASSERT_EQ (pcl::io::savePCDFileBinary (dir + "/full.pcd", *box), 0);
   std::string bytes;
   {
