@@ -199,11 +199,37 @@ runInChild (Job job)
 
 /// Generates (once, cached in \a dir) the synthetic dataset with \a per_category
 /// scans per category and \a seed.
+/// True if the cached dataset in \a dir is what today's generator writes: the
+/// first scan of every category is generated again and compared byte for
+/// byte (the manifest alone cannot tell that the generator's code changed).
+bool
+cachedSyntheticIsCurrent (const std::string& dir, std::uint64_t seed)
+{
+  if (!fs::exists (fs::path (dir) / pcl::shape_motif::kSyntheticManifestName) || !pcl::shape_motif::isSyntheticDataset (dir))
+    return false;
+  const pcl::shape_motif::SyntheticDatasetOptions defaults;
+  pcl::shape_motif::SyntheticScanGenerator gen;
+  gen.setSeed (seed);
+  gen.setMaxOcclusion (defaults.occlusion);
+  for (const auto category : defaults.categories)
+  {
+    const auto id = pcl::shape_motif::syntheticScanId (category, 0, defaults.instances_per_category);
+    pcl::shape_motif::SyntheticScan scan;
+    std::string cached;
+    if (!gen.generate (id, scan) || !pcl::shape_motif::readFile ((fs::path (dir) / pcl::shape_motif::syntheticScanPath (id)).string (), cached) ||
+        cached != pcl::shape_motif::pcdBinaryBytes (*scan.cloud))
+      return false;
+  }
+  return true;
+}
+
 bool
 ensureSynthetic (const std::string& dir, int per_category, std::uint64_t seed, unsigned threads, std::string& error)
 {
-  if (fs::exists (fs::path (dir) / pcl::shape_motif::kSyntheticManifestName) && pcl::shape_motif::isSyntheticDataset (dir))
+  if (cachedSyntheticIsCurrent (dir, seed))
     return true;
+  if (fs::exists (dir))
+    std::cerr << kApp << ": the cached dataset '" << dir << "' is not what the generator writes today; regenerating it\n";
   std::error_code ec;
   fs::remove_all (dir, ec);
   const auto r = runInChild ([&] (std::string& message) -> double {
