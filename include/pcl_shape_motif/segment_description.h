@@ -9,6 +9,7 @@
 #include <pcl_shape_motif/common.h>
 #include <pcl_shape_motif/export.h>
 #include <pcl_shape_motif/object_graph.h>
+#include <pcl_shape_motif/point_neighbourhoods.h>
 #include <pcl_shape_motif/segment_graph.h>
 
 #include <pcl/pcl_base.h>
@@ -97,6 +98,17 @@ public:
   SegmentGraph::ConstPtr
   getSegmentGraph () const { return graph_; }
 
+  /// Neighbourhoods of the input cloud's points (PointNeighbourhoods, made on
+  /// this input cloud) to use instead of the FPFH pass's own radius search,
+  /// when they cover the FPFH radius and have one list per input point;
+  /// otherwise (or nullptr, the default) the pass searches itself. The
+  /// histograms are the same either way (bit for bit).
+  void
+  setInputNeighbourhoods (const PointNeighbourhoods::ConstPtr& neighbourhoods) { neighbourhoods_ = neighbourhoods; }
+
+  PointNeighbourhoods::ConstPtr
+  getInputNeighbourhoods () const { return neighbourhoods_; }
+
   /// Radius (m) of the normal estimation used when no normals are given.
   void
   setNormalRadius (double r) { normal_radius_ = r; }
@@ -168,6 +180,7 @@ private:
 
   NormalCloudConstPtr normals_;
   SegmentGraph::ConstPtr graph_;
+  PointNeighbourhoods::ConstPtr neighbourhoods_;
   double normal_radius_ = kDefaultNormalRadius;
   double fpfh_radius_ = kDefaultFPFHRadius;
   unsigned int threads_ = 1;

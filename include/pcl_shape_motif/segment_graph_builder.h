@@ -6,6 +6,7 @@
 /// other).
 
 #include <pcl_shape_motif/export.h>
+#include <pcl_shape_motif/point_neighbourhoods.h>
 #include <pcl_shape_motif/segment_graph.h>
 
 #include <pcl/point_cloud.h>
@@ -32,6 +33,17 @@ PCL_SHAPE_MOTIF_EXPORT bool
 buildSegmentGraph (const pcl::PointCloud<pcl::PointXYZ>& cloud,
                    const std::vector<pcl::Indices>& patches,
                    float contact_radius,
+                   SegmentGraph& graph);
+
+/// Same graph, with the contact neighbours read from \a neighbourhoods (made on
+/// \a cloud with a radius >= \a contact_radius) instead of a kd-tree search;
+/// falls back to the search when \a neighbourhoods is null or does not cover
+/// the radius and the cloud. The result is identical (same neighbour sets).
+PCL_SHAPE_MOTIF_EXPORT bool
+buildSegmentGraph (const pcl::PointCloud<pcl::PointXYZ>& cloud,
+                   const std::vector<pcl::Indices>& patches,
+                   float contact_radius,
+                   const PointNeighbourhoods* neighbourhoods,
                    SegmentGraph& graph);
 
 /// Same for any point type with x, y, z (copied to PointXYZ, index for index).

@@ -17,6 +17,16 @@ buildSegmentGraph (const pcl::PointCloud<pcl::PointXYZ>& cloud,
                    float contact_radius,
                    SegmentGraph& graph)
 {
+  return buildSegmentGraph (cloud, patches, contact_radius, nullptr, graph);
+}
+
+bool
+buildSegmentGraph (const pcl::PointCloud<pcl::PointXYZ>& cloud,
+                   const std::vector<pcl::Indices>& patches,
+                   float contact_radius,
+                   const PointNeighbourhoods* neighbourhoods,
+                   SegmentGraph& graph)
+{
   graph.clear ();
   if (patches.empty ())
   {
@@ -60,27 +70,48 @@ buildSegmentGraph (const pcl::PointCloud<pcl::PointXYZ>& cloud,
   if (patches.size () == 1)
     return true;
 
-  // The cloud is borrowed, not copied: the kd-tree only needs it during this call.
-  pcl::PointCloud<pcl::PointXYZ>::ConstPtr borrowed (&cloud, [] (const pcl::PointCloud<pcl::PointXYZ>*) {});
-  pcl::search::KdTree<pcl::PointXYZ> tree (false);
-  tree.setInputCloud (borrowed, all);
   std::map<std::pair<int, int>, pcl::Indices> border; // (own, other) -> own points near other
-  pcl::Indices nn;
-  std::vector<float> d2;
   std::vector<int> seen;
-  for (const auto idx : *all)
-  {
+  // Records, for patch point idx, every other patch among its contact neighbours nn.
+  auto visit = [&] (pcl::index_t idx, const pcl::Indices& nn, std::size_t count) {
     const int a = label[idx];
-    tree.radiusSearch (cloud[idx], contact_radius, nn, d2);
     seen.clear ();
-    for (const auto q : nn)
+    for (std::size_t j = 0; j < count; ++j)
     {
-      const int b = label[q];
+      const int b = label[nn[j]];
       if (b != a && b >= 0 && std::find (seen.begin (), seen.end (), b) == seen.end ())
       {
         seen.push_back (b);
         border[{a, b}].push_back (idx);
       }
+    }
+  };
+  if (neighbourhoods && neighbourhoods->covers (contact_radius, cloud.size ()))
+  {
+    // The leading part of each sorted list is the kd-tree's answer for the
+    // contact radius; points outside the patches carry label -1 and are skipped.
+    const float bound = PointNeighbourhoods::sqrBound (contact_radius);
+    for (const auto idx : *all)
+    {
+      const auto& d2 = neighbourhoods->sqr_distances[static_cast<std::size_t> (idx)];
+      std::size_t m = 0;
+      while (m < d2.size () && d2[m] < bound)
+        ++m;
+      visit (idx, neighbourhoods->indices[static_cast<std::size_t> (idx)], m);
+    }
+  }
+  else
+  {
+    // The cloud is borrowed, not copied: the kd-tree only needs it during this call.
+    pcl::PointCloud<pcl::PointXYZ>::ConstPtr borrowed (&cloud, [] (const pcl::PointCloud<pcl::PointXYZ>*) {});
+    pcl::search::KdTree<pcl::PointXYZ> tree (false);
+    tree.setInputCloud (borrowed, all);
+    pcl::Indices nn;
+    std::vector<float> d2;
+    for (const auto idx : *all)
+    {
+      tree.radiusSearch (cloud[idx], contact_radius, nn, d2);
+      visit (idx, nn, nn.size ());
     }
   }
   for (auto& kv : border)

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <pcl_shape_motif/segment_description.h>
+#include <pcl_shape_motif/point_neighbourhoods.h>
 
 #include <pcl/common/io.h> // copyPointCloud
 #include <pcl/common/point_tests.h>
@@ -71,34 +72,34 @@ struct LiteralUnionData
   }
 };
 
-/// FPFH of every point of \a surface against \a surface: the same numbers as
-/// pcl::FPFHEstimation(OMP) with a KdTree and radius \a radius (PCL's own
-/// SPFH and weighting code, same neighbour order), but each neighbourhood is
-/// searched once and kept, where PCL searches twice (SPFH pass and
-/// weighting pass). Measured: the radius search is about half of the FPFH cost.
+/// FPFH of every point of \a surface from given neighbourhoods: \a nn[i] and
+/// \a nd[i] are the neighbours of surface point i within the FPFH radius and
+/// their squared distances, in the order pcl::search::KdTree returns them
+/// (sorted) for a search over \a surface. PCL's own SPFH and weighting code,
+/// so the histograms equal pcl::FPFHEstimation(OMP)'s bit for bit. A point
+/// with an empty list gets a NaN histogram. Entries beyond the radius must
+/// not be in the lists (restrictNeighbourhoods cuts them).
 template <typename PointT, typename PointNT>
 void
-computeFPFHOnce (const typename pcl::PointCloud<PointT>::ConstPtr& surface, const pcl::PointCloud<PointNT>& normals,
-                 double radius, unsigned int threads, pcl::PointCloud<pcl::FPFHSignature33>& out)
+computeFPFHFromNeighbourhoods (const pcl::PointCloud<PointT>& surface, const pcl::PointCloud<PointNT>& normals,
+                               const std::vector<pcl::Indices>& nn, const std::vector<std::vector<float>>& nd,
+                               unsigned int threads, pcl::PointCloud<pcl::FPFHSignature33>& out)
 {
-  const auto n = static_cast<std::ptrdiff_t> (surface->size ());
-  pcl::search::KdTree<PointT> tree;
-  tree.setInputCloud (surface);
-  std::vector<pcl::Indices> nn (static_cast<std::size_t> (n));
-  std::vector<std::vector<float>> nd (static_cast<std::size_t> (n));
+  const auto n = static_cast<std::ptrdiff_t> (surface.size ());
   pcl::FPFHEstimation<PointT, PointNT, pcl::FPFHSignature33> fpfh; // for its public SPFH/weighting steps
   Eigen::MatrixXf f1 = Eigen::MatrixXf::Zero (n, 11), f2 = Eigen::MatrixXf::Zero (n, 11),
                   f3 = Eigen::MatrixXf::Zero (n, 11);
-  std::vector<char> found (static_cast<std::size_t> (n), 0);
   const int nt = static_cast<int> (std::max (1u, threads));
+  std::vector<char> found (static_cast<std::size_t> (n), 0);
+  for (std::size_t k = 0; k < found.size (); ++k)
+    found[k] = nn[k].empty () ? 0 : 1;
 #pragma omp parallel for schedule(dynamic, 64) num_threads(nt) firstprivate(fpfh) if (nt > 1)
   for (std::ptrdiff_t i = 0; i < n; ++i)
   {
     const auto k = static_cast<std::size_t> (i);
-    if (!pcl::isFinite ((*surface)[k]) || tree.radiusSearch ((*surface)[k], radius, nn[k], nd[k], 0) == 0)
-      continue;
-    found[k] = 1;
-    fpfh.computePointSPFHSignature (*surface, normals, static_cast<int> (i), static_cast<int> (i), nn[k], f1, f2, f3);
+    if (found[k])
+      fpfh.computePointSPFHSignature (surface, normals, static_cast<int> (i), static_cast<int> (i), nn[k], f1, f2,
+                                      f3);
   }
   // SPFH rows made contiguous (33 floats per point): the weighting reads one
   // row per neighbour, and the column-major Eigen matrices put its 11 bins
@@ -153,12 +154,71 @@ computeFPFHOnce (const typename pcl::PointCloud<PointT>::ConstPtr& surface, cons
       for (int b = part * 11; b < part * 11 + 11; ++b)
         h[b] = static_cast<float> (h[b] * factor);
     }
-    pcl::Indices ().swap (nn[k]);
-    std::vector<float> ().swap (nd[k]);
   }
   for (std::size_t k = 0; k < out.size (); ++k)
     if (!found[k])
       out.is_dense = false;
+}
+
+/// FPFH of every point of \a surface against \a surface: the same numbers as
+/// pcl::FPFHEstimation(OMP) with a KdTree and radius \a radius (PCL's own
+/// SPFH and weighting code, same neighbour order), but each neighbourhood is
+/// searched once and kept, where PCL searches twice (SPFH pass and
+/// weighting pass). Measured: the radius search is about half of the FPFH cost.
+template <typename PointT, typename PointNT>
+void
+computeFPFHOnce (const typename pcl::PointCloud<PointT>::ConstPtr& surface, const pcl::PointCloud<PointNT>& normals,
+                 double radius, unsigned int threads, pcl::PointCloud<pcl::FPFHSignature33>& out)
+{
+  const auto n = static_cast<std::ptrdiff_t> (surface->size ());
+  pcl::search::KdTree<PointT> tree;
+  tree.setInputCloud (surface);
+  std::vector<pcl::Indices> nn (static_cast<std::size_t> (n));
+  std::vector<std::vector<float>> nd (static_cast<std::size_t> (n));
+  const int nt = static_cast<int> (std::max (1u, threads));
+#pragma omp parallel for schedule(dynamic, 64) num_threads(nt) if (nt > 1)
+  for (std::ptrdiff_t i = 0; i < n; ++i)
+  {
+    const auto k = static_cast<std::size_t> (i);
+    if (!pcl::isFinite ((*surface)[k]) || tree.radiusSearch ((*surface)[k], radius, nn[k], nd[k], 0) == 0)
+    {
+      nn[k].clear ();
+      nd[k].clear ();
+    }
+  }
+  computeFPFHFromNeighbourhoods<PointT, PointNT> (*surface, normals, nn, nd, threads, out);
+}
+
+/// The lists of \a cache (over a cloud C) restricted to the points \a members
+/// of C (ascending, unique) and to the radius \a radius, renumbered to
+/// positions in \a members: what a pcl::search::KdTree over C[members] returns
+/// for a search of that radius around each member.
+inline void
+restrictNeighbourhoods (const PointNeighbourhoods& cache, const pcl::Indices& members, double radius,
+                        std::vector<pcl::Indices>& nn, std::vector<std::vector<float>>& nd)
+{
+  std::vector<int> position (cache.size (), -1);
+  for (std::size_t k = 0; k < members.size (); ++k)
+    position[static_cast<std::size_t> (members[k])] = static_cast<int> (k);
+  const float bound = PointNeighbourhoods::sqrBound (radius);
+  nn.assign (members.size (), pcl::Indices ());
+  nd.assign (members.size (), std::vector<float> ());
+  for (std::size_t k = 0; k < members.size (); ++k)
+  {
+    const auto& idx = cache.indices[static_cast<std::size_t> (members[k])];
+    const auto& d2 = cache.sqr_distances[static_cast<std::size_t> (members[k])];
+    nn[k].reserve (idx.size ());
+    nd[k].reserve (idx.size ());
+    for (std::size_t j = 0; j < idx.size () && d2[j] < bound; ++j)
+    {
+      const int p = position[static_cast<std::size_t> (idx[j])];
+      if (p >= 0)
+      {
+        nn[k].push_back (p);
+        nd[k].push_back (d2[j]);
+      }
+    }
+  }
 }
 } // namespace internal
 
@@ -268,7 +328,30 @@ SegmentDescriptionEstimation<PointT, PointNT>::compute (ObjectGraph& output)
   pcl::PointCloud<pcl::FPFHSignature33> fpfh_out;
   const auto fpfh_start = std::chrono::steady_clock::now ();
   if (!surface->empty ())
-    internal::computeFPFHOnce<PointT, PointNT> (surface, *surface_normals, fpfh_radius_, threads_, fpfh_out);
+  {
+    if (neighbourhoods_ && neighbourhoods_->covers (fpfh_radius_, cloud_size))
+    {
+      // The shared lists over the input cloud, restricted to the surface.
+      pcl::Indices members (valid.size ());
+      for (std::size_t k = 0; k < valid.size (); ++k)
+        members[k] = object[static_cast<std::size_t> (valid[k])];
+      if (members.size () == cloud_size && neighbourhoods_->radius == fpfh_radius_)
+        // Every cloud point is on the surface (members[k] == k) and the lists
+        // have the FPFH radius: they are the search's answer as they are.
+        internal::computeFPFHFromNeighbourhoods<PointT, PointNT> (*surface, *surface_normals, neighbourhoods_->indices,
+                                                                  neighbourhoods_->sqr_distances, threads_, fpfh_out);
+      else
+      {
+        std::vector<pcl::Indices> nn;
+        std::vector<std::vector<float>> nd;
+        internal::restrictNeighbourhoods (*neighbourhoods_, members, fpfh_radius_, nn, nd);
+        internal::computeFPFHFromNeighbourhoods<PointT, PointNT> (*surface, *surface_normals, nn, nd, threads_,
+                                                                  fpfh_out);
+      }
+    }
+    else
+      internal::computeFPFHOnce<PointT, PointNT> (surface, *surface_normals, fpfh_radius_, threads_, fpfh_out);
+  }
   fpfh_ms_ = std::chrono::duration<double, std::milli> (std::chrono::steady_clock::now () - fpfh_start).count ();
 
   // cloud index -> row in point_histograms_ (-1: not described).
