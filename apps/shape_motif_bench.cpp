@@ -19,7 +19,8 @@
 #include <pcl_shape_motif/segment_graph_builder.h>
 #include <pcl_shape_motif/synthetic_dataset.h>
 
-#include <pcl_shape_motif/impl/segment_description.hpp> // internal::computeFPFHOnce, for the A/B check
+#include <pcl_shape_motif/impl/segment_description.hpp> // internal::computeFPFHFromNeighbourhoods, for the A/B check
+#include <pcl_shape_motif/point_neighbourhoods.h>
 
 #include <pcl/common/io.h>
 #include <pcl/console/print.h>
@@ -393,9 +394,10 @@ main (int argc, char** argv)
   pcl::shape_motif::ShapeMotifParameters train_params;
   double fpfh_radius = train_params.fpfh_radius;
   float voxel_leaf = train_params.voxel_leaf;
+  std::string over_segmentation = "sv";
   unsigned threads = 2, scaling_base = 66, scaling_objects = 30, max_objects = 0, train_per_category = 66;
   std::uint64_t train_seed = 1, scaling_seed = 1;
-  bool no_train = false, verbose = false;
+  bool no_train = false, verbose = false, ignore_labels = false;
   po::options_description opts (
       "Usage: shape_motif_bench --model FILE --dataset DIR [--threads N] [--json FILE] [options]\n"
       "Times every stage of the classifier per object of DIR/<category>/*.pcd (one thread; medians and p90),\n"
@@ -413,6 +415,7 @@ main (int argc, char** argv)
     ("train-scans-per-category", po::value (&train_per_category)->default_value (66), "synthetic training set size (66 x 7 = 462)")
     ("train-seed", po::value (&train_seed)->default_value (1), "seed of the synthetic training set")
     ("no-train", po::bool_switch (&no_train), "skip the training benchmark and the data scaling run")
+    ("ignore-segment-labels", po::bool_switch (&ignore_labels), "ignore a label field of the dataset's clouds (run the full over-segmentation instead of taking the labels as segments)")
     ("scaling", po::value (&scaling_text)->default_value ("1,4,16"), "data multiples k of the scaling run, or none")
     ("scaling-base", po::value (&scaling_base)->default_value (66), "scans per category of the 1x model")
     ("scaling-seed", po::value (&scaling_seed)->default_value (1), "seed of the scaling training sets")
@@ -420,7 +423,8 @@ main (int argc, char** argv)
     ("segments", po::value (&segments_text)->default_value ("5,20,50"), "segment counts of the segment run, or none")
     ("fpfh-radius", po::value (&fpfh_radius)->default_value (train_params.fpfh_radius), "FPFH radius [m] of the models trained here")
     ("voxel-leaf", po::value (&voxel_leaf)->default_value (train_params.voxel_leaf), "voxel grid leaf [m] of the models trained here")
-    ("fpfh-check", po::value (&fpfh_check)->default_value (10), "objects on which pcl::FPFHEstimationOMP and the package's one-search FPFH pass are timed and compared")
+    ("over-segmentation", po::value (&over_segmentation)->default_value ("sv"), "over-segmentation of the models trained here: sv (supervoxels) | sg (seeded growing) | rg (region growing)")
+    ("fpfh-check", po::value (&fpfh_check)->default_value (10), "objects on which pcl::FPFHEstimationOMP and the package's FPFH pass (shared search + FPFH) are timed and compared, and PCL's normals with the ones from the shared search")
     ("verbose", po::bool_switch (&verbose), "show PCL's warnings");
   po::variables_map vm;
   try
@@ -472,6 +476,14 @@ main (int argc, char** argv)
     scaling.clear ();
   train_params.fpfh_radius = fpfh_radius;
   train_params.voxel_leaf = voxel_leaf;
+  if (over_segmentation == "sv")
+    train_params.segmentation.method = pcl::shape_motif::OverSegmentationMethod::SUPERVOXELS;
+  else if (over_segmentation == "sg")
+    train_params.segmentation.method = pcl::shape_motif::OverSegmentationMethod::SEEDED_GROWING;
+  else if (over_segmentation == "rg")
+    train_params.segmentation.method = pcl::shape_motif::OverSegmentationMethod::REGION_GROWING;
+  else
+    return fail (kApp, "--over-segmentation must be sv, sg or rg (got '" + over_segmentation + "')", kExitBadInput);
   pcl::console::setVerbosityLevel (verbose ? pcl::console::L_WARN : pcl::console::L_ERROR);
   std::error_code ec;
   fs::create_directories (work_dir, ec);
@@ -511,7 +523,8 @@ main (int argc, char** argv)
       if (!ensureSynthetic (sdir, static_cast<int> (per), scaling_seed, threads, err))
         return fail (kApp, err, kExitFailure);
       const std::string smodel = work_dir + "/scaling_" + std::to_string (per) + "_s" + std::to_string (scaling_seed) + "_r" +
-                                 fmt (1000.0 * fpfh_radius, 1) + "_v" + fmt (1000.0 * voxel_leaf, 1) + ".smh";
+                                 fmt (1000.0 * fpfh_radius, 1) + "_v" + fmt (1000.0 * voxel_leaf, 1) +
+                                 (over_segmentation == "sv" ? "" : "_" + over_segmentation) + ".smh";
       std::cerr << kApp << ": scaling " << k << "x: training on " << per << " scans per category\n";
       const auto r = trainInChild (sdir, smodel, threads, train_params);
       if (!r.ok)
@@ -570,7 +583,7 @@ main (int argc, char** argv)
         return fail (kApp, err, kExitBadInput);
       const double load_ms = msSince (t0);
       clouds[i] = cloud;
-      if (!lab->empty ())
+      if (!lab->empty () && !ignore_labels)
         labels[i] = lab;
       timings[i] = classifyTimed (model, clouds[i], labels[i]);
       timings[i].stages["load"] = load_ms;
@@ -716,18 +729,21 @@ main (int argc, char** argv)
     segments_motif[k] = median (motif);
     segments_split[k] = {median (prop), median (stim)};
   }
-  // ---- A/B: PCL's FPFH pass against the one-search pass used by the package.
+  // ---- A/B: PCL's normals and FPFH pass against the package's path (one
+  // radius search at the FPFH radius, shared: normals from its 1.5 cm part,
+  // FPFH from all of it), as describe() runs it.
   std::vector<double> pcl_fpfh, own_fpfh;
-  bool fpfh_identical = true;
+  bool fpfh_identical = true, normals_identical = true;
   for (std::size_t j = 0; j < std::min<std::size_t> (fpfh_check, n); ++j)
   {
     pcl::shape_motif::ObjectDescription base;
     if (!model.describe (clouds[j], base, nullptr, nullptr) || !base.cloud)
       continue;
-    pcl::PointCloud<pcl::Normal> normals;
+    const auto& p = params_of (model);
+    pcl::PointCloud<pcl::Normal> normals, shared_normals;
     pcl::Indices all (base.cloud->size ()), valid;
     std::iota (all.begin (), all.end (), 0);
-    pcl::shape_motif::internal::computeNormals (base.cloud, all, params_of (model).segmentation.normal_radius, normals);
+    pcl::shape_motif::internal::computeNormals (base.cloud, all, p.segmentation.normal_radius, normals);
     for (const auto i : all)
       if (std::isfinite (normals[i].normal_x))
         valid.push_back (i);
@@ -741,13 +757,34 @@ main (int argc, char** argv)
     ref.setInputCloud (surface);
     ref.setInputNormals (surface_normals);
     ref.setSearchMethod (pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>> ());
-    ref.setRadiusSearch (params_of (model).fpfh_radius);
+    ref.setRadiusSearch (p.fpfh_radius);
     ref.compute (a);
     pcl_fpfh.push_back (msSince (t0));
+    // The package: the shared search (part of its FPFH pass), then the FPFH
+    // from the lists; the normals from the same lists are compared apart.
     t0 = Clock::now ();
-    pcl::shape_motif::internal::computeFPFHOnce<pcl::PointXYZ, pcl::Normal> (surface, *surface_normals,
-                                                                           params_of (model).fpfh_radius, 1, b);
-    own_fpfh.push_back (msSince (t0));
+    pcl::shape_motif::PointNeighbourhoods nbh;
+    const double search_radius = std::max ({p.fpfh_radius, static_cast<double> (p.segmentation.normal_radius),
+                                            static_cast<double> (p.segmentation.contact_radius)});
+    pcl::shape_motif::computePointNeighbourhoods (base.cloud, search_radius, nbh);
+    const double search_ms = msSince (t0);
+    pcl::shape_motif::computeNormalsFromNeighbourhoods (*base.cloud, nbh, p.segmentation.normal_radius,
+                                                        shared_normals);
+    normals_identical = normals_identical && shared_normals.size () == normals.size ();
+    for (std::size_t k = 0; normals_identical && k < normals.size (); ++k)
+    {
+      const float x[4] = {normals[k].normal_x, normals[k].normal_y, normals[k].normal_z, normals[k].curvature};
+      const float y[4] = {shared_normals[k].normal_x, shared_normals[k].normal_y, shared_normals[k].normal_z,
+                          shared_normals[k].curvature};
+      normals_identical = std::memcmp (x, y, sizeof (x)) == 0; // NaN patterns included
+    }
+    t0 = Clock::now ();
+    std::vector<pcl::Indices> nn;
+    std::vector<std::vector<float>> nd;
+    pcl::shape_motif::internal::restrictNeighbourhoods (nbh, valid, p.fpfh_radius, nn, nd);
+    pcl::shape_motif::internal::computeFPFHFromNeighbourhoods<pcl::PointXYZ, pcl::Normal> (*surface, *surface_normals,
+                                                                                         nn, nd, 1, b);
+    own_fpfh.push_back (search_ms + msSince (t0));
     fpfh_identical = fpfh_identical && a.size () == b.size () &&
                      (a.empty () || std::memcmp (&a[0], &b[0], a.size () * sizeof (pcl::FPFHSignature33)) == 0);
   }
@@ -787,8 +824,10 @@ main (int argc, char** argv)
 
   if (!pcl_fpfh.empty ())
     std::cout << "FPFH pass on " << pcl_fpfh.size () << " objects: pcl::FPFHEstimationOMP (1 thread) median "
-              << fmt (median (pcl_fpfh), 1) << " ms, one-search pass " << fmt (median (own_fpfh), 1)
-              << " ms, identical histograms: " << (fpfh_identical ? "yes" : "NO") << "\n";
+              << fmt (median (pcl_fpfh), 1) << " ms, shared-search pass (search + FPFH) " << fmt (median (own_fpfh), 1)
+              << " ms, identical histograms: " << (fpfh_identical ? "yes" : "NO")
+              << "; normals from the shared search identical to pcl::NormalEstimation: "
+              << (normals_identical ? "yes" : "NO") << "\n";
   if (!json_path.empty ())
   {
     if (!pcl::shape_motif::writeFileAtomic (json_path, out.dump (2) + "\n", &err))

@@ -98,6 +98,18 @@ histogram (const std::vector<std::size_t>& counts)
   return os.str ();
 }
 
+const char*
+methodName (OverSegmentationMethod m)
+{
+  switch (m)
+  {
+  case OverSegmentationMethod::SUPERVOXELS: return "supervoxels";
+  case OverSegmentationMethod::REGION_GROWING: return "region growing";
+  case OverSegmentationMethod::SEEDED_GROWING: return "seeded growing";
+  }
+  return "?";
+}
+
 struct MosdObject
 {
   Cloud::Ptr cloud;
@@ -134,9 +146,13 @@ runMosd (const std::string& dir, const ObjectSegmentationParameters& params, flo
       o.box = scene <= 24;
       SupervoxelOverSegmentation<pcl::PointXYZ> sv;
       RegionGrowingOverSegmentation<pcl::PointXYZ> rg;
+      SeededGrowingOverSegmentation<pcl::PointXYZ> sg;
       OverSegmentation<pcl::PointXYZ>& over =
-          params.method == OverSegmentationMethod::SUPERVOXELS ? static_cast<OverSegmentation<pcl::PointXYZ>&> (sv)
-                                                               : static_cast<OverSegmentation<pcl::PointXYZ>&> (rg);
+          params.method == OverSegmentationMethod::SUPERVOXELS
+              ? static_cast<OverSegmentation<pcl::PointXYZ>&> (sv)
+              : (params.method == OverSegmentationMethod::REGION_GROWING
+                     ? static_cast<OverSegmentation<pcl::PointXYZ>&> (rg)
+                     : static_cast<OverSegmentation<pcl::PointXYZ>&> (sg));
       over.setInputCloud (o.cloud);
       over.setNormalRadius (params.normal_radius);
       over.setContactRadius (params.contact_radius);
@@ -152,7 +168,7 @@ runMosd (const std::string& dir, const ObjectSegmentationParameters& params, flo
   }
   std::printf ("mOSD learn: %zu box objects, %zu can objects (voxel %.1f mm, normals r %.1f cm, %s)\n",
                patch_box.size (), patch_can.size (), leaf * 1000.f, params.normal_radius * 100.f,
-               params.method == OverSegmentationMethod::SUPERVOXELS ? "supervoxels" : "region growing");
+               methodName (params.method));
   std::printf ("patches  box: median %zu  can: median %zu   over-segmentation (normals+patches+graph) median %.1f ms\n",
                patch_box.empty () ? 0 : [&] { auto v = patch_box; std::sort (v.begin (), v.end ()); return v[v.size () / 2]; }(),
                patch_can.empty () ? 0 : [&] { auto v = patch_can; std::sort (v.begin (), v.end ()); return v[v.size () / 2]; }(),
@@ -209,7 +225,7 @@ main (int argc, char** argv)
                                 "the segments before and after SegmentRefinement (paper Alg. 1).\nOptions");
   desc.add_options () ("help,h", "print this help") //
       ("input", po::value (&input), "object candidate PCD (x y z fields)") //
-      ("method", po::value (&method)->default_value ("sv"), "over-segmentation: sv (supervoxels) | rg (region growing)") //
+      ("method", po::value (&method)->default_value ("sv"), "over-segmentation: sv (supervoxels) | rg (region growing) | sg (seeded growing)") //
       ("mode", po::value (&mode)->default_value ("guarded"), "refinement mu: guarded | border | segment") //
       ("theta", po::value (&params.refinement.merge_threshold)->default_value (params.refinement.merge_threshold),
        "merge threshold theta, sigma = (1 - cos)/2") //
@@ -219,7 +235,10 @@ main (int argc, char** argv)
       ("normal-radius", po::value (&params.normal_radius)->default_value (params.normal_radius), "normal radius [m]") //
       ("contact-radius", po::value (&params.contact_radius)->default_value (params.contact_radius), "contact radius [m]") //
       ("seed-resolution", po::value (&params.over_segmentation.sv_seed_resolution)
-                              ->default_value (params.over_segmentation.sv_seed_resolution), "supervoxel seed [m]") //
+                              ->default_value (params.over_segmentation.sv_seed_resolution), "supervoxel / seeded growing seed [m]") //
+      ("normal-importance", po::value (&params.over_segmentation.sv_normal_importance)
+                                ->default_value (params.over_segmentation.sv_normal_importance),
+       "supervoxel / seeded growing normal weight") //
       ("rg-angle", po::value (&params.over_segmentation.rg_smoothness_angle)
                        ->default_value (params.over_segmentation.rg_smoothness_angle), "region growing angle [rad]") //
       ("mosd", po::value (&mosd), "mOSD learn folder: print segment-count distributions") //
@@ -246,9 +265,11 @@ main (int argc, char** argv)
     params.method = OverSegmentationMethod::SUPERVOXELS;
   else if (method == "rg")
     params.method = OverSegmentationMethod::REGION_GROWING;
+  else if (method == "sg")
+    params.method = OverSegmentationMethod::SEEDED_GROWING;
   else
   {
-    std::cerr << "error: --method must be sv or rg\n";
+    std::cerr << "error: --method must be sv, rg or sg\n";
     return 2;
   }
   if (!parseMode (mode, params.refinement.mode))

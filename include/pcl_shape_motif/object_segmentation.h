@@ -56,6 +56,19 @@ segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
                         const ObjectSegmentationParameters& params,
                         ObjectSegmentation& result);
 
+/// Same, with neighbourhoods of \a cloud's points shared with the later
+/// stages (computePointNeighbourhoods on \a cloud; null: searched here). Used
+/// for the normals when \a normals is null, for the patch graph and by the
+/// over-segmentation back-ends that need neighbours; the results are the same.
+template <typename PointT>
+PCL_SHAPE_MOTIF_EXPORT bool
+segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
+                        const pcl::IndicesConstPtr& indices,
+                        const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
+                        const PointNeighbourhoods::ConstPtr& neighbourhoods,
+                        const ObjectSegmentationParameters& params,
+                        ObjectSegmentation& result);
+
 /// Convenience overload without indices and normals.
 template <typename PointT>
 bool

@@ -15,6 +15,7 @@
 /// every patch.
 
 #include <pcl_shape_motif/export.h>
+#include <pcl_shape_motif/point_neighbourhoods.h>
 #include <pcl_shape_motif/segment_graph.h>
 
 #include <pcl/pcl_base.h>
@@ -32,7 +33,11 @@ namespace shape_motif
 enum class OverSegmentationMethod
 {
   REGION_GROWING,
-  SUPERVOXELS
+  SUPERVOXELS,
+  /// Seeded growing over the shared point neighbourhoods (VCCS's seeds and
+  /// distance, without VCCS's own octree and voxel normals); see
+  /// SeededGrowingOverSegmentation.
+  SEEDED_GROWING
 };
 
 /// Parameters of the two back-ends (lengths in metres, angles in radians).
@@ -42,7 +47,9 @@ struct OverSegmentationParameters
   float rg_smoothness_angle = 0.0698f; ///< 4 deg between neighbour normals
   float rg_curvature_threshold = 0.02f; ///< points above do not grow regions
   unsigned rg_neighbours = 12;
-  // pcl::SupervoxelClustering
+  // pcl::SupervoxelClustering; the seeded growing uses the same seed
+  // resolution and importances, and 2 x sv_voxel_resolution as its
+  // neighbour radius (the 26-neighbourhood of a VCCS voxel is <= 1.73 x).
   float sv_voxel_resolution = 0.005f;
   float sv_seed_resolution = 0.02f;
   float sv_spatial_importance = 1.0f;
@@ -77,6 +84,17 @@ supervoxelPatches (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
                    const OverSegmentationParameters& params,
                    std::vector<pcl::Indices>& patches);
 
+/// Seeded-growing patches of the points \a valid (see
+/// SeededGrowingOverSegmentation). \a neighbourhoods (lists over \a cloud of
+/// radius >= 2 x sv_voxel_resolution) may be null: then they are searched here.
+PCL_SHAPE_MOTIF_EXPORT bool
+seededGrowingPatches (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
+                      const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
+                      const pcl::Indices& valid,
+                      const OverSegmentationParameters& params,
+                      const PointNeighbourhoods* neighbourhoods,
+                      std::vector<pcl::Indices>& patches);
+
 /// Sorts each patch and the patches by their first index, drops empty ones.
 PCL_SHAPE_MOTIF_EXPORT void
 canonicalizePatches (std::vector<pcl::Indices>& patches);
@@ -107,6 +125,17 @@ public:
 
   PointCloudNConstPtr
   getInputNormals () const { return normals_; }
+
+  /// Neighbourhoods of the input cloud's points (computePointNeighbourhoods on
+  /// this input cloud, radius >= the normal and contact radii), shared with
+  /// the later stages: the normals (when none are given), the adjacency graph
+  /// and the back-ends that need neighbours read them instead of searching.
+  /// Same results as without (see point_neighbourhoods.h). Default none.
+  void
+  setInputNeighbourhoods (const PointNeighbourhoods::ConstPtr& neighbourhoods) { neighbourhoods_ = neighbourhoods; }
+
+  PointNeighbourhoods::ConstPtr
+  getInputNeighbourhoods () const { return neighbourhoods_; }
 
   /// Radius of the normals computed when none are given (default 1.5 cm).
   void
@@ -157,6 +186,7 @@ protected:
   using pcl::PCLBase<PointT>::use_indices_;
 
   PointCloudNConstPtr normals_;
+  PointNeighbourhoods::ConstPtr neighbourhoods_;
   float normal_radius_ = 0.015f;
   float contact_radius_ = 0.01f;
   OverSegmentationParameters params_;
@@ -205,6 +235,45 @@ protected:
                      std::vector<pcl::Indices>& patches) override
   {
     return internal::supervoxelPatches (cloud, normals, valid, this->params_, patches);
+  }
+};
+
+/// Seeded growing over the point neighbourhoods: VCCS's idea on the cloud's
+/// own points and normals, without VCCS's octree, voxel normals and voxel
+/// adjacency (which cost most of SupervoxelClustering's time).
+///  1. seeds: for every occupied cell of a grid of sv_seed_resolution, the
+///     valid point nearest to the cell's centre (VCCS's rule; ties: lower
+///     index; cells with the same nearest point share it);
+///  2. growing: a priority flood; each patch grows from its own points to
+///     their neighbours within 2 x sv_voxel_resolution, and a point joins the
+///     patch that reaches it with the smallest VCCS distance to the seed,
+///     D = sv_spatial_importance * |p - p_seed| / sv_seed_resolution
+///       + sv_normal_importance * (1 - |n_p . n_seed|)
+///     (ties: lower point index, then lower seed); a piece of the cloud that
+///     no seed reaches starts a patch of its own at its lowest index.
+/// Uses the neighbourhoods given with setInputNeighbourhoods, else searches.
+/// Deterministic; every valid point is in exactly one patch. A second round
+/// re-seeded at the patch centres (as VCCS re-centres) was measured and
+/// gave no better refinement on the mOSD objects, so there is one round.
+template <typename PointT, typename PointNT = pcl::Normal>
+class PCL_SHAPE_MOTIF_EXPORT SeededGrowingOverSegmentation : public OverSegmentation<PointT, PointNT>
+{
+public:
+  using Ptr = std::shared_ptr<SeededGrowingOverSegmentation<PointT, PointNT>>;
+  using ConstPtr = std::shared_ptr<const SeededGrowingOverSegmentation<PointT, PointNT>>;
+
+protected:
+  std::string
+  getClassName () const override { return "SeededGrowingOverSegmentation"; }
+
+  bool
+  applySegmentation (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
+                     const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
+                     const pcl::Indices& valid,
+                     std::vector<pcl::Indices>& patches) override
+  {
+    return internal::seededGrowingPatches (cloud, normals, valid, this->params_, this->neighbourhoods_.get (),
+                                           patches);
   }
 };
 

@@ -201,7 +201,9 @@ readParameters (internal::BinaryReader& r)
   ShapeMotifParameters p;
   p.voxel_leaf = r.read<float> ("voxel leaf");
   auto& s = p.segmentation;
-  s.method = readEnum<OverSegmentationMethod> (r, 1, "over-segmentation method");
+  // 0 region growing, 1 supervoxels, 2 seeded growing (added in the same
+  // format version: older readers reject a 2 as an invalid value).
+  s.method = readEnum<OverSegmentationMethod> (r, 2, "over-segmentation method");
   s.over_segmentation.rg_smoothness_angle = r.read<float> ("smoothness angle");
   s.over_segmentation.rg_curvature_threshold = r.read<float> ("curvature threshold");
   s.over_segmentation.rg_neighbours = r.read<std::uint32_t> ("neighbours");
@@ -356,23 +358,34 @@ ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
     return false;
   }
 
+  // The FPFH pass's radius search, done first and shared (issue 7): one
+  // kd-tree search per point at the largest radius of the front end (the FPFH
+  // radius); the normals, the patch graphs and the over-segmentation read the
+  // sub-radius parts of the lists, the FPFH pass all of it. Timed as part of
+  // the FPFH pass (fpfh_ms), which would otherwise search itself.
+  t0 = Clock::now ();
+  auto neighbourhoods = std::make_shared<PointNeighbourhoods> ();
+  const double search_radius =
+      std::max ({params_.fpfh_radius, static_cast<double> (params_.segmentation.normal_radius),
+                 static_cast<double> (params_.segmentation.contact_radius)});
+  if (!computePointNeighbourhoods (ds, search_radius, *neighbourhoods))
+    return false;
+  const double search_ms = msSince (t0);
+
   // Segments: over-segmentation + Alg. 1, or the given labels (+ Alg. 1).
   pcl::PointCloud<pcl::Normal>::Ptr used_normals;
   if (!segment_labels)
   {
     // Normals once, here (timed apart); the over-segmentation, Alg. 1 and the
-    // descriptions all use them. Same call as the over-segmentation would make
-    // on the (dense) downsampled cloud, so the results are unchanged.
+    // descriptions all use them. The same numbers as pcl::NormalEstimation on
+    // the (dense) downsampled cloud (computeNormalsFromNeighbourhoods).
     t0 = Clock::now ();
-    if (!normals)
-    {
-      pcl::Indices all (ds->size ());
-      std::iota (all.begin (), all.end (), 0);
-      internal::computeNormals (ds, all, params_.segmentation.normal_radius, *ds_normals);
-    }
+    if (!normals && !computeNormalsFromNeighbourhoods (*ds, *neighbourhoods, params_.segmentation.normal_radius,
+                                                       *ds_normals))
+      return false;
     out.timings.normals_ms = msSince (t0);
     ObjectSegmentation seg;
-    if (!segmentObjectCandidate<pcl::PointXYZ> (ds, nullptr, ds_normals, params_.segmentation, seg))
+    if (!segmentObjectCandidate<pcl::PointXYZ> (ds, nullptr, ds_normals, neighbourhoods, params_.segmentation, seg))
       return false;
     out.patches = seg.patches.size ();
     out.segments = std::move (seg.segments);
@@ -389,9 +402,9 @@ ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
     else
     {
       used_normals = std::make_shared<pcl::PointCloud<pcl::Normal>> ();
-      pcl::Indices all (ds->size ());
-      std::iota (all.begin (), all.end (), 0);
-      internal::computeNormals (ds, all, params_.segmentation.normal_radius, *used_normals);
+      if (!computeNormalsFromNeighbourhoods (*ds, *neighbourhoods, params_.segmentation.normal_radius,
+                                             *used_normals))
+        return false;
     }
     out.timings.normals_ms = msSince (t0);
     const auto t_graph = Clock::now ();
@@ -402,7 +415,7 @@ ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
     for (auto& kv : by_label)
       patches.push_back (std::move (kv.second));
     SegmentGraph patch_graph;
-    if (!buildSegmentGraph (*ds, patches, params_.segmentation.contact_radius, patch_graph))
+    if (!buildSegmentGraph (*ds, patches, params_.segmentation.contact_radius, neighbourhoods.get (), patch_graph))
       return false;
     out.patches = patch_graph.size ();
     out.timings.over_segmentation_ms = msSince (t_graph);
@@ -433,14 +446,16 @@ ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
   est.setFPFHRadius (params_.fpfh_radius);
   est.setNumberOfThreads (1);
   est.setLiteralUnions (params_.literal_unions);
+  est.setInputNeighbourhoods (neighbourhoods);
   if (!est.compute (out.graph))
   {
     PCL_ERROR ("%s The segment descriptions could not be computed.\n", cls);
     return false;
   }
+  neighbourhoods.reset ();
   dropUndescribed (out.graph, out.segments);
-  out.timings.description_ms = msSince (t0);
-  out.timings.fpfh_ms = est.getFPFHTime ();
+  out.timings.description_ms = msSince (t0) + search_ms;
+  out.timings.fpfh_ms = est.getFPFHTime () + search_ms;
   if (out.graph.size () == 0)
   {
     PCL_ERROR ("%s No segment of the candidate could be described (no finite normal/FPFH).\n", cls);

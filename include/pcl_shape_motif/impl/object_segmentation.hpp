@@ -23,11 +23,25 @@ segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
                         const ObjectSegmentationParameters& params,
                         ObjectSegmentation& result)
 {
+  return segmentObjectCandidate<PointT> (cloud, indices, normals, nullptr, params, result);
+}
+
+template <typename PointT>
+bool
+segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
+                        const pcl::IndicesConstPtr& indices,
+                        const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
+                        const PointNeighbourhoods::ConstPtr& neighbourhoods,
+                        const ObjectSegmentationParameters& params,
+                        ObjectSegmentation& result)
+{
   using Clock = std::chrono::steady_clock;
   result = ObjectSegmentation ();
   std::unique_ptr<OverSegmentation<PointT, pcl::Normal>> over;
   if (params.method == OverSegmentationMethod::REGION_GROWING)
     over.reset (new RegionGrowingOverSegmentation<PointT, pcl::Normal>);
+  else if (params.method == OverSegmentationMethod::SEEDED_GROWING)
+    over.reset (new SeededGrowingOverSegmentation<PointT, pcl::Normal>);
   else
     over.reset (new SupervoxelOverSegmentation<PointT, pcl::Normal>);
   over->setInputCloud (cloud);
@@ -35,6 +49,8 @@ segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
     over->setIndices (indices);
   if (normals)
     over->setInputNormals (normals);
+  if (neighbourhoods)
+    over->setInputNeighbourhoods (neighbourhoods);
   over->setNormalRadius (params.normal_radius);
   over->setContactRadius (params.contact_radius);
   over->setParameters (params.over_segmentation);
@@ -74,4 +90,8 @@ segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
   template PCL_SHAPE_MOTIF_EXPORT bool pcl::shape_motif::segmentObjectCandidate<T> (                 \
       const pcl::PointCloud<T>::ConstPtr&, const pcl::IndicesConstPtr&,                              \
       const pcl::PointCloud<pcl::Normal>::ConstPtr&, const pcl::shape_motif::ObjectSegmentationParameters&, \
-      pcl::shape_motif::ObjectSegmentation&);
+      pcl::shape_motif::ObjectSegmentation&);                                                     \
+  template PCL_SHAPE_MOTIF_EXPORT bool pcl::shape_motif::segmentObjectCandidate<T> (                 \
+      const pcl::PointCloud<T>::ConstPtr&, const pcl::IndicesConstPtr&,                              \
+      const pcl::PointCloud<pcl::Normal>::ConstPtr&, const pcl::shape_motif::PointNeighbourhoods::ConstPtr&, \
+      const pcl::shape_motif::ObjectSegmentationParameters&, pcl::shape_motif::ObjectSegmentation&);

@@ -8,6 +8,7 @@
 #include <pcl/console/print.h>
 
 #include <algorithm>
+#include <limits>
 
 #include <cmath>
 
@@ -64,7 +65,26 @@ OverSegmentation<PointT, PointNT>::segment (std::vector<pcl::Indices>& patches)
   if (normals_)
     internal::copyNormals (*normals_, used_normals_);
   else if (!finite.empty ())
-    internal::computeNormals (xyz_, finite, normal_radius_, used_normals_);
+  {
+    // The shared lists give pcl::NormalEstimation's normals when they cover
+    // the whole (finite) cloud; for a subset of indices PCL's search surface
+    // is still the whole cloud, so the lists apply too, and only the points
+    // outside \a finite are reset to NaN.
+    if (neighbourhoods_ && computeNormalsFromNeighbourhoods (*xyz_, *neighbourhoods_, normal_radius_, used_normals_))
+    {
+      std::vector<char> keep (xyz_->size (), 0);
+      for (const auto idx : finite)
+        keep[idx] = 1;
+      const float nan = std::numeric_limits<float>::quiet_NaN ();
+      for (std::size_t k = 0; k < used_normals_.size (); ++k)
+        if (!keep[k])
+          used_normals_[k].normal_x = used_normals_[k].normal_y = used_normals_[k].normal_z =
+              used_normals_[k].curvature = nan;
+      used_normals_.is_dense = false;
+    }
+    else
+      internal::computeNormals (xyz_, finite, normal_radius_, used_normals_);
+  }
 
   pcl::Indices valid;
   valid.reserve (finite.size ());
@@ -100,7 +120,7 @@ OverSegmentation<PointT, PointNT>::segment (SegmentGraph& graph)
   std::vector<pcl::Indices> patches;
   if (!segment (patches))
     return false;
-  return buildSegmentGraph (*xyz_, patches, contact_radius_, graph);
+  return buildSegmentGraph (*xyz_, patches, contact_radius_, neighbourhoods_.get (), graph);
 }
 
 } // namespace shape_motif
@@ -109,4 +129,5 @@ OverSegmentation<PointT, PointNT>::segment (SegmentGraph& graph)
 #define PCL_INSTANTIATE_OverSegmentation(T, NT)                                                   \
   template class PCL_SHAPE_MOTIF_EXPORT pcl::shape_motif::OverSegmentation<T, NT>;                \
   template class PCL_SHAPE_MOTIF_EXPORT pcl::shape_motif::RegionGrowingOverSegmentation<T, NT>;   \
-  template class PCL_SHAPE_MOTIF_EXPORT pcl::shape_motif::SupervoxelOverSegmentation<T, NT>;
+  template class PCL_SHAPE_MOTIF_EXPORT pcl::shape_motif::SupervoxelOverSegmentation<T, NT>;      \
+  template class PCL_SHAPE_MOTIF_EXPORT pcl::shape_motif::SeededGrowingOverSegmentation<T, NT>;
