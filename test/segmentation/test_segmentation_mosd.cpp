@@ -5,6 +5,7 @@
 
 #include <pcl_shape_motif/labeled_scene.h>
 #include <pcl_shape_motif/object_segmentation.h>
+#include <pcl_shape_motif/point_neighbourhoods.h>
 #include <pcl_shape_motif/segment_refinement.h>
 
 #include <test_utils.h>
@@ -12,6 +13,7 @@
 #include <pcl/filters/voxel_grid.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -101,6 +103,64 @@ TEST (SegmentationMosd, BoxesKeepFacesCansKeepLidAndSide)
                histogram (can_literal).c_str ());
   std::printf ("median over-segmentation %.1f ms, median refinement %.2f ms per object\n", median (over_ms),
                median (refine_ms));
+  EXPECT_GE (static_cast<double> (box_ok), 0.8 * static_cast<double> (box_after.size ()));
+  EXPECT_GE (static_cast<double> (can_ok), 0.8 * static_cast<double> (can_after.size ()));
+}
+
+// The seeded-growing over-segmentation as the pipeline runs it (neighbourhoods
+// of the FPFH radius searched once and shared), on the same objects.
+TEST (SegmentationMosd, SeededGrowingOnSharedNeighbourhoods)
+{
+  SHAPE_MOTIF_REQUIRE_MOSD ();
+  ObjectSegmentationParameters params;
+  params.method = OverSegmentationMethod::SEEDED_GROWING;
+  std::vector<std::size_t> box_before, box_after, can_before, can_after;
+  std::vector<double> over_ms;
+  for (int scene = 0; scene <= 44; ++scene)
+  {
+    if (scene > 24 && scene < 33)
+      continue;
+    const bool is_box = scene <= 24;
+    pcl::PointCloud<pcl::PointXYZRGBL> labeled;
+    std::string error;
+    ASSERT_TRUE (loadLabeledScene (test::mosdDir () + "/learn" + std::to_string (scene) + ".pcd", labeled, &error))
+        << error;
+    for (const auto& obj : extractLabeledObjects (labeled))
+    {
+      Cloud::Ptr raw (new Cloud);
+      for (const auto idx : obj.indices)
+        raw->push_back (pcl::PointXYZ (labeled[idx].x, labeled[idx].y, labeled[idx].z));
+      Cloud::Ptr cloud (new Cloud);
+      pcl::VoxelGrid<pcl::PointXYZ> vg;
+      vg.setInputCloud (raw);
+      vg.setLeafSize (0.005f, 0.005f, 0.005f);
+      vg.filter (*cloud);
+      auto nbh = std::make_shared<PointNeighbourhoods> ();
+      ASSERT_TRUE (computePointNeighbourhoods (cloud, 0.03, *nbh));
+      const auto t0 = std::chrono::steady_clock::now ();
+      auto normals = std::make_shared<pcl::PointCloud<pcl::Normal>> ();
+      ASSERT_TRUE (computeNormalsFromNeighbourhoods (*cloud, *nbh, params.normal_radius, *normals));
+      ObjectSegmentation result;
+      ASSERT_TRUE (segmentObjectCandidate<pcl::PointXYZ> (cloud, nullptr, normals, nbh, params, result))
+          << "scene " << scene << " object " << obj.id;
+      over_ms.push_back (std::chrono::duration<double, std::milli> (std::chrono::steady_clock::now () - t0).count ());
+      (is_box ? box_before : can_before).push_back (result.patches.size ());
+      (is_box ? box_after : can_after).push_back (result.segments.size ());
+    }
+  }
+  ASSERT_FALSE (box_after.empty ());
+  ASSERT_FALSE (can_after.empty ());
+  const auto box_ok = std::count_if (box_after.begin (), box_after.end (), [] (std::size_t c) { return c >= 2 && c <= 4; });
+  const auto can_ok = std::count_if (can_after.begin (), can_after.end (), [] (std::size_t c) { return c >= 1 && c <= 3; });
+  std::sort (box_before.begin (), box_before.end ());
+  std::sort (can_before.begin (), can_before.end ());
+  std::printf ("seeded growing: boxes %zu, patches median %zu, segments %s-> %ld in 2-4; cans %zu, patches median %zu, "
+               "segments %s-> %ld in 1-3\n",
+               box_after.size (), box_before[box_before.size () / 2], histogram (box_after).c_str (),
+               static_cast<long> (box_ok), can_after.size (), can_before[can_before.size () / 2],
+               histogram (can_after).c_str (), static_cast<long> (can_ok));
+  std::printf ("median normals + seeded growing + graph + refinement (shared lists) %.1f ms per object\n",
+               median (over_ms));
   EXPECT_GE (static_cast<double> (box_ok), 0.8 * static_cast<double> (box_after.size ()));
   EXPECT_GE (static_cast<double> (can_ok), 0.8 * static_cast<double> (can_after.size ()));
 }
