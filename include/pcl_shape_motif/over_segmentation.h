@@ -2,12 +2,15 @@
 /// \file over_segmentation.h
 /// Over-segmentation front-end: splits one object candidate into small surface
 /// patches (the input of the segment graph and of SegmentRefinement, paper
-/// Alg. 1). One interface, two PCL back-ends:
+/// Alg. 1). One interface, three back-ends:
 ///  - RegionGrowingOverSegmentation: pcl::RegionGrowing with a tight
 ///    smoothness angle (patches follow the surface normals);
 ///  - SupervoxelOverSegmentation: pcl::SupervoxelClustering (VCCS); the cloud
 ///    is copied to PointXYZ first, since PCL 1.13 precompiles supervoxels for
-///    XYZ/XYZRGB/XYZRGBA only, and colour is not used (shape only).
+///    XYZ/XYZRGB/XYZRGBA only, and colour is not used (shape only);
+///  - SeededGrowingOverSegmentation: VCCS's seeds and distance grown over the
+///    shared point neighbourhoods (point_neighbourhoods.h), about 3x cheaper
+///    than VCCS, slightly worse on the mOSD cans (README).
 ///
 /// Defaults were chosen on the mOSD learn objects at the working point
 /// "5 mm voxel grid, normals r = 1.5 cm" (README, "Segmentation and refinement").

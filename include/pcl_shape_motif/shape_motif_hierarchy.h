@@ -86,7 +86,8 @@ struct ShapeMotifTimings
   // Finer split of the above (cost breakdown of the benchmark).
   double normals_ms = 0.0;           ///< part of segmentation_ms: normal estimation
   double over_segmentation_ms = 0.0; ///< part of segmentation_ms: patches + segment graph
-  double fpfh_ms = 0.0;              ///< part of description_ms: the one per-point FPFH pass
+  double fpfh_ms = 0.0;              ///< part of description_ms: the one per-point FPFH pass, including its
+                                     ///< radius search (done first and shared with normals and graphs)
   double propagation_ms = 0.0;       ///< part of motif_ms: occurrences of the query (shared by all H)
   double stimulus_ms = 0.0;          ///< part of motif_ms: word motif keys, Eq. 1 stimuli, Eqs. 2-3
   double fusion_ms = 0.0;            ///< part of motif_ms: Eqs. 4-5 over the hierarchies

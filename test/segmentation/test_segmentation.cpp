@@ -571,7 +571,8 @@ TEST (Segmentation, DegenerateCloudsDoNotCrash)
   clouds.back ()->push_back (pcl::PointXYZ (0.f, 0.f, 1.f));
   clouds.back ()->push_back (pcl::PointXYZ (0.001f, 0.f, 1.f));
   for (const auto& cloud : clouds)
-    for (auto method : {OverSegmentationMethod::SUPERVOXELS, OverSegmentationMethod::REGION_GROWING})
+    for (auto method : {OverSegmentationMethod::SUPERVOXELS, OverSegmentationMethod::REGION_GROWING,
+                         OverSegmentationMethod::SEEDED_GROWING})
     {
       ObjectSegmentationParameters params;
       params.method = method;
@@ -665,14 +666,17 @@ TEST (SegmentObjectCandidate, BoxAndCanWithDefaults)
   for (const bool is_box : {true, false})
   {
     const Shape s = is_box ? box (11) : can (12);
-    for (auto method : {OverSegmentationMethod::SUPERVOXELS, OverSegmentationMethod::REGION_GROWING})
+    for (auto method : {OverSegmentationMethod::SUPERVOXELS, OverSegmentationMethod::REGION_GROWING,
+                         OverSegmentationMethod::SEEDED_GROWING})
     {
       ObjectSegmentationParameters params;
       params.method = method;
       ObjectSegmentation result;
       ASSERT_TRUE (segmentObjectCandidate<pcl::PointXYZ> (s.cloud, params, result));
       std::printf ("%s %s: %zu patches -> %zu segments (%.1f ms + %.2f ms)\n", is_box ? "box" : "can",
-                   method == OverSegmentationMethod::SUPERVOXELS ? "supervoxels" : "region growing",
+                   method == OverSegmentationMethod::SUPERVOXELS
+                       ? "supervoxels"
+                       : (method == OverSegmentationMethod::REGION_GROWING ? "region growing" : "seeded growing"),
                    result.patches.size (), result.segments.size (), result.over_segmentation_ms,
                    result.refinement_ms);
       EXPECT_EQ (result.segments.size (), is_box ? 3u : 2u);
