@@ -218,6 +218,12 @@ TEST (PointNeighbourhoods, GraphAndOverSegmentationUnchanged)
     ASSERT_TRUE (computePointNeighbourhoods (cloud, 0.005, small));
     ASSERT_TRUE (buildSegmentGraph (*cloud, patches, 0.01f, &small, tb));
     expectSameGraph (ta, tb);
+    SupervoxelOverSegmentation<pcl::PointXYZ> c;
+    c.setInputCloud (cloud);
+    c.setInputNeighbourhoods (std::make_shared<const PointNeighbourhoods> (small));
+    SegmentGraph gc;
+    ASSERT_TRUE (c.segment (gc));
+    expectSameGraph (ga, gc);
 
     // The whole segmentation with and without the lists.
     ObjectSegmentationParameters params;

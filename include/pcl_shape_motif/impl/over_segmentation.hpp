@@ -70,7 +70,8 @@ OverSegmentation<PointT, PointNT>::segment (std::vector<pcl::Indices>& patches)
     // the whole (finite) cloud; for a subset of indices PCL's search surface
     // is still the whole cloud, so the lists apply too, and only the points
     // outside \a finite are reset to NaN.
-    if (neighbourhoods_ && computeNormalsFromNeighbourhoods (*xyz_, *neighbourhoods_, normal_radius_, used_normals_))
+    if (neighbourhoods_ && neighbourhoods_->covers (normal_radius_, xyz_->size ()) &&
+        computeNormalsFromNeighbourhoods (*xyz_, *neighbourhoods_, normal_radius_, used_normals_))
     {
       std::vector<char> keep (xyz_->size (), 0);
       for (const auto idx : finite)
