@@ -96,6 +96,7 @@ struct HandCase : public ::testing::Test
 TEST_F (HandCase, HierarchyMatchesEquations1to3)
 {
   MotifHierarchy h (1);
+  h.setSigma (kSigma); // the hand values below are worked out at the paper's sigma
   ASSERT_TRUE (h.addTrainingInstance (A, 0));
   ASSERT_TRUE (h.addTrainingInstance (B, 0));
   ASSERT_TRUE (h.addTrainingInstance (C, 1));
@@ -157,6 +158,7 @@ TEST_F (HandCase, HierarchyMatchesEquations1to3)
 TEST_F (HandCase, EnsembleMatchesEquations4and5)
 {
   MotifEnsemble e;
+  e.setSigma (kSigma); // the hand values below are worked out at the paper's sigma
   ASSERT_TRUE (e.setDescriptionLevels ({1, 2}));
   ASSERT_TRUE (e.setCategoryNames ({"box", "ball"}));
   ASSERT_TRUE (e.train ({A, B, C}, {0, 0, 1}));
