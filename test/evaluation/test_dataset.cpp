@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/temp_dir.h"
+
 #include <pcl_shape_motif/dataset.h>
 
 #include "synthetic_shapes.h"
@@ -24,9 +26,7 @@ namespace
 std::string
 makeTempDir ()
 {
-  char tmpl[] = "/tmp/shape_motif_dataset_XXXXXX";
-  const char* d = ::mkdtemp (tmpl);
-  return d ? d : "";
+  return pcl::shape_motif::test::makeTempDir ("shape_motif_dataset_");
 }
 
 void

@@ -3,6 +3,8 @@
 // never a crash, a hang or an unbounded run.
 #include <gtest/gtest.h>
 
+#include "common/temp_dir.h"
+
 #include <pcl_shape_motif/dataset.h>
 #include <pcl_shape_motif/hierarchical_dictionary.h>
 #include <pcl_shape_motif/motif_ensemble.h>
@@ -30,9 +32,7 @@ namespace
 std::string
 makeTempDir ()
 {
-  char tmpl[] = "/tmp/shape_motif_reliab_XXXXXX";
-  const char* d = ::mkdtemp (tmpl);
-  return d ? d : "";
+  return pcl::shape_motif::test::makeTempDir ("shape_motif_reliab_");
 }
 
 void
