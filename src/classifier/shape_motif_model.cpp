@@ -645,22 +645,18 @@ ShapeMotifModel::classify (ObjectDescription& object, ShapeMotifResult& result) 
     PCL_ERROR ("[pcl::shape_motif::ShapeMotifModel::classify] The model is not trained (train or load one).\n");
     return false;
   }
-  auto t0 = Clock::now ();
+  // Our words go into the object itself (kept for later calls); the rest is
+  // the const overload, whose timings the object keeps too.
   if (!hasOurWords (object))
   {
+    const auto t0 = Clock::now ();
     if (!dictionary_.assign (object.graph))
       return false;
     object.words_dictionary = dictionary_id_;
     object.timings.words_ms = msSince (t0);
   }
-  t0 = Clock::now ();
-  const bool ok = ensemble_.classify (object.graph, result);
-  object.timings.motif_ms = msSince (t0);
-  object.timings.propagation_ms = result.propagation_ms;
-  object.timings.stimulus_ms = result.stimulus_ms;
-  object.timings.fusion_ms = result.fusion_ms;
-  result.segments = object.graph.size ();
-  result.timings = object.timings;
+  const bool ok = classify (static_cast<const ObjectDescription&> (object), result);
+  object.timings = result.timings;
   return ok;
 }
 
