@@ -453,20 +453,8 @@ main (int argc, char** argv)
     ("fpfh-check", po::value (&fpfh_check)->default_value (10), "objects on which pcl::FPFHEstimationOMP and the package's FPFH pass (shared search + FPFH) are timed and compared, and PCL's normals with the ones from the shared search")
     ("verbose", po::bool_switch (&verbose), "show PCL's warnings");
   po::variables_map vm;
-  try
-  {
-    po::store (po::parse_command_line (argc, argv, opts), vm);
-    po::notify (vm);
-  }
-  catch (const std::exception& e)
-  {
-    return fail (kApp, std::string (e.what ()) + " (see --help)", kExitBadInput);
-  }
-  if (vm.count ("help"))
-  {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
+  if (const int code = parseCommandLine (argc, argv, kApp, opts, vm); code >= 0)
+    return code;
   if (model_path.empty () || dataset_dir.empty ())
     return fail (kApp, "--model and --dataset are required (see --help)", kExitBadInput);
   std::vector<unsigned> scaling, segment_counts;

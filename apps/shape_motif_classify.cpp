@@ -28,14 +28,8 @@ main (int argc, char** argv)
     ("json", po::bool_switch (&json), "one JSON object per line")
     ("threads", po::value (&threads)->default_value (0), "threads (0 = all cores); results do not depend on it")
     ("verbose", po::bool_switch (&verbose), "show PCL's errors and warnings (the details behind a failure)");
-  po::options_description hidden;
-  hidden.add_options () ("input", po::value (&files));
-  po::options_description all;
-  all.add (opts).add (hidden);
-  po::positional_options_description pos;
-  pos.add ("input", -1);
   po::variables_map vm;
-  if (const int code = parseCommandLine (argc, argv, kApp, opts, vm, &all, &pos); code >= 0)
+  if (const int code = parseCommandLine (argc, argv, kApp, opts, vm, files); code >= 0)
     return code;
   if (model_path.empty () || files.empty ())
     return fail (kApp, "--model and at least one PCD file are required (see --help)", kExitBadInput);

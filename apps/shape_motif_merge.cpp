@@ -25,14 +25,8 @@ main (int argc, char** argv)
                                 "equals training on the union of the shards, in the order given.\n"
                                 "Exit codes: 0 ok, 2 bad usage or input (unreadable or incompatible model), 1 other.\nOptions");
   opts.add_options () ("help,h", "show this help") ("out", po::value (&out_path), "merged model (written atomically)");
-  po::options_description hidden;
-  hidden.add_options () ("input", po::value (&models));
-  po::options_description all;
-  all.add (opts).add (hidden);
-  po::positional_options_description pos;
-  pos.add ("input", -1);
   po::variables_map vm;
-  if (const int code = parseCommandLine (argc, argv, kApp, opts, vm, &all, &pos); code >= 0)
+  if (const int code = parseCommandLine (argc, argv, kApp, opts, vm, models); code >= 0)
     return code;
   if (out_path.empty () || models.empty ())
     return fail (kApp, "--out and at least one model are required (see --help)", kExitBadInput);

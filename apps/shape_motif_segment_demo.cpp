@@ -7,6 +7,8 @@
 //                                            mOSD learn boxes (0-24) and cans (33-44)
 // Exit codes: 0 ok, 2 bad usage or bad input, 1 other failure.
 
+#include "common/app_util.h"
+
 #include <pcl_shape_motif/labeled_scene.h>
 #include <pcl_shape_motif/object_segmentation.h>
 #include <pcl_shape_motif/over_segmentation.h>
@@ -246,21 +248,9 @@ main (int argc, char** argv)
   po::positional_options_description pos;
   pos.add ("input", 1);
   po::variables_map vm;
-  try
-  {
-    po::store (po::command_line_parser (argc, argv).options (desc).positional (pos).run (), vm);
-    po::notify (vm);
-  }
-  catch (const std::exception& e)
-  {
-    std::cerr << "error: " << e.what () << "\n" << desc << "\n";
-    return 2;
-  }
-  if (vm.count ("help"))
-  {
-    std::cout << desc << "\n";
-    return 0;
-  }
+  if (const int code = shape_motif_apps::parseCommandLine (argc, argv, "shape_motif_segment_demo", desc, vm, nullptr, &pos);
+      code >= 0)
+    return code;
   if (method == "sv")
     params.method = OverSegmentationMethod::SUPERVOXELS;
   else if (method == "rg")

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <cstdio>
 #include <string>
+#include <vector>
 #include <unistd.h>
 
 namespace shape_motif_apps
@@ -53,6 +54,22 @@ parseCommandLine (int argc, char** argv, const char* app, const boost::program_o
     return kExitOk;
   }
   return -1;
+}
+
+/// parseCommandLine for apps that take any number of positional arguments
+/// (files): they land in \a positional; \a visible is what --help shows.
+inline int
+parseCommandLine (int argc, char** argv, const char* app, const boost::program_options::options_description& visible,
+                  boost::program_options::variables_map& vm, std::vector<std::string>& positional)
+{
+  namespace po = boost::program_options;
+  po::options_description hidden;
+  hidden.add_options () ("input", po::value (&positional));
+  po::options_description all;
+  all.add (visible).add (hidden);
+  po::positional_options_description pos;
+  pos.add ("input", -1);
+  return parseCommandLine (argc, argv, app, visible, vm, &all, &pos);
 }
 
 /// A progress bar on stderr, shown only when stderr is a terminal and the
