@@ -36,11 +36,55 @@ histogram (const std::vector<std::size_t>& counts)
   return s;
 }
 
-double
-median (std::vector<double> v)
+template <typename T>
+T
+median (std::vector<T> v)
 {
   std::sort (v.begin (), v.end ());
-  return v.empty () ? 0.0 : v[v.size () / 2];
+  return v.empty () ? T (0) : v[v.size () / 2];
+}
+
+/// One categorized mOSD learn object, downsampled to the working point.
+struct MosdObject
+{
+  int scene = 0;
+  std::uint32_t id = 0;
+  bool is_box = false;
+  Cloud::Ptr cloud;
+};
+
+/// The box (learn0-24) and cylinder (learn33-44) objects; the mixed scenes
+/// learn25-32 carry no category. False (message in \a error) on a bad file.
+bool
+loadMosdObjects (std::vector<MosdObject>& objects, std::string& error)
+{
+  objects.clear ();
+  for (int scene = 0; scene <= 44; ++scene)
+  {
+    if (scene > 24 && scene < 33)
+      continue;
+    pcl::PointCloud<pcl::PointXYZRGBL> labeled;
+    const std::string path = test::mosdDir () + "/learn" + std::to_string (scene) + ".pcd";
+    if (!loadLabeledScene (path, labeled, &error))
+      return false;
+    for (const auto& obj : extractLabeledObjects (labeled))
+    {
+      Cloud::Ptr raw (new Cloud);
+      for (const auto idx : obj.indices)
+        raw->push_back (pcl::PointXYZ (labeled[idx].x, labeled[idx].y, labeled[idx].z));
+      MosdObject o;
+      o.scene = scene;
+      o.id = obj.id;
+      o.is_box = scene <= 24;
+      o.cloud.reset (new Cloud);
+      pcl::VoxelGrid<pcl::PointXYZ> vg;
+      vg.setInputCloud (raw);
+      vg.setLeafSize (0.005f, 0.005f, 0.005f);
+      vg.filter (*o.cloud);
+      objects.push_back (std::move (o));
+    }
+  }
+  return true;
 }
 } // namespace
 
@@ -50,42 +94,29 @@ TEST (SegmentationMosd, BoxesKeepFacesCansKeepLidAndSide)
   const ObjectSegmentationParameters params; // the defaults under test
   std::vector<std::size_t> box_before, box_after, can_before, can_after, box_literal, can_literal;
   std::vector<double> over_ms, refine_ms;
-  for (int scene = 0; scene <= 44; ++scene)
+  std::vector<MosdObject> objects;
+  std::string error;
+  ASSERT_TRUE (loadMosdObjects (objects, error)) << error;
+  for (const auto& obj : objects)
   {
-    if (scene > 24 && scene < 33)
-      continue; // mixed / occluded scenes carry no category
-    const bool is_box = scene <= 24;
-    pcl::PointCloud<pcl::PointXYZRGBL> labeled;
-    std::string error;
-    ASSERT_TRUE (loadLabeledScene (test::mosdDir () + "/learn" + std::to_string (scene) + ".pcd", labeled, &error))
-        << error;
-    for (const auto& obj : extractLabeledObjects (labeled))
-    {
-      Cloud::Ptr raw (new Cloud);
-      for (const auto idx : obj.indices)
-        raw->push_back (pcl::PointXYZ (labeled[idx].x, labeled[idx].y, labeled[idx].z));
-      Cloud::Ptr cloud (new Cloud);
-      pcl::VoxelGrid<pcl::PointXYZ> vg;
-      vg.setInputCloud (raw);
-      vg.setLeafSize (0.005f, 0.005f, 0.005f);
-      vg.filter (*cloud);
-      ObjectSegmentation result;
-      ASSERT_TRUE (segmentObjectCandidate<pcl::PointXYZ> (cloud, params, result))
-          << "scene " << scene << " object " << obj.id;
-      over_ms.push_back (result.over_segmentation_ms);
-      refine_ms.push_back (result.refinement_ms);
-      (is_box ? box_before : can_before).push_back (result.patches.size ());
-      (is_box ? box_after : can_after).push_back (result.segments.size ());
+    const auto& cloud = obj.cloud;
+    const bool is_box = obj.is_box;
+    ObjectSegmentation result;
+    ASSERT_TRUE (segmentObjectCandidate<pcl::PointXYZ> (cloud, params, result))
+        << "scene " << obj.scene << " object " << obj.id;
+    over_ms.push_back (result.over_segmentation_ms);
+    refine_ms.push_back (result.refinement_ms);
+    (is_box ? box_before : can_before).push_back (result.patches.size ());
+    (is_box ? box_after : can_after).push_back (result.segments.size ());
 
-      // The paper-literal reading on the same patches, for the record.
-      SegmentRefinement<pcl::PointXYZ> literal;
-      literal.setInputCloud (cloud);
-      literal.setInputNormals (pcl::PointCloud<pcl::Normal>::ConstPtr (new pcl::PointCloud<pcl::Normal> (result.normals)));
-      literal.setMode (RefinementMode::BORDER_NORMALS);
-      SegmentGraph out;
-      ASSERT_TRUE (literal.refine (result.patches, out));
-      (is_box ? box_literal : can_literal).push_back (out.size ());
-    }
+    // The paper-literal reading on the same patches, for the record.
+    SegmentRefinement<pcl::PointXYZ> literal;
+    literal.setInputCloud (cloud);
+    literal.setInputNormals (pcl::PointCloud<pcl::Normal>::ConstPtr (new pcl::PointCloud<pcl::Normal> (result.normals)));
+    literal.setMode (RefinementMode::BORDER_NORMALS);
+    SegmentGraph out;
+    ASSERT_TRUE (literal.refine (result.patches, out));
+    (is_box ? box_literal : can_literal).push_back (out.size ());
   }
   ASSERT_FALSE (box_after.empty ());
   ASSERT_FALSE (can_after.empty ());
@@ -93,11 +124,11 @@ TEST (SegmentationMosd, BoxesKeepFacesCansKeepLidAndSide)
   const auto can_ok = std::count_if (can_after.begin (), can_after.end (), [] (std::size_t c) { return c >= 1 && c <= 3; });
   std::printf ("boxes: %zu objects, patches median %zu; segments after refinement (%s, theta %.2f) [count:objects] %s-> "
                "%ld in 2-4\n",
-               box_after.size (), [&] { auto v = box_before; std::sort (v.begin (), v.end ()); return v[v.size () / 2]; }(),
+               box_after.size (), median (box_before),
                refinementModeName (params.refinement.mode), params.refinement.merge_threshold,
                histogram (box_after).c_str (), static_cast<long> (box_ok));
   std::printf ("cans:  %zu objects, patches median %zu; segments after refinement %s-> %ld in 1-3\n", can_after.size (),
-               [&] { auto v = can_before; std::sort (v.begin (), v.end ()); return v[v.size () / 2]; }(),
+               median (can_before),
                histogram (can_after).c_str (), static_cast<long> (can_ok));
   std::printf ("paper-literal border normals: boxes %s| cans %s\n", histogram (box_literal).c_str (),
                histogram (can_literal).c_str ());
@@ -116,48 +147,33 @@ TEST (SegmentationMosd, SeededGrowingOnSharedNeighbourhoods)
   params.method = OverSegmentationMethod::SEEDED_GROWING;
   std::vector<std::size_t> box_before, box_after, can_before, can_after;
   std::vector<double> over_ms;
-  for (int scene = 0; scene <= 44; ++scene)
+  std::vector<MosdObject> objects;
+  std::string error;
+  ASSERT_TRUE (loadMosdObjects (objects, error)) << error;
+  for (const auto& obj : objects)
   {
-    if (scene > 24 && scene < 33)
-      continue;
-    const bool is_box = scene <= 24;
-    pcl::PointCloud<pcl::PointXYZRGBL> labeled;
-    std::string error;
-    ASSERT_TRUE (loadLabeledScene (test::mosdDir () + "/learn" + std::to_string (scene) + ".pcd", labeled, &error))
-        << error;
-    for (const auto& obj : extractLabeledObjects (labeled))
-    {
-      Cloud::Ptr raw (new Cloud);
-      for (const auto idx : obj.indices)
-        raw->push_back (pcl::PointXYZ (labeled[idx].x, labeled[idx].y, labeled[idx].z));
-      Cloud::Ptr cloud (new Cloud);
-      pcl::VoxelGrid<pcl::PointXYZ> vg;
-      vg.setInputCloud (raw);
-      vg.setLeafSize (0.005f, 0.005f, 0.005f);
-      vg.filter (*cloud);
-      auto nbh = std::make_shared<PointNeighbourhoods> ();
-      ASSERT_TRUE (computePointNeighbourhoods (cloud, 0.03, *nbh));
-      const auto t0 = std::chrono::steady_clock::now ();
-      auto normals = std::make_shared<pcl::PointCloud<pcl::Normal>> ();
-      ASSERT_TRUE (computeNormalsFromNeighbourhoods (*cloud, *nbh, params.normal_radius, *normals));
-      ObjectSegmentation result;
-      ASSERT_TRUE (segmentObjectCandidate<pcl::PointXYZ> (cloud, nullptr, normals, nbh, params, result))
-          << "scene " << scene << " object " << obj.id;
-      over_ms.push_back (std::chrono::duration<double, std::milli> (std::chrono::steady_clock::now () - t0).count ());
-      (is_box ? box_before : can_before).push_back (result.patches.size ());
-      (is_box ? box_after : can_after).push_back (result.segments.size ());
-    }
+    const auto& cloud = obj.cloud;
+    const bool is_box = obj.is_box;
+    auto nbh = std::make_shared<PointNeighbourhoods> ();
+    ASSERT_TRUE (computePointNeighbourhoods (cloud, 0.03, *nbh));
+    const auto t0 = std::chrono::steady_clock::now ();
+    auto normals = std::make_shared<pcl::PointCloud<pcl::Normal>> ();
+    ASSERT_TRUE (computeNormalsFromNeighbourhoods (*cloud, *nbh, params.normal_radius, *normals));
+    ObjectSegmentation result;
+    ASSERT_TRUE (segmentObjectCandidate<pcl::PointXYZ> (cloud, nullptr, normals, nbh, params, result))
+        << "scene " << obj.scene << " object " << obj.id;
+    over_ms.push_back (std::chrono::duration<double, std::milli> (std::chrono::steady_clock::now () - t0).count ());
+    (is_box ? box_before : can_before).push_back (result.patches.size ());
+    (is_box ? box_after : can_after).push_back (result.segments.size ());
   }
   ASSERT_FALSE (box_after.empty ());
   ASSERT_FALSE (can_after.empty ());
   const auto box_ok = std::count_if (box_after.begin (), box_after.end (), [] (std::size_t c) { return c >= 2 && c <= 4; });
   const auto can_ok = std::count_if (can_after.begin (), can_after.end (), [] (std::size_t c) { return c >= 1 && c <= 3; });
-  std::sort (box_before.begin (), box_before.end ());
-  std::sort (can_before.begin (), can_before.end ());
   std::printf ("seeded growing: boxes %zu, patches median %zu, segments %s-> %ld in 2-4; cans %zu, patches median %zu, "
                "segments %s-> %ld in 1-3\n",
-               box_after.size (), box_before[box_before.size () / 2], histogram (box_after).c_str (),
-               static_cast<long> (box_ok), can_after.size (), can_before[can_before.size () / 2],
+               box_after.size (), median (box_before), histogram (box_after).c_str (),
+               static_cast<long> (box_ok), can_after.size (), median (can_before),
                histogram (can_after).c_str (), static_cast<long> (can_ok));
   std::printf ("median normals + seeded growing + graph + refinement (shared lists) %.1f ms per object\n",
                median (over_ms));
