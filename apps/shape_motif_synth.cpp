@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -46,6 +47,18 @@ allNames ()
 
 constexpr const char* kApp = "shape_motif_synth";
 
+/// "A,B" with two finite numbers.
+bool
+parsePair (const std::string& text, double out[2])
+{
+  std::istringstream in (text);
+  char comma = 0;
+  if (!(in >> out[0] >> comma >> out[1]) || comma != ',' || !std::isfinite (out[0]) || !std::isfinite (out[1]))
+    return false;
+  in >> std::ws;
+  return in.eof ();
+}
+
 int
 fail (int code, const std::string& message)
 {
@@ -58,6 +71,7 @@ main (int argc, char** argv)
 {
   SyntheticDatasetOptions opt;
   std::string categories = allNames ();
+  std::string distance = "0.6,1.5", elevation = "10,70";
   po::options_description desc (
       "Usage: shape_motif_synth --out DIR [options]\n\n"
       "Writes synthetic single-view 2.5D scans of the seven shape categories of Mueller & Birk's OSCD\n"
@@ -82,6 +96,10 @@ main (int argc, char** argv)
     ("seed", po::value<std::uint64_t> (&opt.seed)->default_value (1), "random seed")
     ("categories", po::value<std::string> (&categories)->default_value (categories), "comma-separated categories")
     ("occlusion", po::value<double> (&opt.occlusion)->default_value (0.3), "max fraction of the object an occluder hides in [0, 0.9]; half of the views get one; 0 disables")
+    ("distance", po::value<std::string> (&distance)->default_value (distance), "camera distance range MIN,MAX to the object centre (m)")
+    ("elevation", po::value<std::string> (&elevation)->default_value (elevation), "camera elevation range MIN,MAX above the table (deg)")
+    ("noise-correlation", po::value<double> (&opt.noise.correlation_pixels)->default_value (opt.noise.correlation_pixels), "std (px) over which neighbouring pixels share their depth and lateral noise, in [0, 20] (fitted to real Kinect planes); 0: independent per pixel")
+    ("noise-white", po::value<double> (&opt.noise.white_fraction)->default_value (opt.noise.white_fraction), "share of the noise variance left independent per pixel, in [0, 1]")
     ("threads", po::value<int> (&opt.threads)->default_value (0), "worker threads (0: all cores)")
     ("preview", po::value<std::string> (&opt.preview_png), "also write a PNG contact sheet (rows: categories, columns: scans)");
   // clang-format on
@@ -90,6 +108,16 @@ main (int argc, char** argv)
     return code;
   if (opt.output_dir.empty ())
     return fail (2, "--out DIR is required (see --help)");
+
+  double range[2];
+  if (!parsePair (distance, range))
+    return fail (2, "--distance must be MIN,MAX in metres (got '" + distance + "')");
+  opt.min_distance = range[0];
+  opt.max_distance = range[1];
+  if (!parsePair (elevation, range))
+    return fail (2, "--elevation must be MIN,MAX in degrees (got '" + elevation + "')");
+  opt.min_elevation = range[0] * M_PI / 180.0;
+  opt.max_elevation = range[1] * M_PI / 180.0;
 
   opt.categories.clear ();
   std::stringstream ss (categories);

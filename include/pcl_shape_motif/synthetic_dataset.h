@@ -42,6 +42,11 @@ struct SyntheticDatasetOptions
   std::uint64_t seed = 1;
   std::vector<ShapeCategory> categories = allShapeCategories ();
   double occlusion = 0.3;  ///< maximum occluded fraction, in [0, 0.9]
+  /// Camera distance to the object centre [m] and elevation [rad] ranges.
+  double min_distance = 0.6, max_distance = 1.5;
+  double min_elevation = 0.17453292519943295, max_elevation = 1.2217304763960306;
+  /// The sensor's noise model (see KinectNoiseModel).
+  KinectNoiseModel noise;
   int threads = 0;         ///< 0: all available cores
   std::string preview_png; ///< empty: no preview
 };

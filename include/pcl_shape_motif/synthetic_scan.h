@@ -75,6 +75,16 @@ struct PCL_SHAPE_MOTIF_EXPORT KinectNoiseModel
   double dropout_begin = 1.2217;   ///< theta (rad, 70 deg) where dropout starts
   double dropout_end = 1.4835;     ///< theta (rad, 85 deg) beyond which no depth is measured
   bool projector_shadow = true;    ///< drop points the projector cannot illuminate
+  /// Spatial correlation of the axial and lateral noise: std (px) of the
+  /// Gaussian over which neighbouring pixels share their noise (structured
+  /// light matches blocks of pixels, so real depth errors come in smooth
+  /// patches); 0 draws every pixel independently.
+  /// The default is fitted to real Kinect planes (mOSD boxes at 0.6-0.75 m:
+  /// local RMS to the plane and surface variation at the 1.5 cm normal radius).
+  double correlation_pixels = 5.0;
+  /// Share of the noise variance that stays independent per pixel when
+  /// correlation_pixels > 0, in [0, 1].
+  double white_fraction = 0.05;
 
   /// Axial sigma (m): 0.0012 + 0.0019 (z - 0.4)^2 + 0.0001 / sqrt(z) * theta^2 / (pi/2 - theta)^2.
   static double

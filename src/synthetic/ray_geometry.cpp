@@ -576,6 +576,58 @@ makeRevolution (const Vec3& base, const std::vector<Eigen::Vector2d>& profile)
   return std::make_shared<Revolution> (base, profile);
 }
 
+namespace
+{
+/// A solid placed by a rigid motion: world = rotation * local + offset.
+class Placed : public Solid
+{
+public:
+  Placed (SolidPtr solid, const Mat3& rotation, const Vec3& offset)
+    : solid_ (std::move (solid)), R_ (rotation), offset_ (offset)
+  {
+    const Aabb b = solid_->bounds ();
+    for (int k = 0; k < 8; ++k)
+    {
+      const Vec3 c ((k & 1) ? b.hi.x () : b.lo.x (), (k & 2) ? b.hi.y () : b.lo.y (), (k & 4) ? b.hi.z () : b.lo.z ());
+      bounds_.extend (R_ * c + offset_);
+    }
+  }
+
+  bool
+  intersect (const Ray& ray, double tmin, double tmax, Hit& hit) const override
+  {
+    // A rotation keeps lengths, so the ray parameter t is the same in both frames.
+    const Ray local (R_.transpose () * (ray.o - offset_), R_.transpose () * ray.d);
+    if (!solid_->intersect (local, tmin, tmax, hit))
+      return false;
+    hit.n = R_ * hit.n;
+    return true;
+  }
+  Aabb
+  bounds () const override
+  {
+    return bounds_;
+  }
+  std::shared_ptr<const Solid>
+  translated (const Vec3& offset) const override
+  {
+    return std::make_shared<Placed> (solid_, R_, offset_ + offset);
+  }
+
+private:
+  SolidPtr solid_;
+  Mat3 R_;
+  Vec3 offset_;
+  Aabb bounds_;
+};
+} // namespace
+
+SolidPtr
+makePlaced (const SolidPtr& solid, const Mat3& rotation, const Vec3& offset)
+{
+  return std::make_shared<Placed> (solid, rotation, offset);
+}
+
 SolidPtr
 makeSack (const SackShape& shape)
 {

@@ -98,6 +98,11 @@ makeCapsule (const Vec3& a, const Vec3& b, double radius);
 SolidPtr
 makeRevolution (const Vec3& base, const std::vector<Eigen::Vector2d>& profile);
 
+/// \a solid moved rigidly: world point = \a rotation * local point + \a offset
+/// (e.g. a solid of revolution laid on its side).
+SolidPtr
+makePlaced (const SolidPtr& solid, const Mat3& rotation, const Vec3& offset);
+
 /// Parameters of a soft sack: a superellipsoid |x/a|^n + |y/b|^n + |z/c|^n = 1
 /// (bulging, box-like for n > 2) that slumps (wider at the bottom), carries
 /// sinusoidal wrinkles and is cut flat by the supporting plane z = 0.

@@ -248,6 +248,22 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
     error = "the occlusion must be in [0, 0.9] (got " + std::to_string (opt.occlusion) + ")";
     return SyntheticDatasetStatus::BAD_INPUT;
   }
+  if (!(opt.min_distance > 0.0 && opt.max_distance >= opt.min_distance && opt.max_distance <= 20.0))
+  {
+    error = "the camera distance range must satisfy 0 < min <= max <= 20 m";
+    return SyntheticDatasetStatus::BAD_INPUT;
+  }
+  if (!(opt.min_elevation > 0.0 && opt.max_elevation >= opt.min_elevation && opt.max_elevation < 1.5707963267948966))
+  {
+    error = "the camera elevation range must satisfy 0 < min <= max < 90 deg";
+    return SyntheticDatasetStatus::BAD_INPUT;
+  }
+  if (!(opt.noise.correlation_pixels >= 0.0 && opt.noise.correlation_pixels <= 20.0) ||
+      !(opt.noise.white_fraction >= 0.0 && opt.noise.white_fraction <= 1.0))
+  {
+    error = "the noise correlation must be in [0, 20] px and its white fraction in [0, 1]";
+    return SyntheticDatasetStatus::BAD_INPUT;
+  }
   if (opt.threads < 0)
   {
     error = "the number of threads must not be negative";
@@ -325,6 +341,9 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
   SyntheticScanGenerator gen;
   gen.setSeed (opt.seed);
   gen.setMaxOcclusion (opt.occlusion);
+  gen.setDistanceRange (opt.min_distance, opt.max_distance);
+  gen.setElevationRange (opt.min_elevation, opt.max_elevation);
+  gen.setNoiseModel (opt.noise);
   const std::size_t n_cat = opt.categories.size (), per = static_cast<std::size_t> (opt.scans_per_category);
   const std::size_t total = n_cat * per;
   std::vector<std::string> rows (total);
@@ -409,7 +428,11 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
   const KinectIntrinsics& K = gen.getIntrinsics ();
   manifest << "\ncamera=kinect_v1 width=" << K.width << " height=" << K.height << " fx=" << K.fx << " fy=" << K.fy
            << " cx=" << K.cx << " cy=" << K.cy << "\n"
-           << "noise=nguyen_izadi_lovell_2012 baseline=0.075 disparity_step=0.125\n"
+           << "noise=nguyen_izadi_lovell_2012 baseline=" << opt.noise.baseline
+           << " disparity_step=" << opt.noise.disparity_step << " correlation_pixels=" << opt.noise.correlation_pixels
+           << " white_fraction=" << opt.noise.white_fraction << "\n"
+           << "distance=" << opt.min_distance << "," << opt.max_distance << " elevation_rad=" << opt.min_elevation << ","
+           << opt.max_elevation << "\n"
            << "scan_naming=scan s shows instance s % instances_per_category from view s / instances_per_category\n";
   std::string werr;
   if (!writeFileAtomic ((tmp.path / "index.csv").string (), index, &werr) ||

@@ -93,6 +93,8 @@ struct InstanceShape
   double radius = 0.0, height = 0.0;
   // can
   double bulge = 0.0, lip = 0.0, lip_height = 0.0, recess = 0.0, rim_width = 0.0;
+  bool open_top = false, lying = false; // open container (pot, pail, cup); a can on its side
+  double wall = 0.0, floor_height = 0.0;
   // box
   Vec3 box_half = Vec3::Zero ();
   double lid_overhang = 0.0, lid_height = 0.0;
@@ -125,16 +127,20 @@ drawInstance (std::uint64_t seed, ShapeCategory category, int instance)
   {
   case ShapeCategory::BALL:
   {
-    s.radius = rng.logUniform (0.035, 0.15);
+    // Half small balls (golf, tennis, toy balls: r 2-4.5 cm), half large ones
+    // (up to footballs and basketballs, r 11-12 cm, and a bit beyond).
+    const bool small = rng.chance (0.5);
+    s.radius = small ? rng.logUniform (0.02, 0.045) : rng.logUniform (0.045, 0.15);
     s.info.radius = s.radius;
     std::snprintf (text, sizeof text, "ball r=%.3f", s.radius);
     break;
   }
   case ShapeCategory::CAN:
   {
-    s.radius = rng.logUniform (0.03, 0.09);
+    // From tuna cans (r 3 cm) to paint pails and cooking pots (r 15 cm).
+    s.radius = rng.logUniform (0.03, 0.15);
     // Short (tuna) to tall (chips) cans: height over diameter 0.35 .. 2.8.
-    s.height = std::clamp (2.0 * s.radius * rng.logUniform (0.35, 2.8), 0.04, 0.35);
+    s.height = std::clamp (2.0 * s.radius * rng.logUniform (0.35, 2.8), 0.04, 0.40);
     s.bulge = rng.chance (0.35) ? rng.uniform (0.02, 0.06) : 0.0; // barrels
     if (rng.chance (0.7))
     {
@@ -143,8 +149,15 @@ drawInstance (std::uint64_t seed, ShapeCategory category, int instance)
       s.recess = rng.uniform (0.002, 0.006);
       s.rim_width = rng.uniform (0.002, 0.005);
     }
+    // Open containers (pots, pails, cups) show their inside; closed cans
+    // also lie on their side.
+    s.open_top = rng.chance (0.3);
+    s.wall = rng.uniform (0.002, 0.006);
+    s.floor_height = rng.uniform (0.004, 0.012);
+    s.lying = rng.chance (0.25) && !s.open_top && s.radius < 0.06;
     s.info.radius = s.radius * (1.0 + s.bulge * 2.0 / kPi);
-    std::snprintf (text, sizeof text, "can r=%.3f h=%.3f bulge=%.3f lip=%.4f", s.radius, s.height, s.bulge, s.lip);
+    std::snprintf (text, sizeof text, "can r=%.3f h=%.3f bulge=%.3f lip=%.4f%s%s", s.radius, s.height, s.bulge, s.lip,
+                   s.open_top ? " open" : "", s.lying ? " lying" : "");
     break;
   }
   case ShapeCategory::BOX:
@@ -267,6 +280,26 @@ buildParts (const InstanceShape& s, Random& view_rng)
   {
     const double r = s.radius, h = s.height;
     std::vector<Eigen::Vector2d> prof;
+    auto body = [&s, r, h] (double z) { return r * (1.0 + s.bulge * std::sin (kPi * z / h)); };
+    if (s.open_top)
+    {
+      // Floor, inner wall up to the rim, outer wall down.
+      const int n = s.bulge > 0.0 ? 12 : 1;
+      prof.emplace_back (0.0, s.floor_height);
+      for (int i = 0; i <= n; ++i)
+      {
+        const double z = s.floor_height + (h - s.floor_height) * i / n;
+        prof.emplace_back (std::max (0.002, body (z) - s.wall), z);
+      }
+      for (int i = 0; i <= n; ++i)
+      {
+        const double z = h * (1.0 - static_cast<double> (i) / n);
+        prof.emplace_back (body (z), z);
+      }
+      prof.emplace_back (0.0, 0.0);
+      parts.push_back (internal::makeRevolution (Vec3::Zero (), prof));
+      break;
+    }
     const bool lips = s.lip > 0.0;
     const double body_top = lips ? h - s.lip_height : h, body_bottom = lips ? s.lip_height : 0.0;
     if (lips)
@@ -294,7 +327,12 @@ buildParts (const InstanceShape& s, Random& view_rng)
       prof.emplace_back (r + s.lip, 0.0);
     }
     prof.emplace_back (0.0, 0.0);
-    parts.push_back (internal::makeRevolution (Vec3::Zero (), prof));
+    const SolidPtr can = internal::makeRevolution (Vec3::Zero (), prof);
+    if (s.lying)
+      parts.push_back (internal::makePlaced (can, Eigen::AngleAxisd (0.5 * kPi, Vec3::UnitX ()).toRotationMatrix (),
+                                             Vec3::Zero ()));
+    else
+      parts.push_back (can);
     break;
   }
   case ShapeCategory::BOX:
@@ -546,6 +584,44 @@ struct RenderOutput
   std::size_t occluded_pixels = 0;
 };
 
+/// Mixes unit-variance white noise \a g (W x H, row-major) with its
+/// Gaussian-smoothed version (std \a sigma_px pixels, separable, truncated at
+/// 3 sigma): the result has unit variance per pixel, a white share
+/// \a white_fraction of it, the rest correlated over about sigma_px pixels.
+void
+correlateNoise (std::vector<double>& g, int W, int H, double sigma_px, double white_fraction)
+{
+  const int r = std::max (1, static_cast<int> (std::ceil (3.0 * sigma_px)));
+  std::vector<double> w (2 * r + 1);
+  for (int k = -r; k <= r; ++k)
+    w[static_cast<std::size_t> (k + r)] = std::exp (-0.5 * k * k / (sigma_px * sigma_px));
+  // Horizontal then vertical pass, each normalized by the root of the sum of
+  // the squared weights it used, so every pass keeps unit variance.
+  auto pass = [&] (const std::vector<double>& in, std::vector<double>& out, bool horizontal) {
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x)
+      {
+        double acc = 0.0, w2 = 0.0;
+        for (int k = -r; k <= r; ++k)
+        {
+          const int xx = horizontal ? x + k : x, yy = horizontal ? y : y + k;
+          if (xx < 0 || xx >= W || yy < 0 || yy >= H)
+            continue;
+          const double wk = w[static_cast<std::size_t> (k + r)];
+          acc += wk * in[static_cast<std::size_t> (yy) * W + xx];
+          w2 += wk * wk;
+        }
+        out[static_cast<std::size_t> (y) * W + x] = acc / std::sqrt (w2);
+      }
+  };
+  std::vector<double> tmp (g.size ()), smooth (g.size ());
+  pass (g, tmp, true);
+  pass (tmp, smooth, false);
+  const double a = std::sqrt (1.0 - white_fraction), b = std::sqrt (white_fraction);
+  for (std::size_t i = 0; i < g.size (); ++i)
+    g[i] = a * smooth[i] + b * g[i];
+}
+
 /// Noise-free buffers of the render rectangle, then the Kinect noise model.
 void
 render (const KinectIntrinsics& K, const KinectNoiseModel& noise, RenderInput in, Random& rng,
@@ -671,12 +747,27 @@ render (const KinectIntrinsics& K, const KinectNoiseModel& noise, RenderInput in
       return n;
     return static_cast<std::size_t> (v - in.v0) * W + (u - in.u0);
   };
+  // Four draws per pixel, always, in pixel order, so the streams of
+  // neighbouring pixels never shift; then the correlated part (if any).
+  std::vector<double> draw_u (n), draw_v (n), draw_drop (n), draw_z (n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    draw_u[i] = rng.normal ();
+    draw_v[i] = rng.normal ();
+    draw_drop[i] = rng.uniform ();
+    draw_z[i] = rng.normal ();
+  }
+  if (noise.correlation_pixels > 0.0)
+  {
+    correlateNoise (draw_u, W, Hh, noise.correlation_pixels, noise.white_fraction);
+    correlateNoise (draw_v, W, Hh, noise.correlation_pixels, noise.white_fraction);
+    correlateNoise (draw_z, W, Hh, noise.correlation_pixels, noise.white_fraction);
+  }
   for (int v = in.v0; v < in.v1; ++v)
     for (int u = in.u0; u < in.u1; ++u)
     {
-      // Four draws per pixel, always, so the streams of neighbouring pixels never shift.
-      const double gu = rng.normal (), gv = rng.normal (), drop = rng.uniform (), gz = rng.normal ();
       const std::size_t self = at (u, v);
+      const double gu = draw_u[self], gv = draw_v[self], drop = draw_drop[self], gz = draw_z[self];
       const double th0 = state[self] == OBJECT ? theta[self] : 0.0;
       // Lateral noise: the pixel measures the surface at a jittered position.
       const double sl = KinectNoiseModel::lateralSigmaPixels (th0);

@@ -18,6 +18,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <string>
@@ -233,6 +235,116 @@ TEST (SyntheticScan, NoiseModelFormulas)
   EXPECT_NEAR (m.depthStep (1.0, 525.0), 1.0 / (525.0 * 0.075) / 8.0, 1e-12);
 }
 
+TEST (SyntheticScan, CorrelatedNoiseIsSmoothBetweenNeighbours)
+{
+  // A plane at 0.7 m: the per-pixel noise follows the model in both modes, but
+  // with correlation neighbouring pixels move together (real Kinect planes are
+  // smooth locally), so the depth difference of horizontal neighbours shrinks.
+  auto neighbourStats = [] (double correlation, double& sd, double& step_rms) {
+    SyntheticScanGenerator gen;
+    KinectNoiseModel noise;
+    noise.correlation_pixels = correlation;
+    noise.disparity_step = 0.0; // no quantization: the noise field alone
+    gen.setNoiseModel (noise);
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    ASSERT_TRUE (gen.generatePlane (0.7, 0.0, 11, cloud));
+    ASSERT_GT (cloud.size (), 300000u);
+    // Points come in pixel order, each on its pixel's ray: a horizontal
+    // neighbour is the next point when it projects one pixel to the right.
+    double mean = 0.0, var = 0.0, d2 = 0.0;
+    for (const auto& p : cloud)
+      mean += p.z;
+    mean /= cloud.size ();
+    std::size_t pairs = 0;
+    for (std::size_t i = 0; i < cloud.size (); ++i)
+    {
+      var += (cloud[i].z - mean) * (cloud[i].z - mean);
+      auto pixel = [&cloud] (std::size_t k) {
+        return std::make_pair (std::lround (525.0 * cloud[k].x / cloud[k].z + 319.5),
+                               std::lround (525.0 * cloud[k].y / cloud[k].z + 239.5));
+      };
+      if (i + 1 < cloud.size () && pixel (i + 1).second == pixel (i).second && pixel (i + 1).first == pixel (i).first + 1)
+      {
+        d2 += (cloud[i + 1].z - cloud[i].z) * (cloud[i + 1].z - cloud[i].z);
+        ++pairs;
+      }
+    }
+    sd = std::sqrt (var / cloud.size ());
+    step_rms = std::sqrt (d2 / pairs);
+  };
+  double sd_white, step_white, sd_corr, step_corr;
+  neighbourStats (0.0, sd_white, step_white);
+  neighbourStats (KinectNoiseModel ().correlation_pixels, sd_corr, step_corr);
+  const double model = KinectNoiseModel::axialSigma (0.7, 0.0);
+  std::printf ("plane at 0.7 m: std %.5f / %.5f m (model %.5f), neighbour step rms %.5f / %.5f m (white / correlated)\n",
+               sd_white, sd_corr, model, step_white, step_corr);
+  EXPECT_NEAR (sd_white / model, 1.0, 0.1);
+  EXPECT_NEAR (sd_corr / model, 1.0, 0.2);
+  EXPECT_NEAR (step_white / (std::sqrt (2.0) * model), 1.0, 0.1);
+  EXPECT_LT (step_corr, 0.35 * step_white);
+}
+
+TEST (SyntheticScan, SizeAndShapePriorsCoverHouseholdObjects)
+{
+  SyntheticScanGenerator gen;
+  int small_balls = 0, large_balls = 0, open_cans = 0, lying_cans = 0, pails = 0;
+  for (int inst = 0; inst < 100; ++inst)
+  {
+    const SyntheticInstance ball = gen.getInstance (ShapeCategory::BALL, inst);
+    EXPECT_GE (ball.radius, 0.02);
+    EXPECT_LE (ball.radius, 0.15);
+    small_balls += ball.radius < 0.045;
+    large_balls += ball.radius > 0.09;
+    const SyntheticInstance can = gen.getInstance (ShapeCategory::CAN, inst);
+    EXPECT_GE (can.radius, 0.03 - 1e-9);
+    pails += can.radius > 0.1;
+    const bool open = can.description.find (" open") != std::string::npos;
+    const bool lying = can.description.find (" lying") != std::string::npos;
+    EXPECT_FALSE (open && lying) << can.description;
+    open_cans += open;
+    if (lying)
+    {
+      ++lying_cans;
+      // On its side: its height over the table is its diameter.
+      EXPECT_NEAR (can.extent.z (), 2.0 * can.radius, 0.15 * can.radius + 0.006) << can.description;
+    }
+  }
+  std::printf ("of 100 instances: balls r < 4.5 cm %d, r > 9 cm %d; cans open %d, lying %d, r > 10 cm %d\n",
+               small_balls, large_balls, open_cans, lying_cans, pails);
+  EXPECT_GE (small_balls, 35);
+  EXPECT_GE (large_balls, 15);
+  EXPECT_GE (open_cans, 15);
+  EXPECT_GE (lying_cans, 5);
+  EXPECT_GE (pails, 10);
+}
+
+TEST (SyntheticScan, OpenCanShowsItsInside)
+{
+  // Seen from high above, an open container shows its floor: points well
+  // below the rim inside the wall. A closed can shows only its lid up there.
+  SyntheticScanGenerator gen;
+  gen.setMaxOcclusion (0.0);
+  gen.setElevationRange (80 * kDeg, 85 * kDeg);
+  int checked = 0;
+  for (int inst = 0; inst < 40 && checked < 2; ++inst)
+  {
+    const SyntheticInstance info = gen.getInstance (ShapeCategory::CAN, inst);
+    if (info.description.find (" open") == std::string::npos || info.extent.z () < 0.06)
+      continue;
+    SyntheticScan scan;
+    ASSERT_TRUE (gen.generate ({ShapeCategory::CAN, inst, 0}, scan));
+    std::size_t deep = 0;
+    for (const auto& p : *scan.cloud)
+    {
+      const Eigen::Vector3d w = scan.camera_pose * p.getVector3fMap ().cast<double> ();
+      deep += w.z () < 0.5 * info.extent.z ();
+    }
+    EXPECT_GT (deep, scan.cloud->size () / 10) << info.description;
+    ++checked;
+  }
+  EXPECT_EQ (checked, 2);
+}
+
 TEST (SyntheticScan, BallRadiusBySphereFit)
 {
   SyntheticScanGenerator gen;
@@ -258,7 +370,9 @@ TEST (SyntheticScan, BallRadiusBySphereFit)
                  scan.cloud->size (), coeff.values[3], coeff.values[3] / r);
     SCOPED_TRACE (scan.instance.description + " fitted " + std::to_string (coeff.values[3]));
     EXPECT_GT (inliers.indices.size (), scan.cloud->size () / 2);
-    EXPECT_NEAR (coeff.values[3] / r, 1.0, 0.05);
+    // Correlated sensor noise bends a small ball's surface as a whole, so a
+    // few percent of radius error is the sensor, not the geometry.
+    EXPECT_NEAR (coeff.values[3] / r, 1.0, 0.08);
   }
 }
 
@@ -273,7 +387,10 @@ TEST (SyntheticScan, CanRadiusByCylinderFit)
   {
     const SyntheticInstance info = gen.getInstance (ShapeCategory::CAN, inst);
     // Cans with a side tall enough to fit a cylinder to.
-    if (info.extent.z () < 2.0 * info.radius)
+    // Closed upright cans with a side tall enough to fit a cylinder to (an
+    // open pot shows two walls, a lying can no upright side).
+    if (info.extent.z () < 2.0 * info.radius || info.description.find (" open") != std::string::npos ||
+        info.description.find (" lying") != std::string::npos)
       continue;
     ++tested;
     SyntheticScan scan;
@@ -300,7 +417,7 @@ TEST (SyntheticScan, CanRadiusByCylinderFit)
     std::printf ("%s (mean radius %.4f): %zu points, fitted cylinder radius %.4f (ratio %.3f)\n",
                  info.description.c_str (), info.radius, scan.cloud->size (), coeff.values[6], coeff.values[6] / info.radius);
     SCOPED_TRACE (info.description + " fitted " + std::to_string (coeff.values[6]));
-    EXPECT_NEAR (coeff.values[6] / info.radius, 1.0, 0.05);
+    EXPECT_NEAR (coeff.values[6] / info.radius, 1.0, 0.08);
   }
   EXPECT_EQ (tested, 2);
 }
@@ -345,6 +462,39 @@ TEST (SyntheticScan, RejectsBadSettings)
   gen.setMaxOcclusion (0.3);
   EXPECT_FALSE (gen.generatePlane (-1.0, 0.0, 1, plane));
   EXPECT_TRUE (plane.empty ());
+}
+
+TEST (SyntheticDataset, RejectsBadViewingAndNoiseOptions)
+{
+  Scratch s;
+  std::string error;
+  auto attempt = [&] (const std::function<void (SyntheticDatasetOptions&)>& change) {
+    SyntheticDatasetOptions opt;
+    opt.scans_per_category = 1;
+    opt.output_dir = (s.path / "bad").string ();
+    change (opt);
+    return writeSyntheticDataset (opt, error);
+  };
+  EXPECT_EQ (attempt ([] (SyntheticDatasetOptions& o) { o.min_distance = 0.0; }), SyntheticDatasetStatus::BAD_INPUT);
+  EXPECT_EQ (attempt ([] (SyntheticDatasetOptions& o) { o.max_distance = 0.5; }), SyntheticDatasetStatus::BAD_INPUT);
+  EXPECT_EQ (attempt ([] (SyntheticDatasetOptions& o) { o.max_elevation = 1.6; }), SyntheticDatasetStatus::BAD_INPUT);
+  EXPECT_EQ (attempt ([] (SyntheticDatasetOptions& o) { o.noise.correlation_pixels = -1.0; }),
+             SyntheticDatasetStatus::BAD_INPUT);
+  EXPECT_EQ (attempt ([] (SyntheticDatasetOptions& o) { o.noise.white_fraction = 1.5; }),
+             SyntheticDatasetStatus::BAD_INPUT);
+  EXPECT_FALSE (fs::exists (s.path / "bad"));
+  // A good run records the viewing and noise settings in the manifest.
+  ASSERT_EQ (attempt ([] (SyntheticDatasetOptions& o) {
+               o.categories = {ShapeCategory::BALL};
+               o.min_distance = 0.5;
+               o.noise.correlation_pixels = 3.0;
+             }),
+             SyntheticDatasetStatus::OK)
+      << error;
+  std::ifstream in (s.path / "bad" / kSyntheticManifestName);
+  const std::string manifest ((std::istreambuf_iterator<char> (in)), std::istreambuf_iterator<char> ());
+  EXPECT_NE (manifest.find ("correlation_pixels=3"), std::string::npos) << manifest;
+  EXPECT_NE (manifest.find ("distance=0.5,1.5"), std::string::npos) << manifest;
 }
 
 TEST (SyntheticDataset, DeterministicWhateverTheThreads)
