@@ -423,7 +423,7 @@ main (int argc, char** argv)
   std::string over_segmentation = "sv";
   unsigned threads = 2, scaling_base = 66, scaling_objects = 30, max_objects = 0, train_per_category = 66;
   std::uint64_t train_seed = 1, scaling_seed = 1;
-  bool no_train = false, verbose = false, ignore_labels = false;
+  bool no_train = false, verbose = false, segments_from_label = false, ignore_labels = false;
   po::options_description opts (
       "Usage: shape_motif_bench --model FILE --dataset DIR [--threads N] [--json FILE] [options]\n"
       "Times every stage of the classifier per object of DIR/<category>/*.pcd (one thread; medians and p90),\n"
@@ -441,7 +441,8 @@ main (int argc, char** argv)
     ("train-scans-per-category", po::value (&train_per_category)->default_value (66), "synthetic training set size (66 x 7 = 462)")
     ("train-seed", po::value (&train_seed)->default_value (1), "seed of the synthetic training set")
     ("no-train", po::bool_switch (&no_train), "skip the training benchmark and the data scaling run")
-    ("ignore-segment-labels", po::bool_switch (&ignore_labels), "ignore a label field of the dataset's clouds (run the full over-segmentation instead of taking the labels as segments)")
+    ("segments-from-label", po::bool_switch (&segments_from_label), "use a `label` field of the dataset's clouds as pre-computed segments (default: the full over-segmentation, labels ignored)")
+    ("ignore-segment-labels", po::bool_switch (&ignore_labels), "the default now (labels are ignored unless --segments-from-label); accepted for old scripts")
     ("scaling", po::value (&scaling_text)->default_value ("1,4,16"), "data multiples k of the scaling run, or none")
     ("scaling-base", po::value (&scaling_base)->default_value (66), "scans per category of the 1x model")
     ("scaling-seed", po::value (&scaling_seed)->default_value (1), "seed of the scaling training sets")
@@ -561,6 +562,7 @@ main (int argc, char** argv)
   pcl::shape_motif::Dataset dataset;
   pcl::shape_motif::DatasetLoadOptions load_options;
   load_options.min_points = 3;
+  load_options.segments_from_label = segments_from_label;
   if (!pcl::shape_motif::loadDataset (dataset_dir, dataset, load_options, &err))
     return fail (kApp, err, kExitBadInput);
   std::vector<std::size_t> pick (dataset.objects.size ());
@@ -597,7 +599,7 @@ main (int argc, char** argv)
         return fail (kApp, err, kExitBadInput);
       const double load_ms = msSince (t0);
       clouds[i] = cloud;
-      if (!lab->empty () && !ignore_labels)
+      if (!lab->empty () && segments_from_label)
         labels[i] = lab;
       timings[i] = classifyTimed (model, clouds[i], labels[i]);
       timings[i].stages["load"] = load_ms;

@@ -19,13 +19,15 @@ main (int argc, char** argv)
   std::string model_path;
   std::vector<std::string> files;
   unsigned threads = 0;
-  bool json = false, verbose = false;
+  bool json = false, verbose = false, segments_from_label = false;
   po::options_description opts ("Usage: shape_motif_classify --model FILE [--json] [--threads N] PCD...\n"
                                 "One line per input: file, label, confidence, segments (with --json one JSON object).\n"
-                                "A file's `label` field, if any, is used as pre-computed segments.\n"
+                                "Every candidate is segmented by the model's own front end; a `label` field is\n"
+                                "ignored unless --segments-from-label is given.\n"
                                 "Exit codes: 0 ok, 2 bad usage or input (any file), 1 other failure.\nOptions");
   opts.add_options () ("help,h", "show this help") ("model", po::value (&model_path), "trained model file")
     ("json", po::bool_switch (&json), "one JSON object per line")
+    ("segments-from-label", po::bool_switch (&segments_from_label), "use a file's `label` field as pre-computed segments (refined by Alg. 1) instead of the over-segmentation")
     ("threads", po::value (&threads)->default_value (0), "threads (0 = all cores); results do not depend on it")
     ("verbose", po::bool_switch (&verbose), "show PCL's errors and warnings (the details behind a failure)");
   po::variables_map vm;
@@ -62,7 +64,8 @@ main (int argc, char** argv)
     o.loaded = pcl::shape_motif::loadObjectCloud (files[static_cast<std::size_t> (i)], *cloud, *labels, &o.error);
     if (o.loaded)
     {
-      o.classified = model.classify (cloud, o.result, nullptr, labels->empty () ? nullptr : labels);
+      o.classified =
+          model.classify (cloud, o.result, nullptr, segments_from_label && !labels->empty () ? labels : nullptr);
       if (!o.classified)
         o.error = "'" + files[static_cast<std::size_t> (i)] + "': could not be classified (too few valid points or normals; --verbose says more)";
     }

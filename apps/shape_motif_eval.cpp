@@ -56,7 +56,8 @@ main (int argc, char** argv)
       "Usage: shape_motif_eval --dataset DIR [options]\n"
       "The paper's protocol: stratified random splits per category (repeated), test error mean +- std,\n"
       "per-category rates, confusion matrices, rank-1/rank-2 rates, for every method on the same splits.\n"
-      "Dataset layout: DIR/<category>/*.pcd, one object per file. Methods: " + all_names + ".\n"
+      "Dataset layout: DIR/<category>/*.pcd, one object per file (a `label` field is ignored unless\n"
+      "--segments-from-label). Methods: " + all_names + ".\n"
       "Exit codes: 0 ok, 2 bad usage or bad input, 1 other failure.\nOptions");
   desc.add_options () ("help,h", "show this help") ("dataset", po::value<std::string> (), "dataset folder") (
       "repetitions", po::value<std::size_t> ()->default_value (5), "number of random splits") (
@@ -75,6 +76,9 @@ main (int argc, char** argv)
       "k", po::value<int> ()->default_value (1), "neighbours of vfh_nn/esf_nn") (
       "threads", po::value<int> ()->default_value (0), "threads for descriptor computation (0: OpenMP default)") (
       "skip-bad-files", "skip unreadable object files with a warning instead of failing") (
+      "segments-from-label",
+      "use a file's `label` field as pre-computed segments (default: every object is over-segmented by the "
+      "front end and a label field is ignored)") (
       "group-by-scene",
       "keep the objects of one scene on one side of every split: the scene of <scene>_<object>.pcd "
       "(the names shape_motif_extract writes) is the file name up to its last '_'");
@@ -90,6 +94,7 @@ main (int argc, char** argv)
   lopt.skip_bad_files = vm.count ("skip-bad-files") > 0;
   lopt.min_points = 3;
   lopt.min_categories = 2;
+  lopt.segments_from_label = vm.count ("segments-from-label") > 0;
   sm::Dataset main_ds, extra_ds;
   std::string error;
   if (!sm::loadDataset (vm["dataset"].as<std::string> (), main_ds, lopt, &error))

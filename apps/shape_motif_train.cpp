@@ -55,10 +55,11 @@ main (int argc, char** argv)
   unsigned threads = 0, dictionary_levels = 7;
   double sigma = pcl::shape_motif::ShapeMotifParameters ().sigma;
   std::uint64_t seed = 1;
-  bool skip_bad = false, verbose = false;
+  bool skip_bad = false, verbose = false, segments_from_label = false;
   po::options_description opts ("Usage: shape_motif_train --dataset DIR --model FILE [options]\n"
                                 "Trains the hierarchical dictionary and one motif hierarchy per description level\n"
                                 "on DIR/<category>/*.pcd (one object candidate per file) and saves the model.\n"
+                                "Objects are segmented by the front end; a `label` field is ignored unless --segments-from-label.\n"
                                 "Exit codes: 0 ok, 2 bad usage or input, 1 other failure.\nOptions");
   opts.add_options () ("help,h", "show this help") ("dataset", po::value (&dataset_dir), "dataset folder DIR/<category>/*.pcd")
     ("model", po::value (&model_path), "output model file (written atomically)")
@@ -70,6 +71,7 @@ main (int argc, char** argv)
     ("sigma", po::value (&sigma)->default_value (sigma), "kernel bandwidth of Eq. 1 (the paper: 0.025)")
     ("summary", po::value (&summary_path), "write the training summary JSON here")
     ("skip-bad-files", po::bool_switch (&skip_bad), "skip unreadable PCD files with a warning instead of failing")
+    ("segments-from-label", po::bool_switch (&segments_from_label), "use a file's `label` field as pre-computed segments (default: the model's own over-segmentation; labels ignored)")
     ("verbose", po::bool_switch (&verbose), "show PCL's errors and warnings (the details behind a failure)");
   po::variables_map vm;
   if (const int code = parseCommandLine (argc, argv, kApp, opts, vm); code >= 0)
@@ -115,6 +117,7 @@ main (int argc, char** argv)
   pcl::shape_motif::DatasetLoadOptions load_options;
   load_options.skip_bad_files = skip_bad;
   load_options.min_points = 3;
+  load_options.segments_from_label = segments_from_label;
   std::string err;
   const auto t0 = std::chrono::steady_clock::now ();
   if (!pcl::shape_motif::loadDataset (dataset_dir, dataset, load_options, &err))

@@ -2,7 +2,7 @@
 /// \file dataset.h
 /// Object datasets in the layout the apps share: DIR/<category>/*.pcd, one
 /// object candidate per file (any point type with x/y/z; an optional `label`
-/// field holds pre-computed segment labels).
+/// field is read as pre-computed segment labels only on request).
 
 #include <pcl_shape_motif/export.h>
 
@@ -27,8 +27,9 @@ struct DatasetObject
   std::size_t category = 0;
   /// The object's finite points (non-finite points are dropped on load).
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;
-  /// Segment label of each point of \a cloud (the file's `label` field), or
-  /// empty when the file has no label field.
+  /// Segment label of each point of \a cloud (the file's `label` field) when
+  /// DatasetLoadOptions::segments_from_label is set; empty otherwise or when
+  /// the file has no label field.
   std::vector<std::uint32_t> labels;
 };
 
@@ -66,6 +67,10 @@ struct DatasetLoadOptions
 {
   bool skip_bad_files = false;
   std::size_t min_points = 1;
+  /// Keep each file's `label` field as pre-computed segment labels
+  /// (DatasetObject::labels). Off by default: a PCD's label field often means
+  /// something else (a semantic class, an instance id, ground-truth parts).
+  bool segments_from_label = false;
   std::size_t min_categories = 1;
 };
 

@@ -285,6 +285,8 @@ loadDataset (const std::string& dir, Dataset& dataset, const DatasetLoadOptions&
       obj.cloud.reset (new pcl::PointCloud<pcl::PointXYZ>);
       std::string problem;
       bool ok = loadObjectCloud (obj.path, *obj.cloud, obj.labels, &problem);
+      if (!options.segments_from_label)
+        obj.labels.clear ();
       if (ok && obj.cloud->size () < std::max<std::size_t> (options.min_points, 1))
       {
         ok = false;

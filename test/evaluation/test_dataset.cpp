@@ -96,7 +96,14 @@ TEST (Dataset, LoadsSortedWithLabelsAndAnyPointType)
   writeText (d + "/can/only.pcd", asciiPcd ("z y x", "F F F", "8 8 8", {"1.5 2 3"}));
   Dataset ds;
   std::string error;
+  // By default a label field is not read as segments.
   ASSERT_TRUE (loadDataset (d, ds, DatasetLoadOptions (), &error)) << error;
+  ASSERT_EQ (ds.objects.size (), 3u);
+  for (const auto& o : ds.objects)
+    EXPECT_TRUE (o.labels.empty ()) << o.path;
+  DatasetLoadOptions with_labels;
+  with_labels.segments_from_label = true;
+  ASSERT_TRUE (loadDataset (d, ds, with_labels, &error)) << error;
   ASSERT_EQ (ds.categories, (std::vector<std::string>{"box", "can"}));
   ASSERT_EQ (ds.objects.size (), 3u);
   EXPECT_EQ (ds.objects[0].path, d + "/box/a.pcd");
@@ -229,7 +236,9 @@ TEST (ExtractApp, SplitsAnMosdLearnScene)
   ASSERT_EQ (run (extractApp () + " --scene " + scene + " --out " + d + " --category box"), 0);
   Dataset ds;
   std::string error;
-  ASSERT_TRUE (loadDataset (d, ds, DatasetLoadOptions (), &error)) << error;
+  DatasetLoadOptions with_labels;
+  with_labels.segments_from_label = true;
+  ASSERT_TRUE (loadDataset (d, ds, with_labels, &error)) << error;
   ASSERT_EQ (ds.categories, (std::vector<std::string>{"box"}));
   ASSERT_GE (ds.objects.size (), 1u);
   for (const auto& o : ds.objects)
