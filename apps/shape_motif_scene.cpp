@@ -77,35 +77,6 @@ struct Candidate
   pcl::shape_motif::ShapeMotifResult result;
 };
 
-bool
-folderWritable (const std::string& path, std::string& problem)
-{
-  const auto slash = path.find_last_of ('/');
-  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr (0, slash));
-  struct stat st;
-  if (::stat (dir.c_str (), &st) != 0)
-  {
-    problem = "folder '" + dir + "' does not exist";
-    return false;
-  }
-  if (!S_ISDIR (st.st_mode))
-  {
-    problem = "'" + dir + "' is not a folder";
-    return false;
-  }
-  if (::access (dir.c_str (), W_OK) != 0)
-  {
-    problem = "folder '" + dir + "' is not writable";
-    return false;
-  }
-  if (::stat (path.c_str (), &st) == 0 && S_ISDIR (st.st_mode))
-  {
-    problem = "it is a folder";
-    return false;
-  }
-  return true;
-}
-
 /// Writes \a cloud as binary PCD to a temporary next to \a path and renames it
 /// over \a path, so that a failed write never leaves a partial file.
 bool

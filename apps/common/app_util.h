@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <string>
 #include <vector>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace shape_motif_apps
@@ -16,6 +17,37 @@ namespace shape_motif_apps
 constexpr int kExitOk = 0;
 constexpr int kExitFailure = 1;
 constexpr int kExitBadInput = 2;
+
+/// True when \a path can be written: its folder exists and is writable and
+/// \a path is not a folder; otherwise false with the reason in \a problem.
+inline bool
+folderWritable (const std::string& path, std::string& problem)
+{
+  const auto slash = path.find_last_of ('/');
+  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr (0, slash));
+  struct stat st;
+  if (::stat (dir.c_str (), &st) != 0)
+  {
+    problem = "folder '" + dir + "' does not exist";
+    return false;
+  }
+  if (!S_ISDIR (st.st_mode))
+  {
+    problem = "'" + dir + "' is not a folder";
+    return false;
+  }
+  if (::access (dir.c_str (), W_OK) != 0)
+  {
+    problem = "folder '" + dir + "' is not writable";
+    return false;
+  }
+  if (::stat (path.c_str (), &st) == 0 && S_ISDIR (st.st_mode))
+  {
+    problem = "it is a folder";
+    return false;
+  }
+  return true;
+}
 
 /// Prints "<app>: <message>" on stderr and returns \a code.
 inline int

@@ -14,17 +14,17 @@ endif()
 
 # The train / classify / merge / eval apps end to end.
 if(TARGET shape_motif_synth AND TARGET shape_motif_train AND TARGET shape_motif_classify
-   AND TARGET shape_motif_merge AND TARGET shape_motif_eval)
+   AND TARGET shape_motif_merge AND TARGET shape_motif_eval AND TARGET shape_motif_gap)
   find_package(nlohmann_json 3 REQUIRED)
   shape_motif_add_gtest(test_pipeline_apps test_pipeline_apps.cpp)
   target_link_libraries(test_pipeline_apps PRIVATE nlohmann_json::nlohmann_json)
   target_compile_definitions(test_pipeline_apps PRIVATE
     SYNTH="$<TARGET_FILE:shape_motif_synth>" TRAIN="$<TARGET_FILE:shape_motif_train>"
     CLASSIFY="$<TARGET_FILE:shape_motif_classify>" MERGE="$<TARGET_FILE:shape_motif_merge>"
-    EVAL="$<TARGET_FILE:shape_motif_eval>"
+    EVAL="$<TARGET_FILE:shape_motif_eval>" GAP="$<TARGET_FILE:shape_motif_gap>"
     SHAPE_MOTIF_PIPELINE_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/pipeline_apps_work")
   add_dependencies(test_pipeline_apps shape_motif_synth shape_motif_train shape_motif_classify
-    shape_motif_merge shape_motif_eval)
+    shape_motif_merge shape_motif_eval shape_motif_gap)
 endif()
 
 # The ensemble beats every single hierarchy on the default synthetic dataset

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -188,4 +189,93 @@ TEST_F (PipelineApps, BadUsageExitsTwo)
   EXPECT_EQ (run (std::string (EVAL) + " --dataset " + kWork + "/ds --description-levels 0", &out, &err), 2);
   for (const char* app : {TRAIN, CLASSIFY, MERGE, EVAL})
     EXPECT_EQ (run (std::string (app) + " --help", &out, &err), 0) << app;
+}
+
+namespace
+{
+/// Copies a binary x y z PCD (as shape_motif_synth writes) to an ASCII PCD with
+/// an extra `label` field: label = point index / 10 (strips of pixels, like an
+/// instance or class id that has nothing to do with the object's parts).
+bool
+addLabelField (const std::string& in_path, const std::string& out_path)
+{
+  std::ifstream in (in_path, std::ios::binary);
+  std::string line;
+  std::size_t points = 0;
+  while (std::getline (in, line) && line.rfind ("DATA", 0) != 0)
+    if (line.rfind ("POINTS ", 0) == 0)
+      points = std::stoul (line.substr (7));
+  if (line != "DATA binary" || points == 0)
+    return false;
+  std::vector<float> xyz (3 * points);
+  in.read (reinterpret_cast<char*> (xyz.data ()), static_cast<std::streamsize> (xyz.size () * sizeof (float)));
+  if (!in)
+    return false;
+  std::ofstream out (out_path);
+  out << "VERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH " << points
+      << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << points << "\nDATA ascii\n";
+  out.precision (9);
+  for (std::size_t i = 0; i < points; ++i)
+    out << xyz[3 * i] << " " << xyz[3 * i + 1] << " " << xyz[3 * i + 2] << " " << i / 10 << "\n";
+  return static_cast<bool> (out);
+}
+} // namespace
+
+TEST_F (PipelineApps, LabelFieldIsSegmentsOnlyOnRequest)
+{
+  const std::string ds = kWork + "/ds", model = kWork + "/labels.smh";
+  std::string out, err;
+  ASSERT_EQ (run (std::string (TRAIN) + " --dataset " + ds + " --model " + model + " --threads 2", &out, &err), 0) << err;
+  const std::string plain = ds + "/box/box_1_0.pcd", labeled = kWork + "/labeled_box.pcd";
+  ASSERT_TRUE (addLabelField (plain, labeled));
+  std::string out_plain, out_default, out_flag;
+  ASSERT_EQ (run (std::string (CLASSIFY) + " --model " + model + " --json " + plain, &out_plain, &err), 0) << err;
+  ASSERT_EQ (run (std::string (CLASSIFY) + " --model " + model + " --json " + labeled, &out_default, &err), 0) << err;
+  ASSERT_EQ (run (std::string (CLASSIFY) + " --model " + model + " --json --segments-from-label " + labeled, &out_flag,
+                  &err),
+             0)
+      << err;
+  auto j_plain = nlohmann::json::parse (out_plain), j_default = nlohmann::json::parse (out_default),
+       j_flag = nlohmann::json::parse (out_flag);
+  // By default the label field is ignored: the same result as x y z only.
+  j_plain.erase ("file");
+  j_default.erase ("file");
+  j_flag.erase ("file");
+  EXPECT_EQ (j_default, j_plain);
+  // With the flag the labels are the segments (refined by Alg. 1): another result.
+  EXPECT_NE (j_flag, j_plain);
+  ASSERT_EQ (run (std::string (CLASSIFY) + " --help", &out, &err), 0);
+  EXPECT_NE (out.find ("--segments-from-label"), std::string::npos);
+}
+
+TEST_F (PipelineApps, GapReport)
+{
+  const std::string ds = kWork + "/ds", real = kWork + "/gap_real";
+  std::string out, err;
+  // "Real" objects: a second synthetic dataset of another seed and no ball category.
+  ASSERT_EQ (run (std::string (SYNTH) + " --out " + real + " --scans-per-category 3 --categories box,can --seed 5"), 0);
+  ASSERT_EQ (run (std::string (GAP) + " --synthetic " + ds + " --real " + real + " --json " + kWork + "/gap.json --html " +
+                      kWork + "/gap.html",
+                  &out, &err),
+             0)
+      << err;
+  EXPECT_NE (out.find ("== box"), std::string::npos) << out;
+  const auto j = nlohmann::json::parse (slurp (kWork + "/gap.json"));
+  ASSERT_TRUE (j["categories"].contains ("box"));
+  ASSERT_TRUE (j["categories"].contains ("can"));
+  EXPECT_FALSE (j["categories"].contains ("ball"));
+  const auto& box = j["categories"]["box"];
+  EXPECT_EQ (box["synthetic"]["objects"], 8);
+  EXPECT_EQ (box["real"]["objects"], 3);
+  EXPECT_GT (box["real"]["medians"]["voxel_points"].get<double> (), 0.0);
+  EXPECT_EQ (box["words_total_variation"].size (), 3u);
+  EXPECT_FALSE (box["real"]["nn_distance"].empty ());
+  EXPECT_NE (slurp (kWork + "/gap.html").find ("<svg"), std::string::npos);
+  // Bad usage and bad input: exit 2, nothing written.
+  EXPECT_EQ (run (std::string (GAP) + " --synthetic " + ds, &out, &err), 2);
+  EXPECT_EQ (run (std::string (GAP) + " --synthetic " + ds + " --real " + kWork + "/missing", &out, &err), 2);
+  EXPECT_EQ (run (std::string (GAP) + " --synthetic " + ds + " --real " + real + " --json " + kWork + "/no/dir/g.json",
+                 &out, &err),
+             2);
+  EXPECT_FALSE (exists (kWork + "/no"));
 }
