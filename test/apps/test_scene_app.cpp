@@ -255,6 +255,23 @@ composeScene (const std::string& dataset, const std::string& cat_a, const std::s
       w.push_back (r->pose * p.getVector3fMap ().cast<double> ());
     objects.push_back (w);
   }
+  // Turn B about the vertical through its centre so that the side its own
+  // camera saw faces A's camera: a scan seen from behind would have its
+  // normals flipped towards the new viewpoint, which no real scene shows.
+  auto azimuth = [] (const IndexRow* r, const std::vector<Eigen::Vector3d>& pts) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero ();
+    for (const auto& p : pts)
+      c += p;
+    c /= static_cast<double> (pts.size ());
+    const Eigen::Vector3d to_cam = r->pose.translation () - c;
+    return std::make_pair (std::atan2 (to_cam.y (), to_cam.x ()), c);
+  };
+  const auto [az_a, centre_a] = azimuth (a, objects[0]);
+  const auto [az_b, centre_b] = azimuth (b, objects[1]);
+  (void)centre_a;
+  const Eigen::AngleAxisd turn (az_a - az_b, Eigen::Vector3d::UnitZ ());
+  for (auto& p : objects[1])
+    p = centre_b + turn * (p - centre_b);
   // Move A to x <= -0.1 and B to x >= +0.1 (a 20 cm gap), both centred in y.
   Eigen::Vector3d lo (1e9, 1e9, 0), hi (-1e9, -1e9, 0);
   for (std::size_t o = 0; o < 2; ++o)
