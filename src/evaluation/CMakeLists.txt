@@ -7,6 +7,7 @@ target_sources(pcl_shape_motif PRIVATE
   method.cpp
   global_descriptors.cpp
   description_baselines.cpp
+  sac_primitives.cpp
   tsne.cpp
   report_json.cpp
   report_html.cpp)

@@ -2,7 +2,8 @@
 /// \file baselines.h
 /// The alternative methods of the paper's "Comparison to Alternative Methods"
 /// (fpfh_nn, vocabulary_tree) and what a PCL user would use today (vfh_nn,
-/// esf_nn), all as evaluation::Method so they run on the same splits.
+/// esf_nn, sac_primitives), all as evaluation::Method so they run on the
+/// same splits.
 
 #include <pcl_shape_motif/common.h>
 #include <pcl_shape_motif/evaluation/method.h>
@@ -124,6 +125,160 @@ private:
   std::uint32_t seed_ = 42;
   int threads_ = 0;
   std::unique_ptr<Impl> impl_;
+};
+
+/// Parameters of the sac_primitives baseline (lengths in metres).
+struct SacPrimitiveParameters
+{
+  /// Leaf size of the pcl::VoxelGrid applied first.
+  float voxel_size = 0.005f;
+  /// Radius of pcl::NormalEstimation (cylinder and plane fits).
+  float normal_radius = 0.015f;
+  /// RANSAC inlier distance of every fit.
+  double distance_threshold = 0.005;
+  /// RANSAC iterations of every fit (bounds the cost per object; RANSAC
+  /// stops earlier once the inlier ratio makes a better model unlikely).
+  int max_iterations = 200;
+  /// Radius limits of the sphere and cylinder fits.
+  double min_radius = 0.01;
+  double max_radius = 0.5;
+  /// Weight w of the normal angle in the cylinder fit's distance
+  /// w * angle + (1 - w) * point distance
+  /// (pcl::SACSegmentationFromNormals::setNormalDistanceWeight). With the
+  /// 5 mm inlier distance, w = 0.1 would accept only normals within 2.9
+  /// degrees of the model: estimated normals (r = 1.5 cm, 1 mm noise) miss
+  /// that on a third of a clean cylinder side. 0.02 allows 14 degrees.
+  double normal_distance_weight = 0.02;
+  /// The same weight for the plane fits; > 0 fits SACMODEL_NORMAL_PLANE
+  /// (points and normals), 0 SACMODEL_PLANE (points only). Points only, two
+  /// planes within 5 mm cover 70-90 % of a can's side, as much as of a box
+  /// with three visible faces; with normals about 35 %.
+  double plane_normal_distance_weight = 0.02;
+  /// Objects with fewer points after the voxel grid get no features.
+  int min_points = 20;
+};
+
+/// Inlier fractions of the primitive fits of one object (over the points
+/// after the voxel grid).
+struct SacPrimitiveFeatures
+{
+  /// Sphere fit (f_s).
+  double sphere = 0.0;
+  /// Cylinder fit from normals (f_c).
+  double cylinder = 0.0;
+  /// First plane alone.
+  double plane1 = 0.0;
+  /// First two planes together (f_p2): the second plane is fitted to what
+  /// the first leaves.
+  double plane2 = 0.0;
+  /// Points after the voxel grid.
+  std::size_t points = 0;
+};
+
+/// Fits a sphere (points only), a cylinder and two planes in turn (points
+/// and normals, see SacPrimitiveParameters) with RANSAC
+/// (pcl::SACSegmentation / pcl::SACSegmentationFromNormals) to \a cloud
+/// after a voxel grid, and returns the inlier fractions.
+/// Deterministic and thread-safe: PCL 1.13 seeds the generator of every new
+/// sample consensus model with a constant (random = false, the default) and
+/// segment() builds a new model each call; RANSAC runs single-threaded.
+/// Non-finite points are skipped. Returns false with a message when fewer
+/// than \a parameters.min_points points remain after the voxel grid.
+PCL_SHAPE_MOTIF_EXPORT bool
+computeSacPrimitiveFeatures (const pcl::PointCloud<pcl::PointXYZ>& cloud,
+                             SacPrimitiveFeatures& features,
+                             const SacPrimitiveParameters& parameters = SacPrimitiveParameters (),
+                             std::string* error = nullptr);
+
+/// sac_primitives: what a PCL user writes in an afternoon without training
+/// a descriptor. Per object the inlier fractions of computeSacPrimitiveFeatures;
+/// the rule: ball if f_s >= t_ball, else box if f_p2 >= t_box, else can.
+/// Only the categories named "ball", "box" and "can" can be answered; a rule
+/// whose category is not among the dataset's categories is skipped (the last
+/// remaining one then takes every object that reaches it). train() picks
+/// t_ball and t_box on a 0.10..0.99 grid (step 0.01) maximizing the accuracy
+/// on the training objects of these categories; ties go to the pair closest
+/// to the defaults (0.95, 0.85). Objects of other categories are always
+/// wrong. The defaults decide only without training objects; t_box = 0.85
+/// is above f_p2 of a box with three visible faces (about 0.6-0.7).
+///
+/// Scores: the answer gets 1; every other answerable category gets its fit
+/// fraction minus 1 (ball f_s, box f_p2, can f_c), so rank 2 is the next best
+/// fitting primitive; the other categories -infinity. score() returns false
+/// for an object without features (too few points).
+class PCL_SHAPE_MOTIF_EXPORT SacPrimitives : public Method
+{
+public:
+  using Ptr = std::shared_ptr<SacPrimitives>;
+
+  /// \a clouds is shared, not copied; it must outlive the method.
+  /// \a categories are the names of the training categories (label i is
+  /// categories[i]).
+  SacPrimitives (std::shared_ptr<const CloudPool> clouds,
+                 std::vector<std::string> categories,
+                 const SacPrimitiveParameters& parameters = SacPrimitiveParameters ());
+
+  std::string
+  getName () const override { return "sac_primitives"; }
+
+  /// Whether at least one of "ball", "box", "can" is among the categories.
+  bool
+  canAnswerAny () const;
+
+  /// Threads for prepare() (results do not depend on it). 0 = OpenMP default.
+  void
+  setNumberOfThreads (int threads) { threads_ = threads; }
+
+  /// Thresholds of the rule; train() overwrites them.
+  void
+  setThresholds (double t_ball, double t_box)
+  {
+    t_ball_ = t_ball;
+    t_box_ = t_box;
+  }
+  double
+  getBallThreshold () const { return t_ball_; }
+  double
+  getBoxThreshold () const { return t_box_; }
+
+  /// Computes the features of every given object (any may fail: it then has
+  /// none). Fails only without a cloud pool or for a missing cloud.
+  bool
+  prepare (const std::vector<std::size_t>& objects, std::string* error) override;
+  bool
+  train (const std::vector<std::size_t>& objects,
+         const std::vector<std::size_t>& labels,
+         std::size_t num_categories,
+         std::string* error) override;
+  bool
+  score (std::size_t object, Eigen::VectorXd& scores) override;
+
+  /// The features of \a object after prepare; null if it has none.
+  const SacPrimitiveFeatures*
+  getFeatures (std::size_t object) const;
+
+  /// The category index the rule gives for \a features with the current
+  /// thresholds, -1 when no category can be answered.
+  int
+  classify (const SacPrimitiveFeatures& features) const;
+
+  static constexpr double kDefaultBallThreshold = 0.95;
+  static constexpr double kDefaultBoxThreshold = 0.85;
+
+private:
+  std::shared_ptr<const CloudPool> clouds_;
+  std::vector<std::string> categories_;
+  SacPrimitiveParameters parameters_;
+  /// Category index of ball, box, can; -1 when absent.
+  int ball_ = -1;
+  int box_ = -1;
+  int can_ = -1;
+  double t_ball_ = kDefaultBallThreshold;
+  double t_box_ = kDefaultBoxThreshold;
+  std::size_t num_categories_ = 0;
+  int threads_ = 0;
+  std::vector<SacPrimitiveFeatures> features_;
+  std::vector<char> has_features_;
 };
 
 /// fpfh_nn (paper: for each description of the query, the nearest training
