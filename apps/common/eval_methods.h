@@ -96,6 +96,22 @@ registeredMethods ()
   };
   m.push_back ({"vfh_nn", global (ev::GlobalDescriptorNN::Descriptor::VFH)});
   m.push_back ({"esf_nn", global (ev::GlobalDescriptorNN::Descriptor::ESF)});
+  // sac_primitives answers only ball, box and can, matched by category name.
+  m.push_back ({"sac_primitives", [] (const EvalContext& ctx, std::string& why) -> ev::Method::Ptr {
+                  if (!ctx.main)
+                  {
+                    why = "no dataset";
+                    return nullptr;
+                  }
+                  auto m = std::make_shared<ev::SacPrimitives> (ctx.clouds, ctx.main->categories);
+                  if (!m->canAnswerAny ())
+                  {
+                    why = "the dataset has none of the categories it can answer (ball, box, can)";
+                    return nullptr;
+                  }
+                  m->setNumberOfThreads (ctx.threads);
+                  return m;
+                }});
   return m;
 }
 } // namespace shape_motif_apps
