@@ -304,7 +304,7 @@ TEST (EvalApp, BaselinesEndToEndWithJsonAndHtml)
   }
   // Every method of the registry ran on the same splits, shape_motif with its
   // description level x motif level table.
-  for (const char* m : {"shape_motif", "fpfh_nn", "vocabulary_tree"})
+  for (const char* m : {"shape_motif", "fpfh_nn", "vocabulary_tree", "sac_primitives"})
     EXPECT_TRUE (j["methods"].contains (m)) << m;
   EXPECT_TRUE (j["levels"].contains ("shape_motif"));
   EXPECT_TRUE (test::fileExists (out + "/r.html"));

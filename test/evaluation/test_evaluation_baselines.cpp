@@ -1,10 +1,11 @@
-// vfh_nn, esf_nn on generated 2.5D shapes; fpfh_nn, vocabulary_tree on
-// synthetic description sets.
+// vfh_nn, esf_nn, sac_primitives on generated 2.5D shapes; fpfh_nn,
+// vocabulary_tree on synthetic description sets.
 
 #include <gtest/gtest.h>
 
 #include <pcl_shape_motif/evaluation/baselines.h>
 
+#include "common/test_shapes.h"
 #include "synthetic_shapes.h"
 
 #include <Eigen/Geometry>
@@ -232,4 +233,247 @@ TEST (DescriptionBaselines, EmptyDescriptionSets)
   EXPECT_TRUE (std::isinf (s[1])); // category 1 has no training descriptions
   FpfhNN none (std::make_shared<DescriptionPool> (2));
   EXPECT_FALSE (none.train ({0, 1}, {0, 1}, 2, &error));
+}
+
+// ---------------------------------------------------------------- sac_primitives
+
+namespace
+{
+/// 2.5D views of a ball, a box and a can (test/common/test_shapes.h), noise
+/// 1 mm; \a per_class of each, labels in \a categories order ball, box, can.
+struct PrimitiveData
+{
+  std::shared_ptr<CloudPool> clouds = std::make_shared<CloudPool> ();
+  std::vector<std::size_t> labels;
+};
+
+/// The side of a cylinder (no caps) seen from the origin, axis tilted.
+Cloud::Ptr
+makeCylinderSide (std::mt19937& rng)
+{
+  std::uniform_real_distribution<float> radius (0.03f, 0.06f), height (0.1f, 0.2f), tilt (-0.5f, 0.5f);
+  const float r = radius (rng), h = height (rng);
+  const Eigen::Matrix3f R = (Eigen::AngleAxisf (tilt (rng), Eigen::Vector3f::UnitZ ()) *
+                             Eigen::AngleAxisf (-1.57f + tilt (rng), Eigen::Vector3f::UnitX ()))
+                                .toRotationMatrix ();
+  const Eigen::Vector3f c (0.f, 0.f, 0.8f);
+  auto cloud = std::make_shared<Cloud> ();
+  std::normal_distribution<float> noise (0.f, 0.001f);
+  const float step = 0.003f;
+  const int around = static_cast<int> (2 * M_PI * r / step);
+  for (int j = 0; j < around; ++j)
+  {
+    const float phi = 2.f * static_cast<float> (M_PI) * j / around;
+    const Eigen::Vector3f n (std::cos (phi), std::sin (phi), 0.f);
+    for (float z = -h / 2; z <= h / 2; z += step)
+    {
+      const Eigen::Vector3f p = c + R * (r * n + Eigen::Vector3f (0, 0, z));
+      if ((R * n).dot (-p.normalized ()) > 0.15f)
+        cloud->push_back (pcl::PointXYZ (p.x () + noise (rng), p.y () + noise (rng), p.z () + noise (rng)));
+    }
+  }
+  return cloud;
+}
+
+PrimitiveData
+makePrimitives (int per_class, unsigned seed)
+{
+  std::mt19937 rng (seed);
+  PrimitiveData d;
+  for (int i = 0; i < per_class; ++i)
+  {
+    d.clouds->push_back (test::makeBall (rng));
+    d.labels.push_back (0);
+    d.clouds->push_back (test::makeBox (rng));
+    d.labels.push_back (1);
+    d.clouds->push_back (makeCylinderSide (rng));
+    d.labels.push_back (2);
+  }
+  return d;
+}
+
+std::vector<std::size_t>
+allObjects (const CloudPool& pool)
+{
+  std::vector<std::size_t> ids (pool.size ());
+  for (std::size_t i = 0; i < ids.size (); ++i)
+    ids[i] = i;
+  return ids;
+}
+
+const std::vector<std::string> kPrimitiveCategories = {"ball", "box", "can"};
+} // namespace
+
+TEST (SacPrimitives, LabelsBallBoxAndCylinderSide)
+{
+  const PrimitiveData d = makePrimitives (4, 3);
+  SacPrimitives m (d.clouds, kPrimitiveCategories);
+  std::string error;
+  ASSERT_TRUE (m.prepare (allObjects (*d.clouds), &error)) << error;
+  // t_box below the default: two planes cover only 60-70 % of a box with
+  // three visible faces.
+  m.setThresholds (0.95, 0.5);
+  for (std::size_t o = 0; o < d.clouds->size (); ++o)
+  {
+    const SacPrimitiveFeatures* f = m.getFeatures (o);
+    ASSERT_NE (f, nullptr) << o;
+    EXPECT_EQ (m.classify (*f), static_cast<int> (d.labels[o]))
+        << "object " << o << " (" << kPrimitiveCategories[d.labels[o]] << "): f_s " << f->sphere << " f_c "
+        << f->cylinder << " f_p1 " << f->plane1 << " f_p2 " << f->plane2 << " points " << f->points;
+    if (d.labels[o] == 2)
+      EXPECT_GT (f->cylinder, 0.9) << o;
+  }
+  // Balls and cylinder sides are right with the default thresholds too.
+  m.setThresholds (SacPrimitives::kDefaultBallThreshold, SacPrimitives::kDefaultBoxThreshold);
+  for (std::size_t o = 0; o < d.clouds->size (); ++o)
+    if (d.labels[o] != 1)
+      EXPECT_EQ (m.classify (*m.getFeatures (o)), static_cast<int> (d.labels[o])) << o;
+  // Through the Method interface (no training objects: the defaults): the
+  // answer scores 1, the other primitives their fit fraction - 1.
+  ASSERT_TRUE (m.train ({}, {}, 3, &error)) << error;
+  Eigen::VectorXd s;
+  ASSERT_TRUE (m.score (0, s));
+  ASSERT_EQ (s.size (), 3);
+  EXPECT_EQ (argmaxScore (s), 0);
+  EXPECT_EQ (s[0], 1.0);
+  EXPECT_LE (s[1], 0.0);
+  EXPECT_LE (s[2], 0.0);
+  ASSERT_TRUE (m.score (2, s));
+  EXPECT_EQ (argmaxScore (s), 2);
+}
+
+TEST (SacPrimitives, LearnedThresholdsSeparateTheTrainingSet)
+{
+  // 3 mm more noise pulls the balls' sphere fraction (about 0.8) and the
+  // boxes' two-plane fraction (0.4-0.75) below the defaults, so
+  // t_ball = 0.95, t_box = 0.85 call everything can; learned thresholds
+  // must separate the set again.
+  PrimitiveData d = makePrimitives (5, 8);
+  std::mt19937 rng (4);
+  std::normal_distribution<float> noise (0.f, 0.003f);
+  for (auto& c : *d.clouds)
+  {
+    auto noisy = std::make_shared<Cloud> (*c);
+    for (auto& q : *noisy)
+    {
+      q.x += noise (rng);
+      q.y += noise (rng);
+      q.z += noise (rng);
+    }
+    c = noisy;
+  }
+  SacPrimitives m (d.clouds, kPrimitiveCategories);
+  std::string error;
+  ASSERT_TRUE (m.prepare (allObjects (*d.clouds), &error)) << error;
+  auto accuracy = [&] () {
+    std::size_t right = 0;
+    for (std::size_t o = 0; o < d.clouds->size (); ++o)
+      right += m.getFeatures (o) && m.classify (*m.getFeatures (o)) == static_cast<int> (d.labels[o]) ? 1 : 0;
+    return static_cast<double> (right) / static_cast<double> (d.clouds->size ());
+  };
+  const double default_accuracy = accuracy ();
+  ASSERT_TRUE (m.train (allObjects (*d.clouds), d.labels, 3, &error)) << error;
+  const double learned_accuracy = accuracy ();
+  EXPECT_LT (default_accuracy, 0.7);
+  EXPECT_EQ (learned_accuracy, 1.0) << "t_ball " << m.getBallThreshold () << " t_box " << m.getBoxThreshold ();
+  EXPECT_GE (m.getBallThreshold (), 0.1);
+  EXPECT_LE (m.getBallThreshold (), 0.99);
+  EXPECT_GE (m.getBoxThreshold (), 0.1);
+  EXPECT_LE (m.getBoxThreshold (), 0.99);
+  // Training again forgets the previous thresholds: the same result.
+  const double t_ball = m.getBallThreshold (), t_box = m.getBoxThreshold ();
+  m.setThresholds (0.5, 0.5);
+  ASSERT_TRUE (m.train (allObjects (*d.clouds), d.labels, 3, &error));
+  EXPECT_EQ (m.getBallThreshold (), t_ball);
+  EXPECT_EQ (m.getBoxThreshold (), t_box);
+  // Without training objects of the answerable categories: the defaults.
+  ASSERT_TRUE (m.train ({}, {}, 3, &error));
+  EXPECT_EQ (m.getBallThreshold (), SacPrimitives::kDefaultBallThreshold);
+  EXPECT_EQ (m.getBoxThreshold (), SacPrimitives::kDefaultBoxThreshold);
+}
+
+TEST (SacPrimitives, DeterministicAcrossRunsAndThreads)
+{
+  const PrimitiveData d = makePrimitives (3, 5);
+  EvaluationSetup setup;
+  setup.labels = d.labels;
+  setup.num_categories = 3;
+  ASSERT_TRUE (makeStratifiedSplits (d.labels, 3, 0.34, 2, 7, setup.splits));
+  std::vector<MethodResult> results;
+  for (int threads : {1, 2, 1})
+  {
+    SacPrimitives m (d.clouds, kPrimitiveCategories);
+    m.setNumberOfThreads (threads);
+    MethodResult res;
+    std::string error;
+    ASSERT_TRUE (runEvaluation (m, setup, res, &error)) << error;
+    results.push_back (std::move (res));
+  }
+  for (std::size_t k = 1; k < results.size (); ++k)
+  {
+    ASSERT_EQ (results[k].records.size (), results[0].records.size ());
+    for (std::size_t i = 0; i < results[0].records.size (); ++i)
+    {
+      EXPECT_EQ (results[k].records[i].predicted, results[0].records[i].predicted);
+      ASSERT_EQ (results[k].records[i].scores.size (), results[0].records[i].scores.size ());
+      EXPECT_TRUE (results[k].records[i].scores == results[0].records[i].scores);
+    }
+  }
+  SacPrimitiveFeatures a, b;
+  ASSERT_TRUE (computeSacPrimitiveFeatures (*(*d.clouds)[1], a));
+  ASSERT_TRUE (computeSacPrimitiveFeatures (*(*d.clouds)[1], b));
+  EXPECT_EQ (a.sphere, b.sphere);
+  EXPECT_EQ (a.cylinder, b.cylinder);
+  EXPECT_EQ (a.plane1, b.plane1);
+  EXPECT_EQ (a.plane2, b.plane2);
+}
+
+TEST (SacPrimitives, BadInputAndMissingCategories)
+{
+  SacPrimitiveFeatures f;
+  std::string error;
+  Cloud empty, few, same, line, nan_cloud;
+  EXPECT_FALSE (computeSacPrimitiveFeatures (empty, f, SacPrimitiveParameters (), &error));
+  EXPECT_FALSE (error.empty ());
+  for (int i = 0; i < 5; ++i)
+    few.push_back (pcl::PointXYZ (0.01f * i, 0.0f, 1.0f));
+  EXPECT_FALSE (computeSacPrimitiveFeatures (few, f));
+  // Coincident points: one voxel.
+  for (int i = 0; i < 200; ++i)
+    same.push_back (pcl::PointXYZ (0.1f, 0.2f, 1.0f));
+  EXPECT_FALSE (computeSacPrimitiveFeatures (same, f));
+  for (int i = 0; i < 50; ++i)
+    nan_cloud.push_back (pcl::PointXYZ (std::nanf (""), 0, 1));
+  EXPECT_FALSE (computeSacPrimitiveFeatures (nan_cloud, f));
+  // Collinear points: no sphere, plane or cylinder, but no crash either.
+  for (int i = 0; i < 200; ++i)
+    line.push_back (pcl::PointXYZ (0.006f * i, 0.0f, 1.0f));
+  computeSacPrimitiveFeatures (line, f);
+
+  // An object without features is rejected; categories other than ball,
+  // box and can always get -infinity.
+  auto pool = std::make_shared<CloudPool> ();
+  std::mt19937 rng (6);
+  pool->push_back (test::makeBox (rng));
+  pool->push_back (few.makeShared ());
+  pool->push_back (line.makeShared ());
+  SacPrimitives m (pool, {"teddy", "box", "can"});
+  ASSERT_TRUE (m.canAnswerAny ());
+  ASSERT_TRUE (m.prepare ({0, 1, 2}, &error)) << error;
+  ASSERT_TRUE (m.train ({0, 1, 2}, {1, 0, 2}, 3, &error)) << error;
+  Eigen::VectorXd s;
+  ASSERT_TRUE (m.score (0, s));
+  EXPECT_TRUE (std::isinf (s[0]) && s[0] < 0);
+  EXPECT_EQ (argmaxScore (s), 1);
+  EXPECT_FALSE (m.score (1, s));
+  EXPECT_FALSE (m.train ({0}, {0}, 2, &error)); // 2 categories, 3 names
+  SacPrimitives none (pool, {"teddy", "plate"});
+  EXPECT_FALSE (none.canAnswerAny ());
+  EXPECT_FALSE (none.train ({0}, {0}, 2, &error));
+  // Only box and can: the ball rule is skipped, the box one decides.
+  SacPrimitives box_only (pool, {"box"});
+  ASSERT_TRUE (box_only.prepare ({0}, &error));
+  ASSERT_TRUE (box_only.train ({0}, {0}, 1, &error));
+  ASSERT_TRUE (box_only.score (0, s));
+  EXPECT_EQ (argmaxScore (s), 0);
 }
