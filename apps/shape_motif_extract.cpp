@@ -13,6 +13,9 @@
 #include <boost/program_options.hpp>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
 #include <cerrno>
 #include <cstring>
 #include <dirent.h>
@@ -94,17 +97,62 @@ mosdLearnCategory (const std::string& scene)
   return "";
 }
 
-/// Binary PCD bytes with FIELDS x y z rgb label (the object's points and
-/// part labels, so that pre-computed segments survive).
+/// Binary PCD bytes of one object: FIELDS x y z rgb label (the object's points
+/// and part labels, so that pre-computed segments survive), or x y z only
+/// (what a user's own clustering hands over). With \a leaf > 0 the x y z
+/// points are replaced by the centroids of a voxel grid of that leaf (cells
+/// floor(p / leaf), in cell order), as the classifier's own front end does.
 std::string
-objectPcd (const pcl::PointCloud<pcl::PointXYZRGBL>& scene, const pcl::shape_motif::LabeledObject& obj)
+objectPcd (const pcl::PointCloud<pcl::PointXYZRGBL>& scene, const pcl::shape_motif::LabeledObject& obj, bool xyz_only,
+           double leaf)
 {
+  struct Point
+  {
+    float x, y, z, rgb;
+    std::uint32_t label;
+  };
+  std::vector<Point> points;
+  points.reserve (obj.indices.size ());
+  for (std::size_t i = 0; i < obj.indices.size (); ++i)
+  {
+    const auto& p = scene[obj.indices[i]];
+    points.push_back ({p.x, p.y, p.z, p.rgb, obj.part_labels[i]});
+  }
+  if (leaf > 0.0)
+  {
+    using Key = std::array<std::int64_t, 3>;
+    std::vector<std::pair<Key, std::size_t>> keys;
+    for (std::size_t i = 0; i < points.size (); ++i)
+      keys.push_back ({{static_cast<std::int64_t> (std::floor (points[i].x / leaf)),
+                        static_cast<std::int64_t> (std::floor (points[i].y / leaf)),
+                        static_cast<std::int64_t> (std::floor (points[i].z / leaf))},
+                       i});
+    std::sort (keys.begin (), keys.end ());
+    std::vector<Point> centroids;
+    for (std::size_t b = 0; b < keys.size ();)
+    {
+      std::size_t e = b;
+      double sx = 0, sy = 0, sz = 0;
+      for (; e < keys.size () && keys[e].first == keys[b].first; ++e)
+      {
+        const Point& q = points[keys[e].second];
+        sx += q.x;
+        sy += q.y;
+        sz += q.z;
+      }
+      const double n = static_cast<double> (e - b);
+      centroids.push_back ({static_cast<float> (sx / n), static_cast<float> (sy / n), static_cast<float> (sz / n), 0.f, 0});
+      b = e;
+    }
+    points.swap (centroids);
+  }
+  const std::uint32_t nfields = xyz_only ? 3 : 5, step = 4 * nfields;
   pcl::PCLPointCloud2 blob;
-  blob.width = static_cast<std::uint32_t> (obj.indices.size ());
+  blob.width = static_cast<std::uint32_t> (points.size ());
   blob.height = 1;
   blob.is_dense = true;
   const char* names[] = {"x", "y", "z", "rgb", "label"};
-  for (std::uint32_t f = 0; f < 5; ++f)
+  for (std::uint32_t f = 0; f < nfields; ++f)
   {
     pcl::PCLPointField field;
     field.name = names[f];
@@ -113,20 +161,11 @@ objectPcd (const pcl::PointCloud<pcl::PointXYZRGBL>& scene, const pcl::shape_mot
     field.count = 1;
     blob.fields.push_back (field);
   }
-  blob.point_step = 20;
+  blob.point_step = step;
   blob.row_step = blob.point_step * blob.width;
   blob.data.resize (blob.row_step);
-  for (std::size_t i = 0; i < obj.indices.size (); ++i)
-  {
-    const auto& p = scene[obj.indices[i]];
-    std::uint8_t* d = blob.data.data () + 20 * i;
-    std::memcpy (d, &p.x, 4);
-    std::memcpy (d + 4, &p.y, 4);
-    std::memcpy (d + 8, &p.z, 4);
-    std::memcpy (d + 12, &p.rgb, 4);
-    const std::uint32_t label = obj.part_labels[i];
-    std::memcpy (d + 16, &label, 4);
-  }
+  for (std::size_t i = 0; i < points.size (); ++i)
+    std::memcpy (blob.data.data () + step * i, &points[i], step);
   pcl::PCDWriter writer;
   // generateHeaderBinary stops after POINTS; writeBinary adds the DATA line.
   std::string bytes = writer.generateHeaderBinary (blob, scene.sensor_origin_, scene.sensor_orientation_);
@@ -149,7 +188,7 @@ main (int argc, char** argv)
       "Usage: shape_motif_extract (--scene FILE.pcd | --scenes DIR) --out DIR [options]\n"
       "Splits labeled scenes (mOSD scheme: object id = label/10 for labels >= 20; table labels 1-9\n"
       "and NaN points dropped) into one binary PCD per object (FIELDS x y z rgb label, the part\n"
-      "labels kept as pre-computed segments), written to DIR/<category>/<scene>_<object>.pcd.\n"
+      "labels kept for --segments-from-label; or x y z only), written to DIR/<category>/<scene>_<object>.pcd.\n"
       "Existing files are never overwritten (exit 2). Exit codes: 0 ok, 2 bad usage or input, 1 other.\n"
       "Options");
   desc.add_options () ("help,h", "show this help") ("scene", po::value<std::string> (), "one labeled scene (PCD)") (
@@ -159,7 +198,11 @@ main (int argc, char** argv)
       "mosd-categories",
       "category from the mOSD learn README: learn0-24 -> box, learn33-44 -> can; other scenes "
       "(learn25-32: mixed, unlabeled) are skipped unless --category is given") (
-      "min-points", po::value<std::size_t> ()->default_value (500), "drop objects with fewer finite points");
+      "min-points", po::value<std::size_t> ()->default_value (500), "drop objects with fewer finite points") (
+      "xyz-only", "write x y z only (no rgb, no part labels): objects as a user's own clustering gives them") (
+      "leaf", po::value<double> ()->default_value (0.0),
+      "with --xyz-only: replace the points by the centroids of a voxel grid of this leaf (m), e.g. 0.005 "
+      "(the classifier's own); 0 keeps every point");
   po::variables_map vm;
   if (const int code = parseCommandLine (argc, argv, kApp, desc, vm); code >= 0)
     return code;
@@ -173,6 +216,12 @@ main (int argc, char** argv)
   if (vm.count ("category") && !validCategory (fixed_category))
     return fail (kApp, "--category '" + fixed_category + "' is not a valid folder name", kExitBadInput);
   const std::size_t min_points = vm["min-points"].as<std::size_t> ();
+  const bool xyz_only = vm.count ("xyz-only") > 0;
+  const double leaf = vm["leaf"].as<double> ();
+  if (!(leaf >= 0.0 && leaf <= 1.0))
+    return fail (kApp, "--leaf must be in [0, 1] m", kExitBadInput);
+  if (leaf > 0.0 && !xyz_only)
+    return fail (kApp, "--leaf needs --xyz-only (part labels are not averaged)", kExitBadInput);
 
   std::vector<std::string> scenes;
   if (vm.count ("scene"))
@@ -236,7 +285,7 @@ main (int argc, char** argv)
       o.path = out + "/" + o.category + "/" + stem (jobs[j].scene_path) + "_" + std::to_string (obj.id) + ".pcd";
       if (exists (o.path))
         return fail (kApp, "'" + o.path + "' exists (never overwritten; choose another --out)", kExitBadInput);
-      o.bytes = objectPcd (scene, obj);
+      o.bytes = objectPcd (scene, obj, xyz_only, leaf);
       outputs.push_back (std::move (o));
     }
     bar.update (j + 1, jobs.size ());

@@ -13,9 +13,12 @@
 
 #include <pcl/io/pcd_io.h>
 
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <set>
 #include <sys/stat.h>
 #include <sys/wait.h>
 
@@ -224,6 +227,44 @@ TEST (ExtractApp, BadUsageExitsTwo)
   EXPECT_EQ (run (app + " --scene a.pcd --scenes " + d + " --out " + d + "/o"), 2);
   EXPECT_EQ (run (app + " --bogus"), 2);
   EXPECT_FALSE (test::fileExists (d + "/o"));
+}
+
+TEST (ExtractApp, XyzOnlyAndVoxelGrid)
+{
+  SHAPE_MOTIF_REQUIRE_MOSD ();
+  if (!test::fileExists (extractApp ()))
+    GTEST_SKIP () << "shape_motif_extract not built";
+  const std::string d = makeTempDir ();
+  const std::string scene = test::mosdDir () + "/learn0.pcd";
+  EXPECT_EQ (run (extractApp () + " --scene " + scene + " --out " + d + "/bad --leaf 0.005"), 2); // labels not averaged
+  EXPECT_EQ (run (extractApp () + " --scene " + scene + " --out " + d + "/bad --xyz-only --leaf -1"), 2);
+  EXPECT_FALSE (test::fileExists (d + "/bad"));
+  ASSERT_EQ (run (extractApp () + " --scene " + scene + " --out " + d + "/full --category box"), 0);
+  ASSERT_EQ (run (extractApp () + " --scene " + scene + " --out " + d + "/xyz --category box --xyz-only"), 0);
+  ASSERT_EQ (run (extractApp () + " --scene " + scene + " --out " + d + "/vox --category box --xyz-only --leaf 0.005"), 0);
+  DatasetLoadOptions with_labels;
+  with_labels.segments_from_label = true;
+  Dataset full, xyz, vox;
+  std::string error;
+  ASSERT_TRUE (loadDataset (d + "/full", full, with_labels, &error)) << error;
+  ASSERT_TRUE (loadDataset (d + "/xyz", xyz, with_labels, &error)) << error;
+  ASSERT_TRUE (loadDataset (d + "/vox", vox, with_labels, &error)) << error;
+  ASSERT_EQ (full.objects.size (), xyz.objects.size ());
+  ASSERT_EQ (full.objects.size (), vox.objects.size ());
+  for (std::size_t i = 0; i < full.objects.size (); ++i)
+  {
+    EXPECT_TRUE (xyz.objects[i].labels.empty ()) << "x y z only: no label field";
+    ASSERT_EQ (xyz.objects[i].cloud->size (), full.objects[i].cloud->size ());
+    EXPECT_EQ ((*xyz.objects[i].cloud)[0].getVector3fMap (), (*full.objects[i].cloud)[0].getVector3fMap ());
+    // One centroid per occupied 5 mm cell: fewer points, each inside its cell.
+    EXPECT_LT (vox.objects[i].cloud->size (), full.objects[i].cloud->size () / 2);
+    std::set<std::array<long, 3>> cells;
+    for (const auto& p : *vox.objects[i].cloud)
+      EXPECT_TRUE (cells.insert ({std::lround (std::floor (p.x / 0.005)), std::lround (std::floor (p.y / 0.005)),
+                                  std::lround (std::floor (p.z / 0.005))})
+                       .second)
+          << "two centroids in one cell";
+  }
 }
 
 TEST (ExtractApp, SplitsAnMosdLearnScene)
