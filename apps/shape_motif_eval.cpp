@@ -301,6 +301,29 @@ main (int argc, char** argv)
     std::printf ("\n");
   }
 
+  if (have_extra)
+  {
+    // Per extra-test category: the share labelled with its own category, over
+    // all repetitions (each repetition's model classifies every extra object).
+    std::printf ("extra-test (%s) correct per category, all repetitions:\n", report.extra_dataset.c_str ());
+    for (const auto& r : report.methods)
+    {
+      std::printf ("  %-16s", r.name.c_str ());
+      for (std::size_t c = 0; c < main_ds.categories.size (); ++c)
+      {
+        std::size_t n = 0, right = 0;
+        for (const auto& t : r.extra_records)
+          if (t.truth == c)
+          {
+            ++n;
+            right += t.predicted == static_cast<int> (c);
+          }
+        if (n > 0)
+          std::printf (" %s %s", main_ds.categories[c].c_str (), pct (static_cast<double> (right) / n).c_str ());
+      }
+      std::printf ("\n");
+    }
+  }
   for (const auto& l : hierarchy_lines)
     std::printf ("%s\n", l.c_str ());
   if (report.levels.count ("shape_motif"))

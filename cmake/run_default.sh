@@ -2,13 +2,18 @@
 # The README's main job on the embedded default: generate the synthetic
 # seven-category dataset (7 x 66 scans, the size of the paper's OSCD), run the
 # paper's evaluation protocol with every method, print the error table and
-# write the JSON and HTML reports. Usage: bash cmake/run_default.sh [BUILD_DIR]
+# write the JSON and HTML reports. Every method's models trained on the
+# synthetic splits also classify the committed real fixture (96 Kinect objects
+# from mOSD, test/data/mosd_objects): the "extra-test" column and lines.
+# Usage: bash cmake/run_default.sh [BUILD_DIR]
 set -euo pipefail
 build=${1:-build}
+here=$(cd "$(dirname "$0")/.." && pwd)
 out="$build/default_run"
 mkdir -p "$out"
 "$build/apps/shape_motif_synth" --out "$out/dataset" --threads 2 --preview "$out/dataset_preview.png"
 "$build/apps/shape_motif_eval" --dataset "$out/dataset" --threads 2 \
+  --extra-test "$here/test/data/mosd_objects" \
   --report "$out/report.json" --html "$out/report.html"
 echo "dataset preview: $out/dataset_preview.png"
 echo "JSON report:     $out/report.json"

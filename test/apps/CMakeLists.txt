@@ -35,6 +35,7 @@ if(TARGET shape_motif_synth AND TARGET shape_motif_eval)
   target_link_libraries(test_default_eval PRIVATE nlohmann_json::nlohmann_json)
   target_compile_definitions(test_default_eval PRIVATE
     SYNTH="$<TARGET_FILE:shape_motif_synth>" EVAL="$<TARGET_FILE:shape_motif_eval>"
-    SHAPE_MOTIF_DEFAULT_EVAL_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/default_eval_work")
+    SHAPE_MOTIF_DEFAULT_EVAL_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/default_eval_work"
+    SHAPE_MOTIF_REAL_FIXTURE="${PROJECT_SOURCE_DIR}/test/data/mosd_objects")
   add_dependencies(test_default_eval shape_motif_synth shape_motif_eval)
 endif()

@@ -3,14 +3,18 @@
 // run shape_motif_eval (5 stratified splits, seed 42) and check that the
 // ensemble (Eq. 4) beats every one of its hierarchies alone (Eq. 3), and that
 // its error stays far below the 18 % the paper's sigma = 0.025 gave here.
-// About 2 minutes on 2 cores: the front end describes 462 objects.
+// The same models classify the committed real fixture (96 mOSD Kinect objects,
+// x y z only): the synthetic-to-real figure must not regress.
+// About 2 minutes on 2 cores: the front end describes 558 objects.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <vector>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -29,8 +33,8 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
   const std::string work = std::string (SHAPE_MOTIF_DEFAULT_EVAL_WORK_DIR) + "/" + std::to_string (::getpid ());
   ASSERT_EQ (std::system (("rm -rf '" + work + "' && mkdir -p '" + work + "'").c_str ()), 0);
   ASSERT_EQ (run (std::string (SYNTH) + " --out " + work + "/ds --threads 2", work + "/synth.log"), 0);
-  ASSERT_EQ (run (std::string (EVAL) + " --dataset " + work + "/ds --methods shape_motif --threads 2 --report " + work +
-                      "/report.json",
+  ASSERT_EQ (run (std::string (EVAL) + " --dataset " + work + "/ds --methods shape_motif --threads 2 --extra-test '" +
+                      SHAPE_MOTIF_REAL_FIXTURE + "' --report " + work + "/report.json",
                   work + "/eval.log"),
              0);
   std::ifstream in (work + "/report.json");
@@ -54,5 +58,23 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
     EXPECT_LT (ensemble, singles[h]) << "H" << description_levels[h] << " alone: " << singles[h]
                                      << ", ensemble: " << ensemble;
   EXPECT_LT (ensemble, 0.10);
+
+  // Real objects, trained on synthetic scans only (README, "Synthetic to real":
+  // measured box 98.3 %, can 51.1 % over the 5 models; the generator before the
+  // correlated noise and can priors gave about 60 % and 45 %).
+  const auto categories = report.at ("categories").get<std::vector<std::string>> ();
+  const auto& extra = report.at ("extra_test").at ("methods").at ("shape_motif").at ("confusion_counts");
+  auto rate = [&] (const std::string& name) {
+    const auto it = std::find (categories.begin (), categories.end (), name);
+    EXPECT_NE (it, categories.end ()) << name;
+    const auto c = static_cast<std::size_t> (it - categories.begin ());
+    double n = 0.0;
+    for (const auto& v : extra[c])
+      n += v.get<double> ();
+    EXPECT_GT (n, 0.0) << name;
+    return n > 0.0 ? extra[c][c].get<double> () / n : 0.0;
+  };
+  EXPECT_GE (rate ("box"), 0.95);
+  EXPECT_GE (rate ("can"), 0.45);
   std::system (("rm -rf '" + work + "'").c_str ());
 }
