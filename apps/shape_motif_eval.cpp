@@ -73,6 +73,9 @@ main (int argc, char** argv)
       "html", po::value<std::string> (), "write the self-contained HTML report here") (
       "extra-test", po::value<std::string> (),
       "a second dataset classified by the models trained on the first (categories matched by name)") (
+      "extra-train", po::value<std::string> (),
+      "a dataset added to the training side of every split, never tested (e.g. synthetic scans beside real "
+      "objects); its categories join the dataset's") (
       "k", po::value<int> ()->default_value (1), "neighbours of vfh_nn/esf_nn") (
       "threads", po::value<int> ()->default_value (0), "threads for descriptor computation (0: OpenMP default)") (
       "skip-bad-files", "skip unreadable object files with a warning instead of failing") (
@@ -101,6 +104,38 @@ main (int argc, char** argv)
     return fail (kApp, error, kExitBadInput);
   for (const auto& w : main_ds.warnings)
     std::cerr << kApp << ": warning: " << w << "\n";
+  // --extra-train: its objects join the main dataset after the main objects,
+  // its categories join the main categories (sorted union); the splits are
+  // made on the main objects only and the extra-train objects are added to the
+  // training side of each.
+  const std::size_t main_objects = main_ds.objects.size ();
+  std::vector<std::size_t> main_only_labels = main_ds.getLabels ();
+  const std::size_t main_categories = main_ds.categories.size ();
+  if (vm.count ("extra-train"))
+  {
+    sm::Dataset train_ds;
+    sm::DatasetLoadOptions topt = lopt;
+    topt.min_categories = 1;
+    if (!sm::loadDataset (vm["extra-train"].as<std::string> (), train_ds, topt, &error))
+      return fail (kApp, error, kExitBadInput);
+    for (const auto& w : train_ds.warnings)
+      std::cerr << kApp << ": warning: " << w << "\n";
+    std::vector<std::string> names = main_ds.categories;
+    names.insert (names.end (), train_ds.categories.begin (), train_ds.categories.end ());
+    std::sort (names.begin (), names.end ());
+    names.erase (std::unique (names.begin (), names.end ()), names.end ());
+    auto index = [&names] (const std::string& n) {
+      return static_cast<std::size_t> (std::lower_bound (names.begin (), names.end (), n) - names.begin ());
+    };
+    for (auto& o : main_ds.objects)
+      o.category = index (main_ds.categories[o.category]);
+    for (auto& o : train_ds.objects)
+    {
+      o.category = index (train_ds.categories[o.category]);
+      main_ds.objects.push_back (std::move (o));
+    }
+    main_ds.categories = names;
+  }
   const bool have_extra = vm.count ("extra-test") > 0;
   if (have_extra)
   {
@@ -209,25 +244,35 @@ main (int argc, char** argv)
   {
     std::map<std::string, std::size_t> scene_ids;
     std::vector<std::size_t> groups;
-    for (const auto& o : main_ds.objects)
+    for (std::size_t i = 0; i < main_objects; ++i)
     {
+      const auto& o = main_ds.objects[i];
       const std::string name = o.path.substr (o.path.find_last_of ('/') + 1);
       const auto us = name.find_last_of ('_');
       const std::string scene = us == std::string::npos ? name : name.substr (0, us);
       groups.push_back (scene_ids.emplace (scene, scene_ids.size ()).first->second);
     }
-    split_ok = ev::makeGroupedStratifiedSplits (setup.labels, groups, setup.num_categories,
+    split_ok = ev::makeGroupedStratifiedSplits (main_only_labels, groups, main_categories,
                                                 vm["test-fraction"].as<double> (), vm["repetitions"].as<std::size_t> (),
                                                 ctx.seed, setup.splits, &error, &split_warnings);
   }
   else
-    split_ok = ev::makeStratifiedSplits (setup.labels, setup.num_categories, vm["test-fraction"].as<double> (),
+    split_ok = ev::makeStratifiedSplits (main_only_labels, main_categories, vm["test-fraction"].as<double> (),
                                          vm["repetitions"].as<std::size_t> (), ctx.seed, setup.splits, &error,
                                          &split_warnings);
   if (!split_ok)
     return fail (kApp, "'" + vm["dataset"].as<std::string> () + "': " + error, kExitBadInput);
   if (vm.count ("group-by-scene"))
     notes.push_back ("splits keep the objects of one scene together (--group-by-scene)");
+  if (main_ds.objects.size () > main_objects)
+  {
+    for (auto& split : setup.splits)
+      for (std::size_t i = main_objects; i < main_ds.objects.size (); ++i)
+        split.train.push_back (i);
+    notes.push_back ("every split's training side also holds the " +
+                     std::to_string (main_ds.objects.size () - main_objects) + " objects of --extra-train " +
+                     vm["extra-train"].as<std::string> ());
+  }
   for (const auto& w : split_warnings)
     std::cerr << kApp << ": warning: " << w << "\n";
   for (std::size_t j = 0; j < extra_ds.objects.size (); ++j)
@@ -287,7 +332,7 @@ main (int argc, char** argv)
 
   // The error table.
   std::printf ("%zu objects, %zu categories, %zu repetitions, test fraction %.2f, seed %llu\n",
-               main_ds.objects.size (), main_ds.categories.size (), setup.splits.size (), report.test_fraction,
+               main_objects, main_ds.categories.size (), setup.splits.size (), report.test_fraction,
                static_cast<unsigned long long> (ctx.seed));
   std::printf ("%-16s %-20s %-9s %-9s %-10s%s\n", "method", "error (mean +- std)", "rank-1", "rank-2", "s/object",
                have_extra ? " extra-test error" : "");
