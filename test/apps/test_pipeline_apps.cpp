@@ -279,3 +279,42 @@ TEST_F (PipelineApps, GapReport)
              2);
   EXPECT_FALSE (exists (kWork + "/no"));
 }
+
+TEST_F (PipelineApps, EvalExtraTrainJoinsTheTrainingSideOnly)
+{
+  const std::string ds = kWork + "/ds", more = kWork + "/extra_train";
+  std::string out, err;
+  ASSERT_EQ (run (std::string (SYNTH) + " --out " + more + " --scans-per-category 3 --categories plate,ball --seed 9"), 0);
+  ASSERT_EQ (run (std::string (EVAL) + " --dataset " + ds + " --methods esf_nn --report " + kWork + "/plain.json", &out,
+                  &err),
+             0)
+      << err;
+  ASSERT_EQ (run (std::string (EVAL) + " --dataset " + ds + " --methods esf_nn --extra-train " + more + " --report " +
+                      kWork + "/xt.json",
+                  &out, &err),
+             0)
+      << err;
+  const auto plain = nlohmann::json::parse (slurp (kWork + "/plain.json"));
+  const auto xt = nlohmann::json::parse (slurp (kWork + "/xt.json"));
+  // Categories: the union, sorted; the new one (plate) is never a test category.
+  EXPECT_EQ (xt["categories"], nlohmann::json ({"ball", "box", "can", "plate"}));
+  const auto& counts = xt["methods"]["esf_nn"]["confusion_counts"];
+  ASSERT_EQ (counts.size (), 4u);
+  double tested = 0.0, plate_row = 0.0, plain_tested = 0.0;
+  for (std::size_t i = 0; i < 4; ++i)
+    for (const auto& v : counts[i])
+    {
+      tested += v.get<double> ();
+      plate_row += i == 3 ? v.get<double> () : 0.0;
+    }
+  for (const auto& row : plain["methods"]["esf_nn"]["confusion_counts"])
+    for (const auto& v : row)
+      plain_tested += v.get<double> ();
+  EXPECT_EQ (plate_row, 0.0);
+  EXPECT_EQ (tested, plain_tested) << "the same test objects with and without --extra-train";
+  bool noted = false;
+  for (const auto& n : xt["protocol"]["notes"])
+    noted = noted || n.get<std::string> ().find ("--extra-train") != std::string::npos;
+  EXPECT_TRUE (noted);
+  EXPECT_EQ (run (std::string (EVAL) + " --dataset " + ds + " --extra-train " + kWork + "/missing", &out, &err), 2);
+}
