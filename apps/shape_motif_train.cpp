@@ -51,7 +51,7 @@ printDistribution (const nlohmann::json& summary)
 int
 main (int argc, char** argv)
 {
-  std::string dataset_dir, model_path, levels_text, summary_path, dictionary_from;
+  std::string dataset_dir, model_path, levels_text, summary_path, dictionary_from, incremental_from;
   unsigned threads = 0, dictionary_levels = 7;
   double sigma = pcl::shape_motif::ShapeMotifParameters ().sigma;
   std::uint64_t seed = 1;
@@ -66,6 +66,7 @@ main (int argc, char** argv)
     ("description-levels", po::value (&levels_text)->default_value ("1,2,3"), "hierarchies of the ensemble, e.g. 1,2,3")
     ("dictionary-levels", po::value (&dictionary_levels)->default_value (7), "levels of the dictionary (2^f words at level f)")
     ("dictionary-from", po::value (&dictionary_from), "reuse the dictionary and parameters of this model (for shards to merge)")
+    ("incremental-from", po::value (&incremental_from), "learn the dataset's objects incrementally into a copy of this trained model (the paper's incremental learning: dictionary and parameters kept, categories matched by name)")
     ("threads", po::value (&threads)->default_value (0), "threads (0 = all cores); the model does not depend on it")
     ("seed", po::value (&seed)->default_value (1), "seed of the dictionary's k-means++")
     ("sigma", po::value (&sigma)->default_value (sigma), "kernel bandwidth of Eq. 1 (the paper: 0.025)")
@@ -89,7 +90,19 @@ main (int argc, char** argv)
     return fail (kApp, "--description-levels '" + levels_text + "' is not a list of distinct levels like 1,2,3", kExitBadInput);
   if (!(sigma > 0.0) || !std::isfinite (sigma))
     return fail (kApp, "--sigma must be a positive number", kExitBadInput);
-  if (!dictionary_from.empty ())
+  if (!incremental_from.empty ())
+  {
+    if (!dictionary_from.empty () || !vm["sigma"].defaulted () || !vm["description-levels"].defaulted () ||
+        !vm["dictionary-levels"].defaulted () || !vm["seed"].defaulted ())
+      return fail (kApp, "--incremental-from keeps the model's parameters: no --dictionary-from, --sigma, --seed or levels",
+                   kExitBadInput);
+    std::string err;
+    if (!model.load (incremental_from, &err))
+      return fail (kApp, err, kExitBadInput);
+    if (!model.isTrained ())
+      return fail (kApp, "'" + incremental_from + "': not a trained model", kExitBadInput);
+  }
+  else if (!dictionary_from.empty ())
   {
     if (!vm["sigma"].defaulted ())
       return fail (kApp, "--sigma cannot be combined with --dictionary-from (the shard takes the source model's parameters)",
@@ -142,8 +155,31 @@ main (int argc, char** argv)
   }
   if (objects.empty ())
     return fail (kApp, "'" + dataset_dir + "': no object could be described", kExitBadInput);
-  const bool trained = dictionary_from.empty () ? model.train (objects, labels, dataset.categories)
-                                                : model.trainWithCurrentDictionary (objects, labels, dataset.categories);
+  bool trained = false;
+  if (!incremental_from.empty ())
+  {
+    // Dataset categories -> the model's, by name; then one object at a time, in dataset order.
+    const auto& names = model.getCategoryNames ();
+    std::vector<int> to_model (dataset.categories.size (), -1);
+    for (std::size_t c = 0; c < dataset.categories.size (); ++c)
+    {
+      const auto it = std::find (names.begin (), names.end (), dataset.categories[c]);
+      if (it == names.end ())
+        return fail (kApp, "category '" + dataset.categories[c] + "' of '" + dataset_dir + "' is not a category of '" +
+                               incremental_from + "'",
+                     kExitBadInput);
+      to_model[c] = static_cast<int> (it - names.begin ());
+    }
+    trained = true;
+    for (std::size_t i = 0; i < objects.size () && trained; ++i)
+    {
+      labels[i] = to_model[static_cast<std::size_t> (labels[i])];
+      trained = model.addTrainingInstance (objects[i], labels[i]);
+    }
+  }
+  else
+    trained = dictionary_from.empty () ? model.train (objects, labels, dataset.categories)
+                                       : model.trainWithCurrentDictionary (objects, labels, dataset.categories);
   if (!trained)
     return fail (kApp, "training failed on '" + dataset_dir + "' (--verbose says why)", kExitFailure);
   const double seconds = std::chrono::duration<double> (std::chrono::steady_clock::now () - t0).count ();

@@ -318,3 +318,41 @@ TEST_F (PipelineApps, EvalExtraTrainJoinsTheTrainingSideOnly)
   EXPECT_TRUE (noted);
   EXPECT_EQ (run (std::string (EVAL) + " --dataset " + ds + " --extra-train " + kWork + "/missing", &out, &err), 2);
 }
+
+TEST_F (PipelineApps, IncrementalLearningEqualsMergingAShard)
+{
+  // train(A) + incremental(B) must give the model merge(train(A), shard(B)) gives:
+  // the paper's incremental learning keeps the dictionary and adds prototypes.
+  const std::string ds = kWork + "/ds", more = kWork + "/more", base = kWork + "/base.smh";
+  std::string out, err;
+  ASSERT_EQ (run (std::string (SYNTH) + " --out " + more + " --scans-per-category 2 --categories ball,box,can --seed 3"), 0);
+  ASSERT_EQ (run (std::string (TRAIN) + " --dataset " + ds + " --model " + base, &out, &err), 0) << err;
+  ASSERT_EQ (run (std::string (TRAIN) + " --dataset " + more + " --model " + kWork + "/incr.smh --incremental-from " + base,
+                  &out, &err),
+             0)
+      << err;
+  ASSERT_EQ (run (std::string (TRAIN) + " --dataset " + more + " --model " + kWork + "/shard.smh --dictionary-from " + base,
+                  &out, &err),
+             0)
+      << err;
+  ASSERT_EQ (run (std::string (MERGE) + " --out " + kWork + "/merged_incr.smh " + base + " " + kWork + "/shard.smh", &out,
+                  &err),
+             0)
+      << err;
+  const std::string incr = slurp (kWork + "/incr.smh");
+  EXPECT_FALSE (incr.empty ());
+  EXPECT_NE (incr, slurp (base)) << "nothing was learned";
+  EXPECT_EQ (incr, slurp (kWork + "/merged_incr.smh"));
+  // A category the model does not know, or parameters given with it: exit 2, nothing written.
+  ASSERT_EQ (run (std::string (SYNTH) + " --out " + kWork + "/plates --scans-per-category 1 --categories plate"), 0);
+  EXPECT_EQ (run (std::string (TRAIN) + " --dataset " + kWork + "/plates --model " + kWork + "/x.smh --incremental-from " +
+                      base,
+                  &out, &err),
+             2);
+  EXPECT_NE (err.find ("plate"), std::string::npos) << err;
+  EXPECT_EQ (run (std::string (TRAIN) + " --dataset " + more + " --model " + kWork + "/x.smh --sigma 0.01 --incremental-from " +
+                      base,
+                  &out, &err),
+             2);
+  EXPECT_FALSE (exists (kWork + "/x.smh"));
+}
