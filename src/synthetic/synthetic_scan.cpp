@@ -32,6 +32,9 @@ constexpr std::uint64_t kInstanceStream = 1, kViewStream = 2, kNoiseStream = 3, 
 // Height above the supporting plane below which a (noisy) point counts as
 // plane and is removed, as a RANSAC plane segmentation with 5 mm would.
 constexpr double kPlaneRemovalThreshold = 0.005;
+/// A scan with fewer points is drawn again from another view (at most kMaxViewAttempts times).
+constexpr std::size_t kMinScanPoints = 50;
+constexpr std::uint64_t kMaxViewAttempts = 16;
 // Working range of the Kinect v1 depth camera (m).
 constexpr double kMinRange = 0.4, kMaxRange = 4.5;
 
@@ -928,80 +931,89 @@ SyntheticScanGenerator::generate (const SyntheticScanId& id, SyntheticScan& scan
   scan.instance = shape.info;
   const auto cat = static_cast<std::uint64_t> (id.category), inst = static_cast<std::uint64_t> (id.instance),
              view = static_cast<std::uint64_t> (id.view);
-  Random view_rng (internal::hashIds ({seed_, kViewStream, cat, inst, view}));
-  Random noise_rng (internal::hashIds ({seed_, kNoiseStream, cat, inst, view}));
-
-  const SolidUnion object = buildObject (shape, view_rng);
-  const Aabb& box = object.bounds ();
-  scan.instance.extent = box.hi - box.lo;
-  const Vec3 centre = 0.5 * (box.lo + box.hi);
-  const double height = box.hi.z ();
-
-  // Viewpoint on the upper hemisphere around the object.
-  const double azimuth = view_rng.uniform (0.0, 2.0 * kPi);
-  const double elevation = view_rng.uniform (min_elevation_, max_elevation_);
-  double distance = view_rng.uniform (min_distance_, max_distance_);
-  const double roll = std::clamp (view_rng.normal () * 0.05, -0.15, 0.15);
-  const Vec3 jitter (view_rng.uniform (-0.03, 0.03), view_rng.uniform (-0.03, 0.03), view_rng.uniform (-0.25, 0.25) * height);
-  const Vec3 dir (std::cos (elevation) * std::cos (azimuth), std::cos (elevation) * std::sin (azimuth), std::sin (elevation));
-  // Occluder draws (always made, so the stream does not depend on the outcome).
-  const bool occ_wanted = view_rng.chance (0.5);
-  const double occ_target = view_rng.uniform () * max_occlusion_;
-  // Relative occluder height: > 1 blocks the line of sight to the object's top.
-  const double occ_rel_height = view_rng.chance (0.5) ? view_rng.uniform (1.0, 1.3) : view_rng.uniform (0.4, 0.9);
-  const double occ_thick = view_rng.uniform (0.02, 0.05);
-  const double occ_gap = view_rng.uniform (0.02, 0.08);
-  const double occ_side = view_rng.chance (0.5) ? 1.0 : -1.0;
-
-  // Keep the whole object in view: back off (beyond the range if need be) until it fits.
-  Camera cam;
-  int u0 = 0, u1 = 0, v0 = 0, v1 = 0;
-  for (int attempt = 0; attempt < 40; ++attempt)
+  // A view that shows (almost) nothing -- the object hidden by the occluder
+  // or in its projector shadow -- is drawn again from the next sub-stream
+  // (attempt 0 is the plain (seed, category, instance, view) stream).
+  for (std::uint64_t attempt = 0;; ++attempt)
   {
-    const Vec3 target = centre + (attempt == 0 ? jitter : Vec3 (0, 0, 0));
-    cam = lookAt (target + dir * distance, target, roll);
-    if (projectBox (intrinsics_, cam, box, 3, u0, u1, v0, v1))
-      break;
-    if (attempt > 0)
-      distance *= 1.05;
-  }
-  scan.camera_pose = cam.pose;
+    Random view_rng (attempt == 0 ? internal::hashIds ({seed_, kViewStream, cat, inst, view})
+                                  : internal::hashIds ({seed_, kViewStream, cat, inst, view, attempt}));
+    Random noise_rng (attempt == 0 ? internal::hashIds ({seed_, kNoiseStream, cat, inst, view})
+                                   : internal::hashIds ({seed_, kNoiseStream, cat, inst, view, attempt}));
 
-  RenderInput in;
-  in.object = &object;
-  in.camera = cam;
-  in.u0 = u0;
-  in.u1 = u1;
-  in.v0 = v0;
-  in.v1 = v1;
-  in.remove_plane = true;
-  // The occluder stands on the table between camera and object, facing the camera.
-  const Vec3 horiz = Vec3 (dir.x (), dir.y (), 0.0).normalized ();
-  const double obj_radius = 0.5 * std::hypot (box.hi.x () - box.lo.x (), box.hi.y () - box.lo.y ());
-  const double gap = obj_radius + occ_gap + occ_thick;
-  const double cam_horizontal = distance * std::cos (elevation);
-  // It stays in the object's half of the way to the camera and at most 2.5
-  // object heights tall (a wall next to the camera would cast a projector
-  // shadow over the whole object); the fraction it hides is what is reported.
-  if (max_occlusion_ > 0.0 && occ_wanted && occ_target > 0.0 && gap + occ_thick < 0.5 * cam_horizontal)
-  {
-    // Height at which the line of sight to the object's top crosses the occluder.
-    const double sight = height + (gap + 0.5 * occ_thick) * std::tan (elevation);
-    const double occ_height = std::min (occ_rel_height * sight, std::max (2.5 * height, 0.15));
-    in.has_occluder = true;
-    in.occlusion_target = occ_target;
-    const double width = 0.5;
-    in.occluder_half = Vec3 (0.5 * occ_thick, 0.5 * width, 0.5 * occ_height);
-    in.occluder_yaw = std::atan2 (horiz.y (), horiz.x ());
-    in.occluder_side = Vec3 (-horiz.y (), horiz.x (), 0.0) * occ_side;
-    in.occluder_base = Vec3 (centre.x (), centre.y (), 0.0) + horiz * gap + Vec3 (0, 0, 0.5 * occ_height);
-    in.occluder_slide = -(0.5 * width + 2.0 * obj_radius + 0.1);
+    const SolidUnion object = buildObject (shape, view_rng);
+    const Aabb& box = object.bounds ();
+    scan.instance.extent = box.hi - box.lo;
+    const Vec3 centre = 0.5 * (box.lo + box.hi);
+    const double height = box.hi.z ();
+
+    // Viewpoint on the upper hemisphere around the object.
+    const double azimuth = view_rng.uniform (0.0, 2.0 * kPi);
+    const double elevation = view_rng.uniform (min_elevation_, max_elevation_);
+    double distance = view_rng.uniform (min_distance_, max_distance_);
+    const double roll = std::clamp (view_rng.normal () * 0.05, -0.15, 0.15);
+    const Vec3 jitter (view_rng.uniform (-0.03, 0.03), view_rng.uniform (-0.03, 0.03), view_rng.uniform (-0.25, 0.25) * height);
+    const Vec3 dir (std::cos (elevation) * std::cos (azimuth), std::cos (elevation) * std::sin (azimuth), std::sin (elevation));
+    // Occluder draws (always made, so the stream does not depend on the outcome).
+    const bool occ_wanted = view_rng.chance (0.5);
+    const double occ_target = view_rng.uniform () * max_occlusion_;
+    // Relative occluder height: > 1 blocks the line of sight to the object's top.
+    const double occ_rel_height = view_rng.chance (0.5) ? view_rng.uniform (1.0, 1.3) : view_rng.uniform (0.4, 0.9);
+    const double occ_thick = view_rng.uniform (0.02, 0.05);
+    const double occ_gap = view_rng.uniform (0.02, 0.08);
+    const double occ_side = view_rng.chance (0.5) ? 1.0 : -1.0;
+
+    // Keep the whole object in view: back off (beyond the range if need be) until it fits.
+    Camera cam;
+    int u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+    for (int attempt = 0; attempt < 40; ++attempt)
+    {
+      const Vec3 target = centre + (attempt == 0 ? jitter : Vec3 (0, 0, 0));
+      cam = lookAt (target + dir * distance, target, roll);
+      if (projectBox (intrinsics_, cam, box, 3, u0, u1, v0, v1))
+        break;
+      if (attempt > 0)
+        distance *= 1.05;
+    }
+    scan.camera_pose = cam.pose;
+
+    RenderInput in;
+    in.object = &object;
+    in.camera = cam;
+    in.u0 = u0;
+    in.u1 = u1;
+    in.v0 = v0;
+    in.v1 = v1;
+    in.remove_plane = true;
+    // The occluder stands on the table between camera and object, facing the camera.
+    const Vec3 horiz = Vec3 (dir.x (), dir.y (), 0.0).normalized ();
+    const double obj_radius = 0.5 * std::hypot (box.hi.x () - box.lo.x (), box.hi.y () - box.lo.y ());
+    const double gap = obj_radius + occ_gap + occ_thick;
+    const double cam_horizontal = distance * std::cos (elevation);
+    // It stays in the object's half of the way to the camera and at most 2.5
+    // object heights tall (a wall next to the camera would cast a projector
+    // shadow over the whole object); the fraction it hides is what is reported.
+    if (max_occlusion_ > 0.0 && occ_wanted && occ_target > 0.0 && gap + occ_thick < 0.5 * cam_horizontal)
+    {
+      // Height at which the line of sight to the object's top crosses the occluder.
+      const double sight = height + (gap + 0.5 * occ_thick) * std::tan (elevation);
+      const double occ_height = std::min (occ_rel_height * sight, std::max (2.5 * height, 0.15));
+      in.has_occluder = true;
+      in.occlusion_target = occ_target;
+      const double width = 0.5;
+      in.occluder_half = Vec3 (0.5 * occ_thick, 0.5 * width, 0.5 * occ_height);
+      in.occluder_yaw = std::atan2 (horiz.y (), horiz.x ());
+      in.occluder_side = Vec3 (-horiz.y (), horiz.x (), 0.0) * occ_side;
+      in.occluder_base = Vec3 (centre.x (), centre.y (), 0.0) + horiz * gap + Vec3 (0, 0, 0.5 * occ_height);
+      in.occluder_slide = -(0.5 * width + 2.0 * obj_radius + 0.1);
+    }
+    RenderOutput out;
+    render (intrinsics_, noise_, in, noise_rng, *scan.cloud, scan.pixels, out);
+    scan.occluded_fraction =
+        out.object_pixels > 0 ? static_cast<double> (out.occluded_pixels) / static_cast<double> (out.object_pixels) : 0.0;
+    if (scan.cloud->size () >= kMinScanPoints || attempt + 1 >= kMaxViewAttempts)
+      return true;
   }
-  RenderOutput out;
-  render (intrinsics_, noise_, in, noise_rng, *scan.cloud, scan.pixels, out);
-  scan.occluded_fraction =
-      out.object_pixels > 0 ? static_cast<double> (out.occluded_pixels) / static_cast<double> (out.object_pixels) : 0.0;
-  return true;
 }
 
 bool

@@ -422,6 +422,21 @@ TEST (SyntheticScan, CanRadiusByCylinderFit)
   EXPECT_EQ (tested, 2);
 }
 
+TEST (SyntheticScan, AViewThatShowsNothingIsDrawnAgain)
+{
+  // Seed 2, teddy 12, view 2: the first draw put the teddy behind its
+  // occluder and in its projector shadow (0 points), which failed training.
+  SyntheticScanGenerator gen;
+  gen.setSeed (2);
+  SyntheticScan scan;
+  ASSERT_TRUE (gen.generate ({ShapeCategory::TEDDY, 12, 2}, scan));
+  EXPECT_GE (scan.cloud->size (), 50u);
+  SyntheticScan again;
+  ASSERT_TRUE (gen.generate ({ShapeCategory::TEDDY, 12, 2}, again));
+  EXPECT_EQ (again.cloud->size (), scan.cloud->size ());
+  EXPECT_TRUE (again.camera_pose.isApprox (scan.camera_pose));
+}
+
 TEST (SyntheticScan, OccluderHidesUpToTheLimit)
 {
   SyntheticScanGenerator free_view, occluded;
