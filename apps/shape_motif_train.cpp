@@ -54,6 +54,7 @@ main (int argc, char** argv)
   std::string dataset_dir, model_path, levels_text, summary_path, dictionary_from, incremental_from;
   unsigned threads = 0, dictionary_levels = 7;
   double sigma = pcl::shape_motif::ShapeMotifParameters ().sigma;
+  double fpfh_radius = pcl::shape_motif::ShapeMotifParameters ().fpfh_radius;
   std::uint64_t seed = 1;
   bool skip_bad = false, verbose = false, segments_from_label = false;
   po::options_description opts ("Usage: shape_motif_train --dataset DIR --model FILE [options]\n"
@@ -70,6 +71,7 @@ main (int argc, char** argv)
     ("threads", po::value (&threads)->default_value (0), "threads (0 = all cores); the model does not depend on it")
     ("seed", po::value (&seed)->default_value (1), "seed of the dictionary's k-means++")
     ("sigma", po::value (&sigma)->default_value (sigma), "kernel bandwidth of Eq. 1 (the paper: 0.025)")
+    ("fpfh-radius", po::value (&fpfh_radius)->default_value (fpfh_radius), "radius (m) of the per-point FPFH descriptors, in (normal radius, 0.2]")
     ("summary", po::value (&summary_path), "write the training summary JSON here")
     ("skip-bad-files", po::bool_switch (&skip_bad), "skip unreadable PCD files with a warning instead of failing")
     ("segments-from-label", po::bool_switch (&segments_from_label), "use a file's `label` field as pre-computed segments (default: the model's own over-segmentation; labels ignored)")
@@ -92,7 +94,8 @@ main (int argc, char** argv)
     return fail (kApp, "--sigma must be a positive number", kExitBadInput);
   if (!incremental_from.empty ())
   {
-    if (!dictionary_from.empty () || !vm["sigma"].defaulted () || !vm["description-levels"].defaulted () ||
+    if (!dictionary_from.empty () || !vm["sigma"].defaulted () || !vm["fpfh-radius"].defaulted () ||
+        !vm["description-levels"].defaulted () ||
         !vm["dictionary-levels"].defaulted () || !vm["seed"].defaulted ())
       return fail (kApp, "--incremental-from keeps the model's parameters: no --dictionary-from, --sigma, --seed or levels",
                    kExitBadInput);
@@ -104,8 +107,8 @@ main (int argc, char** argv)
   }
   else if (!dictionary_from.empty ())
   {
-    if (!vm["sigma"].defaulted ())
-      return fail (kApp, "--sigma cannot be combined with --dictionary-from (the shard takes the source model's parameters)",
+    if (!vm["sigma"].defaulted () || !vm["fpfh-radius"].defaulted ())
+      return fail (kApp, "--sigma and --fpfh-radius cannot be combined with --dictionary-from (the shard takes the source model's parameters)",
                    kExitBadInput);
     Classifier source;
     std::string err;
@@ -120,6 +123,10 @@ main (int argc, char** argv)
     params.dictionary_levels = dictionary_levels;
     params.seed = seed;
     params.sigma = sigma;
+    params.fpfh_radius = fpfh_radius;
+    if (!(fpfh_radius > params.segmentation.normal_radius && fpfh_radius <= 0.2))
+      return fail (kApp, "--fpfh-radius must lie in (" + std::to_string (params.segmentation.normal_radius) + ", 0.2] m",
+                   kExitBadInput);
     if (!model.setParameters (params))
       return fail (kApp, "invalid parameters (description levels must lie within the dictionary levels 1.." +
                              std::to_string (dictionary_levels) + ")",
