@@ -345,9 +345,20 @@ TEST (SyntheticScan, OpenCanShowsItsInside)
   EXPECT_EQ (checked, 2);
 }
 
+/// Independent per-pixel noise: the radius fits check the geometry; a
+/// correlated field bends a small surface as a whole (its own tests above).
+KinectNoiseModel
+whiteNoise ()
+{
+  KinectNoiseModel noise;
+  noise.correlation_pixels = 0.0;
+  return noise;
+}
+
 TEST (SyntheticScan, BallRadiusBySphereFit)
 {
   SyntheticScanGenerator gen;
+  gen.setNoiseModel (whiteNoise ());
   gen.setMaxOcclusion (0.0);
   gen.setDistanceRange (0.8, 1.2);
   for (int inst = 0; inst < 3; ++inst)
@@ -370,15 +381,15 @@ TEST (SyntheticScan, BallRadiusBySphereFit)
                  scan.cloud->size (), coeff.values[3], coeff.values[3] / r);
     SCOPED_TRACE (scan.instance.description + " fitted " + std::to_string (coeff.values[3]));
     EXPECT_GT (inliers.indices.size (), scan.cloud->size () / 2);
-    // Correlated sensor noise bends a small ball's surface as a whole, so a
-    // few percent of radius error is the sensor, not the geometry.
-    EXPECT_NEAR (coeff.values[3] / r, 1.0, 0.08);
+    // A few percent, plus the ~2 mm depth noise relative to the radius (small balls).
+    EXPECT_NEAR (coeff.values[3] / r, 1.0, 0.03 + 0.002 / r);
   }
 }
 
 TEST (SyntheticScan, CanRadiusByCylinderFit)
 {
   SyntheticScanGenerator gen;
+  gen.setNoiseModel (whiteNoise ());
   gen.setMaxOcclusion (0.0);
   gen.setDistanceRange (0.7, 0.9);
   gen.setElevationRange (15 * kDeg, 35 * kDeg);
@@ -417,7 +428,7 @@ TEST (SyntheticScan, CanRadiusByCylinderFit)
     std::printf ("%s (mean radius %.4f): %zu points, fitted cylinder radius %.4f (ratio %.3f)\n",
                  info.description.c_str (), info.radius, scan.cloud->size (), coeff.values[6], coeff.values[6] / info.radius);
     SCOPED_TRACE (info.description + " fitted " + std::to_string (coeff.values[6]));
-    EXPECT_NEAR (coeff.values[6] / info.radius, 1.0, 0.08);
+    EXPECT_NEAR (coeff.values[6] / info.radius, 1.0, 0.03 + 0.002 / info.radius);
   }
   EXPECT_EQ (tested, 2);
 }
