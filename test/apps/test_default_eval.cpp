@@ -59,9 +59,8 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
                                      << ", ensemble: " << ensemble;
   EXPECT_LT (ensemble, 0.10);
 
-  // Real objects, trained on synthetic scans only (README, "Synthetic to real":
-  // measured box 98.3 %, can 51.1 % over the 5 models; the generator before the
-  // correlated noise and can priors gave about 60 % and 45 %).
+  // Real objects, trained on synthetic scans only: thresholds just under the
+  // measured rates (README, "The real fixture in the main job").
   const auto categories = report.at ("categories").get<std::vector<std::string>> ();
   const auto& extra = report.at ("extra_test").at ("methods").at ("shape_motif").at ("confusion_counts");
   auto rate = [&] (const std::string& name) {
