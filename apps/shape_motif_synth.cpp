@@ -71,7 +71,7 @@ main (int argc, char** argv)
 {
   SyntheticDatasetOptions opt;
   std::string categories = allNames ();
-  std::string distance = "0.6,1.5", elevation = "10,70";
+  std::string distance = "0.6,1.5", elevation = "10,70", sensors = "kinect_v1";
   po::options_description desc (
       "Usage: shape_motif_synth --out DIR [options]\n\n"
       "Writes synthetic single-view 2.5D scans of the seven shape categories of Mueller & Birk's OSCD\n"
@@ -80,7 +80,7 @@ main (int argc, char** argv)
       "the upper hemisphere at 0.6-1.5 m; the supporting plane is removed.\n\n"
       "Output: DIR/<category>/<category>_<instance>_<view>.pcd (binary PCD, pcl::PointXYZ, camera frame),\n"
       "DIR/index.csv (file, category, instance, view, camera-to-world pose cam_tx..cam_qz, visible points,\n"
-      "occluded fraction) and DIR/synth_manifest.txt. Scan s of a category shows instance\n"
+      "occluded fraction, sensor) and DIR/synth_manifest.txt. Scan s of a category shows instance\n"
       "s % instances-per-category from view s / instances-per-category.\n\n"
       "The dataset is written into a hidden temporary folder beside DIR and renamed onto DIR when complete.\n"
       "DIR may be missing, empty, or a previous shape_motif_synth dataset (it has synth_manifest.txt),\n"
@@ -99,6 +99,7 @@ main (int argc, char** argv)
     ("distance", po::value<std::string> (&distance)->default_value (distance), "camera distance range MIN,MAX to the object centre (m)")
     ("elevation", po::value<std::string> (&elevation)->default_value (elevation), "camera elevation range MIN,MAX above the table (deg)")
     ("noise-correlation", po::value<double> (&opt.noise.correlation_pixels)->default_value (opt.noise.correlation_pixels), "std (px) over which neighbouring pixels share their depth and lateral noise, in [0, 20] (fitted to real Kinect planes); 0: independent per pixel")
+    ("sensors", po::value<std::string> (&sensors)->default_value (sensors), "depth sensors, comma-separated: kinect_v1 (structured light), active_stereo (RealSense D435-like); with several, each scan's is drawn at random (index.csv column sensor)")
     ("noise-white", po::value<double> (&opt.noise.white_fraction)->default_value (opt.noise.white_fraction), "share of the noise variance left independent per pixel, in [0, 1]")
     ("threads", po::value<int> (&opt.threads)->default_value (0), "worker threads (0: all cores)")
     ("preview", po::value<std::string> (&opt.preview_png), "also write a PNG contact sheet (rows: categories, columns: scans)");
@@ -118,6 +119,15 @@ main (int argc, char** argv)
     return fail (2, "--elevation must be MIN,MAX in degrees (got '" + elevation + "')");
   opt.min_elevation = range[0] * M_PI / 180.0;
   opt.max_elevation = range[1] * M_PI / 180.0;
+
+  opt.sensors.clear ();
+  {
+    std::stringstream list (sensors);
+    std::string item;
+    while (std::getline (list, item, ','))
+      if (!item.empty ())
+        opt.sensors.push_back (item);
+  }
 
   opt.categories.clear ();
   std::stringstream ss (categories);

@@ -29,7 +29,7 @@ namespace shape_motif
 /// supporting plane z = 0, z up, object centred on the origin): translation
 /// in metres and a unit quaternion with qw >= 0.
 constexpr const char* kSyntheticIndexHeader =
-    "file,category,instance,view,cam_tx,cam_ty,cam_tz,cam_qw,cam_qx,cam_qy,cam_qz,visible_points,occluded_fraction";
+    "file,category,instance,view,cam_tx,cam_ty,cam_tz,cam_qw,cam_qx,cam_qy,cam_qz,visible_points,occluded_fraction,sensor";
 
 /// File name of the manifest that marks a folder as a synthetic dataset.
 constexpr const char* kSyntheticManifestName = "synth_manifest.txt";
@@ -45,8 +45,12 @@ struct SyntheticDatasetOptions
   /// Camera distance to the object centre [m] and elevation [rad] ranges.
   double min_distance = 0.6, max_distance = 1.5;
   double min_elevation = 0.17453292519943295, max_elevation = 1.2217304763960306;
-  /// The sensor's noise model (see KinectNoiseModel).
+  /// The Kinect v1's noise model (see KinectNoiseModel).
   KinectNoiseModel noise;
+  /// Depth sensors the scans are taken with (depthSensorByName names): one
+  /// for all scans, or several, each scan's drawn from (seed, category,
+  /// instance, view). "kinect_v1" uses \a noise.
+  std::vector<std::string> sensors{"kinect_v1"};
   int threads = 0;         ///< 0: all available cores
   std::string preview_png; ///< empty: no preview
 };

@@ -85,6 +85,14 @@ struct PCL_SHAPE_MOTIF_EXPORT KinectNoiseModel
   /// Share of the noise variance that stays independent per pixel when
   /// correlation_pixels > 0, in [0, 1].
   double white_fraction = 0.05;
+  /// When > 0, the axial noise of a stereo matcher instead of the Kinect v1
+  /// fit: sigma = z^2 / (f b) * stereo_disparity_sigma (px), plus the fit's
+  /// incidence-angle term (activeStereoSensor ()).
+  double stereo_disparity_sigma = 0.0;
+
+  /// The axial sigma (m) this model uses at depth z, incidence theta and focal length f (px).
+  double
+  sigmaAt (double z, double theta, double focal) const;
 
   /// Axial sigma (m): 0.0012 + 0.0019 (z - 0.4)^2 + 0.0001 / sqrt(z) * theta^2 / (pi/2 - theta)^2.
   static double
@@ -99,6 +107,30 @@ struct PCL_SHAPE_MOTIF_EXPORT KinectNoiseModel
   double
   depthStep (double z, double focal) const;
 };
+
+/// A depth camera: its name (as in shape_motif_synth --sensors), intrinsics
+/// and noise model.
+struct DepthSensor
+{
+  std::string name;
+  KinectIntrinsics intrinsics;
+  KinectNoiseModel noise;
+};
+
+/// Kinect v1 (structured light): the generator's default camera and noise.
+PCL_SHAPE_MOTIF_EXPORT DepthSensor
+kinectV1Sensor ();
+
+/// An active stereo camera like Intel's RealSense D435 at 848 x 480 (f = 427
+/// px, baseline 5 cm, disparity noise 0.08 px, 1/32 px subpixel steps,
+/// matching windows correlating the noise over ~2.5 px; the second camera's
+/// occlusion shadow takes the place of the projector shadow).
+PCL_SHAPE_MOTIF_EXPORT DepthSensor
+activeStereoSensor ();
+
+/// The sensor of that name ("kinect_v1", "active_stereo"); false otherwise.
+PCL_SHAPE_MOTIF_EXPORT bool
+depthSensorByName (const std::string& name, DepthSensor& sensor);
 
 /// The shape parameters of one object instance (drawn from seed, category
 /// and instance number). Lengths in metres.

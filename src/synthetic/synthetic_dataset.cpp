@@ -2,6 +2,7 @@
 #include <pcl_shape_motif/synthetic_dataset.h>
 
 #include "synthetic/png_writer.h"
+#include "synthetic/synthetic_random.h"
 
 #include <algorithm>
 #include <atomic>
@@ -89,7 +90,7 @@ thumbnail (const SyntheticScan& scan, int size)
 }
 
 std::string
-formatRow (const std::string& file, const SyntheticScan& s)
+formatRow (const std::string& file, const SyntheticScan& s, const std::string& sensor)
 {
   const Eigen::Vector3d t = s.camera_pose.translation ();
   Eigen::Quaterniond q (s.camera_pose.linear ());
@@ -97,9 +98,9 @@ formatRow (const std::string& file, const SyntheticScan& s)
   if (q.w () < 0.0)
     q.coeffs () *= -1.0;
   char buf[512];
-  std::snprintf (buf, sizeof buf, "%s,%s,%d,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%zu,%.4f\n", file.c_str (),
+  std::snprintf (buf, sizeof buf, "%s,%s,%d,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%zu,%.4f,%s\n", file.c_str (),
                  shapeCategoryName (s.id.category).c_str (), s.id.instance, s.id.view, t.x (), t.y (), t.z (), q.w (),
-                 q.x (), q.y (), q.z (), s.cloud->size (), s.occluded_fraction);
+                 q.x (), q.y (), q.z (), s.cloud->size (), s.occluded_fraction, sensor.c_str ());
   return buf;
 }
 
@@ -264,6 +265,24 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
     error = "the noise correlation must be in [0, 20] px and its white fraction in [0, 1]";
     return SyntheticDatasetStatus::BAD_INPUT;
   }
+  if (opt.sensors.empty ())
+  {
+    error = "no depth sensor given";
+    return SyntheticDatasetStatus::BAD_INPUT;
+  }
+  std::vector<DepthSensor> sensors;
+  for (const std::string& name : opt.sensors)
+  {
+    DepthSensor s;
+    if (!depthSensorByName (name, s))
+    {
+      error = "unknown depth sensor '" + name + "' (known: kinect_v1, active_stereo)";
+      return SyntheticDatasetStatus::BAD_INPUT;
+    }
+    if (name == "kinect_v1")
+      s.noise = opt.noise;
+    sensors.push_back (s);
+  }
   if (opt.threads < 0)
   {
     error = "the number of threads must not be negative";
@@ -338,12 +357,27 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
   }
 
   // ---- generate, in parallel over scans ----
-  SyntheticScanGenerator gen;
-  gen.setSeed (opt.seed);
-  gen.setMaxOcclusion (opt.occlusion);
-  gen.setDistanceRange (opt.min_distance, opt.max_distance);
-  gen.setElevationRange (opt.min_elevation, opt.max_elevation);
-  gen.setNoiseModel (opt.noise);
+  // One generator per sensor; with several, each scan's sensor is drawn from
+  // its own stream, so the other draws of a scan do not depend on it.
+  std::vector<SyntheticScanGenerator> gens (sensors.size ());
+  for (std::size_t i = 0; i < sensors.size (); ++i)
+  {
+    gens[i].setSeed (opt.seed);
+    gens[i].setMaxOcclusion (opt.occlusion);
+    gens[i].setDistanceRange (opt.min_distance, opt.max_distance);
+    gens[i].setElevationRange (opt.min_elevation, opt.max_elevation);
+    gens[i].setIntrinsics (sensors[i].intrinsics);
+    gens[i].setNoiseModel (sensors[i].noise);
+  }
+  auto sensorOf = [&] (const SyntheticScanId& id) -> std::size_t {
+    if (sensors.size () == 1)
+      return 0;
+    constexpr std::uint64_t kSensorStream = 5;
+    internal::Random rng (internal::hashIds ({opt.seed, kSensorStream, static_cast<std::uint64_t> (id.category),
+                                              static_cast<std::uint64_t> (id.instance),
+                                              static_cast<std::uint64_t> (id.view)}));
+    return static_cast<std::size_t> (rng.index (static_cast<int> (sensors.size ())));
+  };
   const std::size_t n_cat = opt.categories.size (), per = static_cast<std::size_t> (opt.scans_per_category);
   const std::size_t total = n_cat * per;
   std::vector<std::string> rows (total);
@@ -370,14 +404,15 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
       const SyntheticScanId id = syntheticScanId (cat, static_cast<int> (static_cast<std::size_t> (k) % per),
                                                   opt.instances_per_category);
       SyntheticScan scan;
-      if (!gen.generate (id, scan))
+      const std::size_t sensor = sensorOf (id);
+      if (!gens[sensor].generate (id, scan))
         err = "cannot generate " + syntheticScanPath (id);
       else
       {
         const std::string rel = syntheticScanPath (id);
         if (writePlain (tmp.path / rel, pcdBinaryBytes (*scan.cloud), err))
         {
-          rows[k] = formatRow (rel, scan);
+          rows[k] = formatRow (rel, scan, sensors[sensor].name);
           counts[k] = scan.cloud->size ();
           if (want_preview)
             thumbs[k] = thumbnail (scan, thumb);
@@ -425,12 +460,19 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
            << "categories=";
   for (std::size_t i = 0; i < n_cat; ++i)
     manifest << (i ? "," : "") << shapeCategoryName (opt.categories[i]);
-  const KinectIntrinsics& K = gen.getIntrinsics ();
-  manifest << "\ncamera=kinect_v1 width=" << K.width << " height=" << K.height << " fx=" << K.fx << " fy=" << K.fy
-           << " cx=" << K.cx << " cy=" << K.cy << "\n"
-           << "noise=nguyen_izadi_lovell_2012 baseline=" << opt.noise.baseline
-           << " disparity_step=" << opt.noise.disparity_step << " correlation_pixels=" << opt.noise.correlation_pixels
-           << " white_fraction=" << opt.noise.white_fraction << "\n"
+  manifest << "\n";
+  for (const DepthSensor& sensor : sensors)
+  {
+    const KinectIntrinsics& K = sensor.intrinsics;
+    const KinectNoiseModel& N = sensor.noise;
+    manifest << "camera=" << sensor.name << " width=" << K.width << " height=" << K.height << " fx=" << K.fx
+             << " fy=" << K.fy << " cx=" << K.cx << " cy=" << K.cy << "\n"
+             << "noise=" << (N.stereo_disparity_sigma > 0.0 ? "stereo" : "nguyen_izadi_lovell_2012")
+             << " baseline=" << N.baseline << " disparity_step=" << N.disparity_step
+             << " disparity_sigma=" << N.stereo_disparity_sigma << " correlation_pixels=" << N.correlation_pixels
+             << " white_fraction=" << N.white_fraction << "\n";
+  }
+  manifest
            << "distance=" << opt.min_distance << "," << opt.max_distance << " elevation_rad=" << opt.min_elevation << ","
            << opt.max_elevation << "\n"
            << "scan_naming=scan s shows instance s % instances_per_category from view s / instances_per_category\n";

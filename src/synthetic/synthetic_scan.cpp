@@ -805,7 +805,7 @@ render (const KinectIntrinsics& K, const KinectNoiseModel& noise, RenderInput in
       // Axial noise. The model's sigma was fit to real (quantized) Kinect
       // depth, so the Gaussian part is reduced by the quantization's own
       // variance (dz^2 / 12): the total then follows the model.
-      const double sigma = KinectNoiseModel::axialSigma (z, th);
+      const double sigma = noise.sigmaAt (z, th, focal);
       const double step = noise.depthStep (z, focal);
       const double sg = std::sqrt (std::max (sigma * sigma - step * step / 12.0, 0.25 * sigma * sigma));
       const double zn = z + sg * gz;
@@ -861,6 +861,54 @@ KinectNoiseModel::axialSigma (double z, double theta)
   const double t = std::min (std::abs (theta), 0.5 * kPi - 1e-3);
   const double g = t / (0.5 * kPi - t);
   return 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4) + 0.0001 / std::sqrt (std::max (z, 1e-3)) * g * g;
+}
+
+double
+KinectNoiseModel::sigmaAt (double z, double theta, double focal) const
+{
+  if (!(stereo_disparity_sigma > 0.0))
+    return axialSigma (z, theta);
+  const double t = std::min (std::abs (theta), 0.5 * kPi - 1e-3);
+  const double g = t / (0.5 * kPi - t);
+  return z * z / (focal * baseline) * stereo_disparity_sigma + 0.0001 / std::sqrt (std::max (z, 1e-3)) * g * g;
+}
+
+DepthSensor
+kinectV1Sensor ()
+{
+  DepthSensor s;
+  s.name = "kinect_v1";
+  return s;
+}
+
+DepthSensor
+activeStereoSensor ()
+{
+  DepthSensor s;
+  s.name = "active_stereo";
+  s.intrinsics.width = 848;
+  s.intrinsics.height = 480;
+  s.intrinsics.fx = s.intrinsics.fy = 427.0;
+  s.intrinsics.cx = 423.5;
+  s.intrinsics.cy = 239.5;
+  s.noise.baseline = 0.05;
+  s.noise.disparity_step = 1.0 / 32.0;
+  s.noise.stereo_disparity_sigma = 0.08;
+  s.noise.correlation_pixels = 2.5;
+  s.noise.white_fraction = 0.1;
+  return s;
+}
+
+bool
+depthSensorByName (const std::string& name, DepthSensor& sensor)
+{
+  for (const DepthSensor& s : {kinectV1Sensor (), activeStereoSensor ()})
+    if (s.name == name)
+    {
+      sensor = s;
+      return true;
+    }
+  return false;
 }
 
 double

@@ -284,6 +284,41 @@ TEST (SyntheticScan, CorrelatedNoiseIsSmoothBetweenNeighbours)
   EXPECT_LT (step_corr, 0.35 * step_white);
 }
 
+TEST (SyntheticScan, ActiveStereoNoiseGrowsWithTheSquareOfTheDepth)
+{
+  const DepthSensor stereo = activeStereoSensor ();
+  SyntheticScanGenerator gen;
+  gen.setIntrinsics (stereo.intrinsics);
+  KinectNoiseModel noise = stereo.noise;
+  noise.disparity_step = 0.0; // the Gaussian part alone
+  gen.setNoiseModel (noise);
+  double sd[2];
+  const double d[2] = {1.0, 2.0};
+  for (int k = 0; k < 2; ++k)
+  {
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    ASSERT_TRUE (gen.generatePlane (d[k], 0.0, 5, cloud));
+    ASSERT_GT (cloud.size (), 848u * 470u);
+    double mean = 0.0, var = 0.0;
+    for (const auto& p : cloud)
+      mean += p.z;
+    mean /= cloud.size ();
+    for (const auto& p : cloud)
+      var += (p.z - mean) * (p.z - mean);
+    sd[k] = std::sqrt (var / cloud.size ());
+    const double model = d[k] * d[k] / (427.0 * 0.05) * 0.08;
+    EXPECT_NEAR (noise.sigmaAt (d[k], 0.0, 427.0), model, 1e-12);
+    EXPECT_NEAR (sd[k] / model, 1.0, 0.2) << "plane at " << d[k] << " m";
+  }
+  EXPECT_NEAR (sd[1] / sd[0], 4.0, 0.8);
+  DepthSensor s;
+  EXPECT_TRUE (depthSensorByName ("active_stereo", s));
+  EXPECT_EQ (s.intrinsics.width, 848);
+  EXPECT_TRUE (depthSensorByName ("kinect_v1", s));
+  EXPECT_EQ (s.intrinsics.width, 640);
+  EXPECT_FALSE (depthSensorByName ("lidar", s));
+}
+
 TEST (SyntheticScan, SizeAndShapePriorsCoverHouseholdObjects)
 {
   SyntheticScanGenerator gen;
@@ -523,6 +558,38 @@ TEST (SyntheticDataset, RejectsBadViewingAndNoiseOptions)
   EXPECT_NE (manifest.find ("distance=0.5,1.5"), std::string::npos) << manifest;
 }
 
+TEST (SyntheticDataset, SensorsMixedPerScanAndRecorded)
+{
+  Scratch s;
+  SyntheticDatasetOptions opt;
+  opt.scans_per_category = 6;
+  opt.instances_per_category = 3;
+  opt.categories = {ShapeCategory::BOX, ShapeCategory::CAN};
+  opt.sensors = {"kinect_v1", "active_stereo"};
+  std::string error;
+  opt.threads = 1;
+  opt.output_dir = (s.path / "one").string ();
+  ASSERT_EQ (writeSyntheticDataset (opt, error), SyntheticDatasetStatus::OK) << error;
+  opt.threads = 2;
+  opt.output_dir = (s.path / "two").string ();
+  ASSERT_EQ (writeSyntheticDataset (opt, error), SyntheticDatasetStatus::OK) << error;
+  EXPECT_TRUE (folderBytes (s.path / "one") == folderBytes (s.path / "two"));
+  std::ifstream in (s.path / "one" / "index.csv");
+  std::string line;
+  std::getline (in, line);
+  std::map<std::string, int> used;
+  while (std::getline (in, line))
+    ++used[line.substr (line.find_last_of (',') + 1)];
+  EXPECT_GT (used["kinect_v1"], 0);
+  EXPECT_GT (used["active_stereo"], 0);
+  EXPECT_EQ (used["kinect_v1"] + used["active_stereo"], 12);
+  opt.sensors = {"kinect_v1", "sonar"};
+  opt.output_dir = (s.path / "bad").string ();
+  EXPECT_EQ (writeSyntheticDataset (opt, error), SyntheticDatasetStatus::BAD_INPUT);
+  EXPECT_NE (error.find ("sonar"), std::string::npos) << error;
+  EXPECT_FALSE (fs::exists (s.path / "bad"));
+}
+
 TEST (SyntheticDataset, DeterministicWhateverTheThreads)
 {
   Scratch s;
@@ -567,18 +634,20 @@ TEST (SyntheticDataset, IndexColumnsMatchTheFiles)
   ASSERT_TRUE (std::getline (in, line));
   EXPECT_EQ (line, kSyntheticIndexHeader);
   const std::vector<std::string> header = split (line, ',');
-  ASSERT_EQ (header.size (), 13u);
+  ASSERT_EQ (header.size (), 14u);
   EXPECT_EQ (header[0], "file");
   EXPECT_EQ (header[1], "category");
   EXPECT_EQ (header[2], "instance");
   EXPECT_EQ (header[3], "view");
   EXPECT_EQ (header[11], "visible_points");
   EXPECT_EQ (header[12], "occluded_fraction");
+  EXPECT_EQ (header[13], "sensor");
   int rows = 0;
   while (std::getline (in, line))
   {
     const std::vector<std::string> f = split (line, ',');
-    ASSERT_EQ (f.size (), 13u) << line;
+    ASSERT_EQ (f.size (), 14u) << line;
+    EXPECT_EQ (f[13], "kinect_v1");
     const int scan_in_category = rows % 5;
     const SyntheticScanId id = syntheticScanId (opt.categories[rows / 5], scan_in_category, 2);
     EXPECT_EQ (f[0], syntheticScanPath (id));
