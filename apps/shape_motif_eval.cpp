@@ -4,6 +4,8 @@
 #include "common/app_util.h"
 #include "common/eval_methods.h"
 
+#include <pcl/console/print.h>
+
 #include <pcl_shape_motif/atomic_file.h>
 #include <pcl_shape_motif/evaluation/report.h>
 
@@ -79,6 +81,7 @@ main (int argc, char** argv)
       "k", po::value<int> ()->default_value (1), "neighbours of vfh_nn/esf_nn") (
       "threads", po::value<int> ()->default_value (0), "threads for descriptor computation (0: OpenMP default)") (
       "skip-bad-files", "skip unreadable object files with a warning instead of failing") (
+      "verbose", "show PCL's errors and warnings (RANSAC's degenerate samples, undescribed segments, ...)") (
       "segments-from-label",
       "use a file's `label` field as pre-computed segments (default: every object is over-segmented by the "
       "front end and a label field is ignored)") (
@@ -90,6 +93,9 @@ main (int argc, char** argv)
     return code;
   if (!vm.count ("dataset"))
     return fail (kApp, "--dataset DIR is required (see --help)", kExitBadInput);
+  // The eval's own warnings name the object; PCL's messages (no file name,
+  // often hundreds) only with --verbose.
+  pcl::console::setVerbosityLevel (vm.count ("verbose") ? pcl::console::L_WARN : pcl::console::L_ALWAYS);
   if (vm["k"].as<int> () < 1)
     return fail (kApp, "--k must be at least 1", kExitBadInput);
 
