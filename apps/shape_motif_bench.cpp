@@ -206,7 +206,8 @@ runInChild (Job job)
 bool
 cachedSyntheticIsCurrent (const std::string& dir, std::uint64_t seed)
 {
-  if (!fs::exists (fs::path (dir) / pcl::shape_motif::kSyntheticManifestName) || !pcl::shape_motif::isSyntheticDataset (dir))
+  if (!fs::exists (fs::path (dir) / pcl::shape_motif::kSyntheticManifestName) ||
+      !pcl::shape_motif::isSyntheticDataset (dir))
     return false;
   const pcl::shape_motif::SyntheticDatasetOptions defaults;
   pcl::shape_motif::SyntheticScanGenerator gen;
@@ -217,7 +218,8 @@ cachedSyntheticIsCurrent (const std::string& dir, std::uint64_t seed)
     const auto id = pcl::shape_motif::syntheticScanId (category, 0, defaults.instances_per_category);
     pcl::shape_motif::SyntheticScan scan;
     std::string cached;
-    if (!gen.generate (id, scan) || !pcl::shape_motif::readFile ((fs::path (dir) / pcl::shape_motif::syntheticScanPath (id)).string (), cached) ||
+    if (!gen.generate (id, scan) ||
+        !pcl::shape_motif::readFile ((fs::path (dir) / pcl::shape_motif::syntheticScanPath (id)).string (), cached) ||
         cached != pcl::shape_motif::pcdBinaryBytes (*scan.cloud))
       return false;
   }
@@ -230,7 +232,8 @@ ensureSynthetic (const std::string& dir, int per_category, std::uint64_t seed, u
   if (cachedSyntheticIsCurrent (dir, seed))
     return true;
   if (fs::exists (dir))
-    std::cerr << kApp << ": the cached dataset '" << dir << "' is not what the generator writes today; regenerating it\n";
+    std::cerr << kApp << ": the cached dataset '" << dir
+              << "' is not what the generator writes today; regenerating it\n";
   std::error_code ec;
   fs::remove_all (dir, ec);
   const auto r = runInChild ([&] (std::string& message) -> double {
@@ -241,10 +244,11 @@ ensureSynthetic (const std::string& dir, int per_category, std::uint64_t seed, u
     opt.seed = seed;
     opt.threads = static_cast<int> (threads);
     ProgressBar bar ("generating " + fs::path (dir).filename ().string ());
-    const auto status = pcl::shape_motif::writeSyntheticDataset (opt, message, nullptr, [&] (std::size_t d, std::size_t t) {
-      bar.update (d, t);
-      return true;
-    });
+    const auto status =
+        pcl::shape_motif::writeSyntheticDataset (opt, message, nullptr, [&] (std::size_t d, std::size_t t) {
+          bar.update (d, t);
+          return true;
+        });
     bar.finish ();
     return status == pcl::shape_motif::SyntheticDatasetStatus::OK ? msSince (t0) / 1000.0 : -1.0;
   });
@@ -363,9 +367,9 @@ struct ObjectTiming
   bool ok = false;
 };
 
-const std::vector<std::string> kStages = {"load",  "downsample", "normals",     "over_segmentation",
-                                          "refinement", "fpfh",  "descriptions", "words",
-                                          "propagation", "stimulus", "fusion"};
+const std::vector<std::string> kStages = {"load",        "downsample", "normals",      "over_segmentation",
+                                          "refinement",  "fpfh",       "descriptions", "words",
+                                          "propagation", "stimulus",   "fusion"};
 
 /// describe + classify of one cloud; fills the stage times (load excluded).
 ObjectTiming
@@ -431,28 +435,42 @@ main (int argc, char** argv)
       "synthetic dataset (462 scans) and on k x the data (scaling), and classifies objects of 5/20/50 segments.\n"
       "Synthetic training sets are generated once and cached in --work-dir.\n"
       "Exit codes: 0 ok, 2 bad usage or input, 1 other failure.\nOptions");
-  opts.add_options () ("help,h", "show this help") ("model", po::value (&model_path), "trained model to classify with")
-    ("dataset", po::value (&dataset_dir), "dataset folder DIR/<category>/*.pcd to classify")
-    ("threads", po::value (&threads)->default_value (2), "N of the N-thread runs (training, batch throughput)")
-    ("json", po::value (&json_path), "write the results as JSON here")
-    ("max-objects", po::value (&max_objects)->default_value (0), "classify at most this many objects (0 = all; spread over the dataset)")
-    ("work-dir", po::value (&work_dir)->default_value ("/tmp/shape_motif_bench"), "cache of generated datasets and trained models")
-    ("train-dataset", po::value (&train_dir), "training benchmark on this folder instead of the generated synthetic one")
-    ("train-scans-per-category", po::value (&train_per_category)->default_value (66), "synthetic training set size (66 x 7 = 462)")
-    ("train-seed", po::value (&train_seed)->default_value (1), "seed of the synthetic training set")
-    ("no-train", po::bool_switch (&no_train), "skip the training benchmark and the data scaling run")
-    ("segments-from-label", po::bool_switch (&segments_from_label), "use a `label` field of the dataset's clouds as pre-computed segments (default: the full over-segmentation, labels ignored)")
-    ("ignore-segment-labels", po::bool_switch (&ignore_labels), "the default now (labels are ignored unless --segments-from-label); accepted for old scripts")
-    ("scaling", po::value (&scaling_text)->default_value ("1,4,16"), "data multiples k of the scaling run, or none")
-    ("scaling-base", po::value (&scaling_base)->default_value (66), "scans per category of the 1x model")
-    ("scaling-seed", po::value (&scaling_seed)->default_value (1), "seed of the scaling training sets")
-    ("scaling-objects", po::value (&scaling_objects)->default_value (30), "objects classified per scaling / segment-count point")
-    ("segments", po::value (&segments_text)->default_value ("5,20,50"), "segment counts of the segment run, or none")
-    ("fpfh-radius", po::value (&fpfh_radius)->default_value (train_params.fpfh_radius), "FPFH radius [m] of the models trained here")
-    ("voxel-leaf", po::value (&voxel_leaf)->default_value (train_params.voxel_leaf), "voxel grid leaf [m] of the models trained here")
-    ("over-segmentation", po::value (&over_segmentation)->default_value ("sv"), "over-segmentation of the models trained here: sv (supervoxels) | sg (seeded growing) | rg (region growing)")
-    ("fpfh-check", po::value (&fpfh_check)->default_value (10), "objects on which pcl::FPFHEstimationOMP and the package's FPFH pass (shared search + FPFH) are timed and compared, and PCL's normals with the ones from the shared search")
-    ("verbose", po::bool_switch (&verbose), "show PCL's warnings");
+  opts.add_options () ("help,h", "show this help") ("model", po::value (&model_path),
+                                                    "trained model to classify with") (
+      "dataset", po::value (&dataset_dir), "dataset folder DIR/<category>/*.pcd to classify") (
+      "threads", po::value (&threads)->default_value (2), "N of the N-thread runs (training, batch throughput)") (
+      "json", po::value (&json_path),
+      "write the results as JSON here") ("max-objects", po::value (&max_objects)->default_value (0),
+                                         "classify at most this many objects (0 = all; spread over the dataset)") (
+      "work-dir", po::value (&work_dir)->default_value ("/tmp/shape_motif_bench"),
+      "cache of generated datasets and trained models") (
+      "train-dataset", po::value (&train_dir),
+      "training benchmark on this folder instead of the generated synthetic one") (
+      "train-scans-per-category", po::value (&train_per_category)->default_value (66),
+      "synthetic training set size (66 x 7 = 462)") ("train-seed", po::value (&train_seed)->default_value (1),
+                                                     "seed of the synthetic training set") (
+      "no-train", po::bool_switch (&no_train), "skip the training benchmark and the data scaling run") (
+      "segments-from-label", po::bool_switch (&segments_from_label),
+      "use a `label` field of the dataset's clouds as pre-computed segments (default: the full over-segmentation, "
+      "labels ignored)") (
+      "ignore-segment-labels", po::bool_switch (&ignore_labels),
+      "the default now (labels are ignored unless --segments-from-label); accepted for old scripts") (
+      "scaling", po::value (&scaling_text)->default_value ("1,4,16"), "data multiples k of the scaling run, or none") (
+      "scaling-base", po::value (&scaling_base)->default_value (66), "scans per category of the 1x model") (
+      "scaling-seed", po::value (&scaling_seed)->default_value (1),
+      "seed of the scaling training sets") ("scaling-objects", po::value (&scaling_objects)->default_value (30),
+                                            "objects classified per scaling / segment-count point") (
+      "segments", po::value (&segments_text)->default_value ("5,20,50"), "segment counts of the segment run, or none") (
+      "fpfh-radius", po::value (&fpfh_radius)->default_value (train_params.fpfh_radius),
+      "FPFH radius [m] of the models trained here") ("voxel-leaf",
+                                                     po::value (&voxel_leaf)->default_value (train_params.voxel_leaf),
+                                                     "voxel grid leaf [m] of the models trained here") (
+      "over-segmentation", po::value (&over_segmentation)->default_value ("sv"),
+      "over-segmentation of the models trained here: sv (supervoxels) | sg (seeded growing) | rg (region growing)") (
+      "fpfh-check", po::value (&fpfh_check)->default_value (10),
+      "objects on which pcl::FPFHEstimationOMP and the package's FPFH pass (shared search + FPFH) are timed and "
+      "compared, and PCL's normals with the ones from the shared search") ("verbose", po::bool_switch (&verbose),
+                                                                           "show PCL's warnings");
   po::variables_map vm;
   if (const int code = parseCommandLine (argc, argv, kApp, opts, vm); code >= 0)
     return code;
@@ -537,8 +555,8 @@ main (int argc, char** argv)
       const std::string sdir = work_dir + "/synth_" + std::to_string (per) + "_s" + std::to_string (scaling_seed);
       if (!ensureSynthetic (sdir, static_cast<int> (per), scaling_seed, threads, err))
         return fail (kApp, err, kExitFailure);
-      const std::string smodel = work_dir + "/scaling_" + std::to_string (per) + "_s" + std::to_string (scaling_seed) + "_r" +
-                                 fmt (1000.0 * fpfh_radius, 1) + "_v" + fmt (1000.0 * voxel_leaf, 1) +
+      const std::string smodel = work_dir + "/scaling_" + std::to_string (per) + "_s" + std::to_string (scaling_seed) +
+                                 "_r" + fmt (1000.0 * fpfh_radius, 1) + "_v" + fmt (1000.0 * voxel_leaf, 1) +
                                  (over_segmentation == "sv" ? "" : "_" + over_segmentation) + ".smh";
       std::cerr << kApp << ": scaling " << k << "x: training on " << per << " scans per category\n";
       const auto r = trainInChild (sdir, smodel, threads, train_params);
@@ -616,8 +634,8 @@ main (int argc, char** argv)
     const int nt = static_cast<int> (threads);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
     for (long i = 0; i < static_cast<long> (n); ++i)
-      batch[static_cast<std::size_t> (i)] = classifyTimed (model, clouds[static_cast<std::size_t> (i)],
-                                                           labels[static_cast<std::size_t> (i)]);
+      batch[static_cast<std::size_t> (i)] =
+          classifyTimed (model, clouds[static_cast<std::size_t> (i)], labels[static_cast<std::size_t> (i)]);
     const double wall = msSince (t0);
     out["objects_per_second"]["N"] = wall > 0.0 ? 1000.0 * static_cast<double> (n) / wall : 0.0;
   }
@@ -697,7 +715,8 @@ main (int argc, char** argv)
   std::map<unsigned, double> segments_actual, segments_motif;
   std::map<unsigned, std::pair<double, double>> segments_split; // propagation, stimulus (wall)
   const auto& params = model.getParameters ();
-  const unsigned max_k = segment_counts.empty () ? 0u : *std::max_element (segment_counts.begin (), segment_counts.end ());
+  const unsigned max_k =
+      segment_counts.empty () ? 0u : *std::max_element (segment_counts.begin (), segment_counts.end ());
   for (const unsigned k : segment_counts)
   {
     std::vector<double> v, got, motif, prop, stim;
@@ -784,8 +803,7 @@ main (int argc, char** argv)
                                             static_cast<double> (p.segmentation.contact_radius)});
     pcl::shape_motif::computePointNeighbourhoods (base.cloud, search_radius, nbh);
     const double search_ms = msSince (t0);
-    pcl::shape_motif::computeNormalsFromNeighbourhoods (*base.cloud, nbh, p.segmentation.normal_radius,
-                                                        shared_normals);
+    pcl::shape_motif::computeNormalsFromNeighbourhoods (*base.cloud, nbh, p.segmentation.normal_radius, shared_normals);
     normals_identical = normals_identical && shared_normals.size () == normals.size ();
     for (std::size_t k = 0; normals_identical && k < normals.size (); ++k)
     {
@@ -799,7 +817,7 @@ main (int argc, char** argv)
     std::vector<std::vector<float>> nd;
     pcl::shape_motif::internal::restrictNeighbourhoods (nbh, valid, p.fpfh_radius, nn, nd);
     pcl::shape_motif::internal::computeFPFHFromNeighbourhoods<pcl::PointXYZ, pcl::Normal> (*surface, *surface_normals,
-                                                                                         nn, nd, 1, b);
+                                                                                           nn, nd, 1, b);
     own_fpfh.push_back (search_ms + msSince (t0));
     fpfh_identical = fpfh_identical && a.size () == b.size () &&
                      (a.empty () || std::memcmp (&a[0], &b[0], a.size () * sizeof (pcl::FPFHSignature33)) == 0);
@@ -816,27 +834,28 @@ main (int argc, char** argv)
   std::cout << "| **total (describe + classify)** | " << fmt (median (totals), 2) << " | "
             << fmt (quantile (totals, 0.9), 2) << " |\n\n";
   std::cout << "total CPU time per object (this thread): median " << fmt (median (cpu), 2) << " ms, p90 "
-            << fmt (quantile (cpu, 0.9), 2) << " ms (wall/CPU median " << fmt (median (totals) / std::max (1e-9, median (cpu)), 2)
-            << ")\n";
+            << fmt (quantile (cpu, 0.9), 2) << " ms (wall/CPU median "
+            << fmt (median (totals) / std::max (1e-9, median (cpu)), 2) << ")\n";
   std::cout << "total / FPFH pass per object: median " << fmt (median (ratio), 2) << ", p90 "
             << fmt (quantile (ratio, 0.9), 2) << "\n";
   std::cout << "objects/s: 1 thread " << fmt (ops1, 2) << ", " << threads << " threads " << fmt (opsn, 2)
             << " (speedup " << fmt (out["threads_speedup"].get<double> (), 2) << ")\n";
-  std::cout << "model: " << fmt (model_mib, 2) << " MiB, load " << fmt (load_model_ms, 1) << " ms; peak RSS (this process) "
-            << fmt (peak_mib, 1) << " MiB\n";
+  std::cout << "model: " << fmt (model_mib, 2) << " MiB, load " << fmt (load_model_ms, 1)
+            << " ms; peak RSS (this process) " << fmt (peak_mib, 1) << " MiB\n";
   if (!no_train)
     std::cout << "training: " << fmt (train.seconds, 1) << " s wall with " << threads << " threads (CPU "
-              << fmt (train.cpu_seconds, 1) << " s: load + describe + train + save), peak RSS " << fmt (train.peak_mib, 1)
-              << " MiB\n";
+              << fmt (train.cpu_seconds, 1) << " s: load + describe + train + save), peak RSS "
+              << fmt (train.peak_mib, 1) << " MiB\n";
   for (const auto& [k, v] : out["scaling_ms_median"].items ())
     std::cout << "scaling " << k << " (" << scaling_base * std::stoul (k) << " scans per category): classify median "
               << fmt (v.get<double> (), 1) << " ms CPU\n";
   for (const auto& [k, v] : out["segments_ms_median"].items ())
     std::cout << "segments " << k << " (median " << fmt (segments_actual[static_cast<unsigned> (std::stoul (k))], 0)
-              << " after graph): graph + descriptions + classify median " << (v.is_null () ? std::string ("n/a") : fmt (v.get<double> (), 1))
-              << " ms CPU; words + motifs " << fmt (segments_motif[static_cast<unsigned> (std::stoul (k))], 2)
-              << " ms wall (propagation " << fmt (segments_split[static_cast<unsigned> (std::stoul (k))].first, 2)
-              << ", stimuli " << fmt (segments_split[static_cast<unsigned> (std::stoul (k))].second, 2) << ")\n";
+              << " after graph): graph + descriptions + classify median "
+              << (v.is_null () ? std::string ("n/a") : fmt (v.get<double> (), 1)) << " ms CPU; words + motifs "
+              << fmt (segments_motif[static_cast<unsigned> (std::stoul (k))], 2) << " ms wall (propagation "
+              << fmt (segments_split[static_cast<unsigned> (std::stoul (k))].first, 2) << ", stimuli "
+              << fmt (segments_split[static_cast<unsigned> (std::stoul (k))].second, 2) << ")\n";
 
   if (!pcl_fpfh.empty ())
     std::cout << "FPFH pass on " << pcl_fpfh.size () << " objects: pcl::FPFHEstimationOMP (1 thread) median "

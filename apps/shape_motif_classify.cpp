@@ -25,11 +25,12 @@ main (int argc, char** argv)
                                 "Every candidate is segmented by the model's own front end; a `label` field is\n"
                                 "ignored unless --segments-from-label is given.\n"
                                 "Exit codes: 0 ok, 2 bad usage or input (any file), 1 other failure.\nOptions");
-  opts.add_options () ("help,h", "show this help") ("model", po::value (&model_path), "trained model file")
-    ("json", po::bool_switch (&json), "one JSON object per line")
-    ("segments-from-label", po::bool_switch (&segments_from_label), "use a file's `label` field as pre-computed segments (refined by Alg. 1) instead of the over-segmentation")
-    ("threads", po::value (&threads)->default_value (0), "threads (0 = all cores); results do not depend on it")
-    ("verbose", po::bool_switch (&verbose), "show PCL's errors and warnings (the details behind a failure)");
+  opts.add_options () ("help,h", "show this help") ("model", po::value (&model_path), "trained model file") (
+      "json", po::bool_switch (&json), "one JSON object per line") (
+      "segments-from-label", po::bool_switch (&segments_from_label),
+      "use a file's `label` field as pre-computed segments (refined by Alg. 1) instead of the over-segmentation") (
+      "threads", po::value (&threads)->default_value (0), "threads (0 = all cores); results do not depend on it") (
+      "verbose", po::bool_switch (&verbose), "show PCL's errors and warnings (the details behind a failure)");
   po::variables_map vm;
   if (const int code = parseCommandLine (argc, argv, kApp, opts, vm, files); code >= 0)
     return code;
@@ -67,7 +68,8 @@ main (int argc, char** argv)
       o.classified =
           model.classify (cloud, o.result, nullptr, segments_from_label && !labels->empty () ? labels : nullptr);
       if (!o.classified)
-        o.error = "'" + files[static_cast<std::size_t> (i)] + "': could not be classified (too few valid points or normals; --verbose says more)";
+        o.error = "'" + files[static_cast<std::size_t> (i)] +
+                  "': could not be classified (too few valid points or normals; --verbose says more)";
     }
 #pragma omp critical
     bar.update (++done, files.size ());
@@ -99,8 +101,8 @@ main (int argc, char** argv)
       std::cout << j.dump () << "\n";
     }
     else
-      std::cout << files[i] << " " << o.result.name << " " << std::fixed << std::setprecision (3)
-                << o.result.confidence << " segments=" << o.result.segments << "\n";
+      std::cout << files[i] << " " << o.result.name << " " << std::fixed << std::setprecision (3) << o.result.confidence
+                << " segments=" << o.result.segments << "\n";
   }
   return code;
 }

@@ -59,35 +59,35 @@ main (int argc, char** argv)
       "The paper's protocol: stratified random splits per category (repeated), test error mean +- std,\n"
       "per-category rates, confusion matrices, rank-1/rank-2 rates, for every method on the same splits.\n"
       "Dataset layout: DIR/<category>/*.pcd, one object per file (a `label` field is ignored unless\n"
-      "--segments-from-label). Methods: " + all_names + ".\n"
+      "--segments-from-label). Methods: " +
+      all_names +
+      ".\n"
       "Exit codes: 0 ok, 2 bad usage or bad input, 1 other failure.\nOptions");
   desc.add_options () ("help,h", "show this help") ("dataset", po::value<std::string> (), "dataset folder") (
-      "repetitions", po::value<std::size_t> ()->default_value (5), "number of random splits") (
-      "description-levels", po::value<std::string> ()->default_value ("1,2,3"),
-      "shape_motif: one motif hierarchy per description level listed") (
+      "repetitions", po::value<std::size_t> ()->default_value (5),
+      "number of random splits") ("description-levels", po::value<std::string> ()->default_value ("1,2,3"),
+                                  "shape_motif: one motif hierarchy per description level listed") (
       "sigma", po::value<double> ()->default_value (sm::ShapeMotifParameters ().sigma),
       "shape_motif: kernel bandwidth of Eq. 1 (the paper: 0.025)") (
       "test-fraction", po::value<double> ()->default_value (0.25), "test share of every category") (
       "seed", po::value<std::uint64_t> ()->default_value (42), "seed of the splits and of the methods") (
-      "methods", po::value<std::string> (),
-      "comma-separated methods (default: every method available in this build)") (
-      "report", po::value<std::string> (), "write the JSON report here") (
-      "html", po::value<std::string> (), "write the self-contained HTML report here") (
+      "methods", po::value<std::string> (), "comma-separated methods (default: every method available in this build)") (
+      "report", po::value<std::string> (), "write the JSON report here") ("html", po::value<std::string> (),
+                                                                          "write the self-contained HTML report here") (
       "extra-test", po::value<std::string> (),
       "a second dataset classified by the models trained on the first (categories matched by name)") (
       "extra-train", po::value<std::string> (),
       "a dataset added to the training side of every split, never tested (e.g. synthetic scans beside real "
-      "objects); its categories join the dataset's") (
-      "k", po::value<int> ()->default_value (1), "neighbours of vfh_nn/esf_nn") (
+      "objects); its categories join the dataset's") ("k", po::value<int> ()->default_value (1),
+                                                      "neighbours of vfh_nn/esf_nn") (
       "threads", po::value<int> ()->default_value (0), "threads for descriptor computation (0: OpenMP default)") (
       "skip-bad-files", "skip unreadable object files with a warning instead of failing") (
       "verbose", "show PCL's errors and warnings (RANSAC's degenerate samples, undescribed segments, ...)") (
       "segments-from-label",
       "use a file's `label` field as pre-computed segments (default: every object is over-segmented by the "
       "front end and a label field is ignored)") (
-      "group-by-scene",
-      "keep the objects of one scene on one side of every split: the scene of <scene>_<object>.pcd "
-      "(the names shape_motif_extract writes) is the file name up to its last '_'");
+      "group-by-scene", "keep the objects of one scene on one side of every split: the scene of <scene>_<object>.pcd "
+                        "(the names shape_motif_extract writes) is the file name up to its last '_'");
   po::variables_map vm;
   if (const int code = parseCommandLine (argc, argv, kApp, desc, vm); code >= 0)
     return code;
@@ -167,16 +167,18 @@ main (int argc, char** argv)
   ctx.threads = vm["threads"].as<int> ();
   ctx.k = vm["k"].as<int> ();
   if (!parseLevels (vm["description-levels"].as<std::string> (), ctx.params.description_levels))
-    return fail (kApp, "--description-levels '" + vm["description-levels"].as<std::string> () +
-                           "' is not a list of distinct levels like 1,2,3",
+    return fail (kApp,
+                 "--description-levels '" + vm["description-levels"].as<std::string> () +
+                     "' is not a list of distinct levels like 1,2,3",
                  kExitBadInput);
   ctx.params.sigma = vm["sigma"].as<double> ();
   if (!(ctx.params.sigma > 0.0) || !std::isfinite (ctx.params.sigma))
     return fail (kApp, "--sigma must be a positive number", kExitBadInput);
   for (const auto f : ctx.params.description_levels)
     if (f < 1 || f > ctx.params.dictionary_levels)
-      return fail (kApp, "--description-levels: level " + std::to_string (f) + " is outside 1.." +
-                             std::to_string (ctx.params.dictionary_levels),
+      return fail (kApp,
+                   "--description-levels: level " + std::to_string (f) + " is outside 1.." +
+                       std::to_string (ctx.params.dictionary_levels),
                    kExitBadInput);
   // shape_motif, fpfh_nn and vocabulary_tree share one front end: the same
   // refined segments and descriptions kappa for all three. It runs once, up
@@ -198,8 +200,8 @@ main (int argc, char** argv)
       if (!front->ok[i])
       {
         ++failed;
-        const auto& path = i < main_ds.objects.size () ? main_ds.objects[i].path
-                                                        : extra_ds.objects[i - main_ds.objects.size ()].path;
+        const auto& path =
+            i < main_ds.objects.size () ? main_ds.objects[i].path : extra_ds.objects[i - main_ds.objects.size ()].path;
         std::cerr << kApp << ": warning: '" << path << "': could not be segmented and described; counted as an error\n";
       }
     if (failed > 0)
@@ -337,8 +339,8 @@ main (int argc, char** argv)
   }
 
   // The error table.
-  std::printf ("%zu objects, %zu categories, %zu repetitions, test fraction %.2f, seed %llu\n",
-               main_objects, main_ds.categories.size (), setup.splits.size (), report.test_fraction,
+  std::printf ("%zu objects, %zu categories, %zu repetitions, test fraction %.2f, seed %llu\n", main_objects,
+               main_ds.categories.size (), setup.splits.size (), report.test_fraction,
                static_cast<unsigned long long> (ctx.seed));
   std::printf ("%-16s %-20s %-9s %-9s %-10s%s\n", "method", "error (mean +- std)", "rank-1", "rank-2", "s/object",
                have_extra ? " extra-test error" : "");

@@ -141,7 +141,8 @@ objectPcd (const pcl::PointCloud<pcl::PointXYZRGBL>& scene, const pcl::shape_mot
         sz += q.z;
       }
       const double n = static_cast<double> (e - b);
-      centroids.push_back ({static_cast<float> (sx / n), static_cast<float> (sy / n), static_cast<float> (sz / n), 0.f, 0});
+      centroids.push_back (
+          {static_cast<float> (sx / n), static_cast<float> (sy / n), static_cast<float> (sz / n), 0.f, 0});
       b = e;
     }
     points.swap (centroids);
@@ -195,9 +196,8 @@ main (int argc, char** argv)
       "scenes", po::value<std::string> (), "a folder of labeled scenes (*.pcd, sorted)") (
       "out", po::value<std::string> (), "dataset folder to write into (created if missing)") (
       "category", po::value<std::string> (), "category folder of the objects (default: unknown)") (
-      "mosd-categories",
-      "category from the mOSD learn README: learn0-24 -> box, learn33-44 -> can; other scenes "
-      "(learn25-32: mixed, unlabeled) are skipped unless --category is given") (
+      "mosd-categories", "category from the mOSD learn README: learn0-24 -> box, learn33-44 -> can; other scenes "
+                         "(learn25-32: mixed, unlabeled) are skipped unless --category is given") (
       "min-points", po::value<std::size_t> ()->default_value (500), "drop objects with fewer finite points") (
       "xyz-only", "write x y z only (no rgb, no part labels): objects as a user's own clustering gives them") (
       "leaf", po::value<double> ()->default_value (0.0),

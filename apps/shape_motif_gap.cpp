@@ -35,13 +35,14 @@ main (int argc, char** argv)
       "description levels 1-3. Front end and dictionary: the model's (--model), or the defaults and a\n"
       "dictionary trained on the synthetic segments. Labels fields are ignored (x y z only).\n"
       "Exit codes: 0 ok, 2 bad usage or input, 1 other failure.\nOptions");
-  opts.add_options () ("help,h", "show this help") ("synthetic", po::value (&synthetic_dir), "synthetic dataset folder")
-    ("real", po::value (&real_dir), "real dataset folder (same category names)")
-    ("model", po::value (&model_path), "trained model: its front-end parameters and dictionary")
-    ("json", po::value (&json_path), "write the report as JSON here (atomically)")
-    ("html", po::value (&html_path), "write a self-contained HTML report with plots here (atomically)")
-    ("threads", po::value (&threads)->default_value (0), "threads (0 = all cores); results do not depend on it")
-    ("verbose", po::bool_switch (&verbose), "show PCL's errors and warnings");
+  opts.add_options () ("help,h", "show this help") ("synthetic", po::value (&synthetic_dir),
+                                                    "synthetic dataset folder") (
+      "real", po::value (&real_dir), "real dataset folder (same category names)") (
+      "model", po::value (&model_path), "trained model: its front-end parameters and dictionary") (
+      "json", po::value (&json_path), "write the report as JSON here (atomically)") (
+      "html", po::value (&html_path), "write a self-contained HTML report with plots here (atomically)") (
+      "threads", po::value (&threads)->default_value (0), "threads (0 = all cores); results do not depend on it") (
+      "verbose", po::bool_switch (&verbose), "show PCL's errors and warnings");
   po::variables_map vm;
   if (const int code = parseCommandLine (argc, argv, kApp, opts, vm); code >= 0)
     return code;
@@ -73,7 +74,8 @@ main (int argc, char** argv)
   if (!computeGapReport (model, synthetic, real, threads, report, &err))
     return fail (kApp, err, kExitBadInput);
   printGapReport (report, std::cout);
-  if (!json_path.empty () && !pcl::shape_motif::writeFileAtomic (json_path, gapReportJson (report).dump (2) + "\n", &err))
+  if (!json_path.empty () &&
+      !pcl::shape_motif::writeFileAtomic (json_path, gapReportJson (report).dump (2) + "\n", &err))
     return fail (kApp, err, kExitFailure);
   if (!html_path.empty () && !pcl::shape_motif::writeFileAtomic (html_path, gapReportHtml (report), &err))
     return fail (kApp, err, kExitFailure);

@@ -19,11 +19,12 @@ main (int argc, char** argv)
   const char* kApp = "shape_motif_merge";
   std::string out_path;
   std::vector<std::string> models;
-  po::options_description opts ("Usage: shape_motif_merge --out FILE MODEL MODEL...\n"
-                                "Merges shard models that share one dictionary and the same parameters\n"
-                                "(train shards with shape_motif_train --dictionary-from MODEL). The result\n"
-                                "equals training on the union of the shards, in the order given.\n"
-                                "Exit codes: 0 ok, 2 bad usage or input (unreadable or incompatible model), 1 other.\nOptions");
+  po::options_description opts (
+      "Usage: shape_motif_merge --out FILE MODEL MODEL...\n"
+      "Merges shard models that share one dictionary and the same parameters\n"
+      "(train shards with shape_motif_train --dictionary-from MODEL). The result\n"
+      "equals training on the union of the shards, in the order given.\n"
+      "Exit codes: 0 ok, 2 bad usage or input (unreadable or incompatible model), 1 other.\nOptions");
   opts.add_options () ("help,h", "show this help") ("out", po::value (&out_path), "merged model (written atomically)");
   po::variables_map vm;
   if (const int code = parseCommandLine (argc, argv, kApp, opts, vm, models); code >= 0)

@@ -56,9 +56,9 @@ const std::array<std::array<std::uint8_t, 3>, 12> kPalette{{{230, 25, 75},
                                                             {0, 128, 128},
                                                             {170, 110, 40},
                                                             {128, 0, 0}}};
-const std::array<std::uint8_t, 3> kPlaneGrey{90, 90, 90};     ///< plane and points below it
+const std::array<std::uint8_t, 3> kPlaneGrey{90, 90, 90};       ///< plane and points below it
 const std::array<std::uint8_t, 3> kRejectedGrey{170, 170, 170}; ///< rejected candidates
-const std::array<std::uint8_t, 3> kOtherGrey{50, 50, 50};     ///< not in any candidate
+const std::array<std::uint8_t, 3> kOtherGrey{50, 50, 50};       ///< not in any candidate
 
 /// What happens to one point of the scene.
 enum class PointRole : std::uint8_t
@@ -178,8 +178,10 @@ main (int argc, char** argv)
     return fail (kApp, "--min-confidence must be in [0, 1]", kExitBadInput);
   if (!(plane_distance > 0.0) || !(cluster_tolerance > 0.0) || plane_iterations < 1 ||
       !(min_plane_fraction >= 0.0 && min_plane_fraction <= 1.0))
-    return fail (kApp, "--plane-distance and --cluster-tolerance must be > 0, --plane-iterations >= 1, "
-                       "--min-plane-fraction in [0, 1]", kExitBadInput);
+    return fail (kApp,
+                 "--plane-distance and --cluster-tolerance must be > 0, --plane-iterations >= 1, "
+                 "--min-plane-fraction in [0, 1]",
+                 kExitBadInput);
   if (threads > 1024)
     return fail (kApp, "--threads must be in [0, 1024]", kExitBadInput);
   if (min_points < 1 || max_points < min_points)
@@ -275,9 +277,9 @@ main (int argc, char** argv)
             role[i] = PointRole::PLANE;
       }
       plane_points = static_cast<std::size_t> (std::count (role.begin (), role.end (), PointRole::PLANE));
-      std::cerr << kApp << ": plane " << std::fixed << std::setprecision (4) << normal.x () << " " << normal.y ()
-                << " " << normal.z () << " " << offset << ": " << inliers.indices.size () << " inliers, "
-                << plane_points << " points removed" << (keep_below ? "" : " (plane and below)") << "\n"
+      std::cerr << kApp << ": plane " << std::fixed << std::setprecision (4) << normal.x () << " " << normal.y () << " "
+                << normal.z () << " " << offset << ": " << inliers.indices.size () << " inliers, " << plane_points
+                << " points removed" << (keep_below ? "" : " (plane and below)") << "\n"
                 << std::defaultfloat;
     }
   }

@@ -105,9 +105,12 @@ methodName (OverSegmentationMethod m)
 {
   switch (m)
   {
-  case OverSegmentationMethod::SUPERVOXELS: return "supervoxels";
-  case OverSegmentationMethod::REGION_GROWING: return "region growing";
-  case OverSegmentationMethod::SEEDED_GROWING: return "seeded growing";
+  case OverSegmentationMethod::SUPERVOXELS:
+    return "supervoxels";
+  case OverSegmentationMethod::REGION_GROWING:
+    return "region growing";
+  case OverSegmentationMethod::SEEDED_GROWING:
+    return "seeded growing";
   }
   return "?";
 }
@@ -149,12 +152,11 @@ runMosd (const std::string& dir, const ObjectSegmentationParameters& params, flo
       SupervoxelOverSegmentation<pcl::PointXYZ> sv;
       RegionGrowingOverSegmentation<pcl::PointXYZ> rg;
       SeededGrowingOverSegmentation<pcl::PointXYZ> sg;
-      OverSegmentation<pcl::PointXYZ>& over =
-          params.method == OverSegmentationMethod::SUPERVOXELS
-              ? static_cast<OverSegmentation<pcl::PointXYZ>&> (sv)
-              : (params.method == OverSegmentationMethod::REGION_GROWING
-                     ? static_cast<OverSegmentation<pcl::PointXYZ>&> (rg)
-                     : static_cast<OverSegmentation<pcl::PointXYZ>&> (sg));
+      OverSegmentation<pcl::PointXYZ>& over = params.method == OverSegmentationMethod::SUPERVOXELS
+                                                  ? static_cast<OverSegmentation<pcl::PointXYZ>&> (sv)
+                                                  : (params.method == OverSegmentationMethod::REGION_GROWING
+                                                         ? static_cast<OverSegmentation<pcl::PointXYZ>&> (rg)
+                                                         : static_cast<OverSegmentation<pcl::PointXYZ>&> (sg));
       over.setInputCloud (o.cloud);
       over.setNormalRadius (params.normal_radius);
       over.setContactRadius (params.contact_radius);
@@ -179,8 +181,8 @@ runMosd (const std::string& dir, const ObjectSegmentationParameters& params, flo
   std::vector<std::pair<RefinementMode, double>> configs;
   if (sweep)
   {
-    for (auto m : {RefinementMode::BORDER_NORMALS, RefinementMode::SEGMENT_NORMALS,
-                   RefinementMode::GUARDED_BORDER_NORMALS})
+    for (auto m :
+         {RefinementMode::BORDER_NORMALS, RefinementMode::SEGMENT_NORMALS, RefinementMode::GUARDED_BORDER_NORMALS})
       for (double t : {0.05, 0.1, 0.2, 0.3})
         configs.emplace_back (m, t);
   }
@@ -225,30 +227,39 @@ main (int argc, char** argv)
   po::options_description desc ("shape_motif_segment_demo [cloud.pcd] [options]\n"
                                 "Segments one object candidate (default: a generated noisy box + can) and prints\n"
                                 "the segments before and after SegmentRefinement (paper Alg. 1).\nOptions");
-  desc.add_options () ("help,h", "print this help") //
+  desc.add_options () ("help,h", "print this help")                        //
       ("input", po::value (&input), "object candidate PCD (x y z fields)") //
-      ("method", po::value (&method)->default_value ("sv"), "over-segmentation: sv (supervoxels) | rg (region growing) | sg (seeded growing)") //
+      ("method", po::value (&method)->default_value ("sv"),
+       "over-segmentation: sv (supervoxels) | rg (region growing) | sg (seeded growing)")                 //
       ("mode", po::value (&mode)->default_value ("guarded"), "refinement mu: guarded | border | segment") //
       ("theta", po::value (&params.refinement.merge_threshold)->default_value (params.refinement.merge_threshold),
        "merge threshold theta, sigma = (1 - cos)/2") //
-      ("curvature", po::value (&params.refinement.curvature_threshold)
-                        ->default_value (params.refinement.curvature_threshold), "crease guard: max flat curvature") //
-      ("leaf", po::value (&leaf)->default_value (leaf), "voxel grid leaf [m] applied first (0: none)") //
+      ("curvature",
+       po::value (&params.refinement.curvature_threshold)->default_value (params.refinement.curvature_threshold),
+       "crease guard: max flat curvature")                                                                            //
+      ("leaf", po::value (&leaf)->default_value (leaf), "voxel grid leaf [m] applied first (0: none)")                //
       ("normal-radius", po::value (&params.normal_radius)->default_value (params.normal_radius), "normal radius [m]") //
-      ("contact-radius", po::value (&params.contact_radius)->default_value (params.contact_radius), "contact radius [m]") //
-      ("seed-resolution", po::value (&params.over_segmentation.sv_seed_resolution)
-                              ->default_value (params.over_segmentation.sv_seed_resolution), "supervoxel / seeded growing seed [m]") //
-      ("normal-importance", po::value (&params.over_segmentation.sv_normal_importance)
-                                ->default_value (params.over_segmentation.sv_normal_importance),
+      ("contact-radius", po::value (&params.contact_radius)->default_value (params.contact_radius),
+       "contact radius [m]") //
+      ("seed-resolution",
+       po::value (&params.over_segmentation.sv_seed_resolution)
+           ->default_value (params.over_segmentation.sv_seed_resolution),
+       "supervoxel / seeded growing seed [m]") //
+      ("normal-importance",
+       po::value (&params.over_segmentation.sv_normal_importance)
+           ->default_value (params.over_segmentation.sv_normal_importance),
        "supervoxel / seeded growing normal weight") //
-      ("rg-angle", po::value (&params.over_segmentation.rg_smoothness_angle)
-                       ->default_value (params.over_segmentation.rg_smoothness_angle), "region growing angle [rad]") //
+      ("rg-angle",
+       po::value (&params.over_segmentation.rg_smoothness_angle)
+           ->default_value (params.over_segmentation.rg_smoothness_angle),
+       "region growing angle [rad]")                                                      //
       ("mosd", po::value (&mosd), "mOSD learn folder: print segment-count distributions") //
       ("sweep", "with --mosd: every mode x theta in {0.05, 0.1, 0.2, 0.3}");
   po::positional_options_description pos;
   pos.add ("input", 1);
   po::variables_map vm;
-  if (const int code = shape_motif_apps::parseCommandLine (argc, argv, "shape_motif_segment_demo", desc, vm, nullptr, &pos);
+  if (const int code =
+          shape_motif_apps::parseCommandLine (argc, argv, "shape_motif_segment_demo", desc, vm, nullptr, &pos);
       code >= 0)
     return code;
   if (method == "sv")
@@ -306,8 +317,8 @@ main (int argc, char** argv)
   std::printf ("before refinement: %zu segments, %zu edges; sizes %s\n", result.patches.size (),
                result.patches.numEdges (), sizes (result.patches).c_str ());
   std::printf ("after refinement (%s, theta %.2f): %zu segments, %zu edges, %zu merges; sizes %s\n",
-               refinementModeName (params.refinement.mode), params.refinement.merge_threshold,
-               result.segments.size (), result.segments.numEdges (), result.merges, sizes (result.segments).c_str ());
+               refinementModeName (params.refinement.mode), params.refinement.merge_threshold, result.segments.size (),
+               result.segments.numEdges (), result.merges, sizes (result.segments).c_str ());
   std::printf ("timing: over-segmentation (normals + patches + graph) %.1f ms, refinement %.2f ms\n",
                result.over_segmentation_ms, result.refinement_ms);
   return 0;

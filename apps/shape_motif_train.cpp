@@ -57,25 +57,35 @@ main (int argc, char** argv)
   double fpfh_radius = pcl::shape_motif::ShapeMotifParameters ().fpfh_radius;
   std::uint64_t seed = 1;
   bool skip_bad = false, verbose = false, segments_from_label = false;
-  po::options_description opts ("Usage: shape_motif_train --dataset DIR --model FILE [options]\n"
-                                "Trains the hierarchical dictionary and one motif hierarchy per description level\n"
-                                "on DIR/<category>/*.pcd (one object candidate per file) and saves the model.\n"
-                                "Objects are segmented by the front end; a `label` field is ignored unless --segments-from-label.\n"
-                                "Exit codes: 0 ok, 2 bad usage or input, 1 other failure.\nOptions");
-  opts.add_options () ("help,h", "show this help") ("dataset", po::value (&dataset_dir), "dataset folder DIR/<category>/*.pcd")
-    ("model", po::value (&model_path), "output model file (written atomically)")
-    ("description-levels", po::value (&levels_text)->default_value ("1,2,3"), "hierarchies of the ensemble, e.g. 1,2,3")
-    ("dictionary-levels", po::value (&dictionary_levels)->default_value (7), "levels of the dictionary (2^f words at level f)")
-    ("dictionary-from", po::value (&dictionary_from), "reuse the dictionary and parameters of this model (for shards to merge)")
-    ("incremental-from", po::value (&incremental_from), "learn the dataset's objects incrementally into a copy of this trained model (the paper's incremental learning: dictionary and parameters kept, categories matched by name)")
-    ("threads", po::value (&threads)->default_value (0), "threads (0 = all cores); the model does not depend on it")
-    ("seed", po::value (&seed)->default_value (1), "seed of the dictionary's k-means++")
-    ("sigma", po::value (&sigma)->default_value (sigma), "kernel bandwidth of Eq. 1 (the paper: 0.025)")
-    ("fpfh-radius", po::value (&fpfh_radius)->default_value (fpfh_radius), "radius (m) of the per-point FPFH descriptors, in (normal radius, 0.2]")
-    ("summary", po::value (&summary_path), "write the training summary JSON here")
-    ("skip-bad-files", po::bool_switch (&skip_bad), "skip unreadable PCD files with a warning instead of failing")
-    ("segments-from-label", po::bool_switch (&segments_from_label), "use a file's `label` field as pre-computed segments (default: the model's own over-segmentation; labels ignored)")
-    ("verbose", po::bool_switch (&verbose), "show PCL's errors and warnings (the details behind a failure)");
+  po::options_description opts (
+      "Usage: shape_motif_train --dataset DIR --model FILE [options]\n"
+      "Trains the hierarchical dictionary and one motif hierarchy per description level\n"
+      "on DIR/<category>/*.pcd (one object candidate per file) and saves the model.\n"
+      "Objects are segmented by the front end; a `label` field is ignored unless --segments-from-label.\n"
+      "Exit codes: 0 ok, 2 bad usage or input, 1 other failure.\nOptions");
+  opts.add_options () ("help,h", "show this help") ("dataset", po::value (&dataset_dir),
+                                                    "dataset folder DIR/<category>/*.pcd") (
+      "model", po::value (&model_path), "output model file (written atomically)") (
+      "description-levels", po::value (&levels_text)->default_value ("1,2,3"),
+      "hierarchies of the ensemble, e.g. 1,2,3") ("dictionary-levels",
+                                                  po::value (&dictionary_levels)->default_value (7),
+                                                  "levels of the dictionary (2^f words at level f)") (
+      "dictionary-from", po::value (&dictionary_from),
+      "reuse the dictionary and parameters of this model (for shards to merge)") (
+      "incremental-from", po::value (&incremental_from),
+      "learn the dataset's objects incrementally into a copy of this trained model (the paper's incremental learning: "
+      "dictionary and parameters kept, categories matched by name)") (
+      "threads", po::value (&threads)->default_value (0), "threads (0 = all cores); the model does not depend on it") (
+      "seed", po::value (&seed)->default_value (1), "seed of the dictionary's k-means++") (
+      "sigma", po::value (&sigma)->default_value (sigma), "kernel bandwidth of Eq. 1 (the paper: 0.025)") (
+      "fpfh-radius", po::value (&fpfh_radius)->default_value (fpfh_radius),
+      "radius (m) of the per-point FPFH descriptors, in (normal radius, 0.2]") (
+      "summary", po::value (&summary_path), "write the training summary JSON here") (
+      "skip-bad-files", po::bool_switch (&skip_bad), "skip unreadable PCD files with a warning instead of failing") (
+      "segments-from-label", po::bool_switch (&segments_from_label),
+      "use a file's `label` field as pre-computed segments (default: the model's own over-segmentation; labels "
+      "ignored)") ("verbose", po::bool_switch (&verbose),
+                   "show PCL's errors and warnings (the details behind a failure)");
   po::variables_map vm;
   if (const int code = parseCommandLine (argc, argv, kApp, opts, vm); code >= 0)
     return code;
@@ -89,15 +99,16 @@ main (int argc, char** argv)
   model.setNumberOfThreads (threads);
   std::vector<unsigned> levels;
   if (!parseLevels (levels_text, levels))
-    return fail (kApp, "--description-levels '" + levels_text + "' is not a list of distinct levels like 1,2,3", kExitBadInput);
+    return fail (kApp, "--description-levels '" + levels_text + "' is not a list of distinct levels like 1,2,3",
+                 kExitBadInput);
   if (!(sigma > 0.0) || !std::isfinite (sigma))
     return fail (kApp, "--sigma must be a positive number", kExitBadInput);
   if (!incremental_from.empty ())
   {
     if (!dictionary_from.empty () || !vm["sigma"].defaulted () || !vm["fpfh-radius"].defaulted () ||
-        !vm["description-levels"].defaulted () ||
-        !vm["dictionary-levels"].defaulted () || !vm["seed"].defaulted ())
-      return fail (kApp, "--incremental-from keeps the model's parameters: no --dictionary-from, --sigma, --seed or levels",
+        !vm["description-levels"].defaulted () || !vm["dictionary-levels"].defaulted () || !vm["seed"].defaulted ())
+      return fail (kApp,
+                   "--incremental-from keeps the model's parameters: no --dictionary-from, --sigma, --seed or levels",
                    kExitBadInput);
     std::string err;
     if (!model.load (incremental_from, &err))
@@ -108,7 +119,9 @@ main (int argc, char** argv)
   else if (!dictionary_from.empty ())
   {
     if (!vm["sigma"].defaulted () || !vm["fpfh-radius"].defaulted ())
-      return fail (kApp, "--sigma and --fpfh-radius cannot be combined with --dictionary-from (the shard takes the source model's parameters)",
+      return fail (kApp,
+                   "--sigma and --fpfh-radius cannot be combined with --dictionary-from (the shard takes the source "
+                   "model's parameters)",
                    kExitBadInput);
     Classifier source;
     std::string err;
@@ -125,11 +138,13 @@ main (int argc, char** argv)
     params.sigma = sigma;
     params.fpfh_radius = fpfh_radius;
     if (!(fpfh_radius > params.segmentation.normal_radius && fpfh_radius <= 0.2))
-      return fail (kApp, "--fpfh-radius must lie in (" + std::to_string (params.segmentation.normal_radius) + ", 0.2] m",
+      return fail (kApp,
+                   "--fpfh-radius must lie in (" + std::to_string (params.segmentation.normal_radius) + ", 0.2] m",
                    kExitBadInput);
     if (!model.setParameters (params))
-      return fail (kApp, "invalid parameters (description levels must lie within the dictionary levels 1.." +
-                             std::to_string (dictionary_levels) + ")",
+      return fail (kApp,
+                   "invalid parameters (description levels must lie within the dictionary levels 1.." +
+                       std::to_string (dictionary_levels) + ")",
                    kExitBadInput);
   }
 
@@ -172,8 +187,9 @@ main (int argc, char** argv)
     {
       const auto it = std::find (names.begin (), names.end (), dataset.categories[c]);
       if (it == names.end ())
-        return fail (kApp, "category '" + dataset.categories[c] + "' of '" + dataset_dir + "' is not a category of '" +
-                               incremental_from + "'",
+        return fail (kApp,
+                     "category '" + dataset.categories[c] + "' of '" + dataset_dir + "' is not a category of '" +
+                         incremental_from + "'",
                      kExitBadInput);
       to_model[c] = static_cast<int> (it - names.begin ());
     }

@@ -9,6 +9,8 @@ packages=(
   libgtest-dev
   zlib1g-dev
   nlohmann-json3-dev
+  # CI's format check (.clang-format, clang-format-14 --dry-run -Werror)
+  clang-format-14
   # CI's sanitizer + libFuzzer step (.ci/run, -DPCL_SHAPE_MOTIF_FUZZ=ON):
   # clang, its sanitizer/fuzzer runtimes and its OpenMP runtime.
   clang-14 libclang-rt-14-dev libomp-14-dev

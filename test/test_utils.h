@@ -47,10 +47,10 @@ dataDir ()
 } // namespace pcl
 
 /// Skip the current test with a message when the mOSD scenes are absent.
-#define SHAPE_MOTIF_REQUIRE_MOSD()                                                        \
-  do {                                                                                    \
-    if (!::pcl::shape_motif::test::haveMosd ())                                           \
-      GTEST_SKIP () << "mOSD learn scenes not found at '"                                 \
-                    << ::pcl::shape_motif::test::mosdDir ()                               \
-                    << "' (set PCL_SHAPE_MOTIF_MOSD_DIR); skipping real-data test";       \
+#define SHAPE_MOTIF_REQUIRE_MOSD()                                                                                     \
+  do                                                                                                                   \
+  {                                                                                                                    \
+    if (!::pcl::shape_motif::test::haveMosd ())                                                                        \
+      GTEST_SKIP () << "mOSD learn scenes not found at '" << ::pcl::shape_motif::test::mosdDir ()                      \
+                    << "' (set PCL_SHAPE_MOTIF_MOSD_DIR); skipping real-data test";                                    \
   } while (0)

@@ -110,7 +110,7 @@ class ProgressBar
 {
 public:
   explicit ProgressBar (std::string label)
-    : label_ (std::move (label)), tty_ (::isatty (2) == 1), start_ (std::chrono::steady_clock::now ())
+      : label_ (std::move (label)), tty_ (::isatty (2) == 1), start_ (std::chrono::steady_clock::now ())
   {}
   ~ProgressBar () { finish (); }
 

@@ -79,7 +79,7 @@ using Root = sm::Description;
 struct Described
 {
   std::vector<GapObjectStats> stats;
-  std::vector<std::vector<Root>> roots;           ///< per object, per segment
+  std::vector<std::vector<Root>> roots;            ///< per object, per segment
   std::vector<std::vector<sm::Description>> descs; ///< per object, per segment
   std::size_t undescribed = 0;
 };
@@ -95,7 +95,7 @@ describeAll (const Classifier& model, const sm::Dataset& ds, unsigned threads, c
   out.descs.resize (ds.objects.size ());
   const double radius = model.getParameters ().segmentation.normal_radius;
   const int n = static_cast<int> (ds.objects.size ());
-#pragma omp parallel for schedule(dynamic) num_threads(threads > 0 ? static_cast<int> (threads) : 2)
+#pragma omp parallel for schedule(dynamic) num_threads(threads > 0 ? static_cast <int> (threads) : 2)
   for (int i = 0; i < n; ++i)
   {
     const auto k = static_cast<std::size_t> (i);
@@ -201,7 +201,8 @@ statRows ()
       {"voxel_points", "points after voxel grid", [] (const GapObjectStats& s) { return s.voxel_points; }},
       {"patches", "over-segmentation patches", [] (const GapObjectStats& s) { return s.patches; }},
       {"segments", "segments after refinement", [] (const GapObjectStats& s) { return s.segments; }},
-      {"roughness_mm", "surface noise: RMS to local plane [mm]", [] (const GapObjectStats& s) { return s.roughness_mm; }},
+      {"roughness_mm", "surface noise: RMS to local plane [mm]",
+       [] (const GapObjectStats& s) { return s.roughness_mm; }},
       {"curvature", "surface variation (median)", [] (const GapObjectStats& s) { return s.curvature; }},
       {"extent_1", "PCA extent 1 [m]", [] (const GapObjectStats& s) { return s.extent[0]; }},
       {"extent_2", "PCA extent 2 [m]", [] (const GapObjectStats& s) { return s.extent[1]; }},
@@ -399,9 +400,8 @@ printGapReport (const GapReport& report, std::ostream& out)
     out << std::left << std::setw (42) << "" << std::right << std::setw (12) << "synthetic" << std::setw (12) << "real"
         << "\n";
     for (const auto& row : statRows ())
-      out << std::left << std::setw (42) << row.title << std::right << std::setprecision (4)
-          << std::setw (12) << sideMedian (cat.synthetic, row.get) << std::setw (12) << sideMedian (cat.real, row.get)
-          << "\n";
+      out << std::left << std::setw (42) << row.title << std::right << std::setprecision (4) << std::setw (12)
+          << sideMedian (cat.synthetic, row.get) << std::setw (12) << sideMedian (cat.real, row.get) << "\n";
     out << std::left << std::setw (42) << "nearest-segment Hellinger distance" << std::right << std::setw (12)
         << median (cat.synthetic.nn_distance) << std::setw (12) << median (cat.real.nn_distance) << "\n";
     out << "  real segments' nearest synthetic segment is of:";
@@ -410,8 +410,8 @@ printGapReport (const GapReport& report, std::ostream& out)
     out << "\n";
     if (syn)
       for (unsigned f = 1; f <= kWordLevels && f <= cat.real.words.size (); ++f)
-        out << "  words level " << f << ": total variation distance synthetic vs real "
-            << std::setprecision (3) << totalVariation (cat.synthetic.words[f - 1], cat.real.words[f - 1]) << "\n";
+        out << "  words level " << f << ": total variation distance synthetic vs real " << std::setprecision (3)
+            << totalVariation (cat.synthetic.words[f - 1], cat.real.words[f - 1]) << "\n";
   }
 }
 
@@ -467,9 +467,10 @@ gapReportHtml (const GapReport& report)
        "td,th{border:1px solid #ccc;padding:2px 8px;text-align:right}th{background:#eee}"
        ".s{color:#3b75af}.r{color:#e6862b}</style></head><body>"
        "<h1>Synthetic-to-real gap, stage by stage</h1><p>Voxel grid "
-    << report.voxel_leaf * 1000 << " mm, normal radius " << report.normal_radius * 100
-    << " cm; words: " << (report.model_dictionary ? "the model's dictionary" : "a dictionary trained on the synthetic segments")
-    << ". <span class='s'>&#9632; synthetic</span> <span class='r'>&#9632; real</span>. Objects that could not be described: "
+    << report.voxel_leaf * 1000 << " mm, normal radius " << report.normal_radius * 100 << " cm; words: "
+    << (report.model_dictionary ? "the model's dictionary" : "a dictionary trained on the synthetic segments")
+    << ". <span class='s'>&#9632; synthetic</span> <span class='r'>&#9632; real</span>. Objects that could not be "
+       "described: "
     << report.undescribed_synthetic << " synthetic, " << report.undescribed_real << " real.</p>";
   h << std::setprecision (4);
   for (const auto& cat : report.categories)
@@ -479,8 +480,8 @@ gapReportHtml (const GapReport& report)
     for (const auto& row : statRows ())
       h << "<tr><td style='text-align:left'>" << row.title << "</td><td>" << sideMedian (cat.synthetic, row.get)
         << "</td><td>" << sideMedian (cat.real, row.get) << "</td></tr>";
-    h << "<tr><td style='text-align:left'>nearest-segment Hellinger distance</td><td>" << median (cat.synthetic.nn_distance)
-      << "</td><td>" << median (cat.real.nn_distance) << "</td></tr></table>";
+    h << "<tr><td style='text-align:left'>nearest-segment Hellinger distance</td><td>"
+      << median (cat.synthetic.nn_distance) << "</td><td>" << median (cat.real.nn_distance) << "</td></tr></table>";
     h << "<p>Category of the nearest synthetic segment, real segments:";
     for (const auto& kv : cat.real.nn_category)
       h << " " << html_escape (kv.first) << " " << kv.second << ";";

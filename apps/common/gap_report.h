@@ -17,10 +17,10 @@ namespace shape_motif_apps
 struct GapObjectStats
 {
   double raw_points = 0, voxel_points = 0, patches = 0, segments = 0;
-  double range = 0;                ///< centroid distance from the sensor origin [m]
-  double extent[3] = {0, 0, 0};    ///< PCA extents (5-95 % span per axis, largest first) [m]
-  double roughness_mm = 0;         ///< median RMS distance to the local plane [mm]
-  double curvature = 0;            ///< median surface variation lambda0 / sum(lambda)
+  double range = 0;             ///< centroid distance from the sensor origin [m]
+  double extent[3] = {0, 0, 0}; ///< PCA extents (5-95 % span per axis, largest first) [m]
+  double roughness_mm = 0;      ///< median RMS distance to the local plane [mm]
+  double curvature = 0;         ///< median surface variation lambda0 / sum(lambda)
 };
 
 /// One side (synthetic or real) of one category.
@@ -45,11 +45,11 @@ struct GapCategory
 
 struct GapReport
 {
-  std::vector<GapCategory> categories;  ///< categories present in both datasets
-  std::vector<std::string> real_only;   ///< real categories without synthetic objects
+  std::vector<GapCategory> categories; ///< categories present in both datasets
+  std::vector<std::string> real_only;  ///< real categories without synthetic objects
   std::size_t undescribed_synthetic = 0, undescribed_real = 0;
   double normal_radius = 0, voxel_leaf = 0;
-  bool model_dictionary = false;        ///< words from the given model (else trained here)
+  bool model_dictionary = false; ///< words from the given model (else trained here)
 };
 
 /// Describes both datasets with \a model's front end (the defaults when it is

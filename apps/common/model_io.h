@@ -130,7 +130,8 @@ trainingSummary (const Classifier& model, const std::vector<pcl::shape_motif::Ob
     for (std::size_t l = 1; l <= H.getNumberOfLevels (); ++l)
     {
       const auto size = H.getLevelSize (l);
-      ml.push_back ({{"level", l}, {"vertices", size.vertices}, {"edges", size.edges}, {"prototypes", size.prototypes}});
+      ml.push_back (
+          {{"level", l}, {"vertices", size.vertices}, {"edges", size.edges}, {"prototypes", size.prototypes}});
     }
     e["motif_levels"] = ml;
     hs.push_back (e);

@@ -65,12 +65,15 @@ public:
   ShapeMotifMethod (std::shared_ptr<const FrontEnd> front, std::vector<std::size_t> truth,
                     std::vector<std::string> categories, unsigned threads,
                     const pcl::shape_motif::ShapeMotifParameters& params)
-    : front_ (std::move (front)), truth_ (std::move (truth)), categories_ (std::move (categories)),
-      threads_ (threads), params_ (params)
+      : front_ (std::move (front)), truth_ (std::move (truth)), categories_ (std::move (categories)),
+        threads_ (threads), params_ (params)
   {}
 
   std::string
-  getName () const override { return "shape_motif"; }
+  getName () const override
+  {
+    return "shape_motif";
+  }
 
   bool
   train (const std::vector<std::size_t>& objects, const std::vector<std::size_t>& labels, std::size_t num_categories,
@@ -87,8 +90,9 @@ public:
     model_ = std::make_unique<Classifier> ();
     model_->setNumberOfThreads (threads_);
     if (!model_->setParameters (params_) || train.empty () ||
-        !model_->train (train, y, std::vector<std::string> (categories_.begin (),
-                                                            categories_.begin () + static_cast<long> (num_categories))))
+        !model_->train (
+            train, y,
+            std::vector<std::string> (categories_.begin (), categories_.begin () + static_cast<long> (num_categories))))
     {
       if (error)
         *error = "shape_motif training failed";
@@ -139,7 +143,8 @@ public:
     for (std::size_t l = 1; l <= max_l; ++l)
       t.motif_levels.push_back (static_cast<int> (l));
     const double nan = std::numeric_limits<double>::quiet_NaN ();
-    t.error = Eigen::MatrixXd::Constant (static_cast<Eigen::Index> (cells_.size ()), static_cast<Eigen::Index> (max_l), nan);
+    t.error =
+        Eigen::MatrixXd::Constant (static_cast<Eigen::Index> (cells_.size ()), static_cast<Eigen::Index> (max_l), nan);
     t.confidence = t.error;
     for (std::size_t h = 0; h < cells_.size (); ++h)
       for (std::size_t l = 0; l < cells_[h].size (); ++l)
@@ -162,12 +167,16 @@ public:
     std::vector<std::pair<unsigned, double>> out;
     for (std::size_t h = 0; h < single_.size () && h < params_.description_levels.size (); ++h)
       out.emplace_back (params_.description_levels[h],
-                        single_[h].n ? static_cast<double> (single_[h].wrong) / static_cast<double> (single_[h].n) : 1.0);
+                        single_[h].n ? static_cast<double> (single_[h].wrong) / static_cast<double> (single_[h].n)
+                                     : 1.0);
     return out;
   }
 
   const std::vector<ev::WordDistribution>&
-  wordDistributions () const { return word_distributions_; }
+  wordDistributions () const
+  {
+    return word_distributions_;
+  }
 
 private:
   struct Cell

@@ -85,18 +85,14 @@ checkPcdFile (const std::string& path, std::string* error = nullptr);
 /// drops non-finite points and keeps the `label` field (if any) aligned with
 /// the kept points. Returns false with "'<path>': <problem>" in \a error.
 PCL_SHAPE_MOTIF_EXPORT bool
-loadObjectCloud (const std::string& path,
-                 pcl::PointCloud<pcl::PointXYZ>& cloud,
-                 std::vector<std::uint32_t>& labels,
+loadObjectCloud (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud, std::vector<std::uint32_t>& labels,
                  std::string* error = nullptr);
 
 /// Loads DIR/<category>/*.pcd. On failure returns false, leaves \a dataset
 /// empty and puts one line naming the file (or folder) and the problem into
 /// \a error.
 PCL_SHAPE_MOTIF_EXPORT bool
-loadDataset (const std::string& dir,
-             Dataset& dataset,
-             const DatasetLoadOptions& options = DatasetLoadOptions (),
+loadDataset (const std::string& dir, Dataset& dataset, const DatasetLoadOptions& options = DatasetLoadOptions (),
              std::string* error = nullptr);
 
 } // namespace shape_motif

@@ -27,36 +27,36 @@ class BinaryReader;
 } // namespace internal
 
 /** \brief Divisive binary k-means dictionary of segment descriptions.
-  *
-  * Training (train()): the whole set is split by k-means (k = 2, L2,
-  * k-means++ seeding, Lloyd iterations until no assignment changes or
-  * getMaxIterations(), best of getNumberOfRestarts() runs by SSE); each child's members are split again, recursively,
-  * down to getNumberOfLevels() levels. Word j of level f (0-based j) has the
-  * children 2j and 2j+1 at level f+1, so level f holds exactly 2^f words.
-  *
-  * Degenerate nodes are carried down unchanged: a node with fewer than 2
-  * members, or whose members are all identical, gets two children that are
-  * both copies of its centre; all its members (if any) go to child 2j, child
-  * 2j+1 has none. An empty node's centre is its parent's centre. Nearest-word
-  * ties are broken towards the lower word index, so such a copy 2j+1 is
-  * never preferred over 2j. If Lloyd's iteration empties one of the two
-  * clusters, that cluster is re-seeded with the member farthest from the
-  * other centre; a split that still leaves a side empty is carried down.
-  *
-  * Input rows with a non-finite value are rejected (PCL_WARN with their
-  * count) and ignored; training fails (PCL_ERROR, returns false, dictionary
-  * left untrained) when no valid row remains. Fewer descriptions than 2^n
-  * are fine: the deep nodes are carried down.
-  *
-  * Deterministic: the random generator of each node is seeded from
-  * (getSeed(), level, word), so the result depends only on the data, the seed
-  * and the parameters.
-  *
-  * Word assignment omega_f(p) (getWord()): by default the nearest word of
-  * level f by L2, as the paper states; WordAssignment::TREE_DESCENT descends
-  * from level 1, choosing the nearer of the two children at each level
-  * (vocabulary-tree style, 2 distances per level instead of 2^f).
-  */
+ *
+ * Training (train()): the whole set is split by k-means (k = 2, L2,
+ * k-means++ seeding, Lloyd iterations until no assignment changes or
+ * getMaxIterations(), best of getNumberOfRestarts() runs by SSE); each child's members are split again, recursively,
+ * down to getNumberOfLevels() levels. Word j of level f (0-based j) has the
+ * children 2j and 2j+1 at level f+1, so level f holds exactly 2^f words.
+ *
+ * Degenerate nodes are carried down unchanged: a node with fewer than 2
+ * members, or whose members are all identical, gets two children that are
+ * both copies of its centre; all its members (if any) go to child 2j, child
+ * 2j+1 has none. An empty node's centre is its parent's centre. Nearest-word
+ * ties are broken towards the lower word index, so such a copy 2j+1 is
+ * never preferred over 2j. If Lloyd's iteration empties one of the two
+ * clusters, that cluster is re-seeded with the member farthest from the
+ * other centre; a split that still leaves a side empty is carried down.
+ *
+ * Input rows with a non-finite value are rejected (PCL_WARN with their
+ * count) and ignored; training fails (PCL_ERROR, returns false, dictionary
+ * left untrained) when no valid row remains. Fewer descriptions than 2^n
+ * are fine: the deep nodes are carried down.
+ *
+ * Deterministic: the random generator of each node is seeded from
+ * (getSeed(), level, word), so the result depends only on the data, the seed
+ * and the parameters.
+ *
+ * Word assignment omega_f(p) (getWord()): by default the nearest word of
+ * level f by L2, as the paper states; WordAssignment::TREE_DESCENT descends
+ * from level 1, choosing the nearer of the two children at each level
+ * (vocabulary-tree style, 2 distances per level instead of 2^f).
+ */
 class PCL_SHAPE_MOTIF_EXPORT HierarchicalDictionary
 {
 public:
@@ -81,24 +81,42 @@ public:
   /// Number of description levels n (1..kMaxLevels; default 7, as the paper's
   /// trained dictionary). Takes effect at the next train().
   void
-  setNumberOfLevels (unsigned int n) { levels_requested_ = n; }
+  setNumberOfLevels (unsigned int n)
+  {
+    levels_requested_ = n;
+  }
 
   /// Levels of the trained dictionary (0 if untrained), else the requested number.
   unsigned int
-  getNumberOfLevels () const { return isTrained () ? static_cast<unsigned int> (words_.size ()) : levels_requested_; }
+  getNumberOfLevels () const
+  {
+    return isTrained () ? static_cast<unsigned int> (words_.size ()) : levels_requested_;
+  }
 
   void
-  setSeed (std::uint64_t seed) { seed_ = seed; }
+  setSeed (std::uint64_t seed)
+  {
+    seed_ = seed;
+  }
 
   std::uint64_t
-  getSeed () const { return seed_; }
+  getSeed () const
+  {
+    return seed_;
+  }
 
   /// Maximum Lloyd iterations per split (default 100).
   void
-  setMaxIterations (unsigned int n) { max_iterations_ = n; }
+  setMaxIterations (unsigned int n)
+  {
+    max_iterations_ = n;
+  }
 
   unsigned int
-  getMaxIterations () const { return max_iterations_; }
+  getMaxIterations () const
+  {
+    return max_iterations_;
+  }
 
   /// k-means runs per split (each with its own k-means++ seeding); the run
   /// with the lowest sum of squared distances is kept. Default 10: with a
@@ -106,26 +124,41 @@ public:
   /// segments often cuts off a small outlier group instead of separating
   /// planar from curved (README, "Segment descriptions and dictionary").
   void
-  setNumberOfRestarts (unsigned int n) { restarts_ = n; }
+  setNumberOfRestarts (unsigned int n)
+  {
+    restarts_ = n;
+  }
 
   unsigned int
-  getNumberOfRestarts () const { return restarts_; }
+  getNumberOfRestarts () const
+  {
+    return restarts_;
+  }
 
   void
-  setWordAssignment (WordAssignment a) { assignment_ = a; }
+  setWordAssignment (WordAssignment a)
+  {
+    assignment_ = a;
+  }
 
   WordAssignment
-  getWordAssignment () const { return assignment_; }
+  getWordAssignment () const
+  {
+    return assignment_;
+  }
 
   /** \brief Train on \a descriptions (rows with non-finite values ignored).
-    * \return false (PCL_ERROR, dictionary cleared) if the level count is out of
-    * range or no valid description is given.
-    */
+   * \return false (PCL_ERROR, dictionary cleared) if the level count is out of
+   * range or no valid description is given.
+   */
   bool
   train (const std::vector<Description>& descriptions);
 
   bool
-  isTrained () const { return !words_.empty (); }
+  isTrained () const
+  {
+    return !words_.empty ();
+  }
 
   void
   clear ();
@@ -148,19 +181,19 @@ public:
   getWords (const Description& p) const;
 
   /** \brief Fill graph.words[f-1][s] for every level f and segment s, from the
-    * single-segment descriptions description_sums[s] / point_counts[s]
-    * (never describe_union). Segments with count 0 get kNoWord.
-    * \return false (PCL_ERROR, graph.words cleared) if untrained or the sums and
-    * counts do not match the adjacency size.
-    */
+   * single-segment descriptions description_sums[s] / point_counts[s]
+   * (never describe_union). Segments with count 0 get kNoWord.
+   * \return false (PCL_ERROR, graph.words cleared) if untrained or the sums and
+   * counts do not match the adjacency size.
+   */
   bool
   assign (ObjectGraph& graph) const;
 
   /** \brief Category distribution of the words of levels 1..max_level (Fig. 5a).
-    * result[f-1][w][c] = number of \a descriptions with category \a labels[i] == c
-    * assigned to word w of level f. Rows with a non-finite value or a label
-    * >= num_categories are not counted. Empty if untrained or the sizes differ.
-    */
+   * result[f-1][w][c] = number of \a descriptions with category \a labels[i] == c
+   * assigned to word w of level f. Rows with a non-finite value or a label
+   * >= num_categories are not counted. Empty if untrained or the sizes differ.
+   */
   std::vector<std::vector<std::vector<std::size_t>>>
   categoryDistribution (const std::vector<Description>& descriptions, const std::vector<std::uint32_t>& labels,
                         std::size_t num_categories, unsigned int max_level = 3) const;
@@ -175,7 +208,10 @@ public:
   deserialize (internal::BinaryReader& in, std::string* error = nullptr);
 
   std::string
-  getClassName () const { return "HierarchicalDictionary"; }
+  getClassName () const
+  {
+    return "HierarchicalDictionary";
+  }
 
 private:
   std::uint32_t

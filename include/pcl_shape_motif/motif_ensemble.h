@@ -46,11 +46,11 @@ enum class EnsembleVoting : std::uint8_t
 
 struct PCL_SHAPE_MOTIF_EXPORT MotifEnsembleResult
 {
-  int label = -1;                 ///< y*, -1 = unknown
-  std::string name = "unknown";   ///< category name of y*
-  double confidence = 0.0;        ///< normalized Eq. 4 score of y*
-  std::vector<double> scores;     ///< normalized Eq. 4 score per label (all 0 if unknown)
-  std::vector<double> responses;  ///< r_y (Eq. 5) per label
+  int label = -1;                ///< y*, -1 = unknown
+  std::string name = "unknown";  ///< category name of y*
+  double confidence = 0.0;       ///< normalized Eq. 4 score of y*
+  std::vector<double> scores;    ///< normalized Eq. 4 score per label (all 0 if unknown)
+  std::vector<double> responses; ///< r_y (Eq. 5) per label
   /// Per hierarchy (same order as getDescriptionLevels()): beta per motif
   /// level and label (Eq. 2), gamma per label (Eq. 3).
   std::vector<MotifHierarchyResponse> hierarchies;
@@ -74,14 +74,20 @@ public:
   bool
   setDescriptionLevels (const std::vector<unsigned>& levels);
   const std::vector<unsigned>&
-  getDescriptionLevels () const { return levels_; }
+  getDescriptionLevels () const
+  {
+    return levels_;
+  }
 
   /// Category names; labels passed to train() index this list. Only before
   /// training (or with the identical list).
   bool
   setCategoryNames (const std::vector<std::string>& names);
   const std::vector<std::string>&
-  getCategoryNames () const { return names_; }
+  getCategoryNames () const
+  {
+    return names_;
+  }
   /// Index of a category name, -1 if absent.
   int
   getCategoryIndex (const std::string& name) const;
@@ -90,21 +96,33 @@ public:
   bool
   setMaxLevel (unsigned max_level);
   unsigned
-  getMaxLevel () const { return max_level_; }
+  getMaxLevel () const
+  {
+    return max_level_;
+  }
   bool
   setMaxOccurrencesPerLevel (unsigned k);
   unsigned
-  getMaxOccurrencesPerLevel () const { return max_occurrences_; }
+  getMaxOccurrencesPerLevel () const
+  {
+    return max_occurrences_;
+  }
   bool
   setIdentity (MotifIdentity identity);
   MotifIdentity
-  getIdentity () const { return identity_; }
+  getIdentity () const
+  {
+    return identity_;
+  }
 
   // Inference parameters of every hierarchy (any time).
   void
   setSigma (double sigma);
   double
-  getSigma () const { return sigma_; }
+  getSigma () const
+  {
+    return sigma_;
+  }
   void
   setPooling (ActivationPooling pooling);
   void
@@ -112,13 +130,22 @@ public:
   void
   setUseIndex (bool use_index);
   void
-  setVoting (EnsembleVoting voting) { voting_ = voting; }
+  setVoting (EnsembleVoting voting)
+  {
+    voting_ = voting;
+  }
   EnsembleVoting
-  getVoting () const { return voting_; }
+  getVoting () const
+  {
+    return voting_;
+  }
 
   /// Threads for training and batch classification (0 = OpenMP default).
   void
-  setNumberOfThreads (unsigned threads) { threads_ = threads; }
+  setNumberOfThreads (unsigned threads)
+  {
+    threads_ = threads;
+  }
 
   /// Clears the hierarchies and trains on \a objects with \a labels (indices
   /// into the category names). False (model cleared) on any invalid input.
@@ -151,9 +178,15 @@ public:
   classify (const std::vector<ObjectGraph>& objects, std::vector<MotifEnsembleResult>& results) const;
 
   std::size_t
-  getNumberOfHierarchies () const { return hierarchies_.size (); }
+  getNumberOfHierarchies () const
+  {
+    return hierarchies_.size ();
+  }
   const MotifHierarchy&
-  getHierarchy (std::size_t i) const { return hierarchies_.at (i); }
+  getHierarchy (std::size_t i) const
+  {
+    return hierarchies_.at (i);
+  }
 
   /// Exact blob of the whole ensemble (parameters, names, every hierarchy).
   void

@@ -39,7 +39,10 @@ struct ObjectGraph
   std::function<bool (const std::vector<std::uint32_t>& segments, Description& out)> describe_union;
 
   std::size_t
-  size () const { return adjacency.size (); }
+  size () const
+  {
+    return adjacency.size ();
+  }
 
   /// Description kappa of the union of \a segments from the sums (or from
   /// describe_union when set). Returns false when the union has no described point.

@@ -50,11 +50,9 @@ struct ObjectSegmentation
 /// \a cloud. Returns false (PCL_ERROR, result cleared) on bad input.
 template <typename PointT>
 PCL_SHAPE_MOTIF_EXPORT bool
-segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
-                        const pcl::IndicesConstPtr& indices,
+segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud, const pcl::IndicesConstPtr& indices,
                         const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
-                        const ObjectSegmentationParameters& params,
-                        ObjectSegmentation& result);
+                        const ObjectSegmentationParameters& params, ObjectSegmentation& result);
 
 /// Same, with neighbourhoods of \a cloud's points shared with the later
 /// stages (computePointNeighbourhoods on \a cloud; null: searched here). Used
@@ -62,19 +60,16 @@ segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
 /// over-segmentation back-ends that need neighbours; the results are the same.
 template <typename PointT>
 PCL_SHAPE_MOTIF_EXPORT bool
-segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
-                        const pcl::IndicesConstPtr& indices,
+segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud, const pcl::IndicesConstPtr& indices,
                         const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
-                        const PointNeighbourhoods::ConstPtr& neighbourhoods,
-                        const ObjectSegmentationParameters& params,
+                        const PointNeighbourhoods::ConstPtr& neighbourhoods, const ObjectSegmentationParameters& params,
                         ObjectSegmentation& result);
 
 /// Convenience overload without indices and normals.
 template <typename PointT>
 bool
 segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
-                        const ObjectSegmentationParameters& params,
-                        ObjectSegmentation& result)
+                        const ObjectSegmentationParameters& params, ObjectSegmentation& result)
 {
   return segmentObjectCandidate<PointT> (cloud, nullptr, nullptr, params, result);
 }

@@ -47,7 +47,7 @@ enum class OverSegmentationMethod
 struct OverSegmentationParameters
 {
   // pcl::RegionGrowing
-  float rg_smoothness_angle = 0.0698f; ///< 4 deg between neighbour normals
+  float rg_smoothness_angle = 0.0698f;  ///< 4 deg between neighbour normals
   float rg_curvature_threshold = 0.02f; ///< points above do not grow regions
   unsigned rg_neighbours = 12;
   // pcl::SupervoxelClustering; the seeded growing uses the same seed
@@ -65,37 +65,29 @@ namespace internal
 /// back to a cloud of cloud.size() normals (NaN for points not in \a valid).
 /// \a search (may be null -> KdTree) is used for the neighbourhoods.
 PCL_SHAPE_MOTIF_EXPORT void
-computeNormals (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
-                const pcl::Indices& valid,
-                float radius,
+computeNormals (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const pcl::Indices& valid, float radius,
                 pcl::PointCloud<pcl::Normal>& normals);
 
 /// Region-growing patches of the points \a valid (finite point and normal).
 PCL_SHAPE_MOTIF_EXPORT bool
 regionGrowingPatches (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
-                      const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
-                      const pcl::Indices& valid,
-                      const OverSegmentationParameters& params,
-                      std::vector<pcl::Indices>& patches);
+                      const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
+                      const OverSegmentationParameters& params, std::vector<pcl::Indices>& patches);
 
 /// Supervoxel patches of the points \a valid; points VCCS leaves unlabeled
 /// join the patch of their nearest labeled point.
 PCL_SHAPE_MOTIF_EXPORT bool
 supervoxelPatches (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
-                   const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
-                   const pcl::Indices& valid,
-                   const OverSegmentationParameters& params,
-                   std::vector<pcl::Indices>& patches);
+                   const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
+                   const OverSegmentationParameters& params, std::vector<pcl::Indices>& patches);
 
 /// Seeded-growing patches of the points \a valid (see
 /// SeededGrowingOverSegmentation). \a neighbourhoods (lists over \a cloud of
 /// radius >= 2 x sv_voxel_resolution) may be null: then they are searched here.
 PCL_SHAPE_MOTIF_EXPORT bool
 seededGrowingPatches (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
-                      const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
-                      const pcl::Indices& valid,
-                      const OverSegmentationParameters& params,
-                      const PointNeighbourhoods* neighbourhoods,
+                      const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
+                      const OverSegmentationParameters& params, const PointNeighbourhoods* neighbourhoods,
                       std::vector<pcl::Indices>& patches);
 
 /// Sorts each patch and the patches by their first index, drops empty ones.
@@ -124,10 +116,16 @@ public:
   ~OverSegmentation () override = default;
 
   void
-  setInputNormals (const PointCloudNConstPtr& normals) { normals_ = normals; }
+  setInputNormals (const PointCloudNConstPtr& normals)
+  {
+    normals_ = normals;
+  }
 
   PointCloudNConstPtr
-  getInputNormals () const { return normals_; }
+  getInputNormals () const
+  {
+    return normals_;
+  }
 
   /// Neighbourhoods of the input cloud's points (computePointNeighbourhoods on
   /// this input cloud, radius >= the normal and contact radii), shared with
@@ -135,30 +133,54 @@ public:
   /// and the back-ends that need neighbours read them instead of searching.
   /// Same results as without (see point_neighbourhoods.h). Default none.
   void
-  setInputNeighbourhoods (const PointNeighbourhoods::ConstPtr& neighbourhoods) { neighbourhoods_ = neighbourhoods; }
+  setInputNeighbourhoods (const PointNeighbourhoods::ConstPtr& neighbourhoods)
+  {
+    neighbourhoods_ = neighbourhoods;
+  }
 
   PointNeighbourhoods::ConstPtr
-  getInputNeighbourhoods () const { return neighbourhoods_; }
+  getInputNeighbourhoods () const
+  {
+    return neighbourhoods_;
+  }
 
   /// Radius of the normals computed when none are given (default 1.5 cm).
   void
-  setNormalRadius (float radius) { normal_radius_ = radius; }
+  setNormalRadius (float radius)
+  {
+    normal_radius_ = radius;
+  }
 
   float
-  getNormalRadius () const { return normal_radius_; }
+  getNormalRadius () const
+  {
+    return normal_radius_;
+  }
 
   /// Contact radius of the adjacency graph built by segment(SegmentGraph&) (default 1 cm).
   void
-  setContactRadius (float radius) { contact_radius_ = radius; }
+  setContactRadius (float radius)
+  {
+    contact_radius_ = radius;
+  }
 
   float
-  getContactRadius () const { return contact_radius_; }
+  getContactRadius () const
+  {
+    return contact_radius_;
+  }
 
   void
-  setParameters (const OverSegmentationParameters& params) { params_ = params; }
+  setParameters (const OverSegmentationParameters& params)
+  {
+    params_ = params;
+  }
 
   const OverSegmentationParameters&
-  getParameters () const { return params_; }
+  getParameters () const
+  {
+    return params_;
+  }
 
   /// Splits the input into patches. Returns false (PCL_ERROR, patches
   /// cleared) on missing/empty input, indices out of range, normals of the
@@ -172,7 +194,10 @@ public:
 
   /// Normals used by the last segment() call (given or computed), N entries.
   const pcl::PointCloud<pcl::Normal>&
-  getUsedNormals () const { return used_normals_; }
+  getUsedNormals () const
+  {
+    return used_normals_;
+  }
 
 protected:
   virtual std::string
@@ -180,8 +205,7 @@ protected:
 
   virtual bool
   applySegmentation (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
-                     const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
-                     const pcl::Indices& valid,
+                     const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
                      std::vector<pcl::Indices>& patches) = 0;
 
   using pcl::PCLBase<PointT>::input_;
@@ -207,12 +231,14 @@ public:
 
 protected:
   std::string
-  getClassName () const override { return "RegionGrowingOverSegmentation"; }
+  getClassName () const override
+  {
+    return "RegionGrowingOverSegmentation";
+  }
 
   bool
   applySegmentation (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
-                     const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
-                     const pcl::Indices& valid,
+                     const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
                      std::vector<pcl::Indices>& patches) override
   {
     return internal::regionGrowingPatches (cloud, normals, valid, this->params_, patches);
@@ -229,12 +255,14 @@ public:
 
 protected:
   std::string
-  getClassName () const override { return "SupervoxelOverSegmentation"; }
+  getClassName () const override
+  {
+    return "SupervoxelOverSegmentation";
+  }
 
   bool
   applySegmentation (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
-                     const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
-                     const pcl::Indices& valid,
+                     const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
                      std::vector<pcl::Indices>& patches) override
   {
     return internal::supervoxelPatches (cloud, normals, valid, this->params_, patches);
@@ -267,16 +295,17 @@ public:
 
 protected:
   std::string
-  getClassName () const override { return "SeededGrowingOverSegmentation"; }
+  getClassName () const override
+  {
+    return "SeededGrowingOverSegmentation";
+  }
 
   bool
   applySegmentation (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
-                     const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
-                     const pcl::Indices& valid,
+                     const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
                      std::vector<pcl::Indices>& patches) override
   {
-    return internal::seededGrowingPatches (cloud, normals, valid, this->params_, this->neighbourhoods_.get (),
-                                           patches);
+    return internal::seededGrowingPatches (cloud, normals, valid, this->params_, this->neighbourhoods_.get (), patches);
   }
 };
 

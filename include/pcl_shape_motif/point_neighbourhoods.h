@@ -42,7 +42,10 @@ struct PointNeighbourhoods
   std::vector<std::vector<float>> sqr_distances;
 
   std::size_t
-  size () const { return indices.size (); }
+  size () const
+  {
+    return indices.size ();
+  }
 
   void
   clear ()
@@ -63,7 +66,10 @@ struct PointNeighbourhoods
   /// The squared-distance bound of a pcl::search::KdTree search of radius r:
   /// a neighbour is inside when d2 < sqrBound (r).
   static float
-  sqrBound (double r) { return static_cast<float> (r * r); }
+  sqrBound (double r)
+  {
+    return static_cast<float> (r * r);
+  }
 };
 
 /// Searches the neighbourhood of every point of \a cloud within \a radius with
@@ -71,8 +77,7 @@ struct PointNeighbourhoods
 /// nobody's neighbour. Returns false (PCL_ERROR, \a out cleared) on a missing
 /// or empty cloud or a radius that is not finite and > 0.
 PCL_SHAPE_MOTIF_EXPORT bool
-computePointNeighbourhoods (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
-                            double radius,
+computePointNeighbourhoods (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, double radius,
                             PointNeighbourhoods& out);
 
 /// Normals of radius \a radius of every point of \a cloud from \a neighbourhoods
@@ -85,8 +90,7 @@ computePointNeighbourhoods (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& clou
 /// the radius or the cloud.
 PCL_SHAPE_MOTIF_EXPORT bool
 computeNormalsFromNeighbourhoods (const pcl::PointCloud<pcl::PointXYZ>& cloud,
-                                  const PointNeighbourhoods& neighbourhoods,
-                                  double radius,
+                                  const PointNeighbourhoods& neighbourhoods, double radius,
                                   pcl::PointCloud<pcl::Normal>& normals);
 
 } // namespace shape_motif

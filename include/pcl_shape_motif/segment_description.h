@@ -26,42 +26,42 @@ namespace pcl
 namespace shape_motif
 {
 /** \brief Fills an ObjectGraph (adjacency, per-segment FPFH sums and counts)
-  * from an object cloud and its SegmentGraph.
-  *
-  * Pipeline of compute():
-  *  1. the object's points are the input cloud restricted to the indices
-  *     (setIndices; default all points); non-finite points are dropped;
-  *  2. normals: the ones given with setInputNormals (same size as the cloud),
-  *     else pcl::NormalEstimationOMP with radius getNormalRadius();
-  *  3. points whose normal is non-finite are dropped (they are "undescribed");
-  *  4. one pass of pcl::FPFHEstimationOMP (radius getFPFHRadius(),
-  *     pcl::search::KdTree) over the remaining points, which are also the
-  *     search surface (so no neighbour with a NaN normal enters a histogram);
-  *  5. each point's 33-bin histogram is divided by its own sum (PCL's three
-  *     sub-histograms each sum to 100, so this is /300 up to rounding); points
-  *     whose histogram is non-finite or all zero are skipped;
-  *  6. per segment: sum of the normalized histograms of its described points
-  *     and their count. Points of a segment outside the indices are ignored.
-  *
-  * The input cloud is used as is: downsample it (e.g. 5 mm voxel grid) before
-  * segmenting, because the segment indices refer to it.
-  *
-  * A segment with no described point gets a zero sum and count 0, is listed
-  * in getUndescribedSegments(), and a PCL_WARN names it; ObjectGraph::describe
-  * returns false for it. compute() still returns true (the other segments are
-  * valid); check hasUndescribedSegments().
-  *
-  * Literal mode (setLiteralUnions(true)): ObjectGraph::describe_union is set
-  * to a closure that recomputes FPFH on the merged cloud of the union alone
-  * (the union's described points as both input and search surface, with the
-  * normals of step 2), as the paper does. The closure holds shared copies of
-  * what it needs, so it stays valid after this estimator and the input cloud
-  * are destroyed, and it may be called from several threads at once. It is
-  * much slower (about 50 ms per union on mOSD objects against microseconds);
-  * it exists to measure what the sums cost in accuracy.
-  *
-  * Deterministic: the result does not depend on the number of threads.
-  */
+ * from an object cloud and its SegmentGraph.
+ *
+ * Pipeline of compute():
+ *  1. the object's points are the input cloud restricted to the indices
+ *     (setIndices; default all points); non-finite points are dropped;
+ *  2. normals: the ones given with setInputNormals (same size as the cloud),
+ *     else pcl::NormalEstimationOMP with radius getNormalRadius();
+ *  3. points whose normal is non-finite are dropped (they are "undescribed");
+ *  4. one pass of pcl::FPFHEstimationOMP (radius getFPFHRadius(),
+ *     pcl::search::KdTree) over the remaining points, which are also the
+ *     search surface (so no neighbour with a NaN normal enters a histogram);
+ *  5. each point's 33-bin histogram is divided by its own sum (PCL's three
+ *     sub-histograms each sum to 100, so this is /300 up to rounding); points
+ *     whose histogram is non-finite or all zero are skipped;
+ *  6. per segment: sum of the normalized histograms of its described points
+ *     and their count. Points of a segment outside the indices are ignored.
+ *
+ * The input cloud is used as is: downsample it (e.g. 5 mm voxel grid) before
+ * segmenting, because the segment indices refer to it.
+ *
+ * A segment with no described point gets a zero sum and count 0, is listed
+ * in getUndescribedSegments(), and a PCL_WARN names it; ObjectGraph::describe
+ * returns false for it. compute() still returns true (the other segments are
+ * valid); check hasUndescribedSegments().
+ *
+ * Literal mode (setLiteralUnions(true)): ObjectGraph::describe_union is set
+ * to a closure that recomputes FPFH on the merged cloud of the union alone
+ * (the union's described points as both input and search surface, with the
+ * normals of step 2), as the paper does. The closure holds shared copies of
+ * what it needs, so it stays valid after this estimator and the input cloud
+ * are destroyed, and it may be called from several threads at once. It is
+ * much slower (about 50 ms per union on mOSD objects against microseconds);
+ * it exists to measure what the sums cost in accuracy.
+ *
+ * Deterministic: the result does not depend on the number of threads.
+ */
 template <typename PointT, typename PointNT = pcl::Normal>
 class SegmentDescriptionEstimation : public pcl::PCLBase<PointT>
 {
@@ -86,17 +86,29 @@ public:
   /// Normals of the input cloud (one per point). If not set (or reset with
   /// nullptr), compute() estimates them.
   void
-  setInputNormals (const NormalCloudConstPtr& normals) { normals_ = normals; }
+  setInputNormals (const NormalCloudConstPtr& normals)
+  {
+    normals_ = normals;
+  }
 
   NormalCloudConstPtr
-  getInputNormals () const { return normals_; }
+  getInputNormals () const
+  {
+    return normals_;
+  }
 
   /// Segments (point indices into the input cloud) and their adjacency.
   void
-  setSegmentGraph (const SegmentGraph::ConstPtr& graph) { graph_ = graph; }
+  setSegmentGraph (const SegmentGraph::ConstPtr& graph)
+  {
+    graph_ = graph;
+  }
 
   SegmentGraph::ConstPtr
-  getSegmentGraph () const { return graph_; }
+  getSegmentGraph () const
+  {
+    return graph_;
+  }
 
   /// Neighbourhoods of the input cloud's points (PointNeighbourhoods, made on
   /// this input cloud) to use instead of the FPFH pass's own radius search,
@@ -104,75 +116,126 @@ public:
   /// otherwise (or nullptr, the default) the pass searches itself. The
   /// histograms are the same either way (bit for bit).
   void
-  setInputNeighbourhoods (const PointNeighbourhoods::ConstPtr& neighbourhoods) { neighbourhoods_ = neighbourhoods; }
+  setInputNeighbourhoods (const PointNeighbourhoods::ConstPtr& neighbourhoods)
+  {
+    neighbourhoods_ = neighbourhoods;
+  }
 
   PointNeighbourhoods::ConstPtr
-  getInputNeighbourhoods () const { return neighbourhoods_; }
+  getInputNeighbourhoods () const
+  {
+    return neighbourhoods_;
+  }
 
   /// Radius (m) of the normal estimation used when no normals are given.
   void
-  setNormalRadius (double r) { normal_radius_ = r; }
+  setNormalRadius (double r)
+  {
+    normal_radius_ = r;
+  }
 
   double
-  getNormalRadius () const { return normal_radius_; }
+  getNormalRadius () const
+  {
+    return normal_radius_;
+  }
 
   /// Radius (m) of the FPFH neighbourhoods.
   void
-  setFPFHRadius (double r) { fpfh_radius_ = r; }
+  setFPFHRadius (double r)
+  {
+    fpfh_radius_ = r;
+  }
 
   double
-  getFPFHRadius () const { return fpfh_radius_; }
+  getFPFHRadius () const
+  {
+    return fpfh_radius_;
+  }
 
   /// Threads for normals and FPFH (0 = as many as processors). Default 1.
   void
-  setNumberOfThreads (unsigned int n) { threads_ = n; }
+  setNumberOfThreads (unsigned int n)
+  {
+    threads_ = n;
+  }
 
   unsigned int
-  getNumberOfThreads () const { return threads_; }
+  getNumberOfThreads () const
+  {
+    return threads_;
+  }
 
   /// Literal mode for unions (see class comment). Default false.
   void
-  setLiteralUnions (bool on) { literal_unions_ = on; }
+  setLiteralUnions (bool on)
+  {
+    literal_unions_ = on;
+  }
 
   bool
-  getLiteralUnions () const { return literal_unions_; }
+  getLiteralUnions () const
+  {
+    return literal_unions_;
+  }
 
   /** \brief Fill \a output (adjacency, description_sums, point_counts; words
-    * cleared; describe_union set in literal mode, else cleared).
-    * \return false (with PCL_ERROR, \a output cleared) for: no input cloud,
-    * empty cloud or indices, no segment graph, normals of the wrong size,
-    * non-positive radius, or a segment index outside the cloud.
-    */
+   * cleared; describe_union set in literal mode, else cleared).
+   * \return false (with PCL_ERROR, \a output cleared) for: no input cloud,
+   * empty cloud or indices, no segment graph, normals of the wrong size,
+   * non-positive radius, or a segment index outside the cloud.
+   */
   bool
   compute (ObjectGraph& output);
 
   /// Segments that got no described point in the last compute().
   const std::vector<std::uint32_t>&
-  getUndescribedSegments () const { return undescribed_; }
+  getUndescribedSegments () const
+  {
+    return undescribed_;
+  }
 
   bool
-  hasUndescribedSegments () const { return !undescribed_.empty (); }
+  hasUndescribedSegments () const
+  {
+    return !undescribed_.empty ();
+  }
 
   /// Cloud index of every described point of the last compute(), ascending.
   const pcl::Indices&
-  getDescribedIndices () const { return described_indices_; }
+  getDescribedIndices () const
+  {
+    return described_indices_;
+  }
 
   /// Normalized (sum 1) FPFH histogram of getDescribedIndices()[i].
   const std::vector<Description>&
-  getPointHistograms () const { return point_histograms_; }
+  getPointHistograms () const
+  {
+    return point_histograms_;
+  }
 
   /// Number of (distinct) object points not described in the last compute():
   /// non-finite position, normal or histogram, or indices outside the cloud.
   std::size_t
-  getNumberOfSkippedPoints () const { return skipped_points_; }
+  getNumberOfSkippedPoints () const
+  {
+    return skipped_points_;
+  }
 
   /// Wall time [ms] of the per-point FPFH pass (normals, if estimated here,
   /// not included) of the last compute().
   double
-  getFPFHTime () const { return fpfh_ms_; }
+  getFPFHTime () const
+  {
+    return fpfh_ms_;
+  }
 
   std::string
-  getClassName () const { return "SegmentDescriptionEstimation"; }
+  getClassName () const
+  {
+    return "SegmentDescriptionEstimation";
+  }
 
 private:
   void

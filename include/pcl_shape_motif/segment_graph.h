@@ -44,8 +44,7 @@ class PCL_SHAPE_MOTIF_EXPORT SegmentGraph
 public:
   using Ptr = std::shared_ptr<SegmentGraph>;
   using ConstPtr = std::shared_ptr<const SegmentGraph>;
-  using Graph = boost::adjacency_list<boost::setS, boost::vecS, boost::undirectedS,
-                                      SegmentVertex, SegmentEdge>;
+  using Graph = boost::adjacency_list<boost::setS, boost::vecS, boost::undirectedS, SegmentVertex, SegmentEdge>;
   using VertexID = Graph::vertex_descriptor;
   using EdgeID = Graph::edge_descriptor;
 
@@ -62,18 +61,30 @@ public:
 
   /// Number of segments.
   std::size_t
-  size () const { return boost::num_vertices (graph_); }
+  size () const
+  {
+    return boost::num_vertices (graph_);
+  }
 
   bool
-  empty () const { return size () == 0; }
+  empty () const
+  {
+    return size () == 0;
+  }
 
   /// Number of adjacency edges.
   std::size_t
-  numEdges () const { return boost::num_edges (graph_); }
+  numEdges () const
+  {
+    return boost::num_edges (graph_);
+  }
 
   /// Point indices of segment i (i < size()).
   const pcl::Indices&
-  segment (std::uint32_t i) const { return graph_[static_cast<VertexID> (i)].indices; }
+  segment (std::uint32_t i) const
+  {
+    return graph_[static_cast<VertexID> (i)].indices;
+  }
 
   /// Sorted neighbour ids of segment i.
   std::vector<std::uint32_t>
@@ -103,10 +114,16 @@ public:
 
   /// Read access to the underlying Boost graph.
   const Graph&
-  graph () const { return graph_; }
+  graph () const
+  {
+    return graph_;
+  }
 
   void
-  clear () { graph_.clear (); }
+  clear ()
+  {
+    graph_.clear ();
+  }
 
 private:
   Graph graph_;

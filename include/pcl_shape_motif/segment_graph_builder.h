@@ -30,28 +30,21 @@ namespace shape_motif
 /// patch, an index out of range or of a non-finite point, a point in two
 /// patches, or a non-positive radius.
 PCL_SHAPE_MOTIF_EXPORT bool
-buildSegmentGraph (const pcl::PointCloud<pcl::PointXYZ>& cloud,
-                   const std::vector<pcl::Indices>& patches,
-                   float contact_radius,
-                   SegmentGraph& graph);
+buildSegmentGraph (const pcl::PointCloud<pcl::PointXYZ>& cloud, const std::vector<pcl::Indices>& patches,
+                   float contact_radius, SegmentGraph& graph);
 
 /// Same graph, with the contact neighbours read from \a neighbourhoods (made on
 /// \a cloud with a radius >= \a contact_radius) instead of a kd-tree search;
 /// falls back to the search when \a neighbourhoods is null or does not cover
 /// the radius and the cloud. The result is identical (same neighbour sets).
 PCL_SHAPE_MOTIF_EXPORT bool
-buildSegmentGraph (const pcl::PointCloud<pcl::PointXYZ>& cloud,
-                   const std::vector<pcl::Indices>& patches,
-                   float contact_radius,
-                   const PointNeighbourhoods* neighbourhoods,
-                   SegmentGraph& graph);
+buildSegmentGraph (const pcl::PointCloud<pcl::PointXYZ>& cloud, const std::vector<pcl::Indices>& patches,
+                   float contact_radius, const PointNeighbourhoods* neighbourhoods, SegmentGraph& graph);
 
 /// Same for any point type with x, y, z (copied to PointXYZ, index for index).
 template <typename PointT>
 bool
-buildSegmentGraph (const pcl::PointCloud<PointT>& cloud,
-                   const std::vector<pcl::Indices>& patches,
-                   float contact_radius,
+buildSegmentGraph (const pcl::PointCloud<PointT>& cloud, const std::vector<pcl::Indices>& patches, float contact_radius,
                    SegmentGraph& graph)
 {
   pcl::PointCloud<pcl::PointXYZ> xyz;

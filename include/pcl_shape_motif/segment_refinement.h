@@ -79,11 +79,8 @@ namespace internal
 /// Alg. 1 on \a input (segments and border regions index \a normals).
 /// Returns false (output cleared) if a segment index is out of range.
 PCL_SHAPE_MOTIF_EXPORT bool
-refineSegmentGraph (const pcl::PointCloud<pcl::Normal>& normals,
-                    const SegmentGraph& input,
-                    const RefinementParameters& params,
-                    SegmentGraph& output,
-                    std::size_t* merges = nullptr);
+refineSegmentGraph (const pcl::PointCloud<pcl::Normal>& normals, const SegmentGraph& input,
+                    const RefinementParameters& params, SegmentGraph& output, std::size_t* merges = nullptr);
 } // namespace internal
 
 /// Refines an over-segmented object candidate (paper Alg. 1).
@@ -115,57 +112,105 @@ public:
   ~SegmentRefinement () override = default;
 
   void
-  setInputNormals (const PointCloudNConstPtr& normals) { normals_ = normals; }
+  setInputNormals (const PointCloudNConstPtr& normals)
+  {
+    normals_ = normals;
+  }
 
   PointCloudNConstPtr
-  getInputNormals () const { return normals_; }
+  getInputNormals () const
+  {
+    return normals_;
+  }
 
   /// Search method for the normal estimation (default pcl::search::KdTree).
   void
-  setSearchMethod (const KdTreePtr& tree) { tree_ = tree; }
+  setSearchMethod (const KdTreePtr& tree)
+  {
+    tree_ = tree;
+  }
 
   KdTreePtr
-  getSearchMethod () const { return tree_; }
+  getSearchMethod () const
+  {
+    return tree_;
+  }
 
   /// theta of Alg. 1 (default 0.3); must be in [0, 1].
   void
-  setMergeThreshold (double theta) { params_.merge_threshold = theta; }
+  setMergeThreshold (double theta)
+  {
+    params_.merge_threshold = theta;
+  }
 
   double
-  getMergeThreshold () const { return params_.merge_threshold; }
+  getMergeThreshold () const
+  {
+    return params_.merge_threshold;
+  }
 
   void
-  setMode (Mode mode) { params_.mode = mode; }
+  setMode (Mode mode)
+  {
+    params_.mode = mode;
+  }
 
   Mode
-  getMode () const { return params_.mode; }
+  getMode () const
+  {
+    return params_.mode;
+  }
 
   /// Crease guard of GUARDED_BORDER_NORMALS (default 0.01).
   void
-  setCurvatureThreshold (float c) { params_.curvature_threshold = c; }
+  setCurvatureThreshold (float c)
+  {
+    params_.curvature_threshold = c;
+  }
 
   float
-  getCurvatureThreshold () const { return params_.curvature_threshold; }
+  getCurvatureThreshold () const
+  {
+    return params_.curvature_threshold;
+  }
 
   void
-  setParameters (const RefinementParameters& params) { params_ = params; }
+  setParameters (const RefinementParameters& params)
+  {
+    params_ = params;
+  }
 
   const RefinementParameters&
-  getParameters () const { return params_; }
+  getParameters () const
+  {
+    return params_;
+  }
 
   /// Radius of normals computed when none are given (default 1.5 cm).
   void
-  setNormalRadius (float r) { normal_radius_ = r; }
+  setNormalRadius (float r)
+  {
+    normal_radius_ = r;
+  }
 
   float
-  getNormalRadius () const { return normal_radius_; }
+  getNormalRadius () const
+  {
+    return normal_radius_;
+  }
 
   /// Contact radius for re-derived borders (default 1 cm).
   void
-  setContactRadius (float r) { contact_radius_ = r; }
+  setContactRadius (float r)
+  {
+    contact_radius_ = r;
+  }
 
   float
-  getContactRadius () const { return contact_radius_; }
+  getContactRadius () const
+  {
+    return contact_radius_;
+  }
 
   /// Runs Alg. 1. Returns false (PCL_ERROR, output cleared) on missing/empty
   /// input, an empty graph, normals of the wrong size, indices or segment
@@ -175,15 +220,24 @@ public:
 
   /// Number of merges done by the last refine().
   std::size_t
-  getNumberOfMerges () const { return merges_; }
+  getNumberOfMerges () const
+  {
+    return merges_;
+  }
 
   /// Normals used by the last refine() (given or computed), N entries.
   const pcl::PointCloud<pcl::Normal>&
-  getUsedNormals () const { return used_normals_; }
+  getUsedNormals () const
+  {
+    return used_normals_;
+  }
 
 protected:
   std::string
-  getClassName () const { return "SegmentRefinement"; }
+  getClassName () const
+  {
+    return "SegmentRefinement";
+  }
 
   using pcl::PCLBase<PointT>::input_;
   using pcl::PCLBase<PointT>::indices_;

@@ -136,14 +136,23 @@ public:
   bool
   setParameters (const ShapeMotifParameters& params);
   const ShapeMotifParameters&
-  getParameters () const { return params_; }
+  getParameters () const
+  {
+    return params_;
+  }
 
   /// Threads for batch work (training, batch classification); 0 = OpenMP default.
   /// Results do not depend on it.
   void
-  setNumberOfThreads (unsigned threads) { threads_ = threads; }
+  setNumberOfThreads (unsigned threads)
+  {
+    threads_ = threads;
+  }
   unsigned
-  getNumberOfThreads () const { return threads_; }
+  getNumberOfThreads () const
+  {
+    return threads_;
+  }
 
   /// Front end on one candidate: voxel grid, segmentation, refinement,
   /// descriptions; words assigned too when the dictionary is trained.
@@ -152,8 +161,7 @@ public:
   /// Returns false (PCL_ERROR naming the problem) on bad input.
   bool
   describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
-            const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
-            const std::vector<std::uint32_t>* segment_labels,
+            const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const std::vector<std::uint32_t>* segment_labels,
             ObjectDescription& out) const;
 
   /// Trains dictionary and ensemble on described objects (labels index
@@ -195,16 +203,28 @@ public:
   classify (const ObjectDescription& object, ShapeMotifResult& result) const;
 
   bool
-  isTrained () const { return dictionary_.isTrained () && ensemble_.isTrained (); }
+  isTrained () const
+  {
+    return dictionary_.isTrained () && ensemble_.isTrained ();
+  }
 
   const std::vector<std::string>&
-  getCategoryNames () const { return ensemble_.getCategoryNames (); }
+  getCategoryNames () const
+  {
+    return ensemble_.getCategoryNames ();
+  }
 
   const HierarchicalDictionary&
-  getDictionary () const { return dictionary_; }
+  getDictionary () const
+  {
+    return dictionary_;
+  }
 
   const MotifEnsemble&
-  getEnsemble () const { return ensemble_; }
+  getEnsemble () const
+  {
+    return ensemble_;
+  }
 
   /// Single-file persistence (magic, format version, CRC-32). save() writes a
   /// temporary file and renames it, so a failed save never destroys an
@@ -243,12 +263,12 @@ protected:
 };
 
 /** \brief PCL front door of the classifier for point type \a PointT.
-  *
-  * Input: setInputCloud (one object candidate, plane removed), optional
-  * setIndices, setInputNormals (one per point) and setInputSegments
-  * (pre-computed segment label per point). classify() runs the whole
-  * pipeline; the overload taking a cloud is const and thread-safe.
-  */
+ *
+ * Input: setInputCloud (one object candidate, plane removed), optional
+ * setIndices, setInputNormals (one per point) and setInputSegments
+ * (pre-computed segment label per point). classify() runs the whole
+ * pipeline; the overload taking a cloud is const and thread-safe.
+ */
 template <typename PointT>
 class ShapeMotifHierarchy : public pcl::PCLBase<PointT>, public ShapeMotifModel
 {
@@ -265,10 +285,16 @@ public:
 
   /// Normals of the input cloud (same size), optional.
   void
-  setInputNormals (const NormalCloudConstPtr& normals) { normals_ = normals; }
+  setInputNormals (const NormalCloudConstPtr& normals)
+  {
+    normals_ = normals;
+  }
   /// Pre-computed segments: one label per input point (same size), optional.
   void
-  setInputSegments (const SegmentLabelsConstPtr& labels) { segment_labels_ = labels; }
+  setInputSegments (const SegmentLabelsConstPtr& labels)
+  {
+    segment_labels_ = labels;
+  }
 
   /// Classifies the input candidate. False (result "unknown") on bad input or
   /// an untrained model, with a PCL_ERROR naming the problem.
@@ -277,15 +303,13 @@ public:
 
   /// Const, thread-safe: classifies \a cloud (all its points).
   bool
-  classify (const PointCloudConstPtr& cloud, ShapeMotifResult& result,
-            const NormalCloudConstPtr& normals = nullptr,
+  classify (const PointCloudConstPtr& cloud, ShapeMotifResult& result, const NormalCloudConstPtr& normals = nullptr,
             const SegmentLabelsConstPtr& segment_labels = nullptr) const;
   using ShapeMotifModel::classify;
 
   /// Describes \a cloud (front end only; words assigned if trained).
   bool
-  describe (const PointCloudConstPtr& cloud, ObjectDescription& out,
-            const NormalCloudConstPtr& normals = nullptr,
+  describe (const PointCloudConstPtr& cloud, ObjectDescription& out, const NormalCloudConstPtr& normals = nullptr,
             const SegmentLabelsConstPtr& segment_labels = nullptr) const;
   using ShapeMotifModel::describe;
 
@@ -302,7 +326,10 @@ public:
   using ShapeMotifModel::addTrainingInstance;
 
   const std::string&
-  getClassName () const { return class_name_; }
+  getClassName () const
+  {
+    return class_name_;
+  }
 
 protected:
   using pcl::PCLBase<PointT>::input_;

@@ -28,8 +28,8 @@ namespace shape_motif
 /// Header line of index.csv. The camera pose is camera-to-world (world: the
 /// supporting plane z = 0, z up, object centred on the origin): translation
 /// in metres and a unit quaternion with qw >= 0.
-constexpr const char* kSyntheticIndexHeader =
-    "file,category,instance,view,cam_tx,cam_ty,cam_tz,cam_qw,cam_qx,cam_qy,cam_qz,visible_points,occluded_fraction,sensor";
+constexpr const char* kSyntheticIndexHeader = "file,category,instance,view,cam_tx,cam_ty,cam_tz,cam_qw,cam_qx,cam_qy,"
+                                              "cam_qz,visible_points,occluded_fraction,sensor";
 
 /// File name of the manifest that marks a folder as a synthetic dataset.
 constexpr const char* kSyntheticManifestName = "synth_manifest.txt";
@@ -41,7 +41,7 @@ struct SyntheticDatasetOptions
   int instances_per_category = 10;
   std::uint64_t seed = 1;
   std::vector<ShapeCategory> categories = allShapeCategories ();
-  double occlusion = 0.3;  ///< maximum occluded fraction, in [0, 0.9]
+  double occlusion = 0.3; ///< maximum occluded fraction, in [0, 0.9]
   /// Camera distance to the object centre [m] and elevation [rad] ranges.
   double min_distance = 0.6, max_distance = 1.5;
   double min_elevation = 0.17453292519943295, max_elevation = 1.2217304763960306;

@@ -70,11 +70,11 @@ struct KinectIntrinsics
 struct PCL_SHAPE_MOTIF_EXPORT KinectNoiseModel
 {
   bool enabled = true;
-  double baseline = 0.075;         ///< projector-camera baseline b (m)
-  double disparity_step = 0.125;   ///< disparity quantum (px): 1/8 px
-  double dropout_begin = 1.2217;   ///< theta (rad, 70 deg) where dropout starts
-  double dropout_end = 1.4835;     ///< theta (rad, 85 deg) beyond which no depth is measured
-  bool projector_shadow = true;    ///< drop points the projector cannot illuminate
+  double baseline = 0.075;       ///< projector-camera baseline b (m)
+  double disparity_step = 0.125; ///< disparity quantum (px): 1/8 px
+  double dropout_begin = 1.2217; ///< theta (rad, 70 deg) where dropout starts
+  double dropout_end = 1.4835;   ///< theta (rad, 85 deg) beyond which no depth is measured
+  bool projector_shadow = true;  ///< drop points the projector cannot illuminate
   /// Spatial correlation of the axial and lateral noise: std (px) of the
   /// Gaussian over which neighbouring pixels share their noise (structured
   /// light matches blocks of pixels, so real depth errors come in smooth

@@ -343,8 +343,7 @@ ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
   std::vector<std::uint32_t> ds_labels;
   if (params_.voxel_leaf > 0.f)
     voxelize (finite, normals ? &finite_normals : nullptr, segment_labels ? &finite_labels : nullptr,
-              params_.voxel_leaf, *ds, normals ? ds_normals.get () : nullptr,
-              segment_labels ? &ds_labels : nullptr);
+              params_.voxel_leaf, *ds, normals ? ds_normals.get () : nullptr, segment_labels ? &ds_labels : nullptr);
   else
   {
     *ds = finite;
@@ -365,9 +364,8 @@ ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
   // the FPFH pass (fpfh_ms), which would otherwise search itself.
   t0 = Clock::now ();
   auto neighbourhoods = std::make_shared<PointNeighbourhoods> ();
-  const double search_radius =
-      std::max ({params_.fpfh_radius, static_cast<double> (params_.segmentation.normal_radius),
-                 static_cast<double> (params_.segmentation.contact_radius)});
+  const double search_radius = std::max ({params_.fpfh_radius, static_cast<double> (params_.segmentation.normal_radius),
+                                          static_cast<double> (params_.segmentation.contact_radius)});
   if (!computePointNeighbourhoods (ds, search_radius, *neighbourhoods))
     return false;
   const double search_ms = msSince (t0);
@@ -380,8 +378,8 @@ ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
     // descriptions all use them. The same numbers as pcl::NormalEstimation on
     // the (dense) downsampled cloud (computeNormalsFromNeighbourhoods).
     t0 = Clock::now ();
-    if (!normals && !computeNormalsFromNeighbourhoods (*ds, *neighbourhoods, params_.segmentation.normal_radius,
-                                                       *ds_normals))
+    if (!normals &&
+        !computeNormalsFromNeighbourhoods (*ds, *neighbourhoods, params_.segmentation.normal_radius, *ds_normals))
       return false;
     out.timings.normals_ms = msSince (t0);
     ObjectSegmentation seg;
@@ -402,8 +400,7 @@ ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
     else
     {
       used_normals = std::make_shared<pcl::PointCloud<pcl::Normal>> ();
-      if (!computeNormalsFromNeighbourhoods (*ds, *neighbourhoods, params_.segmentation.normal_radius,
-                                             *used_normals))
+      if (!computeNormalsFromNeighbourhoods (*ds, *neighbourhoods, params_.segmentation.normal_radius, *used_normals))
         return false;
     }
     out.timings.normals_ms = msSince (t0);

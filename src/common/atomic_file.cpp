@@ -102,7 +102,8 @@ bool
 readFile (const std::string& path, std::string& bytes, std::string* error)
 {
   // Regular files only: a folder reads as empty and /dev/zero never ends.
-  struct stat st{};
+  struct stat st
+  {};
   if (::stat (path.c_str (), &st) == 0 && !S_ISREG (st.st_mode))
   {
     setError (error, "'" + path + "' is not a regular file");

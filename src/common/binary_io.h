@@ -53,13 +53,22 @@ public:
   }
 
   void
-  writeBytes (const std::string& s) { buffer_.append (s); }
+  writeBytes (const std::string& s)
+  {
+    buffer_.append (s);
+  }
 
   const std::string&
-  bytes () const { return buffer_; }
+  bytes () const
+  {
+    return buffer_;
+  }
 
   std::string&
-  bytes () { return buffer_; }
+  bytes ()
+  {
+    return buffer_;
+  }
 
 private:
   std::string buffer_;
@@ -117,10 +126,16 @@ public:
   }
 
   std::size_t
-  remaining () const { return size_ - pos_; }
+  remaining () const
+  {
+    return size_ - pos_;
+  }
 
   std::size_t
-  position () const { return pos_; }
+  position () const
+  {
+    return pos_;
+  }
 
 private:
   void

@@ -57,8 +57,8 @@ unwrapModel (const std::string& bytes, std::string& payload, std::string* error)
     return fail ("corrupt model file (format version 0)");
   const auto size = r.read<std::uint64_t> ("payload size");
   if (size != bytes.size () - header - 4)
-    return fail ("truncated or corrupt model file (payload size " + std::to_string (size) + " does not match file size " +
-                 std::to_string (bytes.size ()) + ")");
+    return fail ("truncated or corrupt model file (payload size " + std::to_string (size) +
+                 " does not match file size " + std::to_string (bytes.size ()) + ")");
   payload.assign (bytes.data () + header, static_cast<std::size_t> (size));
   std::uint32_t stored;
   std::memcpy (&stored, bytes.data () + header + size, 4);

@@ -34,5 +34,5 @@ normalizeHistogram (const float* histogram, Description& out)
 #include <pcl/impl/instantiate.hpp>
 
 PCL_INSTANTIATE (SegmentDescriptionEstimation,
-                 (pcl::PointXYZ)(pcl::PointXYZRGB)(pcl::PointXYZRGBA)(pcl::PointXYZRGBL)(pcl::PointNormal))
+                 (pcl::PointXYZ) (pcl::PointXYZRGB) (pcl::PointXYZRGBA) (pcl::PointXYZRGBL) (pcl::PointNormal))
 #endif

@@ -33,7 +33,10 @@ struct SplitMix64
 
   /// Uniform in [0, 1).
   double
-  uniform () { return static_cast<double> (next () >> 11) * (1.0 / 9007199254740992.0); }
+  uniform ()
+  {
+    return static_cast<double> (next () >> 11) * (1.0 / 9007199254740992.0);
+  }
 };
 
 bool
@@ -54,8 +57,8 @@ struct Split
 /// One run of k-means, k = 2, k-means++ seeding, on data[members] (members
 /// ascending, at least 2 and not all identical).
 Split
-kMeansRun (const std::vector<Description>& data, const std::vector<std::uint32_t>& members,
-           SplitMix64& rng, unsigned int max_iterations)
+kMeansRun (const std::vector<Description>& data, const std::vector<std::uint32_t>& members, SplitMix64& rng,
+           unsigned int max_iterations)
 {
   Split out;
   const std::size_t n = members.size ();
@@ -346,8 +349,8 @@ HierarchicalDictionary::assign (ObjectGraph& graph) const
 
 std::vector<std::vector<std::vector<std::size_t>>>
 HierarchicalDictionary::categoryDistribution (const std::vector<Description>& descriptions,
-                                              const std::vector<std::uint32_t>& labels,
-                                              std::size_t num_categories, unsigned int max_level) const
+                                              const std::vector<std::uint32_t>& labels, std::size_t num_categories,
+                                              unsigned int max_level) const
 {
   std::vector<std::vector<std::vector<std::size_t>>> out;
   if (!isTrained () || descriptions.size () != labels.size ())

@@ -71,15 +71,56 @@ readScalar (const std::uint8_t* p, std::uint8_t datatype)
 {
   switch (datatype)
   {
-  case pcl::PCLPointField::INT8: { std::int8_t v; std::memcpy (&v, p, 1); return v; }
-  case pcl::PCLPointField::UINT8: { std::uint8_t v; std::memcpy (&v, p, 1); return v; }
-  case pcl::PCLPointField::INT16: { std::int16_t v; std::memcpy (&v, p, 2); return v; }
-  case pcl::PCLPointField::UINT16: { std::uint16_t v; std::memcpy (&v, p, 2); return v; }
-  case pcl::PCLPointField::INT32: { std::int32_t v; std::memcpy (&v, p, 4); return v; }
-  case pcl::PCLPointField::UINT32: { std::uint32_t v; std::memcpy (&v, p, 4); return v; }
-  case pcl::PCLPointField::FLOAT32: { float v; std::memcpy (&v, p, 4); return v; }
-  case pcl::PCLPointField::FLOAT64: { double v; std::memcpy (&v, p, 8); return v; }
-  default: return std::nan ("");
+  case pcl::PCLPointField::INT8:
+  {
+    std::int8_t v;
+    std::memcpy (&v, p, 1);
+    return v;
+  }
+  case pcl::PCLPointField::UINT8:
+  {
+    std::uint8_t v;
+    std::memcpy (&v, p, 1);
+    return v;
+  }
+  case pcl::PCLPointField::INT16:
+  {
+    std::int16_t v;
+    std::memcpy (&v, p, 2);
+    return v;
+  }
+  case pcl::PCLPointField::UINT16:
+  {
+    std::uint16_t v;
+    std::memcpy (&v, p, 2);
+    return v;
+  }
+  case pcl::PCLPointField::INT32:
+  {
+    std::int32_t v;
+    std::memcpy (&v, p, 4);
+    return v;
+  }
+  case pcl::PCLPointField::UINT32:
+  {
+    std::uint32_t v;
+    std::memcpy (&v, p, 4);
+    return v;
+  }
+  case pcl::PCLPointField::FLOAT32:
+  {
+    float v;
+    std::memcpy (&v, p, 4);
+    return v;
+  }
+  case pcl::PCLPointField::FLOAT64:
+  {
+    double v;
+    std::memcpy (&v, p, 8);
+    return v;
+  }
+  default:
+    return std::nan ("");
   }
 }
 
@@ -89,14 +130,19 @@ datatypeSize (std::uint8_t datatype)
   switch (datatype)
   {
   case pcl::PCLPointField::INT8:
-  case pcl::PCLPointField::UINT8: return 1;
+  case pcl::PCLPointField::UINT8:
+    return 1;
   case pcl::PCLPointField::INT16:
-  case pcl::PCLPointField::UINT16: return 2;
+  case pcl::PCLPointField::UINT16:
+    return 2;
   case pcl::PCLPointField::INT32:
   case pcl::PCLPointField::UINT32:
-  case pcl::PCLPointField::FLOAT32: return 4;
-  case pcl::PCLPointField::FLOAT64: return 8;
-  default: return 0;
+  case pcl::PCLPointField::FLOAT32:
+    return 4;
+  case pcl::PCLPointField::FLOAT64:
+    return 8;
+  default:
+    return 0;
   }
 }
 
@@ -191,9 +237,7 @@ Dataset::getCategoryCounts () const
 }
 
 bool
-loadObjectCloud (const std::string& path,
-                 pcl::PointCloud<pcl::PointXYZ>& cloud,
-                 std::vector<std::uint32_t>& labels,
+loadObjectCloud (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud, std::vector<std::uint32_t>& labels,
                  std::string* error)
 {
   cloud.clear ();
@@ -318,8 +362,8 @@ loadDataset (const std::string& dir, Dataset& dataset, const DatasetLoadOptions&
   if (out.categories.empty ())
     return fail (error, "'" + dir + "': no category folder with .pcd objects (expected DIR/<category>/*.pcd)");
   if (out.categories.size () < options.min_categories)
-    return fail (error, "'" + dir + "': " + std::to_string (out.categories.size ()) +
-                            " categor" + (out.categories.size () == 1 ? "y" : "ies") + ", at least " +
+    return fail (error, "'" + dir + "': " + std::to_string (out.categories.size ()) + " categor" +
+                            (out.categories.size () == 1 ? "y" : "ies") + ", at least " +
                             std::to_string (options.min_categories) + " needed");
   dataset = std::move (out);
   return true;

@@ -35,10 +35,8 @@ FpfhNN::FpfhNN (std::shared_ptr<const DescriptionPool> descriptions) : descripti
 FpfhNN::~FpfhNN () = default;
 
 bool
-FpfhNN::train (const std::vector<std::size_t>& objects,
-               const std::vector<std::size_t>& labels,
-               std::size_t num_categories,
-               std::string* error)
+FpfhNN::train (const std::vector<std::size_t>& objects, const std::vector<std::size_t>& labels,
+               std::size_t num_categories, std::string* error)
 {
   train_.assign (num_categories, Eigen::MatrixXd ());
   train_sq_norms_.assign (num_categories, Eigen::VectorXd ());
@@ -81,7 +79,8 @@ FpfhNN::score (std::size_t object, Eigen::VectorXd& scores)
   for (std::size_t i = 0; i < set.size (); ++i)
     q.col (static_cast<Eigen::Index> (i)) = set[i];
   const Eigen::VectorXd q_sq = q.colwise ().squaredNorm ().transpose ();
-  scores = Eigen::VectorXd::Constant (static_cast<Eigen::Index> (train_.size ()), -std::numeric_limits<double>::infinity ());
+  scores =
+      Eigen::VectorXd::Constant (static_cast<Eigen::Index> (train_.size ()), -std::numeric_limits<double>::infinity ());
   for (std::size_t c = 0; c < train_.size (); ++c)
   {
     if (train_[c].cols () == 0)
@@ -179,13 +178,8 @@ uniform01 (std::mt19937_64& rng)
 /// k-means++ + Lloyd on the columns \a idx of \a data; returns the centres of
 /// the non-empty clusters and the members of each.
 void
-kmeans (const std::vector<const Description*>& data,
-        const std::vector<int>& idx,
-        int k,
-        int max_iterations,
-        std::mt19937_64& rng,
-        std::vector<Description>& centers,
-        std::vector<std::vector<int>>& members)
+kmeans (const std::vector<const Description*>& data, const std::vector<int>& idx, int k, int max_iterations,
+        std::mt19937_64& rng, std::vector<Description>& centers, std::vector<std::vector<int>>& members)
 {
   const std::size_t n = idx.size ();
   centers.clear ();
@@ -403,14 +397,12 @@ VocabularyTree::queryDistances (const DescriptionSet& query, std::vector<double>
 
 VocabularyTreeMethod::VocabularyTreeMethod (std::shared_ptr<const DescriptionPool> descriptions,
                                             const VocabularyTree::Parameters& parameters)
-  : descriptions_ (std::move (descriptions)), parameters_ (parameters)
+    : descriptions_ (std::move (descriptions)), parameters_ (parameters)
 {}
 
 bool
-VocabularyTreeMethod::train (const std::vector<std::size_t>& objects,
-                             const std::vector<std::size_t>& labels,
-                             std::size_t num_categories,
-                             std::string* error)
+VocabularyTreeMethod::train (const std::vector<std::size_t>& objects, const std::vector<std::size_t>& labels,
+                             std::size_t num_categories, std::string* error)
 {
   train_labels_.clear ();
   train_empty_.clear ();
@@ -443,7 +435,8 @@ VocabularyTreeMethod::score (std::size_t object, Eigen::VectorXd& scores)
   std::vector<double> dist;
   if (!tree_.queryDistances ((*descriptions_)[object], dist))
     return false;
-  scores = Eigen::VectorXd::Constant (static_cast<Eigen::Index> (num_categories_), -std::numeric_limits<double>::infinity ());
+  scores = Eigen::VectorXd::Constant (static_cast<Eigen::Index> (num_categories_),
+                                      -std::numeric_limits<double>::infinity ());
   for (std::size_t i = 0; i < dist.size (); ++i)
   {
     // A training object without descriptions is not a neighbour of anything.

@@ -46,7 +46,10 @@ public:
   explicit DeterministicEsf (std::uint32_t seed) : seed_ (seed) {}
 
   bool
-  ok () const { return ok_; }
+  ok () const
+  {
+    return ok_;
+  }
 
 protected:
   void
@@ -113,12 +116,12 @@ private:
     float h_d3_out[binsize] = {0};
     float h_d3_mix[binsize] = {0};
 
-    float ratio=0.0;
-    float pih = static_cast<float>(M_PI) / 2.0f;
-    float a,b,c,s;
-    int th1,th2,th3;
+    float ratio = 0.0;
+    float pih = static_cast<float> (M_PI) / 2.0f;
+    float a, b, c, s;
+    int th1, th2, th3;
     int vxlcnt = 0;
-    int pcnt1,pcnt2,pcnt3;
+    int pcnt1, pcnt2, pcnt3;
     for (std::size_t nn_idx = 0; nn_idx < sample_size; ++nn_idx)
     {
       // Degenerate clouds (collinear, < 3 distinct points) reject every triple:
@@ -130,7 +133,7 @@ private:
       int index2 = static_cast<int> (rng () % maxindex);
       int index3 = static_cast<int> (rng () % maxindex);
 
-      if (index1==index2 || index1 == index3 || index2 == index3)
+      if (index1 == index2 || index1 == index3 || index2 == index3)
       {
         nn_idx--;
         continue;
@@ -144,21 +147,24 @@ private:
       Eigen::Vector4f v21 (p2 - p1);
       Eigen::Vector4f v31 (p3 - p1);
       Eigen::Vector4f v23 (p2 - p3);
-      a = v21.norm (); b = v31.norm (); c = v23.norm (); s = (a+b+c) * 0.5f;
-      if (s * (s-a) * (s-b) * (s-c) <= 0.001f)
+      a = v21.norm ();
+      b = v31.norm ();
+      c = v23.norm ();
+      s = (a + b + c) * 0.5f;
+      if (s * (s - a) * (s - b) * (s - c) <= 0.001f)
       {
-          nn_idx--;
-          continue;
+        nn_idx--;
+        continue;
       }
 
       v21.normalize ();
       v31.normalize ();
       v23.normalize ();
 
-      //TODO: .dot gives nan's
-      th1 = static_cast<int> (pcl_round (std::acos (std::abs (v21.dot (v31))) / pih * (binsize-1)));
-      th2 = static_cast<int> (pcl_round (std::acos (std::abs (v23.dot (v31))) / pih * (binsize-1)));
-      th3 = static_cast<int> (pcl_round (std::acos (std::abs (v23.dot (v21))) / pih * (binsize-1)));
+      // TODO: .dot gives nan's
+      th1 = static_cast<int> (pcl_round (std::acos (std::abs (v21.dot (v31))) / pih * (binsize - 1)));
+      th2 = static_cast<int> (pcl_round (std::acos (std::abs (v23.dot (v31))) / pih * (binsize - 1)));
+      th3 = static_cast<int> (pcl_round (std::acos (std::abs (v23.dot (v21))) / pih * (binsize - 1)));
       if (th1 < 0 || th1 >= binsize)
       {
         nn_idx--;
@@ -184,49 +190,67 @@ private:
       int p_cnt = 0;
       // IN, OUT, MIXED, Ratio line tracing, index1->index2
       {
-        const int xs = p1[0] < 0.0? static_cast<int>(std::floor(p1[0])+GRIDSIZE_H): static_cast<int>(std::ceil(p1[0])+GRIDSIZE_H-1);
-        const int ys = p1[1] < 0.0? static_cast<int>(std::floor(p1[1])+GRIDSIZE_H): static_cast<int>(std::ceil(p1[1])+GRIDSIZE_H-1);
-        const int zs = p1[2] < 0.0? static_cast<int>(std::floor(p1[2])+GRIDSIZE_H): static_cast<int>(std::ceil(p1[2])+GRIDSIZE_H-1);
-        const int xt = p2[0] < 0.0? static_cast<int>(std::floor(p2[0])+GRIDSIZE_H): static_cast<int>(std::ceil(p2[0])+GRIDSIZE_H-1);
-        const int yt = p2[1] < 0.0? static_cast<int>(std::floor(p2[1])+GRIDSIZE_H): static_cast<int>(std::ceil(p2[1])+GRIDSIZE_H-1);
-        const int zt = p2[2] < 0.0? static_cast<int>(std::floor(p2[2])+GRIDSIZE_H): static_cast<int>(std::ceil(p2[2])+GRIDSIZE_H-1);
+        const int xs = p1[0] < 0.0 ? static_cast<int> (std::floor (p1[0]) + GRIDSIZE_H)
+                                   : static_cast<int> (std::ceil (p1[0]) + GRIDSIZE_H - 1);
+        const int ys = p1[1] < 0.0 ? static_cast<int> (std::floor (p1[1]) + GRIDSIZE_H)
+                                   : static_cast<int> (std::ceil (p1[1]) + GRIDSIZE_H - 1);
+        const int zs = p1[2] < 0.0 ? static_cast<int> (std::floor (p1[2]) + GRIDSIZE_H)
+                                   : static_cast<int> (std::ceil (p1[2]) + GRIDSIZE_H - 1);
+        const int xt = p2[0] < 0.0 ? static_cast<int> (std::floor (p2[0]) + GRIDSIZE_H)
+                                   : static_cast<int> (std::ceil (p2[0]) + GRIDSIZE_H - 1);
+        const int yt = p2[1] < 0.0 ? static_cast<int> (std::floor (p2[1]) + GRIDSIZE_H)
+                                   : static_cast<int> (std::ceil (p2[1]) + GRIDSIZE_H - 1);
+        const int zt = p2[2] < 0.0 ? static_cast<int> (std::floor (p2[2]) + GRIDSIZE_H)
+                                   : static_cast<int> (std::ceil (p2[2]) + GRIDSIZE_H - 1);
         wt_d2.push_back (this->lci (xs, ys, zs, xt, yt, zt, ratio, vxlcnt, pcnt1));
         if (wt_d2.back () == 2)
-          h_mix_ratio[static_cast<int> (pcl_round (ratio * (binsize-1)))]++;
+          h_mix_ratio[static_cast<int> (pcl_round (ratio * (binsize - 1)))]++;
         vxlcnt_sum += vxlcnt;
         p_cnt += pcnt1;
       }
       // IN, OUT, MIXED, Ratio line tracing, index1->index3
       {
-        const int xs = p1[0] < 0.0? static_cast<int>(std::floor(p1[0])+GRIDSIZE_H): static_cast<int>(std::ceil(p1[0])+GRIDSIZE_H-1);
-        const int ys = p1[1] < 0.0? static_cast<int>(std::floor(p1[1])+GRIDSIZE_H): static_cast<int>(std::ceil(p1[1])+GRIDSIZE_H-1);
-        const int zs = p1[2] < 0.0? static_cast<int>(std::floor(p1[2])+GRIDSIZE_H): static_cast<int>(std::ceil(p1[2])+GRIDSIZE_H-1);
-        const int xt = p3[0] < 0.0? static_cast<int>(std::floor(p3[0])+GRIDSIZE_H): static_cast<int>(std::ceil(p3[0])+GRIDSIZE_H-1);
-        const int yt = p3[1] < 0.0? static_cast<int>(std::floor(p3[1])+GRIDSIZE_H): static_cast<int>(std::ceil(p3[1])+GRIDSIZE_H-1);
-        const int zt = p3[2] < 0.0? static_cast<int>(std::floor(p3[2])+GRIDSIZE_H): static_cast<int>(std::ceil(p3[2])+GRIDSIZE_H-1);
+        const int xs = p1[0] < 0.0 ? static_cast<int> (std::floor (p1[0]) + GRIDSIZE_H)
+                                   : static_cast<int> (std::ceil (p1[0]) + GRIDSIZE_H - 1);
+        const int ys = p1[1] < 0.0 ? static_cast<int> (std::floor (p1[1]) + GRIDSIZE_H)
+                                   : static_cast<int> (std::ceil (p1[1]) + GRIDSIZE_H - 1);
+        const int zs = p1[2] < 0.0 ? static_cast<int> (std::floor (p1[2]) + GRIDSIZE_H)
+                                   : static_cast<int> (std::ceil (p1[2]) + GRIDSIZE_H - 1);
+        const int xt = p3[0] < 0.0 ? static_cast<int> (std::floor (p3[0]) + GRIDSIZE_H)
+                                   : static_cast<int> (std::ceil (p3[0]) + GRIDSIZE_H - 1);
+        const int yt = p3[1] < 0.0 ? static_cast<int> (std::floor (p3[1]) + GRIDSIZE_H)
+                                   : static_cast<int> (std::ceil (p3[1]) + GRIDSIZE_H - 1);
+        const int zt = p3[2] < 0.0 ? static_cast<int> (std::floor (p3[2]) + GRIDSIZE_H)
+                                   : static_cast<int> (std::ceil (p3[2]) + GRIDSIZE_H - 1);
         wt_d2.push_back (this->lci (xs, ys, zs, xt, yt, zt, ratio, vxlcnt, pcnt2));
         if (wt_d2.back () == 2)
-          h_mix_ratio[static_cast<int>(pcl_round (ratio * (binsize-1)))]++;
+          h_mix_ratio[static_cast<int> (pcl_round (ratio * (binsize - 1)))]++;
         vxlcnt_sum += vxlcnt;
         p_cnt += pcnt2;
       }
       // IN, OUT, MIXED, Ratio line tracing, index2->index3
       {
-        const int xs = p2[0] < 0.0? static_cast<int>(std::floor(p2[0])+GRIDSIZE_H): static_cast<int>(std::ceil(p2[0])+GRIDSIZE_H-1);
-        const int ys = p2[1] < 0.0? static_cast<int>(std::floor(p2[1])+GRIDSIZE_H): static_cast<int>(std::ceil(p2[1])+GRIDSIZE_H-1);
-        const int zs = p2[2] < 0.0? static_cast<int>(std::floor(p2[2])+GRIDSIZE_H): static_cast<int>(std::ceil(p2[2])+GRIDSIZE_H-1);
-        const int xt = p3[0] < 0.0? static_cast<int>(std::floor(p3[0])+GRIDSIZE_H): static_cast<int>(std::ceil(p3[0])+GRIDSIZE_H-1);
-        const int yt = p3[1] < 0.0? static_cast<int>(std::floor(p3[1])+GRIDSIZE_H): static_cast<int>(std::ceil(p3[1])+GRIDSIZE_H-1);
-        const int zt = p3[2] < 0.0? static_cast<int>(std::floor(p3[2])+GRIDSIZE_H): static_cast<int>(std::ceil(p3[2])+GRIDSIZE_H-1);
-        wt_d2.push_back (this->lci (xs,ys,zs,xt,yt,zt,ratio,vxlcnt,pcnt3));
+        const int xs = p2[0] < 0.0 ? static_cast<int> (std::floor (p2[0]) + GRIDSIZE_H)
+                                   : static_cast<int> (std::ceil (p2[0]) + GRIDSIZE_H - 1);
+        const int ys = p2[1] < 0.0 ? static_cast<int> (std::floor (p2[1]) + GRIDSIZE_H)
+                                   : static_cast<int> (std::ceil (p2[1]) + GRIDSIZE_H - 1);
+        const int zs = p2[2] < 0.0 ? static_cast<int> (std::floor (p2[2]) + GRIDSIZE_H)
+                                   : static_cast<int> (std::ceil (p2[2]) + GRIDSIZE_H - 1);
+        const int xt = p3[0] < 0.0 ? static_cast<int> (std::floor (p3[0]) + GRIDSIZE_H)
+                                   : static_cast<int> (std::ceil (p3[0]) + GRIDSIZE_H - 1);
+        const int yt = p3[1] < 0.0 ? static_cast<int> (std::floor (p3[1]) + GRIDSIZE_H)
+                                   : static_cast<int> (std::ceil (p3[1]) + GRIDSIZE_H - 1);
+        const int zt = p3[2] < 0.0 ? static_cast<int> (std::floor (p3[2]) + GRIDSIZE_H)
+                                   : static_cast<int> (std::ceil (p3[2]) + GRIDSIZE_H - 1);
+        wt_d2.push_back (this->lci (xs, ys, zs, xt, yt, zt, ratio, vxlcnt, pcnt3));
         if (wt_d2.back () == 2)
-          h_mix_ratio[static_cast<int>(pcl_round(ratio * (binsize-1)))]++;
+          h_mix_ratio[static_cast<int> (pcl_round (ratio * (binsize - 1)))]++;
         vxlcnt_sum += vxlcnt;
         p_cnt += pcnt3;
       }
 
       // D3 ( herons formula )
-      d3v.push_back (std::sqrt (std::sqrt (s * (s-a) * (s-b) * (s-c))));
+      d3v.push_back (std::sqrt (std::sqrt (s * (s - a) * (s - b) * (s - c))));
       if (vxlcnt_sum <= 21)
       {
         wt_d3.push_back (0);
@@ -234,21 +258,20 @@ private:
         h_a3_out[th2] += static_cast<float> (pcnt1) / 32.0f;
         h_a3_out[th3] += static_cast<float> (pcnt2) / 32.0f;
       }
+      else if (p_cnt - vxlcnt_sum < 4)
+      {
+        h_a3_in[th1] += static_cast<float> (pcnt3) / 32.0f;
+        h_a3_in[th2] += static_cast<float> (pcnt1) / 32.0f;
+        h_a3_in[th3] += static_cast<float> (pcnt2) / 32.0f;
+        wt_d3.push_back (1);
+      }
       else
-        if (p_cnt - vxlcnt_sum < 4)
-        {
-          h_a3_in[th1] += static_cast<float> (pcnt3) / 32.0f;
-          h_a3_in[th2] += static_cast<float> (pcnt1) / 32.0f;
-          h_a3_in[th3] += static_cast<float> (pcnt2) / 32.0f;
-          wt_d3.push_back (1);
-        }
-        else
-        {
-          h_a3_mix[th1] += static_cast<float> (pcnt3) / 32.0f;
-          h_a3_mix[th2] += static_cast<float> (pcnt1) / 32.0f;
-          h_a3_mix[th3] += static_cast<float> (pcnt2) / 32.0f;
-          wt_d3.push_back (static_cast<float> (vxlcnt_sum) / static_cast<float> (p_cnt));
-        }
+      {
+        h_a3_mix[th1] += static_cast<float> (pcnt3) / 32.0f;
+        h_a3_mix[th2] += static_cast<float> (pcnt1) / 32.0f;
+        h_a3_mix[th3] += static_cast<float> (pcnt2) / 32.0f;
+        wt_d3.push_back (static_cast<float> (vxlcnt_sum) / static_cast<float> (p_cnt));
+      }
     }
     // Normalizing, get max
     float maxd2 = 0;
@@ -261,8 +284,8 @@ private:
         maxd2 = d2v[nn_idx];
       if (d2v[sample_size + nn_idx] > maxd2)
         maxd2 = d2v[sample_size + nn_idx];
-      if (d2v[sample_size*2 +nn_idx] > maxd2)
-        maxd2 = d2v[sample_size*2 +nn_idx];
+      if (d2v[sample_size * 2 + nn_idx] > maxd2)
+        maxd2 = d2v[sample_size * 2 + nn_idx];
       if (d3v[nn_idx] > maxd3)
         maxd3 = d3v[nn_idx];
     }
@@ -273,7 +296,7 @@ private:
     {
       if (wt_d3[nn_idx] >= 0.999) // IN
       {
-        index = static_cast<int>(pcl_round (d3v[nn_idx] / maxd3 * (binsize-1)));
+        index = static_cast<int> (pcl_round (d3v[nn_idx] / maxd3 * (binsize - 1)));
         if (index >= 0 && index < binsize)
           h_d3_in[index]++;
       }
@@ -281,61 +304,61 @@ private:
       {
         if (wt_d3[nn_idx] <= 0.001) // OUT
         {
-          index = static_cast<int>(pcl_round (d3v[nn_idx] / maxd3 * (binsize-1)));
+          index = static_cast<int> (pcl_round (d3v[nn_idx] / maxd3 * (binsize - 1)));
           if (index >= 0 && index < binsize)
-            h_d3_out[index]++ ;
+            h_d3_out[index]++;
         }
         else
         {
-          index = static_cast<int>(pcl_round (d3v[nn_idx] / maxd3 * (binsize-1)));
+          index = static_cast<int> (pcl_round (d3v[nn_idx] / maxd3 * (binsize - 1)));
           if (index >= 0 && index < binsize)
             h_d3_mix[index]++;
         }
       }
     }
-    //normalize and create histogram
-    for (std::size_t nn_idx = 0; nn_idx < d2v.size(); ++nn_idx )
+    // normalize and create histogram
+    for (std::size_t nn_idx = 0; nn_idx < d2v.size (); ++nn_idx)
     {
       if (wt_d2[nn_idx] == 0)
-        h_in[static_cast<int>(pcl_round (d2v[nn_idx] / maxd2 * (binsize-1)))]++ ;
+        h_in[static_cast<int> (pcl_round (d2v[nn_idx] / maxd2 * (binsize - 1)))]++;
       if (wt_d2[nn_idx] == 1)
-        h_out[static_cast<int>(pcl_round (d2v[nn_idx] / maxd2 * (binsize-1)))]++;
+        h_out[static_cast<int> (pcl_round (d2v[nn_idx] / maxd2 * (binsize - 1)))]++;
       if (wt_d2[nn_idx] == 2)
-        h_mix[static_cast<int>(pcl_round (d2v[nn_idx] / maxd2 * (binsize-1)))]++ ;
+        h_mix[static_cast<int> (pcl_round (d2v[nn_idx] / maxd2 * (binsize - 1)))]++;
     }
 
-    //float weights[10] = {1,  1,  1,  1,  1,  1,  1,  1 , 1 ,  1};
-    float weights[10] = {0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 1.0f,  1.0f, 2.0f, 2.0f, 2.0f};
+    // float weights[10] = {1,  1,  1,  1,  1,  1,  1,  1 , 1 ,  1};
+    float weights[10] = {0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 1.0f, 1.0f, 2.0f, 2.0f, 2.0f};
 
     hist.reserve (binsize * 10);
-    for (const float &i : h_a3_in)
+    for (const float& i : h_a3_in)
       hist.push_back (i * weights[0]);
-    for (const float &i : h_a3_out)
+    for (const float& i : h_a3_out)
       hist.push_back (i * weights[1]);
-    for (const float &i : h_a3_mix)
+    for (const float& i : h_a3_mix)
       hist.push_back (i * weights[2]);
 
-    for (const float &i : h_d3_in)
+    for (const float& i : h_d3_in)
       hist.push_back (i * weights[3]);
-    for (const float &i : h_d3_out)
+    for (const float& i : h_d3_out)
       hist.push_back (i * weights[4]);
-    for (const float &i : h_d3_mix)
+    for (const float& i : h_d3_mix)
       hist.push_back (i * weights[5]);
 
-    for (const float &i : h_in)
-      hist.push_back (i*0.5f * weights[6]);
-    for (const float &i : h_out)
+    for (const float& i : h_in)
+      hist.push_back (i * 0.5f * weights[6]);
+    for (const float& i : h_out)
       hist.push_back (i * weights[7]);
-    for (const float &i : h_mix)
+    for (const float& i : h_mix)
       hist.push_back (i * weights[8]);
-    for (const float &i : h_mix_ratio)
-      hist.push_back (i*0.5f * weights[9]);
+    for (const float& i : h_mix_ratio)
+      hist.push_back (i * 0.5f * weights[9]);
 
     float sm = 0;
-    for (const float &i : hist)
+    for (const float& i : hist)
       sm += i;
 
-    for (float &i : hist)
+    for (float& i : hist)
       i /= sm;
     return std::isfinite (sm) && sm > 0.0f;
   }
@@ -380,7 +403,8 @@ fail (std::string* error, const std::string& m)
 } // namespace
 
 bool
-computeVfhSignature (const pcl::PointCloud<pcl::PointXYZ>& cloud, Eigen::VectorXf& signature, int normal_k, std::string* error)
+computeVfhSignature (const pcl::PointCloud<pcl::PointXYZ>& cloud, Eigen::VectorXf& signature, int normal_k,
+                     std::string* error)
 {
   signature.resize (0);
   auto pts = finitePoints (cloud);
@@ -423,7 +447,8 @@ computeVfhSignature (const pcl::PointCloud<pcl::PointXYZ>& cloud, Eigen::VectorX
 }
 
 bool
-computeEsfSignature (const pcl::PointCloud<pcl::PointXYZ>& cloud, Eigen::VectorXf& signature, std::uint32_t seed, std::string* error)
+computeEsfSignature (const pcl::PointCloud<pcl::PointXYZ>& cloud, Eigen::VectorXf& signature, std::uint32_t seed,
+                     std::string* error)
 {
   signature.resize (0);
   auto pts = finitePoints (cloud);
@@ -454,10 +479,9 @@ struct GlobalDescriptorNN::Impl
 };
 
 GlobalDescriptorNN::GlobalDescriptorNN (Descriptor descriptor, std::shared_ptr<const CloudPool> clouds)
-  : descriptor_ (descriptor)
-  , clouds_ (std::move (clouds))
-  , distance_ (descriptor == Descriptor::VFH ? HistogramDistance::CHI_SQUARE : HistogramDistance::L1)
-  , impl_ (new Impl)
+    : descriptor_ (descriptor), clouds_ (std::move (clouds)),
+      distance_ (descriptor == Descriptor::VFH ? HistogramDistance::CHI_SQUARE : HistogramDistance::L1),
+      impl_ (new Impl)
 {}
 
 GlobalDescriptorNN::~GlobalDescriptorNN () = default;
@@ -503,10 +527,8 @@ GlobalDescriptorNN::prepare (const std::vector<std::size_t>& objects, std::strin
 }
 
 bool
-GlobalDescriptorNN::train (const std::vector<std::size_t>& objects,
-                           const std::vector<std::size_t>& labels,
-                           std::size_t num_categories,
-                           std::string* error)
+GlobalDescriptorNN::train (const std::vector<std::size_t>& objects, const std::vector<std::size_t>& labels,
+                           std::size_t num_categories, std::string* error)
 {
   Impl& m = *impl_;
   m.l1.clear ();
@@ -581,9 +603,15 @@ GlobalDescriptorNN::score (std::size_t object, Eigen::VectorXd& scores)
     params.cores = 1;
     switch (distance_)
     {
-    case HistogramDistance::L1: m.l1[c]->knnSearch (query, idx, dist, k, params); break;
-    case HistogramDistance::L2: m.l2[c]->knnSearch (query, idx, dist, k, params); break;
-    case HistogramDistance::CHI_SQUARE: m.chi[c]->knnSearch (query, idx, dist, k, params); break;
+    case HistogramDistance::L1:
+      m.l1[c]->knnSearch (query, idx, dist, k, params);
+      break;
+    case HistogramDistance::L2:
+      m.l2[c]->knnSearch (query, idx, dist, k, params);
+      break;
+    case HistogramDistance::CHI_SQUARE:
+      m.chi[c]->knnSearch (query, idx, dist, k, params);
+      break;
     }
     if (dist.empty () || dist[0].empty ())
       continue;

@@ -12,13 +12,8 @@ namespace shape_motif
 namespace evaluation
 {
 bool
-makeStratifiedSplits (const std::vector<std::size_t>& labels,
-                      std::size_t num_categories,
-                      double test_fraction,
-                      std::size_t repetitions,
-                      std::uint64_t seed,
-                      std::vector<Split>& splits,
-                      std::string* error,
+makeStratifiedSplits (const std::vector<std::size_t>& labels, std::size_t num_categories, double test_fraction,
+                      std::size_t repetitions, std::uint64_t seed, std::vector<Split>& splits, std::string* error,
                       std::vector<std::string>* warnings)
 {
   splits.clear ();
@@ -47,8 +42,7 @@ makeStratifiedSplits (const std::vector<std::size_t>& labels,
   if (warnings)
     for (std::size_t c = 0; c < num_categories; ++c)
       if (members[c].size () == 1)
-        warnings->push_back ("category " + std::to_string (c) +
-                             " has a single object: it is used for training only");
+        warnings->push_back ("category " + std::to_string (c) + " has a single object: it is used for training only");
 
   // mt19937_64's output sequence is fixed by the standard; the shuffle below
   // uses it directly (std::shuffle/distributions are library-specific).
@@ -66,7 +60,8 @@ makeStratifiedSplits (const std::vector<std::size_t>& labels,
         std::swap (m[i], m[static_cast<std::size_t> (rng () % (i + 1))]);
       std::size_t n_test = 0;
       if (n >= 2)
-        n_test = std::min (n - 1, std::max<std::size_t> (1, static_cast<std::size_t> (std::lround (test_fraction * n))));
+        n_test =
+            std::min (n - 1, std::max<std::size_t> (1, static_cast<std::size_t> (std::lround (test_fraction * n))));
       split.test.insert (split.test.end (), m.begin (), m.begin () + n_test);
       split.train.insert (split.train.end (), m.begin () + n_test, m.end ());
     }
@@ -78,14 +73,9 @@ makeStratifiedSplits (const std::vector<std::size_t>& labels,
 }
 
 bool
-makeGroupedStratifiedSplits (const std::vector<std::size_t>& labels,
-                             const std::vector<std::size_t>& groups,
-                             std::size_t num_categories,
-                             double test_fraction,
-                             std::size_t repetitions,
-                             std::uint64_t seed,
-                             std::vector<Split>& splits,
-                             std::string* error,
+makeGroupedStratifiedSplits (const std::vector<std::size_t>& labels, const std::vector<std::size_t>& groups,
+                             std::size_t num_categories, double test_fraction, std::size_t repetitions,
+                             std::uint64_t seed, std::vector<Split>& splits, std::string* error,
                              std::vector<std::string>* warnings)
 {
   splits.clear ();
@@ -145,7 +135,8 @@ makeGroupedStratifiedSplits (const std::vector<std::size_t>& labels,
         continue;
       for (std::size_t i = g.size () - 1; i > 0; --i)
         std::swap (g[i], g[static_cast<std::size_t> (rng () % (i + 1))]);
-      const std::size_t want = std::max<std::size_t> (1, static_cast<std::size_t> (std::lround (test_fraction * cat_objects[c])));
+      const std::size_t want =
+          std::max<std::size_t> (1, static_cast<std::size_t> (std::lround (test_fraction * cat_objects[c])));
       std::size_t taken = 0, k = 0;
       for (; g.size () >= 2 && k + 1 < g.size () && taken < want; ++k)
       {
@@ -198,8 +189,8 @@ rankOf (const Eigen::VectorXd& scores, std::size_t truth)
 }
 
 ConfusionMatrix::ConfusionMatrix (std::size_t num_categories)
-  : counts (Eigen::Matrix<std::size_t, Eigen::Dynamic, Eigen::Dynamic>::Zero (num_categories, num_categories))
-  , rejected (num_categories, 0)
+    : counts (Eigen::Matrix<std::size_t, Eigen::Dynamic, Eigen::Dynamic>::Zero (num_categories, num_categories)),
+      rejected (num_categories, 0)
 {}
 
 void

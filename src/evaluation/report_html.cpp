@@ -24,11 +24,20 @@ esc (const std::string& s)
   for (char c : s)
     switch (c)
     {
-    case '&': o += "&amp;"; break;
-    case '<': o += "&lt;"; break;
-    case '>': o += "&gt;"; break;
-    case '"': o += "&quot;"; break;
-    default: o += c;
+    case '&':
+      o += "&amp;";
+      break;
+    case '<':
+      o += "&lt;";
+      break;
+    case '>':
+      o += "&gt;";
+      break;
+    case '"':
+      o += "&quot;";
+      break;
+    default:
+      o += c;
     }
   return o;
 }
@@ -70,13 +79,9 @@ textOn (double v)
 
 /// A heat-map matrix with row and column labels.
 std::string
-heatMap (const Eigen::MatrixXd& m,
-         const std::vector<std::string>& row_labels,
-         const std::vector<std::string>& col_labels,
-         const std::string& row_title,
-         const std::string& col_title,
-         bool percent,
-         double scale_max = 1.0)
+heatMap (const Eigen::MatrixXd& m, const std::vector<std::string>& row_labels,
+         const std::vector<std::string>& col_labels, const std::string& row_title, const std::string& col_title,
+         bool percent, double scale_max = 1.0)
 {
   const int cell = 46, left = 100, top = 58;
   const int w = left + cell * static_cast<int> (m.cols ()) + 10;
@@ -85,13 +90,15 @@ heatMap (const Eigen::MatrixXd& m,
   s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' font-family='sans-serif'>";
   s << "<text x='" << left + cell * m.cols () / 2 << "' y='12' font-size='12' text-anchor='middle' fill='#444'>"
     << esc (col_title) << " &#8594;</text>";
-  s << "<text x='12' y='" << top + cell * m.rows () / 2 << "' font-size='12' text-anchor='middle' fill='#444' transform='rotate(-90 12 "
-    << top + cell * m.rows () / 2 << ")'>" << esc (row_title) << " &#8594;</text>";
+  s << "<text x='12' y='" << top + cell * m.rows () / 2
+    << "' font-size='12' text-anchor='middle' fill='#444' transform='rotate(-90 12 " << top + cell * m.rows () / 2
+    << ")'>" << esc (row_title) << " &#8594;</text>";
   for (Eigen::Index c = 0; c < m.cols (); ++c)
   {
     const int x = left + static_cast<int> (c) * cell + cell / 2;
     s << "<text x='" << x << "' y='" << top - 6 << "' font-size='11' text-anchor='start' transform='rotate(-40 " << x
-      << ' ' << top - 6 << ")'>" << esc (c < static_cast<Eigen::Index> (col_labels.size ()) ? col_labels[c] : "") << "</text>";
+      << ' ' << top - 6 << ")'>" << esc (c < static_cast<Eigen::Index> (col_labels.size ()) ? col_labels[c] : "")
+      << "</text>";
   }
   for (Eigen::Index r = 0; r < m.rows (); ++r)
   {
@@ -204,8 +211,8 @@ wordBars (const WordDistribution& wd, std::size_t num_categories)
           continue;
         const double y0 = top + h - h * (acc + frac);
         s << "<rect x='" << x << "' y='" << fmt ("%.2f", y0) << "' width='" << bar_w << "' height='"
-          << fmt ("%.2f", h * frac) << "' fill='" << categoryColor (c) << "'><title>word " << wi << ": "
-          << cnt[c] << " of " << total << "</title></rect>";
+          << fmt ("%.2f", h * frac) << "' fill='" << categoryColor (c) << "'><title>word " << wi << ": " << cnt[c]
+          << " of " << total << "</title></rect>";
         acc += frac;
       }
     else
@@ -325,9 +332,9 @@ toHtml (const EvaluationReport& report)
        ".legend i{display:inline-block;width:12px;height:12px;margin-right:5px;vertical-align:-1px;border-radius:2px}"
        ".note{color:#555;font-size:13px}.warn{color:#9a4a00;font-size:13px}</style></head><body>\n";
   h << "<h1>pcl_shape_motif &mdash; evaluation report</h1>\n";
-  h << "<p class='note'>Dataset <b>" << esc (report.dataset) << "</b>: " << nc << " categories; "
-    << report.repetitions << " stratified random splits, test fraction " << fmt ("%.2f", report.test_fraction)
-    << ", seed " << report.seed << ". Errors are the mean &plusmn; std over the repetitions.</p>\n";
+  h << "<p class='note'>Dataset <b>" << esc (report.dataset) << "</b>: " << nc << " categories; " << report.repetitions
+    << " stratified random splits, test fraction " << fmt ("%.2f", report.test_fraction) << ", seed " << report.seed
+    << ". Errors are the mean &plusmn; std over the repetitions.</p>\n";
   for (const auto& n : report.notes)
     h << "<p class='warn'>" << esc (n) << "</p>\n";
   h << legend (report.categories) << "\n";
@@ -355,8 +362,7 @@ toHtml (const EvaluationReport& report)
        "test objects over all repetitions (grey: no test object).</p>\n<div class='row'>";
   for (const auto& m : report.methods)
     h << "<div><h3>" << esc (m.name) << " (error " << pct (m.error_mean) << ")</h3>"
-      << heatMap (m.confusion.getRates (), report.categories, report.categories, "true", "predicted", true)
-      << "</div>";
+      << heatMap (m.confusion.getRates (), report.categories, report.categories, "true", "predicted", true) << "</div>";
   h << "</div>\n";
 
   h << "<h2>Per-category rates</h2>\n<table class='t'><tr><th>category</th>";
@@ -365,8 +371,8 @@ toHtml (const EvaluationReport& report)
   h << "</tr>\n";
   for (std::size_t c = 0; c < nc; ++c)
   {
-    h << "<tr><td><i style='display:inline-block;width:10px;height:10px;background:" << categoryColor (c)
-      << "'></i> " << esc (report.categories[c]) << "</td>";
+    h << "<tr><td><i style='display:inline-block;width:10px;height:10px;background:" << categoryColor (c) << "'></i> "
+      << esc (report.categories[c]) << "</td>";
     for (const auto& m : report.methods)
     {
       const auto r = m.confusion.getPerCategoryRates ();
@@ -378,7 +384,8 @@ toHtml (const EvaluationReport& report)
 
   if (!report.extra_dataset.empty ())
   {
-    h << "<h2>Extra test: " << esc (report.extra_dataset) << "</h2>\n<p class='note'>Classified by the models of "
+    h << "<h2>Extra test: " << esc (report.extra_dataset)
+      << "</h2>\n<p class='note'>Classified by the models of "
          "each repetition; rows: true category mapped to the training categories by name.</p><div class='row'>";
     for (const auto& m : report.methods)
       h << "<div><h3>" << esc (m.name) << " (error " << pct (m.extra_error_mean) << ")</h3>"
@@ -426,7 +433,8 @@ toHtml (const EvaluationReport& report)
 
   for (const auto& rs : report.response_spaces)
   {
-    h << "<h2>Stimuli-response space: " << esc (rs.title) << "</h2>\n<p class='note'>t-SNE (perplexity 30) of the "
+    h << "<h2>Stimuli-response space: " << esc (rs.title)
+      << "</h2>\n<p class='note'>t-SNE (perplexity 30) of the "
          "score vectors; points: test objects coloured by true category (small, black-rimmed: extra-test objects); "
          "background: majority category of the 5 % nearest objects, opacity = majority share.</p>\n";
     std::string note;

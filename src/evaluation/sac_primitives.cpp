@@ -50,12 +50,8 @@ using PointCloudXYZ = pcl::PointCloud<pcl::PointXYZ>;
 /// \a cloud. With \a normals, the fit is a SACSegmentationFromNormals one
 /// (normal distance weight \a normal_weight).
 std::size_t
-fitInliers (const PointCloudXYZ::ConstPtr& cloud,
-            const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
-            double normal_weight,
-            const pcl::IndicesPtr& indices,
-            int model,
-            const SacPrimitiveParameters& p,
+fitInliers (const PointCloudXYZ::ConstPtr& cloud, const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
+            double normal_weight, const pcl::IndicesPtr& indices, int model, const SacPrimitiveParameters& p,
             pcl::Indices* inliers_out = nullptr)
 {
   pcl::SACSegmentationFromNormals<pcl::PointXYZ, pcl::Normal> with_normals (false);
@@ -86,10 +82,8 @@ fitInliers (const PointCloudXYZ::ConstPtr& cloud,
 } // namespace
 
 bool
-computeSacPrimitiveFeatures (const pcl::PointCloud<pcl::PointXYZ>& cloud,
-                             SacPrimitiveFeatures& features,
-                             const SacPrimitiveParameters& p,
-                             std::string* error)
+computeSacPrimitiveFeatures (const pcl::PointCloud<pcl::PointXYZ>& cloud, SacPrimitiveFeatures& features,
+                             const SacPrimitiveParameters& p, std::string* error)
 {
   features = SacPrimitiveFeatures ();
   const int min_points = std::max (p.min_points, 4);
@@ -171,10 +165,9 @@ computeSacPrimitiveFeatures (const pcl::PointCloud<pcl::PointXYZ>& cloud,
 
 // ---------------------------------------------------------------------------
 
-SacPrimitives::SacPrimitives (std::shared_ptr<const CloudPool> clouds,
-                              std::vector<std::string> categories,
+SacPrimitives::SacPrimitives (std::shared_ptr<const CloudPool> clouds, std::vector<std::string> categories,
                               const SacPrimitiveParameters& parameters)
-  : clouds_ (std::move (clouds)), categories_ (std::move (categories)), parameters_ (parameters)
+    : clouds_ (std::move (clouds)), categories_ (std::move (categories)), parameters_ (parameters)
 {
   for (std::size_t c = 0; c < categories_.size (); ++c)
   {
@@ -240,10 +233,8 @@ SacPrimitives::prepare (const std::vector<std::size_t>& objects, std::string* er
 }
 
 bool
-SacPrimitives::train (const std::vector<std::size_t>& objects,
-                      const std::vector<std::size_t>& labels,
-                      std::size_t num_categories,
-                      std::string* error)
+SacPrimitives::train (const std::vector<std::size_t>& objects, const std::vector<std::size_t>& labels,
+                      std::size_t num_categories, std::string* error)
 {
   t_ball_ = kDefaultBallThreshold;
   t_box_ = kDefaultBoxThreshold;

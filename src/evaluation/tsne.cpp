@@ -217,12 +217,8 @@ knnPurity (const Eigen::MatrixXd& embedding, const std::vector<std::size_t>& lab
 }
 
 RegionGrid
-computeRegionGrid (const Eigen::MatrixXd& embedding,
-                   const std::vector<std::size_t>& labels,
-                   std::size_t num_labels,
-                   std::size_t k,
-                   int cols,
-                   int rows)
+computeRegionGrid (const Eigen::MatrixXd& embedding, const std::vector<std::size_t>& labels, std::size_t num_labels,
+                   std::size_t k, int cols, int rows)
 {
   RegionGrid g;
   const std::size_t n = static_cast<std::size_t> (embedding.rows ());
@@ -254,7 +250,8 @@ computeRegionGrid (const Eigen::MatrixXd& embedding,
       for (std::size_t a = 0; a < k; ++a)
         if (labels[d[a].second] < num_labels)
           ++count[labels[d[a].second]];
-      const std::size_t best = static_cast<std::size_t> (std::max_element (count.begin (), count.end ()) - count.begin ());
+      const std::size_t best =
+          static_cast<std::size_t> (std::max_element (count.begin (), count.end ()) - count.begin ());
       const std::size_t cell = static_cast<std::size_t> (r) * cols + c;
       g.majority[cell] = best;
       g.share[cell] = static_cast<double> (count[best]) / static_cast<double> (k);

@@ -21,9 +21,8 @@ namespace
 class CanonicalSearch
 {
 public:
-  CanonicalSearch (const std::vector<std::uint32_t>& words,
-                   const std::vector<std::vector<std::uint32_t>>& adjacency)
-    : words_ (words), adj_ (adjacency), n_ (static_cast<int> (words.size ()))
+  CanonicalSearch (const std::vector<std::uint32_t>& words, const std::vector<std::vector<std::uint32_t>>& adjacency)
+      : words_ (words), adj_ (adjacency), n_ (static_cast<int> (words.size ()))
   {}
 
   MotifKey

@@ -215,7 +215,7 @@ MotifEnsemble::finalizeIndexes ()
           if (!p.indexed ())
             dirty.push_back (&p);
   const long n = static_cast<long> (dirty.size ());
-#pragma omp parallel for schedule(dynamic, 16) num_threads(threadCount (threads_))
+#pragma omp parallel for schedule(dynamic, 16) num_threads(threadCount(threads_))
   for (long i = 0; i < n; ++i)
     dirty[i]->buildIndex ();
 }
@@ -225,8 +225,8 @@ MotifEnsemble::addTrainingInstances (const std::vector<ObjectGraph>& objects, co
 {
   if (objects.size () != labels.size ())
   {
-    PCL_ERROR ("[pcl::shape_motif::MotifEnsemble::addTrainingInstances] %zu objects but %zu labels\n",
-               objects.size (), labels.size ());
+    PCL_ERROR ("[pcl::shape_motif::MotifEnsemble::addTrainingInstances] %zu objects but %zu labels\n", objects.size (),
+               labels.size ());
     return false;
   }
   if (names_.empty ())
@@ -255,7 +255,7 @@ MotifEnsemble::addTrainingInstances (const std::vector<ObjectGraph>& objects, co
     std::vector<internal::Propagation> props (end - start);
     std::vector<std::vector<std::vector<internal::MotifKey>>> keys ((end - start) * num_h);
     const long count = static_cast<long> (end - start);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threadCount (threads_))
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threadCount(threads_))
     for (long i = 0; i < count; ++i)
     {
       const auto& obj = objects[start + i];
@@ -391,9 +391,10 @@ MotifEnsemble::classify (const ObjectGraph& object, MotifEnsembleResult& result)
   int best = 0;
   for (std::size_t y = 1; y < num_labels; ++y)
   {
-    const bool better = voting_ == EnsembleVoting::MAJORITY
-                          ? (votes[y] > votes[best] || (votes[y] == votes[best] && result.scores[y] > result.scores[best]))
-                          : result.scores[y] > result.scores[best];
+    const bool better =
+        voting_ == EnsembleVoting::MAJORITY
+            ? (votes[y] > votes[best] || (votes[y] == votes[best] && result.scores[y] > result.scores[best]))
+            : result.scores[y] > result.scores[best];
     if (better)
       best = static_cast<int> (y);
   }
@@ -409,7 +410,7 @@ MotifEnsemble::classify (const std::vector<ObjectGraph>& objects, std::vector<Mo
   results.assign (objects.size (), MotifEnsembleResult ());
   const long n = static_cast<long> (objects.size ());
   int failures = 0;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threadCount (threads_)) reduction(+ : failures)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threadCount(threads_)) reduction(+ : failures)
   for (long i = 0; i < n; ++i)
     if (!classify (objects[i], results[i]))
       ++failures;

@@ -78,7 +78,10 @@ MotifHierarchy::operator= (MotifHierarchy&&) noexcept = default;
 MotifHierarchy::~MotifHierarchy () = default;
 
 unsigned
-MotifHierarchy::getDescriptionLevel () const { return d_->description_level; }
+MotifHierarchy::getDescriptionLevel () const
+{
+  return d_->description_level;
+}
 
 bool
 MotifHierarchy::setMaxLevel (unsigned max_level)
@@ -93,14 +96,18 @@ MotifHierarchy::setMaxLevel (unsigned max_level)
 }
 
 unsigned
-MotifHierarchy::getMaxLevel () const { return d_->max_level; }
+MotifHierarchy::getMaxLevel () const
+{
+  return d_->max_level;
+}
 
 bool
 MotifHierarchy::setMaxOccurrencesPerLevel (unsigned k)
 {
   if (k == 0 || !d_->objects.empty ())
   {
-    PCL_ERROR ("[pcl::shape_motif::MotifHierarchy::setMaxOccurrencesPerLevel] K must be >= 1 and set before training\n");
+    PCL_ERROR (
+        "[pcl::shape_motif::MotifHierarchy::setMaxOccurrencesPerLevel] K must be >= 1 and set before training\n");
     return false;
   }
   d_->max_occurrences = k;
@@ -108,7 +115,10 @@ MotifHierarchy::setMaxOccurrencesPerLevel (unsigned k)
 }
 
 unsigned
-MotifHierarchy::getMaxOccurrencesPerLevel () const { return d_->max_occurrences; }
+MotifHierarchy::getMaxOccurrencesPerLevel () const
+{
+  return d_->max_occurrences;
+}
 
 bool
 MotifHierarchy::setIdentity (MotifIdentity identity)
@@ -123,7 +133,10 @@ MotifHierarchy::setIdentity (MotifIdentity identity)
 }
 
 MotifIdentity
-MotifHierarchy::getIdentity () const { return d_->identity; }
+MotifHierarchy::getIdentity () const
+{
+  return d_->identity;
+}
 
 void
 MotifHierarchy::setSigma (double sigma)
@@ -137,13 +150,22 @@ MotifHierarchy::setSigma (double sigma)
 }
 
 double
-MotifHierarchy::getSigma () const { return d_->sigma; }
+MotifHierarchy::getSigma () const
+{
+  return d_->sigma;
+}
 
 void
-MotifHierarchy::setPooling (ActivationPooling pooling) { d_->pooling = pooling; }
+MotifHierarchy::setPooling (ActivationPooling pooling)
+{
+  d_->pooling = pooling;
+}
 
 ActivationPooling
-MotifHierarchy::getPooling () const { return d_->pooling; }
+MotifHierarchy::getPooling () const
+{
+  return d_->pooling;
+}
 
 void
 MotifHierarchy::setKernelTolerance (double tolerance)
@@ -157,13 +179,22 @@ MotifHierarchy::setKernelTolerance (double tolerance)
 }
 
 double
-MotifHierarchy::getKernelTolerance () const { return d_->tolerance; }
+MotifHierarchy::getKernelTolerance () const
+{
+  return d_->tolerance;
+}
 
 void
-MotifHierarchy::setUseIndex (bool use_index) { d_->use_index = use_index; }
+MotifHierarchy::setUseIndex (bool use_index)
+{
+  d_->use_index = use_index;
+}
 
 bool
-MotifHierarchy::getUseIndex () const { return d_->use_index; }
+MotifHierarchy::getUseIndex () const
+{
+  return d_->use_index;
+}
 
 void
 MotifHierarchy::clear ()
@@ -173,13 +204,22 @@ MotifHierarchy::clear ()
 }
 
 std::size_t
-MotifHierarchy::getNumberOfLabels () const { return d_->objects.size (); }
+MotifHierarchy::getNumberOfLabels () const
+{
+  return d_->objects.size ();
+}
 
 std::vector<std::uint32_t>
-MotifHierarchy::getTrainingCounts () const { return d_->objects; }
+MotifHierarchy::getTrainingCounts () const
+{
+  return d_->objects;
+}
 
 std::size_t
-MotifHierarchy::getNumberOfLevels () const { return d_->levels.size (); }
+MotifHierarchy::getNumberOfLevels () const
+{
+  return d_->levels.size ();
+}
 
 MotifLevelSize
 MotifHierarchy::getLevelSize (std::size_t level) const

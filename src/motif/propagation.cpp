@@ -136,9 +136,8 @@ propagate (const ObjectGraph& object, unsigned max_level, unsigned max_occurrenc
     ids[s] = s;
   if (n > max_occurrences)
   {
-    std::stable_sort (ids.begin (), ids.end (), [] (std::uint32_t a, std::uint32_t b) {
-      return priority ({a}) < priority ({b});
-    });
+    std::stable_sort (ids.begin (), ids.end (),
+                      [] (std::uint32_t a, std::uint32_t b) { return priority ({a}) < priority ({b}); });
     ids.resize (max_occurrences);
     std::sort (ids.begin (), ids.end ());
   }

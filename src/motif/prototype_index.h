@@ -28,7 +28,6 @@ namespace internal
 {
 constexpr int kBins = static_cast<int> (kDescriptionSize);
 
-
 /// A query description prepared once for many kernel evaluations.
 struct KernelQuery
 {
@@ -49,7 +48,10 @@ public:
   std::vector<float> sqrt_values;
 
   std::size_t
-  size () const { return sqrt_values.size () / kBins; }
+  size () const
+  {
+    return sqrt_values.size () / kBins;
+  }
 
   void
   add (const Description& d);
@@ -62,7 +64,10 @@ public:
   buildIndex ();
 
   bool
-  indexed () const { return plogp_.size () == size (); }
+  indexed () const
+  {
+    return plogp_.size () == size ();
+  }
 
   /// Sum over prototypes of exp(-JS^2 / (2 sigma^2)); with \a radius > 0 and a
   /// built index, only prototypes within radius (sqrt space) are visited.
@@ -85,8 +90,8 @@ private:
   build (std::size_t lo, std::size_t hi);
 
   void
-  search (std::size_t lo, std::size_t hi, const KernelQuery& q, double inv_two_sigma2, double radius,
-          double& sum, std::uint64_t& evaluations) const;
+  search (std::size_t lo, std::size_t hi, const KernelQuery& q, double inv_two_sigma2, double radius, double& sum,
+          std::uint64_t& evaluations) const;
 
   std::vector<std::uint32_t> order_; ///< tree layout (positions -> prototype ids)
   std::vector<double> mu_;           ///< median radius of the node at each position

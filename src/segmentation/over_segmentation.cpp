@@ -20,9 +20,7 @@ namespace shape_motif
 namespace internal
 {
 void
-computeNormals (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
-                const pcl::Indices& valid,
-                float radius,
+computeNormals (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const pcl::Indices& valid, float radius,
                 pcl::PointCloud<pcl::Normal>& normals)
 {
   const float nan = std::numeric_limits<float>::quiet_NaN ();
@@ -48,10 +46,8 @@ computeNormals (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
 
 bool
 regionGrowingPatches (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
-                      const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
-                      const pcl::Indices& valid,
-                      const OverSegmentationParameters& params,
-                      std::vector<pcl::Indices>& patches)
+                      const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
+                      const OverSegmentationParameters& params, std::vector<pcl::Indices>& patches)
 {
   patches.clear ();
   if (valid.empty ())
@@ -76,10 +72,8 @@ regionGrowingPatches (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
 
 bool
 supervoxelPatches (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
-                   const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
-                   const pcl::Indices& valid,
-                   const OverSegmentationParameters& params,
-                   std::vector<pcl::Indices>& patches)
+                   const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
+                   const OverSegmentationParameters& params, std::vector<pcl::Indices>& patches)
 {
   patches.clear ();
   if (valid.empty ())
@@ -220,10 +214,8 @@ floodFromSeeds (const std::vector<Eigen::Vector3f>& pos, const std::vector<Eigen
 
 bool
 seededGrowingPatches (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
-                      const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
-                      const pcl::Indices& valid,
-                      const OverSegmentationParameters& params,
-                      const PointNeighbourhoods* neighbourhoods,
+                      const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
+                      const OverSegmentationParameters& params, const PointNeighbourhoods* neighbourhoods,
                       std::vector<pcl::Indices>& patches)
 {
   patches.clear ();
@@ -355,7 +347,6 @@ canonicalizePatches (std::vector<pcl::Indices>& patches)
 
 #ifndef PCL_NO_PRECOMPILE
 #include <pcl/impl/instantiate.hpp>
-PCL_INSTANTIATE_PRODUCT (OverSegmentation,
-                         ((pcl::PointXYZ)(pcl::PointXYZRGB)(pcl::PointXYZRGBA)(pcl::PointXYZRGBL)(pcl::PointNormal))
-                         ((pcl::Normal)(pcl::PointNormal)))
+PCL_INSTANTIATE_PRODUCT (OverSegmentation, ((pcl::PointXYZ) (pcl::PointXYZRGB) (pcl::PointXYZRGBA) (pcl::PointXYZRGBL) (
+                                               pcl::PointNormal)) ((pcl::Normal) (pcl::PointNormal)))
 #endif

@@ -13,8 +13,7 @@ namespace pcl
 namespace shape_motif
 {
 bool
-computePointNeighbourhoods (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
-                            double radius,
+computePointNeighbourhoods (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, double radius,
                             PointNeighbourhoods& out)
 {
   out.clear ();
@@ -25,8 +24,7 @@ computePointNeighbourhoods (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& clou
   }
   if (!(std::isfinite (radius) && radius > 0.0))
   {
-    PCL_ERROR ("[pcl::shape_motif::computePointNeighbourhoods] The radius must be finite and > 0 (got %g).\n",
-               radius);
+    PCL_ERROR ("[pcl::shape_motif::computePointNeighbourhoods] The radius must be finite and > 0 (got %g).\n", radius);
     return false;
   }
   pcl::search::KdTree<pcl::PointXYZ> tree; // sorted, like the trees of the PCL features
@@ -43,8 +41,7 @@ computePointNeighbourhoods (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& clou
 
 bool
 computeNormalsFromNeighbourhoods (const pcl::PointCloud<pcl::PointXYZ>& cloud,
-                                  const PointNeighbourhoods& neighbourhoods,
-                                  double radius,
+                                  const PointNeighbourhoods& neighbourhoods, double radius,
                                   pcl::PointCloud<pcl::Normal>& normals)
 {
   normals.clear ();

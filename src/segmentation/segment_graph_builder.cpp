@@ -12,20 +12,15 @@ namespace pcl
 namespace shape_motif
 {
 bool
-buildSegmentGraph (const pcl::PointCloud<pcl::PointXYZ>& cloud,
-                   const std::vector<pcl::Indices>& patches,
-                   float contact_radius,
-                   SegmentGraph& graph)
+buildSegmentGraph (const pcl::PointCloud<pcl::PointXYZ>& cloud, const std::vector<pcl::Indices>& patches,
+                   float contact_radius, SegmentGraph& graph)
 {
   return buildSegmentGraph (cloud, patches, contact_radius, nullptr, graph);
 }
 
 bool
-buildSegmentGraph (const pcl::PointCloud<pcl::PointXYZ>& cloud,
-                   const std::vector<pcl::Indices>& patches,
-                   float contact_radius,
-                   const PointNeighbourhoods* neighbourhoods,
-                   SegmentGraph& graph)
+buildSegmentGraph (const pcl::PointCloud<pcl::PointXYZ>& cloud, const std::vector<pcl::Indices>& patches,
+                   float contact_radius, const PointNeighbourhoods* neighbourhoods, SegmentGraph& graph)
 {
   graph.clear ();
   if (patches.empty ())
@@ -57,8 +52,8 @@ buildSegmentGraph (const pcl::PointCloud<pcl::PointXYZ>& cloud,
       }
       if (label[idx] != -1)
       {
-        PCL_ERROR ("[pcl::shape_motif::buildSegmentGraph] Point %d is in patches %d and %zu.\n",
-                   static_cast<int> (idx), label[idx], s);
+        PCL_ERROR ("[pcl::shape_motif::buildSegmentGraph] Point %d is in patches %d and %zu.\n", static_cast<int> (idx),
+                   label[idx], s);
         return false;
       }
       label[idx] = static_cast<int> (s);

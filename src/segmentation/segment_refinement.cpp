@@ -81,7 +81,7 @@ class Refiner
 {
 public:
   Refiner (const pcl::PointCloud<pcl::Normal>& normals, const RefinementParameters& params)
-  : normals_ (normals), params_ (params), finite_ (normals.size (), 0), flat_ (normals.size (), 0)
+      : normals_ (normals), params_ (params), finite_ (normals.size (), 0), flat_ (normals.size (), 0)
   {
     for (std::size_t i = 0; i < normals.size (); ++i)
     {
@@ -228,8 +228,8 @@ public:
         // c's points near k and near g may overlap: union, sum of the union.
         pcl::Indices united;
         united.reserve (side_ck.points.size () + side_cg.points.size ());
-        std::set_union (side_ck.points.begin (), side_ck.points.end (), side_cg.points.begin (),
-                        side_cg.points.end (), std::back_inserter (united));
+        std::set_union (side_ck.points.begin (), side_ck.points.end (), side_cg.points.begin (), side_cg.points.end (),
+                        std::back_inserter (united));
         if (united.size () != side_ck.points.size () + side_cg.points.size ())
           side_ck.sum = accumulate (united);
         else
@@ -281,8 +281,8 @@ public:
     while (!candidates_.empty ())
     {
       const auto [smin, smax, a, b] = *candidates_.begin ();
-      (void) smin;
-      (void) smax;
+      (void)smin;
+      (void)smax;
       // The larger segment survives (ties: the lower id).
       const bool a_keeps = points_[a].size () >= points_[b].size ();
       merge (a_keeps ? a : b, a_keeps ? b : a);
@@ -308,8 +308,7 @@ public:
       out.addSegment (points_[live[i]]);
     }
     for (const auto& kv : edges_)
-      out.addEdge (new_id[kv.first.first], new_id[kv.first.second], kv.second.side[0].points,
-                   kv.second.side[1].points);
+      out.addEdge (new_id[kv.first.first], new_id[kv.first.second], kv.second.side[0].points, kv.second.side[1].points);
   }
 
 private:
@@ -327,11 +326,8 @@ private:
 } // namespace
 
 bool
-refineSegmentGraph (const pcl::PointCloud<pcl::Normal>& normals,
-                    const SegmentGraph& input,
-                    const RefinementParameters& params,
-                    SegmentGraph& output,
-                    std::size_t* merges)
+refineSegmentGraph (const pcl::PointCloud<pcl::Normal>& normals, const SegmentGraph& input,
+                    const RefinementParameters& params, SegmentGraph& output, std::size_t* merges)
 {
   output.clear ();
   if (merges)
@@ -371,23 +367,28 @@ refineSegmentGraph (const pcl::PointCloud<pcl::Normal>& normals,
     {
       if (owner[i] != -1)
       {
-        PCL_ERROR ("[pcl::shape_motif::refineSegmentGraph] Point %d is in segments %ld and %u.\n",
-                   static_cast<int> (i), static_cast<long> (owner[i]), s);
+        PCL_ERROR ("[pcl::shape_motif::refineSegmentGraph] Point %d is in segments %ld and %u.\n", static_cast<int> (i),
+                   static_cast<long> (owner[i]), s);
         return false;
       }
       owner[i] = s;
     }
   for (auto [it, end] = boost::edges (input.graph ()); it != end; ++it)
   {
-    const auto a = static_cast<std::int64_t> (std::min (boost::source (*it, input.graph ()), boost::target (*it, input.graph ())));
-    const auto b = static_cast<std::int64_t> (std::max (boost::source (*it, input.graph ()), boost::target (*it, input.graph ())));
+    const auto a =
+        static_cast<std::int64_t> (std::min (boost::source (*it, input.graph ()), boost::target (*it, input.graph ())));
+    const auto b =
+        static_cast<std::int64_t> (std::max (boost::source (*it, input.graph ()), boost::target (*it, input.graph ())));
     const auto& e = input.graph ()[*it];
-    const bool ok_u = std::all_of (e.border_u.begin (), e.border_u.end (), [&] (pcl::index_t i) { return owner[i] == a; });
-    const bool ok_v = std::all_of (e.border_v.begin (), e.border_v.end (), [&] (pcl::index_t i) { return owner[i] == b; });
+    const bool ok_u =
+        std::all_of (e.border_u.begin (), e.border_u.end (), [&] (pcl::index_t i) { return owner[i] == a; });
+    const bool ok_v =
+        std::all_of (e.border_v.begin (), e.border_v.end (), [&] (pcl::index_t i) { return owner[i] == b; });
     if (!ok_u || !ok_v)
     {
-      PCL_ERROR ("[pcl::shape_motif::refineSegmentGraph] Border region of edge %ld-%ld holds points of other segments.\n",
-                 static_cast<long> (a), static_cast<long> (b));
+      PCL_ERROR (
+          "[pcl::shape_motif::refineSegmentGraph] Border region of edge %ld-%ld holds points of other segments.\n",
+          static_cast<long> (a), static_cast<long> (b));
       return false;
     }
   }
@@ -420,6 +421,6 @@ refineSegmentGraph (const pcl::PointCloud<pcl::Normal>& normals,
 #ifndef PCL_NO_PRECOMPILE
 #include <pcl/impl/instantiate.hpp>
 PCL_INSTANTIATE_PRODUCT (SegmentRefinement,
-                         ((pcl::PointXYZ)(pcl::PointXYZRGB)(pcl::PointXYZRGBA)(pcl::PointXYZRGBL)(pcl::PointNormal))
-                         ((pcl::Normal)(pcl::PointNormal)))
+                         ((pcl::PointXYZ) (pcl::PointXYZRGB) (pcl::PointXYZRGBA) (pcl::PointXYZRGBL) (
+                             pcl::PointNormal)) ((pcl::Normal) (pcl::PointNormal)))
 #endif

@@ -28,9 +28,9 @@ makeNoisyBox (pcl::PointCloud<pcl::PointXYZ>& out, const Eigen::Vector3f& centre
   std::mt19937 rng (seed);
   std::normal_distribution<float> gauss (0.f, noise);
   int face = 0;
-  const Eigen::Matrix3f rot = (Eigen::AngleAxisf (0.6f, Eigen::Vector3f::UnitX ()) *
-                               Eigen::AngleAxisf (0.75f, Eigen::Vector3f::UnitY ()))
-                                  .toRotationMatrix ();
+  const Eigen::Matrix3f rot =
+      (Eigen::AngleAxisf (0.6f, Eigen::Vector3f::UnitX ()) * Eigen::AngleAxisf (0.75f, Eigen::Vector3f::UnitY ()))
+          .toRotationMatrix ();
   for (int axis = 0; axis < 3; ++axis)
     for (int sign = -1; sign <= 1; sign += 2)
     {
@@ -70,9 +70,9 @@ makeNoisyCan (pcl::PointCloud<pcl::PointXYZ>& out, const Eigen::Vector3f& centre
   std::normal_distribution<float> gauss (0.f, noise);
   int current = 0; // 1 side, 2 lid
   // Local axis z' = cylinder axis, tilted 50 deg from -y (up) towards the camera.
-  const Eigen::Matrix3f rot = Eigen::AngleAxisf (0.87f, Eigen::Vector3f::UnitX ()).toRotationMatrix () *
-                              Eigen::AngleAxisf (static_cast<float> (M_PI / 2), Eigen::Vector3f::UnitX ())
-                                  .toRotationMatrix ();
+  const Eigen::Matrix3f rot =
+      Eigen::AngleAxisf (0.87f, Eigen::Vector3f::UnitX ()).toRotationMatrix () *
+      Eigen::AngleAxisf (static_cast<float> (M_PI / 2), Eigen::Vector3f::UnitX ()).toRotationMatrix ();
   auto emit = [&] (const Eigen::Vector3f& p_local, const Eigen::Vector3f& n_local) {
     Eigen::Vector3f p = centre + rot * p_local;
     if ((rot * n_local).dot (-p) <= 0.f)

@@ -24,11 +24,11 @@ const char* const kLetters[26] = {
     "01111100001000001110000010000111110", "11111001000010000100001000010000100", "10001100011000110001100011000101110",
     "10001100011000110001100010101000100", "10001100011000110101101011010101010", "10001100010101000100010101000110001",
     "10001100011000101010001000010000100", "11111000010001000100010001000011111"};
-const char* const kDigits[10] = {
-    "01110100011001110101110011000101110", "00100011000010000100001000010001110", "01110100010000100010001000100011111",
-    "11111000100010000010000011000101110", "00010001100101010010111110001000010", "11111100001111000001000011000101110",
-    "00110010001000011110100011000101110", "11111000010001000100010000100001000", "01110100011000101110100011000101110",
-    "01110100011000101111000010001001100"};
+const char* const kDigits[10] = {"01110100011001110101110011000101110", "00100011000010000100001000010001110",
+                                 "01110100010000100010001000100011111", "11111000100010000010000011000101110",
+                                 "00010001100101010010111110001000010", "11111100001111000001000011000101110",
+                                 "00110010001000011110100011000101110", "11111000010001000100010000100001000",
+                                 "01110100011000101110100011000101110", "01110100011000101111000010001001100"};
 
 void
 putU32 (std::string& s, std::uint32_t v)
@@ -52,7 +52,7 @@ putChunk (std::string& out, const char* type, const std::string& payload)
 } // namespace
 
 RgbImage::RgbImage (int w, int h, std::uint8_t r, std::uint8_t g, std::uint8_t b)
-  : width (w), height (h), data (static_cast<std::size_t> (w) * h * 3)
+    : width (w), height (h), data (static_cast<std::size_t> (w) * h * 3)
 {
   for (std::size_t i = 0; i < data.size (); i += 3)
   {
@@ -118,11 +118,11 @@ encodePng (const RgbImage& image)
   std::string ihdr;
   putU32 (ihdr, static_cast<std::uint32_t> (image.width));
   putU32 (ihdr, static_cast<std::uint32_t> (image.height));
-  ihdr.push_back (8);   // bit depth
-  ihdr.push_back (2);   // colour type: RGB
-  ihdr.push_back (0);   // deflate
-  ihdr.push_back (0);   // adaptive filtering
-  ihdr.push_back (0);   // no interlace
+  ihdr.push_back (8); // bit depth
+  ihdr.push_back (2); // colour type: RGB
+  ihdr.push_back (0); // deflate
+  ihdr.push_back (0); // adaptive filtering
+  ihdr.push_back (0); // no interlace
   putChunk (out, "IHDR", ihdr);
   putChunk (out, "IDAT", packed);
   putChunk (out, "IEND", std::string ());

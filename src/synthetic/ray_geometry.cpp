@@ -342,8 +342,8 @@ public:
       // Cone r = offset + slope z: X^2 + Y^2 = (offset + slope Z)^2.
       const double w0 = e.offset + e.slope * Z0, wd = e.slope * dz;
       double t[2];
-      const int n = solveQuadratic (a_xy - wd * wd, 2.0 * (X0 * dx + Y0 * dy - w0 * wd),
-                                    X0 * X0 + Y0 * Y0 - w0 * w0, t[0], t[1]);
+      const int n =
+          solveQuadratic (a_xy - wd * wd, 2.0 * (X0 * dx + Y0 * dy - w0 * wd), X0 * X0 + Y0 * Y0 - w0 * w0, t[0], t[1]);
       for (int i = 0; i < n; ++i)
       {
         if (t[i] <= tmin || t[i] >= best)
@@ -541,7 +541,8 @@ private:
   {
     const double h = 1e-4;
     const Vec3 k0 (1, -1, -1), k1 (-1, -1, 1), k2 (-1, 1, -1), k3 (1, 1, 1);
-    const Vec3 g = k0 * field (p + h * k0) + k1 * field (p + h * k1) + k2 * field (p + h * k2) + k3 * field (p + h * k3);
+    const Vec3 g =
+        k0 * field (p + h * k0) + k1 * field (p + h * k1) + k2 * field (p + h * k2) + k3 * field (p + h * k3);
     const double n = g.norm ();
     return n > 0.0 ? Vec3 (g / n) : Vec3 (Vec3::UnitZ ());
   }
@@ -583,7 +584,7 @@ class Placed : public Solid
 {
 public:
   Placed (SolidPtr solid, const Mat3& rotation, const Vec3& offset)
-    : solid_ (std::move (solid)), R_ (rotation), offset_ (offset)
+      : solid_ (std::move (solid)), R_ (rotation), offset_ (offset)
   {
     const Aabb b = solid_->bounds ();
     for (int k = 0; k < 8; ++k)

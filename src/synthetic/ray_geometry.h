@@ -22,7 +22,7 @@ using Mat3 = Eigen::Matrix3d;
 struct Ray
 {
   Ray (const Vec3& origin, const Vec3& direction)
-    : o (origin), d (direction), inv_d (1.0 / direction.x (), 1.0 / direction.y (), 1.0 / direction.z ())
+      : o (origin), d (direction), inv_d (1.0 / direction.x (), 1.0 / direction.y (), 1.0 / direction.z ())
   {}
   Vec3 o;
   Vec3 d;     // unit length

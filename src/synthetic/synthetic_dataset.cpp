@@ -59,8 +59,10 @@ thumbnail (const SyntheticScan& scan, int size)
     // Splat the point over its footprint (it covers 1/scale source pixels).
     const double x0 = (px[i].first - 0.5 - cu) * scale + 0.5 * size, x1 = x0 + scale;
     const double y0 = (px[i].second - 0.5 - cv) * scale + 0.5 * size, y1 = y0 + scale;
-    for (int y = std::max (0, static_cast<int> (std::floor (y0))); y < std::min (size, static_cast<int> (std::ceil (y1))); ++y)
-      for (int x = std::max (0, static_cast<int> (std::floor (x0))); x < std::min (size, static_cast<int> (std::ceil (x1))); ++x)
+    for (int y = std::max (0, static_cast<int> (std::floor (y0)));
+         y < std::min (size, static_cast<int> (std::ceil (y1))); ++y)
+      for (int x = std::max (0, static_cast<int> (std::floor (x0)));
+           x < std::min (size, static_cast<int> (std::ceil (x1))); ++x)
       {
         float& z = zbuf[static_cast<std::size_t> (y) * size + x];
         z = std::min (z, (*scan.cloud)[i].z);
@@ -373,9 +375,9 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
     if (sensors.size () == 1)
       return 0;
     constexpr std::uint64_t kSensorStream = 5;
-    internal::Random rng (internal::hashIds ({opt.seed, kSensorStream, static_cast<std::uint64_t> (id.category),
-                                              static_cast<std::uint64_t> (id.instance),
-                                              static_cast<std::uint64_t> (id.view)}));
+    internal::Random rng (
+        internal::hashIds ({opt.seed, kSensorStream, static_cast<std::uint64_t> (id.category),
+                            static_cast<std::uint64_t> (id.instance), static_cast<std::uint64_t> (id.view)}));
     return static_cast<std::size_t> (rng.index (static_cast<int> (sensors.size ())));
   };
   const std::size_t n_cat = opt.categories.size (), per = static_cast<std::size_t> (opt.scans_per_category);
@@ -401,8 +403,8 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
     try
     {
       const ShapeCategory cat = opt.categories[static_cast<std::size_t> (k) / per];
-      const SyntheticScanId id = syntheticScanId (cat, static_cast<int> (static_cast<std::size_t> (k) % per),
-                                                  opt.instances_per_category);
+      const SyntheticScanId id =
+          syntheticScanId (cat, static_cast<int> (static_cast<std::size_t> (k) % per), opt.instances_per_category);
       SyntheticScan scan;
       const std::size_t sensor = sensorOf (id);
       if (!gens[sensor].generate (id, scan))
@@ -472,9 +474,8 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
              << " disparity_sigma=" << N.stereo_disparity_sigma << " correlation_pixels=" << N.correlation_pixels
              << " white_fraction=" << N.white_fraction << "\n";
   }
-  manifest
-           << "distance=" << opt.min_distance << "," << opt.max_distance << " elevation_rad=" << opt.min_elevation << ","
-           << opt.max_elevation << "\n"
+  manifest << "distance=" << opt.min_distance << "," << opt.max_distance << " elevation_rad=" << opt.min_elevation
+           << "," << opt.max_elevation << "\n"
            << "scan_naming=scan s shows instance s % instances_per_category from view s / instances_per_category\n";
   std::string werr;
   if (!writeFileAtomic ((tmp.path / "index.csv").string (), index, &werr) ||
@@ -549,7 +550,8 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
     const std::string png = internal::encodePng (sheet);
     if (png.empty () || !writeFileAtomic (opt.preview_png, png, &werr))
     {
-      error = "the dataset was written, but not the preview: " + (png.empty () ? std::string ("PNG encoding failed") : werr);
+      error = "the dataset was written, but not the preview: " +
+              (png.empty () ? std::string ("PNG encoding failed") : werr);
       return SyntheticDatasetStatus::FAILURE;
     }
   }

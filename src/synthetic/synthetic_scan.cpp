@@ -120,8 +120,8 @@ struct InstanceShape
 InstanceShape
 drawInstance (std::uint64_t seed, ShapeCategory category, int instance)
 {
-  Random rng (internal::hashIds ({seed, kInstanceStream, static_cast<std::uint64_t> (category),
-                                  static_cast<std::uint64_t> (instance)}));
+  Random rng (internal::hashIds (
+      {seed, kInstanceStream, static_cast<std::uint64_t> (category), static_cast<std::uint64_t> (instance)}));
   InstanceShape s;
   s.info.category = category;
   s.info.instance = instance;
@@ -249,7 +249,8 @@ drawInstance (std::uint64_t seed, ShapeCategory category, int instance)
     const double p = rng.uniform ();
     s.pose = p < 0.6 ? 0 : (p < 0.8 ? 1 : 2);
     s.lean = rng.uniform (-0.35, 0.15);
-    s.body_radii = Vec3 (0.20, 0.22, 0.28).cwiseProduct (Vec3 (rng.uniform (0.9, 1.15), rng.uniform (0.9, 1.15), rng.uniform (0.9, 1.1)));
+    s.body_radii = Vec3 (0.20, 0.22, 0.28)
+                       .cwiseProduct (Vec3 (rng.uniform (0.9, 1.15), rng.uniform (0.9, 1.15), rng.uniform (0.9, 1.1)));
     s.head_scale = rng.uniform (0.85, 1.2);
     s.head_yaw = rng.uniform (-0.5, 0.5);
     s.head_pitch = rng.uniform (-0.3, 0.3);
@@ -262,7 +263,8 @@ drawInstance (std::uint64_t seed, ShapeCategory category, int instance)
     s.leg_spread = rng.uniform (0.1, 0.5);
     s.limb_scale = rng.uniform (0.85, 1.2);
     const char* poses[3] = {"sitting", "standing", "lying"};
-    std::snprintf (text, sizeof text, "teddy scale=%.3f %s lean=%.2f head=%.2f", s.scale, poses[s.pose], s.lean, s.head_scale);
+    std::snprintf (text, sizeof text, "teddy scale=%.3f %s lean=%.2f head=%.2f", s.scale, poses[s.pose], s.lean,
+                   s.head_scale);
     break;
   }
   }
@@ -332,8 +334,8 @@ buildParts (const InstanceShape& s, Random& view_rng)
     prof.emplace_back (0.0, 0.0);
     const SolidPtr can = internal::makeRevolution (Vec3::Zero (), prof);
     if (s.lying)
-      parts.push_back (internal::makePlaced (can, Eigen::AngleAxisd (0.5 * kPi, Vec3::UnitX ()).toRotationMatrix (),
-                                             Vec3::Zero ()));
+      parts.push_back (
+          internal::makePlaced (can, Eigen::AngleAxisd (0.5 * kPi, Vec3::UnitX ()).toRotationMatrix (), Vec3::Zero ()));
     else
       parts.push_back (can);
     break;
@@ -459,8 +461,8 @@ buildParts (const InstanceShape& s, Random& view_rng)
     for (int i = 0; i < 2; ++i)
     {
       const double side = i == 0 ? -1.0 : 1.0;
-      const Vec3 dir = s.pose == 1 ? Vec3 (0.1, side * 0.3 * s.leg_spread, -1.0)
-                                   : Vec3 (1.0, side * s.leg_spread, -0.15);
+      const Vec3 dir =
+          s.pose == 1 ? Vec3 (0.1, side * 0.3 * s.leg_spread, -1.0) : Vec3 (1.0, side * s.leg_spread, -0.15);
       const Vec3 hip (0.04, side * 0.5 * br.y (), 0.32 - 0.55 * br.z ());
       lower.push_back ({hip + dir.normalized () * 0.12 * ls, alongZ (dir), Vec3 (0.08, 0.08, 0.16) * ls});
     }
@@ -493,7 +495,8 @@ buildObject (const InstanceShape& s, Random& view_rng)
 struct Camera
 {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity (); // camera to world
-  Vec3 ray (const KinectIntrinsics& k, double u, double v) const
+  Vec3
+  ray (const KinectIntrinsics& k, double u, double v) const
   {
     return pose.linear () * Vec3 ((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0).normalized ();
   }
@@ -557,10 +560,10 @@ projectBox (const KinectIntrinsics& k, const Camera& cam, const Aabb& box, int m
 /// What a pixel of the noise-free render sees.
 enum PixelState : std::uint8_t
 {
-  EMPTY = 0,     // background (table or nothing): removed
-  OBJECT = 1,    // measured object surface
-  OCCLUDED = 2,  // the occluder is in front: segmented away
-  SHADOWED = 3   // projector cannot illuminate it: no depth
+  EMPTY = 0,    // background (table or nothing): removed
+  OBJECT = 1,   // measured object surface
+  OCCLUDED = 2, // the occluder is in front: segmented away
+  SHADOWED = 3  // projector cannot illuminate it: no depth
 };
 
 struct RenderInput
@@ -666,7 +669,8 @@ render (const KinectIntrinsics& K, const KinectNoiseModel& noise, RenderInput in
   {
     auto hiddenBy = [&] (double slide, std::vector<std::uint8_t>* mark) {
       internal::SolidUnion occ;
-      occ.add (internal::makeBox (in.occluder_base + in.occluder_side * slide, rotZ (in.occluder_yaw), in.occluder_half));
+      occ.add (
+          internal::makeBox (in.occluder_base + in.occluder_side * slide, rotZ (in.occluder_yaw), in.occluder_half));
       std::size_t hidden = 0;
       for (std::size_t i = 0; i < n; ++i)
       {
@@ -700,7 +704,8 @@ render (const KinectIntrinsics& K, const KinectNoiseModel& noise, RenderInput in
         ++out.occluded_pixels;
       }
     // Keep the placed occluder for the projector shadows below.
-    occluder_storage.add (internal::makeBox (in.occluder_base + in.occluder_side * hi, rotZ (in.occluder_yaw), in.occluder_half));
+    occluder_storage.add (
+        internal::makeBox (in.occluder_base + in.occluder_side * hi, rotZ (in.occluder_yaw), in.occluder_half));
     in.occluder = &occluder_storage;
   }
 
@@ -729,7 +734,8 @@ render (const KinectIntrinsics& K, const KinectNoiseModel& noise, RenderInput in
     const Vec3 pc ((u - K.cx) * z / K.fx, (v - K.cy) * z / K.fy, z);
     if (in.remove_plane && (Rwc * pc + eye).z () < kPlaneRemovalThreshold)
       return;
-    cloud.push_back (pcl::PointXYZ (static_cast<float> (pc.x ()), static_cast<float> (pc.y ()), static_cast<float> (pc.z ())));
+    cloud.push_back (
+        pcl::PointXYZ (static_cast<float> (pc.x ()), static_cast<float> (pc.y ()), static_cast<float> (pc.z ())));
     pixels.emplace_back (static_cast<std::uint16_t> (u), static_cast<std::uint16_t> (v));
   };
 
@@ -781,7 +787,8 @@ render (const KinectIntrinsics& K, const KinectNoiseModel& noise, RenderInput in
       const bool all = c00 < n && c10 < n && c01 < n && c11 < n && state[c00] == OBJECT && state[c10] == OBJECT &&
                        state[c01] == OBJECT && state[c11] == OBJECT;
       if (all && std::max ({depth[c00], depth[c10], depth[c01], depth[c11]}) -
-                         std::min ({depth[c00], depth[c10], depth[c01], depth[c11]}) < 0.02f)
+                         std::min ({depth[c00], depth[c10], depth[c01], depth[c11]}) <
+                     0.02f)
       {
         // On one surface: interpolate.
         const double a = fu - iu, b = fv - iv;
@@ -830,8 +837,8 @@ render (const KinectIntrinsics& K, const KinectNoiseModel& noise, RenderInput in
 const std::vector<ShapeCategory>&
 allShapeCategories ()
 {
-  static const std::vector<ShapeCategory> all = {ShapeCategory::SACK,  ShapeCategory::CAN,     ShapeCategory::BOX,
-                                                 ShapeCategory::TEDDY, ShapeCategory::BALL,    ShapeCategory::AMPHORA,
+  static const std::vector<ShapeCategory> all = {ShapeCategory::SACK,  ShapeCategory::CAN,  ShapeCategory::BOX,
+                                                 ShapeCategory::TEDDY, ShapeCategory::BALL, ShapeCategory::AMPHORA,
                                                  ShapeCategory::PLATE};
   return all;
 }
@@ -937,8 +944,8 @@ SyntheticScanGenerator::checkSettings (const std::string& method) const
   else if (intrinsics_.width <= 0 || intrinsics_.height <= 0 || intrinsics_.width > 65535 ||
            intrinsics_.height > 65535 || !(intrinsics_.fx > 0.0) || !(intrinsics_.fy > 0.0))
     problem = "invalid intrinsics";
-  else if (noise_.enabled && !(noise_.baseline > 0.0 && noise_.disparity_step >= 0.0 &&
-                               noise_.dropout_begin < noise_.dropout_end))
+  else if (noise_.enabled &&
+           !(noise_.baseline > 0.0 && noise_.disparity_step >= 0.0 && noise_.dropout_begin < noise_.dropout_end))
     problem = "invalid noise model";
   if (problem)
   {
@@ -954,8 +961,8 @@ SyntheticScanGenerator::getInstance (ShapeCategory category, int instance) const
   const InstanceShape shape = drawInstance (seed_, category, instance);
   SyntheticInstance info = shape.info;
   // The extent of the built object (a teddy's pose varies a little per view: view 0's).
-  Random view_rng (internal::hashIds ({seed_, kViewStream, static_cast<std::uint64_t> (category),
-                                       static_cast<std::uint64_t> (instance), 0}));
+  Random view_rng (internal::hashIds (
+      {seed_, kViewStream, static_cast<std::uint64_t> (category), static_cast<std::uint64_t> (instance), 0}));
   const Aabb box = buildObject (shape, view_rng).bounds ();
   info.extent = box.hi - box.lo;
   return info;
@@ -1000,8 +1007,10 @@ SyntheticScanGenerator::generate (const SyntheticScanId& id, SyntheticScan& scan
     const double elevation = view_rng.uniform (min_elevation_, max_elevation_);
     double distance = view_rng.uniform (min_distance_, max_distance_);
     const double roll = std::clamp (view_rng.normal () * 0.05, -0.15, 0.15);
-    const Vec3 jitter (view_rng.uniform (-0.03, 0.03), view_rng.uniform (-0.03, 0.03), view_rng.uniform (-0.25, 0.25) * height);
-    const Vec3 dir (std::cos (elevation) * std::cos (azimuth), std::cos (elevation) * std::sin (azimuth), std::sin (elevation));
+    const Vec3 jitter (view_rng.uniform (-0.03, 0.03), view_rng.uniform (-0.03, 0.03),
+                       view_rng.uniform (-0.25, 0.25) * height);
+    const Vec3 dir (std::cos (elevation) * std::cos (azimuth), std::cos (elevation) * std::sin (azimuth),
+                    std::sin (elevation));
     // Occluder draws (always made, so the stream does not depend on the outcome).
     const bool occ_wanted = view_rng.chance (0.5);
     const double occ_target = view_rng.uniform () * max_occlusion_;
@@ -1057,8 +1066,9 @@ SyntheticScanGenerator::generate (const SyntheticScanId& id, SyntheticScan& scan
     }
     RenderOutput out;
     render (intrinsics_, noise_, in, noise_rng, *scan.cloud, scan.pixels, out);
-    scan.occluded_fraction =
-        out.object_pixels > 0 ? static_cast<double> (out.occluded_pixels) / static_cast<double> (out.object_pixels) : 0.0;
+    scan.occluded_fraction = out.object_pixels > 0
+                                 ? static_cast<double> (out.occluded_pixels) / static_cast<double> (out.object_pixels)
+                                 : 0.0;
     if (scan.cloud->size () >= kMinScanPoints || attempt + 1 >= kMaxViewAttempts)
       return true;
   }

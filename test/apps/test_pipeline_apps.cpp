@@ -57,7 +57,8 @@ protected:
   SetUpTestSuite ()
   {
     std::system (("rm -rf '" + kWork + "' && mkdir -p '" + kWork + "'").c_str ());
-    ASSERT_EQ (run (std::string (SYNTH) + " --out " + kWork + "/ds --scans-per-category 8 --categories box,ball,can "
+    ASSERT_EQ (run (std::string (SYNTH) + " --out " + kWork +
+                    "/ds --scans-per-category 8 --categories box,ball,can "
                     "--threads 2"),
                0);
   }
@@ -127,13 +128,14 @@ TEST_F (PipelineApps, TrainClassifyMergeEval)
                0)
         << err;
   }
-  ASSERT_EQ (run (std::string (MERGE) + " --out " + kWork + "/merged.smh " + kWork + "/a.smh " + kWork + "/b.smh", &out,
-                  &err),
-             0)
+  ASSERT_EQ (
+      run (std::string (MERGE) + " --out " + kWork + "/merged.smh " + kWork + "/a.smh " + kWork + "/b.smh", &out, &err),
+      0)
       << err;
   ASSERT_EQ (run (std::string (CLASSIFY) + " --model " + kWork + "/merged.smh " + files, &out, &err), 0) << err;
   // A model with another dictionary does not merge.
-  ASSERT_EQ (run (std::string (TRAIN) + " --dataset " + ds + " --model " + kWork + "/other.smh --seed 5 --threads 2"), 0);
+  ASSERT_EQ (run (std::string (TRAIN) + " --dataset " + ds + " --model " + kWork + "/other.smh --seed 5 --threads 2"),
+             0);
   EXPECT_EQ (run (std::string (MERGE) + " --out " + kWork + "/bad.smh " + kWork + "/a.smh " + kWork + "/other.smh",
                   &out, &err),
              2);
@@ -141,8 +143,10 @@ TEST_F (PipelineApps, TrainClassifyMergeEval)
   EXPECT_NE (err.find ("cannot be merged"), std::string::npos) << err;
 
   // eval: the JSON report schema of issue 6, and an HTML file.
-  ASSERT_EQ (run (std::string (EVAL) + " --dataset " + ds + " --repetitions 1 --methods shape_motif,fpfh_nn,esf_nn "
-                      "--threads 2 --report " + kWork + "/report.json --html " + kWork + "/report.html",
+  ASSERT_EQ (run (std::string (EVAL) + " --dataset " + ds +
+                      " --repetitions 1 --methods shape_motif,fpfh_nn,esf_nn "
+                      "--threads 2 --report " +
+                      kWork + "/report.json --html " + kWork + "/report.html",
                   &out, &err),
              0)
       << err;
@@ -171,17 +175,18 @@ TEST_F (PipelineApps, BadUsageExitsTwo)
 {
   std::string out, err;
   EXPECT_EQ (run (std::string (TRAIN) + " --model " + kWork + "/x.smh", &out, &err), 2);
-  EXPECT_EQ (run (std::string (TRAIN) + " --dataset " + kWork + "/no_such_dir --model " + kWork + "/x.smh", &out, &err), 2);
+  EXPECT_EQ (run (std::string (TRAIN) + " --dataset " + kWork + "/no_such_dir --model " + kWork + "/x.smh", &out, &err),
+             2);
   EXPECT_NE (err.find ("no_such_dir"), std::string::npos) << err;
   EXPECT_FALSE (exists (kWork + "/x.smh"));
-  EXPECT_EQ (run (std::string (TRAIN) + " --dataset " + kWork + "/ds --model " + kWork +
-                      "/x.smh --description-levels 1,9",
-                  &out, &err),
-             2);
+  EXPECT_EQ (
+      run (std::string (TRAIN) + " --dataset " + kWork + "/ds --model " + kWork + "/x.smh --description-levels 1,9",
+           &out, &err),
+      2);
   std::ofstream (kWork + "/corrupt.smh") << "PCLSMOTF garbage";
-  EXPECT_EQ (run (std::string (CLASSIFY) + " --model " + kWork + "/corrupt.smh " + kWork + "/ds/box/box_0_0.pcd", &out,
-                  &err),
-             2);
+  EXPECT_EQ (
+      run (std::string (CLASSIFY) + " --model " + kWork + "/corrupt.smh " + kWork + "/ds/box/box_0_0.pcd", &out, &err),
+      2);
   EXPECT_NE (err.find ("corrupt.smh"), std::string::npos) << err;
   EXPECT_EQ (run (std::string (CLASSIFY) + " --model " + kWork + "/corrupt.smh", &out, &err), 2);
   EXPECT_EQ (run (std::string (MERGE) + " " + kWork + "/corrupt.smh", &out, &err), 2);
@@ -225,15 +230,16 @@ TEST_F (PipelineApps, LabelFieldIsSegmentsOnlyOnRequest)
 {
   const std::string ds = kWork + "/ds", model = kWork + "/labels.smh";
   std::string out, err;
-  ASSERT_EQ (run (std::string (TRAIN) + " --dataset " + ds + " --model " + model + " --threads 2", &out, &err), 0) << err;
+  ASSERT_EQ (run (std::string (TRAIN) + " --dataset " + ds + " --model " + model + " --threads 2", &out, &err), 0)
+      << err;
   const std::string plain = ds + "/box/box_1_0.pcd", labeled = kWork + "/labeled_box.pcd";
   ASSERT_TRUE (addLabelField (plain, labeled));
   std::string out_plain, out_default, out_flag;
   ASSERT_EQ (run (std::string (CLASSIFY) + " --model " + model + " --json " + plain, &out_plain, &err), 0) << err;
   ASSERT_EQ (run (std::string (CLASSIFY) + " --model " + model + " --json " + labeled, &out_default, &err), 0) << err;
-  ASSERT_EQ (run (std::string (CLASSIFY) + " --model " + model + " --json --segments-from-label " + labeled, &out_flag,
-                  &err),
-             0)
+  ASSERT_EQ (
+      run (std::string (CLASSIFY) + " --model " + model + " --json --segments-from-label " + labeled, &out_flag, &err),
+      0)
       << err;
   auto j_plain = nlohmann::json::parse (out_plain), j_default = nlohmann::json::parse (out_default),
        j_flag = nlohmann::json::parse (out_flag);
@@ -254,8 +260,8 @@ TEST_F (PipelineApps, GapReport)
   std::string out, err;
   // "Real" objects: a second synthetic dataset of another seed and no ball category.
   ASSERT_EQ (run (std::string (SYNTH) + " --out " + real + " --scans-per-category 3 --categories box,can --seed 5"), 0);
-  ASSERT_EQ (run (std::string (GAP) + " --synthetic " + ds + " --real " + real + " --json " + kWork + "/gap.json --html " +
-                      kWork + "/gap.html",
+  ASSERT_EQ (run (std::string (GAP) + " --synthetic " + ds + " --real " + real + " --json " + kWork +
+                      "/gap.json --html " + kWork + "/gap.html",
                   &out, &err),
              0)
       << err;
@@ -275,7 +281,7 @@ TEST_F (PipelineApps, GapReport)
   EXPECT_EQ (run (std::string (GAP) + " --synthetic " + ds, &out, &err), 2);
   EXPECT_EQ (run (std::string (GAP) + " --synthetic " + ds + " --real " + kWork + "/missing", &out, &err), 2);
   EXPECT_EQ (run (std::string (GAP) + " --synthetic " + ds + " --real " + real + " --json " + kWork + "/no/dir/g.json",
-                 &out, &err),
+                  &out, &err),
              2);
   EXPECT_FALSE (exists (kWork + "/no"));
 }
@@ -284,10 +290,11 @@ TEST_F (PipelineApps, EvalExtraTrainJoinsTheTrainingSideOnly)
 {
   const std::string ds = kWork + "/ds", more = kWork + "/extra_train";
   std::string out, err;
-  ASSERT_EQ (run (std::string (SYNTH) + " --out " + more + " --scans-per-category 3 --categories plate,ball --seed 9"), 0);
-  ASSERT_EQ (run (std::string (EVAL) + " --dataset " + ds + " --methods esf_nn --report " + kWork + "/plain.json", &out,
-                  &err),
-             0)
+  ASSERT_EQ (run (std::string (SYNTH) + " --out " + more + " --scans-per-category 3 --categories plate,ball --seed 9"),
+             0);
+  ASSERT_EQ (
+      run (std::string (EVAL) + " --dataset " + ds + " --methods esf_nn --report " + kWork + "/plain.json", &out, &err),
+      0)
       << err;
   ASSERT_EQ (run (std::string (EVAL) + " --dataset " + ds + " --methods esf_nn --extra-train " + more + " --report " +
                       kWork + "/xt.json",
@@ -325,18 +332,21 @@ TEST_F (PipelineApps, IncrementalLearningEqualsMergingAShard)
   // the paper's incremental learning keeps the dictionary and adds prototypes.
   const std::string ds = kWork + "/ds", more = kWork + "/more", base = kWork + "/base.smh";
   std::string out, err;
-  ASSERT_EQ (run (std::string (SYNTH) + " --out " + more + " --scans-per-category 2 --categories ball,box,can --seed 3"), 0);
+  ASSERT_EQ (
+      run (std::string (SYNTH) + " --out " + more + " --scans-per-category 2 --categories ball,box,can --seed 3"), 0);
   ASSERT_EQ (run (std::string (TRAIN) + " --dataset " + ds + " --model " + base, &out, &err), 0) << err;
-  ASSERT_EQ (run (std::string (TRAIN) + " --dataset " + more + " --model " + kWork + "/incr.smh --incremental-from " + base,
-                  &out, &err),
-             0)
+  ASSERT_EQ (
+      run (std::string (TRAIN) + " --dataset " + more + " --model " + kWork + "/incr.smh --incremental-from " + base,
+           &out, &err),
+      0)
       << err;
-  ASSERT_EQ (run (std::string (TRAIN) + " --dataset " + more + " --model " + kWork + "/shard.smh --dictionary-from " + base,
-                  &out, &err),
-             0)
+  ASSERT_EQ (
+      run (std::string (TRAIN) + " --dataset " + more + " --model " + kWork + "/shard.smh --dictionary-from " + base,
+           &out, &err),
+      0)
       << err;
-  ASSERT_EQ (run (std::string (MERGE) + " --out " + kWork + "/merged_incr.smh " + base + " " + kWork + "/shard.smh", &out,
-                  &err),
+  ASSERT_EQ (run (std::string (MERGE) + " --out " + kWork + "/merged_incr.smh " + base + " " + kWork + "/shard.smh",
+                  &out, &err),
              0)
       << err;
   const std::string incr = slurp (kWork + "/incr.smh");
@@ -345,13 +355,13 @@ TEST_F (PipelineApps, IncrementalLearningEqualsMergingAShard)
   EXPECT_EQ (incr, slurp (kWork + "/merged_incr.smh"));
   // A category the model does not know, or parameters given with it: exit 2, nothing written.
   ASSERT_EQ (run (std::string (SYNTH) + " --out " + kWork + "/plates --scans-per-category 1 --categories plate"), 0);
-  EXPECT_EQ (run (std::string (TRAIN) + " --dataset " + kWork + "/plates --model " + kWork + "/x.smh --incremental-from " +
-                      base,
+  EXPECT_EQ (run (std::string (TRAIN) + " --dataset " + kWork + "/plates --model " + kWork +
+                      "/x.smh --incremental-from " + base,
                   &out, &err),
              2);
   EXPECT_NE (err.find ("plate"), std::string::npos) << err;
-  EXPECT_EQ (run (std::string (TRAIN) + " --dataset " + more + " --model " + kWork + "/x.smh --sigma 0.01 --incremental-from " +
-                      base,
+  EXPECT_EQ (run (std::string (TRAIN) + " --dataset " + more + " --model " + kWork +
+                      "/x.smh --sigma 0.01 --incremental-from " + base,
                   &out, &err),
              2);
   EXPECT_FALSE (exists (kWork + "/x.smh"));

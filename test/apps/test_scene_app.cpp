@@ -138,14 +138,14 @@ protected:
     std::string err;
     setup_error_.clear ();
     if (run (quote (SHAPE_MOTIF_SYNTH_APP) + " --out " + quote (mine + "/dataset") +
-               " --scans-per-category 6 --instances-per-category 3 --categories box,can,ball --threads 2",
+                 " --scans-per-category 6 --instances-per-category 3 --categories box,can,ball --threads 2",
              nullptr, &err) != 0)
     {
       setup_error_ = "shape_motif_synth failed: " + err;
       return;
     }
     if (run (quote (SHAPE_MOTIF_TRAIN_APP) + " --dataset " + quote (mine + "/dataset") + " --model " +
-               quote (mine + "/tiny.smh") + " --threads 2",
+                 quote (mine + "/tiny.smh") + " --threads 2",
              nullptr, &err) != 0)
     {
       setup_error_ = "shape_motif_train failed: " + err;
@@ -235,8 +235,8 @@ pickScan (const std::vector<IndexRow>& rows, const std::string& category)
 /// table plane z = 0 (world) with two training objects moved apart on it,
 /// plus some NaN points. Returns the number of finite points.
 std::size_t
-composeScene (const std::string& dataset, const std::string& cat_a, const std::string& cat_b,
-              const std::string& path, std::vector<Eigen::Vector3d>& centroids_cam)
+composeScene (const std::string& dataset, const std::string& cat_a, const std::string& cat_b, const std::string& path,
+              std::vector<Eigen::Vector3d>& centroids_cam)
 {
   const auto rows = readIndex (dataset);
   const IndexRow* a = pickScan (rows, cat_a);
@@ -299,7 +299,8 @@ composeScene (const std::string& dataset, const std::string& cat_a, const std::s
     for (double y = lo.y () - 0.3; y <= hi.y () + 0.3; y += 0.005)
     {
       const Eigen::Vector3d p = world_to_cam * Eigen::Vector3d (x, y, jitter (rng));
-      cloud.push_back (pcl::PointXYZ (static_cast<float> (p.x ()), static_cast<float> (p.y ()), static_cast<float> (p.z ())));
+      cloud.push_back (
+          pcl::PointXYZ (static_cast<float> (p.x ()), static_cast<float> (p.y ()), static_cast<float> (p.z ())));
     }
   centroids_cam.clear ();
   for (const auto& o : objects)
@@ -309,7 +310,8 @@ composeScene (const std::string& dataset, const std::string& cat_a, const std::s
     {
       const Eigen::Vector3d p = world_to_cam * pw;
       c += p;
-      cloud.push_back (pcl::PointXYZ (static_cast<float> (p.x ()), static_cast<float> (p.y ()), static_cast<float> (p.z ())));
+      cloud.push_back (
+          pcl::PointXYZ (static_cast<float> (p.x ()), static_cast<float> (p.y ()), static_cast<float> (p.z ())));
     }
     centroids_cam.push_back (c / static_cast<double> (o.size ()));
   }
@@ -458,7 +460,8 @@ TEST_F (SceneApp, PlaneOnlySceneHasNoCandidates)
   pcl::PointCloud<pcl::PointXYZ> plane;
   for (int i = 0; i < 100; ++i)
     for (int k = 0; k < 100; ++k)
-      plane.push_back (pcl::PointXYZ (0.01f * static_cast<float> (i) - 0.5f, 0.01f * static_cast<float> (k) - 0.5f, 1.0f));
+      plane.push_back (
+          pcl::PointXYZ (0.01f * static_cast<float> (i) - 0.5f, 0.01f * static_cast<float> (k) - 0.5f, 1.0f));
   ASSERT_EQ (pcl::io::savePCDFileBinary (scene_path, plane), 0);
   std::remove (out_path.c_str ());
   std::string out, err;
@@ -566,18 +569,18 @@ TEST_F (SceneApp, BadUsageExitsTwoWithoutOutput)
     std::string what, cmd;
   };
   const std::vector<Case> cases{
-    {"missing --model", scene ("", good_scene, out_path)},
-    {"missing --scene", scene (modelPath (), "", out_path)},
-    {"missing --out", scene (modelPath (), good_scene, "")},
-    {"model file missing", scene (kWork + "/no_such_model.smh", good_scene, out_path)},
-    {"corrupt model", scene (corrupt_model, good_scene, out_path)},
-    {"truncated model", scene (truncated_model, good_scene, out_path)},
-    {"scene missing", scene (modelPath (), kWork + "/no_such_scene.pcd", out_path)},
-    {"scene not a PCD", scene (modelPath (), text_scene, out_path)},
-    {"scene without x/y/z", scene (modelPath (), no_xyz, out_path)},
-    {"scene without finite points", scene (modelPath (), all_nan, out_path)},
-    {"bad --min-confidence", scene (modelPath (), good_scene, out_path, "--min-confidence 1.5")},
-    {"unknown option", scene (modelPath (), good_scene, out_path, "--frobnicate")},
+      {"missing --model", scene ("", good_scene, out_path)},
+      {"missing --scene", scene (modelPath (), "", out_path)},
+      {"missing --out", scene (modelPath (), good_scene, "")},
+      {"model file missing", scene (kWork + "/no_such_model.smh", good_scene, out_path)},
+      {"corrupt model", scene (corrupt_model, good_scene, out_path)},
+      {"truncated model", scene (truncated_model, good_scene, out_path)},
+      {"scene missing", scene (modelPath (), kWork + "/no_such_scene.pcd", out_path)},
+      {"scene not a PCD", scene (modelPath (), text_scene, out_path)},
+      {"scene without x/y/z", scene (modelPath (), no_xyz, out_path)},
+      {"scene without finite points", scene (modelPath (), all_nan, out_path)},
+      {"bad --min-confidence", scene (modelPath (), good_scene, out_path, "--min-confidence 1.5")},
+      {"unknown option", scene (modelPath (), good_scene, out_path, "--frobnicate")},
   };
   for (const auto& c : cases)
   {

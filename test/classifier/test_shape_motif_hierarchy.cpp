@@ -299,7 +299,7 @@ TEST (ShapeMotifHierarchyBadInput, UntrainedEmptyNaNAndMismatches)
   EXPECT_FALSE (m.describe (two, d)); // fewer than 3 finite points
   auto normals = std::make_shared<pcl::PointCloud<pcl::Normal>> (5, 1);
   EXPECT_FALSE (m.describe (box, d, normals)); // wrong size
-  EXPECT_TRUE (m.describe (box, d)); // a real candidate describes fine untrained
+  EXPECT_TRUE (m.describe (box, d));           // a real candidate describes fine untrained
   EXPECT_GE (d.graph.size (), 1u);
   EXPECT_TRUE (d.graph.words.empty ());
 
@@ -317,7 +317,7 @@ TEST (ShapeMotifHierarchyBadInput, UntrainedEmptyNaNAndMismatches)
   EXPECT_FALSE (m.setParameters (p));
 
   Data d2 = makeData (1, 5);
-  EXPECT_FALSE (m.train (d2.clouds, {0, 1}, kCategories)); // sizes differ
+  EXPECT_FALSE (m.train (d2.clouds, {0, 1}, kCategories));    // sizes differ
   EXPECT_FALSE (m.train (d2.clouds, {0, 1, 7}, kCategories)); // label out of range
   EXPECT_FALSE (m.isTrained ());
 }

@@ -14,10 +14,7 @@
 
 using namespace pcl::shape_motif;
 
-TEST (Common, VersionString)
-{
-  EXPECT_FALSE (getVersionString ().empty ());
-}
+TEST (Common, VersionString) { EXPECT_FALSE (getVersionString ().empty ()); }
 
 TEST (SegmentGraph, BuildAndQuery)
 {
@@ -111,14 +108,17 @@ TEST (LabeledScene, ExtractDropsTableNaNAndSmallObjects)
   pcl::PointCloud<pcl::PointXYZRGBL> scene;
   auto add = [&] (float x, std::uint32_t label) {
     pcl::PointXYZRGBL p;
-    p.x = x; p.y = 0.f; p.z = 1.f; p.label = label;
+    p.x = x;
+    p.y = 0.f;
+    p.z = 1.f;
+    p.label = label;
     scene.push_back (p);
   };
-  add (0.f, 0);   // invalid
-  add (0.f, 3);   // table
-  add (1.f, 21);  // object 2
-  add (2.f, 22);  // object 2, other part
-  add (3.f, 35);  // object 3
+  add (0.f, 0);  // invalid
+  add (0.f, 3);  // table
+  add (1.f, 21); // object 2
+  add (2.f, 22); // object 2, other part
+  add (3.f, 35); // object 3
   add (std::numeric_limits<float>::quiet_NaN (), 21);
   const auto objs = extractLabeledObjects (scene, 1);
   ASSERT_EQ (objs.size (), 2u);

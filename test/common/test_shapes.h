@@ -25,9 +25,9 @@ using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
 struct ShapeGrid
 {
-  float step = 0.003f;                      ///< surface sampling [m]
-  float box_min = 0.08f, box_max = 0.2f;    ///< box edge lengths [m]
-  float ball_min = 0.05f, ball_max = 0.1f;  ///< ball radius [m]
+  float step = 0.003f;                     ///< surface sampling [m]
+  float box_min = 0.08f, box_max = 0.2f;   ///< box edge lengths [m]
+  float ball_min = 0.05f, ball_max = 0.1f; ///< ball radius [m]
   float can_r_min = 0.03f, can_r_max = 0.06f, can_h_min = 0.08f, can_h_max = 0.2f;
 };
 
@@ -107,7 +107,8 @@ makeCan (std::mt19937& rng, const ShapeGrid& g = ShapeGrid ())
   std::uniform_real_distribution<float> radius (g.can_r_min, g.can_r_max), height (g.can_h_min, g.can_h_max);
   const float r = radius (rng);
   const float h = height (rng);
-  const Eigen::Matrix3f R = randomRotation (rng) * Eigen::AngleAxisf (-1.2f, Eigen::Vector3f::UnitX ()).toRotationMatrix ();
+  const Eigen::Matrix3f R =
+      randomRotation (rng) * Eigen::AngleAxisf (-1.2f, Eigen::Vector3f::UnitX ()).toRotationMatrix ();
   const Eigen::Vector3f c (0.f, 0.f, 0.8f);
   auto cloud = std::make_shared<Cloud> ();
   const int around = static_cast<int> (2 * M_PI * r / g.step);

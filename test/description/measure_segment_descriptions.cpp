@@ -109,9 +109,9 @@ majorityFraction (const std::vector<std::uint32_t>& labels, std::size_t k)
   std::vector<std::size_t> c (k, 0);
   for (const auto l : labels)
     ++c[l];
-  return labels.empty () ? 0.0
-                         : static_cast<double> (*std::max_element (c.begin (), c.end ())) /
-                               static_cast<double> (labels.size ());
+  return labels.empty ()
+             ? 0.0
+             : static_cast<double> (*std::max_element (c.begin (), c.end ())) / static_cast<double> (labels.size ());
 }
 
 void
@@ -245,8 +245,8 @@ main (int argc, char** argv)
       dict.setWordAssignment (HierarchicalDictionary::WordAssignment::TREE_DESCENT);
       const auto dt = dict.categoryDistribution (descriptions, cat, 2);
       const auto dtg = dict.categoryDistribution (descriptions, geo, 2);
-      std::printf ("  tree descent: purity cat L1 L2 L3 %.3f %.3f %.3f, planar/curved %.3f %.3f %.3f\n",
-                   purity (dt[0]), purity (dt[1]), purity (dt[2]), purity (dtg[0]), purity (dtg[1]), purity (dtg[2]));
+      std::printf ("  tree descent: purity cat L1 L2 L3 %.3f %.3f %.3f, planar/curved %.3f %.3f %.3f\n", purity (dt[0]),
+                   purity (dt[1]), purity (dt[2]), purity (dtg[0]), purity (dtg[1]), purity (dtg[2]));
       HierarchicalDictionary single;
       single.setNumberOfRestarts (1);
       const auto t_train = std::chrono::steady_clock::now ();

@@ -48,16 +48,17 @@ struct SegmentedObject
 
 /// Positions (into \a indices) of one point per voxel of size \a leaf: the
 /// lowest-index point of each occupied voxel, in ascending order.
-template <typename PointT> inline std::vector<std::size_t>
+template <typename PointT>
+inline std::vector<std::size_t>
 voxelPick (const pcl::PointCloud<PointT>& cloud, const pcl::Indices& indices, double leaf)
 {
   std::map<std::tuple<long, long, long>, std::size_t> first;
   for (std::size_t k = 0; k < indices.size (); ++k)
   {
     const auto& p = cloud[indices[k]];
-    const auto key = std::make_tuple (static_cast<long> (std::floor (p.x / leaf)),
-                                      static_cast<long> (std::floor (p.y / leaf)),
-                                      static_cast<long> (std::floor (p.z / leaf)));
+    const auto key =
+        std::make_tuple (static_cast<long> (std::floor (p.x / leaf)), static_cast<long> (std::floor (p.y / leaf)),
+                         static_cast<long> (std::floor (p.z / leaf)));
     first.emplace (key, k);
   }
   std::vector<std::size_t> out;
@@ -121,8 +122,8 @@ groundTruthObject (const pcl::PointCloud<pcl::PointXYZRGBL>& scene, const Labele
 /// in \a normals (one per cloud point) so that they can be reused.
 inline SegmentedObject
 regionGrowingObject (const pcl::PointCloud<pcl::PointXYZRGBL>& scene, const LabeledObject& object, double leaf,
-                     double contact_radius, std::size_t min_segment_points, double normal_radius,
-                     double smoothness_deg, pcl::PointCloud<pcl::Normal>::Ptr normals = nullptr)
+                     double contact_radius, std::size_t min_segment_points, double normal_radius, double smoothness_deg,
+                     pcl::PointCloud<pcl::Normal>::Ptr normals = nullptr)
 {
   SegmentedObject out;
   out.cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
@@ -232,8 +233,8 @@ addPlane (pcl::PointCloud<pcl::PointXYZ>& cloud, pcl::Indices& seg, const Eigen:
 
 /// Noisy half cylinder side (facing -z, as a camera sees it) of radius r, height h.
 inline void
-addCylinder (pcl::PointCloud<pcl::PointXYZ>& cloud, pcl::Indices& seg, const Eigen::Vector3f& centre, float r,
-             float h, float noise, std::mt19937& gen)
+addCylinder (pcl::PointCloud<pcl::PointXYZ>& cloud, pcl::Indices& seg, const Eigen::Vector3f& centre, float r, float h,
+             float noise, std::mt19937& gen)
 {
   std::normal_distribution<float> n (0.0f, noise);
   const float step = 0.005f / r;
@@ -242,7 +243,8 @@ addCylinder (pcl::PointCloud<pcl::PointXYZ>& cloud, pcl::Indices& seg, const Eig
     {
       const float rr = r + n (gen);
       seg.push_back (static_cast<pcl::index_t> (cloud.size ()));
-      cloud.push_back (pcl::PointXYZ (centre.x () + rr * std::cos (t), centre.y () + y, centre.z () + rr * std::sin (t)));
+      cloud.push_back (
+          pcl::PointXYZ (centre.x () + rr * std::cos (t), centre.y () + y, centre.z () + rr * std::sin (t)));
     }
 }
 

@@ -306,10 +306,11 @@ TEST (SegmentDescriptionEstimation, BadInputFailsCleanly)
 }
 
 // ---- every instantiated point type gives the same result ----
-template <typename PointT> class SegmentDescriptionTyped : public ::testing::Test
-{
-};
-using PointTypes = ::testing::Types<pcl::PointXYZ, pcl::PointXYZRGB, pcl::PointXYZRGBA, pcl::PointXYZRGBL, pcl::PointNormal>;
+template <typename PointT>
+class SegmentDescriptionTyped : public ::testing::Test
+{};
+using PointTypes =
+    ::testing::Types<pcl::PointXYZ, pcl::PointXYZRGB, pcl::PointXYZRGBA, pcl::PointXYZRGBL, pcl::PointNormal>;
 TYPED_TEST_SUITE (SegmentDescriptionTyped, PointTypes);
 
 TYPED_TEST (SegmentDescriptionTyped, SameAsPointXYZ)

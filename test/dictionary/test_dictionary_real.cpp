@@ -119,7 +119,8 @@ syntheticDescriptions (std::vector<Description>& d, std::vector<std::uint32_t>& 
       auto c = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
       pcl::Indices seg;
       if (i % 2)
-        test::addCylinder (*c, seg, {0.0f, -0.05f, 0.9f}, 0.03f + 0.005f * static_cast<float> (i % 5), 0.1f, noise, gen);
+        test::addCylinder (*c, seg, {0.0f, -0.05f, 0.9f}, 0.03f + 0.005f * static_cast<float> (i % 5), 0.1f, noise,
+                           gen);
       else
         test::addSphere (*c, seg, {0.0f, 0.0f, 0.9f}, 0.04f + 0.01f * static_cast<float> (i % 4), noise, gen);
       Description x;

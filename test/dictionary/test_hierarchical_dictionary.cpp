@@ -153,7 +153,7 @@ TEST (HierarchicalDictionary, IdenticalAndSingleDescriptions)
   {
     for (const auto& w : dict.getWords (f))
       EXPECT_LT ((w - same[0]).norm (), 1e-15); // the mean of identical rows
-    EXPECT_EQ (dict.getWord (same[0], f), 0u); // ties go to the lowest index
+    EXPECT_EQ (dict.getWord (same[0], f), 0u);  // ties go to the lowest index
     EXPECT_EQ (dict.getWordSizes (f)[0], 20u);
   }
   ASSERT_TRUE (dict.train ({same[0]}));

@@ -41,7 +41,8 @@ makeObject (int shape, std::mt19937& rng, int samples = 1500)
     {
       const int axis = static_cast<int> (u (rng) * 3) % 3;
       const double sign = u (rng) < 0.5 ? -1.0 : 1.0;
-      Eigen::Vector3d local (half.x () * (2 * u (rng) - 1), half.y () * (2 * u (rng) - 1), half.z () * (2 * u (rng) - 1));
+      Eigen::Vector3d local (half.x () * (2 * u (rng) - 1), half.y () * (2 * u (rng) - 1),
+                             half.z () * (2 * u (rng) - 1));
       local[axis] = sign * half[axis];
       Eigen::Vector3d ln = Eigen::Vector3d::Zero ();
       ln[axis] = sign;

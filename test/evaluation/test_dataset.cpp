@@ -55,9 +55,9 @@ asciiPcd (const std::string& fields, const std::string& types, const std::string
   std::string counts;
   for (std::size_t i = 0; i < nf; ++i)
     counts += i ? " 1" : "1";
-  std::string s = "# .PCD v0.7\nVERSION 0.7\nFIELDS " + fields + "\nSIZE " + sizes + "\nTYPE " + types +
-                  "\nCOUNT " + counts + "\nWIDTH " + std::to_string (rows.size ()) +
-                  "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + std::to_string (rows.size ()) + "\nDATA ascii\n";
+  std::string s = "# .PCD v0.7\nVERSION 0.7\nFIELDS " + fields + "\nSIZE " + sizes + "\nTYPE " + types + "\nCOUNT " +
+                  counts + "\nWIDTH " + std::to_string (rows.size ()) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " +
+                  std::to_string (rows.size ()) + "\nDATA ascii\n";
   for (const auto& r : rows)
     s += r + "\n";
   return s;
@@ -241,7 +241,8 @@ TEST (ExtractApp, XyzOnlyAndVoxelGrid)
   EXPECT_FALSE (test::fileExists (d + "/bad"));
   ASSERT_EQ (run (extractApp () + " --scene " + scene + " --out " + d + "/full --category box"), 0);
   ASSERT_EQ (run (extractApp () + " --scene " + scene + " --out " + d + "/xyz --category box --xyz-only"), 0);
-  ASSERT_EQ (run (extractApp () + " --scene " + scene + " --out " + d + "/vox --category box --xyz-only --leaf 0.005"), 0);
+  ASSERT_EQ (run (extractApp () + " --scene " + scene + " --out " + d + "/vox --category box --xyz-only --leaf 0.005"),
+             0);
   DatasetLoadOptions with_labels;
   with_labels.segments_from_label = true;
   Dataset full, xyz, vox;
@@ -260,8 +261,9 @@ TEST (ExtractApp, XyzOnlyAndVoxelGrid)
     EXPECT_LT (vox.objects[i].cloud->size (), full.objects[i].cloud->size () / 2);
     std::set<std::array<long, 3>> cells;
     for (const auto& p : *vox.objects[i].cloud)
-      EXPECT_TRUE (cells.insert ({std::lround (std::floor (p.x / 0.005)), std::lround (std::floor (p.y / 0.005)),
-                                  std::lround (std::floor (p.z / 0.005))})
+      EXPECT_TRUE (cells
+                       .insert ({std::lround (std::floor (p.x / 0.005)), std::lround (std::floor (p.y / 0.005)),
+                                 std::lround (std::floor (p.z / 0.005))})
                        .second)
           << "two centroids in one cell";
   }

@@ -187,9 +187,13 @@ class OracleMethod : public Method
 public:
   explicit OracleMethod (std::vector<std::size_t> truth) : truth_ (std::move (truth)) {}
   std::string
-  getName () const override { return "oracle"; }
+  getName () const override
+  {
+    return "oracle";
+  }
   bool
-  train (const std::vector<std::size_t>& objects, const std::vector<std::size_t>&, std::size_t nc, std::string*) override
+  train (const std::vector<std::size_t>& objects, const std::vector<std::size_t>&, std::size_t nc,
+         std::string*) override
   {
     nc_ = nc;
     ++trained_;

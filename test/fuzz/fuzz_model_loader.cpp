@@ -51,7 +51,7 @@ LLVMFuzzerTestOneInput (const std::uint8_t* data, std::size_t size)
     pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);
     return true;
   }();
-  (void) quiet;
+  (void)quiet;
   const std::string input (reinterpret_cast<const char*> (data), size);
   const bool whole = size >= 8 && std::memcmp (data, pcl::shape_motif::internal::kModelMagic, 8) == 0;
   Classifier m;

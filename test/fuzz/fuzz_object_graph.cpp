@@ -32,7 +32,7 @@ LLVMFuzzerTestOneInput (const std::uint8_t* data, std::size_t size)
     pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);
     return true;
   }();
-  (void) quiet;
+  (void)quiet;
   if (size < 1)
     return 0;
   const std::uint8_t flags = data[0];

@@ -101,10 +101,10 @@ TEST_F (HandCase, HierarchyMatchesEquations1to3)
   ASSERT_TRUE (h.addTrainingInstance (B, 0));
   ASSERT_TRUE (h.addTrainingInstance (C, 1));
   ASSERT_EQ (h.getNumberOfLevels (), 2u);
-  EXPECT_EQ (h.getLevelSize (1).vertices, 2u); // {w0}, {w1}
-  EXPECT_EQ (h.getLevelSize (1).edges, 2u);    // w0-w1 (A), w0-w0 (C, self loop)
+  EXPECT_EQ (h.getLevelSize (1).vertices, 2u);   // {w0}, {w1}
+  EXPECT_EQ (h.getLevelSize (1).edges, 2u);      // w0-w1 (A), w0-w0 (C, self loop)
   EXPECT_EQ (h.getLevelSize (1).prototypes, 5u); // A: 2, B: 1, C: 2
-  EXPECT_EQ (h.getLevelSize (2).vertices, 2u); // w0-w1, w0-w0
+  EXPECT_EQ (h.getLevelSize (2).vertices, 2u);   // w0-w1, w0-w0
   EXPECT_EQ (h.getLevelSize (2).edges, 0u);
 
   // Query Q: words [0,1].
@@ -369,4 +369,3 @@ TEST (MotifBadInput, RejectsInvalidGraphsCleanly)
   EXPECT_FALSE (e.merge (other, &error));
   EXPECT_NE (error.find ("category"), std::string::npos);
 }
-

@@ -124,8 +124,8 @@ protected:
     dataset_ = root_ + "/dataset";
     // Tiny dataset: 2 categories x 3 scans.
     const AppRun s = run ({kSynth, "--out", dataset_, "--categories", "box,ball", "--scans-per-category", "3",
-                        "--instances-per-category", "2", "--occlusion", "0", "--seed", "3", "--threads", "1"},
-                       root_);
+                           "--instances-per-category", "2", "--occlusion", "0", "--seed", "3", "--threads", "1"},
+                          root_);
     ASSERT_EQ (s.code, 0) << s.err;
     for (const auto& c : listDir (dataset_))
       for (const auto& f : listDir (dataset_ + "/" + c))
@@ -341,7 +341,8 @@ TEST_F (Apps, TrainingKilledDuringTheSaveKeepsThePreviousModel)
   // 2. Killed at random times of a whole run: the model file is always the
   // old one or a complete new one, never a broken one.
   const auto s0 = std::chrono::steady_clock::now ();
-  const AppRun full = run ({kTrain, "--dataset", dataset_, "--model", dir + "/new.smh", "--seed", "2", "--threads", "1"}, dir);
+  const AppRun full =
+      run ({kTrain, "--dataset", dataset_, "--model", dir + "/new.smh", "--seed", "2", "--threads", "1"}, dir);
   ASSERT_EQ (full.code, 0) << full.err;
   const auto run_ms =
       std::chrono::duration_cast<std::chrono::milliseconds> (std::chrono::steady_clock::now () - s0).count ();
@@ -351,9 +352,8 @@ TEST_F (Apps, TrainingKilledDuringTheSaveKeepsThePreviousModel)
   std::uniform_int_distribution<long> when (0, run_ms + 50);
   for (int i = 0; i < 4; ++i)
   {
-    const pid_t p = spawn ({kTrain, "--dataset", dataset_, "--model", model, "--seed", i % 2 ? "1" : "2", "--threads",
-                            "1"},
-                           dir);
+    const pid_t p =
+        spawn ({kTrain, "--dataset", dataset_, "--model", model, "--seed", i % 2 ? "1" : "2", "--threads", "1"}, dir);
     std::this_thread::sleep_for (std::chrono::milliseconds (when (rng)));
     ::kill (p, SIGKILL);
     ::waitpid (p, &status, 0);

@@ -269,7 +269,8 @@ TEST (UntrainedModel, ClassifyFailsWithUnknownAndSaveFails)
   std::string err;
   EXPECT_FALSE (m.save (dir + "/untrained.smh", &err));
   EXPECT_FALSE (err.empty ());
-  struct stat st{};
+  struct stat st
+  {};
   EXPECT_NE (::stat ((dir + "/untrained.smh").c_str (), &st), 0); // nothing written
   EXPECT_FALSE (m.addTrainingInstance (box, 0));
   // Training on nothing or on undescribable objects fails and stays untrained.
@@ -332,7 +333,8 @@ TEST (SegmentDescriptionBadInput, MismatchesAndNaNNormals)
   ObjectGraph og;
   est.setInputCloud (wall);
   est.setSegmentGraph (g);
-  est.setInputNormals (std::make_shared<pcl::PointCloud<pcl::Normal>> (static_cast<std::uint32_t> (wall->size () - 1), 1));
+  est.setInputNormals (
+      std::make_shared<pcl::PointCloud<pcl::Normal>> (static_cast<std::uint32_t> (wall->size () - 1), 1));
   EXPECT_FALSE (est.compute (og)); // normals of another size
   EXPECT_EQ (og.size (), 0u);
   // NaN normals on segment 0: it is undescribed, segment 1 still is.

@@ -42,8 +42,7 @@ operator new (std::size_t n)
 {
   std::size_t cur = g_largest_new.load (std::memory_order_relaxed);
   while (n > cur && !g_largest_new.compare_exchange_weak (cur, n, std::memory_order_relaxed))
-  {
-  }
+  {}
   if (void* p = std::malloc (n ? n : 1))
     return p;
   throw std::bad_alloc ();
@@ -182,11 +181,20 @@ TEST_F (ModelFiles, MutatedPayloadsUnderAValidChecksumNeverCrash)
       const std::size_t at = pos (rng);
       switch (kind (rng))
       {
-      case 0: p[at] = static_cast<char> (p[at] ^ (1 << (k % 8))); break;
-      case 1: p[at] = static_cast<char> (byte (rng)); break;
-      case 2: p[at] = '\xff'; break; // a length/count field turned huge
-      case 3: p.resize (at); break;  // truncated payload
-      default: p.insert (at, 1, static_cast<char> (byte (rng)));
+      case 0:
+        p[at] = static_cast<char> (p[at] ^ (1 << (k % 8)));
+        break;
+      case 1:
+        p[at] = static_cast<char> (byte (rng));
+        break;
+      case 2:
+        p[at] = '\xff';
+        break; // a length/count field turned huge
+      case 3:
+        p.resize (at);
+        break; // truncated payload
+      default:
+        p.insert (at, 1, static_cast<char> (byte (rng)));
       }
       if (p.empty ())
         break;

@@ -60,8 +60,8 @@ box (std::uint32_t seed = 1)
 {
   Cloud raw;
   std::vector<int> part;
-  internal::makeNoisyBox (raw, Eigen::Vector3f (0.f, 0.f, 0.8f), Eigen::Vector3f (0.2f, 0.15f, 0.12f), 0.0025f,
-                          0.0015f, seed, &part);
+  internal::makeNoisyBox (raw, Eigen::Vector3f (0.f, 0.f, 0.8f), Eigen::Vector3f (0.2f, 0.15f, 0.12f), 0.0025f, 0.0015f,
+                          seed, &part);
   return voxelize (raw, part);
 }
 
@@ -195,7 +195,7 @@ TEST (SegmentGraphBuilder, BadInput)
   EXPECT_FALSE (buildSegmentGraph (cloud, {{0}, {}}, 0.01f, g));
   EXPECT_FALSE (buildSegmentGraph (cloud, {{0, 5}}, 0.01f, g));
   EXPECT_FALSE (buildSegmentGraph (cloud, {{-1}}, 0.01f, g));
-  EXPECT_FALSE (buildSegmentGraph (cloud, {{1}}, 0.01f, g)); // NaN point
+  EXPECT_FALSE (buildSegmentGraph (cloud, {{1}}, 0.01f, g));      // NaN point
   EXPECT_FALSE (buildSegmentGraph (cloud, {{0}, {0}}, 0.01f, g)); // point in two patches
   EXPECT_TRUE (g.empty ());
   EXPECT_TRUE (buildSegmentGraph (cloud, {{0}}, 0.01f, g));
@@ -209,8 +209,8 @@ TEST (OverSegmentation, BothBackEndsCoverEveryValidPointOnce)
   const Shape s = box ();
   SupervoxelOverSegmentation<pcl::PointXYZ> sv;
   RegionGrowingOverSegmentation<pcl::PointXYZ> rg;
-  for (OverSegmentation<pcl::PointXYZ>* over : {static_cast<OverSegmentation<pcl::PointXYZ>*> (&sv),
-                                                static_cast<OverSegmentation<pcl::PointXYZ>*> (&rg)})
+  for (OverSegmentation<pcl::PointXYZ>* over :
+       {static_cast<OverSegmentation<pcl::PointXYZ>*> (&sv), static_cast<OverSegmentation<pcl::PointXYZ>*> (&rg)})
   {
     over->setInputCloud (s.cloud);
     std::vector<pcl::Indices> patches;
@@ -361,8 +361,8 @@ TEST (SegmentRefinement, ThetaZeroMergesNothing)
   const Shape s = box ();
   Normals normals;
   const SegmentGraph patches = patchesOf (s, 0.07f, normals);
-  for (auto mode : {RefinementMode::BORDER_NORMALS, RefinementMode::SEGMENT_NORMALS,
-                    RefinementMode::GUARDED_BORDER_NORMALS})
+  for (auto mode :
+       {RefinementMode::BORDER_NORMALS, RefinementMode::SEGMENT_NORMALS, RefinementMode::GUARDED_BORDER_NORMALS})
   {
     std::size_t merges = 1;
     const SegmentGraph out = refined (s, patches, normals, mode, 0.0, &merges);
@@ -420,8 +420,8 @@ TEST (SegmentRefinement, TerminatesOnRandomNormalsAndIsDeterministic)
       patches[(i / 4) * 10 + j / 4].push_back (i * 40 + j);
   SegmentGraph g;
   ASSERT_TRUE (buildSegmentGraph (*cloud, patches, 0.01f, g));
-  for (auto mode : {RefinementMode::BORDER_NORMALS, RefinementMode::SEGMENT_NORMALS,
-                    RefinementMode::GUARDED_BORDER_NORMALS})
+  for (auto mode :
+       {RefinementMode::BORDER_NORMALS, RefinementMode::SEGMENT_NORMALS, RefinementMode::GUARDED_BORDER_NORMALS})
     for (double theta : {0.1, 0.3, 0.5, 0.9})
     {
       SegmentRefinement<pcl::PointXYZ> ref;
@@ -572,7 +572,7 @@ TEST (Segmentation, DegenerateCloudsDoNotCrash)
   clouds.back ()->push_back (pcl::PointXYZ (0.001f, 0.f, 1.f));
   for (const auto& cloud : clouds)
     for (auto method : {OverSegmentationMethod::SUPERVOXELS, OverSegmentationMethod::REGION_GROWING,
-                         OverSegmentationMethod::SEEDED_GROWING})
+                        OverSegmentationMethod::SEEDED_GROWING})
     {
       ObjectSegmentationParameters params;
       params.method = method;
@@ -608,10 +608,10 @@ TEST (SegmentRefinement, RederivesBordersWhenTheGraphHasNone)
 template <typename T>
 class SegmentationPointTypes : public ::testing::Test
 {};
-using PointTypes = ::testing::Types<std::pair<pcl::PointXYZ, pcl::Normal>, std::pair<pcl::PointXYZRGB, pcl::Normal>,
-                                    std::pair<pcl::PointXYZRGBA, pcl::Normal>,
-                                    std::pair<pcl::PointXYZRGBL, pcl::PointNormal>,
-                                    std::pair<pcl::PointNormal, pcl::PointNormal>>;
+using PointTypes =
+    ::testing::Types<std::pair<pcl::PointXYZ, pcl::Normal>, std::pair<pcl::PointXYZRGB, pcl::Normal>,
+                     std::pair<pcl::PointXYZRGBA, pcl::Normal>, std::pair<pcl::PointXYZRGBL, pcl::PointNormal>,
+                     std::pair<pcl::PointNormal, pcl::PointNormal>>;
 TYPED_TEST_SUITE (SegmentationPointTypes, PointTypes);
 
 TYPED_TEST (SegmentationPointTypes, BoxRefinesToThreeFaces)
@@ -667,7 +667,7 @@ TEST (SegmentObjectCandidate, BoxAndCanWithDefaults)
   {
     const Shape s = is_box ? box (11) : can (12);
     for (auto method : {OverSegmentationMethod::SUPERVOXELS, OverSegmentationMethod::REGION_GROWING,
-                         OverSegmentationMethod::SEEDED_GROWING})
+                        OverSegmentationMethod::SEEDED_GROWING})
     {
       ObjectSegmentationParameters params;
       params.method = method;
@@ -677,8 +677,7 @@ TEST (SegmentObjectCandidate, BoxAndCanWithDefaults)
                    method == OverSegmentationMethod::SUPERVOXELS
                        ? "supervoxels"
                        : (method == OverSegmentationMethod::REGION_GROWING ? "region growing" : "seeded growing"),
-                   result.patches.size (), result.segments.size (), result.over_segmentation_ms,
-                   result.refinement_ms);
+                   result.patches.size (), result.segments.size (), result.over_segmentation_ms, result.refinement_ms);
       EXPECT_EQ (result.segments.size (), is_box ? 3u : 2u);
       EXPECT_EQ (result.normals.size (), s.cloud->size ());
       EXPECT_EQ (result.merges, result.patches.size () - result.segments.size ());
@@ -700,7 +699,7 @@ TEST (SegmentObjectCandidate, BadInput)
   wrong->resize (2);
   EXPECT_FALSE (segmentObjectCandidate<pcl::PointXYZ> (s.cloud, nullptr, wrong, params, result));
   EXPECT_FALSE (segmentObjectCandidate<pcl::PointXYZ> (
-      s.cloud, pcl::IndicesConstPtr (new pcl::Indices{static_cast<pcl::index_t> (s.cloud->size ())}), nullptr,
-      params, result));
+      s.cloud, pcl::IndicesConstPtr (new pcl::Indices{static_cast<pcl::index_t> (s.cloud->size ())}), nullptr, params,
+      result));
   EXPECT_TRUE (result.patches.empty ());
 }

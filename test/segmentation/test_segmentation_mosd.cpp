@@ -112,7 +112,8 @@ TEST (SegmentationMosd, BoxesKeepFacesCansKeepLidAndSide)
     // The paper-literal reading on the same patches, for the record.
     SegmentRefinement<pcl::PointXYZ> literal;
     literal.setInputCloud (cloud);
-    literal.setInputNormals (pcl::PointCloud<pcl::Normal>::ConstPtr (new pcl::PointCloud<pcl::Normal> (result.normals)));
+    literal.setInputNormals (
+        pcl::PointCloud<pcl::Normal>::ConstPtr (new pcl::PointCloud<pcl::Normal> (result.normals)));
     literal.setMode (RefinementMode::BORDER_NORMALS);
     SegmentGraph out;
     ASSERT_TRUE (literal.refine (result.patches, out));
@@ -120,16 +121,17 @@ TEST (SegmentationMosd, BoxesKeepFacesCansKeepLidAndSide)
   }
   ASSERT_FALSE (box_after.empty ());
   ASSERT_FALSE (can_after.empty ());
-  const auto box_ok = std::count_if (box_after.begin (), box_after.end (), [] (std::size_t c) { return c >= 2 && c <= 4; });
-  const auto can_ok = std::count_if (can_after.begin (), can_after.end (), [] (std::size_t c) { return c >= 1 && c <= 3; });
-  std::printf ("boxes: %zu objects, patches median %zu; segments after refinement (%s, theta %.2f) [count:objects] %s-> "
-               "%ld in 2-4\n",
-               box_after.size (), median (box_before),
-               refinementModeName (params.refinement.mode), params.refinement.merge_threshold,
-               histogram (box_after).c_str (), static_cast<long> (box_ok));
+  const auto box_ok =
+      std::count_if (box_after.begin (), box_after.end (), [] (std::size_t c) { return c >= 2 && c <= 4; });
+  const auto can_ok =
+      std::count_if (can_after.begin (), can_after.end (), [] (std::size_t c) { return c >= 1 && c <= 3; });
+  std::printf (
+      "boxes: %zu objects, patches median %zu; segments after refinement (%s, theta %.2f) [count:objects] %s-> "
+      "%ld in 2-4\n",
+      box_after.size (), median (box_before), refinementModeName (params.refinement.mode),
+      params.refinement.merge_threshold, histogram (box_after).c_str (), static_cast<long> (box_ok));
   std::printf ("cans:  %zu objects, patches median %zu; segments after refinement %s-> %ld in 1-3\n", can_after.size (),
-               median (can_before),
-               histogram (can_after).c_str (), static_cast<long> (can_ok));
+               median (can_before), histogram (can_after).c_str (), static_cast<long> (can_ok));
   std::printf ("paper-literal border normals: boxes %s| cans %s\n", histogram (box_literal).c_str (),
                histogram (can_literal).c_str ());
   std::printf ("median over-segmentation %.1f ms, median refinement %.2f ms per object\n", median (over_ms),
@@ -168,13 +170,14 @@ TEST (SegmentationMosd, SeededGrowingOnSharedNeighbourhoods)
   }
   ASSERT_FALSE (box_after.empty ());
   ASSERT_FALSE (can_after.empty ());
-  const auto box_ok = std::count_if (box_after.begin (), box_after.end (), [] (std::size_t c) { return c >= 2 && c <= 4; });
-  const auto can_ok = std::count_if (can_after.begin (), can_after.end (), [] (std::size_t c) { return c >= 1 && c <= 3; });
+  const auto box_ok =
+      std::count_if (box_after.begin (), box_after.end (), [] (std::size_t c) { return c >= 2 && c <= 4; });
+  const auto can_ok =
+      std::count_if (can_after.begin (), can_after.end (), [] (std::size_t c) { return c >= 1 && c <= 3; });
   std::printf ("seeded growing: boxes %zu, patches median %zu, segments %s-> %ld in 2-4; cans %zu, patches median %zu, "
                "segments %s-> %ld in 1-3\n",
-               box_after.size (), median (box_before), histogram (box_after).c_str (),
-               static_cast<long> (box_ok), can_after.size (), median (can_before),
-               histogram (can_after).c_str (), static_cast<long> (can_ok));
+               box_after.size (), median (box_before), histogram (box_after).c_str (), static_cast<long> (box_ok),
+               can_after.size (), median (can_before), histogram (can_after).c_str (), static_cast<long> (can_ok));
   std::printf ("median normals + seeded growing + graph + refinement (shared lists) %.1f ms per object\n",
                median (over_ms));
   EXPECT_GE (static_cast<double> (box_ok), 0.8 * static_cast<double> (box_after.size ()));

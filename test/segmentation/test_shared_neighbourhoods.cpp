@@ -60,8 +60,8 @@ box (std::uint32_t seed = 1, std::vector<int>* part = nullptr)
 {
   Cloud raw;
   std::vector<int> p;
-  internal::makeNoisyBox (raw, Eigen::Vector3f (0.f, 0.f, 0.8f), Eigen::Vector3f (0.2f, 0.15f, 0.12f), 0.0025f,
-                          0.0015f, seed, &p);
+  internal::makeNoisyBox (raw, Eigen::Vector3f (0.f, 0.f, 0.8f), Eigen::Vector3f (0.2f, 0.15f, 0.12f), 0.0025f, 0.0015f,
+                          seed, &p);
   return voxelize (raw, p, part);
 }
 

@@ -185,7 +185,8 @@ TEST (SyntheticScan, InstancesAndViewsDiffer)
   // Another seed, other instances.
   SyntheticScanGenerator other;
   other.setSeed (2);
-  EXPECT_NE (other.getInstance (ShapeCategory::CAN, 0).description, gen.getInstance (ShapeCategory::CAN, 0).description);
+  EXPECT_NE (other.getInstance (ShapeCategory::CAN, 0).description,
+             gen.getInstance (ShapeCategory::CAN, 0).description);
 }
 
 TEST (SyntheticScan, PlaneNoiseFollowsTheModel)
@@ -207,7 +208,8 @@ TEST (SyntheticScan, PlaneNoiseFollowsTheModel)
     const double model = KinectNoiseModel::axialSigma (d, 0.0);
     std::printf ("plane at %.1f m: %zu points, residual std %.5f m, model %.5f m (ratio %.3f)\n", d, cloud.size (), sd,
                  model, sd / model);
-    SCOPED_TRACE ("distance " + std::to_string (d) + " std " + std::to_string (sd) + " model " + std::to_string (model));
+    SCOPED_TRACE ("distance " + std::to_string (d) + " std " + std::to_string (sd) + " model " +
+                  std::to_string (model));
     EXPECT_NEAR (sd / model, 1.0, 0.2);
     EXPECT_NEAR (mean, d, 0.2 * model);
   }
@@ -263,7 +265,8 @@ TEST (SyntheticScan, CorrelatedNoiseIsSmoothBetweenNeighbours)
         return std::make_pair (std::lround (525.0 * cloud[k].x / cloud[k].z + 319.5),
                                std::lround (525.0 * cloud[k].y / cloud[k].z + 239.5));
       };
-      if (i + 1 < cloud.size () && pixel (i + 1).second == pixel (i).second && pixel (i + 1).first == pixel (i).first + 1)
+      if (i + 1 < cloud.size () && pixel (i + 1).second == pixel (i).second &&
+          pixel (i + 1).first == pixel (i).first + 1)
       {
         d2 += (cloud[i + 1].z - cloud[i].z) * (cloud[i + 1].z - cloud[i].z);
         ++pairs;
@@ -276,8 +279,9 @@ TEST (SyntheticScan, CorrelatedNoiseIsSmoothBetweenNeighbours)
   neighbourStats (0.0, sd_white, step_white);
   neighbourStats (KinectNoiseModel ().correlation_pixels, sd_corr, step_corr);
   const double model = KinectNoiseModel::axialSigma (0.7, 0.0);
-  std::printf ("plane at 0.7 m: std %.5f / %.5f m (model %.5f), neighbour step rms %.5f / %.5f m (white / correlated)\n",
-               sd_white, sd_corr, model, step_white, step_corr);
+  std::printf (
+      "plane at 0.7 m: std %.5f / %.5f m (model %.5f), neighbour step rms %.5f / %.5f m (white / correlated)\n",
+      sd_white, sd_corr, model, step_white, step_corr);
   EXPECT_NEAR (sd_white / model, 1.0, 0.1);
   EXPECT_NEAR (sd_corr / model, 1.0, 0.2);
   EXPECT_NEAR (step_white / (std::sqrt (2.0) * model), 1.0, 0.1);
@@ -461,7 +465,8 @@ TEST (SyntheticScan, CanRadiusByCylinderFit)
     seg.segment (inliers, coeff);
     ASSERT_EQ (coeff.values.size (), 7u);
     std::printf ("%s (mean radius %.4f): %zu points, fitted cylinder radius %.4f (ratio %.3f)\n",
-                 info.description.c_str (), info.radius, scan.cloud->size (), coeff.values[6], coeff.values[6] / info.radius);
+                 info.description.c_str (), info.radius, scan.cloud->size (), coeff.values[6],
+                 coeff.values[6] / info.radius);
     SCOPED_TRACE (info.description + " fitted " + std::to_string (coeff.values[6]));
     EXPECT_NEAR (coeff.values[6] / info.radius, 1.0, 0.03 + 0.002 / info.radius);
   }
@@ -655,7 +660,8 @@ TEST (SyntheticDataset, IndexColumnsMatchTheFiles)
     EXPECT_EQ (std::stoi (f[2]), id.instance);
     EXPECT_EQ (std::stoi (f[3]), id.view);
     EXPECT_EQ (f[0], f[1] + "/" + f[1] + "_" + f[2] + "_" + f[3] + ".pcd");
-    const double qn = std::hypot (std::hypot (std::stod (f[7]), std::stod (f[8])), std::hypot (std::stod (f[9]), std::stod (f[10])));
+    const double qn =
+        std::hypot (std::hypot (std::stod (f[7]), std::stod (f[8])), std::hypot (std::stod (f[9]), std::stod (f[10])));
     EXPECT_NEAR (qn, 1.0, 1e-5);
     EXPECT_GE (std::stod (f[7]), 0.0);
     const double dist = std::sqrt (std::pow (std::stod (f[4]), 2) + std::pow (std::stod (f[5]), 2));
@@ -739,7 +745,8 @@ TEST (SyntheticDataset, CancelLeavesNothing)
   opt.threads = 1;
   opt.output_dir = (s.path / "data").string ();
   std::string error;
-  const auto status = writeSyntheticDataset (opt, error, nullptr, [] (std::size_t done, std::size_t) { return done < 2; });
+  const auto status =
+      writeSyntheticDataset (opt, error, nullptr, [] (std::size_t done, std::size_t) { return done < 2; });
   EXPECT_EQ (status, SyntheticDatasetStatus::FAILURE);
   EXPECT_FALSE (fs::exists (s.path / "data"));
   EXPECT_EQ (leftovers (s.path), 0);
@@ -772,7 +779,8 @@ TEST (SyntheticApp, ExitCodesAndNothingHalfWritten)
   EXPECT_FALSE (fs::exists (out));
   EXPECT_EQ (leftovers (s.path), 0);
   // A good run, and a rerun over its own output.
-  const std::string good = "--out '" + out.string () + "' --scans-per-category 2 --instances-per-category 1 --categories can,plate --threads 2";
+  const std::string good = "--out '" + out.string () +
+                           "' --scans-per-category 2 --instances-per-category 1 --categories can,plate --threads 2";
   EXPECT_EQ (runApp (good), 0);
   EXPECT_TRUE (fs::exists (out / "index.csv"));
   EXPECT_TRUE (fs::exists (out / "can" / "can_0_1.pcd"));

@@ -37,9 +37,7 @@ using DescriptionPool = std::vector<DescriptionSet>;
 /// viewpoint at the origin (the sensor). Non-finite points are skipped.
 /// Returns false with a message for fewer than 3 finite points.
 PCL_SHAPE_MOTIF_EXPORT bool
-computeVfhSignature (const pcl::PointCloud<pcl::PointXYZ>& cloud,
-                     Eigen::VectorXf& signature,
-                     int normal_k = 10,
+computeVfhSignature (const pcl::PointCloud<pcl::PointXYZ>& cloud, Eigen::VectorXf& signature, int normal_k = 10,
                      std::string* error = nullptr);
 
 /// ESF signature (640 bins), deterministic: pcl::ESFEstimation 1.13 calls
@@ -50,9 +48,7 @@ computeVfhSignature (const pcl::PointCloud<pcl::PointXYZ>& cloud,
 /// seeded with \a seed, and with a bound on rejected triples (PCL loops
 /// forever on collinear or < 3 distinct points). Thread-safe.
 PCL_SHAPE_MOTIF_EXPORT bool
-computeEsfSignature (const pcl::PointCloud<pcl::PointXYZ>& cloud,
-                     Eigen::VectorXf& signature,
-                     std::uint32_t seed = 42,
+computeEsfSignature (const pcl::PointCloud<pcl::PointXYZ>& cloud, Eigen::VectorXf& signature, std::uint32_t seed = 42,
                      std::string* error = nullptr);
 
 /// Distances between histograms.
@@ -88,26 +84,42 @@ public:
   getName () const override;
 
   void
-  setK (int k) { k_ = k < 1 ? 1 : k; }
+  setK (int k)
+  {
+    k_ = k < 1 ? 1 : k;
+  }
   int
-  getK () const { return k_; }
+  getK () const
+  {
+    return k_;
+  }
   /// Default: CHI_SQUARE for VFH, L1 for ESF.
   void
-  setDistance (HistogramDistance d) { distance_ = d; }
+  setDistance (HistogramDistance d)
+  {
+    distance_ = d;
+  }
   HistogramDistance
-  getDistance () const { return distance_; }
+  getDistance () const
+  {
+    return distance_;
+  }
   void
-  setSeed (std::uint32_t seed) { seed_ = seed; }
+  setSeed (std::uint32_t seed)
+  {
+    seed_ = seed;
+  }
   /// Threads for prepare() (results do not depend on it). 0 = OpenMP default.
   void
-  setNumberOfThreads (int threads) { threads_ = threads; }
+  setNumberOfThreads (int threads)
+  {
+    threads_ = threads;
+  }
 
   bool
   prepare (const std::vector<std::size_t>& objects, std::string* error) override;
   bool
-  train (const std::vector<std::size_t>& objects,
-         const std::vector<std::size_t>& labels,
-         std::size_t num_categories,
+  train (const std::vector<std::size_t>& objects, const std::vector<std::size_t>& labels, std::size_t num_categories,
          std::string* error) override;
   bool
   score (std::size_t object, Eigen::VectorXd& scores) override;
@@ -185,8 +197,7 @@ struct SacPrimitiveFeatures
 /// Non-finite points are skipped. Returns false with a message when fewer
 /// than \a parameters.min_points points remain after the voxel grid.
 PCL_SHAPE_MOTIF_EXPORT bool
-computeSacPrimitiveFeatures (const pcl::PointCloud<pcl::PointXYZ>& cloud,
-                             SacPrimitiveFeatures& features,
+computeSacPrimitiveFeatures (const pcl::PointCloud<pcl::PointXYZ>& cloud, SacPrimitiveFeatures& features,
                              const SacPrimitiveParameters& parameters = SacPrimitiveParameters (),
                              std::string* error = nullptr);
 
@@ -214,12 +225,14 @@ public:
   /// \a clouds is shared, not copied; it must outlive the method.
   /// \a categories are the names of the training categories (label i is
   /// categories[i]).
-  SacPrimitives (std::shared_ptr<const CloudPool> clouds,
-                 std::vector<std::string> categories,
+  SacPrimitives (std::shared_ptr<const CloudPool> clouds, std::vector<std::string> categories,
                  const SacPrimitiveParameters& parameters = SacPrimitiveParameters ());
 
   std::string
-  getName () const override { return "sac_primitives"; }
+  getName () const override
+  {
+    return "sac_primitives";
+  }
 
   /// Whether at least one of "ball", "box", "can" is among the categories.
   bool
@@ -227,7 +240,10 @@ public:
 
   /// Threads for prepare() (results do not depend on it). 0 = OpenMP default.
   void
-  setNumberOfThreads (int threads) { threads_ = threads; }
+  setNumberOfThreads (int threads)
+  {
+    threads_ = threads;
+  }
 
   /// Thresholds of the rule; train() overwrites them.
   void
@@ -237,18 +253,22 @@ public:
     t_box_ = t_box;
   }
   double
-  getBallThreshold () const { return t_ball_; }
+  getBallThreshold () const
+  {
+    return t_ball_;
+  }
   double
-  getBoxThreshold () const { return t_box_; }
+  getBoxThreshold () const
+  {
+    return t_box_;
+  }
 
   /// Computes the features of every given object (any may fail: it then has
   /// none). Fails only without a cloud pool or for a missing cloud.
   bool
   prepare (const std::vector<std::size_t>& objects, std::string* error) override;
   bool
-  train (const std::vector<std::size_t>& objects,
-         const std::vector<std::size_t>& labels,
-         std::size_t num_categories,
+  train (const std::vector<std::size_t>& objects, const std::vector<std::size_t>& labels, std::size_t num_categories,
          std::string* error) override;
   bool
   score (std::size_t object, Eigen::VectorXd& scores) override;
@@ -293,11 +313,12 @@ public:
   ~FpfhNN () override;
 
   std::string
-  getName () const override { return "fpfh_nn"; }
+  getName () const override
+  {
+    return "fpfh_nn";
+  }
   bool
-  train (const std::vector<std::size_t>& objects,
-         const std::vector<std::size_t>& labels,
-         std::size_t num_categories,
+  train (const std::vector<std::size_t>& objects, const std::vector<std::size_t>& labels, std::size_t num_categories,
          std::string* error) override;
   /// False for an object without descriptions.
   bool
@@ -341,8 +362,7 @@ public:
   /// given seed (k-means++ seeding with an own generator). Returns false for
   /// no descriptions at all or bad parameters.
   bool
-  build (const std::vector<const DescriptionSet*>& database,
-         const Parameters& parameters,
+  build (const std::vector<const DescriptionSet*>& database, const Parameters& parameters,
          std::string* error = nullptr);
 
   /// L1 distance (in [0, 2]) of \a query to every database object, in the
@@ -370,17 +390,21 @@ public:
                                  const VocabularyTree::Parameters& parameters = VocabularyTree::Parameters ());
 
   std::string
-  getName () const override { return "vocabulary_tree"; }
+  getName () const override
+  {
+    return "vocabulary_tree";
+  }
   bool
-  train (const std::vector<std::size_t>& objects,
-         const std::vector<std::size_t>& labels,
-         std::size_t num_categories,
+  train (const std::vector<std::size_t>& objects, const std::vector<std::size_t>& labels, std::size_t num_categories,
          std::string* error) override;
   bool
   score (std::size_t object, Eigen::VectorXd& scores) override;
 
   const VocabularyTree&
-  getTree () const { return tree_; }
+  getTree () const
+  {
+    return tree_;
+  }
 
 private:
   std::shared_ptr<const DescriptionPool> descriptions_;

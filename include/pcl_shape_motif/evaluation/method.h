@@ -50,9 +50,7 @@ public:
   /// num_categories). Called once per repetition; must forget the previous
   /// training. Must be deterministic for the same inputs.
   virtual bool
-  train (const std::vector<std::size_t>& objects,
-         const std::vector<std::size_t>& labels,
-         std::size_t num_categories,
+  train (const std::vector<std::size_t>& objects, const std::vector<std::size_t>& labels, std::size_t num_categories,
          std::string* error) = 0;
 
   /// Scores of \a object over the training categories (size num_categories),
@@ -129,10 +127,7 @@ struct EvaluationSetup
 /// extra-test object). Returns false with "<method>: <problem>" in \a error
 /// when prepare or train fails; a failed score() is recorded as rejected.
 PCL_SHAPE_MOTIF_EXPORT bool
-runEvaluation (Method& method,
-               const EvaluationSetup& setup,
-               MethodResult& result,
-               std::string* error = nullptr);
+runEvaluation (Method& method, const EvaluationSetup& setup, MethodResult& result, std::string* error = nullptr);
 
 } // namespace evaluation
 } // namespace shape_motif

@@ -35,14 +35,9 @@ struct Split
 /// objects, a label is >= num_categories, test_fraction is not in (0, 1) or
 /// repetitions is 0.
 PCL_SHAPE_MOTIF_EXPORT bool
-makeStratifiedSplits (const std::vector<std::size_t>& labels,
-                      std::size_t num_categories,
-                      double test_fraction,
-                      std::size_t repetitions,
-                      std::uint64_t seed,
-                      std::vector<Split>& splits,
-                      std::string* error = nullptr,
-                      std::vector<std::string>* warnings = nullptr);
+makeStratifiedSplits (const std::vector<std::size_t>& labels, std::size_t num_categories, double test_fraction,
+                      std::size_t repetitions, std::uint64_t seed, std::vector<Split>& splits,
+                      std::string* error = nullptr, std::vector<std::string>* warnings = nullptr);
 
 /// As makeStratifiedSplits, but objects of one group (e.g. the objects of
 /// one scene, seen under the same conditions) always fall on the same side:
@@ -52,14 +47,9 @@ makeStratifiedSplits (const std::vector<std::size_t>& labels,
 /// and moves as a whole. \a groups holds a group id per object. Fails (false,
 /// message) when fewer than 2 categories have 2 or more groups.
 PCL_SHAPE_MOTIF_EXPORT bool
-makeGroupedStratifiedSplits (const std::vector<std::size_t>& labels,
-                             const std::vector<std::size_t>& groups,
-                             std::size_t num_categories,
-                             double test_fraction,
-                             std::size_t repetitions,
-                             std::uint64_t seed,
-                             std::vector<Split>& splits,
-                             std::string* error = nullptr,
+makeGroupedStratifiedSplits (const std::vector<std::size_t>& labels, const std::vector<std::size_t>& groups,
+                             std::size_t num_categories, double test_fraction, std::size_t repetitions,
+                             std::uint64_t seed, std::vector<Split>& splits, std::string* error = nullptr,
                              std::vector<std::string>* warnings = nullptr);
 
 /// Index of the best (largest) score; ties go to the lower index; non-finite
@@ -84,7 +74,10 @@ struct PCL_SHAPE_MOTIF_EXPORT ConfusionMatrix
   add (const ConfusionMatrix& other);
 
   std::size_t
-  getNumCategories () const { return counts.rows (); }
+  getNumCategories () const
+  {
+    return counts.rows ();
+  }
   /// Total number of added outcomes (including rejected).
   std::size_t
   getTotal () const;

@@ -31,10 +31,8 @@ struct TsneParameters
 /// non-finite value are rejected (false, message). n = 1 gives (0, 0); n = 0
 /// an empty result.
 PCL_SHAPE_MOTIF_EXPORT bool
-computeTsne (const Eigen::MatrixXd& data,
-             Eigen::MatrixXd& embedding,
-             const TsneParameters& parameters = TsneParameters (),
-             std::string* error = nullptr);
+computeTsne (const Eigen::MatrixXd& data, Eigen::MatrixXd& embedding,
+             const TsneParameters& parameters = TsneParameters (), std::string* error = nullptr);
 
 /// Fraction of points whose k nearest other points (Euclidean, in
 /// \a embedding) have the point's label as strict majority. Used to check
@@ -56,12 +54,8 @@ struct RegionGrid
 };
 
 PCL_SHAPE_MOTIF_EXPORT RegionGrid
-computeRegionGrid (const Eigen::MatrixXd& embedding,
-                   const std::vector<std::size_t>& labels,
-                   std::size_t num_labels,
-                   std::size_t k,
-                   int cols = 60,
-                   int rows = 60);
+computeRegionGrid (const Eigen::MatrixXd& embedding, const std::vector<std::size_t>& labels, std::size_t num_labels,
+                   std::size_t k, int cols = 60, int rows = 60);
 
 } // namespace evaluation
 } // namespace shape_motif

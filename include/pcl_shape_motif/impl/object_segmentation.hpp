@@ -17,22 +17,18 @@ namespace shape_motif
 {
 template <typename PointT>
 bool
-segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
-                        const pcl::IndicesConstPtr& indices,
+segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud, const pcl::IndicesConstPtr& indices,
                         const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
-                        const ObjectSegmentationParameters& params,
-                        ObjectSegmentation& result)
+                        const ObjectSegmentationParameters& params, ObjectSegmentation& result)
 {
   return segmentObjectCandidate<PointT> (cloud, indices, normals, nullptr, params, result);
 }
 
 template <typename PointT>
 bool
-segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
-                        const pcl::IndicesConstPtr& indices,
+segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud, const pcl::IndicesConstPtr& indices,
                         const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
-                        const PointNeighbourhoods::ConstPtr& neighbourhoods,
-                        const ObjectSegmentationParameters& params,
+                        const PointNeighbourhoods::ConstPtr& neighbourhoods, const ObjectSegmentationParameters& params,
                         ObjectSegmentation& result)
 {
   using Clock = std::chrono::steady_clock;
@@ -66,8 +62,8 @@ segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
 
   SegmentRefinement<PointT, pcl::Normal> refinement;
   refinement.setInputCloud (cloud);
-  refinement.setInputNormals (pcl::PointCloud<pcl::Normal>::ConstPtr (
-      &result.normals, [] (const pcl::PointCloud<pcl::Normal>*) {}));
+  refinement.setInputNormals (
+      pcl::PointCloud<pcl::Normal>::ConstPtr (&result.normals, [] (const pcl::PointCloud<pcl::Normal>*) {}));
   refinement.setParameters (params.refinement);
   refinement.setContactRadius (params.contact_radius);
   const bool ok = refinement.refine (result.patches, result.segments);
@@ -86,12 +82,11 @@ segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
 } // namespace shape_motif
 } // namespace pcl
 
-#define PCL_INSTANTIATE_segmentObjectCandidate(T)                                                  \
-  template PCL_SHAPE_MOTIF_EXPORT bool pcl::shape_motif::segmentObjectCandidate<T> (                 \
-      const pcl::PointCloud<T>::ConstPtr&, const pcl::IndicesConstPtr&,                              \
-      const pcl::PointCloud<pcl::Normal>::ConstPtr&, const pcl::shape_motif::ObjectSegmentationParameters&, \
-      pcl::shape_motif::ObjectSegmentation&);                                                     \
-  template PCL_SHAPE_MOTIF_EXPORT bool pcl::shape_motif::segmentObjectCandidate<T> (                 \
-      const pcl::PointCloud<T>::ConstPtr&, const pcl::IndicesConstPtr&,                              \
-      const pcl::PointCloud<pcl::Normal>::ConstPtr&, const pcl::shape_motif::PointNeighbourhoods::ConstPtr&, \
-      const pcl::shape_motif::ObjectSegmentationParameters&, pcl::shape_motif::ObjectSegmentation&);
+#define PCL_INSTANTIATE_segmentObjectCandidate(T)                                                                      \
+  template PCL_SHAPE_MOTIF_EXPORT bool pcl::shape_motif::segmentObjectCandidate<T> (                                   \
+      const pcl::PointCloud<T>::ConstPtr&, const pcl::IndicesConstPtr&, const pcl::PointCloud<pcl::Normal>::ConstPtr&, \
+      const pcl::shape_motif::ObjectSegmentationParameters&, pcl::shape_motif::ObjectSegmentation&);                   \
+  template PCL_SHAPE_MOTIF_EXPORT bool pcl::shape_motif::segmentObjectCandidate<T> (                                   \
+      const pcl::PointCloud<T>::ConstPtr&, const pcl::IndicesConstPtr&, const pcl::PointCloud<pcl::Normal>::ConstPtr&, \
+      const pcl::shape_motif::PointNeighbourhoods::ConstPtr&, const pcl::shape_motif::ObjectSegmentationParameters&,   \
+      pcl::shape_motif::ObjectSegmentation&);

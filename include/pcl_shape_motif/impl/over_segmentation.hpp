@@ -127,8 +127,8 @@ OverSegmentation<PointT, PointNT>::segment (SegmentGraph& graph)
 } // namespace shape_motif
 } // namespace pcl
 
-#define PCL_INSTANTIATE_OverSegmentation(T, NT)                                                   \
-  template class PCL_SHAPE_MOTIF_EXPORT pcl::shape_motif::OverSegmentation<T, NT>;                \
-  template class PCL_SHAPE_MOTIF_EXPORT pcl::shape_motif::RegionGrowingOverSegmentation<T, NT>;   \
-  template class PCL_SHAPE_MOTIF_EXPORT pcl::shape_motif::SupervoxelOverSegmentation<T, NT>;      \
+#define PCL_INSTANTIATE_OverSegmentation(T, NT)                                                                        \
+  template class PCL_SHAPE_MOTIF_EXPORT pcl::shape_motif::OverSegmentation<T, NT>;                                     \
+  template class PCL_SHAPE_MOTIF_EXPORT pcl::shape_motif::RegionGrowingOverSegmentation<T, NT>;                        \
+  template class PCL_SHAPE_MOTIF_EXPORT pcl::shape_motif::SupervoxelOverSegmentation<T, NT>;                           \
   template class PCL_SHAPE_MOTIF_EXPORT pcl::shape_motif::SeededGrowingOverSegmentation<T, NT>;

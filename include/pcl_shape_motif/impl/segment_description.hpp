@@ -98,8 +98,7 @@ computeFPFHFromNeighbourhoods (const pcl::PointCloud<PointT>& surface, const pcl
   {
     const auto k = static_cast<std::size_t> (i);
     if (found[k])
-      fpfh.computePointSPFHSignature (surface, normals, static_cast<int> (i), static_cast<int> (i), nn[k], f1, f2,
-                                      f3);
+      fpfh.computePointSPFHSignature (surface, normals, static_cast<int> (i), static_cast<int> (i), nn[k], f1, f2, f3);
   }
   // SPFH rows made contiguous (33 floats per point): the weighting reads one
   // row per neighbour, and the column-major Eigen matrices put its 11 bins
@@ -222,7 +221,8 @@ restrictNeighbourhoods (const PointNeighbourhoods& cache, const pcl::Indices& me
 }
 } // namespace internal
 
-template <typename PointT, typename PointNT> void
+template <typename PointT, typename PointNT>
+void
 SegmentDescriptionEstimation<PointT, PointNT>::clearResults (ObjectGraph& output)
 {
   output.adjacency.clear ();
@@ -237,7 +237,8 @@ SegmentDescriptionEstimation<PointT, PointNT>::clearResults (ObjectGraph& output
   fpfh_ms_ = 0.0;
 }
 
-template <typename PointT, typename PointNT> bool
+template <typename PointT, typename PointNT>
+bool
 SegmentDescriptionEstimation<PointT, PointNT>::compute (ObjectGraph& output)
 {
   clearResults (output);
@@ -421,5 +422,5 @@ SegmentDescriptionEstimation<PointT, PointNT>::compute (ObjectGraph& output)
 } // namespace shape_motif
 } // namespace pcl
 
-#define PCL_INSTANTIATE_SegmentDescriptionEstimation(T)                                               \
+#define PCL_INSTANTIATE_SegmentDescriptionEstimation(T)                                                                \
   template class PCL_SHAPE_MOTIF_EXPORT pcl::shape_motif::SegmentDescriptionEstimation<T, pcl::Normal>;

@@ -42,8 +42,8 @@ SegmentRefinement<PointT, PointNT>::refine (const SegmentGraph& input, SegmentGr
   }
   if (normals_ && normals_->size () != input_->size ())
   {
-    PCL_ERROR ("[pcl::shape_motif::%s::refine] %zu normals given for %zu points.\n", name.c_str (),
-               normals_->size (), input_->size ());
+    PCL_ERROR ("[pcl::shape_motif::%s::refine] %zu normals given for %zu points.\n", name.c_str (), normals_->size (),
+               input_->size ());
     return false;
   }
   if (!normals_ && !(normal_radius_ > 0.f))
@@ -70,8 +70,8 @@ SegmentRefinement<PointT, PointNT>::refine (const SegmentGraph& input, SegmentGr
     for (const auto idx : input.segment (s))
       if (idx < 0 || static_cast<std::size_t> (idx) >= n)
       {
-        PCL_ERROR ("[pcl::shape_motif::%s::refine] Segment %u holds index %d out of range [0, %zu).\n",
-                   name.c_str (), s, static_cast<int> (idx), n);
+        PCL_ERROR ("[pcl::shape_motif::%s::refine] Segment %u holds index %d out of range [0, %zu).\n", name.c_str (),
+                   s, static_cast<int> (idx), n);
         this->deinitCompute ();
         return false;
       }
@@ -137,4 +137,5 @@ SegmentRefinement<PointT, PointNT>::refine (const SegmentGraph& input, SegmentGr
 } // namespace shape_motif
 } // namespace pcl
 
-#define PCL_INSTANTIATE_SegmentRefinement(T, NT) template class PCL_SHAPE_MOTIF_EXPORT pcl::shape_motif::SegmentRefinement<T, NT>;
+#define PCL_INSTANTIATE_SegmentRefinement(T, NT)                                                                       \
+  template class PCL_SHAPE_MOTIF_EXPORT pcl::shape_motif::SegmentRefinement<T, NT>;

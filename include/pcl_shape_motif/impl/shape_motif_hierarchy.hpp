@@ -106,8 +106,8 @@ ShapeMotifHierarchy<PointT>::classify (ShapeMotifResult& result)
     for (const auto i : *indices_)
       if (i < 0 || static_cast<std::size_t> (i) >= n)
       {
-        PCL_ERROR ("[pcl::shape_motif::%s::classify] Index %d is out of range for %zu points.\n",
-                   class_name_.c_str (), static_cast<int> (i), n);
+        PCL_ERROR ("[pcl::shape_motif::%s::classify] Index %d is out of range for %zu points.\n", class_name_.c_str (),
+                   static_cast<int> (i), n);
         return false;
       }
     indices = indices_.get ();
@@ -140,8 +140,8 @@ ShapeMotifHierarchy<PointT>::train (const std::vector<PointCloudConstPtr>& cloud
 {
   if (clouds.size () != labels.size () || clouds.empty ())
   {
-    PCL_ERROR ("[pcl::shape_motif::%s::train] %zu clouds and %zu labels given.\n", class_name_.c_str (),
-               clouds.size (), labels.size ());
+    PCL_ERROR ("[pcl::shape_motif::%s::train] %zu clouds and %zu labels given.\n", class_name_.c_str (), clouds.size (),
+               labels.size ());
     return false;
   }
   // Describe in parallel; each object is described independently and stored
@@ -157,7 +157,8 @@ ShapeMotifHierarchy<PointT>::train (const std::vector<PointCloudConstPtr>& cloud
   threads = std::max (threads, 1);
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
   for (int i = 0; i < n; ++i)
-    ok[static_cast<std::size_t> (i)] = describe (clouds[static_cast<std::size_t> (i)], objects[static_cast<std::size_t> (i)]) ? 1 : 0;
+    ok[static_cast<std::size_t> (i)] =
+        describe (clouds[static_cast<std::size_t> (i)], objects[static_cast<std::size_t> (i)]) ? 1 : 0;
   std::vector<ObjectDescription> usable;
   std::vector<int> usable_labels;
   for (std::size_t i = 0; i < objects.size (); ++i)
@@ -192,4 +193,5 @@ ShapeMotifHierarchy<PointT>::addTrainingInstance (const PointCloudConstPtr& clou
 } // namespace shape_motif
 } // namespace pcl
 
-#define PCL_INSTANTIATE_ShapeMotifHierarchy(T) template class PCL_SHAPE_MOTIF_EXPORT pcl::shape_motif::ShapeMotifHierarchy<T>;
+#define PCL_INSTANTIATE_ShapeMotifHierarchy(T)                                                                         \
+  template class PCL_SHAPE_MOTIF_EXPORT pcl::shape_motif::ShapeMotifHierarchy<T>;
