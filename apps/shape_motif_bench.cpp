@@ -435,42 +435,32 @@ main (int argc, char** argv)
       "synthetic dataset (462 scans) and on k x the data (scaling), and classifies objects of 5/20/50 segments.\n"
       "Synthetic training sets are generated once and cached in --work-dir.\n"
       "Exit codes: 0 ok, 2 bad usage or input, 1 other failure.\nOptions");
-  opts.add_options () ("help,h", "show this help") ("model", po::value (&model_path),
-                                                    "trained model to classify with") (
-      "dataset", po::value (&dataset_dir), "dataset folder DIR/<category>/*.pcd to classify") (
-      "threads", po::value (&threads)->default_value (2), "N of the N-thread runs (training, batch throughput)") (
-      "json", po::value (&json_path),
-      "write the results as JSON here") ("max-objects", po::value (&max_objects)->default_value (0),
-                                         "classify at most this many objects (0 = all; spread over the dataset)") (
-      "work-dir", po::value (&work_dir)->default_value ("/tmp/shape_motif_bench"),
-      "cache of generated datasets and trained models") (
-      "train-dataset", po::value (&train_dir),
-      "training benchmark on this folder instead of the generated synthetic one") (
-      "train-scans-per-category", po::value (&train_per_category)->default_value (66),
-      "synthetic training set size (66 x 7 = 462)") ("train-seed", po::value (&train_seed)->default_value (1),
-                                                     "seed of the synthetic training set") (
-      "no-train", po::bool_switch (&no_train), "skip the training benchmark and the data scaling run") (
-      "segments-from-label", po::bool_switch (&segments_from_label),
-      "use a `label` field of the dataset's clouds as pre-computed segments (default: the full over-segmentation, "
-      "labels ignored)") (
-      "ignore-segment-labels", po::bool_switch (&ignore_labels),
-      "the default now (labels are ignored unless --segments-from-label); accepted for old scripts") (
-      "scaling", po::value (&scaling_text)->default_value ("1,4,16"), "data multiples k of the scaling run, or none") (
-      "scaling-base", po::value (&scaling_base)->default_value (66), "scans per category of the 1x model") (
-      "scaling-seed", po::value (&scaling_seed)->default_value (1),
-      "seed of the scaling training sets") ("scaling-objects", po::value (&scaling_objects)->default_value (30),
-                                            "objects classified per scaling / segment-count point") (
-      "segments", po::value (&segments_text)->default_value ("5,20,50"), "segment counts of the segment run, or none") (
-      "fpfh-radius", po::value (&fpfh_radius)->default_value (train_params.fpfh_radius),
-      "FPFH radius [m] of the models trained here") ("voxel-leaf",
-                                                     po::value (&voxel_leaf)->default_value (train_params.voxel_leaf),
-                                                     "voxel grid leaf [m] of the models trained here") (
-      "over-segmentation", po::value (&over_segmentation)->default_value ("sv"),
-      "over-segmentation of the models trained here: sv (supervoxels) | sg (seeded growing) | rg (region growing)") (
-      "fpfh-check", po::value (&fpfh_check)->default_value (10),
-      "objects on which pcl::FPFHEstimationOMP and the package's FPFH pass (shared search + FPFH) are timed and "
-      "compared, and PCL's normals with the ones from the shared search") ("verbose", po::bool_switch (&verbose),
-                                                                           "show PCL's warnings");
+  // clang-format off
+  opts.add_options ()
+    ("help,h", "show this help")
+    ("model", po::value (&model_path), "trained model to classify with")
+    ("dataset", po::value (&dataset_dir), "dataset folder DIR/<category>/*.pcd to classify")
+    ("threads", po::value (&threads)->default_value (2), "N of the N-thread runs (training, batch throughput)")
+    ("json", po::value (&json_path), "write the results as JSON here")
+    ("max-objects", po::value (&max_objects)->default_value (0), "classify at most this many objects (0 = all; spread over the dataset)")
+    ("work-dir", po::value (&work_dir)->default_value ("/tmp/shape_motif_bench"), "cache of generated datasets and trained models")
+    ("train-dataset", po::value (&train_dir), "training benchmark on this folder instead of the generated synthetic one")
+    ("train-scans-per-category", po::value (&train_per_category)->default_value (66), "synthetic training set size (66 x 7 = 462)")
+    ("train-seed", po::value (&train_seed)->default_value (1), "seed of the synthetic training set")
+    ("no-train", po::bool_switch (&no_train), "skip the training benchmark and the data scaling run")
+    ("segments-from-label", po::bool_switch (&segments_from_label), "use a `label` field of the dataset's clouds as pre-computed segments (default: the full over-segmentation, labels ignored)")
+    ("ignore-segment-labels", po::bool_switch (&ignore_labels), "the default now (labels are ignored unless --segments-from-label); accepted for old scripts")
+    ("scaling", po::value (&scaling_text)->default_value ("1,4,16"), "data multiples k of the scaling run, or none")
+    ("scaling-base", po::value (&scaling_base)->default_value (66), "scans per category of the 1x model")
+    ("scaling-seed", po::value (&scaling_seed)->default_value (1), "seed of the scaling training sets")
+    ("scaling-objects", po::value (&scaling_objects)->default_value (30), "objects classified per scaling / segment-count point")
+    ("segments", po::value (&segments_text)->default_value ("5,20,50"), "segment counts of the segment run, or none")
+    ("fpfh-radius", po::value (&fpfh_radius)->default_value (train_params.fpfh_radius), "FPFH radius [m] of the models trained here")
+    ("voxel-leaf", po::value (&voxel_leaf)->default_value (train_params.voxel_leaf), "voxel grid leaf [m] of the models trained here")
+    ("over-segmentation", po::value (&over_segmentation)->default_value ("sv"), "over-segmentation of the models trained here: sv (supervoxels) | sg (seeded growing) | rg (region growing)")
+    ("fpfh-check", po::value (&fpfh_check)->default_value (10), "objects on which pcl::FPFHEstimationOMP and the package's FPFH pass (shared search + FPFH) are timed and compared, and PCL's normals with the ones from the shared search")
+    ("verbose", po::bool_switch (&verbose), "show PCL's warnings");
+  // clang-format on
   po::variables_map vm;
   if (const int code = parseCommandLine (argc, argv, kApp, opts, vm); code >= 0)
     return code;

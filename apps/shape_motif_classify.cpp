@@ -25,12 +25,15 @@ main (int argc, char** argv)
                                 "Every candidate is segmented by the model's own front end; a `label` field is\n"
                                 "ignored unless --segments-from-label is given.\n"
                                 "Exit codes: 0 ok, 2 bad usage or input (any file), 1 other failure.\nOptions");
-  opts.add_options () ("help,h", "show this help") ("model", po::value (&model_path), "trained model file") (
-      "json", po::bool_switch (&json), "one JSON object per line") (
-      "segments-from-label", po::bool_switch (&segments_from_label),
-      "use a file's `label` field as pre-computed segments (refined by Alg. 1) instead of the over-segmentation") (
-      "threads", po::value (&threads)->default_value (0), "threads (0 = all cores); results do not depend on it") (
-      "verbose", po::bool_switch (&verbose), "show PCL's errors and warnings (the details behind a failure)");
+  // clang-format off
+  opts.add_options ()
+    ("help,h", "show this help")
+    ("model", po::value (&model_path), "trained model file")
+    ("json", po::bool_switch (&json), "one JSON object per line")
+    ("segments-from-label", po::bool_switch (&segments_from_label), "use a file's `label` field as pre-computed segments (refined by Alg. 1) instead of the over-segmentation")
+    ("threads", po::value (&threads)->default_value (0), "threads (0 = all cores); results do not depend on it")
+    ("verbose", po::bool_switch (&verbose), "show PCL's errors and warnings (the details behind a failure)");
+  // clang-format on
   po::variables_map vm;
   if (const int code = parseCommandLine (argc, argv, kApp, opts, vm, files); code >= 0)
     return code;

@@ -63,31 +63,27 @@ main (int argc, char** argv)
       all_names +
       ".\n"
       "Exit codes: 0 ok, 2 bad usage or bad input, 1 other failure.\nOptions");
-  desc.add_options () ("help,h", "show this help") ("dataset", po::value<std::string> (), "dataset folder") (
-      "repetitions", po::value<std::size_t> ()->default_value (5),
-      "number of random splits") ("description-levels", po::value<std::string> ()->default_value ("1,2,3"),
-                                  "shape_motif: one motif hierarchy per description level listed") (
-      "sigma", po::value<double> ()->default_value (sm::ShapeMotifParameters ().sigma),
-      "shape_motif: kernel bandwidth of Eq. 1 (the paper: 0.025)") (
-      "test-fraction", po::value<double> ()->default_value (0.25), "test share of every category") (
-      "seed", po::value<std::uint64_t> ()->default_value (42), "seed of the splits and of the methods") (
-      "methods", po::value<std::string> (), "comma-separated methods (default: every method available in this build)") (
-      "report", po::value<std::string> (), "write the JSON report here") ("html", po::value<std::string> (),
-                                                                          "write the self-contained HTML report here") (
-      "extra-test", po::value<std::string> (),
-      "a second dataset classified by the models trained on the first (categories matched by name)") (
-      "extra-train", po::value<std::string> (),
-      "a dataset added to the training side of every split, never tested (e.g. synthetic scans beside real "
-      "objects); its categories join the dataset's") ("k", po::value<int> ()->default_value (1),
-                                                      "neighbours of vfh_nn/esf_nn") (
-      "threads", po::value<int> ()->default_value (0), "threads for descriptor computation (0: OpenMP default)") (
-      "skip-bad-files", "skip unreadable object files with a warning instead of failing") (
-      "verbose", "show PCL's errors and warnings (RANSAC's degenerate samples, undescribed segments, ...)") (
-      "segments-from-label",
-      "use a file's `label` field as pre-computed segments (default: every object is over-segmented by the "
-      "front end and a label field is ignored)") (
-      "group-by-scene", "keep the objects of one scene on one side of every split: the scene of <scene>_<object>.pcd "
-                        "(the names shape_motif_extract writes) is the file name up to its last '_'");
+  // clang-format off
+  desc.add_options ()
+    ("help,h", "show this help")
+    ("dataset", po::value<std::string> (), "dataset folder")
+    ("repetitions", po::value<std::size_t> ()->default_value (5), "number of random splits")
+    ("description-levels", po::value<std::string> ()->default_value ("1,2,3"), "shape_motif: one motif hierarchy per description level listed")
+    ("sigma", po::value<double> ()->default_value (sm::ShapeMotifParameters ().sigma), "shape_motif: kernel bandwidth of Eq. 1 (the paper: 0.025)")
+    ("test-fraction", po::value<double> ()->default_value (0.25), "test share of every category")
+    ("seed", po::value<std::uint64_t> ()->default_value (42), "seed of the splits and of the methods")
+    ("methods", po::value<std::string> (), "comma-separated methods (default: every method available in this build)")
+    ("report", po::value<std::string> (), "write the JSON report here")
+    ("html", po::value<std::string> (), "write the self-contained HTML report here")
+    ("extra-test", po::value<std::string> (), "a second dataset classified by the models trained on the first (categories matched by name)")
+    ("extra-train", po::value<std::string> (), "a dataset added to the training side of every split, never tested (e.g. synthetic scans beside real objects); its categories join the dataset's")
+    ("k", po::value<int> ()->default_value (1), "neighbours of vfh_nn/esf_nn")
+    ("threads", po::value<int> ()->default_value (0), "threads for descriptor computation (0: OpenMP default)")
+    ("skip-bad-files", "skip unreadable object files with a warning instead of failing")
+    ("verbose", "show PCL's errors and warnings (RANSAC's degenerate samples, undescribed segments, ...)")
+    ("segments-from-label", "use a file's `label` field as pre-computed segments (default: every object is over-segmented by the front end and a label field is ignored)")
+    ("group-by-scene", "keep the objects of one scene on one side of every split: the scene of <scene>_<object>.pcd (the names shape_motif_extract writes) is the file name up to its last '_'");
+  // clang-format on
   po::variables_map vm;
   if (const int code = parseCommandLine (argc, argv, kApp, desc, vm); code >= 0)
     return code;

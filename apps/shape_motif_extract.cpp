@@ -192,17 +192,18 @@ main (int argc, char** argv)
       "labels kept for --segments-from-label; or x y z only), written to DIR/<category>/<scene>_<object>.pcd.\n"
       "Existing files are never overwritten (exit 2). Exit codes: 0 ok, 2 bad usage or input, 1 other.\n"
       "Options");
-  desc.add_options () ("help,h", "show this help") ("scene", po::value<std::string> (), "one labeled scene (PCD)") (
-      "scenes", po::value<std::string> (), "a folder of labeled scenes (*.pcd, sorted)") (
-      "out", po::value<std::string> (), "dataset folder to write into (created if missing)") (
-      "category", po::value<std::string> (), "category folder of the objects (default: unknown)") (
-      "mosd-categories", "category from the mOSD learn README: learn0-24 -> box, learn33-44 -> can; other scenes "
-                         "(learn25-32: mixed, unlabeled) are skipped unless --category is given") (
-      "min-points", po::value<std::size_t> ()->default_value (500), "drop objects with fewer finite points") (
-      "xyz-only", "write x y z only (no rgb, no part labels): objects as a user's own clustering gives them") (
-      "leaf", po::value<double> ()->default_value (0.0),
-      "with --xyz-only: replace the points by the centroids of a voxel grid of this leaf (m), e.g. 0.005 "
-      "(the classifier's own); 0 keeps every point");
+  // clang-format off
+  desc.add_options ()
+    ("help,h", "show this help")
+    ("scene", po::value<std::string> (), "one labeled scene (PCD)")
+    ("scenes", po::value<std::string> (), "a folder of labeled scenes (*.pcd, sorted)")
+    ("out", po::value<std::string> (), "dataset folder to write into (created if missing)")
+    ("category", po::value<std::string> (), "category folder of the objects (default: unknown)")
+    ("mosd-categories", "category from the mOSD learn README: learn0-24 -> box, learn33-44 -> can; other scenes (learn25-32: mixed, unlabeled) are skipped unless --category is given")
+    ("min-points", po::value<std::size_t> ()->default_value (500), "drop objects with fewer finite points")
+    ("xyz-only", "write x y z only (no rgb, no part labels): objects as a user's own clustering gives them")
+    ("leaf", po::value<double> ()->default_value (0.0), "with --xyz-only: replace the points by the centroids of a voxel grid of this leaf (m), e.g. 0.005 (the classifier's own); 0 keeps every point");
+  // clang-format on
   po::variables_map vm;
   if (const int code = parseCommandLine (argc, argv, kApp, desc, vm); code >= 0)
     return code;

@@ -35,14 +35,17 @@ main (int argc, char** argv)
       "description levels 1-3. Front end and dictionary: the model's (--model), or the defaults and a\n"
       "dictionary trained on the synthetic segments. Labels fields are ignored (x y z only).\n"
       "Exit codes: 0 ok, 2 bad usage or input, 1 other failure.\nOptions");
-  opts.add_options () ("help,h", "show this help") ("synthetic", po::value (&synthetic_dir),
-                                                    "synthetic dataset folder") (
-      "real", po::value (&real_dir), "real dataset folder (same category names)") (
-      "model", po::value (&model_path), "trained model: its front-end parameters and dictionary") (
-      "json", po::value (&json_path), "write the report as JSON here (atomically)") (
-      "html", po::value (&html_path), "write a self-contained HTML report with plots here (atomically)") (
-      "threads", po::value (&threads)->default_value (0), "threads (0 = all cores); results do not depend on it") (
-      "verbose", po::bool_switch (&verbose), "show PCL's errors and warnings");
+  // clang-format off
+  opts.add_options ()
+    ("help,h", "show this help")
+    ("synthetic", po::value (&synthetic_dir), "synthetic dataset folder")
+    ("real", po::value (&real_dir), "real dataset folder (same category names)")
+    ("model", po::value (&model_path), "trained model: its front-end parameters and dictionary")
+    ("json", po::value (&json_path), "write the report as JSON here (atomically)")
+    ("html", po::value (&html_path), "write a self-contained HTML report with plots here (atomically)")
+    ("threads", po::value (&threads)->default_value (0), "threads (0 = all cores); results do not depend on it")
+    ("verbose", po::bool_switch (&verbose), "show PCL's errors and warnings");
+  // clang-format on
   po::variables_map vm;
   if (const int code = parseCommandLine (argc, argv, kApp, opts, vm); code >= 0)
     return code;

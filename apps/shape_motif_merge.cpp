@@ -25,7 +25,11 @@ main (int argc, char** argv)
       "(train shards with shape_motif_train --dictionary-from MODEL). The result\n"
       "equals training on the union of the shards, in the order given.\n"
       "Exit codes: 0 ok, 2 bad usage or input (unreadable or incompatible model), 1 other.\nOptions");
-  opts.add_options () ("help,h", "show this help") ("out", po::value (&out_path), "merged model (written atomically)");
+  // clang-format off
+  opts.add_options ()
+    ("help,h", "show this help")
+    ("out", po::value (&out_path), "merged model (written atomically)");
+  // clang-format on
   po::variables_map vm;
   if (const int code = parseCommandLine (argc, argv, kApp, opts, vm, models); code >= 0)
     return code;

@@ -63,29 +63,24 @@ main (int argc, char** argv)
       "on DIR/<category>/*.pcd (one object candidate per file) and saves the model.\n"
       "Objects are segmented by the front end; a `label` field is ignored unless --segments-from-label.\n"
       "Exit codes: 0 ok, 2 bad usage or input, 1 other failure.\nOptions");
-  opts.add_options () ("help,h", "show this help") ("dataset", po::value (&dataset_dir),
-                                                    "dataset folder DIR/<category>/*.pcd") (
-      "model", po::value (&model_path), "output model file (written atomically)") (
-      "description-levels", po::value (&levels_text)->default_value ("1,2,3"),
-      "hierarchies of the ensemble, e.g. 1,2,3") ("dictionary-levels",
-                                                  po::value (&dictionary_levels)->default_value (7),
-                                                  "levels of the dictionary (2^f words at level f)") (
-      "dictionary-from", po::value (&dictionary_from),
-      "reuse the dictionary and parameters of this model (for shards to merge)") (
-      "incremental-from", po::value (&incremental_from),
-      "learn the dataset's objects incrementally into a copy of this trained model (the paper's incremental learning: "
-      "dictionary and parameters kept, categories matched by name)") (
-      "threads", po::value (&threads)->default_value (0), "threads (0 = all cores); the model does not depend on it") (
-      "seed", po::value (&seed)->default_value (1), "seed of the dictionary's k-means++") (
-      "sigma", po::value (&sigma)->default_value (sigma), "kernel bandwidth of Eq. 1 (the paper: 0.025)") (
-      "fpfh-radius", po::value (&fpfh_radius)->default_value (fpfh_radius),
-      "radius (m) of the per-point FPFH descriptors, in (normal radius, 0.2]") (
-      "summary", po::value (&summary_path), "write the training summary JSON here") (
-      "skip-bad-files", po::bool_switch (&skip_bad), "skip unreadable PCD files with a warning instead of failing") (
-      "segments-from-label", po::bool_switch (&segments_from_label),
-      "use a file's `label` field as pre-computed segments (default: the model's own over-segmentation; labels "
-      "ignored)") ("verbose", po::bool_switch (&verbose),
-                   "show PCL's errors and warnings (the details behind a failure)");
+  // clang-format off
+  opts.add_options ()
+    ("help,h", "show this help")
+    ("dataset", po::value (&dataset_dir), "dataset folder DIR/<category>/*.pcd")
+    ("model", po::value (&model_path), "output model file (written atomically)")
+    ("description-levels", po::value (&levels_text)->default_value ("1,2,3"), "hierarchies of the ensemble, e.g. 1,2,3")
+    ("dictionary-levels", po::value (&dictionary_levels)->default_value (7), "levels of the dictionary (2^f words at level f)")
+    ("dictionary-from", po::value (&dictionary_from), "reuse the dictionary and parameters of this model (for shards to merge)")
+    ("incremental-from", po::value (&incremental_from), "learn the dataset's objects incrementally into a copy of this trained model (the paper's incremental learning: dictionary and parameters kept, categories matched by name)")
+    ("threads", po::value (&threads)->default_value (0), "threads (0 = all cores); the model does not depend on it")
+    ("seed", po::value (&seed)->default_value (1), "seed of the dictionary's k-means++")
+    ("sigma", po::value (&sigma)->default_value (sigma), "kernel bandwidth of Eq. 1 (the paper: 0.025)")
+    ("fpfh-radius", po::value (&fpfh_radius)->default_value (fpfh_radius), "radius (m) of the per-point FPFH descriptors, in (normal radius, 0.2]")
+    ("summary", po::value (&summary_path), "write the training summary JSON here")
+    ("skip-bad-files", po::bool_switch (&skip_bad), "skip unreadable PCD files with a warning instead of failing")
+    ("segments-from-label", po::bool_switch (&segments_from_label), "use a file's `label` field as pre-computed segments (default: the model's own over-segmentation; labels ignored)")
+    ("verbose", po::bool_switch (&verbose), "show PCL's errors and warnings (the details behind a failure)");
+  // clang-format on
   po::variables_map vm;
   if (const int code = parseCommandLine (argc, argv, kApp, opts, vm); code >= 0)
     return code;
