@@ -128,6 +128,10 @@ kinectV1Sensor ();
 PCL_SHAPE_MOTIF_EXPORT DepthSensor
 activeStereoSensor ();
 
+/// Every sensor the generator models, in the order above.
+PCL_SHAPE_MOTIF_EXPORT const std::vector<DepthSensor>&
+allDepthSensors ();
+
 /// The sensor of that name ("kinect_v1", "active_stereo"); false otherwise.
 PCL_SHAPE_MOTIF_EXPORT bool
 depthSensorByName (const std::string& name, DepthSensor& sensor);

@@ -278,7 +278,10 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
     DepthSensor s;
     if (!depthSensorByName (name, s))
     {
-      error = "unknown depth sensor '" + name + "' (known: kinect_v1, active_stereo)";
+      error = "unknown depth sensor '" + name + "' (known:";
+      for (const DepthSensor& known : allDepthSensors ())
+        error += " " + known.name;
+      error += ")";
       return SyntheticDatasetStatus::BAD_INPUT;
     }
     if (name == "kinect_v1")

@@ -324,7 +324,7 @@ buildParts (const InstanceShape& s, Random& view_rng)
     for (int i = 0; i <= n; ++i)
     {
       const double z = body_top + (body_bottom - body_top) * i / n;
-      prof.emplace_back (r * (1.0 + s.bulge * std::sin (kPi * z / h)), z);
+      prof.emplace_back (body (z), z);
     }
     if (lips)
     {
@@ -862,12 +862,29 @@ parseShapeCategory (const std::string& name, ShapeCategory& category)
   return false;
 }
 
+namespace
+{
+/// theta / (pi/2 - theta), the incidence term of Nguyen et al. (theta clamped short of 90 deg).
+double
+grazingRatio (double theta)
+{
+  const double t = std::min (std::abs (theta), 0.5 * kPi - 1e-3);
+  return t / (0.5 * kPi - t);
+}
+
+/// The incidence-angle part of the axial sigma (m).
+double
+incidenceSigma (double z, double theta)
+{
+  const double g = grazingRatio (theta);
+  return 0.0001 / std::sqrt (std::max (z, 1e-3)) * g * g;
+}
+} // namespace
+
 double
 KinectNoiseModel::axialSigma (double z, double theta)
 {
-  const double t = std::min (std::abs (theta), 0.5 * kPi - 1e-3);
-  const double g = t / (0.5 * kPi - t);
-  return 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4) + 0.0001 / std::sqrt (std::max (z, 1e-3)) * g * g;
+  return 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4) + incidenceSigma (z, theta);
 }
 
 double
@@ -875,9 +892,7 @@ KinectNoiseModel::sigmaAt (double z, double theta, double focal) const
 {
   if (!(stereo_disparity_sigma > 0.0))
     return axialSigma (z, theta);
-  const double t = std::min (std::abs (theta), 0.5 * kPi - 1e-3);
-  const double g = t / (0.5 * kPi - t);
-  return z * z / (focal * baseline) * stereo_disparity_sigma + 0.0001 / std::sqrt (std::max (z, 1e-3)) * g * g;
+  return z * z / (focal * baseline) * stereo_disparity_sigma + incidenceSigma (z, theta);
 }
 
 DepthSensor
@@ -906,10 +921,17 @@ activeStereoSensor ()
   return s;
 }
 
+const std::vector<DepthSensor>&
+allDepthSensors ()
+{
+  static const std::vector<DepthSensor> all = {kinectV1Sensor (), activeStereoSensor ()};
+  return all;
+}
+
 bool
 depthSensorByName (const std::string& name, DepthSensor& sensor)
 {
-  for (const DepthSensor& s : {kinectV1Sensor (), activeStereoSensor ()})
+  for (const DepthSensor& s : allDepthSensors ())
     if (s.name == name)
     {
       sensor = s;
@@ -921,6 +943,7 @@ depthSensorByName (const std::string& name, DepthSensor& sensor)
 double
 KinectNoiseModel::lateralSigmaPixels (double theta)
 {
+  // 0.035 theta / (pi/2 - theta), in the order the dataset bytes were made with.
   const double t = std::min (std::abs (theta), 0.5 * kPi - 1e-3);
   return 0.8 + 0.035 * t / (0.5 * kPi - t);
 }
