@@ -6,6 +6,7 @@
 #include <pcl_shape_motif/atomic_file.h>
 #include <pcl_shape_motif/dataset.h>
 #include <pcl_shape_motif/labeled_scene.h>
+#include <pcl_shape_motif/voxel_grid.h>
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/io/pcd_io.h>
@@ -13,8 +14,6 @@
 #include <boost/program_options.hpp>
 
 #include <algorithm>
-#include <array>
-#include <cmath>
 #include <cstdint>
 #include <cerrno>
 #include <cstring>
@@ -100,8 +99,8 @@ mosdLearnCategory (const std::string& scene)
 /// Binary PCD bytes of one object: FIELDS x y z rgb label (the object's points
 /// and part labels, so that pre-computed segments survive), or x y z only
 /// (what a user's own clustering hands over). With \a leaf > 0 the x y z
-/// points are replaced by the centroids of a voxel grid of that leaf (cells
-/// floor(p / leaf), in cell order), as the classifier's own front end does.
+/// points are replaced by the centroids of the classifier's own voxel grid
+/// (voxelGrid) of that leaf.
 std::string
 objectPcd (const pcl::PointCloud<pcl::PointXYZRGBL>& scene, const pcl::shape_motif::LabeledObject& obj, bool xyz_only,
            double leaf)
@@ -120,32 +119,13 @@ objectPcd (const pcl::PointCloud<pcl::PointXYZRGBL>& scene, const pcl::shape_mot
   }
   if (leaf > 0.0)
   {
-    using Key = std::array<std::int64_t, 3>;
-    std::vector<std::pair<Key, std::size_t>> keys;
-    for (std::size_t i = 0; i < points.size (); ++i)
-      keys.push_back ({{static_cast<std::int64_t> (std::floor (points[i].x / leaf)),
-                        static_cast<std::int64_t> (std::floor (points[i].y / leaf)),
-                        static_cast<std::int64_t> (std::floor (points[i].z / leaf))},
-                       i});
-    std::sort (keys.begin (), keys.end ());
-    std::vector<Point> centroids;
-    for (std::size_t b = 0; b < keys.size ();)
-    {
-      std::size_t e = b;
-      double sx = 0, sy = 0, sz = 0;
-      for (; e < keys.size () && keys[e].first == keys[b].first; ++e)
-      {
-        const Point& q = points[keys[e].second];
-        sx += q.x;
-        sy += q.y;
-        sz += q.z;
-      }
-      const double n = static_cast<double> (e - b);
-      centroids.push_back (
-          {static_cast<float> (sx / n), static_cast<float> (sy / n), static_cast<float> (sz / n), 0.f, 0});
-      b = e;
-    }
-    points.swap (centroids);
+    pcl::PointCloud<pcl::PointXYZ> xyz, centroids;
+    for (const Point& q : points)
+      xyz.push_back (pcl::PointXYZ (q.x, q.y, q.z));
+    pcl::shape_motif::voxelGrid (xyz, nullptr, nullptr, static_cast<float> (leaf), centroids);
+    points.clear ();
+    for (const auto& c : centroids)
+      points.push_back ({c.x, c.y, c.z, 0.f, 0});
   }
   const std::uint32_t nfields = xyz_only ? 3 : 5, step = 4 * nfields;
   pcl::PCLPointCloud2 blob;

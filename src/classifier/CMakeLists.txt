@@ -1,3 +1,4 @@
 target_sources(pcl_shape_motif PRIVATE
   shape_motif_model.cpp
-  shape_motif_hierarchy.cpp)
+  shape_motif_hierarchy.cpp
+  voxel_grid.cpp)

@@ -5,6 +5,7 @@
 #include "common/temp_dir.h"
 
 #include <pcl_shape_motif/dataset.h>
+#include <pcl_shape_motif/voxel_grid.h>
 
 #include "synthetic_shapes.h"
 #include "test_utils.h"
@@ -13,12 +14,10 @@
 
 #include <pcl/io/pcd_io.h>
 
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <set>
 #include <sys/stat.h>
 #include <sys/wait.h>
 
@@ -257,15 +256,13 @@ TEST (ExtractApp, XyzOnlyAndVoxelGrid)
     EXPECT_TRUE (xyz.objects[i].labels.empty ()) << "x y z only: no label field";
     ASSERT_EQ (xyz.objects[i].cloud->size (), full.objects[i].cloud->size ());
     EXPECT_EQ ((*xyz.objects[i].cloud)[0].getVector3fMap (), (*full.objects[i].cloud)[0].getVector3fMap ());
-    // One centroid per occupied 5 mm cell: fewer points, each inside its cell.
+    // Exactly the classifier's own 5 mm voxel grid of the object's points.
     EXPECT_LT (vox.objects[i].cloud->size (), full.objects[i].cloud->size () / 2);
-    std::set<std::array<long, 3>> cells;
-    for (const auto& p : *vox.objects[i].cloud)
-      EXPECT_TRUE (cells
-                       .insert ({std::lround (std::floor (p.x / 0.005)), std::lround (std::floor (p.y / 0.005)),
-                                 std::lround (std::floor (p.z / 0.005))})
-                       .second)
-          << "two centroids in one cell";
+    pcl::PointCloud<pcl::PointXYZ> expected;
+    voxelGrid (*full.objects[i].cloud, nullptr, nullptr, 0.005f, expected);
+    ASSERT_EQ (vox.objects[i].cloud->size (), expected.size ());
+    for (std::size_t k = 0; k < expected.size (); ++k)
+      ASSERT_EQ ((*vox.objects[i].cloud)[k].getVector3fMap (), expected[k].getVector3fMap ()) << "point " << k;
   }
 }
 
