@@ -303,12 +303,17 @@ computeGapReport (const Classifier& model, const sm::Dataset& synthetic, const s
   report.normal_radius = model.getParameters ().segmentation.normal_radius;
   report.voxel_leaf = model.getParameters ().voxel_leaf;
   const auto syn_index = categoryIndex (synthetic);
+  const auto real_index = categoryIndex (real);
+  // The shared categories first, then the real ones without synthetic
+  // counterpart (they still get their nearest-segment categories).
   for (const auto& name : real.categories)
     if (syn_index.count (name))
       report.categories.push_back ({name, {}, {}});
     else
       report.real_only.push_back (name);
-  if (report.categories.empty () && report.real_only.empty ())
+  for (const auto& name : report.real_only)
+    report.categories.push_back ({name, {}, {}});
+  if (report.categories.empty ())
   {
     if (error)
       *error = "the real dataset has no category";
@@ -346,13 +351,9 @@ computeGapReport (const Classifier& model, const sm::Dataset& synthetic, const s
     dict = &trained;
   }
 
-  // Real categories without synthetic counterpart still get their nearest-segment categories.
-  std::vector<GapCategory> rows = report.categories;
-  for (const auto& name : report.real_only)
-    rows.push_back ({name, {}, {}});
-  for (GapCategory& cat : rows)
+  for (GapCategory& cat : report.categories)
   {
-    const auto real_c = categoryIndex (real).at (cat.name);
+    const auto real_c = real_index.at (cat.name);
     const bool has_syn = syn_index.count (cat.name) > 0;
     for (std::size_t o = 0; o < real.objects.size (); ++o)
     {
@@ -384,7 +385,6 @@ computeGapReport (const Classifier& model, const sm::Dataset& synthetic, const s
       }
     }
   }
-  report.categories.assign (rows.begin (), rows.end ());
   return true;
 }
 

@@ -45,7 +45,7 @@ struct GapCategory
 
 struct GapReport
 {
-  std::vector<GapCategory> categories; ///< categories present in both datasets
+  std::vector<GapCategory> categories; ///< the shared categories, then the real_only ones
   std::vector<std::string> real_only;  ///< real categories without synthetic objects
   std::size_t undescribed_synthetic = 0, undescribed_real = 0;
   double normal_radius = 0, voxel_leaf = 0;
