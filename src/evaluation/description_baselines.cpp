@@ -3,6 +3,8 @@
 
 #include <pcl_shape_motif/evaluation/baselines.h>
 
+#include "evaluation/error_support.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -17,13 +19,7 @@ namespace evaluation
 {
 namespace
 {
-bool
-fail (std::string* error, const std::string& m)
-{
-  if (error)
-    *error = m;
-  return false;
-}
+using detail::fail;
 
 constexpr int kDim = static_cast<int> (kDescriptionSize);
 } // namespace

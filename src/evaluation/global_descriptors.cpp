@@ -17,6 +17,8 @@
 
 #include <pcl_shape_motif/evaluation/baselines.h>
 
+#include "evaluation/error_support.h"
+
 #include <pcl/common/centroid.h>
 #include <pcl/common/distances.h>
 #include <pcl/common/transforms.h>
@@ -393,13 +395,8 @@ finitePoints (const pcl::PointCloud<pcl::PointXYZ>& cloud)
   return out;
 }
 
-bool
-fail (std::string* error, const std::string& m)
-{
-  if (error)
-    *error = m;
-  return false;
-}
+using detail::fail;
+
 } // namespace
 
 bool
@@ -502,12 +499,9 @@ GlobalDescriptorNN::getDescriptor (std::size_t object) const
 bool
 GlobalDescriptorNN::prepare (const std::vector<std::size_t>& objects, std::string* error)
 {
-  if (!clouds_)
-    return fail (error, getName () + ": no cloud pool");
+  if (!detail::checkCloudPool (clouds_, objects, getName (), error))
+    return false;
   impl_->descriptors.assign (clouds_->size (), Eigen::VectorXf ());
-  for (std::size_t o : objects)
-    if (o >= clouds_->size () || !(*clouds_)[o])
-      return fail (error, getName () + ": object " + std::to_string (o) + " has no cloud");
   const int n = static_cast<int> (objects.size ());
   const int threads = threads_ > 0 ? threads_ : omp_get_max_threads ();
   // Each descriptor depends only on its cloud (and the fixed seed), so the

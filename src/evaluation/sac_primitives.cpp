@@ -11,6 +11,8 @@
 
 #include <pcl_shape_motif/evaluation/baselines.h>
 
+#include "evaluation/error_support.h"
+
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
 #include <pcl/features/normal_3d.h>
@@ -36,13 +38,7 @@ namespace evaluation
 {
 namespace
 {
-bool
-fail (std::string* error, const std::string& m)
-{
-  if (error)
-    *error = m;
-  return false;
-}
+using detail::fail;
 
 using PointCloudXYZ = pcl::PointCloud<pcl::PointXYZ>;
 
@@ -207,13 +203,10 @@ SacPrimitives::classify (const SacPrimitiveFeatures& f) const
 bool
 SacPrimitives::prepare (const std::vector<std::size_t>& objects, std::string* error)
 {
-  if (!clouds_)
-    return fail (error, getName () + ": no cloud pool");
+  if (!detail::checkCloudPool (clouds_, objects, getName (), error))
+    return false;
   features_.assign (clouds_->size (), SacPrimitiveFeatures ());
   has_features_.assign (clouds_->size (), 0);
-  for (std::size_t o : objects)
-    if (o >= clouds_->size () || !(*clouds_)[o])
-      return fail (error, getName () + ": object " + std::to_string (o) + " has no cloud");
   const int n = static_cast<int> (objects.size ());
   const int threads = threads_ > 0 ? threads_ : omp_get_max_threads ();
   // Each object's fits depend only on its cloud: the thread count does not
