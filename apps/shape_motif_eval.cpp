@@ -110,18 +110,24 @@ main (int argc, char** argv)
   // its categories join the main categories (sorted union); the splits are
   // made on the main objects only and the extra-train objects are added to the
   // training side of each.
+  // A second dataset (--extra-train, --extra-test): any number of categories.
+  sm::DatasetLoadOptions second_options = lopt;
+  second_options.min_categories = 1;
+  auto loadSecond = [&] (const char* option, sm::Dataset& ds) {
+    if (!sm::loadDataset (vm[option].as<std::string> (), ds, second_options, &error))
+      return false;
+    for (const auto& w : ds.warnings)
+      std::cerr << kApp << ": warning: " << w << "\n";
+    return true;
+  };
   const std::size_t main_objects = main_ds.objects.size ();
   std::vector<std::size_t> main_only_labels = main_ds.getLabels ();
   const std::size_t main_categories = main_ds.categories.size ();
   if (vm.count ("extra-train"))
   {
     sm::Dataset train_ds;
-    sm::DatasetLoadOptions topt = lopt;
-    topt.min_categories = 1;
-    if (!sm::loadDataset (vm["extra-train"].as<std::string> (), train_ds, topt, &error))
+    if (!loadSecond ("extra-train", train_ds))
       return fail (kApp, error, kExitBadInput);
-    for (const auto& w : train_ds.warnings)
-      std::cerr << kApp << ": warning: " << w << "\n";
     std::vector<std::string> names = main_ds.categories;
     names.insert (names.end (), train_ds.categories.begin (), train_ds.categories.end ());
     std::sort (names.begin (), names.end ());
@@ -139,15 +145,8 @@ main (int argc, char** argv)
     main_ds.categories = names;
   }
   const bool have_extra = vm.count ("extra-test") > 0;
-  if (have_extra)
-  {
-    sm::DatasetLoadOptions eopt = lopt;
-    eopt.min_categories = 1;
-    if (!sm::loadDataset (vm["extra-test"].as<std::string> (), extra_ds, eopt, &error))
-      return fail (kApp, error, kExitBadInput);
-    for (const auto& w : extra_ds.warnings)
-      std::cerr << kApp << ": warning: " << w << "\n";
-  }
+  if (have_extra && !loadSecond ("extra-test", extra_ds))
+    return fail (kApp, error, kExitBadInput);
 
   // Methods: explicit list (all must be available) or every available one.
   EvalContext ctx;
