@@ -20,8 +20,12 @@ main (int argc, char** argv)
   std::vector<std::string> files;
   unsigned threads = 0;
   bool json = false, verbose = false, segments_from_label = false;
+  double familiarity_threshold = -1.0;
   po::options_description opts ("Usage: shape_motif_classify --model FILE [--json] [--threads N] PCD...\n"
-                                "One line per input: file, label, confidence, segments (with --json one JSON object).\n"
+                                "One line per input: file, label, confidence, familiarity, segments (with --json one\n"
+                                "JSON object). A candidate whose familiarity (how much its segment descriptions and\n"
+                                "its size resemble the training objects', in [0, 1]) is below the model's learned\n"
+                                "threshold is labelled unknown; its responses are still given.\n"
                                 "Every candidate is segmented by the model's own front end; a `label` field is\n"
                                 "ignored unless --segments-from-label is given.\n"
                                 "Exit codes: 0 ok, 2 bad usage or input (any file), 1 other failure.\nOptions");
@@ -31,6 +35,7 @@ main (int argc, char** argv)
     ("model", po::value (&model_path), "trained model file")
     ("json", po::bool_switch (&json), "one JSON object per line")
     ("segments-from-label", po::bool_switch (&segments_from_label), "use a file's `label` field as pre-computed segments (refined by Alg. 1) instead of the over-segmentation")
+    ("familiarity-threshold", po::value (&familiarity_threshold), "reject candidates whose familiarity is below this, in [0, 1], instead of the model's learned threshold; 0 rejects nothing")
     ("threads", po::value (&threads)->default_value (0), "threads (0 = all cores); results do not depend on it")
     ("verbose", po::bool_switch (&verbose), "show PCL's errors and warnings (the details behind a failure)");
   // clang-format on
@@ -43,10 +48,14 @@ main (int argc, char** argv)
   // messages (several lines, no file name) only with --verbose.
   pcl::console::setVerbosityLevel (verbose ? pcl::console::L_WARN : pcl::console::L_ALWAYS);
 
+  if (vm.count ("familiarity-threshold") && !(familiarity_threshold >= 0.0 && familiarity_threshold <= 1.0))
+    return fail (kApp, "--familiarity-threshold must be in [0, 1]", kExitBadInput);
   Classifier model;
   std::string err;
   if (!model.load (model_path, &err))
     return fail (kApp, err, kExitBadInput);
+  if (vm.count ("familiarity-threshold"))
+    model.setFamiliarityThreshold (familiarity_threshold);
 
   struct Outcome
   {
@@ -101,11 +110,17 @@ main (int argc, char** argv)
         r[cats[y]] = y < o.result.responses.size () ? o.result.responses[y] : 0.0;
       j["responses"] = r;
       j["segments"] = o.result.segments;
+      j["familiarity"] = o.result.familiarity;
+      j["description_familiarity"] = o.result.description_familiarity;
+      j["size_familiarity"] = o.result.size_familiarity;
+      j["familiarity_threshold"] = model.getFamiliarityThreshold ();
+      if (o.result.rejected)
+        j["rejected_label"] = o.result.rejected_name;
       std::cout << j.dump () << "\n";
     }
     else
       std::cout << files[i] << " " << o.result.name << " " << std::fixed << std::setprecision (3) << o.result.confidence
-                << " segments=" << o.result.segments << "\n";
+                << " familiarity=" << o.result.familiarity << " segments=" << o.result.segments << "\n";
   }
   return code;
 }

@@ -101,6 +101,7 @@ main (int argc, char** argv)
     ("noise-correlation", po::value<double> (&opt.noise.correlation_pixels)->default_value (opt.noise.correlation_pixels), "std (px) over which neighbouring pixels share their depth and lateral noise, in [0, 20] (fitted to real Kinect planes); 0: independent per pixel")
     ("sensors", po::value<std::string> (&sensors)->default_value (sensors), "depth sensors, comma-separated: kinect_v1 (structured light), active_stereo (RealSense D435-like); with several, each scan's is drawn at random (index.csv column sensor)")
     ("noise-white", po::value<double> (&opt.noise.white_fraction)->default_value (opt.noise.white_fraction), "share of the noise variance left independent per pixel, in [0, 1]")
+    ("unknown", po::value<int> (&opt.unknown_per_kind)->default_value (0), "instead of the categories, write this many candidates of every kind a scene pipeline hands a classifier besides objects (wall, table_edge, room_corner, rod, dome, noise_blob, clutter) into DIR/<kind>/, for rejection tests")
     ("threads", po::value<int> (&opt.threads)->default_value (0), "worker threads (0: all cores)")
     ("preview", po::value<std::string> (&opt.preview_png), "also write a PNG contact sheet (rows: categories, columns: scans)");
   // clang-format on
@@ -183,15 +184,15 @@ main (int argc, char** argv)
 
   const double seconds = std::chrono::duration<double> (std::chrono::steady_clock::now () - start).count ();
   std::printf ("wrote %zu scans to %s in %.1f s\n", summary.scans, opt.output_dir.c_str (), seconds);
-  std::printf ("%-8s %8s %8s %8s   visible points per scan\n", "category", "min", "median", "max");
-  for (std::size_t c = 0; c < summary.categories.size (); ++c)
+  std::printf ("%-11s %8s %8s %8s   visible points per scan\n", opt.unknown_per_kind > 0 ? "kind" : "category", "min",
+               "median", "max");
+  for (std::size_t c = 0; c < summary.names.size (); ++c)
   {
     std::vector<std::size_t> p = summary.points[c];
     std::sort (p.begin (), p.end ());
     const std::size_t m = p.size ();
     const double median = m % 2 ? static_cast<double> (p[m / 2]) : 0.5 * static_cast<double> (p[m / 2 - 1] + p[m / 2]);
-    std::printf ("%-8s %8zu %8.0f %8zu\n", shapeCategoryName (summary.categories[c]).c_str (), p.front (), median,
-                 p.back ());
+    std::printf ("%-11s %8zu %8.0f %8zu\n", summary.names[c].c_str (), p.front (), median, p.back ());
   }
   if (!opt.preview_png.empty ())
     std::printf ("preview: %s\n", opt.preview_png.c_str ());

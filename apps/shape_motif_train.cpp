@@ -55,6 +55,7 @@ main (int argc, char** argv)
   unsigned threads = 0, dictionary_levels = 7;
   double sigma = pcl::shape_motif::ShapeMotifParameters ().sigma;
   double fpfh_radius = pcl::shape_motif::ShapeMotifParameters ().fpfh_radius;
+  double rejection_quantile = pcl::shape_motif::FamiliarityModel ().rejection_quantile;
   std::uint64_t seed = 1;
   bool skip_bad = false, verbose = false, segments_from_label = false;
   po::options_description opts (
@@ -76,6 +77,7 @@ main (int argc, char** argv)
     ("seed", po::value (&seed)->default_value (1), "seed of the dictionary's k-means++")
     ("sigma", po::value (&sigma)->default_value (sigma), "kernel bandwidth of Eq. 1 (the paper: 0.025)")
     ("fpfh-radius", po::value (&fpfh_radius)->default_value (fpfh_radius), "radius (m) of the per-point FPFH descriptors, in (normal radius, 0.2]")
+    ("rejection-quantile", po::value (&rejection_quantile)->default_value (rejection_quantile), "share of the training objects (leave one out) the learned familiarity threshold would reject, in [0, 0.5]; candidates less familiar are labelled unknown")
     ("summary", po::value (&summary_path), "write the training summary JSON here")
     ("skip-bad-files", po::bool_switch (&skip_bad), "skip unreadable PCD files with a warning instead of failing")
     ("segments-from-label", po::bool_switch (&segments_from_label), "use a file's `label` field as pre-computed segments (default: the model's own over-segmentation; labels ignored)")
@@ -143,6 +145,11 @@ main (int argc, char** argv)
                    kExitBadInput);
   }
 
+  if (!(rejection_quantile >= 0.0 && rejection_quantile <= 0.5))
+    return fail (kApp, "--rejection-quantile must be in [0, 0.5]", kExitBadInput);
+  if (incremental_from.empty () || !vm["rejection-quantile"].defaulted ())
+    model.setRejectionQuantile (rejection_quantile);
+
   pcl::shape_motif::Dataset dataset;
   pcl::shape_motif::DatasetLoadOptions load_options;
   load_options.skip_bad_files = skip_bad;
@@ -209,6 +216,9 @@ main (int argc, char** argv)
             << dataset.categories.size () << " categories in " << std::fixed << std::setprecision (1) << seconds
             << " s; model written to " << model_path << "\n";
   printDistribution (summary);
+  std::cout << "familiarity threshold " << std::setprecision (3) << model.getFamiliarityThreshold () << " (rejects "
+            << std::setprecision (1) << 100.0 * model.getFamiliarityModel ().rejection_quantile
+            << " % of the training objects, each left out of the model)\n";
   for (const auto& h : summary["hierarchies"])
   {
     std::cout << "hierarchy H_" << h["description_level"] << ":";

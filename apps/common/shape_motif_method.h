@@ -98,6 +98,8 @@ public:
         *error = "shape_motif training failed";
       return false;
     }
+    // The accuracy is that of the labels; rejection is measured on its own.
+    model_->setFamiliarityThreshold (0.0);
     if (word_distributions_.empty ())
     {
       const nlohmann::json summary = trainingSummary (*model_, train, y);

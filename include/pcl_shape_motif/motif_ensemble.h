@@ -51,6 +51,12 @@ struct PCL_SHAPE_MOTIF_EXPORT MotifEnsembleResult
   double confidence = 0.0;       ///< normalized Eq. 4 score of y*
   std::vector<double> scores;    ///< normalized Eq. 4 score per label (all 0 if unknown)
   std::vector<double> responses; ///< r_y (Eq. 5) per label
+  /// Description familiarity in [0, 1]: the share of the query's segments
+  /// whose description has training company, averaged over the hierarchies
+  /// (mean over described segments of min(1, segment_support / kSupportUnit)).
+  /// Eqs. 2-5 normalize this evidence away; it says whether the query looks
+  /// like anything trained at all. 0 when nothing is described.
+  double description_familiarity = 0.0;
   /// Per hierarchy (same order as getDescriptionLevels()): beta per motif
   /// level and label (Eq. 2), gamma per label (Eq. 3).
   std::vector<MotifHierarchyResponse> hierarchies;
@@ -64,6 +70,11 @@ struct PCL_SHAPE_MOTIF_EXPORT MotifEnsembleResult
 class PCL_SHAPE_MOTIF_EXPORT MotifEnsemble
 {
 public:
+  /// Kernel mass that makes a segment familiar: about a third of one training
+  /// segment with an identical description (chosen by measurement among 0.1,
+  /// 0.3, 1 and 3: it separated noise and clutter from held-out objects best).
+  static constexpr double kSupportUnit = 0.3;
+
   using Ptr = std::shared_ptr<MotifEnsemble>;
   using ConstPtr = std::shared_ptr<const MotifEnsemble>;
 
@@ -170,8 +181,11 @@ public:
 
   /// Alg. 3 / Eqs. 4-5 for one object. False (result reset to unknown) on an
   /// untrained model, an invalid graph or missing words.
+  /// \param leave_out_label >= 0: \a object is one of the training objects,
+  /// of that label; its own contribution is left out of the familiarity
+  /// evidence (segment_support, pair_matched), as if it had not been trained on.
   bool
-  classify (const ObjectGraph& object, MotifEnsembleResult& result) const;
+  classify (const ObjectGraph& object, MotifEnsembleResult& result, int leave_out_label = -1) const;
   /// Batch, in parallel (results[i] as classify (objects[i], results[i])).
   /// Returns true if all succeeded.
   bool

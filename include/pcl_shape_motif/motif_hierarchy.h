@@ -106,6 +106,17 @@ struct PCL_SHAPE_MOTIF_EXPORT MotifHierarchyResponse
   std::vector<std::uint32_t> activated;
   /// Number of JS kernel evaluations (cost diagnostics of the prototype index).
   std::uint64_t kernel_evaluations = 0;
+  /// Familiarity evidence, kept before Eqs. 2-3 normalize it away. For every
+  /// described segment of the query (level-1 occurrence, in segment order):
+  /// the kernel sum over all labels' prototypes of its word vertex,
+  /// sum_y sum_i exp(-JS(p_i,q)^2 / (2 sigma^2)) -- about how many training
+  /// segments share its word and its description; 0 for a description no
+  /// training segment resembles (or a word never seen).
+  std::vector<double> segment_support;
+  /// Level-2 occurrences (adjacent segment pairs) of the query, and how many
+  /// of them activated a motif vertex of h^2 (a constellation seen in training).
+  std::uint32_t pair_occurrences = 0;
+  std::uint32_t pair_matched = 0;
 };
 
 /// Size of one motif level (paper Fig. 6b).
@@ -230,9 +241,11 @@ private:
   friend class MotifEnsemble;
   bool
   addPropagated (const ObjectGraph& object, const internal::Propagation& prop, int label);
+  /// \a own_label >= 0: \a object is a training object of that label and its
+  /// own contribution is left out of the familiarity evidence (leave one out).
   bool
-  classifyPropagated (const ObjectGraph& object, const internal::Propagation& prop,
-                      MotifHierarchyResponse& response) const;
+  classifyPropagated (const ObjectGraph& object, const internal::Propagation& prop, MotifHierarchyResponse& response,
+                      int own_label = -1) const;
   void
   insert (const internal::Propagation& prop, const std::vector<std::vector<std::vector<std::uint32_t>>>& keys,
           int label);

@@ -111,7 +111,44 @@ struct ObjectDescription
   /// A model classifying an object described by another model (another
   /// dictionary) re-assigns the words instead of trusting foreign ones.
   std::uint64_t words_dictionary = 0;
+  /// PCA extents of \a cloud [m], largest first (the size the familiarity
+  /// check compares with the training objects').
+  Eigen::Vector3f extents = Eigen::Vector3f::Zero ();
   ShapeMotifTimings timings;
+};
+
+/// What a model keeps about its own training objects to tell a candidate
+/// unlike all of them (stored in the model file, merged with it).
+struct PCL_SHAPE_MOTIF_EXPORT FamiliarityModel
+{
+  static constexpr std::size_t kBins = 1000;
+  /// Histogram over [0, 1] (kBins bins) of the training objects'
+  /// leave-one-out description familiarity; empty for models that predate it.
+  std::vector<std::uint64_t> histogram;
+  /// Smallest and largest PCA extents of the training objects [m], per
+  /// axis (largest first); zero for models that predate it.
+  Eigen::Vector3f min_extents = Eigen::Vector3f::Zero ();
+  Eigen::Vector3f max_extents = Eigen::Vector3f::Zero ();
+  /// Share of the training objects the learned threshold rejects.
+  double rejection_quantile = 0.02;
+
+  /// The learned threshold: the rejection_quantile of the histogram (lower
+  /// edge of the bin where it falls); 0 (reject nothing) without a histogram.
+  double
+  threshold () const;
+  /// Size familiarity of extents in [0, 1]: 1 inside [min / 2, 1.1 max] on
+  /// every axis, falling as exp(-x / 0.1) with x the log-ratio by which the
+  /// farthest axis lies outside; 1 when no extents are known.
+  double
+  sizeFamiliarity (const Eigen::Vector3f& extents) const;
+  /// Adds one training object.
+  void
+  add (double description_familiarity, const Eigen::Vector3f& extents);
+  /// Adds the training objects of another model.
+  void
+  merge (const FamiliarityModel& other);
+  std::uint64_t
+  count () const;
 };
 
 /// Classification of one object candidate.
@@ -119,6 +156,16 @@ struct PCL_SHAPE_MOTIF_EXPORT ShapeMotifResult : MotifEnsembleResult
 {
   /// Number of refined segments of the candidate.
   std::size_t segments = 0;
+  /// Size familiarity (FamiliarityModel::sizeFamiliarity of the candidate's extents).
+  double size_familiarity = 1.0;
+  /// Familiarity in [0, 1]: description_familiarity x size_familiarity.
+  double familiarity = 0.0;
+  /// The candidate's familiarity is below the model's threshold: label -1,
+  /// name "unknown", confidence 0; scores and responses are still reported
+  /// and \a rejected_name says which category they favour (empty when the
+  /// candidate activated nothing at all).
+  bool rejected = false;
+  std::string rejected_name;
   ShapeMotifTimings timings;
 };
 
@@ -199,8 +246,10 @@ public:
   /// The same without touching \a object (its words are assigned on a copy
   /// of the graph when they are not this model's); result.timings holds the
   /// description timings of \a object plus the classification stages.
+  /// \a leave_out_label >= 0: \a object is a training object of that label;
+  /// its familiarity is computed as if it had not been trained on.
   bool
-  classify (const ObjectDescription& object, ShapeMotifResult& result) const;
+  classify (const ObjectDescription& object, ShapeMotifResult& result, int leave_out_label = -1) const;
 
   bool
   isTrained () const
@@ -226,6 +275,30 @@ public:
     return ensemble_;
   }
 
+  /// Rejection of unfamiliar candidates. The threshold is learned in
+  /// training (FamiliarityModel::threshold); setFamiliarityThreshold
+  /// overrides it for this object (0 rejects nothing; negative: back to the
+  /// learned one). Not stored.
+  void
+  setFamiliarityThreshold (double threshold)
+  {
+    threshold_override_ = threshold;
+  }
+  double
+  getFamiliarityThreshold () const
+  {
+    return threshold_override_ >= 0.0 ? threshold_override_ : familiarity_.threshold ();
+  }
+  /// Share of the training objects the learned threshold rejects (default
+  /// 0.02, in [0, 0.5]); stored with the model. False if out of range.
+  bool
+  setRejectionQuantile (double quantile);
+  const FamiliarityModel&
+  getFamiliarityModel () const
+  {
+    return familiarity_;
+  }
+
   /// Single-file persistence (magic, format version, CRC-32). save() writes a
   /// temporary file and renames it, so a failed save never destroys an
   /// existing model. load() leaves the model unchanged on failure.
@@ -237,6 +310,14 @@ public:
   /// The model file image (what save() writes) and its inverse.
   std::string
   toBytes () const;
+  /// Parameters, dictionary and motif hierarchies serialized, without the
+  /// familiarity record: what merge and incremental learning reproduce
+  /// exactly. (The familiarity record differs: a shard's objects are left out
+  /// of their shard's model, not of the union's, so after a merge they look
+  /// less familiar than after training on the union -- the learned threshold
+  /// is then lower, i.e. rejects less. Counts and extents are the same.)
+  std::string
+  learnedBytes () const;
   bool
   fromBytes (const std::string& bytes, std::string* error = nullptr);
 
@@ -260,6 +341,13 @@ protected:
   /// FNV-1a fingerprint of the serialized dictionary (0: untrained).
   std::uint64_t dictionary_id_ = 0;
   MotifEnsemble ensemble_;
+  FamiliarityModel familiarity_;
+  double threshold_override_ = -1.0;
+
+private:
+  /// Leave-one-out familiarity of training objects (after the ensemble is trained).
+  void
+  learnFamiliarity (const std::vector<ObjectDescription>& objects, const std::vector<int>& labels);
 };
 
 /** \brief PCL front door of the classifier for point type \a PointT.

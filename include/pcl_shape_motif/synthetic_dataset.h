@@ -51,6 +51,10 @@ struct SyntheticDatasetOptions
   /// for all scans, or several, each scan's drawn from (seed, category,
   /// instance, view). "kinect_v1" uses \a noise.
   std::vector<std::string> sensors{"kinect_v1"};
+  /// > 0: instead of the categories' scans, write this many candidates of
+  /// every UnknownKind (DIR/<kind>/<kind>_<instance>.pcd; index.csv: file,
+  /// kind, instance, points, sensor, description), for rejection tests.
+  int unknown_per_kind = 0;
   int threads = 0;         ///< 0: all available cores
   std::string preview_png; ///< empty: no preview
 };
@@ -65,8 +69,9 @@ enum class SyntheticDatasetStatus
 /// Visible-point counts of the written scans, per category (in options order).
 struct SyntheticDatasetSummary
 {
-  std::vector<ShapeCategory> categories;
-  std::vector<std::vector<std::size_t>> points; ///< [category][scan]
+  std::vector<ShapeCategory> categories;        ///< empty when unknown candidates were written
+  std::vector<std::string> names;               ///< folder names: categories or unknown kinds
+  std::vector<std::vector<std::size_t>> points; ///< [category or kind][scan]
   std::size_t scans = 0;
 };
 

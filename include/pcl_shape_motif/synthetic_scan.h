@@ -51,6 +51,28 @@ shapeCategoryName (ShapeCategory category);
 PCL_SHAPE_MOTIF_EXPORT bool
 parseShapeCategory (const std::string& name, ShapeCategory& category);
 
+/// Candidates outside the seven categories that a scene pipeline hands the
+/// classifier besides objects (for rejection tests): the generator renders
+/// them through the same sensor model as the objects.
+enum class UnknownKind : std::uint8_t
+{
+  WALL = 0,    ///< a planar piece of a wall or panel, 0.1-2 m, cut by the image border
+  TABLE_EDGE,  ///< two perpendicular planes: a strip of a table top and its front face
+  ROOM_CORNER, ///< three perpendicular planes (two walls and the floor, or a box corner of a room)
+  ROD,         ///< a pole or pipe, radius 0.5-2.5 cm, 0.4-1.2 m long
+  DOME,        ///< a hemisphere of radius 0.4-0.6 m on the support plane
+  NOISE_BLOB,  ///< a Gaussian cloud of points (sensor noise, flying pixels), std 2-8 cm
+  CLUTTER      ///< 5-20 small fragments scattered over 20-50 cm
+};
+
+/// All unknown kinds, in the order above.
+PCL_SHAPE_MOTIF_EXPORT const std::vector<UnknownKind>&
+allUnknownKinds ();
+
+/// Lower-case name ("wall", "table_edge", "room_corner", "rod", "dome", "noise_blob", "clutter").
+PCL_SHAPE_MOTIF_EXPORT std::string
+unknownKindName (UnknownKind kind);
+
 /// Pinhole intrinsics of the Kinect v1 depth camera (defaults).
 struct KinectIntrinsics
 {
@@ -271,6 +293,14 @@ public:
   /// distance <= 0 or |tilt| >= 90 deg.
   bool
   generatePlane (double distance, double tilt, std::uint64_t seed, pcl::PointCloud<pcl::PointXYZ>& cloud) const;
+
+  /// Renders candidate \a instance (>= 0) of an unknown kind in the camera
+  /// frame, from (seed, kind, instance) only, through this generator's sensor.
+  /// \a description (optional) gets a one-line summary of its parameters.
+  /// Returns false (with PCL_ERROR) on invalid settings or a negative instance.
+  bool
+  generateUnknown (UnknownKind kind, int instance, pcl::PointCloud<pcl::PointXYZ>& cloud,
+                   std::string* description = nullptr) const;
 
   static std::string
   getClassName ()

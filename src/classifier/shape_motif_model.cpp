@@ -9,9 +9,15 @@
 
 #include <pcl/console/print.h>
 
+#include <Eigen/Eigenvalues>
+
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <map>
 #include <numeric>
 
@@ -67,6 +73,67 @@ dropUndescribed (ObjectGraph& graph, SegmentGraph& segments)
     }
   graph = std::move (g);
   segments = std::move (sg);
+}
+
+/// Extents of \a cloud along its principal axes, largest first.
+Eigen::Vector3f
+pcaExtents (const pcl::PointCloud<pcl::PointXYZ>& cloud)
+{
+  if (cloud.size () < 2)
+    return Eigen::Vector3f::Zero ();
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero ();
+  for (const auto& p : cloud)
+    mean += p.getVector3fMap ().cast<double> ();
+  mean /= static_cast<double> (cloud.size ());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero ();
+  for (const auto& p : cloud)
+  {
+    const Eigen::Vector3d d = p.getVector3fMap ().cast<double> () - mean;
+    cov += d * d.transpose ();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig (cov);
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant (std::numeric_limits<double>::max ()), hi = -lo;
+  for (const auto& p : cloud)
+  {
+    const Eigen::Vector3d q = eig.eigenvectors ().transpose () * (p.getVector3fMap ().cast<double> () - mean);
+    lo = lo.cwiseMin (q);
+    hi = hi.cwiseMax (q);
+  }
+  Eigen::Vector3f e = (hi - lo).cast<float> ();
+  std::sort (e.data (), e.data () + 3, std::greater<float> ());
+  return e;
+}
+
+void
+writeFamiliarity (const FamiliarityModel& f, internal::BinaryWriter& w)
+{
+  w.write<double> (f.rejection_quantile);
+  for (int k = 0; k < 3; ++k)
+    w.write<float> (f.min_extents[k]);
+  for (int k = 0; k < 3; ++k)
+    w.write<float> (f.max_extents[k]);
+  w.writeVector (f.histogram);
+}
+
+FamiliarityModel
+readFamiliarity (internal::BinaryReader& r)
+{
+  FamiliarityModel f;
+  f.rejection_quantile = r.read<double> ("rejection quantile");
+  for (int k = 0; k < 3; ++k)
+    f.min_extents[k] = r.read<float> ("smallest training extents");
+  for (int k = 0; k < 3; ++k)
+    f.max_extents[k] = r.read<float> ("largest training extents");
+  f.histogram = r.readVector<std::uint64_t> ("familiarity histogram");
+  if (!(f.rejection_quantile >= 0.0 && f.rejection_quantile <= 0.5))
+    throw internal::FormatError ("invalid rejection quantile");
+  if (!f.histogram.empty () && f.histogram.size () != FamiliarityModel::kBins)
+    throw internal::FormatError ("familiarity histogram has " + std::to_string (f.histogram.size ()) + " bins");
+  for (int k = 0; k < 3; ++k)
+    if (!(std::isfinite (f.min_extents[k]) && std::isfinite (f.max_extents[k]) && f.min_extents[k] >= 0.f &&
+          f.max_extents[k] >= f.min_extents[k]))
+      throw internal::FormatError ("invalid training extents");
+  return f;
 }
 
 void
@@ -191,6 +258,114 @@ checkParameters (const ShapeMotifParameters& p, std::string& why)
   return false;
 }
 } // namespace
+
+double
+FamiliarityModel::threshold () const
+{
+  const std::uint64_t n = count ();
+  if (n == 0 || rejection_quantile <= 0.0)
+    return 0.0;
+  // The smallest bin edge below which at least the quantile's share of the training objects lie.
+  const double target = rejection_quantile * static_cast<double> (n);
+  std::uint64_t below = 0;
+  for (std::size_t b = 0; b < histogram.size (); ++b)
+  {
+    below += histogram[b];
+    if (static_cast<double> (below) >= target)
+      return static_cast<double> (b) / static_cast<double> (kBins);
+  }
+  return 1.0;
+}
+
+double
+FamiliarityModel::sizeFamiliarity (const Eigen::Vector3f& extents) const
+{
+  if (!(max_extents[0] > 0.f))
+    return 1.0;
+  double outside = 0.0;
+  for (int k = 0; k < 3; ++k)
+  {
+    const double e = std::max (1e-6, static_cast<double> (extents[k]));
+    outside = std::max (outside, std::log (e / (1.1 * max_extents[k])));
+    if (min_extents[k] > 0.f)
+      outside = std::max (outside, std::log (0.5 * min_extents[k] / e));
+  }
+  return std::exp (-outside / 0.1);
+}
+
+void
+FamiliarityModel::add (double description_familiarity, const Eigen::Vector3f& extents)
+{
+  if (histogram.size () != kBins)
+    histogram.assign (kBins, 0);
+  const double f = std::clamp (description_familiarity, 0.0, 1.0);
+  ++histogram[std::min (kBins - 1, static_cast<std::size_t> (f * static_cast<double> (kBins)))];
+  if (count () == 1 || !(max_extents[0] > 0.f))
+  {
+    min_extents = extents;
+    max_extents = extents;
+  }
+  else
+  {
+    min_extents = min_extents.cwiseMin (extents);
+    max_extents = max_extents.cwiseMax (extents);
+  }
+}
+
+void
+FamiliarityModel::merge (const FamiliarityModel& other)
+{
+  if (other.count () == 0)
+    return;
+  if (count () == 0)
+  {
+    const double q = rejection_quantile;
+    *this = other;
+    rejection_quantile = q;
+    return;
+  }
+  for (std::size_t b = 0; b < kBins; ++b)
+    histogram[b] += other.histogram[b];
+  min_extents = min_extents.cwiseMin (other.min_extents);
+  max_extents = max_extents.cwiseMax (other.max_extents);
+}
+
+std::uint64_t
+FamiliarityModel::count () const
+{
+  return std::accumulate (histogram.begin (), histogram.end (), std::uint64_t{0});
+}
+
+bool
+ShapeMotifModel::setRejectionQuantile (double quantile)
+{
+  if (!(quantile >= 0.0 && quantile <= 0.5))
+  {
+    PCL_ERROR ("[pcl::shape_motif::ShapeMotifModel::setRejectionQuantile] %g is not in [0, 0.5].\n", quantile);
+    return false;
+  }
+  familiarity_.rejection_quantile = quantile;
+  return true;
+}
+
+void
+ShapeMotifModel::learnFamiliarity (const std::vector<ObjectDescription>& objects, const std::vector<int>& labels)
+{
+  const double quantile = familiarity_.rejection_quantile;
+  familiarity_ = FamiliarityModel ();
+  familiarity_.rejection_quantile = quantile;
+  const long n = static_cast<long> (objects.size ());
+  std::vector<double> f (objects.size (), 0.0);
+#pragma omp parallel for schedule(dynamic, 4) num_threads(threads_ > 0 ? threads_ : omp_get_max_threads())
+  for (long i = 0; i < n; ++i)
+  {
+    MotifEnsembleResult r;
+    if (ensemble_.classify (objects[i].graph, r, labels[i]))
+      f[i] = r.description_familiarity;
+  }
+  for (std::size_t i = 0; i < objects.size (); ++i)
+    familiarity_.add (f[i], objects[i].extents);
+}
 
 bool
 ShapeMotifModel::setParameters (const ShapeMotifParameters& params)
@@ -376,6 +551,7 @@ ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
     return false;
   }
   out.cloud = ds;
+  out.extents = pcaExtents (*ds);
 
   if (dictionary_.isTrained ())
   {
@@ -422,6 +598,7 @@ ShapeMotifModel::trainEnsemble (std::vector<ObjectDescription>& objects, const s
     return false;
   }
   ensemble_ = std::move (ensemble);
+  learnFamiliarity (objects, labels);
   return true;
 }
 
@@ -508,7 +685,13 @@ ShapeMotifModel::addTrainingInstance (ObjectDescription& object, int label)
   if (!dictionary_.assign (object.graph))
     return false;
   object.words_dictionary = dictionary_id_;
-  return ensemble_.addTrainingInstance (object.graph, label);
+  // Its familiarity before it is added is its leave-one-out familiarity.
+  MotifEnsembleResult before;
+  const bool known = label >= 0 && ensemble_.classify (object.graph, before);
+  if (!ensemble_.addTrainingInstance (object.graph, label))
+    return false;
+  familiarity_.add (known ? before.description_familiarity : 0.0, object.extents);
+  return true;
 }
 
 bool
@@ -532,6 +715,7 @@ ShapeMotifModel::merge (const ShapeMotifModel& other, std::string* error)
   std::string why;
   if (!ensemble_.merge (other.ensemble_, &why))
     return fail (why);
+  familiarity_.merge (other.familiarity_);
   return true;
 }
 
@@ -547,6 +731,9 @@ ShapeMotifModel::adoptDictionary (const ShapeMotifModel& other)
   dictionary_ = other.dictionary_;
   dictionary_id_ = other.dictionary_id_;
   ensemble_.clear ();
+  const double quantile = familiarity_.rejection_quantile;
+  familiarity_ = FamiliarityModel ();
+  familiarity_.rejection_quantile = quantile;
   return true;
 }
 
@@ -575,7 +762,7 @@ ShapeMotifModel::classify (ObjectDescription& object, ShapeMotifResult& result) 
 }
 
 bool
-ShapeMotifModel::classify (const ObjectDescription& object, ShapeMotifResult& result) const
+ShapeMotifModel::classify (const ObjectDescription& object, ShapeMotifResult& result, int leave_out_label) const
 {
   result = ShapeMotifResult ();
   if (!isTrained ())
@@ -597,13 +784,24 @@ ShapeMotifModel::classify (const ObjectDescription& object, ShapeMotifResult& re
     timings.words_ms = msSince (t0);
   }
   t0 = Clock::now ();
-  const bool ok = ensemble_.classify (*graph, result);
+  const bool ok = ensemble_.classify (*graph, result, leave_out_label);
   timings.motif_ms = msSince (t0);
   timings.propagation_ms = result.propagation_ms;
   timings.stimulus_ms = result.stimulus_ms;
   timings.fusion_ms = result.fusion_ms;
   result.segments = graph->size ();
   result.timings = timings;
+  result.size_familiarity = familiarity_.sizeFamiliarity (object.extents);
+  result.familiarity = result.description_familiarity * result.size_familiarity;
+  if (ok && leave_out_label < 0 && result.familiarity < getFamiliarityThreshold ())
+  {
+    result.rejected = true;
+    if (result.label >= 0)
+      result.rejected_name = result.name;
+    result.label = -1;
+    result.name = "unknown";
+    result.confidence = 0.0;
+  }
   return ok;
 }
 
@@ -632,7 +830,7 @@ ShapeMotifModel::updateDictionaryId ()
 }
 
 std::string
-ShapeMotifModel::toBytes () const
+ShapeMotifModel::learnedBytes () const
 {
   internal::BinaryWriter w;
   writeParameters (params_, w);
@@ -642,14 +840,23 @@ ShapeMotifModel::toBytes () const
   internal::BinaryWriter ens;
   ensemble_.serialize (ens);
   w.writeString (ens.bytes ());
-  return internal::wrapModel (w.bytes ());
+  return w.bytes ();
+}
+
+std::string
+ShapeMotifModel::toBytes () const
+{
+  internal::BinaryWriter w;
+  writeFamiliarity (familiarity_, w);
+  return internal::wrapModel (learnedBytes () + w.bytes ());
 }
 
 bool
 ShapeMotifModel::fromBytes (const std::string& bytes, std::string* error)
 {
   std::string payload;
-  if (!internal::unwrapModel (bytes, payload, error))
+  std::uint32_t version = 0;
+  if (!internal::unwrapModel (bytes, payload, error, &version))
     return false;
   try
   {
@@ -660,6 +867,10 @@ ShapeMotifModel::fromBytes (const std::string& bytes, std::string* error)
       throw internal::FormatError ("invalid parameters: " + why);
     const std::string dict_bytes = r.readString ("dictionary");
     const std::string ens_bytes = r.readString ("motif hierarchies");
+    // Format 1 models end here: no familiarity, nothing is rejected.
+    FamiliarityModel familiarity;
+    if (version >= 2)
+      familiarity = readFamiliarity (r);
     if (r.remaining () != 0)
       throw internal::FormatError ("trailing bytes after the model");
     HierarchicalDictionary dictionary;
@@ -675,6 +886,7 @@ ShapeMotifModel::fromBytes (const std::string& bytes, std::string* error)
     updateDictionaryId ();
     ensemble_ = std::move (ensemble);
     ensemble_.setNumberOfThreads (threads_);
+    familiarity_ = std::move (familiarity);
     return true;
   }
   catch (const internal::FormatError& e)

@@ -33,7 +33,7 @@ wrapModel (const std::string& payload, std::uint32_t version)
 }
 
 bool
-unwrapModel (const std::string& bytes, std::string& payload, std::string* error)
+unwrapModel (const std::string& bytes, std::string& payload, std::string* error, std::uint32_t* version_out)
 {
   auto fail = [&] (const std::string& why) {
     if (error)
@@ -60,6 +60,8 @@ unwrapModel (const std::string& bytes, std::string& payload, std::string* error)
     return fail ("truncated or corrupt model file (payload size " + std::to_string (size) +
                  " does not match file size " + std::to_string (bytes.size ()) + ")");
   payload.assign (bytes.data () + header, static_cast<std::size_t> (size));
+  if (version_out)
+    *version_out = version;
   std::uint32_t stored;
   std::memcpy (&stored, bytes.data () + header + size, 4);
   if (stored != crc32 (payload))

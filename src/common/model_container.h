@@ -17,7 +17,7 @@ namespace shape_motif
 namespace internal
 {
 constexpr char kModelMagic[8] = {'P', 'C', 'L', 'S', 'M', 'O', 'T', 'F'};
-constexpr std::uint32_t kModelFormatVersion = 1;
+constexpr std::uint32_t kModelFormatVersion = 2;
 
 /// CRC-32 (IEEE) of \a bytes.
 PCL_SHAPE_MOTIF_EXPORT std::uint32_t
@@ -32,7 +32,7 @@ wrapModel (const std::string& payload, std::uint32_t version = kModelFormatVersi
 /// mismatch", "format version N is newer than supported M").
 // Exported (internal namespace, not API) so that the tests can reach it.
 PCL_SHAPE_MOTIF_EXPORT bool
-unwrapModel (const std::string& bytes, std::string& payload, std::string* error);
+unwrapModel (const std::string& bytes, std::string& payload, std::string* error, std::uint32_t* version = nullptr);
 
 } // namespace internal
 } // namespace shape_motif

@@ -324,7 +324,7 @@ MotifEnsemble::merge (const MotifEnsemble& other, std::string* error)
 }
 
 bool
-MotifEnsemble::classify (const ObjectGraph& object, MotifEnsembleResult& result) const
+MotifEnsemble::classify (const ObjectGraph& object, MotifEnsembleResult& result, int leave_out_label) const
 {
   result = MotifEnsembleResult ();
   const std::size_t num_labels = names_.size ();
@@ -356,7 +356,7 @@ MotifEnsemble::classify (const ObjectGraph& object, MotifEnsembleResult& result)
   for (std::size_t h = 0; h < hierarchies_.size (); ++h)
   {
     auto& r = result.hierarchies[h];
-    hierarchies_[h].classifyPropagated (object, prop, r);
+    hierarchies_[h].classifyPropagated (object, prop, r, leave_out_label);
     r.gamma.resize (num_labels, 0.0);
     for (auto& b : r.beta)
       b.resize (num_labels, 0.0);
@@ -369,7 +369,14 @@ MotifEnsemble::classify (const ObjectGraph& object, MotifEnsembleResult& result)
     }
     if (best >= 0)
       ++votes[best];
+    double familiar = 0.0;
+    for (const double support : r.segment_support)
+      familiar += std::min (1.0, support / kSupportUnit);
+    if (!r.segment_support.empty ())
+      result.description_familiarity += familiar / static_cast<double> (r.segment_support.size ());
   }
+  if (!hierarchies_.empty ())
+    result.description_familiarity /= static_cast<double> (hierarchies_.size ());
   const auto t2 = Clock::now ();
   result.stimulus_ms = ms (t1, t2);
   struct FusionTimer

@@ -430,7 +430,7 @@ MotifHierarchy::merge (const MotifHierarchy& other_in, std::string* error)
 
 bool
 MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::Propagation& prop,
-                                    MotifHierarchyResponse& response) const
+                                    MotifHierarchyResponse& response, int own_label) const
 {
   const auto& d = *d_;
   const std::size_t num_labels = d.objects.size ();
@@ -438,6 +438,9 @@ MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::P
   response.beta.assign (num_levels, std::vector<double> (num_labels, 0.0));
   response.gamma.assign (num_labels, 0.0);
   response.activated.assign (num_levels, 0);
+  response.segment_support.clear ();
+  response.pair_occurrences = 0;
+  response.pair_matched = 0;
   if (num_labels == 0)
     return true;
   std::vector<std::vector<MotifKey>> keys;
@@ -459,6 +462,35 @@ MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::P
     }
     std::sort (hits.begin (), hits.end ());
     std::fill (num.begin (), num.end (), 0.0);
+    std::vector<long> support_slot;
+    if (l == 0)
+    {
+      support_slot.assign (occs.size (), -1);
+      for (std::size_t i = 0; i < occs.size (); ++i)
+        if (occs[i].described)
+        {
+          support_slot[i] = static_cast<long> (response.segment_support.size ());
+          response.segment_support.push_back (0.0);
+        }
+    }
+    if (l == 1)
+    {
+      response.pair_occurrences = static_cast<std::uint32_t> (occs.size ());
+      // Leave one out: a constellation only this training object showed is not familiar.
+      for (std::size_t a = 0; a < hits.size ();)
+      {
+        std::size_t b = a;
+        while (b < hits.size () && hits[b].first == hits[a].first)
+          ++b;
+        const auto& act = lv.vertices[hits[a].first].activations;
+        std::uint64_t seen = 0;
+        for (const auto n : act)
+          seen += n;
+        if (own_label < 0 || seen > 1)
+          response.pair_matched += static_cast<std::uint32_t> (b - a);
+        a = b;
+      }
+    }
     for (std::size_t a = 0; a < hits.size ();)
     {
       std::size_t b = a;
@@ -468,6 +500,13 @@ MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::P
       ++response.activated[l];
       std::fill (alpha.begin (), alpha.end (), 0.0);
       std::size_t described = 0;
+      // Leave one out (level 1): the training object's own segments of this
+      // word are prototypes of its label; their kernel sum is taken off.
+      internal::PrototypeSet own;
+      if (l == 0 && own_label >= 0)
+        for (std::size_t h = a; h < b; ++h)
+          if (occs[hits[h].second].described)
+            own.add (occs[hits[h].second].description);
       for (std::size_t h = a; h < b; ++h)
       {
         const auto& occ = occs[hits[h].second];
@@ -475,17 +514,25 @@ MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::P
           continue;
         ++described;
         const internal::KernelQuery q (occ.description);
+        double support = 0.0;
         for (std::size_t y = 0; y < num_labels && y < v.prototypes.size (); ++y)
         {
           const auto& set = v.prototypes[y];
           if (set.size () == 0)
             continue;
-          const double s = set.kernelSum (q, d.sigma, radius, d.use_index, &response.kernel_evaluations) /
-                           static_cast<double> (set.size ());
+          const double sum = set.kernelSum (q, d.sigma, radius, d.use_index, &response.kernel_evaluations);
+          support += sum;
+          const double s = sum / static_cast<double> (set.size ());
           if (d.pooling == ActivationPooling::MAX)
             alpha[y] = std::max (alpha[y], s);
           else
             alpha[y] += s;
+        }
+        if (l == 0)
+        {
+          if (own.size () > 0)
+            support = std::max (0.0, support - own.kernelSum (q, d.sigma, 0.0, false, nullptr));
+          response.segment_support[static_cast<std::size_t> (support_slot[hits[h].second])] = support;
         }
       }
       if (d.pooling == ActivationPooling::MEAN && described > 0)

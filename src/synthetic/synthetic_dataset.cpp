@@ -216,6 +216,17 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
     error = "no output folder given";
     return SyntheticDatasetStatus::BAD_INPUT;
   }
+  if (opt.unknown_per_kind < 0 || opt.unknown_per_kind > 100000)
+  {
+    error = "the number of unknown candidates per kind must be in [0, 100000] (got " +
+            std::to_string (opt.unknown_per_kind) + ")";
+    return SyntheticDatasetStatus::BAD_INPUT;
+  }
+  if (opt.unknown_per_kind > 0 && !opt.preview_png.empty ())
+  {
+    error = "no preview is drawn for unknown candidates";
+    return SyntheticDatasetStatus::BAD_INPUT;
+  }
   if (opt.scans_per_category < 1)
   {
     error = "the number of scans per category must be at least 1 (got " + std::to_string (opt.scans_per_category) + ")";
@@ -351,9 +362,17 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
     }
     tmp.path = tmpl;
   }
-  for (const ShapeCategory c : opt.categories)
+  const bool unknowns = opt.unknown_per_kind > 0;
+  std::vector<std::string> names;
+  if (unknowns)
+    for (const UnknownKind k : allUnknownKinds ())
+      names.push_back (unknownKindName (k));
+  else
+    for (const ShapeCategory c : opt.categories)
+      names.push_back (shapeCategoryName (c));
+  for (const std::string& name : names)
   {
-    fs::create_directory (tmp.path / shapeCategoryName (c), ec);
+    fs::create_directory (tmp.path / name, ec);
     if (ec)
     {
       error = "cannot create a folder in '" + tmp.path.string () + "': " + ec.message ();
@@ -383,7 +402,8 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
                             static_cast<std::uint64_t> (id.instance), static_cast<std::uint64_t> (id.view)}));
     return static_cast<std::size_t> (rng.index (static_cast<int> (sensors.size ())));
   };
-  const std::size_t n_cat = opt.categories.size (), per = static_cast<std::size_t> (opt.scans_per_category);
+  const std::size_t n_cat = names.size (),
+                    per = static_cast<std::size_t> (unknowns ? opt.unknown_per_kind : opt.scans_per_category);
   const std::size_t total = n_cat * per;
   std::vector<std::string> rows (total);
   std::vector<std::size_t> counts (total, 0);
@@ -405,22 +425,43 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
     std::string err;
     try
     {
-      const ShapeCategory cat = opt.categories[static_cast<std::size_t> (k) / per];
-      const SyntheticScanId id =
-          syntheticScanId (cat, static_cast<int> (static_cast<std::size_t> (k) % per), opt.instances_per_category);
-      SyntheticScan scan;
-      const std::size_t sensor = sensorOf (id);
-      if (!gens[sensor].generate (id, scan))
-        err = "cannot generate " + syntheticScanPath (id);
+      if (unknowns)
+      {
+        const UnknownKind kind = allUnknownKinds ()[static_cast<std::size_t> (k) / per];
+        const int inst = static_cast<int> (static_cast<std::size_t> (k) % per);
+        char file[96];
+        std::snprintf (file, sizeof (file), "%s/%s_%03d.pcd", names[static_cast<std::size_t> (k) / per].c_str (),
+                       names[static_cast<std::size_t> (k) / per].c_str (), inst);
+        pcl::PointCloud<pcl::PointXYZ> cloud;
+        std::string what;
+        if (!gens[0].generateUnknown (kind, inst, cloud, &what))
+          err = std::string ("cannot generate ") + file;
+        else if (writePlain (tmp.path / file, pcdBinaryBytes (cloud), err))
+        {
+          rows[k] = std::string (file) + "," + unknownKindName (kind) + "," + std::to_string (inst) + "," +
+                    std::to_string (cloud.size ()) + "," + sensors[0].name + ",\"" + what + "\"\n";
+          counts[k] = cloud.size ();
+        }
+      }
       else
       {
-        const std::string rel = syntheticScanPath (id);
-        if (writePlain (tmp.path / rel, pcdBinaryBytes (*scan.cloud), err))
+        const ShapeCategory cat = opt.categories[static_cast<std::size_t> (k) / per];
+        const SyntheticScanId id =
+            syntheticScanId (cat, static_cast<int> (static_cast<std::size_t> (k) % per), opt.instances_per_category);
+        SyntheticScan scan;
+        const std::size_t sensor = sensorOf (id);
+        if (!gens[sensor].generate (id, scan))
+          err = "cannot generate " + syntheticScanPath (id);
+        else
         {
-          rows[k] = formatRow (rel, scan, sensors[sensor].name);
-          counts[k] = scan.cloud->size ();
-          if (want_preview)
-            thumbs[k] = thumbnail (scan, thumb);
+          const std::string rel = syntheticScanPath (id);
+          if (writePlain (tmp.path / rel, pcdBinaryBytes (*scan.cloud), err))
+          {
+            rows[k] = formatRow (rel, scan, sensors[sensor].name);
+            counts[k] = scan.cloud->size ();
+            if (want_preview)
+              thumbs[k] = thumbnail (scan, thumb);
+          }
         }
       }
     }
@@ -452,7 +493,8 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
   }
 
   // ---- index, manifest, then commit by rename ----
-  std::string index = std::string (kSyntheticIndexHeader) + "\n";
+  std::string index = unknowns ? std::string ("file,kind,instance,points,sensor,description\n")
+                               : std::string (kSyntheticIndexHeader) + "\n";
   for (const std::string& r : rows)
     index += r;
   std::ostringstream manifest;
@@ -462,9 +504,10 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
            << "scans_per_category=" << opt.scans_per_category << "\n"
            << "instances_per_category=" << opt.instances_per_category << "\n"
            << "occlusion=" << opt.occlusion << "\n"
-           << "categories=";
+           << (unknowns ? "unknown_per_kind=" + std::to_string (opt.unknown_per_kind) + "\nunknown_kinds="
+                        : "categories=");
   for (std::size_t i = 0; i < n_cat; ++i)
-    manifest << (i ? "," : "") << shapeCategoryName (opt.categories[i]);
+    manifest << (i ? "," : "") << names[i];
   manifest << "\n";
   for (const DepthSensor& sensor : sensors)
   {
@@ -524,7 +567,8 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
 
   if (summary)
   {
-    summary->categories = opt.categories;
+    summary->categories = unknowns ? std::vector<ShapeCategory> () : opt.categories;
+    summary->names = names;
     summary->points.assign (n_cat, {});
     for (std::size_t k = 0; k < total; ++k)
       summary->points[k / per].push_back (counts[k]);

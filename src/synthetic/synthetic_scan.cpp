@@ -28,7 +28,7 @@ namespace
 {
 constexpr double kPi = 3.14159265358979323846;
 // Stream identifiers of hashIds: the instance's shape, the view, the sensor noise.
-constexpr std::uint64_t kInstanceStream = 1, kViewStream = 2, kNoiseStream = 3, kPlaneStream = 4;
+constexpr std::uint64_t kInstanceStream = 1, kViewStream = 2, kNoiseStream = 3, kPlaneStream = 4, kUnknownStream = 5;
 // Height above the supporting plane below which a (noisy) point counts as
 // plane and is removed, as a RANSAC plane segmentation with 5 mm would.
 constexpr double kPlaneRemovalThreshold = 0.005;
@@ -1121,6 +1121,203 @@ SyntheticScanGenerator::generatePlane (double distance, double tilt, std::uint64
   std::vector<std::pair<std::uint16_t, std::uint16_t>> pixels;
   RenderOutput out;
   render (intrinsics_, noise_, in, rng, cloud, pixels, out);
+  return true;
+}
+
+const std::vector<UnknownKind>&
+allUnknownKinds ()
+{
+  static const std::vector<UnknownKind> kinds{UnknownKind::WALL,   UnknownKind::TABLE_EDGE, UnknownKind::ROOM_CORNER,
+                                              UnknownKind::ROD,    UnknownKind::DOME,       UnknownKind::NOISE_BLOB,
+                                              UnknownKind::CLUTTER};
+  return kinds;
+}
+
+std::string
+unknownKindName (UnknownKind kind)
+{
+  static const char* names[] = {"wall", "table_edge", "room_corner", "rod", "dome", "noise_blob", "clutter"};
+  const auto i = static_cast<std::size_t> (kind);
+  return i < sizeof (names) / sizeof (names[0]) ? names[i] : "invalid";
+}
+
+bool
+SyntheticScanGenerator::generateUnknown (UnknownKind kind, int instance, pcl::PointCloud<pcl::PointXYZ>& cloud,
+                                         std::string* description) const
+{
+  cloud.clear ();
+  if (description)
+    description->clear ();
+  if (!checkSettings ("generateUnknown"))
+    return false;
+  if (instance < 0 || static_cast<std::size_t> (kind) >= allUnknownKinds ().size ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::%s::generateUnknown] invalid candidate (instance %d)\n", getClassName ().c_str (),
+               instance);
+    return false;
+  }
+  const auto k = static_cast<std::uint64_t> (kind), inst = static_cast<std::uint64_t> (instance);
+  Random rng (internal::hashIds ({seed_, kUnknownStream, k, inst}));
+  Random noise_rng (internal::hashIds ({seed_, kUnknownStream, k, inst, 1}));
+  char text[160] = "";
+
+  if (kind == UnknownKind::NOISE_BLOB)
+  {
+    // Not a surface: points scattered around a centre in front of the camera.
+    const double sd = rng.uniform (0.02, 0.08), range = rng.uniform (0.6, 1.5);
+    const int n = static_cast<int> (rng.uniform (1000.0, 5000.0));
+    const Vec3 c (rng.uniform (-0.2, 0.2) * range, rng.uniform (-0.15, 0.15) * range, range);
+    cloud.reserve (n);
+    for (int i = 0; i < n; ++i)
+    {
+      const Vec3 p = c + sd * Vec3 (rng.normal (), rng.normal (), rng.normal ());
+      cloud.push_back (
+          pcl::PointXYZ (static_cast<float> (p.x ()), static_cast<float> (p.y ()), static_cast<float> (p.z ())));
+    }
+    std::snprintf (text, sizeof (text), "noise blob: %d points, std %.3f m, at %.2f m", n, sd, range);
+  }
+  else
+  {
+    // World: support plane z = 0; the candidate around the origin.
+    SolidUnion solid;
+    Vec3 target = Vec3::Zero ();
+    double distance = rng.uniform (0.8, 1.8), elevation = rng.uniform (0.26, 1.05);
+    const double azimuth = rng.uniform (0.0, 2.0 * kPi);
+    bool remove_plane = true;
+    Eigen::Vector2d wall_half = Eigen::Vector2d::Zero ();
+    Vec3 wall_axis = Vec3::UnitY ();
+    switch (kind)
+    {
+    case UnknownKind::WALL:
+    {
+      // A piece w x h of a large wall: only the face, cut out of it the way a
+      // clustering step cuts a patch out of a scene.
+      const double w = rng.logUniform (0.1, 2.0), h = rng.logUniform (0.1, 1.5);
+      const double yaw = azimuth + rng.uniform (-1.0, 1.0);
+      const Mat3 R = rotZ (yaw);
+      target = Vec3 (0, 0, 1.0);
+      solid.add (internal::makeBox (target - R * Vec3 (0.05, 0, 0), R, Vec3 (0.05, 5.0, 5.0)));
+      elevation = rng.uniform (0.0, 0.7);
+      distance = std::max (distance, 0.8 * std::max (w, h) + 0.5);
+      // Crop below: half extents along the wall and up.
+      wall_half = Eigen::Vector2d (0.5 * w, 0.5 * h);
+      wall_axis = R * Vec3::UnitY ();
+      remove_plane = false;
+      std::snprintf (text, sizeof (text), "wall: %.2f x %.2f m", w, h);
+      break;
+    }
+    case UnknownKind::TABLE_EDGE:
+    {
+      const double length = rng.uniform (0.6, 1.5), top = rng.uniform (0.05, 0.3), face = rng.uniform (0.03, 0.3);
+      const double yaw = azimuth + rng.uniform (-0.6, 0.6);
+      const Mat3 R = rotZ (yaw);
+      // A slab raised above the support plane: its top strip and front face.
+      const double z = face + 0.3;
+      solid.add (internal::makeBox (Vec3 (0, 0, z) + R * Vec3 (-0.5 * top, 0, -0.5 * face), R,
+                                    Vec3 (0.5 * top, 0.5 * length, 0.5 * face)));
+      target = Vec3 (0, 0, z - 0.5 * face);
+      std::snprintf (text, sizeof (text), "table edge: %.2f m long, top %.2f m, face %.2f m", length, top, face);
+      break;
+    }
+    case UnknownKind::ROOM_CORNER:
+    {
+      const double a = rng.uniform (0.3, 1.0), b = rng.uniform (0.3, 1.0), h = rng.uniform (0.3, 1.0);
+      // Two walls meeting at the origin and the floor between them, seen from inside the corner.
+      const double yaw = azimuth;
+      const Mat3 R = rotZ (yaw);
+      solid.add (internal::makeBox (R * Vec3 (0.5 * a, -0.01, 0.5 * h), R, Vec3 (0.5 * a, 0.01, 0.5 * h)));
+      solid.add (internal::makeBox (R * Vec3 (-0.01, 0.5 * b, 0.5 * h), R, Vec3 (0.01, 0.5 * b, 0.5 * h)));
+      solid.add (internal::makeBox (R * Vec3 (0.5 * a, 0.5 * b, -0.01), R, Vec3 (0.5 * a, 0.5 * b, 0.01)));
+      remove_plane = false;
+      target = R * Vec3 (0.3 * a, 0.3 * b, 0.3 * h);
+      const double inside = yaw + 0.25 * kPi + rng.uniform (-0.4, 0.4);
+      // Look from inside the corner: azimuth towards the open side.
+      const Vec3 dir (std::cos (elevation) * std::cos (inside), std::cos (elevation) * std::sin (inside),
+                      std::sin (elevation));
+      const Camera cam = lookAt (target + dir * distance, target, 0.0);
+      RenderInput in;
+      in.object = &solid;
+      in.camera = cam;
+      in.u1 = intrinsics_.width;
+      in.v1 = intrinsics_.height;
+      in.remove_plane = false;
+      std::vector<std::pair<std::uint16_t, std::uint16_t>> pixels;
+      RenderOutput out;
+      render (intrinsics_, noise_, in, noise_rng, cloud, pixels, out);
+      std::snprintf (text, sizeof (text), "room corner: walls %.2f and %.2f m, %.2f m high", a, b, h);
+      if (description)
+        *description = text;
+      return true;
+    }
+    case UnknownKind::ROD:
+    {
+      const double r = rng.uniform (0.005, 0.025), length = rng.uniform (0.4, 1.2);
+      const double yaw = rng.uniform (0.0, kPi), tilt = rng.chance (0.5) ? 0.0 : rng.uniform (0.2, 1.4);
+      const Vec3 axis (std::cos (tilt) * std::cos (yaw), std::cos (tilt) * std::sin (yaw), std::sin (tilt));
+      const Vec3 a = Vec3 (0, 0, r + 0.002) - 0.5 * length * axis, b = a + length * axis;
+      const Vec3 lift (0, 0, std::max (0.0, -std::min (a.z (), b.z ()) + r + 0.002));
+      solid.add (internal::makeCapsule (a + lift, b + lift, r));
+      target = 0.5 * (a + b) + lift;
+      std::snprintf (text, sizeof (text), "rod: radius %.3f m, %.2f m long, tilt %.2f rad", r, length, tilt);
+      break;
+    }
+    case UnknownKind::DOME:
+    {
+      const double r = rng.uniform (0.4, 0.6);
+      solid.add (internal::makeEllipsoid (Vec3::Zero (), Mat3::Identity (), Vec3 (r, r, r)));
+      target = Vec3 (0, 0, 0.4 * r);
+      distance = std::max (distance, 2.2 * r + 0.4);
+      std::snprintf (text, sizeof (text), "dome: radius %.2f m", r);
+      break;
+    }
+    case UnknownKind::CLUTTER:
+    default:
+    {
+      const int pieces = 5 + rng.index (16);
+      const double spread = rng.uniform (0.2, 0.5);
+      for (int i = 0; i < pieces; ++i)
+      {
+        const Vec3 c (rng.uniform (-0.5, 0.5) * spread, rng.uniform (-0.5, 0.5) * spread, rng.uniform (0.01, 0.3));
+        const Vec3 half (rng.uniform (0.005, 0.02), rng.uniform (0.005, 0.02), rng.uniform (0.005, 0.02));
+        if (rng.chance (0.5))
+          solid.add (internal::makeBox (c, rotZ (rng.uniform (0.0, kPi)) * rotX (rng.uniform (0.0, kPi)), half));
+        else
+          solid.add (internal::makeEllipsoid (c, rotZ (rng.uniform (0.0, kPi)), half));
+      }
+      target = Vec3 (0, 0, 0.15);
+      std::snprintf (text, sizeof (text), "clutter: %d fragments over %.2f m", pieces, spread);
+      break;
+    }
+    }
+    const Vec3 dir (std::cos (elevation) * std::cos (azimuth), std::cos (elevation) * std::sin (azimuth),
+                    std::sin (elevation));
+    RenderInput in;
+    in.object = &solid;
+    in.camera = lookAt (target + dir * distance, target, 0.0);
+    in.u1 = intrinsics_.width;
+    in.v1 = intrinsics_.height;
+    in.remove_plane = remove_plane;
+    std::vector<std::pair<std::uint16_t, std::uint16_t>> pixels;
+    RenderOutput out;
+    render (intrinsics_, noise_, in, noise_rng, cloud, pixels, out);
+    if (wall_half.x () > 0.0)
+    {
+      // Keep the w x h piece of the wall around the target (world frame).
+      pcl::PointCloud<pcl::PointXYZ> kept;
+      for (const auto& p : cloud)
+      {
+        const Vec3 d = in.camera.pose * p.getVector3fMap ().cast<double> () - target;
+        if (std::abs (d.dot (wall_axis)) <= wall_half.x () && std::abs (d.z ()) <= wall_half.y ())
+          kept.push_back (p);
+      }
+      cloud.swap (kept);
+    }
+  }
+  cloud.width = static_cast<std::uint32_t> (cloud.size ());
+  cloud.height = 1;
+  cloud.is_dense = true;
+  if (description)
+    *description = text;
   return true;
 }
 

@@ -1,6 +1,8 @@
 // End to end through the apps on a tiny synthetic dataset: synth -> train
 // (summary JSON schema) -> classify (JSON lines) -> shards + merge -> eval
 // (JSON report schema, HTML), and the bad-usage exit codes of each.
+#include <pcl_shape_motif/shape_motif_hierarchy.h>
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -349,10 +351,14 @@ TEST_F (PipelineApps, IncrementalLearningEqualsMergingAShard)
                   &out, &err),
              0)
       << err;
-  const std::string incr = slurp (kWork + "/incr.smh");
-  EXPECT_FALSE (incr.empty ());
-  EXPECT_NE (incr, slurp (base)) << "nothing was learned";
-  EXPECT_EQ (incr, slurp (kWork + "/merged_incr.smh"));
+  // Same learned model; the familiarity records differ (see ShapeMotifModel::learnedBytes).
+  pcl::shape_motif::ShapeMotifModel incr, merged, before;
+  ASSERT_TRUE (incr.load (kWork + "/incr.smh"));
+  ASSERT_TRUE (merged.load (kWork + "/merged_incr.smh"));
+  ASSERT_TRUE (before.load (base));
+  EXPECT_NE (incr.learnedBytes (), before.learnedBytes ()) << "nothing was learned";
+  EXPECT_EQ (incr.learnedBytes (), merged.learnedBytes ());
+  EXPECT_EQ (incr.getFamiliarityModel ().count (), merged.getFamiliarityModel ().count ());
   // A category the model does not know, or parameters given with it: exit 2, nothing written.
   ASSERT_EQ (run (std::string (SYNTH) + " --out " + kWork + "/plates --scans-per-category 1 --categories plate"), 0);
   EXPECT_EQ (run (std::string (TRAIN) + " --dataset " + kWork + "/plates --model " + kWork +

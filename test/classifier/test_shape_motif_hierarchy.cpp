@@ -6,9 +6,11 @@
 
 #include <pcl_shape_motif/atomic_file.h>
 #include <pcl_shape_motif/shape_motif_hierarchy.h>
+#include <pcl_shape_motif/synthetic_scan.h>
 
 #include <pcl/point_types.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <sys/stat.h>
@@ -219,12 +221,21 @@ TEST_F (ShapeMotifHierarchyTest, ShardsWithSharedDictionaryMergeToUnion)
   ASSERT_TRUE (full.trainWithCurrentDictionary (dab, ab.labels, kCategories));
   std::string err;
   ASSERT_TRUE (shard_a.merge (shard_b, &err)) << err;
+  EXPECT_EQ (shard_a.learnedBytes (), full.learnedBytes ());
+  // The familiarity record: same objects and extents; each shard's objects
+  // were left out of their shard only, so the thresholds may differ.
+  EXPECT_EQ (shard_a.getFamiliarityModel ().count (), full.getFamiliarityModel ().count ());
+  EXPECT_EQ (shard_a.getFamiliarityModel ().max_extents, full.getFamiliarityModel ().max_extents);
+  EXPECT_EQ (shard_a.getFamiliarityModel ().min_extents, full.getFamiliarityModel ().min_extents);
+  shard_a.setFamiliarityThreshold (0.0);
+  full.setFamiliarityThreshold (0.0);
   for (std::size_t i = 0; i < test_->clouds.size (); ++i)
   {
     ShapeMotifResult r1, r2;
     ASSERT_TRUE (shard_a.classify (test_->clouds[i], r1));
     ASSERT_TRUE (full.classify (test_->clouds[i], r2));
     EXPECT_EQ (r1.label, r2.label);
+    EXPECT_EQ (r1.familiarity, r2.familiarity);
     for (std::size_t y = 0; y < r1.responses.size (); ++y)
       EXPECT_NEAR (r1.responses[y], r2.responses[y], 1e-12);
   }
@@ -235,6 +246,9 @@ TEST_F (ShapeMotifHierarchyTest, ShardsWithSharedDictionaryMergeToUnion)
   ASSERT_TRUE (inc.trainWithCurrentDictionary (da2, a.labels, kCategories));
   for (std::size_t i = 0; i < b.clouds.size (); ++i)
     ASSERT_TRUE (inc.addTrainingInstance (b.clouds[i], b.labels[i]));
+  EXPECT_EQ (inc.learnedBytes (), full.learnedBytes ());
+  EXPECT_EQ (inc.getFamiliarityModel ().count (), full.getFamiliarityModel ().count ());
+  inc.setFamiliarityThreshold (0.0);
   for (std::size_t i = 0; i < test_->clouds.size (); ++i)
   {
     ShapeMotifResult r1, r2;
@@ -251,6 +265,113 @@ TEST_F (ShapeMotifHierarchyTest, ShardsWithSharedDictionaryMergeToUnion)
   ASSERT_TRUE (other.train (b.clouds, b.labels, kCategories));
   EXPECT_FALSE (shard_b.merge (other, &err));
   EXPECT_FALSE (err.empty ());
+}
+
+TEST_F (ShapeMotifHierarchyTest, UnknownCandidatesAreRejectedKnownOnesAccepted)
+{
+  const double threshold = model_->getFamiliarityThreshold ();
+  EXPECT_GT (threshold, 0.0);
+  EXPECT_LT (threshold, 1.0);
+  EXPECT_EQ (model_->getFamiliarityModel ().count (), train_->clouds.size ());
+  // Held-out objects of the trained categories: the correctly labelled ones stay accepted.
+  int correct = 0, kept = 0;
+  for (std::size_t i = 0; i < test_->clouds.size (); ++i)
+  {
+    ShapeMotifResult r;
+    ASSERT_TRUE (model_->classify (test_->clouds[i], r));
+    const std::string& truth = kCategories[static_cast<std::size_t> (test_->labels[i])];
+    if (r.name == truth || r.rejected_name == truth)
+    {
+      ++correct;
+      kept += r.rejected ? 0 : 1;
+    }
+    EXPECT_GE (r.familiarity, 0.0);
+    EXPECT_LE (r.familiarity, 1.0);
+  }
+  EXPECT_GE (kept, 0.9 * correct);
+  // What a scene pipeline hands over besides objects: rejected, the responses still given.
+  SyntheticScanGenerator gen;
+  for (const UnknownKind kind :
+       {UnknownKind::NOISE_BLOB, UnknownKind::ROOM_CORNER, UnknownKind::DOME, UnknownKind::TABLE_EDGE})
+    for (int instance = 0; instance < 2; ++instance)
+    {
+      Cloud::Ptr cloud (new Cloud);
+      ASSERT_TRUE (gen.generateUnknown (kind, instance, *cloud));
+      ShapeMotifResult r;
+      ASSERT_TRUE (model_->classify (cloud, r));
+      EXPECT_TRUE (r.rejected) << unknownKindName (kind) << " familiarity " << r.familiarity;
+      if (!r.rejected)
+        continue;
+      EXPECT_EQ (r.label, -1);
+      EXPECT_EQ (r.name, "unknown");
+      EXPECT_EQ (r.confidence, 0.0);
+      EXPECT_EQ (r.responses.size (), kCategories.size ());
+      const bool activated = std::any_of (r.responses.begin (), r.responses.end (), [] (double x) { return x > 0; });
+      EXPECT_EQ (r.rejected_name.empty (), !activated);
+    }
+}
+
+TEST_F (ShapeMotifHierarchyTest, FamiliarityThresholdIsStoredAndOverridable)
+{
+  const std::string path = tempPath ("familiarity.smh");
+  ASSERT_TRUE (model_->save (path));
+  ShapeMotifHierarchy<pcl::PointXYZ> loaded;
+  ASSERT_TRUE (loaded.load (path));
+  EXPECT_EQ (loaded.getFamiliarityThreshold (), model_->getFamiliarityThreshold ());
+  EXPECT_EQ (loaded.getFamiliarityModel ().histogram, model_->getFamiliarityModel ().histogram);
+  EXPECT_EQ (loaded.getFamiliarityModel ().max_extents, model_->getFamiliarityModel ().max_extents);
+  Cloud::Ptr blob (new Cloud);
+  ASSERT_TRUE (SyntheticScanGenerator ().generateUnknown (UnknownKind::ROOM_CORNER, 0, *blob));
+  ShapeMotifResult r;
+  ASSERT_TRUE (loaded.classify (blob, r));
+  EXPECT_TRUE (r.rejected);
+  loaded.setFamiliarityThreshold (0.0); // rejects nothing
+  ShapeMotifResult kept;
+  ASSERT_TRUE (loaded.classify (blob, kept));
+  EXPECT_FALSE (kept.rejected);
+  EXPECT_EQ (kept.name, r.rejected_name);
+  EXPECT_EQ (kept.familiarity, r.familiarity);
+  loaded.setFamiliarityThreshold (-1.0); // the learned one again
+  EXPECT_EQ (loaded.getFamiliarityThreshold (), model_->getFamiliarityThreshold ());
+  // The rejection quantile is a training choice, stored with the model.
+  ShapeMotifHierarchy<pcl::PointXYZ> strict;
+  EXPECT_FALSE (strict.setRejectionQuantile (0.7));
+  ASSERT_TRUE (strict.setRejectionQuantile (0.5));
+  ASSERT_TRUE (strict.train (train_->clouds, train_->labels, kCategories));
+  EXPECT_GE (strict.getFamiliarityThreshold (), model_->getFamiliarityThreshold ());
+  ShapeMotifModel reread;
+  ASSERT_TRUE (reread.fromBytes (strict.toBytes ()));
+  EXPECT_EQ (reread.getFamiliarityModel ().rejection_quantile, 0.5);
+  // A format-1 model (no familiarity record) loads and rejects nothing.
+  ShapeMotifModel old;
+  std::string err;
+  ASSERT_TRUE (old.load (std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/tiny_model.smh", &err))
+      << err;
+  EXPECT_EQ (old.getFamiliarityThreshold (), 0.0);
+  EXPECT_EQ (old.getFamiliarityModel ().count (), 0u);
+}
+
+TEST (FamiliarityModel, QuantileSizeAndMerge)
+{
+  FamiliarityModel f;
+  EXPECT_EQ (f.threshold (), 0.0);
+  EXPECT_EQ (f.sizeFamiliarity (Eigen::Vector3f (5.f, 5.f, 5.f)), 1.0) << "no extents known: no size check";
+  for (int i = 0; i < 100; ++i)
+    f.add ((i + 0.5) / 100.0, Eigen::Vector3f (0.2f, 0.1f, 0.05f));
+  EXPECT_EQ (f.count (), 100u);
+  f.rejection_quantile = 0.05;
+  EXPECT_NEAR (f.threshold (), 0.045, 1e-12); // the 5th smallest value's bin
+  EXPECT_EQ (f.sizeFamiliarity (Eigen::Vector3f (0.2f, 0.1f, 0.05f)), 1.0);
+  EXPECT_EQ (f.sizeFamiliarity (Eigen::Vector3f (0.21f, 0.105f, 0.026f)), 1.0); // within 1.1 max, min / 2
+  EXPECT_LT (f.sizeFamiliarity (Eigen::Vector3f (0.5f, 0.1f, 0.05f)), 0.001);   // 2.5 x the largest
+  EXPECT_LT (f.sizeFamiliarity (Eigen::Vector3f (0.2f, 0.1f, 0.01f)), 0.2);     // 5 x flatter
+  FamiliarityModel g;
+  for (int i = 0; i < 100; ++i)
+    g.add (0.95, Eigen::Vector3f (0.4f, 0.1f, 0.05f));
+  f.merge (g);
+  EXPECT_EQ (f.count (), 200u);
+  EXPECT_NEAR (f.threshold (), 0.095, 1e-12); // 10 of 200
+  EXPECT_EQ (f.max_extents, Eigen::Vector3f (0.4f, 0.1f, 0.05f));
 }
 
 TEST_F (ShapeMotifHierarchyTest, PrecomputedSegmentsAreUsed)

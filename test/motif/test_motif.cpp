@@ -155,6 +155,44 @@ TEST_F (HandCase, HierarchyMatchesEquations1to3)
     EXPECT_NEAR (r.beta[0][y], bm[y], 1e-6);
 }
 
+TEST_F (HandCase, SegmentSupportKeepsTheEvidenceAndLeavesOneOut)
+{
+  MotifEnsemble e;
+  e.setSigma (kSigma);
+  ASSERT_TRUE (e.setDescriptionLevels ({1}));
+  ASSERT_TRUE (e.setCategoryNames ({"box", "ball"}));
+  ASSERT_TRUE (e.train ({A, B, C}, {0, 0, 1}));
+  // H1, vertex {w0}: prototypes dA0, dB0 (y0) and dC0, dC1 (y1); {w1}: dA1 (y0).
+  MotifEnsembleResult plain, loo;
+  ASSERT_TRUE (e.classify (C, plain));
+  ASSERT_TRUE (e.classify (C, loo, 1));
+  ASSERT_EQ (plain.hierarchies[0].segment_support.size (), 2u);
+  ASSERT_EQ (loo.hierarchies[0].segment_support.size (), 2u);
+  const double others0 = K (dA0, dC0) + K (dB0, dC0), others1 = K (dA0, dC1) + K (dB0, dC1);
+  const double own0 = K (dC0, dC0) + K (dC1, dC0), own1 = K (dC0, dC1) + K (dC1, dC1);
+  EXPECT_NEAR (plain.hierarchies[0].segment_support[0], others0 + own0, 1e-5);
+  EXPECT_NEAR (plain.hierarchies[0].segment_support[1], others1 + own1, 1e-5);
+  // Leave one out: C's own prototypes (both segments have word w0) are taken off.
+  EXPECT_NEAR (loo.hierarchies[0].segment_support[0], others0, 1e-5);
+  EXPECT_NEAR (loo.hierarchies[0].segment_support[1], others1, 1e-5);
+  // Familiarity: mean of min(1, support / unit) over the segments.
+  auto familiar = [] (double s) { return std::min (1.0, s / MotifEnsemble::kSupportUnit); };
+  EXPECT_NEAR (loo.description_familiarity, 0.5 * (familiar (others0) + familiar (others1)), 1e-5);
+  EXPECT_NEAR (plain.description_familiarity, 1.0, 1e-9);
+  // Leaving out does not change Eqs. 2-5.
+  for (int y = 0; y < 2; ++y)
+    EXPECT_EQ (plain.responses[y], loo.responses[y]);
+  // A query unlike every prototype has no support: familiarity 0.
+  Description far = Description::Zero ();
+  far[0] = 1.0;
+  const ObjectGraph Q = makeObject (1, {}, {{0}}, {far});
+  MotifEnsembleResult unknown;
+  ASSERT_TRUE (e.classify (Q, unknown));
+  ASSERT_EQ (unknown.hierarchies[0].segment_support.size (), 1u);
+  EXPECT_LT (unknown.hierarchies[0].segment_support[0], 1e-6);
+  EXPECT_LT (unknown.description_familiarity, 1e-5);
+}
+
 TEST_F (HandCase, EnsembleMatchesEquations4and5)
 {
   MotifEnsemble e;

@@ -530,6 +530,84 @@ TEST (SyntheticScan, RejectsBadSettings)
   EXPECT_TRUE (plane.empty ());
 }
 
+TEST (SyntheticScan, UnknownCandidatesOfEveryKind)
+{
+  SyntheticScanGenerator gen;
+  std::map<std::string, int> names;
+  for (const UnknownKind kind : allUnknownKinds ())
+  {
+    const std::string name = unknownKindName (kind);
+    ++names[name];
+    for (int instance = 0; instance < 2; ++instance)
+    {
+      pcl::PointCloud<pcl::PointXYZ> a, b;
+      std::string what;
+      ASSERT_TRUE (gen.generateUnknown (kind, instance, a, &what)) << name;
+      EXPECT_GT (a.size (), 100u) << name << " " << what;
+      EXPECT_FALSE (what.empty ());
+      Eigen::Vector3f lo = Eigen::Vector3f::Constant (1e9f), hi = -lo;
+      for (const auto& p : a)
+      {
+        ASSERT_TRUE (std::isfinite (p.x) && std::isfinite (p.y) && std::isfinite (p.z)) << name;
+        EXPECT_GT (p.z, 0.3f) << name << ": in front of the camera";
+        lo = lo.cwiseMin (p.getVector3fMap ());
+        hi = hi.cwiseMax (p.getVector3fMap ());
+      }
+      const float size = (hi - lo).maxCoeff ();
+      // Walls start at 10 cm, noise blobs at 2 cm std; the rest are larger than any object.
+      if (kind == UnknownKind::ROOM_CORNER || kind == UnknownKind::DOME || kind == UnknownKind::TABLE_EDGE)
+        EXPECT_GT (size, 0.5f) << name << " " << what;
+      if (kind == UnknownKind::ROD)
+        EXPECT_GT (size, 0.2f) << name << " " << what;
+      ASSERT_TRUE (gen.generateUnknown (kind, instance, b));
+      ASSERT_EQ (a.size (), b.size ()) << name << ": same (seed, kind, instance), same candidate";
+      for (std::size_t i = 0; i < a.size (); ++i)
+        ASSERT_EQ (a[i].getVector3fMap (), b[i].getVector3fMap ());
+    }
+  }
+  EXPECT_EQ (names.size (), allUnknownKinds ().size ());
+  EXPECT_EQ (names.count ("invalid"), 0u);
+  pcl::PointCloud<pcl::PointXYZ> c;
+  EXPECT_FALSE (gen.generateUnknown (UnknownKind::WALL, -1, c));
+  EXPECT_TRUE (c.empty ());
+}
+
+TEST (SyntheticDataset, WritesUnknownCandidates)
+{
+  Scratch s;
+  SyntheticDatasetOptions opt;
+  opt.unknown_per_kind = 2;
+  opt.output_dir = (s.path / "unknown").string ();
+  std::string error;
+  SyntheticDatasetSummary summary;
+  ASSERT_EQ (writeSyntheticDataset (opt, error, &summary), SyntheticDatasetStatus::OK) << error;
+  EXPECT_EQ (summary.scans, 2 * allUnknownKinds ().size ());
+  EXPECT_TRUE (summary.categories.empty ());
+  ASSERT_EQ (summary.names.size (), allUnknownKinds ().size ());
+  for (const UnknownKind kind : allUnknownKinds ())
+    for (int i = 0; i < 2; ++i)
+    {
+      char file[64];
+      std::snprintf (file, sizeof (file), "%s_%03d.pcd", unknownKindName (kind).c_str (), i);
+      EXPECT_TRUE (fs::exists (s.path / "unknown" / unknownKindName (kind) / file)) << file;
+    }
+  std::ifstream in (s.path / "unknown" / "index.csv");
+  std::string line;
+  std::getline (in, line);
+  EXPECT_EQ (line, "file,kind,instance,points,sensor,description");
+  int rows = 0;
+  while (std::getline (in, line))
+    ++rows;
+  EXPECT_EQ (rows, static_cast<int> (2 * allUnknownKinds ().size ()));
+  // Replaceable like a dataset; bad counts and a preview are refused.
+  ASSERT_EQ (writeSyntheticDataset (opt, error), SyntheticDatasetStatus::OK) << error;
+  opt.unknown_per_kind = -1;
+  EXPECT_EQ (writeSyntheticDataset (opt, error), SyntheticDatasetStatus::BAD_INPUT);
+  opt.unknown_per_kind = 1;
+  opt.preview_png = (s.path / "p.png").string ();
+  EXPECT_EQ (writeSyntheticDataset (opt, error), SyntheticDatasetStatus::BAD_INPUT);
+}
+
 TEST (SyntheticDataset, RejectsBadViewingAndNoiseOptions)
 {
   Scratch s;
