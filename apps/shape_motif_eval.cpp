@@ -47,6 +47,79 @@ pct (double v)
 }
 } // namespace
 
+/// Where the extra-test objects of no training category go (apples, walls):
+/// per such category and method, the two most frequent labels.
+void
+printOutOfCategory (const ev::EvaluationReport& report, const sm::Dataset& extra, std::size_t first_extra_id)
+{
+  bool header = false;
+  for (const auto& r : report.methods)
+  {
+    std::map<std::string, std::map<std::string, std::size_t>> where;
+    for (const auto& t : r.extra_records)
+      if (t.truth >= report.categories.size () && t.object >= first_extra_id &&
+          t.object - first_extra_id < extra.objects.size ())
+      {
+        const std::string& cat = extra.categories[extra.objects[t.object - first_extra_id].category];
+        where[cat][t.predicted >= 0 ? report.categories[static_cast<std::size_t> (t.predicted)] : "none"]++;
+      }
+    if (where.empty ())
+      continue;
+    if (!header)
+      std::printf ("extra-test objects of no training category, most frequent labels (all repetitions):\n");
+    header = true;
+    std::printf ("  %-16s", r.name.c_str ());
+    for (const auto& [cat, labels] : where)
+    {
+      std::vector<std::pair<std::size_t, std::string>> v;
+      std::size_t n = 0;
+      for (const auto& [label, count] : labels)
+      {
+        v.emplace_back (count, label);
+        n += count;
+      }
+      std::sort (v.begin (), v.end (), [] (const auto& a, const auto& b) { return a.first > b.first; });
+      std::printf (" %s:", cat.c_str ());
+      for (std::size_t i = 0; i < v.size () && i < 2; ++i)
+        std::printf ("%s%s %s", i ? "," : "", v[i].second.c_str (),
+                     pct (static_cast<double> (v[i].first) / n).c_str ());
+    }
+    std::printf ("\n");
+  }
+}
+
+/// ECE of every method and, for methods with a familiarity, the rejection at
+/// each model's learned threshold.
+void
+printCalibrationAndRejection (const ev::EvaluationReport& report)
+{
+  std::printf ("calibration of the confidence (ECE, test splits%s):",
+               report.extra_dataset.empty () ? "" : " / extra test");
+  for (const auto& r : report.methods)
+  {
+    std::printf (" %s %.3f", r.name.c_str (), ev::calibration (r.records).ece);
+    if (!r.extra_records.empty ())
+      std::printf (" / %.3f", ev::calibration (r.extra_records).ece);
+  }
+  std::printf ("\n");
+  for (const auto& r : report.methods)
+  {
+    const ev::RejectionSummary s = ev::rejection (r);
+    if (!s.available)
+      continue;
+    std::printf ("%s rejection at the learned threshold: kept %s of %zu correct test objects", r.name.c_str (),
+                 pct (s.accepted_correct_test).c_str (), s.correct_test);
+    if (s.correct_extra)
+      std::printf (", %s of %zu correct extra-test objects", pct (s.accepted_correct_extra).c_str (), s.correct_extra);
+    if (s.unknown)
+      std::printf ("; rejected %s of %zu unknown objects (AUC %.3f)", pct (s.rejected_unknown).c_str (), s.unknown,
+                   s.auc);
+    if (s.other)
+      std::printf ("; rejected %s of %zu objects of other categories", pct (s.rejected_other).c_str (), s.other);
+    std::printf ("\n");
+  }
+}
+
 int
 main (int argc, char** argv)
 {
@@ -76,6 +149,7 @@ main (int argc, char** argv)
     ("report", po::value<std::string> (), "write the JSON report here")
     ("html", po::value<std::string> (), "write the self-contained HTML report here")
     ("extra-test", po::value<std::string> (), "a second dataset classified by the models trained on the first (categories matched by name)")
+    ("unknown", po::value<std::string> (), "objects of no category (DIR/<kind>/*.pcd, e.g. from shape_motif_synth --unknown) classified with the extra-test objects: the report gives where they go and, for methods with a familiarity, how many are rejected against how many correctly labelled objects are kept (ROC)")
     ("extra-train", po::value<std::string> (), "a dataset added to the training side of every split, never tested (e.g. synthetic scans beside real objects); its categories join the dataset's")
     ("k", po::value<int> ()->default_value (1), "neighbours of vfh_nn/esf_nn")
     ("threads", po::value<int> ()->default_value (0), "threads for descriptor computation (0: OpenMP default)")
@@ -144,9 +218,26 @@ main (int argc, char** argv)
     }
     main_ds.categories = names;
   }
-  const bool have_extra = vm.count ("extra-test") > 0;
-  if (have_extra && !loadSecond ("extra-test", extra_ds))
+  if (vm.count ("extra-test") && !loadSecond ("extra-test", extra_ds))
     return fail (kApp, error, kExitBadInput);
+  // --unknown: after the extra-test objects, under categories that no training category can match.
+  std::vector<char> extra_unknown (extra_ds.objects.size (), 0);
+  if (vm.count ("unknown"))
+  {
+    sm::Dataset unknown_ds;
+    if (!loadSecond ("unknown", unknown_ds))
+      return fail (kApp, error, kExitBadInput);
+    const std::size_t offset = extra_ds.categories.size ();
+    for (const auto& c : unknown_ds.categories)
+      extra_ds.categories.push_back ("unknown:" + c);
+    for (auto& o : unknown_ds.objects)
+    {
+      o.category += offset;
+      extra_ds.objects.push_back (std::move (o));
+      extra_unknown.push_back (1);
+    }
+  }
+  const bool have_extra = !extra_ds.objects.empty ();
 
   // Methods: explicit list (all must be available) or every available one.
   EvalContext ctx;
@@ -288,6 +379,7 @@ main (int argc, char** argv)
         label = static_cast<int> (c);
     setup.extra_labels.push_back (label);
   }
+  setup.extra_unknown = extra_unknown;
 
   ev::EvaluationReport report;
   report.categories = main_ds.categories;
@@ -298,7 +390,10 @@ main (int argc, char** argv)
   report.notes = notes;
   if (have_extra)
   {
-    report.extra_dataset = vm["extra-test"].as<std::string> ();
+    report.extra_dataset = vm.count ("extra-test") ? vm["extra-test"].as<std::string> () : std::string ();
+    if (vm.count ("unknown"))
+      report.extra_dataset +=
+          (report.extra_dataset.empty () ? "" : " + ") + std::string ("unknown ") + vm["unknown"].as<std::string> ();
     report.extra_categories = extra_ds.categories;
   }
   std::vector<std::string> hierarchy_lines;
@@ -372,6 +467,9 @@ main (int argc, char** argv)
       std::printf ("\n");
     }
   }
+  if (have_extra)
+    printOutOfCategory (report, extra_ds, main_ds.objects.size ());
+  printCalibrationAndRejection (report);
   for (const auto& l : hierarchy_lines)
     std::printf ("%s\n", l.c_str ());
   if (report.levels.count ("shape_motif"))

@@ -74,6 +74,19 @@ public:
   {
     return "shape_motif";
   }
+  /// The calibrated confidence and the familiarity of the object just
+  /// scored, and the threshold the model learned from its training objects.
+  Evidence
+  evidence (std::size_t object) override
+  {
+    Evidence e;
+    if (!model_ || object != last_object_)
+      return e;
+    e.confidence = last_confidence_;
+    e.familiarity = last_familiarity_;
+    e.threshold = model_->getFamiliarityModel ().threshold ();
+    return e;
+  }
 
   bool
   train (const std::vector<std::size_t>& objects, const std::vector<std::size_t>& labels, std::size_t num_categories,
@@ -127,6 +140,9 @@ public:
     if (!model_->classify (d, r) || r.label < 0)
       return false;
     scores = Eigen::Map<const Eigen::VectorXd> (r.responses.data (), static_cast<Eigen::Index> (r.responses.size ()));
+    last_object_ = object;
+    last_familiarity_ = r.familiarity;
+    last_confidence_ = r.confidence;
     if (object < truth_.size ())
       accumulate (r, truth_[object]);
     return true;
@@ -232,6 +248,8 @@ private:
   unsigned threads_;
   pcl::shape_motif::ShapeMotifParameters params_;
   std::unique_ptr<Classifier> model_;
+  std::size_t last_object_ = static_cast<std::size_t> (-1);
+  double last_familiarity_ = 0.0, last_confidence_ = 0.0;
   std::vector<std::vector<Cell>> cells_;
   std::vector<Cell> single_;
   std::vector<ev::WordDistribution> word_distributions_;

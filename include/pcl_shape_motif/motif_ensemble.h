@@ -182,8 +182,8 @@ public:
   /// Alg. 3 / Eqs. 4-5 for one object. False (result reset to unknown) on an
   /// untrained model, an invalid graph or missing words.
   /// \param leave_out_label >= 0: \a object is one of the training objects,
-  /// of that label; its own contribution is left out of the familiarity
-  /// evidence (segment_support, pair_matched), as if it had not been trained on.
+  /// of that label; the result is the one a model trained without it would
+  /// give (its prototypes and counts are taken off: exact leave one out).
   bool
   classify (const ObjectGraph& object, MotifEnsembleResult& result, int leave_out_label = -1) const;
   /// Batch, in parallel (results[i] as classify (objects[i], results[i])).

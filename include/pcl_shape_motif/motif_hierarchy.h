@@ -241,8 +241,8 @@ private:
   friend class MotifEnsemble;
   bool
   addPropagated (const ObjectGraph& object, const internal::Propagation& prop, int label);
-  /// \a own_label >= 0: \a object is a training object of that label and its
-  /// own contribution is left out of the familiarity evidence (leave one out).
+  /// \a own_label >= 0: \a object is a training object of that label; its
+  /// own prototypes and counts are left out (exact leave one out).
   bool
   classifyPropagated (const ObjectGraph& object, const internal::Propagation& prop, MotifHierarchyResponse& response,
                       int own_label = -1) const;

@@ -151,11 +151,36 @@ struct PCL_SHAPE_MOTIF_EXPORT FamiliarityModel
   count () const;
 };
 
+/// Calibration of the confidence: p_y = s_y^(1/T) / sum_y' s_y'^(1/T) over the
+/// normalized Eq. 4 scores s (T = 1: the paper's confidence). T is fitted at
+/// training time to the training objects' leave-one-out scores (least
+/// negative log-likelihood of the true category, scores floored at 1e-6).
+struct PCL_SHAPE_MOTIF_EXPORT ConfidenceCalibration
+{
+  double temperature = 1.0;
+  /// Training objects T was fitted on (0: not fitted).
+  std::uint64_t objects = 0;
+
+  /// Calibrated probability of \a label given the scores (0 if none is positive).
+  double
+  probability (const std::vector<double>& scores, std::size_t label) const;
+  /// Fits T to leave-one-out \a scores and true \a labels (a grid of 241
+  /// log-spaced values in [0.05, 5]); objects without a positive score are left out.
+  void
+  fit (const std::vector<std::vector<double>>& scores, const std::vector<int>& labels);
+  /// Combines the calibration of another shard (object-weighted mean of log T).
+  void
+  merge (const ConfidenceCalibration& other);
+};
+
 /// Classification of one object candidate.
 struct PCL_SHAPE_MOTIF_EXPORT ShapeMotifResult : MotifEnsembleResult
 {
   /// Number of refined segments of the candidate.
   std::size_t segments = 0;
+  /// confidence (inherited) is the calibrated probability of the label
+  /// (ConfidenceCalibration); this is the paper's, the normalized Eq. 4 score.
+  double uncalibrated_confidence = 0.0;
   /// Size familiarity (FamiliarityModel::sizeFamiliarity of the candidate's extents).
   double size_familiarity = 1.0;
   /// Familiarity in [0, 1]: description_familiarity x size_familiarity.
@@ -298,6 +323,11 @@ public:
   {
     return familiarity_;
   }
+  const ConfidenceCalibration&
+  getConfidenceCalibration () const
+  {
+    return calibration_;
+  }
 
   /// Single-file persistence (magic, format version, CRC-32). save() writes a
   /// temporary file and renames it, so a failed save never destroys an
@@ -342,12 +372,14 @@ protected:
   std::uint64_t dictionary_id_ = 0;
   MotifEnsemble ensemble_;
   FamiliarityModel familiarity_;
+  ConfidenceCalibration calibration_;
   double threshold_override_ = -1.0;
 
 private:
-  /// Leave-one-out familiarity of training objects (after the ensemble is trained).
+  /// Familiarity record and confidence calibration from the training
+  /// objects, each classified leave one out (after the ensemble is trained).
   void
-  learnFamiliarity (const std::vector<ObjectDescription>& objects, const std::vector<int>& labels);
+  learnFromTrainingObjects (const std::vector<ObjectDescription>& objects, const std::vector<int>& labels);
 };
 
 /** \brief PCL front door of the classifier for point type \a PointT.

@@ -348,23 +348,86 @@ ShapeMotifModel::setRejectionQuantile (double quantile)
   return true;
 }
 
+double
+ConfidenceCalibration::probability (const std::vector<double>& scores, std::size_t label) const
+{
+  if (label >= scores.size () || !(scores[label] > 0.0))
+    return 0.0;
+  double sum = 0.0;
+  for (const double x : scores)
+    sum += x > 0.0 ? std::pow (x / scores[label], 1.0 / temperature) : 0.0;
+  return 1.0 / sum;
+}
+
 void
-ShapeMotifModel::learnFamiliarity (const std::vector<ObjectDescription>& objects, const std::vector<int>& labels)
+ConfidenceCalibration::fit (const std::vector<std::vector<double>>& scores, const std::vector<int>& labels)
+{
+  temperature = 1.0;
+  objects = 0;
+  constexpr double kFloor = 1e-6;
+  double best = std::numeric_limits<double>::infinity ();
+  for (int k = 0; k <= 240; ++k)
+  {
+    const double t = 0.05 * std::pow (100.0, k / 240.0);
+    double nll = 0.0;
+    std::uint64_t n = 0;
+    for (std::size_t i = 0; i < scores.size (); ++i)
+    {
+      const auto& s = scores[i];
+      const auto y = static_cast<std::size_t> (labels[i]);
+      if (labels[i] < 0 || y >= s.size () || *std::max_element (s.begin (), s.end ()) <= 0.0)
+        continue;
+      double log_sum = -std::numeric_limits<double>::infinity ();
+      for (const double x : s)
+      {
+        const double v = std::log (std::max (x, kFloor)) / t;
+        log_sum = std::max (log_sum, v) + std::log1p (std::exp (-std::abs (log_sum - v)));
+      }
+      nll += log_sum - std::log (std::max (s[y], kFloor)) / t;
+      ++n;
+    }
+    if (n > 0 && nll < best)
+    {
+      best = nll;
+      temperature = t;
+      objects = n;
+    }
+  }
+}
+
+void
+ConfidenceCalibration::merge (const ConfidenceCalibration& other)
+{
+  if (other.objects == 0)
+    return;
+  const double n = static_cast<double> (objects), m = static_cast<double> (other.objects);
+  temperature = std::exp ((n * std::log (temperature) + m * std::log (other.temperature)) / (n + m));
+  objects += other.objects;
+}
+
+void
+ShapeMotifModel::learnFromTrainingObjects (const std::vector<ObjectDescription>& objects,
+                                           const std::vector<int>& labels)
 {
   const double quantile = familiarity_.rejection_quantile;
   familiarity_ = FamiliarityModel ();
   familiarity_.rejection_quantile = quantile;
   const long n = static_cast<long> (objects.size ());
   std::vector<double> f (objects.size (), 0.0);
+  std::vector<std::vector<double>> scores (objects.size ());
 #pragma omp parallel for schedule(dynamic, 4) num_threads(threads_ > 0 ? threads_ : omp_get_max_threads())
   for (long i = 0; i < n; ++i)
   {
     MotifEnsembleResult r;
     if (ensemble_.classify (objects[i].graph, r, labels[i]))
+    {
       f[i] = r.description_familiarity;
+      scores[i] = r.scores;
+    }
   }
   for (std::size_t i = 0; i < objects.size (); ++i)
     familiarity_.add (f[i], objects[i].extents);
+  calibration_.fit (scores, labels);
 }
 
 bool
@@ -598,7 +661,7 @@ ShapeMotifModel::trainEnsemble (std::vector<ObjectDescription>& objects, const s
     return false;
   }
   ensemble_ = std::move (ensemble);
-  learnFamiliarity (objects, labels);
+  learnFromTrainingObjects (objects, labels);
   return true;
 }
 
@@ -716,6 +779,7 @@ ShapeMotifModel::merge (const ShapeMotifModel& other, std::string* error)
   if (!ensemble_.merge (other.ensemble_, &why))
     return fail (why);
   familiarity_.merge (other.familiarity_);
+  calibration_.merge (other.calibration_);
   return true;
 }
 
@@ -731,6 +795,7 @@ ShapeMotifModel::adoptDictionary (const ShapeMotifModel& other)
   dictionary_ = other.dictionary_;
   dictionary_id_ = other.dictionary_id_;
   ensemble_.clear ();
+  calibration_ = ConfidenceCalibration ();
   const double quantile = familiarity_.rejection_quantile;
   familiarity_ = FamiliarityModel ();
   familiarity_.rejection_quantile = quantile;
@@ -791,6 +856,9 @@ ShapeMotifModel::classify (const ObjectDescription& object, ShapeMotifResult& re
   timings.fusion_ms = result.fusion_ms;
   result.segments = graph->size ();
   result.timings = timings;
+  result.uncalibrated_confidence = result.confidence;
+  if (result.label >= 0)
+    result.confidence = calibration_.probability (result.scores, static_cast<std::size_t> (result.label));
   result.size_familiarity = familiarity_.sizeFamiliarity (object.extents);
   result.familiarity = result.description_familiarity * result.size_familiarity;
   if (ok && leave_out_label < 0 && result.familiarity < getFamiliarityThreshold ())
@@ -848,6 +916,8 @@ ShapeMotifModel::toBytes () const
 {
   internal::BinaryWriter w;
   writeFamiliarity (familiarity_, w);
+  w.write<double> (calibration_.temperature);
+  w.write<std::uint64_t> (calibration_.objects);
   return internal::wrapModel (learnedBytes () + w.bytes ());
 }
 
@@ -869,8 +939,15 @@ ShapeMotifModel::fromBytes (const std::string& bytes, std::string* error)
     const std::string ens_bytes = r.readString ("motif hierarchies");
     // Format 1 models end here: no familiarity, nothing is rejected.
     FamiliarityModel familiarity;
+    ConfidenceCalibration calibration;
     if (version >= 2)
+    {
       familiarity = readFamiliarity (r);
+      calibration.temperature = r.read<double> ("confidence temperature");
+      calibration.objects = r.read<std::uint64_t> ("calibration objects");
+      if (!(calibration.temperature > 0.0 && std::isfinite (calibration.temperature)))
+        throw internal::FormatError ("invalid confidence temperature");
+    }
     if (r.remaining () != 0)
       throw internal::FormatError ("trailing bytes after the model");
     HierarchicalDictionary dictionary;
@@ -887,6 +964,7 @@ ShapeMotifModel::fromBytes (const std::string& bytes, std::string* error)
     ensemble_ = std::move (ensemble);
     ensemble_.setNumberOfThreads (threads_);
     familiarity_ = std::move (familiarity);
+    calibration_ = calibration;
     return true;
   }
   catch (const internal::FormatError& e)

@@ -5,6 +5,7 @@ target_sources(pcl_shape_motif PRIVATE
   dataset.cpp
   metrics.cpp
   method.cpp
+  calibration.cpp
   global_descriptors.cpp
   description_baselines.cpp
   sac_primitives.cpp

@@ -16,6 +16,12 @@ Method::prepare (const std::vector<std::size_t>&, std::string*)
   return true;
 }
 
+Method::Evidence
+Method::evidence (std::size_t)
+{
+  return Evidence ();
+}
+
 namespace
 {
 double
@@ -92,6 +98,10 @@ runEvaluation (Method& method, const EvaluationSetup& setup, MethodResult& resul
       {
         rec.scores = scores;
         rec.predicted = argmaxScore (scores);
+        const Method::Evidence e = method.evidence (object);
+        rec.confidence = e.confidence;
+        rec.familiarity = e.familiarity;
+        rec.threshold = e.threshold;
       }
       if (setup.progress)
         setup.progress (++done, total_work);
@@ -121,6 +131,7 @@ runEvaluation (Method& method, const EvaluationSetup& setup, MethodResult& resul
       for (std::size_t j = 0; j < setup.extra_objects.size (); ++j)
       {
         TestRecord rec = classify (setup.extra_objects[j], setup.extra_labels[j]);
+        rec.unknown = j < setup.extra_unknown.size () && setup.extra_unknown[j] != 0;
         if (setup.extra_labels[j] >= 0)
           extra.add (rec.truth, rec.predicted);
         result.extra_records.push_back (std::move (rec));

@@ -180,6 +180,89 @@ errorBars (const std::vector<MethodResult>& methods)
 }
 
 /// Stacked bars per word: the category distribution of its training segments.
+/// A unit-square plot (both axes 0..1, 200 px) with axis labels, grid and a
+/// diagonal; \a body draws into it (x, y in [0, 1] map to px by X and Y).
+struct UnitPlot
+{
+  static constexpr int kLeft = 44, kTop = 12, kSize = 200;
+  static double
+  X (double x)
+  {
+    return kLeft + kSize * x;
+  }
+  static double
+  Y (double y)
+  {
+    return kTop + kSize * (1.0 - y);
+  }
+  static std::string
+  frame (const std::string& x_label, const std::string& y_label, const std::string& body)
+  {
+    std::ostringstream s;
+    s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << kLeft + kSize + 16 << "' height='" << kTop + kSize + 40
+      << "' font-family='sans-serif' font-size='11'>";
+    for (int t = 0; t <= 4; ++t)
+    {
+      const double v = t / 4.0;
+      s << "<line x1='" << fmt ("%.1f", X (v)) << "' y1='" << kTop << "' x2='" << fmt ("%.1f", X (v)) << "' y2='"
+        << kTop + kSize << "' stroke='#eee'/><line x1='" << kLeft << "' y1='" << fmt ("%.1f", Y (v)) << "' x2='"
+        << kLeft + kSize << "' y2='" << fmt ("%.1f", Y (v)) << "' stroke='#eee'/>";
+      s << "<text x='" << fmt ("%.1f", X (v)) << "' y='" << kTop + kSize + 13 << "' text-anchor='middle' fill='#555'>"
+        << fmt ("%.2g", v) << "</text><text x='" << kLeft - 4 << "' y='" << fmt ("%.1f", Y (v) + 4)
+        << "' text-anchor='end' fill='#555'>" << fmt ("%.2g", v) << "</text>";
+    }
+    s << "<line x1='" << X (0) << "' y1='" << Y (0) << "' x2='" << X (1) << "' y2='" << Y (1)
+      << "' stroke='#999' stroke-dasharray='4 3'/>";
+    s << "<rect x='" << kLeft << "' y='" << kTop << "' width='" << kSize << "' height='" << kSize
+      << "' fill='none' stroke='#888'/>";
+    s << body;
+    s << "<text x='" << kLeft + kSize / 2 << "' y='" << kTop + kSize + 30 << "' text-anchor='middle'>" << esc (x_label)
+      << "</text><text x='12' y='" << kTop + kSize / 2 << "' text-anchor='middle' transform='rotate(-90 12 "
+      << kTop + kSize / 2 << ")'>" << esc (y_label) << "</text></svg>";
+    return s.str ();
+  }
+};
+
+/// Reliability diagram: accuracy per confidence bin (bars) against the diagonal.
+std::string
+reliabilityDiagram (const CalibrationSummary& c)
+{
+  std::ostringstream body;
+  const std::size_t bins = c.count.size ();
+  for (std::size_t b = 0; b < bins; ++b)
+  {
+    if (c.count[b] == 0)
+      continue;
+    const double x0 = static_cast<double> (b) / bins, x1 = static_cast<double> (b + 1) / bins;
+    body << "<rect x='" << fmt ("%.1f", UnitPlot::X (x0) + 1) << "' y='" << fmt ("%.1f", UnitPlot::Y (c.accuracy[b]))
+         << "' width='" << fmt ("%.1f", UnitPlot::X (x1) - UnitPlot::X (x0) - 2) << "' height='"
+         << fmt ("%.1f", UnitPlot::Y (0) - UnitPlot::Y (c.accuracy[b])) << "' fill='#3b6fb6' fill-opacity='0.8'><title>"
+         << c.count[b] << " objects, confidence " << fmt ("%.2f", c.mean_confidence[b]) << ", accuracy "
+         << fmt ("%.2f", c.accuracy[b]) << "</title></rect>";
+    body << "<circle cx='" << fmt ("%.1f", UnitPlot::X (c.mean_confidence[b])) << "' cy='"
+         << fmt ("%.1f", UnitPlot::Y (c.accuracy[b])) << "' r='2.5' fill='#c0392b'/>";
+  }
+  return UnitPlot::frame ("confidence", "accuracy", body.str ());
+}
+
+/// ROC of the familiarity: unknown objects accepted (x) against correctly labelled ones accepted (y).
+std::string
+rocCurve (const RejectionSummary& r)
+{
+  std::ostringstream body, pts;
+  for (const auto& p : r.roc)
+    pts << fmt ("%.1f", UnitPlot::X (p.first)) << "," << fmt ("%.1f", UnitPlot::Y (p.second)) << " ";
+  body << "<polyline points='" << pts.str () << "' fill='none' stroke='#3b6fb6' stroke-width='2'/>";
+  // The learned threshold's operating point.
+  const double far = 1.0 - r.rejected_unknown;
+  const std::size_t n = r.correct_test + r.correct_extra;
+  const double tar =
+      n ? (r.accepted_correct_test * r.correct_test + r.accepted_correct_extra * r.correct_extra) / n : 0;
+  body << "<circle cx='" << fmt ("%.1f", UnitPlot::X (far)) << "' cy='" << fmt ("%.1f", UnitPlot::Y (tar))
+       << "' r='4' fill='#c0392b'><title>learned threshold</title></circle>";
+  return UnitPlot::frame ("unknown objects accepted", "correctly labelled accepted", body.str ());
+}
+
 std::string
 wordBars (const WordDistribution& wd, std::size_t num_categories)
 {
@@ -391,6 +474,48 @@ toHtml (const EvaluationReport& report)
       h << "<div><h3>" << esc (m.name) << " (error " << pct (m.extra_error_mean) << ")</h3>"
         << heatMap (m.extra_confusion.getRates (), report.categories, report.categories, "true", "predicted", true)
         << "</div>";
+    h << "</div>\n";
+  }
+
+  h << "<h2>Calibration</h2>\n<p class='note'>Reliability of the confidence (largest score over the sum of the "
+       "scores) on the test splits: bars = share labelled right per confidence bin, dots at the bins' mean "
+       "confidence; a calibrated method follows the diagonal. ECE = expected calibration error.</p><div class='row'>";
+  for (const auto& m : report.methods)
+  {
+    const CalibrationSummary c = calibration (m.records);
+    h << "<div><h3>" << esc (m.name) << " (ECE " << fmt ("%.3f", c.ece) << ")</h3>" << reliabilityDiagram (c);
+    if (!m.extra_records.empty ())
+    {
+      const CalibrationSummary e = calibration (m.extra_records);
+      if (e.records > 0)
+        h << "<p class='note'>extra test: ECE " << fmt ("%.3f", e.ece) << " over " << e.records << " objects</p>";
+    }
+    h << "</div>";
+  }
+  h << "</div>\n";
+  bool any_rejection = false;
+  for (const auto& m : report.methods)
+    any_rejection = any_rejection || rejection (m).available;
+  if (any_rejection)
+  {
+    h << "<h2>Rejection of unknown objects</h2>\n<p class='note'>Familiarity as a score: objects of no category "
+         "(extra-test objects marked unknown) against correctly labelled test and extra-test objects; the dot is "
+         "the threshold each model learned from its training objects.</p><div class='row'>";
+    for (const auto& m : report.methods)
+    {
+      const RejectionSummary r = rejection (m);
+      if (!r.available)
+        continue;
+      h << "<div><h3>" << esc (m.name) << (r.roc.empty () ? "" : " (AUC " + fmt ("%.3f", r.auc) + ")") << "</h3>";
+      if (!r.roc.empty ())
+        h << rocCurve (r);
+      h << "<table class='t'><tr><th></th><th>objects</th><th>kept</th></tr>"
+        << "<tr><td>correct, test splits</td><td>" << r.correct_test << "</td><td>" << pct (r.accepted_correct_test)
+        << "</td></tr><tr><td>correct, extra test</td><td>" << r.correct_extra << "</td><td>"
+        << pct (r.accepted_correct_extra) << "</td></tr><tr><td>unknown</td><td>" << r.unknown << "</td><td>"
+        << pct (1.0 - r.rejected_unknown) << "</td></tr><tr><td>other categories</td><td>" << r.other << "</td><td>"
+        << pct (1.0 - r.rejected_other) << "</td></tr></table></div>";
+    }
     h << "</div>\n";
   }
 

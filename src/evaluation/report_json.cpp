@@ -58,6 +58,35 @@ errors (const std::vector<double>& e)
   return a;
 }
 
+json
+calibrationJson (const CalibrationSummary& c)
+{
+  json bins = json::array ();
+  for (std::size_t b = 0; b < c.count.size (); ++b)
+    bins.push_back ({{"count", c.count[b]},
+                     {"mean_confidence", number (c.mean_confidence[b])},
+                     {"accuracy", number (c.accuracy[b])}});
+  return {{"ece", number (c.ece)}, {"records", c.records}, {"bins", bins}};
+}
+
+json
+rejectionJson (const RejectionSummary& r)
+{
+  json roc = json::array ();
+  for (const auto& p : r.roc)
+    roc.push_back ({number (p.first), number (p.second)});
+  return {{"correct_test", r.correct_test},
+          {"correct_extra", r.correct_extra},
+          {"unknown", r.unknown},
+          {"other", r.other},
+          {"accepted_correct_test", number (r.accepted_correct_test)},
+          {"accepted_correct_extra", number (r.accepted_correct_extra)},
+          {"rejected_unknown", number (r.rejected_unknown)},
+          {"rejected_other", number (r.rejected_other)},
+          {"auc", number (r.auc)},
+          {"roc", roc}};
+}
+
 std::size_t
 sum (const std::vector<std::size_t>& v)
 {
@@ -97,6 +126,12 @@ toJson (const EvaluationReport& report)
     o["rank2_rate"] = number (m.rank2_rate);
     o["seconds_per_object"] = number (m.seconds_per_object);
     o["train_seconds"] = number (m.train_seconds);
+    o["calibration"] = calibrationJson (calibration (m.records));
+    if (!m.extra_records.empty ())
+      o["extra_calibration"] = calibrationJson (calibration (m.extra_records));
+    const RejectionSummary rej = rejection (m);
+    if (rej.available)
+      o["rejection"] = rejectionJson (rej);
     methods[m.name] = o;
   }
   j["methods"] = methods;

@@ -443,6 +443,19 @@ MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::P
   response.pair_matched = 0;
   if (num_labels == 0)
     return true;
+  // Leave one out: every count and prototype of the object itself is taken off.
+  const bool loo = own_label >= 0 && static_cast<std::size_t> (own_label) < num_labels;
+  const std::size_t y0 = loo ? static_cast<std::size_t> (own_label) : 0;
+  std::vector<std::uint32_t> objects = d.objects, counts;
+  if (loo && objects[y0] > 0)
+    --objects[y0];
+  auto without = [&] (const std::vector<std::uint32_t>& c) -> const std::vector<std::uint32_t>& {
+    if (!loo || c.size () <= y0 || c[y0] == 0)
+      return c;
+    counts = c;
+    --counts[y0];
+    return counts;
+  };
   std::vector<std::vector<MotifKey>> keys;
   internal::computeKeys (object, prop, d.description_level, d.identity == MotifIdentity::LABELED_GRAPH, keys);
   const double radius = internal::kernelRadius (d.sigma, d.tolerance);
@@ -500,10 +513,10 @@ MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::P
       ++response.activated[l];
       std::fill (alpha.begin (), alpha.end (), 0.0);
       std::size_t described = 0;
-      // Leave one out (level 1): the training object's own segments of this
-      // word are prototypes of its label; their kernel sum is taken off.
+      // Leave one out: the object's own occurrences of this motif are
+      // prototypes of its label; their kernel sum is taken off.
       internal::PrototypeSet own;
-      if (l == 0 && own_label >= 0)
+      if (loo)
         for (std::size_t h = a; h < b; ++h)
           if (occs[hits[h].second].described)
             own.add (occs[hits[h].second].description);
@@ -514,6 +527,7 @@ MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::P
           continue;
         ++described;
         const internal::KernelQuery q (occ.description);
+        const double own_sum = own.size () > 0 ? own.kernelSum (q, d.sigma, 0.0, false, nullptr) : 0.0;
         double support = 0.0;
         for (std::size_t y = 0; y < num_labels && y < v.prototypes.size (); ++y)
         {
@@ -522,7 +536,11 @@ MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::P
             continue;
           const double sum = set.kernelSum (q, d.sigma, radius, d.use_index, &response.kernel_evaluations);
           support += sum;
-          const double s = sum / static_cast<double> (set.size ());
+          double s = sum / static_cast<double> (set.size ());
+          if (loo && y == y0)
+            s = set.size () > own.size ()
+                    ? std::max (0.0, sum - own_sum) / static_cast<double> (set.size () - own.size ())
+                    : 0.0;
           if (d.pooling == ActivationPooling::MAX)
             alpha[y] = std::max (alpha[y], s);
           else
@@ -530,15 +548,14 @@ MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::P
         }
         if (l == 0)
         {
-          if (own.size () > 0)
-            support = std::max (0.0, support - own.kernelSum (q, d.sigma, 0.0, false, nullptr));
+          support = std::max (0.0, support - own_sum);
           response.segment_support[static_cast<std::size_t> (support_slot[hits[h].second])] = support;
         }
       }
       if (d.pooling == ActivationPooling::MEAN && described > 0)
         for (auto& x : alpha)
           x /= static_cast<double> (described);
-      balancedDistribution (v.activations, d.objects, p_y_v);
+      balancedDistribution (without (v.activations), objects, p_y_v);
       for (std::size_t y = 0; y < num_labels; ++y)
         num[y] += alpha[y] * p_y_v[y];
       a = b;
@@ -553,7 +570,8 @@ MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::P
   std::vector<double> p_y_l, g (num_labels, 0.0);
   for (std::size_t l = 0; l < num_levels; ++l)
   {
-    balancedDistribution (d.levels[l].reached, d.objects, p_y_l);
+    const bool reached = l < prop.levels.size () && !prop.levels[l].occurrences.empty ();
+    balancedDistribution (reached ? without (d.levels[l].reached) : d.levels[l].reached, objects, p_y_l);
     for (std::size_t y = 0; y < num_labels; ++y)
       g[y] += response.beta[l][y] * p_y_l[y];
   }

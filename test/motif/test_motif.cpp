@@ -179,9 +179,19 @@ TEST_F (HandCase, SegmentSupportKeepsTheEvidenceAndLeavesOneOut)
   auto familiar = [] (double s) { return std::min (1.0, s / MotifEnsemble::kSupportUnit); };
   EXPECT_NEAR (loo.description_familiarity, 0.5 * (familiar (others0) + familiar (others1)), 1e-5);
   EXPECT_NEAR (plain.description_familiarity, 1.0, 1e-9);
-  // Leaving out does not change Eqs. 2-5.
+  // Exact leave one out: B left out of {A, B, C} answers as a model trained on {A, C}.
+  MotifEnsemble ac;
+  ac.setSigma (kSigma);
+  ASSERT_TRUE (ac.setDescriptionLevels ({1}));
+  ASSERT_TRUE (ac.setCategoryNames ({"box", "ball"}));
+  ASSERT_TRUE (ac.train ({A, C}, {0, 1}));
+  MotifEnsembleResult b_loo, b_ac;
+  ASSERT_TRUE (e.classify (B, b_loo, 0));
+  ASSERT_TRUE (ac.classify (B, b_ac));
+  EXPECT_EQ (b_loo.label, b_ac.label);
   for (int y = 0; y < 2; ++y)
-    EXPECT_EQ (plain.responses[y], loo.responses[y]);
+    EXPECT_NEAR (b_loo.responses[y], b_ac.responses[y], 1e-9);
+  EXPECT_NEAR (b_loo.description_familiarity, b_ac.description_familiarity, 1e-9);
   // A query unlike every prototype has no support: familiarity 0.
   Description far = Description::Zero ();
   far[0] = 1.0;

@@ -17,6 +17,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -60,6 +61,19 @@ public:
   /// (counted as an error, prediction "none").
   virtual bool
   score (std::size_t object, Eigen::VectorXd& scores) = 0;
+  /// What a method can say about \a object besides its scores, asked right
+  /// after a successful score() of it: its confidence in the label (e.g.
+  /// calibrated), its familiarity (how much the object resembles the
+  /// training objects, higher = more) and the threshold below which it would
+  /// reject the object as unknown. NaN = not known; default: all NaN.
+  struct Evidence
+  {
+    double confidence = std::numeric_limits<double>::quiet_NaN ();
+    double familiarity = std::numeric_limits<double>::quiet_NaN ();
+    double threshold = std::numeric_limits<double>::quiet_NaN ();
+  };
+  virtual Evidence
+  evidence (std::size_t object);
 };
 
 /// The outcome of one test object in one repetition.
@@ -74,6 +88,12 @@ struct TestRecord
   int predicted = -1;
   /// Empty when the method gave no result.
   Eigen::VectorXd scores;
+  /// Method::evidence of the object (NaN when the method has none).
+  double confidence = std::numeric_limits<double>::quiet_NaN ();
+  double familiarity = std::numeric_limits<double>::quiet_NaN ();
+  double threshold = std::numeric_limits<double>::quiet_NaN ();
+  /// An extra-test object that belongs to no category at all (EvaluationSetup::extra_unknown).
+  bool unknown = false;
 };
 
 /// Everything the report needs about one method.
@@ -118,6 +138,9 @@ struct EvaluationSetup
   /// is classified and recorded, but not counted in the extra error).
   std::vector<std::size_t> extra_objects;
   std::vector<int> extra_labels;
+  /// Optional, same size as extra_objects: 1 marks an object of no category
+  /// at all (a wall, noise; label -1), for the rejection analysis.
+  std::vector<char> extra_unknown;
   /// Called after each scored test object (for a progress bar); may be empty.
   std::function<void (std::size_t done, std::size_t total)> progress;
 };

@@ -11,7 +11,15 @@
 ///                        "confusion": [[row-normalized rates, rows = true]],
 ///                        "confusion_counts": [[summed over repetitions]],
 ///                        "rank1_rate", "rank2_rate", "rejected",
-///                        "seconds_per_object", "train_seconds"}, ...},
+///                        "seconds_per_object", "train_seconds",
+///                        "calibration": {"ece", "records", "bins": [{"count",
+///                                        "mean_confidence", "accuracy"}]},
+///                        "extra_calibration": {...} (with an extra-test dataset),
+///                        "rejection": {"correct_test", "correct_extra", "unknown",
+///                                      "other", "accepted_correct_test",
+///                                      "accepted_correct_extra", "rejected_unknown",
+///                                      "rejected_other", "auc", "roc": [[far, tar]]}
+///                                     (methods with a familiarity only)}, ...},
 ///  "levels": {"<method>": {"description_levels": [...], "motif_levels": [...],
 ///                          "error": [[...]], "confidence": [[...]]}},
 ///  "extra_test": {} or {"dataset", "categories": [extra-test categories],
@@ -21,6 +29,7 @@
 ///                                                 unmatched ones not counted]],
 ///                                  "confusion_counts": [[...]], "objects"}}}}
 
+#include <pcl_shape_motif/evaluation/calibration.h>
 #include <pcl_shape_motif/evaluation/method.h>
 #include <pcl_shape_motif/export.h>
 
