@@ -142,8 +142,12 @@ drawInstance (std::uint64_t seed, ShapeCategory category, int instance)
   {
     // From tuna cans (r 3 cm) to paint pails and cooking pots (r 15 cm).
     s.radius = rng.logUniform (0.03, 0.15);
-    // Squat (cookie tins, tuna) to tall (chips) cans: height over diameter 0.25 .. 2.8.
-    s.height = std::clamp (2.0 * s.radius * rng.logUniform (0.25, 2.8), 0.03, 0.40);
+    // Squat (cookie tins, tuna) to tall (chips) cans: height over diameter
+    // 0.25 .. 2.8, and at most 40 cm tall. The aspect is drawn within what
+    // the height limit allows (a clamp would pile wide cans up at 40 cm:
+    // bins, where wide cans are mostly pots, pails and tins).
+    const double max_aspect = std::max (0.25, std::min (2.8, 0.40 / (2.0 * s.radius)));
+    s.height = std::clamp (2.0 * s.radius * rng.logUniform (0.25, max_aspect), 0.03, 0.40);
     s.bulge = rng.chance (0.35) ? rng.uniform (0.02, 0.06) : 0.0; // barrels
     if (rng.chance (0.7))
     {
