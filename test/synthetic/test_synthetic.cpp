@@ -326,7 +326,7 @@ TEST (SyntheticScan, ActiveStereoNoiseGrowsWithTheSquareOfTheDepth)
 TEST (SyntheticScan, SizeAndShapePriorsCoverHouseholdObjects)
 {
   SyntheticScanGenerator gen;
-  int small_balls = 0, large_balls = 0, open_cans = 0, lying_cans = 0, pails = 0;
+  int small_balls = 0, large_balls = 0, open_cans = 0, lying_cans = 0, pails = 0, at_height_limit = 0, wide_squat = 0;
   for (int inst = 0; inst < 100; ++inst)
   {
     const SyntheticInstance ball = gen.getInstance (ShapeCategory::BALL, inst);
@@ -347,14 +347,25 @@ TEST (SyntheticScan, SizeAndShapePriorsCoverHouseholdObjects)
       // On its side: its height over the table is its diameter.
       EXPECT_NEAR (can.extent.z (), 2.0 * can.radius, 0.15 * can.radius + 0.006) << can.description;
     }
+    else
+    {
+      // Upright: at most 40 cm tall, the aspect drawn below that limit (no
+      // pile-up of wide cans at 40 cm); wide ones are mostly pots and tins.
+      EXPECT_LE (can.extent.z (), 0.40 + 1e-9) << can.description;
+      at_height_limit += can.extent.z () > 0.395;
+      wide_squat += can.radius > 0.08 && can.extent.z () < 2.0 * can.radius;
+    }
   }
-  std::printf ("of 100 instances: balls r < 4.5 cm %d, r > 9 cm %d; cans open %d, lying %d, r > 10 cm %d\n",
-               small_balls, large_balls, open_cans, lying_cans, pails);
+  std::printf ("of 100 instances: balls r < 4.5 cm %d, r > 9 cm %d; cans open %d, lying %d, r > 10 cm %d, "
+               "upright at 40 cm %d, upright r > 8 cm and squat %d\n",
+               small_balls, large_balls, open_cans, lying_cans, pails, at_height_limit, wide_squat);
   EXPECT_GE (small_balls, 35);
   EXPECT_GE (large_balls, 15);
   EXPECT_GE (open_cans, 15);
   EXPECT_GE (lying_cans, 5);
   EXPECT_GE (pails, 10);
+  EXPECT_LE (at_height_limit, 2);
+  EXPECT_GE (wide_squat, 24); // 27 (20 with the clamp, which left 9 at 40 cm)
 }
 
 TEST (SyntheticScan, OpenCanShowsItsInside)
