@@ -129,8 +129,9 @@ main (int argc, char** argv)
     "Categorizes the objects of one scene (paper Fig. 1): removes the dominant plane\n"
     "(RANSAC, pcl::SACSegmentation) and the points below it (the side away from the\n"
     "PCD's VIEWPOINT), clusters the rest (pcl::EuclideanClusterExtraction) into object\n"
-    "candidates, classifies every candidate and rejects those with a confidence under\n"
-    "--min-confidence as background.\n"
+    "candidates, classifies every candidate and rejects as background those the model\n"
+    "finds unfamiliar (familiarity under its learned threshold) and those with a\n"
+    "confidence under --min-confidence.\n"
     "\n"
     "Input: any PCD with x/y/z fields, organized or not; non-finite points are dropped.\n"
     "Output (--out, binary PCD, written atomically): the scene's finite points in input\n"
@@ -144,7 +145,8 @@ main (int argc, char** argv)
     "stdout: one line per candidate (largest first); with --json one JSON object:\n"
     "  {\"candidate\": i, \"centroid\": [x, y, z], \"points\": n, \"label\": category or\n"
     "   \"background\", \"best\": best category, \"confidence\": c, \"responses\":\n"
-    "   {category: r, ...}, \"segments\": n, \"accepted\": bool, \"point_label\": value}\n"
+    "   {category: r, ...}, \"segments\": n, \"familiarity\": f, \"unfamiliar\": bool,\n"
+    "   \"accepted\": bool, \"point_label\": value}\n"
     "\n"
     "Exit codes: 0 ok (also with no candidates), 2 bad usage or input (missing or corrupt\n"
     "model, scene not a PCD, no x/y/z, no finite points, --out folder missing or not\n"
@@ -379,14 +381,16 @@ main (int argc, char** argv)
     return fail (kApp, problem, kExitFailure);
 
   // One line per candidate.
-  std::size_t accepted = 0;
+  std::size_t accepted = 0, unfamiliar = 0;
   for (std::size_t k = 0; k < candidates.size (); ++k)
   {
     const auto& cand = candidates[k];
     accepted += cand.accepted ? 1 : 0;
-    const std::string best = cand.classified ? cand.result.name : "unknown";
+    const std::string best =
+        !cand.classified ? "unknown" : (cand.result.rejected ? cand.result.rejected_name : cand.result.name);
     const std::string label = cand.accepted ? cand.result.name : "background";
     const double confidence = cand.classified ? cand.result.confidence : 0.0;
+    unfamiliar += cand.classified && cand.result.rejected ? 1 : 0;
     if (json)
     {
       nlohmann::json j;
@@ -401,6 +405,8 @@ main (int argc, char** argv)
         r[categories[y]] = y < cand.result.responses.size () ? cand.result.responses[y] : 0.0;
       j["responses"] = r;
       j["segments"] = cand.result.segments;
+      j["familiarity"] = cand.result.familiarity;
+      j["unfamiliar"] = cand.classified && cand.result.rejected;
       j["accepted"] = cand.accepted;
       j["point_label"] = cand.accepted ? cand.result.label + 1 : 0;
       std::cout << j.dump () << "\n";
@@ -408,14 +414,16 @@ main (int argc, char** argv)
     else
       std::cout << "candidate " << k << ": " << cand.indices.size () << " points at " << formatVector (cand.centroid)
                 << " -> " << label << " (best " << best << ", confidence " << std::fixed << std::setprecision (3)
-                << confidence << ", segments " << cand.result.segments << ")\n";
+                << confidence << ", familiarity " << cand.result.familiarity << ", segments " << cand.result.segments
+                << ")\n";
   }
   if (candidates.empty ())
     std::cerr << kApp << ": no object candidates found (" << remaining->size ()
               << " points left after the plane; clusters need " << min_points << "-" << max_points << " points)\n";
   else
     std::cerr << kApp << ": " << candidates.size () << " candidates, " << accepted << " accepted, "
-              << candidates.size () - accepted << " rejected as background (confidence < " << min_confidence
-              << "); wrote '" << out_path << "' (" << n << " points)\n";
+              << candidates.size () - accepted << " rejected as background (" << unfamiliar
+              << " unfamiliar to the model, the rest with confidence < " << min_confidence << "); wrote '" << out_path
+              << "' (" << n << " points)\n";
   return kExitOk;
 }

@@ -12,8 +12,9 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 out="$build/default_run"
 mkdir -p "$out"
 "$build/apps/shape_motif_synth" --out "$out/dataset" --threads 2 --preview "$out/dataset_preview.png"
+"$build/apps/shape_motif_synth" --out "$out/unknown" --unknown 10 --threads 2
 "$build/apps/shape_motif_eval" --dataset "$out/dataset" --threads 2 \
-  --extra-test "$here/test/data/mosd_objects" \
+  --extra-test "$here/test/data/mosd_objects" --unknown "$out/unknown" \
   --report "$out/report.json" --html "$out/report.html"
 echo "dataset preview: $out/dataset_preview.png"
 echo "JSON report:     $out/report.json"

@@ -33,8 +33,10 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
   const std::string work = std::string (SHAPE_MOTIF_DEFAULT_EVAL_WORK_DIR) + "/" + std::to_string (::getpid ());
   ASSERT_EQ (std::system (("rm -rf '" + work + "' && mkdir -p '" + work + "'").c_str ()), 0);
   ASSERT_EQ (run (std::string (SYNTH) + " --out " + work + "/ds --threads 2", work + "/synth.log"), 0);
+  ASSERT_EQ (run (std::string (SYNTH) + " --out " + work + "/unknown --unknown 10 --threads 2", work + "/synth.log"),
+             0);
   ASSERT_EQ (run (std::string (EVAL) + " --dataset " + work + "/ds --methods shape_motif --threads 2 --extra-test '" +
-                      SHAPE_MOTIF_REAL_FIXTURE + "' --report " + work + "/report.json",
+                      SHAPE_MOTIF_REAL_FIXTURE + "' --unknown " + work + "/unknown --report " + work + "/report.json",
                   work + "/eval.log"),
              0);
   std::ifstream in (work + "/report.json");
@@ -74,6 +76,16 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
     return n > 0.0 ? extra[c][c].get<double> () / n : 0.0;
   };
   EXPECT_GE (rate ("box"), 0.95);
-  EXPECT_GE (rate ("can"), 0.45);
+  EXPECT_GE (rate ("can"), 0.55);
+
+  // Rejection and calibration (README, "Knowing when it does not know"):
+  // thresholds just under the measured figures.
+  const auto& sm = report.at ("methods").at ("shape_motif");
+  const auto& rejection = sm.at ("rejection");
+  EXPECT_GE (rejection.at ("accepted_correct_test").get<double> (), 0.95);
+  EXPECT_GE (rejection.at ("accepted_correct_extra").get<double> (), 0.95);
+  EXPECT_GE (rejection.at ("rejected_unknown").get<double> (), 0.85);
+  EXPECT_GE (rejection.at ("auc").get<double> (), 0.90);
+  EXPECT_LE (sm.at ("calibration").at ("ece").get<double> (), 0.05);
   std::system (("rm -rf '" + work + "'").c_str ());
 }
