@@ -1187,6 +1187,7 @@ SyntheticScanGenerator::generateUnknown (UnknownKind kind, int instance, pcl::Po
     Vec3 target = Vec3::Zero ();
     double distance = rng.uniform (0.8, 1.8), elevation = rng.uniform (0.26, 1.05);
     const double azimuth = rng.uniform (0.0, 2.0 * kPi);
+    double view_azimuth = azimuth;
     bool remove_plane = true;
     Eigen::Vector2d wall_half = Eigen::Vector2d::Zero ();
     Vec3 wall_axis = Vec3::UnitY ();
@@ -1234,24 +1235,10 @@ SyntheticScanGenerator::generateUnknown (UnknownKind kind, int instance, pcl::Po
       solid.add (internal::makeBox (R * Vec3 (0.5 * a, 0.5 * b, -0.01), R, Vec3 (0.5 * a, 0.5 * b, 0.01)));
       remove_plane = false;
       target = R * Vec3 (0.3 * a, 0.3 * b, 0.3 * h);
-      const double inside = yaw + 0.25 * kPi + rng.uniform (-0.4, 0.4);
-      // Look from inside the corner: azimuth towards the open side.
-      const Vec3 dir (std::cos (elevation) * std::cos (inside), std::cos (elevation) * std::sin (inside),
-                      std::sin (elevation));
-      const Camera cam = lookAt (target + dir * distance, target, 0.0);
-      RenderInput in;
-      in.object = &solid;
-      in.camera = cam;
-      in.u1 = intrinsics_.width;
-      in.v1 = intrinsics_.height;
-      in.remove_plane = false;
-      std::vector<std::pair<std::uint16_t, std::uint16_t>> pixels;
-      RenderOutput out;
-      render (intrinsics_, noise_, in, noise_rng, cloud, pixels, out);
+      // Seen from inside the corner: towards its open side.
+      view_azimuth = yaw + 0.25 * kPi + rng.uniform (-0.4, 0.4);
       std::snprintf (text, sizeof (text), "room corner: walls %.2f and %.2f m, %.2f m high", a, b, h);
-      if (description)
-        *description = text;
-      return true;
+      break;
     }
     case UnknownKind::ROD:
     {
@@ -1293,7 +1280,7 @@ SyntheticScanGenerator::generateUnknown (UnknownKind kind, int instance, pcl::Po
       break;
     }
     }
-    const Vec3 dir (std::cos (elevation) * std::cos (azimuth), std::cos (elevation) * std::sin (azimuth),
+    const Vec3 dir (std::cos (elevation) * std::cos (view_azimuth), std::cos (elevation) * std::sin (view_azimuth),
                     std::sin (elevation));
     RenderInput in;
     in.object = &solid;
