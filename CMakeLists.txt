@@ -58,7 +58,7 @@ endif()
 # ---- install and export (find_package(pcl_shape_motif)) ----
 include(CMakePackageConfigHelpers)
 set(PCL_SHAPE_MOTIF_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_shape_motif)
-install(TARGETS pcl_shape_motif EXPORT pcl_shape_motifTargets
+install(TARGETS pcl_shape_motif pcl_shape_motif_synthetic pcl_shape_motif_evaluation EXPORT pcl_shape_motifTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}

@@ -4,7 +4,8 @@ find_package(nlohmann_json 3 REQUIRED)
 
 function(shape_motif_add_app name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE pcl_shape_motif Boost::program_options nlohmann_json::nlohmann_json)
+  target_link_libraries(${name} PRIVATE pcl_shape_motif pcl_shape_motif::synthetic pcl_shape_motif::evaluation
+                        Boost::program_options nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   # Installed apps find the installed library next to them, from any prefix.
   set_target_properties(${name} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

@@ -1,8 +1,7 @@
-# Evaluation toolkit: dataset loading, the paper's protocol (splits, metrics),
-# the baselines, t-SNE and the JSON/HTML report.
+# Component pcl_shape_motif::evaluation: the paper's protocol (splits, metrics),
+# the baselines, calibration and rejection, t-SNE and the JSON/HTML report.
 find_package(nlohmann_json 3 REQUIRED)
-target_sources(pcl_shape_motif PRIVATE
-  dataset.cpp
+shape_motif_add_component(evaluation
   metrics.cpp
   method.cpp
   calibration.cpp
@@ -12,4 +11,4 @@ target_sources(pcl_shape_motif PRIVATE
   tsne.cpp
   report_json.cpp
   report_html.cpp)
-target_link_libraries(pcl_shape_motif PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(pcl_shape_motif_evaluation PRIVATE nlohmann_json::nlohmann_json)

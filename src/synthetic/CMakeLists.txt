@@ -1,8 +1,9 @@
-# Synthetic OSCD-like Kinect scans (issue 3): exact ray casting + Nguyen et al. 2012 noise.
+# Component pcl_shape_motif::synthetic: OSCD-like depth-camera scans, exact ray
+# casting + Nguyen et al. 2012 noise (or active stereo), and candidates of no category.
 find_package(ZLIB REQUIRED)
-target_sources(pcl_shape_motif PRIVATE
-  ${CMAKE_CURRENT_SOURCE_DIR}/ray_geometry.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/synthetic_scan.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/synthetic_dataset.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/png_writer.cpp)
-target_link_libraries(pcl_shape_motif PRIVATE ZLIB::ZLIB)
+shape_motif_add_component(synthetic
+  ray_geometry.cpp
+  synthetic_scan.cpp
+  synthetic_dataset.cpp
+  png_writer.cpp)
+target_link_libraries(pcl_shape_motif_synthetic PRIVATE ZLIB::ZLIB)
