@@ -129,6 +129,9 @@ struct PCL_SHAPE_MOTIF_EXPORT FamiliarityModel
   /// axis (largest first); zero for models that predate it.
   Eigen::Vector3f min_extents = Eigen::Vector3f::Zero ();
   Eigen::Vector3f max_extents = Eigen::Vector3f::Zero ();
+  /// Smallest ratio of the second to the largest extent of the training
+  /// objects (how elongated they get); 0 for models that predate it.
+  float min_elongation = 0.f;
   /// Share of the training objects the learned threshold rejects.
   double rejection_quantile = 0.02;
 
@@ -137,8 +140,9 @@ struct PCL_SHAPE_MOTIF_EXPORT FamiliarityModel
   double
   threshold () const;
   /// Size familiarity of extents in [0, 1]: 1 inside [min / 2, 1.1 max] on
-  /// every axis, falling as exp(-x / 0.1) with x the log-ratio by which the
-  /// farthest axis lies outside; 1 when no extents are known.
+  /// every axis and no more elongated than half the training objects'
+  /// smallest second-to-largest extent ratio, falling as exp(-x / 0.1) with x
+  /// the largest log-ratio by which it lies outside; 1 when nothing is known.
   double
   sizeFamiliarity (const Eigen::Vector3f& extents) const;
   /// Adds one training object.

@@ -112,6 +112,7 @@ writeFamiliarity (const FamiliarityModel& f, internal::BinaryWriter& w)
     w.write<float> (f.min_extents[k]);
   for (int k = 0; k < 3; ++k)
     w.write<float> (f.max_extents[k]);
+  w.write<float> (f.min_elongation);
   w.writeVector (f.histogram);
 }
 
@@ -124,6 +125,9 @@ readFamiliarity (internal::BinaryReader& r)
     f.min_extents[k] = r.read<float> ("smallest training extents");
   for (int k = 0; k < 3; ++k)
     f.max_extents[k] = r.read<float> ("largest training extents");
+  f.min_elongation = r.read<float> ("smallest training elongation");
+  if (!(f.min_elongation >= 0.f && f.min_elongation <= 1.f))
+    throw internal::FormatError ("invalid training elongation");
   f.histogram = r.readVector<std::uint64_t> ("familiarity histogram");
   if (!(f.rejection_quantile >= 0.0 && f.rejection_quantile <= 0.5))
     throw internal::FormatError ("invalid rejection quantile");
@@ -290,6 +294,9 @@ FamiliarityModel::sizeFamiliarity (const Eigen::Vector3f& extents) const
     if (min_extents[k] > 0.f)
       outside = std::max (outside, std::log (0.5 * min_extents[k] / e));
   }
+  if (min_elongation > 0.f && extents[0] > 0.f)
+    outside = std::max (
+        outside, std::log (0.5 * min_elongation / std::max (1e-6, static_cast<double> (extents[1] / extents[0]))));
   return std::exp (-outside / 0.1);
 }
 
@@ -300,15 +307,18 @@ FamiliarityModel::add (double description_familiarity, const Eigen::Vector3f& ex
     histogram.assign (kBins, 0);
   const double f = std::clamp (description_familiarity, 0.0, 1.0);
   ++histogram[std::min (kBins - 1, static_cast<std::size_t> (f * static_cast<double> (kBins)))];
+  const float elongation = extents[0] > 0.f ? extents[1] / extents[0] : 0.f;
   if (count () == 1 || !(max_extents[0] > 0.f))
   {
     min_extents = extents;
     max_extents = extents;
+    min_elongation = elongation;
   }
   else
   {
     min_extents = min_extents.cwiseMin (extents);
     max_extents = max_extents.cwiseMax (extents);
+    min_elongation = std::min (min_elongation, elongation);
   }
 }
 
@@ -328,6 +338,7 @@ FamiliarityModel::merge (const FamiliarityModel& other)
     histogram[b] += other.histogram[b];
   min_extents = min_extents.cwiseMin (other.min_extents);
   max_extents = max_extents.cwiseMax (other.max_extents);
+  min_elongation = std::min (min_elongation, other.min_elongation);
 }
 
 std::uint64_t

@@ -84,8 +84,8 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
   const auto& rejection = sm.at ("rejection");
   EXPECT_GE (rejection.at ("accepted_correct_test").get<double> (), 0.95);
   EXPECT_GE (rejection.at ("accepted_correct_extra").get<double> (), 0.95);
-  EXPECT_GE (rejection.at ("rejected_unknown").get<double> (), 0.85);
-  EXPECT_GE (rejection.at ("auc").get<double> (), 0.90);
+  EXPECT_GE (rejection.at ("rejected_unknown").get<double> (), 0.90);
+  EXPECT_GE (rejection.at ("auc").get<double> (), 0.95);
   EXPECT_LE (sm.at ("calibration").at ("ece").get<double> (), 0.05);
   std::system (("rm -rf '" + work + "'").c_str ());
 }

@@ -291,8 +291,8 @@ TEST_F (ShapeMotifHierarchyTest, UnknownCandidatesAreRejectedKnownOnesAccepted)
   EXPECT_GE (kept, 0.9 * correct);
   // What a scene pipeline hands over besides objects: rejected, the responses still given.
   SyntheticScanGenerator gen;
-  for (const UnknownKind kind :
-       {UnknownKind::NOISE_BLOB, UnknownKind::ROOM_CORNER, UnknownKind::DOME, UnknownKind::TABLE_EDGE})
+  for (const UnknownKind kind : {UnknownKind::NOISE_BLOB, UnknownKind::ROOM_CORNER, UnknownKind::DOME,
+                                 UnknownKind::TABLE_EDGE, UnknownKind::ROD})
     for (int instance = 0; instance < 2; ++instance)
     {
       Cloud::Ptr cloud (new Cloud);
@@ -345,7 +345,8 @@ TEST_F (ShapeMotifHierarchyTest, FamiliarityThresholdIsStoredAndOverridable)
   // A format-1 model (no familiarity record) loads and rejects nothing.
   ShapeMotifModel old;
   std::string err;
-  ASSERT_TRUE (old.load (std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/tiny_model.smh", &err))
+  ASSERT_TRUE (
+      old.load (std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/tiny_model_format1.smh", &err))
       << err;
   EXPECT_EQ (old.getFamiliarityThreshold (), 0.0);
   EXPECT_EQ (old.getFamiliarityModel ().count (), 0u);
@@ -365,6 +366,9 @@ TEST (FamiliarityModel, QuantileSizeAndMerge)
   EXPECT_EQ (f.sizeFamiliarity (Eigen::Vector3f (0.21f, 0.105f, 0.026f)), 1.0); // within 1.1 max, min / 2
   EXPECT_LT (f.sizeFamiliarity (Eigen::Vector3f (0.5f, 0.1f, 0.05f)), 0.001);   // 2.5 x the largest
   EXPECT_LT (f.sizeFamiliarity (Eigen::Vector3f (0.2f, 0.1f, 0.01f)), 0.2);     // 5 x flatter
+  EXPECT_EQ (f.min_elongation, 0.5f);
+  EXPECT_EQ (f.sizeFamiliarity (Eigen::Vector3f (0.2f, 0.05f, 0.05f)), 1.0);   // half as elongated
+  EXPECT_LT (f.sizeFamiliarity (Eigen::Vector3f (0.2f, 0.02f, 0.02f)), 0.001); // a rod
   FamiliarityModel g;
   for (int i = 0; i < 100; ++i)
     g.add (0.95, Eigen::Vector3f (0.4f, 0.1f, 0.05f));
@@ -372,6 +376,7 @@ TEST (FamiliarityModel, QuantileSizeAndMerge)
   EXPECT_EQ (f.count (), 200u);
   EXPECT_NEAR (f.threshold (), 0.095, 1e-12); // 10 of 200
   EXPECT_EQ (f.max_extents, Eigen::Vector3f (0.4f, 0.1f, 0.05f));
+  EXPECT_EQ (f.min_elongation, 0.25f);
 }
 
 TEST_F (ShapeMotifHierarchyTest, PrecomputedSegmentsAreUsed)
