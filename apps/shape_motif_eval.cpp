@@ -97,9 +97,16 @@ printCalibrationAndRejection (const ev::EvaluationReport& report)
                report.extra_dataset.empty () ? "" : " / extra test");
   for (const auto& r : report.methods)
   {
-    std::printf (" %s %.3f", r.name.c_str (), ev::calibration (r.records).ece);
-    if (!r.extra_records.empty ())
-      std::printf (" / %.3f", ev::calibration (r.extra_records).ece);
+    const ev::CalibrationSummary test = ev::calibration (r.records);
+    if (test.records == 0)
+    {
+      std::printf (" %s n/a", r.name.c_str ()); // its scores are not a distribution
+      continue;
+    }
+    std::printf (" %s %.3f", r.name.c_str (), test.ece);
+    const ev::CalibrationSummary extra = ev::calibration (r.extra_records);
+    if (extra.records > 0)
+      std::printf (" / %.3f", extra.ece);
   }
   std::printf ("\n");
   for (const auto& r : report.methods)

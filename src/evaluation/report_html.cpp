@@ -483,6 +483,12 @@ toHtml (const EvaluationReport& report)
   for (const auto& m : report.methods)
   {
     const CalibrationSummary c = calibration (m.records);
+    if (c.records == 0)
+    {
+      h << "<div><h3>" << esc (m.name) << "</h3><p class='note'>no confidence: its scores are not a "
+        << "distribution</p></div>";
+      continue;
+    }
     h << "<div><h3>" << esc (m.name) << " (ECE " << fmt ("%.3f", c.ece) << ")</h3>" << reliabilityDiagram (c);
     if (!m.extra_records.empty ())
     {
