@@ -11,6 +11,7 @@
 //   and with objects cut into 5, 20, 50 segments.
 // Timings are wall clock; on a shared machine, state medians and ratios of one run.
 
+#include "common/stats.h"
 #include "common/model_io.h"
 
 #include <pcl_shape_motif/atomic_file.h>
@@ -56,34 +57,6 @@ namespace
 const char* kApp = "shape_motif_bench";
 using Clock = std::chrono::steady_clock;
 
-double
-msSince (Clock::time_point t0)
-{
-  return std::chrono::duration<double, std::milli> (Clock::now () - t0).count ();
-}
-
-double
-quantile (std::vector<double> v, double q)
-{
-  if (v.empty ())
-    return 0.0;
-  std::sort (v.begin (), v.end ());
-  if (q == 0.5)
-  {
-    const std::size_t n = v.size ();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  }
-  // Nearest rank.
-  const auto rank = static_cast<std::size_t> (std::ceil (q * static_cast<double> (v.size ())));
-  return v[std::min (v.size (), std::max<std::size_t> (rank, 1)) - 1];
-}
-
-double
-median (const std::vector<double>& v)
-{
-  return quantile (v, 0.5);
-}
-
 /// CPU time of the calling thread [ms]: on a shared, loaded machine the wall
 /// times include waiting for a core; this does not.
 double
@@ -108,9 +81,7 @@ parseList (const std::string& text, std::vector<unsigned>& out)
   out.clear ();
   if (text == "none")
     return true;
-  std::stringstream ss (text);
-  std::string item;
-  while (std::getline (ss, item, ','))
+  for (const std::string& item : splitList (text))
   {
     if (item.empty () || item.size () > 6 || item.find_first_not_of ("0123456789") != std::string::npos)
       return false;

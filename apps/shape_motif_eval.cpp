@@ -26,18 +26,6 @@ namespace
 {
 const char* kApp = "shape_motif_eval";
 
-std::vector<std::string>
-splitList (const std::string& s)
-{
-  std::vector<std::string> out;
-  std::stringstream ss (s);
-  std::string item;
-  while (std::getline (ss, item, ','))
-    if (!item.empty ())
-      out.push_back (item);
-  return out;
-}
-
 std::string
 pct (double v)
 {
@@ -277,7 +265,7 @@ main (int argc, char** argv)
   // refined segments and descriptions kappa for all three. It runs once, up
   // front; its time per object is added to each of the three methods.
   const std::vector<std::string> requested =
-      vm.count ("methods") ? splitList (vm["methods"].as<std::string> ()) : std::vector<std::string>{};
+      vm.count ("methods") ? splitList (vm["methods"].as<std::string> (), true) : std::vector<std::string>{};
   auto wants = [&] (const std::string& n) {
     return requested.empty () || std::find (requested.begin (), requested.end (), n) != requested.end ();
   };
@@ -305,7 +293,7 @@ main (int argc, char** argv)
   std::vector<ev::Method::Ptr> methods;
   if (vm.count ("methods"))
   {
-    const auto names = splitList (vm["methods"].as<std::string> ());
+    const auto names = splitList (vm["methods"].as<std::string> (), true);
     if (names.empty ())
       return fail (kApp, "--methods is empty", kExitBadInput);
     for (const auto& n : names)

@@ -8,6 +8,7 @@
 // Exit codes: 0 ok, 2 bad usage or bad input, 1 other failure.
 
 #include "common/app_util.h"
+#include "common/stats.h"
 
 #include <pcl_shape_motif/labeled_scene.h>
 #include <pcl_shape_motif/object_segmentation.h>
@@ -33,6 +34,7 @@
 
 namespace po = boost::program_options;
 using namespace pcl::shape_motif;
+using shape_motif_apps::median;
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
 namespace
@@ -77,15 +79,6 @@ parseMode (const std::string& s, RefinementMode& m)
   else
     return false;
   return true;
-}
-
-double
-median (std::vector<double> v)
-{
-  if (v.empty ())
-    return 0.0;
-  std::sort (v.begin (), v.end ());
-  return v[v.size () / 2];
 }
 
 std::string

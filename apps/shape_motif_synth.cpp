@@ -121,19 +121,10 @@ main (int argc, char** argv)
   opt.min_elevation = range[0] * M_PI / 180.0;
   opt.max_elevation = range[1] * M_PI / 180.0;
 
-  opt.sensors.clear ();
-  {
-    std::stringstream list (sensors);
-    std::string item;
-    while (std::getline (list, item, ','))
-      if (!item.empty ())
-        opt.sensors.push_back (item);
-  }
+  opt.sensors = shape_motif_apps::splitList (sensors, true);
 
   opt.categories.clear ();
-  std::stringstream ss (categories);
-  std::string name;
-  while (std::getline (ss, name, ','))
+  for (std::string name : shape_motif_apps::splitList (categories))
   {
     name.erase (std::remove_if (name.begin (), name.end (), ::isspace), name.end ());
     if (name.empty ())

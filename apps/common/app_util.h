@@ -7,6 +7,7 @@
 #include <chrono>
 #include <iostream>
 #include <cstdio>
+#include <sstream>
 #include <string>
 #include <vector>
 #include <sys/stat.h>
@@ -17,6 +18,20 @@ namespace shape_motif_apps
 constexpr int kExitOk = 0;
 constexpr int kExitFailure = 1;
 constexpr int kExitBadInput = 2;
+
+/// The items of a comma-separated list, in order. Empty items are kept unless
+/// \a skip_empty (the caller decides whether "1,,2" is an error or a slip).
+inline std::vector<std::string>
+splitList (const std::string& text, bool skip_empty = false)
+{
+  std::vector<std::string> items;
+  std::string item;
+  std::stringstream in (text);
+  while (std::getline (in, item, ','))
+    if (!skip_empty || !item.empty ())
+      items.push_back (item);
+  return items;
+}
 
 /// True when \a path can be written: its folder exists and is writable and
 /// \a path is not a folder; otherwise false with the reason in \a problem.

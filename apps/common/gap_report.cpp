@@ -1,4 +1,5 @@
 #include "common/gap_report.h"
+#include "common/stats.h"
 
 #include <pcl/common/centroid.h>
 #include <pcl/kdtree/kdtree_flann.h>
@@ -17,16 +18,6 @@ namespace
 {
 namespace sm = pcl::shape_motif;
 constexpr unsigned kWordLevels = 3;
-
-double
-median (std::vector<double> v)
-{
-  if (v.empty ())
-    return std::numeric_limits<double>::quiet_NaN ();
-  std::sort (v.begin (), v.end ());
-  const std::size_t m = v.size () / 2;
-  return v.size () % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
 
 /// Extents, range and local surface noise of the downsampled cloud.
 void

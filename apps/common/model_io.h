@@ -23,9 +23,7 @@ inline bool
 parseLevels (const std::string& text, std::vector<unsigned>& levels)
 {
   levels.clear ();
-  std::stringstream ss (text);
-  std::string item;
-  while (std::getline (ss, item, ','))
+  for (const std::string& item : splitList (text))
   {
     if (item.empty () || item.find_first_not_of ("0123456789") != std::string::npos || item.size () > 3)
       return false;
