@@ -113,10 +113,6 @@ struct PCL_SHAPE_MOTIF_EXPORT MotifHierarchyResponse
   /// segments share its word and its description; 0 for a description no
   /// training segment resembles (or a word never seen).
   std::vector<double> segment_support;
-  /// Level-2 occurrences (adjacent segment pairs) of the query, and how many
-  /// of them activated a motif vertex of h^2 (a constellation seen in training).
-  std::uint32_t pair_occurrences = 0;
-  std::uint32_t pair_matched = 0;
 };
 
 /// Size of one motif level (paper Fig. 6b).

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 namespace pcl
 {
@@ -499,20 +501,21 @@ toHtml (const EvaluationReport& report)
     h << "</div>";
   }
   h << "</div>\n";
-  bool any_rejection = false;
+  std::vector<std::pair<const MethodResult*, RejectionSummary>> rejections;
   for (const auto& m : report.methods)
-    any_rejection = any_rejection || rejection (m).available;
-  if (any_rejection)
+  {
+    RejectionSummary r = rejection (m);
+    if (r.available)
+      rejections.emplace_back (&m, std::move (r));
+  }
+  if (!rejections.empty ())
   {
     h << "<h2>Rejection of unknown objects</h2>\n<p class='note'>Familiarity as a score: objects of no category "
          "(extra-test objects marked unknown) against correctly labelled test and extra-test objects; the dot is "
          "the threshold each model learned from its training objects.</p><div class='row'>";
-    for (const auto& m : report.methods)
+    for (const auto& [m, r] : rejections)
     {
-      const RejectionSummary r = rejection (m);
-      if (!r.available)
-        continue;
-      h << "<div><h3>" << esc (m.name) << (r.roc.empty () ? "" : " (AUC " + fmt ("%.3f", r.auc) + ")") << "</h3>";
+      h << "<div><h3>" << esc (m->name) << (r.roc.empty () ? "" : " (AUC " + fmt ("%.3f", r.auc) + ")") << "</h3>";
       if (!r.roc.empty ())
         h << rocCurve (r);
       h << "<table class='t'><tr><th></th><th>objects</th><th>kept</th></tr>"

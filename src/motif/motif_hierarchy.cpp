@@ -439,8 +439,6 @@ MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::P
   response.gamma.assign (num_labels, 0.0);
   response.activated.assign (num_levels, 0);
   response.segment_support.clear ();
-  response.pair_occurrences = 0;
-  response.pair_matched = 0;
   if (num_labels == 0)
     return true;
   // Leave one out: every count and prototype of the object itself is taken off.
@@ -485,24 +483,6 @@ MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::P
           support_slot[i] = static_cast<long> (response.segment_support.size ());
           response.segment_support.push_back (0.0);
         }
-    }
-    if (l == 1)
-    {
-      response.pair_occurrences = static_cast<std::uint32_t> (occs.size ());
-      // Leave one out: a constellation only this training object showed is not familiar.
-      for (std::size_t a = 0; a < hits.size ();)
-      {
-        std::size_t b = a;
-        while (b < hits.size () && hits[b].first == hits[a].first)
-          ++b;
-        const auto& act = lv.vertices[hits[a].first].activations;
-        std::uint64_t seen = 0;
-        for (const auto n : act)
-          seen += n;
-        if (own_label < 0 || seen > 1)
-          response.pair_matched += static_cast<std::uint32_t> (b - a);
-        a = b;
-      }
     }
     for (std::size_t a = 0; a < hits.size ();)
     {
