@@ -55,6 +55,29 @@ if(PCL_SHAPE_MOTIF_FUZZ)
   add_subdirectory(test/fuzz)
 endif()
 
+# ---- API documentation of the public headers: cmake --build build --target doc ----
+# (Debian's doxygen; HTML in build/doc/html). Any Doxygen warning fails the
+# build: CI builds it. Undocumented members are not warned about (EXTRACT_ALL).
+find_package(Doxygen QUIET)
+if(DOXYGEN_FOUND)
+  set(DOXYGEN_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/doc)
+  set(DOXYGEN_GENERATE_LATEX NO)
+  set(DOXYGEN_EXTRACT_ALL YES)
+  set(DOXYGEN_WARN_IF_UNDOCUMENTED NO)
+  set(DOXYGEN_WARN_AS_ERROR FAIL_ON_WARNINGS)
+  set(DOXYGEN_JAVADOC_AUTOBRIEF YES)
+  set(DOXYGEN_QT_AUTOBRIEF YES)
+  set(DOXYGEN_HAVE_DOT NO)
+  set(DOXYGEN_QUIET YES)
+  set(DOXYGEN_RECURSIVE YES)
+  set(DOXYGEN_FILE_PATTERNS *.h)
+  set(DOXYGEN_EXCLUDE_PATTERNS */impl/*)
+  set(DOXYGEN_MACRO_EXPANSION YES)
+  set(DOXYGEN_PREDEFINED PCL_SHAPE_MOTIF_EXPORT=)
+  doxygen_add_docs(doc ${PROJECT_SOURCE_DIR}/include/pcl_shape_motif ${CMAKE_CURRENT_BINARY_DIR}/include/pcl_shape_motif
+    COMMENT "API documentation of the public headers (build/doc/html)")
+endif()
+
 # ---- install and export (find_package(pcl_shape_motif)) ----
 include(CMakePackageConfigHelpers)
 set(PCL_SHAPE_MOTIF_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_shape_motif)

@@ -11,6 +11,8 @@ packages=(
   nlohmann-json3-dev
   # CI's format check (.clang-format, clang-format-14 --dry-run -Werror)
   clang-format-14
+  # the API documentation (cmake --build build --target doc), warning-free in CI
+  doxygen
   # CI's sanitizer + libFuzzer step (.ci/run, -DPCL_SHAPE_MOTIF_FUZZ=ON):
   # clang, its sanitizer/fuzzer runtimes and its OpenMP runtime.
   clang-14 libclang-rt-14-dev libomp-14-dev

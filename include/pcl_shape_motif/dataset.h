@@ -1,6 +1,6 @@
 #pragma once
 /// \file dataset.h
-/// Object datasets in the layout the apps share: DIR/<category>/*.pcd, one
+/// Object datasets in the layout the apps share: `DIR/<category>/*.pcd`, one
 /// object candidate per file (any point type with x/y/z; an optional `label`
 /// field is read as pre-computed segment labels only on request).
 
@@ -88,7 +88,7 @@ PCL_SHAPE_MOTIF_EXPORT bool
 loadObjectCloud (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud, std::vector<std::uint32_t>& labels,
                  std::string* error = nullptr);
 
-/// Loads DIR/<category>/*.pcd. On failure returns false, leaves \a dataset
+/// Loads `DIR/<category>/*.pcd`. On failure returns false, leaves \a dataset
 /// empty and puts one line naming the file (or folder) and the problem into
 /// \a error.
 PCL_SHAPE_MOTIF_EXPORT bool

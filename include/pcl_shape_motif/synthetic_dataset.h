@@ -2,7 +2,7 @@
 /// \file synthetic_dataset.h
 /// Writes a whole synthetic OSCD-like dataset (what shape_motif_synth does):
 ///
-///   DIR/<category>/<category>_<instance>_<view>.pcd   binary PCD, pcl::PointXYZ, camera frame
+///   `DIR/<category>/<category>_<instance>_<view>.pcd`   binary PCD, pcl::PointXYZ, camera frame
 ///   DIR/index.csv            one row per scan (columns: kSyntheticIndexHeader)
 ///   DIR/synth_manifest.txt   the arguments; marks DIR as a synthetic dataset
 ///
@@ -52,7 +52,7 @@ struct SyntheticDatasetOptions
   /// instance, view). "kinect_v1" uses \a noise.
   std::vector<std::string> sensors{"kinect_v1"};
   /// > 0: instead of the categories' scans, write this many candidates of
-  /// every UnknownKind (DIR/<kind>/<kind>_<instance>.pcd; index.csv: file,
+  /// every UnknownKind (`DIR/<kind>/<kind>_<instance>.pcd`; index.csv: file,
   /// kind, instance, points, sensor, description), for rejection tests.
   int unknown_per_kind = 0;
   int threads = 0;         ///< 0: all available cores
@@ -80,7 +80,7 @@ struct SyntheticDatasetSummary
 PCL_SHAPE_MOTIF_EXPORT SyntheticScanId
 syntheticScanId (ShapeCategory category, int scan, int instances_per_category);
 
-/// Path of a scan relative to the dataset folder: "<category>/<category>_<instance>_<view>.pcd".
+/// Path of a scan relative to the dataset folder: `<category>/<category>_<instance>_<view>.pcd`.
 PCL_SHAPE_MOTIF_EXPORT std::string
 syntheticScanPath (const SyntheticScanId& id);
 

@@ -23,8 +23,11 @@ namespace shape_motif
  * label) are averaged in double precision; normals likewise, then
  * re-normalized (NaN when none is finite). Output order: by (label, voxel
  * key), hence deterministic. \a in must hold finite points only.
+ * \param[in] in the points (finite)
  * \param[in] normals optional, one per point of \a in
  * \param[in] labels optional, one per point of \a in
+ * \param[in] leaf voxel edge [m], > 0
+ * \param[out] out the voxel centroids
  * \param[out] out_normals filled when given (and \a normals is given)
  * \param[out] out_labels filled when given
  */
