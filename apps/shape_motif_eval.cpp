@@ -138,6 +138,7 @@ main (int argc, char** argv)
     ("repetitions", po::value<std::size_t> ()->default_value (5), "number of random splits")
     ("description-levels", po::value<std::string> ()->default_value ("1,2,3"), "shape_motif: one motif hierarchy per description level listed")
     ("sigma", po::value<double> ()->default_value (sm::ShapeMotifParameters ().sigma), "shape_motif: kernel bandwidth of Eq. 1 (the paper: 0.025)")
+    ("whole-object-levels", po::value<unsigned> ()->default_value (sm::ShapeMotifParameters ().whole_object_levels), "shape_motif: motif levels 1..N with whole-object motifs (0: the paper's hierarchy)")
     ("test-fraction", po::value<double> ()->default_value (0.25), "test share of every category")
     ("seed", po::value<std::uint64_t> ()->default_value (42), "seed of the splits and of the methods")
     ("methods", po::value<std::string> (), "comma-separated methods (default: every method available in this build)")
@@ -253,6 +254,10 @@ main (int argc, char** argv)
                      "' is not a list of distinct levels like 1,2,3",
                  kExitBadInput);
   ctx.params.sigma = vm["sigma"].as<double> ();
+  ctx.params.whole_object_levels = vm["whole-object-levels"].as<unsigned> ();
+  if (ctx.params.whole_object_levels > ctx.params.max_motif_level)
+    return fail (kApp, "--whole-object-levels must be <= " + std::to_string (ctx.params.max_motif_level),
+                 kExitBadInput);
   if (!(ctx.params.sigma > 0.0) || !std::isfinite (ctx.params.sigma))
     return fail (kApp, "--sigma must be a positive number", kExitBadInput);
   for (const auto f : ctx.params.description_levels)

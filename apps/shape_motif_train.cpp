@@ -56,6 +56,7 @@ main (int argc, char** argv)
   double sigma = pcl::shape_motif::ShapeMotifParameters ().sigma;
   double fpfh_radius = pcl::shape_motif::ShapeMotifParameters ().fpfh_radius;
   double rejection_quantile = pcl::shape_motif::FamiliarityModel ().rejection_quantile;
+  unsigned whole_object_levels = pcl::shape_motif::ShapeMotifParameters ().whole_object_levels;
   std::uint64_t seed = 1;
   bool skip_bad = false, verbose = false, segments_from_label = false;
   po::options_description opts (
@@ -76,6 +77,7 @@ main (int argc, char** argv)
     ("threads", po::value (&threads)->default_value (0), "threads (0 = all cores); the model does not depend on it")
     ("seed", po::value (&seed)->default_value (1), "seed of the dictionary's k-means++")
     ("sigma", po::value (&sigma)->default_value (sigma), "kernel bandwidth of Eq. 1 (the paper: 0.025)")
+    ("whole-object-levels", po::value (&whole_object_levels)->default_value (whole_object_levels), "motif levels 1..N at which a constellation that is the whole object is its own motif (0: the paper's hierarchy)")
     ("fpfh-radius", po::value (&fpfh_radius)->default_value (fpfh_radius), "radius (m) of the per-point FPFH descriptors, in (normal radius, 0.2]")
     ("rejection-quantile", po::value (&rejection_quantile)->default_value (rejection_quantile), "share of the training objects (leave one out) the learned familiarity threshold would reject, in [0, 0.5]; candidates less familiar are labelled unknown")
     ("summary", po::value (&summary_path), "write the training summary JSON here")
@@ -103,7 +105,8 @@ main (int argc, char** argv)
   if (!incremental_from.empty ())
   {
     if (!dictionary_from.empty () || !vm["sigma"].defaulted () || !vm["fpfh-radius"].defaulted () ||
-        !vm["description-levels"].defaulted () || !vm["dictionary-levels"].defaulted () || !vm["seed"].defaulted ())
+        !vm["description-levels"].defaulted () || !vm["dictionary-levels"].defaulted () || !vm["seed"].defaulted () ||
+        !vm["whole-object-levels"].defaulted ())
       return fail (kApp,
                    "--incremental-from keeps the model's parameters: no --dictionary-from, --sigma, --seed or levels",
                    kExitBadInput);
@@ -115,9 +118,10 @@ main (int argc, char** argv)
   }
   else if (!dictionary_from.empty ())
   {
-    if (!vm["sigma"].defaulted () || !vm["fpfh-radius"].defaulted ())
+    if (!vm["sigma"].defaulted () || !vm["fpfh-radius"].defaulted () || !vm["whole-object-levels"].defaulted ())
       return fail (kApp,
-                   "--sigma and --fpfh-radius cannot be combined with --dictionary-from (the shard takes the source "
+                   "--sigma, --fpfh-radius and --whole-object-levels cannot be combined with --dictionary-from (the "
+                   "shard takes the source "
                    "model's parameters)",
                    kExitBadInput);
     Classifier source;
@@ -134,6 +138,9 @@ main (int argc, char** argv)
     params.seed = seed;
     params.sigma = sigma;
     params.fpfh_radius = fpfh_radius;
+    params.whole_object_levels = whole_object_levels;
+    if (whole_object_levels > params.max_motif_level)
+      return fail (kApp, "--whole-object-levels must be <= " + std::to_string (params.max_motif_level), kExitBadInput);
     if (!(fpfh_radius > params.segmentation.normal_radius && fpfh_radius <= 0.2))
       return fail (kApp,
                    "--fpfh-radius must lie in (" + std::to_string (params.segmentation.normal_radius) + ", 0.2] m",

@@ -198,14 +198,15 @@ public:
   categoryDistribution (const std::vector<Description>& descriptions, const std::vector<std::uint32_t>& labels,
                         std::size_t num_categories, unsigned int max_level = 3) const;
 
-  /// Append the dictionary (parameters, words, word sizes) to \a out.
-  void
-  serialize (internal::BinaryWriter& out) const;
+  /// The dictionary (parameters, words, word sizes) as a byte blob.
+  std::string
+  toBytes () const;
 
-  /// Read a dictionary written by serialize(). On failure returns false, sets
-  /// \a error (if given) and leaves this dictionary unchanged.
+  /// Read a blob written by toBytes(). On failure (damaged, truncated or
+  /// trailing bytes) returns false, sets \a error (if given) and leaves this
+  /// dictionary unchanged.
   bool
-  deserialize (internal::BinaryReader& in, std::string* error = nullptr);
+  fromBytes (const std::string& bytes, std::string* error = nullptr);
 
   std::string
   getClassName () const
@@ -216,6 +217,10 @@ public:
 private:
   std::uint32_t
   nearest (const Description& p, unsigned int f) const;
+  void
+  serialize (internal::BinaryWriter& out) const;
+  bool
+  deserialize (internal::BinaryReader& in, std::string* error);
 
   unsigned int levels_requested_ = kDefaultLevels;
   std::uint64_t seed_ = 42;

@@ -125,6 +125,14 @@ public:
   {
     return identity_;
   }
+  /// See MotifHierarchy::setWholeObjectLevels (default 1; 0 is the paper).
+  bool
+  setWholeObjectLevels (unsigned levels);
+  unsigned
+  getWholeObjectLevels () const
+  {
+    return whole_object_levels_;
+  }
 
   // Inference parameters of every hierarchy (any time).
   void
@@ -181,6 +189,8 @@ public:
 
   /// Alg. 3 / Eqs. 4-5 for one object. False (result reset to unknown) on an
   /// untrained model, an invalid graph or missing words.
+  /// \param object the query's object graph, words assigned
+  /// \param result label, confidence, responses and per-hierarchy evidence
   /// \param leave_out_label >= 0: \a object is one of the training objects,
   /// of that label; the result is the one a model trained without it would
   /// give (its prototypes and counts are taken off: exact leave one out).
@@ -203,13 +213,18 @@ public:
   }
 
   /// Exact blob of the whole ensemble (parameters, names, every hierarchy).
-  void
-  serialize (internal::BinaryWriter& writer) const;
-  /// Replaces *this on success; unchanged on failure, with \a error set.
+  std::string
+  toBytes () const;
+  /// Replaces *this on success; unchanged on failure (damaged, truncated or
+  /// trailing bytes), with \a error set.
   bool
-  deserialize (internal::BinaryReader& reader, std::string* error = nullptr);
+  fromBytes (const std::string& bytes, std::string* error = nullptr);
 
 private:
+  void
+  serialize (internal::BinaryWriter& writer) const;
+  bool
+  deserialize (internal::BinaryReader& reader, std::string* error);
   void
   rebuildHierarchies ();
   bool
@@ -222,6 +237,7 @@ private:
   unsigned max_level_ = 5;
   unsigned max_occurrences_ = 256;
   MotifIdentity identity_ = MotifIdentity::LABELED_GRAPH;
+  unsigned whole_object_levels_ = 1;
   double sigma_ = 0.005; // see MotifHierarchy::setSigma
   ActivationPooling pooling_ = ActivationPooling::MAX;
   double tolerance_ = 1e-12;

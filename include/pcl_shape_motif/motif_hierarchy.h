@@ -15,7 +15,10 @@
 ///   h^l and adds kappa(segment set) as a prototype of label y; motif edges
 ///   join the motif vertices of the two ends of every instance edge (self
 ///   loops, i.e. both ends with the same word motif, are kept and counted);
-/// - propagation stops when a level has no instance edge or at max level.
+/// - propagation stops when a level has no instance edge or at max level;
+/// - beyond the paper, whole-object motifs (setWholeObjectLevels): at levels
+///   1..L an occurrence that covers the entire object also feeds a separate
+///   vertex, the whole-object variant of its word motif.
 ///
 /// Word motif identity (MotifIdentity::LABELED_GRAPH, default): the
 /// vertex-labelled graph of the occurrence (segments labelled with words,
@@ -51,6 +54,12 @@
 ///   orders" per category, normalized over y).
 /// - beta(g,y,l) = sum_v alpha P(y|v) / sum_y' sum_v alpha P(y'|v)  (Eq. 2);
 ///   a level with zero denominator gives beta = 0 for all y.
+/// - whole-object motifs: at levels 1..L a query occurrence that is the entire
+///   query activates the whole-object vertex of its motif instead of the open
+///   one (its kernel sums exact, without the index's pruning); if that
+///   stimulus is zero for every y, the level is computed again with the open
+///   vertex (back-off). The segment support below always comes from the
+///   open vertex.
 /// - gamma(g,y) = sum_l beta P(y|l) / sum_y' sum_l beta P(y'|l)  (Eq. 3);
 ///   zero denominator (no activation at all) gives gamma = 0 for all y.
 ///
@@ -157,6 +166,18 @@ public:
   setIdentity (MotifIdentity identity);
   MotifIdentity
   getIdentity () const;
+  /// Whole-object motifs at motif levels 1..L (default 1; 0 is the paper).
+  /// An occurrence that is the entire object (its l segments are all the
+  /// object has) is also a prototype of the whole-object vertex of its word
+  /// motif. A query that is entirely one such constellation is matched against
+  /// those vertices only (backing off to the open motif when their stimulus
+  /// is zero): a lone sphere segment is then compared with training
+  /// objects that were one segment, not with every segment of that word (a
+  /// teddy's head). Only before training.
+  bool
+  setWholeObjectLevels (unsigned levels);
+  unsigned
+  getWholeObjectLevels () const;
 
   // ---- inference parameters (may change at any time; serialized) ----
   /// Kernel bandwidth sigma of Eq. 1 (> 0). Default 0.005, chosen by
@@ -227,14 +248,20 @@ public:
   findVertex (std::size_t level, const std::vector<std::uint32_t>& key) const;
 
   // ---- persistence ----
-  void
-  serialize (internal::BinaryWriter& writer) const;
-  /// Replaces *this on success; on failure *this is unchanged and \a error says why.
+  /// Exact blob of the hierarchy (parameters, counts, vertices, prototypes, edges).
+  std::string
+  toBytes () const;
+  /// Replaces *this on success; on failure (damaged, truncated or trailing
+  /// bytes) *this is unchanged and \a error says why.
   bool
-  deserialize (internal::BinaryReader& reader, std::string* error = nullptr);
+  fromBytes (const std::string& bytes, std::string* error = nullptr);
 
 private:
   friend class MotifEnsemble;
+  void
+  serialize (internal::BinaryWriter& writer) const;
+  bool
+  deserialize (internal::BinaryReader& reader, std::string* error);
   bool
   addPropagated (const ObjectGraph& object, const internal::Propagation& prop, int label);
   /// \a own_label >= 0: \a object is a training object of that label; its

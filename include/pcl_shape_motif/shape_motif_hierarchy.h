@@ -67,6 +67,11 @@ struct ShapeMotifParameters
   unsigned max_motif_level = 5;
   unsigned max_occurrences_per_level = 256;
   MotifIdentity identity = MotifIdentity::LABELED_GRAPH;
+  /// Whole-object motifs at motif levels 1..whole_object_levels (0: the
+  /// paper's hierarchy). 1 measured: a one-segment candidate is compared with
+  /// training objects that were one segment (see MotifHierarchy::setWholeObjectLevels
+  /// and the README).
+  unsigned whole_object_levels = 1;
   /// Kernel bandwidth of Eq. 1; 0.005 measured (the paper's 0.025 gives
   /// 18.2 % instead of 4.9 % error on the default synthetic data, 4.8 % instead
   /// of 0.8 % on mOSD boxes/cans): see MotifHierarchy::setSigma.

@@ -171,6 +171,7 @@ writeParameters (const ShapeMotifParameters& p, internal::BinaryWriter& w)
   w.write<std::uint8_t> (static_cast<std::uint8_t> (p.pooling));
   w.write<std::uint8_t> (static_cast<std::uint8_t> (p.voting));
   w.write<std::uint64_t> (p.seed);
+  w.write<std::uint32_t> (p.whole_object_levels); // format 3
 }
 
 template <typename E>
@@ -184,7 +185,7 @@ readEnum (internal::BinaryReader& r, std::uint8_t max, const char* what)
 }
 
 ShapeMotifParameters
-readParameters (internal::BinaryReader& r)
+readParameters (internal::BinaryReader& r, std::uint32_t format)
 {
   ShapeMotifParameters p;
   p.voxel_leaf = r.read<float> ("voxel leaf");
@@ -217,6 +218,8 @@ readParameters (internal::BinaryReader& r)
   p.pooling = readEnum<ActivationPooling> (r, 1, "pooling");
   p.voting = readEnum<EnsembleVoting> (r, 1, "voting");
   p.seed = r.read<std::uint64_t> ("seed");
+  // Formats 1-2 predate whole-object motifs: their hierarchies are the paper's.
+  p.whole_object_levels = format >= 3 ? r.read<std::uint32_t> ("whole-object levels") : 0u;
   return p;
 }
 
@@ -248,6 +251,8 @@ checkParameters (const ShapeMotifParameters& p, std::string& why)
     why = "max_motif_level must be >= 1";
   else if (p.max_occurrences_per_level < 1)
     why = "max_occurrences_per_level must be >= 1";
+  else if (p.whole_object_levels > p.max_motif_level)
+    why = "whole_object_levels must be <= max_motif_level";
   else
   {
     for (const auto f : p.description_levels)
@@ -643,6 +648,7 @@ ShapeMotifModel::configureEnsemble (MotifEnsemble& ensemble) const
 {
   ensemble.setDescriptionLevels (params_.description_levels);
   ensemble.setMaxLevel (params_.max_motif_level);
+  ensemble.setWholeObjectLevels (params_.whole_object_levels);
   ensemble.setMaxOccurrencesPerLevel (params_.max_occurrences_per_level);
   ensemble.setIdentity (params_.identity);
   ensemble.setSigma (params_.sigma);
@@ -781,10 +787,7 @@ ShapeMotifModel::merge (const ShapeMotifModel& other, std::string* error)
     return fail ("both models must be trained");
   if (parameterBytes (params_) != parameterBytes (other.params_))
     return fail ("the models were trained with different pipeline parameters");
-  internal::BinaryWriter a, b;
-  dictionary_.serialize (a);
-  other.dictionary_.serialize (b);
-  if (a.bytes () != b.bytes ())
+  if (dictionary_.toBytes () != other.dictionary_.toBytes ())
     return fail ("the models have different dictionaries (train shards with --dictionary-from one model)");
   std::string why;
   if (!ensemble_.merge (other.ensemble_, &why))
@@ -897,10 +900,8 @@ ShapeMotifModel::updateDictionaryId ()
   dictionary_id_ = 0;
   if (!dictionary_.isTrained ())
     return;
-  internal::BinaryWriter w;
-  dictionary_.serialize (w);
   std::uint64_t h = 1469598103934665603ull; // FNV-1a 64
-  for (const char c : w.bytes ())
+  for (const char c : dictionary_.toBytes ())
   {
     h ^= static_cast<unsigned char> (c);
     h *= 1099511628211ull;
@@ -913,12 +914,8 @@ ShapeMotifModel::learnedBytes () const
 {
   internal::BinaryWriter w;
   writeParameters (params_, w);
-  internal::BinaryWriter dict;
-  dictionary_.serialize (dict);
-  w.writeString (dict.bytes ());
-  internal::BinaryWriter ens;
-  ensemble_.serialize (ens);
-  w.writeString (ens.bytes ());
+  w.writeString (dictionary_.toBytes ());
+  w.writeString (ensemble_.toBytes ());
   return w.bytes ();
 }
 
@@ -942,7 +939,7 @@ ShapeMotifModel::fromBytes (const std::string& bytes, std::string* error)
   try
   {
     internal::BinaryReader r (payload);
-    ShapeMotifParameters params = readParameters (r);
+    ShapeMotifParameters params = readParameters (r, version);
     std::string why;
     if (!checkParameters (params, why))
       throw internal::FormatError ("invalid parameters: " + why);
@@ -962,12 +959,10 @@ ShapeMotifModel::fromBytes (const std::string& bytes, std::string* error)
     if (r.remaining () != 0)
       throw internal::FormatError ("trailing bytes after the model");
     HierarchicalDictionary dictionary;
-    internal::BinaryReader dr (dict_bytes);
-    if (!dictionary.deserialize (dr, &why))
+    if (!dictionary.fromBytes (dict_bytes, &why))
       throw internal::FormatError ("dictionary: " + why);
     MotifEnsemble ensemble;
-    internal::BinaryReader er (ens_bytes);
-    if (!ensemble.deserialize (er, &why))
+    if (!ensemble.fromBytes (ens_bytes, &why))
       throw internal::FormatError ("motif hierarchies: " + why);
     params_ = std::move (params);
     dictionary_ = std::move (dictionary);

@@ -20,6 +20,26 @@ crc32 (const std::string& bytes)
   return crc.checksum ();
 }
 
+namespace
+{
+// From format 3 on the checksum covers the version too, so that a damaged
+// version field cannot pass for an older format.
+std::uint32_t
+containerChecksum (std::uint32_t version, const char* payload, std::size_t size)
+{
+  boost::crc_32_type crc;
+  if (version >= 3)
+  {
+    unsigned char v[4];
+    for (int i = 0; i < 4; ++i)
+      v[i] = static_cast<unsigned char> ((version >> (8 * i)) & 0xFF);
+    crc.process_bytes (v, 4);
+  }
+  crc.process_bytes (payload, size);
+  return crc.checksum ();
+}
+} // namespace
+
 std::string
 wrapModel (const std::string& payload, std::uint32_t version)
 {
@@ -28,7 +48,7 @@ wrapModel (const std::string& payload, std::uint32_t version)
   w.write<std::uint32_t> (version);
   w.write<std::uint64_t> (payload.size ());
   w.writeBytes (payload);
-  w.write<std::uint32_t> (crc32 (payload));
+  w.write<std::uint32_t> (containerChecksum (version, payload.data (), payload.size ()));
   return w.bytes ();
 }
 
@@ -64,7 +84,7 @@ unwrapModel (const std::string& bytes, std::string& payload, std::string* error,
     *version_out = version;
   std::uint32_t stored;
   std::memcpy (&stored, bytes.data () + header + size, 4);
-  if (stored != crc32 (payload))
+  if (stored != containerChecksum (version, payload.data (), payload.size ()))
   {
     payload.clear ();
     return fail ("corrupt model file (checksum mismatch)");

@@ -374,6 +374,31 @@ HierarchicalDictionary::categoryDistribution (const std::vector<Description>& de
   return out;
 }
 
+std::string
+HierarchicalDictionary::toBytes () const
+{
+  internal::BinaryWriter w;
+  serialize (w);
+  return w.bytes ();
+}
+
+bool
+HierarchicalDictionary::fromBytes (const std::string& bytes, std::string* error)
+{
+  internal::BinaryReader r (bytes);
+  HierarchicalDictionary d;
+  if (!d.deserialize (r, error))
+    return false;
+  if (r.remaining () != 0)
+  {
+    if (error)
+      *error = "dictionary: trailing bytes after the dictionary";
+    return false;
+  }
+  *this = std::move (d);
+  return true;
+}
+
 void
 HierarchicalDictionary::serialize (internal::BinaryWriter& out) const
 {

@@ -242,9 +242,9 @@ wordMultisetKey (std::vector<std::uint32_t> words)
 bool
 isWellFormedKey (const MotifKey& key, bool labeled_graph)
 {
-  if (key.empty () || key[0] == 0)
+  if (motifSize (key) == 0)
     return false;
-  const std::size_t n = key[0];
+  const std::size_t n = motifSize (key);
   if (!labeled_graph)
     return key.size () == n + 1 && std::is_sorted (key.begin () + 1, key.end ());
   if (key.size () < n + 2)

@@ -20,8 +20,8 @@ namespace shape_motif
 namespace
 {
 constexpr std::uint32_t kEnsembleTag = 0x31454D53; // "SME1"
-constexpr std::uint32_t kEnsembleVersion = 1;
-constexpr std::size_t kTrainChunk = 64; // objects propagated in parallel before in-order insertion
+constexpr std::uint32_t kEnsembleVersion = 2;      // 2: whole-object levels
+constexpr std::size_t kTrainChunk = 64;            // objects propagated in parallel before in-order insertion
 
 void
 fail (std::string* error, const std::string& message)
@@ -49,6 +49,7 @@ MotifEnsemble::rebuildHierarchies ()
     h.setMaxLevel (max_level_);
     h.setMaxOccurrencesPerLevel (max_occurrences_);
     h.setIdentity (identity_);
+    h.setWholeObjectLevels (whole_object_levels_);
     h.setSigma (sigma_);
     h.setPooling (pooling_);
     h.setKernelTolerance (tolerance_);
@@ -146,6 +147,19 @@ MotifEnsemble::setIdentity (MotifIdentity identity)
     return false;
   }
   identity_ = identity;
+  rebuildHierarchies ();
+  return true;
+}
+
+bool
+MotifEnsemble::setWholeObjectLevels (unsigned levels)
+{
+  if (isTrained ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifEnsemble::setWholeObjectLevels] must be set before training\n");
+    return false;
+  }
+  whole_object_levels_ = levels;
   rebuildHierarchies ();
   return true;
 }
@@ -306,9 +320,10 @@ MotifEnsemble::merge (const MotifEnsemble& other, std::string* error)
     fail (error, "models have different category names");
     return false;
   }
-  if (other.max_level_ != max_level_ || other.max_occurrences_ != max_occurrences_ || other.identity_ != identity_)
+  if (other.max_level_ != max_level_ || other.max_occurrences_ != max_occurrences_ || other.identity_ != identity_ ||
+      other.whole_object_levels_ != whole_object_levels_)
   {
-    fail (error, "models differ in max level, max occurrences per level or motif identity");
+    fail (error, "models differ in max level, max occurrences per level, motif identity or whole-object levels");
     return false;
   }
   std::vector<MotifHierarchy> merged (hierarchies_);
@@ -424,6 +439,31 @@ MotifEnsemble::classify (const std::vector<ObjectGraph>& objects, std::vector<Mo
   return failures == 0;
 }
 
+std::string
+MotifEnsemble::toBytes () const
+{
+  internal::BinaryWriter w;
+  serialize (w);
+  return w.bytes ();
+}
+
+bool
+MotifEnsemble::fromBytes (const std::string& bytes, std::string* error)
+{
+  internal::BinaryReader r (bytes);
+  MotifEnsemble e;
+  e.threads_ = threads_;
+  if (!e.deserialize (r, error))
+    return false;
+  if (r.remaining () != 0)
+  {
+    fail (error, "motif ensemble: trailing bytes after the ensemble");
+    return false;
+  }
+  *this = std::move (e);
+  return true;
+}
+
 void
 MotifEnsemble::serialize (internal::BinaryWriter& w) const
 {
@@ -441,6 +481,7 @@ MotifEnsemble::serialize (internal::BinaryWriter& w) const
   w.write<std::uint8_t> (use_index_ ? 1 : 0);
   w.write<double> (sigma_);
   w.write<double> (tolerance_);
+  w.write<std::uint32_t> (whole_object_levels_);
   for (const auto& h : hierarchies_)
     h.serialize (w);
 }
@@ -456,7 +497,7 @@ MotifEnsemble::deserialize (internal::BinaryReader& r, std::string* error)
       return false;
     }
     const auto version = r.read<std::uint32_t> ("ensemble version");
-    if (version != kEnsembleVersion)
+    if (version < 1 || version > kEnsembleVersion)
     {
       fail (error, "unsupported motif ensemble version " + std::to_string (version));
       return false;
@@ -475,6 +516,7 @@ MotifEnsemble::deserialize (internal::BinaryReader& r, std::string* error)
     const auto use_index = r.read<std::uint8_t> ("use index");
     e.sigma_ = r.read<double> ("sigma");
     e.tolerance_ = r.read<double> ("tolerance");
+    e.whole_object_levels_ = version >= 2 ? r.read<std::uint32_t> ("whole-object levels") : 0u;
     std::set<std::uint32_t> unique (levels.begin (), levels.end ());
     std::set<std::string> unique_names (names.begin (), names.end ());
     if (levels.empty () || unique.size () != levels.size () || unique.count (0) ||
@@ -497,7 +539,7 @@ MotifEnsemble::deserialize (internal::BinaryReader& r, std::string* error)
         throw internal::FormatError (herror);
       if (h.getDescriptionLevel () != f || h.getMaxLevel () != e.max_level_ ||
           h.getMaxOccurrencesPerLevel () != e.max_occurrences_ || h.getIdentity () != e.identity_ ||
-          h.getNumberOfLabels () > e.names_.size ())
+          h.getWholeObjectLevels () != e.whole_object_levels_ || h.getNumberOfLabels () > e.names_.size ())
         throw internal::FormatError ("hierarchy inconsistent with the ensemble parameters");
       e.hierarchies_.push_back (std::move (h));
     }

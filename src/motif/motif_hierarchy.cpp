@@ -21,7 +21,7 @@ using internal::MotifVertex;
 namespace
 {
 constexpr std::uint32_t kHierarchyTag = 0x31484D53; // "SMH1"
-constexpr std::uint32_t kHierarchyVersion = 1;
+constexpr std::uint32_t kHierarchyVersion = 2;      // 2: whole-object levels
 
 template <typename T>
 T
@@ -136,6 +136,24 @@ MotifIdentity
 MotifHierarchy::getIdentity () const
 {
   return d_->identity;
+}
+
+bool
+MotifHierarchy::setWholeObjectLevels (unsigned levels)
+{
+  if (!d_->objects.empty ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifHierarchy::setWholeObjectLevels] must be set before training\n");
+    return false;
+  }
+  d_->whole_object_levels = levels;
+  return true;
+}
+
+unsigned
+MotifHierarchy::getWholeObjectLevels () const
+{
+  return d_->whole_object_levels;
 }
 
 void
@@ -272,7 +290,7 @@ MotifHierarchy::insert (const internal::Propagation& prop,
   if (d_->objects.size () <= y)
     d_->objects.resize (y + 1, 0);
   ++d_->objects[y];
-  std::vector<std::uint32_t> vid;
+  std::vector<std::uint32_t> vid, whole_vid;
   for (std::size_t l = 0; l < prop.levels.size () && l < d_->max_level; ++l)
   {
     const auto& pl = prop.levels[l];
@@ -301,9 +319,28 @@ MotifHierarchy::insert (const internal::Propagation& prop,
         v.prototypes.resize (y + 1);
       if (pl.occurrences[i].described)
         v.prototypes[y].add (pl.occurrences[i].description);
+      if (l < d_->whole_object_levels && pl.occurrences[i].segments.size () == prop.num_segments)
+      {
+        const MotifKey wk = internal::wholeObjectKey (key);
+        auto wit = lv.lookup.find (wk);
+        if (wit == lv.lookup.end ())
+        {
+          wit = lv.lookup.emplace (wk, static_cast<std::uint32_t> (lv.vertices.size ())).first;
+          lv.vertices.emplace_back ();
+          lv.vertices.back ().key = wk;
+        }
+        whole_vid.push_back (wit->second);
+        auto& wv = lv.vertices[wit->second];
+        if (wv.prototypes.size () <= y)
+          wv.prototypes.resize (y + 1);
+        if (pl.occurrences[i].described)
+          wv.prototypes[y].add (pl.occurrences[i].description);
+      }
     }
     // n_y(v) counts objects, not occurrences.
     std::vector<std::uint32_t> activated (vid);
+    activated.insert (activated.end (), whole_vid.begin (), whole_vid.end ());
+    whole_vid.clear ();
     std::sort (activated.begin (), activated.end ());
     activated.erase (std::unique (activated.begin (), activated.end ()), activated.end ());
     for (const auto v_id : activated)
@@ -374,9 +411,11 @@ MotifHierarchy::merge (const MotifHierarchy& other_in, std::string* error)
   const MotifHierarchy other_copy (other_in); // safe for merge (*this)
   const auto& o = *other_copy.d_;
   if (o.description_level != d_->description_level || o.max_level != d_->max_level ||
-      o.max_occurrences != d_->max_occurrences || o.identity != d_->identity)
+      o.max_occurrences != d_->max_occurrences || o.identity != d_->identity ||
+      o.whole_object_levels != d_->whole_object_levels)
   {
-    fail (error, "hierarchies differ in description level, max level, max occurrences or identity");
+    fail (error, "hierarchies differ in description level, max level, max occurrences, identity or whole-object "
+                 "levels");
     return false;
   }
   if (d_->objects.size () < o.objects.size ())
@@ -458,21 +497,22 @@ MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::P
   internal::computeKeys (object, prop, d.description_level, d.identity == MotifIdentity::LABELED_GRAPH, keys);
   const double radius = internal::kernelRadius (d.sigma, d.tolerance);
   std::vector<double> p_y_v, alpha (num_labels), num (num_labels);
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> hits; // (vertex, occurrence)
+  struct Hit
+  {
+    std::uint32_t vertex, occurrence;
+    bool support_only; ///< the open motif of a whole-object segment: familiarity only
+    bool
+    operator<(const Hit& o) const
+    {
+      return vertex != o.vertex ? vertex < o.vertex : occurrence < o.occurrence;
+    }
+  };
+  std::vector<Hit> hits;
   const std::size_t levels = std::min (num_levels, prop.levels.size ());
   for (std::size_t l = 0; l < levels; ++l)
   {
     const auto& lv = d.levels[l];
     const auto& occs = prop.levels[l].occurrences;
-    hits.clear ();
-    for (std::size_t i = 0; i < occs.size (); ++i)
-    {
-      const auto it = lv.lookup.find (keys[l][i]);
-      if (it != lv.lookup.end ())
-        hits.emplace_back (it->second, static_cast<std::uint32_t> (i));
-    }
-    std::sort (hits.begin (), hits.end ());
-    std::fill (num.begin (), num.end (), 0.0);
     std::vector<long> support_slot;
     if (l == 0)
     {
@@ -484,68 +524,111 @@ MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::P
           response.segment_support.push_back (0.0);
         }
     }
-    for (std::size_t a = 0; a < hits.size ();)
+    // Pass 0 matches the whole query against whole-object motifs; when their
+    // stimulus is zero (every kernel value underflows), pass 1 backs off to
+    // the open motif.
+    for (int pass = 0; pass < 2; ++pass)
     {
-      std::size_t b = a;
-      while (b < hits.size () && hits[b].first == hits[a].first)
-        ++b;
-      const auto& v = lv.vertices[hits[a].first];
-      ++response.activated[l];
-      std::fill (alpha.begin (), alpha.end (), 0.0);
-      std::size_t described = 0;
-      // Leave one out: the object's own occurrences of this motif are
-      // prototypes of its label; their kernel sum is taken off.
-      internal::PrototypeSet own;
-      if (loo)
-        for (std::size_t h = a; h < b; ++h)
-          if (occs[hits[h].second].described)
-            own.add (occs[hits[h].second].description);
-      for (std::size_t h = a; h < b; ++h)
+      bool whole_hit = false;
+      double whole_stimulus = 0.0;
+      hits.clear ();
+      for (std::size_t i = 0; i < occs.size (); ++i)
       {
-        const auto& occ = occs[hits[h].second];
-        if (!occ.described)
-          continue;
-        ++described;
-        const internal::KernelQuery q (occ.description);
-        const double own_sum = own.size () > 0 ? own.kernelSum (q, d.sigma, 0.0, false, nullptr) : 0.0;
-        double support = 0.0;
-        for (std::size_t y = 0; y < num_labels && y < v.prototypes.size (); ++y)
+        const auto it = lv.lookup.find (keys[l][i]);
+        if (pass == 0 && l < d.whole_object_levels && occs[i].segments.size () == prop.num_segments)
         {
-          const auto& set = v.prototypes[y];
-          if (set.size () == 0)
+          const auto wit = lv.lookup.find (internal::wholeObjectKey (keys[l][i]));
+          if (wit != lv.lookup.end ())
+          {
+            whole_hit = true;
+            hits.push_back ({wit->second, static_cast<std::uint32_t> (i), false});
+            if (it != lv.lookup.end () && l == 0)
+              hits.push_back ({it->second, static_cast<std::uint32_t> (i), true});
             continue;
-          const double sum = set.kernelSum (q, d.sigma, radius, d.use_index, &response.kernel_evaluations);
-          support += sum;
-          double s = sum / static_cast<double> (set.size ());
-          if (loo && y == y0)
-            s = set.size () > own.size ()
-                    ? std::max (0.0, sum - own_sum) / static_cast<double> (set.size () - own.size ())
-                    : 0.0;
-          if (d.pooling == ActivationPooling::MAX)
-            alpha[y] = std::max (alpha[y], s);
-          else
-            alpha[y] += s;
+          }
         }
-        if (l == 0)
-        {
-          support = std::max (0.0, support - own_sum);
-          response.segment_support[static_cast<std::size_t> (support_slot[hits[h].second])] = support;
-        }
+        if (it != lv.lookup.end ())
+          hits.push_back ({it->second, static_cast<std::uint32_t> (i), false});
       }
-      if (d.pooling == ActivationPooling::MEAN && described > 0)
-        for (auto& x : alpha)
-          x /= static_cast<double> (described);
-      balancedDistribution (without (v.activations), objects, p_y_v);
-      for (std::size_t y = 0; y < num_labels; ++y)
-        num[y] += alpha[y] * p_y_v[y];
-      a = b;
+      std::sort (hits.begin (), hits.end ());
+      std::fill (num.begin (), num.end (), 0.0);
+      response.activated[l] = 0;
+      for (std::size_t a = 0; a < hits.size ();)
+      {
+        std::size_t b = a;
+        bool evidence = false;
+        for (; b < hits.size () && hits[b].vertex == hits[a].vertex; ++b)
+          evidence = evidence || !hits[b].support_only;
+        const auto& v = lv.vertices[hits[a].vertex];
+        const bool whole = internal::isWholeObjectKey (v.key);
+        if (evidence)
+          ++response.activated[l];
+        std::fill (alpha.begin (), alpha.end (), 0.0);
+        std::size_t described = 0;
+        // Leave one out: the object's own occurrences of this motif are
+        // prototypes of its label; their kernel sum is taken off.
+        internal::PrototypeSet own;
+        if (loo)
+          for (std::size_t h = a; h < b; ++h)
+            if (occs[hits[h].occurrence].described)
+              own.add (occs[hits[h].occurrence].description);
+        for (std::size_t h = a; h < b; ++h)
+        {
+          const auto& occ = occs[hits[h].occurrence];
+          if (!occ.described)
+            continue;
+          ++described;
+          const internal::KernelQuery q (occ.description);
+          const double own_sum = own.size () > 0 ? own.kernelSum (q, d.sigma, 0.0, false, nullptr) : 0.0;
+          double support = 0.0;
+          for (std::size_t y = 0; y < num_labels && y < v.prototypes.size (); ++y)
+          {
+            const auto& set = v.prototypes[y];
+            if (set.size () == 0)
+              continue;
+            // Whole-object vertices are small and summed exactly: their
+            // decision (and the back-off) does not depend on the index.
+            const double sum = whole ? set.kernelSum (q, d.sigma, 0.0, false, &response.kernel_evaluations)
+                                     : set.kernelSum (q, d.sigma, radius, d.use_index, &response.kernel_evaluations);
+            support += sum;
+            double s = sum / static_cast<double> (set.size ());
+            if (loo && y == y0)
+              s = set.size () > own.size ()
+                      ? std::max (0.0, sum - own_sum) / static_cast<double> (set.size () - own.size ())
+                      : 0.0;
+            if (d.pooling == ActivationPooling::MAX)
+              alpha[y] = std::max (alpha[y], s);
+            else
+              alpha[y] += s;
+          }
+          if (l == 0 && !whole)
+            response.segment_support[static_cast<std::size_t> (support_slot[hits[h].occurrence])] =
+                std::max (0.0, support - own_sum);
+        }
+        if (evidence)
+        {
+          if (d.pooling == ActivationPooling::MEAN && described > 0)
+            for (auto& x : alpha)
+              x /= static_cast<double> (described);
+          if (whole)
+            for (const auto x : alpha)
+              whole_stimulus += x;
+          balancedDistribution (without (v.activations), objects, p_y_v);
+          for (std::size_t y = 0; y < num_labels; ++y)
+            num[y] += alpha[y] * p_y_v[y];
+        }
+        a = b;
+      }
+      double denom = 0.0;
+      for (const auto x : num)
+        denom += x;
+      if (whole_hit && !(whole_stimulus > 0.0))
+        continue;
+      if (denom > 0.0)
+        for (std::size_t y = 0; y < num_labels; ++y)
+          response.beta[l][y] = num[y] / denom;
+      break;
     }
-    double denom = 0.0;
-    for (const auto x : num)
-      denom += x;
-    if (denom > 0.0)
-      for (std::size_t y = 0; y < num_labels; ++y)
-        response.beta[l][y] = num[y] / denom;
   }
   std::vector<double> p_y_l, g (num_labels, 0.0);
   for (std::size_t l = 0; l < num_levels; ++l)
@@ -581,6 +664,30 @@ MotifHierarchy::classify (const ObjectGraph& object, MotifHierarchyResponse& res
 
 // ---------------------------------------------------------------- persistence
 
+std::string
+MotifHierarchy::toBytes () const
+{
+  internal::BinaryWriter w;
+  serialize (w);
+  return w.bytes ();
+}
+
+bool
+MotifHierarchy::fromBytes (const std::string& bytes, std::string* error)
+{
+  internal::BinaryReader r (bytes);
+  MotifHierarchy h;
+  if (!h.deserialize (r, error))
+    return false;
+  if (r.remaining () != 0)
+  {
+    fail (error, "motif hierarchy: trailing bytes after the hierarchy");
+    return false;
+  }
+  *this = std::move (h);
+  return true;
+}
+
 void
 MotifHierarchy::serialize (internal::BinaryWriter& w) const
 {
@@ -596,6 +703,7 @@ MotifHierarchy::serialize (internal::BinaryWriter& w) const
   w.write<std::uint8_t> (d.use_index ? 1 : 0);
   w.write<double> (d.sigma);
   w.write<double> (d.tolerance);
+  w.write<std::uint32_t> (d.whole_object_levels);
   w.writeVector (d.objects);
   w.write<std::uint32_t> (static_cast<std::uint32_t> (d.levels.size ()));
   for (const auto& lv : d.levels)
@@ -644,7 +752,7 @@ MotifHierarchy::deserialize (internal::BinaryReader& r, std::string* error)
       return false;
     }
     const auto version = r.read<std::uint32_t> ("hierarchy version");
-    if (version != kHierarchyVersion)
+    if (version < 1 || version > kHierarchyVersion)
     {
       fail (error, "unsupported motif hierarchy version " + std::to_string (version));
       return false;
@@ -658,6 +766,10 @@ MotifHierarchy::deserialize (internal::BinaryReader& r, std::string* error)
     const auto use_index = r.read<std::uint8_t> ("use index");
     d.sigma = r.read<double> ("sigma");
     d.tolerance = r.read<double> ("tolerance");
+    // Version 1 (the paper's hierarchy) has no whole-object motifs.
+    d.whole_object_levels = version >= 2 ? r.read<std::uint32_t> ("whole-object levels") : 0u;
+    if (d.whole_object_levels > d.max_level)
+      throw internal::FormatError ("more whole-object levels than the max level");
     if (d.description_level == 0 || d.max_level == 0 || d.max_occurrences == 0 || identity > 1 || pooling > 1 ||
         use_index > 1 || !(d.sigma > 0.0) || !std::isfinite (d.sigma) || !(d.tolerance >= 0.0) || d.tolerance >= 1.0)
       throw internal::FormatError ("invalid hierarchy parameters");
@@ -687,7 +799,7 @@ MotifHierarchy::deserialize (internal::BinaryReader& r, std::string* error)
       {
         auto& v = lv.vertices[i];
         v.key = r.readVector<std::uint32_t> ("motif key");
-        if (!internal::isWellFormedKey (v.key, labeled) || v.key[0] < l + 1)
+        if (!internal::isWellFormedKey (v.key, labeled) || internal::motifSize (v.key) < l + 1)
           throw internal::FormatError ("malformed motif key");
         if (!lv.lookup.emplace (v.key, static_cast<std::uint32_t> (i)).second)
           throw internal::FormatError ("duplicate motif key");

@@ -58,7 +58,8 @@ struct MotifHierarchyData
   unsigned max_level = 5;
   unsigned max_occurrences = 256;
   MotifIdentity identity = MotifIdentity::LABELED_GRAPH;
-  double sigma = 0.005; // see MotifHierarchy::setSigma
+  unsigned whole_object_levels = 1; // see MotifHierarchy::setWholeObjectLevels
+  double sigma = 0.005;             // see MotifHierarchy::setSigma
   ActivationPooling pooling = ActivationPooling::MAX;
   double tolerance = 1e-12;
   bool use_index = true;

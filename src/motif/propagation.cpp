@@ -127,6 +127,7 @@ propagate (const ObjectGraph& object, unsigned max_level, unsigned max_occurrenc
 {
   out.levels.clear ();
   const std::size_t n = object.adjacency.size ();
+  out.num_segments = n;
   if (n == 0 || max_level == 0)
     return;
   max_occurrences = std::max (1u, max_occurrences);

@@ -37,6 +37,7 @@ struct PropagationLevel
 struct Propagation
 {
   std::vector<PropagationLevel> levels; ///< levels[l - 1] = motif level l
+  std::size_t num_segments = 0;         ///< segments of the object
 };
 
 /// Checks the object graph (sizes, symmetric in-range adjacency, words of

@@ -350,6 +350,15 @@ TEST_F (ShapeMotifHierarchyTest, FamiliarityThresholdIsStoredAndOverridable)
       << err;
   EXPECT_EQ (old.getFamiliarityThreshold (), 0.0);
   EXPECT_EQ (old.getFamiliarityModel ().count (), 0u);
+  EXPECT_EQ (old.getParameters ().whole_object_levels, 0u);
+  // A format-2 model (before whole-object motifs) loads as the paper's hierarchy.
+  ShapeMotifModel two;
+  ASSERT_TRUE (
+      two.load (std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/tiny_model_format2.smh", &err))
+      << err;
+  EXPECT_EQ (two.getParameters ().whole_object_levels, 0u);
+  EXPECT_GT (two.getFamiliarityModel ().count (), 0u);
+  EXPECT_EQ (model_->getParameters ().whole_object_levels, 1u);
 }
 
 TEST (FamiliarityModel, QuantileSizeAndMerge)

@@ -2,8 +2,6 @@
 
 #include <pcl_shape_motif/hierarchical_dictionary.h>
 
-#include "common/binary_io.h"
-
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -255,15 +253,11 @@ TEST (HierarchicalDictionary, SerializationRoundTripAndCorruption)
   dict.setNumberOfRestarts (3);
   dict.setWordAssignment (HierarchicalDictionary::WordAssignment::TREE_DESCENT);
   ASSERT_TRUE (dict.train (data));
-  internal::BinaryWriter w;
-  dict.serialize (w);
-  const std::string bytes = w.bytes ();
+  const std::string bytes = dict.toBytes ();
 
   HierarchicalDictionary back;
-  internal::BinaryReader r (bytes);
   std::string error;
-  ASSERT_TRUE (back.deserialize (r, &error)) << error;
-  EXPECT_EQ (r.remaining (), 0u);
+  ASSERT_TRUE (back.fromBytes (bytes, &error)) << error;
   EXPECT_EQ (back.getNumberOfLevels (), dict.getNumberOfLevels ());
   EXPECT_EQ (back.getSeed (), 99u);
   EXPECT_EQ (back.getNumberOfRestarts (), 3u);
@@ -274,17 +268,22 @@ TEST (HierarchicalDictionary, SerializationRoundTripAndCorruption)
     for (std::size_t k = 0; k < dict.getWords (f).size (); ++k)
       EXPECT_EQ (back.getWords (f)[k], dict.getWords (f)[k]); // bit-exact
   }
-  internal::BinaryWriter w2;
-  back.serialize (w2);
-  EXPECT_EQ (w2.bytes (), bytes);
+  EXPECT_EQ (back.toBytes (), bytes);
+  // Trailing bytes are damage too.
+  {
+    HierarchicalDictionary t;
+    std::string e;
+    EXPECT_FALSE (t.fromBytes (bytes + "x", &e));
+    EXPECT_NE (e.find ("trailing"), std::string::npos) << e;
+    EXPECT_FALSE (t.isTrained ());
+  }
 
   // Every truncation fails cleanly and leaves the target unchanged.
   for (std::size_t len = 0; len < bytes.size (); len += 37)
   {
     HierarchicalDictionary t;
-    internal::BinaryReader tr (bytes.data (), len);
     std::string e;
-    EXPECT_FALSE (t.deserialize (tr, &e)) << len;
+    EXPECT_FALSE (t.fromBytes (bytes.substr (0, len), &e)) << len;
     EXPECT_FALSE (e.empty ());
     EXPECT_FALSE (t.isTrained ());
   }
@@ -295,9 +294,8 @@ TEST (HierarchicalDictionary, SerializationRoundTripAndCorruption)
     HierarchicalDictionary t;
     ASSERT_TRUE (t.train (data));
     const auto before = t.getWords (2);
-    internal::BinaryReader tr (b);
     std::string e;
-    EXPECT_FALSE (t.deserialize (tr, &e)) << "offset " << offset;
+    EXPECT_FALSE (t.fromBytes (b, &e)) << "offset " << offset;
     EXPECT_EQ (t.getWords (2), before); // unchanged on failure
   };
   corrupt (0, 0x00);  // magic
@@ -312,9 +310,8 @@ TEST (HierarchicalDictionary, SerializationRoundTripAndCorruption)
     const double nan = std::numeric_limits<double>::quiet_NaN ();
     std::memcpy (&b[41], &nan, sizeof nan);
     HierarchicalDictionary t;
-    internal::BinaryReader tr (b);
     std::string e;
-    EXPECT_FALSE (t.deserialize (tr, &e));
+    EXPECT_FALSE (t.fromBytes (b, &e));
     EXPECT_NE (e.find ("non-finite"), std::string::npos) << e;
   }
 }

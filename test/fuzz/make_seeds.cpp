@@ -1,8 +1,9 @@
 // Writes the seed corpus of the fuzz targets (test/fuzz/corpus/): a tiny
 // model (2 dictionary levels, one hierarchy of 2 motif levels, 2 objects) as
 // a whole file and as a bare payload, and a few cloud inputs. The corpus also
-// keeps the same model in model format 1 (tiny_*_format1.*, written by the
-// version before the familiarity record), which is never regenerated.
+// keeps the same model in older formats, never regenerated: format 1
+// (tiny_*_format1.*, before the familiarity record) and format 2
+// (tiny_*_format2.*, before whole-object motifs).
 //   make_seeds <corpus dir>
 #include <pcl_shape_motif/atomic_file.h>
 #include <pcl_shape_motif/shape_motif_hierarchy.h>

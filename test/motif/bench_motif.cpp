@@ -5,7 +5,6 @@
 
 #include <pcl_shape_motif/motif_ensemble.h>
 
-#include "common/binary_io.h"
 #include "motif_test_utils.h"
 
 #include <chrono>
@@ -62,8 +61,7 @@ main (int argc, char** argv)
     const double train_cpu = 1000.0 * (std::clock () - t0) / CLOCKS_PER_SEC;
     const double train_wall =
         std::chrono::duration<double, std::milli> (std::chrono::steady_clock::now () - w0).count ();
-    internal::BinaryWriter w;
-    e.serialize (w);
+    const std::string blob = e.toBytes ();
     std::size_t correct = 0;
     std::uint64_t evals = 0;
     const std::clock_t c0 = std::clock ();
@@ -88,7 +86,7 @@ main (int argc, char** argv)
     std::printf (
         "noise %.2f train %zu objects: train %.0f ms wall / %.0f ms CPU, model %.2f MB (%zu vertices, %zu edges, "
         "%zu prototypes); classify %.2f ms CPU/object, %.0f JS evals/object, accuracy %.3f\n",
-        noise, objects.size (), train_wall, train_cpu, w.bytes ().size () / 1048576.0, vertices, edges, prototypes,
+        noise, objects.size (), train_wall, train_cpu, blob.size () / 1048576.0, vertices, edges, prototypes,
         classify_cpu, static_cast<double> (evals) / queries.size (), static_cast<double> (correct) / queries.size ());
     std::fflush (stdout);
   }

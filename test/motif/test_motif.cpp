@@ -6,7 +6,6 @@
 #include <pcl_shape_motif/motif_ensemble.h>
 #include <pcl_shape_motif/motif_hierarchy.h>
 
-#include "common/binary_io.h"
 #include "motif/canonical_form.h"
 #include "motif_test_utils.h"
 
@@ -96,7 +95,8 @@ struct HandCase : public ::testing::Test
 TEST_F (HandCase, HierarchyMatchesEquations1to3)
 {
   MotifHierarchy h (1);
-  h.setSigma (kSigma); // the hand values below are worked out at the paper's sigma
+  h.setSigma (kSigma);                      // the hand values below are worked out at the paper's sigma
+  ASSERT_TRUE (h.setWholeObjectLevels (0)); // the paper's hierarchy
   ASSERT_TRUE (h.addTrainingInstance (A, 0));
   ASSERT_TRUE (h.addTrainingInstance (B, 0));
   ASSERT_TRUE (h.addTrainingInstance (C, 1));
@@ -153,6 +153,98 @@ TEST_F (HandCase, HierarchyMatchesEquations1to3)
   const auto bm = normalized ({e0, e1});
   for (int y = 0; y < 2; ++y)
     EXPECT_NEAR (r.beta[0][y], bm[y], 1e-6);
+}
+
+TEST_F (HandCase, WholeObjectMotifsMatchLoneSegmentsWithLoneSegments)
+{
+  // E (label 1): two adjacent segments, both word w0, descriptions near a third base.
+  std::mt19937 rng (11);
+  const Description base2 = randomDescription (rng);
+  const Description dE0 = noisy (base2, 0.5, rng), dE1 = noisy (base2, 0.5, rng);
+  const ObjectGraph E = makeObject (2, {{0, 1}}, {{0, 0}, {0, 0}}, {dE0, dE1});
+  MotifHierarchy h (1), paper (1);
+  h.setSigma (kSigma);
+  paper.setSigma (kSigma);
+  EXPECT_EQ (h.getWholeObjectLevels (), 1u);
+  ASSERT_TRUE (paper.setWholeObjectLevels (0));
+  for (auto* m : {&h, &paper})
+  {
+    ASSERT_TRUE (m->addTrainingInstance (A, 0));
+    ASSERT_TRUE (m->addTrainingInstance (B, 0));
+    ASSERT_TRUE (m->addTrainingInstance (C, 1));
+    ASSERT_TRUE (m->addTrainingInstance (E, 1));
+  }
+  // Level 1: {w0}, {w1} and the whole-object {w0} of B, the only one-segment object.
+  EXPECT_EQ (h.getLevelSize (1).vertices, 3u);
+  EXPECT_EQ (h.getLevelSize (1).prototypes, 8u); // 7 open + B's whole-object prototype
+  EXPECT_EQ (paper.getLevelSize (1).vertices, 2u);
+  EXPECT_FALSE (h.setWholeObjectLevels (0)); // structural: only before training
+
+  // A lone w0 segment is compared with B alone: P(y|whole {w0}) = (1, 0).
+  const ObjectGraph Q = makeObject (1, {}, {{0}}, {q0});
+  MotifHierarchyResponse r, rp;
+  ASSERT_TRUE (h.classify (Q, r));
+  ASSERT_TRUE (paper.classify (Q, rp));
+  EXPECT_GT (K (dB0, q0), 1e-6);
+  EXPECT_NEAR (r.beta[0][0], 1.0, 1e-12);
+  EXPECT_NEAR (r.gamma[0], 1.0, 1e-12);
+  EXPECT_EQ (r.activated[0], 1u);
+  // The paper's hierarchy pools every w0 segment: C and E (label 1) weigh in.
+  EXPECT_GT (rp.gamma[1], 0.01);
+  // The support (familiarity) still comes from the open vertex, as in the paper's hierarchy.
+  ASSERT_EQ (r.segment_support.size (), 1u);
+  ASSERT_EQ (rp.segment_support.size (), 1u);
+  EXPECT_NEAR (r.segment_support[0], rp.segment_support[0], 1e-12);
+
+  // Back-off: when every whole-object kernel value underflows (disjoint
+  // descriptions: JS = 1), the level is computed with the open vertex.
+  Description bin0 = Description::Zero (), bin1 = Description::Zero ();
+  bin0[0] = 1.0;
+  bin1[1] = 1.0;
+  MotifHierarchy hb (1), pb (1);
+  ASSERT_TRUE (pb.setWholeObjectLevels (0));
+  for (auto* m : {&hb, &pb})
+  {
+    m->setSigma (kSigma);
+    ASSERT_TRUE (m->addTrainingInstance (makeObject (1, {}, {{0}}, {bin0}), 0));
+    ASSERT_TRUE (m->addTrainingInstance (makeObject (2, {{0, 1}}, {{0, 0}}, {bin1, bin1}), 1));
+  }
+  const ObjectGraph Q2 = makeObject (1, {}, {{0}}, {bin1});
+  ASSERT_EQ (K (bin0, bin1), 0.0);
+  ASSERT_TRUE (hb.classify (Q2, r));
+  ASSERT_TRUE (pb.classify (Q2, rp));
+  for (int y = 0; y < 2; ++y)
+    EXPECT_EQ (r.gamma[y], rp.gamma[y]);
+  EXPECT_GT (r.gamma[1], 0.99);
+
+  // Two-segment queries are unchanged at level 1 (whole-object motifs only at level 1 here).
+  const ObjectGraph Q3 = makeObject (2, {{0, 1}}, {{0, 1}, {0, 1}}, {q0, q1});
+  ASSERT_TRUE (h.classify (Q3, r));
+  ASSERT_TRUE (paper.classify (Q3, rp));
+  for (int y = 0; y < 2; ++y)
+    EXPECT_NEAR (r.gamma[y], rp.gamma[y], 1e-12);
+
+  // Persistence keeps the levels; a version-1 blob (before whole-object motifs) loads as the paper's.
+  MotifHierarchy loaded;
+  ASSERT_TRUE (loaded.fromBytes (h.toBytes ()));
+  EXPECT_EQ (loaded.getWholeObjectLevels (), 1u);
+  ASSERT_TRUE (loaded.classify (Q, rp));
+  EXPECT_NEAR (rp.gamma[0], 1.0, 1e-12);
+  std::string v1 = paper.toBytes ();
+  const std::size_t at = 4 + 4 + 4 + 4 + 4 + 3 + 8 + 8; // tag .. tolerance, then the whole-object levels
+  v1[4] = 1;                                            // version 1 (little endian)
+  v1.erase (at, 4);
+  MotifHierarchy old;
+  std::string error;
+  ASSERT_TRUE (old.fromBytes (v1, &error)) << error;
+  EXPECT_EQ (old.getWholeObjectLevels (), 0u);
+  ASSERT_TRUE (old.classify (Q, r));
+  ASSERT_TRUE (paper.classify (Q, rp));
+  for (int y = 0; y < 2; ++y)
+    EXPECT_EQ (r.gamma[y], rp.gamma[y]);
+  // Merging needs equal whole-object levels.
+  EXPECT_FALSE (h.merge (paper, &error));
+  EXPECT_NE (error.find ("whole-object"), std::string::npos);
 }
 
 TEST_F (HandCase, SegmentSupportKeepsTheEvidenceAndLeavesOneOut)

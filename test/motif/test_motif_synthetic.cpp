@@ -6,7 +6,6 @@
 
 #include <pcl_shape_motif/motif_ensemble.h>
 
-#include "common/binary_io.h"
 #include "motif_test_utils.h"
 
 #include <pcl/console/print.h>
@@ -61,9 +60,7 @@ makeDataset (const SyntheticWorld& world, std::size_t per_category, unsigned see
 std::string
 bytesOf (const MotifEnsemble& e)
 {
-  internal::BinaryWriter w;
-  e.serialize (w);
-  return w.bytes ();
+  return e.toBytes ();
 }
 
 MotifEnsemble
@@ -186,10 +183,10 @@ TEST_F (SyntheticMotif, SaveLoadRoundTripIsExact)
   ASSERT_TRUE (e.train (train_->objects, train_->labels));
   const std::string blob = bytesOf (e);
   MotifEnsemble loaded;
-  internal::BinaryReader reader (blob);
   std::string error;
-  ASSERT_TRUE (loaded.deserialize (reader, &error)) << error;
-  EXPECT_EQ (reader.remaining (), 0u);
+  ASSERT_TRUE (loaded.fromBytes (blob, &error)) << error;
+  EXPECT_FALSE (MotifEnsemble ().fromBytes (blob + "x", &error));
+  EXPECT_NE (error.find ("trailing"), std::string::npos) << error;
   EXPECT_EQ (bytesOf (loaded), blob);
   EXPECT_EQ (loaded.getCategoryNames (), e.getCategoryNames ());
   std::vector<MotifEnsembleResult> a, b;
@@ -211,9 +208,8 @@ TEST_F (SyntheticMotif, TruncatedOrCorruptBlobFailsCleanly)
   const std::string before = bytesOf (target);
   for (std::size_t len = 0; len < blob.size (); len += std::max<std::size_t> (1, blob.size () / 400))
   {
-    internal::BinaryReader r (blob.data (), len);
     std::string error;
-    ASSERT_FALSE (target.deserialize (r, &error)) << "length " << len;
+    ASSERT_FALSE (target.fromBytes (blob.substr (0, len), &error)) << "length " << len;
     ASSERT_FALSE (error.empty ());
   }
   EXPECT_EQ (bytesOf (target), before);
@@ -222,9 +218,8 @@ TEST_F (SyntheticMotif, TruncatedOrCorruptBlobFailsCleanly)
   {
     std::string bad = blob;
     bad[pos] = static_cast<char> (bad[pos] + 7);
-    internal::BinaryReader r (bad);
     std::string error;
-    EXPECT_FALSE (target.deserialize (r, &error));
+    EXPECT_FALSE (target.fromBytes (bad, &error));
     EXPECT_NE (error.find (pos == 0 ? "tag" : "version"), std::string::npos) << error;
   }
   // Random byte corruption: never a crash; a successful load must be usable.
@@ -236,10 +231,9 @@ TEST_F (SyntheticMotif, TruncatedOrCorruptBlobFailsCleanly)
     std::string bad = blob;
     for (int k = 0; k < 4; ++k)
       bad[where (rng)] ^= static_cast<char> (1 + rng () % 255);
-    internal::BinaryReader r (bad);
     std::string error;
     MotifEnsemble m;
-    if (!m.deserialize (r, &error))
+    if (!m.fromBytes (bad, &error))
     {
       ++rejected;
       EXPECT_FALSE (error.empty ());
