@@ -23,6 +23,23 @@ constexpr std::size_t kDescriptionSize = 33;
 /// of per-point histograms from which descriptions of segment unions are derived.
 using Description = Eigen::Matrix<double, static_cast<int> (kDescriptionSize), 1>;
 
+/// Defaults shared by several stages, each defined once here (every value
+/// was measured; the README says how). The structs and classes that take
+/// these parameters initialize from them.
+namespace defaults
+{
+/// Radius [m] of the normals and curvature of segmentation and refinement.
+constexpr float kNormalRadius = 0.015f;
+/// Kernel bandwidth sigma of Eq. 1 (the paper: 0.025; see MotifHierarchy::setSigma).
+constexpr double kSigma = 0.005;
+/// Deepest motif level m (the paper's deepest).
+constexpr unsigned kMaxMotifLevel = 5;
+/// Occurrences kept per motif level K (bounded combinatorics).
+constexpr unsigned kMaxOccurrencesPerLevel = 256;
+/// Motif levels with whole-object motifs (0: the paper's hierarchy).
+constexpr unsigned kWholeObjectLevels = 1;
+} // namespace defaults
+
 /// Version of the library as "major.minor.patch".
 PCL_SHAPE_MOTIF_EXPORT std::string
 getVersionString ();

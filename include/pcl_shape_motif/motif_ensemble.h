@@ -234,11 +234,11 @@ private:
 
   std::vector<unsigned> levels_{1, 2, 3};
   std::vector<std::string> names_;
-  unsigned max_level_ = 5;
-  unsigned max_occurrences_ = 256;
+  unsigned max_level_ = defaults::kMaxMotifLevel;
+  unsigned max_occurrences_ = defaults::kMaxOccurrencesPerLevel;
   MotifIdentity identity_ = MotifIdentity::LABELED_GRAPH;
-  unsigned whole_object_levels_ = 1;
-  double sigma_ = 0.005; // see MotifHierarchy::setSigma
+  unsigned whole_object_levels_ = defaults::kWholeObjectLevels;
+  double sigma_ = defaults::kSigma;
   ActivationPooling pooling_ = ActivationPooling::MAX;
   double tolerance_ = 1e-12;
   bool use_index_ = true;

@@ -8,6 +8,7 @@
 /// Working point the defaults were measured at: the candidate downsampled with
 /// a 5 mm voxel grid (pcl::VoxelGrid), normals r = 1.5 cm, contact r = 1 cm.
 
+#include <pcl_shape_motif/common.h>
 #include <pcl_shape_motif/export.h>
 #include <pcl_shape_motif/over_segmentation.h>
 #include <pcl_shape_motif/segment_graph.h>
@@ -26,7 +27,7 @@ struct ObjectSegmentationParameters
   OverSegmentationParameters over_segmentation;
   RefinementParameters refinement;
   /// Radius of the normals computed when none are given [m].
-  float normal_radius = 0.015f;
+  float normal_radius = defaults::kNormalRadius;
   /// Two segments touch when points of both lie within this radius [m].
   float contact_radius = 0.01f;
 };

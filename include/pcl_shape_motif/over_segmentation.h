@@ -17,6 +17,7 @@
 /// NaN policy: points with a non-finite position or normal are left out of
 /// every patch.
 
+#include <pcl_shape_motif/common.h>
 #include <pcl_shape_motif/export.h>
 #include <pcl_shape_motif/point_neighbourhoods.h>
 #include <pcl_shape_motif/segment_graph.h>
@@ -214,7 +215,7 @@ protected:
 
   PointCloudNConstPtr normals_;
   PointNeighbourhoods::ConstPtr neighbourhoods_;
-  float normal_radius_ = 0.015f;
+  float normal_radius_ = defaults::kNormalRadius;
   float contact_radius_ = 0.01f;
   OverSegmentationParameters params_;
   pcl::PointCloud<pcl::Normal> used_normals_;

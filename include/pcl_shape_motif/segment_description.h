@@ -78,7 +78,7 @@ public:
 
   /// Default radii (metres), chosen on mOSD learn objects at a 5 mm voxel
   /// grid; see README "Segment descriptions and dictionary (measured)".
-  static constexpr double kDefaultNormalRadius = 0.015;
+  static constexpr double kDefaultNormalRadius = defaults::kNormalRadius;
   static constexpr double kDefaultFPFHRadius = 0.03;
 
   SegmentDescriptionEstimation () = default;

@@ -35,6 +35,7 @@
 /// updated on each merge (no re-derivation of borders); one pass sorts the
 /// live edges, sigma is O(1) per edge.
 
+#include <pcl_shape_motif/common.h>
 #include <pcl_shape_motif/export.h>
 #include <pcl_shape_motif/segment_graph.h>
 
@@ -245,7 +246,7 @@ protected:
   PointCloudNConstPtr normals_;
   KdTreePtr tree_;
   RefinementParameters params_;
-  float normal_radius_ = 0.015f;
+  float normal_radius_ = defaults::kNormalRadius;
   float contact_radius_ = 0.01f;
   std::size_t merges_ = 0;
   pcl::PointCloud<pcl::Normal> used_normals_;

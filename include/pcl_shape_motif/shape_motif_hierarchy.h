@@ -64,18 +64,18 @@ struct ShapeMotifParameters
   HierarchicalDictionary::WordAssignment word_assignment = HierarchicalDictionary::WordAssignment::NEAREST;
   /// One motif hierarchy per description level listed here.
   std::vector<unsigned> description_levels{1, 2, 3};
-  unsigned max_motif_level = 5;
-  unsigned max_occurrences_per_level = 256;
+  unsigned max_motif_level = defaults::kMaxMotifLevel;
+  unsigned max_occurrences_per_level = defaults::kMaxOccurrencesPerLevel;
   MotifIdentity identity = MotifIdentity::LABELED_GRAPH;
   /// Whole-object motifs at motif levels 1..whole_object_levels (0: the
   /// paper's hierarchy). 1 measured: a one-segment candidate is compared with
   /// training objects that were one segment (see MotifHierarchy::setWholeObjectLevels
   /// and the README).
-  unsigned whole_object_levels = 1;
+  unsigned whole_object_levels = defaults::kWholeObjectLevels;
   /// Kernel bandwidth of Eq. 1; 0.005 measured (the paper's 0.025 gives
   /// 18.2 % instead of 4.9 % error on the default synthetic data, 4.8 % instead
   /// of 0.8 % on mOSD boxes/cans): see MotifHierarchy::setSigma.
-  double sigma = 0.005;
+  double sigma = defaults::kSigma;
   ActivationPooling pooling = ActivationPooling::MAX;
   EnsembleVoting voting = EnsembleVoting::SUM;
   /// Seed of the dictionary's k-means++.

@@ -55,11 +55,11 @@ struct MotifLevel
 struct MotifHierarchyData
 {
   unsigned description_level = 1;
-  unsigned max_level = 5;
-  unsigned max_occurrences = 256;
+  unsigned max_level = defaults::kMaxMotifLevel;
+  unsigned max_occurrences = defaults::kMaxOccurrencesPerLevel;
   MotifIdentity identity = MotifIdentity::LABELED_GRAPH;
-  unsigned whole_object_levels = 1; // see MotifHierarchy::setWholeObjectLevels
-  double sigma = 0.005;             // see MotifHierarchy::setSigma
+  unsigned whole_object_levels = defaults::kWholeObjectLevels;
+  double sigma = defaults::kSigma;
   ActivationPooling pooling = ActivationPooling::MAX;
   double tolerance = 1e-12;
   bool use_index = true;
