@@ -13,7 +13,6 @@ function(shape_motif_add_app name)
 endfunction()
 
 shape_motif_add_app(shape_motif_segment_demo shape_motif_segment_demo.cpp)
-target_include_directories(shape_motif_segment_demo PRIVATE ${PROJECT_SOURCE_DIR}/src)
 shape_motif_add_app(shape_motif_synth shape_motif_synth.cpp)
 shape_motif_add_app(shape_motif_extract shape_motif_extract.cpp)
 shape_motif_add_app(shape_motif_train shape_motif_train.cpp)

@@ -1,7 +1,7 @@
 // shape_motif_segment_demo: over-segmentation + segment graph + SegmentRefinement
 // (paper Alg. 1) on one object candidate, printing the segments before and
 // after refinement and the timing.
-//   shape_motif_segment_demo                 generated noisy box + can (embedded)
+//   shape_motif_segment_demo                 a generated synthetic box scan (embedded)
 //   shape_motif_segment_demo object.pcd      an object candidate from a PCD file
 //   shape_motif_segment_demo --mosd DIR      segment-count distributions over the
 //                                            mOSD learn boxes (0-24) and cans (33-44)
@@ -15,7 +15,7 @@
 #include <pcl_shape_motif/over_segmentation.h>
 #include <pcl_shape_motif/segment_refinement.h>
 
-#include <segmentation/synthetic_objects.h>
+#include <pcl_shape_motif/synthetic_scan.h>
 
 #include <pcl/console/print.h>
 #include <pcl/filters/voxel_grid.h>
@@ -218,7 +218,7 @@ main (int argc, char** argv)
   std::string input, method = "sv", mode = "guarded", mosd;
   float leaf = 0.005f;
   po::options_description desc ("shape_motif_segment_demo [cloud.pcd] [options]\n"
-                                "Segments one object candidate (default: a generated noisy box + can) and prints\n"
+                                "Segments one object candidate (default: a generated synthetic box scan) and prints\n"
                                 "the segments before and after SegmentRefinement (paper Alg. 1).\nOptions");
   desc.add_options () ("help,h", "print this help")                        //
       ("input", po::value (&input), "object candidate PCD (x y z fields)") //
@@ -282,10 +282,17 @@ main (int argc, char** argv)
   Cloud::Ptr raw (new Cloud);
   if (input.empty ())
   {
-    internal::makeNoisyBox (*raw, Eigen::Vector3f (-0.12f, 0.f, 0.8f), Eigen::Vector3f (0.2f, 0.15f, 0.1f), 0.004f,
-                            0.0015f, 1);
-    internal::makeNoisyCan (*raw, Eigen::Vector3f (0.15f, 0.f, 0.8f), 0.04f, 0.12f, 0.004f, 0.0015f, 2);
-    std::printf ("generated noisy box + can: %zu points\n", raw->size ());
+    // A Kinect-like scan of a box from the package's generator (the training
+    // data a user gets), view 2 of the first instance at seed 1 (three faces visible).
+    pcl::shape_motif::SyntheticScanGenerator generator;
+    pcl::shape_motif::SyntheticScan scan;
+    if (!generator.generate ({pcl::shape_motif::ShapeCategory::BOX, 0, 2}, scan) || !scan.cloud)
+    {
+      std::cerr << "error: the synthetic scan generator failed\n";
+      return 1;
+    }
+    *raw = *scan.cloud;
+    std::printf ("generated synthetic box scan: %zu points\n", raw->size ());
   }
   else
   {

@@ -16,7 +16,7 @@ set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)
 if(TARGET shape_motif_segment_demo)
   add_test(NAME segment_demo_default COMMAND shape_motif_segment_demo)
   set_tests_properties(segment_demo_default PROPERTIES
-    PASS_REGULAR_EXPRESSION "after refinement \\(guarded, theta 0.30\\): 5 segments")
+    PASS_REGULAR_EXPRESSION "after refinement \\(guarded, theta 0.30\\): 3 segments, 3 edges")
   foreach(case "help|--help|0" "missing_file|/nonexistent/cloud.pcd|2" "bad_option|--no-such-option|2"
                "bad_theta|--theta,2|2" "bad_mode|--mode,nope|2")
     string(REPLACE "|" ";" parts "${case}")

@@ -7,7 +7,7 @@
 #include <pcl_shape_motif/segment_graph_builder.h>
 #include <pcl_shape_motif/segment_refinement.h>
 
-#include <segmentation/synthetic_objects.h>
+#include "segmentation/noisy_shapes.h"
 
 #include <pcl/common/point_tests.h>
 #include <pcl/console/print.h>

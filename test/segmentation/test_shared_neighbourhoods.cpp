@@ -12,7 +12,7 @@
 
 #include <pcl_shape_motif/impl/segment_description.hpp> // internal::computeFPFHFromNeighbourhoods
 
-#include <segmentation/synthetic_objects.h>
+#include "segmentation/noisy_shapes.h"
 
 #include <pcl/features/fpfh.h>
 #include <pcl/features/normal_3d.h>

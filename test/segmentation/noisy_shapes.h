@@ -1,6 +1,6 @@
 #pragma once
-// Internal (not installed): small noisy 2.5D views of a box and a can for the
-// segmentation tests and the demo app. Camera at the origin looking along +z;
+// Test helper: small noisy 2.5D views of a box and a can for the segmentation
+// tests. Camera at the origin looking along +z;
 // only surface points facing the camera are kept, depth noise is Gaussian.
 
 #include <pcl/point_cloud.h>
