@@ -12,14 +12,6 @@ namespace shape_motif
 {
 namespace internal
 {
-std::uint32_t
-crc32 (const std::string& bytes)
-{
-  boost::crc_32_type crc;
-  crc.process_bytes (bytes.data (), bytes.size ());
-  return crc.checksum ();
-}
-
 namespace
 {
 // From format 3 on the checksum covers the version too, so that a damaged
@@ -30,10 +22,9 @@ containerChecksum (std::uint32_t version, const char* payload, std::size_t size)
   boost::crc_32_type crc;
   if (version >= 3)
   {
-    unsigned char v[4];
-    for (int i = 0; i < 4; ++i)
-      v[i] = static_cast<unsigned char> ((version >> (8 * i)) & 0xFF);
-    crc.process_bytes (v, 4);
+    BinaryWriter v; // the version as stored: 4 bytes, little endian
+    v.write<std::uint32_t> (version);
+    crc.process_bytes (v.bytes ().data (), v.bytes ().size ());
   }
   crc.process_bytes (payload, size);
   return crc.checksum ();

@@ -19,10 +19,6 @@ namespace internal
 constexpr char kModelMagic[8] = {'P', 'C', 'L', 'S', 'M', 'O', 'T', 'F'};
 constexpr std::uint32_t kModelFormatVersion = 3;
 
-/// CRC-32 (IEEE) of \a bytes.
-PCL_SHAPE_MOTIF_EXPORT std::uint32_t
-crc32 (const std::string& bytes);
-
 /// Wraps \a payload into a model file image.
 PCL_SHAPE_MOTIF_EXPORT std::string
 wrapModel (const std::string& payload, std::uint32_t version = kModelFormatVersion);

@@ -392,7 +392,7 @@ HierarchicalDictionary::fromBytes (const std::string& bytes, std::string* error)
   if (r.remaining () != 0)
   {
     if (error)
-      *error = "dictionary: trailing bytes after the dictionary";
+      *error = "HierarchicalDictionary: trailing bytes after the dictionary";
     return false;
   }
   *this = std::move (d);

@@ -303,39 +303,22 @@ MotifHierarchy::insert (const internal::Propagation& prop,
       lv.reached.resize (y + 1, 0);
     ++lv.reached[y];
     vid.resize (pl.occurrences.size ());
-    for (std::size_t i = 0; i < pl.occurrences.size (); ++i)
-    {
-      const auto& key = keys[l][i];
-      auto it = lv.lookup.find (key);
-      if (it == lv.lookup.end ())
-      {
-        it = lv.lookup.emplace (key, static_cast<std::uint32_t> (lv.vertices.size ())).first;
-        lv.vertices.emplace_back ();
-        lv.vertices.back ().key = key;
-      }
-      vid[i] = it->second;
-      auto& v = lv.vertices[it->second];
+    // The occurrence's description becomes a prototype of label y at the vertex of key.
+    auto addPrototype = [&] (const MotifKey& key, const internal::Occurrence& occ) {
+      const std::uint32_t id = lv.vertexOf (key);
+      auto& v = lv.vertices[id];
       if (v.prototypes.size () <= y)
         v.prototypes.resize (y + 1);
-      if (pl.occurrences[i].described)
-        v.prototypes[y].add (pl.occurrences[i].description);
-      if (l < d_->whole_object_levels && pl.occurrences[i].segments.size () == prop.num_segments)
-      {
-        const MotifKey wk = internal::wholeObjectKey (key);
-        auto wit = lv.lookup.find (wk);
-        if (wit == lv.lookup.end ())
-        {
-          wit = lv.lookup.emplace (wk, static_cast<std::uint32_t> (lv.vertices.size ())).first;
-          lv.vertices.emplace_back ();
-          lv.vertices.back ().key = wk;
-        }
-        whole_vid.push_back (wit->second);
-        auto& wv = lv.vertices[wit->second];
-        if (wv.prototypes.size () <= y)
-          wv.prototypes.resize (y + 1);
-        if (pl.occurrences[i].described)
-          wv.prototypes[y].add (pl.occurrences[i].description);
-      }
+      if (occ.described)
+        v.prototypes[y].add (occ.description);
+      return id;
+    };
+    for (std::size_t i = 0; i < pl.occurrences.size (); ++i)
+    {
+      const auto& occ = pl.occurrences[i];
+      vid[i] = addPrototype (keys[l][i], occ);
+      if (l < d_->whole_object_levels && occ.segments.size () == prop.num_segments)
+        whole_vid.push_back (addPrototype (internal::wholeObjectKey (keys[l][i]), occ));
     }
     // n_y(v) counts objects, not occurrences.
     std::vector<std::uint32_t> activated (vid);
@@ -436,15 +419,8 @@ MotifHierarchy::merge (const MotifHierarchy& other_in, std::string* error)
     for (std::size_t i = 0; i < ol.vertices.size (); ++i)
     {
       const auto& ov = ol.vertices[i];
-      auto it = lv.lookup.find (ov.key);
-      if (it == lv.lookup.end ())
-      {
-        it = lv.lookup.emplace (ov.key, static_cast<std::uint32_t> (lv.vertices.size ())).first;
-        lv.vertices.emplace_back ();
-        lv.vertices.back ().key = ov.key;
-      }
-      map[i] = it->second;
-      auto& v = lv.vertices[it->second];
+      map[i] = lv.vertexOf (ov.key);
+      auto& v = lv.vertices[map[i]];
       if (v.activations.size () < ov.activations.size ())
         v.activations.resize (ov.activations.size (), 0);
       for (std::size_t y = 0; y < ov.activations.size (); ++y)

@@ -34,6 +34,19 @@ struct MotifLevel
   std::vector<std::uint64_t> edges;
   std::vector<std::uint64_t> pending_edges;
 
+  /// Index of the vertex of \a key, created (appended) when new.
+  std::uint32_t
+  vertexOf (const MotifKey& key)
+  {
+    const auto it = lookup.try_emplace (key, static_cast<std::uint32_t> (vertices.size ())).first;
+    if (it->second == vertices.size ())
+    {
+      vertices.emplace_back ();
+      vertices.back ().key = key;
+    }
+    return it->second;
+  }
+
   void
   flushEdges ()
   {
