@@ -139,6 +139,8 @@ main (int argc, char** argv)
     ("description-levels", po::value<std::string> ()->default_value ("1,2,3"), "shape_motif: one motif hierarchy per description level listed")
     ("sigma", po::value<double> ()->default_value (sm::ShapeMotifParameters ().sigma), "shape_motif: kernel bandwidth of Eq. 1 (the paper: 0.025)")
     ("whole-object-levels", po::value<unsigned> ()->default_value (sm::ShapeMotifParameters ().whole_object_levels), "shape_motif: motif levels 1..N with whole-object motifs (0: the paper's hierarchy)")
+    ("condense-radius", po::value<double> ()->default_value (sm::ShapeMotifParameters ().condense_radius), "shape_motif: prototype condensation radius, Jensen-Shannon distance (0: exact)")
+    ("max-prototypes", po::value<unsigned> ()->default_value (sm::ShapeMotifParameters ().max_prototypes), "shape_motif: prototype budget per motif vertex and category (0: none)")
     ("test-fraction", po::value<double> ()->default_value (0.25), "test share of every category")
     ("seed", po::value<std::uint64_t> ()->default_value (42), "seed of the splits and of the methods")
     ("methods", po::value<std::string> (), "comma-separated methods (default: every method available in this build)")
@@ -255,6 +257,10 @@ main (int argc, char** argv)
                  kExitBadInput);
   ctx.params.sigma = vm["sigma"].as<double> ();
   ctx.params.whole_object_levels = vm["whole-object-levels"].as<unsigned> ();
+  ctx.params.condense_radius = vm["condense-radius"].as<double> ();
+  ctx.params.max_prototypes = vm["max-prototypes"].as<unsigned> ();
+  if (!(ctx.params.condense_radius >= 0.0 && ctx.params.condense_radius < 1.0))
+    return fail (kApp, "--condense-radius must be in [0, 1)", kExitBadInput);
   if (ctx.params.whole_object_levels > ctx.params.max_motif_level)
     return fail (kApp, "--whole-object-levels must be <= " + std::to_string (ctx.params.max_motif_level),
                  kExitBadInput);

@@ -22,7 +22,11 @@
 /// object order, so the serialized bytes do not depend on the thread count;
 /// train(A) + addTrainingInstances(B) and merge of models trained on A and B
 /// give the same model as train(A u B) (same bytes when B's categories are
-/// the same). Batch classification runs objects in parallel; every result is
+/// the same) when the hierarchies are exact. With a prototype budget the
+/// condensation runs at other points of the three (after each chunk of
+/// training objects, after each incremental call, after the merge), so the
+/// representatives differ; each stays within its stated error bound of the
+/// exact model (see MotifHierarchy::setMaxPrototypes). Batch classification runs objects in parallel; every result is
 /// computed independently, so it does not depend on the thread count.
 
 #include <pcl_shape_motif/export.h>
@@ -133,6 +137,25 @@ public:
   {
     return whole_object_levels_;
   }
+  /// Condensation of every hierarchy: see MotifHierarchy::setMaxPrototypes
+  /// (default 0 and 0: exact). Only before training.
+  bool
+  setMaxPrototypes (unsigned max_prototypes);
+  unsigned
+  getMaxPrototypes () const
+  {
+    return max_prototypes_;
+  }
+  bool
+  setCondenseRadius (double radius);
+  double
+  getCondenseRadius () const
+  {
+    return condense_radius_;
+  }
+  /// Largest MotifHierarchy::getKernelErrorBound over the hierarchies.
+  double
+  getKernelErrorBound () const;
 
   // Inference parameters of every hierarchy (any time).
   void
@@ -231,6 +254,9 @@ private:
   validate (const ObjectGraph& object, std::string& error) const;
   void
   finalizeIndexes ();
+  /// Condenses (in parallel) the sets collectSetsToCondense picks.
+  void
+  condense (bool streaming);
 
   std::vector<unsigned> levels_{1, 2, 3};
   std::vector<std::string> names_;
@@ -238,6 +264,8 @@ private:
   unsigned max_occurrences_ = defaults::kMaxOccurrencesPerLevel;
   MotifIdentity identity_ = MotifIdentity::LABELED_GRAPH;
   unsigned whole_object_levels_ = defaults::kWholeObjectLevels;
+  unsigned max_prototypes_ = 0;
+  double condense_radius_ = 0.0;
   double sigma_ = defaults::kSigma;
   ActivationPooling pooling_ = ActivationPooling::MAX;
   double tolerance_ = 1e-12;

@@ -129,7 +129,8 @@ struct MotifLevelSize
 {
   std::size_t vertices = 0;
   std::size_t edges = 0;
-  std::size_t prototypes = 0;
+  std::size_t prototypes = 0;   ///< stored prototypes
+  std::size_t descriptions = 0; ///< training descriptions they stand for (= prototypes when exact)
 };
 
 class PCL_SHAPE_MOTIF_EXPORT MotifHierarchy
@@ -178,6 +179,33 @@ public:
   setWholeObjectLevels (unsigned levels);
   unsigned
   getWholeObjectLevels () const;
+  /// Condensation of the prototype sets (default: none, every training
+  /// description is a prototype, as in the paper). With a radius R > 0 a
+  /// set's prototypes are replaced by weighted representatives so that every
+  /// description lies within Jensen-Shannon distance R of its representative
+  /// (leader clustering); with a budget K > 0 a set still larger than K is
+  /// cut to K by k-centre. Weights are counts, so Eq. 1 keeps its
+  /// normalization; alpha then differs from the exact one by at most
+  /// getKernelErrorBound(). Training condenses a set whenever it doubled,
+  /// so memory follows the condensed size; merge and incremental learning
+  /// condense when they end. Only before training.
+  bool
+  setMaxPrototypes (unsigned max_prototypes);
+  unsigned
+  getMaxPrototypes () const;
+  /// See setMaxPrototypes; R in [0, 1) (the JS distance's range).
+  bool
+  setCondenseRadius (double radius);
+  double
+  getCondenseRadius () const;
+  /// Largest bound over the prototype sets on |alpha - alpha_exact| for any
+  /// query (at the current sigma): the weight-averaged modulus of continuity
+  /// of the kernel at the representatives' covering radii, at most
+  /// min(1, 1.2805 r / sqrt(sigma)) for radius r. A worst case over all
+  /// queries; measured differences are far smaller (README, "Bounded
+  /// model"). 0 for an exact hierarchy.
+  double
+  getKernelErrorBound () const;
 
   // ---- inference parameters (may change at any time; serialized) ----
   /// Kernel bandwidth sigma of Eq. 1 (> 0). Default 0.005, chosen by

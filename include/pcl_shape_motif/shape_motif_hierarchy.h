@@ -72,6 +72,12 @@ struct ShapeMotifParameters
   /// training objects that were one segment (see MotifHierarchy::setWholeObjectLevels
   /// and the README).
   unsigned whole_object_levels = defaults::kWholeObjectLevels;
+  /// Condensation of the prototypes per motif vertex and category: a
+  /// budget (0: none) and a radius in Jensen-Shannon distance (0: none);
+  /// both 0 keep every training description (the paper). See
+  /// MotifHierarchy::setMaxPrototypes.
+  unsigned max_prototypes = 0;
+  double condense_radius = 0.0;
   /// Kernel bandwidth of Eq. 1; 0.005 measured (the paper's 0.025 gives
   /// 18.2 % instead of 4.9 % error on the default synthetic data, 4.8 % instead
   /// of 0.8 % on mOSD boxes/cans): see MotifHierarchy::setSigma.

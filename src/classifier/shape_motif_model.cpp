@@ -140,86 +140,132 @@ readFamiliarity (internal::BinaryReader& r)
   return f;
 }
 
+bool
+condensing (const ShapeMotifParameters& p)
+{
+  return p.max_prototypes > 0 || p.condense_radius > 0.0;
+}
+
+// The oldest format that holds the parameters: exact models stay format 3.
+std::uint32_t
+formatFor (const ShapeMotifParameters& p)
+{
+  return condensing (p) ? 4u : 3u;
+}
+
+// The model parameters, once, in file order: writing, reading and comparing
+// (parameterBytes) all walk this list, so they cannot disagree. Each entry
+// names its stored type, the format that introduced it and the value models
+// of older formats imply; enumerations name their largest valid value.
+template <typename Params, typename Visitor>
+void
+forEachParameter (Params& p, Visitor& v)
+{
+  auto& s = p.segmentation;
+  auto& os = s.over_segmentation;
+  v.template field<float> (p.voxel_leaf, "voxel leaf");
+  // 0 region growing, 1 supervoxels, 2 seeded growing (added in the same
+  // format version: older readers reject a 2 as an invalid value).
+  v.enumeration (s.method, 2, "over-segmentation method");
+  v.template field<float> (os.rg_smoothness_angle, "smoothness angle");
+  v.template field<float> (os.rg_curvature_threshold, "curvature threshold");
+  v.template field<std::uint32_t> (os.rg_neighbours, "neighbours");
+  v.template field<float> (os.sv_voxel_resolution, "voxel resolution");
+  v.template field<float> (os.sv_seed_resolution, "seed resolution");
+  v.template field<float> (os.sv_spatial_importance, "spatial importance");
+  v.template field<float> (os.sv_normal_importance, "normal importance");
+  v.enumeration (s.refinement.mode, 2, "refinement mode");
+  v.template field<double> (s.refinement.merge_threshold, "merge threshold");
+  v.template field<float> (s.refinement.curvature_threshold, "refinement curvature threshold");
+  v.template field<float> (s.normal_radius, "normal radius");
+  v.template field<float> (s.contact_radius, "contact radius");
+  v.template field<std::uint8_t> (p.refine_given_segments, "refine given segments");
+  v.template field<double> (p.fpfh_radius, "FPFH radius");
+  v.template field<std::uint8_t> (p.literal_unions, "literal unions");
+  v.template field<std::uint32_t> (p.dictionary_levels, "dictionary levels");
+  v.enumeration (p.word_assignment, 1, "word assignment");
+  v.list (p.description_levels, "description levels");
+  v.template field<std::uint32_t> (p.max_motif_level, "max motif level");
+  v.template field<std::uint32_t> (p.max_occurrences_per_level, "max occurrences");
+  v.enumeration (p.identity, 1, "motif identity");
+  v.template field<double> (p.sigma, "sigma");
+  v.enumeration (p.pooling, 1, "pooling");
+  v.enumeration (p.voting, 1, "voting");
+  v.template field<std::uint64_t> (p.seed, "seed");
+  // Formats 1-2 predate whole-object motifs: their hierarchies are the paper's.
+  v.template field<std::uint32_t> (p.whole_object_levels, "whole-object levels", 3, 0u);
+  // Format 4 is written for condensed models only.
+  v.template field<std::uint32_t> (p.max_prototypes, "prototype budget", 4, 0u);
+  v.template field<double> (p.condense_radius, "condensation radius", 4, 0.0);
+}
+
+struct ParameterWriter
+{
+  internal::BinaryWriter& w;
+  std::uint32_t format;
+
+  template <typename Stored, typename T>
+  void
+  field (const T& x, const char*, std::uint32_t since = 1, T = T ())
+  {
+    if (since <= format)
+      w.write<Stored> (static_cast<Stored> (x));
+  }
+  template <typename E>
+  void
+  enumeration (const E& e, std::uint8_t, const char*)
+  {
+    w.write<std::uint8_t> (static_cast<std::uint8_t> (e));
+  }
+  void
+  list (const std::vector<unsigned>& v, const char*)
+  {
+    w.writeVector (v);
+  }
+};
+
+struct ParameterReader
+{
+  internal::BinaryReader& r;
+  std::uint32_t format;
+
+  template <typename Stored, typename T>
+  void
+  field (T& x, const char* what, std::uint32_t since = 1, T older = T ())
+  {
+    x = since <= format ? static_cast<T> (r.read<Stored> (what)) : older;
+  }
+  template <typename E>
+  void
+  enumeration (E& e, std::uint8_t max, const char* what)
+  {
+    const auto v = r.read<std::uint8_t> (what);
+    if (v > max)
+      throw internal::FormatError (std::string ("invalid value of ") + what);
+    e = static_cast<E> (v);
+  }
+  void
+  list (std::vector<unsigned>& v, const char* what)
+  {
+    v = r.readVector<unsigned> (what);
+  }
+};
+
 void
 writeParameters (const ShapeMotifParameters& p, internal::BinaryWriter& w)
 {
-  w.write<float> (p.voxel_leaf);
-  const auto& s = p.segmentation;
-  w.write<std::uint8_t> (static_cast<std::uint8_t> (s.method));
-  w.write<float> (s.over_segmentation.rg_smoothness_angle);
-  w.write<float> (s.over_segmentation.rg_curvature_threshold);
-  w.write<std::uint32_t> (s.over_segmentation.rg_neighbours);
-  w.write<float> (s.over_segmentation.sv_voxel_resolution);
-  w.write<float> (s.over_segmentation.sv_seed_resolution);
-  w.write<float> (s.over_segmentation.sv_spatial_importance);
-  w.write<float> (s.over_segmentation.sv_normal_importance);
-  w.write<std::uint8_t> (static_cast<std::uint8_t> (s.refinement.mode));
-  w.write<double> (s.refinement.merge_threshold);
-  w.write<float> (s.refinement.curvature_threshold);
-  w.write<float> (s.normal_radius);
-  w.write<float> (s.contact_radius);
-  w.write<std::uint8_t> (p.refine_given_segments ? 1 : 0);
-  w.write<double> (p.fpfh_radius);
-  w.write<std::uint8_t> (p.literal_unions ? 1 : 0);
-  w.write<std::uint32_t> (p.dictionary_levels);
-  w.write<std::uint8_t> (static_cast<std::uint8_t> (p.word_assignment));
-  w.writeVector (p.description_levels);
-  w.write<std::uint32_t> (p.max_motif_level);
-  w.write<std::uint32_t> (p.max_occurrences_per_level);
-  w.write<std::uint8_t> (static_cast<std::uint8_t> (p.identity));
-  w.write<double> (p.sigma);
-  w.write<std::uint8_t> (static_cast<std::uint8_t> (p.pooling));
-  w.write<std::uint8_t> (static_cast<std::uint8_t> (p.voting));
-  w.write<std::uint64_t> (p.seed);
-  w.write<std::uint32_t> (p.whole_object_levels); // format 3
-}
-
-template <typename E>
-E
-readEnum (internal::BinaryReader& r, std::uint8_t max, const char* what)
-{
-  const auto v = r.read<std::uint8_t> (what);
-  if (v > max)
-    throw internal::FormatError (std::string ("invalid value of ") + what);
-  return static_cast<E> (v);
+  ParameterWriter writer{w, formatFor (p)};
+  forEachParameter (p, writer);
 }
 
 ShapeMotifParameters
 readParameters (internal::BinaryReader& r, std::uint32_t format)
 {
   ShapeMotifParameters p;
-  p.voxel_leaf = r.read<float> ("voxel leaf");
-  auto& s = p.segmentation;
-  // 0 region growing, 1 supervoxels, 2 seeded growing (added in the same
-  // format version: older readers reject a 2 as an invalid value).
-  s.method = readEnum<OverSegmentationMethod> (r, 2, "over-segmentation method");
-  s.over_segmentation.rg_smoothness_angle = r.read<float> ("smoothness angle");
-  s.over_segmentation.rg_curvature_threshold = r.read<float> ("curvature threshold");
-  s.over_segmentation.rg_neighbours = r.read<std::uint32_t> ("neighbours");
-  s.over_segmentation.sv_voxel_resolution = r.read<float> ("voxel resolution");
-  s.over_segmentation.sv_seed_resolution = r.read<float> ("seed resolution");
-  s.over_segmentation.sv_spatial_importance = r.read<float> ("spatial importance");
-  s.over_segmentation.sv_normal_importance = r.read<float> ("normal importance");
-  s.refinement.mode = readEnum<RefinementMode> (r, 2, "refinement mode");
-  s.refinement.merge_threshold = r.read<double> ("merge threshold");
-  s.refinement.curvature_threshold = r.read<float> ("refinement curvature threshold");
-  s.normal_radius = r.read<float> ("normal radius");
-  s.contact_radius = r.read<float> ("contact radius");
-  p.refine_given_segments = r.read<std::uint8_t> ("refine given segments") != 0;
-  p.fpfh_radius = r.read<double> ("FPFH radius");
-  p.literal_unions = r.read<std::uint8_t> ("literal unions") != 0;
-  p.dictionary_levels = r.read<std::uint32_t> ("dictionary levels");
-  p.word_assignment = readEnum<HierarchicalDictionary::WordAssignment> (r, 1, "word assignment");
-  p.description_levels = r.readVector<unsigned> ("description levels");
-  p.max_motif_level = r.read<std::uint32_t> ("max motif level");
-  p.max_occurrences_per_level = r.read<std::uint32_t> ("max occurrences");
-  p.identity = readEnum<MotifIdentity> (r, 1, "motif identity");
-  p.sigma = r.read<double> ("sigma");
-  p.pooling = readEnum<ActivationPooling> (r, 1, "pooling");
-  p.voting = readEnum<EnsembleVoting> (r, 1, "voting");
-  p.seed = r.read<std::uint64_t> ("seed");
-  // Formats 1-2 predate whole-object motifs: their hierarchies are the paper's.
-  p.whole_object_levels = format >= 3 ? r.read<std::uint32_t> ("whole-object levels") : 0u;
+  ParameterReader reader{r, format};
+  forEachParameter (p, reader);
+  if (format >= 4 && !condensing (p))
+    throw internal::FormatError ("a format-4 model without condensation");
   return p;
 }
 
@@ -253,6 +299,8 @@ checkParameters (const ShapeMotifParameters& p, std::string& why)
     why = "max_occurrences_per_level must be >= 1";
   else if (p.whole_object_levels > p.max_motif_level)
     why = "whole_object_levels must be <= max_motif_level";
+  else if (!(p.condense_radius >= 0.0 && p.condense_radius < 1.0))
+    why = "condense_radius must be in [0, 1)";
   else
   {
     for (const auto f : p.description_levels)
@@ -649,6 +697,8 @@ ShapeMotifModel::configureEnsemble (MotifEnsemble& ensemble) const
   ensemble.setDescriptionLevels (params_.description_levels);
   ensemble.setMaxLevel (params_.max_motif_level);
   ensemble.setWholeObjectLevels (params_.whole_object_levels);
+  ensemble.setMaxPrototypes (params_.max_prototypes);
+  ensemble.setCondenseRadius (params_.condense_radius);
   ensemble.setMaxOccurrencesPerLevel (params_.max_occurrences_per_level);
   ensemble.setIdentity (params_.identity);
   ensemble.setSigma (params_.sigma);
@@ -926,7 +976,7 @@ ShapeMotifModel::toBytes () const
   writeFamiliarity (familiarity_, w);
   w.write<double> (calibration_.temperature);
   w.write<std::uint64_t> (calibration_.objects);
-  return internal::wrapModel (learnedBytes () + w.bytes ());
+  return internal::wrapModel (learnedBytes () + w.bytes (), formatFor (params_));
 }
 
 bool
@@ -964,6 +1014,9 @@ ShapeMotifModel::fromBytes (const std::string& bytes, std::string* error)
     MotifEnsemble ensemble;
     if (!ensemble.fromBytes (ens_bytes, &why))
       throw internal::FormatError ("motif hierarchies: " + why);
+    if (ensemble.getMaxPrototypes () != params.max_prototypes ||
+        ensemble.getCondenseRadius () != params.condense_radius)
+      throw internal::FormatError ("the motif hierarchies' condensation differs from the model's");
     params_ = std::move (params);
     dictionary_ = std::move (dictionary);
     updateDictionaryId ();

@@ -20,8 +20,9 @@ namespace shape_motif
 namespace
 {
 constexpr std::uint32_t kEnsembleTag = 0x31454D53; // "SME1"
-constexpr std::uint32_t kEnsembleVersion = 2;      // 2: whole-object levels
-constexpr std::size_t kTrainChunk = 64;            // objects propagated in parallel before in-order insertion
+// 2: whole-object levels; 3: prototype budget (written only when condensing).
+constexpr std::uint32_t kEnsembleVersion = 3;
+constexpr std::size_t kTrainChunk = 64; // objects propagated in parallel before in-order insertion
 
 void
 fail (std::string* error, const std::string& message)
@@ -50,6 +51,8 @@ MotifEnsemble::rebuildHierarchies ()
     h.setMaxOccurrencesPerLevel (max_occurrences_);
     h.setIdentity (identity_);
     h.setWholeObjectLevels (whole_object_levels_);
+    h.setMaxPrototypes (max_prototypes_);
+    h.setCondenseRadius (condense_radius_);
     h.setSigma (sigma_);
     h.setPooling (pooling_);
     h.setKernelTolerance (tolerance_);
@@ -164,6 +167,53 @@ MotifEnsemble::setWholeObjectLevels (unsigned levels)
   return true;
 }
 
+bool
+MotifEnsemble::setMaxPrototypes (unsigned max_prototypes)
+{
+  if (isTrained ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifEnsemble::setMaxPrototypes] must be set before training\n");
+    return false;
+  }
+  max_prototypes_ = max_prototypes;
+  rebuildHierarchies ();
+  return true;
+}
+
+bool
+MotifEnsemble::setCondenseRadius (double radius)
+{
+  if (isTrained () || !(radius >= 0.0) || !(radius < 1.0))
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifEnsemble::setCondenseRadius] radius must be in [0, 1), before training\n");
+    return false;
+  }
+  condense_radius_ = radius;
+  rebuildHierarchies ();
+  return true;
+}
+
+double
+MotifEnsemble::getKernelErrorBound () const
+{
+  double bound = 0.0;
+  for (const auto& h : hierarchies_)
+    bound = std::max (bound, h.getKernelErrorBound ());
+  return bound;
+}
+
+void
+MotifEnsemble::condense (bool streaming)
+{
+  std::vector<internal::PrototypeSet*> sets;
+  for (auto& h : hierarchies_)
+    internal::collectSetsToCondense (*h.d_, streaming, sets);
+  const long n = static_cast<long> (sets.size ());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threadCount(threads_))
+  for (long i = 0; i < n; ++i)
+    sets[i]->condense (max_prototypes_, condense_radius_);
+}
+
 void
 MotifEnsemble::setSigma (double sigma)
 {
@@ -218,6 +268,7 @@ MotifEnsemble::validate (const ObjectGraph& object, std::string& error) const
 void
 MotifEnsemble::finalizeIndexes ()
 {
+  condense (false);
   std::vector<internal::PrototypeSet*> dirty;
   for (auto& h : hierarchies_)
     for (auto& lv : h.d_->levels)
@@ -280,6 +331,7 @@ MotifEnsemble::addTrainingInstances (const std::vector<ObjectGraph>& objects, co
     for (long i = 0; i < count; ++i)
       for (std::size_t h = 0; h < num_h; ++h)
         hierarchies_[h].insert (props[i], keys[i * num_h + h], labels[start + i]);
+    condense (true);
   }
   // Every hierarchy knows every category, even one absent from this shard.
   for (auto& h : hierarchies_)
@@ -321,9 +373,11 @@ MotifEnsemble::merge (const MotifEnsemble& other, std::string* error)
     return false;
   }
   if (other.max_level_ != max_level_ || other.max_occurrences_ != max_occurrences_ || other.identity_ != identity_ ||
-      other.whole_object_levels_ != whole_object_levels_)
+      other.whole_object_levels_ != whole_object_levels_ || other.max_prototypes_ != max_prototypes_ ||
+      other.condense_radius_ != condense_radius_)
   {
-    fail (error, "models differ in max level, max occurrences per level, motif identity or whole-object levels");
+    fail (error, "models differ in max level, max occurrences per level, motif identity, whole-object levels or "
+                 "condensation (budget, radius)");
     return false;
   }
   std::vector<MotifHierarchy> merged (hierarchies_);
@@ -467,8 +521,9 @@ MotifEnsemble::fromBytes (const std::string& bytes, std::string* error)
 void
 MotifEnsemble::serialize (internal::BinaryWriter& w) const
 {
+  const bool condensed = max_prototypes_ > 0 || condense_radius_ > 0.0;
   w.write<std::uint32_t> (kEnsembleTag);
-  w.write<std::uint32_t> (kEnsembleVersion);
+  w.write<std::uint32_t> (condensed ? kEnsembleVersion : 2u);
   w.writeVector (std::vector<std::uint32_t> (levels_.begin (), levels_.end ()));
   w.write<std::uint64_t> (names_.size ());
   for (const auto& n : names_)
@@ -482,6 +537,11 @@ MotifEnsemble::serialize (internal::BinaryWriter& w) const
   w.write<double> (sigma_);
   w.write<double> (tolerance_);
   w.write<std::uint32_t> (whole_object_levels_);
+  if (condensed)
+  {
+    w.write<std::uint32_t> (max_prototypes_);
+    w.write<double> (condense_radius_);
+  }
   for (const auto& h : hierarchies_)
     h.serialize (w);
 }
@@ -517,6 +577,14 @@ MotifEnsemble::deserialize (internal::BinaryReader& r, std::string* error)
     e.sigma_ = r.read<double> ("sigma");
     e.tolerance_ = r.read<double> ("tolerance");
     e.whole_object_levels_ = version >= 2 ? r.read<std::uint32_t> ("whole-object levels") : 0u;
+    if (version >= 3)
+    {
+      e.max_prototypes_ = r.read<std::uint32_t> ("prototype budget");
+      e.condense_radius_ = r.read<double> ("condensation radius");
+      if (!(e.condense_radius_ >= 0.0 && e.condense_radius_ < 1.0) ||
+          (e.max_prototypes_ == 0 && e.condense_radius_ == 0.0))
+        throw internal::FormatError ("invalid condensation parameters");
+    }
     std::set<std::uint32_t> unique (levels.begin (), levels.end ());
     std::set<std::string> unique_names (names.begin (), names.end ());
     if (levels.empty () || unique.size () != levels.size () || unique.count (0) ||
@@ -539,7 +607,8 @@ MotifEnsemble::deserialize (internal::BinaryReader& r, std::string* error)
         throw internal::FormatError (herror);
       if (h.getDescriptionLevel () != f || h.getMaxLevel () != e.max_level_ ||
           h.getMaxOccurrencesPerLevel () != e.max_occurrences_ || h.getIdentity () != e.identity_ ||
-          h.getWholeObjectLevels () != e.whole_object_levels_ || h.getNumberOfLabels () > e.names_.size ())
+          h.getWholeObjectLevels () != e.whole_object_levels_ || h.getMaxPrototypes () != e.max_prototypes_ ||
+          h.getCondenseRadius () != e.condense_radius_ || h.getNumberOfLabels () > e.names_.size ())
         throw internal::FormatError ("hierarchy inconsistent with the ensemble parameters");
       e.hierarchies_.push_back (std::move (h));
     }

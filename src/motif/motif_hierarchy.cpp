@@ -21,7 +21,9 @@ using internal::MotifVertex;
 namespace
 {
 constexpr std::uint32_t kHierarchyTag = 0x31484D53; // "SMH1"
-constexpr std::uint32_t kHierarchyVersion = 2;      // 2: whole-object levels
+// 2: whole-object levels; 3: condensed prototypes (written only by a
+// hierarchy that condenses, so exact hierarchies keep version 2 bytes).
+constexpr std::uint32_t kHierarchyVersion = 3;
 
 template <typename T>
 T
@@ -156,6 +158,53 @@ MotifHierarchy::getWholeObjectLevels () const
   return d_->whole_object_levels;
 }
 
+bool
+MotifHierarchy::setMaxPrototypes (unsigned max_prototypes)
+{
+  if (!d_->objects.empty ())
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifHierarchy::setMaxPrototypes] must be set before training\n");
+    return false;
+  }
+  d_->max_prototypes = max_prototypes;
+  return true;
+}
+
+unsigned
+MotifHierarchy::getMaxPrototypes () const
+{
+  return d_->max_prototypes;
+}
+
+bool
+MotifHierarchy::setCondenseRadius (double radius)
+{
+  if (!d_->objects.empty () || !(radius >= 0.0) || !(radius < 1.0))
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifHierarchy::setCondenseRadius] radius must be in [0, 1), before training\n");
+    return false;
+  }
+  d_->condense_radius = radius;
+  return true;
+}
+
+double
+MotifHierarchy::getCondenseRadius () const
+{
+  return d_->condense_radius;
+}
+
+double
+MotifHierarchy::getKernelErrorBound () const
+{
+  double bound = 0.0;
+  for (const auto& lv : d_->levels)
+    for (const auto& v : lv.vertices)
+      for (const auto& p : v.prototypes)
+        bound = std::max (bound, p.kernelErrorBound (d_->sigma));
+  return bound;
+}
+
 void
 MotifHierarchy::setSigma (double sigma)
 {
@@ -250,7 +299,10 @@ MotifHierarchy::getLevelSize (std::size_t level) const
   size.edges = lv.edges.size ();
   for (const auto& v : lv.vertices)
     for (const auto& p : v.prototypes)
+    {
       size.prototypes += p.size ();
+      size.descriptions += p.count ();
+    }
   return size;
 }
 
@@ -277,7 +329,7 @@ MotifHierarchy::stimulus (std::size_t level, std::size_t vertex, int label, cons
     return 0.0;
   const internal::KernelQuery kq (q);
   return set.kernelSum (kq, d_->sigma, internal::kernelRadius (d_->sigma, d_->tolerance), d_->use_index) /
-         static_cast<double> (set.size ());
+         static_cast<double> (set.count ());
 }
 
 // ---------------------------------------------------------------- training
@@ -346,9 +398,14 @@ MotifHierarchy::insert (const internal::Propagation& prop,
 
 namespace
 {
+// Condenses the sets over the budget, flushes the edges, (re)builds the indexes.
 void
 buildIndexes (MotifHierarchyData& d)
 {
+  std::vector<internal::PrototypeSet*> sets;
+  internal::collectSetsToCondense (d, false, sets);
+  for (auto* p : sets)
+    p->condense (d.max_prototypes, d.condense_radius);
   for (auto& lv : d.levels)
     lv.flushEdges ();
   for (auto& lv : d.levels)
@@ -395,10 +452,11 @@ MotifHierarchy::merge (const MotifHierarchy& other_in, std::string* error)
   const auto& o = *other_copy.d_;
   if (o.description_level != d_->description_level || o.max_level != d_->max_level ||
       o.max_occurrences != d_->max_occurrences || o.identity != d_->identity ||
-      o.whole_object_levels != d_->whole_object_levels)
+      o.whole_object_levels != d_->whole_object_levels || o.max_prototypes != d_->max_prototypes ||
+      o.condense_radius != d_->condense_radius)
   {
-    fail (error, "hierarchies differ in description level, max level, max occurrences, identity or whole-object "
-                 "levels");
+    fail (error, "hierarchies differ in description level, max level, max occurrences, identity, whole-object "
+                 "levels or condensation (budget, radius)");
     return false;
   }
   if (d_->objects.size () < o.objects.size ())
@@ -567,10 +625,10 @@ MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::P
             const double sum = whole ? set.kernelSum (q, d.sigma, 0.0, false, &response.kernel_evaluations)
                                      : set.kernelSum (q, d.sigma, radius, d.use_index, &response.kernel_evaluations);
             support += sum;
-            double s = sum / static_cast<double> (set.size ());
+            double s = sum / static_cast<double> (set.count ());
             if (loo && y == y0)
-              s = set.size () > own.size ()
-                      ? std::max (0.0, sum - own_sum) / static_cast<double> (set.size () - own.size ())
+              s = set.count () > own.size ()
+                      ? std::max (0.0, sum - own_sum) / static_cast<double> (set.count () - own.size ())
                       : 0.0;
             if (d.pooling == ActivationPooling::MAX)
               alpha[y] = std::max (alpha[y], s);
@@ -669,8 +727,9 @@ MotifHierarchy::serialize (internal::BinaryWriter& w) const
 {
   const auto& d = *d_;
   const std::size_t num_labels = d.objects.size ();
+  const bool condensed = internal::condenses (d);
   w.write<std::uint32_t> (kHierarchyTag);
-  w.write<std::uint32_t> (kHierarchyVersion);
+  w.write<std::uint32_t> (condensed ? kHierarchyVersion : 2u);
   w.write<std::uint32_t> (d.description_level);
   w.write<std::uint32_t> (d.max_level);
   w.write<std::uint32_t> (d.max_occurrences);
@@ -680,6 +739,11 @@ MotifHierarchy::serialize (internal::BinaryWriter& w) const
   w.write<double> (d.sigma);
   w.write<double> (d.tolerance);
   w.write<std::uint32_t> (d.whole_object_levels);
+  if (condensed)
+  {
+    w.write<std::uint32_t> (d.max_prototypes);
+    w.write<double> (d.condense_radius);
+  }
   w.writeVector (d.objects);
   w.write<std::uint32_t> (static_cast<std::uint32_t> (d.levels.size ()));
   for (const auto& lv : d.levels)
@@ -696,9 +760,19 @@ MotifHierarchy::serialize (internal::BinaryWriter& w) const
       for (std::size_t y = 0; y < num_labels; ++y)
         act[y] = at (v.activations, y);
       w.writeVector (act);
-      static const std::vector<float> empty;
+      static const internal::PrototypeSet empty;
       for (std::size_t y = 0; y < num_labels; ++y)
-        w.writeVector (y < v.prototypes.size () ? v.prototypes[y].sqrt_values : empty);
+      {
+        const auto& set = y < v.prototypes.size () ? v.prototypes[y] : empty;
+        w.writeVector (set.sqrt_values);
+        // Weights and covering radii of a condensed hierarchy's non-empty sets.
+        if (condensed && set.size () > 0)
+        {
+          w.writeVector (set.weights ());
+          w.writeVector (set.radii ());
+          w.writeVector (set.spreads ());
+        }
+      }
     }
     // Sorted edges as LEB128 varints of the deltas (mostly 1-2 bytes each).
     w.write<std::uint64_t> (lv.edges.size ());
@@ -746,6 +820,13 @@ MotifHierarchy::deserialize (internal::BinaryReader& r, std::string* error)
     d.whole_object_levels = version >= 2 ? r.read<std::uint32_t> ("whole-object levels") : 0u;
     if (d.whole_object_levels > d.max_level)
       throw internal::FormatError ("more whole-object levels than the max level");
+    if (version >= 3)
+    {
+      d.max_prototypes = r.read<std::uint32_t> ("prototype budget");
+      d.condense_radius = r.read<double> ("condensation radius");
+      if (!(d.condense_radius >= 0.0 && d.condense_radius < 1.0) || !internal::condenses (d))
+        throw internal::FormatError ("invalid condensation parameters");
+    }
     if (d.description_level == 0 || d.max_level == 0 || d.max_occurrences == 0 || identity > 1 || pooling > 1 ||
         use_index > 1 || !(d.sigma > 0.0) || !std::isfinite (d.sigma) || !(d.tolerance >= 0.0) || d.tolerance >= 1.0)
       throw internal::FormatError ("invalid hierarchy parameters");
@@ -788,13 +869,22 @@ MotifHierarchy::deserialize (internal::BinaryReader& r, std::string* error)
         v.prototypes.resize (num_labels);
         for (std::size_t y = 0; y < num_labels; ++y)
         {
-          v.prototypes[y].sqrt_values = r.readVector<float> ("prototypes");
-          const auto& s = v.prototypes[y].sqrt_values;
+          auto s = r.readVector<float> ("prototypes");
           if (s.size () % internal::kBins != 0)
             throw internal::FormatError ("prototype length is not a multiple of 33");
           for (const auto x : s)
             if (!(x >= 0.0f) || !std::isfinite (x))
               throw internal::FormatError ("invalid prototype value");
+          std::vector<std::uint32_t> weights;
+          std::vector<float> radii, spreads;
+          if (internal::condenses (d) && !s.empty ())
+          {
+            weights = r.readVector<std::uint32_t> ("prototype weights");
+            radii = r.readVector<float> ("covering radii");
+            spreads = r.readVector<float> ("prototype spreads");
+          }
+          if (!v.prototypes[y].assign (std::move (s), std::move (weights), std::move (radii), std::move (spreads)))
+            throw internal::FormatError ("invalid prototype weights, covering radii or spreads");
         }
       }
       const auto num_edges = r.readCount (1, "motif edges");

@@ -72,6 +72,8 @@ struct MotifHierarchyData
   unsigned max_occurrences = defaults::kMaxOccurrencesPerLevel;
   MotifIdentity identity = MotifIdentity::LABELED_GRAPH;
   unsigned whole_object_levels = defaults::kWholeObjectLevels;
+  unsigned max_prototypes = 0;  ///< condensation budget per vertex and label (0: none)
+  double condense_radius = 0.0; ///< condensation radius, JS distance (0: none)
   double sigma = defaults::kSigma;
   ActivationPooling pooling = ActivationPooling::MAX;
   double tolerance = 1e-12;
@@ -80,6 +82,36 @@ struct MotifHierarchyData
   std::vector<std::uint32_t> objects; ///< N_y
   std::vector<MotifLevel> levels;
 };
+
+/// Whether the hierarchy condenses its prototype sets.
+inline bool
+condenses (const MotifHierarchyData& d)
+{
+  return d.max_prototypes > 0 || d.condense_radius > 0.0;
+}
+
+/// The prototype sets of a condensing hierarchy that need condensing: with
+/// \a streaming (during training) those that doubled since they were last
+/// condensed (at least 64 prototypes), so memory follows the condensed size;
+/// otherwise every set with new prototypes (over the budget, without a radius).
+inline void
+collectSetsToCondense (MotifHierarchyData& d, bool streaming, std::vector<PrototypeSet*>& out)
+{
+  if (!condenses (d))
+    return;
+  for (auto& lv : d.levels)
+    for (auto& v : lv.vertices)
+      for (auto& p : v.prototypes)
+      {
+        const std::size_t fresh = p.unsettled (), n = p.size ();
+        if (fresh == 0)
+          continue;
+        if (streaming ? n < 2 * std::max<std::size_t> (n - fresh, 64)
+                      : !(d.condense_radius > 0.0) && n <= d.max_prototypes)
+          continue;
+        out.push_back (&p);
+      }
+}
 
 } // namespace internal
 } // namespace shape_motif

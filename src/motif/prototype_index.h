@@ -16,6 +16,7 @@
 
 #include <pcl_shape_motif/common.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -47,17 +48,91 @@ public:
   /// (default sigma 0.005).
   std::vector<float> sqrt_values;
 
+  /// Stored prototypes.
   std::size_t
   size () const
   {
     return sqrt_values.size () / kBins;
   }
 
+  /// Training descriptions the set stands for: size () for an exact set, the
+  /// sum of the weights for a condensed one (|P_y(v)| of Eq. 1).
+  std::uint64_t
+  count () const
+  {
+    return weights_.empty () ? size () : count_;
+  }
+
+  /// Weight of each stored prototype (empty: every weight is 1).
+  const std::vector<std::uint32_t>&
+  weights () const
+  {
+    return weights_;
+  }
+
+  /// Covering radius of each stored prototype (empty for an exact set):
+  /// every training description it stands for lies within this
+  /// Jensen-Shannon distance (sqrt of the divergence, a metric) of it.
+  const std::vector<float>&
+  radii () const
+  {
+    return radii_;
+  }
+
+  /// Spread of each stored prototype (empty for an exact set): the
+  /// weighted mean squared Jensen-Shannon distance of the descriptions it
+  /// stands for from it (<= radius^2).
+  const std::vector<float>&
+  spreads () const
+  {
+    return spreads_;
+  }
+
+  /// Largest covering radius (0 for an exact set).
+  double
+  coveringRadius () const;
+
+  /// Bound on |alpha - alpha_exact| for any query: the weight-averaged
+  /// kernelModulus of twice the covering radii (see kernelSum); 0 when exact.
+  double
+  kernelErrorBound (double sigma) const;
+
   void
   add (const Description& d);
 
+  /// Appends the prototypes (weights, radii) of \a other.
   void
   append (const PrototypeSet& other);
+
+  /// Replaces the contents (deserialization). \a weights, \a radii and
+  /// \a spreads all empty (exact) or one per prototype, weights >= 1, radii
+  /// finite and >= 0, spreads in [0, radius^2]. False (unchanged) otherwise.
+  bool
+  assign (std::vector<float> sqrt_values, std::vector<std::uint32_t> weights, std::vector<float> radii,
+          std::vector<float> spreads);
+
+  /// Condensation, in the Jensen-Shannon distance (a metric):
+  /// 1. \a max_radius > 0: leader clustering in storage order -- each
+  ///    prototype joins the nearest earlier leader within \a max_radius, or
+  ///    becomes a leader.
+  /// 2. \a max_size > 0 and more left: greedy k-centre (Gonzalez) -- the first
+  ///    centre is the first prototype, each next one the prototype farthest
+  ///    from the centres so far (ties: the lowest index), until there are
+  ///    \a max_size.
+  /// Each group becomes its weighted mean (in p), weighing the sum of its
+  /// members' weights, with the covering radius the largest distance plus
+  /// covering radius of a member (triangle inequality). Deterministic; returns true if the set changed. The index
+  /// must be rebuilt afterwards.
+  bool
+  condense (std::size_t max_size, double max_radius);
+
+  /// Prototypes appended since the last condense () (all, for a set never
+  /// condensed).
+  std::size_t
+  unsettled () const
+  {
+    return size () - std::min (settled_, size ());
+  }
 
   /// (Re)builds the vantage-point tree and cached entropies; call after changes.
   void
@@ -69,8 +144,17 @@ public:
     return plogp_.size () == size ();
   }
 
-  /// Sum over prototypes of exp(-JS^2 / (2 sigma^2)); with \a radius > 0 and a
-  /// built index, only prototypes within radius (sqrt space) are visited.
+  /// Sum over prototypes of weight * exp(-(JS + spread)^2 / (2 sigma^2)) (Eq. 1;
+  /// spread 0 for exact sets); with \a radius > 0 and a built index, only
+  /// prototypes within radius (sqrt space) are visited.
+  ///
+  /// A representative stands for descriptions p_i around it; sqrt(JS) is a
+  /// Hilbertian metric, and in high dimension their distances to a query at
+  /// JS distance D are close to sqrt(D^2 + d_i^2), so the group's kernel sum
+  /// is approximated by W exp(-(D^2 + s)^2 / (2 sigma^2)) with s the mean d_i^2
+  /// (the spread): the group keeps its extent instead of collapsing onto one
+  /// point. Both sqrt(D^2 + s) and every d(p_i, q) lie in [D - r, D + r] (r its
+  /// covering radius), so each term is off by at most kernelModulus (2 r).
   double
   kernelSum (const KernelQuery& q, double sigma, double radius, bool use_index,
              std::uint64_t* evaluations = nullptr) const;
@@ -86,6 +170,29 @@ private:
   double
   halfPlogp (std::size_t i) const;
 
+  double
+  weight (std::size_t i) const
+  {
+    return weights_.empty () ? 1.0 : static_cast<double> (weights_[i]);
+  }
+
+  double
+  spread (std::size_t i) const
+  {
+    return spreads_.empty () ? 0.0 : static_cast<double> (spreads_[i]);
+  }
+
+  bool
+  condenseByRadius (double max_radius);
+
+  bool
+  condenseToSize (std::size_t max_size);
+
+  /// Replaces the set by one representative per group (the weighted mean of
+  /// its members); nearest[i] < groups is prototype i's group.
+  void
+  regroup (std::size_t groups, const std::vector<std::uint32_t>& nearest);
+
   void
   build (std::size_t lo, std::size_t hi);
 
@@ -93,10 +200,28 @@ private:
   search (std::size_t lo, std::size_t hi, const KernelQuery& q, double inv_two_sigma2, double radius, double& sum,
           std::uint64_t& evaluations) const;
 
+  std::vector<std::uint32_t> weights_;
+  std::vector<float> radii_;
+  std::vector<float> spreads_;
+  std::uint64_t count_ = 0;          ///< sum of weights_ (when not empty)
+  std::size_t settled_ = 0;          ///< size () after the last condensation
   std::vector<std::uint32_t> order_; ///< tree layout (positions -> prototype ids)
   std::vector<double> mu_;           ///< median radius of the node at each position
   std::vector<double> plogp_;        ///< 1/2 sum p log2 p per prototype
 };
+
+/// Modulus of continuity of the kernel exp(-JS^2 / (2 sigma^2)) in the
+/// Jensen-Shannon distance d = sqrt(JS): an upper bound of
+/// sup_d |f(d) - f(d + r)| with f(d) = exp(-d^4 / (2 sigma^2)), so moving a
+/// training description by at most r changes its kernel value, for any query,
+/// by at most this. It is min(1, L r) at worst, L = 2^(7/4) (3/4)^(3/4) e^(-3/4)
+/// / sqrt(sigma) = 1.2805 / sqrt(sigma) the largest slope of f, and much less
+/// once r is comparable to the kernel's width (f is flat at 0 and far out);
+/// computed from a table of sup_u [g(u) - g(u + t)], g(u) = exp(-u^4 / 2),
+/// t = r / sqrt(sigma), rounded up in t and padded by the table's
+/// discretization error.
+double
+kernelModulus (double r, double sigma);
 
 /// Radius in sqrt space beyond which kernel values are < tol (see above).
 double

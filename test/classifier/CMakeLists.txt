@@ -1,1 +1,1 @@
-shape_motif_add_gtest(test_shape_motif_hierarchy test_shape_motif_hierarchy.cpp)
+shape_motif_add_gtest(test_shape_motif_hierarchy test_shape_motif_hierarchy.cpp test_condensed_real.cpp)

@@ -1,6 +1,7 @@
 shape_motif_add_gtest(test_motif
   test_motif.cpp
-  test_motif_synthetic.cpp)
+  test_motif_synthetic.cpp
+  test_condensation.cpp)
 
 # Timing tool for the report / eval (not run by CTest).
 add_executable(bench_motif bench_motif.cpp)

@@ -1,0 +1,279 @@
+// Condensed prototype sets (MotifHierarchy::setMaxPrototypes): the stated
+// bound on alpha holds, weights keep the counts, and condensed ensembles
+// save, load, merge, learn incrementally and train deterministically.
+
+#include <gtest/gtest.h>
+
+#include <pcl_shape_motif/motif_ensemble.h>
+
+#include "motif_test_utils.h"
+
+#include <pcl/console/print.h>
+
+#include <cmath>
+#include <random>
+
+using namespace pcl::shape_motif;
+using pcl::shape_motif::test::SyntheticWorld;
+
+namespace
+{
+struct Data
+{
+  std::vector<ObjectGraph> objects;
+  std::vector<int> labels;
+};
+
+Data
+makeData (const SyntheticWorld& world, std::size_t per_category, unsigned seed)
+{
+  std::mt19937 rng (seed);
+  Data d;
+  for (std::size_t i = 0; i < per_category; ++i)
+    for (int c = 0; c < 3; ++c)
+    {
+      d.objects.push_back (world.sample (c, rng));
+      d.labels.push_back (c);
+    }
+  return d;
+}
+
+MotifEnsemble
+newEnsemble (unsigned max_prototypes, unsigned threads = 2, double radius = 0.0)
+{
+  MotifEnsemble e;
+  e.setCategoryNames ({"box", "cylinder", "sphere"});
+  e.setNumberOfThreads (threads);
+  EXPECT_TRUE (e.setMaxPrototypes (max_prototypes));
+  EXPECT_TRUE (e.setCondenseRadius (radius));
+  return e;
+}
+
+// Every stored prototype set holds at most K; the condensed sets stand for
+// exactly the training descriptions of the exact ones.
+void
+expectBudgetAndCounts (const MotifEnsemble& condensed, const MotifEnsemble& exact, unsigned k)
+{
+  ASSERT_EQ (condensed.getNumberOfHierarchies (), exact.getNumberOfHierarchies ());
+  for (std::size_t h = 0; h < exact.getNumberOfHierarchies (); ++h)
+  {
+    const auto& C = condensed.getHierarchy (h);
+    const auto& E = exact.getHierarchy (h);
+    ASSERT_EQ (C.getNumberOfLevels (), E.getNumberOfLevels ());
+    for (std::size_t l = 1; l <= E.getNumberOfLevels (); ++l)
+    {
+      const auto c = C.getLevelSize (l), e = E.getLevelSize (l);
+      EXPECT_EQ (c.vertices, e.vertices);
+      EXPECT_EQ (c.edges, e.edges);
+      EXPECT_EQ (c.descriptions, e.prototypes);
+      EXPECT_LE (c.prototypes, e.prototypes);
+      if (k > 0)
+        EXPECT_LE (c.prototypes, c.vertices * 3 * k);
+    }
+  }
+}
+
+// max over vertices, labels and queries of |alpha_condensed - alpha_exact| -
+// bound; must stay <= 0.
+double
+worstExcess (const MotifHierarchy& condensed, const MotifHierarchy& exact, const std::vector<Description>& queries,
+             std::size_t& nonzero, double& max_diff)
+{
+  const double bound = condensed.getKernelErrorBound ();
+  double worst = -bound;
+  for (std::size_t l = 1; l <= exact.getNumberOfLevels (); ++l)
+    for (std::size_t v = 0; v < exact.getLevelSize (l).vertices; ++v)
+      for (int y = 0; y < 3; ++y)
+        for (const auto& q : queries)
+        {
+          const double a = condensed.stimulus (l, v, y, q), b = exact.stimulus (l, v, y, q);
+          worst = std::max (worst, std::abs (a - b) - bound);
+          max_diff = std::max (max_diff, std::abs (a - b));
+          nonzero += b > 1e-3;
+        }
+  return worst;
+}
+
+class Condensation : public ::testing::Test
+{
+protected:
+  static void
+  SetUpTestSuite ()
+  {
+    pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);
+    world_ = new SyntheticWorld (11);
+    // Enough objects that level-1 sets hold hundreds of prototypes.
+    train_ = new Data (makeData (*world_, 120, 400));
+    test_ = new Data (makeData (*world_, 20, 200));
+  }
+  static void
+  TearDownTestSuite ()
+  {
+    delete world_;
+    delete train_;
+    delete test_;
+  }
+  static SyntheticWorld* world_;
+  static Data* train_;
+  static Data* test_;
+};
+SyntheticWorld* Condensation::world_ = nullptr;
+Data* Condensation::train_ = nullptr;
+Data* Condensation::test_ = nullptr;
+} // namespace
+
+// In the default world (30 % per-bin noise) clusters are wider than the
+// kernel and the worst-case bound is near 1; with 1 % noise it is tight
+// enough to fail on a wrong weight or radius.
+TEST_F (Condensation, AlphaStaysWithinTheStatedBound)
+{
+  SyntheticWorld tight (11);
+  tight.noise = 0.01;
+  const Data tight_train = makeData (tight, 60, 400);
+  for (const SyntheticWorld* world : {world_, &tight})
+  {
+    const Data& train = world == world_ ? *train_ : tight_train;
+    MotifEnsemble exact = newEnsemble (0);
+    ASSERT_TRUE (exact.train (train.objects, train.labels));
+    EXPECT_EQ (exact.getKernelErrorBound (), 0.0);
+    std::mt19937 rng (5);
+    // Queries: noisy word bases and training-like segment descriptions.
+    std::vector<Description> queries;
+    for (int k = 0; k < 4; ++k)
+      queries.push_back (test::noisy (world->type_base[rng () % world->type_base.size ()], world->noise, rng));
+    for (std::size_t i = 0; i < 4; ++i)
+      queries.push_back (train.objects[i].description_sums[0] / static_cast<double> (train.objects[i].point_counts[0]));
+    // (budget, radius): k-centre only, leader clustering only, both.
+    using Config = std::vector<std::pair<unsigned, double>>;
+    const Config configs =
+        world == world_ ? Config{{8u, 0.0}, {0u, 0.05}} : Config{{32u, 0.0}, {0u, 0.01}, {16u, 0.02}};
+    for (const auto& [k, radius] : configs)
+    {
+      MotifEnsemble condensed = newEnsemble (k, 2, radius);
+      ASSERT_TRUE (condensed.train (train.objects, train.labels));
+      expectBudgetAndCounts (condensed, exact, k);
+      const double bound = condensed.getKernelErrorBound ();
+      std::size_t nonzero = 0;
+      double max_diff = 0.0;
+      for (std::size_t h = 0; h < exact.getNumberOfHierarchies (); ++h)
+        EXPECT_LE (worstExcess (condensed.getHierarchy (h), exact.getHierarchy (h), queries, nonzero, max_diff), 1e-9)
+            << "noise " << world->noise << " K " << k << " R " << radius << " hierarchy " << h;
+      std::size_t stored = 0;
+      for (std::size_t h = 0; h < condensed.getNumberOfHierarchies (); ++h)
+        for (std::size_t l = 1; l <= condensed.getHierarchy (h).getNumberOfLevels (); ++l)
+          stored += condensed.getHierarchy (h).getLevelSize (l).prototypes;
+      std::size_t exact_stored = 0;
+      for (std::size_t h = 0; h < exact.getNumberOfHierarchies (); ++h)
+        for (std::size_t l = 1; l <= exact.getHierarchy (h).getNumberOfLevels (); ++l)
+          exact_stored += exact.getHierarchy (h).getLevelSize (l).prototypes;
+      EXPECT_EQ (bound > 0.0, stored < exact_stored); // a bound exactly when something was merged
+      std::printf ("[ measured ] noise %.2f, K %2u, R %.2f: %zu prototypes, max |alpha - exact| %.3g, stated bound "
+                   "%.3g, %zu alphas > 1e-3\n",
+                   world->noise, k, radius, stored, max_diff, bound, nonzero);
+      EXPECT_GT (nonzero, 20u);
+      if (world == &tight && (k >= 32 || (k == 0 && radius <= 0.01)))
+        EXPECT_LT (bound, 0.5); // informative where clusters are tight
+    }
+  }
+}
+
+TEST_F (Condensation, LargeBudgetIsExact)
+{
+  // No set exceeds the budget: the model equals the exact one except for
+  // the stored budget (same alphas, same labels).
+  MotifEnsemble exact = newEnsemble (0), roomy = newEnsemble (1u << 20);
+  ASSERT_TRUE (exact.train (train_->objects, train_->labels));
+  ASSERT_TRUE (roomy.train (train_->objects, train_->labels));
+  EXPECT_EQ (roomy.getKernelErrorBound (), 0.0);
+  std::vector<MotifEnsembleResult> a, b;
+  ASSERT_TRUE (exact.classify (test_->objects, a));
+  ASSERT_TRUE (roomy.classify (test_->objects, b));
+  for (std::size_t i = 0; i < a.size (); ++i)
+  {
+    EXPECT_EQ (a[i].label, b[i].label);
+    for (std::size_t y = 0; y < a[i].responses.size (); ++y)
+      EXPECT_EQ (a[i].responses[y], b[i].responses[y]);
+  }
+}
+
+TEST_F (Condensation, SaveLoadMergeIncrementalAndThreads)
+{
+  const unsigned k = 8;
+  const Data small = makeData (*world_, 40, 401);
+  MotifEnsemble exact = newEnsemble (0);
+  ASSERT_TRUE (exact.train (small.objects, small.labels));
+  MotifEnsemble one = newEnsemble (k, 1), two = newEnsemble (k, 2);
+  ASSERT_TRUE (one.train (small.objects, small.labels));
+  ASSERT_TRUE (two.train (small.objects, small.labels));
+  const std::string blob = two.toBytes ();
+  EXPECT_EQ (one.toBytes (), blob);
+  EXPECT_NE (exact.toBytes ().substr (0, 8), blob.substr (0, 8)); // the condensed format says so
+
+  MotifEnsemble loaded;
+  std::string error;
+  ASSERT_TRUE (loaded.fromBytes (blob, &error)) << error;
+  EXPECT_EQ (loaded.toBytes (), blob);
+  EXPECT_EQ (loaded.getMaxPrototypes (), k);
+  EXPECT_EQ (loaded.getKernelErrorBound (), two.getKernelErrorBound ());
+  // Truncations fail cleanly.
+  for (std::size_t len = 0; len < blob.size (); len += std::max<std::size_t> (1, blob.size () / 200))
+    EXPECT_FALSE (MotifEnsemble ().fromBytes (blob.substr (0, len), &error)) << len;
+
+  // Shards: each condensed, merged, condensed again; incremental: one object
+  // at a time into a condensed model. Both keep the budget and the counts,
+  // and their alphas stay within their own bound of the exact model's.
+  const std::size_t half = small.objects.size () / 2;
+  const std::vector<ObjectGraph> a (small.objects.begin (), small.objects.begin () + half);
+  const std::vector<ObjectGraph> b (small.objects.begin () + half, small.objects.end ());
+  const std::vector<int> la (small.labels.begin (), small.labels.begin () + half);
+  const std::vector<int> lb (small.labels.begin () + half, small.labels.end ());
+  MotifEnsemble shard_a = newEnsemble (k), shard_b = newEnsemble (k), incremental = newEnsemble (k);
+  ASSERT_TRUE (shard_a.train (a, la));
+  ASSERT_TRUE (shard_b.train (b, lb));
+  ASSERT_TRUE (shard_a.merge (shard_b, &error)) << error;
+  ASSERT_TRUE (incremental.train (a, la));
+  for (std::size_t i = 0; i < b.size (); i += 7) // every 7th, to keep the test short
+    ASSERT_TRUE (incremental.addTrainingInstance (b[i], lb[i]));
+  expectBudgetAndCounts (shard_a, exact, k);
+  std::mt19937 rng (8);
+  std::vector<Description> queries;
+  for (int q = 0; q < 6; ++q)
+    queries.push_back (test::noisy (world_->type_base[rng () % world_->type_base.size ()], 0.3, rng));
+  std::size_t nonzero = 0;
+  double max_diff = 0.0;
+  for (std::size_t h = 0; h < exact.getNumberOfHierarchies (); ++h)
+    EXPECT_LE (worstExcess (shard_a.getHierarchy (h), exact.getHierarchy (h), queries, nonzero, max_diff), 1e-9);
+  for (std::size_t h = 0; h < incremental.getNumberOfHierarchies (); ++h)
+    for (std::size_t l = 1; l <= incremental.getHierarchy (h).getNumberOfLevels (); ++l)
+    {
+      const auto s = incremental.getHierarchy (h).getLevelSize (l);
+      EXPECT_LE (s.prototypes, s.vertices * 3 * k);
+    }
+  std::vector<MotifEnsembleResult> r;
+  ASSERT_TRUE (incremental.classify (test_->objects, r));
+
+  // A merge across budgets is refused (the budget is part of the model).
+  MotifEnsemble other = newEnsemble (k + 1);
+  ASSERT_TRUE (other.train (b, lb));
+  EXPECT_FALSE (shard_b.merge (other, &error));
+  EXPECT_NE (error.find ("condensation"), std::string::npos) << error;
+}
+
+TEST_F (Condensation, AccuracyCloseToTheExactModel)
+{
+  MotifEnsemble exact = newEnsemble (0), condensed = newEnsemble (16);
+  ASSERT_TRUE (exact.train (train_->objects, train_->labels));
+  ASSERT_TRUE (condensed.train (train_->objects, train_->labels));
+  std::vector<MotifEnsembleResult> a, b;
+  ASSERT_TRUE (exact.classify (test_->objects, a));
+  ASSERT_TRUE (condensed.classify (test_->objects, b));
+  std::size_t ca = 0, cb = 0;
+  for (std::size_t i = 0; i < a.size (); ++i)
+  {
+    ca += a[i].label == test_->labels[i];
+    cb += b[i].label == test_->labels[i];
+  }
+  std::printf ("[ measured ] accuracy exact %.3f, K 16 %.3f (%zu test objects)\n", double (ca) / a.size (),
+               double (cb) / b.size (), a.size ());
+  EXPECT_GE (cb + a.size () / 20, ca);
+}
