@@ -246,10 +246,13 @@ trainInChild (const std::string& dir, const std::string& model_path, unsigned th
     pcl::shape_motif::Dataset dataset;
     pcl::shape_motif::DatasetLoadOptions load_options;
     load_options.min_points = 3;
+    load_options.load_clouds = false; // as shape_motif_train: one cloud at a time
     if (!pcl::shape_motif::loadDataset (dir, dataset, load_options, &message))
       return -1.0;
     std::vector<char> ok;
-    auto described = describeDataset (model, dataset, threads, ok, "training: describing");
+    std::vector<std::string> problems;
+    auto described =
+        describeDataset (model, dataset, threads, ok, "training: describing", &problems, load_options.min_points);
     std::vector<pcl::shape_motif::ObjectDescription> objects;
     std::vector<int> labels;
     for (std::size_t i = 0; i < described.size (); ++i)
@@ -395,6 +398,8 @@ main (int argc, char** argv)
   pcl::shape_motif::ShapeMotifParameters train_params;
   double fpfh_radius = train_params.fpfh_radius;
   float voxel_leaf = train_params.voxel_leaf;
+  double condense_radius = train_params.condense_radius;
+  unsigned max_prototypes = train_params.max_prototypes;
   std::string over_segmentation = "sv";
   unsigned threads = 2, scaling_base = 66, scaling_objects = 30, max_objects = 0, train_per_category = 66;
   std::uint64_t train_seed = 1, scaling_seed = 1;
@@ -428,6 +433,8 @@ main (int argc, char** argv)
     ("segments", po::value (&segments_text)->default_value ("5,20,50"), "segment counts of the segment run, or none")
     ("fpfh-radius", po::value (&fpfh_radius)->default_value (train_params.fpfh_radius), "FPFH radius [m] of the models trained here")
     ("voxel-leaf", po::value (&voxel_leaf)->default_value (train_params.voxel_leaf), "voxel grid leaf [m] of the models trained here")
+    ("condense-radius", po::value (&condense_radius)->default_value (train_params.condense_radius), "prototype condensation radius of the models trained here (0: exact)")
+    ("max-prototypes", po::value (&max_prototypes)->default_value (train_params.max_prototypes), "prototype budget per motif vertex and category of the models trained here (0: none)")
     ("over-segmentation", po::value (&over_segmentation)->default_value ("sv"), "over-segmentation of the models trained here: sv (supervoxels) | sg (seeded growing) | rg (region growing)")
     ("fpfh-check", po::value (&fpfh_check)->default_value (10), "objects on which pcl::FPFHEstimationOMP and the package's FPFH pass (shared search + FPFH) are timed and compared, and PCL's normals with the ones from the shared search")
     ("verbose", po::bool_switch (&verbose), "show PCL's warnings");
@@ -470,6 +477,10 @@ main (int argc, char** argv)
     scaling.clear ();
   train_params.fpfh_radius = fpfh_radius;
   train_params.voxel_leaf = voxel_leaf;
+  if (!(condense_radius >= 0.0 && condense_radius < 1.0))
+    return fail (kApp, "--condense-radius must be in [0, 1)", kExitBadInput);
+  train_params.condense_radius = condense_radius;
+  train_params.max_prototypes = max_prototypes;
   if (over_segmentation == "sv")
     train_params.segmentation.method = pcl::shape_motif::OverSegmentationMethod::SUPERVOXELS;
   else if (over_segmentation == "sg")
@@ -488,7 +499,8 @@ main (int argc, char** argv)
   // ---- training jobs first, each in a child process (before any OpenMP use here)
   std::string err;
   ChildResult train;
-  std::map<unsigned, std::string> scaling_models; // k -> model path
+  std::map<unsigned, std::string> scaling_models;   // k -> model path
+  std::map<unsigned, ChildResult> scaling_training; // k -> its training run
   if (!no_train)
   {
     std::string tdir = train_dir;
@@ -511,6 +523,7 @@ main (int argc, char** argv)
       if (train_dir.empty () && per == train_per_category && scaling_seed == train_seed)
       {
         scaling_models[k] = tmodel;
+        scaling_training[k] = train;
         continue;
       }
       const std::string sdir = work_dir + "/synth_" + std::to_string (per) + "_s" + std::to_string (scaling_seed);
@@ -518,7 +531,8 @@ main (int argc, char** argv)
         return fail (kApp, err, kExitFailure);
       const std::string smodel = work_dir + "/scaling_" + std::to_string (per) + "_s" + std::to_string (scaling_seed) +
                                  "_r" + fmt (1000.0 * fpfh_radius, 1) + "_v" + fmt (1000.0 * voxel_leaf, 1) +
-                                 (over_segmentation == "sv" ? "" : "_" + over_segmentation) + ".smh";
+                                 (over_segmentation == "sv" ? "" : "_" + over_segmentation) + "_c" +
+                                 fmt (1000.0 * condense_radius, 1) + "_k" + std::to_string (max_prototypes) + ".smh";
       std::cerr << kApp << ": scaling " << k << "x: training on " << per << " scans per category\n";
       const auto r = trainInChild (sdir, smodel, threads, train_params);
       if (!r.ok)
@@ -526,6 +540,7 @@ main (int argc, char** argv)
       std::cerr << kApp << ": scaling " << k << "x trained in " << fmt (r.seconds) << " s, peak " << fmt (r.peak_mib)
                 << " MiB\n";
       scaling_models[k] = smodel;
+      scaling_training[k] = r;
     }
   }
 
@@ -651,6 +666,7 @@ main (int argc, char** argv)
 
   // ---- scaling with the training set size
   out["scaling_ms_median"] = nlohmann::json::object ();
+  out["scaling"] = nlohmann::json::object ();
   for (const auto& [k, path] : scaling_models)
   {
     Classifier m;
@@ -668,6 +684,25 @@ main (int argc, char** argv)
     }
     bar.finish ();
     out["scaling_ms_median"][std::to_string (k) + "x"] = median (v);
+    const auto& tr = scaling_training[k];
+    std::size_t prototypes = 0, descriptions = 0;
+    const auto& ens = m.getEnsemble ();
+    for (std::size_t h = 0; h < ens.getNumberOfHierarchies (); ++h)
+      for (std::size_t l = 1; l <= ens.getHierarchy (h).getNumberOfLevels (); ++l)
+      {
+        prototypes += ens.getHierarchy (h).getLevelSize (l).prototypes;
+        descriptions += ens.getHierarchy (h).getLevelSize (l).descriptions;
+      }
+    out["scaling"][std::to_string (k) + "x"] = {
+        {"scans", scaling_base * k * m.getCategoryNames ().size ()},
+        {"classify_ms_median", median (v)},
+        {"model_mib", static_cast<double> (fs::file_size (path)) / (1024.0 * 1024.0)},
+        {"train_seconds", tr.seconds},
+        {"train_cpu_seconds", tr.cpu_seconds},
+        {"train_peak_mib", tr.peak_mib},
+        {"prototypes", prototypes},
+        {"descriptions", descriptions},
+        {"kernel_error_bound", ens.getKernelErrorBound ()}};
   }
 
   // ---- objects of k segments: spatial k-means patches (no refinement), then
@@ -807,9 +842,12 @@ main (int argc, char** argv)
     std::cout << "training: " << fmt (train.seconds, 1) << " s wall with " << threads << " threads (CPU "
               << fmt (train.cpu_seconds, 1) << " s: load + describe + train + save), peak RSS "
               << fmt (train.peak_mib, 1) << " MiB\n";
-  for (const auto& [k, v] : out["scaling_ms_median"].items ())
-    std::cout << "scaling " << k << " (" << scaling_base * std::stoul (k) << " scans per category): classify median "
-              << fmt (v.get<double> (), 1) << " ms CPU\n";
+  for (const auto& [k, v] : out["scaling"].items ())
+    std::cout << "scaling " << k << " (" << v["scans"] << " scans): classify median "
+              << fmt (v["classify_ms_median"].get<double> (), 1) << " ms CPU; model "
+              << fmt (v["model_mib"].get<double> (), 2) << " MiB (" << v["prototypes"] << " prototypes for "
+              << v["descriptions"] << " descriptions); training " << fmt (v["train_seconds"].get<double> (), 1)
+              << " s, peak " << fmt (v["train_peak_mib"].get<double> (), 1) << " MiB\n";
   for (const auto& [k, v] : out["segments_ms_median"].items ())
     std::cout << "segments " << k << " (median " << fmt (segments_actual[static_cast<unsigned> (std::stoul (k))], 0)
               << " after graph): graph + descriptions + classify median "

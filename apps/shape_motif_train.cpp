@@ -57,6 +57,8 @@ main (int argc, char** argv)
   double fpfh_radius = pcl::shape_motif::ShapeMotifParameters ().fpfh_radius;
   double rejection_quantile = pcl::shape_motif::FamiliarityModel ().rejection_quantile;
   unsigned whole_object_levels = pcl::shape_motif::ShapeMotifParameters ().whole_object_levels;
+  unsigned max_prototypes = pcl::shape_motif::ShapeMotifParameters ().max_prototypes;
+  double condense_radius = pcl::shape_motif::ShapeMotifParameters ().condense_radius;
   std::uint64_t seed = 1;
   bool skip_bad = false, verbose = false, segments_from_label = false;
   po::options_description opts (
@@ -78,6 +80,8 @@ main (int argc, char** argv)
     ("seed", po::value (&seed)->default_value (1), "seed of the dictionary's k-means++")
     ("sigma", po::value (&sigma)->default_value (sigma), "kernel bandwidth of Eq. 1 (the paper: 0.025)")
     ("whole-object-levels", po::value (&whole_object_levels)->default_value (whole_object_levels), "motif levels 1..N at which a constellation that is the whole object is its own motif (0: the paper's hierarchy)")
+    ("condense-radius", po::value (&condense_radius)->default_value (condense_radius), "condensation radius R (Jensen-Shannon distance): the training descriptions of each motif vertex and category are replaced by weighted representatives within R of them, so the model and its training memory stop growing with the data; 0 keeps every description (exact)")
+    ("max-prototypes", po::value (&max_prototypes)->default_value (max_prototypes), "prototype budget K per motif vertex and category: a larger set is cut to K weighted representatives (k-centre); 0: no budget")
     ("fpfh-radius", po::value (&fpfh_radius)->default_value (fpfh_radius), "radius (m) of the per-point FPFH descriptors, in (normal radius, 0.2]")
     ("rejection-quantile", po::value (&rejection_quantile)->default_value (rejection_quantile), "share of the training objects (leave one out) the learned familiarity threshold would reject, in [0, 0.5]; candidates less familiar are labelled unknown")
     ("summary", po::value (&summary_path), "write the training summary JSON here")
@@ -106,9 +110,11 @@ main (int argc, char** argv)
   {
     if (!dictionary_from.empty () || !vm["sigma"].defaulted () || !vm["fpfh-radius"].defaulted () ||
         !vm["description-levels"].defaulted () || !vm["dictionary-levels"].defaulted () || !vm["seed"].defaulted () ||
-        !vm["whole-object-levels"].defaulted ())
+        !vm["whole-object-levels"].defaulted () || !vm["max-prototypes"].defaulted () ||
+        !vm["condense-radius"].defaulted ())
       return fail (kApp,
-                   "--incremental-from keeps the model's parameters: no --dictionary-from, --sigma, --seed or levels",
+                   "--incremental-from keeps the model's parameters: no --dictionary-from, --sigma, --seed, levels, "
+                   "--max-prototypes or --condense-radius",
                    kExitBadInput);
     std::string err;
     if (!model.load (incremental_from, &err))
@@ -118,11 +124,12 @@ main (int argc, char** argv)
   }
   else if (!dictionary_from.empty ())
   {
-    if (!vm["sigma"].defaulted () || !vm["fpfh-radius"].defaulted () || !vm["whole-object-levels"].defaulted ())
+    if (!vm["sigma"].defaulted () || !vm["fpfh-radius"].defaulted () || !vm["whole-object-levels"].defaulted () ||
+        !vm["max-prototypes"].defaulted () || !vm["condense-radius"].defaulted ())
       return fail (kApp,
-                   "--sigma, --fpfh-radius and --whole-object-levels cannot be combined with --dictionary-from (the "
-                   "shard takes the source "
-                   "model's parameters)",
+                   "--sigma, --fpfh-radius, --whole-object-levels, --max-prototypes and --condense-radius cannot be "
+                   "combined with "
+                   "--dictionary-from (the shard takes the source model's parameters)",
                    kExitBadInput);
     Classifier source;
     std::string err;
@@ -139,6 +146,10 @@ main (int argc, char** argv)
     params.sigma = sigma;
     params.fpfh_radius = fpfh_radius;
     params.whole_object_levels = whole_object_levels;
+    params.max_prototypes = max_prototypes;
+    params.condense_radius = condense_radius;
+    if (!(condense_radius >= 0.0 && condense_radius < 1.0))
+      return fail (kApp, "--condense-radius must be in [0, 1)", kExitBadInput);
     if (whole_object_levels > params.max_motif_level)
       return fail (kApp, "--whole-object-levels must be <= " + std::to_string (params.max_motif_level), kExitBadInput);
     if (!(fpfh_radius > params.segmentation.normal_radius && fpfh_radius <= 0.2))
@@ -162,6 +173,7 @@ main (int argc, char** argv)
   load_options.skip_bad_files = skip_bad;
   load_options.min_points = 3;
   load_options.segments_from_label = segments_from_label;
+  load_options.load_clouds = false; // loaded and released one by one while describing
   std::string err;
   const auto t0 = std::chrono::steady_clock::now ();
   if (!pcl::shape_motif::loadDataset (dataset_dir, dataset, load_options, &err))
@@ -170,11 +182,20 @@ main (int argc, char** argv)
     std::cerr << kApp << ": warning: " << w << "\n";
 
   std::vector<char> ok;
-  auto described = describeDataset (model, dataset, threads, ok, "describing");
+  std::vector<std::string> problems;
+  auto described = describeDataset (model, dataset, threads, ok, "describing", &problems, load_options.min_points,
+                                    segments_from_label);
   std::vector<pcl::shape_motif::ObjectDescription> objects;
   std::vector<int> labels;
   for (std::size_t i = 0; i < described.size (); ++i)
   {
+    if (!problems[i].empty ())
+    {
+      if (!skip_bad)
+        return fail (kApp, problems[i], kExitBadInput);
+      std::cerr << kApp << ": warning: skipped " << problems[i] << "\n";
+      continue;
+    }
     if (!ok[i])
     {
       std::cerr << kApp << ": warning: '" << dataset.objects[i].path
@@ -186,6 +207,29 @@ main (int argc, char** argv)
   }
   if (objects.empty ())
     return fail (kApp, "'" + dataset_dir + "': no object could be described", kExitBadInput);
+  // A category whose files were all skipped is left out, as loadDataset does.
+  {
+    std::vector<int> remap (dataset.categories.size (), -1);
+    std::vector<std::string> kept;
+    std::vector<bool> used (dataset.categories.size (), false);
+    for (const int y : labels)
+      used[static_cast<std::size_t> (y)] = true;
+    for (std::size_t c = 0; c < dataset.categories.size (); ++c)
+      if (used[c])
+      {
+        remap[c] = static_cast<int> (kept.size ());
+        kept.push_back (dataset.categories[c]);
+      }
+      else if (skip_bad)
+        std::cerr << kApp << ": warning: skipped category folder '" << dataset_dir << "/" << dataset.categories[c]
+                  << "': no usable .pcd files\n";
+    if (kept.size () != dataset.categories.size () && skip_bad)
+    {
+      for (auto& y : labels)
+        y = remap[static_cast<std::size_t> (y)];
+      dataset.categories = kept;
+    }
+  }
   bool trained = false;
   if (!incremental_from.empty ())
   {
@@ -229,8 +273,17 @@ main (int argc, char** argv)
   for (const auto& h : summary["hierarchies"])
   {
     std::cout << "hierarchy H_" << h["description_level"] << ":";
+    std::size_t prototypes = 0, descriptions = 0;
     for (const auto& l : h["motif_levels"])
+    {
       std::cout << " l" << l["level"] << " " << l["vertices"] << "v/" << l["edges"] << "e";
+      prototypes += l["prototypes"].get<std::size_t> ();
+      descriptions += l["descriptions"].get<std::size_t> ();
+    }
+    std::cout << "; " << prototypes << " prototypes";
+    if (prototypes != descriptions)
+      std::cout << " for " << descriptions << " descriptions (alpha within " << std::setprecision (3)
+                << h["kernel_error_bound"].get<double> () << " of the exact model's)";
     std::cout << "\n";
   }
   if (!summary_path.empty () && !pcl::shape_motif::writeFileAtomic (summary_path, summary.dump (2) + "\n", &err))

@@ -37,24 +37,67 @@ parseLevels (const std::string& text, std::vector<unsigned>& levels)
 /// Describes every object of \a dataset (pre-computed segments from the
 /// `label` field when present) in parallel; ok[i] says whether object i could
 /// be described. Results do not depend on the thread count.
+///
+/// Objects listed without a cloud (DatasetLoadOptions::load_clouds false) are
+/// loaded here, one per thread at a time, and their clouds and segments
+/// released once described (the graph and extents are what training needs):
+/// memory then follows the descriptions, not the point clouds. A file that
+/// cannot be loaded, or has fewer than \a min_points finite points, gets
+/// ok[i] = 0 and its message in problems[i] (empty otherwise).
 inline std::vector<pcl::shape_motif::ObjectDescription>
 describeDataset (const Classifier& model, const pcl::shape_motif::Dataset& dataset, unsigned threads,
-                 std::vector<char>& ok, const char* label)
+                 std::vector<char>& ok, const char* label, std::vector<std::string>* problems = nullptr,
+                 std::size_t min_points = 1, bool segments_from_label = false)
 {
   const int n = static_cast<int> (dataset.objects.size ());
   std::vector<pcl::shape_motif::ObjectDescription> out (dataset.objects.size ());
   ok.assign (dataset.objects.size (), 0);
+  if (problems)
+    problems->assign (dataset.objects.size (), std::string ());
   ProgressBar bar (label);
   std::size_t done = 0;
   const int nthreads = threads > 0 ? static_cast<int> (threads) : 0;
 #pragma omp parallel for schedule(dynamic) num_threads(nthreads > 0 ? nthreads : 2) if (nthreads != 1)
   for (int i = 0; i < n; ++i)
   {
-    const auto& obj = dataset.objects[static_cast<std::size_t> (i)];
-    std::shared_ptr<const std::vector<std::uint32_t>> labels;
-    if (!obj.labels.empty ())
-      labels = std::make_shared<const std::vector<std::uint32_t>> (obj.labels);
-    ok[static_cast<std::size_t> (i)] = model.describe (obj.cloud, out[static_cast<std::size_t> (i)], nullptr, labels);
+    const auto k = static_cast<std::size_t> (i);
+    const auto& obj = dataset.objects[k];
+    pcl::PointCloud<pcl::PointXYZ>::ConstPtr cloud = obj.cloud;
+    std::vector<std::uint32_t> loaded_labels;
+    const std::vector<std::uint32_t>* point_labels = &obj.labels;
+    const bool streamed = !cloud;
+    if (streamed)
+    {
+      pcl::PointCloud<pcl::PointXYZ>::Ptr c (new pcl::PointCloud<pcl::PointXYZ>);
+      std::string problem;
+      if (!pcl::shape_motif::loadObjectCloud (obj.path, *c, loaded_labels, &problem))
+        cloud = nullptr;
+      else if (c->size () < std::max<std::size_t> (min_points, 1))
+      {
+        problem = "'" + obj.path + "': " + std::to_string (c->size ()) + " finite points, fewer than the minimum of " +
+                  std::to_string (std::max<std::size_t> (min_points, 1));
+        cloud = nullptr;
+      }
+      else
+        cloud = c;
+      if (!segments_from_label)
+        loaded_labels.clear ();
+      point_labels = &loaded_labels;
+      if (!cloud && problems)
+        (*problems)[k] = problem;
+    }
+    if (cloud)
+    {
+      std::shared_ptr<const std::vector<std::uint32_t>> labels;
+      if (!point_labels->empty ())
+        labels = std::make_shared<const std::vector<std::uint32_t>> (*point_labels);
+      ok[k] = model.describe (cloud, out[k], nullptr, labels);
+      if (streamed)
+      {
+        out[k].cloud.reset ();
+        out[k].segments = pcl::shape_motif::SegmentGraph ();
+      }
+    }
 #pragma omp critical
     bar.update (++done, dataset.objects.size ());
   }
@@ -128,13 +171,19 @@ trainingSummary (const Classifier& model, const std::vector<pcl::shape_motif::Ob
     for (std::size_t l = 1; l <= H.getNumberOfLevels (); ++l)
     {
       const auto size = H.getLevelSize (l);
-      ml.push_back (
-          {{"level", l}, {"vertices", size.vertices}, {"edges", size.edges}, {"prototypes", size.prototypes}});
+      ml.push_back ({{"level", l},
+                     {"vertices", size.vertices},
+                     {"edges", size.edges},
+                     {"prototypes", size.prototypes},
+                     {"descriptions", size.descriptions}});
     }
     e["motif_levels"] = ml;
+    e["kernel_error_bound"] = H.getKernelErrorBound ();
     hs.push_back (e);
   }
   j["hierarchies"] = hs;
+  j["max_prototypes"] = ens.getMaxPrototypes ();
+  j["kernel_error_bound"] = ens.getKernelErrorBound ();
   return j;
 }
 } // namespace shape_motif_apps

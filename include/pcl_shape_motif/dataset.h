@@ -72,6 +72,12 @@ struct DatasetLoadOptions
   /// something else (a semantic class, an instance id, ground-truth parts).
   bool segments_from_label = false;
   std::size_t min_categories = 1;
+  /// false: list the objects only (paths and categories; each file's header
+  /// checked with checkPcdFile, DatasetObject::cloud left null) for callers
+  /// that load and release one object at a time with loadObjectCloud, so
+  /// that memory does not grow with the dataset. \a min_points is then the
+  /// caller's to check.
+  bool load_clouds = true;
 };
 
 /// Checks that \a path looks like a PCD file (header with FIELDS, SIZE,

@@ -326,8 +326,20 @@ loadDataset (const std::string& dir, Dataset& dataset, const DatasetLoadOptions&
         continue;
       DatasetObject obj;
       obj.path = cat_dir + "/" + file;
-      obj.cloud.reset (new pcl::PointCloud<pcl::PointXYZ>);
       std::string problem;
+      if (!options.load_clouds)
+      {
+        if (!checkPcdFile (obj.path, &problem))
+        {
+          if (!options.skip_bad_files)
+            return fail (error, problem);
+          out.warnings.push_back ("skipped " + problem);
+          continue;
+        }
+        objects.push_back (std::move (obj));
+        continue;
+      }
+      obj.cloud.reset (new pcl::PointCloud<pcl::PointXYZ>);
       bool ok = loadObjectCloud (obj.path, *obj.cloud, obj.labels, &problem);
       if (!options.segments_from_label)
         obj.labels.clear ();

@@ -372,3 +372,74 @@ TEST_F (PipelineApps, IncrementalLearningEqualsMergingAShard)
              2);
   EXPECT_FALSE (exists (kWork + "/x.smh"));
 }
+
+TEST_F (PipelineApps, CondensedModelsTrainMergeAndClassify)
+{
+  // --condense-radius through train, merge and classify: the summary reports
+  // the kept prototypes and the stated bound, shards merge into a model with
+  // the union's counts, and a bad radius is bad usage.
+  const std::string ds = kWork + "/ds", more = kWork + "/more_c", model = kWork + "/condensed.smh";
+  std::string out, err;
+  ASSERT_EQ (run (std::string (TRAIN) + " --dataset " + ds + " --model " + model +
+                      " --condense-radius 0.08 --summary " + kWork + "/condensed.json",
+                  &out, &err),
+             0)
+      << err;
+  EXPECT_NE (out.find ("prototypes for"), std::string::npos) << out;
+  const auto summary = nlohmann::json::parse (slurp (kWork + "/condensed.json"));
+  EXPECT_GT (summary["kernel_error_bound"].get<double> (), 0.0);
+  EXPECT_LE (summary["kernel_error_bound"].get<double> (), 1.0);
+  std::size_t prototypes = 0, descriptions = 0;
+  for (const auto& h : summary["hierarchies"])
+    for (const auto& l : h["motif_levels"])
+    {
+      prototypes += l["prototypes"].get<std::size_t> ();
+      descriptions += l["descriptions"].get<std::size_t> ();
+    }
+  EXPECT_LT (prototypes, descriptions);
+  pcl::shape_motif::ShapeMotifModel m;
+  ASSERT_TRUE (m.load (model));
+  EXPECT_EQ (m.getParameters ().condense_radius, 0.08);
+
+  ASSERT_EQ (
+      run (std::string (SYNTH) + " --out " + more + " --scans-per-category 2 --categories ball,box,can --seed 5"), 0);
+  ASSERT_EQ (
+      run (std::string (TRAIN) + " --dataset " + more + " --model " + kWork + "/shard_c.smh --dictionary-from " + model,
+           &out, &err),
+      0)
+      << err;
+  ASSERT_EQ (run (std::string (MERGE) + " --out " + kWork + "/merged_c.smh " + model + " " + kWork + "/shard_c.smh",
+                  &out, &err),
+             0)
+      << err;
+  pcl::shape_motif::ShapeMotifModel merged, shard;
+  ASSERT_TRUE (merged.load (kWork + "/merged_c.smh"));
+  ASSERT_TRUE (shard.load (kWork + "/shard_c.smh"));
+  const auto& me = merged.getEnsemble ();
+  for (std::size_t h = 0; h < me.getNumberOfHierarchies (); ++h)
+  {
+    std::size_t a = 0, b = 0, c = 0;
+    for (std::size_t l = 1; l <= 5; ++l)
+    {
+      a += m.getEnsemble ().getHierarchy (h).getLevelSize (l).descriptions;
+      b += shard.getEnsemble ().getHierarchy (h).getLevelSize (l).descriptions;
+      c += me.getHierarchy (h).getLevelSize (l).descriptions;
+    }
+    EXPECT_EQ (c, a + b) << "hierarchy " << h;
+  }
+  ASSERT_EQ (
+      run (std::string (CLASSIFY) + " --model " + kWork + "/merged_c.smh --json " + more + "/ball/*.pcd", &out, &err),
+      0)
+      << err;
+  EXPECT_NE (out.find ("\"label\""), std::string::npos);
+
+  for (const char* bad : {"-0.1", "1.5", "nan"})
+  {
+    EXPECT_EQ (
+        run (std::string (TRAIN) + " --dataset " + ds + " --model " + kWork + "/bad_c.smh --condense-radius " + bad,
+             &out, &err),
+        2)
+        << bad;
+    EXPECT_FALSE (exists (kWork + "/bad_c.smh"));
+  }
+}
