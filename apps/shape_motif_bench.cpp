@@ -842,12 +842,16 @@ main (int argc, char** argv)
     std::cout << "training: " << fmt (train.seconds, 1) << " s wall with " << threads << " threads (CPU "
               << fmt (train.cpu_seconds, 1) << " s: load + describe + train + save), peak RSS "
               << fmt (train.peak_mib, 1) << " MiB\n";
-  for (const auto& [k, v] : out["scaling"].items ())
+  for (const auto& entry : scaling_models) // numeric order (the JSON object's is alphabetical)
+  {
+    const std::string k = std::to_string (entry.first) + "x";
+    const auto& v = out["scaling"][k];
     std::cout << "scaling " << k << " (" << v["scans"] << " scans): classify median "
               << fmt (v["classify_ms_median"].get<double> (), 1) << " ms CPU; model "
               << fmt (v["model_mib"].get<double> (), 2) << " MiB (" << v["prototypes"] << " prototypes for "
               << v["descriptions"] << " descriptions); training " << fmt (v["train_seconds"].get<double> (), 1)
               << " s, peak " << fmt (v["train_peak_mib"].get<double> (), 1) << " MiB\n";
+  }
   for (const auto& [k, v] : out["segments_ms_median"].items ())
     std::cout << "segments " << k << " (median " << fmt (segments_actual[static_cast<unsigned> (std::stoul (k))], 0)
               << " after graph): graph + descriptions + classify median "
