@@ -120,6 +120,28 @@ struct SyntheticWorld
   }
 };
 
+/// Labelled object graphs of the three categories of a SyntheticWorld.
+struct LabeledGraphs
+{
+  std::vector<ObjectGraph> objects;
+  std::vector<int> labels;
+};
+
+/// \a per_category objects of each category, interleaved, from \a seed.
+inline LabeledGraphs
+sampleLabeledGraphs (const SyntheticWorld& world, std::size_t per_category, unsigned seed)
+{
+  std::mt19937 rng (seed);
+  LabeledGraphs d;
+  for (std::size_t i = 0; i < per_category; ++i)
+    for (int c = 0; c < 3; ++c)
+    {
+      d.objects.push_back (world.sample (c, rng));
+      d.labels.push_back (c);
+    }
+  return d;
+}
+
 } // namespace test
 } // namespace shape_motif
 } // namespace pcl

@@ -18,24 +18,12 @@ using pcl::shape_motif::test::SyntheticWorld;
 
 namespace
 {
-struct Data
-{
-  std::vector<ObjectGraph> objects;
-  std::vector<int> labels;
-};
+using Data = test::LabeledGraphs;
 
 Data
 makeData (const SyntheticWorld& world, std::size_t per_category, unsigned seed)
 {
-  std::mt19937 rng (seed);
-  Data d;
-  for (std::size_t i = 0; i < per_category; ++i)
-    for (int c = 0; c < 3; ++c)
-    {
-      d.objects.push_back (world.sample (c, rng));
-      d.labels.push_back (c);
-    }
-  return d;
+  return test::sampleLabeledGraphs (world, per_category, seed);
 }
 
 MotifEnsemble
@@ -97,29 +85,31 @@ worstExcess (const MotifHierarchy& condensed, const MotifHierarchy& exact, const
 class Condensation : public ::testing::Test
 {
 protected:
-  static void
-  SetUpTestSuite ()
+  void
+  SetUp () override
   {
     pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);
-    world_ = new SyntheticWorld (11);
-    // Enough objects that level-1 sets hold hundreds of prototypes.
-    train_ = new Data (makeData (*world_, 120, 400));
-    test_ = new Data (makeData (*world_, 20, 200));
   }
-  static void
-  TearDownTestSuite ()
+  // Built once per process; enough objects that level-1 sets hold hundreds of prototypes.
+  static const SyntheticWorld&
+  world ()
   {
-    delete world_;
-    delete train_;
-    delete test_;
+    static const SyntheticWorld w (11);
+    return w;
   }
-  static SyntheticWorld* world_;
-  static Data* train_;
-  static Data* test_;
+  static const Data&
+  trainSet ()
+  {
+    static const Data d = makeData (world (), 120, 400);
+    return d;
+  }
+  static const Data&
+  testSet ()
+  {
+    static const Data d = makeData (world (), 20, 200);
+    return d;
+  }
 };
-SyntheticWorld* Condensation::world_ = nullptr;
-Data* Condensation::train_ = nullptr;
-Data* Condensation::test_ = nullptr;
 } // namespace
 
 // In the default world (30 % per-bin noise) clusters are wider than the
@@ -130,9 +120,10 @@ TEST_F (Condensation, AlphaStaysWithinTheStatedBound)
   SyntheticWorld tight (11);
   tight.noise = 0.01;
   const Data tight_train = makeData (tight, 60, 400);
-  for (const SyntheticWorld* world : {world_, &tight})
+  const SyntheticWorld* wide = &world ();
+  for (const SyntheticWorld* w : {wide, static_cast<const SyntheticWorld*> (&tight)})
   {
-    const Data& train = world == world_ ? *train_ : tight_train;
+    const Data& train = w == wide ? trainSet () : tight_train;
     MotifEnsemble exact = newEnsemble (0);
     ASSERT_TRUE (exact.train (train.objects, train.labels));
     EXPECT_EQ (exact.getKernelErrorBound (), 0.0);
@@ -140,13 +131,12 @@ TEST_F (Condensation, AlphaStaysWithinTheStatedBound)
     // Queries: noisy word bases and training-like segment descriptions.
     std::vector<Description> queries;
     for (int k = 0; k < 4; ++k)
-      queries.push_back (test::noisy (world->type_base[rng () % world->type_base.size ()], world->noise, rng));
+      queries.push_back (test::noisy (w->type_base[rng () % w->type_base.size ()], w->noise, rng));
     for (std::size_t i = 0; i < 4; ++i)
       queries.push_back (train.objects[i].description_sums[0] / static_cast<double> (train.objects[i].point_counts[0]));
     // (budget, radius): k-centre only, leader clustering only, both.
     using Config = std::vector<std::pair<unsigned, double>>;
-    const Config configs =
-        world == world_ ? Config{{8u, 0.0}, {0u, 0.05}} : Config{{32u, 0.0}, {0u, 0.01}, {16u, 0.02}};
+    const Config configs = w == wide ? Config{{8u, 0.0}, {0u, 0.05}} : Config{{32u, 0.0}, {0u, 0.01}, {16u, 0.02}};
     for (const auto& [k, radius] : configs)
     {
       MotifEnsemble condensed = newEnsemble (k, 2, radius);
@@ -157,7 +147,7 @@ TEST_F (Condensation, AlphaStaysWithinTheStatedBound)
       double max_diff = 0.0;
       for (std::size_t h = 0; h < exact.getNumberOfHierarchies (); ++h)
         EXPECT_LE (worstExcess (condensed.getHierarchy (h), exact.getHierarchy (h), queries, nonzero, max_diff), 1e-9)
-            << "noise " << world->noise << " K " << k << " R " << radius << " hierarchy " << h;
+            << "noise " << w->noise << " K " << k << " R " << radius << " hierarchy " << h;
       std::size_t stored = 0;
       for (std::size_t h = 0; h < condensed.getNumberOfHierarchies (); ++h)
         for (std::size_t l = 1; l <= condensed.getHierarchy (h).getNumberOfLevels (); ++l)
@@ -169,9 +159,9 @@ TEST_F (Condensation, AlphaStaysWithinTheStatedBound)
       EXPECT_EQ (bound > 0.0, stored < exact_stored); // a bound exactly when something was merged
       std::printf ("[ measured ] noise %.2f, K %2u, R %.2f: %zu prototypes, max |alpha - exact| %.3g, stated bound "
                    "%.3g, %zu alphas > 1e-3\n",
-                   world->noise, k, radius, stored, max_diff, bound, nonzero);
+                   w->noise, k, radius, stored, max_diff, bound, nonzero);
       EXPECT_GT (nonzero, 20u);
-      if (world == &tight && (k >= 32 || (k == 0 && radius <= 0.01)))
+      if (w == &tight && (k >= 32 || (k == 0 && radius <= 0.01)))
         EXPECT_LT (bound, 0.5); // informative where clusters are tight
     }
   }
@@ -182,12 +172,12 @@ TEST_F (Condensation, LargeBudgetIsExact)
   // No set exceeds the budget: the model equals the exact one except for
   // the stored budget (same alphas, same labels).
   MotifEnsemble exact = newEnsemble (0), roomy = newEnsemble (1u << 20);
-  ASSERT_TRUE (exact.train (train_->objects, train_->labels));
-  ASSERT_TRUE (roomy.train (train_->objects, train_->labels));
+  ASSERT_TRUE (exact.train (trainSet ().objects, trainSet ().labels));
+  ASSERT_TRUE (roomy.train (trainSet ().objects, trainSet ().labels));
   EXPECT_EQ (roomy.getKernelErrorBound (), 0.0);
   std::vector<MotifEnsembleResult> a, b;
-  ASSERT_TRUE (exact.classify (test_->objects, a));
-  ASSERT_TRUE (roomy.classify (test_->objects, b));
+  ASSERT_TRUE (exact.classify (testSet ().objects, a));
+  ASSERT_TRUE (roomy.classify (testSet ().objects, b));
   for (std::size_t i = 0; i < a.size (); ++i)
   {
     EXPECT_EQ (a[i].label, b[i].label);
@@ -199,7 +189,7 @@ TEST_F (Condensation, LargeBudgetIsExact)
 TEST_F (Condensation, SaveLoadMergeIncrementalAndThreads)
 {
   const unsigned k = 8;
-  const Data small = makeData (*world_, 40, 401);
+  const Data small = makeData (world (), 40, 401);
   MotifEnsemble exact = newEnsemble (0);
   ASSERT_TRUE (exact.train (small.objects, small.labels));
   MotifEnsemble one = newEnsemble (k, 1), two = newEnsemble (k, 2);
@@ -238,7 +228,7 @@ TEST_F (Condensation, SaveLoadMergeIncrementalAndThreads)
   std::mt19937 rng (8);
   std::vector<Description> queries;
   for (int q = 0; q < 6; ++q)
-    queries.push_back (test::noisy (world_->type_base[rng () % world_->type_base.size ()], 0.3, rng));
+    queries.push_back (test::noisy (world ().type_base[rng () % world ().type_base.size ()], 0.3, rng));
   std::size_t nonzero = 0;
   double max_diff = 0.0;
   for (std::size_t h = 0; h < exact.getNumberOfHierarchies (); ++h)
@@ -250,7 +240,7 @@ TEST_F (Condensation, SaveLoadMergeIncrementalAndThreads)
       EXPECT_LE (s.prototypes, s.vertices * 3 * k);
     }
   std::vector<MotifEnsembleResult> r;
-  ASSERT_TRUE (incremental.classify (test_->objects, r));
+  ASSERT_TRUE (incremental.classify (testSet ().objects, r));
 
   // A merge across budgets is refused (the budget is part of the model).
   MotifEnsemble other = newEnsemble (k + 1);
@@ -262,16 +252,16 @@ TEST_F (Condensation, SaveLoadMergeIncrementalAndThreads)
 TEST_F (Condensation, AccuracyCloseToTheExactModel)
 {
   MotifEnsemble exact = newEnsemble (0), condensed = newEnsemble (16);
-  ASSERT_TRUE (exact.train (train_->objects, train_->labels));
-  ASSERT_TRUE (condensed.train (train_->objects, train_->labels));
+  ASSERT_TRUE (exact.train (trainSet ().objects, trainSet ().labels));
+  ASSERT_TRUE (condensed.train (trainSet ().objects, trainSet ().labels));
   std::vector<MotifEnsembleResult> a, b;
-  ASSERT_TRUE (exact.classify (test_->objects, a));
-  ASSERT_TRUE (condensed.classify (test_->objects, b));
+  ASSERT_TRUE (exact.classify (testSet ().objects, a));
+  ASSERT_TRUE (condensed.classify (testSet ().objects, b));
   std::size_t ca = 0, cb = 0;
   for (std::size_t i = 0; i < a.size (); ++i)
   {
-    ca += a[i].label == test_->labels[i];
-    cb += b[i].label == test_->labels[i];
+    ca += a[i].label == testSet ().labels[i];
+    cb += b[i].label == testSet ().labels[i];
   }
   std::printf ("[ measured ] accuracy exact %.3f, K 16 %.3f (%zu test objects)\n", double (ca) / a.size (),
                double (cb) / b.size (), a.size ());

@@ -37,24 +37,12 @@ cpuMs ()
   return 1000.0 * static_cast<double> (std::clock ()) / CLOCKS_PER_SEC;
 }
 
-struct Dataset
-{
-  std::vector<ObjectGraph> objects;
-  std::vector<int> labels;
-};
+using Dataset = test::LabeledGraphs;
 
 Dataset
 makeDataset (const SyntheticWorld& world, std::size_t per_category, unsigned seed)
 {
-  std::mt19937 rng (seed);
-  Dataset d;
-  for (std::size_t i = 0; i < per_category; ++i)
-    for (int c = 0; c < 3; ++c)
-    {
-      d.objects.push_back (world.sample (c, rng));
-      d.labels.push_back (c);
-    }
-  return d;
+  return test::sampleLabeledGraphs (world, per_category, seed);
 }
 
 std::string
