@@ -358,6 +358,15 @@ TEST_F (ShapeMotifHierarchyTest, FamiliarityThresholdIsStoredAndOverridable)
       << err;
   EXPECT_EQ (two.getParameters ().whole_object_levels, 0u);
   EXPECT_GT (two.getFamiliarityModel ().count (), 0u);
+  // A condensed model (format 4) keeps its radius, budget and bound through a file.
+  ShapeMotifModel condensed;
+  ASSERT_TRUE (condensed.load (
+      std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/tiny_model_condensed.smh", &err))
+      << err;
+  EXPECT_EQ (condensed.getParameters ().condense_radius, 0.1);
+  EXPECT_EQ (condensed.getParameters ().max_prototypes, 2u);
+  EXPECT_GT (condensed.getEnsemble ().getKernelErrorBound (), 0.0);
+  EXPECT_EQ (two.getParameters ().condense_radius, 0.0); // older formats are exact
   EXPECT_EQ (model_->getParameters ().whole_object_levels, 1u);
 }
 

@@ -3,7 +3,8 @@
 // a whole file and as a bare payload, and a few cloud inputs. The corpus also
 // keeps the same model in older formats, never regenerated: format 1
 // (tiny_*_format1.*, before the familiarity record) and format 2
-// (tiny_*_format2.*, before whole-object motifs).
+// (tiny_*_format2.*, before whole-object motifs). tiny_model_condensed.smh is
+// the model with condensed prototypes (format 4).
 //   make_seeds <corpus dir>
 #include <pcl_shape_motif/atomic_file.h>
 #include <pcl_shape_motif/shape_motif_hierarchy.h>
@@ -68,6 +69,18 @@ main (int argc, char** argv)
   if (!internal::unwrapModel (bytes, payload, nullptr))
     return 1;
   bool ok = write (dir + "/model/tiny_model.smh", bytes) && write (dir + "/model/tiny_payload.bin", payload);
+
+  // The same model with condensed prototypes (format 4: weights, radii, spreads).
+  ShapeMotifHierarchy<pcl::PointXYZ> condensed;
+  p.condense_radius = 0.1;
+  p.max_prototypes = 2;
+  std::vector<test::Cloud::ConstPtr> more_clouds;
+  std::vector<int> more_labels;
+  test::makeBoxesAndBalls (4, 3, more_clouds, more_labels); // enough for sets of more than 2 prototypes
+  if (!condensed.setParameters (p) || !condensed.train (more_clouds, more_labels, {"box", "ball"}) ||
+      !(condensed.getEnsemble ().getKernelErrorBound () > 0.0))
+    return 1;
+  ok = ok && write (dir + "/model/tiny_model_condensed.smh", condensed.toBytes ());
 
   // Clouds: flags byte (1 NaN points, 2 given labels, 4 normals, 8 coarse)
   // then int16 x, y, z per point.
