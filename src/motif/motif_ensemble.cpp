@@ -20,7 +20,7 @@ namespace shape_motif
 namespace
 {
 constexpr std::uint32_t kEnsembleTag = 0x31454D53; // "SME1"
-// 2: whole-object levels; 3: prototype budget (written only when condensing).
+// 2: whole-object levels; 3: condensation budget and radius (written only when condensing).
 constexpr std::uint32_t kEnsembleVersion = 3;
 constexpr std::size_t kTrainChunk = 64; // objects propagated in parallel before in-order insertion
 
