@@ -200,10 +200,10 @@ public:
   getCondenseRadius () const;
   /// Largest bound over the prototype sets on |alpha - alpha_exact| for any
   /// query (at the current sigma): the weight-averaged modulus of continuity
-  /// of the kernel at the representatives' covering radii, at most
-  /// min(1, 1.2805 r / sqrt(sigma)) for radius r. A worst case over all
-  /// queries; measured differences are far smaller (README, "Bounded
-  /// model"). 0 for an exact hierarchy.
+  /// of the kernel at twice the representatives' covering radii, at most
+  /// min(1, 1.2805 * 2 r / sqrt(sigma)) for radius r. A worst case over all
+  /// queries, typically far above the actual differences. 0 for an exact
+  /// hierarchy.
   double
   getKernelErrorBound () const;
 
