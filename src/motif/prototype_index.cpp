@@ -91,15 +91,6 @@ PrototypeSet::append (const PrototypeSet& other)
 }
 
 double
-PrototypeSet::coveringRadius () const
-{
-  double r = 0.0;
-  for (const auto x : radii_)
-    r = std::max (r, static_cast<double> (x));
-  return r;
-}
-
-double
 PrototypeSet::kernelErrorBound (double sigma) const
 {
   if (weights_.empty () || count_ == 0)

@@ -88,10 +88,6 @@ public:
     return spreads_;
   }
 
-  /// Largest covering radius (0 for an exact set).
-  double
-  coveringRadius () const;
-
   /// Bound on |alpha - alpha_exact| for any query: the weight-averaged
   /// kernelModulus of twice the covering radii (see kernelSum); 0 when exact.
   double
