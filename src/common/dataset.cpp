@@ -327,23 +327,17 @@ loadDataset (const std::string& dir, Dataset& dataset, const DatasetLoadOptions&
       DatasetObject obj;
       obj.path = cat_dir + "/" + file;
       std::string problem;
+      bool ok = true;
       if (!options.load_clouds)
+        ok = checkPcdFile (obj.path, &problem); // listed only: the caller loads it
+      else
       {
-        if (!checkPcdFile (obj.path, &problem))
-        {
-          if (!options.skip_bad_files)
-            return fail (error, problem);
-          out.warnings.push_back ("skipped " + problem);
-          continue;
-        }
-        objects.push_back (std::move (obj));
-        continue;
+        obj.cloud.reset (new pcl::PointCloud<pcl::PointXYZ>);
+        ok = loadObjectCloud (obj.path, *obj.cloud, obj.labels, &problem);
       }
-      obj.cloud.reset (new pcl::PointCloud<pcl::PointXYZ>);
-      bool ok = loadObjectCloud (obj.path, *obj.cloud, obj.labels, &problem);
       if (!options.segments_from_label)
         obj.labels.clear ();
-      if (ok && obj.cloud->size () < std::max<std::size_t> (options.min_points, 1))
+      if (ok && obj.cloud && obj.cloud->size () < std::max<std::size_t> (options.min_points, 1))
       {
         ok = false;
         problem = "'" + obj.path + "': " + std::to_string (obj.cloud->size ()) +
