@@ -19,6 +19,8 @@ namespace shape_motif
 struct ObjectGraph
 {
   /// adjacency[s]: sorted ids of the segments adjacent to segment s (symmetric).
+  /// The front end reads it from the segment graph g^os
+  /// (SegmentGraph::adjacencyLists), the one adjacency it keeps.
   std::vector<std::vector<std::uint32_t>> adjacency;
 
   /// description_sums[s]: sum over the described points of segment s of their

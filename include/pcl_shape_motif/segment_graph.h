@@ -103,6 +103,16 @@ public:
   const SegmentEdge*
   edge (std::uint32_t u, std::uint32_t v) const;
 
+  /// neighbors (s) of every segment s: the adjacency lists the object graph
+  /// g^o is built from (ObjectGraph::adjacency).
+  std::vector<std::vector<std::uint32_t>>
+  adjacencyLists () const;
+
+  /// The segments \a keep, in that order, re-numbered 0..n-1, with the edges
+  /// (and borders) among them; ids out of range or repeated are skipped.
+  SegmentGraph
+  subgraph (const std::vector<std::uint32_t>& keep) const;
+
   /// Per-point segment label for a cloud of \a cloud_size points; points in no
   /// segment get -1.
   std::vector<int>

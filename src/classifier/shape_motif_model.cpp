@@ -1,9 +1,7 @@
 #include <pcl_shape_motif/atomic_file.h>
-#include <pcl_shape_motif/segment_description.h>
-#include <pcl_shape_motif/segment_graph_builder.h>
 #include <pcl_shape_motif/shape_motif_hierarchy.h>
-#include <pcl_shape_motif/voxel_grid.h>
 
+#include "classifier/front_end.h"
 #include "common/binary_io.h"
 #include "common/model_container.h"
 
@@ -14,11 +12,9 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <functional>
 #include <limits>
-#include <map>
 #include <numeric>
 
 namespace pcl
@@ -27,54 +23,6 @@ namespace shape_motif
 {
 namespace
 {
-using Clock = std::chrono::steady_clock;
-
-double
-msSince (Clock::time_point t0)
-{
-  return std::chrono::duration<double, std::milli> (Clock::now () - t0).count ();
-}
-
-/// Removes segments without a described point from both graphs (they would
-/// get no word), re-indexing the remaining ones densely.
-void
-dropUndescribed (ObjectGraph& graph, SegmentGraph& segments)
-{
-  const std::size_t n = graph.size ();
-  std::vector<std::int64_t> remap (n, -1);
-  std::uint32_t next = 0;
-  for (std::size_t s = 0; s < n; ++s)
-    if (graph.point_counts[s] > 0)
-      remap[s] = next++;
-  if (next == n)
-    return;
-  ObjectGraph g;
-  g.describe_union = graph.describe_union;
-  SegmentGraph sg;
-  for (std::size_t s = 0; s < n; ++s)
-  {
-    if (remap[s] < 0)
-      continue;
-    std::vector<std::uint32_t> adj;
-    for (const auto t : graph.adjacency[s])
-      if (remap[t] >= 0)
-        adj.push_back (static_cast<std::uint32_t> (remap[t]));
-    g.adjacency.push_back (std::move (adj));
-    g.description_sums.push_back (graph.description_sums[s]);
-    g.point_counts.push_back (graph.point_counts[s]);
-    sg.addSegment (segments.segment (static_cast<std::uint32_t> (s)));
-  }
-  for (const auto& [u, v] : segments.edges ())
-    if (remap[u] >= 0 && remap[v] >= 0)
-    {
-      const SegmentEdge* e = segments.edge (u, v);
-      sg.addEdge (static_cast<std::uint32_t> (remap[u]), static_cast<std::uint32_t> (remap[v]), e->border_u,
-                  e->border_v);
-    }
-  graph = std::move (g);
-  segments = std::move (sg);
-}
-
 /// Extents of \a cloud along its principal axes, largest first.
 Eigen::Vector3f
 pcaExtents (const pcl::PointCloud<pcl::PointXYZ>& cloud)
@@ -535,158 +483,46 @@ ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
     PCL_ERROR ("%s %zu segment labels given for %zu points.\n", cls, segment_labels->size (), cloud->size ());
     return false;
   }
-  auto t0 = Clock::now ();
-  // Finite points only (NaN points of organized clouds, sensor dropouts).
-  pcl::PointCloud<pcl::PointXYZ> finite;
-  pcl::PointCloud<pcl::Normal> finite_normals;
-  std::vector<std::uint32_t> finite_labels;
-  finite.reserve (cloud->size ());
-  for (std::size_t i = 0; i < cloud->size (); ++i)
+  internal::SampledCandidate sampled;
   {
-    const auto& p = (*cloud)[i];
-    if (!std::isfinite (p.x) || !std::isfinite (p.y) || !std::isfinite (p.z))
-      continue;
-    finite.push_back (p);
-    if (normals)
-      finite_normals.push_back ((*normals)[i]);
-    if (segment_labels)
-      finite_labels.push_back ((*segment_labels)[i]);
-  }
-  if (finite.size () < 3)
-  {
-    PCL_ERROR ("%s The object candidate has %zu finite points; at least 3 are needed.\n", cls, finite.size ());
-    return false;
-  }
-  auto ds = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
-  auto ds_normals = std::make_shared<pcl::PointCloud<pcl::Normal>> ();
-  std::vector<std::uint32_t> ds_labels;
-  if (params_.voxel_leaf > 0.f)
-    voxelGrid (finite, normals ? &finite_normals : nullptr, segment_labels ? &finite_labels : nullptr,
-               params_.voxel_leaf, *ds, normals ? ds_normals.get () : nullptr, segment_labels ? &ds_labels : nullptr);
-  else
-  {
-    *ds = finite;
-    *ds_normals = finite_normals;
-    ds_labels = finite_labels;
-  }
-  out.timings.downsample_ms = msSince (t0);
-  if (ds->size () < 3)
-  {
-    PCL_ERROR ("%s Only %zu points remain after the %.4f m voxel grid.\n", cls, ds->size (), params_.voxel_leaf);
-    return false;
+    internal::ScopedTimer timer (out.timings.downsample_ms);
+    if (!internal::sampleCandidate (*cloud, normals.get (), segment_labels, params_.voxel_leaf, sampled))
+      return false;
   }
 
-  // The FPFH pass's radius search, done first and shared (issue 7): one
-  // kd-tree search per point at the largest radius of the front end (the FPFH
-  // radius); the normals, the patch graphs and the over-segmentation read the
-  // sub-radius parts of the lists, the FPFH pass all of it. Timed as part of
-  // the FPFH pass (fpfh_ms), which would otherwise search itself.
-  t0 = Clock::now ();
+  // One radius search per point at the largest radius of the front end (the
+  // FPFH radius), shared: the normals, the patch graphs and the
+  // over-segmentation read the sub-radius parts of the lists, the FPFH pass
+  // all of it. Timed as part of the FPFH pass, which would otherwise search.
+  double search_ms = 0.0;
   auto neighbourhoods = std::make_shared<PointNeighbourhoods> ();
-  const double search_radius = std::max ({params_.fpfh_radius, static_cast<double> (params_.segmentation.normal_radius),
-                                          static_cast<double> (params_.segmentation.contact_radius)});
-  if (!computePointNeighbourhoods (ds, search_radius, *neighbourhoods))
-    return false;
-  const double search_ms = msSince (t0);
+  {
+    internal::ScopedTimer timer (search_ms);
+    const double radius = std::max ({params_.fpfh_radius, static_cast<double> (params_.segmentation.normal_radius),
+                                     static_cast<double> (params_.segmentation.contact_radius)});
+    if (!computePointNeighbourhoods (sampled.cloud, radius, *neighbourhoods))
+      return false;
+  }
 
-  // Segments: over-segmentation + Alg. 1, or the given labels (+ Alg. 1).
   pcl::PointCloud<pcl::Normal>::Ptr used_normals;
-  if (!segment_labels)
-  {
-    // Normals once, here (timed apart); the over-segmentation, Alg. 1 and the
-    // descriptions all use them. The same numbers as pcl::NormalEstimation on
-    // the (dense) downsampled cloud (computeNormalsFromNeighbourhoods).
-    t0 = Clock::now ();
-    if (!normals &&
-        !computeNormalsFromNeighbourhoods (*ds, *neighbourhoods, params_.segmentation.normal_radius, *ds_normals))
-      return false;
-    out.timings.normals_ms = msSince (t0);
-    ObjectSegmentation seg;
-    if (!segmentObjectCandidate<pcl::PointXYZ> (ds, nullptr, ds_normals, neighbourhoods, params_.segmentation, seg))
-      return false;
-    out.patches = seg.patches.size ();
-    out.segments = std::move (seg.segments);
-    out.timings.over_segmentation_ms = seg.over_segmentation_ms;
-    out.timings.segmentation_ms = out.timings.normals_ms + seg.over_segmentation_ms;
-    out.timings.refinement_ms = seg.refinement_ms;
-    used_normals = std::make_shared<pcl::PointCloud<pcl::Normal>> (std::move (seg.normals));
-  }
-  else
-  {
-    t0 = Clock::now ();
-    if (normals)
-      used_normals = ds_normals;
-    else
-    {
-      used_normals = std::make_shared<pcl::PointCloud<pcl::Normal>> ();
-      if (!computeNormalsFromNeighbourhoods (*ds, *neighbourhoods, params_.segmentation.normal_radius, *used_normals))
-        return false;
-    }
-    out.timings.normals_ms = msSince (t0);
-    const auto t_graph = Clock::now ();
-    std::map<std::uint32_t, pcl::Indices> by_label;
-    for (std::size_t i = 0; i < ds_labels.size (); ++i)
-      by_label[ds_labels[i]].push_back (static_cast<pcl::index_t> (i));
-    std::vector<pcl::Indices> patches;
-    for (auto& kv : by_label)
-      patches.push_back (std::move (kv.second));
-    SegmentGraph patch_graph;
-    if (!buildSegmentGraph (*ds, patches, params_.segmentation.contact_radius, neighbourhoods.get (), patch_graph))
-      return false;
-    out.patches = patch_graph.size ();
-    out.timings.over_segmentation_ms = msSince (t_graph);
-    out.timings.segmentation_ms = msSince (t0);
-    t0 = Clock::now ();
-    if (params_.refine_given_segments)
-    {
-      SegmentRefinement<pcl::PointXYZ, pcl::Normal> refinement;
-      refinement.setInputCloud (ds);
-      refinement.setInputNormals (used_normals);
-      refinement.setParameters (params_.segmentation.refinement);
-      refinement.setContactRadius (params_.segmentation.contact_radius);
-      if (!refinement.refine (patch_graph, out.segments))
-        return false;
-    }
-    else
-      out.segments = std::move (patch_graph);
-    out.timings.refinement_ms = msSince (t0);
-  }
-
-  // Descriptions: per-point FPFH once, per-segment sums.
-  t0 = Clock::now ();
-  SegmentDescriptionEstimation<pcl::PointXYZ, pcl::Normal> est;
-  est.setInputCloud (ds);
-  est.setInputNormals (used_normals);
-  est.setSegmentGraph (std::make_shared<const SegmentGraph> (out.segments));
-  est.setNormalRadius (params_.segmentation.normal_radius);
-  est.setFPFHRadius (params_.fpfh_radius);
-  est.setNumberOfThreads (1);
-  est.setLiteralUnions (params_.literal_unions);
-  est.setInputNeighbourhoods (neighbourhoods);
-  if (!est.compute (out.graph))
-  {
-    PCL_ERROR ("%s The segment descriptions could not be computed.\n", cls);
+  const bool segmented =
+      segment_labels ? internal::segmentFromLabels (sampled, neighbourhoods, params_.segmentation,
+                                                    params_.refine_given_segments, out, used_normals)
+                     : internal::segmentCandidate (sampled, neighbourhoods, params_.segmentation, out, used_normals);
+  if (!segmented || !internal::describeSegments (sampled.cloud, used_normals, neighbourhoods, params_, out))
     return false;
-  }
   neighbourhoods.reset ();
-  dropUndescribed (out.graph, out.segments);
-  out.timings.description_ms = msSince (t0) + search_ms;
-  out.timings.fpfh_ms = est.getFPFHTime () + search_ms;
-  if (out.graph.size () == 0)
-  {
-    PCL_ERROR ("%s No segment of the candidate could be described (no finite normal/FPFH).\n", cls);
-    return false;
-  }
-  out.cloud = ds;
-  out.extents = pcaExtents (*ds);
+  out.timings.description_ms += search_ms;
+  out.timings.fpfh_ms += search_ms;
+  out.cloud = sampled.cloud;
+  out.extents = pcaExtents (*out.cloud);
 
   if (dictionary_.isTrained ())
   {
-    t0 = Clock::now ();
+    internal::ScopedTimer timer (out.timings.words_ms);
     if (!dictionary_.assign (out.graph))
       return false;
     out.words_dictionary = dictionary_id_;
-    out.timings.words_ms = msSince (t0);
   }
   return true;
 }
@@ -879,11 +715,11 @@ ShapeMotifModel::classify (ObjectDescription& object, ShapeMotifResult& result) 
   // the const overload, whose timings the object keeps too.
   if (!hasOurWords (object))
   {
-    const auto t0 = Clock::now ();
+    object.timings.words_ms = 0.0;
+    internal::ScopedTimer timer (object.timings.words_ms);
     if (!dictionary_.assign (object.graph))
       return false;
     object.words_dictionary = dictionary_id_;
-    object.timings.words_ms = msSince (t0);
   }
   const bool ok = classify (static_cast<const ObjectDescription&> (object), result);
   object.timings = result.timings;
@@ -900,21 +736,24 @@ ShapeMotifModel::classify (const ObjectDescription& object, ShapeMotifResult& re
     return false;
   }
   ShapeMotifTimings timings = object.timings;
-  auto t0 = Clock::now ();
   // Only the symbolic graph is copied, and only when its words are not ours.
   ObjectGraph own;
   const ObjectGraph* graph = &object.graph;
   if (!hasOurWords (object))
   {
+    timings.words_ms = 0.0;
+    internal::ScopedTimer timer (timings.words_ms);
     own = object.graph;
     if (!dictionary_.assign (own))
       return false;
     graph = &own;
-    timings.words_ms = msSince (t0);
   }
-  t0 = Clock::now ();
-  const bool ok = ensemble_.classify (*graph, result, leave_out_label);
-  timings.motif_ms = msSince (t0);
+  timings.motif_ms = 0.0;
+  bool ok = false;
+  {
+    internal::ScopedTimer timer (timings.motif_ms);
+    ok = ensemble_.classify (*graph, result, leave_out_label);
+  }
   timings.propagation_ms = result.propagation_ms;
   timings.stimulus_ms = result.stimulus_ms;
   timings.fusion_ms = result.fusion_ms;

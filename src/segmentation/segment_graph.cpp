@@ -88,6 +88,37 @@ SegmentGraph::labels (std::size_t cloud_size) const
   return out;
 }
 
+std::vector<std::vector<std::uint32_t>>
+SegmentGraph::adjacencyLists () const
+{
+  std::vector<std::vector<std::uint32_t>> out (size ());
+  for (std::uint32_t s = 0; s < size (); ++s)
+    out[s] = neighbors (s);
+  return out;
+}
+
+SegmentGraph
+SegmentGraph::subgraph (const std::vector<std::uint32_t>& keep) const
+{
+  std::vector<std::int64_t> remap (size (), -1);
+  SegmentGraph out;
+  for (const auto s : keep)
+  {
+    if (s >= size () || remap[s] >= 0)
+      continue;
+    pcl::Indices indices = segment (s);
+    remap[s] = out.addSegment (std::move (indices));
+  }
+  for (const auto& [u, v] : edges ())
+    if (remap[u] >= 0 && remap[v] >= 0)
+    {
+      const SegmentEdge* e = edge (u, v);
+      out.addEdge (static_cast<std::uint32_t> (remap[u]), static_cast<std::uint32_t> (remap[v]), e->border_u,
+                   e->border_v);
+    }
+  return out;
+}
+
 std::size_t
 SegmentGraph::numPoints () const
 {

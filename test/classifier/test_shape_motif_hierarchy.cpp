@@ -465,3 +465,47 @@ TEST (ShapeMotifHierarchyBadInput, UntrainedEmptyNaNAndMismatches)
   EXPECT_FALSE (m.train (d2.clouds, {0, 1, 7}, kCategories)); // label out of range
   EXPECT_FALSE (m.isTrained ());
 }
+
+TEST (ShapeMotifHierarchyFrontEnd, UndescribedSegmentsLeaveBothGraphsAlike)
+{
+  // A lone point far from the object is a given segment of its own with no
+  // normal, hence no described point: it must leave the segment graph and
+  // the object graph alike, and literal unions must still describe the
+  // remaining segments as if it had never been there.
+  std::mt19937 rng (5);
+  const auto box = makeBox (rng);
+  auto with_lone = std::make_shared<Cloud> ();
+  with_lone->push_back (pcl::PointXYZ (10.f, 10.f, 10.f));
+  auto labels = std::make_shared<std::vector<std::uint32_t>> (1, 0u);
+  auto plain_labels = std::make_shared<std::vector<std::uint32_t>> ();
+  for (const auto& p : *box)
+  {
+    with_lone->push_back (p);
+    labels->push_back (p.x < 0.f ? 1u : 2u);
+    plain_labels->push_back (p.x < 0.f ? 1u : 2u);
+  }
+  ShapeMotifParameters params;
+  params.literal_unions = true;
+  params.refine_given_segments = false;
+  ShapeMotifHierarchy<pcl::PointXYZ> m;
+  ASSERT_TRUE (m.setParameters (params));
+  ObjectDescription with, without;
+  ASSERT_TRUE (m.describe (with_lone, with, nullptr, labels));
+  ASSERT_TRUE (m.describe (box, without, nullptr, plain_labels));
+  EXPECT_EQ (with.patches, 3u);
+  ASSERT_EQ (with.graph.size (), 2u);
+  ASSERT_EQ (with.segments.size (), 2u);
+  EXPECT_EQ (with.graph.adjacency, with.segments.adjacencyLists ());
+  EXPECT_EQ (with.graph.adjacency, without.graph.adjacency);
+  EXPECT_EQ (with.segments.numEdges (), without.segments.numEdges ());
+  EXPECT_EQ (with.graph.point_counts, without.graph.point_counts);
+  for (const std::vector<std::uint32_t> set : {std::vector<std::uint32_t>{0}, {1}, {0, 1}})
+  {
+    Description a, b;
+    ASSERT_TRUE (with.graph.describe (set, a));
+    ASSERT_TRUE (without.graph.describe (set, b));
+    EXPECT_LT ((a - b).cwiseAbs ().maxCoeff (), 1e-9);
+  }
+  Description d;
+  EXPECT_FALSE (with.graph.describe ({2}, d));
+}

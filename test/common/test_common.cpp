@@ -42,6 +42,33 @@ TEST (SegmentGraph, BuildAndQuery)
   EXPECT_EQ (g.numPoints (), 6u);
 }
 
+TEST (SegmentGraph, SubgraphKeepsEdgesAndBorders)
+{
+  SegmentGraph g;
+  g.addSegment ({0, 1});
+  g.addSegment ({2});
+  g.addSegment ({3, 4});
+  g.addSegment ({5});
+  g.addEdge (0, 1, {1}, {2});
+  g.addEdge (1, 2, {2}, {3});
+  g.addEdge (2, 3, {4}, {5});
+  EXPECT_EQ (g.adjacencyLists (), (std::vector<std::vector<std::uint32_t>>{{1}, {0, 2}, {1, 3}, {2}}));
+  const SegmentGraph sub = g.subgraph ({1, 2, 3, 9});
+  ASSERT_EQ (sub.size (), 3u);
+  EXPECT_EQ (sub.segment (0), (pcl::Indices{2}));
+  EXPECT_EQ (sub.numEdges (), 2u);
+  EXPECT_EQ (sub.adjacencyLists (), (std::vector<std::vector<std::uint32_t>>{{1}, {0, 2}, {1}}));
+  ASSERT_NE (sub.edge (0, 1), nullptr);
+  EXPECT_EQ (sub.edge (0, 1)->border_u, (pcl::Indices{2}));
+  EXPECT_EQ (sub.edge (0, 1)->border_v, (pcl::Indices{3}));
+  // Reversed order: borders follow their segments.
+  const SegmentGraph rev = g.subgraph ({2, 1});
+  ASSERT_NE (rev.edge (0, 1), nullptr);
+  EXPECT_EQ (rev.edge (0, 1)->border_u, (pcl::Indices{3})); // side of the old segment 2, now 0
+  EXPECT_EQ (rev.edge (0, 1)->border_v, (pcl::Indices{2}));
+  EXPECT_TRUE (g.subgraph ({}).empty ());
+}
+
 TEST (ObjectGraph, DescribeUnionFromSums)
 {
   ObjectGraph o;

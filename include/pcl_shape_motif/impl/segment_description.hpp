@@ -373,13 +373,12 @@ SegmentDescriptionEstimation<PointT, PointNT>::compute (ObjectGraph& output)
   }
   skipped_points_ = num_requested - described_indices_.size ();
 
-  output.adjacency.resize (num_segments);
+  output.adjacency = graph_->adjacencyLists ();
   output.description_sums.assign (num_segments, Description::Zero ());
   output.point_counts.assign (num_segments, 0u);
   std::vector<pcl::Indices> literal_points (literal_unions_ ? num_segments : 0);
   for (std::uint32_t s = 0; s < num_segments; ++s)
   {
-    output.adjacency[s] = graph_->neighbors (s);
     for (const auto i : graph_->segment (s))
     {
       const int r = row_of[static_cast<std::size_t> (i)];

@@ -1,0 +1,207 @@
+#include "classifier/front_end.h"
+
+#include <pcl_shape_motif/segment_description.h>
+#include <pcl_shape_motif/segment_graph_builder.h>
+#include <pcl_shape_motif/segment_refinement.h>
+#include <pcl_shape_motif/voxel_grid.h>
+
+#include <pcl/console/print.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <utility>
+
+namespace pcl
+{
+namespace shape_motif
+{
+namespace internal
+{
+namespace
+{
+const char* const kClass = "[pcl::shape_motif::ShapeMotifModel::describe]";
+
+/// Keeps the segments with a described point (the others would get no
+/// word), re-indexed densely in order. The segment graph g^os is the one
+/// adjacency: the object graph's is read from it again.
+void
+dropUndescribed (ObjectGraph& graph, SegmentGraph& segments)
+{
+  std::vector<std::uint32_t> kept;
+  for (std::uint32_t s = 0; s < graph.size (); ++s)
+    if (graph.point_counts[s] > 0)
+      kept.push_back (s);
+  if (kept.size () == graph.size ())
+    return;
+  segments = segments.subgraph (kept);
+  ObjectGraph g;
+  g.adjacency = segments.adjacencyLists ();
+  for (const auto s : kept)
+  {
+    g.description_sums.push_back (graph.description_sums[s]);
+    g.point_counts.push_back (graph.point_counts[s]);
+  }
+  if (graph.describe_union)
+    // Literal unions index the segments as they were described.
+    g.describe_union = [old = std::move (graph.describe_union), kept] (const std::vector<std::uint32_t>& segs,
+                                                                       Description& out) {
+      std::vector<std::uint32_t> ids;
+      ids.reserve (segs.size ());
+      for (const auto s : segs)
+      {
+        if (s >= kept.size ())
+          return false;
+        ids.push_back (kept[s]);
+      }
+      return old (ids, out);
+    };
+  graph = std::move (g);
+}
+} // namespace
+
+bool
+sampleCandidate (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::PointCloud<pcl::Normal>* normals,
+                 const std::vector<std::uint32_t>* labels, float leaf, SampledCandidate& out)
+{
+  out = SampledCandidate ();
+  pcl::PointCloud<pcl::PointXYZ> finite;
+  pcl::PointCloud<pcl::Normal> finite_normals;
+  std::vector<std::uint32_t> finite_labels;
+  finite.reserve (cloud.size ());
+  for (std::size_t i = 0; i < cloud.size (); ++i)
+  {
+    const auto& p = cloud[i];
+    if (!std::isfinite (p.x) || !std::isfinite (p.y) || !std::isfinite (p.z))
+      continue;
+    finite.push_back (p);
+    if (normals)
+      finite_normals.push_back ((*normals)[i]);
+    if (labels)
+      finite_labels.push_back ((*labels)[i]);
+  }
+  if (finite.size () < 3)
+  {
+    PCL_ERROR ("%s The object candidate has %zu finite points; at least 3 are needed.\n", kClass, finite.size ());
+    return false;
+  }
+  out.cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
+  out.normals = std::make_shared<pcl::PointCloud<pcl::Normal>> ();
+  if (leaf > 0.f)
+    voxelGrid (finite, normals ? &finite_normals : nullptr, labels ? &finite_labels : nullptr, leaf, *out.cloud,
+               normals ? out.normals.get () : nullptr, labels ? &out.labels : nullptr);
+  else
+  {
+    *out.cloud = std::move (finite);
+    *out.normals = std::move (finite_normals);
+    out.labels = std::move (finite_labels);
+  }
+  if (out.cloud->size () < 3)
+  {
+    PCL_ERROR ("%s Only %zu points remain after the %.4f m voxel grid.\n", kClass, out.cloud->size (), leaf);
+    return false;
+  }
+  return true;
+}
+
+bool
+segmentCandidate (SampledCandidate& sampled, const PointNeighbourhoods::ConstPtr& neighbourhoods,
+                  const ObjectSegmentationParameters& params, ObjectDescription& out,
+                  pcl::PointCloud<pcl::Normal>::Ptr& used_normals)
+{
+  // Normals once, here (timed apart); the over-segmentation, Alg. 1 and the
+  // descriptions all use them. The same numbers as pcl::NormalEstimation on
+  // the (dense) downsampled cloud.
+  pcl::PointCloud<pcl::Normal>::Ptr normals = sampled.normals;
+  if (normals->empty ())
+  {
+    ScopedTimer timer (out.timings.normals_ms);
+    if (!computeNormalsFromNeighbourhoods (*sampled.cloud, *neighbourhoods, params.normal_radius, *normals))
+      return false;
+  }
+  ObjectSegmentation seg;
+  if (!segmentObjectCandidate<pcl::PointXYZ> (sampled.cloud, nullptr, normals, neighbourhoods, params, seg))
+    return false;
+  out.patches = seg.patches.size ();
+  out.segments = std::move (seg.segments);
+  out.timings.over_segmentation_ms = seg.over_segmentation_ms;
+  out.timings.segmentation_ms = out.timings.normals_ms + seg.over_segmentation_ms;
+  out.timings.refinement_ms = seg.refinement_ms;
+  used_normals = std::make_shared<pcl::PointCloud<pcl::Normal>> (std::move (seg.normals));
+  return true;
+}
+
+bool
+segmentFromLabels (SampledCandidate& sampled, const PointNeighbourhoods::ConstPtr& neighbourhoods,
+                   const ObjectSegmentationParameters& params, bool refine, ObjectDescription& out,
+                   pcl::PointCloud<pcl::Normal>::Ptr& used_normals)
+{
+  SegmentGraph patch_graph;
+  {
+    ScopedTimer timer (out.timings.segmentation_ms);
+    {
+      ScopedTimer normals_timer (out.timings.normals_ms);
+      used_normals = sampled.normals;
+      if (used_normals->empty () &&
+          !computeNormalsFromNeighbourhoods (*sampled.cloud, *neighbourhoods, params.normal_radius, *used_normals))
+        return false;
+    }
+    ScopedTimer graph_timer (out.timings.over_segmentation_ms);
+    std::map<std::uint32_t, pcl::Indices> by_label;
+    for (std::size_t i = 0; i < sampled.labels.size (); ++i)
+      by_label[sampled.labels[i]].push_back (static_cast<pcl::index_t> (i));
+    std::vector<pcl::Indices> patches;
+    for (auto& kv : by_label)
+      patches.push_back (std::move (kv.second));
+    if (!buildSegmentGraph (*sampled.cloud, patches, params.contact_radius, neighbourhoods.get (), patch_graph))
+      return false;
+    out.patches = patch_graph.size ();
+  }
+  ScopedTimer timer (out.timings.refinement_ms);
+  if (!refine)
+  {
+    out.segments = std::move (patch_graph);
+    return true;
+  }
+  SegmentRefinement<pcl::PointXYZ, pcl::Normal> refinement;
+  refinement.setInputCloud (sampled.cloud);
+  refinement.setInputNormals (used_normals);
+  refinement.setParameters (params.refinement);
+  refinement.setContactRadius (params.contact_radius);
+  return refinement.refine (patch_graph, out.segments);
+}
+
+bool
+describeSegments (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
+                  const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
+                  const PointNeighbourhoods::ConstPtr& neighbourhoods, const ShapeMotifParameters& params,
+                  ObjectDescription& out)
+{
+  ScopedTimer timer (out.timings.description_ms);
+  SegmentDescriptionEstimation<pcl::PointXYZ, pcl::Normal> est;
+  est.setInputCloud (cloud);
+  est.setInputNormals (normals);
+  est.setSegmentGraph (std::make_shared<const SegmentGraph> (out.segments));
+  est.setNormalRadius (params.segmentation.normal_radius);
+  est.setFPFHRadius (params.fpfh_radius);
+  est.setNumberOfThreads (1);
+  est.setLiteralUnions (params.literal_unions);
+  est.setInputNeighbourhoods (neighbourhoods);
+  if (!est.compute (out.graph))
+  {
+    PCL_ERROR ("%s The segment descriptions could not be computed.\n", kClass);
+    return false;
+  }
+  out.timings.fpfh_ms += est.getFPFHTime ();
+  dropUndescribed (out.graph, out.segments);
+  if (out.graph.size () == 0)
+  {
+    PCL_ERROR ("%s No segment of the candidate could be described (no finite normal/FPFH).\n", kClass);
+    return false;
+  }
+  return true;
+}
+
+} // namespace internal
+} // namespace shape_motif
+} // namespace pcl

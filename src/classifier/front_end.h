@@ -1,0 +1,87 @@
+#pragma once
+/// \file front_end.h
+/// The classifier's front end, one function per stage; ShapeMotifModel::describe
+/// runs them in turn:
+///   sampleCandidate      finite points, voxel grid
+///   (neighbourhoods)     computePointNeighbourhoods, shared by all stages
+///   segmentCandidate     normals, over-segmentation, Alg. 1
+///   segmentFromLabels    or: the given labels as patches (+ Alg. 1)
+///   describeSegments     per-point FPFH once, per-segment sums, graph g^o
+/// Each stage reports its problem with PCL_ERROR and returns false, and adds
+/// its time to ObjectDescription::timings. Internal (not installed).
+
+#include <pcl_shape_motif/point_neighbourhoods.h>
+#include <pcl_shape_motif/shape_motif_hierarchy.h>
+
+#include <pcl/common/time.h> // pcl::StopWatch
+
+#include <cstdint>
+#include <vector>
+
+namespace pcl
+{
+namespace shape_motif
+{
+namespace internal
+{
+/// Adds the wall-clock milliseconds of its scope to \a total.
+class ScopedTimer
+{
+public:
+  explicit ScopedTimer (double& total) : total_ (total) {}
+  ScopedTimer (const ScopedTimer&) = delete;
+  ScopedTimer&
+  operator= (const ScopedTimer&) = delete;
+  ~ScopedTimer () { total_ += watch_.getTime (); }
+
+private:
+  double& total_;
+  pcl::StopWatch watch_;
+};
+
+/// A candidate after the first stage: its finite points on the voxel grid,
+/// with the given normals and segment labels carried along.
+struct SampledCandidate
+{
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;
+  /// The given normals on the grid; empty when none were given.
+  pcl::PointCloud<pcl::Normal>::Ptr normals;
+  /// The given segment labels on the grid; empty when none were given.
+  std::vector<std::uint32_t> labels;
+};
+
+/// Finite points of \a cloud (NaN points of organized clouds, sensor
+/// dropouts removed), then the voxel grid of \a leaf (0: none). \a normals
+/// and \a labels are optional, one per point of \a cloud.
+bool
+sampleCandidate (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::PointCloud<pcl::Normal>* normals,
+                 const std::vector<std::uint32_t>* labels, float leaf, SampledCandidate& out);
+
+/// Normals (unless given), over-segmentation and Alg. 1 on the sampled
+/// candidate: fills out.patches, out.segments and the segmentation timings;
+/// \a used_normals are the normals the segments were grown on. Normals are
+/// computed into sampled.normals when none were given.
+bool
+segmentCandidate (SampledCandidate& sampled, const PointNeighbourhoods::ConstPtr& neighbourhoods,
+                  const ObjectSegmentationParameters& params, ObjectDescription& out,
+                  pcl::PointCloud<pcl::Normal>::Ptr& used_normals);
+
+/// The given labels as over-segmentation patches, refined by Alg. 1 when
+/// \a refine: fills out.patches, out.segments and the segmentation timings.
+/// Normals are computed into sampled.normals when none were given.
+bool
+segmentFromLabels (SampledCandidate& sampled, const PointNeighbourhoods::ConstPtr& neighbourhoods,
+                   const ObjectSegmentationParameters& params, bool refine, ObjectDescription& out,
+                   pcl::PointCloud<pcl::Normal>::Ptr& used_normals);
+
+/// Per-point FPFH once and per-segment sums into out.graph; segments without
+/// a described point are dropped from out.segments and out.graph alike.
+bool
+describeSegments (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
+                  const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
+                  const PointNeighbourhoods::ConstPtr& neighbourhoods, const ShapeMotifParameters& params,
+                  ObjectDescription& out);
+
+} // namespace internal
+} // namespace shape_motif
+} // namespace pcl
