@@ -399,6 +399,7 @@ main (int argc, char** argv)
   double fpfh_radius = train_params.fpfh_radius;
   float voxel_leaf = train_params.voxel_leaf;
   double condense_radius = train_params.condense_radius;
+  double scatter_weight = train_params.scatter_weight;
   unsigned max_prototypes = train_params.max_prototypes;
   std::string over_segmentation = "sv";
   unsigned threads = 2, scaling_base = 66, scaling_objects = 30, max_objects = 0, train_per_category = 66;
@@ -434,6 +435,7 @@ main (int argc, char** argv)
     ("fpfh-radius", po::value (&fpfh_radius)->default_value (train_params.fpfh_radius), "FPFH radius [m] of the models trained here")
     ("voxel-leaf", po::value (&voxel_leaf)->default_value (train_params.voxel_leaf), "voxel grid leaf [m] of the models trained here")
     ("condense-radius", po::value (&condense_radius)->default_value (train_params.condense_radius), "prototype condensation radius of the models trained here (0: exact)")
+    ("scatter-weight", po::value (&scatter_weight)->default_value (train_params.scatter_weight), "normal scatter share of the descriptions of the models trained here, in [0, 1) (0: the paper's mean FPFH alone)")
     ("max-prototypes", po::value (&max_prototypes)->default_value (train_params.max_prototypes), "prototype budget per motif vertex and category of the models trained here (0: none)")
     ("over-segmentation", po::value (&over_segmentation)->default_value ("sv"), "over-segmentation of the models trained here: sv (supervoxels) | sg (seeded growing) | rg (region growing)")
     ("fpfh-check", po::value (&fpfh_check)->default_value (10), "objects on which pcl::FPFHEstimationOMP and the package's FPFH pass (shared search + FPFH) are timed and compared, and PCL's normals with the ones from the shared search")
@@ -481,6 +483,9 @@ main (int argc, char** argv)
     return fail (kApp, "--condense-radius must be in [0, 1)", kExitBadInput);
   train_params.condense_radius = condense_radius;
   train_params.max_prototypes = max_prototypes;
+  if (!(scatter_weight >= 0.0 && scatter_weight < 1.0))
+    return fail (kApp, "--scatter-weight must be in [0, 1)", kExitBadInput);
+  train_params.scatter_weight = scatter_weight;
   if (over_segmentation == "sv")
     train_params.segmentation.method = pcl::shape_motif::OverSegmentationMethod::SUPERVOXELS;
   else if (over_segmentation == "sg")
@@ -532,7 +537,8 @@ main (int argc, char** argv)
       const std::string smodel = work_dir + "/scaling_" + std::to_string (per) + "_s" + std::to_string (scaling_seed) +
                                  "_r" + fmt (1000.0 * fpfh_radius, 1) + "_v" + fmt (1000.0 * voxel_leaf, 1) +
                                  (over_segmentation == "sv" ? "" : "_" + over_segmentation) + "_c" +
-                                 fmt (1000.0 * condense_radius, 1) + "_k" + std::to_string (max_prototypes) + ".smh";
+                                 fmt (1000.0 * condense_radius, 1) + "_k" + std::to_string (max_prototypes) + "_w" +
+                                 fmt (100.0 * scatter_weight, 0) + ".smh";
       std::cerr << kApp << ": scaling " << k << "x: training on " << per << " scans per category\n";
       const auto r = trainInChild (sdir, smodel, threads, train_params);
       if (!r.ok)
@@ -740,6 +746,7 @@ main (int argc, char** argv)
       est.setInputNormals (std::make_shared<const pcl::PointCloud<pcl::Normal>> (normals));
       est.setSegmentGraph (graph);
       est.setFPFHRadius (params.fpfh_radius);
+      est.setScatterWeight (params.scatter_weight);
       est.setNumberOfThreads (1);
       pcl::shape_motif::ObjectDescription od;
       pcl::shape_motif::ShapeMotifResult result;

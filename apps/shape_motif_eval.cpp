@@ -140,6 +140,7 @@ main (int argc, char** argv)
     ("sigma", po::value<double> ()->default_value (sm::ShapeMotifParameters ().sigma), "shape_motif: kernel bandwidth of Eq. 1 (the paper: 0.025)")
     ("whole-object-levels", po::value<unsigned> ()->default_value (sm::ShapeMotifParameters ().whole_object_levels), "shape_motif: motif levels 1..N with whole-object motifs (0: the paper's hierarchy)")
     ("condense-radius", po::value<double> ()->default_value (sm::ShapeMotifParameters ().condense_radius), "shape_motif: prototype condensation radius, Jensen-Shannon distance (0: exact)")
+    ("scatter-weight", po::value<double> ()->default_value (sm::ShapeMotifParameters ().scatter_weight), "shape_motif: share of every segment description given to its normal scatter eigenvalues, in [0, 1) (0: the paper's mean FPFH alone)")
     ("max-prototypes", po::value<unsigned> ()->default_value (sm::ShapeMotifParameters ().max_prototypes), "shape_motif: prototype budget per motif vertex and category (0: none)")
     ("test-fraction", po::value<double> ()->default_value (0.25), "test share of every category")
     ("seed", po::value<std::uint64_t> ()->default_value (42), "seed of the splits and of the methods")
@@ -259,8 +260,11 @@ main (int argc, char** argv)
   ctx.params.whole_object_levels = vm["whole-object-levels"].as<unsigned> ();
   ctx.params.condense_radius = vm["condense-radius"].as<double> ();
   ctx.params.max_prototypes = vm["max-prototypes"].as<unsigned> ();
+  ctx.params.scatter_weight = vm["scatter-weight"].as<double> ();
   if (!(ctx.params.condense_radius >= 0.0 && ctx.params.condense_radius < 1.0))
     return fail (kApp, "--condense-radius must be in [0, 1)", kExitBadInput);
+  if (!(ctx.params.scatter_weight >= 0.0 && ctx.params.scatter_weight < 1.0))
+    return fail (kApp, "--scatter-weight must be in [0, 1)", kExitBadInput);
   if (ctx.params.whole_object_levels > ctx.params.max_motif_level)
     return fail (kApp, "--whole-object-levels must be <= " + std::to_string (ctx.params.max_motif_level),
                  kExitBadInput);

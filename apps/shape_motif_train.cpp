@@ -59,6 +59,7 @@ main (int argc, char** argv)
   unsigned whole_object_levels = pcl::shape_motif::ShapeMotifParameters ().whole_object_levels;
   unsigned max_prototypes = pcl::shape_motif::ShapeMotifParameters ().max_prototypes;
   double condense_radius = pcl::shape_motif::ShapeMotifParameters ().condense_radius;
+  double scatter_weight = pcl::shape_motif::ShapeMotifParameters ().scatter_weight;
   std::uint64_t seed = 1;
   bool skip_bad = false, verbose = false, segments_from_label = false;
   po::options_description opts (
@@ -83,6 +84,7 @@ main (int argc, char** argv)
     ("condense-radius", po::value (&condense_radius)->default_value (condense_radius), "condensation radius R (Jensen-Shannon distance): the training descriptions of each motif vertex and category are replaced by weighted representatives within R of them, so the model and its training memory stop growing with the data; 0 keeps every description (exact)")
     ("max-prototypes", po::value (&max_prototypes)->default_value (max_prototypes), "prototype budget K per motif vertex and category: a larger set is cut to K weighted representatives (k-centre); 0: no budget")
     ("fpfh-radius", po::value (&fpfh_radius)->default_value (fpfh_radius), "radius (m) of the per-point FPFH descriptors, in (normal radius, 0.2]")
+    ("scatter-weight", po::value (&scatter_weight)->default_value (scatter_weight), "share of every segment description given to the eigenvalues of its normals' scatter (the curvature of the whole segment), in [0, 1); 0: the paper's mean FPFH alone")
     ("rejection-quantile", po::value (&rejection_quantile)->default_value (rejection_quantile), "share of the training objects (leave one out) the learned familiarity threshold would reject, in [0, 0.5]; candidates less familiar are labelled unknown")
     ("summary", po::value (&summary_path), "write the training summary JSON here")
     ("skip-bad-files", po::bool_switch (&skip_bad), "skip unreadable PCD files with a warning instead of failing")
@@ -106,15 +108,19 @@ main (int argc, char** argv)
                  kExitBadInput);
   if (!(sigma > 0.0) || !std::isfinite (sigma))
     return fail (kApp, "--sigma must be a positive number", kExitBadInput);
+  // The flags that set model parameters: a shard or an incremental run takes
+  // them from its source model instead.
+  std::string model_flag;
+  for (const char* flag : {"sigma", "fpfh-radius", "scatter-weight", "whole-object-levels", "max-prototypes",
+                           "condense-radius", "description-levels", "dictionary-levels", "seed"})
+    if (model_flag.empty () && !vm[flag].defaulted ())
+      model_flag = flag;
   if (!incremental_from.empty ())
   {
-    if (!dictionary_from.empty () || !vm["sigma"].defaulted () || !vm["fpfh-radius"].defaulted () ||
-        !vm["description-levels"].defaulted () || !vm["dictionary-levels"].defaulted () || !vm["seed"].defaulted () ||
-        !vm["whole-object-levels"].defaulted () || !vm["max-prototypes"].defaulted () ||
-        !vm["condense-radius"].defaulted ())
+    if (!dictionary_from.empty () || !model_flag.empty ())
       return fail (kApp,
-                   "--incremental-from keeps the model's parameters: no --dictionary-from, --sigma, --seed, levels, "
-                   "--max-prototypes or --condense-radius",
+                   "--incremental-from keeps the model's parameters: no --dictionary-from and no --" +
+                       (model_flag.empty () ? std::string ("dictionary-from") : model_flag),
                    kExitBadInput);
     std::string err;
     if (!model.load (incremental_from, &err))
@@ -124,12 +130,11 @@ main (int argc, char** argv)
   }
   else if (!dictionary_from.empty ())
   {
-    if (!vm["sigma"].defaulted () || !vm["fpfh-radius"].defaulted () || !vm["whole-object-levels"].defaulted () ||
-        !vm["max-prototypes"].defaulted () || !vm["condense-radius"].defaulted ())
+    if (!model_flag.empty () && model_flag != "description-levels" && model_flag != "dictionary-levels" &&
+        model_flag != "seed")
       return fail (kApp,
-                   "--sigma, --fpfh-radius, --whole-object-levels, --max-prototypes and --condense-radius cannot be "
-                   "combined with "
-                   "--dictionary-from (the shard takes the source model's parameters)",
+                   "--" + model_flag +
+                       " cannot be combined with --dictionary-from (the shard takes the source model's parameters)",
                    kExitBadInput);
     Classifier source;
     std::string err;
@@ -148,8 +153,11 @@ main (int argc, char** argv)
     params.whole_object_levels = whole_object_levels;
     params.max_prototypes = max_prototypes;
     params.condense_radius = condense_radius;
+    params.scatter_weight = scatter_weight;
     if (!(condense_radius >= 0.0 && condense_radius < 1.0))
       return fail (kApp, "--condense-radius must be in [0, 1)", kExitBadInput);
+    if (!(scatter_weight >= 0.0 && scatter_weight < 1.0))
+      return fail (kApp, "--scatter-weight must be in [0, 1)", kExitBadInput);
     if (whole_object_levels > params.max_motif_level)
       return fail (kApp, "--whole-object-levels must be <= " + std::to_string (params.max_motif_level), kExitBadInput);
     if (!(fpfh_radius > params.segmentation.normal_radius && fpfh_radius <= 0.2))

@@ -101,9 +101,9 @@ describeAll (const Classifier& model, const sm::Dataset& ds, unsigned threads, c
     geometryStats (d.cloud, radius, st);
     for (std::size_t s = 0; s < d.graph.size (); ++s)
     {
-      if (d.graph.point_counts[s] == 0)
+      sm::Description p;
+      if (d.graph.point_counts[s] == 0 || !d.graph.describe ({static_cast<std::uint32_t> (s)}, p))
         continue;
-      const sm::Description p = d.graph.description_sums[s] / static_cast<double> (d.graph.point_counts[s]);
       out.descs[k].push_back (p);
       out.roots[k].push_back (p.cwiseMax (0.0).cwiseSqrt ());
     }

@@ -117,11 +117,12 @@ trainingSummary (const Classifier& model, const std::vector<pcl::shape_motif::Ob
   j["training_objects"] = objects.size ();
   std::vector<pcl::shape_motif::Description> descriptions;
   std::vector<std::uint32_t> description_labels;
+  pcl::shape_motif::Description d;
   for (std::size_t i = 0; i < objects.size (); ++i)
-    for (std::size_t s = 0; s < objects[i].graph.size (); ++s)
-      if (objects[i].graph.point_counts[s] > 0)
+    for (std::uint32_t s = 0; s < objects[i].graph.size (); ++s)
+      if (objects[i].graph.point_counts[s] > 0 && objects[i].graph.describe ({s}, d))
       {
-        descriptions.push_back (objects[i].graph.description_sums[s] / objects[i].graph.point_counts[s]);
+        descriptions.push_back (d);
         description_labels.push_back (static_cast<std::uint32_t> (labels[i]));
       }
   j["training_segments"] = descriptions.size ();

@@ -42,6 +42,8 @@ struct FrontEnd
     objects = describeDataset (model, all, threads, ok, "segmenting and describing");
     const double seconds = std::chrono::duration<double> (std::chrono::steady_clock::now () - t0).count ();
     seconds_per_object = all.objects.empty () ? 0.0 : seconds / static_cast<double> (all.objects.size ());
+    // The baselines' descriptor: the mean FPFH alone (the sums hold no
+    // normal scatter), whatever the model's scatter weight.
     descriptions = std::make_shared<ev::DescriptionPool> (objects.size ());
     for (std::size_t i = 0; i < objects.size (); ++i)
       if (ok[i])

@@ -15,12 +15,20 @@ namespace pcl
 namespace shape_motif
 {
 /// Number of bins of a PCL FPFH signature (3 sub-histograms of 11 bins).
-constexpr std::size_t kDescriptionSize = 33;
+constexpr std::size_t kFpfhBins = 33;
+/// Bins of the normal scatter part of a description: the eigenvalues of the
+/// segment's mean n n^T, largest first.
+constexpr std::size_t kScatterBins = 3;
+constexpr std::size_t kDescriptionSize = kFpfhBins + kScatterBins;
 
 /// A segment description kappa (paper Sec. "Hierarchical Description"): the mean
 /// FPFH histogram of a segment's points, normalized to sum 1 so that the
-/// Jensen-Shannon divergence is defined. Also used for the per-segment sums
-/// of per-point histograms from which descriptions of segment unions are derived.
+/// Jensen-Shannon divergence is defined, in bins 0..32. Bins 33..35 hold the
+/// normal scatter eigenvalues when a scatter weight w > 0 is set: the
+/// description is then [(1 - w) mean FPFH, w eigenvalues], still of sum 1;
+/// with w = 0 they are 0 and the description is the paper's. Also used for
+/// the per-segment sums of per-point histograms from which descriptions of
+/// segment unions are derived.
 using Description = Eigen::Matrix<double, static_cast<int> (kDescriptionSize), 1>;
 
 /// Defaults shared by several stages, each defined once here (every value
@@ -38,6 +46,9 @@ constexpr unsigned kMaxMotifLevel = 5;
 constexpr unsigned kMaxOccurrencesPerLevel = 256;
 /// Motif levels with whole-object motifs (0: the paper's hierarchy).
 constexpr unsigned kWholeObjectLevels = 1;
+/// Share w of a description given to its normal scatter eigenvalues (0: the
+/// paper's mean FPFH alone).
+constexpr double kScatterWeight = 0.6;
 } // namespace defaults
 
 /// Version of the library as "major.minor.patch".

@@ -57,7 +57,8 @@ struct PCL_SHAPE_MOTIF_EXPORT MotifEnsembleResult
   std::vector<double> responses; ///< r_y (Eq. 5) per label
   /// Description familiarity in [0, 1]: the share of the query's segments
   /// whose description has training company, averaged over the hierarchies
-  /// (mean over described segments of min(1, segment_support / kSupportUnit)).
+  /// (mean over described segments of min(1, segment_support / support unit),
+  /// see setSupportUnit).
   /// Eqs. 2-5 normalize this evidence away; it says whether the query looks
   /// like anything trained at all. 0 when nothing is described.
   double description_familiarity = 0.0;
@@ -76,8 +77,12 @@ class PCL_SHAPE_MOTIF_EXPORT MotifEnsemble
 public:
   /// Kernel mass that makes a segment familiar: about a third of one training
   /// segment with an identical description (chosen by measurement among 0.1,
-  /// 0.3, 1 and 3: it separated noise and clutter from held-out objects best).
+  /// 0.3, 1 and 3 for the paper's mean FPFH descriptions: it separated noise
+  /// and clutter from held-out objects best).
   static constexpr double kSupportUnit = 0.3;
+  /// The same for descriptions with normal scatter, which give every segment
+  /// more company (chosen among 0.3, 1 and 3 the same way).
+  static constexpr double kScatterSupportUnit = 1.0;
 
   using Ptr = std::shared_ptr<MotifEnsemble>;
   using ConstPtr = std::shared_ptr<const MotifEnsemble>;
@@ -136,6 +141,17 @@ public:
   getWholeObjectLevels () const
   {
     return whole_object_levels_;
+  }
+  /// Kernel mass that makes a segment familiar (description_familiarity):
+  /// kSupportUnit by default, kScatterSupportUnit for descriptions with
+  /// normal scatter. Not stored: the model that owns the ensemble sets it
+  /// from its description parameters. False for a value that is not > 0.
+  bool
+  setSupportUnit (double unit);
+  double
+  getSupportUnit () const
+  {
+    return support_unit_;
   }
   /// Condensation of every hierarchy: see MotifHierarchy::setMaxPrototypes
   /// (default 0 and 0: exact). Only before training.
@@ -266,6 +282,7 @@ private:
   unsigned whole_object_levels_ = defaults::kWholeObjectLevels;
   unsigned max_prototypes_ = 0;
   double condense_radius_ = 0.0;
+  double support_unit_ = kSupportUnit;
   double sigma_ = defaults::kSigma;
   ActivationPooling pooling_ = ActivationPooling::MAX;
   double tolerance_ = 1e-12;

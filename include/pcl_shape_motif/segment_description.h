@@ -41,7 +41,11 @@ namespace shape_motif
  *     sub-histograms each sum to 100, so this is /300 up to rounding); points
  *     whose histogram is non-finite or all zero are skipped;
  *  6. per segment: sum of the normalized histograms of its described points
- *     and their count. Points of a segment outside the indices are ignored.
+ *     and their count. Points of a segment outside the indices are ignored;
+ *  7. per segment the sum of n n^T over the same points' normals, from
+ *     which ObjectGraph::describe adds the normal scatter eigenvalues to
+ *     every description when the scatter weight w (setScatterWeight) is > 0
+ *     (addNormalScatter).
  *
  * The input cloud is used as is: downsample it (e.g. 5 mm voxel grid) before
  * segmenting, because the segment indices refer to it.
@@ -166,6 +170,20 @@ public:
     return threads_;
   }
 
+  /// Share w in [0, 1) of every description given to the normal scatter
+  /// eigenvalues (step 7). Default 0: the paper's mean FPFH alone.
+  void
+  setScatterWeight (double w)
+  {
+    scatter_weight_ = w;
+  }
+
+  double
+  getScatterWeight () const
+  {
+    return scatter_weight_;
+  }
+
   /// Literal mode for unions (see class comment). Default false.
   void
   setLiteralUnions (bool on)
@@ -248,6 +266,7 @@ private:
   double fpfh_radius_ = kDefaultFPFHRadius;
   unsigned int threads_ = 1;
   bool literal_unions_ = false;
+  double scatter_weight_ = 0.0;
 
   std::vector<std::uint32_t> undescribed_;
   pcl::Indices described_indices_;

@@ -56,6 +56,12 @@ struct ShapeMotifParameters
   bool refine_given_segments = true;
   /// FPFH radius [m] of the per-point descriptors.
   double fpfh_radius = 0.03;
+  /// Share w in [0, 1) of every segment description given to the segment's
+  /// normal scatter eigenvalues (addNormalScatter): the curvature of the
+  /// whole segment, which the 3 cm FPFH does not see on a large can. 0: the
+  /// paper's mean FPFH alone (models of formats 1-4). 0.6 measured (README,
+  /// "Synthetic to real").
+  double scatter_weight = defaults::kScatterWeight;
   /// Paper-literal descriptions of segment unions (FPFH recomputed on the
   /// merged cloud) instead of the O(33) sums. Much slower.
   bool literal_unions = false;
@@ -376,7 +382,8 @@ protected:
   /// Recomputes dictionary_id_ after dictionary_ changed.
   void
   updateDictionaryId ();
-  /// true when \a object's words were assigned by this model's dictionary.
+  /// true when \a object's words were assigned by this model's dictionary to
+  /// descriptions of this model's scatter weight.
   bool
   hasOurWords (const ObjectDescription& object) const;
 

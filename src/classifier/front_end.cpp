@@ -37,10 +37,13 @@ dropUndescribed (ObjectGraph& graph, SegmentGraph& segments)
   segments = segments.subgraph (kept);
   ObjectGraph g;
   g.adjacency = segments.adjacencyLists ();
+  g.scatter_weight = graph.scatter_weight;
   for (const auto s : kept)
   {
     g.description_sums.push_back (graph.description_sums[s]);
     g.point_counts.push_back (graph.point_counts[s]);
+    if (s < graph.normal_scatter_sums.size ())
+      g.normal_scatter_sums.push_back (graph.normal_scatter_sums[s]);
   }
   if (graph.describe_union)
     // Literal unions index the segments as they were described.
@@ -186,6 +189,7 @@ describeSegments (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
   est.setFPFHRadius (params.fpfh_radius);
   est.setNumberOfThreads (1);
   est.setLiteralUnions (params.literal_unions);
+  est.setScatterWeight (params.scatter_weight);
   est.setInputNeighbourhoods (neighbourhoods);
   if (!est.compute (out.graph))
   {

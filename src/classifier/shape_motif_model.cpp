@@ -23,6 +23,31 @@ namespace shape_motif
 {
 namespace
 {
+/// Gives \a graph the scatter weight \a w of the model that uses it: its
+/// descriptions are formed from the sums when asked for, so any weight works
+/// on a graph that has the normal scatter sums (every graph the front end
+/// makes). False (PCL_ERROR) for a graph without them and w > 0.
+bool
+useScatterWeight (ObjectGraph& graph, double w, const char* cls)
+{
+  if (w > 0.0 && graph.normal_scatter_sums.size () != graph.size ())
+  {
+    PCL_ERROR ("%s The object graph has no normal scatter sums; this model's descriptions need them "
+               "(describe the object with the model).\n",
+               cls);
+    return false;
+  }
+  graph.scatter_weight = w;
+  return true;
+}
+
+/// The familiarity support unit of the ensemble for the model's descriptions.
+double
+supportUnitFor (const ShapeMotifParameters& p)
+{
+  return p.scatter_weight > 0.0 ? MotifEnsemble::kScatterSupportUnit : MotifEnsemble::kSupportUnit;
+}
+
 /// Extents of \a cloud along its principal axes, largest first.
 Eigen::Vector3f
 pcaExtents (const pcl::PointCloud<pcl::PointXYZ>& cloud)
@@ -94,10 +119,13 @@ condensing (const ShapeMotifParameters& p)
   return p.max_prototypes > 0 || p.condense_radius > 0.0;
 }
 
-// The oldest format that holds the parameters: exact models stay format 3.
+// The oldest format that holds the parameters: exact models of the paper's
+// descriptions stay format 3.
 std::uint32_t
 formatFor (const ShapeMotifParameters& p)
 {
+  if (p.scatter_weight > 0.0)
+    return 5u;
   return condensing (p) ? 4u : 3u;
 }
 
@@ -145,6 +173,8 @@ forEachParameter (Params& p, Visitor& v)
   // Format 4 is written for condensed models only.
   v.template field<std::uint32_t> (p.max_prototypes, "prototype budget", 4, 0u);
   v.template field<double> (p.condense_radius, "condensation radius", 4, 0.0);
+  // Format 5 is written for models with normal scatter descriptions only.
+  v.template field<double> (p.scatter_weight, "scatter weight", 5, 0.0);
 }
 
 struct ParameterWriter
@@ -212,8 +242,10 @@ readParameters (internal::BinaryReader& r, std::uint32_t format)
   ShapeMotifParameters p;
   ParameterReader reader{r, format};
   forEachParameter (p, reader);
-  if (format >= 4 && !condensing (p))
+  if (format == 4 && !condensing (p))
     throw internal::FormatError ("a format-4 model without condensation");
+  if (format >= 5 && !(p.scatter_weight > 0.0 && p.scatter_weight < 1.0))
+    throw internal::FormatError ("a format-5 model without a scatter weight in (0, 1)");
   return p;
 }
 
@@ -249,6 +281,8 @@ checkParameters (const ShapeMotifParameters& p, std::string& why)
     why = "whole_object_levels must be <= max_motif_level";
   else if (!(p.condense_radius >= 0.0 && p.condense_radius < 1.0))
     why = "condense_radius must be in [0, 1)";
+  else if (!(p.scatter_weight >= 0.0 && p.scatter_weight < 1.0))
+    why = "scatter_weight must be in [0, 1)";
   else
   {
     for (const auto f : p.description_levels)
@@ -540,6 +574,7 @@ ShapeMotifModel::configureEnsemble (MotifEnsemble& ensemble) const
   ensemble.setSigma (params_.sigma);
   ensemble.setPooling (params_.pooling);
   ensemble.setVoting (params_.voting);
+  ensemble.setSupportUnit (supportUnitFor (params_));
   ensemble.setNumberOfThreads (threads_);
 }
 
@@ -551,7 +586,8 @@ ShapeMotifModel::trainEnsemble (std::vector<ObjectDescription>& objects, const s
   graphs.reserve (objects.size ());
   for (auto& o : objects)
   {
-    if (!dictionary_.assign (o.graph))
+    if (!useScatterWeight (o.graph, params_.scatter_weight, "[pcl::shape_motif::ShapeMotifModel::train]") ||
+        !dictionary_.assign (o.graph))
       return false;
     o.words_dictionary = dictionary_id_;
     graphs.push_back (o.graph);
@@ -597,10 +633,15 @@ ShapeMotifModel::train (std::vector<ObjectDescription>& objects, const std::vect
     }
   // The dictionary is trained on every training segment's description kappa.
   std::vector<Description> descriptions;
-  for (const auto& o : objects)
-    for (std::size_t s = 0; s < o.graph.size (); ++s)
-      if (o.graph.point_counts[s] > 0)
-        descriptions.push_back (o.graph.description_sums[s] / static_cast<double> (o.graph.point_counts[s]));
+  for (auto& o : objects)
+  {
+    if (!useScatterWeight (o.graph, params_.scatter_weight, cls))
+      return false;
+    Description d;
+    for (std::uint32_t s = 0; s < o.graph.size (); ++s)
+      if (o.graph.point_counts[s] > 0 && o.graph.describe ({s}, d))
+        descriptions.push_back (d);
+  }
   HierarchicalDictionary dictionary;
   dictionary.setNumberOfLevels (params_.dictionary_levels);
   dictionary.setSeed (params_.seed);
@@ -648,7 +689,9 @@ ShapeMotifModel::addTrainingInstance (ObjectDescription& object, int label)
     PCL_ERROR ("[pcl::shape_motif::ShapeMotifModel::addTrainingInstance] The model is not trained.\n");
     return false;
   }
-  if (!dictionary_.assign (object.graph))
+  if (!useScatterWeight (object.graph, params_.scatter_weight,
+                         "[pcl::shape_motif::ShapeMotifModel::addTrainingInstance]") ||
+      !dictionary_.assign (object.graph))
     return false;
   object.words_dictionary = dictionary_id_;
   // Its familiarity before it is added is its leave-one-out familiarity.
@@ -717,7 +760,8 @@ ShapeMotifModel::classify (ObjectDescription& object, ShapeMotifResult& result) 
   {
     object.timings.words_ms = 0.0;
     internal::ScopedTimer timer (object.timings.words_ms);
-    if (!dictionary_.assign (object.graph))
+    if (!useScatterWeight (object.graph, params_.scatter_weight, "[pcl::shape_motif::ShapeMotifModel::classify]") ||
+        !dictionary_.assign (object.graph))
       return false;
     object.words_dictionary = dictionary_id_;
   }
@@ -744,7 +788,8 @@ ShapeMotifModel::classify (const ObjectDescription& object, ShapeMotifResult& re
     timings.words_ms = 0.0;
     internal::ScopedTimer timer (timings.words_ms);
     own = object.graph;
-    if (!dictionary_.assign (own))
+    if (!useScatterWeight (own, params_.scatter_weight, "[pcl::shape_motif::ShapeMotifModel::classify]") ||
+        !dictionary_.assign (own))
       return false;
     graph = &own;
   }
@@ -780,7 +825,8 @@ bool
 ShapeMotifModel::hasOurWords (const ObjectDescription& object) const
 {
   return dictionary_id_ != 0 && object.words_dictionary == dictionary_id_ &&
-         object.graph.words.size () >= params_.dictionary_levels;
+         object.graph.words.size () >= params_.dictionary_levels &&
+         object.graph.scatter_weight == params_.scatter_weight;
 }
 
 void
@@ -861,6 +907,7 @@ ShapeMotifModel::fromBytes (const std::string& bytes, std::string* error)
     updateDictionaryId ();
     ensemble_ = std::move (ensemble);
     ensemble_.setNumberOfThreads (threads_);
+    ensemble_.setSupportUnit (supportUnitFor (params_));
     familiarity_ = std::move (familiarity);
     calibration_ = calibration;
     return true;

@@ -12,7 +12,8 @@ bool
 normalizeHistogram (const float* histogram, Description& out)
 {
   double sum = 0.0;
-  for (std::size_t d = 0; d < kDescriptionSize; ++d)
+  out.setZero ();
+  for (std::size_t d = 0; d < kFpfhBins; ++d)
   {
     const double v = histogram[d];
     if (!std::isfinite (v) || v < 0.0)

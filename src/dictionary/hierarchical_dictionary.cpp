@@ -1,6 +1,7 @@
 #include <pcl_shape_motif/hierarchical_dictionary.h>
 
 #include "common/binary_io.h"
+#include "common/description_rows.h"
 
 #include <pcl/console/print.h>
 
@@ -14,7 +15,9 @@ namespace shape_motif
 namespace
 {
 constexpr std::uint32_t kMagic = 0x43494448u; // "HDIC"
-constexpr std::uint32_t kFormatVersion = 1u;
+// Version 2 stores words with normal scatter bins (and their number); the
+// paper's words keep version 1.
+constexpr std::uint32_t kFormatVersion = 2u;
 
 /// SplitMix64: a tiny, fully specified generator, so that training gives the
 /// same dictionary on every standard library (std distributions do not).
@@ -337,9 +340,9 @@ HierarchicalDictionary::assign (ObjectGraph& graph) const
   graph.words.assign (words_.size (), std::vector<std::uint32_t> (n, kNoWord));
   for (std::size_t s = 0; s < n; ++s)
   {
-    if (graph.point_counts[s] == 0)
+    Description p;
+    if (graph.point_counts[s] == 0 || !graph.describe ({static_cast<std::uint32_t> (s)}, p))
       continue;
-    const Description p = graph.description_sums[s] / static_cast<double> (graph.point_counts[s]);
     const auto w = getWords (p);
     for (std::size_t f = 0; f < w.size (); ++f)
       graph.words[f][s] = w[f];
@@ -402,8 +405,15 @@ HierarchicalDictionary::fromBytes (const std::string& bytes, std::string* error)
 void
 HierarchicalDictionary::serialize (internal::BinaryWriter& out) const
 {
+  std::vector<double> all;
+  for (const auto& level : words_)
+    for (const auto& word : level)
+      all.insert (all.end (), word.data (), word.data () + kDescriptionSize);
+  const std::size_t bins = internal::storedBins (all);
   out.write<std::uint32_t> (kMagic);
-  out.write<std::uint32_t> (kFormatVersion);
+  out.write<std::uint32_t> (bins == kFpfhBins ? 1u : kFormatVersion);
+  if (bins != kFpfhBins)
+    out.write<std::uint32_t> (static_cast<std::uint32_t> (bins));
   out.write<std::uint32_t> (static_cast<std::uint32_t> (words_.size ()));
   out.write<std::uint32_t> (levels_requested_);
   out.write<std::uint8_t> (static_cast<std::uint8_t> (assignment_));
@@ -415,7 +425,7 @@ HierarchicalDictionary::serialize (internal::BinaryWriter& out) const
     std::vector<double> flat (words_[f].size () * kDescriptionSize);
     for (std::size_t w = 0; w < words_[f].size (); ++w)
       std::memcpy (flat.data () + w * kDescriptionSize, words_[f][w].data (), kDescriptionSize * sizeof (double));
-    out.writeVector (flat);
+    out.writeVector (internal::packRows (flat, bins));
     out.writeVector (word_sizes_[f]);
   }
 }
@@ -433,8 +443,11 @@ HierarchicalDictionary::deserialize (internal::BinaryReader& in, std::string* er
     if (in.read<std::uint32_t> ("dictionary magic") != kMagic)
       return fail ("not a dictionary (bad magic)");
     const auto version = in.read<std::uint32_t> ("dictionary version");
-    if (version != kFormatVersion)
+    if (version < 1 || version > kFormatVersion)
       return fail ("unsupported format version " + std::to_string (version));
+    const std::size_t bins = version >= 2 ? in.read<std::uint32_t> ("description bins") : kFpfhBins;
+    if (bins != kFpfhBins && bins != kDescriptionSize)
+      return fail ("words of " + std::to_string (bins) + " bins");
     const auto levels = in.read<std::uint32_t> ("number of levels");
     const auto requested = in.read<std::uint32_t> ("requested number of levels");
     const auto assignment = in.read<std::uint8_t> ("word assignment");
@@ -450,7 +463,10 @@ HierarchicalDictionary::deserialize (internal::BinaryReader& in, std::string* er
     for (std::uint32_t f = 1; f <= levels; ++f)
     {
       const std::size_t count = std::size_t{1} << f;
-      const auto flat = in.readVector<double> ("words");
+      const auto stored = in.readVector<double> ("words");
+      if (stored.size () != count * bins)
+        return fail ("level " + std::to_string (f) + " does not hold 2^" + std::to_string (f) + " words");
+      const auto flat = internal::unpackRows (stored, bins);
       if (flat.size () != count * kDescriptionSize)
         return fail ("level " + std::to_string (f) + " does not hold 2^" + std::to_string (f) + " words");
       words[f - 1].resize (count);

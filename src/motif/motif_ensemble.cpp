@@ -155,6 +155,18 @@ MotifEnsemble::setIdentity (MotifIdentity identity)
 }
 
 bool
+MotifEnsemble::setSupportUnit (double unit)
+{
+  if (!(unit > 0.0 && std::isfinite (unit)))
+  {
+    PCL_ERROR ("[pcl::shape_motif::MotifEnsemble::setSupportUnit] %g is not > 0.\n", unit);
+    return false;
+  }
+  support_unit_ = unit;
+  return true;
+}
+
+bool
 MotifEnsemble::setWholeObjectLevels (unsigned levels)
 {
   if (isTrained ())
@@ -440,7 +452,7 @@ MotifEnsemble::classify (const ObjectGraph& object, MotifEnsembleResult& result,
       ++votes[best];
     double familiar = 0.0;
     for (const double support : r.segment_support)
-      familiar += std::min (1.0, support / kSupportUnit);
+      familiar += std::min (1.0, support / support_unit_);
     if (!r.segment_support.empty ())
       result.description_familiarity += familiar / static_cast<double> (r.segment_support.size ());
   }

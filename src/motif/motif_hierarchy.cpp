@@ -1,6 +1,7 @@
 #include <pcl_shape_motif/motif_hierarchy.h>
 
 #include "common/binary_io.h"
+#include "common/description_rows.h"
 #include "motif/motif_hierarchy_data.h"
 #include "motif/propagation.h"
 
@@ -21,9 +22,10 @@ using internal::MotifVertex;
 namespace
 {
 constexpr std::uint32_t kHierarchyTag = 0x31484D53; // "SMH1"
-// 2: whole-object levels; 3: condensed prototypes (written only by a
-// hierarchy that condenses, so exact hierarchies keep version 2 bytes).
-constexpr std::uint32_t kHierarchyVersion = 3;
+// 2: whole-object levels; 3: condensed prototypes; 4: prototypes with normal
+// scatter bins (and their number). Each is written only by a hierarchy that
+// needs it, so exact hierarchies of the paper's descriptions keep version 2 bytes.
+constexpr std::uint32_t kHierarchyVersion = 4;
 
 template <typename T>
 T
@@ -728,8 +730,16 @@ MotifHierarchy::serialize (internal::BinaryWriter& w) const
   const auto& d = *d_;
   const std::size_t num_labels = d.objects.size ();
   const bool condensed = internal::condenses (d);
+  std::size_t bins = kFpfhBins;
+  for (const auto& lv : d.levels)
+    for (const auto& v : lv.vertices)
+      for (const auto& set : v.prototypes)
+        if (bins == kFpfhBins)
+          bins = internal::storedBins (set.sqrt_values);
+  // The oldest version that holds the hierarchy.
+  const std::uint32_t version = bins != kFpfhBins ? kHierarchyVersion : condensed ? 3u : 2u;
   w.write<std::uint32_t> (kHierarchyTag);
-  w.write<std::uint32_t> (condensed ? kHierarchyVersion : 2u);
+  w.write<std::uint32_t> (version);
   w.write<std::uint32_t> (d.description_level);
   w.write<std::uint32_t> (d.max_level);
   w.write<std::uint32_t> (d.max_occurrences);
@@ -739,11 +749,13 @@ MotifHierarchy::serialize (internal::BinaryWriter& w) const
   w.write<double> (d.sigma);
   w.write<double> (d.tolerance);
   w.write<std::uint32_t> (d.whole_object_levels);
-  if (condensed)
+  if (version >= 3)
   {
     w.write<std::uint32_t> (d.max_prototypes);
     w.write<double> (d.condense_radius);
   }
+  if (version >= 4)
+    w.write<std::uint32_t> (static_cast<std::uint32_t> (bins));
   w.writeVector (d.objects);
   w.write<std::uint32_t> (static_cast<std::uint32_t> (d.levels.size ()));
   for (const auto& lv : d.levels)
@@ -764,7 +776,7 @@ MotifHierarchy::serialize (internal::BinaryWriter& w) const
       for (std::size_t y = 0; y < num_labels; ++y)
       {
         const auto& set = y < v.prototypes.size () ? v.prototypes[y] : empty;
-        w.writeVector (set.sqrt_values);
+        w.writeVector (internal::packRows (set.sqrt_values, bins));
         // Weights and covering radii of a condensed hierarchy's non-empty sets.
         if (condensed && set.size () > 0)
         {
@@ -824,9 +836,12 @@ MotifHierarchy::deserialize (internal::BinaryReader& r, std::string* error)
     {
       d.max_prototypes = r.read<std::uint32_t> ("prototype budget");
       d.condense_radius = r.read<double> ("condensation radius");
-      if (!(d.condense_radius >= 0.0 && d.condense_radius < 1.0) || !internal::condenses (d))
+      if (!(d.condense_radius >= 0.0 && d.condense_radius < 1.0) || (version == 3 && !internal::condenses (d)))
         throw internal::FormatError ("invalid condensation parameters");
     }
+    const std::size_t bins = version >= 4 ? r.read<std::uint32_t> ("description bins") : kFpfhBins;
+    if (bins != kFpfhBins && bins != kDescriptionSize)
+      throw internal::FormatError ("prototypes of " + std::to_string (bins) + " bins");
     if (d.description_level == 0 || d.max_level == 0 || d.max_occurrences == 0 || identity > 1 || pooling > 1 ||
         use_index > 1 || !(d.sigma > 0.0) || !std::isfinite (d.sigma) || !(d.tolerance >= 0.0) || d.tolerance >= 1.0)
       throw internal::FormatError ("invalid hierarchy parameters");
@@ -869,9 +884,10 @@ MotifHierarchy::deserialize (internal::BinaryReader& r, std::string* error)
         v.prototypes.resize (num_labels);
         for (std::size_t y = 0; y < num_labels; ++y)
         {
-          auto s = r.readVector<float> ("prototypes");
-          if (s.size () % internal::kBins != 0)
-            throw internal::FormatError ("prototype length is not a multiple of 33");
+          const auto stored = r.readVector<float> ("prototypes");
+          if (stored.size () % bins != 0)
+            throw internal::FormatError ("prototype length is not a multiple of " + std::to_string (bins));
+          auto s = internal::unpackRows (stored, bins);
           for (const auto x : s)
             if (!(x >= 0.0f) || !std::isfinite (x))
               throw internal::FormatError ("invalid prototype value");

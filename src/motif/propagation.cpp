@@ -96,6 +96,16 @@ validateObjectGraph (const ObjectGraph& object, unsigned word_level, std::string
     error = "description_sums/point_counts size differs from the number of segments";
     return false;
   }
+  if (!object.describe_union && object.scatter_weight > 0.0 && object.normal_scatter_sums.size () != n)
+  {
+    error = "a scatter weight without one normal scatter sum per segment";
+    return false;
+  }
+  if (!(object.scatter_weight >= 0.0 && object.scatter_weight < 1.0))
+  {
+    error = "scatter weight outside [0, 1)";
+    return false;
+  }
   for (std::size_t s = 0; s < n; ++s)
     for (const auto t : object.adjacency[s])
     {

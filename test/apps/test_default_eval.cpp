@@ -59,7 +59,7 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
   for (std::size_t h = 0; h < singles.size (); ++h)
     EXPECT_LT (ensemble, singles[h]) << "H" << description_levels[h] << " alone: " << singles[h]
                                      << ", ensemble: " << ensemble;
-  EXPECT_LT (ensemble, 0.10);
+  EXPECT_LT (ensemble, 0.09);
 
   // Real objects, trained on synthetic scans only: thresholds just under the
   // measured rates (README, "The real fixture in the main job").
@@ -76,7 +76,7 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
     return n > 0.0 ? extra[c][c].get<double> () / n : 0.0;
   };
   EXPECT_GE (rate ("box"), 0.95);
-  EXPECT_GE (rate ("can"), 0.55);
+  EXPECT_GE (rate ("can"), 0.75);
 
   // Rejection and calibration (README, "Knowing when it does not know"):
   // thresholds just under the measured figures.
@@ -84,7 +84,7 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
   const auto& rejection = sm.at ("rejection");
   EXPECT_GE (rejection.at ("accepted_correct_test").get<double> (), 0.95);
   EXPECT_GE (rejection.at ("accepted_correct_extra").get<double> (), 0.95);
-  EXPECT_GE (rejection.at ("rejected_unknown").get<double> (), 0.90);
+  EXPECT_GE (rejection.at ("rejected_unknown").get<double> (), 0.92);
   EXPECT_GE (rejection.at ("auc").get<double> (), 0.95);
   EXPECT_LE (sm.at ("calibration").at ("ece").get<double> (), 0.05);
   std::system (("rm -rf '" + work + "'").c_str ());

@@ -38,10 +38,11 @@ TEST (CondensedRealDescriptions, AlphaStaysWithinTheStatedBound)
   auto condensed_train = train;
   ASSERT_TRUE (exact.train (train, labels, data.categories));
   std::vector<Description> queries;
+  Description d;
   for (const auto& o : test)
-    for (std::size_t s = 0; s < o.graph.size (); ++s)
-      if (o.graph.point_counts[s] > 0)
-        queries.push_back (o.graph.description_sums[s] / static_cast<double> (o.graph.point_counts[s]));
+    for (std::uint32_t s = 0; s < o.graph.size (); ++s)
+      if (o.graph.point_counts[s] > 0 && o.graph.describe ({s}, d))
+        queries.push_back (d);
   for (const double radius : {0.02, 0.06})
   {
     ShapeMotifHierarchy<pcl::PointXYZ> condensed;
@@ -82,15 +83,16 @@ TEST (CondensedRealDescriptions, AlphaStaysWithinTheStatedBound)
     std::printf ("[ measured ] real descriptions, R %.2f: %zu of %zu prototypes kept, max |alpha - exact| %.3g, "
                  "stated bound %.3g, %zu alphas > 1e-3\n",
                  radius, stored, exact_stored, max_diff, bound, nonzero);
-    // The model file keeps the condensation (format 4) and reads back identically.
+    // The model file keeps the condensation and reads back identically
+    // (format 5: the default descriptions carry the normal scatter).
     const std::string bytes = condensed.toBytes ();
     ShapeMotifHierarchy<pcl::PointXYZ> loaded;
     ASSERT_TRUE (loaded.fromBytes (bytes, &error)) << error;
     EXPECT_EQ (loaded.toBytes (), bytes);
     EXPECT_EQ (loaded.getParameters ().condense_radius, radius);
     EXPECT_EQ (loaded.getEnsemble ().getKernelErrorBound (), bound);
-    EXPECT_EQ (static_cast<unsigned char> (bytes[8]), 4u); // the format version after the 8-byte magic
-    EXPECT_EQ (static_cast<unsigned char> (exact.toBytes ()[8]), 3u);
+    EXPECT_EQ (static_cast<unsigned char> (bytes[8]), 5u); // the format version after the 8-byte magic
+    EXPECT_EQ (static_cast<unsigned char> (exact.toBytes ()[8]), 5u);
     EXPECT_GT (nonzero, 50u);
     EXPECT_LT (stored, exact_stored);
     EXPECT_LE (bound, 1.0);

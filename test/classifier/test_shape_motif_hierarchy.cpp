@@ -12,6 +12,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <random>
 #include <sys/stat.h>
 
@@ -67,6 +69,10 @@ protected:
     test_ = new Data (makeData (4, 2));
     model_ = new ShapeMotifHierarchy<pcl::PointXYZ> ();
     model_->setNumberOfThreads (2);
+    // With 18 training objects the default 2 % quantile is the least familiar
+    // one alone (here an object none of the others resembles: familiarity 0);
+    // 10 % is the second least familiar.
+    ASSERT_TRUE (model_->setRejectionQuantile (0.1));
     ASSERT_TRUE (model_->train (train_->clouds, train_->labels, kCategories));
   }
   static void
@@ -156,8 +162,9 @@ TEST_F (ShapeMotifHierarchyTest, TrainingIsDeterministicWhateverTheThreadCount)
 {
   ShapeMotifHierarchy<pcl::PointXYZ> one;
   one.setNumberOfThreads (1);
+  ASSERT_TRUE (one.setRejectionQuantile (model_->getFamiliarityModel ().rejection_quantile));
   ASSERT_TRUE (one.train (train_->clouds, train_->labels, kCategories));
-  EXPECT_EQ (one.toBytes (), model_->toBytes ());
+  EXPECT_TRUE (one.toBytes () == model_->toBytes ()); // (bytes not printed)
 }
 
 TEST_F (ShapeMotifHierarchyTest, ObjectDescribedByAnotherModelGetsThisModelsWords)
@@ -358,16 +365,69 @@ TEST_F (ShapeMotifHierarchyTest, FamiliarityThresholdIsStoredAndOverridable)
       << err;
   EXPECT_EQ (two.getParameters ().whole_object_levels, 0u);
   EXPECT_GT (two.getFamiliarityModel ().count (), 0u);
-  // A condensed model (format 4) keeps its radius, budget and bound through a file.
+  // A condensed model keeps its radius, budget and bound through a file.
   ShapeMotifModel condensed;
   ASSERT_TRUE (condensed.load (
       std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/tiny_model_condensed.smh", &err))
       << err;
+  EXPECT_GT (condensed.getParameters ().scatter_weight, 0.0);
   EXPECT_EQ (condensed.getParameters ().condense_radius, 0.1);
   EXPECT_EQ (condensed.getParameters ().max_prototypes, 2u);
   EXPECT_GT (condensed.getEnsemble ().getKernelErrorBound (), 0.0);
   EXPECT_EQ (two.getParameters ().condense_radius, 0.0); // older formats are exact
   EXPECT_EQ (model_->getParameters ().whole_object_levels, 1u);
+  // Formats 3 and 4 (before normal scatter descriptions) load with the
+  // paper's mean FPFH descriptions and write their own bytes again.
+  for (const char* name : {"tiny_model_format3.smh", "tiny_model_format4.smh"})
+  {
+    const std::string path = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/" + name;
+    ShapeMotifModel m;
+    ASSERT_TRUE (m.load (path, &err)) << name << ": " << err;
+    EXPECT_EQ (m.getParameters ().scatter_weight, 0.0) << name;
+    std::ifstream in (path, std::ios::binary);
+    const std::string bytes ((std::istreambuf_iterator<char> (in)), std::istreambuf_iterator<char> ());
+    EXPECT_EQ (m.toBytes (), bytes) << name;
+  }
+}
+
+TEST_F (ShapeMotifHierarchyTest, ScatterWeightIsStoredAndZeroKeepsThePaperFormat)
+{
+  // The container's format version: 4 bytes after the 8-byte magic.
+  auto format = [] (const std::string& bytes) {
+    return bytes.size () < 12 ? 0u : static_cast<unsigned> (static_cast<unsigned char> (bytes[8]));
+  };
+  EXPECT_EQ (model_->getParameters ().scatter_weight, defaults::kScatterWeight);
+  const std::string bytes = model_->toBytes ();
+  EXPECT_EQ (format (bytes), 5u);
+  ShapeMotifModel reread;
+  ASSERT_TRUE (reread.fromBytes (bytes));
+  EXPECT_EQ (reread.getParameters ().scatter_weight, defaults::kScatterWeight);
+  EXPECT_EQ (reread.toBytes (), bytes);
+
+  ShapeMotifParameters p = model_->getParameters ();
+  p.scatter_weight = 0.0;
+  ShapeMotifHierarchy<pcl::PointXYZ> paper;
+  paper.setNumberOfThreads (2);
+  ASSERT_TRUE (paper.setParameters (p));
+  ASSERT_TRUE (paper.train (train_->clouds, train_->labels, kCategories));
+  const std::string paper_bytes = paper.toBytes ();
+  EXPECT_EQ (format (paper_bytes), 3u);
+  EXPECT_LT (paper_bytes.size (), bytes.size ()); // 33 bins per prototype, not 36
+  // Both label the held-out shapes; the descriptions differ only by the scatter bins.
+  ObjectDescription a, b;
+  ASSERT_TRUE (model_->describe (test_->clouds[0], a));
+  ASSERT_TRUE (paper.describe (test_->clouds[0], b));
+  ASSERT_EQ (a.graph.size (), b.graph.size ());
+  Description da, db;
+  ASSERT_TRUE (a.graph.describe ({0}, da));
+  ASSERT_TRUE (b.graph.describe ({0}, db));
+  EXPECT_EQ (db.tail<kScatterBins> ().cwiseAbs ().maxCoeff (), 0.0);
+  EXPECT_NEAR (da.tail<kScatterBins> ().sum (), defaults::kScatterWeight, 1e-9);
+  EXPECT_LT ((da.head<kFpfhBins> () - (1.0 - defaults::kScatterWeight) * db.head<kFpfhBins> ()).cwiseAbs ().maxCoeff (),
+             1e-12);
+
+  p.scatter_weight = 1.0;
+  EXPECT_FALSE (paper.setParameters (p));
 }
 
 TEST (FamiliarityModel, QuantileSizeAndMerge)

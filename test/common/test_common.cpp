@@ -6,7 +6,9 @@
 #include <pcl_shape_motif/segment_graph.h>
 
 #include "common/binary_io.h"
+#include "common/description_rows.h"
 
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <string>
@@ -86,6 +88,63 @@ TEST (ObjectGraph, DescribeUnionFromSums)
   EXPECT_FALSE (o.describe ({2}, d));
   o.point_counts = {0, 0};
   EXPECT_FALSE (o.describe ({0}, d));
+}
+
+TEST (ObjectGraph, NormalScatterOfUnionsFromSums)
+{
+  // Two segments: normals along z only, and normals spread around z in the
+  // x-y plane; their union's scatter is the sum of theirs.
+  ObjectGraph o;
+  o.adjacency = {{1}, {0}};
+  Description a = Description::Zero (), b = Description::Zero ();
+  a[0] = 2.0;
+  b[1] = 2.0;
+  o.description_sums = {a, b};
+  o.point_counts = {2, 2};
+  Eigen::Matrix3d za = Eigen::Matrix3d::Zero (), xy = Eigen::Matrix3d::Zero ();
+  za (2, 2) = 2.0;             // two normals (0, 0, 1)
+  xy (0, 0) = xy (1, 1) = 1.0; // (1, 0, 0) and (0, 1, 0)
+  o.normal_scatter_sums = {za, xy};
+  // Eigenvalues in closed form (SelfAdjointEigenSolver::computeDirect):
+  // accurate to ~1e-9 where they repeat, so a spread of 0 comes out ~1e-4.
+  Description d;
+  ASSERT_TRUE (o.describe ({0}, d)); // weight 0: the scatter is not used
+  EXPECT_EQ (d.tail<kScatterBins> ().cwiseAbs ().maxCoeff (), 0.0);
+  EXPECT_EQ (d[0], 1.0);
+  o.scatter_weight = 0.25;
+  ASSERT_TRUE (o.describe ({0}, d));
+  EXPECT_NEAR (d[0], 0.75, 1e-15);
+  EXPECT_NEAR (d[kFpfhBins], 0.25, 1e-4);
+  EXPECT_NEAR (d[kFpfhBins + 1], 0.0, 1e-4);
+  ASSERT_TRUE (o.describe ({1}, d));
+  EXPECT_NEAR (d[kFpfhBins], 0.125, 1e-4);
+  EXPECT_NEAR (d[kFpfhBins + 1], 0.125, 1e-4);
+  ASSERT_TRUE (o.describe ({0, 1}, d)); // eigenvalues 1/2, 1/4, 1/4: spreads sqrt(1/2), 1/2, 1/2
+  EXPECT_NEAR (d[0], 0.375, 1e-15);
+  EXPECT_NEAR (d[1], 0.375, 1e-15);
+  const double spread = std::sqrt (0.5) + 1.0;
+  EXPECT_NEAR (d[kFpfhBins], 0.25 * std::sqrt (0.5) / spread, 1e-8);
+  EXPECT_NEAR (d[kFpfhBins + 1], 0.25 * 0.5 / spread, 1e-8);
+  EXPECT_NEAR (d[kFpfhBins + 2], 0.25 * 0.5 / spread, 1e-8);
+  EXPECT_NEAR (d.sum (), 1.0, 1e-8);
+  o.normal_scatter_sums.pop_back (); // a weight without a sum per segment
+  EXPECT_FALSE (o.describe ({0}, d));
+}
+
+TEST (DescriptionRows, PaperDescriptionsAreStoredWithTheFpfhBinsOnly)
+{
+  std::vector<float> rows (2 * kDescriptionSize, 0.f);
+  for (std::size_t k = 0; k < kFpfhBins; ++k)
+    rows[k] = rows[kDescriptionSize + k] = static_cast<float> (k + 1);
+  EXPECT_EQ (internal::storedBins (rows), kFpfhBins);
+  const auto packed = internal::packRows (rows, kFpfhBins);
+  ASSERT_EQ (packed.size (), 2 * kFpfhBins);
+  EXPECT_EQ (packed[kFpfhBins], 1.f);
+  EXPECT_EQ (internal::unpackRows (packed, kFpfhBins), rows);
+  rows[2 * kDescriptionSize - 1] = 0.5f; // one scatter bin set
+  EXPECT_EQ (internal::storedBins (rows), kDescriptionSize);
+  EXPECT_EQ (internal::packRows (rows, kDescriptionSize), rows);
+  EXPECT_EQ (internal::storedBins (std::vector<float> ()), kFpfhBins);
 }
 
 TEST (BinaryIO, RoundTripAndBounds)

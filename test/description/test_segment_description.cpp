@@ -8,6 +8,7 @@
 #include <pcl/common/io.h>
 #include <pcl/features/normal_3d_omp.h>
 
+#include <cstdio>
 #include <limits>
 
 using namespace pcl::shape_motif;
@@ -99,6 +100,76 @@ TEST (SegmentDescriptionEstimation, UnionFromSumsEqualsMeanOfPointHistograms)
   og.describe ({0}, plane);
   og.describe ({1}, cyl);
   EXPECT_GT ((plane - cyl).norm (), 0.05);
+}
+
+TEST (SegmentDescriptionEstimation, NormalScatterSeesTheCurvatureOfTheWholeSegment)
+{
+  const auto s = makeSynthetic ();
+  constexpr double w = 0.5;
+  SegmentDescriptionEstimation<pcl::PointXYZ> plain, est;
+  for (auto* e : {&plain, &est})
+  {
+    e->setInputCloud (s.cloud);
+    e->setSegmentGraph (s.graph);
+  }
+  est.setScatterWeight (w);
+  ObjectGraph fpfh_only, og;
+  ASSERT_TRUE (plain.compute (fpfh_only));
+  ASSERT_TRUE (est.compute (og));
+  EXPECT_EQ (fpfh_only.scatter_weight, 0.0);
+  EXPECT_EQ (fpfh_only.normal_scatter_sums.size (), 3u); // kept for any weight
+  EXPECT_EQ (og.scatter_weight, w);
+  ASSERT_EQ (og.normal_scatter_sums.size (), 3u);
+  // The same normals as the estimator (NormalEstimation at its radius), for
+  // the reference scatter of every union.
+  pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne (1);
+  ne.setInputCloud (s.cloud);
+  ne.setRadiusSearch (est.getNormalRadius ());
+  pcl::PointCloud<pcl::Normal> normals;
+  ne.compute (normals);
+  std::vector<bool> described (s.cloud->size (), false);
+  for (const auto i : est.getDescribedIndices ())
+    described[static_cast<std::size_t> (i)] = true;
+  std::vector<Eigen::Vector3d> eigenvalues;
+  for (const std::vector<std::uint32_t>& u : {std::vector<std::uint32_t>{0}, {1}, {2}, {0, 1}, {0, 1, 2}})
+  {
+    Description d, f;
+    ASSERT_TRUE (og.describe (u, d));
+    ASSERT_TRUE (fpfh_only.describe (u, f));
+    EXPECT_NEAR (d.sum (), 1.0, 1e-9);
+    EXPECT_LT ((d.head<kFpfhBins> () - (1.0 - w) * f.head<kFpfhBins> ()).cwiseAbs ().maxCoeff (), 1e-12);
+    EXPECT_EQ (f.tail<kScatterBins> ().cwiseAbs ().maxCoeff (), 0.0); // the paper's description
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero ();
+    std::size_t n = 0;
+    for (const auto seg : u)
+      for (const auto i : s.graph->segment (seg))
+        if (described[static_cast<std::size_t> (i)])
+        {
+          const Eigen::Vector3d nv = normals[static_cast<std::size_t> (i)].getNormalVector3fMap ().cast<double> ();
+          scatter += nv * nv.transpose ();
+          ++n;
+        }
+    ASSERT_GT (n, 0u);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig (scatter / static_cast<double> (n));
+    const Eigen::Vector3d spread = eig.eigenvalues ().cwiseMax (0.0).cwiseSqrt ().reverse ();
+    EXPECT_LT ((d.tail<kScatterBins> () - w * spread / spread.sum ()).cwiseAbs ().maxCoeff (), 1e-4);
+    EXPECT_GE (d[kFpfhBins], d[kFpfhBins + 1]);
+    EXPECT_GE (d[kFpfhBins + 1], d[kFpfhBins + 2]);
+    eigenvalues.push_back (d.tail<kScatterBins> () / w);
+  }
+  std::printf ("[ measured ] normal spreads: plane %.3f %.3f %.3f, cylinder %.3f %.3f %.3f, cap %.3f %.3f %.3f\n",
+               eigenvalues[0][0], eigenvalues[0][1], eigenvalues[0][2], eigenvalues[1][0], eigenvalues[1][1],
+               eigenvalues[1][2], eigenvalues[2][0], eigenvalues[2][1], eigenvalues[2][2]);
+  EXPECT_GT (eigenvalues[0][0], 0.8); // the plane: one normal direction
+  EXPECT_GT (eigenvalues[1][1], 0.3); // the cylinder's side: normals around one axis
+  EXPECT_LT (eigenvalues[1][2], 0.15);
+  EXPECT_GT (eigenvalues[2][2], 0.2); // the cap: normals spread over all three
+  EXPECT_GT (eigenvalues[2][2], 2.0 * eigenvalues[1][2]);
+
+  est.setScatterWeight (1.0);
+  EXPECT_FALSE (est.compute (og));
+  est.setScatterWeight (-0.1);
+  EXPECT_FALSE (est.compute (og));
 }
 
 TEST (SegmentDescriptionEstimation, ThreadCountDoesNotChangeResults)

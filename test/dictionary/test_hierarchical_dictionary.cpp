@@ -245,9 +245,42 @@ TEST (HierarchicalDictionary, CategoryDistribution)
   EXPECT_TRUE (dict.categoryDistribution (data, {0, 1}, 2).empty ());
 }
 
+TEST (HierarchicalDictionary, ScatterWordsAreStoredWithAllBins)
+{
+  const auto data = twoBlobs (40); // every bin set, the normal scatter ones too
+  HierarchicalDictionary dict;
+  ASSERT_TRUE (dict.train (data));
+  const std::string bytes = dict.toBytes ();
+  EXPECT_EQ (static_cast<unsigned char> (bytes[4]), 2u); // version 2, after the magic
+  HierarchicalDictionary back;
+  std::string error;
+  ASSERT_TRUE (back.fromBytes (bytes, &error)) << error;
+  EXPECT_EQ (back.getWords (3), dict.getWords (3)); // bit-exact, all 36 bins
+  EXPECT_EQ (back.toBytes (), bytes);
+  std::string bad = bytes;
+  bad[8] = 34; // the number of bins
+  EXPECT_FALSE (back.fromBytes (bad, &error));
+  EXPECT_NE (error.find ("34 bins"), std::string::npos) << error;
+
+  // The paper's descriptions (scatter bins 0) keep version 1: 33 bins per word.
+  auto paper = data;
+  for (auto& d : paper)
+    d.tail<kScatterBins> ().setZero ();
+  HierarchicalDictionary p;
+  ASSERT_TRUE (p.train (paper));
+  const std::string pbytes = p.toBytes ();
+  EXPECT_EQ (static_cast<unsigned char> (pbytes[4]), 1u);
+  ASSERT_TRUE (back.fromBytes (pbytes, &error)) << error;
+  EXPECT_EQ (back.getWords (2), p.getWords (2));
+}
+
 TEST (HierarchicalDictionary, SerializationRoundTripAndCorruption)
 {
-  const auto data = twoBlobs (60);
+  // The paper's descriptions (no normal scatter): the version-1 layout whose
+  // offsets the corruptions below name.
+  auto data = twoBlobs (60);
+  for (auto& d : data)
+    d.tail<kScatterBins> ().setZero ();
   HierarchicalDictionary dict;
   dict.setSeed (99);
   dict.setNumberOfRestarts (3);

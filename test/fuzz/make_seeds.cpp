@@ -2,9 +2,11 @@
 // model (2 dictionary levels, one hierarchy of 2 motif levels, 2 objects) as
 // a whole file and as a bare payload, and a few cloud inputs. The corpus also
 // keeps the same model in older formats, never regenerated: format 1
-// (tiny_*_format1.*, before the familiarity record) and format 2
-// (tiny_*_format2.*, before whole-object motifs). tiny_model_condensed.smh is
-// the model with condensed prototypes (format 4).
+// (tiny_*_format1.*, before the familiarity record), format 2
+// (tiny_*_format2.*, before whole-object motifs), format 3 (tiny_*_format3.*,
+// before normal scatter descriptions) and format 4 (tiny_model_format4.smh,
+// condensed, before normal scatter descriptions). tiny_model_condensed.smh is
+// the model with condensed prototypes.
 //   make_seeds <corpus dir>
 #include <pcl_shape_motif/atomic_file.h>
 #include <pcl_shape_motif/shape_motif_hierarchy.h>
@@ -70,7 +72,7 @@ main (int argc, char** argv)
     return 1;
   bool ok = write (dir + "/model/tiny_model.smh", bytes) && write (dir + "/model/tiny_payload.bin", payload);
 
-  // The same model with condensed prototypes (format 4: weights, radii, spreads).
+  // The same model with condensed prototypes (weights, radii, spreads).
   ShapeMotifHierarchy<pcl::PointXYZ> condensed;
   p.condense_radius = 0.1;
   p.max_prototypes = 2;

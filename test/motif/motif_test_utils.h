@@ -48,14 +48,15 @@ makeObject (std::size_t n, const std::vector<std::pair<std::uint32_t, std::uint3
   return g;
 }
 
-/// A random normalized description near \a base (relative noise \a noise).
+/// A random normalized description near \a base (relative noise \a noise);
+/// like the paper's, its normal scatter bins are 0.
 inline Description
 noisy (const Description& base, double noise, std::mt19937& rng)
 {
   std::uniform_real_distribution<double> u (-1.0, 1.0);
-  Description d;
-  for (int i = 0; i < d.size (); ++i)
-    d[i] = std::max (1e-6, base[i] * (1.0 + noise * u (rng)));
+  Description d = Description::Zero ();
+  for (std::size_t i = 0; i < kFpfhBins; ++i)
+    d[static_cast<Eigen::Index> (i)] = std::max (1e-6, base[static_cast<Eigen::Index> (i)] * (1.0 + noise * u (rng)));
   return d / d.sum ();
 }
 
@@ -63,9 +64,9 @@ inline Description
 randomDescription (std::mt19937& rng)
 {
   std::gamma_distribution<double> g (2.0, 1.0);
-  Description d;
-  for (int i = 0; i < d.size (); ++i)
-    d[i] = g (rng) + 0.05;
+  Description d = Description::Zero ();
+  for (std::size_t i = 0; i < kFpfhBins; ++i)
+    d[static_cast<Eigen::Index> (i)] = g (rng) + 0.05;
   return d / d.sum ();
 }
 

@@ -228,6 +228,8 @@ SegmentDescriptionEstimation<PointT, PointNT>::clearResults (ObjectGraph& output
   output.adjacency.clear ();
   output.description_sums.clear ();
   output.point_counts.clear ();
+  output.normal_scatter_sums.clear ();
+  output.scatter_weight = 0.0;
   output.words.clear ();
   output.describe_union = nullptr;
   undescribed_.clear ();
@@ -257,6 +259,11 @@ SegmentDescriptionEstimation<PointT, PointNT>::compute (ObjectGraph& output)
       !std::isfinite (fpfh_radius_))
   {
     PCL_ERROR ("%sRadii must be positive (normal %g, FPFH %g).\n", name.c_str (), normal_radius_, fpfh_radius_);
+    return false;
+  }
+  if (!(scatter_weight_ >= 0.0 && scatter_weight_ < 1.0))
+  {
+    PCL_ERROR ("%sThe scatter weight %g is not in [0, 1).\n", name.c_str (), scatter_weight_);
     return false;
   }
   if (normals_ && normals_->size () != input_->size ())
@@ -376,6 +383,8 @@ SegmentDescriptionEstimation<PointT, PointNT>::compute (ObjectGraph& output)
   output.adjacency = graph_->adjacencyLists ();
   output.description_sums.assign (num_segments, Description::Zero ());
   output.point_counts.assign (num_segments, 0u);
+  output.scatter_weight = scatter_weight_;
+  output.normal_scatter_sums.assign (num_segments, Eigen::Matrix3d::Zero ());
   std::vector<pcl::Indices> literal_points (literal_unions_ ? num_segments : 0);
   for (std::uint32_t s = 0; s < num_segments; ++s)
   {
@@ -386,6 +395,9 @@ SegmentDescriptionEstimation<PointT, PointNT>::compute (ObjectGraph& output)
       {
         output.description_sums[s] += point_histograms_[static_cast<std::size_t> (r)];
         ++output.point_counts[s];
+        const auto k = static_cast<std::size_t> (surface_pos[static_cast<std::size_t> (i)]);
+        const Eigen::Vector3d n = (*surface_normals)[k].getNormalVector3fMap ().template cast<double> ();
+        output.normal_scatter_sums[s] += n * n.transpose ();
       }
       if (literal_unions_ && surface_pos[static_cast<std::size_t> (i)] >= 0)
         literal_points[s].push_back (surface_pos[static_cast<std::size_t> (i)]);
