@@ -29,32 +29,20 @@ storedBins (const std::vector<T>& rows)
   return kFpfhBins;
 }
 
-/// \a rows (kDescriptionSize per row) with \a bins per row (the first ones).
+/// \a rows of \a from bins each as rows of \a to bins: the first
+/// min(from, to) bins of every row kept, the others 0. Stores rows with
+/// (from kDescriptionSize to storedBins) and reads them back (the other way).
 template <typename T>
 std::vector<T>
-packRows (const std::vector<T>& rows, std::size_t bins)
+resizeRows (const std::vector<T>& rows, std::size_t from, std::size_t to)
 {
-  if (bins == kDescriptionSize)
+  if (from == to)
     return rows;
-  const std::size_t n = rows.size () / kDescriptionSize;
-  std::vector<T> out (n * bins);
+  const std::size_t n = rows.size () / from, kept = std::min (from, to);
+  std::vector<T> out (n * to, T (0));
   for (std::size_t i = 0; i < n; ++i)
-    std::copy_n (rows.begin () + i * kDescriptionSize, bins, out.begin () + i * bins);
-  return out;
-}
-
-/// Inverse of packRows: rows of \a bins widened to kDescriptionSize with
-/// zeros. \a stored.size () must be a multiple of \a bins.
-template <typename T>
-std::vector<T>
-unpackRows (const std::vector<T>& stored, std::size_t bins)
-{
-  if (bins == kDescriptionSize)
-    return stored;
-  const std::size_t n = stored.size () / bins;
-  std::vector<T> out (n * kDescriptionSize, T (0));
-  for (std::size_t i = 0; i < n; ++i)
-    std::copy_n (stored.begin () + i * bins, bins, out.begin () + i * kDescriptionSize);
+    std::copy_n (rows.begin () + static_cast<std::ptrdiff_t> (i * from), kept,
+                 out.begin () + static_cast<std::ptrdiff_t> (i * to));
   return out;
 }
 } // namespace internal

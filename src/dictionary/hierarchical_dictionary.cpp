@@ -425,7 +425,7 @@ HierarchicalDictionary::serialize (internal::BinaryWriter& out) const
     std::vector<double> flat (words_[f].size () * kDescriptionSize);
     for (std::size_t w = 0; w < words_[f].size (); ++w)
       std::memcpy (flat.data () + w * kDescriptionSize, words_[f][w].data (), kDescriptionSize * sizeof (double));
-    out.writeVector (internal::packRows (flat, bins));
+    out.writeVector (internal::resizeRows (flat, kDescriptionSize, bins));
     out.writeVector (word_sizes_[f]);
   }
 }
@@ -466,7 +466,7 @@ HierarchicalDictionary::deserialize (internal::BinaryReader& in, std::string* er
       const auto stored = in.readVector<double> ("words");
       if (stored.size () != count * bins)
         return fail ("level " + std::to_string (f) + " does not hold 2^" + std::to_string (f) + " words");
-      const auto flat = internal::unpackRows (stored, bins);
+      const auto flat = internal::resizeRows (stored, bins, kDescriptionSize);
       if (flat.size () != count * kDescriptionSize)
         return fail ("level " + std::to_string (f) + " does not hold 2^" + std::to_string (f) + " words");
       words[f - 1].resize (count);

@@ -776,7 +776,7 @@ MotifHierarchy::serialize (internal::BinaryWriter& w) const
       for (std::size_t y = 0; y < num_labels; ++y)
       {
         const auto& set = y < v.prototypes.size () ? v.prototypes[y] : empty;
-        w.writeVector (internal::packRows (set.sqrt_values, bins));
+        w.writeVector (internal::resizeRows (set.sqrt_values, kDescriptionSize, bins));
         // Weights and covering radii of a condensed hierarchy's non-empty sets.
         if (condensed && set.size () > 0)
         {
@@ -887,7 +887,7 @@ MotifHierarchy::deserialize (internal::BinaryReader& r, std::string* error)
           const auto stored = r.readVector<float> ("prototypes");
           if (stored.size () % bins != 0)
             throw internal::FormatError ("prototype length is not a multiple of " + std::to_string (bins));
-          auto s = internal::unpackRows (stored, bins);
+          auto s = internal::resizeRows (stored, bins, kDescriptionSize);
           for (const auto x : s)
             if (!(x >= 0.0f) || !std::isfinite (x))
               throw internal::FormatError ("invalid prototype value");

@@ -137,13 +137,13 @@ TEST (DescriptionRows, PaperDescriptionsAreStoredWithTheFpfhBinsOnly)
   for (std::size_t k = 0; k < kFpfhBins; ++k)
     rows[k] = rows[kDescriptionSize + k] = static_cast<float> (k + 1);
   EXPECT_EQ (internal::storedBins (rows), kFpfhBins);
-  const auto packed = internal::packRows (rows, kFpfhBins);
+  const auto packed = internal::resizeRows (rows, kDescriptionSize, kFpfhBins);
   ASSERT_EQ (packed.size (), 2 * kFpfhBins);
   EXPECT_EQ (packed[kFpfhBins], 1.f);
-  EXPECT_EQ (internal::unpackRows (packed, kFpfhBins), rows);
+  EXPECT_EQ (internal::resizeRows (packed, kFpfhBins, kDescriptionSize), rows);
   rows[2 * kDescriptionSize - 1] = 0.5f; // one scatter bin set
   EXPECT_EQ (internal::storedBins (rows), kDescriptionSize);
-  EXPECT_EQ (internal::packRows (rows, kDescriptionSize), rows);
+  EXPECT_EQ (internal::resizeRows (rows, kDescriptionSize, kDescriptionSize), rows);
   EXPECT_EQ (internal::storedBins (std::vector<float> ()), kFpfhBins);
 }
 
