@@ -15,10 +15,10 @@
 
 #include "description/mosd_objects.h"
 
+#include <pcl/common/time.h> // pcl::StopWatch
 #include <pcl/console/print.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -37,12 +37,6 @@ median (std::vector<double> v)
   std::sort (v.begin (), v.end ());
   const std::size_t n = v.size ();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double
-msSince (std::chrono::steady_clock::time_point t0)
-{
-  return std::chrono::duration<double, std::milli> (std::chrono::steady_clock::now () - t0).count ();
 }
 
 /// Purity of the words of level f: sum over words of the majority count / total.
@@ -152,7 +146,7 @@ main (int argc, char** argv)
   std::vector<int> scenes;
   for (int s = 0; s <= 44; s += quick ? 4 : 1)
     scenes.push_back (s);
-  const auto t_load = std::chrono::steady_clock::now ();
+  const pcl::StopWatch load_watch;
   const auto objects = test::loadMosdObjects (dir, scenes);
   if (objects.empty ())
   {
@@ -170,7 +164,7 @@ main (int argc, char** argv)
   }
   std::printf ("%zu objects (box/can learn scenes, 5 mm voxels, region growing), %zu segments, median %.0f "
                "segments and %.0f points per object; load+segment %.1f s\n",
-               objects.size (), n_seg, median (seg_per_obj), median (pts_per_obj), msSince (t_load) / 1000.0);
+               objects.size (), n_seg, median (seg_per_obj), median (pts_per_obj), load_watch.getTime () / 1000.0);
 
   // Geometric label of each segment, independent of the radii.
   std::vector<std::vector<bool>> planar (objects.size ());
@@ -206,15 +200,15 @@ main (int argc, char** argv)
       est.setNormalRadius (r.normal);
       est.setFPFHRadius (r.fpfh);
       est.setNumberOfThreads (2);
-      auto t0 = std::chrono::steady_clock::now ();
+      pcl::StopWatch watch;
       est.compute (graphs[o]);
-      t2.push_back (msSince (t0));
+      t2.push_back (watch.getTime ());
       est.setNumberOfThreads (1);
-      t0 = std::chrono::steady_clock::now ();
+      watch.reset ();
       const double cpu0 = cpuMs ();
       est.compute (graphs[o]);
       c1.push_back (cpuMs () - cpu0);
-      t1.push_back (msSince (t0));
+      t1.push_back (watch.getTime ());
       undescribed += est.getUndescribedSegments ().size ();
       for (std::uint32_t s = 0; s < graphs[o].size (); ++s)
       {
@@ -249,19 +243,19 @@ main (int argc, char** argv)
                    purity (dt[1]), purity (dt[2]), purity (dtg[0]), purity (dtg[1]), purity (dtg[2]));
       HierarchicalDictionary single;
       single.setNumberOfRestarts (1);
-      const auto t_train = std::chrono::steady_clock::now ();
+      const pcl::StopWatch train_watch;
       single.train (descriptions);
-      const double ms_single = msSince (t_train);
+      const double ms_single = train_watch.getTime ();
       const auto ds = single.categoryDistribution (descriptions, cat, 2);
       const auto dsg = single.categoryDistribution (descriptions, geo, 2);
       std::printf ("  1 k-means run per split (instead of %u): purity cat L1 L2 L3 %.3f %.3f %.3f, balanced L1 "
                    "%.3f; planar/curved %.3f %.3f %.3f, balanced L1 %.3f; train %.1f ms\n",
                    HierarchicalDictionary::kDefaultRestarts, purity (ds[0]), purity (ds[1]), purity (ds[2]),
                    balanced (ds[0]), purity (dsg[0]), purity (dsg[1]), purity (dsg[2]), balanced (dsg[0]), ms_single);
-      const auto t_train10 = std::chrono::steady_clock::now ();
+      const pcl::StopWatch train10_watch;
       dict.train (descriptions);
       std::printf ("  train %zu descriptions x 7 levels, %u runs per split: %.1f ms\n", descriptions.size (),
-                   HierarchicalDictionary::kDefaultRestarts, msSince (t_train10));
+                   HierarchicalDictionary::kDefaultRestarts, train10_watch.getTime ());
 
       // Literal mode vs sums on every single segment and adjacent pair.
       double t_sum = 0.0, t_lit = 0.0, l1 = 0.0;
@@ -285,12 +279,12 @@ main (int argc, char** argv)
         for (const auto& u : sets)
         {
           Description a, b;
-          auto t0 = std::chrono::steady_clock::now ();
+          pcl::StopWatch watch;
           const bool ok_a = graphs[o].describe (u, a);
-          t_sum += msSince (t0);
-          t0 = std::chrono::steady_clock::now ();
+          t_sum += watch.getTime ();
+          watch.reset ();
           const bool ok_b = lit.describe (u, b);
-          t_lit += msSince (t0);
+          t_lit += watch.getTime ();
           if (ok_a && ok_b)
           {
             l1 += (a - b).cwiseAbs ().sum ();

@@ -8,11 +8,11 @@
 
 #include "motif_test_utils.h"
 
+#include <pcl/common/time.h> // pcl::StopWatch
 #include <pcl/console/print.h>
 
 #include <omp.h>
 
-#include <chrono>
 #include <ctime>
 #include <cmath>
 #include <random>
@@ -22,13 +22,6 @@ using pcl::shape_motif::test::SyntheticWorld;
 
 namespace
 {
-using Clock = std::chrono::steady_clock;
-
-double
-msSince (Clock::time_point t0)
-{
-  return std::chrono::duration<double, std::milli> (Clock::now () - t0).count ();
-}
 
 // Process CPU time in ms (the build machine is shared: wall time is noisy).
 double
@@ -116,9 +109,9 @@ Dataset* SyntheticMotif::test_ = nullptr;
 TEST_F (SyntheticMotif, EnsembleBeatsChanceAndReportsSizes)
 {
   MotifEnsemble e = newEnsemble ();
-  auto t0 = Clock::now ();
+  pcl::StopWatch watch;
   ASSERT_TRUE (e.train (train_->objects, train_->labels));
-  const double train_ms = msSince (t0);
+  const double train_ms = watch.getTime ();
   std::vector<MotifEnsembleResult> results;
   const double c0 = cpuMs ();
   std::uint64_t evaluations = 0;
@@ -277,13 +270,13 @@ TEST_F (SyntheticMotif, IndexedStimulusEqualsBruteForce)
   MotifEnsemble e = newEnsemble ();
   ASSERT_TRUE (e.train (big.objects, big.labels));
   std::vector<MotifEnsembleResult> indexed, brute;
-  auto t0 = Clock::now ();
+  pcl::StopWatch watch;
   ASSERT_TRUE (e.classify (test_->objects, indexed));
-  const double ti = msSince (t0);
+  const double ti = watch.getTime ();
   e.setUseIndex (false);
-  t0 = Clock::now ();
+  watch.reset ();
   ASSERT_TRUE (e.classify (test_->objects, brute));
-  const double tb = msSince (t0);
+  const double tb = watch.getTime ();
   std::printf ("[ measured ] %zu queries, %zu training objects: indexed %.1f ms, brute force %.1f ms\n",
                test_->objects.size (), big.objects.size (), ti, tb);
   expectSameResults (indexed, brute, 1e-9);
@@ -345,13 +338,13 @@ TEST_F (SyntheticMotif, FiftySegmentObjectIsBounded)
     g.point_counts.push_back (30);
   }
   MotifEnsemble e = newEnsemble ();
-  auto t0 = Clock::now ();
+  pcl::StopWatch watch;
   ASSERT_TRUE (e.train ({g}, {0}));
-  const double train_ms = msSince (t0);
+  const double train_ms = watch.getTime ();
   MotifEnsembleResult res;
-  t0 = Clock::now ();
+  watch.reset ();
   ASSERT_TRUE (e.classify (g, res));
-  const double classify_ms = msSince (t0);
+  const double classify_ms = watch.getTime ();
   std::printf ("[ measured ] 50-segment grid object: train %.1f ms, classify %.1f ms\n", train_ms, classify_ms);
   EXPECT_EQ (res.label, 0);
   const auto& H = e.getHierarchy (2);
