@@ -2,11 +2,24 @@
 # shape_motif_add_app(<name> <sources>...)
 find_package(nlohmann_json 3 REQUIRED)
 
+# What the apps share (command line, exit codes, progress, statistics,
+# dataset description, the eval's method registry, the gap report): one
+# static library, compiled once, not installed.
+add_library(shape_motif_apps_common STATIC
+  common/app_util.cpp
+  common/stats.cpp
+  common/model_io.cpp
+  common/shape_motif_method.cpp
+  common/eval_methods.cpp
+  common/gap_report.cpp)
+target_link_libraries(shape_motif_apps_common PUBLIC pcl_shape_motif pcl_shape_motif::synthetic
+                      pcl_shape_motif::evaluation Boost::program_options nlohmann_json::nlohmann_json
+                      PRIVATE OpenMP::OpenMP_CXX)
+target_include_directories(shape_motif_apps_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
 function(shape_motif_add_app name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE pcl_shape_motif pcl_shape_motif::synthetic pcl_shape_motif::evaluation
-                        Boost::program_options nlohmann_json::nlohmann_json)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE shape_motif_apps_common)
   # Installed apps find the installed library next to them, from any prefix.
   set_target_properties(${name} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -21,4 +34,4 @@ shape_motif_add_app(shape_motif_eval shape_motif_eval.cpp)
 shape_motif_add_app(shape_motif_scene shape_motif_scene.cpp)
 shape_motif_add_app(shape_motif_merge shape_motif_merge.cpp)
 shape_motif_add_app(shape_motif_bench shape_motif_bench.cpp)
-shape_motif_add_app(shape_motif_gap shape_motif_gap.cpp common/gap_report.cpp)
+shape_motif_add_app(shape_motif_gap shape_motif_gap.cpp)

@@ -1,43 +1,21 @@
 #pragma once
 // The apps' one definition of the median, nearest-rank quantiles and elapsed
 // milliseconds (bench, gap report, segment demo).
-#include <algorithm>
 #include <chrono>
-#include <cmath>
-#include <limits>
 #include <vector>
 
 namespace shape_motif_apps
 {
 /// Median: the middle value, the mean of the two middle ones for an even
 /// count; NaN when \a v is empty.
-inline double
-median (std::vector<double> v)
-{
-  if (v.empty ())
-    return std::numeric_limits<double>::quiet_NaN ();
-  std::sort (v.begin (), v.end ());
-  const std::size_t m = v.size () / 2;
-  return v.size () % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
+double
+median (std::vector<double> v);
 
 /// Quantile \a q in (0, 1] by nearest rank; q = 0.5 is the median above. NaN when \a v is empty.
-inline double
-quantile (std::vector<double> v, double q)
-{
-  if (v.empty ())
-    return std::numeric_limits<double>::quiet_NaN ();
-  if (q == 0.5)
-    return median (std::move (v));
-  std::sort (v.begin (), v.end ());
-  const auto rank = static_cast<std::size_t> (std::ceil (q * static_cast<double> (v.size ())));
-  return v[std::min (v.size (), std::max<std::size_t> (rank, 1)) - 1];
-}
+double
+quantile (std::vector<double> v, double q);
 
 /// Wall time since \a t0 [ms].
-inline double
-msSince (std::chrono::steady_clock::time_point t0)
-{
-  return std::chrono::duration<double, std::milli> (std::chrono::steady_clock::now () - t0).count ();
-}
+double
+msSince (std::chrono::steady_clock::time_point t0);
 } // namespace shape_motif_apps
