@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 namespace po = boost::program_options;
@@ -33,7 +34,6 @@ pct (double v)
   std::snprintf (buf, sizeof buf, "%5.1f %%", 100.0 * v);
   return buf;
 }
-} // namespace
 
 /// Where the extra-test objects of no training category go (apples, walls):
 /// per such category and method, the two most frequent labels.
@@ -115,13 +115,33 @@ printCalibrationAndRejection (const ev::EvaluationReport& report)
   }
 }
 
-int
-main (int argc, char** argv)
+/// The command line; an optional string is unset when its flag is not given.
+struct Options
 {
-  const auto registry = registeredMethods ();
-  std::string all_names;
-  for (const auto& e : registry)
-    all_names += (all_names.empty () ? "" : ",") + e.name;
+  std::optional<std::string> dataset, methods, report, html, extra_test, unknown, extra_train;
+  std::string levels_text;
+  std::size_t repetitions = 5;
+  double test_fraction = 0.25;
+  std::uint64_t seed = 42;
+  int k = 1, threads = 0;
+  double sigma = 0.0, condense_radius = 0.0, scatter_weight = 0.0;
+  unsigned whole_object_levels = 0, max_prototypes = 0;
+  bool skip_bad = false, verbose = false, segments_from_label = false, group_by_scene = false;
+};
+
+std::optional<std::string>
+optionalString (const po::variables_map& vm, const char* name)
+{
+  if (!vm.count (name))
+    return std::nullopt;
+  return vm[name].as<std::string> ();
+}
+
+/// Parses the command line into \a opt; \a all_names (the registry) is part
+/// of --help. Returns -1 to go on, or the exit code (--help, parse error).
+int
+parseOptions (int argc, char** argv, const std::string& all_names, Options& opt)
+{
   po::options_description desc (
       "Usage: shape_motif_eval --dataset DIR [options]\n"
       "The paper's protocol: stratified random splits per category (repeated), test error mean +- std,\n"
@@ -160,173 +180,229 @@ main (int argc, char** argv)
   po::variables_map vm;
   if (const int code = parseCommandLine (argc, argv, kApp, desc, vm); code >= 0)
     return code;
-  if (!vm.count ("dataset"))
-    return fail (kApp, "--dataset DIR is required (see --help)", kExitBadInput);
-  // The eval's own warnings name the object; PCL's messages (no file name,
-  // often hundreds) only with --verbose.
-  pcl::console::setVerbosityLevel (vm.count ("verbose") ? pcl::console::L_WARN : pcl::console::L_ALWAYS);
-  if (vm["k"].as<int> () < 1)
-    return fail (kApp, "--k must be at least 1", kExitBadInput);
+  opt.dataset = optionalString (vm, "dataset");
+  opt.methods = optionalString (vm, "methods");
+  opt.report = optionalString (vm, "report");
+  opt.html = optionalString (vm, "html");
+  opt.extra_test = optionalString (vm, "extra-test");
+  opt.unknown = optionalString (vm, "unknown");
+  opt.extra_train = optionalString (vm, "extra-train");
+  opt.levels_text = vm["description-levels"].as<std::string> ();
+  opt.repetitions = vm["repetitions"].as<std::size_t> ();
+  opt.test_fraction = vm["test-fraction"].as<double> ();
+  opt.seed = vm["seed"].as<std::uint64_t> ();
+  opt.k = vm["k"].as<int> ();
+  opt.threads = vm["threads"].as<int> ();
+  opt.sigma = vm["sigma"].as<double> ();
+  opt.condense_radius = vm["condense-radius"].as<double> ();
+  opt.scatter_weight = vm["scatter-weight"].as<double> ();
+  opt.whole_object_levels = vm["whole-object-levels"].as<unsigned> ();
+  opt.max_prototypes = vm["max-prototypes"].as<unsigned> ();
+  opt.skip_bad = vm.count ("skip-bad-files") > 0;
+  opt.verbose = vm.count ("verbose") > 0;
+  opt.segments_from_label = vm.count ("segments-from-label") > 0;
+  opt.group_by_scene = vm.count ("group-by-scene") > 0;
+  return -1;
+}
 
+/// The datasets of a run. Object ids: main objects, then the --extra-train
+/// objects (training side only), then the extra-test and --unknown objects.
+struct Datasets
+{
+  sm::Dataset main, extra;
+  /// Objects and categories of --dataset alone, before --extra-train joins.
+  std::size_t main_objects = 0, main_categories = 0;
+  std::vector<std::size_t> main_only_labels;
+  /// Per extra object: 1 for an --unknown object.
+  std::vector<char> extra_unknown;
+
+  bool
+  haveExtra () const
+  {
+    return !extra.objects.empty ();
+  }
+};
+
+/// Loads a second dataset (--extra-train, --extra-test, --unknown): any number
+/// of categories. Its warnings go to stderr.
+bool
+loadSecondDataset (const std::string& dir, const sm::DatasetLoadOptions& options, sm::Dataset& ds, std::string& error)
+{
+  sm::DatasetLoadOptions second_options = options;
+  second_options.min_categories = 1;
+  if (!sm::loadDataset (dir, ds, second_options, &error))
+    return false;
+  for (const auto& w : ds.warnings)
+    std::cerr << kApp << ": warning: " << w << "\n";
+  return true;
+}
+
+/// --extra-train: its objects join the main dataset after the main objects,
+/// its categories join the main categories (sorted union); the splits are
+/// made on the main objects only and the extra-train objects are added to the
+/// training side of each.
+void
+joinExtraTrain (sm::Dataset& main, sm::Dataset& train)
+{
+  std::vector<std::string> names = main.categories;
+  names.insert (names.end (), train.categories.begin (), train.categories.end ());
+  std::sort (names.begin (), names.end ());
+  names.erase (std::unique (names.begin (), names.end ()), names.end ());
+  auto index = [&names] (const std::string& n) {
+    return static_cast<std::size_t> (std::lower_bound (names.begin (), names.end (), n) - names.begin ());
+  };
+  for (auto& o : main.objects)
+    o.category = index (main.categories[o.category]);
+  for (auto& o : train.objects)
+  {
+    o.category = index (train.categories[o.category]);
+    main.objects.push_back (std::move (o));
+  }
+  main.categories = names;
+}
+
+/// --unknown: after the extra-test objects, under categories that no training
+/// category can match.
+void
+appendUnknown (Datasets& ds, sm::Dataset& unknown)
+{
+  const std::size_t offset = ds.extra.categories.size ();
+  for (const auto& c : unknown.categories)
+    ds.extra.categories.push_back ("unknown:" + c);
+  for (auto& o : unknown.objects)
+  {
+    o.category += offset;
+    ds.extra.objects.push_back (std::move (o));
+    ds.extra_unknown.push_back (1);
+  }
+}
+
+/// Loads --dataset, --extra-train, --extra-test and --unknown, in this order.
+/// Returns -1 to go on, or the exit code.
+int
+loadDatasets (const Options& opt, Datasets& ds)
+{
   sm::DatasetLoadOptions lopt;
-  lopt.skip_bad_files = vm.count ("skip-bad-files") > 0;
+  lopt.skip_bad_files = opt.skip_bad;
   lopt.min_points = 3;
   lopt.min_categories = 2;
-  lopt.segments_from_label = vm.count ("segments-from-label") > 0;
-  sm::Dataset main_ds, extra_ds;
+  lopt.segments_from_label = opt.segments_from_label;
   std::string error;
-  if (!sm::loadDataset (vm["dataset"].as<std::string> (), main_ds, lopt, &error))
+  if (!sm::loadDataset (*opt.dataset, ds.main, lopt, &error))
     return fail (kApp, error, kExitBadInput);
-  for (const auto& w : main_ds.warnings)
+  for (const auto& w : ds.main.warnings)
     std::cerr << kApp << ": warning: " << w << "\n";
-  // --extra-train: its objects join the main dataset after the main objects,
-  // its categories join the main categories (sorted union); the splits are
-  // made on the main objects only and the extra-train objects are added to the
-  // training side of each.
-  // A second dataset (--extra-train, --extra-test): any number of categories.
-  sm::DatasetLoadOptions second_options = lopt;
-  second_options.min_categories = 1;
-  auto loadSecond = [&] (const char* option, sm::Dataset& ds) {
-    if (!sm::loadDataset (vm[option].as<std::string> (), ds, second_options, &error))
-      return false;
-    for (const auto& w : ds.warnings)
-      std::cerr << kApp << ": warning: " << w << "\n";
-    return true;
-  };
-  const std::size_t main_objects = main_ds.objects.size ();
-  std::vector<std::size_t> main_only_labels = main_ds.getLabels ();
-  const std::size_t main_categories = main_ds.categories.size ();
-  if (vm.count ("extra-train"))
+  ds.main_objects = ds.main.objects.size ();
+  ds.main_only_labels = ds.main.getLabels ();
+  ds.main_categories = ds.main.categories.size ();
+  if (opt.extra_train)
   {
-    sm::Dataset train_ds;
-    if (!loadSecond ("extra-train", train_ds))
+    sm::Dataset train;
+    if (!loadSecondDataset (*opt.extra_train, lopt, train, error))
       return fail (kApp, error, kExitBadInput);
-    std::vector<std::string> names = main_ds.categories;
-    names.insert (names.end (), train_ds.categories.begin (), train_ds.categories.end ());
-    std::sort (names.begin (), names.end ());
-    names.erase (std::unique (names.begin (), names.end ()), names.end ());
-    auto index = [&names] (const std::string& n) {
-      return static_cast<std::size_t> (std::lower_bound (names.begin (), names.end (), n) - names.begin ());
-    };
-    for (auto& o : main_ds.objects)
-      o.category = index (main_ds.categories[o.category]);
-    for (auto& o : train_ds.objects)
-    {
-      o.category = index (train_ds.categories[o.category]);
-      main_ds.objects.push_back (std::move (o));
-    }
-    main_ds.categories = names;
+    joinExtraTrain (ds.main, train);
   }
-  if (vm.count ("extra-test") && !loadSecond ("extra-test", extra_ds))
+  if (opt.extra_test && !loadSecondDataset (*opt.extra_test, lopt, ds.extra, error))
     return fail (kApp, error, kExitBadInput);
-  // --unknown: after the extra-test objects, under categories that no training category can match.
-  std::vector<char> extra_unknown (extra_ds.objects.size (), 0);
-  if (vm.count ("unknown"))
+  ds.extra_unknown.assign (ds.extra.objects.size (), 0);
+  if (opt.unknown)
   {
-    sm::Dataset unknown_ds;
-    if (!loadSecond ("unknown", unknown_ds))
+    sm::Dataset unknown;
+    if (!loadSecondDataset (*opt.unknown, lopt, unknown, error))
       return fail (kApp, error, kExitBadInput);
-    const std::size_t offset = extra_ds.categories.size ();
-    for (const auto& c : unknown_ds.categories)
-      extra_ds.categories.push_back ("unknown:" + c);
-    for (auto& o : unknown_ds.objects)
-    {
-      o.category += offset;
-      extra_ds.objects.push_back (std::move (o));
-      extra_unknown.push_back (1);
-    }
+    appendUnknown (ds, unknown);
   }
-  const bool have_extra = !extra_ds.objects.empty ();
+  return -1;
+}
 
-  // Methods: explicit list (all must be available) or every available one.
-  EvalContext ctx;
-  ctx.main = &main_ds;
-  ctx.extra = have_extra ? &extra_ds : nullptr;
+/// The context the methods are built from: the object pool, the shared
+/// settings and the checked shape_motif parameters. Returns -1 to go on, or
+/// the exit code.
+int
+makeContext (const Options& opt, const Datasets& ds, EvalContext& ctx)
+{
+  ctx.main = &ds.main;
+  ctx.extra = ds.haveExtra () ? &ds.extra : nullptr;
   auto pool = std::make_shared<ev::CloudPool> ();
-  for (const auto& o : main_ds.objects)
+  for (const auto& o : ds.main.objects)
     pool->push_back (o.cloud);
-  for (const auto& o : extra_ds.objects)
+  for (const auto& o : ds.extra.objects)
     pool->push_back (o.cloud);
   ctx.clouds = pool;
-  ctx.seed = vm["seed"].as<std::uint64_t> ();
-  ctx.threads = vm["threads"].as<int> ();
-  ctx.k = vm["k"].as<int> ();
-  if (!parseLevels (vm["description-levels"].as<std::string> (), ctx.params.description_levels))
-    return fail (kApp,
-                 "--description-levels '" + vm["description-levels"].as<std::string> () +
-                     "' is not a list of distinct levels like 1,2,3",
+  ctx.seed = opt.seed;
+  ctx.threads = opt.threads;
+  ctx.k = opt.k;
+  auto& params = ctx.params;
+  if (!parseLevels (opt.levels_text, params.description_levels))
+    return fail (kApp, "--description-levels '" + opt.levels_text + "' is not a list of distinct levels like 1,2,3",
                  kExitBadInput);
-  ctx.params.sigma = vm["sigma"].as<double> ();
-  ctx.params.whole_object_levels = vm["whole-object-levels"].as<unsigned> ();
-  ctx.params.condense_radius = vm["condense-radius"].as<double> ();
-  ctx.params.max_prototypes = vm["max-prototypes"].as<unsigned> ();
-  ctx.params.scatter_weight = vm["scatter-weight"].as<double> ();
-  if (!(ctx.params.condense_radius >= 0.0 && ctx.params.condense_radius < 1.0))
+  params.sigma = opt.sigma;
+  params.whole_object_levels = opt.whole_object_levels;
+  params.condense_radius = opt.condense_radius;
+  params.max_prototypes = opt.max_prototypes;
+  params.scatter_weight = opt.scatter_weight;
+  if (!(params.condense_radius >= 0.0 && params.condense_radius < 1.0))
     return fail (kApp, "--condense-radius must be in [0, 1)", kExitBadInput);
-  if (!(ctx.params.scatter_weight >= 0.0 && ctx.params.scatter_weight < 1.0))
+  if (!(params.scatter_weight >= 0.0 && params.scatter_weight < 1.0))
     return fail (kApp, "--scatter-weight must be in [0, 1)", kExitBadInput);
-  if (ctx.params.whole_object_levels > ctx.params.max_motif_level)
-    return fail (kApp, "--whole-object-levels must be <= " + std::to_string (ctx.params.max_motif_level),
-                 kExitBadInput);
-  if (!(ctx.params.sigma > 0.0) || !std::isfinite (ctx.params.sigma))
+  if (params.whole_object_levels > params.max_motif_level)
+    return fail (kApp, "--whole-object-levels must be <= " + std::to_string (params.max_motif_level), kExitBadInput);
+  if (!(params.sigma > 0.0) || !std::isfinite (params.sigma))
     return fail (kApp, "--sigma must be a positive number", kExitBadInput);
-  for (const auto f : ctx.params.description_levels)
-    if (f < 1 || f > ctx.params.dictionary_levels)
+  for (const auto f : params.description_levels)
+    if (f < 1 || f > params.dictionary_levels)
       return fail (kApp,
                    "--description-levels: level " + std::to_string (f) + " is outside 1.." +
-                       std::to_string (ctx.params.dictionary_levels),
+                       std::to_string (params.dictionary_levels),
                    kExitBadInput);
-  // shape_motif, fpfh_nn and vocabulary_tree share one front end: the same
-  // refined segments and descriptions kappa for all three. It runs once, up
-  // front; its time per object is added to each of the three methods.
-  const std::vector<std::string> requested =
-      vm.count ("methods") ? splitList (vm["methods"].as<std::string> (), true) : std::vector<std::string>{};
+  return -1;
+}
+
+/// The methods that take their input from the shared front end.
+bool
+usesFrontEnd (const std::string& name)
+{
+  return name == "shape_motif" || name == "fpfh_nn" || name == "vocabulary_tree";
+}
+
+/// shape_motif, fpfh_nn and vocabulary_tree share one front end: the same
+/// refined segments and descriptions kappa for all three. It runs once, up
+/// front (when one of them is asked for); its time per object is added to
+/// each of the three methods.
+void
+runFrontEnd (const Options& opt, const Datasets& ds, EvalContext& ctx, std::vector<std::string>& notes)
+{
+  const std::vector<std::string> requested = opt.methods ? splitList (*opt.methods, true) : std::vector<std::string>{};
   auto wants = [&] (const std::string& n) {
     return requested.empty () || std::find (requested.begin (), requested.end (), n) != requested.end ();
   };
-  std::vector<std::string> notes;
-  const bool need_front = wants ("shape_motif") || wants ("fpfh_nn") || wants ("vocabulary_tree");
-  std::shared_ptr<FrontEnd> front;
-  if (need_front)
-  {
-    front = std::make_shared<FrontEnd> ();
-    front->run (main_ds, have_extra ? &extra_ds : nullptr, static_cast<unsigned> (std::max (ctx.threads, 0)));
-    std::size_t failed = 0;
-    for (std::size_t i = 0; i < front->ok.size (); ++i)
-      if (!front->ok[i])
-      {
-        ++failed;
-        const auto& path =
-            i < main_ds.objects.size () ? main_ds.objects[i].path : extra_ds.objects[i - main_ds.objects.size ()].path;
-        std::cerr << kApp << ": warning: '" << path << "': could not be segmented and described; counted as an error\n";
-      }
-    if (failed > 0)
-      notes.push_back (std::to_string (failed) + " objects could not be described (counted as errors)");
-    ctx.front = front;
-    ctx.descriptions = front->descriptions;
-  }
-  std::vector<ev::Method::Ptr> methods;
-  if (vm.count ("methods"))
-  {
-    const auto names = splitList (vm["methods"].as<std::string> (), true);
-    if (names.empty ())
-      return fail (kApp, "--methods is empty", kExitBadInput);
-    for (const auto& n : names)
+  if (!(wants ("shape_motif") || wants ("fpfh_nn") || wants ("vocabulary_tree")))
+    return;
+  auto front = std::make_shared<FrontEnd> ();
+  front->run (ds.main, ds.haveExtra () ? &ds.extra : nullptr, static_cast<unsigned> (std::max (ctx.threads, 0)));
+  std::size_t failed = 0;
+  for (std::size_t i = 0; i < front->ok.size (); ++i)
+    if (!front->ok[i])
     {
-      const MethodEntry* entry = nullptr;
-      for (const auto& e : registry)
-        if (e.name == n)
-          entry = &e;
-      if (!entry)
-        return fail (kApp, "unknown method '" + n + "' (known: " + all_names + ")", kExitBadInput);
-      std::string why;
-      auto m = entry->make (ctx, why);
-      if (!m)
-        return fail (kApp, "method '" + n + "' is not available in this build: " + why, kExitBadInput);
-      methods.push_back (m);
+      ++failed;
+      const auto& path =
+          i < ds.main.objects.size () ? ds.main.objects[i].path : ds.extra.objects[i - ds.main.objects.size ()].path;
+      std::cerr << kApp << ": warning: '" << path << "': could not be segmented and described; counted as an error\n";
     }
-  }
-  else
+  if (failed > 0)
+    notes.push_back (std::to_string (failed) + " objects could not be described (counted as errors)");
+  ctx.front = front;
+  ctx.descriptions = front->descriptions;
+}
+
+/// Methods: the --methods list (all must be available) or every available
+/// one (the others noted). Returns -1 to go on, or the exit code.
+int
+buildMethods (const Options& opt, const std::vector<MethodEntry>& registry, const std::string& all_names,
+              const EvalContext& ctx, std::vector<ev::Method::Ptr>& methods, std::vector<std::string>& notes)
+{
+  if (!opt.methods)
+  {
     for (const auto& e : registry)
     {
       std::string why;
@@ -338,89 +414,136 @@ main (int argc, char** argv)
         std::cerr << kApp << ": note: " << notes.back () << "\n";
       }
     }
-
-  ev::EvaluationSetup setup;
-  setup.labels = main_ds.getLabels ();
-  setup.num_categories = main_ds.categories.size ();
-  std::vector<std::string> split_warnings;
-  bool split_ok = false;
-  if (vm.count ("group-by-scene"))
-  {
-    std::map<std::string, std::size_t> scene_ids;
-    std::vector<std::size_t> groups;
-    for (std::size_t i = 0; i < main_objects; ++i)
-    {
-      const auto& o = main_ds.objects[i];
-      const std::string name = o.path.substr (o.path.find_last_of ('/') + 1);
-      const auto us = name.find_last_of ('_');
-      const std::string scene = us == std::string::npos ? name : name.substr (0, us);
-      groups.push_back (scene_ids.emplace (scene, scene_ids.size ()).first->second);
-    }
-    split_ok = ev::makeGroupedStratifiedSplits (main_only_labels, groups, main_categories,
-                                                vm["test-fraction"].as<double> (), vm["repetitions"].as<std::size_t> (),
-                                                ctx.seed, setup.splits, &error, &split_warnings);
+    return -1;
   }
-  else
-    split_ok = ev::makeStratifiedSplits (main_only_labels, main_categories, vm["test-fraction"].as<double> (),
-                                         vm["repetitions"].as<std::size_t> (), ctx.seed, setup.splits, &error,
-                                         &split_warnings);
+  const auto names = splitList (*opt.methods, true);
+  if (names.empty ())
+    return fail (kApp, "--methods is empty", kExitBadInput);
+  for (const auto& n : names)
+  {
+    const MethodEntry* entry = nullptr;
+    for (const auto& e : registry)
+      if (e.name == n)
+        entry = &e;
+    if (!entry)
+      return fail (kApp, "unknown method '" + n + "' (known: " + all_names + ")", kExitBadInput);
+    std::string why;
+    auto m = entry->make (ctx, why);
+    if (!m)
+      return fail (kApp, "method '" + n + "' is not available in this build: " + why, kExitBadInput);
+    methods.push_back (m);
+  }
+  return -1;
+}
+
+/// Per main object, the id of its scene: the file name up to its last '_'.
+std::vector<std::size_t>
+sceneGroups (const Datasets& ds)
+{
+  std::map<std::string, std::size_t> scene_ids;
+  std::vector<std::size_t> groups;
+  for (std::size_t i = 0; i < ds.main_objects; ++i)
+  {
+    const auto& o = ds.main.objects[i];
+    const std::string name = o.path.substr (o.path.find_last_of ('/') + 1);
+    const auto us = name.find_last_of ('_');
+    const std::string scene = us == std::string::npos ? name : name.substr (0, us);
+    groups.push_back (scene_ids.emplace (scene, scene_ids.size ()).first->second);
+  }
+  return groups;
+}
+
+/// The protocol's input: the splits of the main objects (with the
+/// --extra-train objects on every training side) and the extra-test objects
+/// with their labels in the training categories (-1: none). Returns -1 to go
+/// on, or the exit code.
+int
+makeSetup (const Options& opt, const Datasets& ds, ev::EvaluationSetup& setup, std::vector<std::string>& notes)
+{
+  setup.labels = ds.main.getLabels ();
+  setup.num_categories = ds.main.categories.size ();
+  std::vector<std::string> split_warnings;
+  std::string error;
+  const bool split_ok =
+      opt.group_by_scene ? ev::makeGroupedStratifiedSplits (ds.main_only_labels, sceneGroups (ds), ds.main_categories,
+                                                            opt.test_fraction, opt.repetitions, opt.seed, setup.splits,
+                                                            &error, &split_warnings)
+                         : ev::makeStratifiedSplits (ds.main_only_labels, ds.main_categories, opt.test_fraction,
+                                                     opt.repetitions, opt.seed, setup.splits, &error, &split_warnings);
   if (!split_ok)
-    return fail (kApp, "'" + vm["dataset"].as<std::string> () + "': " + error, kExitBadInput);
-  if (vm.count ("group-by-scene"))
+    return fail (kApp, "'" + *opt.dataset + "': " + error, kExitBadInput);
+  if (opt.group_by_scene)
     notes.push_back ("splits keep the objects of one scene together (--group-by-scene)");
-  if (main_ds.objects.size () > main_objects)
+  if (ds.main.objects.size () > ds.main_objects)
   {
     for (auto& split : setup.splits)
-      for (std::size_t i = main_objects; i < main_ds.objects.size (); ++i)
+      for (std::size_t i = ds.main_objects; i < ds.main.objects.size (); ++i)
         split.train.push_back (i);
     notes.push_back ("every split's training side also holds the " +
-                     std::to_string (main_ds.objects.size () - main_objects) + " objects of --extra-train " +
-                     vm["extra-train"].as<std::string> ());
+                     std::to_string (ds.main.objects.size () - ds.main_objects) + " objects of --extra-train " +
+                     *opt.extra_train);
   }
   for (const auto& w : split_warnings)
     std::cerr << kApp << ": warning: " << w << "\n";
-  for (std::size_t j = 0; j < extra_ds.objects.size (); ++j)
+  for (std::size_t j = 0; j < ds.extra.objects.size (); ++j)
   {
-    setup.extra_objects.push_back (main_ds.objects.size () + j);
-    const std::string& cat = extra_ds.categories[extra_ds.objects[j].category];
+    setup.extra_objects.push_back (ds.main.objects.size () + j);
+    const std::string& cat = ds.extra.categories[ds.extra.objects[j].category];
     int label = -1;
-    for (std::size_t c = 0; c < main_ds.categories.size (); ++c)
-      if (main_ds.categories[c] == cat)
+    for (std::size_t c = 0; c < ds.main.categories.size (); ++c)
+      if (ds.main.categories[c] == cat)
         label = static_cast<int> (c);
     setup.extra_labels.push_back (label);
   }
-  setup.extra_unknown = extra_unknown;
+  setup.extra_unknown = ds.extra_unknown;
+  return -1;
+}
 
+/// The report's header: datasets, protocol settings and the notes so far.
+ev::EvaluationReport
+makeReport (const Options& opt, const Datasets& ds, const ev::EvaluationSetup& setup, const EvalContext& ctx,
+            const std::vector<std::string>& notes)
+{
   ev::EvaluationReport report;
-  report.categories = main_ds.categories;
-  report.dataset = vm["dataset"].as<std::string> ();
+  report.categories = ds.main.categories;
+  report.dataset = *opt.dataset;
   report.repetitions = setup.splits.size ();
-  report.test_fraction = vm["test-fraction"].as<double> ();
+  report.test_fraction = opt.test_fraction;
   report.seed = ctx.seed;
   report.notes = notes;
-  if (have_extra)
+  if (ds.haveExtra ())
   {
-    report.extra_dataset = vm.count ("extra-test") ? vm["extra-test"].as<std::string> () : std::string ();
-    if (vm.count ("unknown"))
-      report.extra_dataset +=
-          (report.extra_dataset.empty () ? "" : " + ") + std::string ("unknown ") + vm["unknown"].as<std::string> ();
-    report.extra_categories = extra_ds.categories;
+    report.extra_dataset = opt.extra_test ? *opt.extra_test : std::string ();
+    if (opt.unknown)
+      report.extra_dataset += (report.extra_dataset.empty () ? "" : " + ") + std::string ("unknown ") + *opt.unknown;
+    report.extra_categories = ds.extra.categories;
   }
-  std::vector<std::string> hierarchy_lines;
-  if (front)
+  if (ctx.front)
     report.notes.push_back ("front end (voxel grid, segmentation, refinement, FPFH, descriptions) shared by "
                             "shape_motif, fpfh_nn and vocabulary_tree: " +
-                            std::to_string (front->seconds_per_object) + " s per object, included in their s/object");
-  for (auto& m : methods)
+                            std::to_string (ctx.front->seconds_per_object) +
+                            " s per object, included in their s/object");
+  return report;
+}
+
+/// Runs the protocol for every method, in order, into \a report; the
+/// shape_motif summary lines (also notes of the report) go to
+/// \a hierarchy_lines. Returns -1 to go on, or the exit code.
+int
+runMethods (const std::vector<ev::Method::Ptr>& methods, const EvalContext& ctx, ev::EvaluationSetup& setup,
+            ev::EvaluationReport& report, std::vector<std::string>& hierarchy_lines)
+{
+  for (const auto& m : methods)
   {
     ProgressBar bar (m->getName ());
     setup.progress = [&bar] (std::size_t d, std::size_t t) { bar.update (d, t); };
     ev::MethodResult res;
+    std::string error;
     if (!ev::runEvaluation (*m, setup, res, &error))
       return fail (kApp, error, kExitFailure);
     bar.finish ();
-    if (front && (res.name == "shape_motif" || res.name == "fpfh_nn" || res.name == "vocabulary_tree"))
-      res.seconds_per_object += front->seconds_per_object;
+    if (ctx.front && usesFrontEnd (res.name))
+      res.seconds_per_object += ctx.front->seconds_per_object;
     if (auto* smm = dynamic_cast<ShapeMotifMethod*> (m.get ()))
     {
       report.levels["shape_motif"] = smm->levelTable ();
@@ -437,11 +560,18 @@ main (int argc, char** argv)
     }
     report.methods.push_back (std::move (res));
   }
+  // The bar the callback refers to is gone.
+  setup.progress = nullptr;
+  return -1;
+}
 
-  // The error table.
+/// The error table: one row per method.
+void
+printErrorTable (const ev::EvaluationReport& report, std::size_t main_objects, bool have_extra)
+{
   std::printf ("%zu objects, %zu categories, %zu repetitions, test fraction %.2f, seed %llu\n", main_objects,
-               main_ds.categories.size (), setup.splits.size (), report.test_fraction,
-               static_cast<unsigned long long> (ctx.seed));
+               report.categories.size (), report.repetitions, report.test_fraction,
+               static_cast<unsigned long long> (report.seed));
   std::printf ("%-16s %-20s %-9s %-9s %-10s%s\n", "method", "error (mean +- std)", "rank-1", "rank-2", "s/object",
                have_extra ? " extra-test error" : "");
   for (const auto& r : report.methods)
@@ -453,83 +583,153 @@ main (int argc, char** argv)
       std::printf (" %s +- %s", pct (r.extra_error_mean).c_str (), pct (r.extra_error_std).c_str ());
     std::printf ("\n");
   }
+}
 
-  if (have_extra)
+/// Per extra-test category: the share labelled with its own category, over
+/// all repetitions (each repetition's model classifies every extra object).
+void
+printExtraTestPerCategory (const ev::EvaluationReport& report)
+{
+  std::printf ("extra-test (%s) correct per category, all repetitions:\n", report.extra_dataset.c_str ());
+  for (const auto& r : report.methods)
   {
-    // Per extra-test category: the share labelled with its own category, over
-    // all repetitions (each repetition's model classifies every extra object).
-    std::printf ("extra-test (%s) correct per category, all repetitions:\n", report.extra_dataset.c_str ());
-    for (const auto& r : report.methods)
+    std::printf ("  %-16s", r.name.c_str ());
+    for (std::size_t c = 0; c < report.categories.size (); ++c)
     {
-      std::printf ("  %-16s", r.name.c_str ());
-      for (std::size_t c = 0; c < main_ds.categories.size (); ++c)
-      {
-        std::size_t n = 0, right = 0;
-        for (const auto& t : r.extra_records)
-          if (t.truth == c)
-          {
-            ++n;
-            right += t.predicted == static_cast<int> (c);
-          }
-        if (n > 0)
-          std::printf (" %s %s", main_ds.categories[c].c_str (), pct (static_cast<double> (right) / n).c_str ());
-      }
-      std::printf ("\n");
+      std::size_t n = 0, right = 0;
+      for (const auto& t : r.extra_records)
+        if (t.truth == c)
+        {
+          ++n;
+          right += t.predicted == static_cast<int> (c);
+        }
+      if (n > 0)
+        std::printf (" %s %s", report.categories[c].c_str (), pct (static_cast<double> (right) / n).c_str ());
     }
+    std::printf ("\n");
   }
-  if (have_extra)
-    printOutOfCategory (report, extra_ds, main_ds.objects.size ());
+}
+
+/// shape_motif's test error per description level x motif level (the
+/// paper's Fig. 8), when shape_motif ran.
+void
+printLevelTable (const ev::EvaluationReport& report)
+{
+  if (!report.levels.count ("shape_motif"))
+    return;
+  const auto& t = report.levels.at ("shape_motif");
+  std::printf ("shape_motif test error per description level (rows) x motif level (columns), '-' = no result:\n   ");
+  for (const int l : t.motif_levels)
+    std::printf ("   l%-4d", l);
+  std::printf ("\n");
+  for (Eigen::Index r = 0; r < t.error.rows (); ++r)
+  {
+    std::printf ("d%-2d", t.description_levels[static_cast<std::size_t> (r)]);
+    for (Eigen::Index c = 0; c < t.error.cols (); ++c)
+      if (std::isnan (t.error (r, c)))
+        std::printf ("   %5s ", "-");
+      else
+        std::printf ("  %5.1f%%", 100.0 * t.error (r, c));
+    std::printf ("\n");
+  }
+}
+
+/// Stimuli-response space of every method for the HTML report: the score
+/// vectors of the test objects of the first repetition (and of the
+/// extra-test objects); object ids from \a first_extra_id on are extra.
+void
+addResponseSpaces (ev::EvaluationReport& report, std::size_t num_categories, std::size_t first_extra_id)
+{
+  for (const auto& r : report.methods)
+  {
+    ev::ResponseSpace rs;
+    rs.title = r.name + " (score vectors, repetition 1)";
+    std::vector<const ev::TestRecord*> recs;
+    for (const auto& t : r.records)
+      if (t.repetition == 0 && t.scores.size () > 0)
+        recs.push_back (&t);
+    for (const auto& t : r.extra_records)
+      if (t.repetition == 0 && t.scores.size () > 0)
+        recs.push_back (&t);
+    rs.responses.resize (static_cast<Eigen::Index> (recs.size ()), static_cast<Eigen::Index> (num_categories));
+    for (std::size_t i = 0; i < recs.size (); ++i)
+    {
+      rs.responses.row (static_cast<Eigen::Index> (i)) = recs[i]->scores.transpose ();
+      const bool extra = recs[i]->object >= first_extra_id;
+      rs.extra.push_back (extra);
+      rs.truth.push_back (recs[i]->truth < num_categories ? static_cast<int> (recs[i]->truth) : -1);
+    }
+    report.response_spaces.push_back (std::move (rs));
+  }
+}
+
+/// --report (JSON) then --html (the JSON's content plus the response spaces).
+/// Returns -1 when written, or the exit code.
+int
+writeReports (const Options& opt, const Datasets& ds, const ev::EvaluationSetup& setup, ev::EvaluationReport& report)
+{
+  std::string error;
+  if (opt.report && !sm::writeFileAtomic (*opt.report, ev::toJson (report), &error))
+    return fail (kApp, error, kExitFailure);
+  if (!opt.html)
+    return -1;
+  addResponseSpaces (report, setup.num_categories, ds.main.objects.size ());
+  if (!sm::writeFileAtomic (*opt.html, ev::toHtml (report), &error))
+    return fail (kApp, error, kExitFailure);
+  return -1;
+}
+
+} // namespace
+
+int
+main (int argc, char** argv)
+{
+  const auto registry = registeredMethods ();
+  std::string all_names;
+  for (const auto& e : registry)
+    all_names += (all_names.empty () ? "" : ",") + e.name;
+  Options opt;
+  if (const int code = parseOptions (argc, argv, all_names, opt); code >= 0)
+    return code;
+  if (!opt.dataset)
+    return fail (kApp, "--dataset DIR is required (see --help)", kExitBadInput);
+  // The eval's own warnings name the object; PCL's messages (no file name,
+  // often hundreds) only with --verbose.
+  pcl::console::setVerbosityLevel (opt.verbose ? pcl::console::L_WARN : pcl::console::L_ALWAYS);
+  if (opt.k < 1)
+    return fail (kApp, "--k must be at least 1", kExitBadInput);
+
+  Datasets ds;
+  if (const int code = loadDatasets (opt, ds); code >= 0)
+    return code;
+  EvalContext ctx;
+  if (const int code = makeContext (opt, ds, ctx); code >= 0)
+    return code;
+  std::vector<std::string> notes;
+  runFrontEnd (opt, ds, ctx, notes);
+  std::vector<ev::Method::Ptr> methods;
+  if (const int code = buildMethods (opt, registry, all_names, ctx, methods, notes); code >= 0)
+    return code;
+  ev::EvaluationSetup setup;
+  if (const int code = makeSetup (opt, ds, setup, notes); code >= 0)
+    return code;
+
+  ev::EvaluationReport report = makeReport (opt, ds, setup, ctx, notes);
+  std::vector<std::string> hierarchy_lines;
+  if (const int code = runMethods (methods, ctx, setup, report, hierarchy_lines); code >= 0)
+    return code;
+
+  printErrorTable (report, ds.main_objects, ds.haveExtra ());
+  if (ds.haveExtra ())
+  {
+    printExtraTestPerCategory (report);
+    printOutOfCategory (report, ds.extra, ds.main.objects.size ());
+  }
   printCalibrationAndRejection (report);
   for (const auto& l : hierarchy_lines)
     std::printf ("%s\n", l.c_str ());
-  if (report.levels.count ("shape_motif"))
-  {
-    const auto& t = report.levels.at ("shape_motif");
-    std::printf ("shape_motif test error per description level (rows) x motif level (columns), '-' = no result:\n   ");
-    for (const int l : t.motif_levels)
-      std::printf ("   l%-4d", l);
-    std::printf ("\n");
-    for (Eigen::Index r = 0; r < t.error.rows (); ++r)
-    {
-      std::printf ("d%-2d", t.description_levels[static_cast<std::size_t> (r)]);
-      for (Eigen::Index c = 0; c < t.error.cols (); ++c)
-        if (std::isnan (t.error (r, c)))
-          std::printf ("   %5s ", "-");
-        else
-          std::printf ("  %5.1f%%", 100.0 * t.error (r, c));
-      std::printf ("\n");
-    }
-  }
-
-  if (vm.count ("report") && !sm::writeFileAtomic (vm["report"].as<std::string> (), ev::toJson (report), &error))
-    return fail (kApp, error, kExitFailure);
-  if (vm.count ("html"))
-  {
-    // Stimuli-response space of every method: the score vectors of the test
-    // objects of the first repetition (and of the extra-test objects).
-    for (const auto& r : report.methods)
-    {
-      ev::ResponseSpace rs;
-      rs.title = r.name + " (score vectors, repetition 1)";
-      std::vector<const ev::TestRecord*> recs;
-      for (const auto& t : r.records)
-        if (t.repetition == 0 && t.scores.size () > 0)
-          recs.push_back (&t);
-      for (const auto& t : r.extra_records)
-        if (t.repetition == 0 && t.scores.size () > 0)
-          recs.push_back (&t);
-      rs.responses.resize (static_cast<Eigen::Index> (recs.size ()), static_cast<Eigen::Index> (setup.num_categories));
-      for (std::size_t i = 0; i < recs.size (); ++i)
-      {
-        rs.responses.row (static_cast<Eigen::Index> (i)) = recs[i]->scores.transpose ();
-        const bool extra = recs[i]->object >= main_ds.objects.size ();
-        rs.extra.push_back (extra);
-        rs.truth.push_back (recs[i]->truth < setup.num_categories ? static_cast<int> (recs[i]->truth) : -1);
-      }
-      report.response_spaces.push_back (std::move (rs));
-    }
-    if (!sm::writeFileAtomic (vm["html"].as<std::string> (), ev::toHtml (report), &error))
-      return fail (kApp, error, kExitFailure);
-  }
+  printLevelTable (report);
+  if (const int code = writeReports (opt, ds, setup, report); code >= 0)
+    return code;
   return kExitOk;
 }

@@ -46,10 +46,9 @@ printDistribution (const nlohmann::json& summary)
     }
   }
 }
-} // namespace
 
-int
-main (int argc, char** argv)
+/// The command line; the defaults are those of the library.
+struct Options
 {
   std::string dataset_dir, model_path, levels_text, summary_path, dictionary_from, incremental_from;
   unsigned threads = 0, dictionary_levels = 7;
@@ -62,6 +61,19 @@ main (int argc, char** argv)
   double scatter_weight = pcl::shape_motif::ShapeMotifParameters ().scatter_weight;
   std::uint64_t seed = 1;
   bool skip_bad = false, verbose = false, segments_from_label = false;
+  /// The first model-parameter flag given explicitly, empty when none.
+  std::string model_flag;
+  /// --rejection-quantile given explicitly.
+  bool rejection_quantile_given = false;
+  /// --description-levels, parsed by checkOptions.
+  std::vector<unsigned> levels;
+};
+
+/// Parses the command line into \a opt. Returns -1 to go on, or the exit code
+/// (--help, parse error).
+int
+parseOptions (int argc, char** argv, Options& opt)
+{
   po::options_description opts (
       "Usage: shape_motif_train --dataset DIR --model FILE [options]\n"
       "Trains the hierarchical dictionary and one motif hierarchy per description level\n"
@@ -71,213 +83,266 @@ main (int argc, char** argv)
   // clang-format off
   opts.add_options ()
     ("help,h", "show this help")
-    ("dataset", po::value (&dataset_dir), "dataset folder DIR/<category>/*.pcd")
-    ("model", po::value (&model_path), "output model file (written atomically)")
-    ("description-levels", po::value (&levels_text)->default_value ("1,2,3"), "hierarchies of the ensemble, e.g. 1,2,3")
-    ("dictionary-levels", po::value (&dictionary_levels)->default_value (7), "levels of the dictionary (2^f words at level f)")
-    ("dictionary-from", po::value (&dictionary_from), "reuse the dictionary and parameters of this model (for shards to merge)")
-    ("incremental-from", po::value (&incremental_from), "learn the dataset's objects incrementally into a copy of this trained model (the paper's incremental learning: dictionary and parameters kept, categories matched by name)")
-    ("threads", po::value (&threads)->default_value (0), "threads (0 = all cores); the model does not depend on it")
-    ("seed", po::value (&seed)->default_value (1), "seed of the dictionary's k-means++")
-    ("sigma", po::value (&sigma)->default_value (sigma), "kernel bandwidth of Eq. 1 (the paper: 0.025)")
-    ("whole-object-levels", po::value (&whole_object_levels)->default_value (whole_object_levels), "motif levels 1..N at which a constellation that is the whole object is its own motif (0: the paper's hierarchy)")
-    ("condense-radius", po::value (&condense_radius)->default_value (condense_radius), "condensation radius R (Jensen-Shannon distance): the training descriptions of each motif vertex and category are replaced by weighted representatives within R of them, so the model and its training memory stop growing with the data; 0 keeps every description (exact)")
-    ("max-prototypes", po::value (&max_prototypes)->default_value (max_prototypes), "prototype budget K per motif vertex and category: a larger set is cut to K weighted representatives (k-centre); 0: no budget")
-    ("fpfh-radius", po::value (&fpfh_radius)->default_value (fpfh_radius), "radius (m) of the per-point FPFH descriptors, in (normal radius, 0.2]")
-    ("scatter-weight", po::value (&scatter_weight)->default_value (scatter_weight), "share of every segment description given to the eigenvalues of its normals' scatter (the curvature of the whole segment), in [0, 1); 0: the paper's mean FPFH alone")
-    ("rejection-quantile", po::value (&rejection_quantile)->default_value (rejection_quantile), "share of the training objects (leave one out) the learned familiarity threshold would reject, in [0, 0.5]; candidates less familiar are labelled unknown")
-    ("summary", po::value (&summary_path), "write the training summary JSON here")
-    ("skip-bad-files", po::bool_switch (&skip_bad), "skip unreadable PCD files with a warning instead of failing")
-    ("segments-from-label", po::bool_switch (&segments_from_label), "use a file's `label` field as pre-computed segments (default: the model's own over-segmentation; labels ignored)")
-    ("verbose", po::bool_switch (&verbose), "show PCL's errors and warnings (the details behind a failure)");
+    ("dataset", po::value (&opt.dataset_dir), "dataset folder DIR/<category>/*.pcd")
+    ("model", po::value (&opt.model_path), "output model file (written atomically)")
+    ("description-levels", po::value (&opt.levels_text)->default_value ("1,2,3"), "hierarchies of the ensemble, e.g. 1,2,3")
+    ("dictionary-levels", po::value (&opt.dictionary_levels)->default_value (7), "levels of the dictionary (2^f words at level f)")
+    ("dictionary-from", po::value (&opt.dictionary_from), "reuse the dictionary and parameters of this model (for shards to merge)")
+    ("incremental-from", po::value (&opt.incremental_from), "learn the dataset's objects incrementally into a copy of this trained model (the paper's incremental learning: dictionary and parameters kept, categories matched by name)")
+    ("threads", po::value (&opt.threads)->default_value (0), "threads (0 = all cores); the model does not depend on it")
+    ("seed", po::value (&opt.seed)->default_value (1), "seed of the dictionary's k-means++")
+    ("sigma", po::value (&opt.sigma)->default_value (opt.sigma), "kernel bandwidth of Eq. 1 (the paper: 0.025)")
+    ("whole-object-levels", po::value (&opt.whole_object_levels)->default_value (opt.whole_object_levels), "motif levels 1..N at which a constellation that is the whole object is its own motif (0: the paper's hierarchy)")
+    ("condense-radius", po::value (&opt.condense_radius)->default_value (opt.condense_radius), "condensation radius R (Jensen-Shannon distance): the training descriptions of each motif vertex and category are replaced by weighted representatives within R of them, so the model and its training memory stop growing with the data; 0 keeps every description (exact)")
+    ("max-prototypes", po::value (&opt.max_prototypes)->default_value (opt.max_prototypes), "prototype budget K per motif vertex and category: a larger set is cut to K weighted representatives (k-centre); 0: no budget")
+    ("fpfh-radius", po::value (&opt.fpfh_radius)->default_value (opt.fpfh_radius), "radius (m) of the per-point FPFH descriptors, in (normal radius, 0.2]")
+    ("scatter-weight", po::value (&opt.scatter_weight)->default_value (opt.scatter_weight), "share of every segment description given to the eigenvalues of its normals' scatter (the curvature of the whole segment), in [0, 1); 0: the paper's mean FPFH alone")
+    ("rejection-quantile", po::value (&opt.rejection_quantile)->default_value (opt.rejection_quantile), "share of the training objects (leave one out) the learned familiarity threshold would reject, in [0, 0.5]; candidates less familiar are labelled unknown")
+    ("summary", po::value (&opt.summary_path), "write the training summary JSON here")
+    ("skip-bad-files", po::bool_switch (&opt.skip_bad), "skip unreadable PCD files with a warning instead of failing")
+    ("segments-from-label", po::bool_switch (&opt.segments_from_label), "use a file's `label` field as pre-computed segments (default: the model's own over-segmentation; labels ignored)")
+    ("verbose", po::bool_switch (&opt.verbose), "show PCL's errors and warnings (the details behind a failure)");
   // clang-format on
   po::variables_map vm;
   if (const int code = parseCommandLine (argc, argv, kApp, opts, vm); code >= 0)
     return code;
-  if (dataset_dir.empty () || model_path.empty ())
-    return fail (kApp, "--dataset and --model are required (see --help)", kExitBadInput);
-  // Bad input gets one line of ours naming the file and the problem; PCL's own
-  // messages (several lines, no file name) only with --verbose.
-  pcl::console::setVerbosityLevel (verbose ? pcl::console::L_WARN : pcl::console::L_ALWAYS);
-
-  Classifier model;
-  model.setNumberOfThreads (threads);
-  std::vector<unsigned> levels;
-  if (!parseLevels (levels_text, levels))
-    return fail (kApp, "--description-levels '" + levels_text + "' is not a list of distinct levels like 1,2,3",
-                 kExitBadInput);
-  if (!(sigma > 0.0) || !std::isfinite (sigma))
-    return fail (kApp, "--sigma must be a positive number", kExitBadInput);
   // The flags that set model parameters: a shard or an incremental run takes
   // them from its source model instead.
-  std::string model_flag;
   for (const char* flag : {"sigma", "fpfh-radius", "scatter-weight", "whole-object-levels", "max-prototypes",
                            "condense-radius", "description-levels", "dictionary-levels", "seed"})
-    if (model_flag.empty () && !vm[flag].defaulted ())
-      model_flag = flag;
-  if (!incremental_from.empty ())
-  {
-    if (!dictionary_from.empty () || !model_flag.empty ())
-      return fail (kApp,
-                   "--incremental-from keeps the model's parameters: no --dictionary-from and no --" +
-                       (model_flag.empty () ? std::string ("dictionary-from") : model_flag),
-                   kExitBadInput);
-    std::string err;
-    if (!model.load (incremental_from, &err))
-      return fail (kApp, err, kExitBadInput);
-    if (!model.isTrained ())
-      return fail (kApp, "'" + incremental_from + "': not a trained model", kExitBadInput);
-  }
-  else if (!dictionary_from.empty ())
-  {
-    if (!model_flag.empty () && model_flag != "description-levels" && model_flag != "dictionary-levels" &&
-        model_flag != "seed")
-      return fail (kApp,
-                   "--" + model_flag +
-                       " cannot be combined with --dictionary-from (the shard takes the source model's parameters)",
-                   kExitBadInput);
-    Classifier source;
-    std::string err;
-    if (!source.load (dictionary_from, &err))
-      return fail (kApp, err, kExitBadInput);
-    model.adoptDictionary (source);
-  }
-  else
-  {
-    pcl::shape_motif::ShapeMotifParameters params;
-    params.description_levels = levels;
-    params.dictionary_levels = dictionary_levels;
-    params.seed = seed;
-    params.sigma = sigma;
-    params.fpfh_radius = fpfh_radius;
-    params.whole_object_levels = whole_object_levels;
-    params.max_prototypes = max_prototypes;
-    params.condense_radius = condense_radius;
-    params.scatter_weight = scatter_weight;
-    if (!(condense_radius >= 0.0 && condense_radius < 1.0))
-      return fail (kApp, "--condense-radius must be in [0, 1)", kExitBadInput);
-    if (!(scatter_weight >= 0.0 && scatter_weight < 1.0))
-      return fail (kApp, "--scatter-weight must be in [0, 1)", kExitBadInput);
-    if (whole_object_levels > params.max_motif_level)
-      return fail (kApp, "--whole-object-levels must be <= " + std::to_string (params.max_motif_level), kExitBadInput);
-    if (!(fpfh_radius > params.segmentation.normal_radius && fpfh_radius <= 0.2))
-      return fail (kApp,
-                   "--fpfh-radius must lie in (" + std::to_string (params.segmentation.normal_radius) + ", 0.2] m",
-                   kExitBadInput);
-    if (!model.setParameters (params))
-      return fail (kApp,
-                   "invalid parameters (description levels must lie within the dictionary levels 1.." +
-                       std::to_string (dictionary_levels) + ")",
-                   kExitBadInput);
-  }
+    if (opt.model_flag.empty () && !vm[flag].defaulted ())
+      opt.model_flag = flag;
+  opt.rejection_quantile_given = !vm["rejection-quantile"].defaulted ();
+  return -1;
+}
 
-  if (!(rejection_quantile >= 0.0 && rejection_quantile <= 0.5))
+/// The checks that need no model: required flags, levels, sigma. Returns -1
+/// to go on, or the exit code.
+int
+checkOptions (Options& opt)
+{
+  if (opt.dataset_dir.empty () || opt.model_path.empty ())
+    return fail (kApp, "--dataset and --model are required (see --help)", kExitBadInput);
+  if (!parseLevels (opt.levels_text, opt.levels))
+    return fail (kApp, "--description-levels '" + opt.levels_text + "' is not a list of distinct levels like 1,2,3",
+                 kExitBadInput);
+  if (!(opt.sigma > 0.0) || !std::isfinite (opt.sigma))
+    return fail (kApp, "--sigma must be a positive number", kExitBadInput);
+  return -1;
+}
+
+/// --incremental-from: \a model becomes a copy of the trained source model.
+int
+loadIncrementalSource (const Options& opt, Classifier& model)
+{
+  if (!opt.dictionary_from.empty () || !opt.model_flag.empty ())
+    return fail (kApp,
+                 "--incremental-from keeps the model's parameters: no --dictionary-from and no --" +
+                     (opt.model_flag.empty () ? std::string ("dictionary-from") : opt.model_flag),
+                 kExitBadInput);
+  std::string err;
+  if (!model.load (opt.incremental_from, &err))
+    return fail (kApp, err, kExitBadInput);
+  if (!model.isTrained ())
+    return fail (kApp, "'" + opt.incremental_from + "': not a trained model", kExitBadInput);
+  return -1;
+}
+
+/// --dictionary-from: \a model takes the source model's dictionary and
+/// parameters; only the levels and the seed may be given besides.
+int
+adoptSourceDictionary (const Options& opt, Classifier& model)
+{
+  if (!opt.model_flag.empty () && opt.model_flag != "description-levels" && opt.model_flag != "dictionary-levels" &&
+      opt.model_flag != "seed")
+    return fail (kApp,
+                 "--" + opt.model_flag +
+                     " cannot be combined with --dictionary-from (the shard takes the source model's parameters)",
+                 kExitBadInput);
+  Classifier source;
+  std::string err;
+  if (!source.load (opt.dictionary_from, &err))
+    return fail (kApp, err, kExitBadInput);
+  model.adoptDictionary (source);
+  return -1;
+}
+
+/// A fresh model: its parameters from the flags, checked.
+int
+setFreshParameters (const Options& opt, Classifier& model)
+{
+  pcl::shape_motif::ShapeMotifParameters params;
+  params.description_levels = opt.levels;
+  params.dictionary_levels = opt.dictionary_levels;
+  params.seed = opt.seed;
+  params.sigma = opt.sigma;
+  params.fpfh_radius = opt.fpfh_radius;
+  params.whole_object_levels = opt.whole_object_levels;
+  params.max_prototypes = opt.max_prototypes;
+  params.condense_radius = opt.condense_radius;
+  params.scatter_weight = opt.scatter_weight;
+  if (!(opt.condense_radius >= 0.0 && opt.condense_radius < 1.0))
+    return fail (kApp, "--condense-radius must be in [0, 1)", kExitBadInput);
+  if (!(opt.scatter_weight >= 0.0 && opt.scatter_weight < 1.0))
+    return fail (kApp, "--scatter-weight must be in [0, 1)", kExitBadInput);
+  if (opt.whole_object_levels > params.max_motif_level)
+    return fail (kApp, "--whole-object-levels must be <= " + std::to_string (params.max_motif_level), kExitBadInput);
+  if (!(opt.fpfh_radius > params.segmentation.normal_radius && opt.fpfh_radius <= 0.2))
+    return fail (kApp, "--fpfh-radius must lie in (" + std::to_string (params.segmentation.normal_radius) + ", 0.2] m",
+                 kExitBadInput);
+  if (!model.setParameters (params))
+    return fail (kApp,
+                 "invalid parameters (description levels must lie within the dictionary levels 1.." +
+                     std::to_string (opt.dictionary_levels) + ")",
+                 kExitBadInput);
+  return -1;
+}
+
+/// The model before training: incremental source, shard dictionary or fresh
+/// parameters, then the rejection quantile. Returns -1 to go on, or the exit code.
+int
+prepareModel (const Options& opt, Classifier& model)
+{
+  model.setNumberOfThreads (opt.threads);
+  const int code = !opt.incremental_from.empty ()  ? loadIncrementalSource (opt, model)
+                   : !opt.dictionary_from.empty () ? adoptSourceDictionary (opt, model)
+                                                   : setFreshParameters (opt, model);
+  if (code >= 0)
+    return code;
+  if (!(opt.rejection_quantile >= 0.0 && opt.rejection_quantile <= 0.5))
     return fail (kApp, "--rejection-quantile must be in [0, 0.5]", kExitBadInput);
-  if (incremental_from.empty () || !vm["rejection-quantile"].defaulted ())
-    model.setRejectionQuantile (rejection_quantile);
+  // An incremental run keeps the source model's quantile unless given.
+  if (opt.incremental_from.empty () || opt.rejection_quantile_given)
+    model.setRejectionQuantile (opt.rejection_quantile);
+  return -1;
+}
 
+/// The described training objects and their labels (indices into
+/// dataset.categories).
+struct TrainingSet
+{
   pcl::shape_motif::Dataset dataset;
+  std::vector<pcl::shape_motif::ObjectDescription> objects;
+  std::vector<int> labels;
+};
+
+/// A category whose files were all skipped is left out, as loadDataset does.
+void
+dropEmptyCategories (const Options& opt, TrainingSet& set)
+{
+  auto& categories = set.dataset.categories;
+  std::vector<int> remap (categories.size (), -1);
+  std::vector<std::string> kept;
+  std::vector<bool> used (categories.size (), false);
+  for (const int y : set.labels)
+    used[static_cast<std::size_t> (y)] = true;
+  for (std::size_t c = 0; c < categories.size (); ++c)
+    if (used[c])
+    {
+      remap[c] = static_cast<int> (kept.size ());
+      kept.push_back (categories[c]);
+    }
+    else if (opt.skip_bad)
+      std::cerr << kApp << ": warning: skipped category folder '" << opt.dataset_dir << "/" << categories[c]
+                << "': no usable .pcd files\n";
+  if (kept.size () != categories.size () && opt.skip_bad)
+  {
+    for (auto& y : set.labels)
+      y = remap[static_cast<std::size_t> (y)];
+    categories = kept;
+  }
+}
+
+/// Lists the dataset and describes its objects with \a model's front end; bad
+/// files fail the run unless --skip-bad-files. Returns -1 to go on, or the exit code.
+int
+loadAndDescribe (const Options& opt, const Classifier& model, TrainingSet& set)
+{
   pcl::shape_motif::DatasetLoadOptions load_options;
-  load_options.skip_bad_files = skip_bad;
+  load_options.skip_bad_files = opt.skip_bad;
   load_options.min_points = 3;
-  load_options.segments_from_label = segments_from_label;
+  load_options.segments_from_label = opt.segments_from_label;
   load_options.load_clouds = false; // loaded and released one by one while describing
   std::string err;
-  const auto t0 = std::chrono::steady_clock::now ();
-  if (!pcl::shape_motif::loadDataset (dataset_dir, dataset, load_options, &err))
+  if (!pcl::shape_motif::loadDataset (opt.dataset_dir, set.dataset, load_options, &err))
     return fail (kApp, err, kExitBadInput);
-  for (const auto& w : dataset.warnings)
+  for (const auto& w : set.dataset.warnings)
     std::cerr << kApp << ": warning: " << w << "\n";
 
   std::vector<char> ok;
   std::vector<std::string> problems;
-  auto described = describeDataset (model, dataset, threads, ok, "describing", &problems, load_options.min_points,
-                                    segments_from_label);
-  std::vector<pcl::shape_motif::ObjectDescription> objects;
-  std::vector<int> labels;
+  auto described = describeDataset (model, set.dataset, opt.threads, ok, "describing", &problems,
+                                    load_options.min_points, opt.segments_from_label);
   for (std::size_t i = 0; i < described.size (); ++i)
   {
     if (!problems[i].empty ())
     {
-      if (!skip_bad)
+      if (!opt.skip_bad)
         return fail (kApp, problems[i], kExitBadInput);
       std::cerr << kApp << ": warning: skipped " << problems[i] << "\n";
       continue;
     }
     if (!ok[i])
     {
-      std::cerr << kApp << ": warning: '" << dataset.objects[i].path
+      std::cerr << kApp << ": warning: '" << set.dataset.objects[i].path
                 << "': could not be described (too few valid points or normals); skipped\n";
       continue;
     }
-    objects.push_back (std::move (described[i]));
-    labels.push_back (static_cast<int> (dataset.objects[i].category));
+    set.objects.push_back (std::move (described[i]));
+    set.labels.push_back (static_cast<int> (set.dataset.objects[i].category));
   }
-  if (objects.empty ())
-    return fail (kApp, "'" + dataset_dir + "': no object could be described", kExitBadInput);
-  // A category whose files were all skipped is left out, as loadDataset does.
-  {
-    std::vector<int> remap (dataset.categories.size (), -1);
-    std::vector<std::string> kept;
-    std::vector<bool> used (dataset.categories.size (), false);
-    for (const int y : labels)
-      used[static_cast<std::size_t> (y)] = true;
-    for (std::size_t c = 0; c < dataset.categories.size (); ++c)
-      if (used[c])
-      {
-        remap[c] = static_cast<int> (kept.size ());
-        kept.push_back (dataset.categories[c]);
-      }
-      else if (skip_bad)
-        std::cerr << kApp << ": warning: skipped category folder '" << dataset_dir << "/" << dataset.categories[c]
-                  << "': no usable .pcd files\n";
-    if (kept.size () != dataset.categories.size () && skip_bad)
-    {
-      for (auto& y : labels)
-        y = remap[static_cast<std::size_t> (y)];
-      dataset.categories = kept;
-    }
-  }
-  bool trained = false;
-  if (!incremental_from.empty ())
-  {
-    // Dataset categories -> the model's, by name; then one object at a time, in dataset order.
-    const auto& names = model.getCategoryNames ();
-    std::vector<int> to_model (dataset.categories.size (), -1);
-    for (std::size_t c = 0; c < dataset.categories.size (); ++c)
-    {
-      const auto it = std::find (names.begin (), names.end (), dataset.categories[c]);
-      if (it == names.end ())
-        return fail (kApp,
-                     "category '" + dataset.categories[c] + "' of '" + dataset_dir + "' is not a category of '" +
-                         incremental_from + "'",
-                     kExitBadInput);
-      to_model[c] = static_cast<int> (it - names.begin ());
-    }
-    trained = true;
-    for (std::size_t i = 0; i < objects.size () && trained; ++i)
-    {
-      labels[i] = to_model[static_cast<std::size_t> (labels[i])];
-      trained = model.addTrainingInstance (objects[i], labels[i]);
-    }
-  }
-  else
-    trained = dictionary_from.empty () ? model.train (objects, labels, dataset.categories)
-                                       : model.trainWithCurrentDictionary (objects, labels, dataset.categories);
-  if (!trained)
-    return fail (kApp, "training failed on '" + dataset_dir + "' (--verbose says why)", kExitFailure);
-  const double seconds = std::chrono::duration<double> (std::chrono::steady_clock::now () - t0).count ();
-  if (!model.save (model_path, &err))
-    return fail (kApp, err, kExitFailure);
+  if (set.objects.empty ())
+    return fail (kApp, "'" + opt.dataset_dir + "': no object could be described", kExitBadInput);
+  dropEmptyCategories (opt, set);
+  return -1;
+}
 
-  const nlohmann::json summary = trainingSummary (model, objects, labels);
-  std::cout << "trained on " << objects.size () << " objects (" << summary["training_segments"] << " segments) of "
-            << dataset.categories.size () << " categories in " << std::fixed << std::setprecision (1) << seconds
-            << " s; model written to " << model_path << "\n";
-  printDistribution (summary);
-  std::cout << "familiarity threshold " << std::setprecision (3) << model.getFamiliarityThreshold () << " (rejects "
-            << std::setprecision (1) << 100.0 * model.getFamiliarityModel ().rejection_quantile
-            << " % of the training objects, each left out of the model)\n";
+/// --incremental-from: the dataset's categories matched to the model's by
+/// name, then one object at a time, in dataset order; the labels become the
+/// model's. Returns -1 when trained, or the exit code.
+int
+learnIncrementally (const Options& opt, Classifier& model, TrainingSet& set)
+{
+  const auto& names = model.getCategoryNames ();
+  const auto& categories = set.dataset.categories;
+  std::vector<int> to_model (categories.size (), -1);
+  for (std::size_t c = 0; c < categories.size (); ++c)
+  {
+    const auto it = std::find (names.begin (), names.end (), categories[c]);
+    if (it == names.end ())
+      return fail (kApp,
+                   "category '" + categories[c] + "' of '" + opt.dataset_dir + "' is not a category of '" +
+                       opt.incremental_from + "'",
+                   kExitBadInput);
+    to_model[c] = static_cast<int> (it - names.begin ());
+  }
+  bool trained = true;
+  for (std::size_t i = 0; i < set.objects.size () && trained; ++i)
+  {
+    set.labels[i] = to_model[static_cast<std::size_t> (set.labels[i])];
+    trained = model.addTrainingInstance (set.objects[i], set.labels[i]);
+  }
+  return trained ? -1 : fail (kApp, "training failed on '" + opt.dataset_dir + "' (--verbose says why)", kExitFailure);
+}
+
+/// Trains \a model on \a set: incrementally, with the adopted dictionary, or
+/// from scratch. Returns -1 when trained, or the exit code.
+int
+trainModel (const Options& opt, Classifier& model, TrainingSet& set)
+{
+  if (!opt.incremental_from.empty ())
+    return learnIncrementally (opt, model, set);
+  const bool trained = opt.dictionary_from.empty ()
+                           ? model.train (set.objects, set.labels, set.dataset.categories)
+                           : model.trainWithCurrentDictionary (set.objects, set.labels, set.dataset.categories);
+  return trained ? -1 : fail (kApp, "training failed on '" + opt.dataset_dir + "' (--verbose says why)", kExitFailure);
+}
+
+/// Per hierarchy: vertices and edges per motif level and the prototypes
+/// (with the kernel error bound when condensed).
+void
+printHierarchies (const nlohmann::json& summary)
+{
   for (const auto& h : summary["hierarchies"])
   {
     std::cout << "hierarchy H_" << h["description_level"] << ":";
@@ -294,7 +359,55 @@ main (int argc, char** argv)
                 << h["kernel_error_bound"].get<double> () << " of the exact model's)";
     std::cout << "\n";
   }
-  if (!summary_path.empty () && !pcl::shape_motif::writeFileAtomic (summary_path, summary.dump (2) + "\n", &err))
+}
+
+/// The training report on stdout.
+void
+printTrainingReport (const Options& opt, const Classifier& model, const TrainingSet& set, const nlohmann::json& summary,
+                     double seconds)
+{
+  std::cout << "trained on " << set.objects.size () << " objects (" << summary["training_segments"] << " segments) of "
+            << set.dataset.categories.size () << " categories in " << std::fixed << std::setprecision (1) << seconds
+            << " s; model written to " << opt.model_path << "\n";
+  printDistribution (summary);
+  std::cout << "familiarity threshold " << std::setprecision (3) << model.getFamiliarityThreshold () << " (rejects "
+            << std::setprecision (1) << 100.0 * model.getFamiliarityModel ().rejection_quantile
+            << " % of the training objects, each left out of the model)\n";
+  printHierarchies (summary);
+}
+} // namespace
+
+int
+main (int argc, char** argv)
+{
+  Options opt;
+  if (const int code = parseOptions (argc, argv, opt); code >= 0)
+    return code;
+  if (const int code = checkOptions (opt); code >= 0)
+    return code;
+  // Bad input gets one line of ours naming the file and the problem; PCL's own
+  // messages (several lines, no file name) only with --verbose.
+  pcl::console::setVerbosityLevel (opt.verbose ? pcl::console::L_WARN : pcl::console::L_ALWAYS);
+
+  Classifier model;
+  if (const int code = prepareModel (opt, model); code >= 0)
+    return code;
+  // The reported time covers loading, describing and training.
+  const auto t0 = std::chrono::steady_clock::now ();
+  TrainingSet set;
+  if (const int code = loadAndDescribe (opt, model, set); code >= 0)
+    return code;
+  if (const int code = trainModel (opt, model, set); code >= 0)
+    return code;
+  const double seconds = std::chrono::duration<double> (std::chrono::steady_clock::now () - t0).count ();
+  std::string err;
+  if (!model.save (opt.model_path, &err))
+    return fail (kApp, err, kExitFailure);
+
+  const nlohmann::json summary = trainingSummary (model, set.objects, set.labels);
+  printTrainingReport (opt, model, set, summary, seconds);
+  if (!opt.summary_path.empty () &&
+      !pcl::shape_motif::writeFileAtomic (opt.summary_path, summary.dump (2) + "\n", &err))
     return fail (kApp, err, kExitFailure);
   return kExitOk;
 }
