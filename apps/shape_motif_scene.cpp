@@ -112,10 +112,9 @@ round6 (double v)
 {
   return std::round (v * 1e6) / 1e6;
 }
-} // namespace
 
-int
-main (int argc, char** argv)
+/// The command line.
+struct Options
 {
   std::string model_path, scene_path, out_path;
   double min_confidence = 0.3, plane_distance = 0.015, cluster_tolerance = 0.015, min_plane_fraction = 0.1;
@@ -123,6 +122,13 @@ main (int argc, char** argv)
   std::size_t min_points = 500, max_points = 200000;
   unsigned threads = 0;
   bool json = false, keep_below = false, no_plane = false, verbose = false;
+};
+
+/// Parses and checks the command line into \a o. Returns -1 to go on, or the
+/// exit code to return at once (0 after --help, 2 on bad usage).
+int
+parseOptions (int argc, char** argv, Options& o)
+{
   // clang-format off
   po::options_description opts (
     "Usage: shape_motif_scene --model FILE --scene FILE.pcd --out FILE.pcd [options]\n"
@@ -155,275 +161,383 @@ main (int argc, char** argv)
     "Options");
   opts.add_options ()
     ("help,h", "show this help")
-    ("model", po::value (&model_path), "trained model file (shape_motif_train)")
-    ("scene", po::value (&scene_path), "scene PCD file")
-    ("out", po::value (&out_path), "output PCD file (PointXYZRGBL)")
-    ("min-confidence", po::value (&min_confidence)->default_value (0.3, "0.3"), "reject candidates with a lower confidence, in [0, 1]")
-    ("json", po::bool_switch (&json), "one JSON object per candidate on stdout")
-    ("plane-distance", po::value (&plane_distance)->default_value (0.015, "0.015"), "RANSAC inlier distance of the plane [m]")
-    ("plane-iterations", po::value (&plane_iterations)->default_value (1000), "RANSAC iterations")
-    ("min-plane-fraction", po::value (&min_plane_fraction)->default_value (0.1, "0.1"), "a plane needs this fraction of the points as inliers")
-    ("keep-below-plane", po::bool_switch (&keep_below), "remove only the plane's inliers, keep the points below it")
-    ("no-plane", po::bool_switch (&no_plane), "do not remove a plane")
-    ("cluster-tolerance", po::value (&cluster_tolerance)->default_value (0.015, "0.015"), "Euclidean clustering distance [m]")
-    ("min-points", po::value (&min_points)->default_value (500), "smallest candidate (points)")
-    ("max-points", po::value (&max_points)->default_value (200000), "largest candidate (points); larger clusters are ignored")
-    ("threads", po::value (&threads)->default_value (0), "threads (0 = all cores); results do not depend on it")
-    ("verbose", po::bool_switch (&verbose), "show PCL's warnings");
+    ("model", po::value (&o.model_path), "trained model file (shape_motif_train)")
+    ("scene", po::value (&o.scene_path), "scene PCD file")
+    ("out", po::value (&o.out_path), "output PCD file (PointXYZRGBL)")
+    ("min-confidence", po::value (&o.min_confidence)->default_value (0.3, "0.3"), "reject candidates with a lower confidence, in [0, 1]")
+    ("json", po::bool_switch (&o.json), "one JSON object per candidate on stdout")
+    ("plane-distance", po::value (&o.plane_distance)->default_value (0.015, "0.015"), "RANSAC inlier distance of the plane [m]")
+    ("plane-iterations", po::value (&o.plane_iterations)->default_value (1000), "RANSAC iterations")
+    ("min-plane-fraction", po::value (&o.min_plane_fraction)->default_value (0.1, "0.1"), "a plane needs this fraction of the points as inliers")
+    ("keep-below-plane", po::bool_switch (&o.keep_below), "remove only the plane's inliers, keep the points below it")
+    ("no-plane", po::bool_switch (&o.no_plane), "do not remove a plane")
+    ("cluster-tolerance", po::value (&o.cluster_tolerance)->default_value (0.015, "0.015"), "Euclidean clustering distance [m]")
+    ("min-points", po::value (&o.min_points)->default_value (500), "smallest candidate (points)")
+    ("max-points", po::value (&o.max_points)->default_value (200000), "largest candidate (points); larger clusters are ignored")
+    ("threads", po::value (&o.threads)->default_value (0), "threads (0 = all cores); results do not depend on it")
+    ("verbose", po::bool_switch (&o.verbose), "show PCL's warnings");
   // clang-format on
   po::variables_map vm;
   if (const int code = parseCommandLine (argc, argv, kApp, opts, vm); code >= 0)
     return code;
-  if (model_path.empty () || scene_path.empty () || out_path.empty ())
+  if (o.model_path.empty () || o.scene_path.empty () || o.out_path.empty ())
     return fail (kApp, "--model, --scene and --out are required (see --help)", kExitBadInput);
-  if (!(min_confidence >= 0.0 && min_confidence <= 1.0))
+  if (!(o.min_confidence >= 0.0 && o.min_confidence <= 1.0))
     return fail (kApp, "--min-confidence must be in [0, 1]", kExitBadInput);
-  if (!(plane_distance > 0.0) || !(cluster_tolerance > 0.0) || plane_iterations < 1 ||
-      !(min_plane_fraction >= 0.0 && min_plane_fraction <= 1.0))
+  if (!(o.plane_distance > 0.0) || !(o.cluster_tolerance > 0.0) || o.plane_iterations < 1 ||
+      !(o.min_plane_fraction >= 0.0 && o.min_plane_fraction <= 1.0))
     return fail (kApp,
                  "--plane-distance and --cluster-tolerance must be > 0, --plane-iterations >= 1, "
                  "--min-plane-fraction in [0, 1]",
                  kExitBadInput);
-  if (threads > 1024)
+  if (o.threads > 1024)
     return fail (kApp, "--threads must be in [0, 1024]", kExitBadInput);
-  if (min_points < 1 || max_points < min_points)
+  if (o.min_points < 1 || o.max_points < o.min_points)
     return fail (kApp, "need 1 <= --min-points <= --max-points", kExitBadInput);
-  pcl::console::setVerbosityLevel (verbose ? pcl::console::L_WARN : pcl::console::L_ERROR);
+  return -1;
+}
 
-  std::string problem;
-  if (!folderWritable (out_path, problem))
-    return fail (kApp, "cannot write --out '" + out_path + "': " + problem, kExitBadInput);
+/// The scene's finite points and the viewpoint of its PCD header.
+struct Scene
+{
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
+  Eigen::Vector3d viewpoint = Eigen::Vector3d::Zero ();
+};
 
+/// The VIEWPOINT origin of the PCD at \a path; zero when its header cannot be read.
+Eigen::Vector3d
+readViewpoint (const std::string& path)
+{
+  pcl::PCLPointCloud2 header;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0, data_type = 0;
+  unsigned int data_idx = 0;
+  pcl::PCDReader reader;
+  if (reader.readHeader (path, header, origin, orientation, version, data_type, data_idx) == 0)
+    return origin.head<3> ().cast<double> ();
+  return Eigen::Vector3d::Zero ();
+}
+
+/// Loads the model and the scene. Returns -1 to go on, or the exit code (2)
+/// after a one-line message.
+int
+loadInputs (const Options& o, Classifier& model, Scene& scene)
+{
   // The loaders return their own one-line reasons; PCL's messages on the way
   // (PCDReader, model parsing) would only repeat them.
   const auto level = pcl::console::getVerbosityLevel ();
-  if (!verbose)
+  if (!o.verbose)
     pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);
-  Classifier model;
   std::string err;
-  if (!model.load (model_path, &err))
+  if (!model.load (o.model_path, &err))
     return fail (kApp, err, kExitBadInput);
-  const auto& categories = model.getCategoryNames ();
 
-  // The scene: finite points only (loadObjectCloud drops the others and checks
-  // the file first; PCDReader crashes on some non-PCD text files).
-  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
+  // Finite points only (loadObjectCloud drops the others and checks the file
+  // first; PCDReader crashes on some non-PCD text files).
   std::vector<std::uint32_t> unused_labels;
-  if (!pcl::shape_motif::loadObjectCloud (scene_path, *cloud, unused_labels, &err))
+  if (!pcl::shape_motif::loadObjectCloud (o.scene_path, *scene.cloud, unused_labels, &err))
     return fail (kApp, err, kExitBadInput);
-  if (cloud->empty ())
-    return fail (kApp, "'" + scene_path + "': no finite points", kExitBadInput);
-  Eigen::Vector3d viewpoint = Eigen::Vector3d::Zero ();
-  {
-    pcl::PCLPointCloud2 header;
-    Eigen::Vector4f origin;
-    Eigen::Quaternionf orientation;
-    int version = 0, data_type = 0;
-    unsigned int data_idx = 0;
-    pcl::PCDReader reader;
-    if (reader.readHeader (scene_path, header, origin, orientation, version, data_type, data_idx) == 0)
-      viewpoint = origin.head<3> ().cast<double> ();
-  }
+  if (scene.cloud->empty ())
+    return fail (kApp, "'" + o.scene_path + "': no finite points", kExitBadInput);
+  scene.viewpoint = readViewpoint (o.scene_path);
   pcl::console::setVerbosityLevel (level);
-  const std::size_t n = cloud->size ();
-  std::vector<PointRole> role (n, PointRole::OTHER);
+  return -1;
+}
 
-  // Dominant plane.
-  std::size_t plane_points = 0;
-  if (!no_plane)
+/// Marks the points below the plane (\a normal, \a offset) as PLANE. "Above"
+/// is the viewpoint's side; the plane is flipped so that its normal points
+/// there.
+void
+markBelowPlane (const Scene& scene, double plane_distance, Eigen::Vector3d& normal, double& offset,
+                std::vector<PointRole>& role)
+{
+  const auto& cloud = *scene.cloud;
+  const std::size_t n = cloud.size ();
+  // A viewpoint on the plane leaves the decision to the majority of the other
+  // points.
+  double side = normal.dot (scene.viewpoint) + offset;
+  if (std::abs (side) < plane_distance)
   {
-    pcl::SACSegmentation<pcl::PointXYZ> seg;
-    seg.setOptimizeCoefficients (true);
-    seg.setModelType (pcl::SACMODEL_PLANE);
-    seg.setMethodType (pcl::SAC_RANSAC);
-    seg.setDistanceThreshold (plane_distance);
-    seg.setMaxIterations (plane_iterations);
-    seg.setInputCloud (cloud);
-    pcl::PointIndices inliers;
-    pcl::ModelCoefficients coefficients;
-    if (n >= 3)
-      seg.segment (inliers, coefficients);
-    const std::size_t needed = std::max<std::size_t> (3, static_cast<std::size_t> (std::ceil (min_plane_fraction * n)));
-    if (inliers.indices.size () < needed || coefficients.values.size () != 4)
-      std::cerr << kApp << ": no plane found (" << inliers.indices.size () << " inliers, " << needed
-                << " needed); clustering all " << n << " points\n";
-    else
-    {
-      Eigen::Vector3d normal (coefficients.values[0], coefficients.values[1], coefficients.values[2]);
-      double offset = coefficients.values[3];
-      const double norm = normal.norm ();
-      normal /= norm;
-      offset /= norm;
-      for (const auto i : inliers.indices)
-        role[static_cast<std::size_t> (i)] = PointRole::PLANE;
-      if (!keep_below)
-      {
-        // "Above" is the viewpoint's side; a viewpoint on the plane leaves
-        // the decision to the majority of the other points.
-        double side = normal.dot (viewpoint) + offset;
-        if (std::abs (side) < plane_distance)
-        {
-          std::size_t above = 0, below = 0;
-          for (std::size_t i = 0; i < n; ++i)
-            if (role[i] != PointRole::PLANE)
-              (normal.dot ((*cloud)[i].getVector3fMap ().cast<double> ()) + offset > 0.0 ? above : below)++;
-          side = above >= below ? 1.0 : -1.0;
-        }
-        if (side < 0.0)
-        {
-          normal = -normal;
-          offset = -offset;
-        }
-        for (std::size_t i = 0; i < n; ++i)
-          if (normal.dot ((*cloud)[i].getVector3fMap ().cast<double> ()) + offset < plane_distance)
-            role[i] = PointRole::PLANE;
-      }
-      plane_points = static_cast<std::size_t> (std::count (role.begin (), role.end (), PointRole::PLANE));
-      std::cerr << kApp << ": plane " << std::fixed << std::setprecision (4) << normal.x () << " " << normal.y () << " "
-                << normal.z () << " " << offset << ": " << inliers.indices.size () << " inliers, " << plane_points
-                << " points removed" << (keep_below ? "" : " (plane and below)") << "\n"
-                << std::defaultfloat;
-    }
+    std::size_t above = 0, below = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (role[i] != PointRole::PLANE)
+        (normal.dot (cloud[i].getVector3fMap ().cast<double> ()) + offset > 0.0 ? above : below)++;
+    side = above >= below ? 1.0 : -1.0;
   }
-
-  // Euclidean clusters of what is left = object candidates.
-  auto remaining = std::make_shared<pcl::Indices> ();
+  if (side < 0.0)
+  {
+    normal = -normal;
+    offset = -offset;
+  }
   for (std::size_t i = 0; i < n; ++i)
+    if (normal.dot (cloud[i].getVector3fMap ().cast<double> ()) + offset < plane_distance)
+      role[i] = PointRole::PLANE;
+}
+
+/// Finds the dominant plane (RANSAC) and marks its inliers, and unless
+/// --keep-below-plane the points below it, as PLANE. Reports the plane, or
+/// that none was found, on stderr.
+void
+removePlane (const Options& o, const Scene& scene, std::vector<PointRole>& role)
+{
+  const std::size_t n = scene.cloud->size ();
+  pcl::SACSegmentation<pcl::PointXYZ> seg;
+  seg.setOptimizeCoefficients (true);
+  seg.setModelType (pcl::SACMODEL_PLANE);
+  seg.setMethodType (pcl::SAC_RANSAC);
+  seg.setDistanceThreshold (o.plane_distance);
+  seg.setMaxIterations (o.plane_iterations);
+  seg.setInputCloud (scene.cloud);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients coefficients;
+  if (n >= 3)
+    seg.segment (inliers, coefficients);
+  const std::size_t needed = std::max<std::size_t> (3, static_cast<std::size_t> (std::ceil (o.min_plane_fraction * n)));
+  if (inliers.indices.size () < needed || coefficients.values.size () != 4)
+  {
+    std::cerr << kApp << ": no plane found (" << inliers.indices.size () << " inliers, " << needed
+              << " needed); clustering all " << n << " points\n";
+    return;
+  }
+  Eigen::Vector3d normal (coefficients.values[0], coefficients.values[1], coefficients.values[2]);
+  double offset = coefficients.values[3];
+  const double norm = normal.norm ();
+  normal /= norm;
+  offset /= norm;
+  for (const auto i : inliers.indices)
+    role[static_cast<std::size_t> (i)] = PointRole::PLANE;
+  if (!o.keep_below)
+    markBelowPlane (scene, o.plane_distance, normal, offset, role);
+  const auto plane_points = static_cast<std::size_t> (std::count (role.begin (), role.end (), PointRole::PLANE));
+  std::cerr << kApp << ": plane " << std::fixed << std::setprecision (4) << normal.x () << " " << normal.y () << " "
+            << normal.z () << " " << offset << ": " << inliers.indices.size () << " inliers, " << plane_points
+            << " points removed" << (o.keep_below ? "" : " (plane and below)") << "\n"
+            << std::defaultfloat;
+}
+
+/// Euclidean clusters of the points off the plane: the object candidates,
+/// largest first, their points marked CANDIDATE. \a remaining_points gets the
+/// number of points off the plane.
+std::vector<Candidate>
+clusterCandidates (const Options& o, const Scene& scene, std::vector<PointRole>& role, std::size_t& remaining_points)
+{
+  const auto& cloud = *scene.cloud;
+  auto remaining = std::make_shared<pcl::Indices> ();
+  for (std::size_t i = 0; i < cloud.size (); ++i)
     if (role[i] != PointRole::PLANE)
       remaining->push_back (static_cast<pcl::index_t> (i));
+  remaining_points = remaining->size ();
   std::vector<Candidate> candidates;
-  if (remaining->size () >= min_points)
-  {
-    auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>> ();
-    pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-    ec.setClusterTolerance (cluster_tolerance);
-    ec.setMinClusterSize (static_cast<pcl::uindex_t> (std::min<std::size_t> (min_points, 0xffffffffu)));
-    ec.setMaxClusterSize (static_cast<pcl::uindex_t> (std::min<std::size_t> (max_points, 0xffffffffu)));
-    ec.setSearchMethod (tree);
-    ec.setInputCloud (cloud);
-    ec.setIndices (remaining);
-    std::vector<pcl::PointIndices> clusters;
-    ec.extract (clusters);
-    for (auto& c : clusters)
-    {
-      Candidate cand;
-      cand.indices = std::move (c.indices);
-      std::sort (cand.indices.begin (), cand.indices.end ());
-      for (const auto i : cand.indices)
-      {
-        cand.centroid += (*cloud)[static_cast<std::size_t> (i)].getVector3fMap ().cast<double> ();
-        role[static_cast<std::size_t> (i)] = PointRole::CANDIDATE;
-      }
-      cand.centroid /= static_cast<double> (cand.indices.size ());
-      candidates.push_back (std::move (cand));
-    }
-    // A fixed order, whatever order the clustering gave: largest first.
-    std::sort (candidates.begin (), candidates.end (), [] (const Candidate& a, const Candidate& b) {
-      return a.indices.size () != b.indices.size () ? a.indices.size () > b.indices.size ()
-                                                    : a.indices.front () < b.indices.front ();
-    });
-  }
+  if (remaining->size () < o.min_points)
+    return candidates;
 
-  // Classify every candidate; one candidate per thread, results by index.
+  auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>> ();
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+  ec.setClusterTolerance (o.cluster_tolerance);
+  ec.setMinClusterSize (static_cast<pcl::uindex_t> (std::min<std::size_t> (o.min_points, 0xffffffffu)));
+  ec.setMaxClusterSize (static_cast<pcl::uindex_t> (std::min<std::size_t> (o.max_points, 0xffffffffu)));
+  ec.setSearchMethod (tree);
+  ec.setInputCloud (scene.cloud);
+  ec.setIndices (remaining);
+  std::vector<pcl::PointIndices> clusters;
+  ec.extract (clusters);
+  for (auto& c : clusters)
   {
-    ProgressBar bar ("classifying candidates");
-    std::size_t done = 0;
-    const int count = static_cast<int> (candidates.size ());
-    const int nthreads = threads > 0 ? static_cast<int> (threads) : omp_get_max_threads ();
+    Candidate cand;
+    cand.indices = std::move (c.indices);
+    std::sort (cand.indices.begin (), cand.indices.end ());
+    for (const auto i : cand.indices)
+    {
+      cand.centroid += cloud[static_cast<std::size_t> (i)].getVector3fMap ().cast<double> ();
+      role[static_cast<std::size_t> (i)] = PointRole::CANDIDATE;
+    }
+    cand.centroid /= static_cast<double> (cand.indices.size ());
+    candidates.push_back (std::move (cand));
+  }
+  // A fixed order, whatever order the clustering gave: largest first.
+  std::sort (candidates.begin (), candidates.end (), [] (const Candidate& a, const Candidate& b) {
+    return a.indices.size () != b.indices.size () ? a.indices.size () > b.indices.size ()
+                                                  : a.indices.front () < b.indices.front ();
+  });
+  return candidates;
+}
+
+/// Classifies every candidate and accepts those with a label and at least
+/// \a min_confidence. One candidate per thread, results by index, so they do
+/// not depend on the thread count.
+void
+classifyCandidates (const Classifier& model, const pcl::PointCloud<pcl::PointXYZ>& cloud, double min_confidence,
+                    unsigned threads, std::vector<Candidate>& candidates)
+{
+  ProgressBar bar ("classifying candidates");
+  std::size_t done = 0;
+  const int count = static_cast<int> (candidates.size ());
+  const int nthreads = threads > 0 ? static_cast<int> (threads) : omp_get_max_threads ();
 #pragma omp parallel for schedule(dynamic) num_threads(nthreads)
-    for (int k = 0; k < count; ++k)
-    {
-      auto& cand = candidates[static_cast<std::size_t> (k)];
-      auto part = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
-      part->reserve (cand.indices.size ());
-      for (const auto i : cand.indices)
-        part->push_back ((*cloud)[static_cast<std::size_t> (i)]);
-      cand.classified = model.classify (part, cand.result);
-      cand.accepted = cand.classified && cand.result.label >= 0 && cand.result.confidence >= min_confidence;
+  for (int k = 0; k < count; ++k)
+  {
+    auto& cand = candidates[static_cast<std::size_t> (k)];
+    auto part = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
+    part->reserve (cand.indices.size ());
+    for (const auto i : cand.indices)
+      part->push_back (cloud[static_cast<std::size_t> (i)]);
+    cand.classified = model.classify (part, cand.result);
+    cand.accepted = cand.classified && cand.result.label >= 0 && cand.result.confidence >= min_confidence;
 #pragma omp critical
-      bar.update (++done, candidates.size ());
-    }
-    bar.finish ();
+    bar.update (++done, candidates.size ());
   }
+  bar.finish ();
+}
 
-  // The labeled, colored scene.
+/// Sets the color (opaque) and label of one output point.
+void
+paint (pcl::PointXYZRGBL& p, const std::array<std::uint8_t, 3>& c, std::uint32_t label)
+{
+  p.r = c[0];
+  p.g = c[1];
+  p.b = c[2];
+  p.a = 255;
+  p.label = label;
+}
+
+/// The scene's points labeled and colored by what became of them (see --help).
+pcl::PointCloud<pcl::PointXYZRGBL>
+labeledScene (const Scene& scene, const std::vector<PointRole>& role, const std::vector<Candidate>& candidates)
+{
+  const auto& cloud = *scene.cloud;
+  const std::size_t n = cloud.size ();
   pcl::PointCloud<pcl::PointXYZRGBL> out;
   out.resize (n);
   out.width = static_cast<std::uint32_t> (n);
   out.height = 1;
   out.is_dense = true;
-  out.sensor_origin_ = Eigen::Vector4f (static_cast<float> (viewpoint.x ()), static_cast<float> (viewpoint.y ()),
-                                        static_cast<float> (viewpoint.z ()), 0.0f);
-  auto paint = [&out] (std::size_t i, const std::array<std::uint8_t, 3>& c, std::uint32_t label) {
-    out[i].r = c[0];
-    out[i].g = c[1];
-    out[i].b = c[2];
-    out[i].a = 255;
-    out[i].label = label;
-  };
+  out.sensor_origin_ =
+      Eigen::Vector4f (static_cast<float> (scene.viewpoint.x ()), static_cast<float> (scene.viewpoint.y ()),
+                       static_cast<float> (scene.viewpoint.z ()), 0.0f);
   for (std::size_t i = 0; i < n; ++i)
   {
-    out[i].x = (*cloud)[i].x;
-    out[i].y = (*cloud)[i].y;
-    out[i].z = (*cloud)[i].z;
-    paint (i, role[i] == PointRole::PLANE ? kPlaneGrey : kOtherGrey, 0);
+    out[i].x = cloud[i].x;
+    out[i].y = cloud[i].y;
+    out[i].z = cloud[i].z;
+    paint (out[i], role[i] == PointRole::PLANE ? kPlaneGrey : kOtherGrey, 0);
   }
   for (const auto& cand : candidates)
     for (const auto i : cand.indices)
     {
       if (cand.accepted)
-        paint (static_cast<std::size_t> (i), kPalette[static_cast<std::size_t> (cand.result.label) % kPalette.size ()],
+        paint (out[static_cast<std::size_t> (i)],
+               kPalette[static_cast<std::size_t> (cand.result.label) % kPalette.size ()],
                static_cast<std::uint32_t> (cand.result.label) + 1);
       else
-        paint (static_cast<std::size_t> (i), kRejectedGrey, 0);
+        paint (out[static_cast<std::size_t> (i)], kRejectedGrey, 0);
     }
-  if (!writePcdAtomic (out_path, out, problem))
-    return fail (kApp, problem, kExitFailure);
+  return out;
+}
 
-  // One line per candidate.
-  std::size_t accepted = 0, unfamiliar = 0;
+/// The category the candidate's responses favour, also when it was rejected
+/// as unfamiliar; "unknown" when it could not be classified.
+std::string
+bestCategory (const Candidate& cand)
+{
+  return !cand.classified ? "unknown" : (cand.result.rejected ? cand.result.rejected_name : cand.result.name);
+}
+
+/// The --json object of candidate \a k (format in --help).
+nlohmann::json
+candidateJson (std::size_t k, const Candidate& cand, const std::vector<std::string>& categories)
+{
+  nlohmann::json j;
+  j["candidate"] = k;
+  j["centroid"] = {round6 (cand.centroid.x ()), round6 (cand.centroid.y ()), round6 (cand.centroid.z ())};
+  j["points"] = cand.indices.size ();
+  j["label"] = cand.accepted ? cand.result.name : "background";
+  j["best"] = bestCategory (cand);
+  j["confidence"] = cand.classified ? cand.result.confidence : 0.0;
+  nlohmann::json r = nlohmann::json::object ();
+  for (std::size_t y = 0; y < categories.size (); ++y)
+    r[categories[y]] = y < cand.result.responses.size () ? cand.result.responses[y] : 0.0;
+  j["responses"] = r;
+  j["segments"] = cand.result.segments;
+  j["familiarity"] = cand.result.familiarity;
+  j["unfamiliar"] = cand.classified && cand.result.rejected;
+  j["accepted"] = cand.accepted;
+  j["point_label"] = cand.accepted ? cand.result.label + 1 : 0;
+  return j;
+}
+
+/// One line per candidate on stdout, text or JSON.
+void
+printCandidates (const std::vector<Candidate>& candidates, const std::vector<std::string>& categories, bool json)
+{
   for (std::size_t k = 0; k < candidates.size (); ++k)
   {
     const auto& cand = candidates[k];
-    accepted += cand.accepted ? 1 : 0;
-    const std::string best =
-        !cand.classified ? "unknown" : (cand.result.rejected ? cand.result.rejected_name : cand.result.name);
-    const std::string label = cand.accepted ? cand.result.name : "background";
-    const double confidence = cand.classified ? cand.result.confidence : 0.0;
-    unfamiliar += cand.classified && cand.result.rejected ? 1 : 0;
     if (json)
     {
-      nlohmann::json j;
-      j["candidate"] = k;
-      j["centroid"] = {round6 (cand.centroid.x ()), round6 (cand.centroid.y ()), round6 (cand.centroid.z ())};
-      j["points"] = cand.indices.size ();
-      j["label"] = label;
-      j["best"] = best;
-      j["confidence"] = confidence;
-      nlohmann::json r = nlohmann::json::object ();
-      for (std::size_t y = 0; y < categories.size (); ++y)
-        r[categories[y]] = y < cand.result.responses.size () ? cand.result.responses[y] : 0.0;
-      j["responses"] = r;
-      j["segments"] = cand.result.segments;
-      j["familiarity"] = cand.result.familiarity;
-      j["unfamiliar"] = cand.classified && cand.result.rejected;
-      j["accepted"] = cand.accepted;
-      j["point_label"] = cand.accepted ? cand.result.label + 1 : 0;
-      std::cout << j.dump () << "\n";
+      std::cout << candidateJson (k, cand, categories).dump () << "\n";
+      continue;
     }
-    else
-      std::cout << "candidate " << k << ": " << cand.indices.size () << " points at " << formatVector (cand.centroid)
-                << " -> " << label << " (best " << best << ", confidence " << std::fixed << std::setprecision (3)
-                << confidence << ", familiarity " << cand.result.familiarity << ", segments " << cand.result.segments
-                << ")\n";
+    const std::string label = cand.accepted ? cand.result.name : "background";
+    const double confidence = cand.classified ? cand.result.confidence : 0.0;
+    std::cout << "candidate " << k << ": " << cand.indices.size () << " points at " << formatVector (cand.centroid)
+              << " -> " << label << " (best " << bestCategory (cand) << ", confidence " << std::fixed
+              << std::setprecision (3) << confidence << ", familiarity " << cand.result.familiarity << ", segments "
+              << cand.result.segments << ")\n";
   }
+}
+
+/// The closing line on stderr: how many candidates were accepted and why the
+/// others were not, or why there were none.
+void
+printSummary (const Options& o, const std::vector<Candidate>& candidates, std::size_t remaining_points,
+              std::size_t scene_points)
+{
   if (candidates.empty ())
-    std::cerr << kApp << ": no object candidates found (" << remaining->size ()
-              << " points left after the plane; clusters need " << min_points << "-" << max_points << " points)\n";
-  else
-    std::cerr << kApp << ": " << candidates.size () << " candidates, " << accepted << " accepted, "
-              << candidates.size () - accepted << " rejected as background (" << unfamiliar
-              << " unfamiliar to the model, the rest with confidence < " << min_confidence << "); wrote '" << out_path
-              << "' (" << n << " points)\n";
+  {
+    std::cerr << kApp << ": no object candidates found (" << remaining_points
+              << " points left after the plane; clusters need " << o.min_points << "-" << o.max_points << " points)\n";
+    return;
+  }
+  const auto accepted = static_cast<std::size_t> (
+      std::count_if (candidates.begin (), candidates.end (), [] (const Candidate& c) { return c.accepted; }));
+  const auto unfamiliar = static_cast<std::size_t> (std::count_if (
+      candidates.begin (), candidates.end (), [] (const Candidate& c) { return c.classified && c.result.rejected; }));
+  std::cerr << kApp << ": " << candidates.size () << " candidates, " << accepted << " accepted, "
+            << candidates.size () - accepted << " rejected as background (" << unfamiliar
+            << " unfamiliar to the model, the rest with confidence < " << o.min_confidence << "); wrote '" << o.out_path
+            << "' (" << scene_points << " points)\n";
+}
+} // namespace
+
+int
+main (int argc, char** argv)
+{
+  Options opt;
+  if (const int code = parseOptions (argc, argv, opt); code >= 0)
+    return code;
+  pcl::console::setVerbosityLevel (opt.verbose ? pcl::console::L_WARN : pcl::console::L_ERROR);
+
+  // --out is checked before any work.
+  std::string problem;
+  if (!folderWritable (opt.out_path, problem))
+    return fail (kApp, "cannot write --out '" + opt.out_path + "': " + problem, kExitBadInput);
+
+  Classifier model;
+  Scene scene;
+  if (const int code = loadInputs (opt, model, scene); code >= 0)
+    return code;
+  std::vector<PointRole> role (scene.cloud->size (), PointRole::OTHER);
+
+  if (!opt.no_plane)
+    removePlane (opt, scene, role);
+  std::size_t remaining_points = 0;
+  std::vector<Candidate> candidates = clusterCandidates (opt, scene, role, remaining_points);
+  classifyCandidates (model, *scene.cloud, opt.min_confidence, opt.threads, candidates);
+
+  if (!writePcdAtomic (opt.out_path, labeledScene (scene, role, candidates), problem))
+    return fail (kApp, problem, kExitFailure);
+  printCandidates (candidates, model.getCategoryNames (), opt.json);
+  printSummary (opt, candidates, remaining_points, scene.cloud->size ());
   return kExitOk;
 }
