@@ -1,4 +1,4 @@
-// shape_motif_bench: speed and scale of the whole pipeline (issue 7).
+// shape_motif_bench: speed and scale of the whole pipeline.
 //
 // - Per object of --dataset (one thread): wall time of every stage (load,
 //   downsample, normals, over-segmentation, refinement, FPFH pass, segment
@@ -11,8 +11,9 @@
 //   and with objects cut into 5, 20, 50 segments.
 // Timings are wall clock; on a shared machine, state medians and ratios of one run.
 
-#include "common/stats.h"
+#include "common/app_util.h"
 #include "common/model_io.h"
+#include "common/stats.h"
 
 #include <pcl_shape_motif/atomic_file.h>
 #include <pcl_shape_motif/over_segmentation.h>
@@ -44,9 +45,14 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace po = boost::program_options;
 namespace fs = std::filesystem;
@@ -169,8 +175,6 @@ runInChild (Job job)
   return r;
 }
 
-/// Generates (once, cached in \a dir) the synthetic dataset with \a per_category
-/// scans per category and \a seed.
 /// True if the cached dataset in \a dir is what today's generator writes: the
 /// first scan of every category is generated again and compared byte for
 /// byte (the manifest alone cannot tell that the generator's code changed).
@@ -197,6 +201,8 @@ cachedSyntheticIsCurrent (const std::string& dir, std::uint64_t seed)
   return true;
 }
 
+/// Generates (once, cached in \a dir) the synthetic dataset with \a per_category
+/// scans per category and \a seed.
 bool
 ensureSynthetic (const std::string& dir, int per_category, std::uint64_t seed, unsigned threads, std::string& error)
 {
@@ -375,12 +381,6 @@ classifyTimed (const Classifier& model, const pcl::PointCloud<pcl::PointXYZ>::Co
   return t;
 }
 
-const pcl::shape_motif::ShapeMotifParameters&
-params_of (const Classifier& model)
-{
-  return model.getParameters ();
-}
-
 std::string
 fmt (double v, int prec = 1)
 {
@@ -388,23 +388,82 @@ fmt (double v, int prec = 1)
   os << std::fixed << std::setprecision (prec) << v;
   return os.str ();
 }
-} // namespace
 
-int
-main (int argc, char** argv)
+/// The command line, checked by parseOptions.
+struct BenchOptions
 {
   std::string model_path, dataset_dir, json_path, work_dir, train_dir, scaling_text, segments_text;
-  unsigned fpfh_check = 10;
-  pcl::shape_motif::ShapeMotifParameters train_params;
-  double fpfh_radius = train_params.fpfh_radius;
-  float voxel_leaf = train_params.voxel_leaf;
-  double condense_radius = train_params.condense_radius;
-  double scatter_weight = train_params.scatter_weight;
-  unsigned max_prototypes = train_params.max_prototypes;
   std::string over_segmentation = "sv";
+  unsigned fpfh_check = 10;
   unsigned threads = 2, scaling_base = 66, scaling_objects = 30, max_objects = 0, train_per_category = 66;
   std::uint64_t train_seed = 1, scaling_seed = 1;
   bool no_train = false, verbose = false, segments_from_label = false, ignore_labels = false;
+  pcl::shape_motif::ShapeMotifParameters train_params; ///< of the models trained here
+  std::vector<unsigned> scaling;                       ///< data multiples k (none with --no-train)
+  std::vector<unsigned> segment_counts;
+  bool model_from_training = false; ///< --model does not exist yet: the training benchmark writes it
+};
+
+/// Checks the parsed options and the input paths, in the order their errors
+/// are reported; fills the lists and the training parameters. Returns -1 to
+/// go on, or the exit code.
+int
+checkOptions (BenchOptions& o)
+{
+  if (o.model_path.empty () || o.dataset_dir.empty ())
+    return fail (kApp, "--model and --dataset are required (see --help)", kExitBadInput);
+  if (!parseList (o.scaling_text, o.scaling))
+    return fail (kApp, "--scaling '" + o.scaling_text + "' is not a list like 1,4,16 (or none)", kExitBadInput);
+  if (!parseList (o.segments_text, o.segment_counts))
+    return fail (kApp, "--segments '" + o.segments_text + "' is not a list like 5,20,50 (or none)", kExitBadInput);
+  if (o.threads == 0 || o.train_per_category == 0 || o.scaling_base == 0 || o.scaling_objects == 0)
+    return fail (kApp, "--threads, --train-scans-per-category, --scaling-base and --scaling-objects must be >= 1",
+                 kExitBadInput);
+  // A missing --model is the training benchmark's output (then classified).
+  o.model_from_training = !fs::exists (o.model_path) && !o.no_train;
+  if (!o.model_from_training && !fs::is_regular_file (o.model_path))
+    return fail (kApp, "'" + o.model_path + "': no such model file", kExitBadInput);
+  if (!fs::is_directory (o.dataset_dir))
+    return fail (kApp, "'" + o.dataset_dir + "': no such dataset folder", kExitBadInput);
+  {
+    // Cheap check before minutes of training: some DIR/<category>/*.pcd exists.
+    bool any = false;
+    std::error_code dir_ec;
+    for (const auto& c : fs::directory_iterator (o.dataset_dir, dir_ec))
+      if (c.is_directory ())
+        for (const auto& f : fs::directory_iterator (c.path (), dir_ec))
+          if (f.path ().extension () == ".pcd")
+          {
+            any = true;
+            break;
+          }
+    if (!any)
+      return fail (kApp, "'" + o.dataset_dir + "': no DIR/<category>/*.pcd file", kExitBadInput);
+  }
+  if (o.no_train)
+    o.scaling.clear ();
+  auto& p = o.train_params;
+  if (!(p.condense_radius >= 0.0 && p.condense_radius < 1.0))
+    return fail (kApp, "--condense-radius must be in [0, 1)", kExitBadInput);
+  if (!(p.scatter_weight >= 0.0 && p.scatter_weight < 1.0))
+    return fail (kApp, "--scatter-weight must be in [0, 1)", kExitBadInput);
+  if (o.over_segmentation == "sv")
+    p.segmentation.method = pcl::shape_motif::OverSegmentationMethod::SUPERVOXELS;
+  else if (o.over_segmentation == "sg")
+    p.segmentation.method = pcl::shape_motif::OverSegmentationMethod::SEEDED_GROWING;
+  else if (o.over_segmentation == "rg")
+    p.segmentation.method = pcl::shape_motif::OverSegmentationMethod::REGION_GROWING;
+  else
+    return fail (kApp, "--over-segmentation must be sv, sg or rg (got '" + o.over_segmentation + "')", kExitBadInput);
+  return -1;
+}
+
+/// Parses and checks the command line into \a o. Returns -1 to go on, or the
+/// exit code (0 after --help, 2 on bad usage or input).
+int
+parseOptions (int argc, char** argv, BenchOptions& o)
+{
+  auto& p = o.train_params; // the parameter options write the training parameters directly
   po::options_description opts (
       "Usage: shape_motif_bench --model FILE --dataset DIR [--threads N] [--json FILE] [options]\n"
       "Times every stage of the classifier per object of DIR/<category>/*.pcd (one thread; medians and p90),\n"
@@ -415,229 +474,253 @@ main (int argc, char** argv)
   // clang-format off
   opts.add_options ()
     ("help,h", "show this help")
-    ("model", po::value (&model_path), "trained model to classify with")
-    ("dataset", po::value (&dataset_dir), "dataset folder DIR/<category>/*.pcd to classify")
-    ("threads", po::value (&threads)->default_value (2), "N of the N-thread runs (training, batch throughput)")
-    ("json", po::value (&json_path), "write the results as JSON here")
-    ("max-objects", po::value (&max_objects)->default_value (0), "classify at most this many objects (0 = all; spread over the dataset)")
-    ("work-dir", po::value (&work_dir)->default_value ("/tmp/shape_motif_bench"), "cache of generated datasets and trained models")
-    ("train-dataset", po::value (&train_dir), "training benchmark on this folder instead of the generated synthetic one")
-    ("train-scans-per-category", po::value (&train_per_category)->default_value (66), "synthetic training set size (66 x 7 = 462)")
-    ("train-seed", po::value (&train_seed)->default_value (1), "seed of the synthetic training set")
-    ("no-train", po::bool_switch (&no_train), "skip the training benchmark and the data scaling run")
-    ("segments-from-label", po::bool_switch (&segments_from_label), "use a `label` field of the dataset's clouds as pre-computed segments (default: the full over-segmentation, labels ignored)")
-    ("ignore-segment-labels", po::bool_switch (&ignore_labels), "the default now (labels are ignored unless --segments-from-label); accepted for old scripts")
-    ("scaling", po::value (&scaling_text)->default_value ("1,4,16"), "data multiples k of the scaling run, or none")
-    ("scaling-base", po::value (&scaling_base)->default_value (66), "scans per category of the 1x model")
-    ("scaling-seed", po::value (&scaling_seed)->default_value (1), "seed of the scaling training sets")
-    ("scaling-objects", po::value (&scaling_objects)->default_value (30), "objects classified per scaling / segment-count point")
-    ("segments", po::value (&segments_text)->default_value ("5,20,50"), "segment counts of the segment run, or none")
-    ("fpfh-radius", po::value (&fpfh_radius)->default_value (train_params.fpfh_radius), "FPFH radius [m] of the models trained here")
-    ("voxel-leaf", po::value (&voxel_leaf)->default_value (train_params.voxel_leaf), "voxel grid leaf [m] of the models trained here")
-    ("condense-radius", po::value (&condense_radius)->default_value (train_params.condense_radius), "prototype condensation radius of the models trained here (0: exact)")
-    ("scatter-weight", po::value (&scatter_weight)->default_value (train_params.scatter_weight), "normal scatter share of the descriptions of the models trained here, in [0, 1) (0: the paper's mean FPFH alone)")
-    ("max-prototypes", po::value (&max_prototypes)->default_value (train_params.max_prototypes), "prototype budget per motif vertex and category of the models trained here (0: none)")
-    ("over-segmentation", po::value (&over_segmentation)->default_value ("sv"), "over-segmentation of the models trained here: sv (supervoxels) | sg (seeded growing) | rg (region growing)")
-    ("fpfh-check", po::value (&fpfh_check)->default_value (10), "objects on which pcl::FPFHEstimationOMP and the package's FPFH pass (shared search + FPFH) are timed and compared, and PCL's normals with the ones from the shared search")
-    ("verbose", po::bool_switch (&verbose), "show PCL's warnings");
+    ("model", po::value (&o.model_path), "trained model to classify with")
+    ("dataset", po::value (&o.dataset_dir), "dataset folder DIR/<category>/*.pcd to classify")
+    ("threads", po::value (&o.threads)->default_value (2), "N of the N-thread runs (training, batch throughput)")
+    ("json", po::value (&o.json_path), "write the results as JSON here")
+    ("max-objects", po::value (&o.max_objects)->default_value (0), "classify at most this many objects (0 = all; spread over the dataset)")
+    ("work-dir", po::value (&o.work_dir)->default_value ("/tmp/shape_motif_bench"), "cache of generated datasets and trained models")
+    ("train-dataset", po::value (&o.train_dir), "training benchmark on this folder instead of the generated synthetic one")
+    ("train-scans-per-category", po::value (&o.train_per_category)->default_value (66), "synthetic training set size (66 x 7 = 462)")
+    ("train-seed", po::value (&o.train_seed)->default_value (1), "seed of the synthetic training set")
+    ("no-train", po::bool_switch (&o.no_train), "skip the training benchmark and the data scaling run")
+    ("segments-from-label", po::bool_switch (&o.segments_from_label), "use a `label` field of the dataset's clouds as pre-computed segments (default: the full over-segmentation, labels ignored)")
+    ("ignore-segment-labels", po::bool_switch (&o.ignore_labels), "the default now (labels are ignored unless --segments-from-label); accepted for old scripts")
+    ("scaling", po::value (&o.scaling_text)->default_value ("1,4,16"), "data multiples k of the scaling run, or none")
+    ("scaling-base", po::value (&o.scaling_base)->default_value (66), "scans per category of the 1x model")
+    ("scaling-seed", po::value (&o.scaling_seed)->default_value (1), "seed of the scaling training sets")
+    ("scaling-objects", po::value (&o.scaling_objects)->default_value (30), "objects classified per scaling / segment-count point")
+    ("segments", po::value (&o.segments_text)->default_value ("5,20,50"), "segment counts of the segment run, or none")
+    ("fpfh-radius", po::value (&p.fpfh_radius)->default_value (p.fpfh_radius), "FPFH radius [m] of the models trained here")
+    ("voxel-leaf", po::value (&p.voxel_leaf)->default_value (p.voxel_leaf), "voxel grid leaf [m] of the models trained here")
+    ("condense-radius", po::value (&p.condense_radius)->default_value (p.condense_radius), "prototype condensation radius of the models trained here (0: exact)")
+    ("scatter-weight", po::value (&p.scatter_weight)->default_value (p.scatter_weight), "normal scatter share of the descriptions of the models trained here, in [0, 1) (0: the paper's mean FPFH alone)")
+    ("max-prototypes", po::value (&p.max_prototypes)->default_value (p.max_prototypes), "prototype budget per motif vertex and category of the models trained here (0: none)")
+    ("over-segmentation", po::value (&o.over_segmentation)->default_value ("sv"), "over-segmentation of the models trained here: sv (supervoxels) | sg (seeded growing) | rg (region growing)")
+    ("fpfh-check", po::value (&o.fpfh_check)->default_value (10), "objects on which pcl::FPFHEstimationOMP and the package's FPFH pass (shared search + FPFH) are timed and compared, and PCL's normals with the ones from the shared search")
+    ("verbose", po::bool_switch (&o.verbose), "show PCL's warnings");
   // clang-format on
   po::variables_map vm;
   if (const int code = parseCommandLine (argc, argv, kApp, opts, vm); code >= 0)
     return code;
-  if (model_path.empty () || dataset_dir.empty ())
-    return fail (kApp, "--model and --dataset are required (see --help)", kExitBadInput);
-  std::vector<unsigned> scaling, segment_counts;
-  if (!parseList (scaling_text, scaling))
-    return fail (kApp, "--scaling '" + scaling_text + "' is not a list like 1,4,16 (or none)", kExitBadInput);
-  if (!parseList (segments_text, segment_counts))
-    return fail (kApp, "--segments '" + segments_text + "' is not a list like 5,20,50 (or none)", kExitBadInput);
-  if (threads == 0 || train_per_category == 0 || scaling_base == 0 || scaling_objects == 0)
-    return fail (kApp, "--threads, --train-scans-per-category, --scaling-base and --scaling-objects must be >= 1",
-                 kExitBadInput);
-  // A missing --model is the training benchmark's output (then classified).
-  const bool model_from_training = !fs::exists (model_path) && !no_train;
-  if (!model_from_training && !fs::is_regular_file (model_path))
-    return fail (kApp, "'" + model_path + "': no such model file", kExitBadInput);
-  if (!fs::is_directory (dataset_dir))
-    return fail (kApp, "'" + dataset_dir + "': no such dataset folder", kExitBadInput);
-  {
-    // Cheap check before minutes of training: some DIR/<category>/*.pcd exists.
-    bool any = false;
-    std::error_code dir_ec;
-    for (const auto& c : fs::directory_iterator (dataset_dir, dir_ec))
-      if (c.is_directory ())
-        for (const auto& f : fs::directory_iterator (c.path (), dir_ec))
-          if (f.path ().extension () == ".pcd")
-          {
-            any = true;
-            break;
-          }
-    if (!any)
-      return fail (kApp, "'" + dataset_dir + "': no DIR/<category>/*.pcd file", kExitBadInput);
-  }
-  if (no_train)
-    scaling.clear ();
-  train_params.fpfh_radius = fpfh_radius;
-  train_params.voxel_leaf = voxel_leaf;
-  if (!(condense_radius >= 0.0 && condense_radius < 1.0))
-    return fail (kApp, "--condense-radius must be in [0, 1)", kExitBadInput);
-  train_params.condense_radius = condense_radius;
-  train_params.max_prototypes = max_prototypes;
-  if (!(scatter_weight >= 0.0 && scatter_weight < 1.0))
-    return fail (kApp, "--scatter-weight must be in [0, 1)", kExitBadInput);
-  train_params.scatter_weight = scatter_weight;
-  if (over_segmentation == "sv")
-    train_params.segmentation.method = pcl::shape_motif::OverSegmentationMethod::SUPERVOXELS;
-  else if (over_segmentation == "sg")
-    train_params.segmentation.method = pcl::shape_motif::OverSegmentationMethod::SEEDED_GROWING;
-  else if (over_segmentation == "rg")
-    train_params.segmentation.method = pcl::shape_motif::OverSegmentationMethod::REGION_GROWING;
-  else
-    return fail (kApp, "--over-segmentation must be sv, sg or rg (got '" + over_segmentation + "')", kExitBadInput);
-  pcl::console::setVerbosityLevel (verbose ? pcl::console::L_WARN : pcl::console::L_ERROR);
-  std::error_code ec;
-  fs::create_directories (work_dir, ec);
-  if (ec)
-    return fail (kApp, "cannot create --work-dir '" + work_dir + "': " + ec.message (), kExitBadInput);
+  return checkOptions (o);
+}
 
-  nlohmann::json out;
-  // ---- training jobs first, each in a child process (before any OpenMP use here)
+/// The training runs, each in its own child process.
+struct TrainingRuns
+{
+  ChildResult train;                                ///< the training benchmark (none with --no-train)
+  std::map<unsigned, std::string> scaling_models;   ///< k -> model path
+  std::map<unsigned, ChildResult> scaling_training; ///< k -> its training run
+};
+
+/// Cache path of the scaling model trained on \a per scans per category with
+/// the options' training parameters.
+std::string
+scalingModelPath (const BenchOptions& o, unsigned per)
+{
+  const auto& p = o.train_params;
+  return o.work_dir + "/scaling_" + std::to_string (per) + "_s" + std::to_string (o.scaling_seed) + "_r" +
+         fmt (1000.0 * p.fpfh_radius, 1) + "_v" + fmt (1000.0 * p.voxel_leaf, 1) +
+         (o.over_segmentation == "sv" ? "" : "_" + o.over_segmentation) + "_c" + fmt (1000.0 * p.condense_radius, 1) +
+         "_k" + std::to_string (p.max_prototypes) + "_w" + fmt (100.0 * p.scatter_weight, 0) + ".smh";
+}
+
+/// The training benchmark, then one model per data multiple k (the 1x model
+/// is the benchmark's when it is the same training set). Every job runs in a
+/// child process, so this must run before any OpenMP use in this process.
+/// Returns -1 to go on, or the exit code.
+int
+runTrainingJobs (const BenchOptions& o, TrainingRuns& runs)
+{
+  if (o.no_train)
+    return -1;
   std::string err;
-  ChildResult train;
-  std::map<unsigned, std::string> scaling_models;   // k -> model path
-  std::map<unsigned, ChildResult> scaling_training; // k -> its training run
-  if (!no_train)
+  std::string tdir = o.train_dir;
+  if (tdir.empty ())
   {
-    std::string tdir = train_dir;
-    if (tdir.empty ())
-    {
-      tdir = work_dir + "/synth_" + std::to_string (train_per_category) + "_s" + std::to_string (train_seed);
-      if (!ensureSynthetic (tdir, static_cast<int> (train_per_category), train_seed, threads, err))
-        return fail (kApp, err, kExitFailure);
-    }
-    const std::string tmodel = model_from_training ? model_path : work_dir + "/train_bench.smh";
-    std::cerr << kApp << ": training on '" << tdir << "' with " << threads << " threads\n";
-    train = trainInChild (tdir, tmodel, threads, train_params);
-    if (!train.ok)
-      return fail (kApp, "training benchmark: " + train.message, kExitFailure);
-    std::cerr << kApp << ": trained in " << fmt (train.seconds) << " s (CPU " << fmt (train.cpu_seconds) << " s), peak "
-              << fmt (train.peak_mib) << " MiB\n";
-    for (const unsigned k : scaling)
-    {
-      const unsigned per = scaling_base * k;
-      if (train_dir.empty () && per == train_per_category && scaling_seed == train_seed)
-      {
-        scaling_models[k] = tmodel;
-        scaling_training[k] = train;
-        continue;
-      }
-      const std::string sdir = work_dir + "/synth_" + std::to_string (per) + "_s" + std::to_string (scaling_seed);
-      if (!ensureSynthetic (sdir, static_cast<int> (per), scaling_seed, threads, err))
-        return fail (kApp, err, kExitFailure);
-      const std::string smodel = work_dir + "/scaling_" + std::to_string (per) + "_s" + std::to_string (scaling_seed) +
-                                 "_r" + fmt (1000.0 * fpfh_radius, 1) + "_v" + fmt (1000.0 * voxel_leaf, 1) +
-                                 (over_segmentation == "sv" ? "" : "_" + over_segmentation) + "_c" +
-                                 fmt (1000.0 * condense_radius, 1) + "_k" + std::to_string (max_prototypes) + "_w" +
-                                 fmt (100.0 * scatter_weight, 0) + ".smh";
-      std::cerr << kApp << ": scaling " << k << "x: training on " << per << " scans per category\n";
-      const auto r = trainInChild (sdir, smodel, threads, train_params);
-      if (!r.ok)
-        return fail (kApp, "scaling " + std::to_string (k) + "x: " + r.message, kExitFailure);
-      std::cerr << kApp << ": scaling " << k << "x trained in " << fmt (r.seconds) << " s, peak " << fmt (r.peak_mib)
-                << " MiB\n";
-      scaling_models[k] = smodel;
-      scaling_training[k] = r;
-    }
+    tdir = o.work_dir + "/synth_" + std::to_string (o.train_per_category) + "_s" + std::to_string (o.train_seed);
+    if (!ensureSynthetic (tdir, static_cast<int> (o.train_per_category), o.train_seed, o.threads, err))
+      return fail (kApp, err, kExitFailure);
   }
+  const std::string tmodel = o.model_from_training ? o.model_path : o.work_dir + "/train_bench.smh";
+  std::cerr << kApp << ": training on '" << tdir << "' with " << o.threads << " threads\n";
+  runs.train = trainInChild (tdir, tmodel, o.threads, o.train_params);
+  const ChildResult& train = runs.train;
+  if (!train.ok)
+    return fail (kApp, "training benchmark: " + train.message, kExitFailure);
+  std::cerr << kApp << ": trained in " << fmt (train.seconds) << " s (CPU " << fmt (train.cpu_seconds) << " s), peak "
+            << fmt (train.peak_mib) << " MiB\n";
+  for (const unsigned k : o.scaling)
+  {
+    const unsigned per = o.scaling_base * k;
+    if (o.train_dir.empty () && per == o.train_per_category && o.scaling_seed == o.train_seed)
+    {
+      runs.scaling_models[k] = tmodel;
+      runs.scaling_training[k] = train;
+      continue;
+    }
+    const std::string sdir = o.work_dir + "/synth_" + std::to_string (per) + "_s" + std::to_string (o.scaling_seed);
+    if (!ensureSynthetic (sdir, static_cast<int> (per), o.scaling_seed, o.threads, err))
+      return fail (kApp, err, kExitFailure);
+    const std::string smodel = scalingModelPath (o, per);
+    std::cerr << kApp << ": scaling " << k << "x: training on " << per << " scans per category\n";
+    const auto r = trainInChild (sdir, smodel, o.threads, o.train_params);
+    if (!r.ok)
+      return fail (kApp, "scaling " + std::to_string (k) + "x: " + r.message, kExitFailure);
+    std::cerr << kApp << ": scaling " << k << "x trained in " << fmt (r.seconds) << " s, peak " << fmt (r.peak_mib)
+              << " MiB\n";
+    runs.scaling_models[k] = smodel;
+    runs.scaling_training[k] = r;
+  }
+  return -1;
+}
 
-  // ---- model load
-  Classifier model;
-  auto t0 = Clock::now ();
-  if (!model.load (model_path, &err))
-    return fail (kApp, err, kExitBadInput);
-  const double load_model_ms = msSince (t0);
-  const double model_mib = static_cast<double> (fs::file_size (model_path)) / (1024.0 * 1024.0);
-  model.setNumberOfThreads (1);
-
+/// The model under test and the objects of --dataset it classifies.
+struct BenchInput
+{
+  Classifier model;       ///< one thread
+  double load_ms = 0.0;   ///< model load time
+  double model_mib = 0.0; ///< model file size
   pcl::shape_motif::Dataset dataset;
+  std::vector<std::size_t> pick; ///< the objects classified: indices into dataset.objects
+  std::vector<int> model_label;  ///< label of each dataset category in the model (by name), -1 if absent
+};
+
+/// Loads the model (timed) and the dataset listing, and picks the objects
+/// (--max-objects spread over the dataset). Returns -1 to go on, or the exit code.
+int
+loadInputs (const BenchOptions& o, BenchInput& in)
+{
+  std::string err;
+  const auto t0 = Clock::now ();
+  if (!in.model.load (o.model_path, &err))
+    return fail (kApp, err, kExitBadInput);
+  in.load_ms = msSince (t0);
+  in.model_mib = static_cast<double> (fs::file_size (o.model_path)) / (1024.0 * 1024.0);
+  in.model.setNumberOfThreads (1);
+
   pcl::shape_motif::DatasetLoadOptions load_options;
   load_options.min_points = 3;
-  load_options.segments_from_label = segments_from_label;
-  if (!pcl::shape_motif::loadDataset (dataset_dir, dataset, load_options, &err))
+  load_options.segments_from_label = o.segments_from_label;
+  if (!pcl::shape_motif::loadDataset (o.dataset_dir, in.dataset, load_options, &err))
     return fail (kApp, err, kExitBadInput);
-  std::vector<std::size_t> pick (dataset.objects.size ());
-  std::iota (pick.begin (), pick.end (), 0);
-  if (max_objects > 0 && pick.size () > max_objects)
+  in.pick.resize (in.dataset.objects.size ());
+  std::iota (in.pick.begin (), in.pick.end (), 0);
+  if (o.max_objects > 0 && in.pick.size () > o.max_objects)
   {
     std::vector<std::size_t> spread;
-    for (unsigned i = 0; i < max_objects; ++i)
-      spread.push_back (i * pick.size () / max_objects);
-    pick = spread;
+    for (unsigned i = 0; i < o.max_objects; ++i)
+      spread.push_back (i * in.pick.size () / o.max_objects);
+    in.pick = spread;
   }
-  const std::size_t n = pick.size ();
-  if (n == 0)
-    return fail (kApp, "'" + dataset_dir + "': no object", kExitBadInput);
-  // Label of each dataset category in the model (by name), -1 if absent.
-  std::vector<int> model_label (dataset.categories.size (), -1);
-  for (std::size_t c = 0; c < dataset.categories.size (); ++c)
-    model_label[c] = model.getEnsemble ().getCategoryIndex (dataset.categories[c]);
+  if (in.pick.empty ())
+    return fail (kApp, "'" + o.dataset_dir + "': no object", kExitBadInput);
+  in.model_label.assign (in.dataset.categories.size (), -1);
+  for (std::size_t c = 0; c < in.dataset.categories.size (); ++c)
+    in.model_label[c] = in.model.getEnsemble ().getCategoryIndex (in.dataset.categories[c]);
+  return -1;
+}
 
-  // ---- per-object stage times, one thread
-  std::vector<ObjectTiming> timings (n);
-  std::vector<pcl::PointCloud<pcl::PointXYZ>::ConstPtr> clouds (n);
-  std::vector<std::shared_ptr<const std::vector<std::uint32_t>>> labels (n);
-  {
-    ProgressBar bar ("classifying (1 thread)");
-    double wall = 0.0;
-    for (std::size_t i = 0; i < n; ++i)
-    {
-      const auto& obj = dataset.objects[pick[i]];
-      t0 = Clock::now ();
-      auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
-      auto lab = std::make_shared<std::vector<std::uint32_t>> ();
-      if (!pcl::shape_motif::loadObjectCloud (obj.path, *cloud, *lab, &err))
-        return fail (kApp, err, kExitBadInput);
-      const double load_ms = msSince (t0);
-      clouds[i] = cloud;
-      if (!lab->empty () && segments_from_label)
-        labels[i] = lab;
-      timings[i] = classifyTimed (model, clouds[i], labels[i]);
-      timings[i].stages["load"] = load_ms;
-      wall += timings[i].total_ms;
-      bar.update (i + 1, n);
-    }
-    bar.finish ();
-    out["objects_per_second"]["1"] = wall > 0.0 ? 1000.0 * static_cast<double> (n) / wall : 0.0;
-  }
-  // ---- batch throughput, N threads (describe + classify, clouds in memory)
-  std::vector<ObjectTiming> batch (n);
-  {
-    t0 = Clock::now ();
-    const int nt = static_cast<int> (threads);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
-    for (long i = 0; i < static_cast<long> (n); ++i)
-      batch[static_cast<std::size_t> (i)] =
-          classifyTimed (model, clouds[static_cast<std::size_t> (i)], labels[static_cast<std::size_t> (i)]);
-    const double wall = msSince (t0);
-    out["objects_per_second"]["N"] = wall > 0.0 ? 1000.0 * static_cast<double> (n) / wall : 0.0;
-  }
-  bool same = true;
-  std::size_t correct = 0, known = 0, failed = 0;
+/// The picked objects' clouds, in memory for the later runs; the segment
+/// labels only with --segments-from-label (null otherwise).
+struct LoadedObjects
+{
+  std::vector<pcl::PointCloud<pcl::PointXYZ>::ConstPtr> clouds;
+  std::vector<std::shared_ptr<const std::vector<std::uint32_t>>> labels;
+};
+
+/// Per-object stage times, one thread: loads every picked object (timed as
+/// the "load" stage) and describes + classifies it; sets objects_per_second/1.
+/// Returns -1 to go on, or the exit code.
+int
+timeObjects (const BenchOptions& o, const BenchInput& in, std::vector<ObjectTiming>& timings, LoadedObjects& objects,
+             nlohmann::json& out)
+{
+  const std::size_t n = in.pick.size ();
+  timings.assign (n, ObjectTiming ());
+  objects.clouds.assign (n, nullptr);
+  objects.labels.assign (n, nullptr);
+  std::string err;
+  ProgressBar bar ("classifying (1 thread)");
+  double wall = 0.0;
   for (std::size_t i = 0; i < n; ++i)
   {
-    same = same && batch[i].ok == timings[i].ok && batch[i].label == timings[i].label &&
-           std::memcmp (&batch[i].confidence, &timings[i].confidence, sizeof (double)) == 0;
-    failed += timings[i].ok ? 0 : 1;
-    const int truth = model_label[dataset.objects[pick[i]].category];
+    const auto& obj = in.dataset.objects[in.pick[i]];
+    const auto t0 = Clock::now ();
+    auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
+    auto lab = std::make_shared<std::vector<std::uint32_t>> ();
+    if (!pcl::shape_motif::loadObjectCloud (obj.path, *cloud, *lab, &err))
+      return fail (kApp, err, kExitBadInput);
+    const double load_ms = msSince (t0);
+    objects.clouds[i] = cloud;
+    if (!lab->empty () && o.segments_from_label)
+      objects.labels[i] = lab;
+    timings[i] = classifyTimed (in.model, objects.clouds[i], objects.labels[i]);
+    timings[i].stages["load"] = load_ms;
+    wall += timings[i].total_ms;
+    bar.update (i + 1, n);
+  }
+  bar.finish ();
+  out["objects_per_second"]["1"] = wall > 0.0 ? 1000.0 * static_cast<double> (n) / wall : 0.0;
+  return -1;
+}
+
+/// Batch throughput with \a threads threads (describe + classify, clouds in
+/// memory); sets objects_per_second/N.
+std::vector<ObjectTiming>
+timeBatch (const Classifier& model, const LoadedObjects& objects, unsigned threads, nlohmann::json& out)
+{
+  const std::size_t n = objects.clouds.size ();
+  std::vector<ObjectTiming> batch (n);
+  const auto t0 = Clock::now ();
+  const int nt = static_cast<int> (threads);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+  for (long i = 0; i < static_cast<long> (n); ++i)
+    batch[static_cast<std::size_t> (i)] = classifyTimed (model, objects.clouds[static_cast<std::size_t> (i)],
+                                                         objects.labels[static_cast<std::size_t> (i)]);
+  const double wall = msSince (t0);
+  out["objects_per_second"]["N"] = wall > 0.0 ? 1000.0 * static_cast<double> (n) / wall : 0.0;
+  return batch;
+}
+
+/// Outcome of the one-thread run, and whether the N-thread run gave the same results.
+struct Agreement
+{
+  bool same = true; ///< same labels and bit-identical confidences with N threads
+  std::size_t correct = 0, known = 0, failed = 0;
+};
+
+Agreement
+compareRuns (const BenchInput& in, const std::vector<ObjectTiming>& timings, const std::vector<ObjectTiming>& batch)
+{
+  Agreement a;
+  for (std::size_t i = 0; i < timings.size (); ++i)
+  {
+    a.same = a.same && batch[i].ok == timings[i].ok && batch[i].label == timings[i].label &&
+             std::memcmp (&batch[i].confidence, &timings[i].confidence, sizeof (double)) == 0;
+    a.failed += timings[i].ok ? 0 : 1;
+    const int truth = in.model_label[in.dataset.objects[in.pick[i]].category];
     if (truth >= 0)
     {
-      ++known;
-      correct += timings[i].label == truth ? 1 : 0;
+      ++a.known;
+      a.correct += timings[i].label == truth ? 1 : 0;
     }
   }
+  return a;
+}
 
-  out["objects"] = n;
+/// Per-object totals of the classified objects (ms): wall, CPU, FPFH pass and total / FPFH.
+struct TotalTimes
+{
   std::vector<double> totals, fpfh, ratio, cpu;
+};
+
+/// Medians and p90 of every stage and of the totals into \a out.
+TotalTimes
+summariseStages (const std::vector<ObjectTiming>& timings, nlohmann::json& out)
+{
+  TotalTimes tt;
   for (const auto& s : kStages)
   {
     std::vector<double> v;
@@ -649,31 +732,40 @@ main (int argc, char** argv)
   for (const auto& t : timings)
     if (t.ok)
     {
-      totals.push_back (t.total_ms);
-      cpu.push_back (t.cpu_ms);
-      fpfh.push_back (t.fpfh_ms);
+      tt.totals.push_back (t.total_ms);
+      tt.cpu.push_back (t.cpu_ms);
+      tt.fpfh.push_back (t.fpfh_ms);
       if (t.fpfh_ms > 0.0)
-        ratio.push_back (t.total_ms / t.fpfh_ms);
+        tt.ratio.push_back (t.total_ms / t.fpfh_ms);
     }
-  out["stages_ms"]["total"] = {{"median", median (totals)}, {"p90", quantile (totals, 0.9)}};
-  out["classify_ms_median"] = median (totals);
-  out["fpfh_ms_median"] = median (fpfh);
-  const double ops1 = out["objects_per_second"]["1"].get<double> ();
-  const double opsn = out["objects_per_second"]["N"].get<double> ();
-  out["threads_speedup"] = ops1 > 0.0 ? opsn / ops1 : 0.0;
-  out["train_seconds"] = no_train ? nlohmann::json (nullptr) : nlohmann::json (train.seconds);
-  out["train_peak_mib"] = no_train ? nlohmann::json (nullptr) : nlohmann::json (train.peak_mib);
-  out["model_mib"] = model_mib;
+  out["stages_ms"]["total"] = {{"median", median (tt.totals)}, {"p90", quantile (tt.totals, 0.9)}};
+  out["classify_ms_median"] = median (tt.totals);
+  out["fpfh_ms_median"] = median (tt.fpfh);
+  return tt;
+}
 
-  // Objects for the scaling and segment runs: spread over the picked ones.
+/// Indices of at most \a count of the \a n objects, spread over them: the
+/// objects of the scaling and segment runs.
+std::vector<std::size_t>
+spreadIndices (std::size_t n, std::size_t count)
+{
   std::vector<std::size_t> sub;
-  for (std::size_t i = 0; i < std::min<std::size_t> (scaling_objects, n); ++i)
-    sub.push_back (i * n / std::min<std::size_t> (scaling_objects, n));
+  for (std::size_t i = 0; i < std::min<std::size_t> (count, n); ++i)
+    sub.push_back (i * n / std::min<std::size_t> (count, n));
+  return sub;
+}
 
-  // ---- scaling with the training set size
+/// Scaling with the training set size: classify CPU time of the \a sub
+/// objects with every scaling model, and the model's size and training run.
+/// Returns -1 to go on, or the exit code.
+int
+timeScaling (const BenchOptions& o, const TrainingRuns& runs, const LoadedObjects& objects,
+             const std::vector<std::size_t>& sub, nlohmann::json& out)
+{
   out["scaling_ms_median"] = nlohmann::json::object ();
   out["scaling"] = nlohmann::json::object ();
-  for (const auto& [k, path] : scaling_models)
+  std::string err;
+  for (const auto& [k, path] : runs.scaling_models)
   {
     Classifier m;
     if (!m.load (path, &err))
@@ -683,14 +775,14 @@ main (int argc, char** argv)
     ProgressBar bar ("scaling " + std::to_string (k) + "x");
     for (std::size_t j = 0; j < sub.size (); ++j)
     {
-      const auto t = classifyTimed (m, clouds[sub[j]], labels[sub[j]]);
+      const auto t = classifyTimed (m, objects.clouds[sub[j]], objects.labels[sub[j]]);
       if (t.ok)
         v.push_back (t.cpu_ms); // CPU: the runs are minutes apart on a shared machine
       bar.update (j + 1, sub.size ());
     }
     bar.finish ();
     out["scaling_ms_median"][std::to_string (k) + "x"] = median (v);
-    const auto& tr = scaling_training[k];
+    const auto& tr = runs.scaling_training.at (k);
     std::size_t prototypes = 0, descriptions = 0;
     const auto& ens = m.getEnsemble ();
     for (std::size_t h = 0; h < ens.getNumberOfHierarchies (); ++h)
@@ -700,7 +792,7 @@ main (int argc, char** argv)
         descriptions += ens.getHierarchy (h).getLevelSize (l).descriptions;
       }
     out["scaling"][std::to_string (k) + "x"] = {
-        {"scans", scaling_base * k * m.getCategoryNames ().size ()},
+        {"scans", o.scaling_base * k * m.getCategoryNames ().size ()},
         {"classify_ms_median", median (v)},
         {"model_mib", static_cast<double> (fs::file_size (path)) / (1024.0 * 1024.0)},
         {"train_seconds", tr.seconds},
@@ -710,175 +802,283 @@ main (int argc, char** argv)
         {"descriptions", descriptions},
         {"kernel_error_bound", ens.getKernelErrorBound ()}};
   }
+  return -1;
+}
 
-  // ---- objects of k segments: spatial k-means patches (no refinement), then
-  // graph, descriptions, words and motifs. Timed: graph + descriptions + classify.
-  out["segments_ms_median"] = nlohmann::json::object ();
-  std::map<unsigned, double> segments_actual, segments_motif;
-  std::map<unsigned, std::pair<double, double>> segments_split; // propagation, stimulus (wall)
+/// One object cut into k patches, timed by timePatches.
+struct PatchTiming
+{
+  double cpu_ms = 0.0;   ///< graph + descriptions + classify (CPU)
+  double motif_ms = 0.0; ///< words + motifs (wall)
+  double propagation_ms = 0.0;
+  double stimulus_ms = 0.0;
+  double segments = 0.0; ///< segments after the graph
+};
+
+/// Cuts the downsampled \a cloud into \a k spatial k-means patches (no
+/// refinement), then builds the graph, describes and classifies it. False if
+/// the object is too small for \a max_k patches or a step fails.
+bool
+timePatches (const Classifier& model, const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, unsigned k, unsigned max_k,
+             PatchTiming& t)
+{
   const auto& params = model.getParameters ();
-  const unsigned max_k =
-      segment_counts.empty () ? 0u : *std::max_element (segment_counts.begin (), segment_counts.end ());
-  for (const unsigned k : segment_counts)
+  pcl::shape_motif::ObjectDescription base;
+  if (!model.describe (cloud, base, nullptr, nullptr) || !base.cloud || base.cloud->size () < 10u * max_k)
+    return false;
+  pcl::PointCloud<pcl::Normal> normals;
+  pcl::Indices all (base.cloud->size ());
+  std::iota (all.begin (), all.end (), 0);
+  pcl::shape_motif::internal::computeNormals (base.cloud, all, params.segmentation.normal_radius, normals);
+  pcl::Indices valid;
+  for (const auto i : all)
+    if (std::isfinite (normals[i].normal_x))
+      valid.push_back (i);
+  const auto patches = kmeansPatches (*base.cloud, valid, k);
+  const double cs = threadCpuMs ();
+  auto graph = std::make_shared<pcl::shape_motif::SegmentGraph> ();
+  if (!pcl::shape_motif::buildSegmentGraph (*base.cloud, patches, params.segmentation.contact_radius, *graph))
+    return false;
+  pcl::shape_motif::SegmentDescriptionEstimation<pcl::PointXYZ, pcl::Normal> est;
+  est.setInputCloud (base.cloud);
+  est.setInputNormals (std::make_shared<const pcl::PointCloud<pcl::Normal>> (normals));
+  est.setSegmentGraph (graph);
+  est.setFPFHRadius (params.fpfh_radius);
+  est.setScatterWeight (params.scatter_weight);
+  est.setNumberOfThreads (1);
+  pcl::shape_motif::ObjectDescription od;
+  pcl::shape_motif::ShapeMotifResult result;
+  if (!est.compute (od.graph) || est.hasUndescribedSegments ())
+    return false;
+  if (!model.ShapeMotifModel::classify (od, result))
+    return false;
+  t.cpu_ms = threadCpuMs () - cs;
+  t.motif_ms = od.timings.words_ms + od.timings.motif_ms;
+  t.propagation_ms = od.timings.propagation_ms;
+  t.stimulus_ms = od.timings.stimulus_ms;
+  t.segments = static_cast<double> (od.graph.size ());
+  return true;
+}
+
+/// Medians of the segment run per segment count k.
+struct SegmentRuns
+{
+  std::map<unsigned, double> actual;                   ///< segments after the graph
+  std::map<unsigned, double> motif;                    ///< words + motifs (wall)
+  std::map<unsigned, std::pair<double, double>> split; ///< propagation, stimulus (wall)
+};
+
+/// Objects of k segments, for every k of \a counts, on the \a sub objects.
+SegmentRuns
+timeSegments (const Classifier& model, const std::vector<unsigned>& counts, const LoadedObjects& objects,
+              const std::vector<std::size_t>& sub, nlohmann::json& out)
+{
+  out["segments_ms_median"] = nlohmann::json::object ();
+  SegmentRuns runs;
+  const unsigned max_k = counts.empty () ? 0u : *std::max_element (counts.begin (), counts.end ());
+  for (const unsigned k : counts)
   {
     std::vector<double> v, got, motif, prop, stim;
     ProgressBar bar ("segments " + std::to_string (k));
     for (std::size_t j = 0; j < sub.size (); ++j)
     {
-      pcl::shape_motif::ObjectDescription base;
-      if (!model.describe (clouds[sub[j]], base, nullptr, nullptr) || !base.cloud || base.cloud->size () < 10u * max_k)
+      PatchTiming t;
+      if (!timePatches (model, objects.clouds[sub[j]], k, max_k, t))
         continue;
-      pcl::PointCloud<pcl::Normal> normals;
-      pcl::Indices all (base.cloud->size ());
-      std::iota (all.begin (), all.end (), 0);
-      pcl::shape_motif::internal::computeNormals (base.cloud, all, params.segmentation.normal_radius, normals);
-      pcl::Indices valid;
-      for (const auto i : all)
-        if (std::isfinite (normals[i].normal_x))
-          valid.push_back (i);
-      const auto patches = kmeansPatches (*base.cloud, valid, k);
-      const double cs = threadCpuMs ();
-      auto graph = std::make_shared<pcl::shape_motif::SegmentGraph> ();
-      if (!pcl::shape_motif::buildSegmentGraph (*base.cloud, patches, params.segmentation.contact_radius, *graph))
-        continue;
-      pcl::shape_motif::SegmentDescriptionEstimation<pcl::PointXYZ, pcl::Normal> est;
-      est.setInputCloud (base.cloud);
-      est.setInputNormals (std::make_shared<const pcl::PointCloud<pcl::Normal>> (normals));
-      est.setSegmentGraph (graph);
-      est.setFPFHRadius (params.fpfh_radius);
-      est.setScatterWeight (params.scatter_weight);
-      est.setNumberOfThreads (1);
-      pcl::shape_motif::ObjectDescription od;
-      pcl::shape_motif::ShapeMotifResult result;
-      if (!est.compute (od.graph) || est.hasUndescribedSegments ())
-        continue;
-      if (!model.ShapeMotifModel::classify (od, result))
-        continue;
-      v.push_back (threadCpuMs () - cs);
-      motif.push_back (od.timings.words_ms + od.timings.motif_ms);
-      prop.push_back (od.timings.propagation_ms);
-      stim.push_back (od.timings.stimulus_ms);
-      got.push_back (static_cast<double> (od.graph.size ()));
+      v.push_back (t.cpu_ms);
+      motif.push_back (t.motif_ms);
+      prop.push_back (t.propagation_ms);
+      stim.push_back (t.stimulus_ms);
+      got.push_back (t.segments);
       bar.update (j + 1, sub.size ());
     }
     bar.finish ();
     out["segments_ms_median"][std::to_string (k)] = v.empty () ? nlohmann::json (nullptr) : nlohmann::json (median (v));
-    segments_actual[k] = median (got);
-    segments_motif[k] = median (motif);
-    segments_split[k] = {median (prop), median (stim)};
+    runs.actual[k] = median (got);
+    runs.motif[k] = median (motif);
+    runs.split[k] = {median (prop), median (stim)};
   }
-  // ---- A/B: PCL's normals and FPFH pass against the package's path (one
-  // radius search at the FPFH radius, shared: normals from its 1.5 cm part,
-  // FPFH from all of it), as describe() runs it.
-  std::vector<double> pcl_fpfh, own_fpfh;
-  bool fpfh_identical = true, normals_identical = true;
-  for (std::size_t j = 0; j < std::min<std::size_t> (fpfh_check, n); ++j)
-  {
-    pcl::shape_motif::ObjectDescription base;
-    if (!model.describe (clouds[j], base, nullptr, nullptr) || !base.cloud)
-      continue;
-    const auto& p = params_of (model);
-    pcl::PointCloud<pcl::Normal> normals, shared_normals;
-    pcl::Indices all (base.cloud->size ()), valid;
-    std::iota (all.begin (), all.end (), 0);
-    pcl::shape_motif::internal::computeNormals (base.cloud, all, p.segmentation.normal_radius, normals);
-    for (const auto i : all)
-      if (std::isfinite (normals[i].normal_x))
-        valid.push_back (i);
-    auto surface = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
-    auto surface_normals = std::make_shared<pcl::PointCloud<pcl::Normal>> ();
-    pcl::copyPointCloud (*base.cloud, valid, *surface);
-    pcl::copyPointCloud (normals, valid, *surface_normals);
-    pcl::PointCloud<pcl::FPFHSignature33> a, b;
-    t0 = Clock::now ();
-    pcl::FPFHEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> ref (1);
-    ref.setInputCloud (surface);
-    ref.setInputNormals (surface_normals);
-    ref.setSearchMethod (pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>> ());
-    ref.setRadiusSearch (p.fpfh_radius);
-    ref.compute (a);
-    pcl_fpfh.push_back (msSince (t0));
-    // The package: the shared search (part of its FPFH pass), then the FPFH
-    // from the lists; the normals from the same lists are compared apart.
-    t0 = Clock::now ();
-    pcl::shape_motif::PointNeighbourhoods nbh;
-    const double search_radius = std::max ({p.fpfh_radius, static_cast<double> (p.segmentation.normal_radius),
-                                            static_cast<double> (p.segmentation.contact_radius)});
-    pcl::shape_motif::computePointNeighbourhoods (base.cloud, search_radius, nbh);
-    const double search_ms = msSince (t0);
-    pcl::shape_motif::computeNormalsFromNeighbourhoods (*base.cloud, nbh, p.segmentation.normal_radius, shared_normals);
-    normals_identical = normals_identical && shared_normals.size () == normals.size ();
-    for (std::size_t k = 0; normals_identical && k < normals.size (); ++k)
-    {
-      const float x[4] = {normals[k].normal_x, normals[k].normal_y, normals[k].normal_z, normals[k].curvature};
-      const float y[4] = {shared_normals[k].normal_x, shared_normals[k].normal_y, shared_normals[k].normal_z,
-                          shared_normals[k].curvature};
-      normals_identical = std::memcmp (x, y, sizeof (x)) == 0; // NaN patterns included
-    }
-    t0 = Clock::now ();
-    std::vector<pcl::Indices> nn;
-    std::vector<std::vector<float>> nd;
-    pcl::shape_motif::internal::restrictNeighbourhoods (nbh, valid, p.fpfh_radius, nn, nd);
-    pcl::shape_motif::internal::computeFPFHFromNeighbourhoods<pcl::PointXYZ, pcl::Normal> (*surface, *surface_normals,
-                                                                                           nn, nd, 1, b);
-    own_fpfh.push_back (search_ms + msSince (t0));
-    fpfh_identical = fpfh_identical && a.size () == b.size () &&
-                     (a.empty () || std::memcmp (&a[0], &b[0], a.size () * sizeof (pcl::FPFHSignature33)) == 0);
-  }
-  const double peak_mib = selfPeakMiB ();
+  return runs;
+}
 
-  // ---- report
-  std::cout << "objects " << n << " (" << failed << " failed), accuracy " << correct << "/" << known
-            << ", results identical with " << threads << " threads: " << (same ? "yes" : "NO") << "\n";
+/// The FPFH A/B check: times of both passes per object and whether their results are identical.
+struct FpfhCheck
+{
+  std::vector<double> pcl_ms, own_ms;
+  bool fpfh_identical = true, normals_identical = true;
+};
+
+/// A/B of one object: PCL's normals and FPFH pass against the package's path
+/// (one radius search at the FPFH radius, shared: normals from its 1.5 cm
+/// part, FPFH from all of it), as describe() runs it.
+void
+checkFpfhOn (const Classifier& model, const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, FpfhCheck& check)
+{
+  pcl::shape_motif::ObjectDescription base;
+  if (!model.describe (cloud, base, nullptr, nullptr) || !base.cloud)
+    return;
+  const auto& p = model.getParameters ();
+  pcl::PointCloud<pcl::Normal> normals, shared_normals;
+  pcl::Indices all (base.cloud->size ()), valid;
+  std::iota (all.begin (), all.end (), 0);
+  pcl::shape_motif::internal::computeNormals (base.cloud, all, p.segmentation.normal_radius, normals);
+  for (const auto i : all)
+    if (std::isfinite (normals[i].normal_x))
+      valid.push_back (i);
+  auto surface = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
+  auto surface_normals = std::make_shared<pcl::PointCloud<pcl::Normal>> ();
+  pcl::copyPointCloud (*base.cloud, valid, *surface);
+  pcl::copyPointCloud (normals, valid, *surface_normals);
+  pcl::PointCloud<pcl::FPFHSignature33> a, b;
+  auto t0 = Clock::now ();
+  pcl::FPFHEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> ref (1);
+  ref.setInputCloud (surface);
+  ref.setInputNormals (surface_normals);
+  ref.setSearchMethod (pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>> ());
+  ref.setRadiusSearch (p.fpfh_radius);
+  ref.compute (a);
+  check.pcl_ms.push_back (msSince (t0));
+  // The package: the shared search (part of its FPFH pass), then the FPFH
+  // from the lists; the normals from the same lists are compared apart.
+  t0 = Clock::now ();
+  pcl::shape_motif::PointNeighbourhoods nbh;
+  const double search_radius = std::max ({p.fpfh_radius, static_cast<double> (p.segmentation.normal_radius),
+                                          static_cast<double> (p.segmentation.contact_radius)});
+  pcl::shape_motif::computePointNeighbourhoods (base.cloud, search_radius, nbh);
+  const double search_ms = msSince (t0);
+  pcl::shape_motif::computeNormalsFromNeighbourhoods (*base.cloud, nbh, p.segmentation.normal_radius, shared_normals);
+  check.normals_identical = check.normals_identical && shared_normals.size () == normals.size ();
+  for (std::size_t k = 0; check.normals_identical && k < normals.size (); ++k)
+  {
+    const float x[4] = {normals[k].normal_x, normals[k].normal_y, normals[k].normal_z, normals[k].curvature};
+    const float y[4] = {shared_normals[k].normal_x, shared_normals[k].normal_y, shared_normals[k].normal_z,
+                        shared_normals[k].curvature};
+    check.normals_identical = std::memcmp (x, y, sizeof (x)) == 0; // NaN patterns included
+  }
+  t0 = Clock::now ();
+  std::vector<pcl::Indices> nn;
+  std::vector<std::vector<float>> nd;
+  pcl::shape_motif::internal::restrictNeighbourhoods (nbh, valid, p.fpfh_radius, nn, nd);
+  pcl::shape_motif::internal::computeFPFHFromNeighbourhoods<pcl::PointXYZ, pcl::Normal> (*surface, *surface_normals, nn,
+                                                                                         nd, 1, b);
+  check.own_ms.push_back (search_ms + msSince (t0));
+  check.fpfh_identical = check.fpfh_identical && a.size () == b.size () &&
+                         (a.empty () || std::memcmp (&a[0], &b[0], a.size () * sizeof (pcl::FPFHSignature33)) == 0);
+}
+
+/// The text report on stdout (the JSON \a out holds the same numbers).
+void
+printReport (const BenchOptions& o, const nlohmann::json& out, const BenchInput& in, const Agreement& a,
+             const TotalTimes& tt, double peak_mib, const TrainingRuns& runs, const SegmentRuns& seg,
+             const FpfhCheck& ab)
+{
+  const double ops1 = out.at ("objects_per_second").at ("1").get<double> ();
+  const double opsn = out.at ("objects_per_second").at ("N").get<double> ();
+  std::cout << "objects " << in.pick.size () << " (" << a.failed << " failed), accuracy " << a.correct << "/" << a.known
+            << ", results identical with " << o.threads << " threads: " << (a.same ? "yes" : "NO") << "\n";
   std::cout << "| stage | median ms | p90 ms |\n|---|---|---|\n";
   for (const auto& s : kStages)
-    std::cout << "| " << s << " | " << fmt (out["stages_ms"][s]["median"].get<double> (), 2) << " | "
-              << fmt (out["stages_ms"][s]["p90"].get<double> (), 2) << " |\n";
-  std::cout << "| **total (describe + classify)** | " << fmt (median (totals), 2) << " | "
-            << fmt (quantile (totals, 0.9), 2) << " |\n\n";
-  std::cout << "total CPU time per object (this thread): median " << fmt (median (cpu), 2) << " ms, p90 "
-            << fmt (quantile (cpu, 0.9), 2) << " ms (wall/CPU median "
-            << fmt (median (totals) / std::max (1e-9, median (cpu)), 2) << ")\n";
-  std::cout << "total / FPFH pass per object: median " << fmt (median (ratio), 2) << ", p90 "
-            << fmt (quantile (ratio, 0.9), 2) << "\n";
-  std::cout << "objects/s: 1 thread " << fmt (ops1, 2) << ", " << threads << " threads " << fmt (opsn, 2)
-            << " (speedup " << fmt (out["threads_speedup"].get<double> (), 2) << ")\n";
-  std::cout << "model: " << fmt (model_mib, 2) << " MiB, load " << fmt (load_model_ms, 1)
+    std::cout << "| " << s << " | " << fmt (out.at ("stages_ms").at (s).at ("median").get<double> (), 2) << " | "
+              << fmt (out.at ("stages_ms").at (s).at ("p90").get<double> (), 2) << " |\n";
+  std::cout << "| **total (describe + classify)** | " << fmt (median (tt.totals), 2) << " | "
+            << fmt (quantile (tt.totals, 0.9), 2) << " |\n\n";
+  std::cout << "total CPU time per object (this thread): median " << fmt (median (tt.cpu), 2) << " ms, p90 "
+            << fmt (quantile (tt.cpu, 0.9), 2) << " ms (wall/CPU median "
+            << fmt (median (tt.totals) / std::max (1e-9, median (tt.cpu)), 2) << ")\n";
+  std::cout << "total / FPFH pass per object: median " << fmt (median (tt.ratio), 2) << ", p90 "
+            << fmt (quantile (tt.ratio, 0.9), 2) << "\n";
+  std::cout << "objects/s: 1 thread " << fmt (ops1, 2) << ", " << o.threads << " threads " << fmt (opsn, 2)
+            << " (speedup " << fmt (out.at ("threads_speedup").get<double> (), 2) << ")\n";
+  std::cout << "model: " << fmt (in.model_mib, 2) << " MiB, load " << fmt (in.load_ms, 1)
             << " ms; peak RSS (this process) " << fmt (peak_mib, 1) << " MiB\n";
-  if (!no_train)
-    std::cout << "training: " << fmt (train.seconds, 1) << " s wall with " << threads << " threads (CPU "
-              << fmt (train.cpu_seconds, 1) << " s: load + describe + train + save), peak RSS "
-              << fmt (train.peak_mib, 1) << " MiB\n";
-  for (const auto& entry : scaling_models) // numeric order (the JSON object's is alphabetical)
+  if (!o.no_train)
+    std::cout << "training: " << fmt (runs.train.seconds, 1) << " s wall with " << o.threads << " threads (CPU "
+              << fmt (runs.train.cpu_seconds, 1) << " s: load + describe + train + save), peak RSS "
+              << fmt (runs.train.peak_mib, 1) << " MiB\n";
+  for (const auto& entry : runs.scaling_models) // numeric order (the JSON object's is alphabetical)
   {
     const std::string k = std::to_string (entry.first) + "x";
-    const auto& v = out["scaling"][k];
-    std::cout << "scaling " << k << " (" << v["scans"] << " scans): classify median "
-              << fmt (v["classify_ms_median"].get<double> (), 1) << " ms CPU; model "
-              << fmt (v["model_mib"].get<double> (), 2) << " MiB (" << v["prototypes"] << " prototypes for "
-              << v["descriptions"] << " descriptions); training " << fmt (v["train_seconds"].get<double> (), 1)
-              << " s, peak " << fmt (v["train_peak_mib"].get<double> (), 1) << " MiB\n";
+    const auto& v = out.at ("scaling").at (k);
+    std::cout << "scaling " << k << " (" << v.at ("scans") << " scans): classify median "
+              << fmt (v.at ("classify_ms_median").get<double> (), 1) << " ms CPU; model "
+              << fmt (v.at ("model_mib").get<double> (), 2) << " MiB (" << v.at ("prototypes") << " prototypes for "
+              << v.at ("descriptions") << " descriptions); training " << fmt (v.at ("train_seconds").get<double> (), 1)
+              << " s, peak " << fmt (v.at ("train_peak_mib").get<double> (), 1) << " MiB\n";
   }
-  for (const auto& [k, v] : out["segments_ms_median"].items ())
-    std::cout << "segments " << k << " (median " << fmt (segments_actual[static_cast<unsigned> (std::stoul (k))], 0)
+  for (const auto& [k, v] : out.at ("segments_ms_median").items ()) // alphabetical order of the JSON keys
+  {
+    const auto count = static_cast<unsigned> (std::stoul (k));
+    std::cout << "segments " << k << " (median " << fmt (seg.actual.at (count), 0)
               << " after graph): graph + descriptions + classify median "
               << (v.is_null () ? std::string ("n/a") : fmt (v.get<double> (), 1)) << " ms CPU; words + motifs "
-              << fmt (segments_motif[static_cast<unsigned> (std::stoul (k))], 2) << " ms wall (propagation "
-              << fmt (segments_split[static_cast<unsigned> (std::stoul (k))].first, 2) << ", stimuli "
-              << fmt (segments_split[static_cast<unsigned> (std::stoul (k))].second, 2) << ")\n";
-
-  if (!pcl_fpfh.empty ())
-    std::cout << "FPFH pass on " << pcl_fpfh.size () << " objects: pcl::FPFHEstimationOMP (1 thread) median "
-              << fmt (median (pcl_fpfh), 1) << " ms, shared-search pass (search + FPFH) " << fmt (median (own_fpfh), 1)
-              << " ms, identical histograms: " << (fpfh_identical ? "yes" : "NO")
+              << fmt (seg.motif.at (count), 2) << " ms wall (propagation " << fmt (seg.split.at (count).first, 2)
+              << ", stimuli " << fmt (seg.split.at (count).second, 2) << ")\n";
+  }
+  if (!ab.pcl_ms.empty ())
+    std::cout << "FPFH pass on " << ab.pcl_ms.size () << " objects: pcl::FPFHEstimationOMP (1 thread) median "
+              << fmt (median (ab.pcl_ms), 1) << " ms, shared-search pass (search + FPFH) "
+              << fmt (median (ab.own_ms), 1) << " ms, identical histograms: " << (ab.fpfh_identical ? "yes" : "NO")
               << "; normals from the shared search identical to pcl::NormalEstimation: "
-              << (normals_identical ? "yes" : "NO") << "\n";
-  if (!json_path.empty ())
+              << (ab.normals_identical ? "yes" : "NO") << "\n";
+}
+} // namespace
+
+int
+main (int argc, char** argv)
+{
+  BenchOptions o;
+  if (const int code = parseOptions (argc, argv, o); code >= 0)
+    return code;
+  pcl::console::setVerbosityLevel (o.verbose ? pcl::console::L_WARN : pcl::console::L_ERROR);
+  std::error_code ec;
+  fs::create_directories (o.work_dir, ec);
+  if (ec)
+    return fail (kApp, "cannot create --work-dir '" + o.work_dir + "': " + ec.message (), kExitBadInput);
+
+  // Training jobs first, each in a child process: libgomp is not fork-safe,
+  // so this must come before any OpenMP use here.
+  TrainingRuns training;
+  if (const int code = runTrainingJobs (o, training); code >= 0)
+    return code;
+
+  BenchInput in;
+  if (const int code = loadInputs (o, in); code >= 0)
+    return code;
+  nlohmann::json out;
+  std::vector<ObjectTiming> timings;
+  LoadedObjects objects;
+  if (const int code = timeObjects (o, in, timings, objects, out); code >= 0)
+    return code;
+  const auto batch = timeBatch (in.model, objects, o.threads, out);
+  const Agreement agreement = compareRuns (in, timings, batch);
+
+  const std::size_t n = in.pick.size ();
+  out["objects"] = n;
+  const TotalTimes totals = summariseStages (timings, out);
+  const double ops1 = out["objects_per_second"]["1"].get<double> ();
+  const double opsn = out["objects_per_second"]["N"].get<double> ();
+  out["threads_speedup"] = ops1 > 0.0 ? opsn / ops1 : 0.0;
+  out["train_seconds"] = o.no_train ? nlohmann::json (nullptr) : nlohmann::json (training.train.seconds);
+  out["train_peak_mib"] = o.no_train ? nlohmann::json (nullptr) : nlohmann::json (training.train.peak_mib);
+  out["model_mib"] = in.model_mib;
+
+  const auto sub = spreadIndices (n, o.scaling_objects);
+  if (const int code = timeScaling (o, training, objects, sub, out); code >= 0)
+    return code;
+  const SegmentRuns segments = timeSegments (in.model, o.segment_counts, objects, sub, out);
+  FpfhCheck fpfh;
+  for (std::size_t j = 0; j < std::min<std::size_t> (o.fpfh_check, n); ++j)
+    checkFpfhOn (in.model, objects.clouds[j], fpfh);
+  const double peak_mib = selfPeakMiB ();
+
+  printReport (o, out, in, agreement, totals, peak_mib, training, segments, fpfh);
+  if (!o.json_path.empty ())
   {
-    if (!pcl::shape_motif::writeFileAtomic (json_path, out.dump (2) + "\n", &err))
+    std::string err;
+    if (!pcl::shape_motif::writeFileAtomic (o.json_path, out.dump (2) + "\n", &err))
       return fail (kApp, err, kExitFailure);
   }
-  if (failed == n)
+  if (agreement.failed == n)
     return fail (kApp, "no object could be classified", kExitFailure);
   return kExitOk;
 }
