@@ -443,10 +443,9 @@ checkOptions (BenchOptions& o)
   if (o.no_train)
     o.scaling.clear ();
   auto& p = o.train_params;
-  if (!(p.condense_radius >= 0.0 && p.condense_radius < 1.0))
-    return fail (kApp, "--condense-radius must be in [0, 1)", kExitBadInput);
-  if (!(p.scatter_weight >= 0.0 && p.scatter_weight < 1.0))
-    return fail (kApp, "--scatter-weight must be in [0, 1)", kExitBadInput);
+  std::string why;
+  if (!pcl::shape_motif::validateParameters (p, &why))
+    return fail (kApp, asFlagMessage (why), kExitBadInput);
   if (o.over_segmentation == "sv")
     p.segmentation.method = pcl::shape_motif::OverSegmentationMethod::SUPERVOXELS;
   else if (o.over_segmentation == "sg")

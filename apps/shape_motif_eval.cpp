@@ -341,20 +341,9 @@ makeContext (const Options& opt, const Datasets& ds, EvalContext& ctx)
   params.condense_radius = opt.condense_radius;
   params.max_prototypes = opt.max_prototypes;
   params.scatter_weight = opt.scatter_weight;
-  if (!(params.condense_radius >= 0.0 && params.condense_radius < 1.0))
-    return fail (kApp, "--condense-radius must be in [0, 1)", kExitBadInput);
-  if (!(params.scatter_weight >= 0.0 && params.scatter_weight < 1.0))
-    return fail (kApp, "--scatter-weight must be in [0, 1)", kExitBadInput);
-  if (params.whole_object_levels > params.max_motif_level)
-    return fail (kApp, "--whole-object-levels must be <= " + std::to_string (params.max_motif_level), kExitBadInput);
-  if (!(params.sigma > 0.0) || !std::isfinite (params.sigma))
-    return fail (kApp, "--sigma must be a positive number", kExitBadInput);
-  for (const auto f : params.description_levels)
-    if (f < 1 || f > params.dictionary_levels)
-      return fail (kApp,
-                   "--description-levels: level " + std::to_string (f) + " is outside 1.." +
-                       std::to_string (params.dictionary_levels),
-                   kExitBadInput);
+  std::string why;
+  if (!pcl::shape_motif::validateParameters (params, &why))
+    return fail (kApp, asFlagMessage (why), kExitBadInput);
   return -1;
 }
 

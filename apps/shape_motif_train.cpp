@@ -126,8 +126,6 @@ checkOptions (Options& opt)
   if (!parseLevels (opt.levels_text, opt.levels))
     return fail (kApp, "--description-levels '" + opt.levels_text + "' is not a list of distinct levels like 1,2,3",
                  kExitBadInput);
-  if (!(opt.sigma > 0.0) || !std::isfinite (opt.sigma))
-    return fail (kApp, "--sigma must be a positive number", kExitBadInput);
   return -1;
 }
 
@@ -181,20 +179,11 @@ setFreshParameters (const Options& opt, Classifier& model)
   params.max_prototypes = opt.max_prototypes;
   params.condense_radius = opt.condense_radius;
   params.scatter_weight = opt.scatter_weight;
-  if (!(opt.condense_radius >= 0.0 && opt.condense_radius < 1.0))
-    return fail (kApp, "--condense-radius must be in [0, 1)", kExitBadInput);
-  if (!(opt.scatter_weight >= 0.0 && opt.scatter_weight < 1.0))
-    return fail (kApp, "--scatter-weight must be in [0, 1)", kExitBadInput);
-  if (opt.whole_object_levels > params.max_motif_level)
-    return fail (kApp, "--whole-object-levels must be <= " + std::to_string (params.max_motif_level), kExitBadInput);
-  if (!(opt.fpfh_radius > params.segmentation.normal_radius && opt.fpfh_radius <= 0.2))
-    return fail (kApp, "--fpfh-radius must lie in (" + std::to_string (params.segmentation.normal_radius) + ", 0.2] m",
-                 kExitBadInput);
+  std::string why;
+  if (!pcl::shape_motif::validateParameters (params, &why))
+    return fail (kApp, asFlagMessage (why), kExitBadInput);
   if (!model.setParameters (params))
-    return fail (kApp,
-                 "invalid parameters (description levels must lie within the dictionary levels 1.." +
-                     std::to_string (opt.dictionary_levels) + ")",
-                 kExitBadInput);
+    return fail (kApp, "invalid parameters (--verbose says why)", kExitBadInput);
   return -1;
 }
 

@@ -1,5 +1,6 @@
 #include "common/app_util.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -54,6 +55,17 @@ folderWritable (const std::string& path, std::string& problem)
 }
 
 /// Prints "<app>: <message>" on stderr and returns \a code.
+std::string
+asFlagMessage (const std::string& why)
+{
+  const auto end = why.find (' ');
+  std::string name = why.substr (0, end);
+  if (name.find ('_') == std::string::npos && name != "sigma")
+    return why;
+  std::replace (name.begin (), name.end (), '_', '-');
+  return "--" + name + (end == std::string::npos ? "" : why.substr (end));
+}
+
 int
 fail (const char* app, const std::string& message, int code)
 {

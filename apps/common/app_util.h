@@ -24,6 +24,12 @@ splitList (const std::string& text, bool skip_empty = false);
 bool
 folderWritable (const std::string& path, std::string& problem);
 
+/// A problem reported by pcl::shape_motif::validateParameters, in the words
+/// of the command line: a leading member name becomes its flag
+/// ("scatter_weight must be in [0, 1)" -> "--scatter-weight must be in [0, 1)").
+std::string
+asFlagMessage (const std::string& why);
+
 /// Prints "<app>: <message>" on stderr and returns \a code.
 int
 fail (const char* app, const std::string& message, int code);

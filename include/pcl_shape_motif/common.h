@@ -38,6 +38,12 @@ namespace defaults
 {
 /// Radius [m] of the normals and curvature of segmentation and refinement.
 constexpr float kNormalRadius = 0.015f;
+/// Contact radius [m]: two segments touch where points of both lie this close.
+constexpr float kContactRadius = 0.01f;
+/// Radius [m] of the FPFH of the segment descriptions (the paper's 3 cm).
+constexpr double kFpfhRadius = 0.03;
+/// Leaf [m] of the voxel grid every candidate is sampled with first.
+constexpr float kVoxelLeaf = 0.005f;
 /// Kernel bandwidth sigma of Eq. 1 (the paper: 0.025; see MotifHierarchy::setSigma).
 constexpr double kSigma = 0.005;
 /// Deepest motif level m (the paper's deepest).

@@ -208,13 +208,15 @@ public:
   bool
   fromBytes (const std::string& bytes, std::string* error = nullptr);
 
-  std::string
+  /// \brief The class name its error messages start with (as PCL's getClassName ()).
+  const std::string&
   getClassName () const
   {
-    return "HierarchicalDictionary";
+    return class_name_;
   }
 
 private:
+  std::string class_name_ = "HierarchicalDictionary";
   std::uint32_t
   nearest (const Description& p, unsigned int f) const;
   void

@@ -29,7 +29,7 @@ struct ObjectSegmentationParameters
   /// Radius of the normals computed when none are given [m].
   float normal_radius = defaults::kNormalRadius;
   /// Two segments touch when points of both lie within this radius [m].
-  float contact_radius = 0.01f;
+  float contact_radius = defaults::kContactRadius;
 };
 
 /// Everything segmentObjectCandidate produces.

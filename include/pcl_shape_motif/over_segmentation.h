@@ -200,10 +200,14 @@ public:
     return used_normals_;
   }
 
-protected:
-  virtual std::string
-  getClassName () const = 0;
+  /// \brief The class name its error messages start with (as PCL's getClassName ()).
+  const std::string&
+  getClassName () const
+  {
+    return class_name_;
+  }
 
+protected:
   virtual bool
   applySegmentation (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
                      const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
@@ -216,7 +220,8 @@ protected:
   PointCloudNConstPtr normals_;
   PointNeighbourhoods::ConstPtr neighbourhoods_;
   float normal_radius_ = defaults::kNormalRadius;
-  float contact_radius_ = 0.01f;
+  float contact_radius_ = defaults::kContactRadius;
+  std::string class_name_ = "OverSegmentation";
   OverSegmentationParameters params_;
   pcl::PointCloud<pcl::Normal> used_normals_;
   pcl::PointCloud<pcl::PointXYZ>::Ptr xyz_;
@@ -230,13 +235,9 @@ public:
   using Ptr = std::shared_ptr<RegionGrowingOverSegmentation<PointT, PointNT>>;
   using ConstPtr = std::shared_ptr<const RegionGrowingOverSegmentation<PointT, PointNT>>;
 
-protected:
-  std::string
-  getClassName () const override
-  {
-    return "RegionGrowingOverSegmentation";
-  }
+  RegionGrowingOverSegmentation () { this->class_name_ = "RegionGrowingOverSegmentation"; }
 
+protected:
   bool
   applySegmentation (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
                      const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
@@ -254,13 +255,9 @@ public:
   using Ptr = std::shared_ptr<SupervoxelOverSegmentation<PointT, PointNT>>;
   using ConstPtr = std::shared_ptr<const SupervoxelOverSegmentation<PointT, PointNT>>;
 
-protected:
-  std::string
-  getClassName () const override
-  {
-    return "SupervoxelOverSegmentation";
-  }
+  SupervoxelOverSegmentation () { this->class_name_ = "SupervoxelOverSegmentation"; }
 
+protected:
   bool
   applySegmentation (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
                      const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
@@ -294,13 +291,9 @@ public:
   using Ptr = std::shared_ptr<SeededGrowingOverSegmentation<PointT, PointNT>>;
   using ConstPtr = std::shared_ptr<const SeededGrowingOverSegmentation<PointT, PointNT>>;
 
-protected:
-  std::string
-  getClassName () const override
-  {
-    return "SeededGrowingOverSegmentation";
-  }
+  SeededGrowingOverSegmentation () { this->class_name_ = "SeededGrowingOverSegmentation"; }
 
+protected:
   bool
   applySegmentation (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
                      const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,

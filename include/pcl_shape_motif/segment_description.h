@@ -83,7 +83,7 @@ public:
   /// Default radii (metres), chosen on mOSD learn objects at a 5 mm voxel
   /// grid; see README "Segment descriptions and dictionary (measured)".
   static constexpr double kDefaultNormalRadius = defaults::kNormalRadius;
-  static constexpr double kDefaultFPFHRadius = 0.03;
+  static constexpr double kDefaultFPFHRadius = defaults::kFpfhRadius;
 
   SegmentDescriptionEstimation () = default;
 
@@ -249,13 +249,15 @@ public:
     return fpfh_ms_;
   }
 
-  std::string
+  /// \brief The class name its error messages start with (as PCL's getClassName ()).
+  const std::string&
   getClassName () const
   {
-    return "SegmentDescriptionEstimation";
+    return class_name_;
   }
 
 private:
+  std::string class_name_ = "SegmentDescriptionEstimation";
   void
   clearResults (ObjectGraph& output);
 

@@ -233,12 +233,15 @@ public:
     return used_normals_;
   }
 
-protected:
-  std::string
+  /// \brief The class name its error messages start with (as PCL's getClassName ()).
+  const std::string&
   getClassName () const
   {
-    return "SegmentRefinement";
+    return class_name_;
   }
+
+protected:
+  std::string class_name_ = "SegmentRefinement";
 
   using pcl::PCLBase<PointT>::input_;
   using pcl::PCLBase<PointT>::indices_;
@@ -247,7 +250,7 @@ protected:
   KdTreePtr tree_;
   RefinementParameters params_;
   float normal_radius_ = defaults::kNormalRadius;
-  float contact_radius_ = 0.01f;
+  float contact_radius_ = defaults::kContactRadius;
   std::size_t merges_ = 0;
   pcl::PointCloud<pcl::Normal> used_normals_;
 };

@@ -49,13 +49,13 @@ struct ShapeMotifParameters
 {
   /// Voxel grid leaf [m] applied to every candidate first; 0 disables it.
   /// The segmentation and description defaults were measured at 5 mm.
-  float voxel_leaf = 0.005f;
+  float voxel_leaf = defaults::kVoxelLeaf;
   /// Over-segmentation, contact radius, normals and Alg. 1.
   ObjectSegmentationParameters segmentation;
   /// Refine pre-computed segments (a label field) with Alg. 1 too.
   bool refine_given_segments = true;
   /// FPFH radius [m] of the per-point descriptors.
-  double fpfh_radius = 0.03;
+  double fpfh_radius = defaults::kFpfhRadius;
   /// Share w in [0, 1) of every segment description given to the segment's
   /// normal scatter eigenvalues (addNormalScatter): the curvature of the
   /// whole segment, which the 3 cm FPFH does not see on a large can. 0: the
@@ -93,6 +93,15 @@ struct ShapeMotifParameters
   /// Seed of the dictionary's k-means++.
   std::uint64_t seed = 1;
 };
+
+/// \brief Checks every parameter against the values it may take (one list
+/// in the library drives this, the model file and the comparison of models).
+/// \param[in] params the parameters to check
+/// \param[out] why when given, what is wrong, naming the member, e.g.
+/// "scatter_weight must be in [0, 1)"
+/// \return true when ShapeMotifModel::setParameters accepts \a params
+PCL_SHAPE_MOTIF_EXPORT bool
+validateParameters (const ShapeMotifParameters& params, std::string* why = nullptr);
 
 /// Wall time of the stages for one object [ms].
 struct ShapeMotifTimings
@@ -467,6 +476,7 @@ public:
   addTrainingInstance (const PointCloudConstPtr& cloud, int label);
   using ShapeMotifModel::addTrainingInstance;
 
+  /// \brief The class name its error messages start with (as PCL's getClassName ()).
   const std::string&
   getClassName () const
   {

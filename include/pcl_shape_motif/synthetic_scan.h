@@ -302,13 +302,15 @@ public:
   generateUnknown (UnknownKind kind, int instance, pcl::PointCloud<pcl::PointXYZ>& cloud,
                    std::string* description = nullptr) const;
 
-  static std::string
-  getClassName ()
+  /// \brief The class name its error messages start with (as PCL's getClassName ()).
+  const std::string&
+  getClassName () const
   {
-    return "SyntheticScanGenerator";
+    return class_name_;
   }
 
 private:
+  std::string class_name_ = "SyntheticScanGenerator";
   bool
   checkSettings (const std::string& method) const;
 

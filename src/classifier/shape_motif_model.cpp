@@ -16,6 +16,7 @@
 #include <functional>
 #include <limits>
 #include <numeric>
+#include <sstream>
 
 namespace pcl
 {
@@ -129,53 +130,117 @@ formatFor (const ShapeMotifParameters& p)
   return condensing (p) ? 4u : 3u;
 }
 
-// The model parameters, once, in file order: writing, reading and comparing
-// (parameterBytes) all walk this list, so they cannot disagree. Each entry
-// names its stored type, the format that introduced it and the value models
-// of older formats imply; enumerations name their largest valid value.
+// The values a parameter may take: lo .. hi, each end open or closed.
+struct Range
+{
+  double lo = -std::numeric_limits<double>::infinity ();
+  double hi = std::numeric_limits<double>::infinity ();
+  bool lo_open = false, hi_open = false;
+
+  bool
+  contains (double v) const
+  {
+    return !std::isnan (v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  }
+  std::string
+  text () const
+  {
+    auto num = [] (double v) {
+      std::ostringstream os;
+      os << v;
+      return os.str ();
+    };
+    if (std::isinf (hi))
+      return (lo_open ? "> " : ">= ") + num (lo);
+    return std::string ("in ") + (lo_open ? "(" : "[") + num (lo) + ", " + num (hi) + (hi_open ? ")" : "]");
+  }
+};
+constexpr double kInf = std::numeric_limits<double>::infinity ();
+const Range kAny{};
+const Range kPositive{0.0, kInf, true, false};
+const Range kNonNegative{0.0, kInf, false, false};
+const Range kAtLeastOne{1.0, kInf, false, false};
+const Range kShare{0.0, 1.0, false, true}; // [0, 1)
+
+// The model parameters, once, in file order: writing, reading, comparing
+// (parameterBytes) and validating (checkParameters) all walk this list, so
+// they cannot disagree. Each entry names its stored type, its name (the
+// ShapeMotifParameters member), the values it may take, the format that
+// introduced it and the value models of older formats imply; enumerations
+// name their largest valid value.
 template <typename Params, typename Visitor>
 void
 forEachParameter (Params& p, Visitor& v)
 {
   auto& s = p.segmentation;
   auto& os = s.over_segmentation;
-  v.template field<float> (p.voxel_leaf, "voxel leaf");
+  v.template field<float> (p.voxel_leaf, "voxel_leaf", kNonNegative);
   // 0 region growing, 1 supervoxels, 2 seeded growing (added in the same
   // format version: older readers reject a 2 as an invalid value).
   v.enumeration (s.method, 2, "over-segmentation method");
-  v.template field<float> (os.rg_smoothness_angle, "smoothness angle");
-  v.template field<float> (os.rg_curvature_threshold, "curvature threshold");
-  v.template field<std::uint32_t> (os.rg_neighbours, "neighbours");
-  v.template field<float> (os.sv_voxel_resolution, "voxel resolution");
-  v.template field<float> (os.sv_seed_resolution, "seed resolution");
-  v.template field<float> (os.sv_spatial_importance, "spatial importance");
-  v.template field<float> (os.sv_normal_importance, "normal importance");
+  v.template field<float> (os.rg_smoothness_angle, "rg_smoothness_angle", Range{0.0, 3.1416, false, false});
+  v.template field<float> (os.rg_curvature_threshold, "rg_curvature_threshold", kNonNegative);
+  v.template field<std::uint32_t> (os.rg_neighbours, "rg_neighbours", kAtLeastOne);
+  v.template field<float> (os.sv_voxel_resolution, "sv_voxel_resolution", kPositive);
+  v.template field<float> (os.sv_seed_resolution, "sv_seed_resolution", kPositive);
+  v.template field<float> (os.sv_spatial_importance, "sv_spatial_importance", kNonNegative);
+  v.template field<float> (os.sv_normal_importance, "sv_normal_importance", kNonNegative);
   v.enumeration (s.refinement.mode, 2, "refinement mode");
-  v.template field<double> (s.refinement.merge_threshold, "merge threshold");
-  v.template field<float> (s.refinement.curvature_threshold, "refinement curvature threshold");
-  v.template field<float> (s.normal_radius, "normal radius");
-  v.template field<float> (s.contact_radius, "contact radius");
-  v.template field<std::uint8_t> (p.refine_given_segments, "refine given segments");
-  v.template field<double> (p.fpfh_radius, "FPFH radius");
-  v.template field<std::uint8_t> (p.literal_unions, "literal unions");
-  v.template field<std::uint32_t> (p.dictionary_levels, "dictionary levels");
+  v.template field<double> (s.refinement.merge_threshold, "merge_threshold", kNonNegative);
+  v.template field<float> (s.refinement.curvature_threshold, "curvature_threshold", kNonNegative);
+  v.template field<float> (s.normal_radius, "normal_radius", kPositive);
+  v.template field<float> (s.contact_radius, "contact_radius", kPositive);
+  v.template field<std::uint8_t> (p.refine_given_segments, "refine_given_segments", kAny);
+  // The FPFH needs more surface than the normals do; 20 cm is beyond any
+  // object part the descriptions were measured on.
+  v.template field<double> (p.fpfh_radius, "fpfh_radius", Range{0.0, 0.2, true, false});
+  v.template field<std::uint8_t> (p.literal_unions, "literal_unions", kAny);
+  v.template field<std::uint32_t> (p.dictionary_levels, "dictionary_levels",
+                                   Range{1.0, static_cast<double> (HierarchicalDictionary::kMaxLevels), false, false});
   v.enumeration (p.word_assignment, 1, "word assignment");
-  v.list (p.description_levels, "description levels");
-  v.template field<std::uint32_t> (p.max_motif_level, "max motif level");
-  v.template field<std::uint32_t> (p.max_occurrences_per_level, "max occurrences");
+  v.list (p.description_levels, "description_levels");
+  v.template field<std::uint32_t> (p.max_motif_level, "max_motif_level", kAtLeastOne);
+  v.template field<std::uint32_t> (p.max_occurrences_per_level, "max_occurrences_per_level", kAtLeastOne);
   v.enumeration (p.identity, 1, "motif identity");
-  v.template field<double> (p.sigma, "sigma");
+  v.template field<double> (p.sigma, "sigma", kPositive);
   v.enumeration (p.pooling, 1, "pooling");
   v.enumeration (p.voting, 1, "voting");
-  v.template field<std::uint64_t> (p.seed, "seed");
+  v.template field<std::uint64_t> (p.seed, "seed", kAny);
   // Formats 1-2 predate whole-object motifs: their hierarchies are the paper's.
-  v.template field<std::uint32_t> (p.whole_object_levels, "whole-object levels", 3, 0u);
+  v.template field<std::uint32_t> (p.whole_object_levels, "whole_object_levels", kNonNegative, 3, 0u);
   // Format 4 is written for condensed models only.
-  v.template field<std::uint32_t> (p.max_prototypes, "prototype budget", 4, 0u);
-  v.template field<double> (p.condense_radius, "condensation radius", 4, 0.0);
+  v.template field<std::uint32_t> (p.max_prototypes, "max_prototypes", kAny, 4, 0u);
+  v.template field<double> (p.condense_radius, "condense_radius", kShare, 4, 0.0);
   // Format 5 is written for models with normal scatter descriptions only.
-  v.template field<double> (p.scatter_weight, "scatter weight", 5, 0.0);
+  v.template field<double> (p.scatter_weight, "scatter_weight", kShare, 5, 0.0);
 }
+
+// Finds the first parameter outside its range, in list order.
+struct ParameterValidator
+{
+  std::string why;
+
+  template <typename Stored, typename T>
+  void
+  field (const T& x, const char* name, const Range& range, std::uint32_t = 1, T = T ())
+  {
+    if (why.empty () && !range.contains (static_cast<double> (x)))
+      why = std::string (name) + " must be " + range.text ();
+  }
+  template <typename E>
+  void
+  enumeration (const E& e, std::uint8_t max, const char* name)
+  {
+    if (why.empty () && static_cast<unsigned> (e) > max)
+      why = std::string ("invalid ") + name;
+  }
+  void
+  list (const std::vector<unsigned>& v, const char* name)
+  {
+    if (why.empty () && v.empty ())
+      why = std::string (name) + " is empty";
+  }
+};
 
 struct ParameterWriter
 {
@@ -184,7 +249,7 @@ struct ParameterWriter
 
   template <typename Stored, typename T>
   void
-  field (const T& x, const char*, std::uint32_t since = 1, T = T ())
+  field (const T& x, const char*, const Range&, std::uint32_t since = 1, T = T ())
   {
     if (since <= format)
       w.write<Stored> (static_cast<Stored> (x));
@@ -209,7 +274,7 @@ struct ParameterReader
 
   template <typename Stored, typename T>
   void
-  field (T& x, const char* what, std::uint32_t since = 1, T older = T ())
+  field (T& x, const char* what, const Range&, std::uint32_t since = 1, T older = T ())
   {
     x = since <= format ? static_cast<T> (r.read<Stored> (what)) : older;
   }
@@ -260,41 +325,22 @@ parameterBytes (const ShapeMotifParameters& p)
 bool
 checkParameters (const ShapeMotifParameters& p, std::string& why)
 {
-  auto finite_pos = [] (double v) { return std::isfinite (v) && v > 0.0; };
-  if (!(std::isfinite (p.voxel_leaf) && p.voxel_leaf >= 0.f))
-    why = "voxel_leaf must be >= 0";
-  else if (!finite_pos (p.fpfh_radius))
-    why = "fpfh_radius must be > 0";
-  else if (!finite_pos (p.segmentation.normal_radius) || !finite_pos (p.segmentation.contact_radius))
-    why = "normal and contact radii must be > 0";
-  else if (p.dictionary_levels < 1 || p.dictionary_levels > HierarchicalDictionary::kMaxLevels)
-    why = "dictionary_levels must be in [1, " + std::to_string (HierarchicalDictionary::kMaxLevels) + "]";
-  else if (p.description_levels.empty ())
-    why = "description_levels is empty";
-  else if (!finite_pos (p.sigma))
-    why = "sigma must be > 0";
-  else if (p.max_motif_level < 1)
-    why = "max_motif_level must be >= 1";
-  else if (p.max_occurrences_per_level < 1)
-    why = "max_occurrences_per_level must be >= 1";
-  else if (p.whole_object_levels > p.max_motif_level)
-    why = "whole_object_levels must be <= max_motif_level";
-  else if (!(p.condense_radius >= 0.0 && p.condense_radius < 1.0))
-    why = "condense_radius must be in [0, 1)";
-  else if (!(p.scatter_weight >= 0.0 && p.scatter_weight < 1.0))
-    why = "scatter_weight must be in [0, 1)";
-  else
+  ParameterValidator v;
+  forEachParameter (p, v);
+  why = v.why;
+  if (why.empty () && !(p.fpfh_radius > p.segmentation.normal_radius))
   {
-    for (const auto f : p.description_levels)
-      if (f < 1 || f > p.dictionary_levels)
-      {
-        why = "description level " + std::to_string (f) + " is outside the dictionary's 1.." +
-              std::to_string (p.dictionary_levels);
-        return false;
-      }
-    return true;
+    std::ostringstream os;
+    os << "fpfh_radius must be > normal_radius (" << p.segmentation.normal_radius << " m)";
+    why = os.str ();
   }
-  return false;
+  else if (why.empty () && p.whole_object_levels > p.max_motif_level)
+    why = "whole_object_levels must be <= max_motif_level (" + std::to_string (p.max_motif_level) + ")";
+  for (const auto f : p.description_levels)
+    if (why.empty () && (f < 1 || f > p.dictionary_levels))
+      why = "description level " + std::to_string (f) + " is outside the dictionary's 1.." +
+            std::to_string (p.dictionary_levels);
+  return why.empty ();
 }
 } // namespace
 
@@ -474,6 +520,16 @@ ShapeMotifModel::learnFromTrainingObjects (const std::vector<ObjectDescription>&
   for (std::size_t i = 0; i < objects.size (); ++i)
     familiarity_.add (f[i], objects[i].extents);
   calibration_.fit (scores, labels);
+}
+
+bool
+validateParameters (const ShapeMotifParameters& params, std::string* why)
+{
+  std::string reason;
+  const bool ok = checkParameters (params, reason);
+  if (why)
+    *why = reason;
+  return ok;
 }
 
 bool
