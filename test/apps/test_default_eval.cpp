@@ -8,6 +8,9 @@
 // About 2 minutes on 2 cores: the front end describes 558 objects.
 #include <gtest/gtest.h>
 
+#include "common/run_app.h"
+#include "common/temp_dir.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -15,28 +18,31 @@
 #include <fstream>
 #include <string>
 #include <vector>
-#include <sys/wait.h>
 #include <unistd.h>
 
 namespace
 {
+/// Exit code of \a app run with \a args; its stdout and stderr are written to \a log.
 int
-run (const std::string& cmd, const std::string& log)
+run (const std::string& app, const std::vector<std::string>& args, const std::string& log)
 {
-  const int rc = std::system ((cmd + " >" + log + " 2>&1").c_str ());
-  return WIFEXITED (rc) ? WEXITSTATUS (rc) : -1;
+  const auto r = pcl::shape_motif::test::runApp (app, args);
+  std::ofstream (log) << r.out << r.err;
+  return r.code;
 }
 } // namespace
 
 TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
 {
   const std::string work = std::string (SHAPE_MOTIF_DEFAULT_EVAL_WORK_DIR) + "/" + std::to_string (::getpid ());
-  ASSERT_EQ (std::system (("rm -rf '" + work + "' && mkdir -p '" + work + "'").c_str ()), 0);
-  ASSERT_EQ (run (std::string (SYNTH) + " --out " + work + "/ds --threads 2", work + "/synth.log"), 0);
-  ASSERT_EQ (run (std::string (SYNTH) + " --out " + work + "/unknown --unknown 10 --threads 2", work + "/synth.log"),
+  ASSERT_TRUE (pcl::shape_motif::test::freshDir (work));
+  ASSERT_EQ (run (PCL_SHAPE_MOTIF_APP_SYNTH, {"--out", work + "/ds", "--threads", "2"}, work + "/synth.log"), 0);
+  ASSERT_EQ (run (PCL_SHAPE_MOTIF_APP_SYNTH, {"--out", work + "/unknown", "--unknown", "10", "--threads", "2"},
+                  work + "/synth.log"),
              0);
-  ASSERT_EQ (run (std::string (EVAL) + " --dataset " + work + "/ds --methods shape_motif --threads 2 --extra-test '" +
-                      SHAPE_MOTIF_REAL_FIXTURE + "' --unknown " + work + "/unknown --report " + work + "/report.json",
+  ASSERT_EQ (run (PCL_SHAPE_MOTIF_APP_EVAL,
+                  {"--dataset", work + "/ds", "--methods", "shape_motif", "--threads", "2", "--extra-test",
+                   SHAPE_MOTIF_REAL_FIXTURE, "--unknown", work + "/unknown", "--report", work + "/report.json"},
                   work + "/eval.log"),
              0);
   std::ifstream in (work + "/report.json");
@@ -87,5 +93,5 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
   EXPECT_GE (rejection.at ("rejected_unknown").get<double> (), 0.92);
   EXPECT_GE (rejection.at ("auc").get<double> (), 0.95);
   EXPECT_LE (sm.at ("calibration").at ("ece").get<double> (), 0.05);
-  std::system (("rm -rf '" + work + "'").c_str ());
+  pcl::shape_motif::test::removeTree (work);
 }

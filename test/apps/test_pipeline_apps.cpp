@@ -5,19 +5,24 @@
 
 #include <gtest/gtest.h>
 
+#include "common/run_app.h"
+#include "common/temp_dir.h"
+
 #include <nlohmann/json.hpp>
 
-#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
+#include <glob.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 namespace
 {
+using pcl::shape_motif::test::runForExitCode;
+
 // One folder per test process: ctest runs the tests of this file as separate
 // processes, possibly at the same time.
 const std::string kWork = std::string (SHAPE_MOTIF_PIPELINE_WORK_DIR) + "/" + std::to_string (::getpid ());
@@ -38,18 +43,23 @@ exists (const std::string& path)
   return ::stat (path.c_str (), &st) == 0;
 }
 
-/// Runs \a cmd with stdout/stderr captured; returns the exit code.
-int
-run (const std::string& cmd, std::string* out = nullptr, std::string* err = nullptr)
+const std::string kSynth = PCL_SHAPE_MOTIF_APP_SYNTH;
+const std::string kTrain = PCL_SHAPE_MOTIF_APP_TRAIN;
+const std::string kClassify = PCL_SHAPE_MOTIF_APP_CLASSIFY;
+const std::string kMerge = PCL_SHAPE_MOTIF_APP_MERGE;
+const std::string kEval = PCL_SHAPE_MOTIF_APP_EVAL;
+const std::string kGap = PCL_SHAPE_MOTIF_APP_GAP;
+
+/// The paths matching \a pattern, sorted; the pattern itself if none does (as a shell expands it).
+std::vector<std::string>
+globbed (const std::string& pattern)
 {
-  static int counter = 0;
-  const std::string base = kWork + "/run." + std::to_string (counter++);
-  const int rc = std::system ((cmd + " >" + base + ".out 2>" + base + ".err").c_str ());
-  if (out)
-    *out = slurp (base + ".out");
-  if (err)
-    *err = slurp (base + ".err");
-  return WIFEXITED (rc) ? WEXITSTATUS (rc) : -1;
+  std::vector<std::string> paths;
+  glob_t g;
+  if (::glob (pattern.c_str (), GLOB_NOCHECK, nullptr, &g) == 0)
+    paths.assign (g.gl_pathv, g.gl_pathv + g.gl_pathc);
+  ::globfree (&g);
+  return paths;
 }
 
 class PipelineApps : public ::testing::Test
@@ -58,10 +68,9 @@ protected:
   static void
   SetUpTestSuite ()
   {
-    std::system (("rm -rf '" + kWork + "' && mkdir -p '" + kWork + "'").c_str ());
-    ASSERT_EQ (run (std::string (SYNTH) + " --out " + kWork +
-                    "/ds --scans-per-category 8 --categories box,ball,can "
-                    "--threads 2"),
+    pcl::shape_motif::test::freshDir (kWork);
+    ASSERT_EQ (runForExitCode (kSynth, {"--out", kWork + "/ds", "--scans-per-category", "8", "--categories",
+                                        "box,ball,can", "--threads", "2"}),
                0);
   }
 };
@@ -71,9 +80,10 @@ TEST_F (PipelineApps, TrainClassifyMergeEval)
 {
   const std::string ds = kWork + "/ds";
   std::string out, err;
-  ASSERT_EQ (run (std::string (TRAIN) + " --dataset " + ds + " --model " + kWork + "/m.smh --summary " + kWork +
-                      "/summary.json --threads 2",
-                  &out, &err),
+  ASSERT_EQ (runForExitCode (
+                 kTrain,
+                 {"--dataset", ds, "--model", kWork + "/m.smh", "--summary", kWork + "/summary.json", "--threads", "2"},
+                 &out, &err),
              0)
       << err;
   EXPECT_NE (out.find ("word category distribution"), std::string::npos);
@@ -95,8 +105,8 @@ TEST_F (PipelineApps, TrainClassifyMergeEval)
   EXPECT_TRUE (summary["hierarchies"][0]["motif_levels"][0].contains ("edges"));
 
   // classify --json: one object per input with the documented keys.
-  const std::string files = ds + "/box/box_0_0.pcd " + ds + "/ball/ball_1_0.pcd";
-  ASSERT_EQ (run (std::string (CLASSIFY) + " --model " + kWork + "/m.smh --json " + files, &out, &err), 0) << err;
+  const std::string box0 = ds + "/box/box_0_0.pcd", ball1 = ds + "/ball/ball_1_0.pcd";
+  ASSERT_EQ (runForExitCode (kClassify, {"--model", kWork + "/m.smh", "--json", box0, ball1}, &out, &err), 0) << err;
   std::stringstream lines (out);
   std::string line;
   int n = 0;
@@ -111,45 +121,49 @@ TEST_F (PipelineApps, TrainClassifyMergeEval)
   EXPECT_EQ (n, 2);
   // Same output with 1 thread.
   std::string out1;
-  ASSERT_EQ (run (std::string (CLASSIFY) + " --model " + kWork + "/m.smh --json --threads 1 " + files, &out1), 0);
+  ASSERT_EQ (runForExitCode (kClassify, {"--model", kWork + "/m.smh", "--json", "--threads", "1", box0, ball1}, &out1),
+             0);
   EXPECT_EQ (out1, out);
 
   // Shards with the dictionary of m.smh, merged.
   for (const char* shard : {"a", "b"})
   {
     const std::string sd = kWork + "/shard_" + shard;
-    std::system (("mkdir -p " + sd + "/box " + sd + "/ball " + sd + "/can").c_str ());
+    namespace fs = std::filesystem;
+    std::error_code ec; // like mkdir -p and cp in a shell: a failure shows in the training below
+    for (const char* c : {"box", "ball", "can"})
+      fs::create_directories (sd + "/" + c, ec);
     for (const char* c : {"box", "ball", "can"})
       for (int i = std::string (shard) == "a" ? 0 : 4; i < (std::string (shard) == "a" ? 4 : 8); ++i)
-        std::system (("cp " + ds + "/" + c + "/" + c + "_" + std::to_string (i % 10) + "_" + std::to_string (i / 10) +
-                      ".pcd " + sd + "/" + c + "/")
-                         .c_str ());
-    ASSERT_EQ (run (std::string (TRAIN) + " --dataset " + sd + " --model " + kWork + "/" + shard +
-                        ".smh --dictionary-from " + kWork + "/m.smh --threads 2",
-                    &out, &err),
+      {
+        const std::string name =
+            std::string (c) + "_" + std::to_string (i % 10) + "_" + std::to_string (i / 10) + ".pcd";
+        fs::copy_file (ds + "/" + c + "/" + name, sd + "/" + c + "/" + name, fs::copy_options::overwrite_existing, ec);
+      }
+    ASSERT_EQ (runForExitCode (kTrain,
+                               {"--dataset", sd, "--model", kWork + "/" + shard + ".smh", "--dictionary-from",
+                                kWork + "/m.smh", "--threads", "2"},
+                               &out, &err),
                0)
         << err;
   }
-  ASSERT_EQ (
-      run (std::string (MERGE) + " --out " + kWork + "/merged.smh " + kWork + "/a.smh " + kWork + "/b.smh", &out, &err),
-      0)
+  ASSERT_EQ (runForExitCode (kMerge, {"--out", kWork + "/merged.smh", kWork + "/a.smh", kWork + "/b.smh"}, &out, &err),
+             0)
       << err;
-  ASSERT_EQ (run (std::string (CLASSIFY) + " --model " + kWork + "/merged.smh " + files, &out, &err), 0) << err;
+  ASSERT_EQ (runForExitCode (kClassify, {"--model", kWork + "/merged.smh", box0, ball1}, &out, &err), 0) << err;
   // A model with another dictionary does not merge.
-  ASSERT_EQ (run (std::string (TRAIN) + " --dataset " + ds + " --model " + kWork + "/other.smh --seed 5 --threads 2"),
-             0);
-  EXPECT_EQ (run (std::string (MERGE) + " --out " + kWork + "/bad.smh " + kWork + "/a.smh " + kWork + "/other.smh",
-                  &out, &err),
+  ASSERT_EQ (
+      runForExitCode (kTrain, {"--dataset", ds, "--model", kWork + "/other.smh", "--seed", "5", "--threads", "2"}), 0);
+  EXPECT_EQ (runForExitCode (kMerge, {"--out", kWork + "/bad.smh", kWork + "/a.smh", kWork + "/other.smh"}, &out, &err),
              2);
   EXPECT_FALSE (exists (kWork + "/bad.smh"));
   EXPECT_NE (err.find ("cannot be merged"), std::string::npos) << err;
 
-  // eval: the JSON report schema of issue 6, and an HTML file.
-  ASSERT_EQ (run (std::string (EVAL) + " --dataset " + ds +
-                      " --repetitions 1 --methods shape_motif,fpfh_nn,esf_nn "
-                      "--threads 2 --report " +
-                      kWork + "/report.json --html " + kWork + "/report.html",
-                  &out, &err),
+  // eval: the JSON report schema, and an HTML file.
+  ASSERT_EQ (runForExitCode (kEval,
+                             {"--dataset", ds, "--repetitions", "1", "--methods", "shape_motif,fpfh_nn,esf_nn",
+                              "--threads", "2", "--report", kWork + "/report.json", "--html", kWork + "/report.html"},
+                             &out, &err),
              0)
       << err;
   EXPECT_NE (out.find ("shape_motif"), std::string::npos);
@@ -176,26 +190,25 @@ TEST_F (PipelineApps, TrainClassifyMergeEval)
 TEST_F (PipelineApps, BadUsageExitsTwo)
 {
   std::string out, err;
-  EXPECT_EQ (run (std::string (TRAIN) + " --model " + kWork + "/x.smh", &out, &err), 2);
-  EXPECT_EQ (run (std::string (TRAIN) + " --dataset " + kWork + "/no_such_dir --model " + kWork + "/x.smh", &out, &err),
+  EXPECT_EQ (runForExitCode (kTrain, {"--model", kWork + "/x.smh"}, &out, &err), 2);
+  EXPECT_EQ (runForExitCode (kTrain, {"--dataset", kWork + "/no_such_dir", "--model", kWork + "/x.smh"}, &out, &err),
              2);
   EXPECT_NE (err.find ("no_such_dir"), std::string::npos) << err;
   EXPECT_FALSE (exists (kWork + "/x.smh"));
-  EXPECT_EQ (
-      run (std::string (TRAIN) + " --dataset " + kWork + "/ds --model " + kWork + "/x.smh --description-levels 1,9",
-           &out, &err),
-      2);
+  EXPECT_EQ (runForExitCode (kTrain,
+                             {"--dataset", kWork + "/ds", "--model", kWork + "/x.smh", "--description-levels", "1,9"},
+                             &out, &err),
+             2);
   std::ofstream (kWork + "/corrupt.smh") << "PCLSMOTF garbage";
-  EXPECT_EQ (
-      run (std::string (CLASSIFY) + " --model " + kWork + "/corrupt.smh " + kWork + "/ds/box/box_0_0.pcd", &out, &err),
-      2);
+  EXPECT_EQ (runForExitCode (kClassify, {"--model", kWork + "/corrupt.smh", kWork + "/ds/box/box_0_0.pcd"}, &out, &err),
+             2);
   EXPECT_NE (err.find ("corrupt.smh"), std::string::npos) << err;
-  EXPECT_EQ (run (std::string (CLASSIFY) + " --model " + kWork + "/corrupt.smh", &out, &err), 2);
-  EXPECT_EQ (run (std::string (MERGE) + " " + kWork + "/corrupt.smh", &out, &err), 2);
-  EXPECT_EQ (run (std::string (EVAL) + " --dataset " + kWork + "/ds --methods nope", &out, &err), 2);
-  EXPECT_EQ (run (std::string (EVAL) + " --dataset " + kWork + "/ds --description-levels 0", &out, &err), 2);
-  for (const char* app : {TRAIN, CLASSIFY, MERGE, EVAL})
-    EXPECT_EQ (run (std::string (app) + " --help", &out, &err), 0) << app;
+  EXPECT_EQ (runForExitCode (kClassify, {"--model", kWork + "/corrupt.smh"}, &out, &err), 2);
+  EXPECT_EQ (runForExitCode (kMerge, {kWork + "/corrupt.smh"}, &out, &err), 2);
+  EXPECT_EQ (runForExitCode (kEval, {"--dataset", kWork + "/ds", "--methods", "nope"}, &out, &err), 2);
+  EXPECT_EQ (runForExitCode (kEval, {"--dataset", kWork + "/ds", "--description-levels", "0"}, &out, &err), 2);
+  for (const std::string& app : {kTrain, kClassify, kMerge, kEval})
+    EXPECT_EQ (runForExitCode (app, {"--help"}, &out, &err), 0) << app;
 }
 
 namespace
@@ -232,16 +245,14 @@ TEST_F (PipelineApps, LabelFieldIsSegmentsOnlyOnRequest)
 {
   const std::string ds = kWork + "/ds", model = kWork + "/labels.smh";
   std::string out, err;
-  ASSERT_EQ (run (std::string (TRAIN) + " --dataset " + ds + " --model " + model + " --threads 2", &out, &err), 0)
-      << err;
+  ASSERT_EQ (runForExitCode (kTrain, {"--dataset", ds, "--model", model, "--threads", "2"}, &out, &err), 0) << err;
   const std::string plain = ds + "/box/box_1_0.pcd", labeled = kWork + "/labeled_box.pcd";
   ASSERT_TRUE (addLabelField (plain, labeled));
   std::string out_plain, out_default, out_flag;
-  ASSERT_EQ (run (std::string (CLASSIFY) + " --model " + model + " --json " + plain, &out_plain, &err), 0) << err;
-  ASSERT_EQ (run (std::string (CLASSIFY) + " --model " + model + " --json " + labeled, &out_default, &err), 0) << err;
+  ASSERT_EQ (runForExitCode (kClassify, {"--model", model, "--json", plain}, &out_plain, &err), 0) << err;
+  ASSERT_EQ (runForExitCode (kClassify, {"--model", model, "--json", labeled}, &out_default, &err), 0) << err;
   ASSERT_EQ (
-      run (std::string (CLASSIFY) + " --model " + model + " --json --segments-from-label " + labeled, &out_flag, &err),
-      0)
+      runForExitCode (kClassify, {"--model", model, "--json", "--segments-from-label", labeled}, &out_flag, &err), 0)
       << err;
   auto j_plain = nlohmann::json::parse (out_plain), j_default = nlohmann::json::parse (out_default),
        j_flag = nlohmann::json::parse (out_flag);
@@ -252,7 +263,7 @@ TEST_F (PipelineApps, LabelFieldIsSegmentsOnlyOnRequest)
   EXPECT_EQ (j_default, j_plain);
   // With the flag the labels are the segments (refined by Alg. 1): another result.
   EXPECT_NE (j_flag, j_plain);
-  ASSERT_EQ (run (std::string (CLASSIFY) + " --help", &out, &err), 0);
+  ASSERT_EQ (runForExitCode (kClassify, {"--help"}, &out, &err), 0);
   EXPECT_NE (out.find ("--segments-from-label"), std::string::npos);
 }
 
@@ -261,11 +272,14 @@ TEST_F (PipelineApps, GapReport)
   const std::string ds = kWork + "/ds", real = kWork + "/gap_real";
   std::string out, err;
   // "Real" objects: a second synthetic dataset of another seed and no ball category.
-  ASSERT_EQ (run (std::string (SYNTH) + " --out " + real + " --scans-per-category 3 --categories box,can --seed 5"), 0);
-  ASSERT_EQ (run (std::string (GAP) + " --synthetic " + ds + " --real " + real + " --json " + kWork +
-                      "/gap.json --html " + kWork + "/gap.html",
-                  &out, &err),
-             0)
+  ASSERT_EQ (
+      runForExitCode (kSynth, {"--out", real, "--scans-per-category", "3", "--categories", "box,can", "--seed", "5"}),
+      0);
+  ASSERT_EQ (
+      runForExitCode (kGap,
+                      {"--synthetic", ds, "--real", real, "--json", kWork + "/gap.json", "--html", kWork + "/gap.html"},
+                      &out, &err),
+      0)
       << err;
   EXPECT_NE (out.find ("== box"), std::string::npos) << out;
   const auto j = nlohmann::json::parse (slurp (kWork + "/gap.json"));
@@ -280,10 +294,9 @@ TEST_F (PipelineApps, GapReport)
   EXPECT_FALSE (box["real"]["nn_distance"].empty ());
   EXPECT_NE (slurp (kWork + "/gap.html").find ("<svg"), std::string::npos);
   // Bad usage and bad input: exit 2, nothing written.
-  EXPECT_EQ (run (std::string (GAP) + " --synthetic " + ds, &out, &err), 2);
-  EXPECT_EQ (run (std::string (GAP) + " --synthetic " + ds + " --real " + kWork + "/missing", &out, &err), 2);
-  EXPECT_EQ (run (std::string (GAP) + " --synthetic " + ds + " --real " + real + " --json " + kWork + "/no/dir/g.json",
-                  &out, &err),
+  EXPECT_EQ (runForExitCode (kGap, {"--synthetic", ds}, &out, &err), 2);
+  EXPECT_EQ (runForExitCode (kGap, {"--synthetic", ds, "--real", kWork + "/missing"}, &out, &err), 2);
+  EXPECT_EQ (runForExitCode (kGap, {"--synthetic", ds, "--real", real, "--json", kWork + "/no/dir/g.json"}, &out, &err),
              2);
   EXPECT_FALSE (exists (kWork + "/no"));
 }
@@ -292,15 +305,16 @@ TEST_F (PipelineApps, EvalExtraTrainJoinsTheTrainingSideOnly)
 {
   const std::string ds = kWork + "/ds", more = kWork + "/extra_train";
   std::string out, err;
-  ASSERT_EQ (run (std::string (SYNTH) + " --out " + more + " --scans-per-category 3 --categories plate,ball --seed 9"),
+  ASSERT_EQ (runForExitCode (kSynth,
+                             {"--out", more, "--scans-per-category", "3", "--categories", "plate,ball", "--seed", "9"}),
              0);
   ASSERT_EQ (
-      run (std::string (EVAL) + " --dataset " + ds + " --methods esf_nn --report " + kWork + "/plain.json", &out, &err),
+      runForExitCode (kEval, {"--dataset", ds, "--methods", "esf_nn", "--report", kWork + "/plain.json"}, &out, &err),
       0)
       << err;
-  ASSERT_EQ (run (std::string (EVAL) + " --dataset " + ds + " --methods esf_nn --extra-train " + more + " --report " +
-                      kWork + "/xt.json",
-                  &out, &err),
+  ASSERT_EQ (runForExitCode (
+                 kEval, {"--dataset", ds, "--methods", "esf_nn", "--extra-train", more, "--report", kWork + "/xt.json"},
+                 &out, &err),
              0)
       << err;
   const auto plain = nlohmann::json::parse (slurp (kWork + "/plain.json"));
@@ -325,7 +339,7 @@ TEST_F (PipelineApps, EvalExtraTrainJoinsTheTrainingSideOnly)
   for (const auto& n : xt["protocol"]["notes"])
     noted = noted || n.get<std::string> ().find ("--extra-train") != std::string::npos;
   EXPECT_TRUE (noted);
-  EXPECT_EQ (run (std::string (EVAL) + " --dataset " + ds + " --extra-train " + kWork + "/missing", &out, &err), 2);
+  EXPECT_EQ (runForExitCode (kEval, {"--dataset", ds, "--extra-train", kWork + "/missing"}, &out, &err), 2);
 }
 
 TEST_F (PipelineApps, IncrementalLearningEqualsMergingAShard)
@@ -334,22 +348,19 @@ TEST_F (PipelineApps, IncrementalLearningEqualsMergingAShard)
   // the paper's incremental learning keeps the dictionary and adds prototypes.
   const std::string ds = kWork + "/ds", more = kWork + "/more", base = kWork + "/base.smh";
   std::string out, err;
-  ASSERT_EQ (
-      run (std::string (SYNTH) + " --out " + more + " --scans-per-category 2 --categories ball,box,can --seed 3"), 0);
-  ASSERT_EQ (run (std::string (TRAIN) + " --dataset " + ds + " --model " + base, &out, &err), 0) << err;
-  ASSERT_EQ (
-      run (std::string (TRAIN) + " --dataset " + more + " --model " + kWork + "/incr.smh --incremental-from " + base,
-           &out, &err),
-      0)
-      << err;
-  ASSERT_EQ (
-      run (std::string (TRAIN) + " --dataset " + more + " --model " + kWork + "/shard.smh --dictionary-from " + base,
-           &out, &err),
-      0)
-      << err;
-  ASSERT_EQ (run (std::string (MERGE) + " --out " + kWork + "/merged_incr.smh " + base + " " + kWork + "/shard.smh",
-                  &out, &err),
+  ASSERT_EQ (runForExitCode (
+                 kSynth, {"--out", more, "--scans-per-category", "2", "--categories", "ball,box,can", "--seed", "3"}),
+             0);
+  ASSERT_EQ (runForExitCode (kTrain, {"--dataset", ds, "--model", base}, &out, &err), 0) << err;
+  ASSERT_EQ (runForExitCode (kTrain, {"--dataset", more, "--model", kWork + "/incr.smh", "--incremental-from", base},
+                             &out, &err),
              0)
+      << err;
+  ASSERT_EQ (runForExitCode (kTrain, {"--dataset", more, "--model", kWork + "/shard.smh", "--dictionary-from", base},
+                             &out, &err),
+             0)
+      << err;
+  ASSERT_EQ (runForExitCode (kMerge, {"--out", kWork + "/merged_incr.smh", base, kWork + "/shard.smh"}, &out, &err), 0)
       << err;
   // Same learned model; the familiarity records differ (see ShapeMotifModel::learnedBytes).
   pcl::shape_motif::ShapeMotifModel incr, merged, before;
@@ -360,16 +371,18 @@ TEST_F (PipelineApps, IncrementalLearningEqualsMergingAShard)
   EXPECT_EQ (incr.learnedBytes (), merged.learnedBytes ());
   EXPECT_EQ (incr.getFamiliarityModel ().count (), merged.getFamiliarityModel ().count ());
   // A category the model does not know, or parameters given with it: exit 2, nothing written.
-  ASSERT_EQ (run (std::string (SYNTH) + " --out " + kWork + "/plates --scans-per-category 1 --categories plate"), 0);
-  EXPECT_EQ (run (std::string (TRAIN) + " --dataset " + kWork + "/plates --model " + kWork +
-                      "/x.smh --incremental-from " + base,
-                  &out, &err),
+  ASSERT_EQ (
+      runForExitCode (kSynth, {"--out", kWork + "/plates", "--scans-per-category", "1", "--categories", "plate"}), 0);
+  EXPECT_EQ (runForExitCode (kTrain,
+                             {"--dataset", kWork + "/plates", "--model", kWork + "/x.smh", "--incremental-from", base},
+                             &out, &err),
              2);
   EXPECT_NE (err.find ("plate"), std::string::npos) << err;
-  EXPECT_EQ (run (std::string (TRAIN) + " --dataset " + more + " --model " + kWork +
-                      "/x.smh --sigma 0.01 --incremental-from " + base,
-                  &out, &err),
-             2);
+  EXPECT_EQ (
+      runForExitCode (kTrain,
+                      {"--dataset", more, "--model", kWork + "/x.smh", "--sigma", "0.01", "--incremental-from", base},
+                      &out, &err),
+      2);
   EXPECT_FALSE (exists (kWork + "/x.smh"));
 }
 
@@ -380,9 +393,10 @@ TEST_F (PipelineApps, CondensedModelsTrainMergeAndClassify)
   // the union's counts, and a bad radius is bad usage.
   const std::string ds = kWork + "/ds", more = kWork + "/more_c", model = kWork + "/condensed.smh";
   std::string out, err;
-  ASSERT_EQ (run (std::string (TRAIN) + " --dataset " + ds + " --model " + model +
-                      " --condense-radius 0.08 --summary " + kWork + "/condensed.json",
-                  &out, &err),
+  ASSERT_EQ (runForExitCode (kTrain,
+                             {"--dataset", ds, "--model", model, "--condense-radius", "0.08", "--summary",
+                              kWork + "/condensed.json"},
+                             &out, &err),
              0)
       << err;
   EXPECT_NE (out.find ("prototypes for"), std::string::npos) << out;
@@ -401,16 +415,14 @@ TEST_F (PipelineApps, CondensedModelsTrainMergeAndClassify)
   ASSERT_TRUE (m.load (model));
   EXPECT_EQ (m.getParameters ().condense_radius, 0.08);
 
-  ASSERT_EQ (
-      run (std::string (SYNTH) + " --out " + more + " --scans-per-category 2 --categories ball,box,can --seed 5"), 0);
-  ASSERT_EQ (
-      run (std::string (TRAIN) + " --dataset " + more + " --model " + kWork + "/shard_c.smh --dictionary-from " + model,
-           &out, &err),
-      0)
-      << err;
-  ASSERT_EQ (run (std::string (MERGE) + " --out " + kWork + "/merged_c.smh " + model + " " + kWork + "/shard_c.smh",
-                  &out, &err),
+  ASSERT_EQ (runForExitCode (
+                 kSynth, {"--out", more, "--scans-per-category", "2", "--categories", "ball,box,can", "--seed", "5"}),
+             0);
+  ASSERT_EQ (runForExitCode (kTrain, {"--dataset", more, "--model", kWork + "/shard_c.smh", "--dictionary-from", model},
+                             &out, &err),
              0)
+      << err;
+  ASSERT_EQ (runForExitCode (kMerge, {"--out", kWork + "/merged_c.smh", model, kWork + "/shard_c.smh"}, &out, &err), 0)
       << err;
   pcl::shape_motif::ShapeMotifModel merged, shard;
   ASSERT_TRUE (merged.load (kWork + "/merged_c.smh"));
@@ -427,18 +439,17 @@ TEST_F (PipelineApps, CondensedModelsTrainMergeAndClassify)
     }
     EXPECT_EQ (c, a + b) << "hierarchy " << h;
   }
-  ASSERT_EQ (
-      run (std::string (CLASSIFY) + " --model " + kWork + "/merged_c.smh --json " + more + "/ball/*.pcd", &out, &err),
-      0)
-      << err;
+  std::vector<std::string> classify{"--model", kWork + "/merged_c.smh", "--json"};
+  const auto balls = globbed (more + "/ball/*.pcd");
+  classify.insert (classify.end (), balls.begin (), balls.end ());
+  ASSERT_EQ (runForExitCode (kClassify, classify, &out, &err), 0) << err;
   EXPECT_NE (out.find ("\"label\""), std::string::npos);
 
   for (const char* bad : {"-0.1", "1.5", "nan"})
   {
-    EXPECT_EQ (
-        run (std::string (TRAIN) + " --dataset " + ds + " --model " + kWork + "/bad_c.smh --condense-radius " + bad,
-             &out, &err),
-        2)
+    EXPECT_EQ (runForExitCode (kTrain, {"--dataset", ds, "--model", kWork + "/bad_c.smh", "--condense-radius", bad},
+                               &out, &err),
+               2)
         << bad;
     EXPECT_FALSE (exists (kWork + "/bad_c.smh"));
   }

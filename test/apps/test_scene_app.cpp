@@ -2,6 +2,8 @@
 // shape_motif_train, built once into the build folder), a composed synthetic
 // scene (plane + two training objects), mOSD learn scenes, bad usage.
 
+#include "common/run_app.h"
+#include "common/temp_dir.h"
 #include "test_utils.h"
 
 #include <pcl_shape_motif/dataset.h>
@@ -20,7 +22,6 @@
 #include <fcntl.h>
 #include <sys/file.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -40,39 +41,13 @@
 namespace
 {
 using pcl::shape_motif::test::fileExists;
+using pcl::shape_motif::test::removeTree;
+using pcl::shape_motif::test::runForExitCode;
 
 const std::string kWork = SHAPE_MOTIF_SCENE_WORK_DIR;
-
-std::string
-quote (const std::string& s)
-{
-  std::string q = "'";
-  for (char c : s)
-    q += c == '\'' ? std::string ("'\\''") : std::string (1, c);
-  return q + "'";
-}
-
-/// Runs \a cmd (stdout and stderr captured); returns its exit code.
-int
-run (const std::string& cmd, std::string* out = nullptr, std::string* err = nullptr)
-{
-  static int counter = 0;
-  const std::string base = kWork + "/run." + std::to_string (::getpid ()) + "." + std::to_string (counter++);
-  const int rc = std::system ((cmd + " >" + quote (base + ".out") + " 2>" + quote (base + ".err")).c_str ());
-  auto slurp = [] (const std::string& path) {
-    std::ifstream in (path);
-    std::stringstream ss;
-    ss << in.rdbuf ();
-    return ss.str ();
-  };
-  if (out)
-    *out = slurp (base + ".out");
-  if (err)
-    *err = slurp (base + ".err");
-  std::remove ((base + ".out").c_str ());
-  std::remove ((base + ".err").c_str ());
-  return WIFEXITED (rc) ? WEXITSTATUS (rc) : -1;
-}
+const std::string kScene = PCL_SHAPE_MOTIF_APP_SCENE;
+const std::string kSynth = PCL_SHAPE_MOTIF_APP_SYNTH;
+const std::string kTrain = PCL_SHAPE_MOTIF_APP_TRAIN;
 
 double
 mtime (const std::string& path)
@@ -129,33 +104,33 @@ protected:
   static void
   buildModel ()
   {
-    const double apps = std::max (mtime (SHAPE_MOTIF_SYNTH_APP), mtime (SHAPE_MOTIF_TRAIN_APP));
+    const double apps = std::max (mtime (kSynth), mtime (kTrain));
     if (mtime (modelPath ()) > apps && mtime (datasetDir () + "/index.csv") > apps)
       return;
     const std::string mine = kWork + "/build." + std::to_string (::getpid ());
-    std::system (("rm -rf " + quote (mine)).c_str ());
+    removeTree (mine);
     ::mkdir (mine.c_str (), 0755);
     std::string err;
     setup_error_.clear ();
-    if (run (quote (SHAPE_MOTIF_SYNTH_APP) + " --out " + quote (mine + "/dataset") +
-                 " --scans-per-category 6 --instances-per-category 3 --categories box,can,ball --threads 2",
-             nullptr, &err) != 0)
+    if (runForExitCode (kSynth,
+                        {"--out", mine + "/dataset", "--scans-per-category", "6", "--instances-per-category", "3",
+                         "--categories", "box,can,ball", "--threads", "2"},
+                        nullptr, &err) != 0)
     {
       setup_error_ = "shape_motif_synth failed: " + err;
       return;
     }
-    if (run (quote (SHAPE_MOTIF_TRAIN_APP) + " --dataset " + quote (mine + "/dataset") + " --model " +
-                 quote (mine + "/tiny.smh") + " --threads 2",
-             nullptr, &err) != 0)
+    if (runForExitCode (kTrain, {"--dataset", mine + "/dataset", "--model", mine + "/tiny.smh", "--threads", "2"},
+                        nullptr, &err) != 0)
     {
       setup_error_ = "shape_motif_train failed: " + err;
       return;
     }
     // Dataset first, model last: a model newer than the apps implies a dataset.
-    std::system (("rm -rf " + quote (datasetDir ())).c_str ());
+    removeTree (datasetDir ());
     std::rename ((mine + "/dataset").c_str (), datasetDir ().c_str ());
     std::rename ((mine + "/tiny.smh").c_str (), modelPath ().c_str ());
-    std::system (("rm -rf " + quote (mine)).c_str ());
+    removeTree (mine);
   }
 
   void
@@ -165,17 +140,20 @@ protected:
     ASSERT_TRUE (fileExists (modelPath ()));
   }
 
-  static std::string
-  scene (const std::string& model, const std::string& scene_path, const std::string& out, const std::string& extra = "")
+  /// Arguments of shape_motif_scene (an empty path: that option left out).
+  static std::vector<std::string>
+  scene (const std::string& model, const std::string& scene_path, const std::string& out,
+         const std::vector<std::string>& extra = {})
   {
-    std::string cmd = quote (SHAPE_MOTIF_SCENE_APP);
+    std::vector<std::string> args;
     if (!model.empty ())
-      cmd += " --model " + quote (model);
+      args.insert (args.end (), {"--model", model});
     if (!scene_path.empty ())
-      cmd += " --scene " + quote (scene_path);
+      args.insert (args.end (), {"--scene", scene_path});
     if (!out.empty ())
-      cmd += " --out " + quote (out);
-    return cmd + " " + extra;
+      args.insert (args.end (), {"--out", out});
+    args.insert (args.end (), extra.begin (), extra.end ());
+    return args;
   }
 
   static std::string setup_error_;
@@ -402,7 +380,7 @@ const std::vector<std::string> kTinyCategories{"ball", "box", "can"}; // sorted 
 TEST_F (SceneApp, Help)
 {
   std::string out;
-  EXPECT_EQ (run (quote (SHAPE_MOTIF_SCENE_APP) + " --help", &out), 0);
+  EXPECT_EQ (runForExitCode (kScene, {"--help"}, &out), 0);
   EXPECT_NE (out.find ("label = category index + 1"), std::string::npos) << out;
 }
 
@@ -414,7 +392,9 @@ TEST_F (SceneApp, ComposedSceneTwoObjects)
   ASSERT_GT (finite, 0u) << "could not compose the scene";
   std::remove (out_path.c_str ());
   std::string out, err;
-  ASSERT_EQ (run (scene (modelPath (), scene_path, out_path, "--json --threads 2"), &out, &err), 0) << err;
+  ASSERT_EQ (
+      runForExitCode (kScene, scene (modelPath (), scene_path, out_path, {"--json", "--threads", "2"}), &out, &err), 0)
+      << err;
   const auto lines = parseLines (out);
   ASSERT_GE (lines.size (), 2u) << out << err;
 
@@ -444,12 +424,17 @@ TEST_F (SceneApp, ComposedSceneTwoObjects)
 
   // Deterministic whatever the thread count.
   std::string out1;
-  ASSERT_EQ (run (scene (modelPath (), scene_path, kWork + "/composed_out1.pcd", "--json --threads 1"), &out1), 0);
+  ASSERT_EQ (
+      runForExitCode (
+          kScene, scene (modelPath (), scene_path, kWork + "/composed_out1.pcd", {"--json", "--threads", "1"}), &out1),
+      0);
   EXPECT_EQ (out1, out);
 
   // Human-readable mode: one line per candidate.
   std::string text;
-  ASSERT_EQ (run (scene (modelPath (), scene_path, kWork + "/composed_out1.pcd", "--threads 2"), &text), 0);
+  ASSERT_EQ (runForExitCode (kScene, scene (modelPath (), scene_path, kWork + "/composed_out1.pcd", {"--threads", "2"}),
+                             &text),
+             0);
   EXPECT_EQ (static_cast<std::size_t> (std::count (text.begin (), text.end (), '\n')), lines.size ()) << text;
   EXPECT_NE (text.find ("candidate 0:"), std::string::npos) << text;
 }
@@ -465,7 +450,7 @@ TEST_F (SceneApp, PlaneOnlySceneHasNoCandidates)
   ASSERT_EQ (pcl::io::savePCDFileBinary (scene_path, plane), 0);
   std::remove (out_path.c_str ());
   std::string out, err;
-  EXPECT_EQ (run (scene (modelPath (), scene_path, out_path, "--json"), &out, &err), 0) << err;
+  EXPECT_EQ (runForExitCode (kScene, scene (modelPath (), scene_path, out_path, {"--json"}), &out, &err), 0) << err;
   EXPECT_TRUE (out.empty ()) << out;
   EXPECT_NE (err.find ("no object candidates"), std::string::npos) << err;
   pcl::PointCloud<pcl::PointXYZRGBL> cloud;
@@ -490,7 +475,11 @@ TEST_F (SceneApp, NoPlaneFoundContinues)
     }
   ASSERT_EQ (pcl::io::savePCDFileBinary (scene_path, blobs), 0);
   std::string out, err;
-  ASSERT_EQ (run (scene (modelPath (), scene_path, out_path, "--json --min-plane-fraction 0.6"), &out, &err), 0) << err;
+  ASSERT_EQ (runForExitCode (kScene,
+                             scene (modelPath (), scene_path, out_path, {"--json", "--min-plane-fraction", "0.6"}),
+                             &out, &err),
+             0)
+      << err;
   EXPECT_NE (err.find ("no plane found"), std::string::npos) << err;
   const auto lines = parseLines (out);
   EXPECT_EQ (lines.size (), 2u) << out;
@@ -510,7 +499,10 @@ TEST_F (SceneApp, MosdLearnScenes)
     const std::string out_path = kWork + "/" + name + "_out.pcd";
     std::remove (out_path.c_str ());
     std::string out, err;
-    ASSERT_EQ (run (scene (modelPath (), scene_path, out_path, "--json --threads 2"), &out, &err), 0) << name << err;
+    ASSERT_EQ (
+        runForExitCode (kScene, scene (modelPath (), scene_path, out_path, {"--json", "--threads", "2"}), &out, &err),
+        0)
+        << name << err;
     const auto lines = parseLines (out);
     EXPECT_GE (lines.size (), 1u) << name << "\n" << err;
     pcl::PointCloud<pcl::PointXYZ> input;
@@ -566,7 +558,8 @@ TEST_F (SceneApp, BadUsageExitsTwoWithoutOutput)
   }
   struct Case
   {
-    std::string what, cmd;
+    std::string what;
+    std::vector<std::string> args;
   };
   const std::vector<Case> cases{
       {"missing --model", scene ("", good_scene, out_path)},
@@ -579,21 +572,23 @@ TEST_F (SceneApp, BadUsageExitsTwoWithoutOutput)
       {"scene not a PCD", scene (modelPath (), text_scene, out_path)},
       {"scene without x/y/z", scene (modelPath (), no_xyz, out_path)},
       {"scene without finite points", scene (modelPath (), all_nan, out_path)},
-      {"bad --min-confidence", scene (modelPath (), good_scene, out_path, "--min-confidence 1.5")},
-      {"unknown option", scene (modelPath (), good_scene, out_path, "--frobnicate")},
+      {"bad --min-confidence", scene (modelPath (), good_scene, out_path, {"--min-confidence", "1.5"})},
+      {"unknown option", scene (modelPath (), good_scene, out_path, {"--frobnicate"})},
   };
   for (const auto& c : cases)
   {
     std::remove (out_path.c_str ());
     std::string err;
-    EXPECT_EQ (run (c.cmd, nullptr, &err), 2) << c.what << ": " << err;
+    EXPECT_EQ (runForExitCode (kScene, c.args, nullptr, &err), 2) << c.what << ": " << err;
     EXPECT_FALSE (fileExists (out_path)) << c.what;
     // One line naming the problem.
     EXPECT_EQ (std::count (err.begin (), err.end (), '\n'), 1) << c.what << ": " << err;
   }
   // --out in a missing folder: 2, checked before any work, nothing created.
   std::string err;
-  EXPECT_EQ (run (scene (modelPath (), good_scene, kWork + "/no_such_dir/out.pcd"), nullptr, &err), 2) << err;
+  EXPECT_EQ (runForExitCode (kScene, scene (modelPath (), good_scene, kWork + "/no_such_dir/out.pcd"), nullptr, &err),
+             2)
+      << err;
   EXPECT_FALSE (fileExists (kWork + "/no_such_dir"));
   EXPECT_NE (err.find ("no_such_dir"), std::string::npos) << err;
 }

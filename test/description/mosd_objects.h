@@ -1,7 +1,8 @@
 #pragma once
 // Test/measurement helper: mOSD learn objects with ground-truth segments
 // (each distinct part label = one segment), while the segmentation stage is
-// developed separately. Also small synthetic planar / curved clouds.
+// developed separately. (The synthetic planar / curved segments are in
+// test/common/test_shapes.h.)
 
 #include <pcl_shape_motif/labeled_scene.h>
 #include <pcl_shape_motif/segment_graph.h>
@@ -211,60 +212,6 @@ isPlanarSegment (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::Indices
     return false;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> es (cov);
   return std::sqrt (std::max (0.0f, es.eigenvalues ()[0])) < rms;
-}
-
-// ---- synthetic clouds (metres, 5 mm spacing, Gaussian noise) ----
-
-/// Noisy square patch of side \a side in a plane through \a origin spanned by u, v.
-inline void
-addPlane (pcl::PointCloud<pcl::PointXYZ>& cloud, pcl::Indices& seg, const Eigen::Vector3f& origin,
-          const Eigen::Vector3f& u, const Eigen::Vector3f& v, float side, float noise, std::mt19937& gen)
-{
-  std::normal_distribution<float> n (0.0f, noise);
-  const Eigen::Vector3f normal = u.cross (v).normalized ();
-  for (float a = 0.0f; a <= side; a += 0.005f)
-    for (float b = 0.0f; b <= side; b += 0.005f)
-    {
-      const Eigen::Vector3f p = origin + a * u.normalized () + b * v.normalized () + n (gen) * normal;
-      seg.push_back (static_cast<pcl::index_t> (cloud.size ()));
-      cloud.push_back (pcl::PointXYZ (p.x (), p.y (), p.z ()));
-    }
-}
-
-/// Noisy half cylinder side (facing -z, as a camera sees it) of radius r, height h.
-inline void
-addCylinder (pcl::PointCloud<pcl::PointXYZ>& cloud, pcl::Indices& seg, const Eigen::Vector3f& centre, float r, float h,
-             float noise, std::mt19937& gen)
-{
-  std::normal_distribution<float> n (0.0f, noise);
-  const float step = 0.005f / r;
-  for (float t = static_cast<float> (M_PI); t <= 2.0f * static_cast<float> (M_PI); t += step)
-    for (float y = 0.0f; y <= h; y += 0.005f)
-    {
-      const float rr = r + n (gen);
-      seg.push_back (static_cast<pcl::index_t> (cloud.size ()));
-      cloud.push_back (
-          pcl::PointXYZ (centre.x () + rr * std::cos (t), centre.y () + y, centre.z () + rr * std::sin (t)));
-    }
-}
-
-/// Noisy front hemisphere (facing -z) of radius r.
-inline void
-addSphere (pcl::PointCloud<pcl::PointXYZ>& cloud, pcl::Indices& seg, const Eigen::Vector3f& centre, float r,
-           float noise, std::mt19937& gen)
-{
-  std::normal_distribution<float> n (0.0f, noise);
-  for (float x = -r; x <= r; x += 0.005f)
-    for (float y = -r; y <= r; y += 0.005f)
-    {
-      const float q = r * r - x * x - y * y;
-      if (q < 0.0f)
-        continue;
-      const float rr = r + n (gen);
-      const Eigen::Vector3f d = Eigen::Vector3f (x, y, -std::sqrt (q)).normalized ();
-      seg.push_back (static_cast<pcl::index_t> (cloud.size ()));
-      cloud.push_back (pcl::PointXYZ (centre.x () + rr * d.x (), centre.y () + rr * d.y (), centre.z () + rr * d.z ()));
-    }
 }
 
 } // namespace test

@@ -7,6 +7,7 @@
 #include <pcl_shape_motif/hierarchical_dictionary.h>
 #include <pcl_shape_motif/segment_description.h>
 
+#include "common/test_shapes.h"
 #include "description/mosd_objects.h"
 #include "test_utils.h"
 

@@ -5,9 +5,4 @@ shape_motif_add_gtest(test_evaluation
   test_dataset.cpp)
 target_link_libraries(test_evaluation PRIVATE nlohmann_json::nlohmann_json)
 # The app tests run the built app; skip (not fail) when apps are disabled.
-if(TARGET shape_motif_extract)
-  add_dependencies(test_evaluation shape_motif_extract)
-endif()
-if(TARGET shape_motif_eval)
-  add_dependencies(test_evaluation shape_motif_eval)
-endif()
+shape_motif_test_apps(test_evaluation extract eval)

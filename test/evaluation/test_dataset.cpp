@@ -2,12 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include "common/run_app.h"
 #include "common/temp_dir.h"
 
 #include <pcl_shape_motif/dataset.h>
 #include <pcl_shape_motif/voxel_grid.h>
 
-#include "synthetic_shapes.h"
+#include "common/test_shapes.h"
 #include "test_utils.h"
 
 #include <nlohmann/json.hpp>
@@ -19,12 +20,13 @@
 #include <cstdlib>
 #include <fstream>
 #include <sys/stat.h>
-#include <sys/wait.h>
 
 using namespace pcl::shape_motif;
 
 namespace
 {
+using test::runForExitCode;
+
 std::string
 makeTempDir ()
 {
@@ -75,13 +77,6 @@ writeXyzBinary (const std::string& path, int n)
     c.push_back (p);
   }
   pcl::io::savePCDFileBinary (path, c);
-}
-
-int
-run (const std::string& cmd)
-{
-  const int rc = std::system ((cmd + " >/dev/null 2>&1").c_str ());
-  return WIFEXITED (rc) ? WEXITSTATUS (rc) : -1;
 }
 } // namespace
 
@@ -206,7 +201,7 @@ namespace
 std::string
 extractApp ()
 {
-  return std::string (PCL_SHAPE_MOTIF_BINARY_DIR) + "/apps/shape_motif_extract";
+  return PCL_SHAPE_MOTIF_APP_EXTRACT;
 }
 } // namespace
 
@@ -217,14 +212,14 @@ TEST (ExtractApp, BadUsageExitsTwo)
   const std::string app = extractApp ();
   const std::string d = makeTempDir ();
   writeText (d + "/garbage.pcd", "hello\nworld\n");
-  EXPECT_EQ (run (app + " --help"), 0);
-  EXPECT_EQ (run (app), 2);
-  EXPECT_EQ (run (app + " --out " + d + "/o"), 2);
-  EXPECT_EQ (run (app + " --scene " + d + "/missing.pcd --out " + d + "/o"), 2);
-  EXPECT_EQ (run (app + " --scene " + d + "/garbage.pcd --out " + d + "/o"), 2);
-  EXPECT_EQ (run (app + " --scene " + d + "/garbage.pcd --out " + d + "/o --category ../up"), 2);
-  EXPECT_EQ (run (app + " --scene a.pcd --scenes " + d + " --out " + d + "/o"), 2);
-  EXPECT_EQ (run (app + " --bogus"), 2);
+  EXPECT_EQ (runForExitCode (app, {"--help"}), 0);
+  EXPECT_EQ (runForExitCode (app), 2);
+  EXPECT_EQ (runForExitCode (app, {"--out", d + "/o"}), 2);
+  EXPECT_EQ (runForExitCode (app, {"--scene", d + "/missing.pcd", "--out", d + "/o"}), 2);
+  EXPECT_EQ (runForExitCode (app, {"--scene", d + "/garbage.pcd", "--out", d + "/o"}), 2);
+  EXPECT_EQ (runForExitCode (app, {"--scene", d + "/garbage.pcd", "--out", d + "/o", "--category", "../up"}), 2);
+  EXPECT_EQ (runForExitCode (app, {"--scene", "a.pcd", "--scenes", d, "--out", d + "/o"}), 2);
+  EXPECT_EQ (runForExitCode (app, {"--bogus"}), 2);
   EXPECT_FALSE (test::fileExists (d + "/o"));
 }
 
@@ -235,12 +230,15 @@ TEST (ExtractApp, XyzOnlyAndVoxelGrid)
     GTEST_SKIP () << "shape_motif_extract not built";
   const std::string d = makeTempDir ();
   const std::string scene = test::mosdDir () + "/learn0.pcd";
-  EXPECT_EQ (run (extractApp () + " --scene " + scene + " --out " + d + "/bad --leaf 0.005"), 2); // labels not averaged
-  EXPECT_EQ (run (extractApp () + " --scene " + scene + " --out " + d + "/bad --xyz-only --leaf -1"), 2);
+  EXPECT_EQ (runForExitCode (extractApp (), {"--scene", scene, "--out", d + "/bad", "--leaf", "0.005"}),
+             2); // labels not averaged
+  EXPECT_EQ (runForExitCode (extractApp (), {"--scene", scene, "--out", d + "/bad", "--xyz-only", "--leaf", "-1"}), 2);
   EXPECT_FALSE (test::fileExists (d + "/bad"));
-  ASSERT_EQ (run (extractApp () + " --scene " + scene + " --out " + d + "/full --category box"), 0);
-  ASSERT_EQ (run (extractApp () + " --scene " + scene + " --out " + d + "/xyz --category box --xyz-only"), 0);
-  ASSERT_EQ (run (extractApp () + " --scene " + scene + " --out " + d + "/vox --category box --xyz-only --leaf 0.005"),
+  ASSERT_EQ (runForExitCode (extractApp (), {"--scene", scene, "--out", d + "/full", "--category", "box"}), 0);
+  ASSERT_EQ (runForExitCode (extractApp (), {"--scene", scene, "--out", d + "/xyz", "--category", "box", "--xyz-only"}),
+             0);
+  ASSERT_EQ (runForExitCode (extractApp (), {"--scene", scene, "--out", d + "/vox", "--category", "box", "--xyz-only",
+                                             "--leaf", "0.005"}),
              0);
   DatasetLoadOptions with_labels;
   with_labels.segments_from_label = true;
@@ -273,7 +271,7 @@ TEST (ExtractApp, SplitsAnMosdLearnScene)
     GTEST_SKIP () << "shape_motif_extract not built";
   const std::string d = makeTempDir ();
   const std::string scene = test::mosdDir () + "/learn0.pcd";
-  ASSERT_EQ (run (extractApp () + " --scene " + scene + " --out " + d + " --category box"), 0);
+  ASSERT_EQ (runForExitCode (extractApp (), {"--scene", scene, "--out", d, "--category", "box"}), 0);
   Dataset ds;
   std::string error;
   DatasetLoadOptions with_labels;
@@ -296,9 +294,9 @@ TEST (ExtractApp, SplitsAnMosdLearnScene)
   // Never clobbers: a second run into the same folder fails and changes nothing.
   struct stat before;
   ASSERT_EQ (::stat (ds.objects[0].path.c_str (), &before), 0);
-  EXPECT_EQ (run (extractApp () + " --scene " + scene + " --out " + d + " --category box"), 2);
+  EXPECT_EQ (runForExitCode (extractApp (), {"--scene", scene, "--out", d, "--category", "box"}), 2);
   // Default category.
-  ASSERT_EQ (run (extractApp () + " --scene " + scene + " --out " + d + "/u"), 0);
+  ASSERT_EQ (runForExitCode (extractApp (), {"--scene", scene, "--out", d + "/u"}), 0);
   EXPECT_TRUE (test::fileExists (d + "/u/unknown/learn0_" + std::to_string (ds.objects[0].labels[0] / 10) + ".pcd"));
 }
 
@@ -309,7 +307,7 @@ namespace
 std::string
 evalApp ()
 {
-  return std::string (PCL_SHAPE_MOTIF_BINARY_DIR) + "/apps/shape_motif_eval";
+  return PCL_SHAPE_MOTIF_APP_EVAL;
 }
 
 /// DIR/{ball,box}/<i>.pcd of generated spheres and boxes.
@@ -324,7 +322,7 @@ makeShapeDataset (int per_class, unsigned seed)
     mkdirs (d + "/" + names[shape]);
     for (int i = 0; i < per_class; ++i)
       pcl::io::savePCDFileBinary (d + "/" + names[shape] + "/obj" + std::to_string (i) + ".pcd",
-                                  *shape_motif_test::makeObject (shape, rng, 800));
+                                  *test::makeSampledObject (shape, rng, 800));
   }
   return d;
 }
@@ -336,8 +334,8 @@ TEST (EvalApp, BaselinesEndToEndWithJsonAndHtml)
     GTEST_SKIP () << "shape_motif_eval not built";
   const std::string d = makeShapeDataset (8, 3);
   const std::string out = makeTempDir ();
-  ASSERT_EQ (run (evalApp () + " --dataset " + d + " --repetitions 2 --extra-test " + d + " --report " + out +
-                  "/r.json --html " + out + "/r.html"),
+  ASSERT_EQ (runForExitCode (evalApp (), {"--dataset", d, "--repetitions", "2", "--extra-test", d, "--report",
+                                          out + "/r.json", "--html", out + "/r.html"}),
              0);
   std::ifstream f (out + "/r.json");
   const auto j = nlohmann::json::parse (f);
@@ -364,16 +362,18 @@ TEST (EvalApp, BadUsageExitsTwo)
   if (!test::fileExists (evalApp ()))
     GTEST_SKIP () << "shape_motif_eval not built";
   const std::string d = makeShapeDataset (3, 4);
-  EXPECT_EQ (run (evalApp () + " --help"), 0);
-  EXPECT_EQ (run (evalApp ()), 2);
-  EXPECT_EQ (run (evalApp () + " --dataset /nonexistent"), 2);
-  EXPECT_EQ (run (evalApp () + " --dataset " + d + "/ball"), 2); // no category folders
-  EXPECT_EQ (run (evalApp () + " --dataset " + d + " --methods shape_motif --description-levels 8"), 2);
-  EXPECT_EQ (run (evalApp () + " --dataset " + d + " --methods nope"), 2);
-  EXPECT_EQ (run (evalApp () + " --dataset " + d + " --test-fraction 1.5"), 2);
-  EXPECT_EQ (run (evalApp () + " --dataset " + d + " --repetitions 0"), 2);
-  EXPECT_EQ (run (evalApp () + " --dataset " + d + " --k 0"), 2);
+  EXPECT_EQ (runForExitCode (evalApp (), {"--help"}), 0);
+  EXPECT_EQ (runForExitCode (evalApp ()), 2);
+  EXPECT_EQ (runForExitCode (evalApp (), {"--dataset", "/nonexistent"}), 2);
+  EXPECT_EQ (runForExitCode (evalApp (), {"--dataset", d + "/ball"}), 2); // no category folders
+  EXPECT_EQ (runForExitCode (evalApp (), {"--dataset", d, "--methods", "shape_motif", "--description-levels", "8"}), 2);
+  EXPECT_EQ (runForExitCode (evalApp (), {"--dataset", d, "--methods", "nope"}), 2);
+  EXPECT_EQ (runForExitCode (evalApp (), {"--dataset", d, "--test-fraction", "1.5"}), 2);
+  EXPECT_EQ (runForExitCode (evalApp (), {"--dataset", d, "--repetitions", "0"}), 2);
+  EXPECT_EQ (runForExitCode (evalApp (), {"--dataset", d, "--k", "0"}), 2);
   writeText (d + "/box/bad.pcd", "not a cloud\n");
-  EXPECT_EQ (run (evalApp () + " --dataset " + d + " --methods esf_nn"), 2);
-  EXPECT_EQ (run (evalApp () + " --dataset " + d + " --methods esf_nn --repetitions 1 --skip-bad-files"), 0);
+  EXPECT_EQ (runForExitCode (evalApp (), {"--dataset", d, "--methods", "esf_nn"}), 2);
+  EXPECT_EQ (
+      runForExitCode (evalApp (), {"--dataset", d, "--methods", "esf_nn", "--repetitions", "1", "--skip-bad-files"}),
+      0);
 }

@@ -6,7 +6,6 @@
 #include <pcl_shape_motif/evaluation/baselines.h>
 
 #include "common/test_shapes.h"
-#include "synthetic_shapes.h"
 
 #include <Eigen/Geometry>
 
@@ -20,8 +19,8 @@ using namespace pcl::shape_motif::evaluation;
 
 namespace
 {
-using shape_motif_test::Cloud;
-using shape_motif_test::makeObject;
+using test::Cloud;
+using test::makeSampledObject;
 
 struct ShapeData
 {
@@ -37,7 +36,7 @@ makeShapes (int per_class, unsigned seed)
   for (int shape = 0; shape < 2; ++shape)
     for (int i = 0; i < per_class; ++i)
     {
-      d.clouds->push_back (makeObject (shape, rng));
+      d.clouds->push_back (makeSampledObject (shape, rng));
       d.labels.push_back (shape);
     }
   return d;
@@ -73,7 +72,7 @@ TEST (GlobalBaselines, VfhAndEsfSeparateSpheresFromBoxes)
 TEST (GlobalBaselines, EsfIsDeterministicAndSeeded)
 {
   std::mt19937 rng (1);
-  const Cloud::Ptr c = makeObject (1, rng);
+  const Cloud::Ptr c = makeSampledObject (1, rng);
   Eigen::VectorXf a, b, other;
   std::string error;
   ASSERT_TRUE (computeEsfSignature (*c, a, 42, &error)) << error;
@@ -117,8 +116,8 @@ TEST (GlobalBaselines, DegenerateCloudsFailInsteadOfHanging)
   // A method whose test object has no descriptor rejects it (scores false).
   auto pool = std::make_shared<CloudPool> ();
   std::mt19937 rng (2);
-  pool->push_back (makeObject (0, rng));
-  pool->push_back (makeObject (1, rng));
+  pool->push_back (makeSampledObject (0, rng));
+  pool->push_back (makeSampledObject (1, rng));
   pool->push_back (two.makeShared ());
   GlobalDescriptorNN m (GlobalDescriptorNN::Descriptor::VFH, pool);
   ASSERT_TRUE (m.prepare ({0, 1, 2}, &error));
@@ -247,34 +246,6 @@ struct PrimitiveData
   std::vector<std::size_t> labels;
 };
 
-/// The side of a cylinder (no caps) seen from the origin, axis tilted.
-Cloud::Ptr
-makeCylinderSide (std::mt19937& rng)
-{
-  std::uniform_real_distribution<float> radius (0.03f, 0.06f), height (0.1f, 0.2f), tilt (-0.5f, 0.5f);
-  const float r = radius (rng), h = height (rng);
-  const Eigen::Matrix3f R = (Eigen::AngleAxisf (tilt (rng), Eigen::Vector3f::UnitZ ()) *
-                             Eigen::AngleAxisf (-1.57f + tilt (rng), Eigen::Vector3f::UnitX ()))
-                                .toRotationMatrix ();
-  const Eigen::Vector3f c (0.f, 0.f, 0.8f);
-  auto cloud = std::make_shared<Cloud> ();
-  std::normal_distribution<float> noise (0.f, 0.001f);
-  const float step = 0.003f;
-  const int around = static_cast<int> (2 * M_PI * r / step);
-  for (int j = 0; j < around; ++j)
-  {
-    const float phi = 2.f * static_cast<float> (M_PI) * j / around;
-    const Eigen::Vector3f n (std::cos (phi), std::sin (phi), 0.f);
-    for (float z = -h / 2; z <= h / 2; z += step)
-    {
-      const Eigen::Vector3f p = c + R * (r * n + Eigen::Vector3f (0, 0, z));
-      if ((R * n).dot (-p.normalized ()) > 0.15f)
-        cloud->push_back (pcl::PointXYZ (p.x () + noise (rng), p.y () + noise (rng), p.z () + noise (rng)));
-    }
-  }
-  return cloud;
-}
-
 PrimitiveData
 makePrimitives (int per_class, unsigned seed)
 {
@@ -286,7 +257,7 @@ makePrimitives (int per_class, unsigned seed)
     d.labels.push_back (0);
     d.clouds->push_back (test::makeBox (rng));
     d.labels.push_back (1);
-    d.clouds->push_back (makeCylinderSide (rng));
+    d.clouds->push_back (test::makeCylinderSide (rng));
     d.labels.push_back (2);
   }
   return d;

@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 8), built with -DPCL_SHAPE_MOTIF_FUZZ=ON (clang
+# libFuzzer targets, built with -DPCL_SHAPE_MOTIF_FUZZ=ON (clang
 # only; implies PCL_SHAPE_MOTIF_SANITIZE). Run, e.g. for 60 s each:
 #   build/test/fuzz/fuzz_model_loader -max_total_time=60 test/fuzz/corpus/model
 #   build/test/fuzz/fuzz_object_graph -max_total_time=60 test/fuzz/corpus/cloud

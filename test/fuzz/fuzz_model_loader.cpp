@@ -1,4 +1,4 @@
-// libFuzzer target: the model loader (issue 8).
+// libFuzzer target: the model loader.
 //  - input starting with the magic "PCLSMOTF": a whole model file image for
 //    ShapeMotifModel::fromBytes (envelope checks: magic, version, size, CRC);
 //  - anything else: a payload wrapped into a valid envelope (correct CRC), so

@@ -1,5 +1,5 @@
-// libFuzzer target: object-graph construction from arbitrary small clouds
-// (issue 8). Bytes -> at most 64 points (three int16 per point, +-0.16 m
+// libFuzzer target: object-graph construction from arbitrary small clouds.
+// Bytes -> at most 64 points (three int16 per point, +-0.16 m
 // around z = 0.8 m; a flags byte adds NaN points, given segment labels and
 // normals) -> ShapeMotifHierarchy::describe (voxel grid, segmentation or
 // given labels, Alg. 1, FPFH sums). A successful description must be a

@@ -12,7 +12,7 @@
 #include <pcl_shape_motif/shape_motif_hierarchy.h>
 
 #include "common/model_container.h"
-#include "reliability/reliability_shapes.h"
+#include "common/test_shapes.h"
 
 #include <pcl/console/print.h>
 

@@ -5,9 +5,5 @@ shape_motif_add_gtest(test_reliability_models test_models.cpp)
 # The apps are run as child processes (exit codes, stderr, files written).
 if(TARGET shape_motif_train AND TARGET shape_motif_classify AND TARGET shape_motif_synth)
   shape_motif_add_gtest(test_reliability_apps test_apps.cpp)
-  target_compile_definitions(test_reliability_apps PRIVATE
-    SHAPE_MOTIF_SYNTH_APP="$<TARGET_FILE:shape_motif_synth>"
-    SHAPE_MOTIF_TRAIN_APP="$<TARGET_FILE:shape_motif_train>"
-    SHAPE_MOTIF_CLASSIFY_APP="$<TARGET_FILE:shape_motif_classify>")
-  add_dependencies(test_reliability_apps shape_motif_synth shape_motif_train shape_motif_classify)
+  shape_motif_test_apps(test_reliability_apps synth train classify)
 endif()

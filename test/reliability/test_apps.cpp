@@ -4,6 +4,9 @@
 // classification are byte-identical with 1 and 2 threads.
 #include <gtest/gtest.h>
 
+#include "common/run_app.h"
+#include "common/temp_dir.h"
+
 #include <pcl_shape_motif/atomic_file.h>
 
 #include <pcl/io/pcd_io.h>
@@ -13,7 +16,6 @@
 #include <csignal>
 #include <cstdlib>
 #include <dirent.h>
-#include <fcntl.h>
 #include <fstream>
 #include <random>
 #include <set>
@@ -24,11 +26,9 @@
 
 namespace
 {
-struct AppRun
-{
-  int code = -1;
-  std::string out, err;
-};
+using pcl::shape_motif::test::AppRun;
+using pcl::shape_motif::test::runApp;
+using pcl::shape_motif::test::spawnApp;
 
 std::string
 slurp (const std::string& path)
@@ -36,43 +36,6 @@ slurp (const std::string& path)
   std::string b;
   pcl::shape_motif::readFile (path, b);
   return b;
-}
-
-/// fork/exec \a args; stdout and stderr go to files under \a dir. \a env:
-/// extra "NAME=value" entries. Returns the child's pid (not waited for).
-pid_t
-spawn (const std::vector<std::string>& args, const std::string& dir, const std::vector<std::string>& env = {})
-{
-  const pid_t pid = ::fork ();
-  if (pid == 0)
-  {
-    const int out = ::open ((dir + "/.stdout").c_str (), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err = ::open ((dir + "/.stderr").c_str (), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2 (out, 1);
-    ::dup2 (err, 2);
-    for (const auto& e : env)
-      ::putenv (const_cast<char*> (e.c_str ()));
-    std::vector<char*> argv;
-    for (const auto& a : args)
-      argv.push_back (const_cast<char*> (a.c_str ()));
-    argv.push_back (nullptr);
-    ::execv (argv[0], argv.data ());
-    ::_exit (127);
-  }
-  return pid;
-}
-
-AppRun
-run (const std::vector<std::string>& args, const std::string& dir, const std::vector<std::string>& env = {})
-{
-  AppRun r;
-  const pid_t pid = spawn (args, dir, env);
-  int status = 0;
-  ::waitpid (pid, &status, 0);
-  r.code = WIFEXITED (status) ? WEXITSTATUS (status) : 128 + WTERMSIG (status);
-  r.out = slurp (dir + "/.stdout");
-  r.err = slurp (dir + "/.stderr");
-  return r;
 }
 
 std::size_t
@@ -109,9 +72,9 @@ copyFile (const std::string& from, const std::string& to)
   writeText (to, slurp (from));
 }
 
-const std::string kSynth = SHAPE_MOTIF_SYNTH_APP;
-const std::string kTrain = SHAPE_MOTIF_TRAIN_APP;
-const std::string kClassify = SHAPE_MOTIF_CLASSIFY_APP;
+const std::string kSynth = PCL_SHAPE_MOTIF_APP_SYNTH;
+const std::string kTrain = PCL_SHAPE_MOTIF_APP_TRAIN;
+const std::string kClassify = PCL_SHAPE_MOTIF_APP_CLASSIFY;
 
 class Apps : public ::testing::Test
 {
@@ -119,13 +82,12 @@ protected:
   static void
   SetUpTestSuite ()
   {
-    char tmpl[] = "/tmp/shape_motif_apps_XXXXXX";
-    root_ = ::mkdtemp (tmpl);
+    root_ = pcl::shape_motif::test::makeTempDir ("shape_motif_apps_");
     dataset_ = root_ + "/dataset";
     // Tiny dataset: 2 categories x 3 scans.
-    const AppRun s = run ({kSynth, "--out", dataset_, "--categories", "box,ball", "--scans-per-category", "3",
-                           "--instances-per-category", "2", "--occlusion", "0", "--seed", "3", "--threads", "1"},
-                          root_);
+    const AppRun s =
+        runApp (kSynth, {"--out", dataset_, "--categories", "box,ball", "--scans-per-category", "3",
+                         "--instances-per-category", "2", "--occlusion", "0", "--seed", "3", "--threads", "1"});
     ASSERT_EQ (s.code, 0) << s.err;
     for (const auto& c : listDir (dataset_))
       for (const auto& f : listDir (dataset_ + "/" + c))
@@ -133,19 +95,19 @@ protected:
           files_.push_back (dataset_ + "/" + c + "/" + f);
     ASSERT_GE (files_.size (), 6u);
     model_ = root_ + "/model.smh";
-    const AppRun t = run ({kTrain, "--dataset", dataset_, "--model", model_, "--threads", "2"}, root_);
+    const AppRun t = runApp (kTrain, {"--dataset", dataset_, "--model", model_, "--threads", "2"});
     ASSERT_EQ (t.code, 0) << t.err;
   }
   static void
   TearDownTestSuite ()
   {
-    std::system (("rm -rf '" + root_ + "'").c_str ());
+    pcl::shape_motif::test::removeTree (root_);
   }
 
   static std::vector<std::string>
   classifyArgs (const std::string& model, const std::vector<std::string>& files, const std::string& threads)
   {
-    std::vector<std::string> a{kClassify, "--model", model, "--json", "--threads", threads};
+    std::vector<std::string> a{"--model", model, "--json", "--threads", threads};
     a.insert (a.end (), files.begin (), files.end ());
     return a;
   }
@@ -155,7 +117,7 @@ protected:
   freshDir (const std::string& name)
   {
     const std::string d = root_ + "/" + name;
-    std::system (("rm -rf '" + d + "'").c_str ());
+    pcl::shape_motif::test::removeTree (d);
     ::mkdir (d.c_str (), 0755);
     return d;
   }
@@ -178,16 +140,16 @@ expectBadInput (const AppRun& r, const std::string& names, const char* what)
 TEST_F (Apps, TrainingAndClassificationAreIdenticalWithOneAndTwoThreads)
 {
   const std::string dir = freshDir ("determinism");
-  const AppRun t1 = run ({kTrain, "--dataset", dataset_, "--model", dir + "/t1.smh", "--threads", "1"}, dir);
-  const AppRun t2 = run ({kTrain, "--dataset", dataset_, "--model", dir + "/t2.smh", "--threads", "2"}, dir);
+  const AppRun t1 = runApp (kTrain, {"--dataset", dataset_, "--model", dir + "/t1.smh", "--threads", "1"});
+  const AppRun t2 = runApp (kTrain, {"--dataset", dataset_, "--model", dir + "/t2.smh", "--threads", "2"});
   ASSERT_EQ (t1.code, 0) << t1.err;
   ASSERT_EQ (t2.code, 0) << t2.err;
   const std::string m1 = slurp (dir + "/t1.smh"), m2 = slurp (dir + "/t2.smh");
   ASSERT_FALSE (m1.empty ());
   EXPECT_TRUE (m1 == m2) << "model files differ between 1 and 2 threads";
   EXPECT_TRUE (m1 == slurp (model_)) << "model differs from the suite's 2-thread model";
-  const AppRun c1 = run (classifyArgs (dir + "/t1.smh", files_, "1"), dir);
-  const AppRun c2 = run (classifyArgs (dir + "/t1.smh", files_, "2"), dir);
+  const AppRun c1 = runApp (kClassify, classifyArgs (dir + "/t1.smh", files_, "1"));
+  const AppRun c2 = runApp (kClassify, classifyArgs (dir + "/t1.smh", files_, "2"));
   ASSERT_EQ (c1.code, 0) << c1.err;
   ASSERT_EQ (c2.code, 0) << c2.err;
   EXPECT_EQ (lines (c1.out), files_.size ());
@@ -232,15 +194,15 @@ TEST_F (Apps, BadDatasetsExitTwoAndWriteNothing)
   ::mkdir ((empties + "/box").c_str (), 0755);
   for (const auto& c : cases)
   {
-    const AppRun r = run ({kTrain, "--dataset", c.dataset, "--model", model}, dir);
+    const AppRun r = runApp (kTrain, {"--dataset", c.dataset, "--model", model});
     expectBadInput (r, c.names, c.what);
     EXPECT_TRUE (listDir (out).empty ()) << c.what;
   }
-  const AppRun e = run ({kTrain, "--dataset", empties, "--model", model}, dir);
+  const AppRun e = runApp (kTrain, {"--dataset", empties, "--model", model});
   EXPECT_EQ (e.code, 2) << e.err;
   EXPECT_NE (e.err.find ("empties"), std::string::npos) << e.err;
   EXPECT_TRUE (listDir (out).empty ());
-  const AppRun u = run ({kTrain, "--dataset", dataset_}, dir);
+  const AppRun u = runApp (kTrain, {"--dataset", dataset_});
   EXPECT_EQ (u.code, 2);
   EXPECT_EQ (lines (u.err), 1u) << u.err;
 
@@ -248,7 +210,7 @@ TEST_F (Apps, BadDatasetsExitTwoAndWriteNothing)
   // succeeds, a category of one object is fine.
   const std::string ds = datasetWith ("with_empty", "", "");
   ::mkdir ((ds + "/zz_empty").c_str (), 0755);
-  const AppRun w = run ({kTrain, "--dataset", ds, "--model", model, "--threads", "1"}, dir);
+  const AppRun w = runApp (kTrain, {"--dataset", ds, "--model", model, "--threads", "1"});
   EXPECT_EQ (w.code, 0) << w.err;
   EXPECT_NE (w.err.find ("zz_empty"), std::string::npos) << w.err;
   EXPECT_EQ (listDir (out), std::set<std::string>{"m.smh"});
@@ -267,11 +229,11 @@ TEST_F (Apps, BadModelsAndBadCloudsExitTwoNamingTheFile)
   writeText (dir + "/notes.txt", "hello\n");
   for (const char* name : {"empty.smh", "half.smh", "flipped.smh", "magic.smh", "notes.txt", "missing.smh"})
   {
-    const AppRun r = run (classifyArgs (dir + "/" + name, {files_.front ()}, "1"), dir);
+    const AppRun r = runApp (kClassify, classifyArgs (dir + "/" + name, {files_.front ()}, "1"));
     expectBadInput (r, name, name);
     EXPECT_TRUE (r.out.empty ()) << name;
   }
-  const AppRun z = run (classifyArgs ("/dev/zero", {files_.front ()}, "1"), dir);
+  const AppRun z = runApp (kClassify, classifyArgs ("/dev/zero", {files_.front ()}, "1"));
   expectBadInput (z, "/dev/zero", "/dev/zero");
 
   // Bad clouds: one line each, the good file still classified.
@@ -291,7 +253,7 @@ TEST_F (Apps, BadModelsAndBadCloudsExitTwoNamingTheFile)
                                 "WIDTH 0\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n");
   for (const char* name : {"text.pcd", "cut.pcd", "noxyz.pcd", "nan.pcd", "two.pcd", "zero.pcd", "missing.pcd"})
   {
-    const AppRun r = run (classifyArgs (model_, {dir + "/" + name, files_.front ()}, "1"), dir);
+    const AppRun r = runApp (kClassify, classifyArgs (model_, {dir + "/" + name, files_.front ()}, "1"));
     expectBadInput (r, name, name);
     EXPECT_EQ (lines (r.out), 1u) << name << ": the good file is still classified";
   }
@@ -303,12 +265,12 @@ TEST_F (Apps, TrainingKilledDuringTheSaveKeepsThePreviousModel)
   const std::string model = dir + "/model.smh";
   copyFile (model_, model);
   const std::string before = slurp (model);
-  const AppRun ref = run (classifyArgs (model, files_, "1"), dir);
+  const AppRun ref = runApp (kClassify, classifyArgs (model, files_, "1"));
   ASSERT_EQ (ref.code, 0) << ref.err;
 
   // 1. Exactly between the complete temporary and the rename (test hook).
-  const pid_t pid = spawn ({kTrain, "--dataset", dataset_, "--model", model, "--seed", "2", "--threads", "1"}, dir,
-                           {"PCL_SHAPE_MOTIF_TEST_SAVE_PAUSE_MS=20000"});
+  const pid_t pid = spawnApp (kTrain, {"--dataset", dataset_, "--model", model, "--seed", "2", "--threads", "1"},
+                              {"PCL_SHAPE_MOTIF_TEST_SAVE_PAUSE_MS=20000"});
   std::string tmp;
   const auto t0 = std::chrono::steady_clock::now ();
   while (tmp.empty () && std::chrono::steady_clock::now () - t0 < std::chrono::seconds (120))
@@ -333,7 +295,7 @@ TEST_F (Apps, TrainingKilledDuringTheSaveKeepsThePreviousModel)
   ::waitpid (pid, &status, 0);
   ASSERT_TRUE (WIFSIGNALED (status));
   EXPECT_TRUE (slurp (model) == before) << "the previous model was changed";
-  const AppRun after = run (classifyArgs (model, files_, "1"), dir);
+  const AppRun after = runApp (kClassify, classifyArgs (model, files_, "1"));
   ASSERT_EQ (after.code, 0) << after.err;
   EXPECT_EQ (after.out, ref.out);
   ::unlink (tmp.c_str ()); // the leftover temporary of the killed run
@@ -342,7 +304,7 @@ TEST_F (Apps, TrainingKilledDuringTheSaveKeepsThePreviousModel)
   // old one or a complete new one, never a broken one.
   const auto s0 = std::chrono::steady_clock::now ();
   const AppRun full =
-      run ({kTrain, "--dataset", dataset_, "--model", dir + "/new.smh", "--seed", "2", "--threads", "1"}, dir);
+      runApp (kTrain, {"--dataset", dataset_, "--model", dir + "/new.smh", "--seed", "2", "--threads", "1"});
   ASSERT_EQ (full.code, 0) << full.err;
   const auto run_ms =
       std::chrono::duration_cast<std::chrono::milliseconds> (std::chrono::steady_clock::now () - s0).count ();
@@ -353,7 +315,7 @@ TEST_F (Apps, TrainingKilledDuringTheSaveKeepsThePreviousModel)
   for (int i = 0; i < 4; ++i)
   {
     const pid_t p =
-        spawn ({kTrain, "--dataset", dataset_, "--model", model, "--seed", i % 2 ? "1" : "2", "--threads", "1"}, dir);
+        spawnApp (kTrain, {"--dataset", dataset_, "--model", model, "--seed", i % 2 ? "1" : "2", "--threads", "1"});
     std::this_thread::sleep_for (std::chrono::milliseconds (when (rng)));
     ::kill (p, SIGKILL);
     ::waitpid (p, &status, 0);

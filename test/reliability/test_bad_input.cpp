@@ -12,7 +12,7 @@
 #include <pcl_shape_motif/segment_refinement.h>
 #include <pcl_shape_motif/shape_motif_hierarchy.h>
 
-#include "reliability/reliability_shapes.h"
+#include "common/test_shapes.h"
 
 #include <pcl/io/pcd_io.h>
 
@@ -468,7 +468,7 @@ TEST (DatasetBadInput, FilesAndFolders)
   EXPECT_FALSE (err.empty ());
   EXPECT_FALSE (loadDataset (dir + "/no_such_folder", d, DatasetLoadOptions (), &err));
   EXPECT_FALSE (loadDataset (dir + "/full.pcd", d, DatasetLoadOptions (), &err));
-  std::system (("rm -rf '" + dir + "'").c_str ());
+  test::removeTree (dir);
 }
 
 TEST (ClassifierBadInput, SingleCategoryAndOneObjectPerCategory)

@@ -8,7 +8,8 @@
 #include <pcl_shape_motif/shape_motif_hierarchy.h>
 
 #include "common/model_container.h"
-#include "reliability/reliability_shapes.h"
+#include "common/temp_dir.h"
+#include "common/test_shapes.h"
 
 #include <atomic>
 #include <cstdlib>
@@ -145,8 +146,7 @@ TEST_F (ModelFiles, BitFlipsAnywhereAreDetected)
 
 TEST_F (ModelFiles, CorruptFilesOnDiskFailWithTheFileName)
 {
-  char tmpl[] = "/tmp/shape_motif_models_XXXXXX";
-  const std::string dir = ::mkdtemp (tmpl);
+  const std::string dir = test::makeTempDir ("shape_motif_models_");
   Classifier m;
   ASSERT_TRUE (m.fromBytes (*bytes_));
   std::string err;
@@ -160,7 +160,7 @@ TEST_F (ModelFiles, CorruptFilesOnDiskFailWithTheFileName)
   EXPECT_NE (err.find ("missing.smh"), std::string::npos) << err;
   EXPECT_FALSE (m.load (dir, &err)); // a folder
   EXPECT_EQ (m.toBytes (), *bytes_);
-  std::system (("rm -rf '" + dir + "'").c_str ());
+  test::removeTree (dir);
 }
 
 TEST_F (ModelFiles, MutatedPayloadsUnderAValidChecksumNeverCrash)

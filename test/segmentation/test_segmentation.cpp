@@ -7,7 +7,7 @@
 #include <pcl_shape_motif/segment_graph_builder.h>
 #include <pcl_shape_motif/segment_refinement.h>
 
-#include "segmentation/noisy_shapes.h"
+#include "common/test_shapes.h"
 
 #include <pcl/common/point_tests.h>
 #include <pcl/console/print.h>
@@ -29,50 +29,9 @@ const float kNaN = std::numeric_limits<float>::quiet_NaN ();
 
 /// Noisy box (three visible faces) or can, voxelized to 5 mm, with the
 /// generator's part label (face / lid / side) of each remaining point.
-struct Shape
-{
-  Cloud::Ptr cloud{new Cloud};
-  std::vector<int> part;
-};
-
-Shape
-voxelize (const Cloud& raw, const std::vector<int>& part)
-{
-  // Keep one generator point per 5 mm voxel (first one wins) so labels stay known.
-  std::map<std::tuple<int, int, int>, std::size_t> cell;
-  Shape s;
-  for (std::size_t i = 0; i < raw.size (); ++i)
-  {
-    const auto key = std::make_tuple (static_cast<int> (std::floor (raw[i].x / 0.005f)),
-                                      static_cast<int> (std::floor (raw[i].y / 0.005f)),
-                                      static_cast<int> (std::floor (raw[i].z / 0.005f)));
-    if (cell.emplace (key, i).second)
-    {
-      s.cloud->push_back (raw[i]);
-      s.part.push_back (part[i]);
-    }
-  }
-  return s;
-}
-
-Shape
-box (std::uint32_t seed = 1)
-{
-  Cloud raw;
-  std::vector<int> part;
-  internal::makeNoisyBox (raw, Eigen::Vector3f (0.f, 0.f, 0.8f), Eigen::Vector3f (0.2f, 0.15f, 0.12f), 0.0025f, 0.0015f,
-                          seed, &part);
-  return voxelize (raw, part);
-}
-
-Shape
-can (std::uint32_t seed = 2)
-{
-  Cloud raw;
-  std::vector<int> part;
-  internal::makeNoisyCan (raw, Eigen::Vector3f (0.f, 0.f, 0.8f), 0.045f, 0.12f, 0.0025f, 0.0015f, seed, &part);
-  return voxelize (raw, part);
-}
+using Shape = test::PartLabeledCloud;
+using test::voxelizedNoisyBox;
+using test::voxelizedNoisyCan;
 
 /// Over-segmentation into roughly 30 patches (coarse supervoxel seeds).
 SegmentGraph
@@ -206,7 +165,7 @@ TEST (SegmentGraphBuilder, BadInput)
 
 TEST (OverSegmentation, BothBackEndsCoverEveryValidPointOnce)
 {
-  const Shape s = box ();
+  const Shape s = voxelizedNoisyBox ();
   SupervoxelOverSegmentation<pcl::PointXYZ> sv;
   RegionGrowingOverSegmentation<pcl::PointXYZ> rg;
   for (OverSegmentation<pcl::PointXYZ>* over :
@@ -240,7 +199,7 @@ TEST (OverSegmentation, BothBackEndsCoverEveryValidPointOnce)
 
 TEST (OverSegmentation, IndicesRestrictThePatches)
 {
-  const Shape s = box ();
+  const Shape s = voxelizedNoisyBox ();
   pcl::IndicesPtr half (new pcl::Indices);
   for (std::size_t i = 0; i < s.cloud->size (); i += 2)
     half->push_back (static_cast<pcl::index_t> (i));
@@ -270,7 +229,7 @@ TEST (OverSegmentation, BadInput)
   sv.setInputCloud (nan);
   EXPECT_FALSE (sv.segment (patches));
 
-  const Shape s = box ();
+  const Shape s = voxelizedNoisyBox ();
   sv.setInputCloud (s.cloud);
   Normals::Ptr wrong (new Normals);
   wrong->resize (s.cloud->size () - 1);
@@ -317,7 +276,7 @@ TEST (OverSegmentation, BadInput)
 
 TEST (SegmentRefinement, NoisyBoxRefinesToItsThreeFaces)
 {
-  const Shape s = box ();
+  const Shape s = voxelizedNoisyBox ();
   Normals normals;
   const SegmentGraph patches = patchesOf (s, 0.07f, normals);
   std::printf ("box: %zu points, %zu patches, %zu edges\n", s.cloud->size (), patches.size (), patches.numEdges ());
@@ -334,7 +293,7 @@ TEST (SegmentRefinement, NoisyBoxRefinesToItsThreeFaces)
 
 TEST (SegmentRefinement, CanWithLidRefinesToLidAndSide)
 {
-  const Shape s = can ();
+  const Shape s = voxelizedNoisyCan ();
   Normals normals;
   const SegmentGraph patches = patchesOf (s, 0.04f, normals);
   std::printf ("can: %zu points, %zu patches\n", s.cloud->size (), patches.size ());
@@ -348,7 +307,7 @@ TEST (SegmentRefinement, CanWithLidRefinesToLidAndSide)
 
 TEST (SegmentRefinement, SegmentNormalsModeKeepsBoxFaces)
 {
-  const Shape s = box ();
+  const Shape s = voxelizedNoisyBox ();
   Normals normals;
   const SegmentGraph patches = patchesOf (s, 0.07f, normals);
   const SegmentGraph out = refined (s, patches, normals, RefinementMode::SEGMENT_NORMALS, 0.2);
@@ -358,7 +317,7 @@ TEST (SegmentRefinement, SegmentNormalsModeKeepsBoxFaces)
 
 TEST (SegmentRefinement, ThetaZeroMergesNothing)
 {
-  const Shape s = box ();
+  const Shape s = voxelizedNoisyBox ();
   Normals normals;
   const SegmentGraph patches = patchesOf (s, 0.07f, normals);
   for (auto mode :
@@ -377,8 +336,8 @@ TEST (SegmentRefinement, ThetaZeroMergesNothing)
 TEST (SegmentRefinement, ThetaOneMergesEachConnectedPart)
 {
   // Box and can far apart: theta = 1 merges all but opposite normals -> one segment each.
-  Shape s = box ();
-  const Shape c = can ();
+  Shape s = voxelizedNoisyBox ();
+  const Shape c = voxelizedNoisyCan ();
   const std::size_t offset = s.cloud->size ();
   for (auto p : *c.cloud)
   {
@@ -443,7 +402,7 @@ TEST (SegmentRefinement, TerminatesOnRandomNormalsAndIsDeterministic)
 
 TEST (SegmentRefinement, ComputesNormalsWhenAbsentAndRespectsIndices)
 {
-  const Shape s = box ();
+  const Shape s = voxelizedNoisyBox ();
   Normals normals;
   const SegmentGraph patches = patchesOf (s, 0.07f, normals);
   SegmentRefinement<pcl::PointXYZ> ref;
@@ -466,7 +425,7 @@ TEST (SegmentRefinement, ComputesNormalsWhenAbsentAndRespectsIndices)
 
 TEST (SegmentRefinement, BadInput)
 {
-  const Shape s = box ();
+  const Shape s = voxelizedNoisyBox ();
   Normals normals;
   const SegmentGraph patches = patchesOf (s, 0.07f, normals);
   SegmentGraph out;
@@ -538,7 +497,7 @@ TEST (SegmentRefinement, BadInput)
 
 TEST (SegmentRefinement, RejectsOverlappingSegmentsAndForeignBorders)
 {
-  const Shape s = box ();
+  const Shape s = voxelizedNoisyBox ();
   Normals normals;
   const SegmentGraph patches = patchesOf (s, 0.07f, normals);
   SegmentRefinement<pcl::PointXYZ> ref;
@@ -589,7 +548,7 @@ TEST (Segmentation, DegenerateCloudsDoNotCrash)
 
 TEST (SegmentRefinement, RederivesBordersWhenTheGraphHasNone)
 {
-  const Shape s = box ();
+  const Shape s = voxelizedNoisyBox ();
   Normals normals;
   const SegmentGraph patches = patchesOf (s, 0.07f, normals);
   SegmentGraph bare; // segments only, no edges / borders
@@ -618,7 +577,7 @@ TYPED_TEST (SegmentationPointTypes, BoxRefinesToThreeFaces)
 {
   using PointT = typename TypeParam::first_type;
   using PointNT = typename TypeParam::second_type;
-  const Shape s = box ();
+  const Shape s = voxelizedNoisyBox ();
   typename pcl::PointCloud<PointT>::Ptr cloud (new pcl::PointCloud<PointT>);
   for (const auto& p : *s.cloud)
   {
@@ -665,7 +624,7 @@ TEST (SegmentObjectCandidate, BoxAndCanWithDefaults)
 {
   for (const bool is_box : {true, false})
   {
-    const Shape s = is_box ? box (11) : can (12);
+    const Shape s = is_box ? voxelizedNoisyBox (11) : voxelizedNoisyCan (12);
     for (auto method : {OverSegmentationMethod::SUPERVOXELS, OverSegmentationMethod::REGION_GROWING,
                         OverSegmentationMethod::SEEDED_GROWING})
     {
@@ -694,7 +653,7 @@ TEST (SegmentObjectCandidate, BadInput)
   EXPECT_FALSE (segmentObjectCandidate<pcl::PointXYZ> (Cloud::Ptr (new Cloud), params, result));
   EXPECT_EQ (result.merges, 0u);
   EXPECT_TRUE (result.segments.empty ());
-  const Shape s = box ();
+  const Shape s = voxelizedNoisyBox ();
   Normals::Ptr wrong (new Normals);
   wrong->resize (2);
   EXPECT_FALSE (segmentObjectCandidate<pcl::PointXYZ> (s.cloud, nullptr, wrong, params, result));

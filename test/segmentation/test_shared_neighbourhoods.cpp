@@ -1,4 +1,4 @@
-// Shared point neighbourhoods (issue 7): the normals, patch graphs and FPFH
+// Shared point neighbourhoods: the normals, patch graphs and FPFH
 // histograms read from one radius search equal the ones of separate PCL
 // searches; the seeded-growing over-segmentation on the synthetic box and can.
 #include <gtest/gtest.h>
@@ -12,7 +12,7 @@
 
 #include <pcl_shape_motif/impl/segment_description.hpp> // internal::computeFPFHFromNeighbourhoods
 
-#include "segmentation/noisy_shapes.h"
+#include "common/test_shapes.h"
 
 #include <pcl/features/fpfh.h>
 #include <pcl/features/normal_3d.h>
@@ -34,44 +34,17 @@ namespace
 {
 const float kNaN = std::numeric_limits<float>::quiet_NaN ();
 
-/// One generator point per 5 mm voxel (first one wins), with its part label.
+/// The noisy box and can of test/common/test_shapes.h, voxelized to 5 mm.
 Cloud::Ptr
-voxelize (const Cloud& raw, const std::vector<int>& part, std::vector<int>* kept_part = nullptr)
+box (std::uint32_t seed = 1)
 {
-  std::map<std::tuple<int, int, int>, std::size_t> cell;
-  Cloud::Ptr out (new Cloud);
-  for (std::size_t i = 0; i < raw.size (); ++i)
-  {
-    const auto key = std::make_tuple (static_cast<int> (std::floor (raw[i].x / 0.005f)),
-                                      static_cast<int> (std::floor (raw[i].y / 0.005f)),
-                                      static_cast<int> (std::floor (raw[i].z / 0.005f)));
-    if (cell.emplace (key, i).second)
-    {
-      out->push_back (raw[i]);
-      if (kept_part)
-        kept_part->push_back (part[i]);
-    }
-  }
-  return out;
+  return test::voxelizedNoisyBox (seed).cloud;
 }
 
 Cloud::Ptr
-box (std::uint32_t seed = 1, std::vector<int>* part = nullptr)
+can (std::uint32_t seed = 2)
 {
-  Cloud raw;
-  std::vector<int> p;
-  internal::makeNoisyBox (raw, Eigen::Vector3f (0.f, 0.f, 0.8f), Eigen::Vector3f (0.2f, 0.15f, 0.12f), 0.0025f, 0.0015f,
-                          seed, &p);
-  return voxelize (raw, p, part);
-}
-
-Cloud::Ptr
-can (std::uint32_t seed = 2, std::vector<int>* part = nullptr)
-{
-  Cloud raw;
-  std::vector<int> p;
-  internal::makeNoisyCan (raw, Eigen::Vector3f (0.f, 0.f, 0.8f), 0.045f, 0.12f, 0.0025f, 0.0015f, seed, &p);
-  return voxelize (raw, p, part);
+  return test::voxelizedNoisyCan (seed).cloud;
 }
 
 /// The box with a few NaN points and a few isolated points (no normal of r 1.5 cm).
@@ -388,8 +361,9 @@ TEST (SeededGrowingOverSegmentation, PatchesStayOnOneFaceAndRefineToTheParts)
 {
   for (const bool is_box : {true, false})
   {
-    std::vector<int> part;
-    const Cloud::Ptr cloud = is_box ? box (11, &part) : can (12, &part);
+    const test::PartLabeledCloud shape = is_box ? test::voxelizedNoisyBox (11) : test::voxelizedNoisyCan (12);
+    const Cloud::Ptr cloud = shape.cloud;
+    const std::vector<int>& part = shape.part;
     ObjectSegmentationParameters params;
     params.method = OverSegmentationMethod::SEEDED_GROWING;
     ObjectSegmentation result;

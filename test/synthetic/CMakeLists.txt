@@ -1,10 +1,5 @@
 find_package(ZLIB REQUIRED)
 shape_motif_add_gtest(test_synthetic test_synthetic.cpp)
 target_link_libraries(test_synthetic PRIVATE ZLIB::ZLIB)
-if(TARGET shape_motif_synth)
-  # The app tests run the real binary.
-  add_dependencies(test_synthetic shape_motif_synth)
-  target_compile_definitions(test_synthetic PRIVATE SHAPE_MOTIF_SYNTH_APP="$<TARGET_FILE:shape_motif_synth>")
-else()
-  target_compile_definitions(test_synthetic PRIVATE SHAPE_MOTIF_SYNTH_APP="")
-endif()
+# The app tests run the real binary (skipped when it is not built).
+shape_motif_test_apps(test_synthetic synth)

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include "common/run_app.h"
+#include "common/temp_dir.h"
+
 #include <pcl_shape_motif/synthetic_dataset.h>
 #include <pcl_shape_motif/synthetic_scan.h>
 
@@ -25,8 +28,6 @@
 #include <string>
 #include <vector>
 
-#include <sys/wait.h>
-
 using namespace pcl::shape_motif;
 namespace fs = std::filesystem;
 
@@ -37,17 +38,8 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 /// A fresh scratch folder per test, removed at the end.
 struct Scratch
 {
-  Scratch ()
-  {
-    std::string tmpl = (fs::temp_directory_path () / "shape_motif_synth_test_XXXXXX").string ();
-    path = ::mkdtemp (&tmpl[0]);
-  }
-  ~Scratch ()
-  {
-    std::error_code ec;
-    fs::remove_all (path, ec);
-  }
-  fs::path path;
+  pcl::shape_motif::test::ScopedTempDir dir{"shape_motif_synth_test_"};
+  fs::path path{dir.path};
 };
 
 std::string
@@ -101,12 +93,11 @@ findInstance (const SyntheticScanGenerator& gen, ShapeCategory category, Pred pr
   return -1;
 }
 
+/// Exit code of shape_motif_synth run with \a args (output discarded).
 int
-runApp (const std::string& args)
+runSynth (const std::vector<std::string>& args)
 {
-  const std::string cmd = std::string ("'") + SHAPE_MOTIF_SYNTH_APP + "' " + args + " >/dev/null 2>&1";
-  const int status = std::system (cmd.c_str ());
-  return WIFEXITED (status) ? WEXITSTATUS (status) : -1;
+  return pcl::shape_motif::test::runApp (PCL_SHAPE_MOTIF_APP_SYNTH, args).code;
 }
 
 /// Hidden temporaries a run may have left beside its output folder.
@@ -843,39 +834,40 @@ TEST (SyntheticDataset, CancelLeavesNothing)
 
 TEST (SyntheticApp, ExitCodesAndNothingHalfWritten)
 {
-  if (std::string (SHAPE_MOTIF_SYNTH_APP).empty ())
+  if (std::string (PCL_SHAPE_MOTIF_APP_SYNTH).empty ())
     GTEST_SKIP () << "shape_motif_synth is not built (PCL_SHAPE_MOTIF_BUILD_APPS=OFF)";
   Scratch s;
   const fs::path out = s.path / "data";
-  EXPECT_EQ (runApp ("--help"), 0);
-  EXPECT_EQ (runApp (""), 2); // no --out
-  EXPECT_EQ (runApp ("--out '" + out.string () + "' --categories ball,mug"), 2);
-  EXPECT_EQ (runApp ("--out '" + out.string () + "' --scans-per-category 0"), 2);
-  EXPECT_EQ (runApp ("--out '" + out.string () + "' --instances-per-category 0"), 2);
-  EXPECT_EQ (runApp ("--out '" + out.string () + "' --occlusion 1.5"), 2);
-  EXPECT_EQ (runApp ("--out '" + out.string () + "' --bogus"), 2);
-  EXPECT_EQ (runApp ("--out '" + out.string () + "' --scans-per-category many"), 2);
-  EXPECT_EQ (runApp ("--out '" + out.string () + "' --categories ball,ball"), 2);
+  const std::string o = out.string ();
+  EXPECT_EQ (runSynth ({"--help"}), 0);
+  EXPECT_EQ (runSynth ({}), 2); // no --out
+  EXPECT_EQ (runSynth ({"--out", o, "--categories", "ball,mug"}), 2);
+  EXPECT_EQ (runSynth ({"--out", o, "--scans-per-category", "0"}), 2);
+  EXPECT_EQ (runSynth ({"--out", o, "--instances-per-category", "0"}), 2);
+  EXPECT_EQ (runSynth ({"--out", o, "--occlusion", "1.5"}), 2);
+  EXPECT_EQ (runSynth ({"--out", o, "--bogus"}), 2);
+  EXPECT_EQ (runSynth ({"--out", o, "--scans-per-category", "many"}), 2);
+  EXPECT_EQ (runSynth ({"--out", o, "--categories", "ball,ball"}), 2);
   EXPECT_FALSE (fs::exists (out));
   // Unwritable: the "parent folder" is a regular file.
   std::ofstream (s.path / "file") << "x";
-  EXPECT_EQ (runApp ("--out '" + (s.path / "file" / "data").string () + "' --scans-per-category 1"), 2);
+  EXPECT_EQ (runSynth ({"--out", (s.path / "file" / "data").string (), "--scans-per-category", "1"}), 2);
   EXPECT_EQ (readBytes (s.path / "file"), "x");
-  EXPECT_EQ (runApp ("--out '" + (s.path / "file").string () + "' --scans-per-category 1"), 2);
-  EXPECT_EQ (runApp ("--out '" + out.string () + "' --scans-per-category 1 --preview '" +
-                     (s.path / "nofolder" / "p.png").string () + "'"),
-             2);
+  EXPECT_EQ (runSynth ({"--out", (s.path / "file").string (), "--scans-per-category", "1"}), 2);
+  EXPECT_EQ (
+      runSynth ({"--out", o, "--scans-per-category", "1", "--preview", (s.path / "nofolder" / "p.png").string ()}), 2);
   EXPECT_FALSE (fs::exists (out));
   EXPECT_EQ (leftovers (s.path), 0);
   // A good run, and a rerun over its own output.
-  const std::string good = "--out '" + out.string () +
-                           "' --scans-per-category 2 --instances-per-category 1 --categories can,plate --threads 2";
-  EXPECT_EQ (runApp (good), 0);
+  const std::vector<std::string> good{
+      "--out",     o,  "--scans-per-category", "2", "--instances-per-category", "1", "--categories", "can,plate",
+      "--threads", "2"};
+  EXPECT_EQ (runSynth (good), 0);
   EXPECT_TRUE (fs::exists (out / "index.csv"));
   EXPECT_TRUE (fs::exists (out / "can" / "can_0_1.pcd"));
   EXPECT_TRUE (fs::exists (out / "plate" / "plate_0_0.pcd"));
   const auto first = folderBytes (out);
-  EXPECT_EQ (runApp (good), 0);
+  EXPECT_EQ (runSynth (good), 0);
   EXPECT_TRUE (first == folderBytes (out));
   EXPECT_EQ (leftovers (s.path), 0);
 }
