@@ -57,13 +57,16 @@ endif()
 
 # ---- API documentation of the public headers: cmake --build build --target doc ----
 # (Debian's doxygen; HTML in build/doc/html). Any Doxygen warning fails the
-# build: CI builds it. Undocumented members are not warned about (EXTRACT_ALL).
+# build: CI builds it. Every public member is documented, every parameter of
+# a documented function too (the internal namespace is left out).
 find_package(Doxygen QUIET)
 if(DOXYGEN_FOUND)
   set(DOXYGEN_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/doc)
   set(DOXYGEN_GENERATE_LATEX NO)
-  set(DOXYGEN_EXTRACT_ALL YES)
-  set(DOXYGEN_WARN_IF_UNDOCUMENTED NO)
+  set(DOXYGEN_EXTRACT_ALL NO)
+  set(DOXYGEN_WARN_IF_UNDOCUMENTED YES)
+  set(DOXYGEN_WARN_NO_PARAMDOC YES)
+  set(DOXYGEN_EXCLUDE_SYMBOLS "pcl::shape_motif::internal" "pcl::shape_motif::internal::*")
   set(DOXYGEN_WARN_AS_ERROR FAIL_ON_WARNINGS)
   set(DOXYGEN_JAVADOC_AUTOBRIEF YES)
   set(DOXYGEN_QT_AUTOBRIEF YES)

@@ -12,16 +12,26 @@ namespace pcl
 {
 namespace shape_motif
 {
-/// Atomically replace \a path with \a bytes. On failure returns false, leaves
+/// \brief Atomically replace \a path with \a bytes.
+/// On failure returns false, leaves
 /// any existing file untouched, removes the temporary and describes the
 /// problem in \a error (if given). Test hook: the environment variable
 /// PCL_SHAPE_MOTIF_TEST_SAVE_PAUSE_MS=N makes it sleep N ms (< 60 s) after the
 /// temporary is complete and before the rename (test/reliability kills a save there).
+/// \param[in] path the file to create or replace (not empty)
+/// \param[in] bytes the complete new contents
+/// \param[out] error if not null, receives the reason of a failure
+/// \return true if \a path now holds \a bytes, false on failure
 PCL_SHAPE_MOTIF_EXPORT bool
 writeFileAtomic (const std::string& path, const std::string& bytes, std::string* error = nullptr);
 
-/// Read a whole regular file into \a bytes. Returns false with a message in
+/// \brief Read a whole regular file into \a bytes.
+/// Returns false with a message in
 /// \a error if it cannot be opened or read, or is not a regular file.
+/// \param[in] path the file to read
+/// \param[out] bytes the file's contents (only written on success)
+/// \param[out] error if not null, receives the reason of a failure
+/// \return true on success, false on failure
 PCL_SHAPE_MOTIF_EXPORT bool
 readFile (const std::string& path, std::string& bytes, std::string* error = nullptr);
 

@@ -28,15 +28,24 @@ struct LabeledObject
   std::vector<std::uint32_t> part_labels;
 };
 
-/// Splits \a scene into its labeled objects (ascending id), dropping table
+/// \brief Splits \a scene into its labeled objects (ascending id).
+/// Drops table
 /// labels 1..9, label 0 and non-finite points; objects with fewer than
 /// \a min_points finite points are left out.
+/// \param[in] scene the labeled scene (mOSD label scheme)
+/// \param[in] min_points minimum number of finite points an object needs to be kept
+/// \return the kept objects, ascending by id (empty if there are none)
 PCL_SHAPE_MOTIF_EXPORT std::vector<LabeledObject>
 extractLabeledObjects (const pcl::PointCloud<pcl::PointXYZRGBL>& scene, std::size_t min_points = 500);
 
-/// Loads a PCD scene with a label field (e.g. FIELDS label x y z rgba) and
-/// extracts its objects. Returns false with a message in \a error when the
+/// \brief Loads a PCD scene with a label field (e.g. FIELDS label x y z rgba).
+/// Its objects are then extracted with extractLabeledObjects(). Returns false
+/// with a message in \a error when the
 /// file cannot be read or lacks x/y/z or label fields.
+/// \param[in] path the PCD file
+/// \param[out] scene the loaded points (cleared first, so empty on failure)
+/// \param[out] error if not null, receives the reason of a failure
+/// \return true on success, false on failure
 PCL_SHAPE_MOTIF_EXPORT bool
 loadLabeledScene (const std::string& path, pcl::PointCloud<pcl::PointXYZRGBL>& scene, std::string* error = nullptr);
 

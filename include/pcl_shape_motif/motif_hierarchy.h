@@ -92,12 +92,15 @@ struct Propagation;
 struct MotifHierarchyData;
 } // namespace internal
 
+/// When two occurrences share a motif vertex (MotifHierarchy::setIdentity).
 enum class MotifIdentity : std::uint8_t
 {
   LABELED_GRAPH = 0, ///< exact: isomorphism of word-labelled graphs (the paper)
   WORD_MULTISET = 1  ///< ablation: multiset of words
 };
 
+/// How the alphas (Eq. 1) of several query occurrences activating one motif
+/// vertex are combined (MotifHierarchy::setPooling).
 enum class ActivationPooling : std::uint8_t
 {
   MAX = 0, ///< several occurrences activate v: the largest alpha
@@ -127,47 +130,77 @@ struct PCL_SHAPE_MOTIF_EXPORT MotifHierarchyResponse
 /// Size of one motif level (paper Fig. 6b).
 struct MotifLevelSize
 {
-  std::size_t vertices = 0;
-  std::size_t edges = 0;
+  std::size_t vertices = 0;     ///< motif vertices (open and whole-object ones)
+  std::size_t edges = 0;        ///< motif edges (distinct vertex pairs, self loops included)
   std::size_t prototypes = 0;   ///< stored prototypes
   std::size_t descriptions = 0; ///< training descriptions they stand for (= prototypes when exact)
 };
 
+/// \brief One shape motif hierarchy H_f for description level f (Alg. 2,
+/// Eqs. 1-3; see the file documentation).
+///
+/// "Before training" means before any training object was added (or merged
+/// or loaded); clear() makes a hierarchy untrained again.
 class PCL_SHAPE_MOTIF_EXPORT MotifHierarchy
 {
 public:
-  using Ptr = std::shared_ptr<MotifHierarchy>;
-  using ConstPtr = std::shared_ptr<const MotifHierarchy>;
+  using Ptr = std::shared_ptr<MotifHierarchy>;            ///< Shared pointer to a hierarchy.
+  using ConstPtr = std::shared_ptr<const MotifHierarchy>; ///< Shared pointer to a const hierarchy.
 
-  /// \param description_level f >= 1: words are taken from ObjectGraph::words[f - 1].
+  /// \brief An empty hierarchy for one description level.
+  /// \param[in] description_level f >= 1: words are taken from ObjectGraph::words[f - 1]
+  /// (0 is taken as 1).
   explicit MotifHierarchy (unsigned description_level = 1);
+  /// \brief Deep copy.
+  /// \param[in] other the hierarchy to copy
   MotifHierarchy (const MotifHierarchy& other);
+  /// \brief Deep copy assignment.
+  /// \param[in] other the hierarchy to copy
+  /// \return *this
   MotifHierarchy&
   operator= (const MotifHierarchy& other);
+  /// \brief Move; the moved-from hierarchy may only be assigned to or destroyed.
   MotifHierarchy (MotifHierarchy&&) noexcept;
+  /// \brief Move assignment; the moved-from hierarchy may only be assigned to or destroyed.
+  /// \return *this
   MotifHierarchy&
   operator= (MotifHierarchy&&) noexcept;
   ~MotifHierarchy ();
 
   // ---- structural parameters (fixed once trained; must match for merge) ----
+  /// \brief Description level f whose words the hierarchy uses.
+  /// \return f (>= 1)
   unsigned
   getDescriptionLevel () const;
-  /// Maximum motif level m (default 5, the paper's deepest). Only before training.
+  /// \brief Maximum motif level m (default 5, the paper's deepest). Only before training.
+  /// \param[in] max_level m >= 1
+  /// \return false (PCL_ERROR, unchanged) if \a max_level is 0 or the hierarchy is trained
   bool
   setMaxLevel (unsigned max_level);
+  /// \brief Maximum motif level.
+  /// \return m
   unsigned
   getMaxLevel () const;
-  /// Maximum occurrences per level K (default 256). Only before training.
+  /// \brief Maximum occurrences per level K (default 256). Only before training.
+  /// \param[in] k K >= 1
+  /// \return false (PCL_ERROR, unchanged) if \a k is 0 or the hierarchy is trained
   bool
   setMaxOccurrencesPerLevel (unsigned k);
+  /// \brief Maximum occurrences per level.
+  /// \return K
   unsigned
   getMaxOccurrencesPerLevel () const;
-  /// Word motif identity (default LABELED_GRAPH). Only before training.
+  /// \brief Word motif identity (default LABELED_GRAPH). Only before training.
+  /// \param[in] identity the identity
+  /// \return false (PCL_ERROR, unchanged) if the hierarchy is trained
   bool
   setIdentity (MotifIdentity identity);
+  /// \brief Word motif identity.
+  /// \return the identity
   MotifIdentity
   getIdentity () const;
-  /// Whole-object motifs at motif levels 1..L (default 1; 0 is the paper).
+  /// \brief Whole-object motifs at motif levels 1..L (default
+  /// defaults::kWholeObjectLevels; 0 is the paper; L >= getMaxLevel(): every level).
   /// An occurrence that is the entire object (its l segments are all the
   /// object has) is also a prototype of the whole-object vertex of its word
   /// motif. A query that is entirely one such constellation is matched against
@@ -175,11 +208,15 @@ public:
   /// is zero): a lone sphere segment is then compared with training
   /// objects that were one segment, not with every segment of that word (a
   /// teddy's head). Only before training.
+  /// \param[in] levels L
+  /// \return false (PCL_ERROR, unchanged) if the hierarchy is trained
   bool
   setWholeObjectLevels (unsigned levels);
+  /// \brief Motif levels with whole-object motifs.
+  /// \return L
   unsigned
   getWholeObjectLevels () const;
-  /// Condensation of the prototype sets (default: none, every training
+  /// \brief Condensation of the prototype sets (default: none, every training
   /// description is a prototype, as in the paper). With a radius R > 0 a
   /// set's prototypes are replaced by weighted representatives so that every
   /// description lies within Jensen-Shannon distance R of its representative
@@ -189,98 +226,149 @@ public:
   /// getKernelErrorBound(). Training condenses a set whenever it doubled,
   /// so memory follows the condensed size; merge and incremental learning
   /// condense when they end. Only before training.
+  /// \param[in] max_prototypes budget K per motif vertex and label (0: none)
+  /// \return false (PCL_ERROR, unchanged) if the hierarchy is trained
   bool
   setMaxPrototypes (unsigned max_prototypes);
+  /// \brief Prototype budget per motif vertex and label.
+  /// \return K (0: none)
   unsigned
   getMaxPrototypes () const;
-  /// See setMaxPrototypes; R in [0, 1) (the JS distance's range).
+  /// \brief See setMaxPrototypes; R in [0, 1) (the JS distance's range).
+  /// \param[in] radius R in Jensen-Shannon distance (0: none)
+  /// \return false (PCL_ERROR, unchanged) if \a radius is outside [0, 1) or
+  /// the hierarchy is trained
   bool
   setCondenseRadius (double radius);
+  /// \brief Condensation radius.
+  /// \return R (0: none)
   double
   getCondenseRadius () const;
-  /// Largest bound over the prototype sets on |alpha - alpha_exact| for any
+  /// \brief Largest bound over the prototype sets on |alpha - alpha_exact| for any
   /// query (at the current sigma): the weight-averaged modulus of continuity
   /// of the kernel at twice the representatives' covering radii, at most
   /// min(1, 1.2805 * 2 r / sqrt(sigma)) for radius r. A worst case over all
   /// queries, typically far above the actual differences. 0 for an exact
   /// hierarchy.
+  /// \return the bound, in [0, 1]
   double
   getKernelErrorBound () const;
 
   // ---- inference parameters (may change at any time; serialized) ----
-  /// Kernel bandwidth sigma of Eq. 1 (> 0). Default 0.005, chosen by
+  /// \brief Kernel bandwidth sigma of Eq. 1 (> 0). Default 0.005, chosen by
   /// measurement: the paper's 0.025 is wide for this package's segment
   /// descriptions (means of many FPFH histograms, so small JS divergences):
   /// broad categories (sack) collected stimuli from every query. See the
   /// README, "Choosing sigma".
+  /// \param[in] sigma finite and > 0; otherwise PCL_ERROR and unchanged
   void
   setSigma (double sigma);
+  /// \brief Kernel bandwidth of Eq. 1.
+  /// \return sigma
   double
   getSigma () const;
+  /// \brief Pooling of the alphas of several query occurrences at one vertex.
+  /// \param[in] pooling MAX (default) or MEAN
   void
   setPooling (ActivationPooling pooling);
+  /// \brief Pooling of the alphas.
+  /// \return the pooling
   ActivationPooling
   getPooling () const;
-  /// Kernel values below this are skipped by the prototype index (default
+  /// \brief Kernel values below this are skipped by the prototype index (default
   /// 1e-12; 0 disables pruning).
+  /// \param[in] tolerance in [0, 1); otherwise PCL_ERROR and unchanged
   void
   setKernelTolerance (double tolerance);
+  /// \brief Kernel values below this are skipped.
+  /// \return the tolerance
   double
   getKernelTolerance () const;
-  /// false: brute-force scan of every prototype (reference).
+  /// \brief Prototype index or brute-force scan (default: index).
+  /// \param[in] use_index false: brute-force scan of every prototype (reference)
   void
   setUseIndex (bool use_index);
+  /// \brief Whether the prototype index is used.
+  /// \return false for the brute-force scan
   bool
   getUseIndex () const;
 
   // ---- training ----
-  /// Alg. 2 for one labelled object (label >= 0). Returns false (and leaves
+  /// \brief Alg. 2 for one labelled object (label >= 0). Returns false (and leaves
   /// H unchanged) on an invalid object graph or missing words.
+  /// \param[in] object object graph with words at getDescriptionLevel()
+  /// \param[in] label y >= 0 (a new label extends getNumberOfLabels())
+  /// \return false (PCL_ERROR, unchanged) on a negative label, an invalid
+  /// object graph or missing words
   bool
   addTrainingInstance (const ObjectGraph& object, int label);
-  /// Adds all motif vertices, prototypes, edges and counts of \a other (same
+  /// \brief Adds all motif vertices, prototypes, edges and counts of \a other (same
   /// description level and structural parameters), as if its training objects
   /// had been added after ours.
+  /// \param[in] other the hierarchy to add (may be *this)
+  /// \param[out] error when given, the reason of a failure
+  /// \return false (unchanged) if description level or structural parameters differ
   bool
   merge (const MotifHierarchy& other, std::string* error = nullptr);
-  /// Removes everything learned (parameters are kept).
+  /// \brief Removes everything learned (parameters are kept).
   void
   clear ();
 
   // ---- inference ----
-  /// Eqs. 1-3 for one query. Returns false on an invalid object graph or
+  /// \brief Eqs. 1-3 for one query. Returns false on an invalid object graph or
   /// missing words (response cleared). A query activating nothing gives
   /// gamma = 0 for every label.
+  /// \param[in] object the query's object graph, words at getDescriptionLevel()
+  /// \param[out] response beta, gamma, activations and segment support
+  /// \return false (PCL_ERROR) on an invalid object graph or missing words
   bool
   classify (const ObjectGraph& object, MotifHierarchyResponse& response) const;
 
   // ---- introspection ----
-  /// Number of labels seen (max label + 1).
+  /// \brief Number of labels seen (max label + 1).
+  /// \return the number of labels (0: untrained)
   std::size_t
   getNumberOfLabels () const;
-  /// N_y per label.
+  /// \brief N_y per label.
+  /// \return the number of training objects of each label
   std::vector<std::uint32_t>
   getTrainingCounts () const;
-  /// Number of motif levels that exist (<= max level).
+  /// \brief Number of motif levels that exist (<= max level).
+  /// \return the number of levels
   std::size_t
   getNumberOfLevels () const;
-  /// Vertices, edges and prototypes of level l (1-based); zeros beyond.
+  /// \brief Vertices, edges and prototypes of level l (1-based); zeros beyond.
+  /// \param[in] level l (1-based)
+  /// \return the size of level l (all zero for 0 or beyond getNumberOfLevels())
   MotifLevelSize
   getLevelSize (std::size_t level) const;
-  /// alpha(v,q,y) of one query description q at motif vertex v (index in level
+  /// \brief alpha(v,q,y) of one query description q at motif vertex v (index in level
   /// l): for tests and diagnostics. Returns 0 for out-of-range indices.
+  /// \param[in] level l (1-based)
+  /// \param[in] vertex index of v in level l
+  /// \param[in] label y
+  /// \param[in] q the query description
+  /// \return alpha in [0, 1] (Eq. 1); 0 for out-of-range indices or when v has no
+  /// prototype of y
   double
   stimulus (std::size_t level, std::size_t vertex, int label, const Description& q) const;
-  /// Index of the motif vertex of the word motif key, or -1 (diagnostics).
+  /// \brief Index of the motif vertex of the word motif key, or -1 (diagnostics).
+  /// \param[in] level l (1-based)
+  /// \param[in] key the canonical word motif key (format in src/motif/canonical_form.h)
+  /// \return the vertex index in level l, or -1 if the level or the key does not exist
   long
   findVertex (std::size_t level, const std::vector<std::uint32_t>& key) const;
 
   // ---- persistence ----
-  /// Exact blob of the hierarchy (parameters, counts, vertices, prototypes, edges).
+  /// \brief Exact blob of the hierarchy (parameters, counts, vertices, prototypes, edges).
+  /// \return the serialized hierarchy
   std::string
   toBytes () const;
-  /// Replaces *this on success; on failure (damaged, truncated or trailing
+  /// \brief Replaces *this on success; on failure (damaged, truncated or trailing
   /// bytes) *this is unchanged and \a error says why.
+  /// \param[in] bytes a blob written by toBytes()
+  /// \param[out] error when given, the reason of a failure
+  /// \return false if \a bytes is not a valid hierarchy
   bool
   fromBytes (const std::string& bytes, std::string* error = nullptr);
 

@@ -19,8 +19,8 @@ namespace pcl
 {
 namespace shape_motif
 {
-/// Completes a description whose FPFH bins hold the mean FPFH: with
-/// \a weight w > 0, the FPFH bins are scaled by 1 - w and the scatter bins
+/// \brief Completes a description whose FPFH bins hold the mean FPFH.
+/// With \a weight w > 0, the FPFH bins are scaled by 1 - w and the scatter bins
 /// get w times the square roots of the eigenvalues of \a mean_scatter (the
 /// mean n n^T of the unit normals described: the RMS spread of the normals
 /// along each principal axis), largest first, normalized to sum 1. A plane
@@ -29,6 +29,9 @@ namespace shape_motif
 /// only locally. The square roots weigh the small spreads (doubly against
 /// singly curved) more than the eigenvalues would (measured: README,
 /// "Synthetic to real"). With w = 0 the description is left as it is (the paper's).
+/// \param[in] mean_scatter mean n n^T of the unit normals described
+/// \param[in] weight share w of the description given to the scatter bins, in [0, 1]
+/// \param[in,out] d the description: mean FPFH in, completed description out
 inline void
 addNormalScatter (const Eigen::Matrix3d& mean_scatter, double weight, Description& d)
 {
@@ -45,6 +48,8 @@ addNormalScatter (const Eigen::Matrix3d& mean_scatter, double weight, Descriptio
     d[static_cast<Eigen::Index> (kFpfhBins) + k] = weight * l[2 - k];
 }
 
+/// The symbolic object instance graph g^o of one object: segment adjacency,
+/// per-segment description sums and the words of every segment per level.
 struct ObjectGraph
 {
   /// adjacency[s]: sorted ids of the segments adjacent to segment s (symmetric).
@@ -78,6 +83,8 @@ struct ObjectGraph
   /// are described from the sums. Returns false if no description exists.
   std::function<bool (const std::vector<std::uint32_t>& segments, Description& out)> describe_union;
 
+  /// \brief Number of segments.
+  /// \return adjacency.size ()
   std::size_t
   size () const
   {
@@ -89,6 +96,9 @@ struct ObjectGraph
   /// the normal scatter from the sums. Returns false when the union has no
   /// described point, or a scatter weight is set without one scatter sum per
   /// segment.
+  /// \param[in] segments ids of the segments of the union (sorted, < size())
+  /// \param[out] out the description kappa of the union
+  /// \return true on success, false if no description exists
   bool
   describe (const std::vector<std::uint32_t>& segments, Description& out) const
   {

@@ -21,10 +21,14 @@ namespace pcl
 {
 namespace shape_motif
 {
+/// Parameters of segmentObjectCandidate.
 struct ObjectSegmentationParameters
 {
+  /// Over-segmentation back-end producing the patches.
   OverSegmentationMethod method = OverSegmentationMethod::SUPERVOXELS;
+  /// Parameters of the over-segmentation back-end.
   OverSegmentationParameters over_segmentation;
+  /// Parameters of the refinement (Alg. 1).
   RefinementParameters refinement;
   /// Radius of the normals computed when none are given [m].
   float normal_radius = defaults::kNormalRadius;
@@ -41,14 +45,22 @@ struct ObjectSegmentation
   SegmentGraph segments;
   /// Normals used (given or computed), one per cloud point, NaN where invalid.
   pcl::PointCloud<pcl::Normal> normals;
+  /// Number of merges the refinement performed.
   std::size_t merges = 0;
   double over_segmentation_ms = 0.0; ///< normals + patches + graph
   double refinement_ms = 0.0;        ///< Alg. 1 only
 };
 
-/// Segments the candidate \a cloud (restricted to \a indices when not null;
-/// \a normals optional, one per point). All indices in \a result refer to
+/// \brief Segments the candidate \a cloud (restricted to \a indices when not null;
+/// \a normals optional, one per point).
+/// All indices in \a result refer to
 /// \a cloud. Returns false (PCL_ERROR, result cleared) on bad input.
+/// \param[in] cloud the object candidate
+/// \param[in] indices optional subset of \a cloud to segment (null: all points)
+/// \param[in] normals optional normals, one per point of \a cloud (null: computed)
+/// \param[in] params the segmentation parameters
+/// \param[out] result patches, refined segments, normals and timings
+/// \return true on success, false if the over-segmentation or the refinement fails
 template <typename PointT>
 PCL_SHAPE_MOTIF_EXPORT bool
 segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud, const pcl::IndicesConstPtr& indices,
@@ -59,6 +71,13 @@ segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
 /// stages (computePointNeighbourhoods on \a cloud; null: searched here). Used
 /// for the normals when \a normals is null, for the patch graph and by the
 /// over-segmentation back-ends that need neighbours; the results are the same.
+/// \param[in] cloud the object candidate
+/// \param[in] indices optional subset of \a cloud to segment (null: all points)
+/// \param[in] normals optional normals, one per point of \a cloud (null: computed)
+/// \param[in] neighbourhoods optional neighbourhoods of \a cloud's points (null: searched here)
+/// \param[in] params the segmentation parameters
+/// \param[out] result patches, refined segments, normals and timings
+/// \return true on success, false if the over-segmentation or the refinement fails
 template <typename PointT>
 PCL_SHAPE_MOTIF_EXPORT bool
 segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud, const pcl::IndicesConstPtr& indices,
@@ -66,7 +85,11 @@ segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
                         const PointNeighbourhoods::ConstPtr& neighbourhoods, const ObjectSegmentationParameters& params,
                         ObjectSegmentation& result);
 
-/// Convenience overload without indices and normals.
+/// \brief Convenience overload without indices and normals.
+/// \param[in] cloud the object candidate
+/// \param[in] params the segmentation parameters
+/// \param[out] result patches, refined segments, normals and timings
+/// \return true on success, false if the over-segmentation or the refinement fails
 template <typename PointT>
 bool
 segmentObjectCandidate (const typename pcl::PointCloud<PointT>::ConstPtr& cloud,

@@ -36,8 +36,8 @@ namespace shape_motif
 /// Which over-segmentation back-end to use (see ObjectSegmentationParameters).
 enum class OverSegmentationMethod
 {
-  REGION_GROWING,
-  SUPERVOXELS,
+  REGION_GROWING, ///< pcl::RegionGrowing; see RegionGrowingOverSegmentation.
+  SUPERVOXELS,    ///< pcl::SupervoxelClustering (VCCS); see SupervoxelOverSegmentation.
   /// Seeded growing over the shared point neighbourhoods (VCCS's seeds and
   /// distance, without VCCS's own octree and voxel normals); see
   /// SeededGrowingOverSegmentation.
@@ -50,14 +50,14 @@ struct OverSegmentationParameters
   // pcl::RegionGrowing
   float rg_smoothness_angle = 0.0698f;  ///< 4 deg between neighbour normals
   float rg_curvature_threshold = 0.02f; ///< points above do not grow regions
-  unsigned rg_neighbours = 12;
+  unsigned rg_neighbours = 12;          ///< k nearest neighbours of region growing (at least 1 is used)
   // pcl::SupervoxelClustering; the seeded growing uses the same seed
   // resolution and importances, and 2 x sv_voxel_resolution as its
   // neighbour radius (the 26-neighbourhood of a VCCS voxel is <= 1.73 x).
-  float sv_voxel_resolution = 0.005f;
-  float sv_seed_resolution = 0.02f;
-  float sv_spatial_importance = 1.0f;
-  float sv_normal_importance = 4.0f;
+  float sv_voxel_resolution = 0.005f; ///< VCCS voxel resolution [m]
+  float sv_seed_resolution = 0.02f;   ///< VCCS seed resolution [m]
+  float sv_spatial_importance = 1.0f; ///< weight of the spatial distance in the VCCS distance
+  float sv_normal_importance = 4.0f;  ///< weight of the normal difference in the VCCS distance
 };
 
 namespace internal
@@ -96,7 +96,7 @@ PCL_SHAPE_MOTIF_EXPORT void
 canonicalizePatches (std::vector<pcl::Indices>& patches);
 } // namespace internal
 
-/// Abstract over-segmentation of an object candidate into patches.
+/// \brief Abstract over-segmentation of an object candidate into patches.
 ///
 /// Inputs: setInputCloud (N points), optional setIndices (the object's points),
 /// optional setInputNormals (N normals, consistently oriented; computed with
@@ -108,20 +108,26 @@ template <typename PointT, typename PointNT = pcl::Normal>
 class PCL_SHAPE_MOTIF_EXPORT OverSegmentation : public pcl::PCLBase<PointT>
 {
 public:
-  using Ptr = std::shared_ptr<OverSegmentation<PointT, PointNT>>;
-  using ConstPtr = std::shared_ptr<const OverSegmentation<PointT, PointNT>>;
-  using PointCloudN = pcl::PointCloud<PointNT>;
-  using PointCloudNConstPtr = typename PointCloudN::ConstPtr;
+  using Ptr = std::shared_ptr<OverSegmentation<PointT, PointNT>>;            ///< Shared pointer.
+  using ConstPtr = std::shared_ptr<const OverSegmentation<PointT, PointNT>>; ///< Shared pointer to const.
+  using PointCloudN = pcl::PointCloud<PointNT>;                              ///< Cloud of input normals.
+  using PointCloudNConstPtr = typename PointCloudN::ConstPtr;                ///< Shared pointer to const normals.
 
+  /// Empty constructor.
   OverSegmentation () = default;
+  /// Destructor.
   ~OverSegmentation () override = default;
 
+  /// \brief Provide the normals of the input cloud (optional; computed when absent).
+  /// \param[in] normals one consistently oriented normal per point of the input cloud
   void
   setInputNormals (const PointCloudNConstPtr& normals)
   {
     normals_ = normals;
   }
 
+  /// \brief Get the normals given with setInputNormals.
+  /// \return the given normals, or null if none were given
   PointCloudNConstPtr
   getInputNormals () const
   {
@@ -133,67 +139,86 @@ public:
   /// the later stages: the normals (when none are given), the adjacency graph
   /// and the back-ends that need neighbours read them instead of searching.
   /// Same results as without (see point_neighbourhoods.h). Default none.
+  /// \param[in] neighbourhoods the shared neighbourhoods, or null to search
   void
   setInputNeighbourhoods (const PointNeighbourhoods::ConstPtr& neighbourhoods)
   {
     neighbourhoods_ = neighbourhoods;
   }
 
+  /// \brief Get the neighbourhoods given with setInputNeighbourhoods.
+  /// \return the shared neighbourhoods, or null if none were given
   PointNeighbourhoods::ConstPtr
   getInputNeighbourhoods () const
   {
     return neighbourhoods_;
   }
 
-  /// Radius of the normals computed when none are given (default 1.5 cm).
+  /// \brief Radius of the normals computed when none are given (default 1.5 cm).
+  /// \param[in] radius normal estimation radius [m], > 0 (segment() fails otherwise)
   void
   setNormalRadius (float radius)
   {
     normal_radius_ = radius;
   }
 
+  /// \brief Get the normal estimation radius.
+  /// \return the radius [m]
   float
   getNormalRadius () const
   {
     return normal_radius_;
   }
 
-  /// Contact radius of the adjacency graph built by segment(SegmentGraph&) (default 1 cm).
+  /// \brief Contact radius of the adjacency graph built by segment(SegmentGraph&) (default 1 cm).
+  /// \param[in] radius contact radius [m], > 0 (segment() fails otherwise)
   void
   setContactRadius (float radius)
   {
     contact_radius_ = radius;
   }
 
+  /// \brief Get the contact radius.
+  /// \return the radius [m]
   float
   getContactRadius () const
   {
     return contact_radius_;
   }
 
+  /// \brief Set the parameters of the back-ends.
+  /// \param[in] params the back-end parameters
   void
   setParameters (const OverSegmentationParameters& params)
   {
     params_ = params;
   }
 
+  /// \brief Get the parameters of the back-ends.
+  /// \return the back-end parameters
   const OverSegmentationParameters&
   getParameters () const
   {
     return params_;
   }
 
-  /// Splits the input into patches. Returns false (PCL_ERROR, patches
+  /// \brief Splits the input into patches.
+  /// Returns false (PCL_ERROR, patches
   /// cleared) on missing/empty input, indices out of range, normals of the
   /// wrong size, or no point with a finite position and normal.
+  /// \param[out] patches sorted index lists into the input cloud, ordered by their first index
+  /// \return true on success, false on bad input or if the back-end fails
   bool
   segment (std::vector<pcl::Indices>& patches);
 
-  /// Patches plus their adjacency graph (contact radius getContactRadius()).
+  /// \brief Patches plus their adjacency graph (contact radius getContactRadius()).
+  /// \param[out] graph one segment per patch, with the contact edges and borders (cleared first)
+  /// \return true on success, false as for segment(std::vector<pcl::Indices>&) or if the graph cannot be built
   bool
   segment (SegmentGraph& graph);
 
-  /// Normals used by the last segment() call (given or computed), N entries.
+  /// \brief Normals used by the last segment() call (given or computed), N entries.
+  /// \return the normals, NaN where not computed or invalid (empty before segment())
   const pcl::PointCloud<pcl::Normal>&
   getUsedNormals () const
   {
@@ -201,6 +226,7 @@ public:
   }
 
   /// \brief The class name its error messages start with (as PCL's getClassName ()).
+  /// \return the class name
   const std::string&
   getClassName () const
   {
@@ -208,6 +234,12 @@ public:
   }
 
 protected:
+  /// \brief The back-end: splits the points \a valid into patches.
+  /// \param[in] cloud the input cloud as PointXYZ
+  /// \param[in] normals one normal per point of \a cloud
+  /// \param[in] valid sorted indices of the points with a finite position and normal
+  /// \param[out] patches the patches (canonicalized by segment() afterwards)
+  /// \return true on success
   virtual bool
   applySegmentation (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
                      const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
@@ -217,14 +249,14 @@ protected:
   using pcl::PCLBase<PointT>::indices_;
   using pcl::PCLBase<PointT>::use_indices_;
 
-  PointCloudNConstPtr normals_;
-  PointNeighbourhoods::ConstPtr neighbourhoods_;
-  float normal_radius_ = defaults::kNormalRadius;
-  float contact_radius_ = defaults::kContactRadius;
-  std::string class_name_ = "OverSegmentation";
-  OverSegmentationParameters params_;
-  pcl::PointCloud<pcl::Normal> used_normals_;
-  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz_;
+  PointCloudNConstPtr normals_;                     ///< Given normals (may be null).
+  PointNeighbourhoods::ConstPtr neighbourhoods_;    ///< Shared neighbourhoods (may be null).
+  float normal_radius_ = defaults::kNormalRadius;   ///< Normal estimation radius [m].
+  float contact_radius_ = defaults::kContactRadius; ///< Contact radius of the graph [m].
+  std::string class_name_ = "OverSegmentation";     ///< Name used in error messages.
+  OverSegmentationParameters params_;               ///< Back-end parameters.
+  pcl::PointCloud<pcl::Normal> used_normals_;       ///< Normals of the last segment() call.
+  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz_;         ///< PointXYZ copy of the input of the last segment() call.
 };
 
 /// pcl::RegionGrowing back-end (min cluster size 1: every valid point ends in a patch).
@@ -232,12 +264,19 @@ template <typename PointT, typename PointNT = pcl::Normal>
 class PCL_SHAPE_MOTIF_EXPORT RegionGrowingOverSegmentation : public OverSegmentation<PointT, PointNT>
 {
 public:
-  using Ptr = std::shared_ptr<RegionGrowingOverSegmentation<PointT, PointNT>>;
-  using ConstPtr = std::shared_ptr<const RegionGrowingOverSegmentation<PointT, PointNT>>;
+  using Ptr = std::shared_ptr<RegionGrowingOverSegmentation<PointT, PointNT>>;            ///< Shared pointer.
+  using ConstPtr = std::shared_ptr<const RegionGrowingOverSegmentation<PointT, PointNT>>; ///< Shared pointer to const.
 
+  /// Empty constructor.
   RegionGrowingOverSegmentation () { this->class_name_ = "RegionGrowingOverSegmentation"; }
 
 protected:
+  /// \brief The back-end: splits the points \a valid into patches.
+  /// \param[in] cloud the input cloud as PointXYZ
+  /// \param[in] normals one normal per point of \a cloud
+  /// \param[in] valid sorted indices of the points with a finite position and normal
+  /// \param[out] patches the patches
+  /// \return true on success
   bool
   applySegmentation (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
                      const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
@@ -252,12 +291,19 @@ template <typename PointT, typename PointNT = pcl::Normal>
 class PCL_SHAPE_MOTIF_EXPORT SupervoxelOverSegmentation : public OverSegmentation<PointT, PointNT>
 {
 public:
-  using Ptr = std::shared_ptr<SupervoxelOverSegmentation<PointT, PointNT>>;
-  using ConstPtr = std::shared_ptr<const SupervoxelOverSegmentation<PointT, PointNT>>;
+  using Ptr = std::shared_ptr<SupervoxelOverSegmentation<PointT, PointNT>>;            ///< Shared pointer.
+  using ConstPtr = std::shared_ptr<const SupervoxelOverSegmentation<PointT, PointNT>>; ///< Shared pointer to const.
 
+  /// Empty constructor.
   SupervoxelOverSegmentation () { this->class_name_ = "SupervoxelOverSegmentation"; }
 
 protected:
+  /// \brief The back-end: splits the points \a valid into patches.
+  /// \param[in] cloud the input cloud as PointXYZ
+  /// \param[in] normals one normal per point of \a cloud
+  /// \param[in] valid sorted indices of the points with a finite position and normal
+  /// \param[out] patches the patches
+  /// \return true on success
   bool
   applySegmentation (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
                      const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
@@ -288,12 +334,19 @@ template <typename PointT, typename PointNT = pcl::Normal>
 class PCL_SHAPE_MOTIF_EXPORT SeededGrowingOverSegmentation : public OverSegmentation<PointT, PointNT>
 {
 public:
-  using Ptr = std::shared_ptr<SeededGrowingOverSegmentation<PointT, PointNT>>;
-  using ConstPtr = std::shared_ptr<const SeededGrowingOverSegmentation<PointT, PointNT>>;
+  using Ptr = std::shared_ptr<SeededGrowingOverSegmentation<PointT, PointNT>>;            ///< Shared pointer.
+  using ConstPtr = std::shared_ptr<const SeededGrowingOverSegmentation<PointT, PointNT>>; ///< Shared pointer to const.
 
+  /// Empty constructor.
   SeededGrowingOverSegmentation () { this->class_name_ = "SeededGrowingOverSegmentation"; }
 
 protected:
+  /// \brief The back-end: splits the points \a valid into patches.
+  /// \param[in] cloud the input cloud as PointXYZ
+  /// \param[in] normals one normal per point of \a cloud
+  /// \param[in] valid sorted indices of the points with a finite position and normal
+  /// \param[out] patches the patches
+  /// \return true on success
   bool
   applySegmentation (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
                      const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,

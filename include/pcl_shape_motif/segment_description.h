@@ -70,12 +70,12 @@ template <typename PointT, typename PointNT = pcl::Normal>
 class SegmentDescriptionEstimation : public pcl::PCLBase<PointT>
 {
 public:
-  using Ptr = std::shared_ptr<SegmentDescriptionEstimation<PointT, PointNT>>;
-  using ConstPtr = std::shared_ptr<const SegmentDescriptionEstimation<PointT, PointNT>>;
-  using PointCloud = pcl::PointCloud<PointT>;
-  using PointCloudConstPtr = typename PointCloud::ConstPtr;
-  using NormalCloud = pcl::PointCloud<PointNT>;
-  using NormalCloudConstPtr = typename NormalCloud::ConstPtr;
+  using Ptr = std::shared_ptr<SegmentDescriptionEstimation<PointT, PointNT>>;            ///< Shared pointer.
+  using ConstPtr = std::shared_ptr<const SegmentDescriptionEstimation<PointT, PointNT>>; ///< Shared pointer to const.
+  using PointCloud = pcl::PointCloud<PointT>;                                            ///< Input cloud type.
+  using PointCloudConstPtr = typename PointCloud::ConstPtr;   ///< Shared pointer to a const input cloud.
+  using NormalCloud = pcl::PointCloud<PointNT>;               ///< Normal cloud type.
+  using NormalCloudConstPtr = typename NormalCloud::ConstPtr; ///< Shared pointer to const normals.
 
   using pcl::PCLBase<PointT>::input_;
   using pcl::PCLBase<PointT>::indices_;
@@ -83,114 +83,140 @@ public:
   /// Default radii (metres), chosen on mOSD learn objects at a 5 mm voxel
   /// grid; see README "Segment descriptions and dictionary (measured)".
   static constexpr double kDefaultNormalRadius = defaults::kNormalRadius;
+  /// Default FPFH radius [m] (the paper's 3 cm).
   static constexpr double kDefaultFPFHRadius = defaults::kFpfhRadius;
 
+  /// Empty constructor.
   SegmentDescriptionEstimation () = default;
 
-  /// Normals of the input cloud (one per point). If not set (or reset with
+  /// \brief Normals of the input cloud (one per point). If not set (or reset with
   /// nullptr), compute() estimates them.
+  /// \param[in] normals one normal per point of the input cloud, or null
   void
   setInputNormals (const NormalCloudConstPtr& normals)
   {
     normals_ = normals;
   }
 
+  /// \brief Get the normals given with setInputNormals.
+  /// \return the given normals, or null if none were given
   NormalCloudConstPtr
   getInputNormals () const
   {
     return normals_;
   }
 
-  /// Segments (point indices into the input cloud) and their adjacency.
+  /// \brief Segments (point indices into the input cloud) and their adjacency.
+  /// \param[in] graph the segment graph g^os of the object
   void
   setSegmentGraph (const SegmentGraph::ConstPtr& graph)
   {
     graph_ = graph;
   }
 
+  /// \brief Get the segment graph given with setSegmentGraph.
+  /// \return the segment graph, or null if none was given
   SegmentGraph::ConstPtr
   getSegmentGraph () const
   {
     return graph_;
   }
 
-  /// Neighbourhoods of the input cloud's points (PointNeighbourhoods, made on
+  /// \brief Neighbourhoods of the input cloud's points (PointNeighbourhoods, made on
   /// this input cloud) to use instead of the FPFH pass's own radius search,
   /// when they cover the FPFH radius and have one list per input point;
   /// otherwise (or nullptr, the default) the pass searches itself. The
   /// histograms are the same either way (bit for bit).
+  /// \param[in] neighbourhoods the shared neighbourhoods, or null to search
   void
   setInputNeighbourhoods (const PointNeighbourhoods::ConstPtr& neighbourhoods)
   {
     neighbourhoods_ = neighbourhoods;
   }
 
+  /// \brief Get the neighbourhoods given with setInputNeighbourhoods.
+  /// \return the shared neighbourhoods, or null if none were given
   PointNeighbourhoods::ConstPtr
   getInputNeighbourhoods () const
   {
     return neighbourhoods_;
   }
 
-  /// Radius (m) of the normal estimation used when no normals are given.
+  /// \brief Radius (m) of the normal estimation used when no normals are given.
+  /// \param[in] r normal estimation radius [m], > 0 (compute() fails otherwise)
   void
   setNormalRadius (double r)
   {
     normal_radius_ = r;
   }
 
+  /// \brief Get the normal estimation radius.
+  /// \return the radius [m]
   double
   getNormalRadius () const
   {
     return normal_radius_;
   }
 
-  /// Radius (m) of the FPFH neighbourhoods.
+  /// \brief Radius (m) of the FPFH neighbourhoods.
+  /// \param[in] r FPFH radius [m], > 0 (compute() fails otherwise)
   void
   setFPFHRadius (double r)
   {
     fpfh_radius_ = r;
   }
 
+  /// \brief Get the FPFH radius.
+  /// \return the radius [m]
   double
   getFPFHRadius () const
   {
     return fpfh_radius_;
   }
 
-  /// Threads for normals and FPFH (0 = as many as processors). Default 1.
+  /// \brief Threads for normals and FPFH (0 = as many as processors). Default 1.
+  /// \param[in] n number of threads
   void
   setNumberOfThreads (unsigned int n)
   {
     threads_ = n;
   }
 
+  /// \brief Get the number of threads.
+  /// \return the number of threads (0 = as many as processors)
   unsigned int
   getNumberOfThreads () const
   {
     return threads_;
   }
 
-  /// Share w in [0, 1) of every description given to the normal scatter
+  /// \brief Share w in [0, 1) of every description given to the normal scatter
   /// eigenvalues (step 7). Default 0: the paper's mean FPFH alone.
+  /// \param[in] w the scatter weight, in [0, 1) (compute() fails otherwise)
   void
   setScatterWeight (double w)
   {
     scatter_weight_ = w;
   }
 
+  /// \brief Get the scatter weight.
+  /// \return the share w of the normal scatter eigenvalues
   double
   getScatterWeight () const
   {
     return scatter_weight_;
   }
 
-  /// Literal mode for unions (see class comment). Default false.
+  /// \brief Literal mode for unions (see class comment). Default false.
+  /// \param[in] on true to describe unions from their merged cloud
   void
   setLiteralUnions (bool on)
   {
     literal_unions_ = on;
   }
 
+  /// \brief Whether literal mode for unions is on.
+  /// \return true in literal mode
   bool
   getLiteralUnions () const
   {
@@ -199,50 +225,60 @@ public:
 
   /** \brief Fill \a output (adjacency, description_sums, point_counts; words
    * cleared; describe_union set in literal mode, else cleared).
+   * \param[out] output the object graph g^o of the input object (also its
+   * normal_scatter_sums and scatter_weight)
    * \return false (with PCL_ERROR, \a output cleared) for: no input cloud,
    * empty cloud or indices, no segment graph, normals of the wrong size,
-   * non-positive radius, or a segment index outside the cloud.
+   * non-positive radius, a scatter weight outside [0, 1), or a segment index
+   * outside the cloud.
    */
   bool
   compute (ObjectGraph& output);
 
-  /// Segments that got no described point in the last compute().
+  /// \brief Segments that got no described point in the last compute().
+  /// \return their ids, ascending
   const std::vector<std::uint32_t>&
   getUndescribedSegments () const
   {
     return undescribed_;
   }
 
+  /// \brief Whether the last compute() left some segment undescribed.
+  /// \return true if getUndescribedSegments() is not empty
   bool
   hasUndescribedSegments () const
   {
     return !undescribed_.empty ();
   }
 
-  /// Cloud index of every described point of the last compute(), ascending.
+  /// \brief Cloud index of every described point of the last compute(), ascending.
+  /// \return the described point indices
   const pcl::Indices&
   getDescribedIndices () const
   {
     return described_indices_;
   }
 
-  /// Normalized (sum 1) FPFH histogram of getDescribedIndices()[i].
+  /// \brief Normalized (sum 1) FPFH histogram of getDescribedIndices()[i].
+  /// \return one histogram per described point (bins 0..32; the scatter bins are 0)
   const std::vector<Description>&
   getPointHistograms () const
   {
     return point_histograms_;
   }
 
-  /// Number of (distinct) object points not described in the last compute():
+  /// \brief Number of (distinct) object points not described in the last compute():
   /// non-finite position, normal or histogram, or indices outside the cloud.
+  /// \return the number of skipped points
   std::size_t
   getNumberOfSkippedPoints () const
   {
     return skipped_points_;
   }
 
-  /// Wall time [ms] of the per-point FPFH pass (normals, if estimated here,
+  /// \brief Wall time [ms] of the per-point FPFH pass (normals, if estimated here,
   /// not included) of the last compute().
+  /// \return the time [ms]
   double
   getFPFHTime () const
   {
@@ -250,6 +286,7 @@ public:
   }
 
   /// \brief The class name its error messages start with (as PCL's getClassName ()).
+  /// \return the class name
   const std::string&
   getClassName () const
   {

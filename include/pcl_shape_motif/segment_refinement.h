@@ -55,18 +55,21 @@ namespace shape_motif
 /// How the mean normals mu_i, mu_j of an edge are taken (see file comment).
 enum class RefinementMode
 {
-  BORDER_NORMALS,
-  SEGMENT_NORMALS,
-  GUARDED_BORDER_NORMALS
+  BORDER_NORMALS,        ///< mu: mean normal of each side's border region (paper-literal).
+  SEGMENT_NORMALS,       ///< mu: mean normal of the whole segment.
+  GUARDED_BORDER_NORMALS ///< mu: mean normal of the flat border points (crease guard).
 };
 
-/// Human-readable name of a mode ("border", "segment", "guarded").
+/// \brief Human-readable name of a mode ("border", "segment", "guarded").
+/// \param[in] mode the refinement mode
+/// \return the mode's name, or "unknown" for a value outside the enum
 PCL_SHAPE_MOTIF_EXPORT const char*
 refinementModeName (RefinementMode mode);
 
 /// Parameters of Alg. 1.
 struct RefinementParameters
 {
+  /// How the mean normals mu of an edge are taken.
   RefinementMode mode = RefinementMode::GUARDED_BORDER_NORMALS;
   /// theta: merge when sigma < theta (paper: 0.3).
   double merge_threshold = 0.3;
@@ -84,7 +87,7 @@ refineSegmentGraph (const pcl::PointCloud<pcl::Normal>& normals, const SegmentGr
                     const RefinementParameters& params, SegmentGraph& output, std::size_t* merges = nullptr);
 } // namespace internal
 
-/// Refines an over-segmented object candidate (paper Alg. 1).
+/// \brief Refines an over-segmented object candidate (paper Alg. 1).
 ///
 /// Inputs: setInputCloud (N points), optional setIndices (restricts the
 /// segments to these points; others are dropped from the segments), optional
@@ -101,132 +104,167 @@ template <typename PointT, typename PointNT = pcl::Normal>
 class PCL_SHAPE_MOTIF_EXPORT SegmentRefinement : public pcl::PCLBase<PointT>
 {
 public:
-  using Ptr = std::shared_ptr<SegmentRefinement<PointT, PointNT>>;
-  using ConstPtr = std::shared_ptr<const SegmentRefinement<PointT, PointNT>>;
-  using PointCloudN = pcl::PointCloud<PointNT>;
-  using PointCloudNConstPtr = typename PointCloudN::ConstPtr;
-  using KdTree = pcl::search::Search<PointT>;
-  using KdTreePtr = typename KdTree::Ptr;
-  using Mode = RefinementMode;
+  using Ptr = std::shared_ptr<SegmentRefinement<PointT, PointNT>>;            ///< Shared pointer.
+  using ConstPtr = std::shared_ptr<const SegmentRefinement<PointT, PointNT>>; ///< Shared pointer to const.
+  using PointCloudN = pcl::PointCloud<PointNT>;                               ///< Cloud of input normals.
+  using PointCloudNConstPtr = typename PointCloudN::ConstPtr;                 ///< Shared pointer to const normals.
+  using KdTree = pcl::search::Search<PointT>;                                 ///< Search method type.
+  using KdTreePtr = typename KdTree::Ptr;                                     ///< Shared pointer to a search method.
+  using Mode = RefinementMode;                                                ///< Shorthand for RefinementMode.
 
+  /// Empty constructor.
   SegmentRefinement () = default;
+  /// Destructor.
   ~SegmentRefinement () override = default;
 
+  /// \brief Provide the normals of the input cloud (optional; computed when absent).
+  /// \param[in] normals one normal (with curvature) per point of the input cloud
   void
   setInputNormals (const PointCloudNConstPtr& normals)
   {
     normals_ = normals;
   }
 
+  /// \brief Get the normals given with setInputNormals.
+  /// \return the given normals, or null if none were given
   PointCloudNConstPtr
   getInputNormals () const
   {
     return normals_;
   }
 
-  /// Search method for the normal estimation (default pcl::search::KdTree).
+  /// \brief Search method for the normal estimation (default pcl::search::KdTree).
+  /// \param[in] tree the search method (null: a pcl::search::KdTree)
   void
   setSearchMethod (const KdTreePtr& tree)
   {
     tree_ = tree;
   }
 
+  /// \brief Get the search method given with setSearchMethod.
+  /// \return the search method, or null if none was given
   KdTreePtr
   getSearchMethod () const
   {
     return tree_;
   }
 
-  /// theta of Alg. 1 (default 0.3); must be in [0, 1].
+  /// \brief theta of Alg. 1 (default 0.3); must be in [0, 1].
+  /// \param[in] theta the merge threshold: merge when sigma < theta (refine() fails outside [0, 1])
   void
   setMergeThreshold (double theta)
   {
     params_.merge_threshold = theta;
   }
 
+  /// \brief Get theta of Alg. 1.
+  /// \return the merge threshold
   double
   getMergeThreshold () const
   {
     return params_.merge_threshold;
   }
 
+  /// \brief Set how the mean normals of an edge are taken (default GUARDED_BORDER_NORMALS).
+  /// \param[in] mode the refinement mode
   void
   setMode (Mode mode)
   {
     params_.mode = mode;
   }
 
+  /// \brief Get how the mean normals of an edge are taken.
+  /// \return the refinement mode
   Mode
   getMode () const
   {
     return params_.mode;
   }
 
-  /// Crease guard of GUARDED_BORDER_NORMALS (default 0.01).
+  /// \brief Crease guard of GUARDED_BORDER_NORMALS (default 0.01).
+  /// \param[in] c maximum normal curvature (surface variation) of a "flat" point
   void
   setCurvatureThreshold (float c)
   {
     params_.curvature_threshold = c;
   }
 
+  /// \brief Get the crease guard of GUARDED_BORDER_NORMALS.
+  /// \return the curvature threshold
   float
   getCurvatureThreshold () const
   {
     return params_.curvature_threshold;
   }
 
+  /// \brief Set all parameters of Alg. 1 at once.
+  /// \param[in] params mode, merge threshold and curvature threshold
   void
   setParameters (const RefinementParameters& params)
   {
     params_ = params;
   }
 
+  /// \brief Get the parameters of Alg. 1.
+  /// \return mode, merge threshold and curvature threshold
   const RefinementParameters&
   getParameters () const
   {
     return params_;
   }
 
-  /// Radius of normals computed when none are given (default 1.5 cm).
+  /// \brief Radius of normals computed when none are given (default 1.5 cm).
+  /// \param[in] r normal estimation radius [m], > 0 when no normals are given
   void
   setNormalRadius (float r)
   {
     normal_radius_ = r;
   }
 
+  /// \brief Get the normal estimation radius.
+  /// \return the radius [m]
   float
   getNormalRadius () const
   {
     return normal_radius_;
   }
 
-  /// Contact radius for re-derived borders (default 1 cm).
+  /// \brief Contact radius for re-derived borders (default 1 cm).
+  /// \param[in] r contact radius [m], > 0
   void
   setContactRadius (float r)
   {
     contact_radius_ = r;
   }
 
+  /// \brief Get the contact radius for re-derived borders.
+  /// \return the radius [m]
   float
   getContactRadius () const
   {
     return contact_radius_;
   }
 
-  /// Runs Alg. 1. Returns false (PCL_ERROR, output cleared) on missing/empty
+  /// \brief Runs Alg. 1.
+  /// Returns false (PCL_ERROR, output cleared) on missing/empty
   /// input, an empty graph, normals of the wrong size, indices or segment
   /// indices out of range, or theta outside [0, 1].
+  /// \param[in] input the over-segmentation g^os (segments index the input cloud)
+  /// \param[out] output the refined segment graph (cleared first)
+  /// \return true on success, false on bad input
   bool
   refine (const SegmentGraph& input, SegmentGraph& output);
 
-  /// Number of merges done by the last refine().
+  /// \brief Number of merges done by the last refine().
+  /// \return the number of merges
   std::size_t
   getNumberOfMerges () const
   {
     return merges_;
   }
 
-  /// Normals used by the last refine() (given or computed), N entries.
+  /// \brief Normals used by the last refine() (given or computed), N entries.
+  /// \return the normals, NaN where not computed or invalid (empty before refine())
   const pcl::PointCloud<pcl::Normal>&
   getUsedNormals () const
   {
@@ -234,6 +272,7 @@ public:
   }
 
   /// \brief The class name its error messages start with (as PCL's getClassName ()).
+  /// \return the class name
   const std::string&
   getClassName () const
   {
@@ -241,18 +280,18 @@ public:
   }
 
 protected:
-  std::string class_name_ = "SegmentRefinement";
+  std::string class_name_ = "SegmentRefinement"; ///< Name used in error messages.
 
   using pcl::PCLBase<PointT>::input_;
   using pcl::PCLBase<PointT>::indices_;
 
-  PointCloudNConstPtr normals_;
-  KdTreePtr tree_;
-  RefinementParameters params_;
-  float normal_radius_ = defaults::kNormalRadius;
-  float contact_radius_ = defaults::kContactRadius;
-  std::size_t merges_ = 0;
-  pcl::PointCloud<pcl::Normal> used_normals_;
+  PointCloudNConstPtr normals_;                     ///< Given normals (may be null).
+  KdTreePtr tree_;                                  ///< Search method of the normal estimation (may be null).
+  RefinementParameters params_;                     ///< Parameters of Alg. 1.
+  float normal_radius_ = defaults::kNormalRadius;   ///< Normal estimation radius [m].
+  float contact_radius_ = defaults::kContactRadius; ///< Contact radius of re-derived borders [m].
+  std::size_t merges_ = 0;                          ///< Merges of the last refine().
+  pcl::PointCloud<pcl::Normal> used_normals_;       ///< Normals of the last refine().
 };
 
 } // namespace shape_motif

@@ -34,17 +34,19 @@ constexpr const char* kSyntheticIndexHeader = "file,category,instance,view,cam_t
 /// File name of the manifest that marks a folder as a synthetic dataset.
 constexpr const char* kSyntheticManifestName = "synth_manifest.txt";
 
+/// Settings of writeSyntheticDataset (the options of shape_motif_synth).
 struct SyntheticDatasetOptions
 {
-  std::string output_dir;
-  int scans_per_category = 66;
-  int instances_per_category = 10;
-  std::uint64_t seed = 1;
-  std::vector<ShapeCategory> categories = allShapeCategories ();
-  double occlusion = 0.3; ///< maximum occluded fraction, in [0, 0.9]
+  std::string output_dir;          ///< the dataset folder DIR
+  int scans_per_category = 66;     ///< scans of each category, >= 1
+  int instances_per_category = 10; ///< instances of each category, >= 1 (see syntheticScanId)
+  std::uint64_t seed = 1;          ///< seed of every draw (SyntheticScanGenerator::setSeed)
+  std::vector<ShapeCategory> categories = allShapeCategories (); ///< categories to write, each at most once
+  double occlusion = 0.3;                                        ///< maximum occluded fraction, in [0, 0.9]
   /// Camera distance to the object centre [m] and elevation [rad] ranges.
-  double min_distance = 0.6, max_distance = 1.5;
-  double min_elevation = 0.17453292519943295, max_elevation = 1.2217304763960306;
+  double min_distance = 0.6, max_distance = 1.5; ///< largest camera distance [m], >= min_distance and <= 20
+  /// smallest camera elevation [rad], > 0
+  double min_elevation = 0.17453292519943295, max_elevation = 1.2217304763960306; ///< largest elevation [rad], < pi/2
   /// The Kinect v1's noise model (see KinectNoiseModel).
   KinectNoiseModel noise;
   /// Depth sensors the scans are taken with (depthSensorByName names): one
@@ -59,9 +61,10 @@ struct SyntheticDatasetOptions
   std::string preview_png; ///< empty: no preview
 };
 
+/// Outcome of writeSyntheticDataset (also the exit code of shape_motif_synth).
 enum class SyntheticDatasetStatus
 {
-  OK = 0,
+  OK = 0,       ///< the dataset (and the preview, if asked for) was written
   FAILURE = 1,  ///< e.g. disk full, cancelled
   BAD_INPUT = 2 ///< invalid options or an output folder that may not be written
 };
@@ -72,23 +75,33 @@ struct SyntheticDatasetSummary
   std::vector<ShapeCategory> categories;        ///< empty when unknown candidates were written
   std::vector<std::string> names;               ///< folder names: categories or unknown kinds
   std::vector<std::vector<std::size_t>> points; ///< [category or kind][scan]
-  std::size_t scans = 0;
+  std::size_t scans = 0;                        ///< total number of files written
 };
 
 /// Scan number \a scan of a category shows instance scan % instances from
 /// view scan / instances, so every instance is seen from several views.
+/// \param[in] category the category of the scan
+/// \param[in] scan scan number within the category, >= 0
+/// \param[in] instances_per_category number of instances (values below 1 count as 1)
+/// \return the scan's category, instance and view
 PCL_SHAPE_MOTIF_EXPORT SyntheticScanId
 syntheticScanId (ShapeCategory category, int scan, int instances_per_category);
 
 /// Path of a scan relative to the dataset folder: `<category>/<category>_<instance>_<view>.pcd`.
+/// \param[in] id the scan
+/// \return the relative path
 PCL_SHAPE_MOTIF_EXPORT std::string
 syntheticScanPath (const SyntheticScanId& id);
 
 /// True if \a dir holds a synthetic dataset's manifest.
+/// \param[in] dir a folder
+/// \return true when \a dir holds kSyntheticManifestName with the expected first line
 PCL_SHAPE_MOTIF_EXPORT bool
 isSyntheticDataset (const std::string& dir);
 
 /// Binary PCD file contents (fields x y z, viewpoint identity) of \a cloud.
+/// \param[in] cloud the points (written as one row, width = size)
+/// \return the header and the binary data, ready to be written to a .pcd file
 PCL_SHAPE_MOTIF_EXPORT std::string
 pcdBinaryBytes (const pcl::PointCloud<pcl::PointXYZ>& cloud);
 
@@ -96,7 +109,15 @@ pcdBinaryBytes (const pcl::PointCloud<pcl::PointXYZ>& cloud);
 /// depend on the thread count). \a progress is called after every scan with
 /// (done, total) and may return false to cancel. On anything but OK, \a error
 /// holds a one-line description and nothing is left at options.output_dir
-/// that was not there before.
+/// that was not there before. Exception: when only the preview PNG cannot be
+/// written, the dataset is already in place and FAILURE is returned.
+/// \param[in] options what to write and where
+/// \param[out] error a one-line description of the problem (cleared first)
+/// \param[out] summary the visible-point counts (reset first), filled once the dataset is in
+/// place (may be null)
+/// \param[in] progress called with (done, total) after every scan; may be empty
+/// \return OK, BAD_INPUT for invalid options or an output folder that may not
+/// be written, FAILURE for a failed write, generation or cancellation
 PCL_SHAPE_MOTIF_EXPORT SyntheticDatasetStatus
 writeSyntheticDataset (const SyntheticDatasetOptions& options, std::string& error,
                        SyntheticDatasetSummary* summary = nullptr,

@@ -37,17 +37,23 @@ enum class ShapeCategory : std::uint8_t
   AMPHORA,
   PLATE
 };
-constexpr std::size_t kNumShapeCategories = 7;
+constexpr std::size_t kNumShapeCategories = 7; ///< Number of ShapeCategory values.
 
 /// All categories in the paper's order (sack, can, box, teddy, ball, amphora, plate).
+/// \return the kNumShapeCategories categories
 PCL_SHAPE_MOTIF_EXPORT const std::vector<ShapeCategory>&
 allShapeCategories ();
 
 /// Lower-case name as used in file names ("sack", "can", ...).
+/// \param[in] category the category
+/// \return its name; "unknown" for a value that is not a category
 PCL_SHAPE_MOTIF_EXPORT std::string
 shapeCategoryName (ShapeCategory category);
 
 /// Parses a lower-case category name; false if it is not one of the seven.
+/// \param[in] name a name as given by shapeCategoryName
+/// \param[out] category the parsed category (unchanged on failure)
+/// \return true when \a name is a category name
 PCL_SHAPE_MOTIF_EXPORT bool
 parseShapeCategory (const std::string& name, ShapeCategory& category);
 
@@ -66,22 +72,25 @@ enum class UnknownKind : std::uint8_t
 };
 
 /// All unknown kinds, in the order above.
+/// \return the seven kinds
 PCL_SHAPE_MOTIF_EXPORT const std::vector<UnknownKind>&
 allUnknownKinds ();
 
 /// Lower-case name ("wall", "table_edge", "room_corner", "rod", "dome", "noise_blob", "clutter").
+/// \param[in] kind the kind
+/// \return its name; "invalid" for a value that is not a kind
 PCL_SHAPE_MOTIF_EXPORT std::string
 unknownKindName (UnknownKind kind);
 
 /// Pinhole intrinsics of the Kinect v1 depth camera (defaults).
 struct KinectIntrinsics
 {
-  int width = 640;
-  int height = 480;
-  double fx = 525.0;
-  double fy = 525.0;
-  double cx = 319.5;
-  double cy = 239.5;
+  int width = 640;   ///< image width (px)
+  int height = 480;  ///< image height (px)
+  double fx = 525.0; ///< focal length along x (px)
+  double fy = 525.0; ///< focal length along y (px)
+  double cx = 319.5; ///< principal point x (px)
+  double cy = 239.5; ///< principal point y (px)
 };
 
 /// Kinect v1 depth noise after C. V. Nguyen, S. Izadi, D. Lovell, "Modeling
@@ -91,7 +100,7 @@ struct KinectIntrinsics
 /// plus the structured-light disparity quantization and grazing-angle dropout.
 struct PCL_SHAPE_MOTIF_EXPORT KinectNoiseModel
 {
-  bool enabled = true;
+  bool enabled = true;           ///< false: exact depths (no noise, quantization, dropout or projector shadow)
   double baseline = 0.075;       ///< projector-camera baseline b (m)
   double disparity_step = 0.125; ///< disparity quantum (px): 1/8 px
   double dropout_begin = 1.2217; ///< theta (rad, 70 deg) where dropout starts
@@ -113,19 +122,33 @@ struct PCL_SHAPE_MOTIF_EXPORT KinectNoiseModel
   double stereo_disparity_sigma = 0.0;
 
   /// The axial sigma (m) this model uses at depth z, incidence theta and focal length f (px).
+  /// \param[in] z depth (m)
+  /// \param[in] theta angle between surface normal and viewing ray (rad)
+  /// \param[in] focal focal length (px), used by the stereo model only
+  /// \return axialSigma (z, theta), or the stereo sigma when stereo_disparity_sigma > 0
   double
   sigmaAt (double z, double theta, double focal) const;
 
   /// Axial sigma (m): 0.0012 + 0.0019 (z - 0.4)^2 + 0.0001 / sqrt(z) * theta^2 / (pi/2 - theta)^2.
+  /// \param[in] z depth (m)
+  /// \param[in] theta angle between surface normal and viewing ray (rad; |theta|
+  /// is used, clamped just below pi/2)
+  /// \return the standard deviation (m)
   static double
   axialSigma (double z, double theta);
 
   /// Lateral sigma (px): 0.8 + 0.035 theta / (pi/2 - theta).
+  /// \param[in] theta angle between surface normal and viewing ray (rad; |theta|
+  /// is used, clamped just below pi/2)
+  /// \return the standard deviation (px)
   static double
   lateralSigmaPixels (double theta);
 
   /// Depth quantum (m) at depth z from disparity d = f b / z quantized to
   /// disparity_step: dz = z^2 / (f b) * disparity_step.
+  /// \param[in] z depth (m)
+  /// \param[in] focal focal length f (px)
+  /// \return the depth step (m)
   double
   depthStep (double z, double focal) const;
 };
@@ -134,12 +157,13 @@ struct PCL_SHAPE_MOTIF_EXPORT KinectNoiseModel
 /// and noise model.
 struct DepthSensor
 {
-  std::string name;
-  KinectIntrinsics intrinsics;
-  KinectNoiseModel noise;
+  std::string name;            ///< "kinect_v1" or "active_stereo"
+  KinectIntrinsics intrinsics; ///< camera model
+  KinectNoiseModel noise;      ///< depth noise model
 };
 
 /// Kinect v1 (structured light): the generator's default camera and noise.
+/// \return the sensor "kinect_v1" (default KinectIntrinsics and KinectNoiseModel)
 PCL_SHAPE_MOTIF_EXPORT DepthSensor
 kinectV1Sensor ();
 
@@ -147,14 +171,19 @@ kinectV1Sensor ();
 /// px, baseline 5 cm, disparity noise 0.08 px, 1/32 px subpixel steps,
 /// matching windows correlating the noise over ~2.5 px; the second camera's
 /// occlusion shadow takes the place of the projector shadow).
+/// \return the sensor "active_stereo"
 PCL_SHAPE_MOTIF_EXPORT DepthSensor
 activeStereoSensor ();
 
 /// Every sensor the generator models, in the order above.
+/// \return kinectV1Sensor () and activeStereoSensor ()
 PCL_SHAPE_MOTIF_EXPORT const std::vector<DepthSensor>&
 allDepthSensors ();
 
 /// The sensor of that name ("kinect_v1", "active_stereo"); false otherwise.
+/// \param[in] name the sensor's name
+/// \param[out] sensor the sensor (unchanged on failure)
+/// \return true when \a name is known
 PCL_SHAPE_MOTIF_EXPORT bool
 depthSensorByName (const std::string& name, DepthSensor& sensor);
 
@@ -162,8 +191,8 @@ depthSensorByName (const std::string& name, DepthSensor& sensor);
 /// and instance number). Lengths in metres.
 struct SyntheticInstance
 {
-  ShapeCategory category = ShapeCategory::BOX;
-  int instance = 0;
+  ShapeCategory category = ShapeCategory::BOX; ///< category of the object
+  int instance = 0;                            ///< instance number within the category, >= 0
   /// Extent of the object's axis-aligned bounding box in the world frame
   /// (z = height). For a sack it is a conservative box around the
   /// sphere-traced surface; a teddy is re-posed a little per view (here: view 0).
@@ -180,16 +209,16 @@ struct SyntheticInstance
 /// Identity of one scan: the instance of a category seen from one view.
 struct SyntheticScanId
 {
-  ShapeCategory category = ShapeCategory::BOX;
-  int instance = 0;
-  int view = 0;
+  ShapeCategory category = ShapeCategory::BOX; ///< category of the object
+  int instance = 0;                            ///< instance number within the category, >= 0
+  int view = 0;                                ///< view number of the instance, >= 0
 };
 
 /// One rendered scan.
 struct PCL_SHAPE_MOTIF_EXPORT SyntheticScan
 {
-  SyntheticScanId id;
-  SyntheticInstance instance;
+  SyntheticScanId id;         ///< what was rendered
+  SyntheticInstance instance; ///< the instance's shape parameters (extent of this view)
   /// Object points in the camera frame (unorganized, dense; row-major pixel order).
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;
   /// Pixel (u, v) of every point of \a cloud (same order), e.g. for depth images.
@@ -211,16 +240,20 @@ struct PCL_SHAPE_MOTIF_EXPORT SyntheticScan
 class PCL_SHAPE_MOTIF_EXPORT SyntheticScanGenerator
 {
 public:
-  using Ptr = std::shared_ptr<SyntheticScanGenerator>;
-  using ConstPtr = std::shared_ptr<const SyntheticScanGenerator>;
+  using Ptr = std::shared_ptr<SyntheticScanGenerator>;            ///< shared pointer to a generator
+  using ConstPtr = std::shared_ptr<const SyntheticScanGenerator>; ///< shared pointer to a const generator
 
   SyntheticScanGenerator () = default;
 
+  /// Seed of the shape, view and noise draws of getInstance, generate and generateUnknown.
+  /// \param[in] seed the seed (default 1)
   void
   setSeed (std::uint64_t seed)
   {
     seed_ = seed;
   }
+  /// Seed of the shape, view and noise draws of getInstance, generate and generateUnknown.
+  /// \return the seed
   std::uint64_t
   getSeed () const
   {
@@ -229,11 +262,14 @@ public:
 
   /// Upper bound of the fraction of the object an occluder may hide. Half of
   /// the views get an occluder hiding a uniform fraction in (0, max]; 0 disables.
+  /// \param[in] fraction the bound, in [0, 1) (default 0.3)
   void
   setMaxOcclusion (double fraction)
   {
     max_occlusion_ = fraction;
   }
+  /// Upper bound of the fraction of the object an occluder may hide.
+  /// \return the bound
   double
   getMaxOcclusion () const
   {
@@ -241,6 +277,8 @@ public:
   }
 
   /// Camera distance to the object centre (m), default [0.6, 1.5].
+  /// \param[in] min_distance smallest distance (m), > 0
+  /// \param[in] max_distance largest distance (m), >= min_distance
   void
   setDistanceRange (double min_distance, double max_distance)
   {
@@ -248,6 +286,8 @@ public:
     max_distance_ = max_distance;
   }
   /// Camera elevation above the supporting plane (rad), default [10, 70] deg.
+  /// \param[in] min_elevation smallest elevation (rad), > 0
+  /// \param[in] max_elevation largest elevation (rad), >= min_elevation and < pi/2
   void
   setElevationRange (double min_elevation, double max_elevation)
   {
@@ -255,22 +295,30 @@ public:
     max_elevation_ = max_elevation;
   }
 
+  /// Camera model of the renderings.
+  /// \param[in] intrinsics the camera (default: Kinect v1)
   void
   setIntrinsics (const KinectIntrinsics& intrinsics)
   {
     intrinsics_ = intrinsics;
   }
+  /// Camera model of the renderings.
+  /// \return the camera
   const KinectIntrinsics&
   getIntrinsics () const
   {
     return intrinsics_;
   }
 
+  /// Depth noise model of the renderings.
+  /// \param[in] noise the model (default: Kinect v1)
   void
   setNoiseModel (const KinectNoiseModel& noise)
   {
     noise_ = noise;
   }
+  /// Depth noise model of the renderings.
+  /// \return the model
   const KinectNoiseModel&
   getNoiseModel () const
   {
@@ -278,11 +326,17 @@ public:
   }
 
   /// The parameters of an instance (no rendering).
+  /// \param[in] category the category
+  /// \param[in] instance instance number, >= 0
+  /// \return its shape parameters (extent as seen in view 0)
   SyntheticInstance
   getInstance (ShapeCategory category, int instance) const;
 
   /// Renders one scan. Returns false (with PCL_ERROR) for invalid settings
   /// (negative instance or view, bad ranges); \a scan is then cleared.
+  /// \param[in] id category, instance and view to render
+  /// \param[out] scan the rendered scan
+  /// \return true on success
   bool
   generate (const SyntheticScanId& id, SyntheticScan& scan) const;
 
@@ -291,6 +345,11 @@ public:
   /// model (a calibration target for checking the noise statistics). The
   /// camera frame is the world frame; nothing is removed. Returns false for
   /// distance <= 0 or |tilt| >= 90 deg.
+  /// \param[in] distance distance of the plane along the optical axis (m), > 0
+  /// \param[in] tilt rotation about the camera's vertical axis (rad)
+  /// \param[in] seed seed of the noise draws (the generator's seed is not used)
+  /// \param[out] cloud the plane's points in the camera frame
+  /// \return false also for invalid settings (with PCL_ERROR)
   bool
   generatePlane (double distance, double tilt, std::uint64_t seed, pcl::PointCloud<pcl::PointXYZ>& cloud) const;
 
@@ -298,11 +357,17 @@ public:
   /// frame, from (seed, kind, instance) only, through this generator's sensor.
   /// \a description (optional) gets a one-line summary of its parameters.
   /// Returns false (with PCL_ERROR) on invalid settings or a negative instance.
+  /// \param[in] kind the kind of candidate
+  /// \param[in] instance candidate number, >= 0
+  /// \param[out] cloud its points in the camera frame
+  /// \param[out] description one-line summary of its parameters (may be null)
+  /// \return true on success
   bool
   generateUnknown (UnknownKind kind, int instance, pcl::PointCloud<pcl::PointXYZ>& cloud,
                    std::string* description = nullptr) const;
 
   /// \brief The class name its error messages start with (as PCL's getClassName ()).
+  /// \return "SyntheticScanGenerator"
   const std::string&
   getClassName () const
   {

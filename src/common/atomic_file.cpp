@@ -76,7 +76,7 @@ writeFileAtomic (const std::string& path, const std::string& bytes, std::string*
     setError (error, "cannot flush '" + tmpl + "': " + why);
     return false;
   }
-  // Test hook (issue 8): PCL_SHAPE_MOTIF_TEST_SAVE_PAUSE_MS=N sleeps N ms
+  // Test hook: PCL_SHAPE_MOTIF_TEST_SAVE_PAUSE_MS=N sleeps N ms
   // between the complete temporary and the rename, so that a test can kill
   // the process exactly there. Unset (always, outside tests) it costs a getenv.
   if (const char* pause = std::getenv ("PCL_SHAPE_MOTIF_TEST_SAVE_PAUSE_MS"))

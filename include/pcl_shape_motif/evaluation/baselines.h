@@ -30,12 +30,18 @@ using CloudPool = std::vector<pcl::PointCloud<pcl::PointXYZ>::ConstPtr>;
 /// Per-object segment description sets (object id = index), e.g. the mean
 /// FPFH of every segment of the object as the description stage gives them.
 using DescriptionSet = std::vector<Description>;
-using DescriptionPool = std::vector<DescriptionSet>;
+using DescriptionPool = std::vector<DescriptionSet>; ///< One DescriptionSet per object (object id = index).
 
 /// VFH signature (308 bins) of a whole object: normals from the
 /// \a normal_k nearest neighbours (scale-free, objects come in any unit),
 /// viewpoint at the origin (the sensor). Non-finite points are skipped.
 /// Returns false with a message for fewer than 3 finite points.
+/// \param[in] cloud the object's points (camera frame, any unit)
+/// \param[out] signature the 308 VFH bins; empty on failure
+/// \param[in] normal_k neighbours per normal, >= 3
+/// \param[out] error a message on failure (may be null)
+/// \return false also for normal_k < 3, fewer than 3 points with a finite
+/// normal or non-finite bins
 PCL_SHAPE_MOTIF_EXPORT bool
 computeVfhSignature (const pcl::PointCloud<pcl::PointXYZ>& cloud, Eigen::VectorXf& signature, int normal_k = 10,
                      std::string* error = nullptr);
@@ -47,6 +53,12 @@ computeVfhSignature (const pcl::PointCloud<pcl::PointXYZ>& cloud, Eigen::VectorX
 /// protected members) with the sampling loop driven by std::minstd_rand
 /// seeded with \a seed, and with a bound on rejected triples (PCL loops
 /// forever on collinear or < 3 distinct points). Thread-safe.
+/// \param[in] cloud the object's points (non-finite ones are skipped)
+/// \param[out] signature the 640 ESF bins; empty on failure
+/// \param[in] seed seed of the sampling generator
+/// \param[out] error a message on failure (may be null)
+/// \return false for fewer than 3 finite points, a degenerate cloud (no
+/// non-degenerate point triples) or non-finite bins
 PCL_SHAPE_MOTIF_EXPORT bool
 computeEsfSignature (const pcl::PointCloud<pcl::PointXYZ>& cloud, Eigen::VectorXf& signature, std::uint32_t seed = 42,
                      std::string* error = nullptr);
@@ -54,8 +66,8 @@ computeEsfSignature (const pcl::PointCloud<pcl::PointXYZ>& cloud, Eigen::VectorX
 /// Distances between histograms.
 enum class HistogramDistance
 {
-  L1,
-  L2,
+  L1, ///< sum |a-b|
+  L2, ///< Euclidean distance
   /// sum (a-b)^2 / (a+b), as flann::ChiSquareDistance.
   CHI_SQUARE
 };
@@ -68,48 +80,62 @@ enum class HistogramDistance
 class PCL_SHAPE_MOTIF_EXPORT GlobalDescriptorNN : public Method
 {
 public:
-  using Ptr = std::shared_ptr<GlobalDescriptorNN>;
+  using Ptr = std::shared_ptr<GlobalDescriptorNN>; ///< Shared pointer to the method.
+  /// The global descriptor of the objects.
   enum class Descriptor
   {
-    VFH,
-    ESF
+    VFH, ///< computeVfhSignature (vfh_nn)
+    ESF  ///< computeEsfSignature (esf_nn)
   };
 
   /// \a clouds is shared, not copied; it must outlive the method.
+  /// \param[in] descriptor VFH or ESF
+  /// \param[in] clouds the object pool (object id = index)
   GlobalDescriptorNN (Descriptor descriptor, std::shared_ptr<const CloudPool> clouds);
   ~GlobalDescriptorNN () override;
 
   /// "vfh_nn" or "esf_nn".
+  /// \return the method's name
   std::string
   getName () const override;
 
+  /// Number of nearest training objects per category averaged in a score.
+  /// \param[in] k neighbours; values below 1 are taken as 1 (default 1)
   void
   setK (int k)
   {
     k_ = k < 1 ? 1 : k;
   }
+  /// Number of nearest training objects per category.
+  /// \return k (>= 1)
   int
   getK () const
   {
     return k_;
   }
   /// Default: CHI_SQUARE for VFH, L1 for ESF.
+  /// \param[in] d the histogram distance of the k-NN search
   void
   setDistance (HistogramDistance d)
   {
     distance_ = d;
   }
+  /// The histogram distance of the k-NN search.
+  /// \return the distance in use
   HistogramDistance
   getDistance () const
   {
     return distance_;
   }
+  /// Seed of the ESF sampling (computeEsfSignature); VFH does not use it.
+  /// \param[in] seed the seed (default 42); takes effect in prepare()
   void
   setSeed (std::uint32_t seed)
   {
     seed_ = seed;
   }
   /// Threads for prepare() (results do not depend on it). 0 = OpenMP default.
+  /// \param[in] threads number of threads, <= 0: OpenMP default
   void
   setNumberOfThreads (int threads)
   {
@@ -125,6 +151,8 @@ public:
   score (std::size_t object, Eigen::VectorXd& scores) override;
 
   /// The descriptor of \a object after prepare (empty if it failed).
+  /// \param[in] object object id
+  /// \return the descriptor; empty also for an object not prepared
   const Eigen::VectorXf&
   getDescriptor (std::size_t object) const;
 
@@ -153,7 +181,7 @@ struct SacPrimitiveParameters
   int max_iterations = 200;
   /// Radius limits of the sphere and cylinder fits.
   double min_radius = 0.01;
-  double max_radius = 0.5;
+  double max_radius = 0.5; ///< Upper radius limit of the sphere and cylinder fits.
   /// Weight w of the normal angle in the cylinder fit's distance
   /// w * angle + (1 - w) * point distance
   /// (pcl::SACSegmentationFromNormals::setNormalDistanceWeight). With the
@@ -196,6 +224,12 @@ struct SacPrimitiveFeatures
 /// segment() builds a new model each call; RANSAC runs single-threaded.
 /// Non-finite points are skipped. Returns false with a message when fewer
 /// than \a parameters.min_points points remain after the voxel grid.
+/// \param[in] cloud the object's points (metres)
+/// \param[out] features the inlier fractions (reset first)
+/// \param[in] parameters voxel, normal and RANSAC settings
+/// \param[out] error a message on failure (may be null)
+/// \return false for fewer than max (min_points, 4) finite points, or as many
+/// after the voxel grid
 PCL_SHAPE_MOTIF_EXPORT bool
 computeSacPrimitiveFeatures (const pcl::PointCloud<pcl::PointXYZ>& cloud, SacPrimitiveFeatures& features,
                              const SacPrimitiveParameters& parameters = SacPrimitiveParameters (),
@@ -220,11 +254,14 @@ computeSacPrimitiveFeatures (const pcl::PointCloud<pcl::PointXYZ>& cloud, SacPri
 class PCL_SHAPE_MOTIF_EXPORT SacPrimitives : public Method
 {
 public:
-  using Ptr = std::shared_ptr<SacPrimitives>;
+  using Ptr = std::shared_ptr<SacPrimitives>; ///< Shared pointer to the method.
 
   /// \a clouds is shared, not copied; it must outlive the method.
   /// \a categories are the names of the training categories (label i is
   /// categories[i]).
+  /// \param[in] clouds the object pool (object id = index)
+  /// \param[in] categories names of the training categories
+  /// \param[in] parameters settings of computeSacPrimitiveFeatures
   SacPrimitives (std::shared_ptr<const CloudPool> clouds, std::vector<std::string> categories,
                  const SacPrimitiveParameters& parameters = SacPrimitiveParameters ());
 
@@ -235,10 +272,12 @@ public:
   }
 
   /// Whether at least one of "ball", "box", "can" is among the categories.
+  /// \return true when the rule can answer some category
   bool
   canAnswerAny () const;
 
   /// Threads for prepare() (results do not depend on it). 0 = OpenMP default.
+  /// \param[in] threads number of threads, <= 0: OpenMP default
   void
   setNumberOfThreads (int threads)
   {
@@ -246,17 +285,23 @@ public:
   }
 
   /// Thresholds of the rule; train() overwrites them.
+  /// \param[in] t_ball minimum sphere inlier fraction f_s of a ball
+  /// \param[in] t_box minimum two-plane inlier fraction f_p2 of a box
   void
   setThresholds (double t_ball, double t_box)
   {
     t_ball_ = t_ball;
     t_box_ = t_box;
   }
+  /// Threshold t_ball of the rule.
+  /// \return the minimum sphere inlier fraction of a ball
   double
   getBallThreshold () const
   {
     return t_ball_;
   }
+  /// Threshold t_box of the rule.
+  /// \return the minimum two-plane inlier fraction of a box
   double
   getBoxThreshold () const
   {
@@ -265,6 +310,9 @@ public:
 
   /// Computes the features of every given object (any may fail: it then has
   /// none). Fails only without a cloud pool or for a missing cloud.
+  /// \param[in] objects ids of the objects to compute features for
+  /// \param[out] error "sac_primitives: <problem>" on failure (may be null)
+  /// \return false without a cloud pool or for an object without a cloud
   bool
   prepare (const std::vector<std::size_t>& objects, std::string* error) override;
   bool
@@ -274,16 +322,20 @@ public:
   score (std::size_t object, Eigen::VectorXd& scores) override;
 
   /// The features of \a object after prepare; null if it has none.
+  /// \param[in] object object id
+  /// \return pointer to its features (owned by the method), or null
   const SacPrimitiveFeatures*
   getFeatures (std::size_t object) const;
 
   /// The category index the rule gives for \a features with the current
   /// thresholds, -1 when no category can be answered.
+  /// \param[in] features inlier fractions of one object
+  /// \return the category index of ball, box or can, or -1
   int
   classify (const SacPrimitiveFeatures& features) const;
 
-  static constexpr double kDefaultBallThreshold = 0.95;
-  static constexpr double kDefaultBoxThreshold = 0.85;
+  static constexpr double kDefaultBallThreshold = 0.95; ///< Default t_ball.
+  static constexpr double kDefaultBoxThreshold = 0.85;  ///< Default t_box.
 
 private:
   std::shared_ptr<const CloudPool> clouds_;
@@ -308,7 +360,9 @@ private:
 class PCL_SHAPE_MOTIF_EXPORT FpfhNN : public Method
 {
 public:
-  using Ptr = std::shared_ptr<FpfhNN>;
+  using Ptr = std::shared_ptr<FpfhNN>; ///< Shared pointer to the method.
+  /// \a descriptions is shared, not copied.
+  /// \param[in] descriptions the object pool (object id = index)
   explicit FpfhNN (std::shared_ptr<const DescriptionPool> descriptions);
   ~FpfhNN () override;
 
@@ -321,6 +375,11 @@ public:
   train (const std::vector<std::size_t>& objects, const std::vector<std::size_t>& labels, std::size_t num_categories,
          std::string* error) override;
   /// False for an object without descriptions.
+  /// \param[in] object object id
+  /// \param[out] scores per category: minus the mean nearest L2 distance
+  /// (-infinity for a category without training descriptions)
+  /// \return false for an object without descriptions or out of the pool,
+  /// or before training
   bool
   score (std::size_t object, Eigen::VectorXd& scores) override;
 
@@ -340,20 +399,24 @@ private:
 class PCL_SHAPE_MOTIF_EXPORT VocabularyTree
 {
 public:
+  /// Settings of build().
   struct Parameters
   {
-    int branching = 8;
-    int depth = 6;
+    int branching = 8; ///< k of the k-means per inner node, >= 2.
+    int depth = 6;     ///< Maximum number of levels below the root, >= 1.
     /// Lloyd iterations per node.
     int max_iterations = 25;
     /// Nodes with fewer descriptions than this are leaves.
     int min_node_size = 8;
-    std::uint64_t seed = 42;
+    std::uint64_t seed = 42; ///< Seed of the k-means++ seeding.
   };
 
   VocabularyTree ();
   ~VocabularyTree ();
+  /// Moves the tree; the source may then only be destroyed, assigned to or built again.
   VocabularyTree (VocabularyTree&&) noexcept;
+  /// Moves the tree; the source may then only be destroyed, assigned to or built again.
+  /// \return *this
   VocabularyTree&
   operator= (VocabularyTree&&) noexcept;
 
@@ -361,17 +424,30 @@ public:
   /// objects, weights it and stores their BoW vectors. Deterministic for a
   /// given seed (k-means++ seeding with an own generator). Returns false for
   /// no descriptions at all or bad parameters.
+  /// \param[in] database description set of each database object (null entries
+  /// are allowed and match nothing); non-finite descriptions are ignored
+  /// \param[in] parameters branching, depth and k-means settings
+  /// \param[out] error a message on failure (may be null)
+  /// \return false for no finite description, branching < 2, depth < 1 or
+  /// max_iterations < 1 (the tree is then empty)
   bool
   build (const std::vector<const DescriptionSet*>& database, const Parameters& parameters,
          std::string* error = nullptr);
 
   /// L1 distance (in [0, 2]) of \a query to every database object, in the
   /// order given to build. False (and empty) for an empty query.
+  /// \param[in] query the description set of the query object
+  /// \param[out] distances one distance per database object
+  /// \return false for an empty query or a tree not built
   bool
   queryDistances (const DescriptionSet& query, std::vector<double>& distances) const;
 
+  /// Number of nodes, including the root.
+  /// \return the node count (0 before build)
   std::size_t
   getNumNodes () const;
+  /// Number of leaves.
+  /// \return the leaf count (0 before build)
   std::size_t
   getNumLeaves () const;
 
@@ -385,7 +461,10 @@ private:
 class PCL_SHAPE_MOTIF_EXPORT VocabularyTreeMethod : public Method
 {
 public:
-  using Ptr = std::shared_ptr<VocabularyTreeMethod>;
+  using Ptr = std::shared_ptr<VocabularyTreeMethod>; ///< Shared pointer to the method.
+  /// \a descriptions is shared, not copied.
+  /// \param[in] descriptions the object pool (object id = index)
+  /// \param[in] parameters settings of the tree built by train()
   explicit VocabularyTreeMethod (std::shared_ptr<const DescriptionPool> descriptions,
                                  const VocabularyTree::Parameters& parameters = VocabularyTree::Parameters ());
 
@@ -400,6 +479,8 @@ public:
   bool
   score (std::size_t object, Eigen::VectorXd& scores) override;
 
+  /// The tree of the last train().
+  /// \return the vocabulary tree
   const VocabularyTree&
   getTree () const
   {

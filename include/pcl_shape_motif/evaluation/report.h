@@ -5,7 +5,7 @@
 ///
 /// JSON schema (errors and rates as fractions in [0, 1]; NaN as null):
 /// {"categories": [...],
-///  "protocol": {"repetitions", "test_fraction", "seed", "dataset"},
+///  "protocol": {"repetitions", "test_fraction", "seed", "dataset", "notes"},
 ///  "methods": {"<name>": {"error_mean", "error_std", "errors": [per repetition],
 ///                        "per_category": {category: rate},
 ///                        "confusion": [[row-normalized rates, rows = true]],
@@ -21,7 +21,8 @@
 ///                                      "rejected_other", "auc", "roc": [[far, tar]]}
 ///                                     (methods with a familiarity only)}, ...},
 ///  "levels": {"<method>": {"description_levels": [...], "motif_levels": [...],
-///                          "error": [[...]], "confidence": [[...]]}},
+///                          "error": [[...]], "confidence": [[...]],
+///                          "hierarchy_error": [...]}},
 ///  "extra_test": {} or {"dataset", "categories": [extra-test categories],
 ///                       "methods": {"<name>": {"error_mean", "error_std", "errors",
 ///                                  "confusion": [[rates over the training categories;
@@ -50,11 +51,11 @@ namespace evaluation
 /// Fig. 8); NaN = no result (drawn grey).
 struct LevelTable
 {
-  std::vector<int> description_levels;
-  std::vector<int> motif_levels;
+  std::vector<int> description_levels; ///< Description level of each row.
+  std::vector<int> motif_levels;       ///< Motif level of each column.
   /// description_levels.size () x motif_levels.size ().
   Eigen::MatrixXd error;
-  Eigen::MatrixXd confidence;
+  Eigen::MatrixXd confidence; ///< Mean confidence, same shape as error.
   /// Test error of each hierarchy alone (argmax gamma, Eq. 3), one per
   /// description level; the ensemble (Eq. 4) should beat every one of them.
   std::vector<double> hierarchy_error;
@@ -64,8 +65,8 @@ struct LevelTable
 /// level (paper Fig. 5a): counts[word][category].
 struct WordDistribution
 {
-  int level = 0;
-  std::vector<std::vector<std::size_t>> counts;
+  int level = 0;                                ///< The description level.
+  std::vector<std::vector<std::size_t>> counts; ///< counts[word][category].
 };
 
 /// Points of the stimuli-response space (paper Fig. 11): response vectors of
@@ -73,7 +74,7 @@ struct WordDistribution
 /// t-SNE when the HTML is rendered.
 struct ResponseSpace
 {
-  std::string title;
+  std::string title; ///< Heading of the plot.
   /// n x num_categories response (score) vectors.
   Eigen::MatrixXd responses;
   /// True category per row (index into EvaluationReport::categories), or -1
@@ -83,35 +84,43 @@ struct ResponseSpace
   std::vector<bool> extra;
 };
 
+/// Everything toJson and toHtml write: the protocol, the result of every
+/// method and the optional figures.
 struct EvaluationReport
 {
-  std::vector<std::string> categories;
-  std::string dataset;
-  std::size_t repetitions = 0;
-  double test_fraction = 0.0;
-  std::uint64_t seed = 0;
-  std::vector<MethodResult> methods;
-  std::map<std::string, LevelTable> levels;
+  std::vector<std::string> categories;      ///< Names of the training categories (index = label).
+  std::string dataset;                      ///< Name or path of the dataset.
+  std::size_t repetitions = 0;              ///< Number of repetitions (splits).
+  double test_fraction = 0.0;               ///< Share of each category's objects in the test set.
+  std::uint64_t seed = 0;                   ///< Seed of the evaluation (splits and seeded methods).
+  std::vector<MethodResult> methods;        ///< One result per evaluated method.
+  std::map<std::string, LevelTable> levels; ///< Level tables by method name.
   /// Extra-test dataset; empty name = none.
   std::string extra_dataset;
-  std::vector<std::string> extra_categories;
+  std::vector<std::string> extra_categories; ///< Category names of the extra-test dataset.
   /// HTML only.
   std::vector<WordDistribution> word_distributions;
-  std::vector<ResponseSpace> response_spaces;
+  std::vector<ResponseSpace> response_spaces; ///< HTML only: the stimuli-response spaces to plot.
   /// Free-text lines shown at the top of the HTML (e.g. methods not run).
   std::vector<std::string> notes;
 };
 
 /// The JSON report (pretty-printed, 2 spaces).
+/// \param[in] report the results to write
+/// \return the JSON text in the schema above, ending with a newline
 PCL_SHAPE_MOTIF_EXPORT std::string
 toJson (const EvaluationReport& report);
 
 /// The HTML report. t-SNE of each ResponseSpace is computed here
 /// (perplexity 30; k of the region grid = 5 % of the points, at least 1).
+/// \param[in] report the results to write
+/// \return one self-contained HTML document
 PCL_SHAPE_MOTIF_EXPORT std::string
 toHtml (const EvaluationReport& report);
 
 /// Fixed category palette (10 colours, then repeating), "#rrggbb".
+/// \param[in] category category index (any value)
+/// \return the colour of category % 10
 PCL_SHAPE_MOTIF_EXPORT std::string
 categoryColor (std::size_t category);
 
