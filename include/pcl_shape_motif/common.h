@@ -19,6 +19,7 @@ constexpr std::size_t kFpfhBins = 33;
 /// Bins of the normal scatter part of a description: the eigenvalues of the
 /// segment's mean n n^T, largest first.
 constexpr std::size_t kScatterBins = 3;
+/// Number of entries of a Description: the FPFH bins followed by the scatter bins.
 constexpr std::size_t kDescriptionSize = kFpfhBins + kScatterBins;
 
 /// A segment description kappa (paper Sec. "Hierarchical Description"): the mean
@@ -50,14 +51,16 @@ constexpr double kSigma = 0.005;
 constexpr unsigned kMaxMotifLevel = 5;
 /// Occurrences kept per motif level K (bounded combinatorics).
 constexpr unsigned kMaxOccurrencesPerLevel = 256;
-/// Motif levels with whole-object motifs (0: the paper's hierarchy).
-constexpr unsigned kWholeObjectLevels = 1;
+/// Motif levels with whole-object motifs (0: the paper's hierarchy; a value
+/// beyond the deepest level means every level).
+constexpr unsigned kWholeObjectLevels = kMaxMotifLevel;
 /// Share w of a description given to its normal scatter eigenvalues (0: the
 /// paper's mean FPFH alone).
 constexpr double kScatterWeight = 0.6;
 } // namespace defaults
 
-/// Version of the library as "major.minor.patch".
+/// \brief Version of the library as "major.minor.patch".
+/// \return the version string the library was built with
 PCL_SHAPE_MOTIF_EXPORT std::string
 getVersionString ();
 

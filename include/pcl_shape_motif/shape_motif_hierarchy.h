@@ -50,11 +50,14 @@ struct ShapeMotifParameters
   /// Voxel grid leaf [m] applied to every candidate first; 0 disables it.
   /// The segmentation and description defaults were measured at 5 mm.
   float voxel_leaf = defaults::kVoxelLeaf;
-  /// Over-segmentation, contact radius, normals and Alg. 1.
+  /// Over-segmentation, contact radius, normals and Alg. 1 (radii in [m];
+  /// see ObjectSegmentationParameters).
   ObjectSegmentationParameters segmentation;
-  /// Refine pre-computed segments (a label field) with Alg. 1 too.
+  /// Refine pre-computed segments (a label field) with Alg. 1 too; false:
+  /// the given segments are used as they are.
   bool refine_given_segments = true;
-  /// FPFH radius [m] of the per-point descriptors.
+  /// FPFH radius [m] of the per-point descriptors, in (0, 0.2] and larger
+  /// than segmentation.normal_radius.
   double fpfh_radius = defaults::kFpfhRadius;
   /// Share w in [0, 1) of every segment description given to the segment's
   /// normal scatter eigenvalues (addNormalScatter): the curvature of the
@@ -65,30 +68,42 @@ struct ShapeMotifParameters
   /// Paper-literal descriptions of segment unions (FPFH recomputed on the
   /// merged cloud) instead of the O(33) sums. Much slower.
   bool literal_unions = false;
-  /// Description levels of the dictionary (level f has 2^f words).
+  /// Description levels of the dictionary (level f has 2^f words), in
+  /// 1..HierarchicalDictionary::kMaxLevels.
   unsigned dictionary_levels = 7;
+  /// How a segment description gets its word at each level
+  /// (HierarchicalDictionary::setWordAssignment).
   HierarchicalDictionary::WordAssignment word_assignment = HierarchicalDictionary::WordAssignment::NEAREST;
-  /// One motif hierarchy per description level listed here.
+  /// One motif hierarchy per description level listed here (not empty,
+  /// distinct, each in 1..dictionary_levels).
   std::vector<unsigned> description_levels{1, 2, 3};
+  /// Deepest motif level m of every hierarchy (>= 1; MotifHierarchy::setMaxLevel).
   unsigned max_motif_level = defaults::kMaxMotifLevel;
+  /// Occurrences kept per motif level K (>= 1; MotifHierarchy::setMaxOccurrencesPerLevel).
   unsigned max_occurrences_per_level = defaults::kMaxOccurrencesPerLevel;
+  /// When two occurrences share a motif vertex (MotifHierarchy::setIdentity).
   MotifIdentity identity = MotifIdentity::LABELED_GRAPH;
   /// Whole-object motifs at motif levels 1..whole_object_levels (0: the
-  /// paper's hierarchy). 1 measured: a one-segment candidate is compared with
-  /// training objects that were one segment (see MotifHierarchy::setWholeObjectLevels
-  /// and the README).
+  /// paper's hierarchy; more than max_motif_level: every level): a
+  /// candidate of n segments is compared with training objects that were n
+  /// segments (see MotifHierarchy::setWholeObjectLevels and the README).
   unsigned whole_object_levels = defaults::kWholeObjectLevels;
   /// Condensation of the prototypes per motif vertex and category: a
   /// budget (0: none) and a radius in Jensen-Shannon distance (0: none);
   /// both 0 keep every training description (the paper). See
   /// MotifHierarchy::setMaxPrototypes.
   unsigned max_prototypes = 0;
+  /// Condensation radius in Jensen-Shannon distance, in [0, 1) (0: none);
+  /// see max_prototypes and MotifHierarchy::setCondenseRadius.
   double condense_radius = 0.0;
   /// Kernel bandwidth of Eq. 1; 0.005 measured (the paper's 0.025 gives
   /// 18.2 % instead of 4.9 % error on the default synthetic data, 4.8 % instead
   /// of 0.8 % on mOSD boxes/cans): see MotifHierarchy::setSigma.
   double sigma = defaults::kSigma;
+  /// How the alphas of several query occurrences activating one motif vertex
+  /// are combined (MotifHierarchy::setPooling).
   ActivationPooling pooling = ActivationPooling::MAX;
+  /// How the hierarchies' gamma are fused into the label (MotifEnsemble::setVoting).
   EnsembleVoting voting = EnsembleVoting::SUM;
   /// Seed of the dictionary's k-means++.
   std::uint64_t seed = 1;
@@ -106,7 +121,7 @@ validateParameters (const ShapeMotifParameters& params, std::string* why = nullp
 /// Wall time of the stages for one object [ms].
 struct ShapeMotifTimings
 {
-  double downsample_ms = 0.0;
+  double downsample_ms = 0.0;   ///< finite-point filter + voxel grid
   double segmentation_ms = 0.0; ///< normals + over-segmentation + graph
   double refinement_ms = 0.0;   ///< Alg. 1
   double description_ms = 0.0;  ///< per-point FPFH + per-segment sums
@@ -140,6 +155,8 @@ struct ObjectDescription
   /// PCA extents of \a cloud [m], largest first (the size the familiarity
   /// check compares with the training objects').
   Eigen::Vector3f extents = Eigen::Vector3f::Zero ();
+  /// Stage timings [ms] of the front end; ShapeMotifModel::classify
+  /// (ObjectDescription&, ShapeMotifResult&) adds the classification stages.
   ShapeMotifTimings timings;
 };
 
@@ -147,36 +164,48 @@ struct ObjectDescription
 /// unlike all of them (stored in the model file, merged with it).
 struct PCL_SHAPE_MOTIF_EXPORT FamiliarityModel
 {
-  static constexpr std::size_t kBins = 1000;
+  static constexpr std::size_t kBins = 1000; ///< Number of bins of histogram.
   /// Histogram over [0, 1] (kBins bins) of the training objects'
   /// leave-one-out description familiarity; empty for models that predate it.
   std::vector<std::uint64_t> histogram;
   /// Smallest and largest PCA extents of the training objects [m], per
   /// axis (largest first); zero for models that predate it.
   Eigen::Vector3f min_extents = Eigen::Vector3f::Zero ();
-  Eigen::Vector3f max_extents = Eigen::Vector3f::Zero ();
+  Eigen::Vector3f max_extents = Eigen::Vector3f::Zero (); ///< largest extents per axis [m] (see min_extents)
   /// Smallest ratio of the second to the largest extent of the training
   /// objects (how elongated they get); 0 for models that predate it.
   float min_elongation = 0.f;
   /// Share of the training objects the learned threshold rejects.
   double rejection_quantile = 0.02;
 
-  /// The learned threshold: the rejection_quantile of the histogram (lower
-  /// edge of the bin where it falls); 0 (reject nothing) without a histogram.
+  /// \brief The learned threshold on ShapeMotifResult::familiarity.
+  /// \return the rejection_quantile of the histogram (lower edge of the bin
+  /// where it falls), in [0, 1]; 0 (reject nothing) without a histogram or
+  /// with a quantile of 0
   double
   threshold () const;
-  /// Size familiarity of extents in [0, 1]: 1 inside [min / 2, 1.1 max] on
-  /// every axis and no more elongated than half the training objects'
-  /// smallest second-to-largest extent ratio, falling as exp(-x / 0.1) with x
-  /// the largest log-ratio by which it lies outside; 1 when nothing is known.
+  /// \brief Size familiarity of extents in [0, 1].
+  /// 1 inside [min / 2, 1.1 max] on every axis and no more elongated than
+  /// half the training objects' smallest second-to-largest extent ratio,
+  /// falling as exp(-x / 0.1) with x the largest log-ratio by which it lies
+  /// outside; 1 when nothing is known.
+  /// \param[in] extents PCA extents of the candidate [m], largest first
+  /// \return the size familiarity in [0, 1]
   double
   sizeFamiliarity (const Eigen::Vector3f& extents) const;
-  /// Adds one training object.
+  /// \brief Adds one training object.
+  /// \param[in] description_familiarity its leave-one-out description
+  /// familiarity (MotifEnsembleResult::description_familiarity), clamped to [0, 1]
+  /// \param[in] extents its PCA extents [m], largest first
   void
   add (double description_familiarity, const Eigen::Vector3f& extents);
-  /// Adds the training objects of another model.
+  /// \brief Adds the training objects of another model (histograms summed,
+  /// extent ranges widened; the own rejection_quantile is kept).
+  /// \param[in] other the familiarity record of the other model
   void
   merge (const FamiliarityModel& other);
+  /// \brief Number of training objects recorded.
+  /// \return the sum of the histogram (0 for models that predate it)
   std::uint64_t
   count () const;
 };
@@ -187,18 +216,26 @@ struct PCL_SHAPE_MOTIF_EXPORT FamiliarityModel
 /// negative log-likelihood of the true category, scores floored at 1e-6).
 struct PCL_SHAPE_MOTIF_EXPORT ConfidenceCalibration
 {
-  double temperature = 1.0;
+  double temperature = 1.0; ///< Temperature T (> 0); 1 gives the paper's confidence.
   /// Training objects T was fitted on (0: not fitted).
   std::uint64_t objects = 0;
 
-  /// Calibrated probability of \a label given the scores (0 if none is positive).
+  /// \brief Calibrated probability of \a label given the scores.
+  /// \param[in] scores normalized Eq. 4 score per label (non-positive ones count 0)
+  /// \param[in] label index into \a scores
+  /// \return p_label in [0, 1]; 0 if \a label is out of range or its score is
+  /// not positive
   double
   probability (const std::vector<double>& scores, std::size_t label) const;
-  /// Fits T to leave-one-out \a scores and true \a labels (a grid of 241
+  /// \brief Fits T to leave-one-out \a scores and true \a labels (a grid of 241
   /// log-spaced values in [0.05, 5]); objects without a positive score are left out.
+  /// Without any usable object T = 1 and objects = 0.
+  /// \param[in] scores per training object, the normalized Eq. 4 score per label
+  /// \param[in] labels per training object, its true label (index into its scores)
   void
   fit (const std::vector<std::vector<double>>& scores, const std::vector<int>& labels);
-  /// Combines the calibration of another shard (object-weighted mean of log T).
+  /// \brief Combines the calibration of another shard (object-weighted mean of log T).
+  /// \param[in] other the calibration of the other shard (ignored if not fitted)
   void
   merge (const ConfidenceCalibration& other);
 };
@@ -220,110 +257,175 @@ struct PCL_SHAPE_MOTIF_EXPORT ShapeMotifResult : MotifEnsembleResult
   /// and \a rejected_name says which category they favour (empty when the
   /// candidate activated nothing at all).
   bool rejected = false;
-  std::string rejected_name;
-  ShapeMotifTimings timings;
+  std::string rejected_name; ///< category the scores favour when rejected (else empty)
+  ShapeMotifTimings timings; ///< description of the candidate plus classification stages [ms]
 };
 
 /// Non-template core: parameters, dictionary, ensemble, persistence.
 class PCL_SHAPE_MOTIF_EXPORT ShapeMotifModel
 {
 public:
-  using Ptr = std::shared_ptr<ShapeMotifModel>;
-  using ConstPtr = std::shared_ptr<const ShapeMotifModel>;
+  using Ptr = std::shared_ptr<ShapeMotifModel>;            ///< Shared pointer to a model.
+  using ConstPtr = std::shared_ptr<const ShapeMotifModel>; ///< Shared pointer to a const model.
 
   ShapeMotifModel () = default;
   virtual ~ShapeMotifModel () = default;
 
-  /// Pipeline parameters; structural ones are fixed once trained (false then).
+  /// \brief Pipeline parameters; they are fixed once trained (false then).
+  /// A trained model refuses any parameters that differ from its own.
+  /// \param[in] params the parameters (checked as validateParameters does)
+  /// \return true if set; false (PCL_ERROR naming the problem) if \a params
+  /// are invalid or differ from those of a trained model
   bool
   setParameters (const ShapeMotifParameters& params);
+  /// \brief The pipeline parameters.
+  /// \return the parameters set, or those of the loaded model
   const ShapeMotifParameters&
   getParameters () const
   {
     return params_;
   }
 
-  /// Threads for batch work (training, batch classification); 0 = OpenMP default.
+  /// \brief Threads for batch work (training, batch classification); 0 = OpenMP default.
   /// Results do not depend on it.
+  /// \param[in] threads number of threads, 0 for the OpenMP default
   void
   setNumberOfThreads (unsigned threads)
   {
     threads_ = threads;
   }
+  /// \brief Threads for batch work.
+  /// \return the number set with setNumberOfThreads (0 = OpenMP default)
   unsigned
   getNumberOfThreads () const
   {
     return threads_;
   }
 
-  /// Front end on one candidate: voxel grid, segmentation, refinement,
+  /// \brief Front end on one candidate: voxel grid, segmentation, refinement,
   /// descriptions; words assigned too when the dictionary is trained.
-  /// \a segment_labels: optional pre-computed segment label per point of
-  /// \a cloud (same size); \a normals: optional, one per point.
-  /// Returns false (PCL_ERROR naming the problem) on bad input.
+  /// Non-finite points are dropped first; at least 3 points must remain
+  /// after the voxel grid and at least one segment must be described.
+  /// \param[in] cloud the object candidate (plane removed)
+  /// \param[in] normals optional (null: computed), one per point of \a cloud
+  /// \param[in] segment_labels optional (null: over-segmentation) pre-computed
+  /// segment label per point of \a cloud (same size)
+  /// \param[out] out the description (reset first)
+  /// \return false (PCL_ERROR naming the problem) on bad input or when a
+  /// stage fails
   bool
   describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
             const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const std::vector<std::uint32_t>* segment_labels,
             ObjectDescription& out) const;
 
-  /// Trains dictionary and ensemble on described objects (labels index
-  /// \a categories). Objects that cannot be described are reported and
-  /// skipped; false if fewer than one usable object per given label remains
-  /// or on invalid labels.
+  /// \brief Trains dictionary and ensemble on described objects (labels index
+  /// \a categories).
+  /// The dictionary is trained on every described segment of \a objects, then
+  /// the ensemble; finally the familiarity record and the confidence
+  /// calibration are learned from the training objects, each classified
+  /// leave one out. (Candidates that cannot be described are skipped by
+  /// ShapeMotifHierarchy::train, before this.)
+  /// \param[in,out] objects described training objects; their scatter weight
+  /// and words are set to this model's
+  /// \param[in] labels per object, an index into \a categories
+  /// \param[in] categories the category names
+  /// \return false (PCL_ERROR; dictionary and ensemble unchanged) on invalid
+  /// parameters, no or mismatched objects and labels, no categories, a label
+  /// that is not a category index, or when training a stage fails
   bool
   train (std::vector<ObjectDescription>& objects, const std::vector<int>& labels,
          const std::vector<std::string>& categories);
 
-  /// Trains the ensemble only, keeping the current dictionary (shards that
+  /// \brief Trains the ensemble only, keeping the current dictionary (shards that
   /// will be merged must share one dictionary).
+  /// \param[in,out] objects described training objects; their scatter weight
+  /// and words are set to this model's
+  /// \param[in] labels per object, an index into \a categories
+  /// \param[in] categories the category names
+  /// \return false (PCL_ERROR; ensemble unchanged) without a trained
+  /// dictionary, with no or mismatched objects and labels, or when training
+  /// the ensemble fails
   bool
   trainWithCurrentDictionary (std::vector<ObjectDescription>& objects, const std::vector<int>& labels,
                               const std::vector<std::string>& categories);
 
-  /// Incremental learning on a trained model: the dictionary stays fixed.
+  /// \brief Incremental learning on a trained model: the dictionary stays fixed.
+  /// The object is added to the ensemble and to the familiarity record; the
+  /// confidence calibration is not refitted.
+  /// \param[in,out] object a described object; its words are assigned here
+  /// \param[in] label its category, an index into getCategoryNames()
+  /// \return false (PCL_ERROR) on an untrained model, an invalid label or an
+  /// object that cannot be used
   bool
   addTrainingInstance (ObjectDescription& object, int label);
 
-  /// Merges a model trained on another shard with the same dictionary and
+  /// \brief Merges a model trained on another shard with the same dictionary and
   /// parameters. False (this model unchanged) with a reason otherwise.
+  /// Ensemble, familiarity record and confidence calibration are combined.
+  /// \param[in] other the trained model of the other shard
+  /// \param[out] error when given, the reason of a failure
+  /// \return false (PCL_ERROR, this model unchanged) if either model is
+  /// untrained or parameters, dictionaries or ensembles do not match
   bool
   merge (const ShapeMotifModel& other, std::string* error = nullptr);
 
-  /// Copies the dictionary (and the pipeline parameters) of \a other; the
+  /// \brief Copies the dictionary (and the pipeline parameters) of \a other; the
   /// ensemble is cleared. For training shards that will be merged.
+  /// The familiarity record and the calibration are reset too (the
+  /// rejection quantile is kept).
+  /// \param[in] other a model with a trained dictionary
+  /// \return false (PCL_ERROR, this model unchanged) if \a other has no dictionary
   bool
   adoptDictionary (const ShapeMotifModel& other);
 
-  /// Classifies a described object (words are assigned here). Const and
+  /// \brief Classifies a described object (words are assigned here). Const and
   /// thread-safe.
+  /// \param[in,out] object a described object; gets this model's words (kept
+  /// for later calls) and, in its timings, the classification stages
+  /// \param[out] result label, calibrated confidence, familiarity and evidence
+  /// \return false (PCL_ERROR) on an untrained model or an object whose
+  /// words cannot be assigned or that the ensemble cannot classify
   bool
   classify (ObjectDescription& object, ShapeMotifResult& result) const;
-  /// The same without touching \a object (its words are assigned on a copy
+  /// \brief The same without touching \a object (its words are assigned on a copy
   /// of the graph when they are not this model's); result.timings holds the
   /// description timings of \a object plus the classification stages.
-  /// \a leave_out_label >= 0: \a object is a training object of that label;
-  /// its familiarity is computed as if it had not been trained on.
+  /// \param[in] object a described object
+  /// \param[out] result label, calibrated confidence, familiarity and evidence
+  /// \param[in] leave_out_label >= 0: \a object is a training object of that
+  /// label; its familiarity is computed as if it had not been trained on (and
+  /// the candidate is never rejected)
+  /// \return false (PCL_ERROR) on an untrained model or an object whose
+  /// words cannot be assigned or that the ensemble cannot classify
   bool
   classify (const ObjectDescription& object, ShapeMotifResult& result, int leave_out_label = -1) const;
 
+  /// \brief Whether the model can classify.
+  /// \return true when both the dictionary and the ensemble are trained
   bool
   isTrained () const
   {
     return dictionary_.isTrained () && ensemble_.isTrained ();
   }
 
+  /// \brief The trained categories.
+  /// \return the category names; labels index this list
   const std::vector<std::string>&
   getCategoryNames () const
   {
     return ensemble_.getCategoryNames ();
   }
 
+  /// \brief The hierarchical dictionary of the model.
+  /// \return the dictionary (untrained before training or loading)
   const HierarchicalDictionary&
   getDictionary () const
   {
     return dictionary_;
   }
 
+  /// \brief The motif hierarchy ensemble of the model.
+  /// \return the ensemble (untrained before training or loading)
   const MotifEnsemble&
   getEnsemble () const
   {
@@ -334,11 +436,16 @@ public:
   /// training (FamiliarityModel::threshold); setFamiliarityThreshold
   /// overrides it for this object (0 rejects nothing; negative: back to the
   /// learned one). Not stored.
+  /// \param[in] threshold familiarity threshold in [0, 1]; negative: use the
+  /// learned one
   void
   setFamiliarityThreshold (double threshold)
   {
     threshold_override_ = threshold;
   }
+  /// \brief The familiarity threshold in effect.
+  /// \return the override of setFamiliarityThreshold when set (>= 0), else the
+  /// learned FamiliarityModel::threshold
   double
   getFamiliarityThreshold () const
   {
@@ -346,13 +453,20 @@ public:
   }
   /// Share of the training objects the learned threshold rejects (default
   /// 0.02, in [0, 0.5]); stored with the model. False if out of range.
+  /// Takes effect at once: the learned threshold is computed from it.
+  /// \param[in] quantile share of the training objects to reject, in [0, 0.5]
+  /// \return false (PCL_ERROR, unchanged) if \a quantile is out of range
   bool
   setRejectionQuantile (double quantile);
+  /// \brief What the model keeps about its training objects for rejection.
+  /// \return the familiarity record
   const FamiliarityModel&
   getFamiliarityModel () const
   {
     return familiarity_;
   }
+  /// \brief The calibration of the confidence.
+  /// \return the confidence calibration (T = 1 when not fitted)
   const ConfidenceCalibration&
   getConfidenceCalibration () const
   {
@@ -362,12 +476,20 @@ public:
   /// Single-file persistence (magic, format version, CRC-32). save() writes a
   /// temporary file and renames it, so a failed save never destroys an
   /// existing model. load() leaves the model unchanged on failure.
+  /// \param[in] path the model file to write
+  /// \param[out] error when given, the reason of a failure
+  /// \return false if the model is untrained or the file cannot be written
   bool
   save (const std::string& path, std::string* error = nullptr) const;
+  /// \brief Loads a model file written by save(); unchanged on failure.
+  /// \param[in] path the model file to read
+  /// \param[out] error when given, the reason of a failure (naming \a path)
+  /// \return false if the file cannot be read or is not a valid model
   bool
   load (const std::string& path, std::string* error = nullptr);
 
-  /// The model file image (what save() writes) and its inverse.
+  /// \brief The model file image (what save() writes) and its inverse.
+  /// \return the bytes of the model file
   std::string
   toBytes () const;
   /// Parameters, dictionary and motif hierarchies serialized, without the
@@ -376,35 +498,56 @@ public:
   /// of their shard's model, not of the union's, so after a merge they look
   /// less familiar than after training on the union -- the learned threshold
   /// is then lower, i.e. rejects less. Counts and extents are the same.)
+  /// \return the serialized parameters, dictionary and motif hierarchies
   std::string
   learnedBytes () const;
+  /// \brief Replaces the model by the one in \a bytes (a model file image as
+  /// written by toBytes()); unchanged on failure.
+  /// \param[in] bytes the model file image
+  /// \param[out] error when given, the reason of a failure (damaged,
+  /// truncated or unsupported data, invalid parameters)
+  /// \return false if \a bytes is not a valid model
   bool
   fromBytes (const std::string& bytes, std::string* error = nullptr);
 
 protected:
+  /// \brief Assigns the words of \a objects with the current dictionary, trains
+  /// a new ensemble on them and learns familiarity and calibration; the
+  /// ensemble is replaced only on success.
+  /// \param[in,out] objects described training objects; their scatter weight
+  /// and words are set to this model's
+  /// \param[in] labels per object, an index into \a categories
+  /// \param[in] categories the category names
+  /// \return false (PCL_ERROR) if words cannot be assigned or ensemble
+  /// training fails
   bool
   trainEnsemble (std::vector<ObjectDescription>& objects, const std::vector<int>& labels,
                  const std::vector<std::string>& categories);
+  /// \brief Sets the ensemble parameters (levels, motif structure, kernel,
+  /// pooling, voting, support unit, threads) from params_.
+  /// \param[in,out] ensemble the untrained ensemble to configure
   void
   configureEnsemble (MotifEnsemble& ensemble) const;
 
   /// Recomputes dictionary_id_ after dictionary_ changed.
   void
   updateDictionaryId ();
-  /// true when \a object's words were assigned by this model's dictionary to
-  /// descriptions of this model's scatter weight.
+  /// \brief Whether \a object's words can be used as they are.
+  /// \param[in] object a described object
+  /// \return true when \a object's words were assigned by this model's dictionary to
+  /// descriptions of this model's scatter weight
   bool
   hasOurWords (const ObjectDescription& object) const;
 
-  ShapeMotifParameters params_;
-  unsigned threads_ = 0;
-  HierarchicalDictionary dictionary_;
+  ShapeMotifParameters params_;       ///< pipeline parameters (stored in the model)
+  unsigned threads_ = 0;              ///< threads for batch work (0: OpenMP default)
+  HierarchicalDictionary dictionary_; ///< hierarchical dictionary of segment descriptions
   /// FNV-1a fingerprint of the serialized dictionary (0: untrained).
   std::uint64_t dictionary_id_ = 0;
-  MotifEnsemble ensemble_;
-  FamiliarityModel familiarity_;
-  ConfidenceCalibration calibration_;
-  double threshold_override_ = -1.0;
+  MotifEnsemble ensemble_;            ///< one motif hierarchy per description level
+  FamiliarityModel familiarity_;      ///< training objects' familiarity and extents
+  ConfidenceCalibration calibration_; ///< temperature of the confidence
+  double threshold_override_ = -1.0;  ///< familiarity threshold override (negative: none)
 
 private:
   /// Familiarity record and confidence calibration from the training
@@ -424,59 +567,90 @@ template <typename PointT>
 class ShapeMotifHierarchy : public pcl::PCLBase<PointT>, public ShapeMotifModel
 {
 public:
-  using Ptr = std::shared_ptr<ShapeMotifHierarchy<PointT>>;
-  using ConstPtr = std::shared_ptr<const ShapeMotifHierarchy<PointT>>;
-  using PointCloud = pcl::PointCloud<PointT>;
-  using PointCloudConstPtr = typename PointCloud::ConstPtr;
-  using NormalCloudConstPtr = pcl::PointCloud<pcl::Normal>::ConstPtr;
-  using SegmentLabels = std::vector<std::uint32_t>;
-  using SegmentLabelsConstPtr = std::shared_ptr<const SegmentLabels>;
+  using Ptr = std::shared_ptr<ShapeMotifHierarchy<PointT>>;            ///< Shared pointer.
+  using ConstPtr = std::shared_ptr<const ShapeMotifHierarchy<PointT>>; ///< Shared pointer to const.
+  using PointCloud = pcl::PointCloud<PointT>;                          ///< Input cloud type.
+  using PointCloudConstPtr = typename PointCloud::ConstPtr;            ///< Pointer to a const input cloud.
+  using NormalCloudConstPtr = pcl::PointCloud<pcl::Normal>::ConstPtr;  ///< Pointer to const normals.
+  using SegmentLabels = std::vector<std::uint32_t>;                    ///< One segment label per point.
+  using SegmentLabelsConstPtr = std::shared_ptr<const SegmentLabels>;  ///< Pointer to const segment labels.
 
   ShapeMotifHierarchy () = default;
 
-  /// Normals of the input cloud (same size), optional.
+  /// \brief Normals of the input cloud (same size), optional.
+  /// \param[in] normals one normal per input point; null: normals are computed
   void
   setInputNormals (const NormalCloudConstPtr& normals)
   {
     normals_ = normals;
   }
-  /// Pre-computed segments: one label per input point (same size), optional.
+  /// \brief Pre-computed segments: one label per input point (same size), optional.
+  /// \param[in] labels one segment label per input point; null: over-segmentation
   void
   setInputSegments (const SegmentLabelsConstPtr& labels)
   {
     segment_labels_ = labels;
   }
 
-  /// Classifies the input candidate. False (result "unknown") on bad input or
+  /// \brief Classifies the input candidate. False (result "unknown") on bad input or
   /// an untrained model, with a PCL_ERROR naming the problem.
+  /// Uses the indices of setIndices when given, and the input normals and
+  /// segments when set.
+  /// \param[out] result label, calibrated confidence, familiarity and evidence
+  /// \return false on an untrained model, no input cloud, normals, segments
+  /// or indices that do not fit the cloud, or when a stage fails
   bool
   classify (ShapeMotifResult& result);
 
-  /// Const, thread-safe: classifies \a cloud (all its points).
+  /// \brief Const, thread-safe: classifies \a cloud (all its points).
+  /// \param[in] cloud the object candidate (plane removed)
+  /// \param[out] result label, calibrated confidence, familiarity and evidence
+  /// \param[in] normals optional, one per point of \a cloud (null: computed)
+  /// \param[in] segment_labels optional pre-computed segment label per point
+  /// (null: over-segmentation)
+  /// \return false (PCL_ERROR) on an untrained model, bad input or when a
+  /// stage fails
   bool
   classify (const PointCloudConstPtr& cloud, ShapeMotifResult& result, const NormalCloudConstPtr& normals = nullptr,
             const SegmentLabelsConstPtr& segment_labels = nullptr) const;
   using ShapeMotifModel::classify;
 
-  /// Describes \a cloud (front end only; words assigned if trained).
+  /// \brief Describes \a cloud (front end only; words assigned if trained).
+  /// \param[in] cloud the object candidate (plane removed)
+  /// \param[out] out the description
+  /// \param[in] normals optional, one per point of \a cloud (null: computed)
+  /// \param[in] segment_labels optional pre-computed segment label per point
+  /// (null: over-segmentation)
+  /// \return false (PCL_ERROR) on a null cloud, bad input or when a stage fails
   bool
   describe (const PointCloudConstPtr& cloud, ObjectDescription& out, const NormalCloudConstPtr& normals = nullptr,
             const SegmentLabelsConstPtr& segment_labels = nullptr) const;
   using ShapeMotifModel::describe;
 
-  /// Trains on labeled candidates (labels index \a categories), in parallel
+  /// \brief Trains on labeled candidates (labels index \a categories), in parallel
   /// over objects; the model does not depend on the thread count.
+  /// Candidates that cannot be described are skipped with a PCL_WARN.
+  /// \param[in] clouds the training candidates
+  /// \param[in] labels per candidate, an index into \a categories
+  /// \param[in] categories the category names
+  /// \return false (PCL_ERROR) if clouds and labels are empty or differ in
+  /// size, no candidate could be described, or ShapeMotifModel::train fails
   bool
   train (const std::vector<PointCloudConstPtr>& clouds, const std::vector<int>& labels,
          const std::vector<std::string>& categories);
   using ShapeMotifModel::train;
 
-  /// Incremental learning of one more labeled candidate.
+  /// \brief Incremental learning of one more labeled candidate.
+  /// \param[in] cloud the candidate (all its points)
+  /// \param[in] label its category, an index into getCategoryNames()
+  /// \return false (PCL_ERROR) if it cannot be described or
+  /// ShapeMotifModel::addTrainingInstance fails
   bool
   addTrainingInstance (const PointCloudConstPtr& cloud, int label);
   using ShapeMotifModel::addTrainingInstance;
 
   /// \brief The class name its error messages start with (as PCL's getClassName ()).
+  /// \return "ShapeMotifHierarchy"
   const std::string&
   getClassName () const
   {
@@ -487,9 +661,9 @@ protected:
   using pcl::PCLBase<PointT>::input_;
   using pcl::PCLBase<PointT>::indices_;
 
-  NormalCloudConstPtr normals_;
-  SegmentLabelsConstPtr segment_labels_;
-  std::string class_name_ = "ShapeMotifHierarchy";
+  NormalCloudConstPtr normals_;                    ///< input normals (optional)
+  SegmentLabelsConstPtr segment_labels_;           ///< input segment labels (optional)
+  std::string class_name_ = "ShapeMotifHierarchy"; ///< name used in error messages
 };
 
 } // namespace shape_motif

@@ -239,6 +239,10 @@ struct ParameterValidator
   {
     if (why.empty () && v.empty ())
       why = std::string (name) + " is empty";
+    std::vector<unsigned> sorted = v;
+    std::sort (sorted.begin (), sorted.end ());
+    if (why.empty () && std::adjacent_find (sorted.begin (), sorted.end ()) != sorted.end ())
+      why = std::string (name) + " repeats a level";
   }
 };
 
@@ -334,8 +338,6 @@ checkParameters (const ShapeMotifParameters& p, std::string& why)
     os << "fpfh_radius must be > normal_radius (" << p.segmentation.normal_radius << " m)";
     why = os.str ();
   }
-  else if (why.empty () && p.whole_object_levels > p.max_motif_level)
-    why = "whole_object_levels must be <= max_motif_level (" + std::to_string (p.max_motif_level) + ")";
   for (const auto f : p.description_levels)
     if (why.empty () && (f < 1 || f > p.dictionary_levels))
       why = "description level " + std::to_string (f) + " is outside the dictionary's 1.." +

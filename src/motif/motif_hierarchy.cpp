@@ -830,8 +830,6 @@ MotifHierarchy::deserialize (internal::BinaryReader& r, std::string* error)
     d.tolerance = r.read<double> ("tolerance");
     // Version 1 (the paper's hierarchy) has no whole-object motifs.
     d.whole_object_levels = version >= 2 ? r.read<std::uint32_t> ("whole-object levels") : 0u;
-    if (d.whole_object_levels > d.max_level)
-      throw internal::FormatError ("more whole-object levels than the max level");
     if (version >= 3)
     {
       d.max_prototypes = r.read<std::uint32_t> ("prototype budget");

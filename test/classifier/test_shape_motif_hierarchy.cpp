@@ -375,7 +375,7 @@ TEST_F (ShapeMotifHierarchyTest, FamiliarityThresholdIsStoredAndOverridable)
   EXPECT_EQ (condensed.getParameters ().max_prototypes, 2u);
   EXPECT_GT (condensed.getEnsemble ().getKernelErrorBound (), 0.0);
   EXPECT_EQ (two.getParameters ().condense_radius, 0.0); // older formats are exact
-  EXPECT_EQ (model_->getParameters ().whole_object_levels, 1u);
+  EXPECT_EQ (model_->getParameters ().whole_object_levels, defaults::kWholeObjectLevels);
   // Formats 3 and 4 (before normal scatter descriptions) load with the
   // paper's mean FPFH descriptions and write their own bytes again.
   for (const char* name : {"tiny_model_format3.smh", "tiny_model_format4.smh"})

@@ -165,7 +165,7 @@ TEST_F (HandCase, WholeObjectMotifsMatchLoneSegmentsWithLoneSegments)
   MotifHierarchy h (1), paper (1);
   h.setSigma (kSigma);
   paper.setSigma (kSigma);
-  EXPECT_EQ (h.getWholeObjectLevels (), 1u);
+  EXPECT_EQ (h.getWholeObjectLevels (), defaults::kWholeObjectLevels); // every level it has
   ASSERT_TRUE (paper.setWholeObjectLevels (0));
   for (auto* m : {&h, &paper})
   {
@@ -227,7 +227,7 @@ TEST_F (HandCase, WholeObjectMotifsMatchLoneSegmentsWithLoneSegments)
   // Persistence keeps the levels; a version-1 blob (before whole-object motifs) loads as the paper's.
   MotifHierarchy loaded;
   ASSERT_TRUE (loaded.fromBytes (h.toBytes ()));
-  EXPECT_EQ (loaded.getWholeObjectLevels (), 1u);
+  EXPECT_EQ (loaded.getWholeObjectLevels (), defaults::kWholeObjectLevels);
   ASSERT_TRUE (loaded.classify (Q, rp));
   EXPECT_NEAR (rp.gamma[0], 1.0, 1e-12);
   std::string v1 = paper.toBytes ();
@@ -448,7 +448,9 @@ TEST (MotifIdentityTest, IsomorphicMotifsShareAVertexNonIsomorphicDoNot)
   // Path a-a-b: same word multiset {a,a,b}, not isomorphic to a-b-a.
   const ObjectGraph p3 = makeObject (3, {{0, 1}, {1, 2}}, {{0, 0, 1}}, d);
 
+  // Whole-object motifs at level 1 only: the counts below are of the word motifs.
   MotifHierarchy h (1);
+  ASSERT_TRUE (h.setWholeObjectLevels (1));
   ASSERT_TRUE (h.addTrainingInstance (p1, 0));
   ASSERT_TRUE (h.addTrainingInstance (p2, 0));
   ASSERT_EQ (h.getNumberOfLevels (), 3u);
@@ -458,6 +460,7 @@ TEST (MotifIdentityTest, IsomorphicMotifsShareAVertexNonIsomorphicDoNot)
   EXPECT_EQ (h.getLevelSize (3).vertices, 2u);
 
   MotifHierarchy m (1);
+  ASSERT_TRUE (m.setWholeObjectLevels (1));
   ASSERT_TRUE (m.setIdentity (MotifIdentity::WORD_MULTISET));
   ASSERT_TRUE (m.addTrainingInstance (p1, 0));
   ASSERT_TRUE (m.addTrainingInstance (p2, 0));
