@@ -65,6 +65,12 @@ struct ShapeMotifParameters
   /// paper's mean FPFH alone (models of formats 1-4). 0.6 measured (README,
   /// "Synthetic to real").
   double scatter_weight = defaults::kScatterWeight;
+  /// Size familiarity against the training objects of the category a
+  /// candidate is labelled too, not only against all of them: a wall piece
+  /// labelled plate but larger than every training plate is unfamiliar
+  /// (FamiliarityModel::sizeFamiliarity). false: all training objects only
+  /// (models of formats 1-5).
+  bool category_size_familiarity = true;
   /// Paper-literal descriptions of segment unions (FPFH recomputed on the
   /// merged cloud) instead of the O(33) sums. Much slower.
   bool literal_unions = false;
@@ -155,6 +161,10 @@ struct ObjectDescription
   /// PCA extents of \a cloud [m], largest first (the size the familiarity
   /// check compares with the training objects').
   Eigen::Vector3f extents = Eigen::Vector3f::Zero ();
+  /// 5-95 % spans of \a cloud along its principal axes [m], largest first:
+  /// the size, robust to stray points, the per-category size familiarity
+  /// compares with the training objects of a category.
+  Eigen::Vector3f central_extents = Eigen::Vector3f::Zero ();
   /// Stage timings [ms] of the front end; ShapeMotifModel::classify
   /// (ObjectDescription&, ShapeMotifResult&) adds the classification stages.
   ShapeMotifTimings timings;
@@ -175,6 +185,18 @@ struct PCL_SHAPE_MOTIF_EXPORT FamiliarityModel
   /// Smallest ratio of the second to the largest extent of the training
   /// objects (how elongated they get); 0 for models that predate it.
   float min_elongation = 0.f;
+  /// Per category (index = label): smallest central extents
+  /// (ObjectDescription::central_extents) of its training objects [m]; zero for a category without any. Empty for
+  /// models that predate it (formats 1-5).
+  std::vector<Eigen::Vector3f> category_min_extents;
+  /// Per category: largest central extents of its training objects [m] (see
+  /// category_min_extents).
+  std::vector<Eigen::Vector3f> category_max_extents;
+  /// Per category: how many training objects its extents come from.
+  std::vector<std::uint64_t> category_counts;
+  /// Fewest training objects of a category whose extents are compared: the
+  /// range of fewer says little about the category.
+  static constexpr std::uint64_t kMinCategoryObjects = 20;
   /// Share of the training objects the learned threshold rejects.
   double rejection_quantile = 0.02;
 
@@ -188,17 +210,27 @@ struct PCL_SHAPE_MOTIF_EXPORT FamiliarityModel
   /// 1 inside [min / 2, 1.1 max] on every axis and no more elongated than
   /// half the training objects' smallest second-to-largest extent ratio,
   /// falling as exp(-x / 0.1) with x the largest log-ratio by which it lies
-  /// outside; 1 when nothing is known.
+  /// outside; 1 when nothing is known. With a \a label and central extents,
+  /// these must also lie within [min / 2, 1.2 max] of that category's
+  /// training objects' (category_min_extents, category_max_extents), when
+  /// it had at least kMinCategoryObjects of them.
   /// \param[in] extents PCA extents of the candidate [m], largest first
+  /// \param[in] label the category the candidate is labelled (-1: none)
+  /// \param[in] central_extents its 5-95 % spans [m], largest first (zero: none)
   /// \return the size familiarity in [0, 1]
   double
-  sizeFamiliarity (const Eigen::Vector3f& extents) const;
+  sizeFamiliarity (const Eigen::Vector3f& extents, int label = -1,
+                   const Eigen::Vector3f& central_extents = Eigen::Vector3f::Zero ()) const;
   /// \brief Adds one training object.
   /// \param[in] description_familiarity its leave-one-out description
   /// familiarity (MotifEnsembleResult::description_familiarity), clamped to [0, 1]
   /// \param[in] extents its PCA extents [m], largest first
+  /// \param[in] label its category (-1: none; the per-category extents stay as they are)
+  /// \param[in] central_extents its 5-95 % spans [m], largest first (zero: the
+  /// per-category extents stay as they are)
   void
-  add (double description_familiarity, const Eigen::Vector3f& extents);
+  add (double description_familiarity, const Eigen::Vector3f& extents, int label = -1,
+       const Eigen::Vector3f& central_extents = Eigen::Vector3f::Zero ());
   /// \brief Adds the training objects of another model (histograms summed,
   /// extent ranges widened; the own rejection_quantile is kept).
   /// \param[in] other the familiarity record of the other model

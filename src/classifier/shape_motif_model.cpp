@@ -49,10 +49,12 @@ supportUnitFor (const ShapeMotifParameters& p)
   return p.scatter_weight > 0.0 ? MotifEnsemble::kScatterSupportUnit : MotifEnsemble::kSupportUnit;
 }
 
-/// Extents of \a cloud along its principal axes, largest first.
+/// Extents of \a cloud along its principal axes, largest first; \a central
+/// gets the 5-95 % spans (robust to stray points), largest first.
 Eigen::Vector3f
-pcaExtents (const pcl::PointCloud<pcl::PointXYZ>& cloud)
+pcaExtents (const pcl::PointCloud<pcl::PointXYZ>& cloud, Eigen::Vector3f& central)
 {
+  central = Eigen::Vector3f::Zero ();
   if (cloud.size () < 2)
     return Eigen::Vector3f::Zero ();
   Eigen::Vector3d mean = Eigen::Vector3d::Zero ();
@@ -67,19 +69,35 @@ pcaExtents (const pcl::PointCloud<pcl::PointXYZ>& cloud)
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig (cov);
   Eigen::Vector3d lo = Eigen::Vector3d::Constant (std::numeric_limits<double>::max ()), hi = -lo;
+  std::vector<double> along[3];
+  for (auto& a : along)
+    a.reserve (cloud.size ());
   for (const auto& p : cloud)
   {
     const Eigen::Vector3d q = eig.eigenvectors ().transpose () * (p.getVector3fMap ().cast<double> () - mean);
     lo = lo.cwiseMin (q);
     hi = hi.cwiseMax (q);
+    for (int k = 0; k < 3; ++k)
+      along[k].push_back (q[k]);
   }
+  // Nearest ranks of the 5 % and 95 % quantiles.
+  const std::size_t n = cloud.size (), r5 = (n - 1) / 20, r95 = n - 1 - r5;
+  for (int k = 0; k < 3; ++k)
+  {
+    auto& a = along[k];
+    std::nth_element (a.begin (), a.begin () + static_cast<long> (r5), a.end ());
+    const double q5 = a[r5];
+    std::nth_element (a.begin (), a.begin () + static_cast<long> (r95), a.end ());
+    central[k] = static_cast<float> (a[r95] - q5);
+  }
+  std::sort (central.data (), central.data () + 3, std::greater<float> ());
   Eigen::Vector3f e = (hi - lo).cast<float> ();
   std::sort (e.data (), e.data () + 3, std::greater<float> ());
   return e;
 }
 
 void
-writeFamiliarity (const FamiliarityModel& f, internal::BinaryWriter& w)
+writeFamiliarity (const FamiliarityModel& f, internal::BinaryWriter& w, std::uint32_t format)
 {
   w.write<double> (f.rejection_quantile);
   for (int k = 0; k < 3; ++k)
@@ -88,10 +106,24 @@ writeFamiliarity (const FamiliarityModel& f, internal::BinaryWriter& w)
     w.write<float> (f.max_extents[k]);
   w.write<float> (f.min_elongation);
   w.writeVector (f.histogram);
+  // Format 6: the extents of every category's training objects.
+  if (format >= 6)
+  {
+    w.write<std::uint32_t> (static_cast<std::uint32_t> (f.category_min_extents.size ()));
+    for (std::size_t c = 0; c < f.category_min_extents.size (); ++c)
+    {
+      w.write<std::uint64_t> (f.category_counts[c]);
+      for (int k = 0; k < 3; ++k)
+      {
+        w.write<float> (f.category_min_extents[c][k]);
+        w.write<float> (f.category_max_extents[c][k]);
+      }
+    }
+  }
 }
 
 FamiliarityModel
-readFamiliarity (internal::BinaryReader& r)
+readFamiliarity (internal::BinaryReader& r, std::uint32_t format)
 {
   FamiliarityModel f;
   f.rejection_quantile = r.read<double> ("rejection quantile");
@@ -111,6 +143,27 @@ readFamiliarity (internal::BinaryReader& r)
     if (!(std::isfinite (f.min_extents[k]) && std::isfinite (f.max_extents[k]) && f.min_extents[k] >= 0.f &&
           f.max_extents[k] >= f.min_extents[k]))
       throw internal::FormatError ("invalid training extents");
+  if (format >= 6)
+  {
+    const auto categories = r.read<std::uint32_t> ("categories with extents");
+    if (categories > r.remaining () / 32)
+      throw internal::FormatError ("truncated category extents");
+    f.category_min_extents.assign (categories, Eigen::Vector3f::Zero ());
+    f.category_max_extents.assign (categories, Eigen::Vector3f::Zero ());
+    f.category_counts.assign (categories, 0);
+    for (std::uint32_t c = 0; c < categories; ++c)
+    {
+      f.category_counts[c] = r.read<std::uint64_t> ("category object count");
+      for (int k = 0; k < 3; ++k)
+      {
+        f.category_min_extents[c][k] = r.read<float> ("smallest category extents");
+        f.category_max_extents[c][k] = r.read<float> ("largest category extents");
+        if (!(std::isfinite (f.category_min_extents[c][k]) && std::isfinite (f.category_max_extents[c][k]) &&
+              f.category_min_extents[c][k] >= 0.f && f.category_max_extents[c][k] >= f.category_min_extents[c][k]))
+          throw internal::FormatError ("invalid category extents");
+      }
+    }
+  }
   return f;
 }
 
@@ -125,6 +178,8 @@ condensing (const ShapeMotifParameters& p)
 std::uint32_t
 formatFor (const ShapeMotifParameters& p)
 {
+  if (p.category_size_familiarity)
+    return 6u;
   if (p.scatter_weight > 0.0)
     return 5u;
   return condensing (p) ? 4u : 3u;
@@ -213,6 +268,8 @@ forEachParameter (Params& p, Visitor& v)
   v.template field<double> (p.condense_radius, "condense_radius", kShare, 4, 0.0);
   // Format 5 is written for models with normal scatter descriptions only.
   v.template field<double> (p.scatter_weight, "scatter_weight", kShare, 5, 0.0);
+  // Format 6 is written for models with per-category size familiarity only.
+  v.template field<std::uint8_t> (p.category_size_familiarity, "category_size_familiarity", kAny, 6, false);
 }
 
 // Finds the first parameter outside its range, in list order.
@@ -313,7 +370,9 @@ readParameters (internal::BinaryReader& r, std::uint32_t format)
   forEachParameter (p, reader);
   if (format == 4 && !condensing (p))
     throw internal::FormatError ("a format-4 model without condensation");
-  if (format >= 5 && !(p.scatter_weight > 0.0 && p.scatter_weight < 1.0))
+  if (format >= 6 && !p.category_size_familiarity)
+    throw internal::FormatError ("a format-6 model without per-category size familiarity");
+  if (format == 5 && !(p.scatter_weight > 0.0 && p.scatter_weight < 1.0))
     throw internal::FormatError ("a format-5 model without a scatter weight in (0, 1)");
   return p;
 }
@@ -365,11 +424,25 @@ FamiliarityModel::threshold () const
 }
 
 double
-FamiliarityModel::sizeFamiliarity (const Eigen::Vector3f& extents) const
+FamiliarityModel::sizeFamiliarity (const Eigen::Vector3f& extents, int label,
+                                   const Eigen::Vector3f& central_extents) const
 {
   if (!(max_extents[0] > 0.f))
     return 1.0;
   double outside = 0.0;
+  if (label >= 0 && static_cast<std::size_t> (label) < category_max_extents.size () &&
+      category_counts[static_cast<std::size_t> (label)] >= kMinCategoryObjects && central_extents[0] > 0.f)
+  {
+    const Eigen::Vector3f& lo = category_min_extents[static_cast<std::size_t> (label)];
+    const Eigen::Vector3f& hi = category_max_extents[static_cast<std::size_t> (label)];
+    for (int k = 0; k < 3; ++k)
+    {
+      const double e = std::max (1e-6, static_cast<double> (central_extents[k]));
+      outside = std::max (outside, std::log (e / (1.2 * hi[k])));
+      if (lo[k] > 0.f)
+        outside = std::max (outside, std::log (0.5 * lo[k] / e));
+    }
+  }
   for (int k = 0; k < 3; ++k)
   {
     const double e = std::max (1e-6, static_cast<double> (extents[k]));
@@ -384,8 +457,22 @@ FamiliarityModel::sizeFamiliarity (const Eigen::Vector3f& extents) const
 }
 
 void
-FamiliarityModel::add (double description_familiarity, const Eigen::Vector3f& extents)
+FamiliarityModel::add (double description_familiarity, const Eigen::Vector3f& extents, int label,
+                       const Eigen::Vector3f& central_extents)
 {
+  if (label >= 0 && central_extents[0] > 0.f)
+  {
+    const auto c = static_cast<std::size_t> (label);
+    if (category_max_extents.size () <= c)
+    {
+      category_min_extents.resize (c + 1, Eigen::Vector3f::Zero ());
+      category_max_extents.resize (c + 1, Eigen::Vector3f::Zero ());
+      category_counts.resize (c + 1, 0);
+    }
+    const bool first = category_counts[c]++ == 0;
+    category_min_extents[c] = first ? central_extents : category_min_extents[c].cwiseMin (central_extents);
+    category_max_extents[c] = first ? central_extents : category_max_extents[c].cwiseMax (central_extents);
+  }
   if (histogram.size () != kBins)
     histogram.assign (kBins, 0);
   const double f = std::clamp (description_familiarity, 0.0, 1.0);
@@ -422,6 +509,23 @@ FamiliarityModel::merge (const FamiliarityModel& other)
   min_extents = min_extents.cwiseMin (other.min_extents);
   max_extents = max_extents.cwiseMax (other.max_extents);
   min_elongation = std::min (min_elongation, other.min_elongation);
+  if (category_max_extents.size () < other.category_max_extents.size ())
+  {
+    category_min_extents.resize (other.category_min_extents.size (), Eigen::Vector3f::Zero ());
+    category_max_extents.resize (other.category_max_extents.size (), Eigen::Vector3f::Zero ());
+    category_counts.resize (other.category_counts.size (), 0);
+  }
+  for (std::size_t c = 0; c < other.category_max_extents.size (); ++c)
+  {
+    if (other.category_counts[c] == 0)
+      continue;
+    const bool first = category_counts[c] == 0;
+    category_counts[c] += other.category_counts[c];
+    category_min_extents[c] =
+        first ? other.category_min_extents[c] : category_min_extents[c].cwiseMin (other.category_min_extents[c]);
+    category_max_extents[c] =
+        first ? other.category_max_extents[c] : category_max_extents[c].cwiseMax (other.category_max_extents[c]);
+  }
 }
 
 std::uint64_t
@@ -520,7 +624,7 @@ ShapeMotifModel::learnFromTrainingObjects (const std::vector<ObjectDescription>&
     }
   }
   for (std::size_t i = 0; i < objects.size (); ++i)
-    familiarity_.add (f[i], objects[i].extents);
+    familiarity_.add (f[i], objects[i].extents, labels[i], objects[i].central_extents);
   calibration_.fit (scores, labels);
 }
 
@@ -607,7 +711,7 @@ ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
   out.timings.description_ms += search_ms;
   out.timings.fpfh_ms += search_ms;
   out.cloud = sampled.cloud;
-  out.extents = pcaExtents (*out.cloud);
+  out.extents = pcaExtents (*out.cloud, out.central_extents);
 
   if (dictionary_.isTrained ())
   {
@@ -757,7 +861,7 @@ ShapeMotifModel::addTrainingInstance (ObjectDescription& object, int label)
   const bool known = label >= 0 && ensemble_.classify (object.graph, before);
   if (!ensemble_.addTrainingInstance (object.graph, label))
     return false;
-  familiarity_.add (known ? before.description_familiarity : 0.0, object.extents);
+  familiarity_.add (known ? before.description_familiarity : 0.0, object.extents, label, object.central_extents);
   return true;
 }
 
@@ -865,7 +969,8 @@ ShapeMotifModel::classify (const ObjectDescription& object, ShapeMotifResult& re
   result.uncalibrated_confidence = result.confidence;
   if (result.label >= 0)
     result.confidence = calibration_.probability (result.scores, static_cast<std::size_t> (result.label));
-  result.size_familiarity = familiarity_.sizeFamiliarity (object.extents);
+  result.size_familiarity = familiarity_.sizeFamiliarity (
+      object.extents, params_.category_size_familiarity ? result.label : -1, object.central_extents);
   result.familiarity = result.description_familiarity * result.size_familiarity;
   if (ok && leave_out_label < 0 && result.familiarity < getFamiliarityThreshold ())
   {
@@ -916,7 +1021,7 @@ std::string
 ShapeMotifModel::toBytes () const
 {
   internal::BinaryWriter w;
-  writeFamiliarity (familiarity_, w);
+  writeFamiliarity (familiarity_, w, formatFor (params_));
   w.write<double> (calibration_.temperature);
   w.write<std::uint64_t> (calibration_.objects);
   return internal::wrapModel (learnedBytes () + w.bytes (), formatFor (params_));
@@ -943,7 +1048,7 @@ ShapeMotifModel::fromBytes (const std::string& bytes, std::string* error)
     ConfidenceCalibration calibration;
     if (version >= 2)
     {
-      familiarity = readFamiliarity (r);
+      familiarity = readFamiliarity (r, version);
       calibration.temperature = r.read<double> ("confidence temperature");
       calibration.objects = r.read<std::uint64_t> ("calibration objects");
       if (!(calibration.temperature > 0.0 && std::isfinite (calibration.temperature)))

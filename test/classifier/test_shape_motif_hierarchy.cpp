@@ -398,7 +398,7 @@ TEST_F (ShapeMotifHierarchyTest, ScatterWeightIsStoredAndZeroKeepsThePaperFormat
   };
   EXPECT_EQ (model_->getParameters ().scatter_weight, defaults::kScatterWeight);
   const std::string bytes = model_->toBytes ();
-  EXPECT_EQ (format (bytes), 5u);
+  EXPECT_EQ (format (bytes), 6u);
   ShapeMotifModel reread;
   ASSERT_TRUE (reread.fromBytes (bytes));
   EXPECT_EQ (reread.getParameters ().scatter_weight, defaults::kScatterWeight);
@@ -406,6 +406,7 @@ TEST_F (ShapeMotifHierarchyTest, ScatterWeightIsStoredAndZeroKeepsThePaperFormat
 
   ShapeMotifParameters p = model_->getParameters ();
   p.scatter_weight = 0.0;
+  p.category_size_familiarity = false;
   ShapeMotifHierarchy<pcl::PointXYZ> paper;
   paper.setNumberOfThreads (2);
   ASSERT_TRUE (paper.setParameters (p));
@@ -455,6 +456,73 @@ TEST (FamiliarityModel, QuantileSizeAndMerge)
   EXPECT_NEAR (f.threshold (), 0.095, 1e-12); // 10 of 200
   EXPECT_EQ (f.max_extents, Eigen::Vector3f (0.4f, 0.1f, 0.05f));
   EXPECT_EQ (f.min_elongation, 0.25f);
+}
+
+TEST (FamiliarityModel, SizeOfTheLabelledCategory)
+{
+  // Category 0: plate-sized (0.25 m), category 1: large and flat (0.6 m).
+  FamiliarityModel f;
+  const Eigen::Vector3f plate (0.25f, 0.2f, 0.02f), large (0.6f, 0.4f, 0.03f);
+  for (std::uint64_t i = 0; i < FamiliarityModel::kMinCategoryObjects; ++i)
+  {
+    f.add (0.9, plate, 0, plate);
+    f.add (0.9, large, 1, large);
+  }
+  ASSERT_EQ (f.category_max_extents.size (), 2u);
+  EXPECT_EQ (f.category_max_extents[0], plate);
+  const Eigen::Vector3f wall (0.5f, 0.3f, 0.02f); // within all training objects, twice a plate
+  EXPECT_GT (f.sizeFamiliarity (wall), 0.99) << "all objects: familiar";
+  EXPECT_GT (f.sizeFamiliarity (wall, 1, wall), 0.99) << "labelled large: familiar";
+  EXPECT_LT (f.sizeFamiliarity (wall, 0, wall), 0.01) << "labelled plate: twice the largest plate";
+  EXPECT_GT (f.sizeFamiliarity (wall, 0), 0.99) << "no central extents: no category check";
+  EXPECT_GT (f.sizeFamiliarity (plate * 1.15f, 0, plate * 1.15f), 0.99) << "within 1.2 x the largest plate";
+  EXPECT_GT (f.sizeFamiliarity (wall, 5, wall), 0.99) << "a category without extents: no category check";
+  FamiliarityModel few;
+  few.add (0.9, large); // the range of all objects covers 1.5 plates
+  for (int i = 0; i < 5; ++i)
+    few.add (0.9, plate, 0, plate);
+  EXPECT_GT (few.sizeFamiliarity (plate * 1.5f, 0, plate * 1.5f), 0.99) << "too few plates to say";
+  // Merging widens each category's range; a category only the other knows is taken over.
+  FamiliarityModel g;
+  g.add (0.9, wall, 0, wall);
+  g.add (0.9, plate, 2, plate);
+  f.merge (g);
+  ASSERT_EQ (f.category_max_extents.size (), 3u);
+  EXPECT_EQ (f.category_max_extents[0], Eigen::Vector3f (0.5f, 0.3f, 0.02f));
+  EXPECT_EQ (f.category_min_extents[0], plate);
+  EXPECT_EQ (f.category_max_extents[2], plate);
+  EXPECT_EQ (f.category_counts[0], FamiliarityModel::kMinCategoryObjects + 1);
+  EXPECT_GT (f.sizeFamiliarity (wall, 0, wall), 0.99);
+}
+
+TEST_F (ShapeMotifHierarchyTest, CategoryExtentsAreStoredAndOldFormatsGoWithout)
+{
+  const auto& fam = model_->getFamiliarityModel ();
+  ASSERT_EQ (fam.category_max_extents.size (), kCategories.size ());
+  for (const auto& e : fam.category_max_extents)
+    EXPECT_GT (e[0], 0.f);
+  EXPECT_TRUE (model_->getParameters ().category_size_familiarity);
+  ShapeMotifModel reread;
+  ASSERT_TRUE (reread.fromBytes (model_->toBytes ()));
+  EXPECT_EQ (reread.getFamiliarityModel ().category_min_extents, fam.category_min_extents);
+  EXPECT_EQ (reread.getFamiliarityModel ().category_max_extents, fam.category_max_extents);
+  EXPECT_EQ (reread.getFamiliarityModel ().category_counts, fam.category_counts);
+  std::string err;
+  const std::string path = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/tiny_model_format4.smh";
+  ShapeMotifModel old;
+  ASSERT_TRUE (old.load (path, &err)) << err;
+  EXPECT_FALSE (old.getParameters ().category_size_familiarity);
+  EXPECT_TRUE (old.getFamiliarityModel ().category_max_extents.empty ());
+  // Format 5 (normal scatter, before per-category sizes) loads and writes its own bytes.
+  const std::string path5 =
+      std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/tiny_model_format5.smh";
+  ShapeMotifModel five;
+  ASSERT_TRUE (five.load (path5, &err)) << err;
+  EXPECT_GT (five.getParameters ().scatter_weight, 0.0);
+  EXPECT_FALSE (five.getParameters ().category_size_familiarity);
+  std::string bytes5;
+  ASSERT_TRUE (readFile (path5, bytes5));
+  EXPECT_EQ (five.toBytes (), bytes5);
 }
 
 TEST_F (ShapeMotifHierarchyTest, PrecomputedSegmentsAreUsed)
