@@ -21,12 +21,13 @@
 #include <pcl_shape_motif/segment_graph_builder.h>
 #include <pcl_shape_motif/synthetic_dataset.h>
 
-#include <pcl_shape_motif/impl/segment_description.hpp> // internal::computeFPFHFromNeighbourhoods, for the A/B check
 #include <pcl_shape_motif/point_neighbourhoods.h>
 
 #include <pcl/common/io.h>
 #include <pcl/console/print.h>
 #include <pcl/features/fpfh_omp.h>
+#include <pcl/features/normal_3d.h>
+#include <pcl/search/kdtree.h>
 
 #include <boost/program_options.hpp>
 
@@ -814,6 +815,19 @@ struct PatchTiming
   double segments = 0.0; ///< segments after the graph
 };
 
+/// PCL's own normals of \a cloud (pcl::NormalEstimation, a KdTree search of
+/// \a radius, the viewpoint at the origin): the reference the package's
+/// shared-search normals are compared with.
+void
+pclNormals (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, float radius, pcl::PointCloud<pcl::Normal>& normals)
+{
+  pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
+  ne.setInputCloud (cloud);
+  ne.setSearchMethod (pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>> ());
+  ne.setRadiusSearch (radius);
+  ne.compute (normals);
+}
+
 /// Cuts the downsampled \a cloud into \a k spatial k-means patches (no
 /// refinement), then builds the graph, describes and classifies it. False if
 /// the object is too small for \a max_k patches or a step fails.
@@ -828,7 +842,7 @@ timePatches (const Classifier& model, const pcl::PointCloud<pcl::PointXYZ>::Cons
   pcl::PointCloud<pcl::Normal> normals;
   pcl::Indices all (base.cloud->size ());
   std::iota (all.begin (), all.end (), 0);
-  pcl::shape_motif::internal::computeNormals (base.cloud, all, params.segmentation.normal_radius, normals);
+  pclNormals (base.cloud, params.segmentation.normal_radius, normals);
   pcl::Indices valid;
   for (const auto i : all)
     if (std::isfinite (normals[i].normal_x))
@@ -920,7 +934,7 @@ checkFpfhOn (const Classifier& model, const pcl::PointCloud<pcl::PointXYZ>::Cons
   pcl::PointCloud<pcl::Normal> normals, shared_normals;
   pcl::Indices all (base.cloud->size ()), valid;
   std::iota (all.begin (), all.end (), 0);
-  pcl::shape_motif::internal::computeNormals (base.cloud, all, p.segmentation.normal_radius, normals);
+  pclNormals (base.cloud, p.segmentation.normal_radius, normals);
   for (const auto i : all)
     if (std::isfinite (normals[i].normal_x))
       valid.push_back (i);
@@ -955,11 +969,7 @@ checkFpfhOn (const Classifier& model, const pcl::PointCloud<pcl::PointXYZ>::Cons
     check.normals_identical = std::memcmp (x, y, sizeof (x)) == 0; // NaN patterns included
   }
   t0 = Clock::now ();
-  std::vector<pcl::Indices> nn;
-  std::vector<std::vector<float>> nd;
-  pcl::shape_motif::internal::restrictNeighbourhoods (nbh, valid, p.fpfh_radius, nn, nd);
-  pcl::shape_motif::internal::computeFPFHFromNeighbourhoods<pcl::PointXYZ, pcl::Normal> (*surface, *surface_normals, nn,
-                                                                                         nd, 1, b);
+  pcl::shape_motif::computeFPFHFromNeighbourhoods (*base.cloud, normals, nbh, valid, p.fpfh_radius, 1, b);
   check.own_ms.push_back (search_ms + msSince (t0));
   check.fpfh_identical = check.fpfh_identical && a.size () == b.size () &&
                          (a.empty () || std::memcmp (&a[0], &b[0], a.size () * sizeof (pcl::FPFHSignature33)) == 0);

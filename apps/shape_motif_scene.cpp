@@ -310,10 +310,11 @@ removePlane (const Options& o, const Scene& scene, std::vector<PointRole>& role)
   if (!o.keep_below)
     markBelowPlane (scene, o.plane_distance, normal, offset, role);
   const auto plane_points = static_cast<std::size_t> (std::count (role.begin (), role.end (), PointRole::PLANE));
+  const auto precision = std::cerr.precision ();
   std::cerr << kApp << ": plane " << std::fixed << std::setprecision (4) << normal.x () << " " << normal.y () << " "
             << normal.z () << " " << offset << ": " << inliers.indices.size () << " inliers, " << plane_points
             << " points removed" << (o.keep_below ? "" : " (plane and below)") << "\n"
-            << std::defaultfloat;
+            << std::defaultfloat << std::setprecision (static_cast<int> (precision));
 }
 
 /// Euclidean clusters of the points off the plane: the object candidates,

@@ -322,6 +322,27 @@ PCL_SHAPE_MOTIF_EXPORT bool
 normalizeHistogram (const float* histogram, Description& out);
 } // namespace internal
 
+/// \brief The package's FPFH pass over shared neighbourhoods: the FPFH of the
+/// points \a members of \a cloud, bit for bit what pcl::FPFHEstimation (with
+/// a pcl::search::KdTree and setRadiusSearch (radius)) gives over
+/// cloud[members] with normals[members], from neighbour lists searched once
+/// over \a cloud (computePointNeighbourhoods) instead of a search of its own.
+/// \param[in] cloud the cloud \a neighbourhoods was made on
+/// \param[in] normals one normal per point of \a cloud
+/// \param[in] neighbourhoods neighbour lists of \a cloud of a radius >= \a radius
+/// \param[in] members the points to describe, ascending and unique
+/// \param[in] radius FPFH radius [m], > 0
+/// \param[in] threads OpenMP threads (0 or 1: one)
+/// \param[out] fpfh one histogram per member, in the order of \a members (NaN
+/// for a member without neighbours)
+/// \return false (PCL_ERROR, \a fpfh cleared) if the lists do not cover
+/// \a radius and \a cloud, the normals are not one per point or a member is
+/// out of range
+PCL_SHAPE_MOTIF_EXPORT bool
+computeFPFHFromNeighbourhoods (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::PointCloud<pcl::Normal>& normals,
+                               const PointNeighbourhoods& neighbourhoods, const pcl::Indices& members, double radius,
+                               unsigned int threads, pcl::PointCloud<pcl::FPFHSignature33>& fpfh);
+
 } // namespace shape_motif
 } // namespace pcl
 

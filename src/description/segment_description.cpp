@@ -30,8 +30,48 @@ normalizeHistogram (const float* histogram, Description& out)
 } // namespace shape_motif
 } // namespace pcl
 
-#ifndef PCL_NO_PRECOMPILE
 #include <pcl_shape_motif/impl/segment_description.hpp>
+
+#include <pcl/common/io.h>
+
+namespace pcl
+{
+namespace shape_motif
+{
+bool
+computeFPFHFromNeighbourhoods (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::PointCloud<pcl::Normal>& normals,
+                               const PointNeighbourhoods& neighbourhoods, const pcl::Indices& members, double radius,
+                               unsigned int threads, pcl::PointCloud<pcl::FPFHSignature33>& fpfh)
+{
+  fpfh.clear ();
+  const char* name = "[pcl::shape_motif::computeFPFHFromNeighbourhoods]";
+  if (!(radius > 0.0) || !neighbourhoods.covers (radius, cloud.size ()) || normals.size () != cloud.size ())
+  {
+    PCL_ERROR ("%s Neighbourhoods of radius >= %g and one normal for each of the %zu points are needed.\n", name,
+               radius, cloud.size ());
+    return false;
+  }
+  for (std::size_t k = 0; k < members.size (); ++k)
+    if (members[k] < 0 || static_cast<std::size_t> (members[k]) >= cloud.size () ||
+        (k > 0 && members[k] <= members[k - 1]))
+    {
+      PCL_ERROR ("%s The members must be ascending, unique indices of the cloud.\n", name);
+      return false;
+    }
+  pcl::PointCloud<pcl::PointXYZ> surface;
+  pcl::PointCloud<pcl::Normal> surface_normals;
+  pcl::copyPointCloud (cloud, members, surface);
+  pcl::copyPointCloud (normals, members, surface_normals);
+  std::vector<pcl::Indices> nn;
+  std::vector<std::vector<float>> nd;
+  internal::restrictNeighbourhoods (neighbourhoods, members, radius, nn, nd);
+  internal::computeFPFHFromNeighbourhoods<pcl::PointXYZ, pcl::Normal> (surface, surface_normals, nn, nd, threads, fpfh);
+  return true;
+}
+} // namespace shape_motif
+} // namespace pcl
+
+#ifndef PCL_NO_PRECOMPILE
 #include <pcl/impl/instantiate.hpp>
 
 PCL_INSTANTIATE (SegmentDescriptionEstimation,

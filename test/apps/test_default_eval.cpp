@@ -82,7 +82,7 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
     return n > 0.0 ? extra[c][c].get<double> () / n : 0.0;
   };
   EXPECT_GE (rate ("box"), 0.95);
-  EXPECT_GE (rate ("can"), 0.75);
+  EXPECT_GE (rate ("can"), 0.80);
 
   // Rejection and calibration (README, "Knowing when it does not know"):
   // thresholds just under the measured figures.
@@ -90,8 +90,8 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
   const auto& rejection = sm.at ("rejection");
   EXPECT_GE (rejection.at ("accepted_correct_test").get<double> (), 0.95);
   EXPECT_GE (rejection.at ("accepted_correct_extra").get<double> (), 0.95);
-  EXPECT_GE (rejection.at ("rejected_unknown").get<double> (), 0.92);
-  EXPECT_GE (rejection.at ("auc").get<double> (), 0.95);
+  EXPECT_GE (rejection.at ("rejected_unknown").get<double> (), 0.95);
+  EXPECT_GE (rejection.at ("auc").get<double> (), 0.97);
   EXPECT_LE (sm.at ("calibration").at ("ece").get<double> (), 0.05);
   pcl::shape_motif::test::removeTree (work);
 }

@@ -261,14 +261,25 @@ TEST (PointNeighbourhoods, FpfhHistogramsEqualPclBitForBit)
               << "point " << valid[k] << (shared ? " (shared lists)" : " (own search)");
         }
       }
-    // The raw histograms from the lists, without the normalization.
-    std::vector<pcl::Indices> nn;
-    std::vector<std::vector<float>> nd;
-    internal::restrictNeighbourhoods (*nbh, valid, 0.03, nn, nd);
-    pcl::PointCloud<pcl::FPFHSignature33> own;
-    internal::computeFPFHFromNeighbourhoods<pcl::PointXYZ, pcl::Normal> (*surface, *surface_normals, nn, nd, 1, own);
-    ASSERT_EQ (own.size (), ref.size ());
-    EXPECT_EQ (std::memcmp (&own[0], &ref[0], ref.size () * sizeof (pcl::FPFHSignature33)), 0);
+    // The raw histograms of the public FPFH pass, without the normalization.
+    for (const unsigned threads : {1u, 2u})
+    {
+      pcl::PointCloud<pcl::FPFHSignature33> own;
+      ASSERT_TRUE (computeFPFHFromNeighbourhoods (*cloud, *normals, *nbh, valid, 0.03, threads, own));
+      ASSERT_EQ (own.size (), ref.size ());
+      EXPECT_EQ (std::memcmp (&own[0], &ref[0], ref.size () * sizeof (pcl::FPFHSignature33)), 0);
+    }
+    // Bad input: refused, output cleared.
+    pcl::PointCloud<pcl::FPFHSignature33> out;
+    out.resize (3);
+    EXPECT_FALSE (computeFPFHFromNeighbourhoods (*cloud, *normals, *nbh, valid, 0.05, 1, out)); // lists too short
+    EXPECT_TRUE (out.empty ());
+    pcl::Indices unsorted = valid;
+    std::reverse (unsorted.begin (), unsorted.end ());
+    EXPECT_FALSE (computeFPFHFromNeighbourhoods (*cloud, *normals, *nbh, unsorted, 0.03, 1, out));
+    EXPECT_FALSE (computeFPFHFromNeighbourhoods (*cloud, *normals, *nbh, {static_cast<pcl::index_t> (cloud->size ())},
+                                                 0.03, 1, out));
+    EXPECT_FALSE (computeFPFHFromNeighbourhoods (*cloud, Normals (), *nbh, valid, 0.03, 1, out));
   }
 }
 
