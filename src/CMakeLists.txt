@@ -41,6 +41,13 @@ foreach(stage segmentation description dictionary motif classifier)
   add_subdirectory(${stage})
 endforeach()
 
+# The internal headers of src/ (binary reader and writer, model container,
+# front end, motif internals) for the white-box tests and measurement tools:
+# not installed, not exported; their functions are exported from the core.
+add_library(pcl_shape_motif_internal INTERFACE)
+target_include_directories(pcl_shape_motif_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pcl_shape_motif_internal INTERFACE pcl_shape_motif)
+
 # shape_motif_add_component(<name> <sources>...): library pcl_shape_motif_<name>,
 # exported as pcl_shape_motif::<name>, on top of the core.
 function(shape_motif_add_component name)

@@ -9,9 +9,9 @@ set(SHAPE_MOTIF_TESTING_DIR "${CMAKE_CURRENT_LIST_DIR}")
 # tests discovered into CTest.
 function(shape_motif_add_gtest name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE pcl_shape_motif pcl_shape_motif::synthetic pcl_shape_motif::evaluation
-                        GTest::gtest GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/test ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${name} PRIVATE pcl_shape_motif pcl_shape_motif_internal pcl_shape_motif::synthetic
+                        pcl_shape_motif::evaluation GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/test)
   target_compile_definitions(${name} PRIVATE
     PCL_SHAPE_MOTIF_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/data"
     PCL_SHAPE_MOTIF_MOSD_DEFAULT_DIR="${PCL_SHAPE_MOTIF_MOSD_DIR}"

@@ -5,5 +5,5 @@ shape_motif_add_gtest(test_motif
 
 # Timing tool for the report / eval (not run by CTest).
 add_executable(bench_motif bench_motif.cpp)
-target_link_libraries(bench_motif PRIVATE pcl_shape_motif)
-target_include_directories(bench_motif PRIVATE ${PROJECT_SOURCE_DIR}/test ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(bench_motif PRIVATE pcl_shape_motif pcl_shape_motif_internal)
+target_include_directories(bench_motif PRIVATE ${PROJECT_SOURCE_DIR}/test)
