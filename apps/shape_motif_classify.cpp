@@ -105,10 +105,7 @@ main (int argc, char** argv)
       j["file"] = files[i];
       j["label"] = o.result.name;
       j["confidence"] = o.result.confidence;
-      nlohmann::json r = nlohmann::json::object ();
-      for (std::size_t y = 0; y < cats.size (); ++y)
-        r[cats[y]] = y < o.result.responses.size () ? o.result.responses[y] : 0.0;
-      j["responses"] = r;
+      j["responses"] = responsesJson (cats, o.result.responses);
       j["segments"] = o.result.segments;
       j["familiarity"] = o.result.familiarity;
       j["description_familiarity"] = o.result.description_familiarity;

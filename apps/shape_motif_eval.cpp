@@ -124,8 +124,7 @@ struct Options
   double test_fraction = 0.25;
   std::uint64_t seed = 42;
   int k = 1, threads = 0;
-  double sigma = 0.0, condense_radius = 0.0, scatter_weight = 0.0;
-  unsigned whole_object_levels = 0, max_prototypes = 0;
+  ModelFlags model;
   bool skip_bad = false, verbose = false, segments_from_label = false, group_by_scene = false;
 };
 
@@ -193,11 +192,11 @@ parseOptions (int argc, char** argv, const std::string& all_names, Options& opt)
   opt.seed = vm["seed"].as<std::uint64_t> ();
   opt.k = vm["k"].as<int> ();
   opt.threads = vm["threads"].as<int> ();
-  opt.sigma = vm["sigma"].as<double> ();
-  opt.condense_radius = vm["condense-radius"].as<double> ();
-  opt.scatter_weight = vm["scatter-weight"].as<double> ();
-  opt.whole_object_levels = vm["whole-object-levels"].as<unsigned> ();
-  opt.max_prototypes = vm["max-prototypes"].as<unsigned> ();
+  opt.model.sigma = vm["sigma"].as<double> ();
+  opt.model.condense_radius = vm["condense-radius"].as<double> ();
+  opt.model.scatter_weight = vm["scatter-weight"].as<double> ();
+  opt.model.whole_object_levels = vm["whole-object-levels"].as<unsigned> ();
+  opt.model.max_prototypes = vm["max-prototypes"].as<unsigned> ();
   opt.skip_bad = vm.count ("skip-bad-files") > 0;
   opt.verbose = vm.count ("verbose") > 0;
   opt.segments_from_label = vm.count ("segments-from-label") > 0;
@@ -336,15 +335,7 @@ makeContext (const Options& opt, const Datasets& ds, EvalContext& ctx)
   if (!parseLevels (opt.levels_text, params.description_levels))
     return fail (kApp, "--description-levels '" + opt.levels_text + "' is not a list of distinct levels like 1,2,3",
                  kExitBadInput);
-  params.sigma = opt.sigma;
-  params.whole_object_levels = opt.whole_object_levels;
-  params.condense_radius = opt.condense_radius;
-  params.max_prototypes = opt.max_prototypes;
-  params.scatter_weight = opt.scatter_weight;
-  std::string why;
-  if (!pcl::shape_motif::validateParameters (params, &why))
-    return fail (kApp, asFlagMessage (why), kExitBadInput);
-  return -1;
+  return applyModelFlags (kApp, opt.model, params);
 }
 
 /// The methods that take their input from the shared front end.

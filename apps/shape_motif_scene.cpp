@@ -455,10 +455,7 @@ candidateJson (std::size_t k, const Candidate& cand, const std::vector<std::stri
   j["label"] = cand.accepted ? cand.result.name : "background";
   j["best"] = bestCategory (cand);
   j["confidence"] = cand.classified ? cand.result.confidence : 0.0;
-  nlohmann::json r = nlohmann::json::object ();
-  for (std::size_t y = 0; y < categories.size (); ++y)
-    r[categories[y]] = y < cand.result.responses.size () ? cand.result.responses[y] : 0.0;
-  j["responses"] = r;
+  j["responses"] = responsesJson (categories, cand.result.responses);
   j["segments"] = cand.result.segments;
   j["familiarity"] = cand.result.familiarity;
   j["unfamiliar"] = cand.classified && cand.result.rejected;

@@ -52,13 +52,9 @@ struct Options
 {
   std::string dataset_dir, model_path, levels_text, summary_path, dictionary_from, incremental_from;
   unsigned threads = 0, dictionary_levels = 7;
-  double sigma = pcl::shape_motif::ShapeMotifParameters ().sigma;
+  ModelFlags model;
   double fpfh_radius = pcl::shape_motif::ShapeMotifParameters ().fpfh_radius;
   double rejection_quantile = pcl::shape_motif::FamiliarityModel ().rejection_quantile;
-  unsigned whole_object_levels = pcl::shape_motif::ShapeMotifParameters ().whole_object_levels;
-  unsigned max_prototypes = pcl::shape_motif::ShapeMotifParameters ().max_prototypes;
-  double condense_radius = pcl::shape_motif::ShapeMotifParameters ().condense_radius;
-  double scatter_weight = pcl::shape_motif::ShapeMotifParameters ().scatter_weight;
   std::uint64_t seed = 1;
   bool skip_bad = false, verbose = false, segments_from_label = false;
   /// The first model-parameter flag given explicitly, empty when none.
@@ -91,12 +87,12 @@ parseOptions (int argc, char** argv, Options& opt)
     ("incremental-from", po::value (&opt.incremental_from), "learn the dataset's objects incrementally into a copy of this trained model (the paper's incremental learning: dictionary and parameters kept, categories matched by name)")
     ("threads", po::value (&opt.threads)->default_value (0), "threads (0 = all cores); the model does not depend on it")
     ("seed", po::value (&opt.seed)->default_value (1), "seed of the dictionary's k-means++")
-    ("sigma", po::value (&opt.sigma)->default_value (opt.sigma), "kernel bandwidth of Eq. 1 (the paper: 0.025)")
-    ("whole-object-levels", po::value (&opt.whole_object_levels)->default_value (opt.whole_object_levels), "motif levels 1..N at which a constellation that is the whole object is its own motif (0: the paper's hierarchy)")
-    ("condense-radius", po::value (&opt.condense_radius)->default_value (opt.condense_radius), "condensation radius R (Jensen-Shannon distance): the training descriptions of each motif vertex and category are replaced by weighted representatives within R of them, so the model and its training memory stop growing with the data; 0 keeps every description (exact)")
-    ("max-prototypes", po::value (&opt.max_prototypes)->default_value (opt.max_prototypes), "prototype budget K per motif vertex and category: a larger set is cut to K weighted representatives (k-centre); 0: no budget")
+    ("sigma", po::value (&opt.model.sigma)->default_value (opt.model.sigma), "kernel bandwidth of Eq. 1 (the paper: 0.025)")
+    ("whole-object-levels", po::value (&opt.model.whole_object_levels)->default_value (opt.model.whole_object_levels), "motif levels 1..N at which a constellation that is the whole object is its own motif (0: the paper's hierarchy)")
+    ("condense-radius", po::value (&opt.model.condense_radius)->default_value (opt.model.condense_radius), "condensation radius R (Jensen-Shannon distance): the training descriptions of each motif vertex and category are replaced by weighted representatives within R of them, so the model and its training memory stop growing with the data; 0 keeps every description (exact)")
+    ("max-prototypes", po::value (&opt.model.max_prototypes)->default_value (opt.model.max_prototypes), "prototype budget K per motif vertex and category: a larger set is cut to K weighted representatives (k-centre); 0: no budget")
     ("fpfh-radius", po::value (&opt.fpfh_radius)->default_value (opt.fpfh_radius), "radius (m) of the per-point FPFH descriptors, in (normal radius, 0.2]")
-    ("scatter-weight", po::value (&opt.scatter_weight)->default_value (opt.scatter_weight), "share of every segment description given to the eigenvalues of its normals' scatter (the curvature of the whole segment), in [0, 1); 0: the paper's mean FPFH alone")
+    ("scatter-weight", po::value (&opt.model.scatter_weight)->default_value (opt.model.scatter_weight), "share of every segment description given to the eigenvalues of its normals' scatter (the curvature of the whole segment), in [0, 1); 0: the paper's mean FPFH alone")
     ("rejection-quantile", po::value (&opt.rejection_quantile)->default_value (opt.rejection_quantile), "share of the training objects (leave one out) the learned familiarity threshold would reject, in [0, 0.5]; candidates less familiar are labelled unknown")
     ("summary", po::value (&opt.summary_path), "write the training summary JSON here")
     ("skip-bad-files", po::bool_switch (&opt.skip_bad), "skip unreadable PCD files with a warning instead of failing")
@@ -173,15 +169,9 @@ setFreshParameters (const Options& opt, Classifier& model)
   params.description_levels = opt.levels;
   params.dictionary_levels = opt.dictionary_levels;
   params.seed = opt.seed;
-  params.sigma = opt.sigma;
   params.fpfh_radius = opt.fpfh_radius;
-  params.whole_object_levels = opt.whole_object_levels;
-  params.max_prototypes = opt.max_prototypes;
-  params.condense_radius = opt.condense_radius;
-  params.scatter_weight = opt.scatter_weight;
-  std::string why;
-  if (!pcl::shape_motif::validateParameters (params, &why))
-    return fail (kApp, asFlagMessage (why), kExitBadInput);
+  if (const int code = applyModelFlags (kApp, opt.model, params); code >= 0)
+    return code;
   if (!model.setParameters (params))
     return fail (kApp, "invalid parameters (--verbose says why)", kExitBadInput);
   return -1;

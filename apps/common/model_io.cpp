@@ -5,6 +5,29 @@
 
 namespace shape_motif_apps
 {
+int
+applyModelFlags (const char* app, const ModelFlags& flags, pcl::shape_motif::ShapeMotifParameters& params)
+{
+  params.sigma = flags.sigma;
+  params.whole_object_levels = flags.whole_object_levels;
+  params.max_prototypes = flags.max_prototypes;
+  params.condense_radius = flags.condense_radius;
+  params.scatter_weight = flags.scatter_weight;
+  std::string why;
+  if (!pcl::shape_motif::validateParameters (params, &why))
+    return fail (app, asFlagMessage (why), kExitBadInput);
+  return -1;
+}
+
+nlohmann::json
+responsesJson (const std::vector<std::string>& categories, const std::vector<double>& responses)
+{
+  nlohmann::json r = nlohmann::json::object ();
+  for (std::size_t y = 0; y < categories.size (); ++y)
+    r[categories[y]] = y < responses.size () ? responses[y] : 0.0;
+  return r;
+}
+
 bool
 parseLevels (const std::string& text, std::vector<unsigned>& levels)
 {

@@ -16,6 +16,28 @@ namespace shape_motif_apps
 {
 using Classifier = pcl::shape_motif::ShapeMotifHierarchy<pcl::PointXYZ>;
 
+/// The model flags shape_motif_train and shape_motif_eval share, with the
+/// library's defaults.
+struct ModelFlags
+{
+  double sigma = pcl::shape_motif::ShapeMotifParameters ().sigma;
+  unsigned whole_object_levels = pcl::shape_motif::ShapeMotifParameters ().whole_object_levels;
+  unsigned max_prototypes = pcl::shape_motif::ShapeMotifParameters ().max_prototypes;
+  double condense_radius = pcl::shape_motif::ShapeMotifParameters ().condense_radius;
+  double scatter_weight = pcl::shape_motif::ShapeMotifParameters ().scatter_weight;
+};
+
+/// Sets \a flags on \a params and validates the whole (validateParameters).
+/// Returns -1 to go on, or exit code 2 after a one-line error of \a app
+/// naming the flag.
+int
+applyModelFlags (const char* app, const ModelFlags& flags, pcl::shape_motif::ShapeMotifParameters& params);
+
+/// The responses r_y as the JSON object {category: r_y} the apps print (0
+/// for a category without a response).
+nlohmann::json
+responsesJson (const std::vector<std::string>& categories, const std::vector<double>& responses);
+
 /// Parses "1,2,3" into levels; false on anything else.
 bool
 parseLevels (const std::string& text, std::vector<unsigned>& levels);
