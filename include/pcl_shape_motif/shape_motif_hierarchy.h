@@ -185,15 +185,40 @@ struct PCL_SHAPE_MOTIF_EXPORT FamiliarityModel
   /// Smallest ratio of the second to the largest extent of the training
   /// objects (how elongated they get); 0 for models that predate it.
   float min_elongation = 0.f;
-  /// Per category (index = label): smallest central extents
-  /// (ObjectDescription::central_extents) of its training objects [m]; zero for a category without any. Empty for
-  /// models that predate it (formats 1-5).
-  std::vector<Eigen::Vector3f> category_min_extents;
-  /// Per category: largest central extents of its training objects [m] (see
-  /// category_min_extents).
-  std::vector<Eigen::Vector3f> category_max_extents;
-  /// Per category: how many training objects its extents come from.
-  std::vector<std::uint64_t> category_counts;
+  /// The range of one category's training objects' central extents
+  /// (ObjectDescription::central_extents).
+  struct CategoryExtents
+  {
+    std::uint64_t count = 0;                        ///< training objects the range comes from
+    Eigen::Vector3f min = Eigen::Vector3f::Zero (); ///< smallest central extents [m], largest first
+    Eigen::Vector3f max = Eigen::Vector3f::Zero (); ///< largest central extents [m], largest first
+
+    /// \brief Widens the range by \a n objects whose extents span [\a lo, \a hi].
+    /// \param[in] n number of objects (0: nothing changes)
+    /// \param[in] lo their smallest extents [m]
+    /// \param[in] hi their largest extents [m]
+    void
+    widen (std::uint64_t n, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi)
+    {
+      if (n == 0)
+        return;
+      min = count == 0 ? lo : Eigen::Vector3f (min.cwiseMin (lo));
+      max = count == 0 ? hi : Eigen::Vector3f (max.cwiseMax (hi));
+      count += n;
+    }
+    /// \brief Equal counts and ranges.
+    /// \param[in] o the other range
+    /// \return true if both are the same
+    bool
+    operator== (const CategoryExtents& o) const
+    {
+      return count == o.count && min == o.min && max == o.max;
+    }
+  };
+  /// Per category (index = label): the range of its training objects'
+  /// central extents; count 0 for a category without any. Empty for models
+  /// that predate it (formats 1-5).
+  std::vector<CategoryExtents> category_extents;
   /// Fewest training objects of a category whose extents are compared: the
   /// range of fewer says little about the category.
   static constexpr std::uint64_t kMinCategoryObjects = 20;
@@ -212,7 +237,7 @@ struct PCL_SHAPE_MOTIF_EXPORT FamiliarityModel
   /// falling as exp(-x / 0.1) with x the largest log-ratio by which it lies
   /// outside; 1 when nothing is known. With a \a label and central extents,
   /// these must also lie within [min / 2, 1.2 max] of that category's
-  /// training objects' (category_min_extents, category_max_extents), when
+  /// training objects' (category_extents), when
   /// it had at least kMinCategoryObjects of them.
   /// \param[in] extents PCA extents of the candidate [m], largest first
   /// \param[in] label the category the candidate is labelled (-1: none)

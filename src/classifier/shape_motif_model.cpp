@@ -109,14 +109,14 @@ writeFamiliarity (const FamiliarityModel& f, internal::BinaryWriter& w, std::uin
   // Format 6: the extents of every category's training objects.
   if (format >= 6)
   {
-    w.write<std::uint32_t> (static_cast<std::uint32_t> (f.category_min_extents.size ()));
-    for (std::size_t c = 0; c < f.category_min_extents.size (); ++c)
+    w.write<std::uint32_t> (static_cast<std::uint32_t> (f.category_extents.size ()));
+    for (const auto& e : f.category_extents)
     {
-      w.write<std::uint64_t> (f.category_counts[c]);
+      w.write<std::uint64_t> (e.count);
       for (int k = 0; k < 3; ++k)
       {
-        w.write<float> (f.category_min_extents[c][k]);
-        w.write<float> (f.category_max_extents[c][k]);
+        w.write<float> (e.min[k]);
+        w.write<float> (e.max[k]);
       }
     }
   }
@@ -148,18 +148,15 @@ readFamiliarity (internal::BinaryReader& r, std::uint32_t format)
     const auto categories = r.read<std::uint32_t> ("categories with extents");
     if (categories > r.remaining () / 32)
       throw internal::FormatError ("truncated category extents");
-    f.category_min_extents.assign (categories, Eigen::Vector3f::Zero ());
-    f.category_max_extents.assign (categories, Eigen::Vector3f::Zero ());
-    f.category_counts.assign (categories, 0);
-    for (std::uint32_t c = 0; c < categories; ++c)
+    f.category_extents.assign (categories, FamiliarityModel::CategoryExtents ());
+    for (auto& e : f.category_extents)
     {
-      f.category_counts[c] = r.read<std::uint64_t> ("category object count");
+      e.count = r.read<std::uint64_t> ("category object count");
       for (int k = 0; k < 3; ++k)
       {
-        f.category_min_extents[c][k] = r.read<float> ("smallest category extents");
-        f.category_max_extents[c][k] = r.read<float> ("largest category extents");
-        if (!(std::isfinite (f.category_min_extents[c][k]) && std::isfinite (f.category_max_extents[c][k]) &&
-              f.category_min_extents[c][k] >= 0.f && f.category_max_extents[c][k] >= f.category_min_extents[c][k]))
+        e.min[k] = r.read<float> ("smallest category extents");
+        e.max[k] = r.read<float> ("largest category extents");
+        if (!(std::isfinite (e.min[k]) && std::isfinite (e.max[k]) && e.min[k] >= 0.f && e.max[k] >= e.min[k]))
           throw internal::FormatError ("invalid category extents");
       }
     }
@@ -195,7 +192,7 @@ struct Range
   bool
   contains (double v) const
   {
-    return !std::isnan (v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+    return std::isfinite (v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
   }
   std::string
   text () const
@@ -430,11 +427,11 @@ FamiliarityModel::sizeFamiliarity (const Eigen::Vector3f& extents, int label,
   if (!(max_extents[0] > 0.f))
     return 1.0;
   double outside = 0.0;
-  if (label >= 0 && static_cast<std::size_t> (label) < category_max_extents.size () &&
-      category_counts[static_cast<std::size_t> (label)] >= kMinCategoryObjects && central_extents[0] > 0.f)
+  if (label >= 0 && static_cast<std::size_t> (label) < category_extents.size () &&
+      category_extents[static_cast<std::size_t> (label)].count >= kMinCategoryObjects && central_extents[0] > 0.f)
   {
-    const Eigen::Vector3f& lo = category_min_extents[static_cast<std::size_t> (label)];
-    const Eigen::Vector3f& hi = category_max_extents[static_cast<std::size_t> (label)];
+    const Eigen::Vector3f& lo = category_extents[static_cast<std::size_t> (label)].min;
+    const Eigen::Vector3f& hi = category_extents[static_cast<std::size_t> (label)].max;
     for (int k = 0; k < 3; ++k)
     {
       const double e = std::max (1e-6, static_cast<double> (central_extents[k]));
@@ -463,15 +460,9 @@ FamiliarityModel::add (double description_familiarity, const Eigen::Vector3f& ex
   if (label >= 0 && central_extents[0] > 0.f)
   {
     const auto c = static_cast<std::size_t> (label);
-    if (category_max_extents.size () <= c)
-    {
-      category_min_extents.resize (c + 1, Eigen::Vector3f::Zero ());
-      category_max_extents.resize (c + 1, Eigen::Vector3f::Zero ());
-      category_counts.resize (c + 1, 0);
-    }
-    const bool first = category_counts[c]++ == 0;
-    category_min_extents[c] = first ? central_extents : category_min_extents[c].cwiseMin (central_extents);
-    category_max_extents[c] = first ? central_extents : category_max_extents[c].cwiseMax (central_extents);
+    if (category_extents.size () <= c)
+      category_extents.resize (c + 1);
+    category_extents[c].widen (1, central_extents, central_extents);
   }
   if (histogram.size () != kBins)
     histogram.assign (kBins, 0);
@@ -509,22 +500,12 @@ FamiliarityModel::merge (const FamiliarityModel& other)
   min_extents = min_extents.cwiseMin (other.min_extents);
   max_extents = max_extents.cwiseMax (other.max_extents);
   min_elongation = std::min (min_elongation, other.min_elongation);
-  if (category_max_extents.size () < other.category_max_extents.size ())
+  if (category_extents.size () < other.category_extents.size ())
+    category_extents.resize (other.category_extents.size ());
+  for (std::size_t c = 0; c < other.category_extents.size (); ++c)
   {
-    category_min_extents.resize (other.category_min_extents.size (), Eigen::Vector3f::Zero ());
-    category_max_extents.resize (other.category_max_extents.size (), Eigen::Vector3f::Zero ());
-    category_counts.resize (other.category_counts.size (), 0);
-  }
-  for (std::size_t c = 0; c < other.category_max_extents.size (); ++c)
-  {
-    if (other.category_counts[c] == 0)
-      continue;
-    const bool first = category_counts[c] == 0;
-    category_counts[c] += other.category_counts[c];
-    category_min_extents[c] =
-        first ? other.category_min_extents[c] : category_min_extents[c].cwiseMin (other.category_min_extents[c]);
-    category_max_extents[c] =
-        first ? other.category_max_extents[c] : category_max_extents[c].cwiseMax (other.category_max_extents[c]);
+    const auto& o = other.category_extents[c];
+    category_extents[c].widen (o.count, o.min, o.max);
   }
 }
 

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <random>
 #include <sys/stat.h>
 
@@ -468,8 +469,8 @@ TEST (FamiliarityModel, SizeOfTheLabelledCategory)
     f.add (0.9, plate, 0, plate);
     f.add (0.9, large, 1, large);
   }
-  ASSERT_EQ (f.category_max_extents.size (), 2u);
-  EXPECT_EQ (f.category_max_extents[0], plate);
+  ASSERT_EQ (f.category_extents.size (), 2u);
+  EXPECT_EQ (f.category_extents[0].max, plate);
   const Eigen::Vector3f wall (0.5f, 0.3f, 0.02f); // within all training objects, twice a plate
   EXPECT_GT (f.sizeFamiliarity (wall), 0.99) << "all objects: familiar";
   EXPECT_GT (f.sizeFamiliarity (wall, 1, wall), 0.99) << "labelled large: familiar";
@@ -487,32 +488,30 @@ TEST (FamiliarityModel, SizeOfTheLabelledCategory)
   g.add (0.9, wall, 0, wall);
   g.add (0.9, plate, 2, plate);
   f.merge (g);
-  ASSERT_EQ (f.category_max_extents.size (), 3u);
-  EXPECT_EQ (f.category_max_extents[0], Eigen::Vector3f (0.5f, 0.3f, 0.02f));
-  EXPECT_EQ (f.category_min_extents[0], plate);
-  EXPECT_EQ (f.category_max_extents[2], plate);
-  EXPECT_EQ (f.category_counts[0], FamiliarityModel::kMinCategoryObjects + 1);
+  ASSERT_EQ (f.category_extents.size (), 3u);
+  EXPECT_EQ (f.category_extents[0].max, Eigen::Vector3f (0.5f, 0.3f, 0.02f));
+  EXPECT_EQ (f.category_extents[0].min, plate);
+  EXPECT_EQ (f.category_extents[2].max, plate);
+  EXPECT_EQ (f.category_extents[0].count, FamiliarityModel::kMinCategoryObjects + 1);
   EXPECT_GT (f.sizeFamiliarity (wall, 0, wall), 0.99);
 }
 
 TEST_F (ShapeMotifHierarchyTest, CategoryExtentsAreStoredAndOldFormatsGoWithout)
 {
   const auto& fam = model_->getFamiliarityModel ();
-  ASSERT_EQ (fam.category_max_extents.size (), kCategories.size ());
-  for (const auto& e : fam.category_max_extents)
-    EXPECT_GT (e[0], 0.f);
+  ASSERT_EQ (fam.category_extents.size (), kCategories.size ());
+  for (const auto& e : fam.category_extents)
+    EXPECT_GT (e.max[0], 0.f);
   EXPECT_TRUE (model_->getParameters ().category_size_familiarity);
   ShapeMotifModel reread;
   ASSERT_TRUE (reread.fromBytes (model_->toBytes ()));
-  EXPECT_EQ (reread.getFamiliarityModel ().category_min_extents, fam.category_min_extents);
-  EXPECT_EQ (reread.getFamiliarityModel ().category_max_extents, fam.category_max_extents);
-  EXPECT_EQ (reread.getFamiliarityModel ().category_counts, fam.category_counts);
+  EXPECT_EQ (reread.getFamiliarityModel ().category_extents, fam.category_extents);
   std::string err;
   const std::string path = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/tiny_model_format4.smh";
   ShapeMotifModel old;
   ASSERT_TRUE (old.load (path, &err)) << err;
   EXPECT_FALSE (old.getParameters ().category_size_familiarity);
-  EXPECT_TRUE (old.getFamiliarityModel ().category_max_extents.empty ());
+  EXPECT_TRUE (old.getFamiliarityModel ().category_extents.empty ());
   // Format 5 (normal scatter, before per-category sizes) loads and writes its own bytes.
   const std::string path5 =
       std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/tiny_model_format5.smh";
@@ -587,6 +586,18 @@ TEST (ShapeMotifHierarchyBadInput, UntrainedEmptyNaNAndMismatches)
   p = ShapeMotifParameters ();
   p.fpfh_radius = -1;
   EXPECT_FALSE (m.setParameters (p));
+  // Non-finite values are never valid, whatever the range says.
+  for (const double bad : {std::numeric_limits<double>::infinity (), std::numeric_limits<double>::quiet_NaN ()})
+  {
+    p = ShapeMotifParameters ();
+    p.sigma = bad;
+    std::string why;
+    EXPECT_FALSE (validateParameters (p, &why));
+    EXPECT_EQ (why, "sigma must be > 0");
+    p = ShapeMotifParameters ();
+    p.segmentation.contact_radius = static_cast<float> (bad);
+    EXPECT_FALSE (validateParameters (p));
+  }
 
   Data d2 = makeData (1, 5);
   EXPECT_FALSE (m.train (d2.clouds, {0, 1}, kCategories));    // sizes differ
