@@ -346,12 +346,15 @@ TEST_F (PipelineApps, IncrementalLearningEqualsMergingAShard)
 {
   // train(A) + incremental(B) must give the model merge(train(A), shard(B)) gives:
   // the paper's incremental learning keeps the dictionary and adds prototypes.
+  // Exactly so for exact prototypes (condensed ones group in another order:
+  // CondensedModelsTrainMergeAndClassify).
   const std::string ds = kWork + "/ds", more = kWork + "/more", base = kWork + "/base.smh";
   std::string out, err;
   ASSERT_EQ (runForExitCode (
                  kSynth, {"--out", more, "--scans-per-category", "2", "--categories", "ball,box,can", "--seed", "3"}),
              0);
-  ASSERT_EQ (runForExitCode (kTrain, {"--dataset", ds, "--model", base}, &out, &err), 0) << err;
+  ASSERT_EQ (runForExitCode (kTrain, {"--dataset", ds, "--model", base, "--condense-radius", "0"}, &out, &err), 0)
+      << err;
   ASSERT_EQ (runForExitCode (kTrain, {"--dataset", more, "--model", kWork + "/incr.smh", "--incremental-from", base},
                              &out, &err),
              0)

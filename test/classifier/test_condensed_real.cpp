@@ -20,6 +20,9 @@ TEST (CondensedRealDescriptions, AlphaStaysWithinTheStatedBound)
   ASSERT_TRUE (loadDataset (std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/mosd_objects", data, {}, &error)) << error;
   ShapeMotifHierarchy<pcl::PointXYZ> exact;
   exact.setNumberOfThreads (2);
+  ShapeMotifParameters exact_params = exact.getParameters ();
+  exact_params.condense_radius = 0.0;
+  ASSERT_TRUE (exact.setParameters (exact_params));
   // Every other object trains, the rest give the queries.
   std::vector<ObjectDescription> train, test;
   std::vector<int> labels;

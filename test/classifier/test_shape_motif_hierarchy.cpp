@@ -74,6 +74,12 @@ protected:
     // one alone (here an object none of the others resembles: familiarity 0);
     // 10 % is the second least familiar.
     ASSERT_TRUE (model_->setRejectionQuantile (0.1));
+    // Exact prototypes: these tests check what holds exactly (merge and
+    // incremental learning equal training on the union, the paper format);
+    // condensed models have their own tests.
+    ShapeMotifParameters p = model_->getParameters ();
+    p.condense_radius = 0.0;
+    ASSERT_TRUE (model_->setParameters (p));
     ASSERT_TRUE (model_->train (train_->clouds, train_->labels, kCategories));
   }
   static void
@@ -163,9 +169,21 @@ TEST_F (ShapeMotifHierarchyTest, TrainingIsDeterministicWhateverTheThreadCount)
 {
   ShapeMotifHierarchy<pcl::PointXYZ> one;
   one.setNumberOfThreads (1);
+  ASSERT_TRUE (one.setParameters (model_->getParameters ()));
   ASSERT_TRUE (one.setRejectionQuantile (model_->getFamiliarityModel ().rejection_quantile));
   ASSERT_TRUE (one.train (train_->clouds, train_->labels, kCategories));
   EXPECT_TRUE (one.toBytes () == model_->toBytes ()); // (bytes not printed)
+  // Condensed prototypes too.
+  ShapeMotifParameters p = model_->getParameters ();
+  p.condense_radius = 0.08;
+  ShapeMotifHierarchy<pcl::PointXYZ> c1, c2;
+  c1.setNumberOfThreads (1);
+  c2.setNumberOfThreads (2);
+  ASSERT_TRUE (c1.setParameters (p));
+  ASSERT_TRUE (c2.setParameters (p));
+  ASSERT_TRUE (c1.train (train_->clouds, train_->labels, kCategories));
+  ASSERT_TRUE (c2.train (train_->clouds, train_->labels, kCategories));
+  EXPECT_TRUE (c1.toBytes () == c2.toBytes ());
 }
 
 TEST_F (ShapeMotifHierarchyTest, ObjectDescribedByAnotherModelGetsThisModelsWords)
