@@ -183,6 +183,8 @@ TEST_F (ShapeMotifHierarchyTest, TrainingIsDeterministicWhateverTheThreadCount)
   ASSERT_TRUE (c2.setParameters (p));
   ASSERT_TRUE (c1.train (train_->clouds, train_->labels, kCategories));
   ASSERT_TRUE (c2.train (train_->clouds, train_->labels, kCategories));
+  const auto level1 = c1.getEnsemble ().getHierarchy (0).getLevelSize (1);
+  EXPECT_LT (level1.prototypes, level1.descriptions); // the radius groups something
   EXPECT_TRUE (c1.toBytes () == c2.toBytes ());
 }
 
