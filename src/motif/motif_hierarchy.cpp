@@ -626,7 +626,9 @@ MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::P
             // decision (and the back-off) does not depend on the index.
             const double sum = whole ? set.kernelSum (q, d.sigma, 0.0, false, &response.kernel_evaluations)
                                      : set.kernelSum (q, d.sigma, radius, d.use_index, &response.kernel_evaluations);
-            support += sum;
+            // The familiarity's support: the exact sum, or for a condensed
+            // set its upper bound (a query at a group's edge may be near members).
+            support += set.radii ().empty () ? sum : set.supportBound (q, d.sigma);
             double s = sum / static_cast<double> (set.count ());
             if (loo && y == y0)
               s = set.count () > own.size ()

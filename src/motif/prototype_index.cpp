@@ -515,6 +515,21 @@ PrototypeSet::kernelSum (const KernelQuery& q, double sigma, double radius, bool
   return sum;
 }
 
+double
+PrototypeSet::supportBound (const KernelQuery& q, double sigma) const
+{
+  const double inv_two_sigma2 = 1.0 / (2.0 * sigma * sigma);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < size (); ++i)
+  {
+    const double r = radii_.empty () ? 0.0 : static_cast<double> (radii_[i]);
+    const double d = std::max (0.0, std::sqrt (std::max (0.0, js (i, q))) - r);
+    const double j = d * d;
+    sum += weight (i) * std::exp (-j * j * inv_two_sigma2);
+  }
+  return sum;
+}
+
 } // namespace internal
 } // namespace shape_motif
 } // namespace pcl

@@ -155,6 +155,16 @@ public:
   kernelSum (const KernelQuery& q, double sigma, double radius, bool use_index,
              std::uint64_t* evaluations = nullptr) const;
 
+  /// Upper bound of the exact kernel sum (every training description the
+  /// set stands for, spread 0) for any query: a member lies at least
+  /// max(0, D - r) from q in Jensen-Shannon distance (D to its
+  /// representative, r the covering radius), so weight * kernel there bounds
+  /// its group. Equal to the exact sum for an exact set. The description
+  /// familiarity uses it: condensing never makes a training description's
+  /// neighbourhood look emptier than it can be.
+  double
+  supportBound (const KernelQuery& q, double sigma) const;
+
   /// JS divergence (log base 2, in [0,1]) between prototype i and q.
   double
   js (std::size_t i, const KernelQuery& q) const;

@@ -167,6 +167,36 @@ TEST_F (Condensation, AlphaStaysWithinTheStatedBound)
   }
 }
 
+TEST_F (Condensation, FamiliaritySupportNeverBelowTheExactModel)
+{
+  // The description familiarity sums an upper bound of the exact kernel sum
+  // over a condensed set, so a condensed model finds every segment at
+  // least as familiar as the exact model trained on the same objects (the
+  // spread-broadened kernel of alpha would not: measured on real objects).
+  // A large support unit keeps the familiarity linear in the support (no cap).
+  MotifEnsemble exact = newEnsemble (0);
+  ASSERT_TRUE (exact.setSupportUnit (1e6));
+  ASSERT_TRUE (exact.train (trainSet ().objects, trainSet ().labels));
+  for (const double radius : {0.04, 0.12})
+  {
+    MotifEnsemble condensed = newEnsemble (0, 2, radius);
+    ASSERT_TRUE (condensed.setSupportUnit (1e6));
+    ASSERT_TRUE (condensed.train (trainSet ().objects, trainSet ().labels));
+    ASSERT_GT (condensed.getKernelErrorBound (), 0.0);
+    int higher = 0;
+    for (const auto& object : testSet ().objects)
+    {
+      MotifEnsembleResult e, c;
+      ASSERT_TRUE (exact.classify (object, e));
+      ASSERT_TRUE (condensed.classify (object, c));
+      EXPECT_GE (c.description_familiarity, e.description_familiarity - 1e-9) << "radius " << radius;
+      higher += c.description_familiarity > e.description_familiarity + 1e-9;
+    }
+    std::printf ("[ measured ] radius %.2f: %d of %zu test objects more familiar than with the exact model\n", radius,
+                 higher, testSet ().objects.size ());
+  }
+}
+
 TEST_F (Condensation, LargeBudgetIsExact)
 {
   // No set exceeds the budget: the model equals the exact one except for
