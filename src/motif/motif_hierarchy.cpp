@@ -616,6 +616,8 @@ MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::P
           ++described;
           const internal::KernelQuery q (occ.description);
           const double own_sum = own.size () > 0 ? own.kernelSum (q, d.sigma, 0.0, false, nullptr) : 0.0;
+          // The familiarity's support comes from the open level-1 vertices only.
+          const bool supports = l == 0 && !whole;
           double support = 0.0;
           for (std::size_t y = 0; y < num_labels && y < v.prototypes.size (); ++y)
           {
@@ -626,9 +628,10 @@ MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::P
             // decision (and the back-off) does not depend on the index.
             const double sum = whole ? set.kernelSum (q, d.sigma, 0.0, false, &response.kernel_evaluations)
                                      : set.kernelSum (q, d.sigma, radius, d.use_index, &response.kernel_evaluations);
-            // The familiarity's support: the exact sum, or for a condensed
-            // set its upper bound (a query at a group's edge may be near members).
-            support += set.radii ().empty () ? sum : set.supportBound (q, d.sigma);
+            // The exact sum, or for a condensed set its upper bound (a query
+            // at a group's edge may be near members).
+            if (supports)
+              support += set.radii ().empty () ? sum : set.supportBound (q, d.sigma);
             double s = sum / static_cast<double> (set.count ());
             if (loo && y == y0)
               s = set.count () > own.size ()
@@ -639,7 +642,7 @@ MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::P
             else
               alpha[y] += s;
           }
-          if (l == 0 && !whole)
+          if (supports)
             response.segment_support[static_cast<std::size_t> (support_slot[hits[h].occurrence])] =
                 std::max (0.0, support - own_sum);
         }

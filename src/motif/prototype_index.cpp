@@ -471,7 +471,7 @@ PrototypeSet::search (std::size_t lo, std::size_t hi, const KernelQuery& q, doub
       {
         ++evaluations;
         const double j = js (order_[i], q) + spread (order_[i]);
-        sum += weight (order_[i]) * std::exp (-j * j * inv_two_sigma2);
+        sum += term (order_[i], j, inv_two_sigma2);
       }
     return;
   }
@@ -480,7 +480,7 @@ PrototypeSet::search (std::size_t lo, std::size_t hi, const KernelQuery& q, doub
   {
     ++evaluations;
     const double j = js (order_[lo], q) + spread (order_[lo]);
-    sum += weight (order_[lo]) * std::exp (-j * j * inv_two_sigma2);
+    sum += term (order_[lo], j, inv_two_sigma2);
   }
   const std::size_t mid = lo + 1 + (hi - lo - 1) / 2;
   const double mu = mu_[lo];
@@ -510,7 +510,7 @@ PrototypeSet::kernelSum (const KernelQuery& q, double sigma, double radius, bool
   for (std::size_t i = 0; i < n; ++i)
   {
     const double j = js (i, q) + spread (i);
-    sum += weight (i) * std::exp (-j * j * inv_two_sigma2);
+    sum += term (i, j, inv_two_sigma2);
   }
   return sum;
 }
@@ -525,7 +525,7 @@ PrototypeSet::supportBound (const KernelQuery& q, double sigma) const
     const double r = radii_.empty () ? 0.0 : static_cast<double> (radii_[i]);
     const double d = std::max (0.0, std::sqrt (std::max (0.0, js (i, q))) - r);
     const double j = d * d;
-    sum += weight (i) * std::exp (-j * j * inv_two_sigma2);
+    sum += term (i, j, inv_two_sigma2);
   }
   return sum;
 }

@@ -17,6 +17,7 @@
 #include <pcl_shape_motif/common.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -186,6 +187,13 @@ private:
   spread (std::size_t i) const
   {
     return spreads_.empty () ? 0.0 : static_cast<double> (spreads_[i]);
+  }
+
+  /// weight * exp(-j^2 / (2 sigma^2)): prototype i's term of a kernel sum at divergence j.
+  double
+  term (std::size_t i, double j, double inv_two_sigma2) const
+  {
+    return weight (i) * std::exp (-j * j * inv_two_sigma2);
   }
 
   bool
