@@ -162,9 +162,17 @@ drawInstance (std::uint64_t seed, ShapeCategory category, int instance)
     s.wall = rng.uniform (0.002, 0.006);
     s.floor_height = rng.uniform (0.004, 0.012);
     s.lying = rng.chance (0.25) && !s.open_top && s.radius < 0.06;
+    // Slip-over lids (cookie tins, pots, paint pails), as on boxes: a lid a
+    // little wider than the body over its top. Drawn last, so that the other
+    // parameters of an instance do not depend on it.
+    if (rng.chance (0.35) && !s.open_top)
+    {
+      s.lid_overhang = rng.uniform (0.002, 0.008);
+      s.lid_height = std::max (0.008, s.height * rng.uniform (0.1, 0.3));
+    }
     s.info.radius = s.radius * (1.0 + s.bulge * 2.0 / kPi);
-    std::snprintf (text, sizeof text, "can r=%.3f h=%.3f bulge=%.3f lip=%.4f%s%s", s.radius, s.height, s.bulge, s.lip,
-                   s.open_top ? " open" : "", s.lying ? " lying" : "");
+    std::snprintf (text, sizeof text, "can r=%.3f h=%.3f bulge=%.3f lip=%.4f lid=%.3f%s%s", s.radius, s.height, s.bulge,
+                   s.lip, s.lid_height, s.open_top ? " open" : "", s.lying ? " lying" : "");
     break;
   }
   case ShapeCategory::BOX:
@@ -276,6 +284,34 @@ drawInstance (std::uint64_t seed, ShapeCategory category, int instance)
   return s;
 }
 
+/// Handles: quadratic Bezier loops in vertical planes through the axis on
+/// opposite sides, each a chain of capsules, from (r_low, handle_low) to
+/// (r_high, handle_high), bowing out by twice the reach and \a rise of the
+/// height span above the upper end.
+void
+addHandles (const InstanceShape& s, double r_low, double r_high, double rise, std::vector<SolidPtr>& parts)
+{
+  for (int k = 0; k < s.info.handles; ++k)
+  {
+    const double az = k * kPi;
+    const Vec3 radial (std::cos (az), std::sin (az), 0.0);
+    const Eigen::Vector2d A (r_low - 0.5 * s.handle_radius, s.handle_low);
+    const Eigen::Vector2d B (r_high - 0.5 * s.handle_radius, s.handle_high);
+    const Eigen::Vector2d C (std::max (A.x (), B.x ()) + 2.0 * s.handle_reach, B.y () + rise * (B.y () - A.y ()));
+    const int m = 10;
+    Vec3 prev;
+    for (int i = 0; i <= m; ++i)
+    {
+      const double t = static_cast<double> (i) / m;
+      const Eigen::Vector2d q = (1 - t) * (1 - t) * A + 2 * (1 - t) * t * C + t * t * B;
+      const Vec3 p = radial * q.x () + Vec3::UnitZ () * q.y ();
+      if (i > 0)
+        parts.push_back (internal::makeCapsule (prev, p, s.handle_radius));
+      prev = p;
+    }
+  }
+}
+
 std::vector<SolidPtr>
 buildParts (const InstanceShape& s, Random& view_rng)
 {
@@ -336,12 +372,19 @@ buildParts (const InstanceShape& s, Random& view_rng)
       prof.emplace_back (r + s.lip, 0.0);
     }
     prof.emplace_back (0.0, 0.0);
-    const SolidPtr can = internal::makeRevolution (Vec3::Zero (), prof);
-    if (s.lying)
+    std::vector<SolidPtr> pieces{internal::makeRevolution (Vec3::Zero (), prof)};
+    if (s.lid_height > 0.0)
+    {
+      // A lid slipped over the top: a slightly wider, flat cylinder whose
+      // top is the can's (the height stays within its limit).
+      const double lr = body (h - s.lid_height) + s.lip + s.lid_overhang, lz = h - s.lid_height;
+      pieces.push_back (internal::makeRevolution (Vec3::Zero (), {{0.0, h}, {lr, h}, {lr, lz}, {0.0, lz}}));
+    }
+    for (const SolidPtr& piece : pieces)
       parts.push_back (
-          internal::makePlaced (can, Eigen::AngleAxisd (0.5 * kPi, Vec3::UnitX ()).toRotationMatrix (), Vec3::Zero ()));
-    else
-      parts.push_back (can);
+          s.lying ? internal::makePlaced (piece, Eigen::AngleAxisd (0.5 * kPi, Vec3::UnitX ()).toRotationMatrix (),
+                                          Vec3::Zero ())
+                  : piece);
     break;
   }
   case ShapeCategory::BOX:
@@ -401,28 +444,8 @@ buildParts (const InstanceShape& s, Random& view_rng)
     }
     prof.emplace_back (0.0, 0.0);
     parts.push_back (internal::makeRevolution (Vec3::Zero (), prof));
-    // Handles: quadratic Bezier loops from the shoulder up to the neck, each a
-    // chain of capsules in a vertical plane through the axis.
-    const double az0 = 0.0;
-    for (int k = 0; k < s.info.handles; ++k)
-    {
-      const double az = az0 + k * kPi;
-      const Vec3 radial (std::cos (az), std::sin (az), 0.0);
-      const Eigen::Vector2d A (outer (s.handle_low) - 0.5 * s.handle_radius, s.handle_low);
-      const Eigen::Vector2d B (outer (s.handle_high) - 0.5 * s.handle_radius, s.handle_high);
-      const Eigen::Vector2d C (std::max (A.x (), B.x ()) + 2.0 * s.handle_reach, B.y () + 0.3 * (B.y () - A.y ()));
-      const int m = 10;
-      Vec3 prev;
-      for (int i = 0; i <= m; ++i)
-      {
-        const double t = static_cast<double> (i) / m;
-        const Eigen::Vector2d q = (1 - t) * (1 - t) * A + 2 * (1 - t) * t * C + t * t * B;
-        const Vec3 p = radial * q.x () + Vec3::UnitZ () * q.y ();
-        if (i > 0)
-          parts.push_back (internal::makeCapsule (prev, p, s.handle_radius));
-        prev = p;
-      }
-    }
+    // Handles from the shoulder up to the neck.
+    addHandles (s, outer (s.handle_low), outer (s.handle_high), 0.3, parts);
     break;
   }
   case ShapeCategory::SACK:

@@ -318,6 +318,7 @@ TEST (SyntheticScan, SizeAndShapePriorsCoverHouseholdObjects)
 {
   SyntheticScanGenerator gen;
   int small_balls = 0, large_balls = 0, open_cans = 0, lying_cans = 0, pails = 0, at_height_limit = 0, wide_squat = 0;
+  int lidded_cans = 0;
   for (int inst = 0; inst < 100; ++inst)
   {
     const SyntheticInstance ball = gen.getInstance (ShapeCategory::BALL, inst);
@@ -332,6 +333,18 @@ TEST (SyntheticScan, SizeAndShapePriorsCoverHouseholdObjects)
     const bool lying = can.description.find (" lying") != std::string::npos;
     EXPECT_FALSE (open && lying) << can.description;
     open_cans += open;
+    // Slip-over lids (tins, pots, pails) on closed cans only, wider than the body.
+    const double lid = std::stod (can.description.substr (can.description.find ("lid=") + 4));
+    if (lid > 0.0)
+    {
+      ++lidded_cans;
+      EXPECT_FALSE (open) << can.description;
+      EXPECT_GE (lid, 0.008) << can.description;
+      EXPECT_LE (lid, 0.3 * 0.40 + 1e-9) << can.description;
+      const double width = lying ? std::max (can.extent.y (), can.extent.z ()) : can.extent.x ();
+      const double body_radius = std::stod (can.description.substr (can.description.find ("r=") + 2));
+      EXPECT_GE (width, 2.0 * (body_radius + 0.002) - 1e-6) << can.description;
+    }
     if (lying)
     {
       ++lying_cans;
@@ -347,13 +360,14 @@ TEST (SyntheticScan, SizeAndShapePriorsCoverHouseholdObjects)
       wide_squat += can.radius > 0.08 && can.extent.z () < 2.0 * can.radius;
     }
   }
-  std::printf ("of 100 instances: balls r < 4.5 cm %d, r > 9 cm %d; cans open %d, lying %d, r > 10 cm %d, "
+  std::printf ("of 100 instances: balls r < 4.5 cm %d, r > 9 cm %d; cans open %d, lying %d, lidded %d, r > 10 cm %d, "
                "upright at 40 cm %d, upright r > 8 cm and squat %d\n",
-               small_balls, large_balls, open_cans, lying_cans, pails, at_height_limit, wide_squat);
+               small_balls, large_balls, open_cans, lying_cans, lidded_cans, pails, at_height_limit, wide_squat);
   EXPECT_GE (small_balls, 35);
   EXPECT_GE (large_balls, 15);
   EXPECT_GE (open_cans, 15);
   EXPECT_GE (lying_cans, 5);
+  EXPECT_GE (lidded_cans, 12);
   EXPECT_GE (pails, 10);
   EXPECT_LE (at_height_limit, 2);
   EXPECT_GE (wide_squat, 24); // 27 (20 with the clamp, which left 9 at 40 cm)
