@@ -82,7 +82,7 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
     return n > 0.0 ? extra[c][c].get<double> () / n : 0.0;
   };
   EXPECT_GE (rate ("box"), 0.95);
-  EXPECT_GE (rate ("can"), 0.80);
+  EXPECT_GE (rate ("can"), 0.84);
 
   // Rejection and calibration (README, "Knowing when it does not know"):
   // thresholds just under the measured figures.
