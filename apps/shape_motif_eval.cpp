@@ -125,6 +125,7 @@ struct Options
   std::uint64_t seed = 42;
   int k = 1, threads = 0;
   ModelFlags model;
+  double rejection_quantile = sm::FamiliarityModel ().rejection_quantile;
   bool skip_bad = false, verbose = false, segments_from_label = false, group_by_scene = false;
 };
 
@@ -161,6 +162,7 @@ parseOptions (int argc, char** argv, const std::string& all_names, Options& opt)
     ("condense-radius", po::value<double> ()->default_value (sm::ShapeMotifParameters ().condense_radius), "shape_motif: prototype condensation radius, Jensen-Shannon distance (0: exact)")
     ("scatter-weight", po::value<double> ()->default_value (sm::ShapeMotifParameters ().scatter_weight), "shape_motif: share of every segment description given to its normal scatter eigenvalues, in [0, 1) (0: the paper's mean FPFH alone)")
     ("max-prototypes", po::value<unsigned> ()->default_value (sm::ShapeMotifParameters ().max_prototypes), "shape_motif: prototype budget per motif vertex and category (0: none)")
+    ("rejection-quantile", po::value<double> ()->default_value (sm::FamiliarityModel ().rejection_quantile), "shape_motif: share of the training objects (leave one out) the learned familiarity threshold would reject, in [0, 0.5] (the rejection figures of --unknown)")
     ("test-fraction", po::value<double> ()->default_value (0.25), "test share of every category")
     ("seed", po::value<std::uint64_t> ()->default_value (42), "seed of the splits and of the methods")
     ("methods", po::value<std::string> (), "comma-separated methods (default: every method available in this build)")
@@ -197,6 +199,7 @@ parseOptions (int argc, char** argv, const std::string& all_names, Options& opt)
   opt.model.scatter_weight = vm["scatter-weight"].as<double> ();
   opt.model.whole_object_levels = vm["whole-object-levels"].as<unsigned> ();
   opt.model.max_prototypes = vm["max-prototypes"].as<unsigned> ();
+  opt.rejection_quantile = vm["rejection-quantile"].as<double> ();
   opt.skip_bad = vm.count ("skip-bad-files") > 0;
   opt.verbose = vm.count ("verbose") > 0;
   opt.segments_from_label = vm.count ("segments-from-label") > 0;
@@ -331,6 +334,9 @@ makeContext (const Options& opt, const Datasets& ds, EvalContext& ctx)
   ctx.seed = opt.seed;
   ctx.threads = opt.threads;
   ctx.k = opt.k;
+  if (!(opt.rejection_quantile >= 0.0 && opt.rejection_quantile <= 0.5))
+    return fail (kApp, "--rejection-quantile must be in [0, 0.5]", kExitBadInput);
+  ctx.rejection_quantile = opt.rejection_quantile;
   auto& params = ctx.params;
   if (!parseLevels (opt.levels_text, params.description_levels))
     return fail (kApp, "--description-levels '" + opt.levels_text + "' is not a list of distinct levels like 1,2,3",

@@ -16,7 +16,7 @@ registeredMethods ()
                   }
                   return std::make_shared<ShapeMotifMethod> (ctx.front, ctx.main->getLabels (), ctx.main->categories,
                                                              static_cast<unsigned> (std::max (ctx.threads, 0)),
-                                                             ctx.params);
+                                                             ctx.params, ctx.rejection_quantile);
                 }});
   // fpfh_nn and vocabulary_tree take per-object sets of segment descriptions.
   m.push_back ({"fpfh_nn", [] (const EvalContext& ctx, std::string& why) -> ev::Method::Ptr {

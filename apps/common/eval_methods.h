@@ -42,6 +42,8 @@ struct EvalContext
   std::shared_ptr<const FrontEnd> front;
   /// Pipeline parameters of shape_motif.
   pcl::shape_motif::ShapeMotifParameters params;
+  /// Share of its training objects shape_motif's familiarity threshold rejects.
+  double rejection_quantile = pcl::shape_motif::FamiliarityModel ().rejection_quantile;
   std::uint64_t seed = 42;
   int threads = 0;
   int k = 1;

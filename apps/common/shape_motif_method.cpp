@@ -54,7 +54,7 @@ ShapeMotifMethod::train (const std::vector<std::size_t>& objects, const std::vec
     }
   model_ = std::make_unique<Classifier> ();
   model_->setNumberOfThreads (threads_);
-  if (!model_->setParameters (params_) || train.empty () ||
+  if (!model_->setParameters (params_) || !model_->setRejectionQuantile (rejection_quantile_) || train.empty () ||
       !model_->train (
           train, y,
           std::vector<std::string> (categories_.begin (), categories_.begin () + static_cast<long> (num_categories))))

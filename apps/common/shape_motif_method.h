@@ -47,9 +47,9 @@ class ShapeMotifMethod : public ev::Method
 public:
   ShapeMotifMethod (std::shared_ptr<const FrontEnd> front, std::vector<std::size_t> truth,
                     std::vector<std::string> categories, unsigned threads,
-                    const pcl::shape_motif::ShapeMotifParameters& params)
+                    const pcl::shape_motif::ShapeMotifParameters& params, double rejection_quantile)
       : front_ (std::move (front)), truth_ (std::move (truth)), categories_ (std::move (categories)),
-        threads_ (threads), params_ (params)
+        threads_ (threads), params_ (params), rejection_quantile_ (rejection_quantile)
   {}
 
   std::string
@@ -101,6 +101,7 @@ private:
   std::vector<std::string> categories_;
   unsigned threads_;
   pcl::shape_motif::ShapeMotifParameters params_;
+  double rejection_quantile_;
   std::unique_ptr<Classifier> model_;
   std::size_t last_object_ = static_cast<std::size_t> (-1);
   double last_familiarity_ = 0.0, last_confidence_ = 0.0;

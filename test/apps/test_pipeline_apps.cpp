@@ -207,6 +207,11 @@ TEST_F (PipelineApps, BadUsageExitsTwo)
   EXPECT_EQ (runForExitCode (kMerge, {kWork + "/corrupt.smh"}, &out, &err), 2);
   EXPECT_EQ (runForExitCode (kEval, {"--dataset", kWork + "/ds", "--methods", "nope"}, &out, &err), 2);
   EXPECT_EQ (runForExitCode (kEval, {"--dataset", kWork + "/ds", "--description-levels", "0"}, &out, &err), 2);
+  for (const char* bad : {"-0.1", "0.7", "nan"})
+  {
+    EXPECT_EQ (runForExitCode (kEval, {"--dataset", kWork + "/ds", "--rejection-quantile", bad}, &out, &err), 2) << bad;
+    EXPECT_NE (err.find ("--rejection-quantile"), std::string::npos) << err;
+  }
   for (const std::string& app : {kTrain, kClassify, kMerge, kEval})
     EXPECT_EQ (runForExitCode (app, {"--help"}, &out, &err), 0) << app;
 }
