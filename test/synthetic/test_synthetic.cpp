@@ -341,9 +341,9 @@ TEST (SyntheticScan, SizeAndShapePriorsCoverHouseholdObjects)
       EXPECT_FALSE (open) << can.description;
       EXPECT_GE (lid, 0.008) << can.description;
       EXPECT_LE (lid, 0.3 * 0.40 + 1e-9) << can.description;
-      const double width = lying ? std::max (can.extent.y (), can.extent.z ()) : can.extent.x ();
+      // x is radial whether the can stands or lies (it is laid about x).
       const double body_radius = std::stod (can.description.substr (can.description.find ("r=") + 2));
-      EXPECT_GE (width, 2.0 * (body_radius + 0.002) - 1e-6) << can.description;
+      EXPECT_GE (can.extent.x (), 2.0 * (body_radius + 0.002) - 1e-6) << can.description;
     }
     if (lying)
     {
