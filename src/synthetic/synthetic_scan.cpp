@@ -284,34 +284,6 @@ drawInstance (std::uint64_t seed, ShapeCategory category, int instance)
   return s;
 }
 
-/// Handles: quadratic Bezier loops in vertical planes through the axis on
-/// opposite sides, each a chain of capsules, from (r_low, handle_low) to
-/// (r_high, handle_high), bowing out by twice the reach and \a rise of the
-/// height span above the upper end.
-void
-addHandles (const InstanceShape& s, double r_low, double r_high, double rise, std::vector<SolidPtr>& parts)
-{
-  for (int k = 0; k < s.info.handles; ++k)
-  {
-    const double az = k * kPi;
-    const Vec3 radial (std::cos (az), std::sin (az), 0.0);
-    const Eigen::Vector2d A (r_low - 0.5 * s.handle_radius, s.handle_low);
-    const Eigen::Vector2d B (r_high - 0.5 * s.handle_radius, s.handle_high);
-    const Eigen::Vector2d C (std::max (A.x (), B.x ()) + 2.0 * s.handle_reach, B.y () + rise * (B.y () - A.y ()));
-    const int m = 10;
-    Vec3 prev;
-    for (int i = 0; i <= m; ++i)
-    {
-      const double t = static_cast<double> (i) / m;
-      const Eigen::Vector2d q = (1 - t) * (1 - t) * A + 2 * (1 - t) * t * C + t * t * B;
-      const Vec3 p = radial * q.x () + Vec3::UnitZ () * q.y ();
-      if (i > 0)
-        parts.push_back (internal::makeCapsule (prev, p, s.handle_radius));
-      prev = p;
-    }
-  }
-}
-
 std::vector<SolidPtr>
 buildParts (const InstanceShape& s, Random& view_rng)
 {
@@ -377,8 +349,9 @@ buildParts (const InstanceShape& s, Random& view_rng)
     {
       // A lid slipped over the top: a slightly wider, flat cylinder whose
       // top is the can's (the height stays within its limit).
-      const double lr = body (h - s.lid_height) + s.lip + s.lid_overhang, lz = h - s.lid_height;
-      pieces.push_back (internal::makeRevolution (Vec3::Zero (), {{0.0, h}, {lr, h}, {lr, lz}, {0.0, lz}}));
+      const double lid_radius = body (h - s.lid_height) + s.lip + s.lid_overhang, lid_bottom = h - s.lid_height;
+      pieces.push_back (internal::makeRevolution (
+          Vec3::Zero (), {{0.0, h}, {lid_radius, h}, {lid_radius, lid_bottom}, {0.0, lid_bottom}}));
     }
     for (const SolidPtr& piece : pieces)
       parts.push_back (
@@ -444,8 +417,28 @@ buildParts (const InstanceShape& s, Random& view_rng)
     }
     prof.emplace_back (0.0, 0.0);
     parts.push_back (internal::makeRevolution (Vec3::Zero (), prof));
-    // Handles from the shoulder up to the neck.
-    addHandles (s, outer (s.handle_low), outer (s.handle_high), 0.3, parts);
+    // Handles: quadratic Bezier loops from the shoulder up to the neck, each a
+    // chain of capsules in a vertical plane through the axis.
+    const double az0 = 0.0;
+    for (int k = 0; k < s.info.handles; ++k)
+    {
+      const double az = az0 + k * kPi;
+      const Vec3 radial (std::cos (az), std::sin (az), 0.0);
+      const Eigen::Vector2d A (outer (s.handle_low) - 0.5 * s.handle_radius, s.handle_low);
+      const Eigen::Vector2d B (outer (s.handle_high) - 0.5 * s.handle_radius, s.handle_high);
+      const Eigen::Vector2d C (std::max (A.x (), B.x ()) + 2.0 * s.handle_reach, B.y () + 0.3 * (B.y () - A.y ()));
+      const int m = 10;
+      Vec3 prev;
+      for (int i = 0; i <= m; ++i)
+      {
+        const double t = static_cast<double> (i) / m;
+        const Eigen::Vector2d q = (1 - t) * (1 - t) * A + 2 * (1 - t) * t * C + t * t * B;
+        const Vec3 p = radial * q.x () + Vec3::UnitZ () * q.y ();
+        if (i > 0)
+          parts.push_back (internal::makeCapsule (prev, p, s.handle_radius));
+        prev = p;
+      }
+    }
     break;
   }
   case ShapeCategory::SACK:
