@@ -6,7 +6,7 @@
 //   p90; objects per second with 1 and N threads; peak RSS; model load time
 //   and file size.
 // - Training: time and peak RSS to train on the default synthetic dataset
-//   (462 scans), each training run in a child process (its own peak RSS).
+//   (1 848 scans), each training run in a child process (its own peak RSS).
 // - Scaling: classify time per object with models trained on k x the data,
 //   and with objects cut into 5, 20, 50 segments.
 // Timings are wall clock; on a shared machine, state medians and ratios of one run.
@@ -396,7 +396,9 @@ struct BenchOptions
   std::string model_path, dataset_dir, json_path, work_dir, train_dir, scaling_text, segments_text;
   std::string over_segmentation = "sv";
   unsigned fpfh_check = 10;
-  unsigned threads = 2, scaling_base = 66, scaling_objects = 30, max_objects = 0, train_per_category = 66;
+  unsigned threads = 2, scaling_base = 66, scaling_objects = 30, max_objects = 0;
+  /// Scans per category of the training benchmark: the default synthetic dataset's.
+  unsigned train_per_category = static_cast<unsigned> (pcl::shape_motif::SyntheticDatasetOptions ().scans_per_category);
   std::uint64_t train_seed = 1, scaling_seed = 1;
   bool no_train = false, verbose = false, segments_from_label = false, ignore_labels = false;
   pcl::shape_motif::ShapeMotifParameters train_params; ///< of the models trained here
@@ -468,7 +470,8 @@ parseOptions (int argc, char** argv, BenchOptions& o)
       "Usage: shape_motif_bench --model FILE --dataset DIR [--threads N] [--json FILE] [options]\n"
       "Times every stage of the classifier per object of DIR/<category>/*.pcd (one thread; medians and p90),\n"
       "batch throughput with 1 and N threads, peak memory, model load time and size; trains on the default\n"
-      "synthetic dataset (462 scans) and on k x the data (scaling), and classifies objects of 5/20/50 segments.\n"
+      "synthetic dataset and on k x --scaling-base scans per category (scaling), and classifies objects of\n"
+      "5/20/50 segments.\n"
       "Synthetic training sets are generated once and cached in --work-dir.\n"
       "Exit codes: 0 ok, 2 bad usage or input, 1 other failure.\nOptions");
   // clang-format off
@@ -481,7 +484,7 @@ parseOptions (int argc, char** argv, BenchOptions& o)
     ("max-objects", po::value (&o.max_objects)->default_value (0), "classify at most this many objects (0 = all; spread over the dataset)")
     ("work-dir", po::value (&o.work_dir)->default_value ("/tmp/shape_motif_bench"), "cache of generated datasets and trained models")
     ("train-dataset", po::value (&o.train_dir), "training benchmark on this folder instead of the generated synthetic one")
-    ("train-scans-per-category", po::value (&o.train_per_category)->default_value (66), "synthetic training set size (66 x 7 = 462)")
+    ("train-scans-per-category", po::value (&o.train_per_category)->default_value (o.train_per_category), "synthetic training set size per category (the default dataset's)")
     ("train-seed", po::value (&o.train_seed)->default_value (1), "seed of the synthetic training set")
     ("no-train", po::bool_switch (&o.no_train), "skip the training benchmark and the data scaling run")
     ("segments-from-label", po::bool_switch (&o.segments_from_label), "use a `label` field of the dataset's clouds as pre-computed segments (default: the full over-segmentation, labels ignored)")

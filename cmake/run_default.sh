@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The README's main job on the embedded default: generate the synthetic
-# seven-category dataset (7 x 66 scans, the size of the paper's OSCD), run the
+# seven-category dataset (7 x 264 scans of 40 instances per category), run the
 # paper's evaluation protocol with every method, print the error table and
 # write the JSON and HTML reports. Every method's models trained on the
 # synthetic splits also classify the committed real fixture (96 Kinect objects

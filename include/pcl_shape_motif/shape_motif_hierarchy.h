@@ -223,7 +223,7 @@ struct PCL_SHAPE_MOTIF_EXPORT FamiliarityModel
   /// range of fewer says little about the category.
   static constexpr std::uint64_t kMinCategoryObjects = 20;
   /// Share of the training objects the learned threshold rejects.
-  double rejection_quantile = 0.02;
+  double rejection_quantile = 0.04;
 
   /// \brief The learned threshold on ShapeMotifResult::familiarity.
   /// \return the rejection_quantile of the histogram (lower edge of the bin
@@ -509,7 +509,7 @@ public:
     return threshold_override_ >= 0.0 ? threshold_override_ : familiarity_.threshold ();
   }
   /// Share of the training objects the learned threshold rejects (default
-  /// 0.02, in [0, 0.5]); stored with the model. False if out of range.
+  /// 0.04, in [0, 0.5]); stored with the model. False if out of range.
   /// Takes effect at once: the learned threshold is computed from it.
   /// \param[in] quantile share of the training objects to reject, in [0, 0.5]
   /// \return false (PCL_ERROR, unchanged) if \a quantile is out of range

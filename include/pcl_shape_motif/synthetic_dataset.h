@@ -38,8 +38,8 @@ constexpr const char* kSyntheticManifestName = "synth_manifest.txt";
 struct SyntheticDatasetOptions
 {
   std::string output_dir;          ///< the dataset folder DIR
-  int scans_per_category = 66;     ///< scans of each category, >= 1
-  int instances_per_category = 10; ///< instances of each category, >= 1 (see syntheticScanId)
+  int scans_per_category = 264;    ///< scans of each category, >= 1
+  int instances_per_category = 40; ///< instances of each category, >= 1 (see syntheticScanId)
   std::uint64_t seed = 1;          ///< seed of every draw (SyntheticScanGenerator::setSeed)
   std::vector<ShapeCategory> categories = allShapeCategories (); ///< categories to write, each at most once
   double occlusion = 0.3;                                        ///< maximum occluded fraction, in [0, 0.9]

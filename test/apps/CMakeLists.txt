@@ -21,7 +21,7 @@ if(TARGET shape_motif_synth AND TARGET shape_motif_train AND TARGET shape_motif_
 endif()
 
 # The ensemble beats every single hierarchy on the default synthetic dataset
-# (the paper's claim; ~2 min: the whole default evaluation of shape_motif).
+# (the paper's claim; ~4 min: the whole default evaluation of shape_motif).
 if(TARGET shape_motif_synth AND TARGET shape_motif_eval)
   find_package(nlohmann_json 3 REQUIRED)
   shape_motif_add_gtest(test_default_eval test_default_eval.cpp)

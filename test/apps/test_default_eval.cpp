@@ -1,11 +1,11 @@
 // The paper's claim on the embedded default, end to end through the apps:
-// generate the default synthetic seven-category dataset (7 x 66 scans, seed 1),
+// generate the default synthetic seven-category dataset (7 x 264 scans, seed 1),
 // run shape_motif_eval (5 stratified splits, seed 42) and check that the
 // ensemble (Eq. 4) beats every one of its hierarchies alone (Eq. 3), and that
 // its error stays far below the 18 % the paper's sigma = 0.025 gave here.
 // The same models classify the committed real fixture (96 mOSD Kinect objects,
 // x y z only): the synthetic-to-real figure must not regress.
-// About 2 minutes on 2 cores: the front end describes 558 objects.
+// About 4 minutes on 2 cores: the front end describes 2 014 objects.
 #include <gtest/gtest.h>
 
 #include "common/run_app.h"
@@ -65,7 +65,7 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
   for (std::size_t h = 0; h < singles.size (); ++h)
     EXPECT_LT (ensemble, singles[h]) << "H" << description_levels[h] << " alone: " << singles[h]
                                      << ", ensemble: " << ensemble;
-  EXPECT_LT (ensemble, 0.09);
+  EXPECT_LT (ensemble, 0.08);
 
   // Real objects, trained on synthetic scans only: thresholds just under the
   // measured rates (README, "The real fixture in the main job").
@@ -82,7 +82,7 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
     return n > 0.0 ? extra[c][c].get<double> () / n : 0.0;
   };
   EXPECT_GE (rate ("box"), 0.95);
-  EXPECT_GE (rate ("can"), 0.84);
+  EXPECT_GE (rate ("can"), 0.88);
 
   // Rejection and calibration (README, "Knowing when it does not know"):
   // thresholds just under the measured figures.
