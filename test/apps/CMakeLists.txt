@@ -24,7 +24,7 @@ endif()
 # (the paper's claim; ~4 min: the whole default evaluation of shape_motif).
 if(TARGET shape_motif_synth AND TARGET shape_motif_eval)
   find_package(nlohmann_json 3 REQUIRED)
-  shape_motif_add_gtest(test_default_eval test_default_eval.cpp)
+  shape_motif_add_gtest(test_default_eval test_default_eval.cpp COST 1000)
   target_link_libraries(test_default_eval PRIVATE nlohmann_json::nlohmann_json)
   shape_motif_test_apps(test_default_eval synth eval)
   target_compile_definitions(test_default_eval PRIVATE

@@ -5,10 +5,13 @@
 # run_consumer_test.cmake), for the functions below at call time.
 set(SHAPE_MOTIF_TESTING_DIR "${CMAKE_CURRENT_LIST_DIR}")
 
-# shape_motif_add_gtest(<name> <sources>...): one GoogleTest executable, its
-# tests discovered into CTest.
+# shape_motif_add_gtest(<name> <sources>... [COST <n>]): one GoogleTest
+# executable, its tests discovered into CTest. COST: CTest under -j starts the
+# costliest tests first, and a fresh build has no timing history, so a
+# minutes-long test gets a cost instead of running alone at the end.
 function(shape_motif_add_gtest name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(ARG "" "COST" "" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE pcl_shape_motif pcl_shape_motif_internal pcl_shape_motif::synthetic
                         pcl_shape_motif::evaluation GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/test)
@@ -16,7 +19,11 @@ function(shape_motif_add_gtest name)
     PCL_SHAPE_MOTIF_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/data"
     PCL_SHAPE_MOTIF_MOSD_DEFAULT_DIR="${PCL_SHAPE_MOTIF_MOSD_DIR}"
     PCL_SHAPE_MOTIF_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  set(properties TIMEOUT 600)
+  if(ARG_COST)
+    list(APPEND properties COST ${ARG_COST})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()
 
 # shape_motif_test_apps(<target> <app>...): the path of each app
