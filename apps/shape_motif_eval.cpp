@@ -160,6 +160,7 @@ parseOptions (int argc, char** argv, const std::string& all_names, Options& opt)
     ("sigma", po::value<double> ()->default_value (sm::ShapeMotifParameters ().sigma), "shape_motif: kernel bandwidth of Eq. 1 (the paper: 0.025)")
     ("whole-object-levels", po::value<unsigned> ()->default_value (sm::ShapeMotifParameters ().whole_object_levels), "shape_motif: motif levels 1..N with whole-object motifs (0: the paper's hierarchy)")
     ("condense-radius", po::value<double> ()->default_value (sm::ShapeMotifParameters ().condense_radius), "shape_motif: prototype condensation radius, Jensen-Shannon distance (0: exact)")
+    ("point-budget", po::value<unsigned> ()->default_value (sm::ShapeMotifParameters ().point_budget), "shape_motif: point budget of a candidate after the voxel grid (a larger one is gridded coarser; 0: none)")
     ("scatter-weight", po::value<double> ()->default_value (sm::ShapeMotifParameters ().scatter_weight), "shape_motif: share of every segment description given to its normal scatter eigenvalues, in [0, 1) (0: the paper's mean FPFH alone)")
     ("max-prototypes", po::value<unsigned> ()->default_value (sm::ShapeMotifParameters ().max_prototypes), "shape_motif: prototype budget per motif vertex and category (0: none)")
     ("rejection-quantile", po::value<double> ()->default_value (sm::FamiliarityModel ().rejection_quantile), "shape_motif: share of the training objects (leave one out) the learned familiarity threshold would reject, in [0, 0.5] (the rejection figures of --unknown)")
@@ -199,6 +200,7 @@ parseOptions (int argc, char** argv, const std::string& all_names, Options& opt)
   opt.model.scatter_weight = vm["scatter-weight"].as<double> ();
   opt.model.whole_object_levels = vm["whole-object-levels"].as<unsigned> ();
   opt.model.max_prototypes = vm["max-prototypes"].as<unsigned> ();
+  opt.model.point_budget = vm["point-budget"].as<unsigned> ();
   opt.rejection_quantile = vm["rejection-quantile"].as<double> ();
   opt.skip_bad = vm.count ("skip-bad-files") > 0;
   opt.verbose = vm.count ("verbose") > 0;
@@ -334,7 +336,7 @@ makeContext (const Options& opt, const Datasets& ds, EvalContext& ctx)
   ctx.seed = opt.seed;
   ctx.threads = opt.threads;
   ctx.k = opt.k;
-  if (!(opt.rejection_quantile >= 0.0 && opt.rejection_quantile <= 0.5))
+  if (!sm::FamiliarityModel::isValidRejectionQuantile (opt.rejection_quantile))
     return fail (kApp, "--rejection-quantile must be in [0, 0.5]", kExitBadInput);
   ctx.rejection_quantile = opt.rejection_quantile;
   auto& params = ctx.params;

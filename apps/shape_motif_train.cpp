@@ -93,6 +93,7 @@ parseOptions (int argc, char** argv, Options& opt)
     ("max-prototypes", po::value (&opt.model.max_prototypes)->default_value (opt.model.max_prototypes), "prototype budget K per motif vertex and category: a larger set is cut to K weighted representatives (k-centre); 0: no budget")
     ("fpfh-radius", po::value (&opt.fpfh_radius)->default_value (opt.fpfh_radius), "radius (m) of the per-point FPFH descriptors, in (normal radius, 0.2]")
     ("scatter-weight", po::value (&opt.model.scatter_weight)->default_value (opt.model.scatter_weight), "share of every segment description given to the eigenvalues of its normals' scatter (the curvature of the whole segment), in [0, 1); 0: the paper's mean FPFH alone")
+    ("point-budget", po::value (&opt.model.point_budget)->default_value (opt.model.point_budget), "point budget of a candidate after the voxel grid: one with more points (a wall, a room corner) is gridded with a coarser leaf until it fits, so its cost stays that of the largest objects; 0: no budget")
     ("rejection-quantile", po::value (&opt.rejection_quantile)->default_value (opt.rejection_quantile), "share of the training objects (leave one out) the learned familiarity threshold would reject, in [0, 0.5]; candidates less familiar are labelled unknown")
     ("summary", po::value (&opt.summary_path), "write the training summary JSON here")
     ("skip-bad-files", po::bool_switch (&opt.skip_bad), "skip unreadable PCD files with a warning instead of failing")
@@ -105,7 +106,7 @@ parseOptions (int argc, char** argv, Options& opt)
   // The flags that set model parameters: a shard or an incremental run takes
   // them from its source model instead.
   for (const char* flag : {"sigma", "fpfh-radius", "scatter-weight", "whole-object-levels", "max-prototypes",
-                           "condense-radius", "description-levels", "dictionary-levels", "seed"})
+                           "condense-radius", "point-budget", "description-levels", "dictionary-levels", "seed"})
     if (opt.model_flag.empty () && !vm[flag].defaulted ())
       opt.model_flag = flag;
   opt.rejection_quantile_given = !vm["rejection-quantile"].defaulted ();
@@ -188,7 +189,7 @@ prepareModel (const Options& opt, Classifier& model)
                                                    : setFreshParameters (opt, model);
   if (code >= 0)
     return code;
-  if (!(opt.rejection_quantile >= 0.0 && opt.rejection_quantile <= 0.5))
+  if (!pcl::shape_motif::FamiliarityModel::isValidRejectionQuantile (opt.rejection_quantile))
     return fail (kApp, "--rejection-quantile must be in [0, 0.5]", kExitBadInput);
   // An incremental run keeps the source model's quantile unless given.
   if (opt.incremental_from.empty () || opt.rejection_quantile_given)

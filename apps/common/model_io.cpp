@@ -13,6 +13,7 @@ applyModelFlags (const char* app, const ModelFlags& flags, pcl::shape_motif::Sha
   params.max_prototypes = flags.max_prototypes;
   params.condense_radius = flags.condense_radius;
   params.scatter_weight = flags.scatter_weight;
+  params.point_budget = flags.point_budget;
   std::string why;
   if (!pcl::shape_motif::validateParameters (params, &why))
     return fail (app, asFlagMessage (why), kExitBadInput);

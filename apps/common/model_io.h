@@ -25,6 +25,7 @@ struct ModelFlags
   unsigned max_prototypes = pcl::shape_motif::ShapeMotifParameters ().max_prototypes;
   double condense_radius = pcl::shape_motif::ShapeMotifParameters ().condense_radius;
   double scatter_weight = pcl::shape_motif::ShapeMotifParameters ().scatter_weight;
+  unsigned point_budget = pcl::shape_motif::ShapeMotifParameters ().point_budget;
 };
 
 /// Sets \a flags on \a params and validates the whole (validateParameters).

@@ -45,6 +45,9 @@ constexpr float kContactRadius = 0.01f;
 constexpr double kFpfhRadius = 0.03;
 /// Leaf [m] of the voxel grid every candidate is sampled with first.
 constexpr float kVoxelLeaf = 0.005f;
+/// Point budget of a candidate after the voxel grid: 1.6 x the largest
+/// training scan of the default dataset (about 10 000 points at 5 mm).
+constexpr unsigned kPointBudget = 16384;
 /// Kernel bandwidth sigma of Eq. 1 (the paper: 0.025; see MotifHierarchy::setSigma).
 constexpr double kSigma = 0.005;
 /// Deepest motif level m (the paper's deepest).

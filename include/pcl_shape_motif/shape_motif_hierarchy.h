@@ -50,6 +50,14 @@ struct ShapeMotifParameters
   /// Voxel grid leaf [m] applied to every candidate first; 0 disables it.
   /// The segmentation and description defaults were measured at 5 mm.
   float voxel_leaf = defaults::kVoxelLeaf;
+  /// Point budget after the voxel grid (0: none; needs voxel_leaf > 0). A
+  /// candidate the grid leaves with more points (a wall, a room corner) is
+  /// gridded again with the leaf grown by sqrt(points / point_budget) until it
+  /// fits: its cost stays that of the largest objects, its extents (and so
+  /// its size familiarity) are kept; the radii are not scaled. Objects of
+  /// the seven categories stay far below the default. 0 in models of
+  /// formats 1-6.
+  unsigned point_budget = defaults::kPointBudget;
   /// Over-segmentation, contact radius, normals and Alg. 1 (radii in [m];
   /// see ObjectSegmentationParameters).
   ObjectSegmentationParameters segmentation;
@@ -224,6 +232,20 @@ struct PCL_SHAPE_MOTIF_EXPORT FamiliarityModel
   static constexpr std::uint64_t kMinCategoryObjects = 20;
   /// Share of the training objects the learned threshold rejects.
   double rejection_quantile = 0.04;
+  /// Largest rejection_quantile a model takes: rejecting more than half of
+  /// its own training objects is no threshold of the unfamiliar.
+  static constexpr double kMaxRejectionQuantile = 0.5;
+
+  /// \brief Whether a rejection_quantile may be set: in [0, kMaxRejectionQuantile]
+  /// (the one check of ShapeMotifModel::setRejectionQuantile, the model
+  /// reader and the apps).
+  /// \param[in] quantile the share to check
+  /// \return true when it is valid (NaN is not)
+  static bool
+  isValidRejectionQuantile (double quantile)
+  {
+    return quantile >= 0.0 && quantile <= kMaxRejectionQuantile;
+  }
 
   /// \brief The learned threshold on ShapeMotifResult::familiarity.
   /// \return the rejection_quantile of the histogram (lower edge of the bin

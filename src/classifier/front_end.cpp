@@ -5,8 +5,10 @@
 #include <pcl_shape_motif/segment_refinement.h>
 #include <pcl_shape_motif/voxel_grid.h>
 
+#include <pcl/common/common.h> // pcl::getMinMax3D
 #include <pcl/console/print.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -65,7 +67,7 @@ dropUndescribed (ObjectGraph& graph, SegmentGraph& segments)
 
 bool
 sampleCandidate (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::PointCloud<pcl::Normal>* normals,
-                 const std::vector<std::uint32_t>* labels, float leaf, SampledCandidate& out)
+                 const std::vector<std::uint32_t>* labels, float leaf, unsigned point_budget, SampledCandidate& out)
 {
   out = SampledCandidate ();
   pcl::PointCloud<pcl::PointXYZ> finite;
@@ -91,8 +93,26 @@ sampleCandidate (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::PointCl
   out.cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
   out.normals = std::make_shared<pcl::PointCloud<pcl::Normal>> ();
   if (leaf > 0.f)
-    voxelGrid (finite, normals ? &finite_normals : nullptr, labels ? &finite_labels : nullptr, leaf, *out.cloud,
-               normals ? out.normals.get () : nullptr, labels ? &out.labels : nullptr);
+  {
+    // A surface's point count falls with the square of the leaf. Beyond the
+    // candidate's extent every segment label is one voxel: the budget
+    // cannot be met (more labels than points allowed), the grid stays.
+    Eigen::Vector4f lo, hi;
+    pcl::getMinMax3D (finite, lo, hi);
+    const float extent = (hi - lo).head<3> ().norm ();
+    for (out.leaf = leaf;;)
+    {
+      voxelGrid (finite, normals ? &finite_normals : nullptr, labels ? &finite_labels : nullptr, out.leaf, *out.cloud,
+                 normals ? out.normals.get () : nullptr, labels ? &out.labels : nullptr);
+      if (point_budget == 0 || out.cloud->size () <= point_budget || out.leaf > extent)
+        break;
+      const auto over = static_cast<float> (out.cloud->size ()) / static_cast<float> (point_budget);
+      out.leaf *= std::max (1.1f, std::sqrt (over));
+    }
+    if (out.leaf > leaf)
+      PCL_DEBUG ("%s %zu finite points over the budget of %u: gridded with a %.4f m leaf instead of %.4f m.\n", kClass,
+                 finite.size (), point_budget, out.leaf, leaf);
+  }
   else
   {
     *out.cloud = std::move (finite);
@@ -101,7 +121,7 @@ sampleCandidate (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::PointCl
   }
   if (out.cloud->size () < 3)
   {
-    PCL_ERROR ("%s Only %zu points remain after the %.4f m voxel grid.\n", kClass, out.cloud->size (), leaf);
+    PCL_ERROR ("%s Only %zu points remain after the %.4f m voxel grid.\n", kClass, out.cloud->size (), out.leaf);
     return false;
   }
   return true;

@@ -48,14 +48,19 @@ struct SampledCandidate
   pcl::PointCloud<pcl::Normal>::Ptr normals;
   /// The given segment labels on the grid; empty when none were given.
   std::vector<std::uint32_t> labels;
+  /// The leaf the points were gridded with [m]: the model's, or a larger
+  /// one for a candidate over the point budget; 0 without a grid.
+  float leaf = 0.f;
 };
 
 /// Finite points of \a cloud (NaN points of organized clouds, sensor
-/// dropouts removed), then the voxel grid of \a leaf (0: none). \a normals
+/// dropouts removed), then the voxel grid of \a leaf (0: none). When the
+/// grid leaves more than \a point_budget (0: no budget), the leaf grows by
+/// sqrt(points / point_budget), at least by 10 %, until they fit. \a normals
 /// and \a labels are optional, one per point of \a cloud.
 bool
 sampleCandidate (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::PointCloud<pcl::Normal>* normals,
-                 const std::vector<std::uint32_t>* labels, float leaf, SampledCandidate& out);
+                 const std::vector<std::uint32_t>* labels, float leaf, unsigned point_budget, SampledCandidate& out);
 
 /// Normals (unless given), over-segmentation and Alg. 1 on the sampled
 /// candidate: fills out.patches, out.segments and the segmentation timings;

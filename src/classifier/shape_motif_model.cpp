@@ -135,7 +135,7 @@ readFamiliarity (internal::BinaryReader& r, std::uint32_t format)
   if (!(f.min_elongation >= 0.f && f.min_elongation <= 1.f))
     throw internal::FormatError ("invalid training elongation");
   f.histogram = r.readVector<std::uint64_t> ("familiarity histogram");
-  if (!(f.rejection_quantile >= 0.0 && f.rejection_quantile <= 0.5))
+  if (!FamiliarityModel::isValidRejectionQuantile (f.rejection_quantile))
     throw internal::FormatError ("invalid rejection quantile");
   if (!f.histogram.empty () && f.histogram.size () != FamiliarityModel::kBins)
     throw internal::FormatError ("familiarity histogram has " + std::to_string (f.histogram.size ()) + " bins");
@@ -175,6 +175,8 @@ condensing (const ShapeMotifParameters& p)
 std::uint32_t
 formatFor (const ShapeMotifParameters& p)
 {
+  if (p.point_budget > 0)
+    return 7u;
   if (p.category_size_familiarity)
     return 6u;
   if (p.scatter_weight > 0.0)
@@ -267,6 +269,8 @@ forEachParameter (Params& p, Visitor& v)
   v.template field<double> (p.scatter_weight, "scatter_weight", kShare, 5, 0.0);
   // Format 6 is written for models with per-category size familiarity only.
   v.template field<std::uint8_t> (p.category_size_familiarity, "category_size_familiarity", kAny, 6, false);
+  // Format 7 is written for models with a point budget only.
+  v.template field<std::uint32_t> (p.point_budget, "point_budget", kNonNegative, 7, 0u);
 }
 
 // Finds the first parameter outside its range, in list order.
@@ -367,8 +371,10 @@ readParameters (internal::BinaryReader& r, std::uint32_t format)
   forEachParameter (p, reader);
   if (format == 4 && !condensing (p))
     throw internal::FormatError ("a format-4 model without condensation");
-  if (format >= 6 && !p.category_size_familiarity)
+  if (format == 6 && !p.category_size_familiarity)
     throw internal::FormatError ("a format-6 model without per-category size familiarity");
+  if (format >= 7 && p.point_budget == 0)
+    throw internal::FormatError ("a format-7 model without a point budget");
   if (format == 5 && !(p.scatter_weight > 0.0 && p.scatter_weight < 1.0))
     throw internal::FormatError ("a format-5 model without a scatter weight in (0, 1)");
   return p;
@@ -518,9 +524,10 @@ FamiliarityModel::count () const
 bool
 ShapeMotifModel::setRejectionQuantile (double quantile)
 {
-  if (!(quantile >= 0.0 && quantile <= 0.5))
+  if (!FamiliarityModel::isValidRejectionQuantile (quantile))
   {
-    PCL_ERROR ("[pcl::shape_motif::ShapeMotifModel::setRejectionQuantile] %g is not in [0, 0.5].\n", quantile);
+    PCL_ERROR ("[pcl::shape_motif::ShapeMotifModel::setRejectionQuantile] %g is not in [0, %g].\n", quantile,
+               FamiliarityModel::kMaxRejectionQuantile);
     return false;
   }
   familiarity_.rejection_quantile = quantile;
@@ -663,7 +670,8 @@ ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
   internal::SampledCandidate sampled;
   {
     internal::ScopedTimer timer (out.timings.downsample_ms);
-    if (!internal::sampleCandidate (*cloud, normals.get (), segment_labels, params_.voxel_leaf, sampled))
+    if (!internal::sampleCandidate (*cloud, normals.get (), segment_labels, params_.voxel_leaf, params_.point_budget,
+                                    sampled))
       return false;
   }
 

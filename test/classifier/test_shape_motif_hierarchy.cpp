@@ -419,7 +419,7 @@ TEST_F (ShapeMotifHierarchyTest, ScatterWeightIsStoredAndZeroKeepsThePaperFormat
   };
   EXPECT_EQ (model_->getParameters ().scatter_weight, defaults::kScatterWeight);
   const std::string bytes = model_->toBytes ();
-  EXPECT_EQ (format (bytes), 6u);
+  EXPECT_EQ (format (bytes), 7u);
   ShapeMotifModel reread;
   ASSERT_TRUE (reread.fromBytes (bytes));
   EXPECT_EQ (reread.getParameters ().scatter_weight, defaults::kScatterWeight);
@@ -428,6 +428,7 @@ TEST_F (ShapeMotifHierarchyTest, ScatterWeightIsStoredAndZeroKeepsThePaperFormat
   ShapeMotifParameters p = model_->getParameters ();
   p.scatter_weight = 0.0;
   p.category_size_familiarity = false;
+  p.point_budget = 0;
   ShapeMotifHierarchy<pcl::PointXYZ> paper;
   paper.setNumberOfThreads (2);
   ASSERT_TRUE (paper.setParameters (p));
@@ -542,6 +543,25 @@ TEST_F (ShapeMotifHierarchyTest, CategoryExtentsAreStoredAndOldFormatsGoWithout)
   std::string bytes5;
   ASSERT_TRUE (readFile (path5, bytes5));
   EXPECT_EQ (five.toBytes (), bytes5);
+}
+
+TEST_F (ShapeMotifHierarchyTest, PointBudgetIsStoredAndOldFormatsGoWithout)
+{
+  EXPECT_EQ (model_->getParameters ().point_budget, defaults::kPointBudget);
+  ShapeMotifModel reread;
+  ASSERT_TRUE (reread.fromBytes (model_->toBytes ()));
+  EXPECT_EQ (reread.getParameters ().point_budget, defaults::kPointBudget);
+  // Format 6 (before the point budget) loads without one and writes its own bytes.
+  const std::string path6 =
+      std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/tiny_model_format6.smh";
+  std::string err;
+  ShapeMotifModel six;
+  ASSERT_TRUE (six.load (path6, &err)) << err;
+  EXPECT_EQ (six.getParameters ().point_budget, 0u);
+  EXPECT_TRUE (six.getParameters ().category_size_familiarity);
+  std::string bytes6;
+  ASSERT_TRUE (readFile (path6, bytes6));
+  EXPECT_EQ (six.toBytes (), bytes6);
 }
 
 TEST_F (ShapeMotifHierarchyTest, PrecomputedSegmentsAreUsed)

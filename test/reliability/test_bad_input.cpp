@@ -189,6 +189,61 @@ TEST_F (TrainedModel, OneSegmentIsAValidCandidate)
   EXPECT_LE (r.confidence, 1.0);
 }
 
+TEST_F (TrainedModel, CandidatesOverThePointBudgetAreGriddedCoarserAndKeepTheirSize)
+{
+  // A 1.6 x 1.0 m wall at 3 mm spacing: 178 000 points, 64 000 on the 5 mm
+  // grid (a rectangle: the PCA axes of a square are not defined).
+  std::mt19937 rng (9);
+  std::normal_distribution<float> noise (0.f, 0.0005f);
+  auto wall = std::make_shared<Cloud> ();
+  for (float x = -0.8f; x < 0.8f; x += 0.003f)
+    for (float y = -0.5f; y < 0.5f; y += 0.003f)
+      wall->push_back (pcl::PointXYZ (x, y, 1.0f + noise (rng)));
+  const unsigned budget = model_->getParameters ().point_budget;
+  ASSERT_GT (budget, 0u);
+  ObjectDescription d;
+  ASSERT_TRUE (model_->describe (wall, d));
+  EXPECT_LE (d.cloud->size (), budget);
+  EXPECT_GT (d.cloud->size (), budget / 4) << "the leaf grows no more than needed";
+  Classifier unbounded;
+  ShapeMotifParameters p = model_->getParameters ();
+  p.point_budget = 0;
+  ASSERT_TRUE (unbounded.setParameters (p));
+  ObjectDescription full;
+  ASSERT_TRUE (unbounded.describe (wall, full));
+  EXPECT_GT (full.cloud->size (), 4 * budget);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR (d.extents[k], full.extents[k], 0.01f) << "extent " << k;
+  ShapeMotifResult r;
+  ASSERT_TRUE (model_->classify (wall, r));
+  EXPECT_LT (r.size_familiarity, 0.01) << "ten times the training objects";
+
+  // Objects within the budget are described exactly as without one.
+  ObjectDescription a, b;
+  ASSERT_TRUE (model_->describe (clouds_[0], a));
+  ASSERT_TRUE (unbounded.describe (clouds_[0], b));
+  ASSERT_EQ (a.cloud->size (), b.cloud->size ());
+  ASSERT_EQ (a.graph.size (), b.graph.size ());
+  for (std::size_t s = 0; s < a.graph.size (); ++s)
+    EXPECT_EQ (a.graph.description_sums[s], b.graph.description_sums[s]);
+
+  // Given segments: with more labels than the budget has points, the grid
+  // stops at the candidate's extent (one voxel per label) instead of looping.
+  p.point_budget = 500;
+  Classifier small;
+  ASSERT_TRUE (small.setParameters (p));
+  auto patch = std::make_shared<Cloud> ();
+  auto ids = std::make_shared<std::vector<std::uint32_t>> ();
+  for (std::uint32_t i = 0; i < 600; ++i)
+  {
+    patch->push_back (pcl::PointXYZ (0.002f * static_cast<float> (i % 30), 0.002f * static_cast<float> (i / 30), 1.f));
+    ids->push_back (i);
+  }
+  ObjectDescription many;
+  ASSERT_TRUE (small.describe (patch, many, nullptr, ids));
+  EXPECT_EQ (many.cloud->size (), patch->size ());
+}
+
 TEST_F (TrainedModel, TwoHundredTwentyFiveSegmentsFinishInBoundedTimeAndMemory)
 {
   std::mt19937 rng (5);
