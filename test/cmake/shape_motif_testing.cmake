@@ -5,15 +5,20 @@
 # run_consumer_test.cmake), for the functions below at call time.
 set(SHAPE_MOTIF_TESTING_DIR "${CMAKE_CURRENT_LIST_DIR}")
 
-# shape_motif_add_gtest(<name> <sources>... [COST <n>]): one GoogleTest
-# executable, its tests discovered into CTest. COST: CTest under -j starts the
-# costliest tests first, and a fresh build has no timing history, so a
-# minutes-long test gets a cost instead of running alone at the end.
+# shape_motif_add_gtest(<name> <sources>... [EVALUATION] [COST <n>]): one
+# GoogleTest executable on the core, its internals and the synthetic
+# component, its tests discovered into CTest. EVALUATION: linked to the
+# evaluation component too (the sanitizer build then builds it). COST: CTest
+# under -j starts the costliest tests first, and a fresh build has no timing
+# history, so a minutes-long test gets a cost instead of running alone at the end.
 function(shape_motif_add_gtest name)
-  cmake_parse_arguments(ARG "" "COST" "" ${ARGN})
+  cmake_parse_arguments(ARG "EVALUATION" "COST" "" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE pcl_shape_motif pcl_shape_motif_internal pcl_shape_motif::synthetic
-                        pcl_shape_motif::evaluation GTest::gtest GTest::gtest_main)
+                        GTest::gtest GTest::gtest_main)
+  if(ARG_EVALUATION)
+    target_link_libraries(${name} PRIVATE pcl_shape_motif::evaluation)
+  endif()
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/test)
   target_compile_definitions(${name} PRIVATE
     PCL_SHAPE_MOTIF_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/data"
