@@ -92,26 +92,34 @@ sampleCandidate (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::PointCl
   }
   out.cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
   out.normals = std::make_shared<pcl::PointCloud<pcl::Normal>> ();
+  float used_leaf = leaf;
   if (leaf > 0.f)
   {
     // A surface's point count falls with the square of the leaf. Beyond the
     // candidate's extent every segment label is one voxel: the budget
-    // cannot be met (more labels than points allowed), the grid stays.
-    Eigen::Vector4f lo, hi;
-    pcl::getMinMax3D (finite, lo, hi);
-    const float extent = (hi - lo).head<3> ().norm ();
-    for (out.leaf = leaf;;)
+    // cannot be met (more labels than points allowed), the grid stays. The
+    // extent is only needed, and computed, once the first grid is over.
+    float extent = -1.f;
+    for (;;)
     {
-      voxelGrid (finite, normals ? &finite_normals : nullptr, labels ? &finite_labels : nullptr, out.leaf, *out.cloud,
+      voxelGrid (finite, normals ? &finite_normals : nullptr, labels ? &finite_labels : nullptr, used_leaf, *out.cloud,
                  normals ? out.normals.get () : nullptr, labels ? &out.labels : nullptr);
-      if (point_budget == 0 || out.cloud->size () <= point_budget || out.leaf > extent)
+      if (point_budget == 0 || out.cloud->size () <= point_budget)
+        break;
+      if (extent < 0.f)
+      {
+        Eigen::Vector4f lo, hi;
+        pcl::getMinMax3D (finite, lo, hi);
+        extent = (hi - lo).head<3> ().norm ();
+      }
+      if (used_leaf > extent)
         break;
       const auto over = static_cast<float> (out.cloud->size ()) / static_cast<float> (point_budget);
-      out.leaf *= std::max (1.1f, std::sqrt (over));
+      used_leaf *= std::max (1.1f, std::sqrt (over));
     }
-    if (out.leaf > leaf)
+    if (used_leaf > leaf)
       PCL_DEBUG ("%s %zu finite points over the budget of %u: gridded with a %.4f m leaf instead of %.4f m.\n", kClass,
-                 finite.size (), point_budget, out.leaf, leaf);
+                 finite.size (), point_budget, used_leaf, leaf);
   }
   else
   {
@@ -121,7 +129,7 @@ sampleCandidate (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::PointCl
   }
   if (out.cloud->size () < 3)
   {
-    PCL_ERROR ("%s Only %zu points remain after the %.4f m voxel grid.\n", kClass, out.cloud->size (), out.leaf);
+    PCL_ERROR ("%s Only %zu points remain after the %.4f m voxel grid.\n", kClass, out.cloud->size (), used_leaf);
     return false;
   }
   return true;

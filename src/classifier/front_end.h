@@ -48,9 +48,6 @@ struct SampledCandidate
   pcl::PointCloud<pcl::Normal>::Ptr normals;
   /// The given segment labels on the grid; empty when none were given.
   std::vector<std::uint32_t> labels;
-  /// The leaf the points were gridded with [m]: the model's, or a larger
-  /// one for a candidate over the point budget; 0 without a grid.
-  float leaf = 0.f;
 };
 
 /// Finite points of \a cloud (NaN points of organized clouds, sensor
