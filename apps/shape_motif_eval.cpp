@@ -163,7 +163,7 @@ parseOptions (int argc, char** argv, const std::string& all_names, Options& opt)
     ("point-budget", po::value<unsigned> ()->default_value (sm::ShapeMotifParameters ().point_budget), "shape_motif: point budget of a candidate after the voxel grid (a larger one is gridded coarser; 0: none)")
     ("scatter-weight", po::value<double> ()->default_value (sm::ShapeMotifParameters ().scatter_weight), "shape_motif: share of every segment description given to its normal scatter eigenvalues, in [0, 1) (0: the paper's mean FPFH alone)")
     ("max-prototypes", po::value<unsigned> ()->default_value (sm::ShapeMotifParameters ().max_prototypes), "shape_motif: prototype budget per motif vertex and category (0: none)")
-    ("rejection-quantile", po::value<double> ()->default_value (sm::FamiliarityModel ().rejection_quantile), "shape_motif: share of the training objects (leave one out) the learned familiarity threshold would reject, in [0, 0.5] (the rejection figures of --unknown)")
+    ("rejection-quantile", po::value<double> ()->default_value (sm::FamiliarityModel ().rejection_quantile), ("shape_motif: share of the training objects (leave one out) the learned familiarity threshold would reject, in " + rejectionQuantileRange () + " (the rejection figures of --unknown)").c_str ())
     ("test-fraction", po::value<double> ()->default_value (0.25), "test share of every category")
     ("seed", po::value<std::uint64_t> ()->default_value (42), "seed of the splits and of the methods")
     ("methods", po::value<std::string> (), "comma-separated methods (default: every method available in this build)")
@@ -337,7 +337,7 @@ makeContext (const Options& opt, const Datasets& ds, EvalContext& ctx)
   ctx.threads = opt.threads;
   ctx.k = opt.k;
   if (!sm::FamiliarityModel::isValidRejectionQuantile (opt.rejection_quantile))
-    return fail (kApp, "--rejection-quantile must be in [0, 0.5]", kExitBadInput);
+    return fail (kApp, "--rejection-quantile must be in " + rejectionQuantileRange (), kExitBadInput);
   ctx.rejection_quantile = opt.rejection_quantile;
   auto& params = ctx.params;
   if (!parseLevels (opt.levels_text, params.description_levels))

@@ -94,7 +94,7 @@ parseOptions (int argc, char** argv, Options& opt)
     ("fpfh-radius", po::value (&opt.fpfh_radius)->default_value (opt.fpfh_radius), "radius (m) of the per-point FPFH descriptors, in (normal radius, 0.2]")
     ("scatter-weight", po::value (&opt.model.scatter_weight)->default_value (opt.model.scatter_weight), "share of every segment description given to the eigenvalues of its normals' scatter (the curvature of the whole segment), in [0, 1); 0: the paper's mean FPFH alone")
     ("point-budget", po::value (&opt.model.point_budget)->default_value (opt.model.point_budget), "point budget of a candidate after the voxel grid: one with more points (a wall, a room corner) is gridded with a coarser leaf until it fits, so its cost stays that of the largest objects; 0: no budget")
-    ("rejection-quantile", po::value (&opt.rejection_quantile)->default_value (opt.rejection_quantile), "share of the training objects (leave one out) the learned familiarity threshold would reject, in [0, 0.5]; candidates less familiar are labelled unknown")
+    ("rejection-quantile", po::value (&opt.rejection_quantile)->default_value (opt.rejection_quantile), ("share of the training objects (leave one out) the learned familiarity threshold would reject, in " + rejectionQuantileRange () + "; candidates less familiar are labelled unknown").c_str ())
     ("summary", po::value (&opt.summary_path), "write the training summary JSON here")
     ("skip-bad-files", po::bool_switch (&opt.skip_bad), "skip unreadable PCD files with a warning instead of failing")
     ("segments-from-label", po::bool_switch (&opt.segments_from_label), "use a file's `label` field as pre-computed segments (default: the model's own over-segmentation; labels ignored)")
@@ -190,7 +190,7 @@ prepareModel (const Options& opt, Classifier& model)
   if (code >= 0)
     return code;
   if (!pcl::shape_motif::FamiliarityModel::isValidRejectionQuantile (opt.rejection_quantile))
-    return fail (kApp, "--rejection-quantile must be in [0, 0.5]", kExitBadInput);
+    return fail (kApp, "--rejection-quantile must be in " + rejectionQuantileRange (), kExitBadInput);
   // An incremental run keeps the source model's quantile unless given.
   if (opt.incremental_from.empty () || opt.rejection_quantile_given)
     model.setRejectionQuantile (opt.rejection_quantile);

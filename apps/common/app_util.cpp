@@ -1,5 +1,7 @@
 #include "common/app_util.h"
 
+#include <pcl_shape_motif/shape_motif_hierarchy.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
@@ -64,6 +66,14 @@ asFlagMessage (const std::string& why)
     return why;
   std::replace (name.begin (), name.end (), '_', '-');
   return "--" + name + (end == std::string::npos ? "" : why.substr (end));
+}
+
+std::string
+rejectionQuantileRange ()
+{
+  std::ostringstream os;
+  os << "[0, " << pcl::shape_motif::FamiliarityModel::kMaxRejectionQuantile << "]";
+  return os.str ();
 }
 
 int

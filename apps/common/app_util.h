@@ -30,6 +30,10 @@ folderWritable (const std::string& path, std::string& problem);
 std::string
 asFlagMessage (const std::string& why);
 
+/// The values --rejection-quantile takes, "[0, max]" (FamiliarityModel::kMaxRejectionQuantile).
+std::string
+rejectionQuantileRange ();
+
 /// Prints "<app>: <message>" on stderr and returns \a code.
 int
 fail (const char* app, const std::string& message, int code);

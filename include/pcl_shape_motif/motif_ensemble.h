@@ -224,6 +224,16 @@ public:
   {
     return condense_radius_;
   }
+  /// \brief Whether toBytes() stores each distinct prototype once, the
+  /// hierarchies' sets as indices of it (ensemble blob version 4). True for
+  /// ensembles built by this version; an ensemble read from an older blob is
+  /// written the way it was read.
+  /// \return true when the prototypes are pooled
+  bool
+  getPoolsPrototypes () const
+  {
+    return pool_prototypes_;
+  }
   /// \brief Largest MotifHierarchy::getKernelErrorBound over the hierarchies.
   /// \return the bound on |alpha - alpha_exact|; 0 for exact hierarchies
   double
@@ -388,6 +398,7 @@ private:
   unsigned whole_object_levels_ = defaults::kWholeObjectLevels;
   unsigned max_prototypes_ = 0;
   double condense_radius_ = 0.0;
+  bool pool_prototypes_ = true;
   double support_unit_ = kSupportUnit;
   double sigma_ = defaults::kSigma;
   ActivationPooling pooling_ = ActivationPooling::MAX;

@@ -90,6 +90,7 @@ class BinaryWriter;
 class BinaryReader;
 struct Propagation;
 struct MotifHierarchyData;
+struct PrototypePool;
 } // namespace internal
 
 /// When two occurrences share a motif vertex (MotifHierarchy::setIdentity).
@@ -374,10 +375,12 @@ public:
 
 private:
   friend class MotifEnsemble;
+  /// With \a pool, prototypes are written as indices of its rows (added as
+  /// they come) and read back from them.
   void
-  serialize (internal::BinaryWriter& writer) const;
+  serialize (internal::BinaryWriter& writer, internal::PrototypePool* pool = nullptr) const;
   bool
-  deserialize (internal::BinaryReader& reader, std::string* error);
+  deserialize (internal::BinaryReader& reader, std::string* error, const internal::PrototypePool* pool = nullptr);
   bool
   addPropagated (const ObjectGraph& object, const internal::Propagation& prop, int label);
   /// \a own_label >= 0: \a object is a training object of that label; its

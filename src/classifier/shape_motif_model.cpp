@@ -184,6 +184,16 @@ formatFor (const ShapeMotifParameters& p)
   return condensing (p) ? 4u : 3u;
 }
 
+// Format 8 stores every distinct prototype once (MotifEnsemble::getPoolsPrototypes),
+// whatever the parameters; ensembles read from older formats keep theirs.
+constexpr std::uint32_t kPooledFormat = 8u;
+
+std::uint32_t
+modelFormat (const ShapeMotifParameters& p, const MotifEnsemble& e)
+{
+  return e.getPoolsPrototypes () ? kPooledFormat : formatFor (p);
+}
+
 // The values a parameter may take: lo .. hi, each end open or closed.
 struct Range
 {
@@ -357,9 +367,9 @@ struct ParameterReader
 };
 
 void
-writeParameters (const ShapeMotifParameters& p, internal::BinaryWriter& w)
+writeParameters (const ShapeMotifParameters& p, internal::BinaryWriter& w, std::uint32_t format)
 {
-  ParameterWriter writer{w, formatFor (p)};
+  ParameterWriter writer{w, format};
   forEachParameter (p, writer);
 }
 
@@ -373,7 +383,7 @@ readParameters (internal::BinaryReader& r, std::uint32_t format)
     throw internal::FormatError ("a format-4 model without condensation");
   if (format == 6 && !p.category_size_familiarity)
     throw internal::FormatError ("a format-6 model without per-category size familiarity");
-  if (format >= 7 && p.point_budget == 0)
+  if (format == 7 && p.point_budget == 0)
     throw internal::FormatError ("a format-7 model without a point budget");
   if (format == 5 && !(p.scatter_weight > 0.0 && p.scatter_weight < 1.0))
     throw internal::FormatError ("a format-5 model without a scatter weight in (0, 1)");
@@ -384,7 +394,7 @@ std::string
 parameterBytes (const ShapeMotifParameters& p)
 {
   internal::BinaryWriter w;
-  writeParameters (p, w);
+  writeParameters (p, w, formatFor (p));
   return w.bytes ();
 }
 
@@ -1000,7 +1010,7 @@ std::string
 ShapeMotifModel::learnedBytes () const
 {
   internal::BinaryWriter w;
-  writeParameters (params_, w);
+  writeParameters (params_, w, modelFormat (params_, ensemble_));
   w.writeString (dictionary_.toBytes ());
   w.writeString (ensemble_.toBytes ());
   return w.bytes ();
@@ -1010,10 +1020,11 @@ std::string
 ShapeMotifModel::toBytes () const
 {
   internal::BinaryWriter w;
-  writeFamiliarity (familiarity_, w, formatFor (params_));
+  const std::uint32_t format = modelFormat (params_, ensemble_);
+  writeFamiliarity (familiarity_, w, format);
   w.write<double> (calibration_.temperature);
   w.write<std::uint64_t> (calibration_.objects);
-  return internal::wrapModel (learnedBytes () + w.bytes (), formatFor (params_));
+  return internal::wrapModel (learnedBytes () + w.bytes (), format);
 }
 
 bool
@@ -1054,6 +1065,9 @@ ShapeMotifModel::fromBytes (const std::string& bytes, std::string* error)
     if (ensemble.getMaxPrototypes () != params.max_prototypes ||
         ensemble.getCondenseRadius () != params.condense_radius)
       throw internal::FormatError ("the motif hierarchies' condensation differs from the model's");
+    if (ensemble.getPoolsPrototypes () != (version >= kPooledFormat))
+      throw internal::FormatError (version >= kPooledFormat ? "a format-8 model without pooled prototypes"
+                                                            : "pooled prototypes in a model older than format 8");
     params_ = std::move (params);
     dictionary_ = std::move (dictionary);
     updateDictionaryId ();

@@ -1,8 +1,10 @@
 #include <pcl_shape_motif/motif_ensemble.h>
 
 #include "common/binary_io.h"
+#include "common/description_rows.h"
 #include "motif/motif_hierarchy_data.h"
 #include "motif/propagation.h"
+#include "motif/prototype_pool.h"
 
 #include <pcl/console/print.h>
 
@@ -20,8 +22,10 @@ namespace shape_motif
 namespace
 {
 constexpr std::uint32_t kEnsembleTag = 0x31454D53; // "SME1"
-// 2: whole-object levels; 3: condensation budget and radius (written only when condensing).
-constexpr std::uint32_t kEnsembleVersion = 3;
+// 2: whole-object levels; 3: condensation budget and radius (written only when
+// condensing); 4: the distinct prototypes stored once, before the hierarchies,
+// with the condensation parameters always.
+constexpr std::uint32_t kEnsembleVersion = 4;
 constexpr std::size_t kTrainChunk = 64; // objects propagated in parallel before in-order insertion
 
 void
@@ -535,7 +539,7 @@ MotifEnsemble::serialize (internal::BinaryWriter& w) const
 {
   const bool condensed = max_prototypes_ > 0 || condense_radius_ > 0.0;
   w.write<std::uint32_t> (kEnsembleTag);
-  w.write<std::uint32_t> (condensed ? kEnsembleVersion : 2u);
+  w.write<std::uint32_t> (pool_prototypes_ ? kEnsembleVersion : condensed ? 3u : 2u);
   w.writeVector (std::vector<std::uint32_t> (levels_.begin (), levels_.end ()));
   w.write<std::uint64_t> (names_.size ());
   for (const auto& n : names_)
@@ -549,13 +553,33 @@ MotifEnsemble::serialize (internal::BinaryWriter& w) const
   w.write<double> (sigma_);
   w.write<double> (tolerance_);
   w.write<std::uint32_t> (whole_object_levels_);
-  if (condensed)
+  if (condensed || pool_prototypes_)
   {
     w.write<std::uint32_t> (max_prototypes_);
     w.write<double> (condense_radius_);
   }
+  if (!pool_prototypes_)
+  {
+    for (const auto& h : hierarchies_)
+      h.serialize (w);
+    return;
+  }
+  // The pool first, in the order the hierarchies then ask for its rows.
+  internal::PrototypePool pool;
+  std::size_t bins = kFpfhBins;
   for (const auto& h : hierarchies_)
-    h.serialize (w);
+    for (const auto& lv : h.d_->levels)
+      for (const auto& v : lv.vertices)
+        for (const auto& set : v.prototypes)
+        {
+          pool.addRows (set.sqrt_values);
+          if (bins == kFpfhBins)
+            bins = internal::storedBins (set.sqrt_values);
+        }
+  w.write<std::uint32_t> (static_cast<std::uint32_t> (bins));
+  w.writeVector (internal::resizeRows (pool.rows, kDescriptionSize, bins));
+  for (const auto& h : hierarchies_)
+    h.serialize (w, &pool);
 }
 
 bool
@@ -594,8 +618,23 @@ MotifEnsemble::deserialize (internal::BinaryReader& r, std::string* error)
       e.max_prototypes_ = r.read<std::uint32_t> ("prototype budget");
       e.condense_radius_ = r.read<double> ("condensation radius");
       if (!(e.condense_radius_ >= 0.0 && e.condense_radius_ < 1.0) ||
-          (e.max_prototypes_ == 0 && e.condense_radius_ == 0.0))
+          (version == 3 && e.max_prototypes_ == 0 && e.condense_radius_ == 0.0))
         throw internal::FormatError ("invalid condensation parameters");
+    }
+    e.pool_prototypes_ = version >= 4;
+    internal::PrototypePool pool;
+    if (e.pool_prototypes_)
+    {
+      const std::size_t bins = r.read<std::uint32_t> ("prototype bins");
+      if (bins != kFpfhBins && bins != kDescriptionSize)
+        throw internal::FormatError ("prototypes of " + std::to_string (bins) + " bins");
+      const auto stored = r.readVector<float> ("prototype pool");
+      if (stored.size () % bins != 0)
+        throw internal::FormatError ("prototype pool length is not a multiple of " + std::to_string (bins));
+      pool.rows = internal::resizeRows (stored, bins, kDescriptionSize);
+      for (const auto x : pool.rows)
+        if (!(x >= 0.0f) || !std::isfinite (x))
+          throw internal::FormatError ("invalid prototype value");
     }
     std::set<std::uint32_t> unique (levels.begin (), levels.end ());
     std::set<std::string> unique_names (names.begin (), names.end ());
@@ -615,7 +654,7 @@ MotifEnsemble::deserialize (internal::BinaryReader& r, std::string* error)
     {
       MotifHierarchy h;
       std::string herror;
-      if (!h.deserialize (r, &herror))
+      if (!h.deserialize (r, &herror, e.pool_prototypes_ ? &pool : nullptr))
         throw internal::FormatError (herror);
       if (h.getDescriptionLevel () != f || h.getMaxLevel () != e.max_level_ ||
           h.getMaxOccurrencesPerLevel () != e.max_occurrences_ || h.getIdentity () != e.identity_ ||

@@ -4,6 +4,7 @@
 #include "common/description_rows.h"
 #include "motif/motif_hierarchy_data.h"
 #include "motif/propagation.h"
+#include "motif/prototype_pool.h"
 
 #include <pcl/console/print.h>
 
@@ -23,9 +24,12 @@ namespace
 {
 constexpr std::uint32_t kHierarchyTag = 0x31484D53; // "SMH1"
 // 2: whole-object levels; 3: condensed prototypes; 4: prototypes with normal
-// scatter bins (and their number). Each is written only by a hierarchy that
-// needs it, so exact hierarchies of the paper's descriptions keep version 2 bytes.
-constexpr std::uint32_t kHierarchyVersion = 4;
+// scatter bins (and their number); 5: prototypes as indices of the
+// ensemble's pool of distinct rows (written only inside an ensemble blob).
+// Each is written only by a hierarchy that needs it, so exact hierarchies of
+// the paper's descriptions keep version 2 bytes.
+constexpr std::uint32_t kHierarchyVersion = 5;
+constexpr std::uint32_t kPooledHierarchyVersion = 5;
 
 template <typename T>
 T
@@ -730,7 +734,7 @@ MotifHierarchy::fromBytes (const std::string& bytes, std::string* error)
 }
 
 void
-MotifHierarchy::serialize (internal::BinaryWriter& w) const
+MotifHierarchy::serialize (internal::BinaryWriter& w, internal::PrototypePool* pool) const
 {
   const auto& d = *d_;
   const std::size_t num_labels = d.objects.size ();
@@ -741,8 +745,8 @@ MotifHierarchy::serialize (internal::BinaryWriter& w) const
       for (const auto& set : v.prototypes)
         if (bins == kFpfhBins)
           bins = internal::storedBins (set.sqrt_values);
-  // The oldest version that holds the hierarchy.
-  const std::uint32_t version = bins != kFpfhBins ? kHierarchyVersion : condensed ? 3u : 2u;
+  // The oldest version that holds the hierarchy; the pool's rows have their own bins.
+  const std::uint32_t version = pool ? kPooledHierarchyVersion : bins != kFpfhBins ? 4u : condensed ? 3u : 2u;
   w.write<std::uint32_t> (kHierarchyTag);
   w.write<std::uint32_t> (version);
   w.write<std::uint32_t> (d.description_level);
@@ -759,7 +763,7 @@ MotifHierarchy::serialize (internal::BinaryWriter& w) const
     w.write<std::uint32_t> (d.max_prototypes);
     w.write<double> (d.condense_radius);
   }
-  if (version >= 4)
+  if (version == 4)
     w.write<std::uint32_t> (static_cast<std::uint32_t> (bins));
   w.writeVector (d.objects);
   w.write<std::uint32_t> (static_cast<std::uint32_t> (d.levels.size ()));
@@ -781,7 +785,10 @@ MotifHierarchy::serialize (internal::BinaryWriter& w) const
       for (std::size_t y = 0; y < num_labels; ++y)
       {
         const auto& set = y < v.prototypes.size () ? v.prototypes[y] : empty;
-        w.writeVector (internal::resizeRows (set.sqrt_values, kDescriptionSize, bins));
+        if (pool)
+          w.writeVector (pool->addRows (set.sqrt_values));
+        else
+          w.writeVector (internal::resizeRows (set.sqrt_values, kDescriptionSize, bins));
         // Weights and covering radii of a condensed hierarchy's non-empty sets.
         if (condensed && set.size () > 0)
         {
@@ -809,7 +816,7 @@ MotifHierarchy::serialize (internal::BinaryWriter& w) const
 }
 
 bool
-MotifHierarchy::deserialize (internal::BinaryReader& r, std::string* error)
+MotifHierarchy::deserialize (internal::BinaryReader& r, std::string* error, const internal::PrototypePool* pool)
 {
   try
   {
@@ -822,6 +829,12 @@ MotifHierarchy::deserialize (internal::BinaryReader& r, std::string* error)
     if (version < 1 || version > kHierarchyVersion)
     {
       fail (error, "unsupported motif hierarchy version " + std::to_string (version));
+      return false;
+    }
+    if ((version == kPooledHierarchyVersion) != (pool != nullptr))
+    {
+      fail (error, pool ? "motif hierarchy of version " + std::to_string (version) + " in a pooled ensemble"
+                        : std::string ("motif hierarchy with pooled prototypes outside an ensemble"));
       return false;
     }
     MotifHierarchyData d;
@@ -842,7 +855,7 @@ MotifHierarchy::deserialize (internal::BinaryReader& r, std::string* error)
       if (!(d.condense_radius >= 0.0 && d.condense_radius < 1.0) || (version == 3 && !internal::condenses (d)))
         throw internal::FormatError ("invalid condensation parameters");
     }
-    const std::size_t bins = version >= 4 ? r.read<std::uint32_t> ("description bins") : kFpfhBins;
+    const std::size_t bins = version == 4 ? r.read<std::uint32_t> ("description bins") : kFpfhBins;
     if (bins != kFpfhBins && bins != kDescriptionSize)
       throw internal::FormatError ("prototypes of " + std::to_string (bins) + " bins");
     if (d.description_level == 0 || d.max_level == 0 || d.max_occurrences == 0 || identity > 1 || pooling > 1 ||
@@ -887,13 +900,30 @@ MotifHierarchy::deserialize (internal::BinaryReader& r, std::string* error)
         v.prototypes.resize (num_labels);
         for (std::size_t y = 0; y < num_labels; ++y)
         {
-          const auto stored = r.readVector<float> ("prototypes");
-          if (stored.size () % bins != 0)
-            throw internal::FormatError ("prototype length is not a multiple of " + std::to_string (bins));
-          auto s = internal::resizeRows (stored, bins, kDescriptionSize);
-          for (const auto x : s)
-            if (!(x >= 0.0f) || !std::isfinite (x))
-              throw internal::FormatError ("invalid prototype value");
+          std::vector<float> s;
+          if (pool)
+          {
+            // The pool's rows were checked when it was read.
+            const auto ids = r.readVector<std::uint32_t> ("prototype indices");
+            s.resize (ids.size () * kDescriptionSize);
+            for (std::size_t i = 0; i < ids.size (); ++i)
+            {
+              if (ids[i] >= pool->size ())
+                throw internal::FormatError ("prototype index beyond the pool");
+              std::copy_n (pool->rows.begin () + static_cast<std::ptrdiff_t> (ids[i] * kDescriptionSize),
+                           kDescriptionSize, s.begin () + static_cast<std::ptrdiff_t> (i * kDescriptionSize));
+            }
+          }
+          else
+          {
+            const auto stored = r.readVector<float> ("prototypes");
+            if (stored.size () % bins != 0)
+              throw internal::FormatError ("prototype length is not a multiple of " + std::to_string (bins));
+            s = internal::resizeRows (stored, bins, kDescriptionSize);
+            for (const auto x : s)
+              if (!(x >= 0.0f) || !std::isfinite (x))
+                throw internal::FormatError ("invalid prototype value");
+          }
           std::vector<std::uint32_t> weights;
           std::vector<float> radii, spreads;
           if (internal::condenses (d) && !s.empty ())

@@ -419,7 +419,7 @@ TEST_F (ShapeMotifHierarchyTest, ScatterWeightIsStoredAndZeroKeepsThePaperFormat
   };
   EXPECT_EQ (model_->getParameters ().scatter_weight, defaults::kScatterWeight);
   const std::string bytes = model_->toBytes ();
-  EXPECT_EQ (format (bytes), 7u);
+  EXPECT_EQ (format (bytes), 8u); // pooled prototypes
   ShapeMotifModel reread;
   ASSERT_TRUE (reread.fromBytes (bytes));
   EXPECT_EQ (reread.getParameters ().scatter_weight, defaults::kScatterWeight);
@@ -434,7 +434,7 @@ TEST_F (ShapeMotifHierarchyTest, ScatterWeightIsStoredAndZeroKeepsThePaperFormat
   ASSERT_TRUE (paper.setParameters (p));
   ASSERT_TRUE (paper.train (train_->clouds, train_->labels, kCategories));
   const std::string paper_bytes = paper.toBytes ();
-  EXPECT_EQ (format (paper_bytes), 3u);
+  EXPECT_EQ (format (paper_bytes), 8u);
   EXPECT_LT (paper_bytes.size (), bytes.size ()); // 33 bins per prototype, not 36
   // Both label the held-out shapes; the descriptions differ only by the scatter bins.
   ObjectDescription a, b;
@@ -562,6 +562,37 @@ TEST_F (ShapeMotifHierarchyTest, PointBudgetIsStoredAndOldFormatsGoWithout)
   std::string bytes6;
   ASSERT_TRUE (readFile (path6, bytes6));
   EXPECT_EQ (six.toBytes (), bytes6);
+}
+
+TEST_F (ShapeMotifHierarchyTest, PooledPrototypesAreFormat8AndFormat7WritesItsOwnBytes)
+{
+  // The corpus's tiny model as written before pooled prototypes (format 7)
+  // and today (format 8): the same model, so the same answers; each file
+  // writes its own bytes again.
+  const std::string dir = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/";
+  std::string err, bytes7, bytes8;
+  ASSERT_TRUE (readFile (dir + "tiny_model_format7.smh", bytes7));
+  ASSERT_TRUE (readFile (dir + "tiny_model.smh", bytes8));
+  ShapeMotifModel seven, eight;
+  ASSERT_TRUE (seven.fromBytes (bytes7, &err)) << err;
+  ASSERT_TRUE (eight.fromBytes (bytes8, &err)) << err;
+  EXPECT_FALSE (seven.getEnsemble ().getPoolsPrototypes ());
+  EXPECT_TRUE (eight.getEnsemble ().getPoolsPrototypes ());
+  EXPECT_EQ (static_cast<unsigned char> (bytes7[8]), 7u);
+  EXPECT_EQ (static_cast<unsigned char> (bytes8[8]), 8u);
+  EXPECT_EQ (seven.toBytes (), bytes7);
+  EXPECT_EQ (eight.toBytes (), bytes8);
+  ShapeMotifHierarchy<pcl::PointXYZ> a, b;
+  ASSERT_TRUE (a.fromBytes (bytes7, &err)) << err;
+  ASSERT_TRUE (b.fromBytes (bytes8, &err)) << err;
+  for (std::size_t i = 0; i < 3 && i < test_->clouds.size (); ++i)
+  {
+    ShapeMotifResult ra, rb;
+    ASSERT_TRUE (a.classify (test_->clouds[i], ra));
+    ASSERT_TRUE (b.classify (test_->clouds[i], rb));
+    EXPECT_EQ (ra.label, rb.label);
+    EXPECT_EQ (ra.responses, rb.responses);
+  }
 }
 
 TEST_F (ShapeMotifHierarchyTest, PrecomputedSegmentsAreUsed)

@@ -227,7 +227,9 @@ TEST_F (Condensation, SaveLoadMergeIncrementalAndThreads)
   ASSERT_TRUE (two.train (small.objects, small.labels));
   const std::string blob = two.toBytes ();
   EXPECT_EQ (one.toBytes (), blob);
-  EXPECT_NE (exact.toBytes ().substr (0, 8), blob.substr (0, 8)); // the condensed format says so
+  MotifEnsemble exact_loaded;
+  ASSERT_TRUE (exact_loaded.fromBytes (exact.toBytes ()));
+  EXPECT_EQ (exact_loaded.getMaxPrototypes (), 0u); // the blob says which is condensed
 
   MotifEnsemble loaded;
   std::string error;

@@ -176,6 +176,35 @@ TEST_F (SyntheticMotif, SaveLoadRoundTripIsExact)
   expectSameResults (a, b, 0.0);
 }
 
+TEST_F (SyntheticMotif, PooledBlobStoresEachDistinctPrototypeOnce)
+{
+  // Every hierarchy holds the same occurrence descriptions: the ensemble blob
+  // stores them once, each hierarchy on its own holds them all.
+  MotifEnsemble e = newEnsemble ();
+  ASSERT_TRUE (e.train (train_->objects, train_->labels));
+  ASSERT_TRUE (e.getPoolsPrototypes ());
+  ASSERT_EQ (e.getNumberOfHierarchies (), 3u);
+  std::size_t separate = 0, prototypes = 0;
+  for (std::size_t i = 0; i < e.getNumberOfHierarchies (); ++i)
+  {
+    separate += e.getHierarchy (i).toBytes ().size ();
+    for (std::size_t l = 1; l <= e.getHierarchy (i).getNumberOfLevels (); ++l)
+      prototypes += e.getHierarchy (i).getLevelSize (l).prototypes;
+  }
+  const std::string blob = bytesOf (e);
+  std::printf ("[ measured ] %zu prototypes: ensemble blob %zu bytes, the hierarchies on their own %zu\n", prototypes,
+               blob.size (), separate);
+  // Two of every three copies gone, at least 33 four-byte bins each, less a
+  // four-byte index per prototype.
+  ASSERT_LT (blob.size (), separate);
+  EXPECT_GE (separate - blob.size (), prototypes * (2 * 33 * 4 / 3 - 4));
+  // A hierarchy blob stands alone: it never refers to a pool.
+  MotifHierarchy h;
+  std::string error;
+  ASSERT_TRUE (h.fromBytes (e.getHierarchy (1).toBytes (), &error)) << error;
+  EXPECT_EQ (h.toBytes (), e.getHierarchy (1).toBytes ());
+}
+
 TEST_F (SyntheticMotif, TruncatedOrCorruptBlobFailsCleanly)
 {
   MotifEnsemble e = newEnsemble ();
