@@ -802,6 +802,7 @@ timeScaling (const BenchOptions& o, const TrainingRuns& runs, const LoadedObject
         {"train_cpu_seconds", tr.cpu_seconds},
         {"train_peak_mib", tr.peak_mib},
         {"prototypes", prototypes},
+        {"distinct_prototypes", ens.getNumberOfDistinctPrototypes ()},
         {"descriptions", descriptions},
         {"kernel_error_bound", ens.getKernelErrorBound ()}};
   }

@@ -354,6 +354,8 @@ printTrainingReport (const Options& opt, const Classifier& model, const Training
             << std::setprecision (1) << 100.0 * model.getFamiliarityModel ().rejection_quantile
             << " % of the training objects, each left out of the model)\n";
   printHierarchies (summary);
+  std::cout << summary["distinct_prototypes"] << " distinct prototypes stored"
+            << (model.getEnsemble ().getPoolsPrototypes () ? " (each once, for every hierarchy)" : "") << "\n";
 }
 } // namespace
 

@@ -181,6 +181,7 @@ trainingSummary (const Classifier& model, const std::vector<pcl::shape_motif::Ob
     hs.push_back (e);
   }
   j["hierarchies"] = hs;
+  j["distinct_prototypes"] = ens.getNumberOfDistinctPrototypes ();
   j["max_prototypes"] = ens.getMaxPrototypes ();
   j["kernel_error_bound"] = ens.getKernelErrorBound ();
   return j;

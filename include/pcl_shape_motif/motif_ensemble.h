@@ -234,6 +234,10 @@ public:
   {
     return pool_prototypes_;
   }
+  /// \brief Distinct prototypes over all hierarchies: the rows a pooled blob stores.
+  /// \return the number of bit-distinct prototype descriptions
+  std::size_t
+  getNumberOfDistinctPrototypes () const;
   /// \brief Largest MotifHierarchy::getKernelErrorBound over the hierarchies.
   /// \return the bound on |alpha - alpha_exact|; 0 for exact hierarchies
   double

@@ -534,6 +534,18 @@ MotifEnsemble::fromBytes (const std::string& bytes, std::string* error)
   return true;
 }
 
+std::size_t
+MotifEnsemble::getNumberOfDistinctPrototypes () const
+{
+  internal::PrototypePool pool;
+  for (const auto& h : hierarchies_)
+    for (const auto& lv : h.d_->levels)
+      for (const auto& v : lv.vertices)
+        for (const auto& set : v.prototypes)
+          pool.addRows (set.sqrt_values);
+  return pool.size ();
+}
+
 void
 MotifEnsemble::serialize (internal::BinaryWriter& w) const
 {
