@@ -635,7 +635,7 @@ MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::P
             // The exact sum, or for a condensed set its upper bound (a query
             // at a group's edge may be near members).
             if (supports)
-              support += set.radii ().empty () ? sum : set.supportBound (q, d.sigma);
+              support += set.radii ().empty () ? sum : set.supportBound (q, d.sigma, whole ? 0.0 : radius, d.use_index);
             double s = sum / static_cast<double> (set.count ());
             if (loo && y == y0)
               s = set.count () > own.size ()

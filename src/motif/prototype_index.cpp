@@ -433,6 +433,7 @@ PrototypeSet::buildIndex ()
   order_.resize (n);
   std::iota (order_.begin (), order_.end (), 0u);
   mu_.assign (n, 0.0);
+  max_radius_ = radii_.empty () ? 0.0 : static_cast<double> (*std::max_element (radii_.begin (), radii_.end ()));
   build (0, n);
 }
 
@@ -460,34 +461,29 @@ PrototypeSet::build (std::size_t lo, std::size_t hi)
   build (mid, hi);
 }
 
+template <typename Visit>
 void
-PrototypeSet::search (std::size_t lo, std::size_t hi, const KernelQuery& q, double inv_two_sigma2, double radius,
-                      double& sum, std::uint64_t& evaluations) const
+PrototypeSet::visitWithin (std::size_t lo, std::size_t hi, const double* sqrt_q, double radius, Visit& visit) const
 {
   if (hi - lo <= kLeafSize)
   {
     for (std::size_t i = lo; i < hi; ++i)
-      if (distance (order_[i], q.sqrt_p) <= radius + kRadiusSlack)
-      {
-        ++evaluations;
-        const double j = js (order_[i], q) + spread (order_[i]);
-        sum += term (order_[i], j, inv_two_sigma2);
-      }
+    {
+      const double e = distance (order_[i], sqrt_q);
+      if (e <= radius + kRadiusSlack)
+        visit (order_[i], e);
+    }
     return;
   }
-  const double d = distance (order_[lo], q.sqrt_p);
+  const double d = distance (order_[lo], sqrt_q);
   if (d <= radius + kRadiusSlack)
-  {
-    ++evaluations;
-    const double j = js (order_[lo], q) + spread (order_[lo]);
-    sum += term (order_[lo], j, inv_two_sigma2);
-  }
+    visit (order_[lo], d);
   const std::size_t mid = lo + 1 + (hi - lo - 1) / 2;
   const double mu = mu_[lo];
   if (d - radius <= mu + kRadiusSlack)
-    search (lo + 1, mid, q, inv_two_sigma2, radius, sum, evaluations);
+    visitWithin (lo + 1, mid, sqrt_q, radius, visit);
   if (d + radius >= mu - kRadiusSlack)
-    search (mid, hi, q, inv_two_sigma2, radius, sum, evaluations);
+    visitWithin (mid, hi, sqrt_q, radius, visit);
 }
 
 double
@@ -500,7 +496,11 @@ PrototypeSet::kernelSum (const KernelQuery& q, double sigma, double radius, bool
   if (use_index && radius > 0.0 && indexed () && order_.size () == n)
   {
     std::uint64_t count = 0;
-    search (0, n, q, inv_two_sigma2, radius, sum, count);
+    auto visit = [&] (std::uint32_t i, double) {
+      ++count;
+      sum += term (i, js (i, q) + spread (i), inv_two_sigma2);
+    };
+    visitWithin (0, n, q.sqrt_p, radius, visit);
     if (evaluations)
       *evaluations += count;
     return sum;
@@ -516,17 +516,28 @@ PrototypeSet::kernelSum (const KernelQuery& q, double sigma, double radius, bool
 }
 
 double
-PrototypeSet::supportBound (const KernelQuery& q, double sigma) const
+PrototypeSet::supportBound (const KernelQuery& q, double sigma, double radius, bool use_index) const
 {
   const double inv_two_sigma2 = 1.0 / (2.0 * sigma * sigma);
   double sum = 0.0;
-  for (std::size_t i = 0; i < size (); ++i)
-  {
+  auto bound = [&] (std::size_t i) {
     const double r = radii_.empty () ? 0.0 : static_cast<double> (radii_[i]);
     const double d = std::max (0.0, std::sqrt (std::max (0.0, js (i, q))) - r);
-    const double j = d * d;
-    sum += term (i, j, inv_two_sigma2);
+    return term (i, d * d, inv_two_sigma2);
+  };
+  const std::size_t n = size ();
+  if (use_index && radius > 0.0 && indexed () && order_.size () == n)
+  {
+    auto visit = [&] (std::uint32_t i, double e) {
+      const double r = radii_.empty () ? 0.0 : static_cast<double> (radii_[i]);
+      if (e <= radius + std::sqrt (2.0) * r + kRadiusSlack)
+        sum += bound (i);
+    };
+    visitWithin (0, n, q.sqrt_p, radius + std::sqrt (2.0) * max_radius_, visit);
+    return sum;
   }
+  for (std::size_t i = 0; i < n; ++i)
+    sum += bound (i);
   return sum;
 }
 

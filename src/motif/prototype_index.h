@@ -162,9 +162,13 @@ public:
   /// representative, r the covering radius), so weight * kernel there bounds
   /// its group. Equal to the exact sum for an exact set. The description
   /// familiarity uses it: condensing never makes a training description's
-  /// neighbourhood look emptier than it can be.
+  /// neighbourhood look emptier than it can be. With \a radius > 0 and a
+  /// built index, groups whose bound is below the tolerance \a radius stands
+  /// for are skipped, as in kernelSum: a member's JS distance is at least
+  /// e / sqrt 2 (e the sqrt-space distance), so a group beyond
+  /// radius + sqrt 2 r in sqrt space has max(0, D - r) beyond the cut.
   double
-  supportBound (const KernelQuery& q, double sigma) const;
+  supportBound (const KernelQuery& q, double sigma, double radius = 0.0, bool use_index = false) const;
 
   /// JS divergence (log base 2, in [0,1]) between prototype i and q.
   double
@@ -210,9 +214,11 @@ private:
   void
   build (std::size_t lo, std::size_t hi);
 
+  /// Calls visit (i, e) for every prototype i within \a radius (sqrt space,
+  /// e its distance) of the tree range [lo, hi), in tree order.
+  template <typename Visit>
   void
-  search (std::size_t lo, std::size_t hi, const KernelQuery& q, double inv_two_sigma2, double radius, double& sum,
-          std::uint64_t& evaluations) const;
+  visitWithin (std::size_t lo, std::size_t hi, const double* sqrt_q, double radius, Visit& visit) const;
 
   std::vector<std::uint32_t> weights_;
   std::vector<float> radii_;
@@ -222,6 +228,7 @@ private:
   std::vector<std::uint32_t> order_; ///< tree layout (positions -> prototype ids)
   std::vector<double> mu_;           ///< median radius of the node at each position
   std::vector<double> plogp_;        ///< 1/2 sum p log2 p per prototype
+  double max_radius_ = 0.0;          ///< largest covering radius (when indexed)
 };
 
 /// Modulus of continuity of the kernel exp(-JS^2 / (2 sigma^2)) in the

@@ -197,6 +197,32 @@ TEST_F (Condensation, FamiliaritySupportNeverBelowTheExactModel)
   }
 }
 
+TEST_F (Condensation, IndexedSupportBoundEqualsBruteForce)
+{
+  // The familiarity support of a condensed set searches the tree out to the
+  // kernel radius plus sqrt 2 times the largest covering radius; what it
+  // skips is below the tolerance, so it matches the sum over every group.
+  for (const double radius : {0.05, 0.12})
+  {
+    MotifEnsemble indexed = newEnsemble (0, 2, radius);
+    ASSERT_TRUE (indexed.setSupportUnit (1e6)); // no cap: the familiarity follows the support
+    ASSERT_TRUE (indexed.train (trainSet ().objects, trainSet ().labels));
+    MotifEnsemble brute = indexed;
+    brute.setUseIndex (false);
+    std::size_t familiar = 0;
+    for (const auto& object : testSet ().objects)
+    {
+      MotifEnsembleResult a, b;
+      ASSERT_TRUE (indexed.classify (object, a));
+      ASSERT_TRUE (brute.classify (object, b));
+      EXPECT_NEAR (a.description_familiarity, b.description_familiarity, 1e-9) << "radius " << radius;
+      EXPECT_EQ (a.label, b.label);
+      familiar += b.description_familiarity > 1e-6;
+    }
+    EXPECT_GT (familiar, testSet ().objects.size () / 2) << "radius " << radius;
+  }
+}
+
 TEST_F (Condensation, LargeBudgetIsExact)
 {
   // No set exceeds the budget: the model equals the exact one except for
