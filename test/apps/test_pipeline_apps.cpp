@@ -419,9 +419,16 @@ TEST_F (PipelineApps, CondensedModelsTrainMergeAndClassify)
       descriptions += l["descriptions"].get<std::size_t> ();
     }
   EXPECT_LT (prototypes, descriptions);
+  // The file stores each distinct prototype once; singleton groups are shared
+  // by the hierarchies.
+  const auto distinct = summary["distinct_prototypes"].get<std::size_t> ();
+  EXPECT_GT (distinct, 0u);
+  EXPECT_LT (distinct, prototypes);
+  EXPECT_NE (out.find (std::to_string (distinct) + " distinct prototypes stored"), std::string::npos) << out;
   pcl::shape_motif::ShapeMotifModel m;
   ASSERT_TRUE (m.load (model));
   EXPECT_EQ (m.getParameters ().condense_radius, 0.08);
+  EXPECT_EQ (m.getEnsemble ().getNumberOfDistinctPrototypes (), distinct);
 
   ASSERT_EQ (runForExitCode (
                  kSynth, {"--out", more, "--scans-per-category", "2", "--categories", "ball,box,can", "--seed", "5"}),
