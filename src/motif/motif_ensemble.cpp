@@ -576,22 +576,15 @@ MotifEnsemble::serialize (internal::BinaryWriter& w) const
       h.serialize (w);
     return;
   }
-  // The pool first, in the order the hierarchies then ask for its rows.
+  // The hierarchies fill the pool as they are written; the pool goes first.
   internal::PrototypePool pool;
-  std::size_t bins = kFpfhBins;
+  internal::BinaryWriter hierarchies;
   for (const auto& h : hierarchies_)
-    for (const auto& lv : h.d_->levels)
-      for (const auto& v : lv.vertices)
-        for (const auto& set : v.prototypes)
-        {
-          pool.addRows (set.sqrt_values);
-          if (bins == kFpfhBins)
-            bins = internal::storedBins (set.sqrt_values);
-        }
+    h.serialize (hierarchies, &pool);
+  const std::size_t bins = internal::storedBins (pool.rows);
   w.write<std::uint32_t> (static_cast<std::uint32_t> (bins));
   w.writeVector (internal::resizeRows (pool.rows, kDescriptionSize, bins));
-  for (const auto& h : hierarchies_)
-    h.serialize (w, &pool);
+  w.writeBytes (hierarchies.bytes ());
 }
 
 bool
@@ -640,13 +633,7 @@ MotifEnsemble::deserialize (internal::BinaryReader& r, std::string* error)
       const std::size_t bins = r.read<std::uint32_t> ("prototype bins");
       if (bins != kFpfhBins && bins != kDescriptionSize)
         throw internal::FormatError ("prototypes of " + std::to_string (bins) + " bins");
-      const auto stored = r.readVector<float> ("prototype pool");
-      if (stored.size () % bins != 0)
-        throw internal::FormatError ("prototype pool length is not a multiple of " + std::to_string (bins));
-      pool.rows = internal::resizeRows (stored, bins, kDescriptionSize);
-      for (const auto x : pool.rows)
-        if (!(x >= 0.0f) || !std::isfinite (x))
-          throw internal::FormatError ("invalid prototype value");
+      pool.rows = internal::readPrototypeRows (r, bins, "prototype pool");
     }
     std::set<std::uint32_t> unique (levels.begin (), levels.end ());
     std::set<std::string> unique_names (names.begin (), names.end ());

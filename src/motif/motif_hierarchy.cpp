@@ -739,13 +739,14 @@ MotifHierarchy::serialize (internal::BinaryWriter& w, internal::PrototypePool* p
   const auto& d = *d_;
   const std::size_t num_labels = d.objects.size ();
   const bool condensed = internal::condenses (d);
+  // A pool's rows have their own bins.
   std::size_t bins = kFpfhBins;
   for (const auto& lv : d.levels)
     for (const auto& v : lv.vertices)
       for (const auto& set : v.prototypes)
-        if (bins == kFpfhBins)
+        if (!pool && bins == kFpfhBins)
           bins = internal::storedBins (set.sqrt_values);
-  // The oldest version that holds the hierarchy; the pool's rows have their own bins.
+  // The oldest version that holds the hierarchy.
   const std::uint32_t version = pool ? kPooledHierarchyVersion : bins != kFpfhBins ? 4u : condensed ? 3u : 2u;
   w.write<std::uint32_t> (kHierarchyTag);
   w.write<std::uint32_t> (version);
@@ -915,15 +916,7 @@ MotifHierarchy::deserialize (internal::BinaryReader& r, std::string* error, cons
             }
           }
           else
-          {
-            const auto stored = r.readVector<float> ("prototypes");
-            if (stored.size () % bins != 0)
-              throw internal::FormatError ("prototype length is not a multiple of " + std::to_string (bins));
-            s = internal::resizeRows (stored, bins, kDescriptionSize);
-            for (const auto x : s)
-              if (!(x >= 0.0f) || !std::isfinite (x))
-                throw internal::FormatError ("invalid prototype value");
-          }
+            s = internal::readPrototypeRows (r, bins, "prototypes");
           std::vector<std::uint32_t> weights;
           std::vector<float> radii, spreads;
           if (internal::condenses (d) && !s.empty ())

@@ -214,7 +214,7 @@ PrototypeSet::regroup (std::size_t groups, const std::vector<std::uint32_t>& nea
   {
     const auto c = nearest[i];
     const double d = jsd (c, groups + i);
-    const double r = d + (radii_.empty () ? 0.0 : static_cast<double> (radii_[i]));
+    const double r = d + coveringRadius (i);
     reach[c] = std::max (reach[c], r);
     // Mean squared distance of the members (parallel axes: a member that is
     // itself a group brings its own spread).
@@ -521,16 +521,14 @@ PrototypeSet::supportBound (const KernelQuery& q, double sigma, double radius, b
   const double inv_two_sigma2 = 1.0 / (2.0 * sigma * sigma);
   double sum = 0.0;
   auto bound = [&] (std::size_t i) {
-    const double r = radii_.empty () ? 0.0 : static_cast<double> (radii_[i]);
-    const double d = std::max (0.0, std::sqrt (std::max (0.0, js (i, q))) - r);
+    const double d = std::max (0.0, std::sqrt (std::max (0.0, js (i, q))) - coveringRadius (i));
     return term (i, d * d, inv_two_sigma2);
   };
   const std::size_t n = size ();
   if (use_index && radius > 0.0 && indexed () && order_.size () == n)
   {
     auto visit = [&] (std::uint32_t i, double e) {
-      const double r = radii_.empty () ? 0.0 : static_cast<double> (radii_[i]);
-      if (e <= radius + std::sqrt (2.0) * r + kRadiusSlack)
+      if (e <= radius + std::sqrt (2.0) * coveringRadius (i) + kRadiusSlack)
         sum += bound (i);
     };
     visitWithin (0, n, q.sqrt_p, radius + std::sqrt (2.0) * max_radius_, visit);

@@ -193,6 +193,12 @@ private:
     return spreads_.empty () ? 0.0 : static_cast<double> (spreads_[i]);
   }
 
+  double
+  coveringRadius (std::size_t i) const
+  {
+    return radii_.empty () ? 0.0 : static_cast<double> (radii_[i]);
+  }
+
   /// weight * exp(-j^2 / (2 sigma^2)): prototype i's term of a kernel sum at divergence j.
   double
   term (std::size_t i, double j, double inv_two_sigma2) const

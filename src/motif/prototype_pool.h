@@ -9,6 +9,10 @@
 
 #include <pcl_shape_motif/common.h>
 
+#include "common/binary_io.h"
+#include "common/description_rows.h"
+
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -56,6 +60,21 @@ struct PrototypePool
 private:
   std::unordered_map<std::string, std::uint32_t> index_;
 };
+
+/// Reads stored prototype rows of \a bins each (a pool, or an unpooled
+/// set) as rows of kDescriptionSize, checking every value is finite and >= 0.
+inline std::vector<float>
+readPrototypeRows (BinaryReader& r, std::size_t bins, const char* what)
+{
+  const auto stored = r.readVector<float> (what);
+  if (stored.size () % bins != 0)
+    throw FormatError (std::string ("length of ") + what + " is not a multiple of " + std::to_string (bins));
+  auto rows = resizeRows (stored, bins, kDescriptionSize);
+  for (const auto x : rows)
+    if (!(x >= 0.0f) || !std::isfinite (x))
+      throw FormatError ("invalid prototype value");
+  return rows;
+}
 } // namespace internal
 } // namespace shape_motif
 } // namespace pcl
