@@ -27,9 +27,11 @@ namespace shape_motif
 {
 /// Header line of index.csv. The camera pose is camera-to-world (world: the
 /// supporting plane z = 0, z up, object centred on the origin): translation
-/// in metres and a unit quaternion with qw >= 0.
+/// in metres and a unit quaternion with qw >= 0. The last column, in double
+/// quotes, is the instance's shape parameters (SyntheticInstance::description),
+/// so that errors can be read against sizes, lids, poses.
 constexpr const char* kSyntheticIndexHeader = "file,category,instance,view,cam_tx,cam_ty,cam_tz,cam_qw,cam_qx,cam_qy,"
-                                              "cam_qz,visible_points,occluded_fraction,sensor";
+                                              "cam_qz,visible_points,occluded_fraction,sensor,description";
 
 /// File name of the manifest that marks a folder as a synthetic dataset.
 constexpr const char* kSyntheticManifestName = "synth_manifest.txt";

@@ -100,10 +100,10 @@ formatRow (const std::string& file, const SyntheticScan& s, const std::string& s
   if (q.w () < 0.0)
     q.coeffs () *= -1.0;
   char buf[512];
-  std::snprintf (buf, sizeof buf, "%s,%s,%d,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%zu,%.4f,%s\n", file.c_str (),
+  std::snprintf (buf, sizeof buf, "%s,%s,%d,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%zu,%.4f,%s,", file.c_str (),
                  shapeCategoryName (s.id.category).c_str (), s.id.instance, s.id.view, t.x (), t.y (), t.z (), q.w (),
                  q.x (), q.y (), q.z (), s.cloud->size (), s.occluded_fraction, sensor.c_str ());
-  return buf;
+  return buf + ("\"" + s.instance.description + "\"\n");
 }
 
 bool

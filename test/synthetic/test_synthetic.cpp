@@ -678,7 +678,11 @@ TEST (SyntheticDataset, SensorsMixedPerScanAndRecorded)
   std::getline (in, line);
   std::map<std::string, int> used;
   while (std::getline (in, line))
-    ++used[line.substr (line.find_last_of (',') + 1)];
+  {
+    // Column 14 (sensor) precedes the quoted description.
+    const std::string before = line.substr (0, line.find (",\""));
+    ++used[before.substr (before.find_last_of (',') + 1)];
+  }
   EXPECT_GT (used["kinect_v1"], 0);
   EXPECT_GT (used["active_stereo"], 0);
   EXPECT_EQ (used["kinect_v1"] + used["active_stereo"], 12);
@@ -733,7 +737,7 @@ TEST (SyntheticDataset, IndexColumnsMatchTheFiles)
   ASSERT_TRUE (std::getline (in, line));
   EXPECT_EQ (line, kSyntheticIndexHeader);
   const std::vector<std::string> header = split (line, ',');
-  ASSERT_EQ (header.size (), 14u);
+  ASSERT_EQ (header.size (), 15u);
   EXPECT_EQ (header[0], "file");
   EXPECT_EQ (header[1], "category");
   EXPECT_EQ (header[2], "instance");
@@ -741,11 +745,14 @@ TEST (SyntheticDataset, IndexColumnsMatchTheFiles)
   EXPECT_EQ (header[11], "visible_points");
   EXPECT_EQ (header[12], "occluded_fraction");
   EXPECT_EQ (header[13], "sensor");
+  EXPECT_EQ (header[14], "description");
+  SyntheticScanGenerator gen;
+  gen.setSeed (opt.seed);
   int rows = 0;
   while (std::getline (in, line))
   {
     const std::vector<std::string> f = split (line, ',');
-    ASSERT_EQ (f.size (), 14u) << line;
+    ASSERT_EQ (f.size (), 15u) << line;
     EXPECT_EQ (f[13], "kinect_v1");
     const int scan_in_category = rows % 5;
     const SyntheticScanId id = syntheticScanId (opt.categories[rows / 5], scan_in_category, 2);
@@ -754,6 +761,8 @@ TEST (SyntheticDataset, IndexColumnsMatchTheFiles)
     EXPECT_EQ (std::stoi (f[2]), id.instance);
     EXPECT_EQ (std::stoi (f[3]), id.view);
     EXPECT_EQ (f[0], f[1] + "/" + f[1] + "_" + f[2] + "_" + f[3] + ".pcd");
+    // The instance's shape parameters, quoted.
+    EXPECT_EQ (f[14], "\"" + gen.getInstance (id.category, id.instance).description + "\"");
     const double qn =
         std::hypot (std::hypot (std::stod (f[7]), std::stod (f[8])), std::hypot (std::stod (f[9]), std::stod (f[10])));
     EXPECT_NEAR (qn, 1.0, 1e-5);
