@@ -204,21 +204,6 @@ struct Scene
   Eigen::Vector3d viewpoint = Eigen::Vector3d::Zero ();
 };
 
-/// The VIEWPOINT origin of the PCD at \a path; zero when its header cannot be read.
-Eigen::Vector3d
-readViewpoint (const std::string& path)
-{
-  pcl::PCLPointCloud2 header;
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0, data_type = 0;
-  unsigned int data_idx = 0;
-  pcl::PCDReader reader;
-  if (reader.readHeader (path, header, origin, orientation, version, data_type, data_idx) == 0)
-    return origin.head<3> ().cast<double> ();
-  return Eigen::Vector3d::Zero ();
-}
-
 /// Loads the model and the scene. Returns -1 to go on, or the exit code (2)
 /// after a one-line message.
 int
@@ -240,7 +225,7 @@ loadInputs (const Options& o, Classifier& model, Scene& scene)
     return fail (kApp, err, kExitBadInput);
   if (scene.cloud->empty ())
     return fail (kApp, "'" + o.scene_path + "': no finite points", kExitBadInput);
-  scene.viewpoint = readViewpoint (o.scene_path);
+  scene.viewpoint = scene.cloud->sensor_origin_.head<3> ().cast<double> ();
   pcl::console::setVerbosityLevel (level);
   return -1;
 }
@@ -380,6 +365,8 @@ classifyCandidates (const Classifier& model, const pcl::PointCloud<pcl::PointXYZ
   {
     auto& cand = candidates[static_cast<std::size_t> (k)];
     auto part = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
+    part->sensor_origin_ = cloud.sensor_origin_; // its normals face the scene's sensor
+    part->sensor_orientation_ = cloud.sensor_orientation_;
     part->reserve (cand.indices.size ());
     for (const auto i : cand.indices)
       part->push_back (cloud[static_cast<std::size_t> (i)]);

@@ -25,7 +25,7 @@ geometryStats (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, double rad
 {
   Eigen::Vector4f c;
   pcl::compute3DCentroid (*cloud, c);
-  st.range = c.head<3> ().norm ();
+  st.range = (c.head<3> () - cloud->sensor_origin_.head<3> ()).norm ();
   Eigen::Matrix3f cov;
   pcl::computeCovarianceMatrixNormalized (*cloud, c, cov);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> es (cov);

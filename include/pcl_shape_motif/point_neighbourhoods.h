@@ -97,7 +97,8 @@ computePointNeighbourhoods (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& clou
 /// (made on \a cloud with a radius >= \a radius).
 /// They are the same numbers as
 /// pcl::NormalEstimation with a pcl::search::KdTree over the whole cloud,
-/// setRadiusSearch (radius) and the viewpoint at the origin (same neighbours in
+/// setRadiusSearch (radius) and its default viewpoint, the cloud's
+/// sensor_origin_ (same neighbours in
 /// the same order, PCL's own covariance, eigen and flip code). A point with
 /// fewer than 3 neighbours, or not finite, gets a NaN normal and curvature.
 /// Returns false (PCL_ERROR, \a normals cleared) when the lists do not cover

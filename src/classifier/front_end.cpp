@@ -127,6 +127,9 @@ sampleCandidate (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::PointCl
     *out.normals = std::move (finite_normals);
     out.labels = std::move (finite_labels);
   }
+  // The sensor pose travels with the points: the normals face the sensor.
+  out.cloud->sensor_origin_ = cloud.sensor_origin_;
+  out.cloud->sensor_orientation_ = cloud.sensor_orientation_;
   if (out.cloud->size () < 3)
   {
     PCL_ERROR ("%s Only %zu points remain after the %.4f m voxel grid.\n", kClass, out.cloud->size (), used_leaf);

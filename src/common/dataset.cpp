@@ -256,6 +256,13 @@ loadObjectCloud (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud,
   unsigned int data_idx = 0;
   if (reader.readHeader (path, blob, origin, orientation, version, data_type, data_idx) < 0)
     return fail (error, where + "not a PCD file (unreadable header)");
+  // The normals face the VIEWPOINT's position; its rotation is only kept.
+  if (!origin.head<3> ().allFinite ())
+    return fail (error, where + "the VIEWPOINT position is not finite");
+  origin.w () = 0.f;
+  if (!orientation.coeffs ().allFinite () || orientation.norm () < 1e-6f)
+    orientation = Eigen::Quaternionf::Identity ();
+  orientation.normalize ();
   if (reader.read (path, blob) < 0)
     return fail (error, where + "truncated or corrupt PCD data");
 
@@ -297,6 +304,9 @@ loadObjectCloud (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud,
   cloud.width = static_cast<std::uint32_t> (cloud.size ());
   cloud.height = 1;
   cloud.is_dense = true;
+  // The VIEWPOINT: the sensor pose in the cloud's frame (normals face it).
+  cloud.sensor_origin_ = origin;
+  cloud.sensor_orientation_ = orientation;
   return true;
 }
 

@@ -45,12 +45,23 @@ loadLabeledScene (const std::string& path, pcl::PointCloud<pcl::PointXYZRGBL>& s
   pcl::PCDReader reader;
   // Read the header first: PCDReader logs and fails on garbage, but it does not
   // say which fields are missing.
-  if (reader.read (path, blob) < 0)
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0;
+  if (reader.read (path, blob, origin, orientation, version) < 0)
   {
     if (error)
       *error = "'" + path + "' is not a readable PCD file";
     return false;
   }
+  if (!origin.head<3> ().allFinite ())
+  {
+    if (error)
+      *error = "'" + path + "': the VIEWPOINT position is not finite";
+    return false;
+  }
+  if (!orientation.coeffs ().allFinite () || orientation.norm () < 1e-6f)
+    orientation = Eigen::Quaternionf::Identity ();
   bool has_x = false, has_y = false, has_z = false, has_label = false;
   for (const auto& f : blob.fields)
   {
@@ -66,6 +77,10 @@ loadLabeledScene (const std::string& path, pcl::PointCloud<pcl::PointXYZRGBL>& s
     return false;
   }
   pcl::fromPCLPointCloud2 (blob, scene);
+  // The sensor pose in the scene's frame: the objects cut from it keep it.
+  scene.sensor_origin_ = origin;
+  scene.sensor_origin_.w () = 0.f;
+  scene.sensor_orientation_ = orientation.normalized ();
   return true;
 }
 

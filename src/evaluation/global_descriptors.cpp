@@ -392,6 +392,8 @@ finitePoints (const pcl::PointCloud<pcl::PointXYZ>& cloud)
   out->width = static_cast<std::uint32_t> (out->size ());
   out->height = 1;
   out->is_dense = true;
+  out->sensor_origin_ = cloud.sensor_origin_;
+  out->sensor_orientation_ = cloud.sensor_orientation_;
   return out;
 }
 
@@ -414,7 +416,8 @@ computeVfhSignature (const pcl::PointCloud<pcl::PointXYZ>& cloud, Eigen::VectorX
   ne.setInputCloud (pts);
   ne.setSearchMethod (tree);
   ne.setKSearch (std::min<int> (normal_k, static_cast<int> (pts->size ())));
-  ne.setViewPoint (0.0f, 0.0f, 0.0f);
+  const Eigen::Vector4f& vp = pts->sensor_origin_; // the sensor, as PCL's default
+  ne.setViewPoint (vp.x (), vp.y (), vp.z ());
   ne.compute (*normals);
   // VFH has no NaN policy: keep only points with a finite normal.
   pcl::IndicesPtr valid (new pcl::Indices);
@@ -429,7 +432,7 @@ computeVfhSignature (const pcl::PointCloud<pcl::PointXYZ>& cloud, Eigen::VectorX
   vfh.setInputNormals (normals);
   vfh.setIndices (valid);
   vfh.setSearchMethod (tree);
-  vfh.setViewPoint (0.0f, 0.0f, 0.0f);
+  vfh.setViewPoint (vp.x (), vp.y (), vp.z ());
   pcl::PointCloud<pcl::VFHSignature308> out;
   vfh.compute (out);
   if (out.size () != 1)

@@ -116,7 +116,8 @@ computeSacPrimitiveFeatures (const pcl::PointCloud<pcl::PointXYZ>& cloud, SacPri
   ne.setInputCloud (points);
   ne.setSearchMethod (tree);
   ne.setRadiusSearch (p.normal_radius);
-  ne.setViewPoint (0.0f, 0.0f, 0.0f);
+  const Eigen::Vector4f& vp = cloud.sensor_origin_; // the sensor, as PCL's default
+  ne.setViewPoint (vp.x (), vp.y (), vp.z ());
   ne.compute (*normals);
   pcl::IndicesPtr all (new pcl::Indices);
   pcl::IndicesPtr with_normal (new pcl::Indices);

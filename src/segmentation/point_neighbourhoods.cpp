@@ -61,6 +61,8 @@ computeNormalsFromNeighbourhoods (const pcl::PointCloud<pcl::PointXYZ>& cloud,
   // pcl::NormalEstimation's own per-point step (covariance, eigen33), on the
   // leading part of each sorted list: the neighbours a radius search returns.
   pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
+  // Oriented towards the sensor, as pcl::NormalEstimation does by default.
+  const Eigen::Vector4f vp = cloud.sensor_origin_;
   pcl::Indices nn;
   for (std::size_t i = 0; i < cloud.size (); ++i)
   {
@@ -78,7 +80,7 @@ computeNormalsFromNeighbourhoods (const pcl::PointCloud<pcl::PointXYZ>& cloud,
       normals.is_dense = false;
       continue;
     }
-    pcl::flipNormalTowardsViewpoint (cloud[i], 0.f, 0.f, 0.f, out.normal_x, out.normal_y, out.normal_z);
+    pcl::flipNormalTowardsViewpoint (cloud[i], vp.x (), vp.y (), vp.z (), out.normal_x, out.normal_y, out.normal_z);
   }
   return true;
 }

@@ -129,6 +129,49 @@ TEST_F (ShapeMotifHierarchyTest, SetInputCloudPathMatchesConstPath)
   EXPECT_EQ (a.responses, b.responses);
 }
 
+TEST_F (ShapeMotifHierarchyTest, CandidateInAnotherFrameWithItsSensorOriginGetsTheCameraFrameAnswer)
+{
+  // A user's clustering often hands candidates over in a robot's frame. The
+  // normals face the cloud's sensor_origin_, as pcl::NormalEstimation's do,
+  // so a 2.5D view moved there with its sensor origin is described as in the
+  // camera frame. The move here is a translation by whole 5 mm voxels, so that
+  // the voxel grid keeps its cells and their order; it puts the view behind
+  // the frame's origin, where a sensor assumed at the origin would see the
+  // surface from the back (what pcl::transformPointCloud leaves: it does not
+  // move sensor_origin_).
+  SyntheticScanGenerator gen;
+  const Eigen::Vector3f t (0.1f, -0.3f, -1.6f);
+  double largest = 0.0, largest_without_origin = 0.0;
+  int views = 0;
+  for (const ShapeCategory c : {ShapeCategory::BOX, ShapeCategory::BALL, ShapeCategory::CAN})
+    for (int inst = 0; inst < 2; ++inst)
+    {
+      SyntheticScan scan;
+      ASSERT_TRUE (gen.generate ({c, inst, 0}, scan));
+      auto moved = std::make_shared<Cloud> ();
+      for (const auto& p : *scan.cloud)
+        moved->push_back (pcl::PointXYZ (p.x + t.x (), p.y + t.y (), p.z + t.z ()));
+      ShapeMotifResult camera, without_origin, with_origin;
+      ASSERT_TRUE (model_->classify (scan.cloud, camera));
+      ASSERT_TRUE (model_->classify (moved, without_origin));
+      moved->sensor_origin_.head<3> () = t;
+      ASSERT_TRUE (model_->classify (moved, with_origin));
+      EXPECT_EQ (with_origin.label, camera.label) << scan.instance.description;
+      EXPECT_EQ (with_origin.segments, camera.segments) << scan.instance.description;
+      for (std::size_t k = 0; k < camera.responses.size (); ++k)
+      {
+        largest = std::max (largest, std::abs (with_origin.responses[k] - camera.responses[k]));
+        largest_without_origin =
+            std::max (largest_without_origin, std::abs (without_origin.responses[k] - camera.responses[k]));
+      }
+      ++views;
+    }
+  std::cout << "largest response change of " << views << " moved views: " << largest << " with the sensor origin, "
+            << largest_without_origin << " without\n";
+  EXPECT_LT (largest, 1e-3);
+  EXPECT_GT (largest_without_origin, 0.05);
+}
+
 TEST_F (ShapeMotifHierarchyTest, SaveLoadRoundTripGivesIdenticalResponses)
 {
   const std::string path = tempPath ("roundtrip.smh");

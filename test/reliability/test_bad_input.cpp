@@ -483,6 +483,28 @@ TEST (DatasetBadInput, FilesAndFolders)
   EXPECT_FALSE (loadObjectCloud (dir + "/missing.pcd", cloud, labels, &err));
   EXPECT_TRUE (loadObjectCloud (dir + "/full.pcd", cloud, labels, &err)) << err;
   EXPECT_EQ (cloud.size (), box->size ());
+  // The VIEWPOINT is the sensor pose the normals face: kept.
+  auto seen = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> (*box);
+  seen->sensor_origin_ = Eigen::Vector4f (0.5f, -1.f, 2.f, 0.f);
+  seen->sensor_orientation_ = Eigen::Quaternionf (Eigen::AngleAxisf (0.3f, Eigen::Vector3f::UnitY ()));
+  ASSERT_EQ (pcl::io::savePCDFileBinary (dir + "/seen.pcd", *seen), 0);
+  ASSERT_TRUE (loadObjectCloud (dir + "/seen.pcd", cloud, labels, &err)) << err;
+  EXPECT_TRUE (cloud.sensor_origin_.isApprox (seen->sensor_origin_));
+  EXPECT_TRUE (cloud.sensor_orientation_.isApprox (seen->sensor_orientation_));
+  {
+    std::ifstream f (dir + "/seen.pcd", std::ios::binary);
+    std::string b ((std::istreambuf_iterator<char> (f)), {});
+    const std::size_t at = b.find ("VIEWPOINT");
+    ASSERT_NE (at, std::string::npos);
+    b.replace (at, b.find ('\n', at) - at, "VIEWPOINT nan 0 0 1 0 0 0");
+    writeText (dir + "/nanview.pcd", b);
+  }
+  // PCDReader does not parse "nan" there (the origin stays 0): the loaded
+  // origin is finite either way.
+  if (loadObjectCloud (dir + "/nanview.pcd", cloud, labels, &err))
+    EXPECT_TRUE (cloud.sensor_origin_.allFinite ());
+  else
+    EXPECT_NE (err.find ("VIEWPOINT"), std::string::npos) << err;
 
   // Dataset folders.
   const std::string ds = dir + "/ds";

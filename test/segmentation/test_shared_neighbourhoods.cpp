@@ -14,6 +14,7 @@
 
 #include "common/test_shapes.h"
 
+#include <pcl/common/centroid.h>
 #include <pcl/features/fpfh.h>
 #include <pcl/features/normal_3d.h>
 #include <pcl/search/kdtree.h>
@@ -130,6 +131,39 @@ TEST (PointNeighbourhoods, ListsAreTheKdTreesAnswer)
       EXPECT_TRUE (sameBits (nbh.sqr_distances[i][j], d2[j]));
     }
   }
+}
+
+TEST (PointNeighbourhoods, NormalsFaceTheCloudsSensorOrigin)
+{
+  // As pcl::NormalEstimation's default: oriented towards sensor_origin_.
+  // The same box seen from a sensor moved behind it gets the opposite normals.
+  const Cloud::Ptr cloud = box ();
+  PointNeighbourhoods nbh;
+  ASSERT_TRUE (computePointNeighbourhoods (cloud, 0.03, nbh));
+  Normals at_origin, behind;
+  ASSERT_TRUE (computeNormalsFromNeighbourhoods (*cloud, nbh, 0.015f, at_origin));
+  Eigen::Vector4f centroid;
+  pcl::compute3DCentroid (*cloud, centroid);
+  const Cloud::Ptr moved (new Cloud (*cloud));
+  moved->sensor_origin_ = Eigen::Vector4f (2.f * centroid.x (), 2.f * centroid.y (), 2.f * centroid.z (), 0.f);
+  ASSERT_TRUE (computeNormalsFromNeighbourhoods (*moved, nbh, 0.015f, behind));
+  const Normals ref = pclNormals (moved, 0.015f);
+  std::size_t flipped = 0, finite = 0;
+  for (std::size_t i = 0; i < cloud->size (); ++i)
+  {
+    EXPECT_TRUE (sameBits (behind[i].normal_x, ref[i].normal_x)) << "point " << i;
+    EXPECT_TRUE (sameBits (behind[i].normal_z, ref[i].normal_z)) << "point " << i;
+    if (!std::isfinite (at_origin[i].normal_x))
+      continue;
+    ++finite;
+    const Eigen::Vector3f to_origin = -(*cloud)[i].getVector3fMap ();
+    EXPECT_GE (at_origin[i].getNormalVector3fMap ().dot (to_origin), 0.f) << "point " << i;
+    const Eigen::Vector3f to_sensor = moved->sensor_origin_.head<3> () - (*cloud)[i].getVector3fMap ();
+    EXPECT_GE (behind[i].getNormalVector3fMap ().dot (to_sensor), 0.f) << "point " << i;
+    flipped += at_origin[i].getNormalVector3fMap ().dot (behind[i].getNormalVector3fMap ()) < 0.f;
+  }
+  ASSERT_GT (finite, 0u);
+  EXPECT_GT (flipped, finite / 2);
 }
 
 TEST (PointNeighbourhoods, NormalsEqualPclNormalEstimationBitForBit)

@@ -38,6 +38,9 @@ copyXYZ (const pcl::PointCloud<PointT>& in)
   for (std::size_t i = 0; i < in.size (); ++i)
     (*out)[i].getVector3fMap () = in[i].getVector3fMap ();
   out->is_dense = false; // let kd-trees skip NaN points
+  out->header = in.header;
+  out->sensor_origin_ = in.sensor_origin_; // normals face the sensor
+  out->sensor_orientation_ = in.sensor_orientation_;
   return out;
 }
 

@@ -32,6 +32,9 @@ toXYZ (const pcl::PointCloud<PointT>& cloud, const pcl::Indices* indices)
     (*out)[i].z = p.z;
   }
   out->is_dense = false;
+  out->header = cloud.header;
+  out->sensor_origin_ = cloud.sensor_origin_; // normals face the sensor
+  out->sensor_orientation_ = cloud.sensor_orientation_;
   return out;
 }
 } // namespace internal
