@@ -1,5 +1,7 @@
 #include <pcl_shape_motif/dataset.h>
 
+#include "pcd_viewpoint.h"
+
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
@@ -257,12 +259,8 @@ loadObjectCloud (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud,
   if (reader.readHeader (path, blob, origin, orientation, version, data_type, data_idx) < 0)
     return fail (error, where + "not a PCD file (unreadable header)");
   // The normals face the VIEWPOINT's position; its rotation is only kept.
-  if (!origin.head<3> ().allFinite ())
+  if (!internal::usableViewpoint (origin, orientation))
     return fail (error, where + "the VIEWPOINT position is not finite");
-  origin.w () = 0.f;
-  if (!orientation.coeffs ().allFinite () || orientation.norm () < 1e-6f)
-    orientation = Eigen::Quaternionf::Identity ();
-  orientation.normalize ();
   if (reader.read (path, blob) < 0)
     return fail (error, where + "truncated or corrupt PCD data");
 

@@ -1,6 +1,8 @@
 #include <pcl_shape_motif/dataset.h>
 #include <pcl_shape_motif/labeled_scene.h>
 
+#include "pcd_viewpoint.h"
+
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
@@ -54,14 +56,12 @@ loadLabeledScene (const std::string& path, pcl::PointCloud<pcl::PointXYZRGBL>& s
       *error = "'" + path + "' is not a readable PCD file";
     return false;
   }
-  if (!origin.head<3> ().allFinite ())
+  if (!internal::usableViewpoint (origin, orientation))
   {
     if (error)
       *error = "'" + path + "': the VIEWPOINT position is not finite";
     return false;
   }
-  if (!orientation.coeffs ().allFinite () || orientation.norm () < 1e-6f)
-    orientation = Eigen::Quaternionf::Identity ();
   bool has_x = false, has_y = false, has_z = false, has_label = false;
   for (const auto& f : blob.fields)
   {
@@ -79,8 +79,7 @@ loadLabeledScene (const std::string& path, pcl::PointCloud<pcl::PointXYZRGBL>& s
   pcl::fromPCLPointCloud2 (blob, scene);
   // The sensor pose in the scene's frame: the objects cut from it keep it.
   scene.sensor_origin_ = origin;
-  scene.sensor_origin_.w () = 0.f;
-  scene.sensor_orientation_ = orientation.normalized ();
+  scene.sensor_orientation_ = orientation;
   return true;
 }
 
