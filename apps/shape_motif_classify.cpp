@@ -27,8 +27,8 @@ main (int argc, char** argv)
                                 "its size resemble the training objects', in [0, 1]) is below the model's learned\n"
                                 "threshold is labelled unknown; its responses are still given.\n"
                                 "Every candidate is segmented by the model's own front end; a `label` field is\n"
-                                "ignored unless --segments-from-label is given. Points may be in any frame: the\n"
-                                "normals face the file's VIEWPOINT, the sensor's position in that frame.\n"
+                                "ignored unless --segments-from-label is given. Points may be in any frame: each\n"
+                                "is described in the frame of its sensor, the file's VIEWPOINT.\n"
                                 "Exit codes: 0 ok, 2 bad usage or input (any file), 1 other failure.\nOptions");
   // clang-format off
   opts.add_options ()

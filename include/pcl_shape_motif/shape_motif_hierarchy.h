@@ -154,7 +154,9 @@ struct ShapeMotifTimings
 /// One object candidate as the front end describes it.
 struct ObjectDescription
 {
-  /// The downsampled cloud the segments index.
+  /// The downsampled cloud the segments index, in the candidate's frame
+  /// (described in its sensor's frame: sensor_origin_ and
+  /// sensor_orientation_ of the input, where the normals face the sensor).
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;
   /// Number of over-segmentation patches before Alg. 1.
   std::size_t patches = 0;

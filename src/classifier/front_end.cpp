@@ -74,14 +74,26 @@ sampleCandidate (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::PointCl
   pcl::PointCloud<pcl::Normal> finite_normals;
   std::vector<std::uint32_t> finite_labels;
   finite.reserve (cloud.size ());
+  // Everything is described in the sensor's frame, where the training scans
+  // are: the normals face the sensor and the grids (this voxel grid, the
+  // over-segmentation's seeds) follow its axes, whatever the caller's frame.
+  out.sensor_pose = Eigen::Translation3f (cloud.sensor_origin_.head<3> ()) * cloud.sensor_orientation_.normalized ();
+  const bool moved = !out.sensor_pose.matrix ().isIdentity (0.f);
+  const Eigen::Affine3f to_sensor = out.sensor_pose.inverse (Eigen::Isometry);
   for (std::size_t i = 0; i < cloud.size (); ++i)
   {
     const auto& p = cloud[i];
     if (!std::isfinite (p.x) || !std::isfinite (p.y) || !std::isfinite (p.z))
       continue;
     finite.push_back (p);
+    if (moved)
+      finite.back ().getVector3fMap () = to_sensor * p.getVector3fMap ();
     if (normals)
+    {
       finite_normals.push_back ((*normals)[i]);
+      if (moved)
+        finite_normals.back ().getNormalVector3fMap () = to_sensor.linear () * (*normals)[i].getNormalVector3fMap ();
+    }
     if (labels)
       finite_labels.push_back ((*labels)[i]);
   }
@@ -127,9 +139,6 @@ sampleCandidate (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::PointCl
     *out.normals = std::move (finite_normals);
     out.labels = std::move (finite_labels);
   }
-  // The sensor pose travels with the points: the normals face the sensor.
-  out.cloud->sensor_origin_ = cloud.sensor_origin_;
-  out.cloud->sensor_orientation_ = cloud.sensor_orientation_;
   if (out.cloud->size () < 3)
   {
     PCL_ERROR ("%s Only %zu points remain after the %.4f m voxel grid.\n", kClass, out.cloud->size (), used_leaf);

@@ -15,6 +15,8 @@
 
 #include <pcl/common/time.h> // pcl::StopWatch
 
+#include <Eigen/Geometry>
+
 #include <cstdint>
 #include <vector>
 
@@ -43,7 +45,11 @@ private:
 /// with the given normals and segment labels carried along.
 struct SampledCandidate
 {
+  /// The points in the sensor's frame (the camera frame: sensor at the
+  /// origin, looking along z), as the training scans are.
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;
+  /// Sensor frame -> the caller's frame (the input's sensor pose).
+  Eigen::Affine3f sensor_pose = Eigen::Affine3f::Identity ();
   /// The given normals on the grid; empty when none were given.
   pcl::PointCloud<pcl::Normal>::Ptr normals;
   /// The given segment labels on the grid; empty when none were given.
@@ -51,7 +57,9 @@ struct SampledCandidate
 };
 
 /// Finite points of \a cloud (NaN points of organized clouds, sensor
-/// dropouts removed), then the voxel grid of \a leaf (0: none). When the
+/// dropouts removed), moved into the sensor's frame (\a cloud's
+/// sensor_origin_ and sensor_orientation_, with the given normals), then
+/// the voxel grid of \a leaf (0: none). When the
 /// grid leaves more than \a point_budget (0: no budget), the leaf grows by
 /// sqrt(points / point_budget), at least by 10 %, until they fit. \a normals
 /// and \a labels are optional, one per point of \a cloud.

@@ -711,6 +711,14 @@ ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
   out.timings.fpfh_ms += search_ms;
   out.cloud = sampled.cloud;
   out.extents = pcaExtents (*out.cloud, out.central_extents);
+  if (!sampled.sensor_pose.matrix ().isIdentity (0.f))
+  {
+    // Described in the sensor's frame; handed back in the caller's.
+    for (auto& p : *out.cloud)
+      p.getVector3fMap () = sampled.sensor_pose * p.getVector3fMap ();
+    out.cloud->sensor_origin_ = cloud->sensor_origin_;
+    out.cloud->sensor_orientation_ = cloud->sensor_orientation_;
+  }
 
   if (dictionary_.isTrained ())
   {

@@ -8,6 +8,7 @@
 #include <pcl_shape_motif/shape_motif_hierarchy.h>
 #include <pcl_shape_motif/synthetic_scan.h>
 
+#include <pcl/common/centroid.h>
 #include <pcl/point_types.h>
 
 #include <algorithm>
@@ -129,20 +130,33 @@ TEST_F (ShapeMotifHierarchyTest, SetInputCloudPathMatchesConstPath)
   EXPECT_EQ (a.responses, b.responses);
 }
 
-TEST_F (ShapeMotifHierarchyTest, CandidateInAnotherFrameWithItsSensorOriginGetsTheCameraFrameAnswer)
+TEST_F (ShapeMotifHierarchyTest, CandidateInAnotherFrameWithItsSensorPoseIsDescribedAsInTheCameraFrame)
 {
   // A user's clustering often hands candidates over in a robot's frame. The
-  // normals face the cloud's sensor_origin_, as pcl::NormalEstimation's do,
-  // so a 2.5D view moved there with its sensor origin is described as in the
-  // camera frame. The move here is a translation by whole 5 mm voxels, so that
-  // the voxel grid keeps its cells and their order; it puts the view behind
-  // the frame's origin, where a sensor assumed at the origin would see the
-  // surface from the back (what pcl::transformPointCloud leaves: it does not
-  // move sensor_origin_).
+  // front end works in the sensor's frame (the input's sensor_origin_ and
+  // sensor_orientation_), where the training scans are: the normals face the
+  // sensor and the grids follow its axes. A 2.5D view moved by a rigid
+  // motion together with its sensor pose is described as in the camera
+  // frame up to float rounding (which moves the odd point on a cell wall into
+  // the next cell, and region growing follows), and gets the same label. The
+  // motion puts the view behind the frame's origin, where a sensor assumed at
+  // the origin (what pcl::transformPointCloud leaves: it does not move
+  // sensor_origin_) sees the surface from the back.
   SyntheticScanGenerator gen;
-  const Eigen::Vector3f t (0.1f, -0.3f, -1.6f);
-  double largest = 0.0, largest_without_origin = 0.0;
-  int views = 0;
+  Eigen::Affine3f robot = Eigen::Affine3f::Identity ();
+  robot.translate (Eigen::Vector3f (0.13f, -0.41f, -1.27f));
+  robot.rotate (Eigen::AngleAxisf (0.7f, Eigen::Vector3f (1.f, 2.f, -0.5f).normalized ()));
+  // Largest relative change of a segment's description sum (1: other segments).
+  auto change = [] (const ObjectDescription& a, const ObjectDescription& b) {
+    if (a.graph.description_sums.size () != b.graph.description_sums.size ())
+      return 1.0;
+    double worst = 0.0;
+    for (std::size_t s = 0; s < a.graph.description_sums.size (); ++s)
+      worst = std::max (worst, (a.graph.description_sums[s] - b.graph.description_sums[s]).norm () /
+                                   a.graph.description_sums[s].norm ());
+    return worst;
+  };
+  std::vector<double> with_pose_change, without_pose_change;
   for (const ShapeCategory c : {ShapeCategory::BOX, ShapeCategory::BALL, ShapeCategory::CAN})
     for (int inst = 0; inst < 2; ++inst)
     {
@@ -150,26 +164,36 @@ TEST_F (ShapeMotifHierarchyTest, CandidateInAnotherFrameWithItsSensorOriginGetsT
       ASSERT_TRUE (gen.generate ({c, inst, 0}, scan));
       auto moved = std::make_shared<Cloud> ();
       for (const auto& p : *scan.cloud)
-        moved->push_back (pcl::PointXYZ (p.x + t.x (), p.y + t.y (), p.z + t.z ()));
-      ShapeMotifResult camera, without_origin, with_origin;
-      ASSERT_TRUE (model_->classify (scan.cloud, camera));
-      ASSERT_TRUE (model_->classify (moved, without_origin));
-      moved->sensor_origin_.head<3> () = t;
-      ASSERT_TRUE (model_->classify (moved, with_origin));
-      EXPECT_EQ (with_origin.label, camera.label) << scan.instance.description;
-      EXPECT_EQ (with_origin.segments, camera.segments) << scan.instance.description;
-      for (std::size_t k = 0; k < camera.responses.size (); ++k)
       {
-        largest = std::max (largest, std::abs (with_origin.responses[k] - camera.responses[k]));
-        largest_without_origin =
-            std::max (largest_without_origin, std::abs (without_origin.responses[k] - camera.responses[k]));
+        pcl::PointXYZ q;
+        q.getVector3fMap () = robot * p.getVector3fMap ();
+        moved->push_back (q);
       }
-      ++views;
+      ObjectDescription camera, without_pose, with_pose;
+      ASSERT_TRUE (model_->describe (scan.cloud, camera));
+      ASSERT_TRUE (model_->describe (moved, without_pose));
+      moved->sensor_origin_.head<3> () = robot.translation ();
+      moved->sensor_orientation_ = Eigen::Quaternionf (robot.rotation ());
+      ASSERT_TRUE (model_->describe (moved, with_pose));
+      with_pose_change.push_back (change (camera, with_pose));
+      without_pose_change.push_back (change (camera, without_pose));
+      // Handed back in the caller's frame: where the camera's points are, moved.
+      Eigen::Vector4f c_camera, c_moved;
+      pcl::compute3DCentroid (*camera.cloud, c_camera);
+      pcl::compute3DCentroid (*with_pose.cloud, c_moved);
+      EXPECT_LT ((c_moved.head<3> () - robot * c_camera.head<3> ()).norm (), 1e-3f) << scan.instance.description;
+      ShapeMotifResult a, b;
+      ASSERT_TRUE (model_->classify (scan.cloud, a));
+      ASSERT_TRUE (model_->classify (moved, b));
+      EXPECT_EQ (a.label, b.label) << scan.instance.description;
     }
-  std::cout << "largest response change of " << views << " moved views: " << largest << " with the sensor origin, "
-            << largest_without_origin << " without\n";
-  EXPECT_LT (largest, 1e-3);
-  EXPECT_GT (largest_without_origin, 0.05);
+  std::sort (with_pose_change.begin (), with_pose_change.end ());
+  std::sort (without_pose_change.begin (), without_pose_change.end ());
+  const double median = with_pose_change[with_pose_change.size () / 2];
+  std::cout << "relative change of the segment descriptions of " << with_pose_change.size () << " moved views: median "
+            << median << " with the sensor pose, at least " << without_pose_change[0] << " without\n";
+  EXPECT_LT (median, 0.15);                // measured 0.08
+  EXPECT_GT (without_pose_change[0], 0.3); // measured 0.48
 }
 
 TEST_F (ShapeMotifHierarchyTest, SaveLoadRoundTripGivesIdenticalResponses)
