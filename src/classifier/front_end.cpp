@@ -77,6 +77,14 @@ sampleCandidate (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::PointCl
   // Everything is described in the sensor's frame, where the training scans
   // are: the normals face the sensor and the grids (this voxel grid, the
   // over-segmentation's seeds) follow its axes, whatever the caller's frame.
+  if (!cloud.sensor_origin_.head<3> ().allFinite () || !cloud.sensor_orientation_.coeffs ().allFinite () ||
+      cloud.sensor_orientation_.norm () < 1e-6f)
+  {
+    PCL_ERROR ("%s The candidate's sensor pose (sensor_origin_, sensor_orientation_) is not finite or its rotation is "
+               "zero.\n",
+               kClass);
+    return false;
+  }
   out.sensor_pose = Eigen::Translation3f (cloud.sensor_origin_.head<3> ()) * cloud.sensor_orientation_.normalized ();
   const bool moved = !out.sensor_pose.matrix ().isIdentity (0.f);
   const Eigen::Affine3f to_sensor = out.sensor_pose.inverse (Eigen::Isometry);

@@ -115,6 +115,24 @@ TEST_F (TrainedModel, EmptyAllNaNAndFewerThanThreeFinitePointsAreRejected)
     expectUnknown (r);
 }
 
+TEST_F (TrainedModel, SensorPoseThatIsNotFiniteIsRejected)
+{
+  // The front end works in the sensor's frame: a pose it cannot invert is bad
+  // input, not a cloud of NaN points.
+  std::mt19937 rng (3);
+  auto box = test::makeBox (rng, test::reliabilityGrid ());
+  ShapeMotifResult r;
+  ASSERT_TRUE (model_->classify (box, r));
+  auto nan_origin = std::make_shared<Cloud> (*box);
+  nan_origin->sensor_origin_.x () = NAN;
+  EXPECT_FALSE (model_->classify (nan_origin, r));
+  expectUnknown (r);
+  auto zero_rotation = std::make_shared<Cloud> (*box);
+  zero_rotation->sensor_orientation_ = Eigen::Quaternionf (0.f, 0.f, 0.f, 0.f);
+  EXPECT_FALSE (model_->classify (zero_rotation, r));
+  expectUnknown (r);
+}
+
 TEST_F (TrainedModel, NormalsOfAnotherSizeAndNaNNormals)
 {
   const auto& box = clouds_[0];
