@@ -258,7 +258,7 @@ loadObjectCloud (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud,
   unsigned int data_idx = 0;
   if (reader.readHeader (path, blob, origin, orientation, version, data_type, data_idx) < 0)
     return fail (error, where + "not a PCD file (unreadable header)");
-  // The normals face the VIEWPOINT's position; its rotation is only kept.
+  // The VIEWPOINT is the sensor pose the front end describes the candidate in.
   if (!internal::usableViewpoint (origin, orientation))
     return fail (error, where + "the VIEWPOINT position is not finite");
   if (reader.read (path, blob) < 0)
@@ -302,7 +302,7 @@ loadObjectCloud (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud,
   cloud.width = static_cast<std::uint32_t> (cloud.size ());
   cloud.height = 1;
   cloud.is_dense = true;
-  // The VIEWPOINT: the sensor pose in the cloud's frame (normals face it).
+  // The VIEWPOINT: the sensor pose in the cloud's frame.
   cloud.sensor_origin_ = origin;
   cloud.sensor_orientation_ = orientation;
   return true;

@@ -9,9 +9,10 @@ namespace shape_motif
 {
 namespace internal
 {
-/// Makes a PCD VIEWPOINT usable as a cloud's sensor pose: w = 0 for the
-/// position (as PCDReader gives it), a unit rotation (identity when the header's
-/// is zero or not finite: only the position is used, by the normals).
+/// Makes a PCD VIEWPOINT usable as a cloud's sensor pose (the front end
+/// describes a candidate in that frame): w = 0 for the position (as PCDReader
+/// gives it), a unit rotation (identity when the header's is zero or not
+/// finite).
 /// \return false when the position is not finite
 inline bool
 usableViewpoint (Eigen::Vector4f& origin, Eigen::Quaternionf& orientation)

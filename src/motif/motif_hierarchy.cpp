@@ -739,13 +739,14 @@ MotifHierarchy::serialize (internal::BinaryWriter& w, internal::PrototypePool* p
   const auto& d = *d_;
   const std::size_t num_labels = d.objects.size ();
   const bool condensed = internal::condenses (d);
-  // A pool's rows have their own bins.
+  // A pool's rows have their own bins: only an unpooled hierarchy looks.
   std::size_t bins = kFpfhBins;
-  for (const auto& lv : d.levels)
-    for (const auto& v : lv.vertices)
-      for (const auto& set : v.prototypes)
-        if (!pool && bins == kFpfhBins)
-          bins = internal::storedBins (set.sqrt_values);
+  if (!pool)
+    for (const auto& lv : d.levels)
+      for (const auto& v : lv.vertices)
+        for (const auto& set : v.prototypes)
+          if (bins == kFpfhBins)
+            bins = internal::storedBins (set.sqrt_values);
   // The oldest version that holds the hierarchy.
   const std::uint32_t version = pool ? kPooledHierarchyVersion : bins != kFpfhBins ? 4u : condensed ? 3u : 2u;
   w.write<std::uint32_t> (kHierarchyTag);
