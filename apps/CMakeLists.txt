@@ -17,6 +17,7 @@ target_link_libraries(shape_motif_apps_common PUBLIC pcl_shape_motif Boost::prog
 target_include_directories(shape_motif_apps_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 add_library(shape_motif_apps_eval STATIC
   common/shape_motif_method.cpp
+  common/incremental_curve.cpp
   common/eval_methods.cpp)
 target_link_libraries(shape_motif_apps_eval PUBLIC shape_motif_apps_common pcl_shape_motif::evaluation
                       PRIVATE OpenMP::OpenMP_CXX)

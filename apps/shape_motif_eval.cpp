@@ -3,6 +3,7 @@
 
 #include "common/app_util.h"
 #include "common/eval_methods.h"
+#include "common/incremental_curve.h"
 
 #include <pcl/console/print.h>
 
@@ -118,7 +119,7 @@ printCalibrationAndRejection (const ev::EvaluationReport& report)
 /// The command line; an optional string is unset when its flag is not given.
 struct Options
 {
-  std::optional<std::string> dataset, methods, report, html, extra_test, unknown, extra_train;
+  std::optional<std::string> dataset, methods, report, html, extra_test, unknown, extra_train, incremental;
   std::string levels_text;
   std::size_t repetitions = 5;
   double test_fraction = 0.25;
@@ -177,6 +178,7 @@ parseOptions (int argc, char** argv, const std::string& all_names, Options& opt)
     ("skip-bad-files", "skip unreadable object files with a warning instead of failing")
     ("verbose", "show PCL's errors and warnings (RANSAC's degenerate samples, undescribed segments, ...)")
     ("segments-from-label", "use a file's `label` field as pre-computed segments (default: every object is over-segmented by the front end and a label field is ignored)")
+    ("incremental-curve", po::value<std::string> (), "shape_motif: with --extra-test, the paper's incremental learning as a curve: each repetition's model learns K extra-test objects per category from one half of the extra-test scenes (scene = file name up to its last '_') and labels the other half, for every K of the list (e.g. 1,3,10; 0 is always measured)")
     ("group-by-scene", "keep the objects of one scene on one side of every split: the scene of <scene>_<object>.pcd (the names shape_motif_extract writes) is the file name up to its last '_'");
   // clang-format on
   po::variables_map vm;
@@ -189,6 +191,7 @@ parseOptions (int argc, char** argv, const std::string& all_names, Options& opt)
   opt.extra_test = optionalString (vm, "extra-test");
   opt.unknown = optionalString (vm, "unknown");
   opt.extra_train = optionalString (vm, "extra-train");
+  opt.incremental = optionalString (vm, "incremental-curve");
   opt.levels_text = vm["description-levels"].as<std::string> ();
   opt.repetitions = vm["repetitions"].as<std::size_t> ();
   opt.test_fraction = vm["test-fraction"].as<double> ();
@@ -424,21 +427,73 @@ buildMethods (const Options& opt, const std::vector<MethodEntry>& registry, cons
   return -1;
 }
 
-/// Per main object, the id of its scene: the file name up to its last '_'.
+/// The scene of an object file: its name up to the last '_' (the names
+/// shape_motif_extract writes, <scene>_<object>.pcd), numbered in order of
+/// appearance in \a scene_ids.
+std::size_t
+sceneId (const std::string& path, std::map<std::string, std::size_t>& scene_ids)
+{
+  const std::string name = path.substr (path.find_last_of ('/') + 1);
+  const auto us = name.find_last_of ('_');
+  const std::string scene = us == std::string::npos ? name : name.substr (0, us);
+  return scene_ids.emplace (scene, scene_ids.size ()).first->second;
+}
+
+/// Per main object, the id of its scene.
 std::vector<std::size_t>
 sceneGroups (const Datasets& ds)
 {
   std::map<std::string, std::size_t> scene_ids;
   std::vector<std::size_t> groups;
   for (std::size_t i = 0; i < ds.main_objects; ++i)
-  {
-    const auto& o = ds.main.objects[i];
-    const std::string name = o.path.substr (o.path.find_last_of ('/') + 1);
-    const auto us = name.find_last_of ('_');
-    const std::string scene = us == std::string::npos ? name : name.substr (0, us);
-    groups.push_back (scene_ids.emplace (scene, scene_ids.size ()).first->second);
-  }
+    groups.push_back (sceneId (ds.main.objects[i].path, scene_ids));
   return groups;
+}
+
+/// --incremental-curve: the extra-test objects of a training category that
+/// the front end described, with their scenes; checked before the methods
+/// run, so that a curve that cannot be drawn fails at once. Returns -1 to go
+/// on, or the exit code.
+int
+makeIncrementalSetup (const Options& opt, const Datasets& ds, const EvalContext& ctx, const ev::EvaluationSetup& setup,
+                      const std::vector<ev::Method::Ptr>& methods, IncrementalSetup& inc)
+{
+  if (!opt.incremental)
+    return -1;
+  std::vector<unsigned> ks;
+  if (!parseLevels (*opt.incremental, ks) || std::find (ks.begin (), ks.end (), 0u) != ks.end ())
+    return fail (kApp,
+                 "--incremental-curve '" + *opt.incremental +
+                     "' is not a list of distinct object counts from 1 to 999 like 1,3,10",
+                 kExitBadInput);
+  std::sort (ks.begin (), ks.end ());
+  if (!opt.extra_test)
+    return fail (kApp, "--incremental-curve learns extra-test objects: give --extra-test DIR", kExitBadInput);
+  bool have_shape_motif = false;
+  for (const auto& m : methods)
+    have_shape_motif = have_shape_motif || dynamic_cast<ShapeMotifMethod*> (m.get ()) != nullptr;
+  if (!have_shape_motif || !ctx.front)
+    return fail (kApp, "--incremental-curve needs the shape_motif method", kExitBadInput);
+  inc.objects_per_category.assign (ks.begin (), ks.end ());
+  inc.num_categories = setup.num_categories;
+  inc.seed = opt.seed;
+  std::map<std::string, std::size_t> scene_ids;
+  for (std::size_t j = 0; j < setup.extra_objects.size (); ++j)
+  {
+    const std::size_t id = setup.extra_objects[j];
+    if (setup.extra_labels[j] < 0 || (j < setup.extra_unknown.size () && setup.extra_unknown[j]) || !ctx.front->ok[id])
+      continue;
+    inc.objects.push_back (id);
+    inc.labels.push_back (static_cast<std::size_t> (setup.extra_labels[j]));
+    inc.scenes.push_back (sceneId (ds.extra.objects[j].path, scene_ids));
+  }
+  std::vector<ev::Split> halves;
+  std::string error;
+  if (!incrementalHalves (inc, setup.splits.size (), halves, &error))
+    return fail (
+        kApp, "--incremental-curve: the extra-test objects of training categories cannot be halved by scene: " + error,
+        kExitBadInput);
+  return -1;
 }
 
 /// The protocol's input: the splits of the main objects (with the
@@ -651,6 +706,36 @@ addResponseSpaces (ev::EvaluationReport& report, std::size_t num_categories, std
   }
 }
 
+/// The --incremental-curve table: mean accuracy per category (smallest to
+/// largest run) against the objects added per category.
+void
+printIncrementalCurve (const ev::IncrementalCurve& curve)
+{
+  const std::size_t runs = curve.overall.empty () ? 0 : curve.overall.front ().size ();
+  std::printf ("incremental learning of extra-test objects (%zu runs, scene-disjoint halves; mean, smallest - largest "
+               "run):\n  added per category",
+               runs);
+  for (const auto& c : curve.categories)
+    std::printf (" | %-27s", c.c_str ());
+  std::printf (" | %-27s | labels changed\n", "all");
+  auto cell = [] (const std::vector<double>& r) {
+    const ev::Spread s = ev::spreadOverRuns (r);
+    std::printf (" | %6s (%6s - %6s)", pct (s.mean).c_str (), pct (s.min).c_str (), pct (s.max).c_str ());
+  };
+  for (std::size_t p = 0; p < curve.objects_per_category.size (); ++p)
+  {
+    std::printf ("  %18zu", curve.objects_per_category[p]);
+    for (const auto& a : curve.accuracy)
+      cell (a[p]);
+    cell (curve.overall[p]);
+    std::printf (" | %zu\n", curve.labels_changed[p]);
+  }
+  for (std::size_t c = 0; c < curve.learn_objects.size (); ++c)
+    if (curve.learn_objects[c] < curve.objects_per_category.back ())
+      std::printf ("  (%s: a learning half held only %zu objects; larger counts add them all)\n",
+                   curve.categories[c].c_str (), curve.learn_objects[c]);
+}
+
 /// --report (JSON) then --html (the JSON's content plus the response spaces).
 /// Returns -1 when written, or the exit code.
 int
@@ -701,6 +786,12 @@ main (int argc, char** argv)
   ev::EvaluationSetup setup;
   if (const int code = makeSetup (opt, ds, setup, notes); code >= 0)
     return code;
+  IncrementalSetup incremental;
+  if (const int code = makeIncrementalSetup (opt, ds, ctx, setup, methods, incremental); code >= 0)
+    return code;
+  for (const auto& m : methods)
+    if (auto* smm = dynamic_cast<ShapeMotifMethod*> (m.get ()))
+      smm->setKeepModels (opt.incremental.has_value ());
 
   ev::EvaluationReport report = makeReport (opt, ds, setup, ctx, notes);
   std::vector<std::string> hierarchy_lines;
@@ -717,6 +808,18 @@ main (int argc, char** argv)
   for (const auto& l : hierarchy_lines)
     std::printf ("%s\n", l.c_str ());
   printLevelTable (report);
+  if (opt.incremental)
+  {
+    for (const auto& m : methods)
+      if (auto* smm = dynamic_cast<ShapeMotifMethod*> (m.get ()))
+      {
+        std::string error;
+        if (!incrementalCurve (smm->repetitionModels (), *ctx.front, incremental, ds.main.categories,
+                               report.incremental, &error))
+          return fail (kApp, "--incremental-curve: " + error, kExitFailure);
+      }
+    printIncrementalCurve (report.incremental);
+  }
   if (const int code = writeReports (opt, ds, setup, report); code >= 0)
     return code;
   return kExitOk;

@@ -4,7 +4,10 @@
 # paper's evaluation protocol with every method, print the error table and
 # write the JSON and HTML reports. Every method's models trained on the
 # synthetic splits also classify the committed real fixture (96 Kinect objects
-# from mOSD, test/data/mosd_objects): the "extra-test" column and lines.
+# from mOSD, test/data/mosd_objects): the "extra-test" column and lines. The
+# shape_motif models also learn 1, 3 and 10 of those real objects per category
+# (the paper's incremental learning) from half of the fixture's scenes and
+# label the other half: the incremental-learning curve.
 # Usage: bash cmake/run_default.sh [BUILD_DIR]
 set -euo pipefail
 build=${1:-build}
@@ -14,7 +17,7 @@ mkdir -p "$out"
 "$build/apps/shape_motif_synth" --out "$out/dataset" --threads 2 --preview "$out/dataset_preview.png"
 "$build/apps/shape_motif_synth" --out "$out/unknown" --unknown 10 --threads 2
 "$build/apps/shape_motif_eval" --dataset "$out/dataset" --threads 2 \
-  --extra-test "$here/test/data/mosd_objects" --unknown "$out/unknown" \
+  --extra-test "$here/test/data/mosd_objects" --unknown "$out/unknown" --incremental-curve 1,3,10 \
   --report "$out/report.json" --html "$out/report.html"
 echo "dataset preview: $out/dataset_preview.png"
 echo "JSON report:     $out/report.json"

@@ -65,6 +65,8 @@ ShapeMotifMethod::train (const std::vector<std::size_t>& objects, const std::vec
   }
   // The accuracy is that of the labels; rejection is measured on its own.
   model_->setFamiliarityThreshold (0.0);
+  if (keep_models_)
+    repetition_models_.push_back (model_->toBytes ());
   if (word_distributions_.empty ())
   {
     const nlohmann::json summary = trainingSummary (*model_, train, y);

@@ -77,6 +77,21 @@ public:
   std::vector<std::pair<unsigned, double>>
   hierarchyErrors () const;
 
+  /// Keep the bytes of every repetition's trained model (for the
+  /// incremental-learning curve); off by default.
+  void
+  setKeepModels (bool keep)
+  {
+    keep_models_ = keep;
+  }
+
+  /// The model of each repetition so far (toBytes), when kept.
+  const std::vector<std::string>&
+  repetitionModels () const
+  {
+    return repetition_models_;
+  }
+
   const std::vector<ev::WordDistribution>&
   wordDistributions () const
   {
@@ -108,5 +123,7 @@ private:
   std::vector<std::vector<Cell>> cells_;
   std::vector<Cell> single_;
   std::vector<ev::WordDistribution> word_distributions_;
+  bool keep_models_ = false;
+  std::vector<std::string> repetition_models_;
 };
 } // namespace shape_motif_apps

@@ -265,6 +265,61 @@ rocCurve (const RejectionSummary& r)
   return UnitPlot::frame ("unknown objects accepted", "correctly labelled accepted", body.str ());
 }
 
+/// Accuracy (mean line, min-max bar over the runs) per category against the
+/// objects added per category; the points are evenly spaced, labelled by k.
+std::string
+incrementalPlot (const IncrementalCurve& curve, const std::vector<std::string>& categories)
+{
+  constexpr int kLeft = 44, kTop = 12, kWidth = 260, kHeight = 200;
+  const std::size_t points = curve.objects_per_category.size ();
+  auto x = [&] (std::size_t p) {
+    return kLeft + 20.0 + (kWidth - 40.0) * (points > 1 ? double (p) / (points - 1) : 0.5);
+  };
+  auto y = [&] (double v) { return kTop + kHeight * (1.0 - v); };
+  std::ostringstream s;
+  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << kLeft + kWidth + 16 << "' height='" << kTop + kHeight + 40
+    << "' font-family='sans-serif' font-size='11'>";
+  for (int t = 0; t <= 4; ++t)
+    s << "<line x1='" << kLeft << "' y1='" << fmt ("%.1f", y (t / 4.0)) << "' x2='" << kLeft + kWidth << "' y2='"
+      << fmt ("%.1f", y (t / 4.0)) << "' stroke='#eee'/><text x='" << kLeft - 4 << "' y='"
+      << fmt ("%.1f", y (t / 4.0) + 4) << "' text-anchor='end' fill='#555'>" << fmt ("%.2g", t / 4.0) << "</text>";
+  for (std::size_t p = 0; p < points; ++p)
+    s << "<text x='" << fmt ("%.1f", x (p)) << "' y='" << kTop + kHeight + 13 << "' text-anchor='middle' fill='#555'>"
+      << curve.objects_per_category[p] << "</text>";
+  s << "<rect x='" << kLeft << "' y='" << kTop << "' width='" << kWidth << "' height='" << kHeight
+    << "' fill='none' stroke='#888'/>";
+  auto line = [&] (const std::vector<std::vector<double>>& runs, const std::string& colour, const std::string& name,
+                   double dx, bool dashed) {
+    std::ostringstream pts;
+    for (std::size_t p = 0; p < points && p < runs.size (); ++p)
+    {
+      const Spread sp = spreadOverRuns (runs[p]);
+      if (!std::isfinite (sp.mean))
+        continue;
+      pts << fmt ("%.1f", x (p) + dx) << "," << fmt ("%.1f", y (sp.mean)) << " ";
+      s << "<line x1='" << fmt ("%.1f", x (p) + dx) << "' y1='" << fmt ("%.1f", y (sp.min)) << "' x2='"
+        << fmt ("%.1f", x (p) + dx) << "' y2='" << fmt ("%.1f", y (sp.max)) << "' stroke='" << colour
+        << "' stroke-width='2' stroke-opacity='0.5'/><circle cx='" << fmt ("%.1f", x (p) + dx) << "' cy='"
+        << fmt ("%.1f", y (sp.mean)) << "' r='3' fill='" << colour << "'><title>" << esc (name) << ", "
+        << curve.objects_per_category[p] << " added: " << pct (sp.mean) << " (" << pct (sp.min) << " - " << pct (sp.max)
+        << ")</title></circle>";
+    }
+    s << "<polyline points='" << pts.str () << "' fill='none' stroke='" << colour << "' stroke-width='1.5'"
+      << (dashed ? " stroke-dasharray='4 3'" : "") << "/>";
+  };
+  for (std::size_t c = 0; c < curve.categories.size () && c < curve.accuracy.size (); ++c)
+  {
+    const auto it = std::find (categories.begin (), categories.end (), curve.categories[c]);
+    const std::size_t index = static_cast<std::size_t> (it - categories.begin ());
+    line (curve.accuracy[c], categoryColor (index), curve.categories[c], 3.0 * (double (c) + 1.0), false);
+  }
+  line (curve.overall, "#222", "all", 0.0, true);
+  s << "<text x='" << kLeft + kWidth / 2 << "' y='" << kTop + kHeight + 30
+    << "' text-anchor='middle'>real objects added per category</text><text x='12' y='" << kTop + kHeight / 2
+    << "' text-anchor='middle' transform='rotate(-90 12 " << kTop + kHeight / 2 << ")'>held-out accuracy</text></svg>";
+  return s.str ();
+}
+
 std::string
 wordBars (const WordDistribution& wd, std::size_t num_categories)
 {
@@ -526,6 +581,36 @@ toHtml (const EvaluationReport& report)
         << pct (1.0 - r.rejected_other) << "</td></tr></table></div>";
     }
     h << "</div>\n";
+  }
+
+  const IncrementalCurve& inc = report.incremental;
+  if (!inc.objects_per_category.empty ())
+  {
+    const std::size_t runs = inc.overall.empty () ? 0 : inc.overall.front ().size ();
+    h << "<h2>Extra-test objects added by incremental learning</h2>\n<p class='note'>In each of " << runs
+      << " runs the model of one repetition learns k extra-test objects per category (the paper's incremental "
+         "learning) from one half of the extra-test scenes and labels the objects of the other half ("
+      << inc.held_out_objects
+      << " held-out objects over all runs). Lines: mean accuracy; bars: smallest to largest run; dashed: all "
+         "categories.</p><div class='row'><div>"
+      << incrementalPlot (inc, report.categories) << "</div><div><table class='t'><tr><th>added per category</th>";
+    for (const auto& c : inc.categories)
+      h << "<th>" << esc (c) << "</th>";
+    h << "<th>all</th><th>labels changed</th></tr>";
+    for (std::size_t p = 0; p < inc.objects_per_category.size (); ++p)
+    {
+      h << "<tr><td>" << inc.objects_per_category[p] << "</td>";
+      for (std::size_t c = 0; c < inc.accuracy.size (); ++c)
+        h << "<td>" << pct (p < inc.accuracy[c].size () ? spreadOverRuns (inc.accuracy[c][p]).mean : NAN) << "</td>";
+      h << "<td>" << pct (p < inc.overall.size () ? spreadOverRuns (inc.overall[p]).mean : NAN) << "</td><td>"
+        << (p < inc.labels_changed.size () ? inc.labels_changed[p] : 0) << "</td></tr>";
+    }
+    h << "</table>";
+    for (std::size_t c = 0; c < inc.learn_objects.size () && c < inc.categories.size (); ++c)
+      if (inc.learn_objects[c] < inc.objects_per_category.back ())
+        h << "<p class='warn'>" << esc (inc.categories[c]) << ": a learning half held only " << inc.learn_objects[c]
+          << " objects; larger k add them all</p>";
+    h << "</div></div>\n";
   }
 
   if (!report.levels.empty ())

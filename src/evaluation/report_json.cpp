@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace pcl
@@ -87,6 +88,43 @@ rejectionJson (const RejectionSummary& r)
           {"roc", roc}};
 }
 
+json
+spreadJson (const std::vector<std::vector<double>>& points)
+{
+  json mean = json::array (), lo = json::array (), hi = json::array ();
+  for (const auto& runs : points)
+  {
+    const Spread s = spreadOverRuns (runs);
+    mean.push_back (number (s.mean));
+    lo.push_back (number (s.min));
+    hi.push_back (number (s.max));
+  }
+  return {{"mean", mean}, {"min", lo}, {"max", hi}};
+}
+
+json
+incrementalJson (const IncrementalCurve& curve)
+{
+  if (curve.objects_per_category.empty ())
+    return json::object ();
+  json accuracy = json::object (), learn = json::object ();
+  for (std::size_t c = 0; c < curve.categories.size (); ++c)
+  {
+    if (c < curve.accuracy.size ())
+      accuracy[curve.categories[c]] = spreadJson (curve.accuracy[c]);
+    if (c < curve.learn_objects.size ())
+      learn[curve.categories[c]] = curve.learn_objects[c];
+  }
+  return {{"objects_per_category", curve.objects_per_category},
+          {"runs", curve.overall.empty () ? 0 : curve.overall.front ().size ()},
+          {"categories", curve.categories},
+          {"accuracy", accuracy},
+          {"overall", spreadJson (curve.overall)},
+          {"labels_changed", curve.labels_changed},
+          {"learn_objects", learn},
+          {"held_out_objects", curve.held_out_objects}};
+}
+
 std::size_t
 sum (const std::vector<std::size_t>& v)
 {
@@ -96,6 +134,26 @@ sum (const std::vector<std::size_t>& v)
   return s;
 }
 } // namespace
+
+Spread
+spreadOverRuns (const std::vector<double>& runs)
+{
+  Spread s;
+  double total = 0.0;
+  std::size_t n = 0;
+  for (const double v : runs)
+  {
+    if (!std::isfinite (v))
+      continue;
+    total += v;
+    s.min = n == 0 ? v : std::min (s.min, v);
+    s.max = n == 0 ? v : std::max (s.max, v);
+    ++n;
+  }
+  if (n > 0)
+    s.mean = total / static_cast<double> (n);
+  return s;
+}
 
 std::string
 toJson (const EvaluationReport& report)
@@ -161,6 +219,7 @@ toJson (const EvaluationReport& report)
     extra["methods"] = em;
   }
   j["extra_test"] = extra;
+  j["incremental"] = incrementalJson (report.incremental);
   return j.dump (2) + "\n";
 }
 

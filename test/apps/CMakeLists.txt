@@ -20,6 +20,12 @@ if(TARGET shape_motif_synth AND TARGET shape_motif_train AND TARGET shape_motif_
     SHAPE_MOTIF_PIPELINE_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/pipeline_apps_work")
 endif()
 
+# The halves and the learning order of shape_motif_eval --incremental-curve.
+if(TARGET shape_motif_apps_eval)
+  shape_motif_add_gtest(test_incremental_curve test_incremental_curve.cpp)
+  target_link_libraries(test_incremental_curve PRIVATE shape_motif_apps_eval)
+endif()
+
 # The ensemble beats every single hierarchy on the default synthetic dataset
 # (the paper's claim; ~4 min: the whole default evaluation of shape_motif).
 if(TARGET shape_motif_synth AND TARGET shape_motif_eval)

@@ -4,7 +4,8 @@
 // ensemble (Eq. 4) beats every one of its hierarchies alone (Eq. 3), and that
 // its error stays far below the 18 % the paper's sigma = 0.025 gave here.
 // The same models classify the committed real fixture (96 mOSD Kinect objects,
-// x y z only): the synthetic-to-real figure must not regress.
+// x y z only): the synthetic-to-real figure must not regress, nor the
+// incremental-learning curve on it.
 // About 4 minutes on 2 cores: the front end describes 2 014 objects.
 #include <gtest/gtest.h>
 
@@ -42,7 +43,8 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
              0);
   ASSERT_EQ (run (PCL_SHAPE_MOTIF_APP_EVAL,
                   {"--dataset", work + "/ds", "--methods", "shape_motif", "--threads", "2", "--extra-test",
-                   SHAPE_MOTIF_REAL_FIXTURE, "--unknown", work + "/unknown", "--report", work + "/report.json"},
+                   SHAPE_MOTIF_REAL_FIXTURE, "--unknown", work + "/unknown", "--incremental-curve", "1,3,10",
+                   "--report", work + "/report.json"},
                   work + "/eval.log"),
              0);
   std::ifstream in (work + "/report.json");
@@ -93,5 +95,19 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
   EXPECT_GE (rejection.at ("rejected_unknown").get<double> (), 0.95);
   EXPECT_GE (rejection.at ("auc").get<double> (), 0.97);
   EXPECT_LE (sm.at ("calibration").at ("ece").get<double> (), 0.05);
+
+  // The incremental-learning curve on the fixture (README, "Real objects
+  // added to training"): the synthetic models on held-out halves, and real
+  // objects learned never cost more than 2 points.
+  const auto& curve = report.at ("incremental");
+  ASSERT_EQ (curve.at ("objects_per_category"), nlohmann::json ({0, 1, 3, 10}));
+  EXPECT_EQ (curve.at ("runs"), 5);
+  EXPECT_EQ (curve.at ("categories"), nlohmann::json ({"box", "can"}));
+  EXPECT_GE (curve.at ("accuracy").at ("box").at ("mean")[0].get<double> (), 0.95);
+  EXPECT_GE (curve.at ("accuracy").at ("can").at ("mean")[0].get<double> (), 0.86);
+  const auto& overall = curve.at ("overall").at ("mean");
+  for (std::size_t p = 1; p < overall.size (); ++p)
+    EXPECT_GE (overall[p].get<double> (), overall[0].get<double> () - 0.02)
+        << "after learning " << curve["objects_per_category"][p];
   pcl::shape_motif::test::removeTree (work);
 }

@@ -347,6 +347,66 @@ TEST_F (PipelineApps, EvalExtraTrainJoinsTheTrainingSideOnly)
   EXPECT_EQ (runForExitCode (kEval, {"--dataset", ds, "--extra-train", kWork + "/missing"}, &out, &err), 2);
 }
 
+TEST_F (PipelineApps, EvalIncrementalCurveLearnsExtraTestObjects)
+{
+  // Extra-test objects: other instances of the same categories (another
+  // seed), 4 scenes (instances) of 3 views each per category.
+  const std::string ds = kWork + "/ds", real = kWork + "/curve_real";
+  std::string out, err;
+  ASSERT_EQ (runForExitCode (kSynth, {"--out", real, "--scans-per-category", "12", "--instances-per-category", "4",
+                                      "--categories", "box,ball,can", "--seed", "5", "--threads", "2"}),
+             0);
+  auto curveOf = [&] (const std::string& threads, const std::string& name) {
+    EXPECT_EQ (runForExitCode (kEval,
+                               {"--dataset", ds, "--methods", "shape_motif", "--repetitions", "2", "--extra-test", real,
+                                "--incremental-curve", "4,1", "--threads", threads, "--report", kWork + "/" + name,
+                                "--html", kWork + "/" + name + ".html"},
+                               &out, &err),
+               0)
+        << err;
+    return nlohmann::json::parse (slurp (kWork + "/" + name))["incremental"];
+  };
+  const auto curve = curveOf ("2", "curve.json");
+  ASSERT_FALSE (curve.empty ());
+  EXPECT_EQ (curve["objects_per_category"], nlohmann::json ({0, 1, 4}));
+  EXPECT_EQ (curve["runs"], 2);
+  EXPECT_EQ (curve["categories"], nlohmann::json ({"ball", "box", "can"}));
+  // Half of the 36 objects (by scene) are held out in each of the 2 runs.
+  EXPECT_GE (curve["held_out_objects"].get<int> (), 2 * 12);
+  EXPECT_LE (curve["held_out_objects"].get<int> (), 2 * 24);
+  for (const auto& c : {"ball", "box", "can"})
+  {
+    EXPECT_EQ (curve["learn_objects"][c].get<int> () % 3, 0) << "whole scenes of 3 views";
+    for (const auto& v : curve["accuracy"][c]["mean"])
+      EXPECT_TRUE (v.get<double> () >= 0.0 && v.get<double> () <= 1.0);
+  }
+  EXPECT_EQ (curve["labels_changed"][0], 0);
+  // The learned objects move labels: without learning every point would be
+  // the first (the model is trained on 6 objects per category; 4 more of other
+  // instances change some held-out labels, deterministically).
+  EXPECT_GT (curve["labels_changed"][2].get<int> (), 0);
+  EXPECT_NE (curve["overall"]["mean"][0], curve["overall"]["mean"][2]);
+  // Deterministic whatever the thread count.
+  EXPECT_EQ (curveOf ("1", "curve1.json"), curve);
+  EXPECT_NE (slurp (kWork + "/curve.json.html").find ("added by incremental learning"), std::string::npos);
+  EXPECT_NE (out.find ("incremental learning of extra-test objects"), std::string::npos);
+
+  // Bad usage: exit 2 before any method runs, nothing written.
+  for (const auto& bad :
+       {std::vector<std::string>{"--incremental-curve", "1,3"},
+        std::vector<std::string>{"--extra-test", real, "--incremental-curve", "0,3"},
+        std::vector<std::string>{"--extra-test", real, "--incremental-curve", "three"},
+        std::vector<std::string>{"--extra-test", real, "--incremental-curve", "1,1"},
+        std::vector<std::string>{"--extra-test", real, "--incremental-curve", "1", "--methods", "esf_nn"}})
+  {
+    std::vector<std::string> args{"--dataset", ds, "--report", kWork + "/bad_curve.json"};
+    args.insert (args.end (), bad.begin (), bad.end ());
+    EXPECT_EQ (runForExitCode (kEval, args, &out, &err), 2) << bad.back ();
+    EXPECT_NE (err.find ("--incremental-curve"), std::string::npos) << err;
+    EXPECT_FALSE (exists (kWork + "/bad_curve.json"));
+  }
+}
+
 TEST_F (PipelineApps, IncrementalLearningEqualsMergingAShard)
 {
   // train(A) + incremental(B) must give the model merge(train(A), shard(B)) gives:

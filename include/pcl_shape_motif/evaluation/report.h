@@ -28,7 +28,11 @@
 ///                                  "confusion": [[rates over the training categories;
 ///                                                 extra objects mapped by category name,
 ///                                                 unmatched ones not counted]],
-///                                  "confusion_counts": [[...]], "objects"}}}}
+///                                  "confusion_counts": [[...]], "objects"}}},
+///  "incremental": {} or {"objects_per_category": [k, ...], "runs", "categories": [...],
+///                        "accuracy": {category: {"mean", "min", "max": [one per k]}},
+///                        "overall": {"mean", "min", "max"}, "labels_changed": [one per k],
+///                        "learn_objects": {category: n}, "held_out_objects"}}
 
 #include <pcl_shape_motif/evaluation/calibration.h>
 #include <pcl_shape_motif/evaluation/method.h>
@@ -37,6 +41,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -84,6 +89,44 @@ struct ResponseSpace
   std::vector<bool> extra;
 };
 
+/// Real accuracy against real objects added by incremental learning (the
+/// paper's): in run r the model trained on repetition r's split learns k
+/// extra-test objects per category, drawn from one half of the extra-test
+/// scenes, and classifies the objects of the other half. k = 0 is the model
+/// as trained; a larger k adds objects to the smaller k's.
+struct IncrementalCurve
+{
+  /// k of each point, ascending, 0 first; empty = no curve.
+  std::vector<std::size_t> objects_per_category;
+  /// The curves: the training categories of the held-out objects.
+  std::vector<std::string> categories;
+  /// accuracy[c][p][r]: share of run r's held-out objects of categories[c]
+  /// labelled right after objects_per_category[p] objects per category were added.
+  std::vector<std::vector<std::vector<double>>> accuracy;
+  /// overall[p][r]: the same over every held-out object of those categories.
+  std::vector<std::vector<double>> overall;
+  /// labels_changed[p]: held-out labels (all runs) that differ from those at k = 0.
+  std::vector<std::size_t> labels_changed;
+  /// learn_objects[c]: the fewest objects of categories[c] a run's learning
+  /// half held (a larger k adds all of them).
+  std::vector<std::size_t> learn_objects;
+  std::size_t held_out_objects = 0; ///< Held-out objects, summed over the runs.
+};
+
+/// Mean, smallest and largest value of a figure over runs.
+struct Spread
+{
+  double mean = std::numeric_limits<double>::quiet_NaN (); ///< Mean over the finite values.
+  double min = std::numeric_limits<double>::quiet_NaN ();  ///< Smallest finite value.
+  double max = std::numeric_limits<double>::quiet_NaN ();  ///< Largest finite value.
+};
+
+/// The Spread of \a runs; NaN entries (no object in that run) are skipped.
+/// \param[in] runs one value per run
+/// \return mean, min and max of the finite values (all NaN when there is none)
+PCL_SHAPE_MOTIF_EXPORT Spread
+spreadOverRuns (const std::vector<double>& runs);
+
 /// Everything toJson and toHtml write: the protocol, the result of every
 /// method and the optional figures.
 struct EvaluationReport
@@ -98,6 +141,8 @@ struct EvaluationReport
   /// Extra-test dataset; empty name = none.
   std::string extra_dataset;
   std::vector<std::string> extra_categories; ///< Category names of the extra-test dataset.
+  /// Incremental learning of extra-test objects (empty objects_per_category: none).
+  IncrementalCurve incremental;
   /// HTML only.
   std::vector<WordDistribution> word_distributions;
   std::vector<ResponseSpace> response_spaces; ///< HTML only: the stimuli-response spaces to plot.
