@@ -45,6 +45,9 @@ struct SyntheticDatasetOptions
   std::uint64_t seed = 1;          ///< seed of every draw (SyntheticScanGenerator::setSeed)
   std::vector<ShapeCategory> categories = allShapeCategories (); ///< categories to write, each at most once
   double occlusion = 0.3;                                        ///< maximum occluded fraction, in [0, 0.9]
+  /// Maximum share of the object's image box an image border cuts away, in
+  /// [0, 0.9] (SyntheticScanGenerator::setMaxBorderCut; 0: none).
+  double border_cut = 0.0;
   /// Camera distance to the object centre [m] and elevation [rad] ranges.
   double min_distance = 0.6, max_distance = 1.5; ///< largest camera distance [m], >= min_distance and <= 20
   /// smallest camera elevation [rad], > 0

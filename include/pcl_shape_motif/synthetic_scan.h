@@ -227,6 +227,8 @@ struct PCL_SHAPE_MOTIF_EXPORT SyntheticScan
   Eigen::Isometry3d camera_pose = Eigen::Isometry3d::Identity ();
   /// Fraction of the object's visible pixels hidden by the occluder (0 if none).
   double occluded_fraction = 0.0;
+  /// Share of the object's image box cut away by an image border (0 if none).
+  double border_cut = 0.0;
 };
 
 /// Renders synthetic OSCD-like scans. All methods are const and thread-safe;
@@ -274,6 +276,25 @@ public:
   getMaxOcclusion () const
   {
     return max_occlusion_;
+  }
+
+  /// Upper bound of the share of the object's image box an image border may
+  /// cut away: half of the views are cut at one side (left, right, top or
+  /// bottom, drawn), by a uniform share in (0, max] of the box's width or
+  /// height, as when the object lies at the edge of the camera's view.
+  /// 0 (default) disables.
+  /// \param[in] fraction the bound, in [0, 0.9]
+  void
+  setMaxBorderCut (double fraction)
+  {
+    max_border_cut_ = fraction;
+  }
+  /// Upper bound of the share of the object's image box an image border may cut away.
+  /// \return the bound
+  double
+  getMaxBorderCut () const
+  {
+    return max_border_cut_;
   }
 
   /// Camera distance to the object centre (m), default [0.6, 1.5].
@@ -381,6 +402,7 @@ private:
 
   std::uint64_t seed_ = 1;
   double max_occlusion_ = 0.3;
+  double max_border_cut_ = 0.0;
   double min_distance_ = 0.6, max_distance_ = 1.5;
   double min_elevation_ = 0.17453292519943295, max_elevation_ = 1.2217304763960306;
   KinectIntrinsics intrinsics_;

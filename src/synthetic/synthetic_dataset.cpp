@@ -262,6 +262,11 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
     error = "the occlusion must be in [0, 0.9] (got " + std::to_string (opt.occlusion) + ")";
     return SyntheticDatasetStatus::BAD_INPUT;
   }
+  if (!(opt.border_cut >= 0.0 && opt.border_cut <= 0.9))
+  {
+    error = "the border cut must be in [0, 0.9] (got " + std::to_string (opt.border_cut) + ")";
+    return SyntheticDatasetStatus::BAD_INPUT;
+  }
   if (!(opt.min_distance > 0.0 && opt.max_distance >= opt.min_distance && opt.max_distance <= 20.0))
   {
     error = "the camera distance range must satisfy 0 < min <= max <= 20 m";
@@ -388,6 +393,7 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
   {
     gens[i].setSeed (opt.seed);
     gens[i].setMaxOcclusion (opt.occlusion);
+    gens[i].setMaxBorderCut (opt.border_cut);
     gens[i].setDistanceRange (opt.min_distance, opt.max_distance);
     gens[i].setElevationRange (opt.min_elevation, opt.max_elevation);
     gens[i].setIntrinsics (sensors[i].intrinsics);
@@ -504,6 +510,7 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
            << "scans_per_category=" << opt.scans_per_category << "\n"
            << "instances_per_category=" << opt.instances_per_category << "\n"
            << "occlusion=" << opt.occlusion << "\n"
+           << (opt.border_cut > 0.0 ? "border_cut=" + std::to_string (opt.border_cut) + "\n" : std::string ())
            << (unknowns ? "unknown_per_kind=" + std::to_string (opt.unknown_per_kind) + "\nunknown_kinds="
                         : "categories=");
   for (std::size_t i = 0; i < n_cat; ++i)

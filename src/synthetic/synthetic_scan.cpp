@@ -974,6 +974,43 @@ KinectNoiseModel::depthStep (double z, double focal) const
   return z * z / (focal * baseline) * disparity_step;
 }
 
+namespace
+{
+/// The image border at one side of the object (0 left, 1 right, 2 top, 3
+/// bottom): the points whose pixel lies beyond \a share of the visible
+/// pixels' extent from that side are dropped, as pixels outside the image
+/// (the others keep their depth and noise). Returns the share applied.
+double
+cutAtImageBorder (double share, int side, pcl::PointCloud<pcl::PointXYZ>& cloud,
+                  std::vector<std::pair<std::uint16_t, std::uint16_t>>& pixels)
+{
+  if (pixels.empty ())
+    return 0.0;
+  int lo = 1 << 30, hi = -1;
+  const bool along_u = side < 2;
+  for (const auto& p : pixels)
+  {
+    const int c = along_u ? p.first : p.second;
+    lo = std::min (lo, c);
+    hi = std::max (hi, c);
+  }
+  const double edge = (side % 2 == 0) ? lo + share * (hi - lo) : hi - share * (hi - lo);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < pixels.size (); ++i)
+  {
+    const int c = along_u ? pixels[i].first : pixels[i].second;
+    if ((side % 2 == 0) ? c < edge : c > edge)
+      continue;
+    cloud.points[kept] = cloud.points[i];
+    pixels[kept] = pixels[i];
+    ++kept;
+  }
+  cloud.resize (kept);
+  pixels.resize (kept);
+  return share;
+}
+} // namespace
+
 bool
 SyntheticScanGenerator::checkSettings (const std::string& method) const
 {
@@ -984,6 +1021,8 @@ SyntheticScanGenerator::checkSettings (const std::string& method) const
     problem = "the elevation range must satisfy 0 < min <= max < pi/2";
   else if (!(max_occlusion_ >= 0.0 && max_occlusion_ < 1.0))
     problem = "the maximum occlusion must be in [0, 1)";
+  else if (!(max_border_cut_ >= 0.0 && max_border_cut_ <= 0.9))
+    problem = "the maximum border cut must be in [0, 0.9]";
   else if (intrinsics_.width <= 0 || intrinsics_.height <= 0 || intrinsics_.width > 65535 ||
            intrinsics_.height > 65535 || !(intrinsics_.fx > 0.0) || !(intrinsics_.fy > 0.0))
     problem = "invalid intrinsics";
@@ -1062,6 +1101,11 @@ SyntheticScanGenerator::generate (const SyntheticScanId& id, SyntheticScan& scan
     const double occ_thick = view_rng.uniform (0.02, 0.05);
     const double occ_gap = view_rng.uniform (0.02, 0.08);
     const double occ_side = view_rng.chance (0.5) ? 1.0 : -1.0;
+    // Image-border draws: the last of the view stream, so that views without
+    // a cut are the views of before.
+    const bool cut_wanted = view_rng.chance (0.5);
+    const double cut_share = view_rng.uniform () * max_border_cut_;
+    const int cut_side = std::min (3, static_cast<int> (view_rng.uniform () * 4.0));
 
     // Keep the whole object in view: back off (beyond the range if need be) until it fits.
     Camera cam;
@@ -1076,7 +1120,6 @@ SyntheticScanGenerator::generate (const SyntheticScanId& id, SyntheticScan& scan
         distance *= 1.05;
     }
     scan.camera_pose = cam.pose;
-
     RenderInput in;
     in.object = &object;
     in.camera = cam;
@@ -1109,6 +1152,9 @@ SyntheticScanGenerator::generate (const SyntheticScanId& id, SyntheticScan& scan
     }
     RenderOutput out;
     render (intrinsics_, noise_, in, noise_rng, *scan.cloud, scan.pixels, out);
+    scan.border_cut = 0.0;
+    if (max_border_cut_ > 0.0 && cut_wanted && cut_share > 0.0)
+      scan.border_cut = cutAtImageBorder (cut_share, cut_side, *scan.cloud, scan.pixels);
     scan.occluded_fraction = out.object_pixels > 0
                                  ? static_cast<double> (out.occluded_pixels) / static_cast<double> (out.object_pixels)
                                  : 0.0;

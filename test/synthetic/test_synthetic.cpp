@@ -16,6 +16,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -527,6 +528,70 @@ TEST (SyntheticScan, OccluderHidesUpToTheLimit)
   EXPECT_GT (seen, 0);
 }
 
+TEST (SyntheticScan, ImageBorderCutsOneSideOfTheObject)
+{
+  SyntheticScanGenerator whole, cut;
+  cut.setMaxBorderCut (0.5);
+  int cut_views = 0;
+  for (int view = 0; view < 16; ++view)
+  {
+    SyntheticScan a, b;
+    ASSERT_TRUE (whole.generate ({ShapeCategory::CAN, 2, view}, a));
+    ASSERT_TRUE (cut.generate ({ShapeCategory::CAN, 2, view}, b));
+    EXPECT_EQ (a.border_cut, 0.0);
+    // The border never moves the camera, and a view it does not cut is the
+    // view of before, point for point.
+    EXPECT_TRUE (a.camera_pose.isApprox (b.camera_pose));
+    EXPECT_LE (b.border_cut, 0.5);
+    if (b.border_cut == 0.0)
+    {
+      EXPECT_EQ (a.pixels, b.pixels);
+      continue;
+    }
+    ++cut_views;
+    EXPECT_LT (b.cloud->size (), a.cloud->size ());
+    // The kept points are the uncut view's, in order: pixels outside the
+    // image, not a new rendering. One side of the pixel box moves in by the
+    // cut share; the opposite side stays.
+    std::size_t j = 0;
+    for (std::size_t i = 0; i < a.pixels.size () && j < b.pixels.size (); ++i)
+      if (a.pixels[i] == b.pixels[j])
+      {
+        EXPECT_EQ (a.cloud->points[i].z, b.cloud->points[j].z);
+        ++j;
+      }
+    EXPECT_EQ (j, b.pixels.size ()) << "view " << view;
+    auto box = [] (const SyntheticScan& s) {
+      int u0 = 1 << 20, u1 = -1, v0 = 1 << 20, v1 = -1;
+      for (const auto& p : s.pixels)
+      {
+        u0 = std::min (u0, int (p.first));
+        u1 = std::max (u1, int (p.first));
+        v0 = std::min (v0, int (p.second));
+        v1 = std::max (v1, int (p.second));
+      }
+      return std::array<int, 4>{u0, u1, v0, v1};
+    };
+    const auto wa = box (a), wb = box (b);
+    int cut_sides = 0;
+    for (int k = 0; k < 4; ++k)
+    {
+      const int span = k < 2 ? wa[1] - wa[0] : wa[3] - wa[2];
+      const int opposite = k ^ 1;
+      if (std::abs (std::abs (wb[k] - wa[k]) - b.border_cut * span) <= 2.0 && wb[opposite] == wa[opposite])
+        ++cut_sides;
+    }
+    EXPECT_GE (cut_sides, 1) << "view " << view;
+  }
+  EXPECT_GE (cut_views, 4);
+  EXPECT_LE (cut_views, 12);
+  SyntheticScan scan;
+  cut.setMaxBorderCut (0.95);
+  EXPECT_FALSE (cut.generate ({ShapeCategory::CAN, 2, 0}, scan));
+  cut.setMaxBorderCut (-0.1);
+  EXPECT_FALSE (cut.generate ({ShapeCategory::CAN, 2, 0}, scan));
+}
+
 TEST (SyntheticScan, RejectsBadSettings)
 {
   SyntheticScanGenerator gen;
@@ -642,12 +707,14 @@ TEST (SyntheticDataset, RejectsBadViewingAndNoiseOptions)
              SyntheticDatasetStatus::BAD_INPUT);
   EXPECT_EQ (attempt ([] (SyntheticDatasetOptions& o) { o.noise.white_fraction = 1.5; }),
              SyntheticDatasetStatus::BAD_INPUT);
+  EXPECT_EQ (attempt ([] (SyntheticDatasetOptions& o) { o.border_cut = 0.95; }), SyntheticDatasetStatus::BAD_INPUT);
   EXPECT_FALSE (fs::exists (s.path / "bad"));
   // A good run records the viewing and noise settings in the manifest.
   ASSERT_EQ (attempt ([] (SyntheticDatasetOptions& o) {
                o.categories = {ShapeCategory::BALL};
                o.min_distance = 0.5;
                o.noise.correlation_pixels = 3.0;
+               o.border_cut = 0.25;
              }),
              SyntheticDatasetStatus::OK)
       << error;
@@ -655,6 +722,7 @@ TEST (SyntheticDataset, RejectsBadViewingAndNoiseOptions)
   const std::string manifest ((std::istreambuf_iterator<char> (in)), std::istreambuf_iterator<char> ());
   EXPECT_NE (manifest.find ("correlation_pixels=3"), std::string::npos) << manifest;
   EXPECT_NE (manifest.find ("distance=0.5,1.5"), std::string::npos) << manifest;
+  EXPECT_NE (manifest.find ("border_cut=0.25"), std::string::npos) << manifest;
 }
 
 TEST (SyntheticDataset, SensorsMixedPerScanAndRecorded)
@@ -868,6 +936,7 @@ TEST (SyntheticApp, ExitCodesAndNothingHalfWritten)
   EXPECT_EQ (runSynth ({"--out", o, "--scans-per-category", "0"}), 2);
   EXPECT_EQ (runSynth ({"--out", o, "--instances-per-category", "0"}), 2);
   EXPECT_EQ (runSynth ({"--out", o, "--occlusion", "1.5"}), 2);
+  EXPECT_EQ (runSynth ({"--out", o, "--border-cut", "1"}), 2);
   EXPECT_EQ (runSynth ({"--out", o, "--bogus"}), 2);
   EXPECT_EQ (runSynth ({"--out", o, "--scans-per-category", "many"}), 2);
   EXPECT_EQ (runSynth ({"--out", o, "--categories", "ball,ball"}), 2);
