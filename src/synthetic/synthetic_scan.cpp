@@ -1120,6 +1120,7 @@ SyntheticScanGenerator::generate (const SyntheticScanId& id, SyntheticScan& scan
         distance *= 1.05;
     }
     scan.camera_pose = cam.pose;
+
     RenderInput in;
     in.object = &object;
     in.camera = cam;
