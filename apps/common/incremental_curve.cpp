@@ -79,12 +79,13 @@ incrementalCurve (const std::vector<std::string>& models, const FrontEnd& front,
       curve.objects_per_category.push_back (k);
   const std::size_t points = curve.objects_per_category.size ();
   // One curve per training category held out in some run, in category order.
-  std::vector<int> curve_of (setup.num_categories, -1);
+  std::vector<char> held_out (setup.num_categories, 0);
   for (const auto& h : halves)
     for (const auto i : h.test)
-      curve_of[setup.labels[i]] = 0;
+      held_out[setup.labels[i]] = 1;
+  std::vector<int> curve_of (setup.num_categories, -1);
   for (std::size_t c = 0; c < setup.num_categories; ++c)
-    if (curve_of[c] == 0)
+    if (held_out[c])
     {
       curve_of[c] = static_cast<int> (curve.categories.size ());
       curve.categories.push_back (category_names[c]);
