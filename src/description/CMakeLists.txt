@@ -1,2 +1,3 @@
 target_sources(pcl_shape_motif PRIVATE
-  segment_description.cpp)
+  segment_description.cpp
+  shape_distribution.cpp)

@@ -7,3 +7,5 @@ target_link_libraries(measure_segment_descriptions PRIVATE pcl_shape_motif pcl_s
 target_include_directories(measure_segment_descriptions PRIVATE ${PROJECT_SOURCE_DIR}/test)
 target_compile_definitions(measure_segment_descriptions PRIVATE
   PCL_SHAPE_MOTIF_MOSD_DEFAULT_DIR="${PCL_SHAPE_MOTIF_MOSD_DIR}")
+
+shape_motif_add_gtest(test_shape_distribution test_shape_distribution.cpp EVALUATION)
