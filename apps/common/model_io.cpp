@@ -14,6 +14,7 @@ applyModelFlags (const char* app, const ModelFlags& flags, pcl::shape_motif::Sha
   params.condense_radius = flags.condense_radius;
   params.scatter_weight = flags.scatter_weight;
   params.point_budget = flags.point_budget;
+  params.shape_distribution_weight = flags.shape_distribution_weight;
   std::string why;
   if (!pcl::shape_motif::validateParameters (params, &why))
     return fail (app, asFlagMessage (why), kExitBadInput);

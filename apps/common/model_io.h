@@ -26,6 +26,7 @@ struct ModelFlags
   double condense_radius = pcl::shape_motif::ShapeMotifParameters ().condense_radius;
   double scatter_weight = pcl::shape_motif::ShapeMotifParameters ().scatter_weight;
   unsigned point_budget = pcl::shape_motif::ShapeMotifParameters ().point_budget;
+  double shape_distribution_weight = pcl::shape_motif::ShapeMotifParameters ().shape_distribution_weight;
 };
 
 /// Sets \a flags on \a params and validates the whole (validateParameters).

@@ -60,6 +60,11 @@ constexpr unsigned kWholeObjectLevels = kMaxMotifLevel;
 /// Share w of a description given to its normal scatter eigenvalues (0: the
 /// paper's mean FPFH alone).
 constexpr double kScatterWeight = 0.6;
+/// Weight of the shape distribution evidence beside the motif hierarchies
+/// (0: the paper's ensemble alone); see ShapeMotifParameters.
+constexpr double kShapeDistributionWeight = 3.0;
+/// Point triples sampled for an object's shape distribution (PCL's ESF: 20 000).
+constexpr unsigned kShapeDistributionSamples = 5000;
 } // namespace defaults
 
 /// \brief Version of the library as "major.minor.patch".

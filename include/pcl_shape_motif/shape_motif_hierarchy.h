@@ -121,6 +121,17 @@ struct ShapeMotifParameters
   EnsembleVoting voting = EnsembleVoting::SUM;
   /// Seed of the dictionary's k-means++.
   std::uint64_t seed = 1;
+  /// Weight w of the shape distribution evidence (0: the paper's ensemble
+  /// alone). Every object also gets a whole-object shape distribution (PCL's
+  /// ESF of its voxel grid points); the ensemble's scores are multiplied by
+  /// exp(-w d_c / s), d_c the L1 distance to the nearest training object of
+  /// category c, s the training objects' median distance to their nearest
+  /// same-category neighbour (see ShapeDistributionModel). 0 in models of
+  /// formats 1-8.
+  double shape_distribution_weight = defaults::kShapeDistributionWeight;
+  /// Point triples sampled for a shape distribution (> 0; PCL's ESF samples
+  /// 20 000, which costs about 8 ms per object).
+  unsigned shape_distribution_samples = defaults::kShapeDistributionSamples;
 };
 
 /// \brief Checks every parameter against the values it may take (one list
@@ -149,6 +160,9 @@ struct ShapeMotifTimings
   double propagation_ms = 0.0;       ///< part of motif_ms: occurrences of the query (shared by all H)
   double stimulus_ms = 0.0;          ///< part of motif_ms: word motif keys, Eq. 1 stimuli, Eqs. 2-3
   double fusion_ms = 0.0;            ///< part of motif_ms: Eqs. 4-5 over the hierarchies
+  /// Shape distribution: the signature (front end) plus the nearest
+  /// training signatures (classification); not part of the stages above.
+  double shape_distribution_ms = 0.0;
 };
 
 /// One object candidate as the front end describes it.
@@ -175,6 +189,11 @@ struct ObjectDescription
   /// the size, robust to stray points, the per-category size familiarity
   /// compares with the training objects of a category.
   Eigen::Vector3f central_extents = Eigen::Vector3f::Zero ();
+  /// Whole-object shape distribution of \a cloud (ESF, 640 bins summing to
+  /// 1), computed in the sensor's frame when the model's
+  /// shape_distribution_weight is > 0; empty otherwise or for a degenerate
+  /// cloud (the object is then classified by the ensemble alone).
+  std::vector<float> shape_distribution;
   /// Stage timings [ms] of the front end; ShapeMotifModel::classify
   /// (ObjectDescription&, ShapeMotifResult&) adds the classification stages.
   ShapeMotifTimings timings;
@@ -321,7 +340,61 @@ struct PCL_SHAPE_MOTIF_EXPORT ConfidenceCalibration
   merge (const ConfidenceCalibration& other);
 };
 
+/// \brief Shape distribution evidence: the training objects' whole-object
+/// shape distributions per category, and the distance scale that makes the
+/// evidence's weight independent of the number of samples. Signatures are
+/// stored rounded to half precision (as the model file keeps them), so a
+/// model classifies the same before and after save and load.
+struct PCL_SHAPE_MOTIF_EXPORT ShapeDistributionModel
+{
+  /// Per category, the signatures of its training objects, rows of 640 bins.
+  std::vector<std::vector<float>> signatures;
+  /// Distance scale s: the median L1 distance of a training object to its
+  /// nearest other training object of its category (0: not fitted).
+  double scale = 0.0;
+  /// Training objects the scale was measured on (the weight when merging).
+  std::uint64_t scale_objects = 0;
+
+  /// \brief Number of stored signatures.
+  /// \return the signatures of all categories
+  std::size_t
+  count () const;
+  /// \brief Stores \a signature (rounded to half precision) for \a label.
+  /// \param[in] signature 640 bins
+  /// \param[in] label category index (>= 0; the category lists grow)
+  /// \return false (nothing stored) for a wrong size or a negative label
+  bool
+  add (const std::vector<float>& signature, int label);
+  /// \brief L1 distance of \a signature to the nearest stored signature of
+  /// every category (infinity for a category without one).
+  /// \param[in] signature 640 bins
+  /// \param[in] skip_category with \a skip_row, one stored signature to
+  /// leave out (-1: none)
+  /// \param[in] skip_row row of \a skip_category to leave out
+  /// \return one distance per category
+  std::vector<double>
+  nearestDistances (const std::vector<float>& signature, int skip_category = -1, std::size_t skip_row = 0) const;
+  /// \brief Multiplies \a scores by exp(-weight (d_c - min d) / scale) and
+  /// normalizes them to sum 1. A category without a finite distance gets
+  /// the smallest factor of the others. Nothing changes when no distance is
+  /// finite, the scale is not positive or the scores are all 0.
+  /// \param[in,out] scores normalized ensemble scores per category
+  /// \param[in] distances nearestDistances of the object
+  /// \param[in] weight w >= 0
+  void
+  weigh (std::vector<double>& scores, const std::vector<double>& distances, double weight) const;
+  /// \brief Adds the other model's signatures; the scale becomes the
+  /// geometric mean of both, weighted by their scale_objects.
+  /// \param[in] other another model's shape distributions
+  void
+  merge (const ShapeDistributionModel& other);
+};
+
 /// Classification of one object candidate.
+/// With shape distribution evidence (ShapeMotifParameters::shape_distribution_weight
+/// > 0), scores and responses (inherited) are the ensemble's weighed by it and
+/// normalized, and label, name and confidence follow them; hierarchies keep
+/// the motif hierarchies' own beta and gamma (Eqs. 2-3).
 struct PCL_SHAPE_MOTIF_EXPORT ShapeMotifResult : MotifEnsembleResult
 {
   /// Number of refined segments of the candidate.
@@ -553,6 +626,14 @@ public:
   {
     return calibration_;
   }
+  /// \brief The training objects' shape distributions (empty when the
+  /// shape distribution weight is 0).
+  /// \return the shape distribution evidence
+  const ShapeDistributionModel&
+  getShapeDistributionModel () const
+  {
+    return shape_distribution_;
+  }
 
   /// Single-file persistence (magic, format version, CRC-32). save() writes a
   /// temporary file and renames it, so a failed save never destroys an
@@ -625,10 +706,11 @@ protected:
   HierarchicalDictionary dictionary_; ///< hierarchical dictionary of segment descriptions
   /// FNV-1a fingerprint of the serialized dictionary (0: untrained).
   std::uint64_t dictionary_id_ = 0;
-  MotifEnsemble ensemble_;            ///< one motif hierarchy per description level
-  FamiliarityModel familiarity_;      ///< training objects' familiarity and extents
-  ConfidenceCalibration calibration_; ///< temperature of the confidence
-  double threshold_override_ = -1.0;  ///< familiarity threshold override (negative: none)
+  MotifEnsemble ensemble_;                    ///< one motif hierarchy per description level
+  FamiliarityModel familiarity_;              ///< training objects' familiarity and extents
+  ConfidenceCalibration calibration_;         ///< temperature of the confidence
+  ShapeDistributionModel shape_distribution_; ///< training objects' shape distributions
+  double threshold_override_ = -1.0;          ///< familiarity threshold override (negative: none)
 
 private:
   /// Familiarity record and confidence calibration from the training

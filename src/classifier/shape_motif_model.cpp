@@ -4,6 +4,7 @@
 #include "classifier/front_end.h"
 #include "common/binary_io.h"
 #include "common/model_container.h"
+#include "description/shape_distribution.h"
 
 #include <pcl/console/print.h>
 
@@ -164,17 +165,59 @@ readFamiliarity (internal::BinaryReader& r, std::uint32_t format)
   return f;
 }
 
+// Shape distributions of format 9: per category the rows' bins as IEEE half
+// precision bits (the model keeps them rounded so, see ShapeDistributionModel).
+void
+writeSignatures (const ShapeDistributionModel& m, internal::BinaryWriter& w)
+{
+  w.write<std::uint32_t> (static_cast<std::uint32_t> (m.signatures.size ()));
+  for (const auto& rows : m.signatures)
+  {
+    std::vector<std::uint16_t> bits (rows.size ());
+    for (std::size_t k = 0; k < rows.size (); ++k)
+      bits[k] = Eigen::half (rows[k]).x;
+    w.writeVector (bits);
+  }
+}
+
+void
+readSignatures (internal::BinaryReader& r, std::size_t categories, ShapeDistributionModel& m)
+{
+  const auto n = r.read<std::uint32_t> ("shape distribution categories");
+  if (n > categories)
+    throw internal::FormatError ("shape distributions of more categories than the model has");
+  m.signatures.assign (n, {});
+  for (auto& rows : m.signatures)
+  {
+    const auto bits = r.readVector<std::uint16_t> ("shape distributions");
+    if (bits.size () % internal::kShapeDistributionBins != 0)
+      throw internal::FormatError ("a shape distribution without 640 bins");
+    rows.resize (bits.size ());
+    for (std::size_t k = 0; k < bits.size (); ++k)
+    {
+      rows[k] = static_cast<float> (Eigen::half (Eigen::half_impl::raw_uint16_to_half (bits[k])));
+      if (!std::isfinite (rows[k]) || rows[k] < 0.f)
+        throw internal::FormatError ("invalid shape distribution bins");
+    }
+  }
+}
+
 bool
 condensing (const ShapeMotifParameters& p)
 {
   return p.max_prototypes > 0 || p.condense_radius > 0.0;
 }
 
+// Format 9 is written for models with shape distribution evidence only.
+constexpr std::uint32_t kShapeDistributionFormat = 9u;
+
 // The oldest format that holds the parameters: exact models of the paper's
 // descriptions stay format 3.
 std::uint32_t
 formatFor (const ShapeMotifParameters& p)
 {
+  if (p.shape_distribution_weight > 0.0)
+    return kShapeDistributionFormat;
   if (p.point_budget > 0)
     return 7u;
   if (p.category_size_familiarity)
@@ -191,7 +234,7 @@ constexpr std::uint32_t kPooledFormat = 8u;
 std::uint32_t
 modelFormat (const ShapeMotifParameters& p, const MotifEnsemble& e)
 {
-  return e.getPoolsPrototypes () ? kPooledFormat : formatFor (p);
+  return std::max (formatFor (p), e.getPoolsPrototypes () ? kPooledFormat : 0u);
 }
 
 // The values a parameter may take: lo .. hi, each end open or closed.
@@ -220,6 +263,9 @@ struct Range
   }
 };
 constexpr double kInf = std::numeric_limits<double>::infinity ();
+// Seed of every shape distribution's sampling: a signature depends on the
+// object's points alone.
+constexpr std::uint32_t kShapeDistributionSeed = 42;
 const Range kAny{};
 const Range kPositive{0.0, kInf, true, false};
 const Range kNonNegative{0.0, kInf, false, false};
@@ -281,6 +327,10 @@ forEachParameter (Params& p, Visitor& v)
   v.template field<std::uint8_t> (p.category_size_familiarity, "category_size_familiarity", kAny, 6, false);
   // Format 7 is written for models with a point budget only.
   v.template field<std::uint32_t> (p.point_budget, "point_budget", kNonNegative, 7, 0u);
+  // Format 9 is written for models with shape distribution evidence only.
+  v.template field<double> (p.shape_distribution_weight, "shape_distribution_weight", kNonNegative, 9, 0.0);
+  v.template field<std::uint32_t> (p.shape_distribution_samples, "shape_distribution_samples",
+                                   Range{1.0, 1e6, false, false}, 9, defaults::kShapeDistributionSamples);
 }
 
 // Finds the first parameter outside its range, in list order.
@@ -385,6 +435,8 @@ readParameters (internal::BinaryReader& r, std::uint32_t format)
     throw internal::FormatError ("a format-6 model without per-category size familiarity");
   if (format == 7 && p.point_budget == 0)
     throw internal::FormatError ("a format-7 model without a point budget");
+  if (format == kShapeDistributionFormat && !(p.shape_distribution_weight > 0.0))
+    throw internal::FormatError ("a format-9 model without shape distribution evidence");
   if (format == 5 && !(p.scatter_weight > 0.0 && p.scatter_weight < 1.0))
     throw internal::FormatError ("a format-5 model without a scatter weight in (0, 1)");
   return p;
@@ -609,6 +661,40 @@ ShapeMotifModel::learnFromTrainingObjects (const std::vector<ObjectDescription>&
   familiarity_ = FamiliarityModel ();
   familiarity_.rejection_quantile = quantile;
   const long n = static_cast<long> (objects.size ());
+  // The shape distributions first: the calibration sees the scores the
+  // model will give, each training object's own signature left out.
+  shape_distribution_ = ShapeDistributionModel ();
+  std::vector<std::size_t> row (objects.size (), 0);
+  const bool weigh = params_.shape_distribution_weight > 0.0;
+  if (weigh)
+  {
+    shape_distribution_.signatures.resize (ensemble_.getCategoryNames ().size ());
+    for (std::size_t i = 0; i < objects.size (); ++i)
+    {
+      row[i] = shape_distribution_.signatures[static_cast<std::size_t> (labels[i])].size () /
+               internal::kShapeDistributionBins;
+      if (!shape_distribution_.add (objects[i].shape_distribution, labels[i]))
+        row[i] = std::numeric_limits<std::size_t>::max ();
+    }
+  }
+  std::vector<std::vector<double>> distances (objects.size ());
+#pragma omp parallel for schedule(dynamic, 4) num_threads(threads_ > 0 ? threads_ : omp_get_max_threads())
+  for (long i = 0; i < n; ++i)
+    if (weigh && row[i] != std::numeric_limits<std::size_t>::max ())
+      distances[i] = shape_distribution_.nearestDistances (objects[i].shape_distribution, labels[i], row[i]);
+  if (weigh)
+  {
+    std::vector<double> own;
+    for (std::size_t i = 0; i < objects.size (); ++i)
+      if (!distances[i].empty () && std::isfinite (distances[i][static_cast<std::size_t> (labels[i])]))
+        own.push_back (distances[i][static_cast<std::size_t> (labels[i])]);
+    if (!own.empty ())
+    {
+      std::nth_element (own.begin (), own.begin () + own.size () / 2, own.end ());
+      shape_distribution_.scale = own[own.size () / 2];
+      shape_distribution_.scale_objects = own.size ();
+    }
+  }
   std::vector<double> f (objects.size (), 0.0);
   std::vector<std::vector<double>> scores (objects.size ());
 #pragma omp parallel for schedule(dynamic, 4) num_threads(threads_ > 0 ? threads_ : omp_get_max_threads())
@@ -619,6 +705,8 @@ ShapeMotifModel::learnFromTrainingObjects (const std::vector<ObjectDescription>&
     {
       f[i] = r.description_familiarity;
       scores[i] = r.scores;
+      if (!distances[i].empty () && r.label >= 0)
+        shape_distribution_.weigh (scores[i], distances[i], params_.shape_distribution_weight);
     }
   }
   for (std::size_t i = 0; i < objects.size (); ++i)
@@ -711,6 +799,13 @@ ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
   out.timings.fpfh_ms += search_ms;
   out.cloud = sampled.cloud;
   out.extents = pcaExtents (*out.cloud, out.central_extents);
+  if (params_.shape_distribution_weight > 0.0)
+  {
+    // A degenerate cloud gets none and is classified by the ensemble alone.
+    internal::ScopedTimer timer (out.timings.shape_distribution_ms);
+    internal::computeShapeDistribution (out.cloud, params_.shape_distribution_samples, kShapeDistributionSeed,
+                                        out.shape_distribution);
+  }
   if (!sampled.sensor_pose.matrix ().isIdentity (0.f))
   {
     // Described in the sensor's frame; handed back in the caller's.
@@ -868,6 +963,8 @@ ShapeMotifModel::addTrainingInstance (ObjectDescription& object, int label)
   const bool known = label >= 0 && ensemble_.classify (object.graph, before);
   if (!ensemble_.addTrainingInstance (object.graph, label))
     return false;
+  if (params_.shape_distribution_weight > 0.0)
+    shape_distribution_.add (object.shape_distribution, label);
   familiarity_.add (known ? before.description_familiarity : 0.0, object.extents, label, object.central_extents);
   return true;
 }
@@ -892,6 +989,7 @@ ShapeMotifModel::merge (const ShapeMotifModel& other, std::string* error)
     return fail (why);
   familiarity_.merge (other.familiarity_);
   calibration_.merge (other.calibration_);
+  shape_distribution_.merge (other.shape_distribution_);
   return true;
 }
 
@@ -908,6 +1006,7 @@ ShapeMotifModel::adoptDictionary (const ShapeMotifModel& other)
   dictionary_id_ = other.dictionary_id_;
   ensemble_.clear ();
   calibration_ = ConfidenceCalibration ();
+  shape_distribution_ = ShapeDistributionModel ();
   const double quantile = familiarity_.rejection_quantile;
   familiarity_ = FamiliarityModel ();
   familiarity_.rejection_quantile = quantile;
@@ -971,6 +1070,18 @@ ShapeMotifModel::classify (const ObjectDescription& object, ShapeMotifResult& re
   timings.propagation_ms = result.propagation_ms;
   timings.stimulus_ms = result.stimulus_ms;
   timings.fusion_ms = result.fusion_ms;
+  if (ok && result.label >= 0 && params_.shape_distribution_weight > 0.0 && !object.shape_distribution.empty () &&
+      shape_distribution_.count () > 0)
+  {
+    internal::ScopedTimer timer (timings.shape_distribution_ms);
+    shape_distribution_.weigh (result.scores, shape_distribution_.nearestDistances (object.shape_distribution),
+                               params_.shape_distribution_weight);
+    const auto best = std::max_element (result.scores.begin (), result.scores.end ());
+    result.label = static_cast<int> (best - result.scores.begin ());
+    result.name = ensemble_.getCategoryNames ()[static_cast<std::size_t> (result.label)];
+    result.confidence = *best;
+    result.responses = result.scores; // the soft response vector is the final evidence
+  }
   result.segments = graph->size ();
   result.timings = timings;
   result.uncalibrated_confidence = result.confidence;
@@ -1021,6 +1132,8 @@ ShapeMotifModel::learnedBytes () const
   writeParameters (params_, w, modelFormat (params_, ensemble_));
   w.writeString (dictionary_.toBytes ());
   w.writeString (ensemble_.toBytes ());
+  if (modelFormat (params_, ensemble_) >= kShapeDistributionFormat)
+    writeSignatures (shape_distribution_, w);
   return w.bytes ();
 }
 
@@ -1032,6 +1145,11 @@ ShapeMotifModel::toBytes () const
   writeFamiliarity (familiarity_, w, format);
   w.write<double> (calibration_.temperature);
   w.write<std::uint64_t> (calibration_.objects);
+  if (format >= kShapeDistributionFormat)
+  {
+    w.write<double> (shape_distribution_.scale);
+    w.write<std::uint64_t> (shape_distribution_.scale_objects);
+  }
   return internal::wrapModel (learnedBytes () + w.bytes (), format);
 }
 
@@ -1051,6 +1169,10 @@ ShapeMotifModel::fromBytes (const std::string& bytes, std::string* error)
       throw internal::FormatError ("invalid parameters: " + why);
     const std::string dict_bytes = r.readString ("dictionary");
     const std::string ens_bytes = r.readString ("motif hierarchies");
+    // The categories' count is checked against the ensemble's below.
+    ShapeDistributionModel shapes;
+    if (version >= kShapeDistributionFormat)
+      readSignatures (r, std::numeric_limits<std::uint32_t>::max (), shapes);
     // Format 1 models end here: no familiarity, nothing is rejected.
     FamiliarityModel familiarity;
     ConfidenceCalibration calibration;
@@ -1061,6 +1183,13 @@ ShapeMotifModel::fromBytes (const std::string& bytes, std::string* error)
       calibration.objects = r.read<std::uint64_t> ("calibration objects");
       if (!(calibration.temperature > 0.0 && std::isfinite (calibration.temperature)))
         throw internal::FormatError ("invalid confidence temperature");
+    }
+    if (version >= kShapeDistributionFormat)
+    {
+      shapes.scale = r.read<double> ("shape distribution scale");
+      shapes.scale_objects = r.read<std::uint64_t> ("shape distribution scale objects");
+      if (!(shapes.scale >= 0.0 && std::isfinite (shapes.scale)))
+        throw internal::FormatError ("invalid shape distribution scale");
     }
     if (r.remaining () != 0)
       throw internal::FormatError ("trailing bytes after the model");
@@ -1076,7 +1205,10 @@ ShapeMotifModel::fromBytes (const std::string& bytes, std::string* error)
     if (ensemble.getPoolsPrototypes () != (version >= kPooledFormat))
       throw internal::FormatError (version >= kPooledFormat ? "a format-8 model without pooled prototypes"
                                                             : "pooled prototypes in a model older than format 8");
+    if (shapes.signatures.size () > ensemble.getCategoryNames ().size ())
+      throw internal::FormatError ("shape distributions of more categories than the model has");
     params_ = std::move (params);
+    shape_distribution_ = std::move (shapes);
     dictionary_ = std::move (dictionary);
     updateDictionaryId ();
     ensemble_ = std::move (ensemble);

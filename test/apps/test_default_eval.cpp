@@ -2,7 +2,8 @@
 // generate the default synthetic seven-category dataset (7 x 264 scans, seed 1),
 // run shape_motif_eval (5 stratified splits, seed 42) and check that the
 // ensemble (Eq. 4) beats every one of its hierarchies alone (Eq. 3), and that
-// its error stays far below the 18 % the paper's sigma = 0.025 gave here.
+// its error stays far below the 18 % the paper's sigma = 0.025 gave here, and
+// below the best baseline's (esf_nn) in the same run.
 // The same models classify the committed real fixture (96 mOSD Kinect objects,
 // x y z only): the synthetic-to-real figure must not regress, nor the
 // incremental-learning curve on it.
@@ -42,7 +43,7 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
                   work + "/synth.log"),
              0);
   ASSERT_EQ (run (PCL_SHAPE_MOTIF_APP_EVAL,
-                  {"--dataset", work + "/ds", "--methods", "shape_motif", "--threads", "2", "--extra-test",
+                  {"--dataset", work + "/ds", "--methods", "shape_motif,esf_nn", "--threads", "2", "--extra-test",
                    SHAPE_MOTIF_REAL_FIXTURE, "--unknown", work + "/unknown", "--incremental-curve", "1,3,10",
                    "--report", work + "/report.json"},
                   work + "/eval.log"),
@@ -67,7 +68,10 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
   for (std::size_t h = 0; h < singles.size (); ++h)
     EXPECT_LT (ensemble, singles[h]) << "H" << description_levels[h] << " alone: " << singles[h]
                                      << ", ensemble: " << ensemble;
-  EXPECT_LT (ensemble, 0.08);
+  // Measured 1.8 % (README, "Evaluation on the default dataset"); esf_nn 5.5 %.
+  EXPECT_LT (ensemble, 0.03);
+  EXPECT_LT (report.at ("methods").at ("shape_motif").at ("error_mean").get<double> (),
+             report.at ("methods").at ("esf_nn").at ("error_mean").get<double> ());
 
   // Real objects, trained on synthetic scans only: thresholds just under the
   // measured rates (README, "The real fixture in the main job").
@@ -83,8 +87,8 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
     EXPECT_GT (n, 0.0) << name;
     return n > 0.0 ? extra[c][c].get<double> () / n : 0.0;
   };
-  EXPECT_GE (rate ("box"), 0.95);
-  EXPECT_GE (rate ("can"), 0.88);
+  EXPECT_GE (rate ("box"), 0.97);
+  EXPECT_GE (rate ("can"), 0.94);
 
   // Rejection and calibration (README, "Knowing when it does not know"):
   // thresholds just under the measured figures.
@@ -103,8 +107,8 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
   ASSERT_EQ (curve.at ("objects_per_category"), nlohmann::json ({0, 1, 3, 10}));
   EXPECT_EQ (curve.at ("runs"), 5);
   EXPECT_EQ (curve.at ("categories"), nlohmann::json ({"box", "can"}));
-  EXPECT_GE (curve.at ("accuracy").at ("box").at ("mean")[0].get<double> (), 0.95);
-  EXPECT_GE (curve.at ("accuracy").at ("can").at ("mean")[0].get<double> (), 0.86);
+  EXPECT_GE (curve.at ("accuracy").at ("box").at ("mean")[0].get<double> (), 0.97);
+  EXPECT_GE (curve.at ("accuracy").at ("can").at ("mean")[0].get<double> (), 0.96);
   const auto& overall = curve.at ("overall").at ("mean");
   for (std::size_t p = 1; p < overall.size (); ++p)
     EXPECT_GE (overall[p].get<double> (), overall[0].get<double> () - 0.02)

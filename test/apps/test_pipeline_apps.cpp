@@ -356,11 +356,14 @@ TEST_F (PipelineApps, EvalIncrementalCurveLearnsExtraTestObjects)
   ASSERT_EQ (runForExitCode (kSynth, {"--out", real, "--scans-per-category", "12", "--instances-per-category", "4",
                                       "--categories", "box,ball,can", "--seed", "5", "--threads", "2"}),
              0);
+  // The paper's ensemble alone (no shape distributions): with them the small
+  // model labels nearly every held-out object right, leaving learning no
+  // label to move, and this test checks that learning moves labels.
   auto curveOf = [&] (const std::string& threads, const std::string& name) {
     EXPECT_EQ (runForExitCode (kEval,
                                {"--dataset", ds, "--methods", "shape_motif", "--repetitions", "2", "--extra-test", real,
                                 "--incremental-curve", "4,1", "--threads", threads, "--report", kWork + "/" + name,
-                                "--html", kWork + "/" + name + ".html"},
+                                "--html", kWork + "/" + name + ".html", "--shape-distribution-weight", "0"},
                                &out, &err),
                0)
         << err;

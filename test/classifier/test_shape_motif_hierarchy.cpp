@@ -329,11 +329,18 @@ TEST_F (ShapeMotifHierarchyTest, ShardsWithSharedDictionaryMergeToUnion)
     ShapeMotifResult r1, r2;
     ASSERT_TRUE (shard_a.classify (test_->clouds[i], r1));
     ASSERT_TRUE (full.classify (test_->clouds[i], r2));
-    EXPECT_EQ (r1.label, r2.label);
     EXPECT_EQ (r1.familiarity, r2.familiarity);
-    for (std::size_t y = 0; y < r1.responses.size (); ++y)
-      EXPECT_NEAR (r1.responses[y], r2.responses[y], 1e-12);
+    // The hierarchies answer alike; the shape distributions' scale is the
+    // shards' combined (ShapeDistributionModel::merge), not the union's, so
+    // the final responses may differ a little.
+    ASSERT_EQ (r1.hierarchies.size (), r2.hierarchies.size ());
+    for (std::size_t h = 0; h < r1.hierarchies.size (); ++h)
+      for (std::size_t y = 0; y < r1.hierarchies[h].gamma.size (); ++y)
+        EXPECT_NEAR (r1.hierarchies[h].gamma[y], r2.hierarchies[h].gamma[y], 1e-12);
   }
+  const auto& sa = shard_a.getShapeDistributionModel ();
+  EXPECT_EQ (sa.scale_objects, full.getShapeDistributionModel ().scale_objects);
+  EXPECT_GT (sa.scale, 0.0);
   // Incremental: A, then B's objects one by one, equals the union.
   ShapeMotifHierarchy<pcl::PointXYZ> inc;
   ASSERT_TRUE (inc.adoptDictionary (*model_));
@@ -349,8 +356,10 @@ TEST_F (ShapeMotifHierarchyTest, ShardsWithSharedDictionaryMergeToUnion)
     ShapeMotifResult r1, r2;
     ASSERT_TRUE (inc.classify (test_->clouds[i], r1));
     ASSERT_TRUE (full.classify (test_->clouds[i], r2));
-    for (std::size_t y = 0; y < r1.responses.size (); ++y)
-      EXPECT_NEAR (r1.responses[y], r2.responses[y], 1e-12);
+    ASSERT_EQ (r1.hierarchies.size (), r2.hierarchies.size ());
+    for (std::size_t h = 0; h < r1.hierarchies.size (); ++h)
+      for (std::size_t y = 0; y < r1.hierarchies[h].gamma.size (); ++y)
+        EXPECT_NEAR (r1.hierarchies[h].gamma[y], r2.hierarchies[h].gamma[y], 1e-12);
   }
   // Different dictionaries refuse to merge.
   ShapeMotifHierarchy<pcl::PointXYZ> other;
@@ -486,7 +495,7 @@ TEST_F (ShapeMotifHierarchyTest, ScatterWeightIsStoredAndZeroKeepsThePaperFormat
   };
   EXPECT_EQ (model_->getParameters ().scatter_weight, defaults::kScatterWeight);
   const std::string bytes = model_->toBytes ();
-  EXPECT_EQ (format (bytes), 8u); // pooled prototypes
+  EXPECT_EQ (format (bytes), 9u); // shape distributions
   ShapeMotifModel reread;
   ASSERT_TRUE (reread.fromBytes (bytes));
   EXPECT_EQ (reread.getParameters ().scatter_weight, defaults::kScatterWeight);
@@ -496,13 +505,14 @@ TEST_F (ShapeMotifHierarchyTest, ScatterWeightIsStoredAndZeroKeepsThePaperFormat
   p.scatter_weight = 0.0;
   p.category_size_familiarity = false;
   p.point_budget = 0;
+  p.shape_distribution_weight = 0.0;
   ShapeMotifHierarchy<pcl::PointXYZ> paper;
   paper.setNumberOfThreads (2);
   ASSERT_TRUE (paper.setParameters (p));
   ASSERT_TRUE (paper.train (train_->clouds, train_->labels, kCategories));
   const std::string paper_bytes = paper.toBytes ();
-  EXPECT_EQ (format (paper_bytes), 8u);
-  EXPECT_LT (paper_bytes.size (), bytes.size ()); // 33 bins per prototype, not 36
+  EXPECT_EQ (format (paper_bytes), 8u);           // pooled prototypes
+  EXPECT_LT (paper_bytes.size (), bytes.size ()); // 33 bins per prototype, not 36, and no shape distributions
   // Both label the held-out shapes; the descriptions differ only by the scatter bins.
   ObjectDescription a, b;
   ASSERT_TRUE (model_->describe (test_->clouds[0], a));
@@ -634,12 +644,12 @@ TEST_F (ShapeMotifHierarchyTest, PointBudgetIsStoredAndOldFormatsGoWithout)
 TEST_F (ShapeMotifHierarchyTest, PooledPrototypesAreFormat8AndFormat7WritesItsOwnBytes)
 {
   // The corpus's tiny model as written before pooled prototypes (format 7)
-  // and today (format 8): the same model, so the same answers; each file
+  // and with them (format 8): the same model, so the same answers; each file
   // writes its own bytes again.
   const std::string dir = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/";
   std::string err, bytes7, bytes8;
   ASSERT_TRUE (readFile (dir + "tiny_model_format7.smh", bytes7));
-  ASSERT_TRUE (readFile (dir + "tiny_model.smh", bytes8));
+  ASSERT_TRUE (readFile (dir + "tiny_model_format8.smh", bytes8));
   ShapeMotifModel seven, eight;
   ASSERT_TRUE (seven.fromBytes (bytes7, &err)) << err;
   ASSERT_TRUE (eight.fromBytes (bytes8, &err)) << err;
@@ -660,6 +670,141 @@ TEST_F (ShapeMotifHierarchyTest, PooledPrototypesAreFormat8AndFormat7WritesItsOw
     EXPECT_EQ (ra.label, rb.label);
     EXPECT_EQ (ra.responses, rb.responses);
   }
+}
+
+TEST_F (ShapeMotifHierarchyTest, ShapeDistributionsAreFormat9AndWeighTheEnsemblesScores)
+{
+  const ShapeMotifParameters p = model_->getParameters ();
+  ASSERT_GT (p.shape_distribution_weight, 0.0);
+  const ShapeDistributionModel& sd = model_->getShapeDistributionModel ();
+  EXPECT_EQ (sd.count (), train_->clouds.size ()); // one per training object
+  EXPECT_GT (sd.scale, 0.0);
+  EXPECT_EQ (sd.scale_objects, train_->clouds.size ());
+  // The corpus's tiny model of format 9 writes its own bytes again; older
+  // formats (no shape distributions) read with weight 0.
+  const std::string dir = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/";
+  std::string bytes9, bytes8, err;
+  ASSERT_TRUE (readFile (dir + "tiny_model.smh", bytes9));
+  ASSERT_TRUE (readFile (dir + "tiny_model_format8.smh", bytes8));
+  ShapeMotifModel nine, eight;
+  ASSERT_TRUE (nine.fromBytes (bytes9, &err)) << err;
+  ASSERT_TRUE (eight.fromBytes (bytes8, &err)) << err;
+  EXPECT_EQ (static_cast<unsigned char> (bytes9[8]), 9u);
+  EXPECT_EQ (nine.toBytes (), bytes9);
+  EXPECT_EQ (nine.getShapeDistributionModel ().count (), 2u);
+  EXPECT_EQ (eight.getParameters ().shape_distribution_weight, 0.0);
+  EXPECT_EQ (eight.getShapeDistributionModel ().count (), 0u);
+
+  // The same model without the evidence: the ensemble's scores as they are.
+  ShapeMotifParameters q = p;
+  q.shape_distribution_weight = 0.0;
+  ShapeMotifHierarchy<pcl::PointXYZ> plain;
+  plain.setNumberOfThreads (2);
+  ASSERT_TRUE (plain.setParameters (q));
+  ASSERT_TRUE (plain.setRejectionQuantile (model_->getFamiliarityModel ().rejection_quantile));
+  ASSERT_TRUE (plain.train (train_->clouds, train_->labels, kCategories));
+  EXPECT_EQ (plain.getShapeDistributionModel ().count (), 0u);
+  // Nothing rejected here: the scores are what is compared.
+  ShapeMotifHierarchy<pcl::PointXYZ> weighed;
+  ASSERT_TRUE (weighed.fromBytes (model_->toBytes ()));
+  weighed.setFamiliarityThreshold (0.0);
+  plain.setFamiliarityThreshold (0.0);
+  bool moved = false;
+  for (std::size_t i = 0; i < test_->clouds.size (); ++i)
+  {
+    ObjectDescription od, plain_od;
+    ShapeMotifResult a, b;
+    ASSERT_TRUE (weighed.describe (test_->clouds[i], od));
+    ASSERT_TRUE (plain.describe (test_->clouds[i], plain_od));
+    EXPECT_EQ (od.shape_distribution.size (), 640u);
+    EXPECT_TRUE (plain_od.shape_distribution.empty ());
+    ASSERT_TRUE (weighed.ShapeMotifModel::classify (od, a));
+    ASSERT_TRUE (plain.ShapeMotifModel::classify (plain_od, b));
+    ASSERT_GE (a.label, 0);
+    ASSERT_GE (b.label, 0);
+    // The evidence is Eq. 4's scores times exp(-w (d_c - min d) / s), normalized.
+    std::vector<double> expected = b.scores;
+    sd.weigh (expected, sd.nearestDistances (od.shape_distribution), p.shape_distribution_weight);
+    ASSERT_EQ (a.scores.size (), expected.size ());
+    for (std::size_t c = 0; c < expected.size (); ++c)
+      EXPECT_NEAR (a.scores[c], expected[c], 1e-12);
+    EXPECT_EQ (a.label, static_cast<int> (std::max_element (a.scores.begin (), a.scores.end ()) - a.scores.begin ()));
+    EXPECT_EQ (a.responses, a.scores); // the soft responses are the final evidence
+    ASSERT_EQ (a.hierarchies.size (), b.hierarchies.size ());
+    for (std::size_t h = 0; h < a.hierarchies.size (); ++h)
+      EXPECT_EQ (a.hierarchies[h].gamma, b.hierarchies[h].gamma); // Eq. 3 is the hierarchies' own
+    moved = moved || std::abs (a.scores[static_cast<std::size_t> (a.label)] -
+                               b.scores[static_cast<std::size_t> (a.label)]) > 1e-6;
+  }
+  EXPECT_TRUE (moved) << "the shape distributions never changed a score";
+  q.shape_distribution_weight = -1.0;
+  std::string why;
+  EXPECT_FALSE (validateParameters (q, &why));
+  EXPECT_NE (why.find ("shape_distribution_weight"), std::string::npos) << why;
+  q.shape_distribution_weight = 1.0;
+  q.shape_distribution_samples = 0;
+  EXPECT_FALSE (validateParameters (q, &why));
+  EXPECT_NE (why.find ("shape_distribution_samples"), std::string::npos) << why;
+}
+
+TEST (ShapeDistributionModel, NearestWeighAndMerge)
+{
+  ShapeDistributionModel m;
+  std::vector<float> a (640, 0.f), b (640, 0.f), c (640, 0.f);
+  a[0] = 1.f;
+  b[1] = 1.f;
+  c[0] = 0.5f;
+  c[1] = 0.5f;
+  EXPECT_FALSE (m.add (std::vector<float> (639, 0.f), 0)); // not 640 bins
+  EXPECT_FALSE (m.add (a, -1));
+  ASSERT_TRUE (m.add (a, 0));
+  ASSERT_TRUE (m.add (b, 2)); // category 1 stays empty
+  ASSERT_TRUE (m.add (c, 2));
+  EXPECT_EQ (m.count (), 3u);
+  ASSERT_EQ (m.signatures.size (), 3u);
+  auto d = m.nearestDistances (a);
+  ASSERT_EQ (d.size (), 3u);
+  EXPECT_EQ (d[0], 0.0);
+  EXPECT_TRUE (std::isinf (d[1]));
+  EXPECT_DOUBLE_EQ (d[2], 1.0);     // c, not b (2.0)
+  d = m.nearestDistances (c, 2, 1); // c itself left out: b
+  EXPECT_DOUBLE_EQ (d[2], 1.0);
+  EXPECT_DOUBLE_EQ (m.nearestDistances (b, 2, 0)[2], 1.0);
+  // Stored rounded to half precision.
+  std::vector<float> third (640, 0.f);
+  third[5] = 1.f / 3.f;
+  ASSERT_TRUE (m.add (third, 1));
+  EXPECT_EQ (m.signatures[1][5], static_cast<float> (Eigen::half (1.f / 3.f)));
+  EXPECT_NE (m.signatures[1][5], 1.f / 3.f);
+
+  // Weighing: no scale, nothing changes; then exp(-w (d - min d) / s).
+  std::vector<double> scores{0.5, 0.25, 0.25};
+  const std::vector<double> dist{0.0, std::numeric_limits<double>::infinity (), 2.0};
+  m.weigh (scores, dist, 1.0);
+  EXPECT_EQ (scores, (std::vector<double>{0.5, 0.25, 0.25}));
+  m.scale = 2.0;
+  m.weigh (scores, dist, 1.0);
+  const double f = std::exp (-1.0); // category 2: (2 - 0) / 2; category 1 (no distance) gets the worst factor
+  const double z = 0.5 + 0.25 * f + 0.25 * f;
+  EXPECT_NEAR (scores[0], 0.5 / z, 1e-12);
+  EXPECT_NEAR (scores[1], 0.25 * f / z, 1e-12);
+  EXPECT_NEAR (scores[2], 0.25 * f / z, 1e-12);
+  std::vector<double> same{0.2, 0.8, 0.0};
+  m.weigh (same, dist, 0.0); // weight 0: the ensemble alone
+  EXPECT_EQ (same, (std::vector<double>{0.2, 0.8, 0.0}));
+
+  // Merge: rows appended per category, scales combined by their objects.
+  m.scale_objects = 3;
+  ShapeDistributionModel o;
+  ASSERT_TRUE (o.add (b, 3));
+  o.scale = 0.5;
+  o.scale_objects = 1;
+  m.merge (o);
+  EXPECT_EQ (m.count (), 5u);
+  ASSERT_EQ (m.signatures.size (), 4u);
+  EXPECT_EQ (m.signatures[3].size (), 640u);
+  EXPECT_NEAR (m.scale, std::exp ((3.0 * std::log (2.0) + std::log (0.5)) / 4.0), 1e-12);
+  EXPECT_EQ (m.scale_objects, 4u);
 }
 
 TEST_F (ShapeMotifHierarchyTest, PrecomputedSegmentsAreUsed)
