@@ -654,13 +654,16 @@ public:
   /// \return the bytes of the model file
   std::string
   toBytes () const;
-  /// Parameters, dictionary and motif hierarchies serialized, without the
-  /// familiarity record: what merge and incremental learning reproduce
-  /// exactly. (The familiarity record differs: a shard's objects are left out
-  /// of their shard's model, not of the union's, so after a merge they look
-  /// less familiar than after training on the union -- the learned threshold
-  /// is then lower, i.e. rejects less. Counts and extents are the same.)
-  /// \return the serialized parameters, dictionary and motif hierarchies
+  /// Parameters, dictionary, motif hierarchies and the training objects'
+  /// shape distributions serialized, without the familiarity record, the
+  /// calibration and the shape distributions' scale: what merge and
+  /// incremental learning reproduce exactly. (The familiarity record differs:
+  /// a shard's objects are left out of their shard's model, not of the
+  /// union's, so after a merge they look less familiar than after training on
+  /// the union -- the learned threshold is then lower, i.e. rejects less.
+  /// Counts and extents are the same. The scale of merged shards is their
+  /// scales' weighted geometric mean, see ShapeDistributionModel::merge.)
+  /// \return the serialized parameters, dictionary, motif hierarchies and shape distributions
   std::string
   learnedBytes () const;
   /// \brief Replaces the model by the one in \a bytes (a model file image as

@@ -110,18 +110,20 @@ private:
       grid_.assign (GRIDSIZE * GRIDSIZE * GRIDSIZE, 0);
     for (const auto& point : cloud)
     {
-      const int xx = point.x < 0.0 ? static_cast<int> (std::floor (point.x) + GRIDSIZE_H)
-                                   : static_cast<int> (std::ceil (point.x) + GRIDSIZE_H - 1);
-      const int yy = point.y < 0.0 ? static_cast<int> (std::floor (point.y) + GRIDSIZE_H)
-                                   : static_cast<int> (std::ceil (point.y) + GRIDSIZE_H - 1);
-      const int zz = point.z < 0.0 ? static_cast<int> (std::floor (point.z) + GRIDSIZE_H)
-                                   : static_cast<int> (std::ceil (point.z) + GRIDSIZE_H - 1);
+      const int xx = cell (point.x), yy = cell (point.y), zz = cell (point.z);
       for (int x = xx - 1; x <= xx + 1; ++x)
         for (int y = yy - 1; y <= yy + 1; ++y)
           for (int z = zz - 1; z <= zz + 1; ++z)
             if (x >= 0 && y >= 0 && z >= 0 && x < GRIDSIZE && y < GRIDSIZE && z < GRIDSIZE)
               grid_[voxel (x, y, z)] = value;
     }
+  }
+
+  // PCL's grid cell of a coordinate of the scaled cloud (radius GRIDSIZE_H).
+  static int
+  cell (float v)
+  {
+    return v < 0.0 ? static_cast<int> (std::floor (v) + GRIDSIZE_H) : static_cast<int> (std::ceil (v) + GRIDSIZE_H - 1);
   }
 
   static std::size_t
@@ -296,66 +298,20 @@ private:
 
       int vxlcnt_sum = 0;
       int p_cnt = 0;
-      // IN, OUT, MIXED, Ratio line tracing, index1->index2
-      {
-        const int xs = p1[0] < 0.0 ? static_cast<int> (std::floor (p1[0]) + GRIDSIZE_H)
-                                   : static_cast<int> (std::ceil (p1[0]) + GRIDSIZE_H - 1);
-        const int ys = p1[1] < 0.0 ? static_cast<int> (std::floor (p1[1]) + GRIDSIZE_H)
-                                   : static_cast<int> (std::ceil (p1[1]) + GRIDSIZE_H - 1);
-        const int zs = p1[2] < 0.0 ? static_cast<int> (std::floor (p1[2]) + GRIDSIZE_H)
-                                   : static_cast<int> (std::ceil (p1[2]) + GRIDSIZE_H - 1);
-        const int xt = p2[0] < 0.0 ? static_cast<int> (std::floor (p2[0]) + GRIDSIZE_H)
-                                   : static_cast<int> (std::ceil (p2[0]) + GRIDSIZE_H - 1);
-        const int yt = p2[1] < 0.0 ? static_cast<int> (std::floor (p2[1]) + GRIDSIZE_H)
-                                   : static_cast<int> (std::ceil (p2[1]) + GRIDSIZE_H - 1);
-        const int zt = p2[2] < 0.0 ? static_cast<int> (std::floor (p2[2]) + GRIDSIZE_H)
-                                   : static_cast<int> (std::ceil (p2[2]) + GRIDSIZE_H - 1);
-        wt_d2.push_back (traceLine (xs, ys, zs, xt, yt, zt, ratio, vxlcnt, pcnt1));
+      // IN, OUT, MIXED, Ratio line tracing, index1->index2, index1->index3, index2->index3
+      const int c1[3] = {cell (p1[0]), cell (p1[1]), cell (p1[2])};
+      const int c2[3] = {cell (p2[0]), cell (p2[1]), cell (p2[2])};
+      const int c3[3] = {cell (p3[0]), cell (p3[1]), cell (p3[2])};
+      auto trace = [&] (const int* from, const int* to, int& pcnt) {
+        wt_d2.push_back (traceLine (from[0], from[1], from[2], to[0], to[1], to[2], ratio, vxlcnt, pcnt));
         if (wt_d2.back () == 2)
           h_mix_ratio[static_cast<int> (pcl_round (ratio * (binsize - 1)))]++;
         vxlcnt_sum += vxlcnt;
-        p_cnt += pcnt1;
-      }
-      // IN, OUT, MIXED, Ratio line tracing, index1->index3
-      {
-        const int xs = p1[0] < 0.0 ? static_cast<int> (std::floor (p1[0]) + GRIDSIZE_H)
-                                   : static_cast<int> (std::ceil (p1[0]) + GRIDSIZE_H - 1);
-        const int ys = p1[1] < 0.0 ? static_cast<int> (std::floor (p1[1]) + GRIDSIZE_H)
-                                   : static_cast<int> (std::ceil (p1[1]) + GRIDSIZE_H - 1);
-        const int zs = p1[2] < 0.0 ? static_cast<int> (std::floor (p1[2]) + GRIDSIZE_H)
-                                   : static_cast<int> (std::ceil (p1[2]) + GRIDSIZE_H - 1);
-        const int xt = p3[0] < 0.0 ? static_cast<int> (std::floor (p3[0]) + GRIDSIZE_H)
-                                   : static_cast<int> (std::ceil (p3[0]) + GRIDSIZE_H - 1);
-        const int yt = p3[1] < 0.0 ? static_cast<int> (std::floor (p3[1]) + GRIDSIZE_H)
-                                   : static_cast<int> (std::ceil (p3[1]) + GRIDSIZE_H - 1);
-        const int zt = p3[2] < 0.0 ? static_cast<int> (std::floor (p3[2]) + GRIDSIZE_H)
-                                   : static_cast<int> (std::ceil (p3[2]) + GRIDSIZE_H - 1);
-        wt_d2.push_back (traceLine (xs, ys, zs, xt, yt, zt, ratio, vxlcnt, pcnt2));
-        if (wt_d2.back () == 2)
-          h_mix_ratio[static_cast<int> (pcl_round (ratio * (binsize - 1)))]++;
-        vxlcnt_sum += vxlcnt;
-        p_cnt += pcnt2;
-      }
-      // IN, OUT, MIXED, Ratio line tracing, index2->index3
-      {
-        const int xs = p2[0] < 0.0 ? static_cast<int> (std::floor (p2[0]) + GRIDSIZE_H)
-                                   : static_cast<int> (std::ceil (p2[0]) + GRIDSIZE_H - 1);
-        const int ys = p2[1] < 0.0 ? static_cast<int> (std::floor (p2[1]) + GRIDSIZE_H)
-                                   : static_cast<int> (std::ceil (p2[1]) + GRIDSIZE_H - 1);
-        const int zs = p2[2] < 0.0 ? static_cast<int> (std::floor (p2[2]) + GRIDSIZE_H)
-                                   : static_cast<int> (std::ceil (p2[2]) + GRIDSIZE_H - 1);
-        const int xt = p3[0] < 0.0 ? static_cast<int> (std::floor (p3[0]) + GRIDSIZE_H)
-                                   : static_cast<int> (std::ceil (p3[0]) + GRIDSIZE_H - 1);
-        const int yt = p3[1] < 0.0 ? static_cast<int> (std::floor (p3[1]) + GRIDSIZE_H)
-                                   : static_cast<int> (std::ceil (p3[1]) + GRIDSIZE_H - 1);
-        const int zt = p3[2] < 0.0 ? static_cast<int> (std::floor (p3[2]) + GRIDSIZE_H)
-                                   : static_cast<int> (std::ceil (p3[2]) + GRIDSIZE_H - 1);
-        wt_d2.push_back (traceLine (xs, ys, zs, xt, yt, zt, ratio, vxlcnt, pcnt3));
-        if (wt_d2.back () == 2)
-          h_mix_ratio[static_cast<int> (pcl_round (ratio * (binsize - 1)))]++;
-        vxlcnt_sum += vxlcnt;
-        p_cnt += pcnt3;
-      }
+        p_cnt += pcnt;
+      };
+      trace (c1, c2, pcnt1);
+      trace (c1, c3, pcnt2);
+      trace (c2, c3, pcnt3);
 
       // D3 ( herons formula )
       d3v.push_back (std::sqrt (std::sqrt (s * (s - a) * (s - b) * (s - c))));
