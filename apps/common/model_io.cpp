@@ -15,6 +15,7 @@ applyModelFlags (const char* app, const ModelFlags& flags, pcl::shape_motif::Sha
   params.scatter_weight = flags.scatter_weight;
   params.point_budget = flags.point_budget;
   params.shape_distribution_weight = flags.shape_distribution_weight;
+  params.shape_distribution_samples = flags.shape_distribution_samples;
   std::string why;
   if (!pcl::shape_motif::validateParameters (params, &why))
     return fail (app, asFlagMessage (why), kExitBadInput);

@@ -27,6 +27,7 @@ struct ModelFlags
   double scatter_weight = pcl::shape_motif::ShapeMotifParameters ().scatter_weight;
   unsigned point_budget = pcl::shape_motif::ShapeMotifParameters ().point_budget;
   double shape_distribution_weight = pcl::shape_motif::ShapeMotifParameters ().shape_distribution_weight;
+  unsigned shape_distribution_samples = pcl::shape_motif::ShapeMotifParameters ().shape_distribution_samples;
 };
 
 /// Sets \a flags on \a params and validates the whole (validateParameters).

@@ -15,8 +15,8 @@
 // the standard); rejected triples are bounded (PCL loops forever on a cloud
 // without non-degenerate triangles); the number of sampled triples is a
 // parameter (PCL's is 20 000); and the 64^3 occupancy grid is one flat array
-// instead of PCL's vector of vectors of vectors (the same voxels, a third of
-// the time). The bins are PCL's for the same triples.
+// instead of PCL's vector of vectors of vectors, walked by flat index (the
+// same voxels in the same order). The bins are PCL's for the same triples.
 
 #include "description/shape_distribution.h"
 
@@ -140,10 +140,10 @@ private:
   traceLine (const int x1, const int y1, const int z1, const int x2, const int y2, const int z2, float& ratio,
              int& incnt, int& pointcount) const
   {
-    int voxelcount = 0;
-    int voxel_in = 0;
-    int act[3] = {x1, y1, z1};
-    const int inc[3] = {x2 - x1 < 0 ? -1 : 1, y2 - y1 < 0 ? -1 : 1, z2 - z1 < 0 ? -1 : 1};
+    // The voxels are visited by their flat index: each axis step adds its stride.
+    constexpr std::ptrdiff_t stride[3] = {GRIDSIZE * GRIDSIZE, GRIDSIZE, 1};
+    const std::ptrdiff_t step[3] = {x2 - x1 < 0 ? -stride[0] : stride[0], y2 - y1 < 0 ? -stride[1] : stride[1],
+                                    z2 - z1 < 0 ? -stride[2] : stride[2]};
     const int l = std::abs (x2 - x1), m = std::abs (y2 - y1), n = std::abs (z2 - z1);
     // The axis of the longest extent steps every voxel; the other two when their error says so.
     int major = 0, a = 1, b = 2;
@@ -161,28 +161,31 @@ private:
         len = n, da = m, db = l;
       }
     }
+    const std::ptrdiff_t step_major = step[major], step_a = step[a], step_b = step[b];
+    const std::uint8_t* grid = grid_.data ();
+    std::ptrdiff_t at = static_cast<std::ptrdiff_t> (voxel (x1, y1, z1));
+    int voxel_in = 0;
     int err_1 = 2 * da - len;
     int err_2 = 2 * db - len;
     for (int i = 1; i < len; ++i)
     {
-      ++voxelcount;
-      voxel_in += static_cast<int> (grid_[voxel (act[0], act[1], act[2])] == 1);
+      voxel_in += static_cast<int> (grid[at] == 1);
       if (err_1 > 0)
       {
-        act[a] += inc[a];
+        at += step_a;
         err_1 -= 2 * len;
       }
       if (err_2 > 0)
       {
-        act[b] += inc[b];
+        at += step_b;
         err_2 -= 2 * len;
       }
       err_1 += 2 * da;
       err_2 += 2 * db;
-      act[major] += inc[major];
+      at += step_major;
     }
-    ++voxelcount;
-    voxel_in += static_cast<int> (grid_[voxel (act[0], act[1], act[2])] == 1);
+    voxel_in += static_cast<int> (grid[at] == 1);
+    const int voxelcount = std::max (len, 1);
     incnt = voxel_in;
     pointcount = voxelcount;
     if (voxel_in >= voxelcount - 1)

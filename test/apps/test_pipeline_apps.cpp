@@ -530,5 +530,15 @@ TEST_F (PipelineApps, CondensedModelsTrainMergeAndClassify)
                2)
         << bad;
     EXPECT_FALSE (exists (kWork + "/bad_c.smh"));
+  }  // The shape distribution flags: bad values exit 2 naming the flag, nothing written.
+  for (const auto& bad : {std::vector<std::string>{"--shape-distribution-weight", "-1"},
+                          std::vector<std::string>{"--shape-distribution-weight", "nan"},
+                          std::vector<std::string>{"--shape-distribution-samples", "0"}})
+  {
+    std::vector<std::string> args{"--dataset", ds, "--model", kWork + "/bad_sd.smh"};
+    args.insert (args.end (), bad.begin (), bad.end ());
+    EXPECT_EQ (runForExitCode (kTrain, args, &out, &err), 2) << bad[0] << " " << bad[1];
+    EXPECT_NE (err.find (bad[0]), std::string::npos) << err;
+    EXPECT_FALSE (exists (kWork + "/bad_sd.smh"));
   }
 }
