@@ -107,9 +107,9 @@ parseOptions (int argc, char** argv, Options& opt)
     return code;
   // The flags that set model parameters: a shard or an incremental run takes
   // them from its source model instead.
-  for (const char* flag :
-       {"sigma", "fpfh-radius", "scatter-weight", "whole-object-levels", "max-prototypes", "condense-radius",
-        "point-budget", "shape-distribution-weight", "shape-distribution-samples", "description-levels", "dictionary-levels", "seed"})
+  for (const char* flag : {"sigma", "fpfh-radius", "scatter-weight", "whole-object-levels", "max-prototypes",
+                           "condense-radius", "point-budget", "shape-distribution-weight", "shape-distribution-samples",
+                           "description-levels", "dictionary-levels", "seed"})
     if (opt.model_flag.empty () && !vm[flag].defaulted ())
       opt.model_flag = flag;
   opt.rejection_quantile_given = !vm["rejection-quantile"].defaulted ();
