@@ -530,7 +530,8 @@ TEST_F (PipelineApps, CondensedModelsTrainMergeAndClassify)
                2)
         << bad;
     EXPECT_FALSE (exists (kWork + "/bad_c.smh"));
-  }  // The shape distribution flags: bad values exit 2 naming the flag, nothing written.
+  }
+  // The shape distribution flags: bad values exit 2 naming the flag, nothing written.
   for (const auto& bad : {std::vector<std::string>{"--shape-distribution-weight", "-1"},
                           std::vector<std::string>{"--shape-distribution-weight", "nan"},
                           std::vector<std::string>{"--shape-distribution-samples", "0"}})
