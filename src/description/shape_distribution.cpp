@@ -274,25 +274,21 @@ private:
       v31.normalize ();
       v23.normalize ();
 
-      // TODO: .dot gives nan's
-      th1 = static_cast<int> (pcl_round (std::acos (std::abs (v21.dot (v31))) / pih * (binsize - 1)));
-      th2 = static_cast<int> (pcl_round (std::acos (std::abs (v23.dot (v31))) / pih * (binsize - 1)));
-      th3 = static_cast<int> (pcl_round (std::acos (std::abs (v23.dot (v21))) / pih * (binsize - 1)));
-      if (th1 < 0 || th1 >= binsize)
+      // A |dot| rounded above 1 gives acos NaN: PCL casts it to int (undefined;
+      // INT_MIN on x86, which its range test then rejects). The triple is
+      // rejected here before the cast, as PCL does on x86.
+      const float t1 = pcl_round (std::acos (std::abs (v21.dot (v31))) / pih * (binsize - 1));
+      const float t2 = pcl_round (std::acos (std::abs (v23.dot (v31))) / pih * (binsize - 1));
+      const float t3 = pcl_round (std::acos (std::abs (v23.dot (v21))) / pih * (binsize - 1));
+      const auto in_range = [&] (float t) { return t >= 0.f && t < static_cast<float> (binsize); };
+      if (!in_range (t1) || !in_range (t2) || !in_range (t3))
       {
         nn_idx--;
         continue;
       }
-      if (th2 < 0 || th2 >= binsize)
-      {
-        nn_idx--;
-        continue;
-      }
-      if (th3 < 0 || th3 >= binsize)
-      {
-        nn_idx--;
-        continue;
-      }
+      th1 = static_cast<int> (t1);
+      th2 = static_cast<int> (t2);
+      th3 = static_cast<int> (t3);
 
       // D2
       d2v.push_back (pcl::euclideanDistance (pc[index1], pc[index2]));
