@@ -181,11 +181,14 @@ writeSignatures (const ShapeDistributionModel& m, internal::BinaryWriter& w)
 }
 
 void
-readSignatures (internal::BinaryReader& r, std::size_t categories, ShapeDistributionModel& m)
+readSignatures (internal::BinaryReader& r, ShapeDistributionModel& m)
 {
+  // Every category stores at least its row count (8 bytes): a count the rest
+  // of the payload cannot hold is corrupt, before anything is allocated. The
+  // count is checked against the ensemble's categories once it is parsed.
   const auto n = r.read<std::uint32_t> ("shape distribution categories");
-  if (n > categories)
-    throw internal::FormatError ("shape distributions of more categories than the model has");
+  if (n > r.remaining () / sizeof (std::uint64_t))
+    throw internal::FormatError ("corrupt count of shape distribution categories");
   m.signatures.assign (n, {});
   for (auto& rows : m.signatures)
   {
@@ -1169,10 +1172,9 @@ ShapeMotifModel::fromBytes (const std::string& bytes, std::string* error)
       throw internal::FormatError ("invalid parameters: " + why);
     const std::string dict_bytes = r.readString ("dictionary");
     const std::string ens_bytes = r.readString ("motif hierarchies");
-    // The categories' count is checked against the ensemble's below.
     ShapeDistributionModel shapes;
     if (version >= kShapeDistributionFormat)
-      readSignatures (r, std::numeric_limits<std::uint32_t>::max (), shapes);
+      readSignatures (r, shapes);
     // Format 1 models end here: no familiarity, nothing is rejected.
     FamiliarityModel familiarity;
     ConfidenceCalibration calibration;

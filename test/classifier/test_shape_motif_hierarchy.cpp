@@ -2,6 +2,7 @@
 // and load, determinism, shards and merge, incremental learning, bad input.
 #include <gtest/gtest.h>
 
+#include "common/model_container.h"
 #include "common/test_shapes.h"
 
 #include <pcl_shape_motif/atomic_file.h>
@@ -694,6 +695,14 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionsAreFormat9AndWeighTheEnsemble
   EXPECT_EQ (nine.getShapeDistributionModel ().count (), 2u);
   EXPECT_EQ (eight.getParameters ().shape_distribution_weight, 0.0);
   EXPECT_EQ (eight.getShapeDistributionModel ().count (), 0u);
+  // A payload (found by the fuzzer) whose shape distribution category count
+  // is corrupt fails with an error instead of allocating for it.
+  std::string corrupt;
+  ASSERT_TRUE (readFile (dir + "regression_shape_distribution_categories.bin", corrupt));
+  ShapeMotifModel bad;
+  EXPECT_FALSE (bad.fromBytes (internal::wrapModel (corrupt), &err));
+  EXPECT_NE (err.find ("shape distribution"), std::string::npos) << err;
+  EXPECT_FALSE (bad.isTrained ());
 
   // The same model without the evidence: the ensemble's scores as they are.
   ShapeMotifParameters q = p;
