@@ -10,13 +10,15 @@
 // computeFeature and the sampling loop of computeESF. The loop body below is
 // PCL's computeESF, and mark() and traceLine() are PCL's voxelize9/cleanup9
 // and lci (features/impl/esf.hpp, BSD licence, Copyright (c) 2010-2012 Willow
-// Garage, Inc., 2012- Open Perception, Inc.), with four changes: rand() is
+// Garage, Inc., 2012- Open Perception, Inc.), with five changes: rand() is
 // replaced by a std::minstd_rand seeded per call (its sequence is fixed by
 // the standard); rejected triples are bounded (PCL loops forever on a cloud
 // without non-degenerate triangles); the number of sampled triples is a
-// parameter (PCL's is 20 000); and the 64^3 occupancy grid is one flat array
+// parameter (PCL's is 20 000); the 64^3 occupancy grid is one flat array
 // instead of PCL's vector of vectors of vectors, walked by flat index (the
-// same voxels in the same order). The bins are PCL's for the same triples.
+// same voxels in the same order); and a triple with a NaN angle is rejected
+// before PCL's undefined cast of it to int (what x86 gives in effect). The
+// bins are PCL's for the same triples.
 
 #include "description/shape_distribution.h"
 
