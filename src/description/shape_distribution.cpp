@@ -14,9 +14,10 @@
 // replaced by a std::minstd_rand seeded per call (its sequence is fixed by
 // the standard); rejected triples are bounded (PCL loops forever on a cloud
 // without non-degenerate triangles); the number of sampled triples is a
-// parameter (PCL's is 20 000); the 64^3 occupancy grid is one flat array
-// instead of PCL's vector of vectors of vectors, walked by flat index (the
-// same voxels in the same order); and a triple with a NaN angle is rejected
+// parameter (PCL's is 20 000); the 64^3 occupancy grid is one bit array
+// (32 KiB, in L1 cache) instead of PCL's vector of vectors of vectors of
+// bytes, walked by flat index without branches (the same voxels in the same
+// order); and a triple with a NaN angle is rejected
 // before PCL's undefined cast of it to int (what x86 gives in effect). The
 // bins are PCL's for the same triples.
 
@@ -91,9 +92,9 @@ protected:
       Eigen::Affine3f m = Eigen::Affine3f::Identity ();
       m.scale (1.0f / max_distance * static_cast<float> (GRIDSIZE_H));
       pcl::transformPointCloud (local_, local_, m);
-      mark (local_, 1);
+      mark (local_, true);
       ok_ = computeSeededEsf (local_, hist);
-      mark (local_, 0);
+      mark (local_, false);
     }
     output.resize (1);
     output.width = 1;
@@ -103,21 +104,26 @@ protected:
   }
 
 private:
-  // PCL's voxelize9 (value 1) and cleanup9 (value 0) on a flat grid: every
-  // point sets the 3 x 3 x 3 voxels around its own.
+  // PCL's voxelize9 (set) and cleanup9 (clear) on a bit grid: every point
+  // sets the 3 x 3 x 3 voxels around its own. A 64-bit word is one z row of
+  // the grid (x, y), so the three z voxels are one mask.
   void
-  mark (const PointCloudIn& cloud, std::uint8_t value)
+  mark (const PointCloudIn& cloud, bool set)
   {
-    if (grid_.empty ())
-      grid_.assign (GRIDSIZE * GRIDSIZE * GRIDSIZE, 0);
+    if (rows_.empty ())
+      rows_.assign (GRIDSIZE * GRIDSIZE, 0);
     for (const auto& point : cloud)
     {
       const int xx = cell (point.x), yy = cell (point.y), zz = cell (point.z);
-      for (int x = xx - 1; x <= xx + 1; ++x)
-        for (int y = yy - 1; y <= yy + 1; ++y)
-          for (int z = zz - 1; z <= zz + 1; ++z)
-            if (x >= 0 && y >= 0 && z >= 0 && x < GRIDSIZE && y < GRIDSIZE && z < GRIDSIZE)
-              grid_[voxel (x, y, z)] = value;
+      std::uint64_t mask = 0;
+      for (int z = std::max (zz - 1, 0); z <= std::min (zz + 1, GRIDSIZE - 1); ++z)
+        mask |= std::uint64_t{1} << z;
+      for (int x = std::max (xx - 1, 0); x <= std::min (xx + 1, GRIDSIZE - 1); ++x)
+        for (int y = std::max (yy - 1, 0); y <= std::min (yy + 1, GRIDSIZE - 1); ++y)
+        {
+          std::uint64_t& row = rows_[static_cast<std::size_t> (x) * GRIDSIZE + static_cast<std::size_t> (y)];
+          row = set ? (row | mask) : (row & ~mask);
+        }
     }
   }
 
@@ -164,29 +170,22 @@ private:
       }
     }
     const std::ptrdiff_t step_major = step[major], step_a = step[a], step_b = step[b];
-    const std::uint8_t* grid = grid_.data ();
+    const std::uint64_t* rows = rows_.data ();
+    const auto occupied = [rows] (std::ptrdiff_t v) { return static_cast<int> ((rows[v >> 6] >> (v & 63)) & 1u); };
     std::ptrdiff_t at = static_cast<std::ptrdiff_t> (voxel (x1, y1, z1));
     int voxel_in = 0;
     int err_1 = 2 * da - len;
     int err_2 = 2 * db - len;
+    // Branch-free: whether a minor axis steps is as random as the line.
     for (int i = 1; i < len; ++i)
     {
-      voxel_in += static_cast<int> (grid[at] == 1);
-      if (err_1 > 0)
-      {
-        at += step_a;
-        err_1 -= 2 * len;
-      }
-      if (err_2 > 0)
-      {
-        at += step_b;
-        err_2 -= 2 * len;
-      }
-      err_1 += 2 * da;
-      err_2 += 2 * db;
-      at += step_major;
+      voxel_in += occupied (at);
+      const int s1 = -static_cast<int> (err_1 > 0), s2 = -static_cast<int> (err_2 > 0);
+      at += step_major + (step_a & s1) + (step_b & s2);
+      err_1 += 2 * da - (2 * len & s1);
+      err_2 += 2 * db - (2 * len & s2);
     }
-    voxel_in += static_cast<int> (grid[at] == 1);
+    voxel_in += occupied (at);
     const int voxelcount = std::max (len, 1);
     incnt = voxel_in;
     pointcount = voxelcount;
@@ -428,7 +427,7 @@ private:
     return std::isfinite (sm) && sm > 0.0f;
   }
 
-  std::vector<std::uint8_t> grid_; ///< 64^3 occupancy, all 0 between calls
+  std::vector<std::uint64_t> rows_; ///< 64^3 occupancy bits, a word per z row; all 0 between calls
   std::uint32_t seed_ = 42;
   unsigned samples_ = kEsfSamples;
   bool ok_ = false;
