@@ -501,6 +501,7 @@ parseOptions (int argc, char** argv, BenchOptions& o)
     ("scatter-weight", po::value (&p.scatter_weight)->default_value (p.scatter_weight), "normal scatter share of the descriptions of the models trained here, in [0, 1) (0: the paper's mean FPFH alone)")
     ("max-prototypes", po::value (&p.max_prototypes)->default_value (p.max_prototypes), "prototype budget per motif vertex and category of the models trained here (0: none)")
     ("shape-distribution-weight", po::value (&p.shape_distribution_weight)->default_value (p.shape_distribution_weight), "weight of the shape distribution evidence of the models trained here (0: the paper's ensemble alone)")
+    ("shape-distribution-floor", po::value (&p.shape_distribution_floor)->default_value (p.shape_distribution_floor), "floor of the ensemble's scores before the shape distribution weighs them, of the models trained here, in [0, 1]")
     ("over-segmentation", po::value (&o.over_segmentation)->default_value ("sv"), "over-segmentation of the models trained here: sv (supervoxels) | sg (seeded growing) | rg (region growing)")
     ("fpfh-check", po::value (&o.fpfh_check)->default_value (10), "objects on which pcl::FPFHEstimationOMP and the package's FPFH pass (shared search + FPFH) are timed and compared, and PCL's normals with the ones from the shared search")
     ("verbose", po::bool_switch (&o.verbose), "show PCL's warnings");
@@ -529,7 +530,7 @@ scalingModelPath (const BenchOptions& o, unsigned per)
          fmt (1000.0 * p.fpfh_radius, 1) + "_v" + fmt (1000.0 * p.voxel_leaf, 1) +
          (o.over_segmentation == "sv" ? "" : "_" + o.over_segmentation) + "_c" + fmt (1000.0 * p.condense_radius, 1) +
          "_k" + std::to_string (p.max_prototypes) + "_w" + fmt (100.0 * p.scatter_weight, 0) + "_e" +
-         fmt (100.0 * p.shape_distribution_weight, 0) + ".smh";
+         fmt (100.0 * p.shape_distribution_weight, 0) + "_f" + fmt (1000.0 * p.shape_distribution_floor, 1) + ".smh";
 }
 
 /// The training benchmark, then one model per data multiple k (the 1x model

@@ -165,6 +165,7 @@ parseOptions (int argc, char** argv, const std::string& all_names, Options& opt)
     ("scatter-weight", po::value<double> ()->default_value (sm::ShapeMotifParameters ().scatter_weight), "shape_motif: share of every segment description given to its normal scatter eigenvalues, in [0, 1) (0: the paper's mean FPFH alone)")
     ("max-prototypes", po::value<unsigned> ()->default_value (sm::ShapeMotifParameters ().max_prototypes), "shape_motif: prototype budget per motif vertex and category (0: none)")
     ("shape-distribution-weight", po::value<double> ()->default_value (sm::ShapeMotifParameters ().shape_distribution_weight), "shape_motif: weight of the whole-object shape distribution (ESF) evidence beside the motif hierarchies, >= 0 (0: the paper's ensemble alone)")
+    ("shape-distribution-floor", po::value<double> ()->default_value (sm::ShapeMotifParameters ().shape_distribution_floor), "shape_motif: floor of the motif ensemble's scores before the shape distribution weighs them, in [0, 1]: the hierarchies alone favour one category over another at most about 1/floor : 1; 0: their scores as they are")
     ("rejection-quantile", po::value<double> ()->default_value (sm::FamiliarityModel ().rejection_quantile), ("shape_motif: share of the training objects (leave one out) the learned familiarity threshold would reject, in " + rejectionQuantileRange () + " (the rejection figures of --unknown)").c_str ())
     ("test-fraction", po::value<double> ()->default_value (0.25), "test share of every category")
     ("seed", po::value<std::uint64_t> ()->default_value (42), "seed of the splits and of the methods")
@@ -206,6 +207,7 @@ parseOptions (int argc, char** argv, const std::string& all_names, Options& opt)
   opt.model.max_prototypes = vm["max-prototypes"].as<unsigned> ();
   opt.model.point_budget = vm["point-budget"].as<unsigned> ();
   opt.model.shape_distribution_weight = vm["shape-distribution-weight"].as<double> ();
+  opt.model.shape_distribution_floor = vm["shape-distribution-floor"].as<double> ();
   opt.rejection_quantile = vm["rejection-quantile"].as<double> ();
   opt.skip_bad = vm.count ("skip-bad-files") > 0;
   opt.verbose = vm.count ("verbose") > 0;

@@ -96,6 +96,7 @@ parseOptions (int argc, char** argv, Options& opt)
     ("point-budget", po::value (&opt.model.point_budget)->default_value (opt.model.point_budget), "point budget of a candidate after the voxel grid: one with more points (a wall, a room corner) is gridded with a coarser leaf until it fits, so its cost stays that of the largest objects; 0: no budget")
     ("shape-distribution-weight", po::value (&opt.model.shape_distribution_weight)->default_value (opt.model.shape_distribution_weight), "weight of the whole-object shape distribution (ESF) evidence beside the motif hierarchies, >= 0; 0: the paper's ensemble alone")
     ("shape-distribution-samples", po::value (&opt.model.shape_distribution_samples)->default_value (opt.model.shape_distribution_samples), "point triples sampled for a shape distribution, > 0 (PCL's ESF: 20 000); fewer are faster and noisier")
+    ("shape-distribution-floor", po::value (&opt.model.shape_distribution_floor)->default_value (opt.model.shape_distribution_floor), "floor of the motif ensemble's scores before the shape distribution weighs them, in [0, 1]: the hierarchies alone favour one category over another at most about 1/floor : 1; 0: their scores as they are")
     ("rejection-quantile", po::value (&opt.rejection_quantile)->default_value (opt.rejection_quantile), ("share of the training objects (leave one out) the learned familiarity threshold would reject, in " + rejectionQuantileRange () + "; candidates less familiar are labelled unknown").c_str ())
     ("summary", po::value (&opt.summary_path), "write the training summary JSON here")
     ("skip-bad-files", po::bool_switch (&opt.skip_bad), "skip unreadable PCD files with a warning instead of failing")
@@ -109,7 +110,7 @@ parseOptions (int argc, char** argv, Options& opt)
   // them from its source model instead.
   for (const char* flag : {"sigma", "fpfh-radius", "scatter-weight", "whole-object-levels", "max-prototypes",
                            "condense-radius", "point-budget", "shape-distribution-weight", "shape-distribution-samples",
-                           "description-levels", "dictionary-levels", "seed"})
+                           "shape-distribution-floor", "description-levels", "dictionary-levels", "seed"})
     if (opt.model_flag.empty () && !vm[flag].defaulted ())
       opt.model_flag = flag;
   opt.rejection_quantile_given = !vm["rejection-quantile"].defaulted ();

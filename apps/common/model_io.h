@@ -28,6 +28,7 @@ struct ModelFlags
   unsigned point_budget = pcl::shape_motif::ShapeMotifParameters ().point_budget;
   double shape_distribution_weight = pcl::shape_motif::ShapeMotifParameters ().shape_distribution_weight;
   unsigned shape_distribution_samples = pcl::shape_motif::ShapeMotifParameters ().shape_distribution_samples;
+  double shape_distribution_floor = pcl::shape_motif::ShapeMotifParameters ().shape_distribution_floor;
 };
 
 /// Sets \a flags on \a params and validates the whole (validateParameters).

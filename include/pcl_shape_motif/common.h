@@ -65,6 +65,9 @@ constexpr double kScatterWeight = 0.6;
 constexpr double kShapeDistributionWeight = 3.0;
 /// Point triples sampled for an object's shape distribution (PCL's ESF: 20 000).
 constexpr unsigned kShapeDistributionSamples = 5000;
+/// Floor of the ensemble's scores before the shape distribution weighs them
+/// (0: the scores as they are); see ShapeMotifParameters.
+constexpr double kShapeDistributionFloor = 0.01;
 } // namespace defaults
 
 /// \brief Version of the library as "major.minor.patch".

@@ -132,6 +132,12 @@ struct ShapeMotifParameters
   /// Point triples sampled for a shape distribution (> 0; PCL's ESF samples
   /// 20 000, which costs about 8 ms per object).
   unsigned shape_distribution_samples = defaults::kShapeDistributionSamples;
+  /// Floor f of the ensemble's normalized scores before the shape
+  /// distribution weighs them, S_c -> (S_c + f) / (1 + C f) (C categories):
+  /// the hierarchies alone can favour one category over another at most
+  /// about 1/f : 1, so a clear shape distribution can overrule a confident
+  /// but wrong ensemble. In [0, 1]; 0 in models of formats 1-9.
+  double shape_distribution_floor = defaults::kShapeDistributionFloor;
 };
 
 /// \brief Checks every parameter against the values it may take (one list
@@ -374,15 +380,18 @@ struct PCL_SHAPE_MOTIF_EXPORT ShapeDistributionModel
   /// \return one distance per category
   std::vector<double>
   nearestDistances (const std::vector<float>& signature, int skip_category = -1, std::size_t skip_row = 0) const;
-  /// \brief Multiplies \a scores by exp(-weight (d_c - min d) / scale) and
-  /// normalizes them to sum 1. A category without a finite distance gets
+  /// \brief Floors \a scores at \a floor (S_c -> (S_c + floor) / (1 + C floor)
+  /// for C categories), multiplies them by exp(-weight (d_c - min d) / scale)
+  /// and normalizes them to sum 1. A category without a finite distance gets
   /// the smallest factor of the others. Nothing changes when no distance is
   /// finite, the scale is not positive or the scores are all 0.
   /// \param[in,out] scores normalized ensemble scores per category
   /// \param[in] distances nearestDistances of the object
   /// \param[in] weight w >= 0
+  /// \param[in] floor in [0, 1]: the least score a category keeps before it
+  /// is weighed (0: the scores as they are)
   void
-  weigh (std::vector<double>& scores, const std::vector<double>& distances, double weight) const;
+  weigh (std::vector<double>& scores, const std::vector<double>& distances, double weight, double floor = 0.0) const;
   /// \brief Adds the other model's signatures; the scale becomes the
   /// geometric mean of both, weighted by their scale_objects.
   /// \param[in] other another model's shape distributions

@@ -85,7 +85,8 @@ ShapeDistributionModel::nearestDistances (const std::vector<float>& signature, i
 }
 
 void
-ShapeDistributionModel::weigh (std::vector<double>& scores, const std::vector<double>& distances, double weight) const
+ShapeDistributionModel::weigh (std::vector<double>& scores, const std::vector<double>& distances, double weight,
+                               double floor) const
 {
   if (!(scale > 0.0) || !(weight > 0.0) || scores.empty ())
     return;
@@ -98,11 +99,13 @@ ShapeDistributionModel::weigh (std::vector<double>& scores, const std::vector<do
     }
   if (!std::isfinite (d_min))
     return;
+  const double lift = floor > 0.0 ? floor : 0.0;
+  const double shrink = 1.0 + static_cast<double> (scores.size ()) * lift;
   double sum = 0.0;
   for (std::size_t c = 0; c < scores.size (); ++c)
   {
     const double d = c < distances.size () && std::isfinite (distances[c]) ? distances[c] : d_max;
-    scores[c] *= std::exp (-weight * (d - d_min) / scale);
+    scores[c] = (scores[c] + lift) / shrink * std::exp (-weight * (d - d_min) / scale);
     sum += scores[c];
   }
   if (sum > 0.0)

@@ -211,8 +211,10 @@ condensing (const ShapeMotifParameters& p)
   return p.max_prototypes > 0 || p.condense_radius > 0.0;
 }
 
-// Format 9 is written for models with shape distribution evidence only.
+// Format 9 is written for models with shape distribution evidence only,
+// format 10 for those with a floor under the ensemble's scores too.
 constexpr std::uint32_t kShapeDistributionFormat = 9u;
+constexpr std::uint32_t kScoreFloorFormat = 10u;
 
 // The oldest format that holds the parameters: exact models of the paper's
 // descriptions stay format 3.
@@ -220,7 +222,7 @@ std::uint32_t
 formatFor (const ShapeMotifParameters& p)
 {
   if (p.shape_distribution_weight > 0.0)
-    return kShapeDistributionFormat;
+    return p.shape_distribution_floor > 0.0 ? kScoreFloorFormat : kShapeDistributionFormat;
   if (p.point_budget > 0)
     return 7u;
   if (p.category_size_familiarity)
@@ -334,6 +336,9 @@ forEachParameter (Params& p, Visitor& v)
   v.template field<double> (p.shape_distribution_weight, "shape_distribution_weight", kNonNegative, 9, 0.0);
   v.template field<std::uint32_t> (p.shape_distribution_samples, "shape_distribution_samples",
                                    Range{1.0, 1e6, false, false}, 9, defaults::kShapeDistributionSamples);
+  // Format 10 is written for models with a floor under the ensemble's scores only.
+  v.template field<double> (p.shape_distribution_floor, "shape_distribution_floor", Range{0.0, 1.0, false, false}, 10,
+                            0.0);
 }
 
 // Finds the first parameter outside its range, in list order.
@@ -440,6 +445,8 @@ readParameters (internal::BinaryReader& r, std::uint32_t format)
     throw internal::FormatError ("a format-7 model without a point budget");
   if (format == kShapeDistributionFormat && !(p.shape_distribution_weight > 0.0))
     throw internal::FormatError ("a format-9 model without shape distribution evidence");
+  if (format == kScoreFloorFormat && !(p.shape_distribution_weight > 0.0 && p.shape_distribution_floor > 0.0))
+    throw internal::FormatError ("a format-10 model without shape distribution evidence and a score floor");
   if (format == 5 && !(p.scatter_weight > 0.0 && p.scatter_weight < 1.0))
     throw internal::FormatError ("a format-5 model without a scatter weight in (0, 1)");
   return p;
@@ -709,7 +716,8 @@ ShapeMotifModel::learnFromTrainingObjects (const std::vector<ObjectDescription>&
       f[i] = r.description_familiarity;
       scores[i] = r.scores;
       if (!distances[i].empty () && r.label >= 0)
-        shape_distribution_.weigh (scores[i], distances[i], params_.shape_distribution_weight);
+        shape_distribution_.weigh (scores[i], distances[i], params_.shape_distribution_weight,
+                                   params_.shape_distribution_floor);
     }
   }
   for (std::size_t i = 0; i < objects.size (); ++i)
@@ -1078,7 +1086,7 @@ ShapeMotifModel::classify (const ObjectDescription& object, ShapeMotifResult& re
   {
     internal::ScopedTimer timer (timings.shape_distribution_ms);
     shape_distribution_.weigh (result.scores, shape_distribution_.nearestDistances (object.shape_distribution),
-                               params_.shape_distribution_weight);
+                               params_.shape_distribution_weight, params_.shape_distribution_floor);
     const auto best = std::max_element (result.scores.begin (), result.scores.end ());
     result.label = static_cast<int> (best - result.scores.begin ());
     result.name = ensemble_.getCategoryNames ()[static_cast<std::size_t> (result.label)];

@@ -534,7 +534,9 @@ TEST_F (PipelineApps, CondensedModelsTrainMergeAndClassify)
   // The shape distribution flags: bad values exit 2 naming the flag, nothing written.
   for (const auto& bad : {std::vector<std::string>{"--shape-distribution-weight", "-1"},
                           std::vector<std::string>{"--shape-distribution-weight", "nan"},
-                          std::vector<std::string>{"--shape-distribution-samples", "0"}})
+                          std::vector<std::string>{"--shape-distribution-samples", "0"},
+                          std::vector<std::string>{"--shape-distribution-floor", "1.5"},
+                          std::vector<std::string>{"--shape-distribution-floor", "-0.1"}})
   {
     std::vector<std::string> args{"--dataset", ds, "--model", kWork + "/bad_sd.smh"};
     args.insert (args.end (), bad.begin (), bad.end ());

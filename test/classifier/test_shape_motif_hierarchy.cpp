@@ -496,7 +496,7 @@ TEST_F (ShapeMotifHierarchyTest, ScatterWeightIsStoredAndZeroKeepsThePaperFormat
   };
   EXPECT_EQ (model_->getParameters ().scatter_weight, defaults::kScatterWeight);
   const std::string bytes = model_->toBytes ();
-  EXPECT_EQ (format (bytes), 9u); // shape distributions
+  EXPECT_EQ (format (bytes), 10u); // shape distributions with the score floor
   ShapeMotifModel reread;
   ASSERT_TRUE (reread.fromBytes (bytes));
   EXPECT_EQ (reread.getParameters ().scatter_weight, defaults::kScatterWeight);
@@ -673,34 +673,46 @@ TEST_F (ShapeMotifHierarchyTest, PooledPrototypesAreFormat8AndFormat7WritesItsOw
   }
 }
 
-TEST_F (ShapeMotifHierarchyTest, ShapeDistributionsAreFormat9AndWeighTheEnsemblesScores)
+TEST_F (ShapeMotifHierarchyTest, ShapeDistributionsAreFormat10AndWeighTheEnsemblesFlooredScores)
 {
   const ShapeMotifParameters p = model_->getParameters ();
   ASSERT_GT (p.shape_distribution_weight, 0.0);
+  ASSERT_GT (p.shape_distribution_floor, 0.0);
   const ShapeDistributionModel& sd = model_->getShapeDistributionModel ();
   EXPECT_EQ (sd.count (), train_->clouds.size ()); // one per training object
   EXPECT_GT (sd.scale, 0.0);
   EXPECT_EQ (sd.scale_objects, train_->clouds.size ());
-  // The corpus's tiny model of format 9 writes its own bytes again; older
-  // formats (no shape distributions) read with weight 0.
+  // The corpus's tiny models of formats 10 and 9 write their own bytes
+  // again; format 9 (before the floor) reads with floor 0, older formats (no
+  // shape distributions) with weight 0.
   const std::string dir = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/";
-  std::string bytes9, bytes8, err;
-  ASSERT_TRUE (readFile (dir + "tiny_model.smh", bytes9));
+  std::string bytes10, bytes9, bytes8, err;
+  ASSERT_TRUE (readFile (dir + "tiny_model.smh", bytes10));
+  ASSERT_TRUE (readFile (dir + "tiny_model_format9.smh", bytes9));
   ASSERT_TRUE (readFile (dir + "tiny_model_format8.smh", bytes8));
-  ShapeMotifModel nine, eight;
+  ShapeMotifModel ten, nine, eight;
+  ASSERT_TRUE (ten.fromBytes (bytes10, &err)) << err;
   ASSERT_TRUE (nine.fromBytes (bytes9, &err)) << err;
   ASSERT_TRUE (eight.fromBytes (bytes8, &err)) << err;
+  EXPECT_EQ (static_cast<unsigned char> (bytes10[8]), 10u);
   EXPECT_EQ (static_cast<unsigned char> (bytes9[8]), 9u);
+  EXPECT_EQ (ten.toBytes (), bytes10);
   EXPECT_EQ (nine.toBytes (), bytes9);
+  EXPECT_EQ (ten.getParameters ().shape_distribution_floor, defaults::kShapeDistributionFloor);
+  EXPECT_EQ (nine.getParameters ().shape_distribution_floor, 0.0);
+  EXPECT_GT (nine.getParameters ().shape_distribution_weight, 0.0);
+  EXPECT_EQ (ten.getShapeDistributionModel ().count (), 2u);
   EXPECT_EQ (nine.getShapeDistributionModel ().count (), 2u);
   EXPECT_EQ (eight.getParameters ().shape_distribution_weight, 0.0);
   EXPECT_EQ (eight.getShapeDistributionModel ().count (), 0u);
-  // A payload (found by the fuzzer) whose shape distribution category count
-  // is corrupt fails with an error instead of allocating for it.
+  // A format-9 model (its payload found by the fuzzer) whose shape
+  // distribution category count is corrupt fails with an error instead of
+  // allocating for it.
   std::string corrupt;
-  ASSERT_TRUE (readFile (dir + "regression_shape_distribution_categories.bin", corrupt));
+  ASSERT_TRUE (readFile (dir + "regression_shape_distribution_categories.smh", corrupt));
+  EXPECT_EQ (static_cast<unsigned char> (corrupt[8]), 9u);
   ShapeMotifModel bad;
-  EXPECT_FALSE (bad.fromBytes (internal::wrapModel (corrupt), &err));
+  EXPECT_FALSE (bad.fromBytes (corrupt, &err));
   EXPECT_NE (err.find ("shape distribution"), std::string::npos) << err;
   EXPECT_FALSE (bad.isTrained ());
 
@@ -731,9 +743,10 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionsAreFormat9AndWeighTheEnsemble
     ASSERT_TRUE (plain.ShapeMotifModel::classify (plain_od, b));
     ASSERT_GE (a.label, 0);
     ASSERT_GE (b.label, 0);
-    // The evidence is Eq. 4's scores times exp(-w (d_c - min d) / s), normalized.
+    // The evidence is Eq. 4's scores, floored, times exp(-w (d_c - min d) / s), normalized.
     std::vector<double> expected = b.scores;
-    sd.weigh (expected, sd.nearestDistances (od.shape_distribution), p.shape_distribution_weight);
+    sd.weigh (expected, sd.nearestDistances (od.shape_distribution), p.shape_distribution_weight,
+              p.shape_distribution_floor);
     ASSERT_EQ (a.scores.size (), expected.size ());
     for (std::size_t c = 0; c < expected.size (); ++c)
       EXPECT_NEAR (a.scores[c], expected[c], 1e-12);
@@ -754,6 +767,19 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionsAreFormat9AndWeighTheEnsemble
   q.shape_distribution_samples = 0;
   EXPECT_FALSE (validateParameters (q, &why));
   EXPECT_NE (why.find ("shape_distribution_samples"), std::string::npos) << why;
+  q.shape_distribution_samples = p.shape_distribution_samples;
+  for (const double floor : {-0.01, 1.5, std::numeric_limits<double>::quiet_NaN ()})
+  {
+    q.shape_distribution_floor = floor;
+    EXPECT_FALSE (validateParameters (q, &why)) << floor;
+    EXPECT_NE (why.find ("shape_distribution_floor"), std::string::npos) << why;
+  }
+  // Floor 0 with the evidence is format 9 again, read back the same.
+  q.shape_distribution_floor = 0.0;
+  EXPECT_TRUE (validateParameters (q, &why)) << why;
+  ShapeMotifModel unfloored;
+  ASSERT_TRUE (unfloored.fromBytes (nine.toBytes (), &err)) << err;
+  EXPECT_EQ (unfloored.getParameters ().shape_distribution_floor, 0.0);
 }
 
 TEST (ShapeDistributionModel, NearestWeighAndMerge)
@@ -801,6 +827,21 @@ TEST (ShapeDistributionModel, NearestWeighAndMerge)
   std::vector<double> same{0.2, 0.8, 0.0};
   m.weigh (same, dist, 0.0); // weight 0: the ensemble alone
   EXPECT_EQ (same, (std::vector<double>{0.2, 0.8, 0.0}));
+  // A floor: (S_c + f) / (1 + C f) before the factors, so a category the
+  // ensemble gave 0 can still win on a clear shape distribution.
+  std::vector<double> floored{0.0, 0.0, 1.0};
+  const std::vector<double> near0{0.0, 0.0, 20.0};
+  m.weigh (floored, near0, 1.0, 0.01);
+  const double g = std::exp (-10.0), lift = 0.01 / 1.03, top = 1.01 / 1.03;
+  const double zf = 2.0 * lift + top * g;
+  EXPECT_NEAR (floored[0], lift / zf, 1e-12);
+  EXPECT_NEAR (floored[1], lift / zf, 1e-12);
+  EXPECT_NEAR (floored[2], top * g / zf, 1e-12);
+  EXPECT_GT (floored[0], floored[2]);
+  std::vector<double> unfloored{0.0, 0.0, 1.0};
+  m.weigh (unfloored, near0, 1.0, 0.0); // without the floor the ensemble's veto stands
+  EXPECT_EQ (unfloored[0], 0.0);
+  EXPECT_NEAR (unfloored[2], 1.0, 1e-12);
 
   // Merge: rows appended per category, scales combined by their objects.
   m.scale_objects = 3;

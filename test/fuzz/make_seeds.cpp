@@ -8,8 +8,10 @@
 // condensed, before normal scatter descriptions), format 5
 // (tiny_model_format5.smh, before per-category sizes), format 6
 // (tiny_model_format6.smh, before the point budget), format 7
-// (tiny_model_format7.smh, before pooled prototypes) and format 8
-// (tiny_model_format8.smh, before shape distributions). tiny_model_condensed.smh is
+// (tiny_model_format7.smh, before pooled prototypes), format 8
+// (tiny_model_format8.smh, before shape distributions) and format 9
+// (tiny_model_format9.smh, before the floor under the ensemble's scores).
+// tiny_model_condensed.smh is
 // the model with condensed prototypes.
 //   make_seeds <corpus dir>
 #include <pcl_shape_motif/atomic_file.h>
