@@ -57,12 +57,14 @@ public:
     return ok_;
   }
 
-protected:
-  // Feature::initCompute would build a k-d tree of the points, which ESF
-  // never searches: only the input (and the surface, the same points).
+  /// ESFEstimation::compute without Feature::initCompute, which builds a k-d
+  /// tree of the points that ESF never searches (compute calls it by its
+  /// qualified name, so an override would not be reached).
+  /// \return false when PCLBase refuses the input (then \a output is empty)
   bool
-  initCompute () override
+  computeSignature (PointCloudOut& output)
   {
+    output.clear ();
     if (!pcl::PCLBase<pcl::PointXYZ>::initCompute ())
       return false;
     if (!surface_)
@@ -70,9 +72,13 @@ protected:
       fake_surface_ = true;
       surface_ = input_;
     }
+    output.header = input_->header;
+    computeFeature (output);
+    deinitCompute ();
     return true;
   }
 
+protected:
   void
   computeFeature (PointCloudOut& output) override
   {
@@ -449,8 +455,7 @@ computeShapeDistribution (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& points
   esf.configure (seed, samples);
   esf.setInputCloud (points);
   pcl::PointCloud<pcl::ESFSignature640> out;
-  esf.compute (out);
-  if (out.size () != 1 || !esf.ok ())
+  if (!esf.computeSignature (out) || out.size () != 1 || !esf.ok ())
     return false;
   signature.assign (out[0].histogram, out[0].histogram + kShapeDistributionBins);
   for (const float v : signature)
