@@ -372,6 +372,50 @@ struct ParameterValidator
   }
 };
 
+// Every parameter's name and value as text, in list order: what tells two
+// models' parameters apart.
+struct ParameterLister
+{
+  std::vector<std::pair<std::string, std::string>> items;
+
+  template <typename Stored, typename T>
+  void
+  field (const T& x, const char* name, const Range&, std::uint32_t = 1, T = T ())
+  {
+    std::ostringstream os;
+    os << +x; // + prints a byte-sized value as a number
+    items.emplace_back (name, os.str ());
+  }
+  template <typename E>
+  void
+  enumeration (const E& e, std::uint8_t, const char* name)
+  {
+    items.emplace_back (name, std::to_string (static_cast<unsigned> (e)));
+  }
+  void
+  list (const std::vector<unsigned>& v, const char* name)
+  {
+    std::string text;
+    for (const unsigned x : v)
+      text += (text.empty () ? "" : ",") + std::to_string (x);
+    items.emplace_back (name, text);
+  }
+};
+
+// The first parameter in which \a a and \a b differ, as "name A and B"
+// (empty when they agree).
+std::string
+parameterDifference (const ShapeMotifParameters& a, const ShapeMotifParameters& b)
+{
+  ParameterLister la, lb;
+  forEachParameter (a, la);
+  forEachParameter (b, lb);
+  for (std::size_t i = 0; i < la.items.size () && i < lb.items.size (); ++i)
+    if (la.items[i].second != lb.items[i].second)
+      return la.items[i].first + " " + la.items[i].second + " and " + lb.items[i].second;
+  return std::string ();
+}
+
 struct ParameterWriter
 {
   internal::BinaryWriter& w;
@@ -992,7 +1036,11 @@ ShapeMotifModel::merge (const ShapeMotifModel& other, std::string* error)
   if (!isTrained () || !other.isTrained ())
     return fail ("both models must be trained");
   if (parameterBytes (params_) != parameterBytes (other.params_))
-    return fail ("the models were trained with different pipeline parameters");
+  {
+    const std::string which = parameterDifference (params_, other.params_);
+    return fail ("the models were trained with different pipeline parameters" +
+                 (which.empty () ? "" : " (" + which + ")"));
+  }
   if (dictionary_.toBytes () != other.dictionary_.toBytes ())
     return fail ("the models have different dictionaries (train shards with --dictionary-from one model)");
   std::string why;

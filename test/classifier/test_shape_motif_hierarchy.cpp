@@ -362,14 +362,18 @@ TEST_F (ShapeMotifHierarchyTest, ShardsWithSharedDictionaryMergeToUnion)
       for (std::size_t y = 0; y < r1.hierarchies[h].gamma.size (); ++y)
         EXPECT_NEAR (r1.hierarchies[h].gamma[y], r2.hierarchies[h].gamma[y], 1e-12);
   }
-  // Different dictionaries refuse to merge.
+  // Different parameters (here the dictionary's seed) refuse to merge, and
+  // the error names the first that differs.
   ShapeMotifHierarchy<pcl::PointXYZ> other;
-  ShapeMotifParameters p = other.getParameters ();
+  ShapeMotifParameters p = shard_b.getParameters ();
   p.seed = 99;
   ASSERT_TRUE (other.setParameters (p));
   ASSERT_TRUE (other.train (b.clouds, b.labels, kCategories));
   EXPECT_FALSE (shard_b.merge (other, &err));
-  EXPECT_FALSE (err.empty ());
+  EXPECT_NE (err.find ("different pipeline parameters (seed " + std::to_string (shard_b.getParameters ().seed) +
+                       " and 99)"),
+             std::string::npos)
+      << err;
 }
 
 TEST_F (ShapeMotifHierarchyTest, UnknownCandidatesAreRejectedKnownOnesAccepted)
