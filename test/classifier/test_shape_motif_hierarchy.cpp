@@ -370,9 +370,9 @@ TEST_F (ShapeMotifHierarchyTest, ShardsWithSharedDictionaryMergeToUnion)
   ASSERT_TRUE (other.setParameters (p));
   ASSERT_TRUE (other.train (b.clouds, b.labels, kCategories));
   EXPECT_FALSE (shard_b.merge (other, &err));
-  EXPECT_NE (err.find ("different pipeline parameters (seed " + std::to_string (shard_b.getParameters ().seed) +
-                       " and 99)"),
-             std::string::npos)
+  EXPECT_NE (
+      err.find ("different pipeline parameters (seed " + std::to_string (shard_b.getParameters ().seed) + " and 99)"),
+      std::string::npos)
       << err;
 }
 
