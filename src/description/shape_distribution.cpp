@@ -134,10 +134,14 @@ private:
   }
 
   // PCL's grid cell of a coordinate of the scaled cloud (radius GRIDSIZE_H).
+  // Clamped to the grid: the farthest point of the scaled cloud may round to
+  // just beyond the radius (PCL then indexes one past its grid).
   static int
   cell (float v)
   {
-    return v < 0.0 ? static_cast<int> (std::floor (v) + GRIDSIZE_H) : static_cast<int> (std::ceil (v) + GRIDSIZE_H - 1);
+    const int c =
+        v < 0.0 ? static_cast<int> (std::floor (v) + GRIDSIZE_H) : static_cast<int> (std::ceil (v) + GRIDSIZE_H - 1);
+    return std::min (std::max (c, 0), GRIDSIZE - 1);
   }
 
   static std::size_t
