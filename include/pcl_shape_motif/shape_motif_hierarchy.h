@@ -401,8 +401,10 @@ struct PCL_SHAPE_MOTIF_EXPORT ShapeDistributionModel
 
 /// Classification of one object candidate.
 /// With shape distribution evidence (ShapeMotifParameters::shape_distribution_weight
-/// > 0), scores and responses (inherited) are the ensemble's weighed by it and
-/// normalized, and label, name and confidence follow them; hierarchies keep
+/// > 0), scores and responses (inherited) are the ensemble's, floored
+/// (shape_distribution_floor), weighed by it and normalized
+/// (ShapeDistributionModel::weigh), and label, name and confidence follow
+/// them; hierarchies keep
 /// the motif hierarchies' own beta and gamma (Eqs. 2-3).
 struct PCL_SHAPE_MOTIF_EXPORT ShapeMotifResult : MotifEnsembleResult
 {
