@@ -558,6 +558,10 @@ makeReport (const Options& opt, const Datasets& ds, const ev::EvaluationSetup& s
   report.test_fraction = opt.test_fraction;
   report.seed = ctx.seed;
   report.notes = notes;
+  for (const auto& o : ds.main.objects)
+    report.object_names.push_back (o.path);
+  for (const auto& o : ds.extra.objects)
+    report.object_names.push_back (o.path);
   if (ds.haveExtra ())
   {
     report.extra_dataset = opt.extra_test ? *opt.extra_test : std::string ();

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -457,6 +458,62 @@ categoryColor (std::size_t category)
   return palette[category % 10];
 }
 
+/// The objects a method labelled wrongly (or not at all) in at least one
+/// repetition, the most often wrong first (ties: by name or id), at most
+/// \a max_rows rows: object, true category, wrong repetitions and the answers given.
+std::string
+mistakeTable (const std::vector<TestRecord>& records, const EvaluationReport& report, std::size_t max_rows)
+{
+  struct Row
+  {
+    std::size_t object = 0, truth = 0, wrong = 0, seen = 0;
+    std::map<std::string, std::size_t> answers;
+  };
+  std::map<std::size_t, Row> rows;
+  for (const auto& t : records)
+  {
+    if (t.truth >= report.categories.size ())
+      continue;
+    Row& r = rows[t.object];
+    r.object = t.object;
+    r.truth = t.truth;
+    ++r.seen;
+    if (t.predicted == static_cast<int> (t.truth))
+      continue;
+    ++r.wrong;
+    ++r.answers[t.predicted >= 0 && static_cast<std::size_t> (t.predicted) < report.categories.size ()
+                    ? report.categories[static_cast<std::size_t> (t.predicted)]
+                    : std::string ("no result")];
+  }
+  auto name = [&] (std::size_t object) {
+    return object < report.object_names.size () ? report.object_names[object] : "object " + std::to_string (object);
+  };
+  std::vector<const Row*> wrong;
+  for (const auto& kv : rows)
+    if (kv.second.wrong > 0)
+      wrong.push_back (&kv.second);
+  if (wrong.empty ())
+    return "<p class='note'>none</p>";
+  std::sort (wrong.begin (), wrong.end (), [&] (const Row* a, const Row* b) {
+    return a->wrong != b->wrong ? a->wrong > b->wrong : name (a->object) < name (b->object);
+  });
+  std::ostringstream h;
+  h << "<table class='t'><tr><th>object</th><th>true</th><th>wrong</th><th>answered</th></tr>\n";
+  for (std::size_t i = 0; i < wrong.size () && i < max_rows; ++i)
+  {
+    const Row& r = *wrong[i];
+    std::string answers;
+    for (const auto& a : r.answers)
+      answers += (answers.empty () ? "" : ", ") + a.first + " " + std::to_string (a.second);
+    h << "<tr><td>" << esc (name (r.object)) << "</td><td>" << esc (report.categories[r.truth]) << "</td><td>"
+      << r.wrong << " of " << r.seen << "</td><td>" << esc (answers) << "</td></tr>\n";
+  }
+  h << "</table>";
+  if (wrong.size () > max_rows)
+    h << "<p class='note'>and " << wrong.size () - max_rows << " more objects (all of them in the JSON report)</p>";
+  return h.str ();
+}
+
 std::string
 toHtml (const EvaluationReport& report)
 {
@@ -521,6 +578,18 @@ toHtml (const EvaluationReport& report)
     h << "</tr>\n";
   }
   h << "</table>\n";
+
+  h << "<h2>Objects labelled wrongly</h2>\n<p class='note'>Test objects a method labelled wrongly in at least "
+       "one repetition (wrong: in how many of the repetitions that tested it), the most often wrong first; "
+       "extra-test objects of a training category likewise.</p><div class='row'>";
+  for (const auto& m : report.methods)
+  {
+    h << "<div><h3>" << esc (m.name) << ": test</h3>" << mistakeTable (m.records, report, 15);
+    if (!report.extra_dataset.empty ())
+      h << "<h3>" << esc (m.name) << ": extra test</h3>" << mistakeTable (m.extra_records, report, 15);
+    h << "</div>";
+  }
+  h << "</div>\n";
 
   if (!report.extra_dataset.empty ())
   {

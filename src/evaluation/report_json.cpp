@@ -155,6 +155,31 @@ spreadOverRuns (const std::vector<double>& runs)
   return s;
 }
 
+/// The records answered wrongly (or not at all), in record order; extra-test
+/// objects of no training category are left out.
+json
+mistakes (const std::vector<TestRecord>& records, const EvaluationReport& report)
+{
+  json out = json::array ();
+  for (const TestRecord& t : records)
+  {
+    if (t.truth >= report.categories.size () || t.predicted == static_cast<int> (t.truth))
+      continue;
+    json o = {{"repetition", t.repetition},
+              {"truth", report.categories[t.truth]},
+              {"predicted", t.predicted >= 0 && static_cast<std::size_t> (t.predicted) < report.categories.size ()
+                                ? json (report.categories[static_cast<std::size_t> (t.predicted)])
+                                : json ()},
+              {"confidence", number (t.confidence)}};
+    if (t.object < report.object_names.size ())
+      o["object"] = report.object_names[t.object];
+    else
+      o["object"] = t.object;
+    out.push_back (std::move (o));
+  }
+  return out;
+}
+
 std::string
 toJson (const EvaluationReport& report)
 {
@@ -184,6 +209,7 @@ toJson (const EvaluationReport& report)
     o["rank2_rate"] = number (m.rank2_rate);
     o["seconds_per_object"] = number (m.seconds_per_object);
     o["train_seconds"] = number (m.train_seconds);
+    o["mistakes"] = mistakes (m.records, report);
     o["calibration"] = calibrationJson (calibration (m.records));
     if (!m.extra_records.empty ())
       o["extra_calibration"] = calibrationJson (calibration (m.extra_records));
@@ -215,7 +241,8 @@ toJson (const EvaluationReport& report)
                     {"errors", errors (m.extra_errors)},
                     {"confusion", matrix (m.extra_confusion.getRates ())},
                     {"confusion_counts", counts (m.extra_confusion)},
-                    {"objects", m.extra_errors.empty () ? 0 : m.extra_records.size () / m.extra_errors.size ()}};
+                    {"objects", m.extra_errors.empty () ? 0 : m.extra_records.size () / m.extra_errors.size ()},
+                    {"mistakes", mistakes (m.extra_records, report)}};
     extra["methods"] = em;
   }
   j["extra_test"] = extra;

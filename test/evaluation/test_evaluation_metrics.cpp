@@ -258,7 +258,21 @@ TEST (Report, JsonSchema)
   m.confusion.add (0, 0);
   m.confusion.add (1, 0);
   m.seconds_per_object = 0.01;
+  // Records: object 0 right, object 1 wrong, object 2 without a result; an
+  // extra-test object of no training category (truth 2) is never a mistake.
+  auto record = [] (std::size_t rep_index, std::size_t object, std::size_t truth, int predicted) {
+    TestRecord t;
+    t.repetition = rep_index;
+    t.object = object;
+    t.truth = truth;
+    t.predicted = predicted;
+    t.confidence = 0.75;
+    return t;
+  };
+  m.records = {record (0, 0, 0, 0), record (1, 1, 1, 0), record (1, 2, 0, -1)};
+  m.extra_records = {record (0, 3, 2, 0), record (0, 4, 1, 0)};
   rep.methods.push_back (m);
+  rep.object_names = {"box/a.pcd", "can/b.pcd", "box/c.pcd"};
   LevelTable lt;
   lt.description_levels = {1, 2};
   lt.motif_levels = {1};
@@ -280,6 +294,30 @@ TEST (Report, JsonSchema)
   EXPECT_TRUE (j["levels"]["shape_motif"]["error"][1][0].is_null ()) << "NaN must be null";
   EXPECT_TRUE (j.contains ("extra_test"));
   EXPECT_TRUE (j["extra_test"].empty ());
+  // Mistakes: the wrong answer and the missing one, named by file; an
+  // object beyond object_names by its id.
+  const auto& mis = e["mistakes"];
+  ASSERT_EQ (mis.size (), 2u);
+  EXPECT_EQ (mis[0]["object"], "can/b.pcd");
+  EXPECT_EQ (mis[0]["truth"], "can");
+  EXPECT_EQ (mis[0]["predicted"], "box");
+  EXPECT_EQ (mis[0]["repetition"], 1);
+  EXPECT_DOUBLE_EQ (mis[0]["confidence"].get<double> (), 0.75);
+  EXPECT_EQ (mis[1]["object"], "box/c.pcd");
+  EXPECT_TRUE (mis[1]["predicted"].is_null ());
+  rep.extra_dataset = "real";
+  rep.extra_categories = {"can", "mug"};
+  const auto k = nlohmann::json::parse (toJson (rep));
+  const auto& extra = k["extra_test"]["methods"]["esf_nn"]["mistakes"];
+  ASSERT_EQ (extra.size (), 1u) << "an object of no training category is not a mistake";
+  EXPECT_EQ (extra[0]["object"], 4);
+  EXPECT_EQ (extra[0]["truth"], "can");
+  // The HTML lists the same objects, escaped, with how often each was wrong.
+  rep.object_names[1] = "can/<b>.pcd";
+  const std::string html = toHtml (rep);
+  EXPECT_NE (html.find ("<td>can/&lt;b&gt;.pcd</td><td>can</td><td>1 of 1</td><td>box 1</td>"), std::string::npos);
+  EXPECT_NE (html.find ("<td>box/c.pcd</td><td>box</td><td>1 of 1</td><td>no result 1</td>"), std::string::npos);
+  EXPECT_EQ (html.find ("box/a.pcd"), std::string::npos) << "an object labelled right is not listed";
 }
 
 TEST (Tsne, SeparatesThreeGaussianClustersDeterministically)

@@ -11,6 +11,10 @@
 ///                        "confusion": [[row-normalized rates, rows = true]],
 ///                        "confusion_counts": [[summed over repetitions]],
 ///                        "rank1_rate", "rank2_rate", "rejected",
+///                        "mistakes": [{"repetition", "object", "truth", "predicted",
+///                                      "confidence"}] (wrong or no answer; object =
+///                                      its file when object_names has it, else its id;
+///                                      predicted null = no result),
 ///                        "seconds_per_object", "train_seconds",
 ///                        "calibration": {"ece", "records", "bins": [{"count",
 ///                                        "mean_confidence", "accuracy"}]},
@@ -28,7 +32,9 @@
 ///                                  "confusion": [[rates over the training categories;
 ///                                                 extra objects mapped by category name,
 ///                                                 unmatched ones not counted]],
-///                                  "confusion_counts": [[...]], "objects"}}},
+///                                  "confusion_counts": [[...]], "objects",
+///                                  "mistakes": [...] (as above; truth null = not a
+///                                                training category, not listed)}}},
 ///  "incremental": {} or {"objects_per_category": [k, ...], "runs", "categories": [...],
 ///                        "accuracy": {category: {"mean", "min", "max": [one per k]}},
 ///                        "overall": {"mean", "min", "max"}, "labels_changed": [one per k],
@@ -141,6 +147,9 @@ struct EvaluationReport
   /// Extra-test dataset; empty name = none.
   std::string extra_dataset;
   std::vector<std::string> extra_categories; ///< Category names of the extra-test dataset.
+  /// File of each object id of the methods' pool (TestRecord::object); may be
+  /// empty or shorter, then the JSON names an object by its id.
+  std::vector<std::string> object_names;
   /// Incremental learning of extra-test objects (empty objects_per_category: none).
   IncrementalCurve incremental;
   /// HTML only.
