@@ -163,6 +163,7 @@ parseOptions (int argc, char** argv, const std::string& all_names, Options& opt)
     ("condense-radius", po::value<double> ()->default_value (sm::ShapeMotifParameters ().condense_radius), "shape_motif: prototype condensation radius, Jensen-Shannon distance (0: exact)")
     ("point-budget", po::value<unsigned> ()->default_value (sm::ShapeMotifParameters ().point_budget), "shape_motif: point budget of a candidate after the voxel grid (a larger one is gridded coarser; 0: none)")
     ("scatter-weight", po::value<double> ()->default_value (sm::ShapeMotifParameters ().scatter_weight), "shape_motif: share of every segment description given to its normal scatter eigenvalues, in [0, 1) (0: the paper's mean FPFH alone)")
+    ("min-flat-border-points", po::value<unsigned> ()->default_value (sm::ShapeMotifParameters ().segmentation.refinement.min_flat_border_points), "shape_motif: the fewest flat points a border needs before its mean normal stands for its face in the refinement's crease guard (1: any flat point)")
     ("max-prototypes", po::value<unsigned> ()->default_value (sm::ShapeMotifParameters ().max_prototypes), "shape_motif: prototype budget per motif vertex and category (0: none)")
     ("shape-distribution-weight", po::value<double> ()->default_value (sm::ShapeMotifParameters ().shape_distribution_weight), "shape_motif: weight of the whole-object shape distribution (ESF) evidence beside the motif hierarchies, >= 0 (0: the paper's ensemble alone)")
     ("shape-distribution-floor", po::value<double> ()->default_value (sm::ShapeMotifParameters ().shape_distribution_floor), "shape_motif: floor of the motif ensemble's scores before the shape distribution weighs them, in [0, 1]: the hierarchies alone favour one category over another at most about 1/floor : 1; 0: their scores as they are")
@@ -206,6 +207,7 @@ parseOptions (int argc, char** argv, const std::string& all_names, Options& opt)
   opt.model.whole_object_levels = vm["whole-object-levels"].as<unsigned> ();
   opt.model.max_prototypes = vm["max-prototypes"].as<unsigned> ();
   opt.model.point_budget = vm["point-budget"].as<unsigned> ();
+  opt.model.min_flat_border_points = vm["min-flat-border-points"].as<unsigned> ();
   opt.model.shape_distribution_weight = vm["shape-distribution-weight"].as<double> ();
   opt.model.shape_distribution_floor = vm["shape-distribution-floor"].as<double> ();
   opt.rejection_quantile = vm["rejection-quantile"].as<double> ();

@@ -229,7 +229,13 @@ main (int argc, char** argv)
        "merge threshold theta, sigma = (1 - cos)/2") //
       ("curvature",
        po::value (&params.refinement.curvature_threshold)->default_value (params.refinement.curvature_threshold),
-       "crease guard: max flat curvature")                                                                            //
+       "crease guard: max flat curvature") //
+      ("min-flat-points",
+       po::value (&params.refinement.min_flat_border_points)->default_value (params.refinement.min_flat_border_points),
+       "crease guard: fewest flat points a border needs for its mean normal (else the segment's)") //
+      ("min-flat-share",
+       po::value (&params.refinement.min_flat_border_share)->default_value (params.refinement.min_flat_border_share),
+       "crease guard: least flat share of a border's points, in [0, 1] (points 1 and share 0: the rule before)")      //
       ("leaf", po::value (&leaf)->default_value (leaf), "voxel grid leaf [m] applied first (0: none)")                //
       ("normal-radius", po::value (&params.normal_radius)->default_value (params.normal_radius), "normal radius [m]") //
       ("contact-radius", po::value (&params.contact_radius)->default_value (params.contact_radius),
@@ -274,6 +280,11 @@ main (int argc, char** argv)
   if (!(params.refinement.merge_threshold >= 0.0 && params.refinement.merge_threshold <= 1.0))
   {
     std::cerr << "error: --theta must be in [0, 1]\n";
+    return 2;
+  }
+  if (!(params.refinement.min_flat_border_share >= 0.0 && params.refinement.min_flat_border_share <= 1.0))
+  {
+    std::cerr << "error: --min-flat-share must be in [0, 1]\n";
     return 2;
   }
   if (!mosd.empty ())

@@ -93,6 +93,7 @@ parseOptions (int argc, char** argv, Options& opt)
     ("max-prototypes", po::value (&opt.model.max_prototypes)->default_value (opt.model.max_prototypes), "prototype budget K per motif vertex and category: a larger set is cut to K weighted representatives (k-centre); 0: no budget")
     ("fpfh-radius", po::value (&opt.fpfh_radius)->default_value (opt.fpfh_radius), "radius (m) of the per-point FPFH descriptors, in (normal radius, 0.2]")
     ("scatter-weight", po::value (&opt.model.scatter_weight)->default_value (opt.model.scatter_weight), "share of every segment description given to the eigenvalues of its normals' scatter (the curvature of the whole segment), in [0, 1); 0: the paper's mean FPFH alone")
+    ("min-flat-border-points", po::value (&opt.model.min_flat_border_points)->default_value (opt.model.min_flat_border_points), "refinement's crease guard: the fewest flat points a border needs before its mean normal stands for its face (else the segment's flat mean); 1: any flat point (the default so far); 3 keeps real cans' lids and sides apart more often (model format 11)")
     ("point-budget", po::value (&opt.model.point_budget)->default_value (opt.model.point_budget), "point budget of a candidate after the voxel grid: one with more points (a wall, a room corner) is gridded with a coarser leaf until it fits, so its cost stays that of the largest objects; 0: no budget")
     ("shape-distribution-weight", po::value (&opt.model.shape_distribution_weight)->default_value (opt.model.shape_distribution_weight), "weight of the whole-object shape distribution (ESF) evidence beside the motif hierarchies, >= 0; 0: the paper's ensemble alone")
     ("shape-distribution-samples", po::value (&opt.model.shape_distribution_samples)->default_value (opt.model.shape_distribution_samples), "point triples sampled for a shape distribution, > 0 (PCL's ESF: 20 000); fewer are faster and noisier")
@@ -108,9 +109,10 @@ parseOptions (int argc, char** argv, Options& opt)
     return code;
   // The flags that set model parameters: a shard or an incremental run takes
   // them from its source model instead.
-  for (const char* flag : {"sigma", "fpfh-radius", "scatter-weight", "whole-object-levels", "max-prototypes",
-                           "condense-radius", "point-budget", "shape-distribution-weight", "shape-distribution-samples",
-                           "shape-distribution-floor", "description-levels", "dictionary-levels", "seed"})
+  for (const char* flag :
+       {"sigma", "fpfh-radius", "scatter-weight", "whole-object-levels", "max-prototypes", "condense-radius",
+        "point-budget", "shape-distribution-weight", "shape-distribution-samples", "shape-distribution-floor",
+        "min-flat-border-points", "description-levels", "dictionary-levels", "seed"})
     if (opt.model_flag.empty () && !vm[flag].defaulted ())
       opt.model_flag = flag;
   opt.rejection_quantile_given = !vm["rejection-quantile"].defaulted ();

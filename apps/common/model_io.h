@@ -29,6 +29,8 @@ struct ModelFlags
   double shape_distribution_weight = pcl::shape_motif::ShapeMotifParameters ().shape_distribution_weight;
   unsigned shape_distribution_samples = pcl::shape_motif::ShapeMotifParameters ().shape_distribution_samples;
   double shape_distribution_floor = pcl::shape_motif::ShapeMotifParameters ().shape_distribution_floor;
+  unsigned min_flat_border_points =
+      pcl::shape_motif::ShapeMotifParameters ().segmentation.refinement.min_flat_border_points;
 };
 
 /// Sets \a flags on \a params and validates the whole (validateParameters).

@@ -27,9 +27,13 @@
 ///    crease guard. Only "flat" points (PCA surface variation, the normals'
 ///    curvature field, <= curvature threshold) contribute to mu: blended
 ///    crease normals are ignored, so mu at a box crease is the face normal seen
-///    just beside the crease. A side with no flat border point falls back to
-///    the mean of the segment's flat points, then to all its points. Smooth
-///    surfaces (a can's side) still merge across borders as in the paper.
+///    just beside the crease. A side whose border has too few flat points
+///    (fewer than min_flat_border_points, or than min_flat_border_share of
+///    its points) falls back to the mean of the segment's flat points, then
+///    to all its points: a mean over one or two flat points at a can's rim is
+///    no estimate of either face, and merged lid and side into one segment.
+///    Smooth surfaces (a can's side) still merge across borders as in the
+///    paper.
 ///
 /// Cost: border regions and per-side / per-segment normal sums are kept and
 /// updated on each merge (no re-derivation of borders); one pass sorts the
@@ -45,6 +49,7 @@
 #include <pcl/search/search.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -76,6 +81,13 @@ struct RefinementParameters
   /// Points with a normal curvature (surface variation) above this are not
   /// "flat" and do not enter mu in GUARDED_BORDER_NORMALS mode.
   float curvature_threshold = 0.01f;
+  /// GUARDED_BORDER_NORMALS: the fewest flat points a side's border region
+  /// needs for its mean to be mu (else the segment's flat mean is used);
+  /// 1 with a share of 0 is the rule before (any flat point).
+  std::uint32_t min_flat_border_points = defaults::kMinFlatBorderPoints;
+  /// GUARDED_BORDER_NORMALS: the least share of a side's border points
+  /// (with a finite normal) that must be flat for its mean to be mu, in [0, 1].
+  double min_flat_border_share = defaults::kMinFlatBorderShare;
 };
 
 namespace internal
@@ -197,8 +209,37 @@ public:
     return params_.curvature_threshold;
   }
 
+  /// \brief How many flat points a border region needs before its mean is
+  /// trusted as mu (GUARDED_BORDER_NORMALS; defaults 1 point and share 0:
+  /// any flat point, the rule of the paper's reading so far; 3 points keep
+  /// real cans' lids and sides apart more often).
+  /// \param[in] points the fewest flat border points (0 acts as 1)
+  /// \param[in] share the least share of the border's points that are flat, in [0, 1]
+  void
+  setMinFlatBorder (std::uint32_t points, double share)
+  {
+    params_.min_flat_border_points = points;
+    params_.min_flat_border_share = share;
+  }
+
+  /// \brief Get the fewest flat border points of the crease guard.
+  /// \return RefinementParameters::min_flat_border_points
+  std::uint32_t
+  getMinFlatBorderPoints () const
+  {
+    return params_.min_flat_border_points;
+  }
+
+  /// \brief Get the least flat share of a border region of the crease guard.
+  /// \return RefinementParameters::min_flat_border_share
+  double
+  getMinFlatBorderShare () const
+  {
+    return params_.min_flat_border_share;
+  }
+
   /// \brief Set all parameters of Alg. 1 at once.
-  /// \param[in] params mode, merge threshold and curvature threshold
+  /// \param[in] params mode, merge threshold, curvature threshold and flat border rule
   void
   setParameters (const RefinementParameters& params)
   {
@@ -206,7 +247,7 @@ public:
   }
 
   /// \brief Get the parameters of Alg. 1.
-  /// \return mode, merge threshold and curvature threshold
+  /// \return mode, merge threshold, curvature threshold and flat border rule
   const RefinementParameters&
   getParameters () const
   {

@@ -215,12 +215,22 @@ condensing (const ShapeMotifParameters& p)
 // format 10 for those with a floor under the ensemble's scores too.
 constexpr std::uint32_t kShapeDistributionFormat = 9u;
 constexpr std::uint32_t kScoreFloorFormat = 10u;
+// Format 11: a crease guard that needs several flat border points.
+constexpr std::uint32_t kFlatBorderFormat = 11u;
+
+bool
+flatBorderRule (const ShapeMotifParameters& p)
+{
+  return p.segmentation.refinement.min_flat_border_points > 1 || p.segmentation.refinement.min_flat_border_share > 0.0;
+}
 
 // The oldest format that holds the parameters: exact models of the paper's
 // descriptions stay format 3.
 std::uint32_t
 formatFor (const ShapeMotifParameters& p)
 {
+  if (flatBorderRule (p))
+    return kFlatBorderFormat;
   if (p.shape_distribution_weight > 0.0)
     return p.shape_distribution_floor > 0.0 ? kScoreFloorFormat : kShapeDistributionFormat;
   if (p.point_budget > 0)
@@ -339,6 +349,12 @@ forEachParameter (Params& p, Visitor& v)
   // Format 10 is written for models with a floor under the ensemble's scores only.
   v.template field<double> (p.shape_distribution_floor, "shape_distribution_floor", Range{0.0, 1.0, false, false}, 10,
                             0.0);
+  // Format 11 is written for models whose crease guard needs several flat
+  // border points; older models trusted any one.
+  v.template field<std::uint32_t> (s.refinement.min_flat_border_points, "min_flat_border_points",
+                                   Range{0.0, 1e6, false, false}, 11, 1u);
+  v.template field<double> (s.refinement.min_flat_border_share, "min_flat_border_share", Range{0.0, 1.0, false, false},
+                            11, 0.0);
 }
 
 // Finds the first parameter outside its range, in list order.
@@ -491,6 +507,8 @@ readParameters (internal::BinaryReader& r, std::uint32_t format)
     throw internal::FormatError ("a format-9 model without shape distribution evidence");
   if (format == kScoreFloorFormat && !(p.shape_distribution_weight > 0.0 && p.shape_distribution_floor > 0.0))
     throw internal::FormatError ("a format-10 model without shape distribution evidence and a score floor");
+  if (format == kFlatBorderFormat && !flatBorderRule (p))
+    throw internal::FormatError ("a format-11 model without a flat border rule");
   if (format == 5 && !(p.scatter_weight > 0.0 && p.scatter_weight < 1.0))
     throw internal::FormatError ("a format-5 model without a scatter weight in (0, 1)");
   return p;

@@ -157,10 +157,19 @@ public:
       return sums_[s].all;
     case RefinementMode::GUARDED_BORDER_NORMALS:
     default:
-      if (side.sum.n_flat > 0)
+      // A border mean needs enough flat points to stand for its face.
+      if (side.sum.n_flat > 0 && side.sum.n_flat >= minFlat (side.sum.n_all))
         return side.sum.flat;
       return sums_[s].n_flat > 0 ? sums_[s].flat : sums_[s].all;
     }
+  }
+
+  /// The fewest flat points a border region of \a n points needs.
+  std::size_t
+  minFlat (std::size_t n) const
+  {
+    const auto share = static_cast<std::size_t> (std::ceil (params_.min_flat_border_share * static_cast<double> (n)));
+    return std::max<std::size_t> ({1, params_.min_flat_border_points, share});
   }
 
   double
@@ -340,6 +349,12 @@ refineSegmentGraph (const pcl::PointCloud<pcl::Normal>& normals, const SegmentGr
   if (!(params.merge_threshold >= 0.0 && params.merge_threshold <= 1.0))
   {
     PCL_ERROR ("[pcl::shape_motif::refineSegmentGraph] Merge threshold %g outside [0, 1].\n", params.merge_threshold);
+    return false;
+  }
+  if (!(params.min_flat_border_share >= 0.0 && params.min_flat_border_share <= 1.0))
+  {
+    PCL_ERROR ("[pcl::shape_motif::refineSegmentGraph] Flat border share %g outside [0, 1].\n",
+               params.min_flat_border_share);
     return false;
   }
   auto in_range = [&normals] (const pcl::Indices& v) {

@@ -786,6 +786,61 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionsAreFormat10AndWeighTheEnsembl
   EXPECT_EQ (unfloored.getParameters ().shape_distribution_floor, 0.0);
 }
 
+TEST_F (ShapeMotifHierarchyTest, FlatBorderRuleIsFormat11AndOlderModelsKeepTheirs)
+{
+  // The default is the rule of every model so far (any flat border point),
+  // written in format 10; the corpus's format-10 tiny model reads with it.
+  const ShapeMotifParameters p = model_->getParameters ();
+  EXPECT_EQ (p.segmentation.refinement.min_flat_border_points, 1u);
+  EXPECT_EQ (p.segmentation.refinement.min_flat_border_share, 0.0);
+  EXPECT_EQ (static_cast<unsigned char> (model_->toBytes ()[8]), 10u);
+  const std::string dir = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/";
+  std::string bytes10, err;
+  ASSERT_TRUE (readFile (dir + "tiny_model.smh", bytes10));
+  ShapeMotifModel ten;
+  ASSERT_TRUE (ten.fromBytes (bytes10, &err)) << err;
+  EXPECT_EQ (ten.getParameters ().segmentation.refinement.min_flat_border_points, 1u);
+  EXPECT_EQ (ten.getParameters ().segmentation.refinement.min_flat_border_share, 0.0);
+
+  // Three flat points: format 11, read back the same, and the refinement
+  // the model runs is the stored one.
+  ShapeMotifParameters q = p;
+  q.segmentation.refinement.min_flat_border_points = 3;
+  ShapeMotifHierarchy<pcl::PointXYZ> three;
+  three.setNumberOfThreads (2);
+  ASSERT_TRUE (three.setParameters (q));
+  ASSERT_TRUE (three.train (train_->clouds, train_->labels, kCategories));
+  const std::string bytes11 = three.toBytes ();
+  EXPECT_EQ (static_cast<unsigned char> (bytes11[8]), 11u);
+  ShapeMotifHierarchy<pcl::PointXYZ> reread;
+  ASSERT_TRUE (reread.fromBytes (bytes11, &err)) << err;
+  EXPECT_EQ (reread.toBytes (), bytes11);
+  EXPECT_EQ (reread.getParameters ().segmentation.refinement.min_flat_border_points, 3u);
+  bool differs = false;
+  for (std::size_t i = 0; i < test_->clouds.size (); ++i)
+  {
+    ShapeMotifResult a, b;
+    ASSERT_TRUE (three.classify (test_->clouds[i], a));
+    ASSERT_TRUE (reread.classify (test_->clouds[i], b));
+    EXPECT_EQ (a.responses, b.responses);
+    ShapeMotifResult c;
+    ASSERT_TRUE (model_->classify (test_->clouds[i], c));
+    differs = differs || a.responses != c.responses;
+  }
+  EXPECT_TRUE (differs) << "the rule changed no answer on the test shapes";
+
+  // A share outside [0, 1] is refused, naming the member.
+  std::string why;
+  for (const double share : {-0.1, 1.5, std::numeric_limits<double>::quiet_NaN ()})
+  {
+    q.segmentation.refinement.min_flat_border_share = share;
+    EXPECT_FALSE (validateParameters (q, &why)) << share;
+    EXPECT_NE (why.find ("min_flat_border_share"), std::string::npos) << why;
+  }
+  q.segmentation.refinement.min_flat_border_share = 0.5;
+  EXPECT_TRUE (validateParameters (q, &why)) << why;
+}
+
 TEST (ShapeDistributionModel, NearestWeighAndMerge)
 {
   ShapeDistributionModel m;

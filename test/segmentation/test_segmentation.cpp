@@ -14,6 +14,7 @@
 #include <pcl/filters/voxel_grid.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <map>
 #include <random>
@@ -303,6 +304,76 @@ TEST (SegmentRefinement, CanWithLidRefinesToLidAndSide)
   EXPECT_TRUE (out.adjacent (0, 1));
   EXPECT_GT (purity (out, s.part), 0.9);
   expectConsistent (*s.cloud, patches, out);
+}
+
+TEST (SegmentRefinement, FewFlatBorderPointsDoNotStandForTheirFace)
+{
+  // A lid (normals up) and a side (normals sideways) whose border regions
+  // hold 10 points each, of which only one is flat, with a normal halfway
+  // between the faces (a rim fragment); the other border points are creased.
+  Normals normals;
+  auto add = [&normals] (float x, float y, float z, float curvature) {
+    pcl::Normal n;
+    const float len = std::sqrt (x * x + y * y + z * z);
+    n.normal_x = x / len;
+    n.normal_y = y / len;
+    n.normal_z = z / len;
+    n.curvature = curvature;
+    normals.push_back (n);
+    return static_cast<pcl::index_t> (normals.size () - 1);
+  };
+  pcl::Indices lid, side, lid_border, side_border;
+  for (int i = 0; i < 40; ++i)
+  {
+    lid.push_back (add (0.f, 0.f, -1.f, 0.001f));
+    side.push_back (add (-1.f, 0.f, 0.f, 0.001f));
+  }
+  for (int i = 0; i < 10; ++i)
+  {
+    const bool flat = i == 0;
+    lid_border.push_back (add (-1.f, 0.f, -1.f, flat ? 0.001f : 0.1f));
+    side_border.push_back (add (-1.f, 0.f, -1.f, flat ? 0.001f : 0.1f));
+  }
+  lid.insert (lid.end (), lid_border.begin (), lid_border.end ());
+  side.insert (side.end (), side_border.begin (), side_border.end ());
+  SegmentGraph g;
+  g.addSegment (lid);
+  g.addSegment (side);
+  g.addEdge (0, 1, lid_border, side_border);
+
+  const RefinementParameters any_flat; // the default: any flat point
+  EXPECT_EQ (any_flat.min_flat_border_points, 1u);
+  EXPECT_EQ (any_flat.min_flat_border_share, 0.0);
+  SegmentGraph out;
+  std::size_t merges = 0;
+  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, any_flat, out, &merges));
+  EXPECT_EQ (out.size (), 1u) << "one flat point stands for the face, so lid and side merge";
+
+  RefinementParameters defaults = any_flat; // three flat points
+  defaults.min_flat_border_points = 3;
+  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, defaults, out, &merges));
+  EXPECT_EQ (out.size (), 2u) << "the segments' flat means are perpendicular";
+  EXPECT_EQ (merges, 0u);
+
+  // Enough flat border points (3) are trusted again.
+  for (int i = 1; i < 3; ++i)
+  {
+    normals[static_cast<std::size_t> (lid_border[static_cast<std::size_t> (i)])].curvature = 0.001f;
+    normals[static_cast<std::size_t> (side_border[static_cast<std::size_t> (i)])].curvature = 0.001f;
+  }
+  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, defaults, out, &merges));
+  EXPECT_EQ (out.size (), 1u);
+  // ... unless a share asks for more (5 of 10).
+  RefinementParameters half = defaults;
+  half.min_flat_border_share = 0.5;
+  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, half, out, &merges));
+  EXPECT_EQ (out.size (), 2u);
+
+  RefinementParameters bad = defaults;
+  bad.min_flat_border_share = 1.5;
+  EXPECT_FALSE (internal::refineSegmentGraph (normals, g, bad, out, &merges));
+  bad.min_flat_border_share = std::numeric_limits<double>::quiet_NaN ();
+  EXPECT_FALSE (internal::refineSegmentGraph (normals, g, bad, out, &merges));
 }
 
 TEST (SegmentRefinement, SegmentNormalsModeKeepsBoxFaces)

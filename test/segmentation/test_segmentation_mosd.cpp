@@ -56,7 +56,8 @@ struct MosdObject
 /// The box (learn0-24) and cylinder (learn33-44) objects; the mixed scenes
 /// learn25-32 carry no category. False (message in \a error) on a bad file.
 bool
-loadMosdObjects (std::vector<MosdObject>& objects, std::string& error)
+loadMosdObjects (std::vector<MosdObject>& objects, std::string& error,
+                 const Eigen::Vector3f& offset = Eigen::Vector3f::Zero ())
 {
   objects.clear ();
   for (int scene = 0; scene <= 44; ++scene)
@@ -71,7 +72,8 @@ loadMosdObjects (std::vector<MosdObject>& objects, std::string& error)
     {
       Cloud::Ptr raw (new Cloud);
       for (const auto idx : obj.indices)
-        raw->push_back (pcl::PointXYZ (labeled[idx].x, labeled[idx].y, labeled[idx].z));
+        raw->push_back (
+            pcl::PointXYZ (labeled[idx].x + offset.x (), labeled[idx].y + offset.y (), labeled[idx].z + offset.z ()));
       MosdObject o;
       o.scene = scene;
       o.id = obj.id;
@@ -138,6 +140,53 @@ TEST (SegmentationMosd, BoxesKeepFacesCansKeepLidAndSide)
                median (refine_ms));
   EXPECT_GE (static_cast<double> (box_ok), 0.8 * static_cast<double> (box_after.size ()));
   EXPECT_GE (static_cast<double> (can_ok), 0.8 * static_cast<double> (can_after.size ()));
+}
+
+// The same objects moved by a few millimetres, so that the voxel grid falls
+// differently on them: a can should keep its lid and side apart wherever it
+// falls. With the crease guard trusting any single flat border point (the
+// default), a rim fragment halfway between lid and side merges them into one
+// segment for some offsets (and the can goes to sack); three flat points
+// merge fewer.
+TEST (SegmentationMosd, CansKeepLidAndSideWhereverTheVoxelGridFalls)
+{
+  SHAPE_MOTIF_REQUIRE_MOSD ();
+  const ObjectSegmentationParameters any_flat; // the default: any flat border point
+  ObjectSegmentationParameters params = any_flat;
+  params.refinement.min_flat_border_points = 3;
+  std::size_t cans = 0, one = 0, one_before = 0, boxes_one = 0;
+  for (const Eigen::Vector3f offset :
+       {Eigen::Vector3f (0.f, 0.f, 0.f), Eigen::Vector3f (0.0017f, 0.0031f, 0.0009f),
+        Eigen::Vector3f (0.0041f, 0.0012f, 0.0026f), Eigen::Vector3f (0.0024f, 0.0046f, 0.0038f)})
+  {
+    std::vector<MosdObject> objects;
+    std::string error;
+    ASSERT_TRUE (loadMosdObjects (objects, error, offset)) << error;
+    for (const auto& obj : objects)
+    {
+      ObjectSegmentation now, before;
+      ASSERT_TRUE (segmentObjectCandidate<pcl::PointXYZ> (obj.cloud, params, now));
+      if (obj.is_box)
+      {
+        boxes_one += now.segments.size () == 1;
+        continue;
+      }
+      ASSERT_TRUE (segmentObjectCandidate<pcl::PointXYZ> (obj.cloud, any_flat, before));
+      ++cans;
+      one += now.segments.size () == 1;
+      one_before += before.segments.size () == 1;
+    }
+  }
+  std::printf ("cans refined into one segment over 4 voxel-grid offsets: %zu of %zu with 3 flat border points, %zu "
+               "with any; "
+               "boxes: %zu\n",
+               one, cans, one_before, boxes_one);
+  ASSERT_GT (cans, 0u);
+  // Measured: 18 of 152 against 24 (side views without a lid are one
+  // segment either way); boxes 0.
+  EXPECT_LE (one, one_before - 4);
+  EXPECT_LE (static_cast<double> (one), 0.13 * static_cast<double> (cans));
+  EXPECT_LE (boxes_one, 2u);
 }
 
 // The seeded-growing over-segmentation as the pipeline runs it (neighbourhoods

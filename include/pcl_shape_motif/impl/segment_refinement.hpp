@@ -40,6 +40,12 @@ SegmentRefinement<PointT, PointNT>::refine (const SegmentGraph& input, SegmentGr
                params_.merge_threshold);
     return false;
   }
+  if (!(params_.min_flat_border_share >= 0.0 && params_.min_flat_border_share <= 1.0))
+  {
+    PCL_ERROR ("[pcl::shape_motif::%s::refine] Flat border share %g outside [0, 1].\n", name.c_str (),
+               params_.min_flat_border_share);
+    return false;
+  }
   if (normals_ && normals_->size () != input_->size ())
   {
     PCL_ERROR ("[pcl::shape_motif::%s::refine] %zu normals given for %zu points.\n", name.c_str (), normals_->size (),
