@@ -211,8 +211,8 @@ public:
 
   /// \brief How many flat points a border region needs before its mean is
   /// trusted as mu (GUARDED_BORDER_NORMALS; defaults 1 point and share 0:
-  /// any flat point, the rule of the paper's reading so far; 3 points keep
-  /// real cans' lids and sides apart more often).
+  /// any flat point, the rule of every model so far; 3 points keep real
+  /// cans' lids and sides apart more often).
   /// \param[in] points the fewest flat border points (0 acts as 1)
   /// \param[in] share the least share of the border's points that are flat, in [0, 1]
   void

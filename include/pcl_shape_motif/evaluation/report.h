@@ -33,8 +33,8 @@
 ///                                                 extra objects mapped by category name,
 ///                                                 unmatched ones not counted]],
 ///                                  "confusion_counts": [[...]], "objects",
-///                                  "mistakes": [...] (as above; truth null = not a
-///                                                training category, not listed)}}},
+///                                  "mistakes": [...] (as above; objects of no
+///                                                training category are not listed)}}},
 ///  "incremental": {} or {"objects_per_category": [k, ...], "runs", "categories": [...],
 ///                        "accuracy": {category: {"mean", "min", "max": [one per k]}},
 ///                        "overall": {"mean", "min", "max"}, "labels_changed": [one per k],
