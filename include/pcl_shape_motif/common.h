@@ -39,12 +39,13 @@ namespace defaults
 {
 /// Radius [m] of the normals and curvature of segmentation and refinement.
 constexpr float kNormalRadius = 0.015f;
-/// Crease guard of the refinement: the fewest flat points, and the least
-/// share of its points, a border region needs for its mean normal to count.
-/// 1 and 0 (any flat point) are the rule of every model so far; 3 points
-/// measured better on real cans (README, "A crease guard that needs several
-/// flat points") but is not the default yet.
+/// Crease guard of the refinement: the fewest flat points a border region
+/// needs for its mean normal to count. 1 (any flat point) is the rule of
+/// every model so far; 3 measured better on real cans (README, "A crease
+/// guard that needs several flat points") but is not the default yet.
 constexpr std::uint32_t kMinFlatBorderPoints = 1;
+/// Crease guard of the refinement: the least share of a border region's
+/// points that must be flat for its mean normal to count (0: none).
 constexpr double kMinFlatBorderShare = 0.0;
 /// Contact radius [m]: two segments touch where points of both lie this close.
 constexpr float kContactRadius = 0.01f;
