@@ -40,10 +40,11 @@ namespace defaults
 /// Radius [m] of the normals and curvature of segmentation and refinement.
 constexpr float kNormalRadius = 0.015f;
 /// Crease guard of the refinement: the fewest flat points a border region
-/// needs for its mean normal to count. 1 (any flat point) is the rule of
-/// every model so far; 3 measured better on real cans (README, "A crease
-/// guard that needs several flat points") but is not the default yet.
-constexpr std::uint32_t kMinFlatBorderPoints = 1;
+/// needs for its mean normal to count (else the segment's flat mean counts).
+/// Models of format 10 and older ran with 1 (any flat point); 3 keeps more
+/// real cans' lids apart from their sides (README, "A crease guard that
+/// needs several flat points").
+constexpr std::uint32_t kMinFlatBorderPoints = 3;
 /// Crease guard of the refinement: the least share of a border region's
 /// points that must be flat for its mean normal to count (0: none).
 constexpr double kMinFlatBorderShare = 0.0;

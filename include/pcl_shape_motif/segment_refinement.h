@@ -83,7 +83,8 @@ struct RefinementParameters
   float curvature_threshold = 0.01f;
   /// GUARDED_BORDER_NORMALS: the fewest flat points a side's border region
   /// needs for its mean to be mu (else the segment's flat mean is used);
-  /// 1 with a share of 0 is the rule before (any flat point).
+  /// 1 with a share of 0 is the rule of format-10 and older models (any
+  /// flat point).
   std::uint32_t min_flat_border_points = defaults::kMinFlatBorderPoints;
   /// GUARDED_BORDER_NORMALS: the least share of a side's border points
   /// (with a finite normal) that must be flat for its mean to be mu, in [0, 1].
@@ -210,9 +211,9 @@ public:
   }
 
   /// \brief How many flat points a border region needs before its mean is
-  /// trusted as mu (GUARDED_BORDER_NORMALS; defaults 1 point and share 0:
-  /// any flat point, the rule of every model so far; 3 points keep real
-  /// cans' lids and sides apart more often).
+  /// trusted as mu (GUARDED_BORDER_NORMALS; defaults 3 points and share 0,
+  /// which keep real cans' lids and sides apart more often than 1 point,
+  /// any flat point, the rule of format-10 and older models).
   /// \param[in] points the fewest flat border points (0 acts as 1)
   /// \param[in] share the least share of the border's points that are flat, in [0, 1]
   void

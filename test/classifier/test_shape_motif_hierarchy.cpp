@@ -68,13 +68,16 @@ protected:
   static void
   SetUpTestSuite ()
   {
-    train_ = new Data (makeData (6, 1));
+    train_ = new Data (makeData (10, 1));
     test_ = new Data (makeData (4, 2));
     model_ = new ShapeMotifHierarchy<pcl::PointXYZ> ();
     model_->setNumberOfThreads (2);
-    // With 18 training objects the default 2 % quantile is the least familiar
-    // one alone (here an object none of the others resembles: familiarity 0);
-    // 10 % is the second least familiar.
+    // Ten training shapes per category: with six, the held-out shapes were
+    // often less familiar than any training shape is to the others, so the
+    // learned threshold depended on whether one or two odd training shapes
+    // happened to be there. With 30 training objects the default 4 %
+    // quantile is the least familiar one alone; 10 % is the third least
+    // familiar.
     ASSERT_TRUE (model_->setRejectionQuantile (0.1));
     // Exact prototypes: these tests check what holds exactly (merge and
     // incremental learning equal training on the union, the paper format);
@@ -500,7 +503,7 @@ TEST_F (ShapeMotifHierarchyTest, ScatterWeightIsStoredAndZeroKeepsThePaperFormat
   };
   EXPECT_EQ (model_->getParameters ().scatter_weight, defaults::kScatterWeight);
   const std::string bytes = model_->toBytes ();
-  EXPECT_EQ (format (bytes), 10u); // shape distributions with the score floor
+  EXPECT_EQ (format (bytes), 11u); // the crease guard of three flat points (and shape distributions, score floor)
   ShapeMotifModel reread;
   ASSERT_TRUE (reread.fromBytes (bytes));
   EXPECT_EQ (reread.getParameters ().scatter_weight, defaults::kScatterWeight);
@@ -511,6 +514,7 @@ TEST_F (ShapeMotifHierarchyTest, ScatterWeightIsStoredAndZeroKeepsThePaperFormat
   p.category_size_familiarity = false;
   p.point_budget = 0;
   p.shape_distribution_weight = 0.0;
+  p.segmentation.refinement.min_flat_border_points = 1; // the crease guard before format 11
   ShapeMotifHierarchy<pcl::PointXYZ> paper;
   paper.setNumberOfThreads (2);
   ASSERT_TRUE (paper.setParameters (p));
@@ -691,7 +695,7 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionsAreFormat10AndWeighTheEnsembl
   // shape distributions) with weight 0.
   const std::string dir = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/";
   std::string bytes10, bytes9, bytes8, err;
-  ASSERT_TRUE (readFile (dir + "tiny_model.smh", bytes10));
+  ASSERT_TRUE (readFile (dir + "tiny_model_format10.smh", bytes10));
   ASSERT_TRUE (readFile (dir + "tiny_model_format9.smh", bytes9));
   ASSERT_TRUE (readFile (dir + "tiny_model_format8.smh", bytes8));
   ShapeMotifModel ten, nine, eight;
@@ -788,43 +792,49 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionsAreFormat10AndWeighTheEnsembl
 
 TEST_F (ShapeMotifHierarchyTest, FlatBorderRuleIsFormat11AndOlderModelsKeepTheirs)
 {
-  // The default is the rule of every model so far (any flat border point),
-  // written in format 10; the corpus's format-10 tiny model reads with it.
+  // The default crease guard needs three flat border points: format 11. The
+  // corpus's format-10 tiny model reads with the rule of its time (any flat
+  // point) and writes its own bytes again.
   const ShapeMotifParameters p = model_->getParameters ();
-  EXPECT_EQ (p.segmentation.refinement.min_flat_border_points, 1u);
+  EXPECT_EQ (p.segmentation.refinement.min_flat_border_points, 3u);
   EXPECT_EQ (p.segmentation.refinement.min_flat_border_share, 0.0);
-  EXPECT_EQ (static_cast<unsigned char> (model_->toBytes ()[8]), 10u);
+  const std::string bytes11 = model_->toBytes ();
+  EXPECT_EQ (static_cast<unsigned char> (bytes11[8]), 11u);
   const std::string dir = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/";
   std::string bytes10, err;
-  ASSERT_TRUE (readFile (dir + "tiny_model.smh", bytes10));
+  ASSERT_TRUE (readFile (dir + "tiny_model_format10.smh", bytes10));
   ShapeMotifModel ten;
   ASSERT_TRUE (ten.fromBytes (bytes10, &err)) << err;
   EXPECT_EQ (ten.getParameters ().segmentation.refinement.min_flat_border_points, 1u);
   EXPECT_EQ (ten.getParameters ().segmentation.refinement.min_flat_border_share, 0.0);
+  EXPECT_EQ (ten.toBytes (), bytes10);
 
-  // Three flat points: format 11, read back the same, and the refinement
-  // the model runs is the stored one.
-  ShapeMotifParameters q = p;
-  q.segmentation.refinement.min_flat_border_points = 3;
-  ShapeMotifHierarchy<pcl::PointXYZ> three;
-  three.setNumberOfThreads (2);
-  ASSERT_TRUE (three.setParameters (q));
-  ASSERT_TRUE (three.train (train_->clouds, train_->labels, kCategories));
-  const std::string bytes11 = three.toBytes ();
-  EXPECT_EQ (static_cast<unsigned char> (bytes11[8]), 11u);
+  // The format-11 model reads back the same, and the refinement the model
+  // runs is the stored one.
   ShapeMotifHierarchy<pcl::PointXYZ> reread;
   ASSERT_TRUE (reread.fromBytes (bytes11, &err)) << err;
   EXPECT_EQ (reread.toBytes (), bytes11);
   EXPECT_EQ (reread.getParameters ().segmentation.refinement.min_flat_border_points, 3u);
-  // Whether the rule changes an answer on these few shapes depends on the
-  // build's rounding; that it acts is checked on real cans (test_segmentation_mosd).
   for (std::size_t i = 0; i < test_->clouds.size (); ++i)
   {
     ShapeMotifResult a, b;
-    ASSERT_TRUE (three.classify (test_->clouds[i], a));
+    ASSERT_TRUE (model_->classify (test_->clouds[i], a));
     ASSERT_TRUE (reread.classify (test_->clouds[i], b));
     EXPECT_EQ (a.responses, b.responses);
   }
+
+  // Trained with the old rule (any flat point), a model is written in format 10 again.
+  ShapeMotifParameters q = p;
+  q.segmentation.refinement.min_flat_border_points = 1;
+  ShapeMotifHierarchy<pcl::PointXYZ> any_flat;
+  any_flat.setNumberOfThreads (2);
+  ASSERT_TRUE (any_flat.setParameters (q));
+  ASSERT_TRUE (any_flat.train (train_->clouds, train_->labels, kCategories));
+  const std::string old_rule = any_flat.toBytes ();
+  EXPECT_EQ (static_cast<unsigned char> (old_rule[8]), 10u);
+  ShapeMotifModel old_read;
+  ASSERT_TRUE (old_read.fromBytes (old_rule, &err)) << err;
+  EXPECT_EQ (old_read.getParameters ().segmentation.refinement.min_flat_border_points, 1u);
 
   // A share outside [0, 1] is refused, naming the member.
   std::string why;

@@ -9,8 +9,10 @@
 // (tiny_model_format5.smh, before per-category sizes), format 6
 // (tiny_model_format6.smh, before the point budget), format 7
 // (tiny_model_format7.smh, before pooled prototypes), format 8
-// (tiny_model_format8.smh, before shape distributions) and format 9
-// (tiny_model_format9.smh, before the floor under the ensemble's scores).
+// (tiny_model_format8.smh, before shape distributions), format 9
+// (tiny_model_format9.smh, before the floor under the ensemble's scores) and
+// format 10 (tiny_model_format10.smh, before the crease guard of several flat
+// points).
 // tiny_model_condensed.smh is
 // the model with condensed prototypes.
 //   make_seeds <corpus dir>

@@ -341,16 +341,16 @@ TEST (SegmentRefinement, FewFlatBorderPointsDoNotStandForTheirFace)
   g.addSegment (side);
   g.addEdge (0, 1, lid_border, side_border);
 
-  const RefinementParameters any_flat; // the default: any flat point
-  EXPECT_EQ (any_flat.min_flat_border_points, 1u);
-  EXPECT_EQ (any_flat.min_flat_border_share, 0.0);
+  const RefinementParameters defaults; // three flat points
+  EXPECT_EQ (defaults.min_flat_border_points, 3u);
+  EXPECT_EQ (defaults.min_flat_border_share, 0.0);
+  RefinementParameters any_flat = defaults; // the rule of format-10 and older models
+  any_flat.min_flat_border_points = 1;
   SegmentGraph out;
   std::size_t merges = 0;
   ASSERT_TRUE (internal::refineSegmentGraph (normals, g, any_flat, out, &merges));
   EXPECT_EQ (out.size (), 1u) << "one flat point stands for the face, so lid and side merge";
 
-  RefinementParameters defaults = any_flat; // three flat points
-  defaults.min_flat_border_points = 3;
   ASSERT_TRUE (internal::refineSegmentGraph (normals, g, defaults, out, &merges));
   EXPECT_EQ (out.size (), 2u) << "the segments' flat means are perpendicular";
   EXPECT_EQ (merges, 0u);

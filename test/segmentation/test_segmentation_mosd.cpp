@@ -145,15 +145,16 @@ TEST (SegmentationMosd, BoxesKeepFacesCansKeepLidAndSide)
 // The same objects moved by a few millimetres, so that the voxel grid falls
 // differently on them: a can should keep its lid and side apart wherever it
 // falls. With the crease guard trusting any single flat border point (the
-// default), a rim fragment halfway between lid and side merges them into one
-// segment for some offsets (and the can goes to sack); three flat points
-// merge fewer.
+// rule of format-10 and older models), a rim fragment halfway between lid and
+// side merges them into one segment for some offsets (and the can goes to
+// sack); three flat points (the default) merge fewer.
 TEST (SegmentationMosd, CansKeepLidAndSideWhereverTheVoxelGridFalls)
 {
   SHAPE_MOTIF_REQUIRE_MOSD ();
-  const ObjectSegmentationParameters any_flat; // the default: any flat border point
-  ObjectSegmentationParameters params = any_flat;
-  params.refinement.min_flat_border_points = 3;
+  const ObjectSegmentationParameters params; // the default: three flat border points
+  ASSERT_EQ (params.refinement.min_flat_border_points, 3u);
+  ObjectSegmentationParameters any_flat = params;
+  any_flat.refinement.min_flat_border_points = 1;
   std::size_t cans = 0, one = 0, one_before = 0, boxes_one = 0;
   for (const Eigen::Vector3f offset :
        {Eigen::Vector3f (0.f, 0.f, 0.f), Eigen::Vector3f (0.0017f, 0.0031f, 0.0009f),
