@@ -235,8 +235,8 @@ main (int argc, char** argv)
        "crease guard: fewest flat points a border needs for its mean normal (else the segment's)") //
       ("min-flat-share",
        po::value (&params.refinement.min_flat_border_share)->default_value (params.refinement.min_flat_border_share),
-       "crease guard: least flat share of a border's points, in [0, 1] (points 1 and share 0: the rule of format-10 "
-       "models)") ("leaf", po::value (&leaf)->default_value (leaf), "voxel grid leaf [m] applied first (0: none)")    //
+       "crease guard: least flat share of a border's points, in [0, 1] (1 point, share 0: format-10 rule)")           //
+      ("leaf", po::value (&leaf)->default_value (leaf), "voxel grid leaf [m] applied first (0: none)")                //
       ("normal-radius", po::value (&params.normal_radius)->default_value (params.normal_radius), "normal radius [m]") //
       ("contact-radius", po::value (&params.contact_radius)->default_value (params.contact_radius),
        "contact radius [m]") //
