@@ -158,7 +158,7 @@ public:
     case RefinementMode::GUARDED_BORDER_NORMALS:
     default:
       // A border mean needs enough flat points to stand for its face.
-      if (side.sum.n_flat > 0 && side.sum.n_flat >= minFlat (side.sum.n_all))
+      if (side.sum.n_flat >= minFlat (side.sum.n_all))
         return side.sum.flat;
       return sums_[s].n_flat > 0 ? sums_[s].flat : sums_[s].all;
     }
