@@ -277,14 +277,15 @@ main (int argc, char** argv)
     std::cerr << "error: --mode must be guarded, border or segment\n";
     return 2;
   }
-  if (!(params.refinement.merge_threshold >= 0.0 && params.refinement.merge_threshold <= 1.0))
+  std::string why;
+  if (!pcl::shape_motif::validateRefinementParameters (params.refinement, &why))
   {
-    std::cerr << "error: --theta must be in [0, 1]\n";
-    return 2;
-  }
-  if (!(params.refinement.min_flat_border_share >= 0.0 && params.refinement.min_flat_border_share <= 1.0))
-  {
-    std::cerr << "error: --min-flat-share must be in [0, 1]\n";
+    const auto names = [&why] (const char* member) { return why.rfind (member, 0) == 0; };
+    const char* flag = names ("merge_threshold")         ? "--theta"
+                       : names ("curvature_threshold")   ? "--curvature"
+                       : names ("min_flat_border_share") ? "--min-flat-share"
+                                                         : "--mode";
+    std::cerr << "error: " << flag << ": " << why << "\n";
     return 2;
   }
   if (!mosd.empty ())

@@ -91,6 +91,15 @@ struct RefinementParameters
   double min_flat_border_share = defaults::kMinFlatBorderShare;
 };
 
+/// \brief Checks the parameters of Alg. 1 against the values they may take
+/// (SegmentRefinement::refine and every caller of it check them here).
+/// \param[in] params the parameters to check
+/// \param[out] why when given, what is wrong, naming the member, e.g.
+/// "merge_threshold 1.5 is outside [0, 1]"
+/// \return true when \a params can be used
+PCL_SHAPE_MOTIF_EXPORT bool
+validateRefinementParameters (const RefinementParameters& params, std::string* why = nullptr);
+
 namespace internal
 {
 /// Alg. 1 on \a input (segments and border regions index \a normals).

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iterator>
 #include <map>
 #include <set>
@@ -27,6 +28,25 @@ refinementModeName (RefinementMode mode)
     return "guarded";
   }
   return "unknown";
+}
+
+bool
+validateRefinementParameters (const RefinementParameters& params, std::string* why)
+{
+  char text[128];
+  text[0] = '\0';
+  if (std::string (refinementModeName (params.mode)) == "unknown")
+    std::snprintf (text, sizeof text, "mode %d is not a refinement mode", static_cast<int> (params.mode));
+  else if (!(params.merge_threshold >= 0.0 && params.merge_threshold <= 1.0))
+    std::snprintf (text, sizeof text, "merge_threshold %g is outside [0, 1]", params.merge_threshold);
+  else if (!(params.curvature_threshold >= 0.f))
+    std::snprintf (text, sizeof text, "curvature_threshold %g is not >= 0",
+                   static_cast<double> (params.curvature_threshold));
+  else if (!(params.min_flat_border_share >= 0.0 && params.min_flat_border_share <= 1.0))
+    std::snprintf (text, sizeof text, "min_flat_border_share %g is outside [0, 1]", params.min_flat_border_share);
+  if (why)
+    *why = text;
+  return text[0] == '\0';
 }
 
 namespace internal
@@ -346,15 +366,10 @@ refineSegmentGraph (const pcl::PointCloud<pcl::Normal>& normals, const SegmentGr
     PCL_ERROR ("[pcl::shape_motif::refineSegmentGraph] Segment graph is empty.\n");
     return false;
   }
-  if (!(params.merge_threshold >= 0.0 && params.merge_threshold <= 1.0))
+  std::string why;
+  if (!validateRefinementParameters (params, &why))
   {
-    PCL_ERROR ("[pcl::shape_motif::refineSegmentGraph] Merge threshold %g outside [0, 1].\n", params.merge_threshold);
-    return false;
-  }
-  if (!(params.min_flat_border_share >= 0.0 && params.min_flat_border_share <= 1.0))
-  {
-    PCL_ERROR ("[pcl::shape_motif::refineSegmentGraph] Flat border share %g outside [0, 1].\n",
-               params.min_flat_border_share);
+    PCL_ERROR ("[pcl::shape_motif::refineSegmentGraph] Invalid parameters: %s.\n", why.c_str ());
     return false;
   }
   auto in_range = [&normals] (const pcl::Indices& v) {

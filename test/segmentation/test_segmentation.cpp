@@ -376,6 +376,38 @@ TEST (SegmentRefinement, FewFlatBorderPointsDoNotStandForTheirFace)
   EXPECT_FALSE (internal::refineSegmentGraph (normals, g, bad, out, &merges));
 }
 
+TEST (SegmentRefinement, ParameterCheckNamesTheMember)
+{
+  std::string why;
+  RefinementParameters p;
+  EXPECT_TRUE (validateRefinementParameters (p, &why));
+  EXPECT_TRUE (why.empty ());
+  p.merge_threshold = 1.5;
+  EXPECT_FALSE (validateRefinementParameters (p, &why));
+  EXPECT_EQ (why.rfind ("merge_threshold", 0), 0u) << why;
+  p = RefinementParameters ();
+  p.curvature_threshold = -0.1f;
+  EXPECT_FALSE (validateRefinementParameters (p, &why));
+  EXPECT_EQ (why.rfind ("curvature_threshold", 0), 0u) << why;
+  p = RefinementParameters ();
+  p.min_flat_border_share = std::numeric_limits<double>::quiet_NaN ();
+  EXPECT_FALSE (validateRefinementParameters (p, &why));
+  EXPECT_EQ (why.rfind ("min_flat_border_share", 0), 0u) << why;
+  p = RefinementParameters ();
+  p.mode = static_cast<RefinementMode> (7);
+  EXPECT_FALSE (validateRefinementParameters (p));
+  // The class refuses what the check refuses, before any work.
+  p = RefinementParameters ();
+  p.merge_threshold = -0.01;
+  SegmentRefinement<pcl::PointXYZ> refinement;
+  refinement.setParameters (p);
+  const Shape s = voxelizedNoisyBox ();
+  refinement.setInputCloud (s.cloud);
+  SegmentGraph g, out;
+  g.addSegment ({0, 1, 2});
+  EXPECT_FALSE (refinement.refine (g, out));
+}
+
 TEST (SegmentRefinement, SegmentNormalsModeKeepsBoxFaces)
 {
   const Shape s = voxelizedNoisyBox ();

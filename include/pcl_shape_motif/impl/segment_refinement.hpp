@@ -34,16 +34,10 @@ SegmentRefinement<PointT, PointNT>::refine (const SegmentGraph& input, SegmentGr
     PCL_ERROR ("[pcl::shape_motif::%s::refine] Segment graph is empty.\n", name.c_str ());
     return false;
   }
-  if (!(params_.merge_threshold >= 0.0 && params_.merge_threshold <= 1.0))
+  std::string why;
+  if (!validateRefinementParameters (params_, &why))
   {
-    PCL_ERROR ("[pcl::shape_motif::%s::refine] Merge threshold %g outside [0, 1].\n", name.c_str (),
-               params_.merge_threshold);
-    return false;
-  }
-  if (!(params_.min_flat_border_share >= 0.0 && params_.min_flat_border_share <= 1.0))
-  {
-    PCL_ERROR ("[pcl::shape_motif::%s::refine] Flat border share %g outside [0, 1].\n", name.c_str (),
-               params_.min_flat_border_share);
+    PCL_ERROR ("[pcl::shape_motif::%s::refine] Invalid parameters: %s.\n", name.c_str (), why.c_str ());
     return false;
   }
   if (normals_ && normals_->size () != input_->size ())
