@@ -16,15 +16,16 @@
 #include <pcl_shape_motif/segment_refinement.h>
 
 #include <pcl_shape_motif/synthetic_scan.h>
+#include <pcl_shape_motif/voxel_grid.h>
 
 #include <pcl/console/print.h>
-#include <pcl/filters/voxel_grid.h>
 #include <pcl/io/pcd_io.h>
 
 #include <boost/program_options.hpp>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -44,11 +45,15 @@ downsample (const Cloud::ConstPtr& in, float leaf)
 {
   if (!(leaf > 0.f))
     return Cloud::Ptr (new Cloud (*in));
+  // The classifier's own voxel grid (finite points only), so that the
+  // segments printed here are the ones a model's front end makes.
+  Cloud finite;
+  for (const auto& p : *in)
+    if (std::isfinite (p.x) && std::isfinite (p.y) && std::isfinite (p.z))
+      finite.push_back (p);
   Cloud::Ptr out (new Cloud);
-  pcl::VoxelGrid<pcl::PointXYZ> vg;
-  vg.setInputCloud (in);
-  vg.setLeafSize (leaf, leaf, leaf);
-  vg.filter (*out);
+  if (!finite.empty ())
+    pcl::shape_motif::voxelGrid (finite, nullptr, nullptr, leaf, *out);
   return out;
 }
 

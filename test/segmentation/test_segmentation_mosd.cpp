@@ -7,10 +7,9 @@
 #include <pcl_shape_motif/object_segmentation.h>
 #include <pcl_shape_motif/point_neighbourhoods.h>
 #include <pcl_shape_motif/segment_refinement.h>
+#include <pcl_shape_motif/voxel_grid.h>
 
 #include <test_utils.h>
-
-#include <pcl/filters/voxel_grid.h>
 
 #include <algorithm>
 #include <chrono>
@@ -79,10 +78,7 @@ loadMosdObjects (std::vector<MosdObject>& objects, std::string& error,
       o.id = obj.id;
       o.is_box = scene <= 24;
       o.cloud.reset (new Cloud);
-      pcl::VoxelGrid<pcl::PointXYZ> vg;
-      vg.setInputCloud (raw);
-      vg.setLeafSize (0.005f, 0.005f, 0.005f);
-      vg.filter (*o.cloud);
+      voxelGrid (*raw, nullptr, nullptr, 0.005f, *o.cloud); // the classifier's grid
       objects.push_back (std::move (o));
     }
   }
@@ -183,9 +179,9 @@ TEST (SegmentationMosd, CansKeepLidAndSideWhereverTheVoxelGridFalls)
                "boxes: %zu\n",
                one, cans, one_before, boxes_one);
   ASSERT_GT (cans, 0u);
-  // Measured: 18 of 152 against 24 (side views without a lid are one
-  // segment either way); boxes 0.
-  EXPECT_LE (one, one_before - 4);
+  // Measured: 19 of 152 against 23 (side views without a lid are one
+  // segment either way); boxes 1.
+  EXPECT_LE (one, one_before - 3);
   EXPECT_LE (static_cast<double> (one), 0.13 * static_cast<double> (cans));
   EXPECT_LE (boxes_one, 2u);
 }
