@@ -91,8 +91,9 @@ struct RefinementParameters
   double min_flat_border_share = defaults::kMinFlatBorderShare;
 };
 
-/// \brief Checks the parameters of Alg. 1 against the values they may take
-/// (SegmentRefinement::refine and every caller of it check them here).
+/// \brief Checks the parameters of Alg. 1 against the values they may take:
+/// the one check SegmentRefinement::refine, internal::refineSegmentGraph and
+/// the apps make.
 /// \param[in] params the parameters to check
 /// \param[out] why when given, what is wrong, naming the member, e.g.
 /// "merge_threshold 1.5 is outside [0, 1]"

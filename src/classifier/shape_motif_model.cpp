@@ -311,7 +311,8 @@ forEachParameter (Params& p, Visitor& v)
   v.template field<float> (os.sv_spatial_importance, "sv_spatial_importance", kNonNegative);
   v.template field<float> (os.sv_normal_importance, "sv_normal_importance", kNonNegative);
   v.enumeration (s.refinement.mode, 2, "refinement mode");
-  v.template field<double> (s.refinement.merge_threshold, "merge_threshold", kNonNegative);
+  // sigma lies in [0, 1], and Alg. 1 refuses a theta outside it.
+  v.template field<double> (s.refinement.merge_threshold, "merge_threshold", Range{0.0, 1.0, false, false});
   v.template field<float> (s.refinement.curvature_threshold, "curvature_threshold", kNonNegative);
   v.template field<float> (s.normal_radius, "normal_radius", kPositive);
   v.template field<float> (s.contact_radius, "contact_radius", kPositive);

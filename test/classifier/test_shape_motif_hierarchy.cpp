@@ -846,6 +846,10 @@ TEST_F (ShapeMotifHierarchyTest, FlatBorderRuleIsFormat11AndOlderModelsKeepTheir
   }
   q.segmentation.refinement.min_flat_border_share = 0.5;
   EXPECT_TRUE (validateParameters (q, &why)) << why;
+  // So is a merge threshold Alg. 1 would refuse (sigma lies in [0, 1]).
+  q.segmentation.refinement.merge_threshold = 1.5;
+  EXPECT_FALSE (validateParameters (q, &why));
+  EXPECT_NE (why.find ("merge_threshold"), std::string::npos) << why;
 }
 
 TEST (ShapeDistributionModel, NearestWeighAndMerge)
