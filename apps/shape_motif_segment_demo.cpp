@@ -240,7 +240,15 @@ main (int argc, char** argv)
        "crease guard: fewest flat points a border needs for its mean normal (else the segment's)") //
       ("min-flat-share",
        po::value (&params.refinement.min_flat_border_share)->default_value (params.refinement.min_flat_border_share),
-       "crease guard: least flat share of a border's points, in [0, 1] (1 point, share 0: format-10 rule)")           //
+       "crease guard: least flat share of a border's points, in [0, 1] (1 point, share 0: format-10 rule)") //
+      ("face-alignment",
+       po::value (&params.refinement.min_face_alignment)->default_value (params.refinement.min_face_alignment),
+       "face guard: least mean (f . n)^2 of a face's normal f and its neighbour's flat normals (0: off)") //
+      ("face-points", po::value (&params.refinement.min_face_points)->default_value (params.refinement.min_face_points),
+       "face guard: fewest flat points of a plane face") //
+      ("face-planarity",
+       po::value (&params.refinement.face_planarity)->default_value (params.refinement.face_planarity),
+       "face guard: least |sum n| / n of a plane face's flat normals, in [0, 1]")                                     //
       ("leaf", po::value (&leaf)->default_value (leaf), "voxel grid leaf [m] applied first (0: none)")                //
       ("normal-radius", po::value (&params.normal_radius)->default_value (params.normal_radius), "normal radius [m]") //
       ("contact-radius", po::value (&params.contact_radius)->default_value (params.contact_radius),
@@ -289,6 +297,8 @@ main (int argc, char** argv)
     const char* flag = names ("merge_threshold")         ? "--theta"
                        : names ("curvature_threshold")   ? "--curvature"
                        : names ("min_flat_border_share") ? "--min-flat-share"
+                       : names ("min_face_alignment")    ? "--face-alignment"
+                       : names ("face_planarity")        ? "--face-planarity"
                                                          : "--mode";
     std::cerr << "error: " << flag << ": " << why << "\n";
     return 2;

@@ -31,6 +31,7 @@ struct ModelFlags
   double shape_distribution_floor = pcl::shape_motif::ShapeMotifParameters ().shape_distribution_floor;
   unsigned min_flat_border_points =
       pcl::shape_motif::ShapeMotifParameters ().segmentation.refinement.min_flat_border_points;
+  double min_face_alignment = pcl::shape_motif::ShapeMotifParameters ().segmentation.refinement.min_face_alignment;
 };
 
 /// Sets \a flags on \a params and validates the whole (validateParameters).

@@ -48,6 +48,18 @@ constexpr std::uint32_t kMinFlatBorderPoints = 3;
 /// Crease guard of the refinement: the least share of a border region's
 /// points that must be flat for its mean normal to count (0: none).
 constexpr double kMinFlatBorderShare = 0.0;
+/// Face guard of the refinement: a merge with a plane face also needs the
+/// mean squared cosine between the face's normal and the other segment's
+/// flat normals to be at least this (0.2: an RMS angle below about 63 deg;
+/// 0: no guard, the rule of format-11 and older models). Border means alone
+/// let a chain of small steps round a rounded rim carry a can's lid into its
+/// side (README, "A face guard against merge chains").
+constexpr double kMinFaceAlignment = 0.2;
+/// Face guard: the fewest flat points a segment needs to count as a face.
+constexpr std::uint32_t kMinFacePoints = 30;
+/// Face guard: the least mean resultant length |sum n| / n of a face's flat
+/// normals (0.95: their spread is below about 18 deg).
+constexpr double kFacePlanarity = 0.95;
 /// Contact radius [m]: two segments touch where points of both lie this close.
 constexpr float kContactRadius = 0.01f;
 /// Radius [m] of the FPFH of the segment descriptions (the paper's 3 cm).

@@ -34,6 +34,16 @@
 ///    no estimate of either face, and merged lid and side into one segment.
 ///    Smooth surfaces (a can's side) still merge across borders as in the
 ///    paper.
+///    A face guard stops chains: border means compare only what touches, so
+///    small steps through a rounded rim (lid to rim, rim to side) can carry a
+///    lid into its side. When one of the two segments is a plane face (at
+///    least min_face_points flat points whose normals agree: |sum n| >=
+///    face_planarity * n), the merge also needs the face's normal f to lie
+///    among the other segment's flat normals: mean (f . n)^2 >=
+///    min_face_alignment. A lid is perpendicular to every normal of its side
+///    (0); a strip at a can's silhouette lies within the side's fan of
+///    normals and still merges. A curved surface (a ball, a can's side) is no
+///    face and merges as before.
 ///
 /// Cost: border regions and per-side / per-segment normal sums are kept and
 /// updated on each merge (no re-derivation of borders); one pass sorts the
@@ -89,6 +99,18 @@ struct RefinementParameters
   /// GUARDED_BORDER_NORMALS: the least share of a side's border points
   /// (with a finite normal) that must be flat for its mean to be mu, in [0, 1].
   double min_flat_border_share = defaults::kMinFlatBorderShare;
+  /// GUARDED_BORDER_NORMALS, face guard: a merge where one segment is a
+  /// plane face also needs the mean squared cosine between the face's normal
+  /// and the other segment's flat normals to be at least this, in [0, 1];
+  /// the other segment needs min_flat_border_points flat points, else the
+  /// guard does not apply. 0 turns the guard off (the rule of format-11 and
+  /// older models).
+  double min_face_alignment = defaults::kMinFaceAlignment;
+  /// Face guard: the fewest flat points a plane face has.
+  std::uint32_t min_face_points = defaults::kMinFacePoints;
+  /// Face guard: the least mean resultant length |sum n| / n of a plane
+  /// face's flat normals, in [0, 1].
+  double face_planarity = defaults::kFacePlanarity;
 };
 
 /// \brief Checks the parameters of Alg. 1 against the values they may take:
@@ -249,8 +271,32 @@ public:
     return params_.min_flat_border_share;
   }
 
+  /// \brief The face guard of GUARDED_BORDER_NORMALS (defaults 0.2, 30
+  /// points, 0.95): a merge with a plane face also needs the mean squared
+  /// cosine between the face's normal and the other segment's flat normals
+  /// to be at least \a alignment.
+  /// \param[in] alignment least mean squared cosine, in [0, 1]; 0 turns the
+  /// guard off (the rule of format-11 and older models)
+  /// \param[in] min_points the fewest flat points of a plane face
+  /// \param[in] planarity the least |sum n| / n of a face's flat normals, in [0, 1]
+  void
+  setFaceGuard (double alignment, std::uint32_t min_points, double planarity)
+  {
+    params_.min_face_alignment = alignment;
+    params_.min_face_points = min_points;
+    params_.face_planarity = planarity;
+  }
+
+  /// \brief Get the least alignment of the face guard.
+  /// \return RefinementParameters::min_face_alignment
+  double
+  getMinFaceAlignment () const
+  {
+    return params_.min_face_alignment;
+  }
+
   /// \brief Set all parameters of Alg. 1 at once.
-  /// \param[in] params mode, merge threshold, curvature threshold and flat border rule
+  /// \param[in] params mode, merge threshold, curvature threshold, flat border rule and face guard
   void
   setParameters (const RefinementParameters& params)
   {
@@ -258,7 +304,7 @@ public:
   }
 
   /// \brief Get the parameters of Alg. 1.
-  /// \return mode, merge threshold, curvature threshold and flat border rule
+  /// \return mode, merge threshold, curvature threshold, flat border rule and face guard
   const RefinementParameters&
   getParameters () const
   {

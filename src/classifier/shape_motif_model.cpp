@@ -217,6 +217,14 @@ constexpr std::uint32_t kShapeDistributionFormat = 9u;
 constexpr std::uint32_t kScoreFloorFormat = 10u;
 // Format 11: a crease guard that needs several flat border points.
 constexpr std::uint32_t kFlatBorderFormat = 11u;
+// Format 12: the refinement's face guard.
+constexpr std::uint32_t kFaceGuardFormat = 12u;
+
+bool
+faceGuard (const ShapeMotifParameters& p)
+{
+  return p.segmentation.refinement.min_face_alignment > 0.0;
+}
 
 bool
 flatBorderRule (const ShapeMotifParameters& p)
@@ -229,6 +237,8 @@ flatBorderRule (const ShapeMotifParameters& p)
 std::uint32_t
 formatFor (const ShapeMotifParameters& p)
 {
+  if (faceGuard (p))
+    return kFaceGuardFormat;
   if (flatBorderRule (p))
     return kFlatBorderFormat;
   if (p.shape_distribution_weight > 0.0)
@@ -356,6 +366,14 @@ forEachParameter (Params& p, Visitor& v)
                                    Range{0.0, 1e6, false, false}, 11, 1u);
   v.template field<double> (s.refinement.min_flat_border_share, "min_flat_border_share", Range{0.0, 1.0, false, false},
                             11, 0.0);
+  // Format 12 is written for models with the refinement's face guard; older
+  // models had none (an alignment of 0).
+  v.template field<double> (s.refinement.min_face_alignment, "min_face_alignment", Range{0.0, 1.0, false, false}, 12,
+                            0.0);
+  v.template field<std::uint32_t> (s.refinement.min_face_points, "min_face_points", Range{0.0, 1e6, false, false}, 12,
+                                   defaults::kMinFacePoints);
+  v.template field<double> (s.refinement.face_planarity, "face_planarity", Range{0.0, 1.0, false, false}, 12,
+                            defaults::kFacePlanarity);
 }
 
 // Finds the first parameter outside its range, in list order.
@@ -510,6 +528,8 @@ readParameters (internal::BinaryReader& r, std::uint32_t format)
     throw internal::FormatError ("a format-10 model without shape distribution evidence and a score floor");
   if (format == kFlatBorderFormat && !flatBorderRule (p))
     throw internal::FormatError ("a format-11 model without a flat border rule");
+  if (format == kFaceGuardFormat && !faceGuard (p))
+    throw internal::FormatError ("a format-12 model without a face guard");
   if (format == 5 && !(p.scatter_weight > 0.0 && p.scatter_weight < 1.0))
     throw internal::FormatError ("a format-5 model without a scatter weight in (0, 1)");
   return p;

@@ -44,6 +44,10 @@ validateRefinementParameters (const RefinementParameters& params, std::string* w
                    static_cast<double> (params.curvature_threshold));
   else if (!(params.min_flat_border_share >= 0.0 && params.min_flat_border_share <= 1.0))
     std::snprintf (text, sizeof text, "min_flat_border_share %g is outside [0, 1]", params.min_flat_border_share);
+  else if (!(params.min_face_alignment >= 0.0 && params.min_face_alignment <= 1.0))
+    std::snprintf (text, sizeof text, "min_face_alignment %g is outside [0, 1]", params.min_face_alignment);
+  else if (!(params.face_planarity >= 0.0 && params.face_planarity <= 1.0))
+    std::snprintf (text, sizeof text, "face_planarity %g is outside [0, 1]", params.face_planarity);
   if (why)
     *why = text;
   return text[0] == '\0';
@@ -53,11 +57,13 @@ namespace internal
 {
 namespace
 {
-/// Normal sums over all finite normals and over the "flat" ones.
+/// Normal sums over all finite normals and over the "flat" ones (with the
+/// flat normals' scatter, sum n n^T, for the face guard).
 struct NormalSum
 {
   Eigen::Vector3d all = Eigen::Vector3d::Zero ();
   Eigen::Vector3d flat = Eigen::Vector3d::Zero ();
+  Eigen::Matrix3d flat_scatter = Eigen::Matrix3d::Zero ();
   std::size_t n_all = 0;
   std::size_t n_flat = 0;
 
@@ -66,6 +72,7 @@ struct NormalSum
   {
     all += o.all;
     flat += o.flat;
+    flat_scatter += o.flat_scatter;
     n_all += o.n_all;
     n_flat += o.n_flat;
     return *this;
@@ -125,6 +132,7 @@ public:
       if (flat_[i])
       {
         s.flat += n;
+        s.flat_scatter += n * n.transpose ();
         ++s.n_flat;
       }
     }
@@ -213,14 +221,47 @@ public:
     e.candidate = false;
   }
 
-  /// Re-derives the edge's place in Gamma and whether it passes theta.
+  /// Whether segment s is a plane face for the face guard.
+  bool
+  isFace (std::uint32_t s) const
+  {
+    const NormalSum& x = sums_[s];
+    return x.n_flat > 0 && x.n_flat >= params_.min_face_points &&
+           x.flat.norm () >= params_.face_planarity * static_cast<double> (x.n_flat);
+  }
+
+  /// Mean squared cosine between face f's normal and the flat normals of s.
+  double
+  alignment (std::uint32_t f, std::uint32_t s) const
+  {
+    const Eigen::Vector3d n = sums_[f].flat.normalized ();
+    return n.dot (sums_[s].flat_scatter * n) / static_cast<double> (sums_[s].n_flat);
+  }
+
+  /// The face guard: a plane face merges only with a segment among whose
+  /// flat normals its own normal lies, so that no chain of border steps
+  /// joins a face to a surface turned away from it (a lid to its side).
+  bool
+  faceGuardBlocks (const Key& k) const
+  {
+    if (params_.mode != RefinementMode::GUARDED_BORDER_NORMALS || !(params_.min_face_alignment > 0.0))
+      return false;
+    const std::size_t least = std::max<std::size_t> (1, params_.min_flat_border_points);
+    if (sums_[k.first].n_flat < least || sums_[k.second].n_flat < least)
+      return false;
+    return (isFace (k.first) && alignment (k.first, k.second) < params_.min_face_alignment) ||
+           (isFace (k.second) && alignment (k.second, k.first) < params_.min_face_alignment);
+  }
+
+  /// Re-derives the edge's place in Gamma and whether it passes theta (and
+  /// the face guard).
   void
   evaluate (const Key& key, Edge& e)
   {
     uncandidate (e);
     const std::size_t sa = points_[key.first].size (), sb = points_[key.second].size ();
     e.order = Order (std::min (sa, sb), std::max (sa, sb), key.first, key.second);
-    if (sigma (key, e) < params_.merge_threshold)
+    if (sigma (key, e) < params_.merge_threshold && !faceGuardBlocks (key))
     {
       candidates_.insert (e.order);
       e.candidate = true;

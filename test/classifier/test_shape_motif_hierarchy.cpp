@@ -503,7 +503,7 @@ TEST_F (ShapeMotifHierarchyTest, ScatterWeightIsStoredAndZeroKeepsThePaperFormat
   };
   EXPECT_EQ (model_->getParameters ().scatter_weight, defaults::kScatterWeight);
   const std::string bytes = model_->toBytes ();
-  EXPECT_EQ (format (bytes), 11u); // the crease guard of three flat points (and shape distributions, score floor)
+  EXPECT_EQ (format (bytes), 12u); // the face guard (and the crease guard, shape distributions, score floor)
   ShapeMotifModel reread;
   ASSERT_TRUE (reread.fromBytes (bytes));
   EXPECT_EQ (reread.getParameters ().scatter_weight, defaults::kScatterWeight);
@@ -515,6 +515,7 @@ TEST_F (ShapeMotifHierarchyTest, ScatterWeightIsStoredAndZeroKeepsThePaperFormat
   p.point_budget = 0;
   p.shape_distribution_weight = 0.0;
   p.segmentation.refinement.min_flat_border_points = 1; // the crease guard before format 11
+  p.segmentation.refinement.min_face_alignment = 0.0;   // no face guard before format 12
   ShapeMotifHierarchy<pcl::PointXYZ> paper;
   paper.setNumberOfThreads (2);
   ASSERT_TRUE (paper.setParameters (p));
@@ -792,13 +793,18 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionsAreFormat10AndWeighTheEnsembl
 
 TEST_F (ShapeMotifHierarchyTest, FlatBorderRuleIsFormat11AndOlderModelsKeepTheirs)
 {
-  // The default crease guard needs three flat border points: format 11. The
-  // corpus's format-10 tiny model reads with the rule of its time (any flat
-  // point) and writes its own bytes again.
-  const ShapeMotifParameters p = model_->getParameters ();
+  // The default crease guard needs three flat border points: format 11, or
+  // 12 with the face guard. The corpus's format-10 tiny model reads with the
+  // rule of its time (any flat point) and writes its own bytes again.
+  ShapeMotifParameters p = model_->getParameters ();
   EXPECT_EQ (p.segmentation.refinement.min_flat_border_points, 3u);
   EXPECT_EQ (p.segmentation.refinement.min_flat_border_share, 0.0);
-  const std::string bytes11 = model_->toBytes ();
+  p.segmentation.refinement.min_face_alignment = 0.0;
+  ShapeMotifHierarchy<pcl::PointXYZ> flat_rule;
+  flat_rule.setNumberOfThreads (2);
+  ASSERT_TRUE (flat_rule.setParameters (p));
+  ASSERT_TRUE (flat_rule.train (train_->clouds, train_->labels, kCategories));
+  const std::string bytes11 = flat_rule.toBytes ();
   EXPECT_EQ (static_cast<unsigned char> (bytes11[8]), 11u);
   const std::string dir = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/";
   std::string bytes10, err;
@@ -818,7 +824,7 @@ TEST_F (ShapeMotifHierarchyTest, FlatBorderRuleIsFormat11AndOlderModelsKeepTheir
   for (std::size_t i = 0; i < test_->clouds.size (); ++i)
   {
     ShapeMotifResult a, b;
-    ASSERT_TRUE (model_->classify (test_->clouds[i], a));
+    ASSERT_TRUE (flat_rule.classify (test_->clouds[i], a));
     ASSERT_TRUE (reread.classify (test_->clouds[i], b));
     EXPECT_EQ (a.responses, b.responses);
   }
@@ -850,6 +856,49 @@ TEST_F (ShapeMotifHierarchyTest, FlatBorderRuleIsFormat11AndOlderModelsKeepTheir
   q.segmentation.refinement.merge_threshold = 1.5;
   EXPECT_FALSE (validateParameters (q, &why));
   EXPECT_NE (why.find ("merge_threshold"), std::string::npos) << why;
+}
+
+TEST_F (ShapeMotifHierarchyTest, FaceGuardIsFormat12AndOlderModelsKeepTheirs)
+{
+  // The default refinement has the face guard: format 12, and the guard is
+  // what the model runs. The corpus's format-11 tiny model reads without it
+  // (an alignment of 0) and writes its own bytes again.
+  const ShapeMotifParameters p = model_->getParameters ();
+  EXPECT_EQ (p.segmentation.refinement.min_face_alignment, defaults::kMinFaceAlignment);
+  EXPECT_EQ (p.segmentation.refinement.min_face_points, defaults::kMinFacePoints);
+  EXPECT_EQ (p.segmentation.refinement.face_planarity, defaults::kFacePlanarity);
+  const std::string bytes12 = model_->toBytes ();
+  EXPECT_EQ (static_cast<unsigned char> (bytes12[8]), 12u);
+  std::string err;
+  ShapeMotifHierarchy<pcl::PointXYZ> reread;
+  ASSERT_TRUE (reread.fromBytes (bytes12, &err)) << err;
+  EXPECT_EQ (reread.toBytes (), bytes12);
+  EXPECT_EQ (reread.getParameters ().segmentation.refinement.min_face_alignment, defaults::kMinFaceAlignment);
+
+  const std::string dir = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/";
+  std::string bytes11;
+  ASSERT_TRUE (readFile (dir + "tiny_model_format11.smh", bytes11));
+  ShapeMotifModel eleven;
+  ASSERT_TRUE (eleven.fromBytes (bytes11, &err)) << err;
+  EXPECT_EQ (eleven.getParameters ().segmentation.refinement.min_face_alignment, 0.0);
+  EXPECT_EQ (eleven.getParameters ().segmentation.refinement.min_flat_border_points, 3u);
+  EXPECT_EQ (eleven.toBytes (), bytes11);
+
+  // A model trained with an alignment of 0 has no guard and is written in
+  // format 11 (FlatBorderRuleIsFormat11AndOlderModelsKeepTheirs).
+  // Out-of-range guard values are refused, naming the member.
+  std::string why;
+  for (const double t : {-0.1, 1.5, std::numeric_limits<double>::quiet_NaN ()})
+  {
+    ShapeMotifParameters q = p;
+    q.segmentation.refinement.min_face_alignment = t;
+    EXPECT_FALSE (validateParameters (q, &why)) << t;
+    EXPECT_NE (why.find ("min_face_alignment"), std::string::npos) << why;
+    q = p;
+    q.segmentation.refinement.face_planarity = t;
+    EXPECT_FALSE (validateParameters (q, &why)) << t;
+    EXPECT_NE (why.find ("face_planarity"), std::string::npos) << why;
+  }
 }
 
 TEST (ShapeDistributionModel, NearestWeighAndMerge)

@@ -341,17 +341,18 @@ TEST (SegmentRefinement, FewFlatBorderPointsDoNotStandForTheirFace)
   g.addSegment (side);
   g.addEdge (0, 1, lid_border, side_border);
 
-  const RefinementParameters defaults; // three flat points
-  EXPECT_EQ (defaults.min_flat_border_points, 3u);
-  EXPECT_EQ (defaults.min_flat_border_share, 0.0);
-  RefinementParameters any_flat = defaults; // the rule of format-10 and older models
+  RefinementParameters crease_only;     // three flat points
+  crease_only.min_face_alignment = 0.0; // the crease guard alone (the face guard would keep these faces apart too)
+  EXPECT_EQ (crease_only.min_flat_border_points, 3u);
+  EXPECT_EQ (crease_only.min_flat_border_share, 0.0);
+  RefinementParameters any_flat = crease_only; // the rule of format-10 and older models
   any_flat.min_flat_border_points = 1;
   SegmentGraph out;
   std::size_t merges = 0;
   ASSERT_TRUE (internal::refineSegmentGraph (normals, g, any_flat, out, &merges));
   EXPECT_EQ (out.size (), 1u) << "one flat point stands for the face, so lid and side merge";
 
-  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, defaults, out, &merges));
+  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, crease_only, out, &merges));
   EXPECT_EQ (out.size (), 2u) << "the segments' flat means are perpendicular";
   EXPECT_EQ (merges, 0u);
 
@@ -361,18 +362,109 @@ TEST (SegmentRefinement, FewFlatBorderPointsDoNotStandForTheirFace)
     normals[static_cast<std::size_t> (lid_border[static_cast<std::size_t> (i)])].curvature = 0.001f;
     normals[static_cast<std::size_t> (side_border[static_cast<std::size_t> (i)])].curvature = 0.001f;
   }
-  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, defaults, out, &merges));
+  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, crease_only, out, &merges));
   EXPECT_EQ (out.size (), 1u);
   // ... unless a share asks for more (5 of 10).
-  RefinementParameters half = defaults;
+  RefinementParameters half = crease_only;
   half.min_flat_border_share = 0.5;
   ASSERT_TRUE (internal::refineSegmentGraph (normals, g, half, out, &merges));
   EXPECT_EQ (out.size (), 2u);
 
-  RefinementParameters bad = defaults;
+  RefinementParameters bad = crease_only;
   bad.min_flat_border_share = 1.5;
   EXPECT_FALSE (internal::refineSegmentGraph (normals, g, bad, out, &merges));
   bad.min_flat_border_share = std::numeric_limits<double>::quiet_NaN ();
+  EXPECT_FALSE (internal::refineSegmentGraph (normals, g, bad, out, &merges));
+}
+
+TEST (SegmentRefinement, FaceGuardStopsAChainThroughARim)
+{
+  // A lid (40 flat points, normals up), a rounded rim (20 points: 5 flat at
+  // 45 deg on its border with the side, the rest creased) and a curved side
+  // in two halves of 60 points (normals sideways, spread over 180 deg: no
+  // half is a plane face). Each border step
+  // passes theta = 0.3 (45 deg), so Alg. 1 carries the lid through the rim
+  // into the side; the face guard stops the last step: the lid (with the
+  // rim) is a plane face, perpendicular to every normal of the side.
+  Normals normals;
+  auto add = [&normals] (float x, float y, float z, float curvature) {
+    pcl::Normal n;
+    const float len = std::sqrt (x * x + y * y + z * z);
+    n.normal_x = x / len;
+    n.normal_y = y / len;
+    n.normal_z = z / len;
+    n.curvature = curvature;
+    normals.push_back (n);
+    return static_cast<pcl::index_t> (normals.size () - 1);
+  };
+  pcl::Indices lid, rim, side_a, side_b, lid_border, rim_lid_border, rim_side_border, side_a_border, side_b_border,
+      a_b_border, b_a_border;
+  for (int i = 0; i < 40; ++i)
+    lid.push_back (add (0.f, 0.f, -1.f, 0.001f));
+  lid_border.assign (lid.begin (), lid.begin () + 5);
+  for (int i = 0; i < 20; ++i)
+    rim.push_back (i < 5 ? add (-1.f, 0.f, -1.f, 0.001f) : add (-1.f, 0.f, -0.5f, 0.1f));
+  rim_side_border.assign (rim.begin (), rim.begin () + 5);
+  rim_lid_border.assign (rim.begin () + 5, rim.begin () + 10);
+  const float pi = static_cast<float> (M_PI);
+  for (int i = 0; i < 120; ++i)
+  {
+    const float a = -pi / 2.f + static_cast<float> (i) * pi / 119.f;
+    (i < 60 ? side_a : side_b).push_back (add (-std::cos (a), std::sin (a), 0.f, 0.001f));
+  }
+  // The rim touches the side where its normals are sideways; the halves touch each other.
+  side_a_border.assign (side_a.end () - 5, side_a.end ());
+  side_b_border.assign (side_b.begin (), side_b.begin () + 5);
+  a_b_border = side_a_border;
+  b_a_border = side_b_border;
+  SegmentGraph g;
+  g.addSegment (lid);    // 0
+  g.addSegment (rim);    // 1
+  g.addSegment (side_a); // 2
+  g.addSegment (side_b); // 3
+  g.addEdge (0, 1, lid_border, rim_lid_border);
+  g.addEdge (1, 2, rim_side_border, side_a_border);
+  g.addEdge (2, 3, a_b_border, b_a_border);
+
+  const RefinementParameters defaults;
+  EXPECT_EQ (defaults.min_face_alignment, 0.2);
+  EXPECT_EQ (defaults.min_face_points, 30u);
+  EXPECT_EQ (defaults.face_planarity, 0.95);
+  RefinementParameters no_guard = defaults; // the rule of format-11 and older models
+  no_guard.min_face_alignment = 0.0;
+  SegmentGraph out;
+  std::size_t merges = 0;
+  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, no_guard, out, &merges));
+  EXPECT_EQ (out.size (), 1u) << "every border step passes theta, so the chain joins lid and side";
+
+  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, defaults, out, &merges));
+  ASSERT_EQ (out.size (), 2u) << "the lid face keeps apart from the side";
+  EXPECT_EQ (merges, 2u); // lid with rim, the side's halves (curved: no face, merged as before)
+  const std::set<pcl::index_t> first (out.segment (0).begin (), out.segment (0).end ());
+  EXPECT_EQ (first.size (), lid.size () + rim.size ());
+  EXPECT_TRUE (first.count (lid.front ()) && first.count (rim.back ()));
+
+  // A face needs min_face_points flat points and agreeing normals.
+  RefinementParameters few = defaults;
+  few.min_face_points = 50; // the lid with the rim has 45 flat points
+  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, few, out, &merges));
+  EXPECT_EQ (out.size (), 1u);
+  RefinementParameters strict = defaults;
+  strict.face_planarity = 0.99; // its flat normals' |sum n| / n is 0.97
+  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, strict, out, &merges));
+  EXPECT_EQ (out.size (), 1u);
+  // The guard belongs to the crease-guarded reading only.
+  RefinementParameters literal = defaults;
+  literal.mode = RefinementMode::BORDER_NORMALS;
+  literal.merge_threshold = 0.3;
+  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, literal, out, &merges));
+  EXPECT_EQ (out.size (), 1u);
+
+  RefinementParameters bad = defaults;
+  bad.min_face_alignment = 1.5;
+  EXPECT_FALSE (internal::refineSegmentGraph (normals, g, bad, out, &merges));
+  bad = defaults;
+  bad.face_planarity = std::numeric_limits<double>::quiet_NaN ();
   EXPECT_FALSE (internal::refineSegmentGraph (normals, g, bad, out, &merges));
 }
 
@@ -393,6 +485,14 @@ TEST (SegmentRefinement, ParameterCheckNamesTheMember)
   p.min_flat_border_share = std::numeric_limits<double>::quiet_NaN ();
   EXPECT_FALSE (validateRefinementParameters (p, &why));
   EXPECT_EQ (why.rfind ("min_flat_border_share", 0), 0u) << why;
+  p = RefinementParameters ();
+  p.min_face_alignment = -0.5;
+  EXPECT_FALSE (validateRefinementParameters (p, &why));
+  EXPECT_EQ (why.rfind ("min_face_alignment", 0), 0u) << why;
+  p = RefinementParameters ();
+  p.face_planarity = 2.0;
+  EXPECT_FALSE (validateRefinementParameters (p, &why));
+  EXPECT_EQ (why.rfind ("face_planarity", 0), 0u) << why;
   p = RefinementParameters ();
   p.mode = static_cast<RefinementMode> (7);
   EXPECT_FALSE (validateRefinementParameters (p));
@@ -438,7 +538,8 @@ TEST (SegmentRefinement, ThetaZeroMergesNothing)
 
 TEST (SegmentRefinement, ThetaOneMergesEachConnectedPart)
 {
-  // Box and can far apart: theta = 1 merges all but opposite normals -> one segment each.
+  // Box and can far apart: theta = 1 without the face guard merges all but
+  // opposite normals -> one segment each.
   Shape s = voxelizedNoisyBox ();
   const Shape c = voxelizedNoisyCan ();
   const std::size_t offset = s.cloud->size ();
@@ -449,7 +550,14 @@ TEST (SegmentRefinement, ThetaOneMergesEachConnectedPart)
   }
   Normals normals;
   const SegmentGraph patches = patchesOf (s, 0.07f, normals);
-  const SegmentGraph out = refined (s, patches, normals, RefinementMode::GUARDED_BORDER_NORMALS, 1.0);
+  SegmentRefinement<pcl::PointXYZ> ref;
+  ref.setInputCloud (s.cloud);
+  ref.setInputNormals (Normals::ConstPtr (new Normals (normals)));
+  ref.setMergeThreshold (1.0);
+  ref.setFaceGuard (0.0, RefinementParameters ().min_face_points, RefinementParameters ().face_planarity);
+  EXPECT_EQ (ref.getMinFaceAlignment (), 0.0);
+  SegmentGraph out;
+  ASSERT_TRUE (ref.refine (patches, out));
   ASSERT_EQ (out.size (), 2u);
   EXPECT_EQ (out.numEdges (), 0u);
   EXPECT_EQ (out.segment (0).size (), offset);
