@@ -68,13 +68,14 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
   for (std::size_t h = 0; h < singles.size (); ++h)
     EXPECT_LT (ensemble, singles[h]) << "H" << description_levels[h] << " alone: " << singles[h]
                                      << ", ensemble: " << ensemble;
-  // Measured 1.8 % (README, "Evaluation on the default dataset"); esf_nn 5.5 %.
+  // Measured 1.9 % (README, "Evaluation on the default dataset"); esf_nn 5.5 %.
   EXPECT_LT (ensemble, 0.03);
   EXPECT_LT (report.at ("methods").at ("shape_motif").at ("error_mean").get<double> (),
              report.at ("methods").at ("esf_nn").at ("error_mean").get<double> ());
 
   // Real objects, trained on synthetic scans only: thresholds just under the
-  // measured rates (README, "The real fixture in the main job").
+  // measured rates, 100 % and 95.8 % (README, "The real fixture in the main
+  // job").
   const auto categories = report.at ("categories").get<std::vector<std::string>> ();
   const auto& extra = report.at ("extra_test").at ("methods").at ("shape_motif").at ("confusion_counts");
   auto rate = [&] (const std::string& name) {
@@ -87,8 +88,8 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
     EXPECT_GT (n, 0.0) << name;
     return n > 0.0 ? extra[c][c].get<double> () / n : 0.0;
   };
-  EXPECT_GE (rate ("box"), 0.97);
-  EXPECT_GE (rate ("can"), 0.94);
+  EXPECT_GE (rate ("box"), 0.99);
+  EXPECT_GE (rate ("can"), 0.95);
 
   // Rejection and calibration (README, "Knowing when it does not know"):
   // thresholds just under the measured figures. Candidates of no category
@@ -109,8 +110,8 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
   ASSERT_EQ (curve.at ("objects_per_category"), nlohmann::json ({0, 1, 3, 10}));
   EXPECT_EQ (curve.at ("runs"), 5);
   EXPECT_EQ (curve.at ("categories"), nlohmann::json ({"box", "can"}));
-  EXPECT_GE (curve.at ("accuracy").at ("box").at ("mean")[0].get<double> (), 0.97);
-  EXPECT_GE (curve.at ("accuracy").at ("can").at ("mean")[0].get<double> (), 0.96);
+  EXPECT_GE (curve.at ("accuracy").at ("box").at ("mean")[0].get<double> (), 0.99); // measured 100 %
+  EXPECT_GE (curve.at ("accuracy").at ("can").at ("mean")[0].get<double> (), 0.97); // measured 98.0 %
   const auto& overall = curve.at ("overall").at ("mean");
   for (std::size_t p = 1; p < overall.size (); ++p)
     EXPECT_GE (overall[p].get<double> (), overall[0].get<double> () - 0.02)

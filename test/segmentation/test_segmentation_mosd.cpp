@@ -184,7 +184,7 @@ TEST (SegmentationMosd, CansKeepLidAndSideWhereverTheVoxelGridFalls)
                "flat border points alone, %zu with any flat point; boxes: %zu\n",
                one, cans, one_no_face, one_before, boxes_one);
   ASSERT_GT (cans, 0u);
-  // Measured: 16 of 152 against 19 and 23 (side views without a lid are one
+  // Measured: 15 of 152 against 19 and 23 (side views without a lid are one
   // segment either way); boxes 0.
   EXPECT_LE (one_no_face, one_before - 3);
   EXPECT_LE (one, one_no_face - 2);
