@@ -87,6 +87,14 @@ protected:
     ASSERT_TRUE (model_->setParameters (p));
     ASSERT_TRUE (model_->train (train_->clouds, train_->labels, kCategories));
   }
+  /// Trains \a m with parameters \a p on the suite's training shapes.
+  static void
+  trainWith (ShapeMotifHierarchy<pcl::PointXYZ>& m, const ShapeMotifParameters& p)
+  {
+    m.setNumberOfThreads (2);
+    ASSERT_TRUE (m.setParameters (p));
+    ASSERT_TRUE (m.train (train_->clouds, train_->labels, kCategories));
+  }
   static void
   TearDownTestSuite ()
   {
@@ -517,9 +525,7 @@ TEST_F (ShapeMotifHierarchyTest, ScatterWeightIsStoredAndZeroKeepsThePaperFormat
   p.segmentation.refinement.min_flat_border_points = 1; // the crease guard before format 11
   p.segmentation.refinement.min_face_alignment = 0.0;   // no face guard before format 12
   ShapeMotifHierarchy<pcl::PointXYZ> paper;
-  paper.setNumberOfThreads (2);
-  ASSERT_TRUE (paper.setParameters (p));
-  ASSERT_TRUE (paper.train (train_->clouds, train_->labels, kCategories));
+  ASSERT_NO_FATAL_FAILURE (trainWith (paper, p));
   const std::string paper_bytes = paper.toBytes ();
   EXPECT_EQ (format (paper_bytes), 8u);           // pooled prototypes
   EXPECT_LT (paper_bytes.size (), bytes.size ()); // 33 bins per prototype, not 36, and no shape distributions
@@ -801,9 +807,7 @@ TEST_F (ShapeMotifHierarchyTest, FlatBorderRuleIsFormat11AndOlderModelsKeepTheir
   EXPECT_EQ (p.segmentation.refinement.min_flat_border_share, 0.0);
   p.segmentation.refinement.min_face_alignment = 0.0;
   ShapeMotifHierarchy<pcl::PointXYZ> flat_rule;
-  flat_rule.setNumberOfThreads (2);
-  ASSERT_TRUE (flat_rule.setParameters (p));
-  ASSERT_TRUE (flat_rule.train (train_->clouds, train_->labels, kCategories));
+  ASSERT_NO_FATAL_FAILURE (trainWith (flat_rule, p));
   const std::string bytes11 = flat_rule.toBytes ();
   EXPECT_EQ (static_cast<unsigned char> (bytes11[8]), 11u);
   const std::string dir = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/";
@@ -833,9 +837,7 @@ TEST_F (ShapeMotifHierarchyTest, FlatBorderRuleIsFormat11AndOlderModelsKeepTheir
   ShapeMotifParameters q = p;
   q.segmentation.refinement.min_flat_border_points = 1;
   ShapeMotifHierarchy<pcl::PointXYZ> any_flat;
-  any_flat.setNumberOfThreads (2);
-  ASSERT_TRUE (any_flat.setParameters (q));
-  ASSERT_TRUE (any_flat.train (train_->clouds, train_->labels, kCategories));
+  ASSERT_NO_FATAL_FAILURE (trainWith (any_flat, q));
   const std::string old_rule = any_flat.toBytes ();
   EXPECT_EQ (static_cast<unsigned char> (old_rule[8]), 10u);
   ShapeMotifModel old_read;

@@ -49,6 +49,20 @@ patchesOf (const Shape& s, float seed_resolution, Normals& normals)
   return g;
 }
 
+/// Appends the normal (x, y, z), normalized, with \a curvature; returns its index.
+pcl::index_t
+addNormal (Normals& normals, float x, float y, float z, float curvature)
+{
+  pcl::Normal n;
+  const float len = std::sqrt (x * x + y * y + z * z);
+  n.normal_x = x / len;
+  n.normal_y = y / len;
+  n.normal_z = z / len;
+  n.curvature = curvature;
+  normals.push_back (n);
+  return static_cast<pcl::index_t> (normals.size () - 1);
+}
+
 /// Fraction of the points whose segment's majority part equals their own part.
 double
 purity (const SegmentGraph& g, const std::vector<int>& part)
@@ -313,14 +327,7 @@ TEST (SegmentRefinement, FewFlatBorderPointsDoNotStandForTheirFace)
   // between the faces (a rim fragment); the other border points are creased.
   Normals normals;
   auto add = [&normals] (float x, float y, float z, float curvature) {
-    pcl::Normal n;
-    const float len = std::sqrt (x * x + y * y + z * z);
-    n.normal_x = x / len;
-    n.normal_y = y / len;
-    n.normal_z = z / len;
-    n.curvature = curvature;
-    normals.push_back (n);
-    return static_cast<pcl::index_t> (normals.size () - 1);
+    return addNormal (normals, x, y, z, curvature);
   };
   pcl::Indices lid, side, lid_border, side_border;
   for (int i = 0; i < 40; ++i)
@@ -388,14 +395,7 @@ TEST (SegmentRefinement, FaceGuardStopsAChainThroughARim)
   // rim) is a plane face, perpendicular to every normal of the side.
   Normals normals;
   auto add = [&normals] (float x, float y, float z, float curvature) {
-    pcl::Normal n;
-    const float len = std::sqrt (x * x + y * y + z * z);
-    n.normal_x = x / len;
-    n.normal_y = y / len;
-    n.normal_z = z / len;
-    n.curvature = curvature;
-    normals.push_back (n);
-    return static_cast<pcl::index_t> (normals.size () - 1);
+    return addNormal (normals, x, y, z, curvature);
   };
   pcl::Indices lid, rim, side_a, side_b, lid_border, rim_lid_border, rim_side_border, side_a_border, side_b_border,
       a_b_border, b_a_border;
