@@ -1,4 +1,5 @@
 #include <pcl_shape_motif/atomic_file.h>
+#include <pcl_shape_motif/segment_refinement.h>
 #include <pcl_shape_motif/shape_motif_hierarchy.h>
 
 #include "classifier/front_end.h"
@@ -262,12 +263,15 @@ modelFormat (const ShapeMotifParameters& p, const MotifEnsemble& e)
   return std::max (formatFor (p), e.getPoolsPrototypes () ? kPooledFormat : 0u);
 }
 
-// The values a parameter may take: lo .. hi, each end open or closed.
+// The values a parameter may take: lo .. hi, each end open or closed; or
+// "refinement": validateRefinementParameters checks it, the one check of
+// Alg. 1's parameters (SegmentRefinement and the apps make it too).
 struct Range
 {
   double lo = -std::numeric_limits<double>::infinity ();
   double hi = std::numeric_limits<double>::infinity ();
   bool lo_open = false, hi_open = false;
+  bool refinement = false;
 
   bool
   contains (double v) const
@@ -296,6 +300,7 @@ const Range kPositive{0.0, kInf, true, false};
 const Range kNonNegative{0.0, kInf, false, false};
 const Range kAtLeastOne{1.0, kInf, false, false};
 const Range kShare{0.0, 1.0, false, true}; // [0, 1)
+const Range kRefinement{-kInf, kInf, false, false, true};
 
 // The model parameters, once, in file order: writing, reading, comparing
 // (parameterBytes) and validating (checkParameters) all walk this list, so
@@ -321,9 +326,8 @@ forEachParameter (Params& p, Visitor& v)
   v.template field<float> (os.sv_spatial_importance, "sv_spatial_importance", kNonNegative);
   v.template field<float> (os.sv_normal_importance, "sv_normal_importance", kNonNegative);
   v.enumeration (s.refinement.mode, 2, "refinement mode");
-  // sigma lies in [0, 1], and Alg. 1 refuses a theta outside it.
-  v.template field<double> (s.refinement.merge_threshold, "merge_threshold", Range{0.0, 1.0, false, false});
-  v.template field<float> (s.refinement.curvature_threshold, "curvature_threshold", kNonNegative);
+  v.template field<double> (s.refinement.merge_threshold, "merge_threshold", kRefinement);
+  v.template field<float> (s.refinement.curvature_threshold, "curvature_threshold", kRefinement);
   v.template field<float> (s.normal_radius, "normal_radius", kPositive);
   v.template field<float> (s.contact_radius, "contact_radius", kPositive);
   v.template field<std::uint8_t> (p.refine_given_segments, "refine_given_segments", kAny);
@@ -364,16 +368,13 @@ forEachParameter (Params& p, Visitor& v)
   // border points; older models trusted any one.
   v.template field<std::uint32_t> (s.refinement.min_flat_border_points, "min_flat_border_points",
                                    Range{0.0, 1e6, false, false}, 11, 1u);
-  v.template field<double> (s.refinement.min_flat_border_share, "min_flat_border_share", Range{0.0, 1.0, false, false},
-                            11, 0.0);
+  v.template field<double> (s.refinement.min_flat_border_share, "min_flat_border_share", kRefinement, 11, 0.0);
   // Format 12 is written for models with the refinement's face guard; older
   // models had none (an alignment of 0).
-  v.template field<double> (s.refinement.min_face_alignment, "min_face_alignment", Range{0.0, 1.0, false, false}, 12,
-                            0.0);
+  v.template field<double> (s.refinement.min_face_alignment, "min_face_alignment", kRefinement, 12, 0.0);
   v.template field<std::uint32_t> (s.refinement.min_face_points, "min_face_points", Range{0.0, 1e6, false, false}, 12,
                                    defaults::kMinFacePoints);
-  v.template field<double> (s.refinement.face_planarity, "face_planarity", Range{0.0, 1.0, false, false}, 12,
-                            defaults::kFacePlanarity);
+  v.template field<double> (s.refinement.face_planarity, "face_planarity", kRefinement, 12, defaults::kFacePlanarity);
 }
 
 // Finds the first parameter outside its range, in list order.
@@ -385,7 +386,7 @@ struct ParameterValidator
   void
   field (const T& x, const char* name, const Range& range, std::uint32_t = 1, T = T ())
   {
-    if (why.empty () && !range.contains (static_cast<double> (x)))
+    if (why.empty () && !range.refinement && !range.contains (static_cast<double> (x)))
       why = std::string (name) + " must be " + range.text ();
   }
   template <typename E>
@@ -549,6 +550,8 @@ checkParameters (const ShapeMotifParameters& p, std::string& why)
   ParameterValidator v;
   forEachParameter (p, v);
   why = v.why;
+  if (why.empty ())
+    validateRefinementParameters (p.segmentation.refinement, &why);
   if (why.empty () && !(p.fpfh_radius > p.segmentation.normal_radius))
   {
     std::ostringstream os;
