@@ -389,16 +389,14 @@ TEST (SegmentRefinement, FaceGuardStopsAChainThroughARim)
   // A lid (40 flat points, normals up), a rounded rim (20 points: 5 flat at
   // 45 deg on its border with the side, the rest creased) and a curved side
   // in two halves of 60 points (normals sideways, spread over 180 deg: no
-  // half is a plane face). Each border step
-  // passes theta = 0.3 (45 deg), so Alg. 1 carries the lid through the rim
-  // into the side; the face guard stops the last step: the lid (with the
+  // half is a plane face). Each border step passes theta = 0.3 (45 deg), so
+  // Alg. 1 carries the lid through the rim into the side; the face guard stops the last step: the lid (with the
   // rim) is a plane face, perpendicular to every normal of the side.
   Normals normals;
   auto add = [&normals] (float x, float y, float z, float curvature) {
     return addNormal (normals, x, y, z, curvature);
   };
-  pcl::Indices lid, rim, side_a, side_b, lid_border, rim_lid_border, rim_side_border, side_a_border, side_b_border,
-      a_b_border, b_a_border;
+  pcl::Indices lid, rim, side_a, side_b, lid_border, rim_lid_border, rim_side_border, side_a_border, side_b_border;
   for (int i = 0; i < 40; ++i)
     lid.push_back (add (0.f, 0.f, -1.f, 0.001f));
   lid_border.assign (lid.begin (), lid.begin () + 5);
@@ -415,8 +413,6 @@ TEST (SegmentRefinement, FaceGuardStopsAChainThroughARim)
   // The rim touches the side where its normals are sideways; the halves touch each other.
   side_a_border.assign (side_a.end () - 5, side_a.end ());
   side_b_border.assign (side_b.begin (), side_b.begin () + 5);
-  a_b_border = side_a_border;
-  b_a_border = side_b_border;
   SegmentGraph g;
   g.addSegment (lid);    // 0
   g.addSegment (rim);    // 1
@@ -424,7 +420,7 @@ TEST (SegmentRefinement, FaceGuardStopsAChainThroughARim)
   g.addSegment (side_b); // 3
   g.addEdge (0, 1, lid_border, rim_lid_border);
   g.addEdge (1, 2, rim_side_border, side_a_border);
-  g.addEdge (2, 3, a_b_border, b_a_border);
+  g.addEdge (2, 3, side_a_border, side_b_border);
 
   const RefinementParameters defaults;
   EXPECT_EQ (defaults.min_face_alignment, 0.2);
