@@ -165,6 +165,7 @@ parseOptions (int argc, char** argv, const std::string& all_names, Options& opt)
     ("scatter-weight", po::value<double> ()->default_value (sm::ShapeMotifParameters ().scatter_weight), "shape_motif: share of every segment description given to its normal scatter eigenvalues, in [0, 1) (0: the paper's mean FPFH alone)")
     ("min-flat-border-points", po::value<unsigned> ()->default_value (sm::ShapeMotifParameters ().segmentation.refinement.min_flat_border_points), "shape_motif: the fewest flat points a border needs before its mean normal stands for its face in the refinement's crease guard (1: any flat point, the rule of format-10 models)")
     ("min-face-alignment", po::value<double> ()->default_value (sm::ShapeMotifParameters ().segmentation.refinement.min_face_alignment), "shape_motif: the refinement's face guard, the least mean squared cosine in [0, 1] between a plane face's normal and the flat normals of a segment it merges with (0: no guard, the rule of format-11 models)")
+    ("curvature-noise-factor", po::value<double> ()->default_value (sm::ShapeMotifParameters ().segmentation.refinement.curvature_noise_factor), "shape_motif: the refinement's flatness relative to the candidate's noise: a point is flat when its curvature is at most this times the 0.1 quantile of the candidate's curvatures (or the absolute 0.01, the larger), >= 0 (0: the absolute threshold alone, the rule of format-12 models)")
     ("max-prototypes", po::value<unsigned> ()->default_value (sm::ShapeMotifParameters ().max_prototypes), "shape_motif: prototype budget per motif vertex and category (0: none)")
     ("shape-distribution-weight", po::value<double> ()->default_value (sm::ShapeMotifParameters ().shape_distribution_weight), "shape_motif: weight of the whole-object shape distribution (ESF) evidence beside the motif hierarchies, >= 0 (0: the paper's ensemble alone)")
     ("shape-distribution-floor", po::value<double> ()->default_value (sm::ShapeMotifParameters ().shape_distribution_floor), "shape_motif: floor of the motif ensemble's scores before the shape distribution weighs them, in [0, 1]: the hierarchies alone favour one category over another at most about 1/floor : 1; 0: their scores as they are")
@@ -210,6 +211,7 @@ parseOptions (int argc, char** argv, const std::string& all_names, Options& opt)
   opt.model.point_budget = vm["point-budget"].as<unsigned> ();
   opt.model.min_flat_border_points = vm["min-flat-border-points"].as<unsigned> ();
   opt.model.min_face_alignment = vm["min-face-alignment"].as<double> ();
+  opt.model.curvature_noise_factor = vm["curvature-noise-factor"].as<double> ();
   opt.model.shape_distribution_weight = vm["shape-distribution-weight"].as<double> ();
   opt.model.shape_distribution_floor = vm["shape-distribution-floor"].as<double> ();
   opt.rejection_quantile = vm["rejection-quantile"].as<double> ();

@@ -248,7 +248,15 @@ main (int argc, char** argv)
        "face guard: fewest flat points of a plane face") //
       ("face-planarity",
        po::value (&params.refinement.face_planarity)->default_value (params.refinement.face_planarity),
-       "face guard: least |sum n| / n of a plane face's flat normals, in [0, 1]")                                     //
+       "face guard: least |sum n| / n of a plane face's flat normals, in [0, 1]") //
+      ("curvature-noise-factor",
+       po::value (&params.refinement.curvature_noise_factor)->default_value (params.refinement.curvature_noise_factor),
+       "flat relative to the noise: a point is flat up to this times the quantile below of the candidate's "
+       "curvatures (or --curvature, the larger; 0: --curvature alone)") //
+      ("curvature-noise-quantile",
+       po::value (&params.refinement.curvature_noise_quantile)
+           ->default_value (params.refinement.curvature_noise_quantile),
+       "flat relative to the noise: the quantile of the candidate's curvatures, in [0, 1]")                           //
       ("leaf", po::value (&leaf)->default_value (leaf), "voxel grid leaf [m] applied first (0: none)")                //
       ("normal-radius", po::value (&params.normal_radius)->default_value (params.normal_radius), "normal radius [m]") //
       ("contact-radius", po::value (&params.contact_radius)->default_value (params.contact_radius),
@@ -294,12 +302,14 @@ main (int argc, char** argv)
   if (!pcl::shape_motif::validateRefinementParameters (params.refinement, &why))
   {
     const auto names = [&why] (const char* member) { return why.rfind (member, 0) == 0; };
-    const char* flag = names ("merge_threshold")         ? "--theta"
-                       : names ("curvature_threshold")   ? "--curvature"
-                       : names ("min_flat_border_share") ? "--min-flat-share"
-                       : names ("min_face_alignment")    ? "--face-alignment"
-                       : names ("face_planarity")        ? "--face-planarity"
-                                                         : "--mode";
+    const char* flag = names ("merge_threshold")            ? "--theta"
+                       : names ("curvature_threshold")      ? "--curvature"
+                       : names ("min_flat_border_share")    ? "--min-flat-share"
+                       : names ("min_face_alignment")       ? "--face-alignment"
+                       : names ("face_planarity")           ? "--face-planarity"
+                       : names ("curvature_noise_factor")   ? "--curvature-noise-factor"
+                       : names ("curvature_noise_quantile") ? "--curvature-noise-quantile"
+                                                            : "--mode";
     std::cerr << "error: " << flag << ": " << why << "\n";
     return 2;
   }
@@ -343,9 +353,12 @@ main (int argc, char** argv)
   }
   std::printf ("before refinement: %zu segments, %zu edges; sizes %s\n", result.patches.size (),
                result.patches.numEdges (), sizes (result.patches).c_str ());
-  std::printf ("after refinement (%s, theta %.2f): %zu segments, %zu edges, %zu merges; sizes %s\n",
-               refinementModeName (params.refinement.mode), params.refinement.merge_threshold, result.segments.size (),
-               result.segments.numEdges (), result.merges, sizes (result.segments).c_str ());
+  std::printf ("after refinement (%s, theta %.2f, flat up to curvature %.4f): %zu segments, %zu edges, %zu merges; "
+               "sizes %s\n",
+               refinementModeName (params.refinement.mode), params.refinement.merge_threshold,
+               static_cast<double> (pcl::shape_motif::internal::flatCurvatureThreshold (result.normals, result.patches,
+                                                                                        params.refinement)),
+               result.segments.size (), result.segments.numEdges (), result.merges, sizes (result.segments).c_str ());
   std::printf ("timing: over-segmentation (normals + patches + graph) %.1f ms, refinement %.2f ms\n",
                result.over_segmentation_ms, result.refinement_ms);
   return 0;

@@ -95,6 +95,7 @@ parseOptions (int argc, char** argv, Options& opt)
     ("scatter-weight", po::value (&opt.model.scatter_weight)->default_value (opt.model.scatter_weight), "share of every segment description given to the eigenvalues of its normals' scatter (the curvature of the whole segment), in [0, 1); 0: the paper's mean FPFH alone")
     ("min-flat-border-points", po::value (&opt.model.min_flat_border_points)->default_value (opt.model.min_flat_border_points), "refinement's crease guard: the fewest flat points a border needs before its mean normal stands for its face (else the segment's flat mean); 3 keeps real cans' lids and sides apart more often than 1 (any flat point, the rule of format-10 models; 1 with no share writes format 10)")
     ("min-face-alignment", po::value (&opt.model.min_face_alignment)->default_value (opt.model.min_face_alignment), "refinement's face guard: a plane face (30 flat points whose normals agree) merges only with a segment whose flat normals have a mean squared cosine with its normal of at least this, in [0, 1], so that no chain of border steps round a rounded rim joins a can's lid and side; 0: no guard (the rule of format-11 models; writes format 11)")
+    ("curvature-noise-factor", po::value (&opt.model.curvature_noise_factor)->default_value (opt.model.curvature_noise_factor), "refinement's flatness relative to the candidate's noise: a point is flat when its curvature is at most this times the 0.1 quantile of the candidate's curvatures (or the absolute 0.01, the larger), so that the crease and face guards still find the planes of a noisier sensor, >= 0; 0: the absolute threshold alone (the rule of format-12 models; writes format 12)")
     ("point-budget", po::value (&opt.model.point_budget)->default_value (opt.model.point_budget), "point budget of a candidate after the voxel grid: one with more points (a wall, a room corner) is gridded with a coarser leaf until it fits, so its cost stays that of the largest objects; 0: no budget")
     ("shape-distribution-weight", po::value (&opt.model.shape_distribution_weight)->default_value (opt.model.shape_distribution_weight), "weight of the whole-object shape distribution (ESF) evidence beside the motif hierarchies, >= 0; 0: the paper's ensemble alone")
     ("shape-distribution-samples", po::value (&opt.model.shape_distribution_samples)->default_value (opt.model.shape_distribution_samples), "point triples sampled for a shape distribution, > 0 (PCL's ESF: 20 000); fewer are faster and noisier")
@@ -110,10 +111,10 @@ parseOptions (int argc, char** argv, Options& opt)
     return code;
   // The flags that set model parameters: a shard or an incremental run takes
   // them from its source model instead.
-  for (const char* flag :
-       {"sigma", "fpfh-radius", "scatter-weight", "whole-object-levels", "max-prototypes", "condense-radius",
-        "point-budget", "shape-distribution-weight", "shape-distribution-samples", "shape-distribution-floor",
-        "min-flat-border-points", "min-face-alignment", "description-levels", "dictionary-levels", "seed"})
+  for (const char* flag : {"sigma", "fpfh-radius", "scatter-weight", "whole-object-levels", "max-prototypes",
+                           "condense-radius", "point-budget", "shape-distribution-weight", "shape-distribution-samples",
+                           "shape-distribution-floor", "min-flat-border-points", "min-face-alignment",
+                           "curvature-noise-factor", "description-levels", "dictionary-levels", "seed"})
     if (opt.model_flag.empty () && !vm[flag].defaulted ())
       opt.model_flag = flag;
   opt.rejection_quantile_given = !vm["rejection-quantile"].defaulted ();

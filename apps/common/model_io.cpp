@@ -19,6 +19,7 @@ applyModelFlags (const char* app, const ModelFlags& flags, pcl::shape_motif::Sha
   params.shape_distribution_floor = flags.shape_distribution_floor;
   params.segmentation.refinement.min_flat_border_points = flags.min_flat_border_points;
   params.segmentation.refinement.min_face_alignment = flags.min_face_alignment;
+  params.segmentation.refinement.curvature_noise_factor = flags.curvature_noise_factor;
   std::string why;
   if (!pcl::shape_motif::validateParameters (params, &why))
     return fail (app, asFlagMessage (why), kExitBadInput);

@@ -32,6 +32,8 @@ struct ModelFlags
   unsigned min_flat_border_points =
       pcl::shape_motif::ShapeMotifParameters ().segmentation.refinement.min_flat_border_points;
   double min_face_alignment = pcl::shape_motif::ShapeMotifParameters ().segmentation.refinement.min_face_alignment;
+  double curvature_noise_factor =
+      pcl::shape_motif::ShapeMotifParameters ().segmentation.refinement.curvature_noise_factor;
 };
 
 /// Sets \a flags on \a params and validates the whole (validateParameters).

@@ -60,6 +60,19 @@ constexpr std::uint32_t kMinFacePoints = 30;
 /// Face guard: the least mean resultant length |sum n| / n of a face's flat
 /// normals (0.95: their spread is below about 18 deg).
 constexpr double kFacePlanarity = 0.95;
+/// Noise-relative flatness of the refinement: a point is flat when its
+/// curvature is at most the larger of the absolute curvature threshold and
+/// this factor times kCurvatureNoiseQuantile of the candidate's curvatures
+/// (0: the absolute threshold alone, the rule of format-12 and older models).
+/// On a noisier sensor's candidate the flattest of its points set what flat
+/// means, so the crease and face guards keep working (README, "Flat relative
+/// to the sensor's noise").
+constexpr double kCurvatureNoiseFactor = 3.0;
+/// Noise-relative flatness: the quantile of the candidate's curvatures that
+/// kCurvatureNoiseFactor multiplies (0.1: the flattest tenth of its points,
+/// a lid or a face where there is one, so that a small can's curved side
+/// does not raise the threshold).
+constexpr double kCurvatureNoiseQuantile = 0.1;
 /// Contact radius [m]: two segments touch where points of both lie this close.
 constexpr float kContactRadius = 0.01f;
 /// Radius [m] of the FPFH of the segment descriptions (the paper's 3 cm).

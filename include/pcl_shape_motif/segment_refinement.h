@@ -111,6 +111,15 @@ struct RefinementParameters
   /// Face guard: the least mean resultant length |sum n| / n of a plane
   /// face's flat normals, in [0, 1].
   double face_planarity = defaults::kFacePlanarity;
+  /// Noise-relative flatness (>= 0): a point is flat when its curvature is
+  /// at most max(curvature_threshold, curvature_noise_factor x the
+  /// curvature_noise_quantile of the curvatures of the candidate's points).
+  /// 0 keeps the absolute threshold alone (the rule of format-12 and older
+  /// models).
+  double curvature_noise_factor = defaults::kCurvatureNoiseFactor;
+  /// Noise-relative flatness: the quantile, in [0, 1], of the candidate's
+  /// curvatures that curvature_noise_factor multiplies.
+  double curvature_noise_quantile = defaults::kCurvatureNoiseQuantile;
 };
 
 /// \brief Checks the parameters of Alg. 1 against the values they may take:
@@ -125,6 +134,18 @@ validateRefinementParameters (const RefinementParameters& params, std::string* w
 
 namespace internal
 {
+/// The curvature at or below which a point counts as flat for \a graph's
+/// candidate: params.curvature_threshold, raised to curvature_noise_factor
+/// times the curvature_noise_quantile of the finite curvatures (of points
+/// with a finite normal) of \a graph's segments when the factor is > 0.
+/// \param[in] normals the candidate's normals (the segments index them)
+/// \param[in] graph the segments whose points count (indices must be in range)
+/// \param[in] params the curvature threshold and the noise-relative rule
+/// \return the flat threshold (params.curvature_threshold when no point counts)
+PCL_SHAPE_MOTIF_EXPORT float
+flatCurvatureThreshold (const pcl::PointCloud<pcl::Normal>& normals, const SegmentGraph& graph,
+                        const RefinementParameters& params);
+
 /// Alg. 1 on \a input (segments and border regions index \a normals).
 /// Returns false (output cleared) if a segment index is out of range.
 PCL_SHAPE_MOTIF_EXPORT bool
@@ -295,8 +316,39 @@ public:
     return params_.min_face_alignment;
   }
 
+  /// \brief Flat relative to the candidate's noise (defaults 3 and 0.1): a
+  /// point is flat when its curvature is at most the larger of the curvature
+  /// threshold and \a factor times the \a quantile of the candidate's
+  /// curvatures, so that a noisier sensor's planes still count as flat.
+  /// \param[in] factor >= 0; 0 keeps the absolute threshold alone (the rule
+  /// of format-12 and older models)
+  /// \param[in] quantile in [0, 1]
+  void
+  setCurvatureNoise (double factor, double quantile)
+  {
+    params_.curvature_noise_factor = factor;
+    params_.curvature_noise_quantile = quantile;
+  }
+
+  /// \brief Get the factor of the noise-relative flatness.
+  /// \return RefinementParameters::curvature_noise_factor
+  double
+  getCurvatureNoiseFactor () const
+  {
+    return params_.curvature_noise_factor;
+  }
+
+  /// \brief Get the quantile of the noise-relative flatness.
+  /// \return RefinementParameters::curvature_noise_quantile
+  double
+  getCurvatureNoiseQuantile () const
+  {
+    return params_.curvature_noise_quantile;
+  }
+
   /// \brief Set all parameters of Alg. 1 at once.
-  /// \param[in] params mode, merge threshold, curvature threshold, flat border rule and face guard
+  /// \param[in] params mode, merge threshold, curvature threshold, flat border rule, face guard and
+  /// noise-relative flatness
   void
   setParameters (const RefinementParameters& params)
   {
@@ -304,7 +356,8 @@ public:
   }
 
   /// \brief Get the parameters of Alg. 1.
-  /// \return mode, merge threshold, curvature threshold, flat border rule and face guard
+  /// \return mode, merge threshold, curvature threshold, flat border rule, face guard and
+  /// noise-relative flatness
   const RefinementParameters&
   getParameters () const
   {

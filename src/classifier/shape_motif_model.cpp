@@ -220,6 +220,14 @@ constexpr std::uint32_t kScoreFloorFormat = 10u;
 constexpr std::uint32_t kFlatBorderFormat = 11u;
 // Format 12: the refinement's face guard.
 constexpr std::uint32_t kFaceGuardFormat = 12u;
+// Format 13: flatness relative to the candidate's noise.
+constexpr std::uint32_t kCurvatureNoiseFormat = 13u;
+
+bool
+curvatureNoise (const ShapeMotifParameters& p)
+{
+  return p.segmentation.refinement.curvature_noise_factor > 0.0;
+}
 
 bool
 faceGuard (const ShapeMotifParameters& p)
@@ -238,6 +246,8 @@ flatBorderRule (const ShapeMotifParameters& p)
 std::uint32_t
 formatFor (const ShapeMotifParameters& p)
 {
+  if (curvatureNoise (p))
+    return kCurvatureNoiseFormat;
   if (faceGuard (p))
     return kFaceGuardFormat;
   if (flatBorderRule (p))
@@ -375,6 +385,11 @@ forEachParameter (Params& p, Visitor& v)
   v.template field<std::uint32_t> (s.refinement.min_face_points, "min_face_points", Range{0.0, 1e6, false, false}, 12,
                                    defaults::kMinFacePoints);
   v.template field<double> (s.refinement.face_planarity, "face_planarity", kRefinement, 12, defaults::kFacePlanarity);
+  // Format 13 is written for models whose flatness follows the candidate's
+  // noise; older models used the absolute curvature threshold (a factor of 0).
+  v.template field<double> (s.refinement.curvature_noise_factor, "curvature_noise_factor", kRefinement, 13, 0.0);
+  v.template field<double> (s.refinement.curvature_noise_quantile, "curvature_noise_quantile", kRefinement, 13,
+                            defaults::kCurvatureNoiseQuantile);
 }
 
 // Finds the first parameter outside its range, in list order.
@@ -531,6 +546,8 @@ readParameters (internal::BinaryReader& r, std::uint32_t format)
     throw internal::FormatError ("a format-11 model without a flat border rule");
   if (format == kFaceGuardFormat && !faceGuard (p))
     throw internal::FormatError ("a format-12 model without a face guard");
+  if (format == kCurvatureNoiseFormat && !curvatureNoise (p))
+    throw internal::FormatError ("a format-13 model without noise-relative flatness");
   if (format == 5 && !(p.scatter_weight > 0.0 && p.scatter_weight < 1.0))
     throw internal::FormatError ("a format-5 model without a scatter weight in (0, 1)");
   return p;

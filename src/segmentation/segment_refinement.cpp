@@ -48,6 +48,10 @@ validateRefinementParameters (const RefinementParameters& params, std::string* w
     std::snprintf (text, sizeof text, "min_face_alignment %g is outside [0, 1]", params.min_face_alignment);
   else if (!(params.face_planarity >= 0.0 && params.face_planarity <= 1.0))
     std::snprintf (text, sizeof text, "face_planarity %g is outside [0, 1]", params.face_planarity);
+  else if (!(params.curvature_noise_factor >= 0.0 && params.curvature_noise_factor <= 1e3))
+    std::snprintf (text, sizeof text, "curvature_noise_factor %g is outside [0, 1000]", params.curvature_noise_factor);
+  else if (!(params.curvature_noise_quantile >= 0.0 && params.curvature_noise_quantile <= 1.0))
+    std::snprintf (text, sizeof text, "curvature_noise_quantile %g is outside [0, 1]", params.curvature_noise_quantile);
   if (why)
     *why = text;
   return text[0] == '\0';
@@ -107,14 +111,14 @@ makeKey (std::uint32_t a, std::uint32_t b)
 class Refiner
 {
 public:
-  Refiner (const pcl::PointCloud<pcl::Normal>& normals, const RefinementParameters& params)
+  Refiner (const pcl::PointCloud<pcl::Normal>& normals, const RefinementParameters& params, float flat_threshold)
       : normals_ (normals), params_ (params), finite_ (normals.size (), 0), flat_ (normals.size (), 0)
   {
     for (std::size_t i = 0; i < normals.size (); ++i)
     {
       const auto& n = normals[i];
       finite_[i] = std::isfinite (n.normal_x) && std::isfinite (n.normal_y) && std::isfinite (n.normal_z);
-      flat_[i] = finite_[i] && std::isfinite (n.curvature) && n.curvature <= params.curvature_threshold;
+      flat_[i] = finite_[i] && std::isfinite (n.curvature) && n.curvature <= flat_threshold;
     }
   }
 
@@ -395,6 +399,31 @@ private:
 };
 } // namespace
 
+float
+flatCurvatureThreshold (const pcl::PointCloud<pcl::Normal>& normals, const SegmentGraph& graph,
+                        const RefinementParameters& params)
+{
+  if (!(params.curvature_noise_factor > 0.0))
+    return params.curvature_threshold;
+  std::vector<float> curvatures;
+  for (std::uint32_t s = 0; s < graph.size (); ++s)
+    for (const auto i : graph.segment (s))
+    {
+      const auto& n = normals[static_cast<std::size_t> (i)];
+      if (std::isfinite (n.normal_x) && std::isfinite (n.normal_y) && std::isfinite (n.normal_z) &&
+          std::isfinite (n.curvature))
+        curvatures.push_back (n.curvature);
+    }
+  if (curvatures.empty ())
+    return params.curvature_threshold;
+  const double q = std::clamp (params.curvature_noise_quantile, 0.0, 1.0);
+  const auto k = static_cast<std::ptrdiff_t> (q * static_cast<double> (curvatures.size () - 1));
+  std::nth_element (curvatures.begin (), curvatures.begin () + k, curvatures.end ());
+  const double relative =
+      params.curvature_noise_factor * static_cast<double> (curvatures[static_cast<std::size_t> (k)]);
+  return std::max (params.curvature_threshold, static_cast<float> (relative));
+}
+
 bool
 refineSegmentGraph (const pcl::PointCloud<pcl::Normal>& normals, const SegmentGraph& input,
                     const RefinementParameters& params, SegmentGraph& output, std::size_t* merges)
@@ -477,7 +506,7 @@ refineSegmentGraph (const pcl::PointCloud<pcl::Normal>& normals, const SegmentGr
     PCL_ERROR ("[pcl::shape_motif::refineSegmentGraph] No segment point has a finite normal.\n");
     return false;
   }
-  Refiner refiner (normals, params);
+  Refiner refiner (normals, params, flatCurvatureThreshold (normals, input, params));
   refiner.load (input);
   const std::size_t m = refiner.run ();
   refiner.write (output);

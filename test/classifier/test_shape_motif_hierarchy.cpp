@@ -408,7 +408,11 @@ TEST_F (ShapeMotifHierarchyTest, UnknownCandidatesAreRejectedKnownOnesAccepted)
     EXPECT_GE (r.familiarity, 0.0);
     EXPECT_LE (r.familiarity, 1.0);
   }
-  EXPECT_GE (kept, 0.9 * correct);
+  // The threshold is the 10 % quantile of 30 training objects' familiarities,
+  // so a held-out known object falls below it about one time in ten: 10 of
+  // the 12 are kept (11 with the absolute flatness of format-12 models,
+  // whose threshold came out lower).
+  EXPECT_GE (kept, 0.8 * correct);
   // What a scene pipeline hands over besides objects: rejected, the responses still given.
   SyntheticScanGenerator gen;
   for (const UnknownKind kind : {UnknownKind::NOISE_BLOB, UnknownKind::ROOM_CORNER, UnknownKind::DOME,
@@ -511,7 +515,7 @@ TEST_F (ShapeMotifHierarchyTest, ScatterWeightIsStoredAndZeroKeepsThePaperFormat
   };
   EXPECT_EQ (model_->getParameters ().scatter_weight, defaults::kScatterWeight);
   const std::string bytes = model_->toBytes ();
-  EXPECT_EQ (format (bytes), 12u); // the face guard (and the crease guard, shape distributions, score floor)
+  EXPECT_EQ (format (bytes), 13u); // noise-relative flatness (and both guards, shape distributions, score floor)
   ShapeMotifModel reread;
   ASSERT_TRUE (reread.fromBytes (bytes));
   EXPECT_EQ (reread.getParameters ().scatter_weight, defaults::kScatterWeight);
@@ -522,16 +526,23 @@ TEST_F (ShapeMotifHierarchyTest, ScatterWeightIsStoredAndZeroKeepsThePaperFormat
   p.category_size_familiarity = false;
   p.point_budget = 0;
   p.shape_distribution_weight = 0.0;
-  p.segmentation.refinement.min_flat_border_points = 1; // the crease guard before format 11
-  p.segmentation.refinement.min_face_alignment = 0.0;   // no face guard before format 12
+  p.segmentation.refinement.min_flat_border_points = 1;   // the crease guard before format 11
+  p.segmentation.refinement.min_face_alignment = 0.0;     // no face guard before format 12
+  p.segmentation.refinement.curvature_noise_factor = 0.0; // absolute flatness before format 13
   ShapeMotifHierarchy<pcl::PointXYZ> paper;
   ASSERT_NO_FATAL_FAILURE (trainWith (paper, p));
   const std::string paper_bytes = paper.toBytes ();
   EXPECT_EQ (format (paper_bytes), 8u);           // pooled prototypes
   EXPECT_LT (paper_bytes.size (), bytes.size ()); // 33 bins per prototype, not 36, and no shape distributions
-  // Both label the held-out shapes; the descriptions differ only by the scatter bins.
+  // Both label the held-out shapes; with the same segmentation (the paper
+  // model's front end, here with the default scatter weight) the
+  // descriptions differ only by the scatter bins.
+  ShapeMotifParameters scatter = p;
+  scatter.scatter_weight = defaults::kScatterWeight;
+  ShapeMotifHierarchy<pcl::PointXYZ> scattered; // describe () needs no training
+  ASSERT_TRUE (scattered.setParameters (scatter));
   ObjectDescription a, b;
-  ASSERT_TRUE (model_->describe (test_->clouds[0], a));
+  ASSERT_TRUE (scattered.describe (test_->clouds[0], a));
   ASSERT_TRUE (paper.describe (test_->clouds[0], b));
   ASSERT_EQ (a.graph.size (), b.graph.size ());
   Description da, db;
@@ -800,12 +811,14 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionsAreFormat10AndWeighTheEnsembl
 TEST_F (ShapeMotifHierarchyTest, FlatBorderRuleIsFormat11AndOlderModelsKeepTheirs)
 {
   // The default crease guard needs three flat border points: format 11, or
-  // 12 with the face guard. The corpus's format-10 tiny model reads with the
-  // rule of its time (any flat point) and writes its own bytes again.
+  // 12 with the face guard, 13 with noise-relative flatness. The corpus's
+  // format-10 tiny model reads with the rule of its time (any flat point) and
+  // writes its own bytes again.
   ShapeMotifParameters p = model_->getParameters ();
   EXPECT_EQ (p.segmentation.refinement.min_flat_border_points, 3u);
   EXPECT_EQ (p.segmentation.refinement.min_flat_border_share, 0.0);
   p.segmentation.refinement.min_face_alignment = 0.0;
+  p.segmentation.refinement.curvature_noise_factor = 0.0;
   ShapeMotifHierarchy<pcl::PointXYZ> flat_rule;
   ASSERT_NO_FATAL_FAILURE (trainWith (flat_rule, p));
   const std::string bytes11 = flat_rule.toBytes ();
@@ -862,14 +875,17 @@ TEST_F (ShapeMotifHierarchyTest, FlatBorderRuleIsFormat11AndOlderModelsKeepTheir
 
 TEST_F (ShapeMotifHierarchyTest, FaceGuardIsFormat12AndOlderModelsKeepTheirs)
 {
-  // The default refinement has the face guard: format 12, and the guard is
-  // what the model runs. The corpus's format-11 tiny model reads without it
+  // With the face guard and absolute flatness a model is format 12, and the
+  // guard is what it runs. The corpus's format-11 tiny model reads without it
   // (an alignment of 0) and writes its own bytes again.
-  const ShapeMotifParameters p = model_->getParameters ();
+  ShapeMotifParameters p = model_->getParameters ();
   EXPECT_EQ (p.segmentation.refinement.min_face_alignment, defaults::kMinFaceAlignment);
   EXPECT_EQ (p.segmentation.refinement.min_face_points, defaults::kMinFacePoints);
   EXPECT_EQ (p.segmentation.refinement.face_planarity, defaults::kFacePlanarity);
-  const std::string bytes12 = model_->toBytes ();
+  p.segmentation.refinement.curvature_noise_factor = 0.0;
+  ShapeMotifHierarchy<pcl::PointXYZ> guarded;
+  ASSERT_NO_FATAL_FAILURE (trainWith (guarded, p));
+  const std::string bytes12 = guarded.toBytes ();
   EXPECT_EQ (static_cast<unsigned char> (bytes12[8]), 12u);
   std::string err;
   ShapeMotifHierarchy<pcl::PointXYZ> reread;
@@ -900,6 +916,57 @@ TEST_F (ShapeMotifHierarchyTest, FaceGuardIsFormat12AndOlderModelsKeepTheirs)
     q.segmentation.refinement.face_planarity = t;
     EXPECT_FALSE (validateParameters (q, &why)) << t;
     EXPECT_NE (why.find ("face_planarity"), std::string::npos) << why;
+  }
+}
+
+TEST_F (ShapeMotifHierarchyTest, NoiseRelativeFlatnessIsFormat13AndOlderModelsKeepTheirs)
+{
+  // The default refinement's flatness follows the candidate's noise: format
+  // 13, read back with its factor and quantile, and what the model runs. The
+  // corpus's format-12 tiny model reads with the absolute threshold alone
+  // (a factor of 0) and writes its own bytes again.
+  const ShapeMotifParameters p = model_->getParameters ();
+  EXPECT_EQ (p.segmentation.refinement.curvature_noise_factor, defaults::kCurvatureNoiseFactor);
+  EXPECT_EQ (p.segmentation.refinement.curvature_noise_quantile, defaults::kCurvatureNoiseQuantile);
+  const std::string bytes13 = model_->toBytes ();
+  EXPECT_EQ (static_cast<unsigned char> (bytes13[8]), 13u);
+  std::string err;
+  ShapeMotifHierarchy<pcl::PointXYZ> reread;
+  ASSERT_TRUE (reread.fromBytes (bytes13, &err)) << err;
+  EXPECT_EQ (reread.toBytes (), bytes13);
+  EXPECT_EQ (reread.getParameters ().segmentation.refinement.curvature_noise_factor, defaults::kCurvatureNoiseFactor);
+  for (std::size_t i = 0; i < 3 && i < test_->clouds.size (); ++i)
+  {
+    ShapeMotifResult a, b;
+    ASSERT_TRUE (model_->classify (test_->clouds[i], a));
+    ASSERT_TRUE (reread.classify (test_->clouds[i], b));
+    EXPECT_EQ (a.responses, b.responses);
+  }
+
+  const std::string dir = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/";
+  std::string bytes12;
+  ASSERT_TRUE (readFile (dir + "tiny_model_format12.smh", bytes12));
+  ShapeMotifModel twelve;
+  ASSERT_TRUE (twelve.fromBytes (bytes12, &err)) << err;
+  EXPECT_EQ (twelve.getParameters ().segmentation.refinement.curvature_noise_factor, 0.0);
+  EXPECT_EQ (twelve.getParameters ().segmentation.refinement.min_face_alignment, defaults::kMinFaceAlignment);
+  EXPECT_EQ (twelve.toBytes (), bytes12);
+
+  // Out-of-range values are refused, naming the member.
+  std::string why;
+  for (const double t : {-0.1, 1e4, std::numeric_limits<double>::quiet_NaN ()})
+  {
+    ShapeMotifParameters q = p;
+    q.segmentation.refinement.curvature_noise_factor = t;
+    EXPECT_FALSE (validateParameters (q, &why)) << t;
+    EXPECT_NE (why.find ("curvature_noise_factor"), std::string::npos) << why;
+  }
+  for (const double t : {-0.1, 1.5, std::numeric_limits<double>::quiet_NaN ()})
+  {
+    ShapeMotifParameters q = p;
+    q.segmentation.refinement.curvature_noise_quantile = t;
+    EXPECT_FALSE (validateParameters (q, &why)) << t;
+    EXPECT_NE (why.find ("curvature_noise_quantile"), std::string::npos) << why;
   }
 }
 

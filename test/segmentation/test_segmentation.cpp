@@ -464,6 +464,76 @@ TEST (SegmentRefinement, FaceGuardStopsAChainThroughARim)
   EXPECT_FALSE (internal::refineSegmentGraph (normals, g, bad, out, &merges));
 }
 
+TEST (SegmentRefinement, FlatRelativeToTheNoiseKeepsANoisyCreaseApart)
+{
+  // A lid and a side of a noisier sensor, their points' curvature 0.02
+  // (above the absolute 0.01), and between them five crease patches whose
+  // blended normals turn from one face to the other (15 to 75 deg,
+  // curvature 0.2).
+  Normals normals;
+  auto add = [&normals] (float x, float y, float z, float curvature) {
+    return addNormal (normals, x, y, z, curvature);
+  };
+  constexpr float kDeg = 3.14159265f / 180.f;
+  pcl::Indices lid, side;
+  for (int i = 0; i < 30; ++i)
+  {
+    lid.push_back (add (0.f, 0.f, -1.f, 0.02f));
+    side.push_back (add (-1.f, 0.f, 0.f, 0.02f));
+  }
+  std::vector<pcl::Indices> creases (5);
+  for (int c = 0; c < 5; ++c)
+    for (int i = 0; i < 10; ++i)
+    {
+      const float a = static_cast<float> (15 * (c + 1)) * kDeg;
+      creases[static_cast<std::size_t> (c)].push_back (add (-std::sin (a), 0.f, -std::cos (a), 0.2f));
+    }
+  // Points outside every segment do not count towards the quantile (with
+  // them, 30 of 140 at 0, it would be 0).
+  for (int i = 0; i < 30; ++i)
+    add (0.f, 0.f, -1.f, 0.f);
+  SegmentGraph g;
+  g.addSegment (lid); // 0, then the creases 1-5, then the side 6
+  for (const auto& c : creases)
+    g.addSegment (c);
+  g.addSegment (side);
+  g.addEdge (0, 1, pcl::Indices (lid.begin (), lid.begin () + 10), creases[0]);
+  for (std::uint32_t c = 1; c < 5; ++c)
+    g.addEdge (c, c + 1, creases[c - 1], creases[c]);
+  g.addEdge (5, 6, creases[4], pcl::Indices (side.begin (), side.begin () + 10));
+
+  RefinementParameters absolute; // the crease guard alone, with the absolute threshold
+  absolute.min_face_alignment = 0.0;
+  absolute.curvature_noise_factor = 0.0;
+  RefinementParameters relative = absolute;
+  relative.curvature_noise_factor = defaults::kCurvatureNoiseFactor;
+  EXPECT_EQ (relative.curvature_noise_quantile, defaults::kCurvatureNoiseQuantile);
+  EXPECT_FLOAT_EQ (internal::flatCurvatureThreshold (normals, g, absolute), 0.01f);
+  // 60 of the 110 segment points are at 0.02: the 0.1 quantile is 0.02.
+  EXPECT_FLOAT_EQ (internal::flatCurvatureThreshold (normals, g, relative), 0.06f);
+
+  SegmentGraph out;
+  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, absolute, out));
+  EXPECT_EQ (out.size (), 1u) << "no point is flat: the creases join a face, tilt its mean, and the other follows";
+  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, relative, out));
+  EXPECT_EQ (out.size (), 2u) << "flat relative to the noise, a face's normal stands for it after the creases join";
+
+  // A clean candidate keeps the absolute threshold (the larger one wins).
+  for (auto& n : normals)
+    n.curvature *= 0.1f;
+  EXPECT_FLOAT_EQ (internal::flatCurvatureThreshold (normals, g, relative), 0.01f);
+  // Points without a finite normal or curvature do not count; with none left
+  // the absolute threshold stays.
+  for (const auto i : lid)
+    normals[static_cast<std::size_t> (i)].normal_x = std::numeric_limits<float>::quiet_NaN ();
+  for (const auto i : side)
+    normals[static_cast<std::size_t> (i)].curvature = std::numeric_limits<float>::quiet_NaN ();
+  for (const auto& c : creases)
+    for (const auto i : c)
+      normals[static_cast<std::size_t> (i)].curvature = std::numeric_limits<float>::infinity ();
+  EXPECT_FLOAT_EQ (internal::flatCurvatureThreshold (normals, g, relative), 0.01f);
+}
+
 TEST (SegmentRefinement, ParameterCheckNamesTheMember)
 {
   std::string why;
@@ -489,6 +559,14 @@ TEST (SegmentRefinement, ParameterCheckNamesTheMember)
   p.face_planarity = 2.0;
   EXPECT_FALSE (validateRefinementParameters (p, &why));
   EXPECT_EQ (why.rfind ("face_planarity", 0), 0u) << why;
+  p = RefinementParameters ();
+  p.curvature_noise_factor = -1.0;
+  EXPECT_FALSE (validateRefinementParameters (p, &why));
+  EXPECT_EQ (why.rfind ("curvature_noise_factor", 0), 0u) << why;
+  p = RefinementParameters ();
+  p.curvature_noise_quantile = 1.5;
+  EXPECT_FALSE (validateRefinementParameters (p, &why));
+  EXPECT_EQ (why.rfind ("curvature_noise_quantile", 0), 0u) << why;
   p = RefinementParameters ();
   p.mode = static_cast<RefinementMode> (7);
   EXPECT_FALSE (validateRefinementParameters (p));

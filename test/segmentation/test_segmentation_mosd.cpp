@@ -143,19 +143,25 @@ TEST (SegmentationMosd, BoxesKeepFacesCansKeepLidAndSide)
 // falls. With the crease guard trusting any single flat border point (the
 // rule of format-10 and older models), a rim fragment halfway between lid and
 // side merges them into one segment for some offsets (and the can goes to
-// sack); three flat points merge fewer, and the face guard (the default)
-// stops some of the chains that remain.
+// sack); three flat points merge fewer, the face guard stops some of the
+// chains that remain, and flatness relative to the noise (the default) loses
+// none of that.
 TEST (SegmentationMosd, CansKeepLidAndSideWhereverTheVoxelGridFalls)
 {
   SHAPE_MOTIF_REQUIRE_MOSD ();
-  const ObjectSegmentationParameters params; // the default: three flat border points and the face guard
+  // The default: three flat border points, the face guard and flatness
+  // relative to the candidate's noise.
+  const ObjectSegmentationParameters params;
   ASSERT_EQ (params.refinement.min_flat_border_points, 3u);
   ASSERT_GT (params.refinement.min_face_alignment, 0.0);
-  ObjectSegmentationParameters no_face = params; // the rule of format-11 models
+  ASSERT_GT (params.refinement.curvature_noise_factor, 0.0);
+  ObjectSegmentationParameters absolute = params; // the rule of format-12 models
+  absolute.refinement.curvature_noise_factor = 0.0;
+  ObjectSegmentationParameters no_face = absolute; // the rule of format-11 models
   no_face.refinement.min_face_alignment = 0.0;
   ObjectSegmentationParameters any_flat = no_face; // the rule of format-10 and older models
   any_flat.refinement.min_flat_border_points = 1;
-  std::size_t cans = 0, one = 0, one_no_face = 0, one_before = 0, boxes_one = 0;
+  std::size_t cans = 0, one = 0, one_absolute = 0, one_no_face = 0, one_before = 0, boxes_one = 0;
   for (const Eigen::Vector3f offset :
        {Eigen::Vector3f (0.f, 0.f, 0.f), Eigen::Vector3f (0.0017f, 0.0031f, 0.0009f),
         Eigen::Vector3f (0.0041f, 0.0012f, 0.0026f), Eigen::Vector3f (0.0024f, 0.0046f, 0.0038f)})
@@ -165,29 +171,32 @@ TEST (SegmentationMosd, CansKeepLidAndSideWhereverTheVoxelGridFalls)
     ASSERT_TRUE (loadMosdObjects (objects, error, offset)) << error;
     for (const auto& obj : objects)
     {
-      ObjectSegmentation now, without_face, before;
+      ObjectSegmentation now, flat_absolute, without_face, before;
       ASSERT_TRUE (segmentObjectCandidate<pcl::PointXYZ> (obj.cloud, params, now));
       if (obj.is_box)
       {
         boxes_one += now.segments.size () == 1;
         continue;
       }
+      ASSERT_TRUE (segmentObjectCandidate<pcl::PointXYZ> (obj.cloud, absolute, flat_absolute));
       ASSERT_TRUE (segmentObjectCandidate<pcl::PointXYZ> (obj.cloud, no_face, without_face));
       ASSERT_TRUE (segmentObjectCandidate<pcl::PointXYZ> (obj.cloud, any_flat, before));
       ++cans;
       one += now.segments.size () == 1;
+      one_absolute += flat_absolute.segments.size () == 1;
       one_no_face += without_face.segments.size () == 1;
       one_before += before.segments.size () == 1;
     }
   }
-  std::printf ("cans refined into one segment over 4 voxel-grid offsets: %zu of %zu with the face guard, %zu with 3 "
-               "flat border points alone, %zu with any flat point; boxes: %zu\n",
-               one, cans, one_no_face, one_before, boxes_one);
+  std::printf ("cans refined into one segment over 4 voxel-grid offsets: %zu of %zu by default, %zu with the absolute "
+               "flatness, %zu with 3 flat border points alone, %zu with any flat point; boxes: %zu\n",
+               one, cans, one_absolute, one_no_face, one_before, boxes_one);
   ASSERT_GT (cans, 0u);
-  // Measured: 15 of 152 against 19 and 23 (side views without a lid are one
-  // segment either way); boxes 0.
+  // Measured: 14 of 152 against 15, 19 and 23 (side views without a lid are
+  // one segment either way); boxes 0.
   EXPECT_LE (one_no_face, one_before - 3);
-  EXPECT_LE (one, one_no_face - 2);
+  EXPECT_LE (one_absolute, one_no_face - 2);
+  EXPECT_LE (one, one_absolute);
   EXPECT_LE (static_cast<double> (one), 0.13 * static_cast<double> (cans));
   EXPECT_LE (boxes_one, 2u);
 }
