@@ -17,6 +17,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <initializer_list>
 #include <random>
 #include <sys/stat.h>
 
@@ -53,6 +54,22 @@ makeData (unsigned per_category, unsigned seed)
 }
 
 const std::vector<std::string> kCategories{"box", "ball", "can"};
+
+/// Each of \a values, set by \a set on a copy of \a p, is refused by
+/// validateParameters with a message naming \a member.
+template <typename Set>
+void
+expectRefusedNaming (const ShapeMotifParameters& p, const char* member, std::initializer_list<double> values, Set set)
+{
+  for (const double t : values)
+  {
+    ShapeMotifParameters q = p;
+    set (q.segmentation.refinement, t);
+    std::string why;
+    EXPECT_FALSE (validateParameters (q, &why)) << member << " " << t;
+    EXPECT_NE (why.find (member), std::string::npos) << why;
+  }
+}
 
 std::string
 tempPath (const std::string& name)
@@ -905,18 +922,11 @@ TEST_F (ShapeMotifHierarchyTest, FaceGuardIsFormat12AndOlderModelsKeepTheirs)
   // A model trained with an alignment of 0 has no guard and is written in
   // format 11 (FlatBorderRuleIsFormat11AndOlderModelsKeepTheirs).
   // Out-of-range guard values are refused, naming the member.
-  std::string why;
-  for (const double t : {-0.1, 1.5, std::numeric_limits<double>::quiet_NaN ()})
-  {
-    ShapeMotifParameters q = p;
-    q.segmentation.refinement.min_face_alignment = t;
-    EXPECT_FALSE (validateParameters (q, &why)) << t;
-    EXPECT_NE (why.find ("min_face_alignment"), std::string::npos) << why;
-    q = p;
-    q.segmentation.refinement.face_planarity = t;
-    EXPECT_FALSE (validateParameters (q, &why)) << t;
-    EXPECT_NE (why.find ("face_planarity"), std::string::npos) << why;
-  }
+  const double nan = std::numeric_limits<double>::quiet_NaN ();
+  expectRefusedNaming (p, "min_face_alignment", {-0.1, 1.5, nan},
+                       [] (RefinementParameters& r, double t) { r.min_face_alignment = t; });
+  expectRefusedNaming (p, "face_planarity", {-0.1, 1.5, nan},
+                       [] (RefinementParameters& r, double t) { r.face_planarity = t; });
 }
 
 TEST_F (ShapeMotifHierarchyTest, NoiseRelativeFlatnessIsFormat13AndOlderModelsKeepTheirs)
@@ -953,21 +963,11 @@ TEST_F (ShapeMotifHierarchyTest, NoiseRelativeFlatnessIsFormat13AndOlderModelsKe
   EXPECT_EQ (twelve.toBytes (), bytes12);
 
   // Out-of-range values are refused, naming the member.
-  std::string why;
-  for (const double t : {-0.1, 1e4, std::numeric_limits<double>::quiet_NaN ()})
-  {
-    ShapeMotifParameters q = p;
-    q.segmentation.refinement.curvature_noise_factor = t;
-    EXPECT_FALSE (validateParameters (q, &why)) << t;
-    EXPECT_NE (why.find ("curvature_noise_factor"), std::string::npos) << why;
-  }
-  for (const double t : {-0.1, 1.5, std::numeric_limits<double>::quiet_NaN ()})
-  {
-    ShapeMotifParameters q = p;
-    q.segmentation.refinement.curvature_noise_quantile = t;
-    EXPECT_FALSE (validateParameters (q, &why)) << t;
-    EXPECT_NE (why.find ("curvature_noise_quantile"), std::string::npos) << why;
-  }
+  const double nan = std::numeric_limits<double>::quiet_NaN ();
+  expectRefusedNaming (p, "curvature_noise_factor", {-0.1, 1e4, nan},
+                       [] (RefinementParameters& r, double t) { r.curvature_noise_factor = t; });
+  expectRefusedNaming (p, "curvature_noise_quantile", {-0.1, 1.5, nan},
+                       [] (RefinementParameters& r, double t) { r.curvature_noise_quantile = t; });
 }
 
 TEST (ShapeDistributionModel, NearestWeighAndMerge)

@@ -15,10 +15,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <random>
 #include <set>
+#include <vector>
+#include <utility>
 
 using namespace pcl::shape_motif;
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
@@ -540,33 +543,23 @@ TEST (SegmentRefinement, ParameterCheckNamesTheMember)
   RefinementParameters p;
   EXPECT_TRUE (validateRefinementParameters (p, &why));
   EXPECT_TRUE (why.empty ());
-  p.merge_threshold = 1.5;
-  EXPECT_FALSE (validateRefinementParameters (p, &why));
-  EXPECT_EQ (why.rfind ("merge_threshold", 0), 0u) << why;
-  p = RefinementParameters ();
-  p.curvature_threshold = -0.1f;
-  EXPECT_FALSE (validateRefinementParameters (p, &why));
-  EXPECT_EQ (why.rfind ("curvature_threshold", 0), 0u) << why;
-  p = RefinementParameters ();
-  p.min_flat_border_share = std::numeric_limits<double>::quiet_NaN ();
-  EXPECT_FALSE (validateRefinementParameters (p, &why));
-  EXPECT_EQ (why.rfind ("min_flat_border_share", 0), 0u) << why;
-  p = RefinementParameters ();
-  p.min_face_alignment = -0.5;
-  EXPECT_FALSE (validateRefinementParameters (p, &why));
-  EXPECT_EQ (why.rfind ("min_face_alignment", 0), 0u) << why;
-  p = RefinementParameters ();
-  p.face_planarity = 2.0;
-  EXPECT_FALSE (validateRefinementParameters (p, &why));
-  EXPECT_EQ (why.rfind ("face_planarity", 0), 0u) << why;
-  p = RefinementParameters ();
-  p.curvature_noise_factor = -1.0;
-  EXPECT_FALSE (validateRefinementParameters (p, &why));
-  EXPECT_EQ (why.rfind ("curvature_noise_factor", 0), 0u) << why;
-  p = RefinementParameters ();
-  p.curvature_noise_quantile = 1.5;
-  EXPECT_FALSE (validateRefinementParameters (p, &why));
-  EXPECT_EQ (why.rfind ("curvature_noise_quantile", 0), 0u) << why;
+  // Each member out of its range is refused, and the message starts with its name.
+  const double nan = std::numeric_limits<double>::quiet_NaN ();
+  const std::vector<std::pair<const char*, std::function<void (RefinementParameters&)>>> bad = {
+      {"merge_threshold", [] (RefinementParameters& r) { r.merge_threshold = 1.5; }},
+      {"curvature_threshold", [] (RefinementParameters& r) { r.curvature_threshold = -0.1f; }},
+      {"min_flat_border_share", [nan] (RefinementParameters& r) { r.min_flat_border_share = nan; }},
+      {"min_face_alignment", [] (RefinementParameters& r) { r.min_face_alignment = -0.5; }},
+      {"face_planarity", [] (RefinementParameters& r) { r.face_planarity = 2.0; }},
+      {"curvature_noise_factor", [] (RefinementParameters& r) { r.curvature_noise_factor = -1.0; }},
+      {"curvature_noise_quantile", [] (RefinementParameters& r) { r.curvature_noise_quantile = 1.5; }}};
+  for (const auto& [member, set] : bad)
+  {
+    p = RefinementParameters ();
+    set (p);
+    EXPECT_FALSE (validateRefinementParameters (p, &why)) << member;
+    EXPECT_EQ (why.rfind (member, 0), 0u) << why;
+  }
   p = RefinementParameters ();
   p.mode = static_cast<RefinementMode> (7);
   EXPECT_FALSE (validateRefinementParameters (p));
