@@ -16,7 +16,7 @@ set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)
 if(TARGET shape_motif_segment_demo)
   add_test(NAME segment_demo_default COMMAND shape_motif_segment_demo)
   set_tests_properties(segment_demo_default PROPERTIES
-    PASS_REGULAR_EXPRESSION "after refinement \\(guarded, theta 0.30\\): 3 segments, 3 edges")
+    PASS_REGULAR_EXPRESSION "after refinement \\(guarded, theta 0.30, flat up to curvature 0.0100\\): 3 segments, 3 edges")
 endif()
 shape_motif_add_exit_code_tests(shape_motif_segment_demo segment_demo_
   "help|--help|0" "missing_file|/nonexistent/cloud.pcd|2" "bad_option|--no-such-option|2"
