@@ -117,7 +117,7 @@ public:
     for (std::size_t i = 0; i < normals.size (); ++i)
     {
       const auto& n = normals[i];
-      finite_[i] = std::isfinite (n.normal_x) && std::isfinite (n.normal_y) && std::isfinite (n.normal_z);
+      finite_[i] = finiteNormal (n);
       flat_[i] = finite_[i] && std::isfinite (n.curvature) && n.curvature <= flat_threshold;
     }
   }
@@ -410,8 +410,7 @@ flatCurvatureThreshold (const pcl::PointCloud<pcl::Normal>& normals, const Segme
     for (const auto i : graph.segment (s))
     {
       const auto& n = normals[static_cast<std::size_t> (i)];
-      if (std::isfinite (n.normal_x) && std::isfinite (n.normal_y) && std::isfinite (n.normal_z) &&
-          std::isfinite (n.curvature))
+      if (finiteNormal (n) && std::isfinite (n.curvature))
         curvatures.push_back (n.curvature);
     }
   if (curvatures.empty ())
@@ -495,8 +494,7 @@ refineSegmentGraph (const pcl::PointCloud<pcl::Normal>& normals, const SegmentGr
   bool any_finite = false;
   for (std::uint32_t s = 0; s < input.size () && !any_finite; ++s)
     for (const auto i : input.segment (s))
-      if (std::isfinite (normals[i].normal_x) && std::isfinite (normals[i].normal_y) &&
-          std::isfinite (normals[i].normal_z))
+      if (finiteNormal (normals[i]))
       {
         any_finite = true;
         break;

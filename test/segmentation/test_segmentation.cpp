@@ -329,20 +329,17 @@ TEST (SegmentRefinement, FewFlatBorderPointsDoNotStandForTheirFace)
   // hold 10 points each, of which only one is flat, with a normal halfway
   // between the faces (a rim fragment); the other border points are creased.
   Normals normals;
-  auto add = [&normals] (float x, float y, float z, float curvature) {
-    return addNormal (normals, x, y, z, curvature);
-  };
   pcl::Indices lid, side, lid_border, side_border;
   for (int i = 0; i < 40; ++i)
   {
-    lid.push_back (add (0.f, 0.f, -1.f, 0.001f));
-    side.push_back (add (-1.f, 0.f, 0.f, 0.001f));
+    lid.push_back (addNormal (normals, 0.f, 0.f, -1.f, 0.001f));
+    side.push_back (addNormal (normals, -1.f, 0.f, 0.f, 0.001f));
   }
   for (int i = 0; i < 10; ++i)
   {
     const bool flat = i == 0;
-    lid_border.push_back (add (-1.f, 0.f, -1.f, flat ? 0.001f : 0.1f));
-    side_border.push_back (add (-1.f, 0.f, -1.f, flat ? 0.001f : 0.1f));
+    lid_border.push_back (addNormal (normals, -1.f, 0.f, -1.f, flat ? 0.001f : 0.1f));
+    side_border.push_back (addNormal (normals, -1.f, 0.f, -1.f, flat ? 0.001f : 0.1f));
   }
   lid.insert (lid.end (), lid_border.begin (), lid_border.end ());
   side.insert (side.end (), side_border.begin (), side_border.end ());
@@ -396,22 +393,19 @@ TEST (SegmentRefinement, FaceGuardStopsAChainThroughARim)
   // Alg. 1 carries the lid through the rim into the side; the face guard stops the last step: the lid (with the
   // rim) is a plane face, perpendicular to every normal of the side.
   Normals normals;
-  auto add = [&normals] (float x, float y, float z, float curvature) {
-    return addNormal (normals, x, y, z, curvature);
-  };
   pcl::Indices lid, rim, side_a, side_b, lid_border, rim_lid_border, rim_side_border, side_a_border, side_b_border;
   for (int i = 0; i < 40; ++i)
-    lid.push_back (add (0.f, 0.f, -1.f, 0.001f));
+    lid.push_back (addNormal (normals, 0.f, 0.f, -1.f, 0.001f));
   lid_border.assign (lid.begin (), lid.begin () + 5);
   for (int i = 0; i < 20; ++i)
-    rim.push_back (i < 5 ? add (-1.f, 0.f, -1.f, 0.001f) : add (-1.f, 0.f, -0.5f, 0.1f));
+    rim.push_back (i < 5 ? addNormal (normals, -1.f, 0.f, -1.f, 0.001f) : addNormal (normals, -1.f, 0.f, -0.5f, 0.1f));
   rim_side_border.assign (rim.begin (), rim.begin () + 5);
   rim_lid_border.assign (rim.begin () + 5, rim.begin () + 10);
   const float pi = static_cast<float> (M_PI);
   for (int i = 0; i < 120; ++i)
   {
     const float a = -pi / 2.f + static_cast<float> (i) * pi / 119.f;
-    (i < 60 ? side_a : side_b).push_back (add (-std::cos (a), std::sin (a), 0.f, 0.001f));
+    (i < 60 ? side_a : side_b).push_back (addNormal (normals, -std::cos (a), std::sin (a), 0.f, 0.001f));
   }
   // The rim touches the side where its normals are sideways; the halves touch each other.
   side_a_border.assign (side_a.end () - 5, side_a.end ());
@@ -474,27 +468,24 @@ TEST (SegmentRefinement, FlatRelativeToTheNoiseKeepsANoisyCreaseApart)
   // blended normals turn from one face to the other (15 to 75 deg,
   // curvature 0.2).
   Normals normals;
-  auto add = [&normals] (float x, float y, float z, float curvature) {
-    return addNormal (normals, x, y, z, curvature);
-  };
   constexpr float kDeg = 3.14159265f / 180.f;
   pcl::Indices lid, side;
   for (int i = 0; i < 30; ++i)
   {
-    lid.push_back (add (0.f, 0.f, -1.f, 0.02f));
-    side.push_back (add (-1.f, 0.f, 0.f, 0.02f));
+    lid.push_back (addNormal (normals, 0.f, 0.f, -1.f, 0.02f));
+    side.push_back (addNormal (normals, -1.f, 0.f, 0.f, 0.02f));
   }
   std::vector<pcl::Indices> creases (5);
   for (int c = 0; c < 5; ++c)
     for (int i = 0; i < 10; ++i)
     {
       const float a = static_cast<float> (15 * (c + 1)) * kDeg;
-      creases[static_cast<std::size_t> (c)].push_back (add (-std::sin (a), 0.f, -std::cos (a), 0.2f));
+      creases[static_cast<std::size_t> (c)].push_back (addNormal (normals, -std::sin (a), 0.f, -std::cos (a), 0.2f));
     }
   // Points outside every segment do not count towards the quantile (with
   // them, 30 of 140 at 0, it would be 0).
   for (int i = 0; i < 30; ++i)
-    add (0.f, 0.f, -1.f, 0.f);
+    addNormal (normals, 0.f, 0.f, -1.f, 0.f);
   SegmentGraph g;
   g.addSegment (lid); // 0, then the creases 1-5, then the side 6
   for (const auto& c : creases)

@@ -192,8 +192,8 @@ TEST (SegmentationMosd, CansKeepLidAndSideWhereverTheVoxelGridFalls)
                "flatness, %zu with 3 flat border points alone, %zu with any flat point; boxes: %zu\n",
                one, cans, one_absolute, one_no_face, one_before, boxes_one);
   ASSERT_GT (cans, 0u);
-  // Measured: 14 of 152 against 15, 19 and 23 (side views without a lid are
-  // one segment either way); boxes 0.
+  // Measured: 15 of 152 by default and with the absolute flatness, against 19
+  // and 23 (side views without a lid are one segment either way); boxes 0.
   EXPECT_LE (one_no_face, one_before - 3);
   EXPECT_LE (one_absolute, one_no_face - 2);
   EXPECT_LE (one, one_absolute);
