@@ -23,9 +23,9 @@ main (int argc, char** argv)
   double familiarity_threshold = -1.0;
   po::options_description opts ("Usage: shape_motif_classify --model FILE [--json] [--threads N] PCD...\n"
                                 "One line per input: file, label, confidence, familiarity, segments (with --json one\n"
-                                "JSON object). A candidate whose familiarity (how much its segment descriptions and\n"
-                                "its size resemble the training objects', in [0, 1]) is below the model's learned\n"
-                                "threshold is labelled unknown; its responses are still given.\n"
+                                "JSON object). A candidate whose familiarity (how much its segment descriptions,\n"
+                                "its size and its whole shape resemble the training objects', in [0, 1]) is below\n"
+                                "the model's learned threshold is labelled unknown; its responses are still given.\n"
                                 "Every candidate is segmented by the model's own front end; a `label` field is\n"
                                 "ignored unless --segments-from-label is given. Points may be in any frame: each\n"
                                 "is described in the frame of its sensor, the file's VIEWPOINT.\n"
@@ -111,6 +111,7 @@ main (int argc, char** argv)
       j["familiarity"] = o.result.familiarity;
       j["description_familiarity"] = o.result.description_familiarity;
       j["size_familiarity"] = o.result.size_familiarity;
+      j["shape_distribution_familiarity"] = o.result.shape_distribution_familiarity;
       j["familiarity_threshold"] = model.getFamiliarityThreshold ();
       if (o.result.rejected)
         j["rejected_label"] = o.result.rejected_name;

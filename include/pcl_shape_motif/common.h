@@ -102,6 +102,9 @@ constexpr unsigned kShapeDistributionSamples = 5000;
 /// Floor of the ensemble's scores before the shape distribution weighs them
 /// (0: the scores as they are); see ShapeMotifParameters.
 constexpr double kShapeDistributionFloor = 0.01;
+/// Shape distribution familiarity bound, in units of the scale s (0: none);
+/// see ShapeMotifParameters.
+constexpr double kShapeDistributionBound = 3.5;
 } // namespace defaults
 
 /// \brief Version of the library as "major.minor.patch".

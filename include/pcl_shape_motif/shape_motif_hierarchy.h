@@ -138,6 +138,14 @@ struct ShapeMotifParameters
   /// about 1/f : 1, so a clear shape distribution can overrule a confident
   /// but wrong ensemble. In [0, 1]; 0 in models of formats 1-9.
   double shape_distribution_floor = defaults::kShapeDistributionFloor;
+  /// Shape distribution familiarity bound b, in units of the scale s: a
+  /// candidate whose nearest training signature of the category it is
+  /// labelled lies farther than b s is less familiar (see
+  /// ShapeDistributionModel::familiarity), so a heap of clutter that the
+  /// part descriptions find familiar is still rejected. In [0, 1000]; 0: no
+  /// bound (models of formats 1-13, and models without shape distribution
+  /// evidence, which have no signatures).
+  double shape_distribution_bound = defaults::kShapeDistributionBound;
 };
 
 /// \brief Checks every parameter against the values it may take (one list
@@ -392,6 +400,15 @@ struct PCL_SHAPE_MOTIF_EXPORT ShapeDistributionModel
   /// is weighed (0: the scores as they are)
   void
   weigh (std::vector<double>& scores, const std::vector<double>& distances, double weight, double floor = 0.0) const;
+  /// \brief Familiarity of a nearest distance \a distance under \a bound:
+  /// 1 up to bound x scale, exp(-x / 0.1) beyond it, x = log (distance /
+  /// (bound x scale)) (as FamiliarityModel::sizeFamiliarity treats extents).
+  /// \param[in] distance L1 distance to the nearest training signature of a category
+  /// \param[in] bound b >= 0 (0: no bound)
+  /// \return in [0, 1]; 1 when the bound or the scale is not positive, 0 for a
+  /// distance that is not finite
+  double
+  familiarity (double distance, double bound) const;
   /// \brief Adds the other model's signatures; the scale becomes the
   /// geometric mean of both, weighted by their scale_objects.
   /// \param[in] other another model's shape distributions
@@ -415,7 +432,12 @@ struct PCL_SHAPE_MOTIF_EXPORT ShapeMotifResult : MotifEnsembleResult
   double uncalibrated_confidence = 0.0;
   /// Size familiarity (FamiliarityModel::sizeFamiliarity of the candidate's extents).
   double size_familiarity = 1.0;
-  /// Familiarity in [0, 1]: description_familiarity x size_familiarity.
+  /// Shape distribution familiarity (ShapeDistributionModel::familiarity of
+  /// the distance to the nearest training signature of the label's category,
+  /// under ShapeMotifParameters::shape_distribution_bound); 1 without a bound.
+  double shape_distribution_familiarity = 1.0;
+  /// Familiarity in [0, 1]: description_familiarity x size_familiarity x
+  /// shape_distribution_familiarity.
   double familiarity = 0.0;
   /// The candidate's familiarity is below the model's threshold: label -1,
   /// name "unknown", confidence 0; scores and responses are still reported

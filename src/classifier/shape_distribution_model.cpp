@@ -113,6 +113,17 @@ ShapeDistributionModel::weigh (std::vector<double>& scores, const std::vector<do
       x /= sum;
 }
 
+double
+ShapeDistributionModel::familiarity (double distance, double bound) const
+{
+  if (!(bound > 0.0) || !(scale > 0.0))
+    return 1.0;
+  if (!std::isfinite (distance))
+    return 0.0;
+  const double outside = std::log (std::max (distance, 0.0) / (bound * scale));
+  return outside > 0.0 ? std::exp (-outside / 0.1) : 1.0;
+}
+
 void
 ShapeDistributionModel::merge (const ShapeDistributionModel& other)
 {

@@ -222,11 +222,20 @@ constexpr std::uint32_t kFlatBorderFormat = 11u;
 constexpr std::uint32_t kFaceGuardFormat = 12u;
 // Format 13: flatness relative to the candidate's noise.
 constexpr std::uint32_t kCurvatureNoiseFormat = 13u;
+// Format 14: a bound on the shape distribution familiarity.
+constexpr std::uint32_t kShapeBoundFormat = 14u;
 
 bool
 curvatureNoise (const ShapeMotifParameters& p)
 {
   return p.segmentation.refinement.curvature_noise_factor > 0.0;
+}
+
+// The bound needs the signatures, which only models with the evidence keep.
+bool
+shapeBound (const ShapeMotifParameters& p)
+{
+  return p.shape_distribution_bound > 0.0 && p.shape_distribution_weight > 0.0;
 }
 
 bool
@@ -246,6 +255,8 @@ flatBorderRule (const ShapeMotifParameters& p)
 std::uint32_t
 formatFor (const ShapeMotifParameters& p)
 {
+  if (shapeBound (p))
+    return kShapeBoundFormat;
   if (curvatureNoise (p))
     return kCurvatureNoiseFormat;
   if (faceGuard (p))
@@ -390,6 +401,10 @@ forEachParameter (Params& p, Visitor& v)
   v.template field<double> (s.refinement.curvature_noise_factor, "curvature_noise_factor", kRefinement, 13, 0.0);
   v.template field<double> (s.refinement.curvature_noise_quantile, "curvature_noise_quantile", kRefinement, 13,
                             defaults::kCurvatureNoiseQuantile);
+  // Format 14 is written for models with a shape distribution familiarity
+  // bound; older models had none (a bound of 0).
+  v.template field<double> (p.shape_distribution_bound, "shape_distribution_bound", Range{0.0, 1000.0, false, false},
+                            14, 0.0);
 }
 
 // Finds the first parameter outside its range, in list order.
@@ -548,6 +563,8 @@ readParameters (internal::BinaryReader& r, std::uint32_t format)
     throw internal::FormatError ("a format-12 model without a face guard");
   if (format == kCurvatureNoiseFormat && !curvatureNoise (p))
     throw internal::FormatError ("a format-13 model without noise-relative flatness");
+  if (format == kShapeBoundFormat && !shapeBound (p))
+    throw internal::FormatError ("a format-14 model without a shape distribution familiarity bound");
   if (format == 5 && !(p.scatter_weight > 0.0 && p.scatter_weight < 1.0))
     throw internal::FormatError ("a format-5 model without a scatter weight in (0, 1)");
   return p;
@@ -1192,10 +1209,14 @@ ShapeMotifModel::classify (const ObjectDescription& object, ShapeMotifResult& re
       shape_distribution_.count () > 0)
   {
     internal::ScopedTimer timer (timings.shape_distribution_ms);
-    shape_distribution_.weigh (result.scores, shape_distribution_.nearestDistances (object.shape_distribution),
-                               params_.shape_distribution_weight, params_.shape_distribution_floor);
+    const std::vector<double> distances = shape_distribution_.nearestDistances (object.shape_distribution);
+    shape_distribution_.weigh (result.scores, distances, params_.shape_distribution_weight,
+                               params_.shape_distribution_floor);
     const auto best = std::max_element (result.scores.begin (), result.scores.end ());
     result.label = static_cast<int> (best - result.scores.begin ());
+    if (static_cast<std::size_t> (result.label) < distances.size ())
+      result.shape_distribution_familiarity = shape_distribution_.familiarity (
+          distances[static_cast<std::size_t> (result.label)], params_.shape_distribution_bound);
     result.name = ensemble_.getCategoryNames ()[static_cast<std::size_t> (result.label)];
     result.confidence = *best;
     result.responses = result.scores; // the soft response vector is the final evidence
@@ -1207,7 +1228,7 @@ ShapeMotifModel::classify (const ObjectDescription& object, ShapeMotifResult& re
     result.confidence = calibration_.probability (result.scores, static_cast<std::size_t> (result.label));
   result.size_familiarity = familiarity_.sizeFamiliarity (
       object.extents, params_.category_size_familiarity ? result.label : -1, object.central_extents);
-  result.familiarity = result.description_familiarity * result.size_familiarity;
+  result.familiarity = result.description_familiarity * result.size_familiarity * result.shape_distribution_familiarity;
   if (ok && leave_out_label < 0 && result.familiarity < getFamiliarityThreshold ())
   {
     result.rejected = true;

@@ -532,7 +532,7 @@ TEST_F (ShapeMotifHierarchyTest, ScatterWeightIsStoredAndZeroKeepsThePaperFormat
   };
   EXPECT_EQ (model_->getParameters ().scatter_weight, defaults::kScatterWeight);
   const std::string bytes = model_->toBytes ();
-  EXPECT_EQ (format (bytes), 13u); // noise-relative flatness (and both guards, shape distributions, score floor)
+  EXPECT_EQ (format (bytes), 14u); // the shape distribution bound (and noise-relative flatness, both guards, ...)
   ShapeMotifModel reread;
   ASSERT_TRUE (reread.fromBytes (bytes));
   EXPECT_EQ (reread.getParameters ().scatter_weight, defaults::kScatterWeight);
@@ -828,7 +828,8 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionsAreFormat10AndWeighTheEnsembl
 TEST_F (ShapeMotifHierarchyTest, FlatBorderRuleIsFormat11AndOlderModelsKeepTheirs)
 {
   // The default crease guard needs three flat border points: format 11, or
-  // 12 with the face guard, 13 with noise-relative flatness. The corpus's
+  // 12 with the face guard, 13 with noise-relative flatness, 14 with the
+  // shape distribution bound. The corpus's
   // format-10 tiny model reads with the rule of its time (any flat point) and
   // writes its own bytes again.
   ShapeMotifParameters p = model_->getParameters ();
@@ -836,6 +837,7 @@ TEST_F (ShapeMotifHierarchyTest, FlatBorderRuleIsFormat11AndOlderModelsKeepTheir
   EXPECT_EQ (p.segmentation.refinement.min_flat_border_share, 0.0);
   p.segmentation.refinement.min_face_alignment = 0.0;
   p.segmentation.refinement.curvature_noise_factor = 0.0;
+  p.shape_distribution_bound = 0.0;
   ShapeMotifHierarchy<pcl::PointXYZ> flat_rule;
   ASSERT_NO_FATAL_FAILURE (trainWith (flat_rule, p));
   const std::string bytes11 = flat_rule.toBytes ();
@@ -892,14 +894,16 @@ TEST_F (ShapeMotifHierarchyTest, FlatBorderRuleIsFormat11AndOlderModelsKeepTheir
 
 TEST_F (ShapeMotifHierarchyTest, FaceGuardIsFormat12AndOlderModelsKeepTheirs)
 {
-  // With the face guard and absolute flatness a model is format 12, and the
-  // guard is what it runs. The corpus's format-11 tiny model reads without it
-  // (an alignment of 0) and writes its own bytes again.
+  // With the face guard, absolute flatness and no shape distribution bound a
+  // model is format 12, and the guard is what it runs. The corpus's format-11
+  // tiny model reads without it (an alignment of 0) and writes its own bytes
+  // again.
   ShapeMotifParameters p = model_->getParameters ();
   EXPECT_EQ (p.segmentation.refinement.min_face_alignment, defaults::kMinFaceAlignment);
   EXPECT_EQ (p.segmentation.refinement.min_face_points, defaults::kMinFacePoints);
   EXPECT_EQ (p.segmentation.refinement.face_planarity, defaults::kFacePlanarity);
   p.segmentation.refinement.curvature_noise_factor = 0.0;
+  p.shape_distribution_bound = 0.0;
   ShapeMotifHierarchy<pcl::PointXYZ> guarded;
   ASSERT_NO_FATAL_FAILURE (trainWith (guarded, p));
   const std::string bytes12 = guarded.toBytes ();
@@ -934,23 +938,29 @@ TEST_F (ShapeMotifHierarchyTest, NoiseRelativeFlatnessIsFormat13AndOlderModelsKe
   // The default refinement's flatness follows the candidate's noise: format
   // 13, read back with its factor and quantile, and what the model runs. The
   // corpus's format-12 tiny model reads with the absolute threshold alone
-  // (a factor of 0) and writes its own bytes again.
-  const ShapeMotifParameters p = model_->getParameters ();
+  // (a factor of 0) and writes its own bytes again. Without the shape
+  // distribution bound (ShapeDistributionBoundIsFormat14...) it is format 13.
+  ShapeMotifParameters p = model_->getParameters ();
   EXPECT_EQ (p.segmentation.refinement.curvature_noise_factor, defaults::kCurvatureNoiseFactor);
   EXPECT_EQ (p.segmentation.refinement.curvature_noise_quantile, defaults::kCurvatureNoiseQuantile);
-  const std::string bytes13 = model_->toBytes ();
+  p.shape_distribution_bound = 0.0;
+  ShapeMotifHierarchy<pcl::PointXYZ> unbounded;
+  ASSERT_NO_FATAL_FAILURE (trainWith (unbounded, p));
+  const std::string bytes13 = unbounded.toBytes ();
   EXPECT_EQ (static_cast<unsigned char> (bytes13[8]), 13u);
   std::string err;
   ShapeMotifHierarchy<pcl::PointXYZ> reread;
   ASSERT_TRUE (reread.fromBytes (bytes13, &err)) << err;
   EXPECT_EQ (reread.toBytes (), bytes13);
   EXPECT_EQ (reread.getParameters ().segmentation.refinement.curvature_noise_factor, defaults::kCurvatureNoiseFactor);
+  EXPECT_EQ (reread.getParameters ().shape_distribution_bound, 0.0);
   for (std::size_t i = 0; i < 3 && i < test_->clouds.size (); ++i)
   {
     ShapeMotifResult a, b;
-    ASSERT_TRUE (model_->classify (test_->clouds[i], a));
+    ASSERT_TRUE (unbounded.classify (test_->clouds[i], a));
     ASSERT_TRUE (reread.classify (test_->clouds[i], b));
     EXPECT_EQ (a.responses, b.responses);
+    EXPECT_EQ (b.shape_distribution_familiarity, 1.0);
   }
 
   const std::string dir = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/";
@@ -968,6 +978,72 @@ TEST_F (ShapeMotifHierarchyTest, NoiseRelativeFlatnessIsFormat13AndOlderModelsKe
                        [] (RefinementParameters& r, double t) { r.curvature_noise_factor = t; });
   expectRefusedNaming (p, "curvature_noise_quantile", {-0.1, 1.5, nan},
                        [] (RefinementParameters& r, double t) { r.curvature_noise_quantile = t; });
+}
+
+TEST_F (ShapeMotifHierarchyTest, ShapeDistributionBoundIsFormat14AndRejectsAnUnfamiliarWholeShape)
+{
+  // The default model bounds the shape distribution familiarity: format 14,
+  // read back with its bound. The corpus's format-13 tiny model reads
+  // without one (a bound of 0) and writes its own bytes again.
+  const ShapeMotifParameters p = model_->getParameters ();
+  EXPECT_EQ (p.shape_distribution_bound, defaults::kShapeDistributionBound);
+  const std::string bytes14 = model_->toBytes ();
+  EXPECT_EQ (static_cast<unsigned char> (bytes14[8]), 14u);
+  std::string err;
+  ShapeMotifHierarchy<pcl::PointXYZ> reread;
+  ASSERT_TRUE (reread.fromBytes (bytes14, &err)) << err;
+  EXPECT_EQ (reread.toBytes (), bytes14);
+  EXPECT_EQ (reread.getParameters ().shape_distribution_bound, defaults::kShapeDistributionBound);
+  const std::string dir = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/";
+  std::string bytes13;
+  ASSERT_TRUE (readFile (dir + "tiny_model_format13.smh", bytes13));
+  ShapeMotifModel thirteen;
+  ASSERT_TRUE (thirteen.fromBytes (bytes13, &err)) << err;
+  EXPECT_EQ (thirteen.getParameters ().shape_distribution_bound, 0.0);
+  EXPECT_EQ (thirteen.getParameters ().segmentation.refinement.curvature_noise_factor, defaults::kCurvatureNoiseFactor);
+  EXPECT_EQ (thirteen.toBytes (), bytes13);
+
+  // The familiarity is the product of its three parts; the shape part
+  // follows the distance to the nearest training signature of the label's
+  // category. The same parts with a whole shape no training object has are
+  // rejected, whatever their descriptions' familiarity.
+  const ShapeDistributionModel& sd = model_->getShapeDistributionModel ();
+  int accepted = 0;
+  for (std::size_t i = 0; i < test_->clouds.size (); ++i)
+  {
+    ObjectDescription od;
+    ShapeMotifResult r;
+    ASSERT_TRUE (model_->describe (test_->clouds[i], od));
+    ASSERT_TRUE (model_->ShapeMotifModel::classify (od, r));
+    const std::string& name = r.rejected ? r.rejected_name : r.name;
+    const auto label =
+        static_cast<std::size_t> (std::find (kCategories.begin (), kCategories.end (), name) - kCategories.begin ());
+    ASSERT_LT (label, kCategories.size ()) << name;
+    EXPECT_EQ (r.shape_distribution_familiarity,
+               sd.familiarity (sd.nearestDistances (od.shape_distribution)[label], p.shape_distribution_bound));
+    EXPECT_NEAR (r.familiarity, r.description_familiarity * r.size_familiarity * r.shape_distribution_familiarity,
+                 1e-12);
+    if (r.rejected)
+      continue;
+    ++accepted;
+    od.shape_distribution.assign (od.shape_distribution.size (), 1.f);
+    ShapeMotifResult far;
+    ASSERT_TRUE (model_->ShapeMotifModel::classify (od, far));
+    EXPECT_LT (far.shape_distribution_familiarity, 1e-3);
+    EXPECT_EQ (far.description_familiarity, r.description_familiarity);
+    EXPECT_TRUE (far.rejected);
+  }
+  EXPECT_GT (accepted, 0);
+
+  // Out-of-range bounds are refused, naming the member.
+  for (const double bound : {-0.1, 1e4, std::numeric_limits<double>::quiet_NaN ()})
+  {
+    ShapeMotifParameters q = p;
+    q.shape_distribution_bound = bound;
+    std::string why;
+    EXPECT_FALSE (validateParameters (q, &why)) << bound;
+    EXPECT_NE (why.find ("shape_distribution_bound"), std::string::npos) << why;
+  }
 }
 
 TEST (ShapeDistributionModel, NearestWeighAndMerge)
@@ -1030,6 +1106,13 @@ TEST (ShapeDistributionModel, NearestWeighAndMerge)
   m.weigh (unfloored, near0, 1.0, 0.0); // without the floor the ensemble's veto stands
   EXPECT_EQ (unfloored[0], 0.0);
   EXPECT_NEAR (unfloored[2], 1.0, 1e-12);
+
+  // Familiarity under a bound b: 1 up to b x scale, (b s / d)^10 beyond it.
+  EXPECT_EQ (m.familiarity (6.9, 3.5), 1.0); // scale 2: up to 7
+  EXPECT_NEAR (m.familiarity (7.7, 3.5), std::pow (1.1, -10.0), 1e-12);
+  EXPECT_EQ (m.familiarity (std::numeric_limits<double>::infinity (), 3.5), 0.0);
+  EXPECT_EQ (m.familiarity (100.0, 0.0), 1.0);                         // no bound
+  EXPECT_EQ (ShapeDistributionModel ().familiarity (100.0, 3.5), 1.0); // no scale
 
   // Merge: rows appended per category, scales combined by their objects.
   m.scale_objects = 3;
