@@ -93,14 +93,14 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
 
   // Rejection and calibration (README, "Knowing when it does not know"):
   // thresholds just under the measured figures. Candidates of no category
-  // rejected: 92.9 % measured (94.9 % with the absolute flatness of format-12
-  // models); the 350 are 5 repetitions of the same 70, so one candidate is
-  // 1.4 points.
+  // rejected: 95.7 % measured (92.9 % without the shape distribution bound of
+  // format-14 models); the 350 are 5 repetitions of the same 70, so one
+  // candidate is 1.4 points. The target is 95 %.
   const auto& sm = report.at ("methods").at ("shape_motif");
   const auto& rejection = sm.at ("rejection");
   EXPECT_GE (rejection.at ("accepted_correct_test").get<double> (), 0.95);
   EXPECT_GE (rejection.at ("accepted_correct_extra").get<double> (), 0.95);
-  EXPECT_GE (rejection.at ("rejected_unknown").get<double> (), 0.92);
+  EXPECT_GE (rejection.at ("rejected_unknown").get<double> (), 0.95);
   EXPECT_GE (rejection.at ("auc").get<double> (), 0.97);
   EXPECT_LE (sm.at ("calibration").at ("ece").get<double> (), 0.05);
 
