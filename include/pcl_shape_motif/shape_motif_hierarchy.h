@@ -405,8 +405,8 @@ struct PCL_SHAPE_MOTIF_EXPORT ShapeDistributionModel
   /// (bound x scale)) (as FamiliarityModel::sizeFamiliarity treats extents).
   /// \param[in] distance L1 distance to the nearest training signature of a category
   /// \param[in] bound b >= 0 (0: no bound)
-  /// \return in [0, 1]; 1 when the bound or the scale is not positive, 0 for a
-  /// distance that is not finite
+  /// \return in [0, 1]; 1 when the bound or the scale is not positive or the
+  /// distance is not finite (the category has no training signature)
   double
   familiarity (double distance, double bound) const;
   /// \brief Adds the other model's signatures; the scale becomes the

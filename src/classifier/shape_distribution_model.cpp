@@ -116,10 +116,10 @@ ShapeDistributionModel::weigh (std::vector<double>& scores, const std::vector<do
 double
 ShapeDistributionModel::familiarity (double distance, double bound) const
 {
-  if (!(bound > 0.0) || !(scale > 0.0))
+  // No bound, no scale, or no training signature of the category to compare
+  // with: nothing to judge the whole shape by.
+  if (!(bound > 0.0) || !(scale > 0.0) || !std::isfinite (distance))
     return 1.0;
-  if (!std::isfinite (distance))
-    return 0.0;
   const double outside = std::log (std::max (distance, 0.0) / (bound * scale));
   return outside > 0.0 ? std::exp (-outside / 0.1) : 1.0;
 }

@@ -1110,9 +1110,9 @@ TEST (ShapeDistributionModel, NearestWeighAndMerge)
   // Familiarity under a bound b: 1 up to b x scale, (b s / d)^10 beyond it.
   EXPECT_EQ (m.familiarity (6.9, 3.5), 1.0); // scale 2: up to 7
   EXPECT_NEAR (m.familiarity (7.7, 3.5), std::pow (1.1, -10.0), 1e-12);
-  EXPECT_EQ (m.familiarity (std::numeric_limits<double>::infinity (), 3.5), 0.0);
-  EXPECT_EQ (m.familiarity (100.0, 0.0), 1.0);                         // no bound
-  EXPECT_EQ (ShapeDistributionModel ().familiarity (100.0, 3.5), 1.0); // no scale
+  EXPECT_EQ (m.familiarity (std::numeric_limits<double>::infinity (), 3.5), 1.0); // no signature to compare with
+  EXPECT_EQ (m.familiarity (100.0, 0.0), 1.0);                                    // no bound
+  EXPECT_EQ (ShapeDistributionModel ().familiarity (100.0, 3.5), 1.0);            // no scale
 
   // Merge: rows appended per category, scales combined by their objects.
   m.scale_objects = 3;
