@@ -79,6 +79,30 @@ tempPath (const std::string& name)
   return dir + "/" + name;
 }
 
+/// Expects \a bytes to be a model of format \a format that \a reread reads
+/// and writes back to the same bytes.
+void
+expectFormatRoundTrip (const std::string& bytes, unsigned format, ShapeMotifModel& reread)
+{
+  ASSERT_GT (bytes.size (), 8u);
+  EXPECT_EQ (static_cast<unsigned char> (bytes[8]), format); // the format version after the 8-byte magic
+  std::string err;
+  ASSERT_TRUE (reread.fromBytes (bytes, &err)) << err;
+  EXPECT_EQ (reread.toBytes (), bytes);
+}
+
+/// Reads the fuzz corpus's model file \a name into \a model and expects it
+/// to write its own bytes again.
+void
+expectCorpusModelRoundTrip (const std::string& name, ShapeMotifModel& model)
+{
+  std::string bytes;
+  ASSERT_TRUE (readFile (std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/" + name, bytes));
+  std::string err;
+  ASSERT_TRUE (model.fromBytes (bytes, &err)) << err;
+  EXPECT_EQ (model.toBytes (), bytes);
+}
+
 class ShapeMotifHierarchyTest : public ::testing::Test
 {
 protected:
@@ -840,22 +864,15 @@ TEST_F (ShapeMotifHierarchyTest, FlatBorderRuleIsFormat11AndOlderModelsKeepTheir
   p.shape_distribution_bound = 0.0;
   ShapeMotifHierarchy<pcl::PointXYZ> flat_rule;
   ASSERT_NO_FATAL_FAILURE (trainWith (flat_rule, p));
-  const std::string bytes11 = flat_rule.toBytes ();
-  EXPECT_EQ (static_cast<unsigned char> (bytes11[8]), 11u);
-  const std::string dir = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/";
-  std::string bytes10, err;
-  ASSERT_TRUE (readFile (dir + "tiny_model_format10.smh", bytes10));
   ShapeMotifModel ten;
-  ASSERT_TRUE (ten.fromBytes (bytes10, &err)) << err;
+  ASSERT_NO_FATAL_FAILURE (expectCorpusModelRoundTrip ("tiny_model_format10.smh", ten));
   EXPECT_EQ (ten.getParameters ().segmentation.refinement.min_flat_border_points, 1u);
   EXPECT_EQ (ten.getParameters ().segmentation.refinement.min_flat_border_share, 0.0);
-  EXPECT_EQ (ten.toBytes (), bytes10);
 
   // The format-11 model reads back the same, and the refinement the model
   // runs is the stored one.
   ShapeMotifHierarchy<pcl::PointXYZ> reread;
-  ASSERT_TRUE (reread.fromBytes (bytes11, &err)) << err;
-  EXPECT_EQ (reread.toBytes (), bytes11);
+  ASSERT_NO_FATAL_FAILURE (expectFormatRoundTrip (flat_rule.toBytes (), 11u, reread));
   EXPECT_EQ (reread.getParameters ().segmentation.refinement.min_flat_border_points, 3u);
   for (std::size_t i = 0; i < test_->clouds.size (); ++i)
   {
@@ -870,10 +887,8 @@ TEST_F (ShapeMotifHierarchyTest, FlatBorderRuleIsFormat11AndOlderModelsKeepTheir
   q.segmentation.refinement.min_flat_border_points = 1;
   ShapeMotifHierarchy<pcl::PointXYZ> any_flat;
   ASSERT_NO_FATAL_FAILURE (trainWith (any_flat, q));
-  const std::string old_rule = any_flat.toBytes ();
-  EXPECT_EQ (static_cast<unsigned char> (old_rule[8]), 10u);
   ShapeMotifModel old_read;
-  ASSERT_TRUE (old_read.fromBytes (old_rule, &err)) << err;
+  ASSERT_NO_FATAL_FAILURE (expectFormatRoundTrip (any_flat.toBytes (), 10u, old_read));
   EXPECT_EQ (old_read.getParameters ().segmentation.refinement.min_flat_border_points, 1u);
 
   // A share outside [0, 1] is refused, naming the member.
@@ -906,22 +921,14 @@ TEST_F (ShapeMotifHierarchyTest, FaceGuardIsFormat12AndOlderModelsKeepTheirs)
   p.shape_distribution_bound = 0.0;
   ShapeMotifHierarchy<pcl::PointXYZ> guarded;
   ASSERT_NO_FATAL_FAILURE (trainWith (guarded, p));
-  const std::string bytes12 = guarded.toBytes ();
-  EXPECT_EQ (static_cast<unsigned char> (bytes12[8]), 12u);
-  std::string err;
   ShapeMotifHierarchy<pcl::PointXYZ> reread;
-  ASSERT_TRUE (reread.fromBytes (bytes12, &err)) << err;
-  EXPECT_EQ (reread.toBytes (), bytes12);
+  ASSERT_NO_FATAL_FAILURE (expectFormatRoundTrip (guarded.toBytes (), 12u, reread));
   EXPECT_EQ (reread.getParameters ().segmentation.refinement.min_face_alignment, defaults::kMinFaceAlignment);
 
-  const std::string dir = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/";
-  std::string bytes11;
-  ASSERT_TRUE (readFile (dir + "tiny_model_format11.smh", bytes11));
   ShapeMotifModel eleven;
-  ASSERT_TRUE (eleven.fromBytes (bytes11, &err)) << err;
+  ASSERT_NO_FATAL_FAILURE (expectCorpusModelRoundTrip ("tiny_model_format11.smh", eleven));
   EXPECT_EQ (eleven.getParameters ().segmentation.refinement.min_face_alignment, 0.0);
   EXPECT_EQ (eleven.getParameters ().segmentation.refinement.min_flat_border_points, 3u);
-  EXPECT_EQ (eleven.toBytes (), bytes11);
 
   // A model trained with an alignment of 0 has no guard and is written in
   // format 11 (FlatBorderRuleIsFormat11AndOlderModelsKeepTheirs).
@@ -946,12 +953,8 @@ TEST_F (ShapeMotifHierarchyTest, NoiseRelativeFlatnessIsFormat13AndOlderModelsKe
   p.shape_distribution_bound = 0.0;
   ShapeMotifHierarchy<pcl::PointXYZ> unbounded;
   ASSERT_NO_FATAL_FAILURE (trainWith (unbounded, p));
-  const std::string bytes13 = unbounded.toBytes ();
-  EXPECT_EQ (static_cast<unsigned char> (bytes13[8]), 13u);
-  std::string err;
   ShapeMotifHierarchy<pcl::PointXYZ> reread;
-  ASSERT_TRUE (reread.fromBytes (bytes13, &err)) << err;
-  EXPECT_EQ (reread.toBytes (), bytes13);
+  ASSERT_NO_FATAL_FAILURE (expectFormatRoundTrip (unbounded.toBytes (), 13u, reread));
   EXPECT_EQ (reread.getParameters ().segmentation.refinement.curvature_noise_factor, defaults::kCurvatureNoiseFactor);
   EXPECT_EQ (reread.getParameters ().shape_distribution_bound, 0.0);
   for (std::size_t i = 0; i < 3 && i < test_->clouds.size (); ++i)
@@ -963,14 +966,10 @@ TEST_F (ShapeMotifHierarchyTest, NoiseRelativeFlatnessIsFormat13AndOlderModelsKe
     EXPECT_EQ (b.shape_distribution_familiarity, 1.0);
   }
 
-  const std::string dir = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/";
-  std::string bytes12;
-  ASSERT_TRUE (readFile (dir + "tiny_model_format12.smh", bytes12));
   ShapeMotifModel twelve;
-  ASSERT_TRUE (twelve.fromBytes (bytes12, &err)) << err;
+  ASSERT_NO_FATAL_FAILURE (expectCorpusModelRoundTrip ("tiny_model_format12.smh", twelve));
   EXPECT_EQ (twelve.getParameters ().segmentation.refinement.curvature_noise_factor, 0.0);
   EXPECT_EQ (twelve.getParameters ().segmentation.refinement.min_face_alignment, defaults::kMinFaceAlignment);
-  EXPECT_EQ (twelve.toBytes (), bytes12);
 
   // Out-of-range values are refused, naming the member.
   const double nan = std::numeric_limits<double>::quiet_NaN ();
@@ -987,21 +986,13 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionBoundIsFormat14AndRejectsAnUnf
   // without one (a bound of 0) and writes its own bytes again.
   const ShapeMotifParameters p = model_->getParameters ();
   EXPECT_EQ (p.shape_distribution_bound, defaults::kShapeDistributionBound);
-  const std::string bytes14 = model_->toBytes ();
-  EXPECT_EQ (static_cast<unsigned char> (bytes14[8]), 14u);
-  std::string err;
   ShapeMotifHierarchy<pcl::PointXYZ> reread;
-  ASSERT_TRUE (reread.fromBytes (bytes14, &err)) << err;
-  EXPECT_EQ (reread.toBytes (), bytes14);
+  ASSERT_NO_FATAL_FAILURE (expectFormatRoundTrip (model_->toBytes (), 14u, reread));
   EXPECT_EQ (reread.getParameters ().shape_distribution_bound, defaults::kShapeDistributionBound);
-  const std::string dir = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/";
-  std::string bytes13;
-  ASSERT_TRUE (readFile (dir + "tiny_model_format13.smh", bytes13));
   ShapeMotifModel thirteen;
-  ASSERT_TRUE (thirteen.fromBytes (bytes13, &err)) << err;
+  ASSERT_NO_FATAL_FAILURE (expectCorpusModelRoundTrip ("tiny_model_format13.smh", thirteen));
   EXPECT_EQ (thirteen.getParameters ().shape_distribution_bound, 0.0);
   EXPECT_EQ (thirteen.getParameters ().segmentation.refinement.curvature_noise_factor, defaults::kCurvatureNoiseFactor);
-  EXPECT_EQ (thirteen.toBytes (), bytes13);
 
   // The familiarity is the product of its three parts; the shape part
   // follows the distance to the nearest training signature of the label's
