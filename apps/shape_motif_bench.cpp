@@ -530,7 +530,8 @@ scalingModelPath (const BenchOptions& o, unsigned per)
          fmt (1000.0 * p.fpfh_radius, 1) + "_v" + fmt (1000.0 * p.voxel_leaf, 1) +
          (o.over_segmentation == "sv" ? "" : "_" + o.over_segmentation) + "_c" + fmt (1000.0 * p.condense_radius, 1) +
          "_k" + std::to_string (p.max_prototypes) + "_w" + fmt (100.0 * p.scatter_weight, 0) + "_e" +
-         fmt (100.0 * p.shape_distribution_weight, 0) + "_f" + fmt (1000.0 * p.shape_distribution_floor, 1) + ".smh";
+         fmt (100.0 * p.shape_distribution_weight, 0) + "_f" + fmt (1000.0 * p.shape_distribution_floor, 1) + "_o" +
+         fmt (100.0 * p.shape_distribution_single_segment_weight, 0) + ".smh";
 }
 
 /// The training benchmark, then one model per data multiple k (the 1x model

@@ -101,6 +101,7 @@ parseOptions (int argc, char** argv, Options& opt)
     ("shape-distribution-samples", po::value (&opt.model.shape_distribution_samples)->default_value (opt.model.shape_distribution_samples), "point triples sampled for a shape distribution, > 0 (PCL's ESF: 20 000); fewer are faster and noisier")
     ("shape-distribution-floor", po::value (&opt.model.shape_distribution_floor)->default_value (opt.model.shape_distribution_floor), "floor of the motif ensemble's scores before the shape distribution weighs them, in [0, 1]: the hierarchies alone favour one category over another at most about 1/floor : 1; 0: their scores as they are")
     ("shape-distribution-bound", po::value (&opt.model.shape_distribution_bound)->default_value (opt.model.shape_distribution_bound), "familiarity bound of the shape distribution, in units of the training objects' median nearest-signature distance, in [0, 1000]: a candidate whose nearest training signature of its label's category is farther is less familiar (a heap of clutter whose parts look familiar is rejected); 0: no bound (the rule of format-13 models; writes format 13)")
+    ("shape-distribution-single-segment-weight", po::value (&opt.model.shape_distribution_single_segment_weight)->default_value (opt.model.shape_distribution_single_segment_weight), "weight of the shape distribution evidence for an object refined into a single segment, whose motif evidence is then one word, in [0, 1000]; 0: the shape distribution weight for every object (the rule of format-14 models; writes format 14)")
     ("rejection-quantile", po::value (&opt.rejection_quantile)->default_value (opt.rejection_quantile), ("share of the training objects (leave one out) the learned familiarity threshold would reject, in " + rejectionQuantileRange () + "; candidates less familiar are labelled unknown").c_str ())
     ("summary", po::value (&opt.summary_path), "write the training summary JSON here")
     ("skip-bad-files", po::bool_switch (&opt.skip_bad), "skip unreadable PCD files with a warning instead of failing")
@@ -115,8 +116,8 @@ parseOptions (int argc, char** argv, Options& opt)
   for (const char* flag :
        {"sigma", "fpfh-radius", "scatter-weight", "whole-object-levels", "max-prototypes", "condense-radius",
         "point-budget", "shape-distribution-weight", "shape-distribution-samples", "shape-distribution-floor",
-        "shape-distribution-bound", "min-flat-border-points", "min-face-alignment", "curvature-noise-factor",
-        "description-levels", "dictionary-levels", "seed"})
+        "shape-distribution-bound", "shape-distribution-single-segment-weight", "min-flat-border-points",
+        "min-face-alignment", "curvature-noise-factor", "description-levels", "dictionary-levels", "seed"})
     if (opt.model_flag.empty () && !vm[flag].defaulted ())
       opt.model_flag = flag;
   opt.rejection_quantile_given = !vm["rejection-quantile"].defaulted ();

@@ -18,6 +18,7 @@ applyModelFlags (const char* app, const ModelFlags& flags, pcl::shape_motif::Sha
   params.shape_distribution_samples = flags.shape_distribution_samples;
   params.shape_distribution_floor = flags.shape_distribution_floor;
   params.shape_distribution_bound = flags.shape_distribution_bound;
+  params.shape_distribution_single_segment_weight = flags.shape_distribution_single_segment_weight;
   params.segmentation.refinement.min_flat_border_points = flags.min_flat_border_points;
   params.segmentation.refinement.min_face_alignment = flags.min_face_alignment;
   params.segmentation.refinement.curvature_noise_factor = flags.curvature_noise_factor;

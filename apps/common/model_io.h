@@ -30,6 +30,8 @@ struct ModelFlags
   unsigned shape_distribution_samples = pcl::shape_motif::ShapeMotifParameters ().shape_distribution_samples;
   double shape_distribution_floor = pcl::shape_motif::ShapeMotifParameters ().shape_distribution_floor;
   double shape_distribution_bound = pcl::shape_motif::ShapeMotifParameters ().shape_distribution_bound;
+  double shape_distribution_single_segment_weight =
+      pcl::shape_motif::ShapeMotifParameters ().shape_distribution_single_segment_weight;
   unsigned min_flat_border_points =
       pcl::shape_motif::ShapeMotifParameters ().segmentation.refinement.min_flat_border_points;
   double min_face_alignment = pcl::shape_motif::ShapeMotifParameters ().segmentation.refinement.min_face_alignment;

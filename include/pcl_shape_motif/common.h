@@ -105,6 +105,9 @@ constexpr double kShapeDistributionFloor = 0.01;
 /// Shape distribution familiarity bound, in units of the scale s (0: none);
 /// see ShapeMotifParameters.
 constexpr double kShapeDistributionBound = 3.5;
+/// Weight of the shape distribution evidence for objects refined into one
+/// segment (0: shape_distribution_weight); see ShapeMotifParameters.
+constexpr double kShapeDistributionSingleSegmentWeight = 8.0;
 } // namespace defaults
 
 /// \brief Version of the library as "major.minor.patch".

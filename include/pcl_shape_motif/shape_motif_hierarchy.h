@@ -146,6 +146,13 @@ struct ShapeMotifParameters
   /// bound (models of formats 1-13, and models without shape distribution
   /// evidence, which have no signatures).
   double shape_distribution_bound = defaults::kShapeDistributionBound;
+  /// Weight of the shape distribution evidence, in place of
+  /// shape_distribution_weight, for an object refined into a single segment.
+  /// Its motif evidence is then one word at level 1, with no constellation
+  /// to tell, say, a small ball from a teddy's head, while its whole-object
+  /// shape distribution sees as much as that of any object. In [0, 1000];
+  /// 0: shape_distribution_weight for every object (models of formats 1-14).
+  double shape_distribution_single_segment_weight = defaults::kShapeDistributionSingleSegmentWeight;
 };
 
 /// \brief Checks every parameter against the values it may take (one list

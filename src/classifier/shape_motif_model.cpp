@@ -224,6 +224,8 @@ constexpr std::uint32_t kFaceGuardFormat = 12u;
 constexpr std::uint32_t kCurvatureNoiseFormat = 13u;
 // Format 14: a bound on the shape distribution familiarity.
 constexpr std::uint32_t kShapeBoundFormat = 14u;
+// Format 15: a shape distribution weight of its own for single-segment objects.
+constexpr std::uint32_t kSingleSegmentWeightFormat = 15u;
 
 bool
 curvatureNoise (const ShapeMotifParameters& p)
@@ -236,6 +238,20 @@ bool
 shapeBound (const ShapeMotifParameters& p)
 {
   return p.shape_distribution_bound > 0.0 && p.shape_distribution_weight > 0.0;
+}
+
+bool
+singleSegmentWeight (const ShapeMotifParameters& p)
+{
+  return p.shape_distribution_single_segment_weight > 0.0 && p.shape_distribution_weight > 0.0;
+}
+
+// The weight of the shape distribution evidence for an object of that many segments.
+double
+shapeDistributionWeight (const ShapeMotifParameters& p, std::size_t segments)
+{
+  return segments == 1 && singleSegmentWeight (p) ? p.shape_distribution_single_segment_weight
+                                                  : p.shape_distribution_weight;
 }
 
 bool
@@ -255,6 +271,8 @@ flatBorderRule (const ShapeMotifParameters& p)
 std::uint32_t
 formatFor (const ShapeMotifParameters& p)
 {
+  if (singleSegmentWeight (p))
+    return kSingleSegmentWeightFormat;
   if (shapeBound (p))
     return kShapeBoundFormat;
   if (curvatureNoise (p))
@@ -405,6 +423,10 @@ forEachParameter (Params& p, Visitor& v)
   // bound; older models had none (a bound of 0).
   v.template field<double> (p.shape_distribution_bound, "shape_distribution_bound", Range{0.0, 1000.0, false, false},
                             14, 0.0);
+  // Format 15 is written for models that weigh the shape distribution of a
+  // single-segment object on its own; older models weighed every object alike.
+  v.template field<double> (p.shape_distribution_single_segment_weight, "shape_distribution_single_segment_weight",
+                            Range{0.0, 1000.0, false, false}, 15, 0.0);
 }
 
 // Finds the first parameter outside its range, in list order.
@@ -565,6 +587,8 @@ readParameters (internal::BinaryReader& r, std::uint32_t format)
     throw internal::FormatError ("a format-13 model without noise-relative flatness");
   if (format == kShapeBoundFormat && !shapeBound (p))
     throw internal::FormatError ("a format-14 model without a shape distribution familiarity bound");
+  if (format == kSingleSegmentWeightFormat && !singleSegmentWeight (p))
+    throw internal::FormatError ("a format-15 model without a single-segment shape distribution weight");
   if (format == 5 && !(p.scatter_weight > 0.0 && p.scatter_weight < 1.0))
     throw internal::FormatError ("a format-5 model without a scatter weight in (0, 1)");
   return p;
@@ -836,7 +860,7 @@ ShapeMotifModel::learnFromTrainingObjects (const std::vector<ObjectDescription>&
       f[i] = r.description_familiarity;
       scores[i] = r.scores;
       if (!distances[i].empty () && r.label >= 0)
-        shape_distribution_.weigh (scores[i], distances[i], params_.shape_distribution_weight,
+        shape_distribution_.weigh (scores[i], distances[i], shapeDistributionWeight (params_, objects[i].graph.size ()),
                                    params_.shape_distribution_floor);
     }
   }
@@ -1210,7 +1234,7 @@ ShapeMotifModel::classify (const ObjectDescription& object, ShapeMotifResult& re
   {
     internal::ScopedTimer timer (timings.shape_distribution_ms);
     const std::vector<double> distances = shape_distribution_.nearestDistances (object.shape_distribution);
-    shape_distribution_.weigh (result.scores, distances, params_.shape_distribution_weight,
+    shape_distribution_.weigh (result.scores, distances, shapeDistributionWeight (params_, graph->size ()),
                                params_.shape_distribution_floor);
     const auto best = std::max_element (result.scores.begin (), result.scores.end ());
     result.label = static_cast<int> (best - result.scores.begin ());

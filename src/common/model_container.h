@@ -17,7 +17,7 @@ namespace shape_motif
 namespace internal
 {
 constexpr char kModelMagic[8] = {'P', 'C', 'L', 'S', 'M', 'O', 'T', 'F'};
-constexpr std::uint32_t kModelFormatVersion = 14;
+constexpr std::uint32_t kModelFormatVersion = 15;
 
 /// Wraps \a payload into a model file image.
 PCL_SHAPE_MOTIF_EXPORT std::string

@@ -538,7 +538,9 @@ TEST_F (PipelineApps, CondensedModelsTrainMergeAndClassify)
                           std::vector<std::string>{"--shape-distribution-floor", "1.5"},
                           std::vector<std::string>{"--shape-distribution-floor", "-0.1"},
                           std::vector<std::string>{"--shape-distribution-bound", "-1"},
-                          std::vector<std::string>{"--shape-distribution-bound", "5000"}})
+                          std::vector<std::string>{"--shape-distribution-bound", "5000"},
+                          std::vector<std::string>{"--shape-distribution-single-segment-weight", "-1"},
+                          std::vector<std::string>{"--shape-distribution-single-segment-weight", "5000"}})
   {
     std::vector<std::string> args{"--dataset", ds, "--model", kWork + "/bad_sd.smh"};
     args.insert (args.end (), bad.begin (), bad.end ());

@@ -87,16 +87,17 @@ TEST (CondensedRealDescriptions, AlphaStaysWithinTheStatedBound)
                  "stated bound %.3g, %zu alphas > 1e-3\n",
                  radius, stored, exact_stored, max_diff, bound, nonzero);
     // The model file keeps the condensation and reads back identically
-    // (format 14: the distinct prototypes stored once, shape distributions, the score floor, the crease
-    // guard of three flat points, the face guard, noise-relative flatness and the shape distribution bound).
+    // (format 15: the distinct prototypes stored once, shape distributions, the score floor, the crease
+    // guard of three flat points, the face guard, noise-relative flatness, the shape distribution bound and
+    // the single-segment weight).
     const std::string bytes = condensed.toBytes ();
     ShapeMotifHierarchy<pcl::PointXYZ> loaded;
     ASSERT_TRUE (loaded.fromBytes (bytes, &error)) << error;
     EXPECT_EQ (loaded.toBytes (), bytes);
     EXPECT_EQ (loaded.getParameters ().condense_radius, radius);
     EXPECT_EQ (loaded.getEnsemble ().getKernelErrorBound (), bound);
-    EXPECT_EQ (static_cast<unsigned char> (bytes[8]), 14u); // the format version after the 8-byte magic
-    EXPECT_EQ (static_cast<unsigned char> (exact.toBytes ()[8]), 14u);
+    EXPECT_EQ (static_cast<unsigned char> (bytes[8]), 15u); // the format version after the 8-byte magic
+    EXPECT_EQ (static_cast<unsigned char> (exact.toBytes ()[8]), 15u);
     EXPECT_GT (nonzero, 50u);
     EXPECT_LT (stored, exact_stored);
     EXPECT_LE (bound, 1.0);

@@ -556,7 +556,9 @@ TEST_F (ShapeMotifHierarchyTest, ScatterWeightIsStoredAndZeroKeepsThePaperFormat
   };
   EXPECT_EQ (model_->getParameters ().scatter_weight, defaults::kScatterWeight);
   const std::string bytes = model_->toBytes ();
-  EXPECT_EQ (format (bytes), 14u); // the shape distribution bound (and noise-relative flatness, both guards, ...)
+  EXPECT_EQ (
+      format (bytes),
+      15u); // the single-segment weight (and the shape distribution bound, noise-relative flatness, both guards, ...)
   ShapeMotifModel reread;
   ASSERT_TRUE (reread.fromBytes (bytes));
   EXPECT_EQ (reread.getParameters ().scatter_weight, defaults::kScatterWeight);
@@ -798,6 +800,7 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionsAreFormat10AndWeighTheEnsembl
   weighed.setFamiliarityThreshold (0.0);
   plain.setFamiliarityThreshold (0.0);
   bool moved = false;
+  int single = 0;
   for (std::size_t i = 0; i < test_->clouds.size (); ++i)
   {
     ObjectDescription od, plain_od;
@@ -810,9 +813,13 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionsAreFormat10AndWeighTheEnsembl
     ASSERT_TRUE (plain.ShapeMotifModel::classify (plain_od, b));
     ASSERT_GE (a.label, 0);
     ASSERT_GE (b.label, 0);
-    // The evidence is Eq. 4's scores, floored, times exp(-w (d_c - min d) / s), normalized.
+    // The evidence is Eq. 4's scores, floored, times exp(-w (d_c - min d) / s),
+    // normalized; w is the single-segment weight for an object of one segment.
+    ASSERT_EQ (a.segments, b.segments);
+    single += a.segments == 1 ? 1 : 0;
     std::vector<double> expected = b.scores;
-    sd.weigh (expected, sd.nearestDistances (od.shape_distribution), p.shape_distribution_weight,
+    sd.weigh (expected, sd.nearestDistances (od.shape_distribution),
+              a.segments == 1 ? p.shape_distribution_single_segment_weight : p.shape_distribution_weight,
               p.shape_distribution_floor);
     ASSERT_EQ (a.scores.size (), expected.size ());
     for (std::size_t c = 0; c < expected.size (); ++c)
@@ -826,6 +833,7 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionsAreFormat10AndWeighTheEnsembl
                                b.scores[static_cast<std::size_t> (a.label)]) > 1e-6;
   }
   EXPECT_TRUE (moved) << "the shape distributions never changed a score";
+  EXPECT_GT (single, 0) << "no single-segment test object: its weight is not checked";
   q.shape_distribution_weight = -1.0;
   std::string why;
   EXPECT_FALSE (validateParameters (q, &why));
@@ -853,7 +861,7 @@ TEST_F (ShapeMotifHierarchyTest, FlatBorderRuleIsFormat11AndOlderModelsKeepTheir
 {
   // The default crease guard needs three flat border points: format 11, or
   // 12 with the face guard, 13 with noise-relative flatness, 14 with the
-  // shape distribution bound. The corpus's
+  // shape distribution bound, 15 with the single-segment weight. The corpus's
   // format-10 tiny model reads with the rule of its time (any flat point) and
   // writes its own bytes again.
   ShapeMotifParameters p = model_->getParameters ();
@@ -862,6 +870,7 @@ TEST_F (ShapeMotifHierarchyTest, FlatBorderRuleIsFormat11AndOlderModelsKeepTheir
   p.segmentation.refinement.min_face_alignment = 0.0;
   p.segmentation.refinement.curvature_noise_factor = 0.0;
   p.shape_distribution_bound = 0.0;
+  p.shape_distribution_single_segment_weight = 0.0;
   ShapeMotifHierarchy<pcl::PointXYZ> flat_rule;
   ASSERT_NO_FATAL_FAILURE (trainWith (flat_rule, p));
   ShapeMotifModel ten;
@@ -909,8 +918,8 @@ TEST_F (ShapeMotifHierarchyTest, FlatBorderRuleIsFormat11AndOlderModelsKeepTheir
 
 TEST_F (ShapeMotifHierarchyTest, FaceGuardIsFormat12AndOlderModelsKeepTheirs)
 {
-  // With the face guard, absolute flatness and no shape distribution bound a
-  // model is format 12, and the guard is what it runs. The corpus's format-11
+  // With the face guard, absolute flatness, no shape distribution bound and
+  // no single-segment weight a model is format 12, and the guard is what it runs. The corpus's format-11
   // tiny model reads without it (an alignment of 0) and writes its own bytes
   // again.
   ShapeMotifParameters p = model_->getParameters ();
@@ -919,6 +928,7 @@ TEST_F (ShapeMotifHierarchyTest, FaceGuardIsFormat12AndOlderModelsKeepTheirs)
   EXPECT_EQ (p.segmentation.refinement.face_planarity, defaults::kFacePlanarity);
   p.segmentation.refinement.curvature_noise_factor = 0.0;
   p.shape_distribution_bound = 0.0;
+  p.shape_distribution_single_segment_weight = 0.0;
   ShapeMotifHierarchy<pcl::PointXYZ> guarded;
   ASSERT_NO_FATAL_FAILURE (trainWith (guarded, p));
   ShapeMotifHierarchy<pcl::PointXYZ> reread;
@@ -946,11 +956,13 @@ TEST_F (ShapeMotifHierarchyTest, NoiseRelativeFlatnessIsFormat13AndOlderModelsKe
   // 13, read back with its factor and quantile, and what the model runs. The
   // corpus's format-12 tiny model reads with the absolute threshold alone
   // (a factor of 0) and writes its own bytes again. Without the shape
-  // distribution bound (ShapeDistributionBoundIsFormat14...) it is format 13.
+  // distribution bound (ShapeDistributionBoundIsFormat14...) and the
+  // single-segment weight (SingleSegmentWeightIsFormat15...) it is format 13.
   ShapeMotifParameters p = model_->getParameters ();
   EXPECT_EQ (p.segmentation.refinement.curvature_noise_factor, defaults::kCurvatureNoiseFactor);
   EXPECT_EQ (p.segmentation.refinement.curvature_noise_quantile, defaults::kCurvatureNoiseQuantile);
   p.shape_distribution_bound = 0.0;
+  p.shape_distribution_single_segment_weight = 0.0;
   ShapeMotifHierarchy<pcl::PointXYZ> unbounded;
   ASSERT_NO_FATAL_FAILURE (trainWith (unbounded, p));
   ShapeMotifHierarchy<pcl::PointXYZ> reread;
@@ -981,14 +993,18 @@ TEST_F (ShapeMotifHierarchyTest, NoiseRelativeFlatnessIsFormat13AndOlderModelsKe
 
 TEST_F (ShapeMotifHierarchyTest, ShapeDistributionBoundIsFormat14AndRejectsAnUnfamiliarWholeShape)
 {
-  // The default model bounds the shape distribution familiarity: format 14,
-  // read back with its bound. The corpus's format-13 tiny model reads
-  // without one (a bound of 0) and writes its own bytes again.
+  // The default model bounds the shape distribution familiarity, and reads
+  // back with its bound. A bound without the single-segment weight is format
+  // 14: the corpus's format-14 tiny model has one. Its format-13 tiny model
+  // reads without one (a bound of 0) and writes its own bytes again.
   const ShapeMotifParameters p = model_->getParameters ();
   EXPECT_EQ (p.shape_distribution_bound, defaults::kShapeDistributionBound);
   ShapeMotifHierarchy<pcl::PointXYZ> reread;
-  ASSERT_NO_FATAL_FAILURE (expectFormatRoundTrip (model_->toBytes (), 14u, reread));
+  ASSERT_NO_FATAL_FAILURE (expectFormatRoundTrip (model_->toBytes (), 15u, reread));
   EXPECT_EQ (reread.getParameters ().shape_distribution_bound, defaults::kShapeDistributionBound);
+  ShapeMotifModel fourteen;
+  ASSERT_NO_FATAL_FAILURE (expectCorpusModelRoundTrip ("tiny_model_format14.smh", fourteen));
+  EXPECT_EQ (fourteen.getParameters ().shape_distribution_bound, defaults::kShapeDistributionBound);
   ShapeMotifModel thirteen;
   ASSERT_NO_FATAL_FAILURE (expectCorpusModelRoundTrip ("tiny_model_format13.smh", thirteen));
   EXPECT_EQ (thirteen.getParameters ().shape_distribution_bound, 0.0);
@@ -1034,6 +1050,66 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionBoundIsFormat14AndRejectsAnUnf
     std::string why;
     EXPECT_FALSE (validateParameters (q, &why)) << bound;
     EXPECT_NE (why.find ("shape_distribution_bound"), std::string::npos) << why;
+  }
+}
+
+TEST_F (ShapeMotifHierarchyTest, SingleSegmentWeightIsFormat15AndWeighsOnlySingleSegmentObjects)
+{
+  // The default model weighs the shape distribution of a single-segment
+  // object with a weight of its own: format 15, read back with it. The
+  // corpus's format-14 tiny model reads without one (a weight of 0) and
+  // writes its own bytes again.
+  const ShapeMotifParameters p = model_->getParameters ();
+  EXPECT_EQ (p.shape_distribution_single_segment_weight, defaults::kShapeDistributionSingleSegmentWeight);
+  EXPECT_NE (p.shape_distribution_single_segment_weight, p.shape_distribution_weight);
+  ShapeMotifHierarchy<pcl::PointXYZ> reread;
+  ASSERT_NO_FATAL_FAILURE (expectFormatRoundTrip (model_->toBytes (), 15u, reread));
+  EXPECT_EQ (reread.getParameters ().shape_distribution_single_segment_weight,
+             defaults::kShapeDistributionSingleSegmentWeight);
+  ShapeMotifModel fourteen;
+  ASSERT_NO_FATAL_FAILURE (expectCorpusModelRoundTrip ("tiny_model_format14.smh", fourteen));
+  EXPECT_EQ (fourteen.getParameters ().shape_distribution_single_segment_weight, 0.0);
+
+  // Without it the model is format 14, and only single-segment objects get
+  // other scores: the ensemble and the signatures are the same.
+  ShapeMotifParameters q = p;
+  q.shape_distribution_single_segment_weight = 0.0;
+  ShapeMotifHierarchy<pcl::PointXYZ> alike;
+  ASSERT_NO_FATAL_FAILURE (trainWith (alike, q));
+  ShapeMotifModel alike_read;
+  ASSERT_NO_FATAL_FAILURE (expectFormatRoundTrip (alike.toBytes (), 14u, alike_read));
+  EXPECT_EQ (alike_read.getParameters ().shape_distribution_single_segment_weight, 0.0);
+  int single = 0, several = 0;
+  bool moved = false;
+  for (std::size_t i = 0; i < test_->clouds.size (); ++i)
+  {
+    ShapeMotifResult a, b;
+    ASSERT_TRUE (model_->classify (test_->clouds[i], a));
+    ASSERT_TRUE (alike.classify (test_->clouds[i], b));
+    ASSERT_EQ (a.segments, b.segments);
+    if (a.segments == 1)
+    {
+      ++single;
+      moved = moved || a.scores != b.scores;
+    }
+    else
+    {
+      ++several;
+      EXPECT_EQ (a.scores, b.scores) << i;
+    }
+  }
+  EXPECT_GT (single, 0);
+  EXPECT_GT (several, 0);
+  EXPECT_TRUE (moved) << "the single-segment weight never changed a score";
+
+  // Out-of-range weights are refused, naming the member.
+  for (const double weight : {-0.1, 1e4, std::numeric_limits<double>::quiet_NaN ()})
+  {
+    ShapeMotifParameters r = p;
+    r.shape_distribution_single_segment_weight = weight;
+    std::string why;
+    EXPECT_FALSE (validateParameters (r, &why)) << weight;
+    EXPECT_NE (why.find ("shape_distribution_single_segment_weight"), std::string::npos) << why;
   }
 }
 

@@ -13,8 +13,9 @@
 // (tiny_model_format9.smh, before the floor under the ensemble's scores) and
 // format 10 (tiny_model_format10.smh, before the crease guard of several flat
 // points), format 11 (tiny_model_format11.smh, before the face guard),
-// format 12 (tiny_model_format12.smh, before noise-relative flatness) and
-// format 13 (tiny_model_format13.smh, before the shape distribution bound).
+// format 12 (tiny_model_format12.smh, before noise-relative flatness),
+// format 13 (tiny_model_format13.smh, before the shape distribution bound) and
+// format 14 (tiny_model_format14.smh, before the single-segment weight).
 // tiny_model_condensed.smh is
 // the model with condensed prototypes.
 //   make_seeds <corpus dir>
