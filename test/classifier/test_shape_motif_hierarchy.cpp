@@ -64,7 +64,7 @@ expectRefusedNaming (const ShapeMotifParameters& p, const char* member, std::ini
   for (const double t : values)
   {
     ShapeMotifParameters q = p;
-    set (q.segmentation.refinement, t);
+    set (q, t);
     std::string why;
     EXPECT_FALSE (validateParameters (q, &why)) << member << " " << t;
     EXPECT_NE (why.find (member), std::string::npos) << why;
@@ -945,9 +945,9 @@ TEST_F (ShapeMotifHierarchyTest, FaceGuardIsFormat12AndOlderModelsKeepTheirs)
   // Out-of-range guard values are refused, naming the member.
   const double nan = std::numeric_limits<double>::quiet_NaN ();
   expectRefusedNaming (p, "min_face_alignment", {-0.1, 1.5, nan},
-                       [] (RefinementParameters& r, double t) { r.min_face_alignment = t; });
+                       [] (ShapeMotifParameters& q, double t) { q.segmentation.refinement.min_face_alignment = t; });
   expectRefusedNaming (p, "face_planarity", {-0.1, 1.5, nan},
-                       [] (RefinementParameters& r, double t) { r.face_planarity = t; });
+                       [] (ShapeMotifParameters& q, double t) { q.segmentation.refinement.face_planarity = t; });
 }
 
 TEST_F (ShapeMotifHierarchyTest, NoiseRelativeFlatnessIsFormat13AndOlderModelsKeepTheirs)
@@ -985,10 +985,12 @@ TEST_F (ShapeMotifHierarchyTest, NoiseRelativeFlatnessIsFormat13AndOlderModelsKe
 
   // Out-of-range values are refused, naming the member.
   const double nan = std::numeric_limits<double>::quiet_NaN ();
-  expectRefusedNaming (p, "curvature_noise_factor", {-0.1, 1e4, nan},
-                       [] (RefinementParameters& r, double t) { r.curvature_noise_factor = t; });
-  expectRefusedNaming (p, "curvature_noise_quantile", {-0.1, 1.5, nan},
-                       [] (RefinementParameters& r, double t) { r.curvature_noise_quantile = t; });
+  expectRefusedNaming (p, "curvature_noise_factor", {-0.1, 1e4, nan}, [] (ShapeMotifParameters& q, double t) {
+    q.segmentation.refinement.curvature_noise_factor = t;
+  });
+  expectRefusedNaming (p, "curvature_noise_quantile", {-0.1, 1.5, nan}, [] (ShapeMotifParameters& q, double t) {
+    q.segmentation.refinement.curvature_noise_quantile = t;
+  });
 }
 
 TEST_F (ShapeMotifHierarchyTest, ShapeDistributionBoundIsFormat14AndRejectsAnUnfamiliarWholeShape)
@@ -1043,14 +1045,8 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionBoundIsFormat14AndRejectsAnUnf
   EXPECT_GT (accepted, 0);
 
   // Out-of-range bounds are refused, naming the member.
-  for (const double bound : {-0.1, 1e4, std::numeric_limits<double>::quiet_NaN ()})
-  {
-    ShapeMotifParameters q = p;
-    q.shape_distribution_bound = bound;
-    std::string why;
-    EXPECT_FALSE (validateParameters (q, &why)) << bound;
-    EXPECT_NE (why.find ("shape_distribution_bound"), std::string::npos) << why;
-  }
+  expectRefusedNaming (p, "shape_distribution_bound", {-0.1, 1e4, std::numeric_limits<double>::quiet_NaN ()},
+                       [] (ShapeMotifParameters& q, double t) { q.shape_distribution_bound = t; });
 }
 
 TEST_F (ShapeMotifHierarchyTest, SingleSegmentWeightIsFormat15AndWeighsOnlySingleSegmentObjects)
@@ -1103,14 +1099,9 @@ TEST_F (ShapeMotifHierarchyTest, SingleSegmentWeightIsFormat15AndWeighsOnlySingl
   EXPECT_TRUE (moved) << "the single-segment weight never changed a score";
 
   // Out-of-range weights are refused, naming the member.
-  for (const double weight : {-0.1, 1e4, std::numeric_limits<double>::quiet_NaN ()})
-  {
-    ShapeMotifParameters r = p;
-    r.shape_distribution_single_segment_weight = weight;
-    std::string why;
-    EXPECT_FALSE (validateParameters (r, &why)) << weight;
-    EXPECT_NE (why.find ("shape_distribution_single_segment_weight"), std::string::npos) << why;
-  }
+  expectRefusedNaming (p, "shape_distribution_single_segment_weight",
+                       {-0.1, 1e4, std::numeric_limits<double>::quiet_NaN ()},
+                       [] (ShapeMotifParameters& q, double t) { q.shape_distribution_single_segment_weight = t; });
 }
 
 TEST (ShapeDistributionModel, NearestWeighAndMerge)
