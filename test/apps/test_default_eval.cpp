@@ -68,13 +68,13 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
   for (std::size_t h = 0; h < singles.size (); ++h)
     EXPECT_LT (ensemble, singles[h]) << "H" << description_levels[h] << " alone: " << singles[h]
                                      << ", ensemble: " << ensemble;
-  // Measured 1.9 % (README, "Evaluation on the default dataset"); esf_nn 5.5 %.
+  // Measured 2.1 % (README, "Evaluation on the default dataset"); esf_nn 5.5 %.
   EXPECT_LT (ensemble, 0.03);
   EXPECT_LT (report.at ("methods").at ("shape_motif").at ("error_mean").get<double> (),
              report.at ("methods").at ("esf_nn").at ("error_mean").get<double> ());
 
   // Real objects, trained on synthetic scans only: thresholds just under the
-  // measured rates, 100 % and 95.8 % (README, "The real fixture in the main
+  // measured rates, 100 % and 96.8 % (README, "The real fixture in the main
   // job").
   const auto categories = report.at ("categories").get<std::vector<std::string>> ();
   const auto& extra = report.at ("extra_test").at ("methods").at ("shape_motif").at ("confusion_counts");
