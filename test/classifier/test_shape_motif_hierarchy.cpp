@@ -556,9 +556,8 @@ TEST_F (ShapeMotifHierarchyTest, ScatterWeightIsStoredAndZeroKeepsThePaperFormat
   };
   EXPECT_EQ (model_->getParameters ().scatter_weight, defaults::kScatterWeight);
   const std::string bytes = model_->toBytes ();
-  EXPECT_EQ (
-      format (bytes),
-      15u); // the single-segment weight (and the shape distribution bound, noise-relative flatness, both guards, ...)
+  // The single-segment weight (and the shape distribution bound, noise-relative flatness, both guards, ...).
+  EXPECT_EQ (format (bytes), 15u);
   ShapeMotifModel reread;
   ASSERT_TRUE (reread.fromBytes (bytes));
   EXPECT_EQ (reread.getParameters ().scatter_weight, defaults::kScatterWeight);
@@ -996,17 +995,14 @@ TEST_F (ShapeMotifHierarchyTest, NoiseRelativeFlatnessIsFormat13AndOlderModelsKe
 TEST_F (ShapeMotifHierarchyTest, ShapeDistributionBoundIsFormat14AndRejectsAnUnfamiliarWholeShape)
 {
   // The default model bounds the shape distribution familiarity, and reads
-  // back with its bound. A bound without the single-segment weight is format
-  // 14: the corpus's format-14 tiny model has one. Its format-13 tiny model
+  // back with its bound (a bound without the single-segment weight is format
+  // 14: SingleSegmentWeightIsFormat15...). The corpus's format-13 tiny model
   // reads without one (a bound of 0) and writes its own bytes again.
   const ShapeMotifParameters p = model_->getParameters ();
   EXPECT_EQ (p.shape_distribution_bound, defaults::kShapeDistributionBound);
   ShapeMotifHierarchy<pcl::PointXYZ> reread;
   ASSERT_NO_FATAL_FAILURE (expectFormatRoundTrip (model_->toBytes (), 15u, reread));
   EXPECT_EQ (reread.getParameters ().shape_distribution_bound, defaults::kShapeDistributionBound);
-  ShapeMotifModel fourteen;
-  ASSERT_NO_FATAL_FAILURE (expectCorpusModelRoundTrip ("tiny_model_format14.smh", fourteen));
-  EXPECT_EQ (fourteen.getParameters ().shape_distribution_bound, defaults::kShapeDistributionBound);
   ShapeMotifModel thirteen;
   ASSERT_NO_FATAL_FAILURE (expectCorpusModelRoundTrip ("tiny_model_format13.smh", thirteen));
   EXPECT_EQ (thirteen.getParameters ().shape_distribution_bound, 0.0);
@@ -1053,8 +1049,8 @@ TEST_F (ShapeMotifHierarchyTest, SingleSegmentWeightIsFormat15AndWeighsOnlySingl
 {
   // The default model weighs the shape distribution of a single-segment
   // object with a weight of its own: format 15, read back with it. The
-  // corpus's format-14 tiny model reads without one (a weight of 0) and
-  // writes its own bytes again.
+  // corpus's format-14 tiny model reads with its shape distribution bound and
+  // without the weight (0), and writes its own bytes again.
   const ShapeMotifParameters p = model_->getParameters ();
   EXPECT_EQ (p.shape_distribution_single_segment_weight, defaults::kShapeDistributionSingleSegmentWeight);
   EXPECT_NE (p.shape_distribution_single_segment_weight, p.shape_distribution_weight);
@@ -1064,6 +1060,7 @@ TEST_F (ShapeMotifHierarchyTest, SingleSegmentWeightIsFormat15AndWeighsOnlySingl
              defaults::kShapeDistributionSingleSegmentWeight);
   ShapeMotifModel fourteen;
   ASSERT_NO_FATAL_FAILURE (expectCorpusModelRoundTrip ("tiny_model_format14.smh", fourteen));
+  EXPECT_EQ (fourteen.getParameters ().shape_distribution_bound, defaults::kShapeDistributionBound);
   EXPECT_EQ (fourteen.getParameters ().shape_distribution_single_segment_weight, 0.0);
 
   // Without it the model is format 14, and only single-segment objects get
