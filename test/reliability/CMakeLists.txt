@@ -1,4 +1,4 @@
-# Issue 8: bad input, corrupt models, crash-safe saves, determinism.
+# Reliability: bad input, corrupt models, crash-safe saves, determinism.
 shape_motif_add_gtest(test_reliability_input test_bad_input.cpp)
 shape_motif_add_gtest(test_reliability_models test_models.cpp)
 

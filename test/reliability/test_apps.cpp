@@ -1,4 +1,4 @@
-// Issue 8 on the apps: bad input exits 2 with one stderr line naming the file
+// Reliability of the apps: bad input exits 2 with one stderr line naming the file
 // and the problem, nothing is written besides the output path, a training run
 // killed during its save keeps the previous model, and training and
 // classification are byte-identical with 1 and 2 threads.

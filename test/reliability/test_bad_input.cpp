@@ -1,4 +1,4 @@
-// Issue 8, bad-input matrix on the library API: each case asserts its
+// Reliability, bad-input matrix on the library API: each case asserts its
 // specific outcome (false/empty result, cleared output, "unknown" result),
 // never a crash, a hang or an unbounded run.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Issue 8, models: corrupt, truncated, empty, future-version and wrong-magic
+// Reliability of the models: corrupt, truncated, empty, future-version and wrong-magic
 // model files fail with a clear error and leave the model unchanged; the
 // payload parsers behind a valid envelope (CRC recomputed over a mutated
 // payload) never crash and never make a huge allocation.
