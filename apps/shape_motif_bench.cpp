@@ -509,6 +509,8 @@ parseOptions (int argc, char** argv, BenchOptions& o)
   po::variables_map vm;
   if (const int code = parseCommandLine (argc, argv, kApp, opts, vm); code >= 0)
     return code;
+  if (const int code = checkOutputFile (kApp, "--json", o.json_path); code >= 0)
+    return code;
   return checkOptions (o);
 }
 

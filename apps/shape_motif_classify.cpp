@@ -23,7 +23,8 @@ main (int argc, char** argv)
   double familiarity_threshold = -1.0;
   po::options_description opts ("Usage: shape_motif_classify --model FILE [--json] [--threads N] PCD...\n"
                                 "One line per input: file, label, confidence, familiarity, segments (with --json one\n"
-                                "JSON object). A candidate whose familiarity (how much its segment descriptions,\n"
+                                "JSON object; {\"file\": ..., \"error\": ...} for an input that failed).\n"
+                                "A candidate whose familiarity (how much its segment descriptions,\n"
                                 "its size and its whole shape resemble the training objects', in [0, 1]) is below\n"
                                 "the model's learned threshold is labelled unknown; its responses are still given.\n"
                                 "Every candidate is segmented by the model's own front end; a `label` field is\n"
@@ -96,7 +97,11 @@ main (int argc, char** argv)
     const auto& o = outcomes[i];
     if (!o.loaded || !o.classified)
     {
+      // A failed input keeps its record: a script reading the JSON lines
+      // sees every file, in input order.
       std::cerr << kApp << ": " << o.error << "\n";
+      if (json)
+        std::cout << nlohmann::json ({{"file", files[i]}, {"error", o.error}}).dump () << "\n";
       code = kExitBadInput;
       continue;
     }

@@ -37,41 +37,52 @@ pct (double v)
 }
 
 /// Where the extra-test objects of no training category go (apples, walls):
-/// per such category and method, the two most frequent labels.
+/// per such category and method, the share rejected as unknown (for methods
+/// with a familiarity) and the two most frequent labels of the others.
 void
 printOutOfCategory (const ev::EvaluationReport& report, const sm::Dataset& extra, std::size_t first_extra_id)
 {
   bool header = false;
   for (const auto& r : report.methods)
   {
-    std::map<std::string, std::map<std::string, std::size_t>> where;
+    struct Fate
+    {
+      std::size_t objects = 0, rejected = 0;
+      std::map<std::string, std::size_t> labels; ///< of the objects not rejected
+    };
+    std::map<std::string, Fate> where;
     for (const auto& t : r.extra_records)
       if (t.truth >= report.categories.size () && t.object >= first_extra_id &&
           t.object - first_extra_id < extra.objects.size ())
       {
-        const std::string& cat = extra.categories[extra.objects[t.object - first_extra_id].category];
-        where[cat][t.predicted >= 0 ? report.categories[static_cast<std::size_t> (t.predicted)] : "none"]++;
+        Fate& f = where[extra.categories[extra.objects[t.object - first_extra_id].category]];
+        ++f.objects;
+        if (t.familiarity < t.threshold) // false when the method has no familiarity (NaN)
+          ++f.rejected;
+        else
+          f.labels[t.predicted >= 0 ? report.categories[static_cast<std::size_t> (t.predicted)] : "none"]++;
       }
     if (where.empty ())
       continue;
     if (!header)
-      std::printf ("extra-test objects of no training category, most frequent labels (all repetitions):\n");
+      std::printf ("extra-test objects of no training category (all repetitions): the share rejected as unknown,\n"
+                   "then the most frequent labels of those not rejected, as shares of them:\n");
     header = true;
     std::printf ("  %-16s", r.name.c_str ());
-    for (const auto& [cat, labels] : where)
+    const bool rejects = ev::rejection (r).available;
+    for (const auto& [cat, fate] : where)
     {
       std::vector<std::pair<std::size_t, std::string>> v;
-      std::size_t n = 0;
-      for (const auto& [label, count] : labels)
-      {
+      for (const auto& [label, count] : fate.labels)
         v.emplace_back (count, label);
-        n += count;
-      }
       std::sort (v.begin (), v.end (), [] (const auto& a, const auto& b) { return a.first > b.first; });
       std::printf (" %s:", cat.c_str ());
+      if (rejects)
+        std::printf ("rejected %s%s", pct (static_cast<double> (fate.rejected) / fate.objects).c_str (),
+                     v.empty () ? "" : ", else ");
       for (std::size_t i = 0; i < v.size () && i < 2; ++i)
         std::printf ("%s%s %s", i ? "," : "", v[i].second.c_str (),
-                     pct (static_cast<double> (v[i].first) / n).c_str ());
+                     pct (static_cast<double> (v[i].first) / (fate.objects - fate.rejected)).c_str ());
     }
     std::printf ("\n");
   }
@@ -195,6 +206,10 @@ parseOptions (int argc, char** argv, const std::string& all_names, Options& opt)
   opt.methods = optionalString (vm, "methods");
   opt.report = optionalString (vm, "report");
   opt.html = optionalString (vm, "html");
+  for (const auto& [flag, path] : {std::make_pair ("--report", opt.report), std::make_pair ("--html", opt.html)})
+    if (path)
+      if (const int code = checkOutputFile (kApp, flag, *path); code >= 0)
+        return code;
   opt.extra_test = optionalString (vm, "extra-test");
   opt.unknown = optionalString (vm, "unknown");
   opt.extra_train = optionalString (vm, "extra-train");

@@ -192,6 +192,8 @@ main (int argc, char** argv)
   if (!vm.count ("out"))
     return fail (kApp, "--out DIR is required (see --help)", kExitBadInput);
   const std::string out = vm["out"].as<std::string> ();
+  if (const int code = checkOutputFolder (kApp, "--out", out); code >= 0)
+    return code;
   const bool mosd = vm.count ("mosd-categories") > 0;
   const std::string fixed_category = vm.count ("category") ? vm["category"].as<std::string> () : "";
   if (vm.count ("category") && !validCategory (fixed_category))

@@ -35,6 +35,8 @@ main (int argc, char** argv)
     return code;
   if (out_path.empty () || models.empty ())
     return fail (kApp, "--out and at least one model are required (see --help)", kExitBadInput);
+  if (const int code = checkOutputFile (kApp, "--out", out_path); code >= 0)
+    return code;
   pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);
   Classifier merged;
   std::string err;

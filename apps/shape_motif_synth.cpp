@@ -112,6 +112,10 @@ main (int argc, char** argv)
     return code;
   if (opt.output_dir.empty ())
     return fail (2, "--out DIR is required (see --help)");
+  if (const int code = shape_motif_apps::checkOutputFolder (kApp, "--out", opt.output_dir); code >= 0)
+    return code;
+  if (const int code = shape_motif_apps::checkOutputFile (kApp, "--preview", opt.preview_png); code >= 0)
+    return code;
 
   double range[2];
   if (!parsePair (distance, range))

@@ -134,7 +134,10 @@ checkOptions (Options& opt)
   if (!parseLevels (opt.levels_text, opt.levels))
     return fail (kApp, "--description-levels '" + opt.levels_text + "' is not a list of distinct levels like 1,2,3",
                  kExitBadInput);
-  return -1;
+  // The outputs are checked before minutes of training.
+  if (const int code = checkOutputFile (kApp, "--model", opt.model_path); code >= 0)
+    return code;
+  return checkOutputFile (kApp, "--summary", opt.summary_path);
 }
 
 /// --incremental-from: \a model becomes a copy of the trained source model.

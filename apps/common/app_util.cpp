@@ -56,7 +56,36 @@ folderWritable (const std::string& path, std::string& problem)
   return true;
 }
 
-/// Prints "<app>: <message>" on stderr and returns \a code.
+int
+checkOutputFile (const char* app, const char* flag, const std::string& path)
+{
+  std::string problem;
+  if (path.empty () || folderWritable (path, problem))
+    return -1;
+  return fail (app, std::string (flag) + " '" + path + "' cannot be written: " + problem, kExitBadInput);
+}
+
+int
+checkOutputFolder (const char* app, const char* flag, const std::string& path)
+{
+  if (path.empty ())
+    return -1;
+  struct stat st;
+  std::string trimmed = path;
+  while (trimmed.size () > 1 && trimmed.back () == '/')
+    trimmed.pop_back ();
+  if (::stat (trimmed.c_str (), &st) == 0)
+  {
+    if (!S_ISDIR (st.st_mode))
+      return fail (app, std::string (flag) + " '" + path + "' is a file, not a folder", kExitBadInput);
+    if (::access (trimmed.c_str (), W_OK) != 0)
+      return fail (app, std::string (flag) + " '" + path + "': folder is not writable", kExitBadInput);
+    return -1;
+  }
+  // Missing: it is created, so its parent must be a writable folder.
+  return checkOutputFile (app, flag, trimmed);
+}
+
 std::string
 asFlagMessage (const std::string& why)
 {

@@ -24,6 +24,18 @@ splitList (const std::string& text, bool skip_empty = false);
 bool
 folderWritable (const std::string& path, std::string& problem);
 
+/// Checks, before any work, that the output file \a path of \a flag can be
+/// written (folderWritable). Returns -1 to go on (also for an empty \a path:
+/// the output was not asked for), or exit code 2 after a one-line error of
+/// \a app naming the flag, the path and the problem.
+int
+checkOutputFile (const char* app, const char* flag, const std::string& path);
+
+/// The same for an output folder that is created when missing: \a path is a
+/// writable folder, or does not exist and its parent folder is writable.
+int
+checkOutputFolder (const char* app, const char* flag, const std::string& path);
+
 /// A problem reported by pcl::shape_motif::validateParameters, in the words
 /// of the command line: a leading member name becomes its flag
 /// ("scatter_weight must be in [0, 1)" -> "--scatter-weight must be in [0, 1)").

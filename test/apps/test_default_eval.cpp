@@ -117,5 +117,20 @@ TEST (DefaultEvaluation, EnsembleBeatsEverySingleHierarchy)
   for (std::size_t p = 1; p < overall.size (); ++p)
     EXPECT_GE (overall[p].get<double> (), overall[0].get<double> () - 0.02)
         << "after learning " << curve["objects_per_category"][p];
+  // The objects of no training category: the printed line of shape_motif says
+  // how many were rejected before it says what the others were called.
+  std::ifstream log (work + "/eval.log");
+  std::string line;
+  bool section = false, printed = false;
+  while (std::getline (log, line))
+  {
+    section = section || line.rfind ("extra-test objects of no training category", 0) == 0;
+    if (section && line.rfind ("  shape_motif ", 0) == 0)
+    {
+      printed = true;
+      EXPECT_NE (line.find ("unknown:wall:rejected "), std::string::npos) << line;
+    }
+  }
+  EXPECT_TRUE (printed) << "no line for shape_motif under the objects of no training category";
   pcl::shape_motif::test::removeTree (work);
 }

@@ -255,8 +255,41 @@ TEST_F (Apps, BadModelsAndBadCloudsExitTwoNamingTheFile)
   {
     const AppRun r = runApp (kClassify, classifyArgs (model_, {dir + "/" + name, files_.front ()}, "1"));
     expectBadInput (r, name, name);
-    EXPECT_EQ (lines (r.out), 1u) << name << ": the good file is still classified";
+    // --json: one record per input, in input order; the failed one says why.
+    ASSERT_EQ (lines (r.out), 2u) << name << ": " << r.out;
+    const std::string first = r.out.substr (0, r.out.find ('\n'));
+    EXPECT_EQ (first.rfind ("{\"error\":", 0), 0u) << name << ": " << first;
+    EXPECT_NE (first.find ("\"file\":\"" + dir + "/" + name + "\""), std::string::npos) << first;
+    EXPECT_NE (r.out.find ("\"label\":"), std::string::npos) << name << ": the good file is still classified";
   }
+}
+
+TEST_F (Apps, OutputPathsAreCheckedBeforeAnyWork)
+{
+  const std::string dir = freshDir ("bad_outputs");
+  const std::string nowhere = dir + "/no_such_folder/m.smh";
+  writeText (dir + "/a_file", "x");
+  // Training: the model and the summary path, before the dataset is described.
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"--dataset", dataset_, "--model", nowhere},
+           {"--dataset", dataset_, "--model", dir + "/m.smh", "--summary", dir + "/a_file/s.json"},
+           {"--dataset", dataset_, "--model", dir}})
+  {
+    const AppRun r = runApp (kTrain, args);
+    EXPECT_EQ (r.code, 2) << r.err;
+    EXPECT_EQ (lines (r.err), 1u) << r.err;
+    EXPECT_NE (r.err.find ("cannot be written"), std::string::npos) << r.err;
+    EXPECT_TRUE (r.out.empty ()) << "trained before refusing: " << r.out;
+  }
+  EXPECT_EQ (listDir (dir), std::set<std::string>{"a_file"});
+  // The generator: --out must be a folder (or creatable), --preview writable.
+  const AppRun s = runApp (kSynth, {"--out", dir + "/a_file", "--scans-per-category", "1"});
+  EXPECT_EQ (s.code, 2) << s.err;
+  EXPECT_NE (s.err.find ("not a folder"), std::string::npos) << s.err;
+  const AppRun p = runApp (kSynth, {"--out", dir + "/ds", "--scans-per-category", "1", "--preview", nowhere});
+  EXPECT_EQ (p.code, 2) << p.err;
+  EXPECT_NE (p.err.find ("--preview"), std::string::npos) << p.err;
+  EXPECT_EQ (listDir (dir), std::set<std::string>{"a_file"});
 }
 
 TEST_F (Apps, TrainingKilledDuringTheSaveKeepsThePreviousModel)
