@@ -72,8 +72,9 @@ computeFPFHFromNeighbourhoods (const pcl::PointCloud<pcl::PointXYZ>& cloud, cons
 } // namespace pcl
 
 #ifndef PCL_NO_PRECOMPILE
+#include <pcl_shape_motif/point_types.h>
+
 #include <pcl/impl/instantiate.hpp>
 
-PCL_INSTANTIATE (SegmentDescriptionEstimation,
-                 (pcl::PointXYZ) (pcl::PointXYZRGB) (pcl::PointXYZRGBA) (pcl::PointXYZRGBL) (pcl::PointNormal))
+PCL_INSTANTIATE (SegmentDescriptionEstimation, PCL_SHAPE_MOTIF_POINT_TYPES)
 #endif

@@ -346,7 +346,8 @@ canonicalizePatches (std::vector<pcl::Indices>& patches)
 } // namespace pcl
 
 #ifndef PCL_NO_PRECOMPILE
+#include <pcl_shape_motif/point_types.h>
+
 #include <pcl/impl/instantiate.hpp>
-PCL_INSTANTIATE_PRODUCT (OverSegmentation, ((pcl::PointXYZ) (pcl::PointXYZRGB) (pcl::PointXYZRGBA) (pcl::PointXYZRGBL) (
-                                               pcl::PointNormal)) ((pcl::Normal) (pcl::PointNormal)))
+PCL_INSTANTIATE_PRODUCT (OverSegmentation, (PCL_SHAPE_MOTIF_POINT_TYPES)(PCL_SHAPE_MOTIF_NORMAL_TYPES))
 #endif

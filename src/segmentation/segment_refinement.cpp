@@ -517,8 +517,8 @@ refineSegmentGraph (const pcl::PointCloud<pcl::Normal>& normals, const SegmentGr
 } // namespace pcl
 
 #ifndef PCL_NO_PRECOMPILE
+#include <pcl_shape_motif/point_types.h>
+
 #include <pcl/impl/instantiate.hpp>
-PCL_INSTANTIATE_PRODUCT (SegmentRefinement,
-                         ((pcl::PointXYZ) (pcl::PointXYZRGB) (pcl::PointXYZRGBA) (pcl::PointXYZRGBL) (
-                             pcl::PointNormal)) ((pcl::Normal) (pcl::PointNormal)))
+PCL_INSTANTIATE_PRODUCT (SegmentRefinement, (PCL_SHAPE_MOTIF_POINT_TYPES)(PCL_SHAPE_MOTIF_NORMAL_TYPES))
 #endif

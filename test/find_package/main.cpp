@@ -2,6 +2,9 @@
 // into 8 patches refine back into 2 segments.
 #include <pcl_shape_motif/segment_graph_builder.h>
 #include <pcl_shape_motif/segment_refinement.h>
+#include <pcl_shape_motif/shape_motif_hierarchy.h>
+
+#include <pcl/common/io.h>
 
 #include <cstdio>
 
@@ -36,5 +39,19 @@ main ()
   if (!refinement.refine (graph, refined))
     return 1;
   std::printf ("consumer: %zu patches -> %zu segments\n", graph.size (), refined.size ());
-  return refined.size () == 2 ? 0 : 1;
+  if (refined.size () != 2)
+    return 1;
+  // The point types of PCL users beyond PointXYZ link without PCL_NO_PRECOMPILE
+  // (explicitly instantiated): an untrained classifier refuses, it does not crash.
+  pcl::shape_motif::SegmentRefinement<pcl::PointXYZI> refinement_i;
+  pcl::shape_motif::ShapeMotifHierarchy<pcl::PointXYZI> smh_i;
+  pcl::shape_motif::ShapeMotifHierarchy<pcl::PointXYZRGBNormal> smh_rgbn;
+  pcl::PointCloud<pcl::PointXYZI>::Ptr cloud_i (new pcl::PointCloud<pcl::PointXYZI>);
+  pcl::copyPointCloud (*cloud, *cloud_i);
+  smh_i.setInputCloud (cloud_i);
+  pcl::shape_motif::ShapeMotifResult result;
+  if (smh_i.classify (result) || smh_rgbn.isTrained () || refinement_i.getClassName ().empty ())
+    return 1;
+  std::printf ("consumer: PointXYZI and PointXYZRGBNormal instantiations link\n");
+  return 0;
 }
