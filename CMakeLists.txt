@@ -101,3 +101,28 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pcl_shape_motifConf
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pcl_shape_motifConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/pcl_shape_motifConfigVersion.cmake
   DESTINATION ${PCL_SHAPE_MOTIF_CMAKE_DIR})
+
+# ---- pkg-config files, for users without CMake (pkg-config --cflags --libs pcl_shape_motif) ----
+# The core requires PCL's own .pc files (Debian's libpcl-dev ships them) and
+# links OpenMP, as the CMake target does; each component requires the core.
+set(PCL_SHAPE_MOTIF_PKGCONFIG_DIR ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+file(RELATIVE_PATH PC_RELATIVE_PREFIX "/prefix/${PCL_SHAPE_MOTIF_PKGCONFIG_DIR}" "/prefix")
+string(REGEX REPLACE "/$" "" PC_RELATIVE_PREFIX "${PC_RELATIVE_PREFIX}")
+foreach(pc core synthetic evaluation)
+  if(pc STREQUAL "core")
+    set(PC_NAME pcl_shape_motif)
+    set(PC_DESCRIPTION "Shape categorization of object point clouds by hierarchical shape motifs (PCL plugin)")
+    list(TRANSFORM PCL_SHAPE_MOTIF_PCL_COMPONENTS PREPEND "pcl_" OUTPUT_VARIABLE PC_REQUIRES)
+    list(JOIN PC_REQUIRES " " PC_REQUIRES)
+  else()
+    set(PC_NAME pcl_shape_motif_${pc})
+    set(PC_DESCRIPTION "pcl_shape_motif ${pc} component")
+    set(PC_REQUIRES "pcl_shape_motif = ${PROJECT_VERSION}")
+  endif()
+  configure_file(cmake/pcl_shape_motif.pc.in ${CMAKE_CURRENT_BINARY_DIR}/${PC_NAME}.pc @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/${PC_NAME}.pc DESTINATION ${PCL_SHAPE_MOTIF_PKGCONFIG_DIR})
+endforeach()
+
+# ---- documentation, licence and the example under share/doc/pcl_shape_motif ----
+install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY doc/ DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -11,6 +11,10 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/shape_motif_testing.cmake)
 
 shape_motif_add_gtest(test_common common/test_common.cpp)
 
+# README: at most 300 lines, its example the committed doc/examples/classify_object.
+add_test(NAME readme_example
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_readme.cmake)
+
 foreach(stage segmentation description dictionary motif classifier synthetic evaluation apps reliability)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
     add_subdirectory(${stage})

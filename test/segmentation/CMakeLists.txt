@@ -8,6 +8,8 @@ add_test(NAME find_package_consumer
   COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${PROJECT_BINARY_DIR}
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/test/find_package
+    -DEXAMPLE_DIR=${PROJECT_SOURCE_DIR}/doc/examples/classify_object
+    -DOBJECT=${PROJECT_SOURCE_DIR}/test/data/mosd_objects/box/learn8_2.pcd
     -DWORK_DIR=${PROJECT_BINARY_DIR}/find_package_consumer
     -P ${SHAPE_MOTIF_TESTING_DIR}/run_consumer_test.cmake)
 set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)

@@ -1,0 +1,20 @@
+# The README stays a user's page: at most 300 lines, and its example is the
+# committed, CI-built example, byte for byte (cmake -P, run by CTest).
+# Inputs: SOURCE_DIR (the project's root).
+file(READ "${SOURCE_DIR}/README.md" readme)
+string(REGEX MATCHALL "\n" newlines "${readme}")
+list(LENGTH newlines lines)
+if(lines GREATER 300)
+  message(FATAL_ERROR "README.md has ${lines} lines; at most 300 (the rest belongs in doc/)")
+endif()
+foreach(pair "CMakeLists.txt|cmake" "main.cpp|cpp")
+  string(REPLACE "|" ";" pair "${pair}")
+  list(GET pair 0 name)
+  list(GET pair 1 fence)
+  file(READ "${SOURCE_DIR}/doc/examples/classify_object/${name}" body)
+  string(FIND "${readme}" "```${fence}\n${body}```\n" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "README.md does not show doc/examples/classify_object/${name} whole, as a ```${fence} block")
+  endif()
+endforeach()
+message(STATUS "README.md: ${lines} lines, the example as committed")
