@@ -7,6 +7,9 @@ packages=(
   libpcl-dev libeigen3-dev libflann-dev
   libboost-dev libboost-graph-dev libboost-program-options-dev
   libgtest-dev
+  # the test that checks the motif graphs' canonical form against nauty's
+  # canonical labelling (test/motif/test_canonical_form_nauty.cpp)
+  libnauty2-dev pkg-config
   zlib1g-dev
   nlohmann-json3-dev
   # CI's format check (.clang-format, clang-format-14 --dry-run -Werror)
