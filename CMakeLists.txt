@@ -77,7 +77,10 @@ if(DOXYGEN_FOUND)
   set(DOXYGEN_EXCLUDE_PATTERNS */impl/*)
   set(DOXYGEN_MACRO_EXPANSION YES)
   set(DOXYGEN_PREDEFINED PCL_SHAPE_MOTIF_EXPORT=)
-  doxygen_add_docs(doc ${PROJECT_SOURCE_DIR}/include/pcl_shape_motif ${CMAKE_CURRENT_BINARY_DIR}/include/pcl_shape_motif
+  # The main page and the usage page come from doc/.
+  set(DOXYGEN_USE_MDFILE_AS_MAINPAGE ${PROJECT_SOURCE_DIR}/doc/mainpage.md)
+  doxygen_add_docs(doc ${PROJECT_SOURCE_DIR}/doc/mainpage.md ${PROJECT_SOURCE_DIR}/doc/usage.md
+    ${PROJECT_SOURCE_DIR}/include/pcl_shape_motif ${CMAKE_CURRENT_BINARY_DIR}/include/pcl_shape_motif
     COMMENT "API documentation of the public headers (build/doc/html)")
 endif()
 
