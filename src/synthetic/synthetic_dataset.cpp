@@ -203,92 +203,103 @@ pcdBinaryBytes (const pcl::PointCloud<pcl::PointXYZ>& cloud)
   return out;
 }
 
-SyntheticDatasetStatus
-writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, SyntheticDatasetSummary* summary,
-                       const std::function<bool (std::size_t, std::size_t)>& progress)
+namespace
 {
-  error.clear ();
-  if (summary)
-    *summary = SyntheticDatasetSummary ();
-  // ---- validate everything before touching the disk ----
+/// Checks the output folder's name, the counts and the categories (the first checks, in this order).
+bool
+checkCounts (const SyntheticDatasetOptions& opt, std::string& error)
+{
   if (opt.output_dir.empty ())
   {
     error = "no output folder given";
-    return SyntheticDatasetStatus::BAD_INPUT;
+    return false;
   }
   if (opt.unknown_per_kind < 0 || opt.unknown_per_kind > 100000)
   {
     error = "the number of unknown candidates per kind must be in [0, 100000] (got " +
             std::to_string (opt.unknown_per_kind) + ")";
-    return SyntheticDatasetStatus::BAD_INPUT;
+    return false;
   }
   if (opt.unknown_per_kind > 0 && !opt.preview_png.empty ())
   {
     error = "no preview is drawn for unknown candidates";
-    return SyntheticDatasetStatus::BAD_INPUT;
+    return false;
   }
   if (opt.scans_per_category < 1)
   {
     error = "the number of scans per category must be at least 1 (got " + std::to_string (opt.scans_per_category) + ")";
-    return SyntheticDatasetStatus::BAD_INPUT;
+    return false;
   }
   if (opt.instances_per_category < 1)
   {
     error = "the number of instances per category must be at least 1 (got " +
             std::to_string (opt.instances_per_category) + ")";
-    return SyntheticDatasetStatus::BAD_INPUT;
+    return false;
   }
   if (opt.categories.empty ())
   {
     error = "no categories given";
-    return SyntheticDatasetStatus::BAD_INPUT;
+    return false;
   }
   for (std::size_t i = 0; i < opt.categories.size (); ++i)
   {
     if (static_cast<std::size_t> (opt.categories[i]) >= kNumShapeCategories)
     {
       error = "invalid category";
-      return SyntheticDatasetStatus::BAD_INPUT;
+      return false;
     }
     for (std::size_t j = 0; j < i; ++j)
       if (opt.categories[j] == opt.categories[i])
       {
         error = "category '" + shapeCategoryName (opt.categories[i]) + "' is given twice";
-        return SyntheticDatasetStatus::BAD_INPUT;
+        return false;
       }
   }
+  return true;
+}
+
+/// Checks the occlusion, border cut, camera ranges and noise settings (after the counts).
+bool
+checkRanges (const SyntheticDatasetOptions& opt, std::string& error)
+{
   if (!(opt.occlusion >= 0.0 && opt.occlusion <= 0.9))
   {
     error = "the occlusion must be in [0, 0.9] (got " + std::to_string (opt.occlusion) + ")";
-    return SyntheticDatasetStatus::BAD_INPUT;
+    return false;
   }
   if (!(opt.border_cut >= 0.0 && opt.border_cut <= 0.9))
   {
     error = "the border cut must be in [0, 0.9] (got " + std::to_string (opt.border_cut) + ")";
-    return SyntheticDatasetStatus::BAD_INPUT;
+    return false;
   }
   if (!(opt.min_distance > 0.0 && opt.max_distance >= opt.min_distance && opt.max_distance <= 20.0))
   {
     error = "the camera distance range must satisfy 0 < min <= max <= 20 m";
-    return SyntheticDatasetStatus::BAD_INPUT;
+    return false;
   }
   if (!(opt.min_elevation > 0.0 && opt.max_elevation >= opt.min_elevation && opt.max_elevation < 1.5707963267948966))
   {
     error = "the camera elevation range must satisfy 0 < min <= max < 90 deg";
-    return SyntheticDatasetStatus::BAD_INPUT;
+    return false;
   }
   if (!(opt.noise.correlation_pixels >= 0.0 && opt.noise.correlation_pixels <= 20.0) ||
       !(opt.noise.white_fraction >= 0.0 && opt.noise.white_fraction <= 1.0))
   {
     error = "the noise correlation must be in [0, 20] px and its white fraction in [0, 1]";
-    return SyntheticDatasetStatus::BAD_INPUT;
+    return false;
   }
+  return true;
+}
+
+/// The depth sensors named by the options ("kinect_v1" with the options' noise model).
+bool
+resolveSensors (const SyntheticDatasetOptions& opt, std::vector<DepthSensor>& sensors, std::string& error)
+{
   if (opt.sensors.empty ())
   {
     error = "no depth sensor given";
-    return SyntheticDatasetStatus::BAD_INPUT;
+    return false;
   }
-  std::vector<DepthSensor> sensors;
   for (const std::string& name : opt.sensors)
   {
     DepthSensor s;
@@ -298,53 +309,84 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
       for (const DepthSensor& known : allDepthSensors ())
         error += " " + known.name;
       error += ")";
-      return SyntheticDatasetStatus::BAD_INPUT;
+      return false;
     }
     if (name == "kinect_v1")
       s.noise = opt.noise;
     sensors.push_back (s);
   }
+  return true;
+}
+
+/// Every check of the options that needs no disk, in the order their errors are reported.
+bool
+checkOptions (const SyntheticDatasetOptions& opt, std::vector<DepthSensor>& sensors, std::string& error)
+{
+  if (!checkCounts (opt, error) || !checkRanges (opt, error) || !resolveSensors (opt, sensors, error))
+    return false;
   if (opt.threads < 0)
   {
     error = "the number of threads must not be negative";
-    return SyntheticDatasetStatus::BAD_INPUT;
+    return false;
   }
+  return true;
+}
+
+/// The output folder, absolute and normalized (no trailing slash); false if it names no folder.
+bool
+resolveOutputFolder (const std::string& dir, fs::path& out, std::string& error)
+{
   std::error_code ec;
-  fs::path out = fs::absolute (fs::path (opt.output_dir), ec).lexically_normal ();
+  out = fs::absolute (fs::path (dir), ec).lexically_normal ();
   if (out.filename ().empty ())
     out = out.parent_path ();
   if (ec || out.filename ().empty () || out == out.root_path ())
   {
-    error = "invalid output folder '" + opt.output_dir + "'";
-    return SyntheticDatasetStatus::BAD_INPUT;
+    error = "invalid output folder '" + dir + "'";
+    return false;
   }
-  if (!opt.preview_png.empty ())
+  return true;
+}
+
+/// The preview's folder exists and may be written (no preview: nothing to check).
+bool
+checkPreviewFolder (const std::string& preview_png, std::string& error)
+{
+  if (preview_png.empty ())
+    return true;
+  std::error_code ec;
+  const fs::path pp = fs::absolute (fs::path (preview_png), ec).parent_path ();
+  if (ec || !fs::is_directory (pp, ec))
   {
-    const fs::path pp = fs::absolute (fs::path (opt.preview_png), ec).parent_path ();
-    if (ec || !fs::is_directory (pp, ec))
-    {
-      error = "the folder of the preview file '" + opt.preview_png + "' does not exist";
-      return SyntheticDatasetStatus::BAD_INPUT;
-    }
-    if (::access (pp.c_str (), W_OK) != 0)
-    {
-      error = "cannot write the preview file into '" + pp.string () + "': " + std::strerror (errno);
-      return SyntheticDatasetStatus::BAD_INPUT;
-    }
+    error = "the folder of the preview file '" + preview_png + "' does not exist";
+    return false;
   }
+  if (::access (pp.c_str (), W_OK) != 0)
+  {
+    error = "cannot write the preview file into '" + pp.string () + "': " + std::strerror (errno);
+    return false;
+  }
+  return true;
+}
+
+/// The output folder may be replaced (missing, empty or a dataset) and its parent exists (created if need be).
+bool
+prepareOutputFolder (const fs::path& out, std::string& error)
+{
+  std::error_code ec;
   const bool exists = fs::exists (fs::symlink_status (out, ec));
   if (exists)
   {
     if (!fs::is_directory (out, ec))
     {
       error = "'" + out.string () + "' exists and is not a folder";
-      return SyntheticDatasetStatus::BAD_INPUT;
+      return false;
     }
     if (!folderIsEmpty (out) && !isSyntheticDataset (out.string ()))
     {
       error = "refusing to overwrite '" + out.string () + "': it is not empty and not a synthetic dataset (no " +
               kSyntheticManifestName + ")";
-      return SyntheticDatasetStatus::BAD_INPUT;
+      return false;
     }
   }
   const fs::path parent = out.parent_path ();
@@ -354,27 +396,57 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
     if (ec)
     {
       error = "cannot create the folder '" + parent.string () + "': " + ec.message ();
-      return SyntheticDatasetStatus::BAD_INPUT;
+      return false;
     }
   }
-  TempFolder tmp;
-  {
-    std::string tmpl = (parent / ("." + out.filename ().string () + ".synth-tmp-XXXXXX")).string ();
-    if (!::mkdtemp (&tmpl[0]))
-    {
-      error = "cannot write into '" + parent.string () + "': " + std::strerror (errno);
-      return SyntheticDatasetStatus::BAD_INPUT;
-    }
-    tmp.path = tmpl;
-  }
-  const bool unknowns = opt.unknown_per_kind > 0;
-  std::vector<std::string> names;
+  return true;
+}
+
+/// The folders of a dataset, its scan counts, and what each scan leaves for the index, summary and preview.
+struct DatasetPlan
+{
+  explicit DatasetPlan (const SyntheticDatasetOptions& opt);
+  bool unknowns;                          // unknown candidates instead of category scans
+  std::vector<std::string> names;         // one folder per category (or unknown kind)
+  std::size_t per, total;                 // scans per folder, scans in all
+  bool want_preview;                      // a contact sheet is drawn
+  int thumb;                              // side of a thumbnail (px)
+  std::vector<std::string> rows;          // the index row of every scan
+  std::vector<std::size_t> counts;        // the points of every scan
+  std::vector<internal::RgbImage> thumbs; // every scan's thumbnail, with a preview
+};
+
+DatasetPlan::DatasetPlan (const SyntheticDatasetOptions& opt) : unknowns (opt.unknown_per_kind > 0)
+{
   if (unknowns)
     for (const UnknownKind k : allUnknownKinds ())
       names.push_back (unknownKindName (k));
   else
     for (const ShapeCategory c : opt.categories)
       names.push_back (shapeCategoryName (c));
+  per = static_cast<std::size_t> (unknowns ? opt.unknown_per_kind : opt.scans_per_category);
+  total = names.size () * per;
+  rows.resize (total);
+  counts.assign (total, 0);
+  want_preview = !opt.preview_png.empty ();
+  thumb = per > 20 ? 64 : 96;
+  if (want_preview)
+    thumbs.assign (total, internal::RgbImage (0, 0));
+}
+
+/// The hidden temporary folder beside \a out, with one empty folder per name in it.
+SyntheticDatasetStatus
+makeTempFolder (const fs::path& out, const std::vector<std::string>& names, TempFolder& tmp, std::string& error)
+{
+  const fs::path parent = out.parent_path ();
+  std::string tmpl = (parent / ("." + out.filename ().string () + ".synth-tmp-XXXXXX")).string ();
+  if (!::mkdtemp (&tmpl[0]))
+  {
+    error = "cannot write into '" + parent.string () + "': " + std::strerror (errno);
+    return SyntheticDatasetStatus::BAD_INPUT;
+  }
+  tmp.path = tmpl;
+  std::error_code ec;
   for (const std::string& name : names)
   {
     fs::create_directory (tmp.path / name, ec);
@@ -384,11 +456,38 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
       return SyntheticDatasetStatus::FAILURE;
     }
   }
+  return SyntheticDatasetStatus::OK;
+}
 
-  // ---- generate, in parallel over scans ----
-  // One generator per sensor; with several, each scan's sensor is drawn from
-  // its own stream, so the other draws of a scan do not depend on it.
-  std::vector<SyntheticScanGenerator> gens (sensors.size ());
+/// Generates the scans and writes them into the temporary folder, in parallel over scans.
+struct ScanWriter
+{
+  ScanWriter (const SyntheticDatasetOptions& opt, const std::vector<DepthSensor>& sensors, const fs::path& dir,
+              DatasetPlan& plan);
+  /// Every scan; on a failure or cancellation the error and FAILURE.
+  SyntheticDatasetStatus
+  run (const std::function<bool (std::size_t, std::size_t)>& progress, std::string& error);
+  /// The sensor of a scan: with several, drawn from the scan's own stream, so its other draws do not depend on it.
+  std::size_t
+  sensorOf (const SyntheticScanId& id) const;
+  /// Unknown candidate k (kind k / per, instance k % per); \a err set on a failure.
+  void
+  writeUnknown (std::size_t k, std::string& err);
+  /// Category scan k (category k / per, scan k % per); \a err set on a failure.
+  void
+  writeScan (std::size_t k, std::string& err);
+
+  const SyntheticDatasetOptions& opt;
+  const std::vector<DepthSensor>& sensors;
+  const fs::path& dir;
+  DatasetPlan& plan;
+  std::vector<SyntheticScanGenerator> gens; // one per sensor
+};
+
+ScanWriter::ScanWriter (const SyntheticDatasetOptions& opt, const std::vector<DepthSensor>& sensors,
+                        const fs::path& dir, DatasetPlan& plan)
+    : opt (opt), sensors (sensors), dir (dir), plan (plan), gens (sensors.size ())
+{
   for (std::size_t i = 0; i < sensors.size (); ++i)
   {
     gens[i].setSeed (opt.seed);
@@ -399,25 +498,67 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
     gens[i].setIntrinsics (sensors[i].intrinsics);
     gens[i].setNoiseModel (sensors[i].noise);
   }
-  auto sensorOf = [&] (const SyntheticScanId& id) -> std::size_t {
-    if (sensors.size () == 1)
-      return 0;
-    constexpr std::uint64_t kSensorStream = 5;
-    internal::Random rng (
-        internal::hashIds ({opt.seed, kSensorStream, static_cast<std::uint64_t> (id.category),
-                            static_cast<std::uint64_t> (id.instance), static_cast<std::uint64_t> (id.view)}));
-    return static_cast<std::size_t> (rng.index (static_cast<int> (sensors.size ())));
-  };
-  const std::size_t n_cat = names.size (),
-                    per = static_cast<std::size_t> (unknowns ? opt.unknown_per_kind : opt.scans_per_category);
-  const std::size_t total = n_cat * per;
-  std::vector<std::string> rows (total);
-  std::vector<std::size_t> counts (total, 0);
-  const bool want_preview = !opt.preview_png.empty ();
-  const int thumb = per > 20 ? 64 : 96;
-  std::vector<internal::RgbImage> thumbs;
-  if (want_preview)
-    thumbs.assign (total, internal::RgbImage (0, 0));
+}
+
+std::size_t
+ScanWriter::sensorOf (const SyntheticScanId& id) const
+{
+  if (sensors.size () == 1)
+    return 0;
+  constexpr std::uint64_t kSensorStream = 5;
+  internal::Random rng (
+      internal::hashIds ({opt.seed, kSensorStream, static_cast<std::uint64_t> (id.category),
+                          static_cast<std::uint64_t> (id.instance), static_cast<std::uint64_t> (id.view)}));
+  return static_cast<std::size_t> (rng.index (static_cast<int> (sensors.size ())));
+}
+
+void
+ScanWriter::writeUnknown (std::size_t k, std::string& err)
+{
+  const std::size_t per = plan.per;
+  const UnknownKind kind = allUnknownKinds ()[k / per];
+  const int inst = static_cast<int> (k % per);
+  char file[96];
+  std::snprintf (file, sizeof (file), "%s/%s_%03d.pcd", plan.names[k / per].c_str (), plan.names[k / per].c_str (),
+                 inst);
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::string what;
+  if (!gens[0].generateUnknown (kind, inst, cloud, &what))
+    err = std::string ("cannot generate ") + file;
+  else if (writePlain (dir / file, pcdBinaryBytes (cloud), err))
+  {
+    plan.rows[k] = std::string (file) + "," + unknownKindName (kind) + "," + std::to_string (inst) + "," +
+                   std::to_string (cloud.size ()) + "," + sensors[0].name + ",\"" + what + "\"\n";
+    plan.counts[k] = cloud.size ();
+  }
+}
+
+void
+ScanWriter::writeScan (std::size_t k, std::string& err)
+{
+  const ShapeCategory cat = opt.categories[k / plan.per];
+  const SyntheticScanId id = syntheticScanId (cat, static_cast<int> (k % plan.per), opt.instances_per_category);
+  SyntheticScan scan;
+  const std::size_t sensor = sensorOf (id);
+  if (!gens[sensor].generate (id, scan))
+  {
+    err = "cannot generate " + syntheticScanPath (id);
+    return;
+  }
+  const std::string rel = syntheticScanPath (id);
+  if (writePlain (dir / rel, pcdBinaryBytes (*scan.cloud), err))
+  {
+    plan.rows[k] = formatRow (rel, scan, sensors[sensor].name);
+    plan.counts[k] = scan.cloud->size ();
+    if (plan.want_preview)
+      plan.thumbs[k] = thumbnail (scan, plan.thumb);
+  }
+}
+
+SyntheticDatasetStatus
+ScanWriter::run (const std::function<bool (std::size_t, std::size_t)>& progress, std::string& error)
+{
+  const std::size_t total = plan.total;
   std::atomic<bool> failed (false), cancelled (false);
   std::string first_error;
   std::size_t done = 0;
@@ -431,45 +572,10 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
     std::string err;
     try
     {
-      if (unknowns)
-      {
-        const UnknownKind kind = allUnknownKinds ()[static_cast<std::size_t> (k) / per];
-        const int inst = static_cast<int> (static_cast<std::size_t> (k) % per);
-        char file[96];
-        std::snprintf (file, sizeof (file), "%s/%s_%03d.pcd", names[static_cast<std::size_t> (k) / per].c_str (),
-                       names[static_cast<std::size_t> (k) / per].c_str (), inst);
-        pcl::PointCloud<pcl::PointXYZ> cloud;
-        std::string what;
-        if (!gens[0].generateUnknown (kind, inst, cloud, &what))
-          err = std::string ("cannot generate ") + file;
-        else if (writePlain (tmp.path / file, pcdBinaryBytes (cloud), err))
-        {
-          rows[k] = std::string (file) + "," + unknownKindName (kind) + "," + std::to_string (inst) + "," +
-                    std::to_string (cloud.size ()) + "," + sensors[0].name + ",\"" + what + "\"\n";
-          counts[k] = cloud.size ();
-        }
-      }
+      if (plan.unknowns)
+        writeUnknown (static_cast<std::size_t> (k), err);
       else
-      {
-        const ShapeCategory cat = opt.categories[static_cast<std::size_t> (k) / per];
-        const SyntheticScanId id =
-            syntheticScanId (cat, static_cast<int> (static_cast<std::size_t> (k) % per), opt.instances_per_category);
-        SyntheticScan scan;
-        const std::size_t sensor = sensorOf (id);
-        if (!gens[sensor].generate (id, scan))
-          err = "cannot generate " + syntheticScanPath (id);
-        else
-        {
-          const std::string rel = syntheticScanPath (id);
-          if (writePlain (tmp.path / rel, pcdBinaryBytes (*scan.cloud), err))
-          {
-            rows[k] = formatRow (rel, scan, sensors[sensor].name);
-            counts[k] = scan.cloud->size ();
-            if (want_preview)
-              thumbs[k] = thumbnail (scan, thumb);
-          }
-        }
-      }
+        writeScan (static_cast<std::size_t> (k), err);
     }
     catch (const std::exception& e)
     {
@@ -497,12 +603,24 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
     error = "cancelled";
     return SyntheticDatasetStatus::FAILURE;
   }
+  return SyntheticDatasetStatus::OK;
+}
 
-  // ---- index, manifest, then commit by rename ----
-  std::string index = unknowns ? std::string ("file,kind,instance,points,sensor,description\n")
-                               : std::string (kSyntheticIndexHeader) + "\n";
-  for (const std::string& r : rows)
+/// index.csv: the header, then the scans' rows in scan order.
+std::string
+indexText (const DatasetPlan& plan)
+{
+  std::string index = plan.unknowns ? std::string ("file,kind,instance,points,sensor,description\n")
+                                    : std::string (kSyntheticIndexHeader) + "\n";
+  for (const std::string& r : plan.rows)
     index += r;
+  return index;
+}
+
+/// The manifest: what was generated, with which settings, cameras and noise models.
+std::string
+manifestText (const SyntheticDatasetOptions& opt, const DatasetPlan& plan, const std::vector<DepthSensor>& sensors)
+{
   std::ostringstream manifest;
   manifest << kManifestFirstLine << "\n"
            << "generator=shape_motif_synth\n"
@@ -511,10 +629,10 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
            << "instances_per_category=" << opt.instances_per_category << "\n"
            << "occlusion=" << opt.occlusion << "\n"
            << (opt.border_cut > 0.0 ? "border_cut=" + std::to_string (opt.border_cut) + "\n" : std::string ())
-           << (unknowns ? "unknown_per_kind=" + std::to_string (opt.unknown_per_kind) + "\nunknown_kinds="
-                        : "categories=");
-  for (std::size_t i = 0; i < n_cat; ++i)
-    manifest << (i ? "," : "") << names[i];
+           << (plan.unknowns ? "unknown_per_kind=" + std::to_string (opt.unknown_per_kind) + "\nunknown_kinds="
+                             : "categories=");
+  for (std::size_t i = 0; i < plan.names.size (); ++i)
+    manifest << (i ? "," : "") << plan.names[i];
   manifest << "\n";
   for (const DepthSensor& sensor : sensors)
   {
@@ -530,15 +648,15 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
   manifest << "distance=" << opt.min_distance << "," << opt.max_distance << " elevation_rad=" << opt.min_elevation
            << "," << opt.max_elevation << "\n"
            << "scan_naming=scan s shows instance s % instances_per_category from view s / instances_per_category\n";
-  std::string werr;
-  if (!writeFileAtomic ((tmp.path / "index.csv").string (), index, &werr) ||
-      !writeFileAtomic ((tmp.path / kSyntheticManifestName).string (), manifest.str (), &werr))
-  {
-    error = werr;
-    return SyntheticDatasetStatus::FAILURE;
-  }
-  syncFolder (tmp.path);
+  return manifest.str ();
+}
 
+/// Renames the finished temporary folder onto \a out, swapping out a previous dataset there.
+SyntheticDatasetStatus
+commitDataset (TempFolder& tmp, const fs::path& out, std::string& error)
+{
+  const fs::path parent = out.parent_path ();
+  std::error_code ec;
   if (fs::exists (fs::symlink_status (out, ec)) && !folderIsEmpty (out))
   {
     if (!isSyntheticDataset (out.string ()))
@@ -570,46 +688,104 @@ writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, S
   {
     tmp.keep = true;
   }
-  syncFolder (parent);
+  return SyntheticDatasetStatus::OK;
+}
 
-  if (summary)
+/// The visible-point counts per folder, for the caller.
+void
+fillSummary (const SyntheticDatasetOptions& opt, const DatasetPlan& plan, SyntheticDatasetSummary& summary)
+{
+  summary.categories = plan.unknowns ? std::vector<ShapeCategory> () : opt.categories;
+  summary.names = plan.names;
+  summary.points.assign (plan.names.size (), {});
+  for (std::size_t k = 0; k < plan.total; ++k)
+    summary.points[k / plan.per].push_back (plan.counts[k]);
+  summary.scans = plan.total;
+}
+
+/// The preview contact sheet: rows = categories, columns = scans.
+internal::RgbImage
+contactSheet (const std::vector<ShapeCategory>& categories, const DatasetPlan& plan)
+{
+  const int thumb = plan.thumb;
+  const std::size_t per = plan.per, n_cat = plan.names.size ();
+  const int gap = 2, label = 8 * 6 * 2 + 8;
+  internal::RgbImage sheet (label + static_cast<int> (per) * (thumb + gap) + gap,
+                            static_cast<int> (n_cat) * (thumb + gap) + gap, 10, 10, 14);
+  for (std::size_t c = 0; c < n_cat; ++c)
   {
-    summary->categories = unknowns ? std::vector<ShapeCategory> () : opt.categories;
-    summary->names = names;
-    summary->points.assign (n_cat, {});
-    for (std::size_t k = 0; k < total; ++k)
-      summary->points[k / per].push_back (counts[k]);
-    summary->scans = total;
+    const int y0 = gap + static_cast<int> (c) * (thumb + gap);
+    sheet.drawText (6, y0 + thumb / 2 - 7, shapeCategoryName (categories[c]), 2, 230, 230, 230);
+    for (std::size_t s = 0; s < per; ++s)
+    {
+      const internal::RgbImage& t = plan.thumbs[c * per + s];
+      const int x0 = label + gap + static_cast<int> (s) * (thumb + gap);
+      for (int y = 0; y < t.height; ++y)
+        std::memcpy (&sheet.data[(static_cast<std::size_t> (y0 + y) * sheet.width + x0) * 3],
+                     &t.data[static_cast<std::size_t> (y) * t.width * 3], static_cast<std::size_t> (t.width) * 3);
+    }
   }
+  return sheet;
+}
 
-  // ---- preview contact sheet: rows = categories, columns = scans ----
-  if (want_preview)
+/// Encodes and writes the contact sheet (the dataset is already in place).
+SyntheticDatasetStatus
+writePreview (const SyntheticDatasetOptions& opt, const DatasetPlan& plan, std::string& error)
+{
+  std::string werr;
+  const std::string png = internal::encodePng (contactSheet (opt.categories, plan));
+  if (png.empty () || !writeFileAtomic (opt.preview_png, png, &werr))
   {
-    const int gap = 2, label = 8 * 6 * 2 + 8;
-    internal::RgbImage sheet (label + static_cast<int> (per) * (thumb + gap) + gap,
-                              static_cast<int> (n_cat) * (thumb + gap) + gap, 10, 10, 14);
-    for (std::size_t c = 0; c < n_cat; ++c)
-    {
-      const int y0 = gap + static_cast<int> (c) * (thumb + gap);
-      sheet.drawText (6, y0 + thumb / 2 - 7, shapeCategoryName (opt.categories[c]), 2, 230, 230, 230);
-      for (std::size_t s = 0; s < per; ++s)
-      {
-        const internal::RgbImage& t = thumbs[c * per + s];
-        const int x0 = label + gap + static_cast<int> (s) * (thumb + gap);
-        for (int y = 0; y < t.height; ++y)
-          std::memcpy (&sheet.data[(static_cast<std::size_t> (y0 + y) * sheet.width + x0) * 3],
-                       &t.data[static_cast<std::size_t> (y) * t.width * 3], static_cast<std::size_t> (t.width) * 3);
-      }
-    }
-    const std::string png = internal::encodePng (sheet);
-    if (png.empty () || !writeFileAtomic (opt.preview_png, png, &werr))
-    {
-      error = "the dataset was written, but not the preview: " +
-              (png.empty () ? std::string ("PNG encoding failed") : werr);
-      return SyntheticDatasetStatus::FAILURE;
-    }
+    error =
+        "the dataset was written, but not the preview: " + (png.empty () ? std::string ("PNG encoding failed") : werr);
+    return SyntheticDatasetStatus::FAILURE;
   }
   return SyntheticDatasetStatus::OK;
+}
+} // namespace
+
+SyntheticDatasetStatus
+writeSyntheticDataset (const SyntheticDatasetOptions& opt, std::string& error, SyntheticDatasetSummary* summary,
+                       const std::function<bool (std::size_t, std::size_t)>& progress)
+{
+  error.clear ();
+  if (summary)
+    *summary = SyntheticDatasetSummary ();
+  // ---- validate everything before touching the disk ----
+  std::vector<DepthSensor> sensors;
+  fs::path out;
+  if (!checkOptions (opt, sensors, error) || !resolveOutputFolder (opt.output_dir, out, error) ||
+      !checkPreviewFolder (opt.preview_png, error) || !prepareOutputFolder (out, error))
+    return SyntheticDatasetStatus::BAD_INPUT;
+  DatasetPlan plan (opt);
+  TempFolder tmp;
+  SyntheticDatasetStatus status = makeTempFolder (out, plan.names, tmp, error);
+  if (status != SyntheticDatasetStatus::OK)
+    return status;
+
+  // ---- generate, in parallel over scans ----
+  // One generator per sensor; with several, each scan's sensor is drawn from
+  // its own stream, so the other draws of a scan do not depend on it.
+  status = ScanWriter (opt, sensors, tmp.path, plan).run (progress, error);
+  if (status != SyntheticDatasetStatus::OK)
+    return status;
+
+  // ---- index, manifest, then commit by rename ----
+  std::string werr;
+  if (!writeFileAtomic ((tmp.path / "index.csv").string (), indexText (plan), &werr) ||
+      !writeFileAtomic ((tmp.path / kSyntheticManifestName).string (), manifestText (opt, plan, sensors), &werr))
+  {
+    error = werr;
+    return SyntheticDatasetStatus::FAILURE;
+  }
+  syncFolder (tmp.path);
+  status = commitDataset (tmp, out, error);
+  if (status != SyntheticDatasetStatus::OK)
+    return status;
+  syncFolder (out.parent_path ());
+  if (summary)
+    fillSummary (opt, plan, *summary);
+  return plan.want_preview ? writePreview (opt, plan, error) : SyntheticDatasetStatus::OK;
 }
 
 } // namespace shape_motif
