@@ -117,6 +117,174 @@ struct InstanceShape
   Vec3 body_radii = Vec3::Zero ();
 };
 
+/// The description of an instance, written by the draw of its category.
+using Description = char[256];
+
+/// A ball: half small ones, half large ones.
+void
+drawBall (Random& rng, InstanceShape& s, Description& text)
+{
+  // Half small balls (golf, tennis, toy balls: r 2-4.5 cm), half large ones
+  // (up to footballs and basketballs, r 11-12 cm, and a bit beyond).
+  const bool small = rng.chance (0.5);
+  s.radius = small ? rng.logUniform (0.02, 0.045) : rng.logUniform (0.045, 0.15);
+  s.info.radius = s.radius;
+  std::snprintf (text, sizeof text, "ball r=%.3f", s.radius);
+}
+
+/// A can: size, bulge, rim, open top, lying, then the slip-over lid (drawn last).
+void
+drawCan (Random& rng, InstanceShape& s, Description& text)
+{
+  // From tuna cans (r 3 cm) to paint pails and cooking pots (r 15 cm).
+  s.radius = rng.logUniform (0.03, 0.15);
+  // Squat (cookie tins, tuna) to tall (chips) cans: height over diameter
+  // 0.25 .. 2.8, and at most 40 cm tall. The aspect is drawn within what
+  // the height limit allows (a clamp would pile wide cans up at 40 cm:
+  // bins, where wide cans are mostly pots, pails and tins).
+  const double max_aspect = std::max (0.25, std::min (2.8, 0.40 / (2.0 * s.radius)));
+  s.height = std::clamp (2.0 * s.radius * rng.logUniform (0.25, max_aspect), 0.03, 0.40);
+  s.bulge = rng.chance (0.35) ? rng.uniform (0.02, 0.06) : 0.0; // barrels
+  if (rng.chance (0.7))
+  {
+    s.lip = rng.uniform (0.001, 0.003);
+    s.lip_height = rng.uniform (0.003, 0.006);
+    s.recess = rng.uniform (0.002, 0.006);
+    s.rim_width = rng.uniform (0.002, 0.005);
+  }
+  // Open containers (pots, pails, cups) show their inside; closed cans
+  // also lie on their side.
+  s.open_top = rng.chance (0.3);
+  s.wall = rng.uniform (0.002, 0.006);
+  s.floor_height = rng.uniform (0.004, 0.012);
+  s.lying = rng.chance (0.25) && !s.open_top && s.radius < 0.06;
+  // Slip-over lids (cookie tins, pots, paint pails), as on boxes: a lid a
+  // little wider than the body over its top. Drawn last, so that the other
+  // parameters of an instance do not depend on it.
+  if (rng.chance (0.35) && !s.open_top)
+  {
+    s.lid_overhang = rng.uniform (0.002, 0.008);
+    s.lid_height = std::max (0.008, s.height * rng.uniform (0.1, 0.3));
+  }
+  s.info.radius = s.radius * (1.0 + s.bulge * 2.0 / kPi);
+  std::snprintf (text, sizeof text, "can r=%.3f h=%.3f bulge=%.3f lip=%.4f lid=%.3f%s%s", s.radius, s.height, s.bulge,
+                 s.lip, s.lid_height, s.open_top ? " open" : "", s.lying ? " lying" : "");
+}
+
+/// A box: flat or not, with a lid or not.
+void
+drawBox (Random& rng, InstanceShape& s, Description& text)
+{
+  if (rng.chance (0.3))
+  {
+    // Flat boxes (pizza boxes, books): the hard pair with plates.
+    s.box_half = 0.5 * Vec3 (rng.uniform (0.12, 0.40), rng.uniform (0.10, 0.32), rng.uniform (0.015, 0.05));
+  }
+  else
+  {
+    s.box_half = 0.5 * Vec3 (rng.logUniform (0.05, 0.35), rng.logUniform (0.05, 0.30), rng.logUniform (0.05, 0.30));
+  }
+  if (rng.chance (0.35))
+  {
+    s.lid_overhang = rng.uniform (0.002, 0.004);
+    s.lid_height = std::max (0.008, 2.0 * s.box_half.z () * rng.uniform (0.15, 0.3));
+  }
+  std::snprintf (text, sizeof text, "box %.3fx%.3fx%.3f lid=%.3f", 2 * s.box_half.x (), 2 * s.box_half.y (),
+                 2 * s.box_half.z (), s.lid_height);
+}
+
+/// A plate (a quarter of them deep): radius, height, thickness, well.
+void
+drawPlate (Random& rng, InstanceShape& s, Description& text)
+{
+  s.radius = rng.uniform (0.08, 0.16);
+  s.height = rng.chance (0.25) ? rng.uniform (0.03, 0.05) : rng.uniform (0.012, 0.03);
+  s.thickness = rng.uniform (0.003, 0.006);
+  s.well_radius = s.radius * rng.uniform (0.5, 0.75);
+  s.info.radius = s.radius;
+  std::snprintf (text, sizeof text, "plate r=%.3f h=%.3f well=%.3f", s.radius, s.height, s.well_radius);
+}
+
+/// An amphora: the knots of its profile (foot, belly, shoulder, neck, lip), then its handles.
+void
+drawAmphora (Random& rng, InstanceShape& s, Description& text)
+{
+  const double H = rng.uniform (0.15, 0.45);
+  const double rb = H * rng.uniform (0.2, 0.34);
+  const double zb = H * rng.uniform (0.3, 0.5);
+  const double rf = rb * rng.uniform (0.35, 0.6);
+  const double rn = rb * rng.uniform (0.25, 0.45);
+  const double zn = H * rng.uniform (0.72, 0.85);
+  const double zs = zb + (zn - zb) * rng.uniform (0.45, 0.65);
+  const double rs = rn + (rb - rn) * rng.uniform (0.35, 0.65);
+  s.height = H;
+  s.radius = rb;
+  s.lip_radius = rn * rng.uniform (1.1, 1.5);
+  s.knot_z = {0.0, 0.06 * H, zb, zs, zn, 0.97 * H, H};
+  s.knot_r = {rf, rf * 0.9, rb, rs, rn, rn * 1.04, s.lip_radius};
+  s.mouth_depth = std::min (0.06, 0.3 * H);
+  s.info.handles = rng.chance (0.5) ? 2 : 1;
+  s.handle_radius = rng.uniform (0.006, 0.012) * H / 0.3;
+  s.handle_reach = H * rng.uniform (0.06, 0.14);
+  s.handle_low = zs - (zs - zb) * rng.uniform (0.0, 0.3);
+  s.handle_high = zn + (H - zn) * rng.uniform (0.3, 0.7);
+  s.info.radius = rb;
+  std::snprintf (text, sizeof text, "amphora h=%.3f body r=%.3f neck r=%.3f handles=%d", H, rb, rn, s.info.handles);
+}
+
+/// A sack: a slumped superellipsoid with folds of cloth.
+void
+drawSack (Random& rng, InstanceShape& s, Description& text)
+{
+  internal::SackShape& k = s.sack;
+  const double a = rng.uniform (0.08, 0.22);
+  k.semi_axes = Vec3 (a, a * rng.uniform (0.5, 1.0), rng.uniform (0.05, 0.18));
+  k.exponent = rng.uniform (2.3, 4.0);
+  k.slump = rng.uniform (0.0, 0.3);
+  // The centre sits below the top of a half axis: the sack slumps onto the plane.
+  k.center = Vec3 (0.0, 0.0, k.semi_axes.z () * rng.uniform (0.75, 0.92));
+  // Folds of cloth: a few long, shallow waves, mostly running around the
+  // sack (wave vectors near the vertical), plus finer creases.
+  const int n = 3 + rng.index (4);
+  for (int i = 0; i < n; ++i)
+  {
+    Vec3 dir (0.6 * rng.normal (), 0.6 * rng.normal (), rng.normal ());
+    dir.normalize ();
+    const bool crease = i >= 2;
+    const double wavelength = crease ? rng.uniform (0.03, 0.06) : rng.uniform (0.06, 0.14);
+    const double amplitude = crease ? rng.uniform (0.0005, 0.0015) : rng.uniform (0.0015, 0.004);
+    k.wrinkles.push_back ({dir * (2 * kPi / wavelength), rng.uniform (0, 2 * kPi), amplitude});
+  }
+  std::snprintf (text, sizeof text, "sack %.3fx%.3fx%.3f n=%.2f slump=%.2f wrinkles=%d", 2 * k.semi_axes.x (),
+                 2 * k.semi_axes.y (), 2 * k.semi_axes.z (), k.exponent, k.slump, n);
+}
+
+/// A teddy: scale, pose, lean, body, head, ears and limbs.
+void
+drawTeddy (Random& rng, InstanceShape& s, Description& text)
+{
+  s.scale = rng.uniform (0.15, 0.40);
+  const double p = rng.uniform ();
+  s.pose = p < 0.6 ? 0 : (p < 0.8 ? 1 : 2);
+  s.lean = rng.uniform (-0.35, 0.15);
+  s.body_radii = Vec3 (0.20, 0.22, 0.28)
+                     .cwiseProduct (Vec3 (rng.uniform (0.9, 1.15), rng.uniform (0.9, 1.15), rng.uniform (0.9, 1.1)));
+  s.head_scale = rng.uniform (0.85, 1.2);
+  s.head_yaw = rng.uniform (-0.5, 0.5);
+  s.head_pitch = rng.uniform (-0.3, 0.3);
+  s.ear_scale = rng.uniform (0.7, 1.3);
+  for (int i = 0; i < 2; ++i)
+  {
+    s.arm_pitch[i] = rng.uniform (-0.1, 1.6);
+    s.arm_spread[i] = rng.uniform (0.1, 0.8);
+  }
+  s.leg_spread = rng.uniform (0.1, 0.5);
+  s.limb_scale = rng.uniform (0.85, 1.2);
+  const char* poses[3] = {"sitting", "standing", "lying"};
+  std::snprintf (text, sizeof text, "teddy scale=%.3f %s lean=%.2f head=%.2f", s.scale, poses[s.pose], s.lean,
+                 s.head_scale);
+}
+
 InstanceShape
 drawInstance (std::uint64_t seed, ShapeCategory category, int instance)
 {
@@ -125,381 +293,325 @@ drawInstance (std::uint64_t seed, ShapeCategory category, int instance)
   InstanceShape s;
   s.info.category = category;
   s.info.instance = instance;
-  char text[256];
+  Description text;
   switch (category)
   {
   case ShapeCategory::BALL:
-  {
-    // Half small balls (golf, tennis, toy balls: r 2-4.5 cm), half large ones
-    // (up to footballs and basketballs, r 11-12 cm, and a bit beyond).
-    const bool small = rng.chance (0.5);
-    s.radius = small ? rng.logUniform (0.02, 0.045) : rng.logUniform (0.045, 0.15);
-    s.info.radius = s.radius;
-    std::snprintf (text, sizeof text, "ball r=%.3f", s.radius);
+    drawBall (rng, s, text);
     break;
-  }
   case ShapeCategory::CAN:
-  {
-    // From tuna cans (r 3 cm) to paint pails and cooking pots (r 15 cm).
-    s.radius = rng.logUniform (0.03, 0.15);
-    // Squat (cookie tins, tuna) to tall (chips) cans: height over diameter
-    // 0.25 .. 2.8, and at most 40 cm tall. The aspect is drawn within what
-    // the height limit allows (a clamp would pile wide cans up at 40 cm:
-    // bins, where wide cans are mostly pots, pails and tins).
-    const double max_aspect = std::max (0.25, std::min (2.8, 0.40 / (2.0 * s.radius)));
-    s.height = std::clamp (2.0 * s.radius * rng.logUniform (0.25, max_aspect), 0.03, 0.40);
-    s.bulge = rng.chance (0.35) ? rng.uniform (0.02, 0.06) : 0.0; // barrels
-    if (rng.chance (0.7))
-    {
-      s.lip = rng.uniform (0.001, 0.003);
-      s.lip_height = rng.uniform (0.003, 0.006);
-      s.recess = rng.uniform (0.002, 0.006);
-      s.rim_width = rng.uniform (0.002, 0.005);
-    }
-    // Open containers (pots, pails, cups) show their inside; closed cans
-    // also lie on their side.
-    s.open_top = rng.chance (0.3);
-    s.wall = rng.uniform (0.002, 0.006);
-    s.floor_height = rng.uniform (0.004, 0.012);
-    s.lying = rng.chance (0.25) && !s.open_top && s.radius < 0.06;
-    // Slip-over lids (cookie tins, pots, paint pails), as on boxes: a lid a
-    // little wider than the body over its top. Drawn last, so that the other
-    // parameters of an instance do not depend on it.
-    if (rng.chance (0.35) && !s.open_top)
-    {
-      s.lid_overhang = rng.uniform (0.002, 0.008);
-      s.lid_height = std::max (0.008, s.height * rng.uniform (0.1, 0.3));
-    }
-    s.info.radius = s.radius * (1.0 + s.bulge * 2.0 / kPi);
-    std::snprintf (text, sizeof text, "can r=%.3f h=%.3f bulge=%.3f lip=%.4f lid=%.3f%s%s", s.radius, s.height, s.bulge,
-                   s.lip, s.lid_height, s.open_top ? " open" : "", s.lying ? " lying" : "");
+    drawCan (rng, s, text);
     break;
-  }
   case ShapeCategory::BOX:
-  {
-    if (rng.chance (0.3))
-    {
-      // Flat boxes (pizza boxes, books): the hard pair with plates.
-      s.box_half = 0.5 * Vec3 (rng.uniform (0.12, 0.40), rng.uniform (0.10, 0.32), rng.uniform (0.015, 0.05));
-    }
-    else
-    {
-      s.box_half = 0.5 * Vec3 (rng.logUniform (0.05, 0.35), rng.logUniform (0.05, 0.30), rng.logUniform (0.05, 0.30));
-    }
-    if (rng.chance (0.35))
-    {
-      s.lid_overhang = rng.uniform (0.002, 0.004);
-      s.lid_height = std::max (0.008, 2.0 * s.box_half.z () * rng.uniform (0.15, 0.3));
-    }
-    std::snprintf (text, sizeof text, "box %.3fx%.3fx%.3f lid=%.3f", 2 * s.box_half.x (), 2 * s.box_half.y (),
-                   2 * s.box_half.z (), s.lid_height);
+    drawBox (rng, s, text);
     break;
-  }
   case ShapeCategory::PLATE:
-  {
-    s.radius = rng.uniform (0.08, 0.16);
-    s.height = rng.chance (0.25) ? rng.uniform (0.03, 0.05) : rng.uniform (0.012, 0.03);
-    s.thickness = rng.uniform (0.003, 0.006);
-    s.well_radius = s.radius * rng.uniform (0.5, 0.75);
-    s.info.radius = s.radius;
-    std::snprintf (text, sizeof text, "plate r=%.3f h=%.3f well=%.3f", s.radius, s.height, s.well_radius);
+    drawPlate (rng, s, text);
     break;
-  }
   case ShapeCategory::AMPHORA:
-  {
-    const double H = rng.uniform (0.15, 0.45);
-    const double rb = H * rng.uniform (0.2, 0.34);
-    const double zb = H * rng.uniform (0.3, 0.5);
-    const double rf = rb * rng.uniform (0.35, 0.6);
-    const double rn = rb * rng.uniform (0.25, 0.45);
-    const double zn = H * rng.uniform (0.72, 0.85);
-    const double zs = zb + (zn - zb) * rng.uniform (0.45, 0.65);
-    const double rs = rn + (rb - rn) * rng.uniform (0.35, 0.65);
-    s.height = H;
-    s.radius = rb;
-    s.lip_radius = rn * rng.uniform (1.1, 1.5);
-    s.knot_z = {0.0, 0.06 * H, zb, zs, zn, 0.97 * H, H};
-    s.knot_r = {rf, rf * 0.9, rb, rs, rn, rn * 1.04, s.lip_radius};
-    s.mouth_depth = std::min (0.06, 0.3 * H);
-    s.info.handles = rng.chance (0.5) ? 2 : 1;
-    s.handle_radius = rng.uniform (0.006, 0.012) * H / 0.3;
-    s.handle_reach = H * rng.uniform (0.06, 0.14);
-    s.handle_low = zs - (zs - zb) * rng.uniform (0.0, 0.3);
-    s.handle_high = zn + (H - zn) * rng.uniform (0.3, 0.7);
-    s.info.radius = rb;
-    std::snprintf (text, sizeof text, "amphora h=%.3f body r=%.3f neck r=%.3f handles=%d", H, rb, rn, s.info.handles);
+    drawAmphora (rng, s, text);
     break;
-  }
   case ShapeCategory::SACK:
-  {
-    internal::SackShape& k = s.sack;
-    const double a = rng.uniform (0.08, 0.22);
-    k.semi_axes = Vec3 (a, a * rng.uniform (0.5, 1.0), rng.uniform (0.05, 0.18));
-    k.exponent = rng.uniform (2.3, 4.0);
-    k.slump = rng.uniform (0.0, 0.3);
-    // The centre sits below the top of a half axis: the sack slumps onto the plane.
-    k.center = Vec3 (0.0, 0.0, k.semi_axes.z () * rng.uniform (0.75, 0.92));
-    // Folds of cloth: a few long, shallow waves, mostly running around the
-    // sack (wave vectors near the vertical), plus finer creases.
-    const int n = 3 + rng.index (4);
-    for (int i = 0; i < n; ++i)
-    {
-      Vec3 dir (0.6 * rng.normal (), 0.6 * rng.normal (), rng.normal ());
-      dir.normalize ();
-      const bool crease = i >= 2;
-      const double wavelength = crease ? rng.uniform (0.03, 0.06) : rng.uniform (0.06, 0.14);
-      const double amplitude = crease ? rng.uniform (0.0005, 0.0015) : rng.uniform (0.0015, 0.004);
-      k.wrinkles.push_back ({dir * (2 * kPi / wavelength), rng.uniform (0, 2 * kPi), amplitude});
-    }
-    std::snprintf (text, sizeof text, "sack %.3fx%.3fx%.3f n=%.2f slump=%.2f wrinkles=%d", 2 * k.semi_axes.x (),
-                   2 * k.semi_axes.y (), 2 * k.semi_axes.z (), k.exponent, k.slump, n);
+    drawSack (rng, s, text);
     break;
-  }
   case ShapeCategory::TEDDY:
-  {
-    s.scale = rng.uniform (0.15, 0.40);
-    const double p = rng.uniform ();
-    s.pose = p < 0.6 ? 0 : (p < 0.8 ? 1 : 2);
-    s.lean = rng.uniform (-0.35, 0.15);
-    s.body_radii = Vec3 (0.20, 0.22, 0.28)
-                       .cwiseProduct (Vec3 (rng.uniform (0.9, 1.15), rng.uniform (0.9, 1.15), rng.uniform (0.9, 1.1)));
-    s.head_scale = rng.uniform (0.85, 1.2);
-    s.head_yaw = rng.uniform (-0.5, 0.5);
-    s.head_pitch = rng.uniform (-0.3, 0.3);
-    s.ear_scale = rng.uniform (0.7, 1.3);
-    for (int i = 0; i < 2; ++i)
-    {
-      s.arm_pitch[i] = rng.uniform (-0.1, 1.6);
-      s.arm_spread[i] = rng.uniform (0.1, 0.8);
-    }
-    s.leg_spread = rng.uniform (0.1, 0.5);
-    s.limb_scale = rng.uniform (0.85, 1.2);
-    const char* poses[3] = {"sitting", "standing", "lying"};
-    std::snprintf (text, sizeof text, "teddy scale=%.3f %s lean=%.2f head=%.2f", s.scale, poses[s.pose], s.lean,
-                   s.head_scale);
+    drawTeddy (rng, s, text);
     break;
-  }
   }
   s.info.description = text;
   return s;
 }
 
+/// The radius of a can's body at height \a z (a barrel bulges at mid-height).
+double
+canBody (const InstanceShape& s, double z)
+{
+  return s.radius * (1.0 + s.bulge * std::sin (kPi * z / s.height));
+}
+
+/// An open container's profile: floor, inner wall up to the rim, outer wall down.
+std::vector<Eigen::Vector2d>
+openCanProfile (const InstanceShape& s)
+{
+  const double h = s.height;
+  std::vector<Eigen::Vector2d> prof;
+  const int n = s.bulge > 0.0 ? 12 : 1;
+  prof.emplace_back (0.0, s.floor_height);
+  for (int i = 0; i <= n; ++i)
+  {
+    const double z = s.floor_height + (h - s.floor_height) * i / n;
+    prof.emplace_back (std::max (0.002, canBody (s, z) - s.wall), z);
+  }
+  for (int i = 0; i <= n; ++i)
+  {
+    const double z = h * (1.0 - static_cast<double> (i) / n);
+    prof.emplace_back (canBody (s, z), z);
+  }
+  prof.emplace_back (0.0, 0.0);
+  return prof;
+}
+
+/// A closed can's profile: the top (with lips: a recessed lid inside a rolled rim), the body, the bottom.
+std::vector<Eigen::Vector2d>
+closedCanProfile (const InstanceShape& s)
+{
+  const double r = s.radius, h = s.height;
+  std::vector<Eigen::Vector2d> prof;
+  const bool lips = s.lip > 0.0;
+  const double body_top = lips ? h - s.lip_height : h, body_bottom = lips ? s.lip_height : 0.0;
+  if (lips)
+  {
+    // Recessed lid inside a rolled rim.
+    prof.emplace_back (0.0, h - s.recess);
+    prof.emplace_back (r - s.rim_width, h - s.recess);
+    prof.emplace_back (r - s.rim_width, h);
+    prof.emplace_back (r + s.lip, h);
+    prof.emplace_back (r + s.lip, body_top);
+  }
+  else
+  {
+    prof.emplace_back (0.0, h);
+  }
+  const int n = s.bulge > 0.0 ? 12 : 1;
+  for (int i = 0; i <= n; ++i)
+  {
+    const double z = body_top + (body_bottom - body_top) * i / n;
+    prof.emplace_back (canBody (s, z), z);
+  }
+  if (lips)
+  {
+    prof.emplace_back (r + s.lip, body_bottom);
+    prof.emplace_back (r + s.lip, 0.0);
+  }
+  prof.emplace_back (0.0, 0.0);
+  return prof;
+}
+
+/// A can: an open container, or a closed can with an optional slip-over lid, standing or lying.
 std::vector<SolidPtr>
-buildParts (const InstanceShape& s, Random& view_rng)
+canParts (const InstanceShape& s)
+{
+  if (s.open_top)
+    return {internal::makeRevolution (Vec3::Zero (), openCanProfile (s))};
+  const double h = s.height;
+  std::vector<SolidPtr> pieces{internal::makeRevolution (Vec3::Zero (), closedCanProfile (s))};
+  if (s.lid_height > 0.0)
+  {
+    // A lid slipped over the top: a slightly wider, flat cylinder whose
+    // top is the can's (the height stays within its limit).
+    const double lid_radius = canBody (s, h - s.lid_height) + s.lip + s.lid_overhang, lid_bottom = h - s.lid_height;
+    pieces.push_back (internal::makeRevolution (
+        Vec3::Zero (), {{0.0, h}, {lid_radius, h}, {lid_radius, lid_bottom}, {0.0, lid_bottom}}));
+  }
+  std::vector<SolidPtr> parts;
+  for (const SolidPtr& piece : pieces)
+    parts.push_back (s.lying ? internal::makePlaced (piece,
+                                                     Eigen::AngleAxisd (0.5 * kPi, Vec3::UnitX ()).toRotationMatrix (),
+                                                     Vec3::Zero ())
+                             : piece);
+  return parts;
+}
+
+/// A box standing on the plane, with an optional slip-over lid.
+std::vector<SolidPtr>
+boxParts (const InstanceShape& s)
 {
   std::vector<SolidPtr> parts;
-  switch (s.info.category)
+  const Vec3 h = s.box_half;
+  parts.push_back (internal::makeBox (Vec3 (0, 0, h.z ()), Mat3::Identity (), h));
+  if (s.lid_height > 0.0)
   {
-  case ShapeCategory::BALL:
-    parts.push_back (internal::makeEllipsoid (Vec3 (0, 0, s.radius), Mat3::Identity (), Vec3::Constant (s.radius)));
-    break;
-  case ShapeCategory::CAN:
-  {
-    const double r = s.radius, h = s.height;
-    std::vector<Eigen::Vector2d> prof;
-    auto body = [&s, r, h] (double z) { return r * (1.0 + s.bulge * std::sin (kPi * z / h)); };
-    if (s.open_top)
-    {
-      // Floor, inner wall up to the rim, outer wall down.
-      const int n = s.bulge > 0.0 ? 12 : 1;
-      prof.emplace_back (0.0, s.floor_height);
-      for (int i = 0; i <= n; ++i)
-      {
-        const double z = s.floor_height + (h - s.floor_height) * i / n;
-        prof.emplace_back (std::max (0.002, body (z) - s.wall), z);
-      }
-      for (int i = 0; i <= n; ++i)
-      {
-        const double z = h * (1.0 - static_cast<double> (i) / n);
-        prof.emplace_back (body (z), z);
-      }
-      prof.emplace_back (0.0, 0.0);
-      parts.push_back (internal::makeRevolution (Vec3::Zero (), prof));
-      break;
-    }
-    const bool lips = s.lip > 0.0;
-    const double body_top = lips ? h - s.lip_height : h, body_bottom = lips ? s.lip_height : 0.0;
-    if (lips)
-    {
-      // Recessed lid inside a rolled rim.
-      prof.emplace_back (0.0, h - s.recess);
-      prof.emplace_back (r - s.rim_width, h - s.recess);
-      prof.emplace_back (r - s.rim_width, h);
-      prof.emplace_back (r + s.lip, h);
-      prof.emplace_back (r + s.lip, body_top);
-    }
-    else
-    {
-      prof.emplace_back (0.0, h);
-    }
-    const int n = s.bulge > 0.0 ? 12 : 1;
-    for (int i = 0; i <= n; ++i)
-    {
-      const double z = body_top + (body_bottom - body_top) * i / n;
-      prof.emplace_back (body (z), z);
-    }
-    if (lips)
-    {
-      prof.emplace_back (r + s.lip, body_bottom);
-      prof.emplace_back (r + s.lip, 0.0);
-    }
-    prof.emplace_back (0.0, 0.0);
-    std::vector<SolidPtr> pieces{internal::makeRevolution (Vec3::Zero (), prof)};
-    if (s.lid_height > 0.0)
-    {
-      // A lid slipped over the top: a slightly wider, flat cylinder whose
-      // top is the can's (the height stays within its limit).
-      const double lid_radius = body (h - s.lid_height) + s.lip + s.lid_overhang, lid_bottom = h - s.lid_height;
-      pieces.push_back (internal::makeRevolution (
-          Vec3::Zero (), {{0.0, h}, {lid_radius, h}, {lid_radius, lid_bottom}, {0.0, lid_bottom}}));
-    }
-    for (const SolidPtr& piece : pieces)
-      parts.push_back (
-          s.lying ? internal::makePlaced (piece, Eigen::AngleAxisd (0.5 * kPi, Vec3::UnitX ()).toRotationMatrix (),
-                                          Vec3::Zero ())
-                  : piece);
-    break;
-  }
-  case ShapeCategory::BOX:
-  {
-    const Vec3 h = s.box_half;
-    parts.push_back (internal::makeBox (Vec3 (0, 0, h.z ()), Mat3::Identity (), h));
-    if (s.lid_height > 0.0)
-    {
-      // A lid slipped over the top: a slightly larger box.
-      const Vec3 lid (h.x () + s.lid_overhang, h.y () + s.lid_overhang, 0.5 * s.lid_height);
-      parts.push_back (internal::makeBox (Vec3 (0, 0, 2 * h.z () + s.lid_overhang - lid.z ()), Mat3::Identity (), lid));
-    }
-    break;
-  }
-  case ShapeCategory::PLATE:
-  {
-    const double R = s.radius, h = s.height, th = s.thickness, rw = s.well_radius;
-    // Top: flat well, then the rim rising smoothly to the lip; underside: the
-    // same curve offset down by the thickness, down to the foot.
-    const int n = 8;
-    std::vector<Eigen::Vector2d> curve;
-    for (int i = 0; i <= n; ++i)
-    {
-      const double t = static_cast<double> (i) / n;
-      curve.emplace_back (rw + (R - rw) * t, th + (h - th) * 0.5 * (1.0 - std::cos (kPi * t)));
-    }
-    std::vector<Eigen::Vector2d> prof;
-    prof.emplace_back (0.0, th);
-    for (const auto& c : curve)
-      prof.push_back (c);
-    prof.emplace_back (R, h - 0.6 * th);
-    for (int i = n; i >= 0; --i)
-      prof.emplace_back (curve[i].x (), curve[i].y () - th);
-    prof.emplace_back (0.0, 0.0);
-    parts.push_back (internal::makeRevolution (Vec3::Zero (), prof));
-    break;
-  }
-  case ShapeCategory::AMPHORA:
-  {
-    const double H = s.height, wall = 0.004;
-    auto outer = [&s] (double z) { return monotoneCubic (s.knot_z, s.knot_r, z); };
-    std::vector<Eigen::Vector2d> prof;
-    // Mouth: floor at the mouth depth, inner wall up to the lip.
-    const double z_floor = H - s.mouth_depth;
-    const int ni = 6;
-    prof.emplace_back (0.0, z_floor);
-    for (int i = 0; i <= ni; ++i)
-    {
-      const double z = z_floor + (H - z_floor) * i / ni;
-      prof.emplace_back (std::max (0.002, outer (z) - wall), z);
-    }
-    const int no = 40;
-    for (int i = 0; i <= no; ++i)
-    {
-      const double z = H * (1.0 - static_cast<double> (i) / no);
-      prof.emplace_back (outer (z), z);
-    }
-    prof.emplace_back (0.0, 0.0);
-    parts.push_back (internal::makeRevolution (Vec3::Zero (), prof));
-    // Handles: quadratic Bezier loops from the shoulder up to the neck, each a
-    // chain of capsules in a vertical plane through the axis.
-    const double az0 = 0.0;
-    for (int k = 0; k < s.info.handles; ++k)
-    {
-      const double az = az0 + k * kPi;
-      const Vec3 radial (std::cos (az), std::sin (az), 0.0);
-      const Eigen::Vector2d A (outer (s.handle_low) - 0.5 * s.handle_radius, s.handle_low);
-      const Eigen::Vector2d B (outer (s.handle_high) - 0.5 * s.handle_radius, s.handle_high);
-      const Eigen::Vector2d C (std::max (A.x (), B.x ()) + 2.0 * s.handle_reach, B.y () + 0.3 * (B.y () - A.y ()));
-      const int m = 10;
-      Vec3 prev;
-      for (int i = 0; i <= m; ++i)
-      {
-        const double t = static_cast<double> (i) / m;
-        const Eigen::Vector2d q = (1 - t) * (1 - t) * A + 2 * (1 - t) * t * C + t * t * B;
-        const Vec3 p = radial * q.x () + Vec3::UnitZ () * q.y ();
-        if (i > 0)
-          parts.push_back (internal::makeCapsule (prev, p, s.handle_radius));
-        prev = p;
-      }
-    }
-    break;
-  }
-  case ShapeCategory::SACK:
-    parts.push_back (internal::makeSack (s.sack));
-    break;
-  case ShapeCategory::TEDDY:
-  {
-    const double S = s.scale;
-    // A soft toy is re-posed between views: small per-view changes of head and arms.
-    const double head_yaw = s.head_yaw + view_rng.uniform (-0.2, 0.2);
-    const double arm_jitter[2] = {view_rng.uniform (-0.15, 0.15), view_rng.uniform (-0.15, 0.15)};
-    struct Part
-    {
-      Vec3 c;
-      Mat3 R;
-      Vec3 r;
-    };
-    std::vector<Part> upper, lower;
-    const Vec3 br = s.body_radii;
-    upper.push_back ({Vec3 (0, 0, 0.32), Mat3::Identity (), br});
-    const Vec3 neck (0, 0, 0.32 + 0.9 * br.z ());
-    const double hs = s.head_scale;
-    const Mat3 Rh = rotZ (head_yaw) * rotY (s.head_pitch);
-    const Vec3 head_c = neck + Vec3 (0, 0, 0.15 * hs);
-    upper.push_back ({head_c, Rh, Vec3 (0.17, 0.18, 0.16) * hs});
-    upper.push_back ({head_c + Rh * Vec3 (0.15, 0, -0.04) * hs, Rh, Vec3 (0.07, 0.08, 0.06) * hs});
-    for (int side = -1; side <= 1; side += 2)
-      upper.push_back ({head_c + Rh * Vec3 (-0.02, side * 0.12, 0.12) * hs, Rh * rotX (-side * 0.5),
-                        Vec3 (0.035, 0.065, 0.065) * hs * s.ear_scale});
-    const double ls = s.limb_scale;
-    for (int i = 0; i < 2; ++i)
-    {
-      const double side = i == 0 ? -1.0 : 1.0;
-      const double pitch = s.arm_pitch[i] + arm_jitter[i], spread = s.arm_spread[i];
-      // pitch 0: hanging down along the body; pi/2: pointing forward.
-      const Vec3 dir (std::sin (pitch), side * std::sin (spread), -std::cos (pitch));
-      const Vec3 shoulder (0, side * 0.85 * br.y (), 0.32 + 0.55 * br.z ());
-      upper.push_back ({shoulder + dir.normalized () * 0.11 * ls, alongZ (dir), Vec3 (0.065, 0.065, 0.15) * ls});
-    }
-    for (int i = 0; i < 2; ++i)
-    {
-      const double side = i == 0 ? -1.0 : 1.0;
-      const Vec3 dir =
-          s.pose == 1 ? Vec3 (0.1, side * 0.3 * s.leg_spread, -1.0) : Vec3 (1.0, side * s.leg_spread, -0.15);
-      const Vec3 hip (0.04, side * 0.5 * br.y (), 0.32 - 0.55 * br.z ());
-      lower.push_back ({hip + dir.normalized () * 0.12 * ls, alongZ (dir), Vec3 (0.08, 0.08, 0.16) * ls});
-    }
-    // Lean the upper body about the hips; lay the whole toy on its back for pose 2.
-    const Vec3 pivot (0, 0, 0.32 - 0.6 * br.z ());
-    const Mat3 Rl = rotY (s.lean);
-    const Mat3 Rg = s.pose == 2 ? rotY (-0.5 * kPi + 0.15) : Mat3::Identity ();
-    for (const Part& p : upper)
-      parts.push_back (internal::makeEllipsoid (S * (Rg * (pivot + Rl * (p.c - pivot))), Rg * Rl * p.R, S * p.r));
-    for (const Part& p : lower)
-      parts.push_back (internal::makeEllipsoid (S * (Rg * p.c), Rg * p.R, S * p.r));
-    break;
-  }
+    // A lid slipped over the top: a slightly larger box.
+    const Vec3 lid (h.x () + s.lid_overhang, h.y () + s.lid_overhang, 0.5 * s.lid_height);
+    parts.push_back (internal::makeBox (Vec3 (0, 0, 2 * h.z () + s.lid_overhang - lid.z ()), Mat3::Identity (), lid));
   }
   return parts;
 }
 
+/// A plate: a surface of revolution, well and rim on top, the same curve below.
+SolidPtr
+plateSolid (const InstanceShape& s)
+{
+  const double R = s.radius, h = s.height, th = s.thickness, rw = s.well_radius;
+  // Top: flat well, then the rim rising smoothly to the lip; underside: the
+  // same curve offset down by the thickness, down to the foot.
+  const int n = 8;
+  std::vector<Eigen::Vector2d> curve;
+  for (int i = 0; i <= n; ++i)
+  {
+    const double t = static_cast<double> (i) / n;
+    curve.emplace_back (rw + (R - rw) * t, th + (h - th) * 0.5 * (1.0 - std::cos (kPi * t)));
+  }
+  std::vector<Eigen::Vector2d> prof;
+  prof.emplace_back (0.0, th);
+  for (const auto& c : curve)
+    prof.push_back (c);
+  prof.emplace_back (R, h - 0.6 * th);
+  for (int i = n; i >= 0; --i)
+    prof.emplace_back (curve[i].x (), curve[i].y () - th);
+  prof.emplace_back (0.0, 0.0);
+  return internal::makeRevolution (Vec3::Zero (), prof);
+}
+
+/// The outer radius of an amphora at height \a z (monotone through its knots).
+double
+amphoraRadius (const InstanceShape& s, double z)
+{
+  return monotoneCubic (s.knot_z, s.knot_r, z);
+}
+
+/// An amphora's body: the mouth (floor at the mouth depth, inner wall up to the lip), then the outside down.
+SolidPtr
+amphoraBody (const InstanceShape& s)
+{
+  const double H = s.height, wall = 0.004;
+  std::vector<Eigen::Vector2d> prof;
+  // Mouth: floor at the mouth depth, inner wall up to the lip.
+  const double z_floor = H - s.mouth_depth;
+  const int ni = 6;
+  prof.emplace_back (0.0, z_floor);
+  for (int i = 0; i <= ni; ++i)
+  {
+    const double z = z_floor + (H - z_floor) * i / ni;
+    prof.emplace_back (std::max (0.002, amphoraRadius (s, z) - wall), z);
+  }
+  const int no = 40;
+  for (int i = 0; i <= no; ++i)
+  {
+    const double z = H * (1.0 - static_cast<double> (i) / no);
+    prof.emplace_back (amphoraRadius (s, z), z);
+  }
+  prof.emplace_back (0.0, 0.0);
+  return internal::makeRevolution (Vec3::Zero (), prof);
+}
+
+/// An amphora: its body, then its handles.
+std::vector<SolidPtr>
+amphoraParts (const InstanceShape& s)
+{
+  std::vector<SolidPtr> parts{amphoraBody (s)};
+  // Handles: quadratic Bezier loops from the shoulder up to the neck, each a
+  // chain of capsules in a vertical plane through the axis.
+  const double az0 = 0.0;
+  for (int k = 0; k < s.info.handles; ++k)
+  {
+    const double az = az0 + k * kPi;
+    const Vec3 radial (std::cos (az), std::sin (az), 0.0);
+    const Eigen::Vector2d A (amphoraRadius (s, s.handle_low) - 0.5 * s.handle_radius, s.handle_low);
+    const Eigen::Vector2d B (amphoraRadius (s, s.handle_high) - 0.5 * s.handle_radius, s.handle_high);
+    const Eigen::Vector2d C (std::max (A.x (), B.x ()) + 2.0 * s.handle_reach, B.y () + 0.3 * (B.y () - A.y ()));
+    const int m = 10;
+    Vec3 prev;
+    for (int i = 0; i <= m; ++i)
+    {
+      const double t = static_cast<double> (i) / m;
+      const Eigen::Vector2d q = (1 - t) * (1 - t) * A + 2 * (1 - t) * t * C + t * t * B;
+      const Vec3 p = radial * q.x () + Vec3::UnitZ () * q.y ();
+      if (i > 0)
+        parts.push_back (internal::makeCapsule (prev, p, s.handle_radius));
+      prev = p;
+    }
+  }
+  return parts;
+}
+
+/// An ellipsoid of a teddy before it is posed (in units of its scale).
+struct TeddyPart
+{
+  Vec3 c; // centre
+  Mat3 R; // orientation
+  Vec3 r; // radii
+};
+
+/// A teddy's upper body: the body, the head with its snout and ears, the arms (with this view's jitter).
+std::vector<TeddyPart>
+teddyUpperBody (const InstanceShape& s, double head_yaw, const double (&arm_jitter)[2])
+{
+  std::vector<TeddyPart> upper;
+  const Vec3 br = s.body_radii;
+  upper.push_back ({Vec3 (0, 0, 0.32), Mat3::Identity (), br});
+  const Vec3 neck (0, 0, 0.32 + 0.9 * br.z ());
+  const double hs = s.head_scale;
+  const Mat3 Rh = rotZ (head_yaw) * rotY (s.head_pitch);
+  const Vec3 head_c = neck + Vec3 (0, 0, 0.15 * hs);
+  upper.push_back ({head_c, Rh, Vec3 (0.17, 0.18, 0.16) * hs});
+  upper.push_back ({head_c + Rh * Vec3 (0.15, 0, -0.04) * hs, Rh, Vec3 (0.07, 0.08, 0.06) * hs});
+  for (int side = -1; side <= 1; side += 2)
+    upper.push_back ({head_c + Rh * Vec3 (-0.02, side * 0.12, 0.12) * hs, Rh * rotX (-side * 0.5),
+                      Vec3 (0.035, 0.065, 0.065) * hs * s.ear_scale});
+  const double ls = s.limb_scale;
+  for (int i = 0; i < 2; ++i)
+  {
+    const double side = i == 0 ? -1.0 : 1.0;
+    const double pitch = s.arm_pitch[i] + arm_jitter[i], spread = s.arm_spread[i];
+    // pitch 0: hanging down along the body; pi/2: pointing forward.
+    const Vec3 dir (std::sin (pitch), side * std::sin (spread), -std::cos (pitch));
+    const Vec3 shoulder (0, side * 0.85 * br.y (), 0.32 + 0.55 * br.z ());
+    upper.push_back ({shoulder + dir.normalized () * 0.11 * ls, alongZ (dir), Vec3 (0.065, 0.065, 0.15) * ls});
+  }
+  return upper;
+}
+
+/// A teddy's legs: down when standing, forward otherwise.
+std::vector<TeddyPart>
+teddyLegs (const InstanceShape& s)
+{
+  std::vector<TeddyPart> lower;
+  const Vec3 br = s.body_radii;
+  const double ls = s.limb_scale;
+  for (int i = 0; i < 2; ++i)
+  {
+    const double side = i == 0 ? -1.0 : 1.0;
+    const Vec3 dir = s.pose == 1 ? Vec3 (0.1, side * 0.3 * s.leg_spread, -1.0) : Vec3 (1.0, side * s.leg_spread, -0.15);
+    const Vec3 hip (0.04, side * 0.5 * br.y (), 0.32 - 0.55 * br.z ());
+    lower.push_back ({hip + dir.normalized () * 0.12 * ls, alongZ (dir), Vec3 (0.08, 0.08, 0.16) * ls});
+  }
+  return lower;
+}
+
+/// A teddy re-posed for this view, leaning, and lying on its back in pose 2.
+std::vector<SolidPtr>
+teddyParts (const InstanceShape& s, Random& view_rng)
+{
+  const double S = s.scale;
+  // A soft toy is re-posed between views: small per-view changes of head and arms.
+  const double head_yaw = s.head_yaw + view_rng.uniform (-0.2, 0.2);
+  const double arm_jitter[2] = {view_rng.uniform (-0.15, 0.15), view_rng.uniform (-0.15, 0.15)};
+  const std::vector<TeddyPart> upper = teddyUpperBody (s, head_yaw, arm_jitter), lower = teddyLegs (s);
+  // Lean the upper body about the hips; lay the whole toy on its back for pose 2.
+  const Vec3 pivot (0, 0, 0.32 - 0.6 * s.body_radii.z ());
+  const Mat3 Rl = rotY (s.lean);
+  const Mat3 Rg = s.pose == 2 ? rotY (-0.5 * kPi + 0.15) : Mat3::Identity ();
+  std::vector<SolidPtr> parts;
+  for (const TeddyPart& p : upper)
+    parts.push_back (internal::makeEllipsoid (S * (Rg * (pivot + Rl * (p.c - pivot))), Rg * Rl * p.R, S * p.r));
+  for (const TeddyPart& p : lower)
+    parts.push_back (internal::makeEllipsoid (S * (Rg * p.c), Rg * p.R, S * p.r));
+  return parts;
+}
+
+std::vector<SolidPtr>
+buildParts (const InstanceShape& s, Random& view_rng)
+{
+  switch (s.info.category)
+  {
+  case ShapeCategory::BALL:
+    return {internal::makeEllipsoid (Vec3 (0, 0, s.radius), Mat3::Identity (), Vec3::Constant (s.radius))};
+  case ShapeCategory::CAN:
+    return canParts (s);
+  case ShapeCategory::BOX:
+    return boxParts (s);
+  case ShapeCategory::PLATE:
+    return {plateSolid (s)};
+  case ShapeCategory::AMPHORA:
+    return amphoraParts (s);
+  case ShapeCategory::SACK:
+    return {internal::makeSack (s.sack)};
+  case ShapeCategory::TEDDY:
+    return teddyParts (s, view_rng);
+  }
+  return {};
+}
 /// The object standing on the plane z = 0, centred on the origin in x and y.
 SolidUnion
 buildObject (const InstanceShape& s, Random& view_rng)
