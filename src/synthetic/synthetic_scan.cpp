@@ -760,6 +760,276 @@ correlateNoise (std::vector<double>& g, int W, int H, double sigma_px, double wh
     g[i] = a * smooth[i] + b * g[i];
 }
 
+/// The noise-free buffers of a render rectangle: per pixel what it sees, its depth, incidence angle and point.
+struct RenderBuffers
+{
+  explicit RenderBuffers (const RenderInput& in)
+      : u0 (in.u0), u1 (in.u1), v0 (in.v0), v1 (in.v1), W (in.u1 - in.u0), H (in.v1 - in.v0),
+        n (static_cast<std::size_t> (W) * H), state (n, EMPTY), depth (n, 0.f), theta (n, 0.f), point (n, Vec3::Zero ())
+  {}
+  /// Index of pixel (u, v); n outside the rectangle.
+  std::size_t
+  at (int u, int v) const
+  {
+    if (u < u0 || u >= u1 || v < v0 || v >= v1)
+      return n;
+    return static_cast<std::size_t> (v - v0) * W + (u - u0);
+  }
+  int u0, u1, v0, v1, W, H;
+  std::size_t n;
+  std::vector<std::uint8_t> state; // PixelState
+  std::vector<float> depth, theta; // along the optical axis; incidence angle
+  std::vector<Vec3> point;         // world point seen
+};
+
+/// Casts every pixel's ray at the object: what it sees, its depth along the optical axis, incidence angle, point.
+void
+castObjectRays (const KinectIntrinsics& K, const RenderInput& in, RenderBuffers& buf, RenderOutput& out)
+{
+  const Vec3 eye = in.camera.pose.translation ();
+  const Vec3 optical = in.camera.pose.linear ().col (2);
+  for (int v = in.v0; v < in.v1; ++v)
+    for (int u = in.u0; u < in.u1; ++u)
+    {
+      const std::size_t i = buf.at (u, v);
+      const Ray ray (eye, in.camera.ray (K, u, v));
+      Hit hit;
+      if (!in.object->intersect (ray, 1e-6, 1e3, hit))
+        continue;
+      buf.state[i] = OBJECT;
+      buf.point[i] = ray.o + hit.t * ray.d;
+      buf.depth[i] = static_cast<float> (hit.t * ray.d.dot (optical));
+      const double c = std::min (1.0, std::abs (hit.n.dot (ray.d)));
+      buf.theta[i] = static_cast<float> (std::acos (c));
+      ++out.object_pixels;
+    }
+}
+
+/// The occluder box slid sideways by \a slide from its base.
+SolidPtr
+occluderBox (const RenderInput& in, double slide)
+{
+  return internal::makeBox (in.occluder_base + in.occluder_side * slide, rotZ (in.occluder_yaw), in.occluder_half);
+}
+
+/// The fraction of the object's pixels the occluder slid by \a slide hides (marked in \a mark if given).
+double
+hiddenFraction (const RenderInput& in, const RenderBuffers& buf, std::size_t object_pixels, double slide,
+                std::vector<std::uint8_t>* mark)
+{
+  const Vec3 eye = in.camera.pose.translation ();
+  internal::SolidUnion occ;
+  occ.add (occluderBox (in, slide));
+  std::size_t hidden = 0;
+  for (std::size_t i = 0; i < buf.n; ++i)
+  {
+    if (buf.state[i] != OBJECT)
+      continue;
+    const Vec3 to = buf.point[i] - eye;
+    const double len = to.norm ();
+    if (occ.occludes (Ray (eye, to / len), 1e-6, len - 1e-6))
+    {
+      ++hidden;
+      if (mark)
+        (*mark)[i] = 1;
+    }
+  }
+  return static_cast<double> (hidden) / static_cast<double> (object_pixels);
+}
+
+/// Slides the occluder sideways (bisection on its offset) until it hides the target fraction (which grows
+/// monotonically with the offset), marks the hidden pixels, and keeps the placed occluder in \a storage.
+void
+placeOccluder (RenderInput& in, RenderBuffers& buf, RenderOutput& out, internal::SolidUnion& storage)
+{
+  // Start far to the side (nothing hidden) and move towards the centre.
+  double lo = in.occluder_slide, hi = 0.0;
+  if (hiddenFraction (in, buf, out.object_pixels, hi, nullptr) > in.occlusion_target)
+    for (int it = 0; it < 22; ++it)
+    {
+      const double mid = 0.5 * (lo + hi);
+      (hiddenFraction (in, buf, out.object_pixels, mid, nullptr) >= in.occlusion_target ? hi : lo) = mid;
+    }
+  std::vector<std::uint8_t> mark (buf.n, 0);
+  hiddenFraction (in, buf, out.object_pixels, hi, &mark);
+  for (std::size_t i = 0; i < buf.n; ++i)
+    if (mark[i])
+    {
+      buf.state[i] = OCCLUDED;
+      ++out.occluded_pixels;
+    }
+  // Keep the placed occluder for the projector shadows.
+  storage.add (occluderBox (in, hi));
+  in.occluder = &storage;
+}
+
+/// Projector shadows: the IR projector sits one baseline to the camera's
+/// right; surfaces it cannot see carry no speckle and get no depth.
+void
+markProjectorShadows (const KinectNoiseModel& noise, const RenderInput& in, RenderBuffers& buf)
+{
+  const Vec3 eye = in.camera.pose.translation ();
+  const Vec3 projector = eye + in.camera.pose.linear ().col (0) * noise.baseline;
+  for (std::size_t i = 0; i < buf.n; ++i)
+  {
+    if (buf.state[i] != OBJECT)
+      continue;
+    const Vec3 to = projector - buf.point[i];
+    const double len = to.norm ();
+    const Ray ray (buf.point[i], to / len);
+    if (in.object->occludes (ray, 1e-4, len) || (in.occluder && in.occluder->occludes (ray, 1e-4, len)))
+      buf.state[i] = SHADOWED;
+  }
+}
+
+/// Adds the camera-frame point of a pixel's depth (within the working range, off the plane if asked) and its pixel.
+struct PointEmitter
+{
+  void
+  operator() (int u, int v, double z) const
+  {
+    if (z < kMinRange || z > kMaxRange)
+      return;
+    const Vec3 pc ((u - K.cx) * z / K.fx, (v - K.cy) * z / K.fy, z);
+    if (remove_plane && (Rwc * pc + eye).z () < kPlaneRemovalThreshold)
+      return;
+    cloud.push_back (
+        pcl::PointXYZ (static_cast<float> (pc.x ()), static_cast<float> (pc.y ()), static_cast<float> (pc.z ())));
+    pixels.emplace_back (static_cast<std::uint16_t> (u), static_cast<std::uint16_t> (v));
+  }
+  const KinectIntrinsics& K;
+  Vec3 eye;
+  Mat3 Rwc; // camera to world
+  bool remove_plane;
+  pcl::PointCloud<pcl::PointXYZ>& cloud;
+  std::vector<std::pair<std::uint16_t, std::uint16_t>>& pixels;
+};
+
+/// Without noise: every object pixel's exact depth.
+void
+emitNoiseFree (const RenderBuffers& buf, const PointEmitter& emit)
+{
+  for (int v = buf.v0; v < buf.v1; ++v)
+    for (int u = buf.u0; u < buf.u1; ++u)
+    {
+      const std::size_t i = buf.at (u, v);
+      if (buf.state[i] == OBJECT)
+        emit (u, v, buf.depth[i]);
+    }
+}
+
+/// The noise draws of every pixel: lateral (u, v), dropout and axial (z).
+struct PixelDraws
+{
+  std::vector<double> u, v, drop, z;
+};
+
+/// Four draws per pixel, always, in pixel order, so the streams of
+/// neighbouring pixels never shift; then the correlated part (if any).
+PixelDraws
+drawPixelNoise (Random& rng, const KinectNoiseModel& noise, const RenderBuffers& buf)
+{
+  const std::size_t n = buf.n;
+  PixelDraws d{std::vector<double> (n), std::vector<double> (n), std::vector<double> (n), std::vector<double> (n)};
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    d.u[i] = rng.normal ();
+    d.v[i] = rng.normal ();
+    d.drop[i] = rng.uniform ();
+    d.z[i] = rng.normal ();
+  }
+  if (noise.correlation_pixels > 0.0)
+  {
+    correlateNoise (d.u, buf.W, buf.H, noise.correlation_pixels, noise.white_fraction);
+    correlateNoise (d.v, buf.W, buf.H, noise.correlation_pixels, noise.white_fraction);
+    correlateNoise (d.z, buf.W, buf.H, noise.correlation_pixels, noise.white_fraction);
+  }
+  return d;
+}
+
+/// The depth and incidence angle pixel (u, v) measures at its laterally jittered position (draws \a gu, \a gv);
+/// false if it measures nothing.
+bool
+measureSurface (const RenderBuffers& buf, int u, int v, double gu, double gv, double& z, double& th)
+{
+  const std::size_t n = buf.n, self = buf.at (u, v);
+  const std::vector<std::uint8_t>& state = buf.state;
+  const std::vector<float>&depth = buf.depth, &theta = buf.theta;
+  const double th0 = state[self] == OBJECT ? theta[self] : 0.0;
+  // Lateral noise: the pixel measures the surface at a jittered position.
+  const double sl = KinectNoiseModel::lateralSigmaPixels (th0);
+  const double fu = u + sl * gu, fv = v + sl * gv;
+  const int iu = static_cast<int> (std::floor (fu)), iv = static_cast<int> (std::floor (fv));
+  const std::size_t c00 = buf.at (iu, iv), c10 = buf.at (iu + 1, iv), c01 = buf.at (iu, iv + 1),
+                    c11 = buf.at (iu + 1, iv + 1);
+  const bool all = c00 < n && c10 < n && c01 < n && c11 < n && state[c00] == OBJECT && state[c10] == OBJECT &&
+                   state[c01] == OBJECT && state[c11] == OBJECT;
+  if (all && std::max ({depth[c00], depth[c10], depth[c01], depth[c11]}) -
+                     std::min ({depth[c00], depth[c10], depth[c01], depth[c11]}) <
+                 0.02f)
+  {
+    // On one surface: interpolate.
+    const double a = fu - iu, b = fv - iv;
+    z = (1 - a) * (1 - b) * depth[c00] + a * (1 - b) * depth[c10] + (1 - a) * b * depth[c01] + a * b * depth[c11];
+    th = (1 - a) * (1 - b) * theta[c00] + a * (1 - b) * theta[c10] + (1 - a) * b * theta[c01] + a * b * theta[c11];
+    return true;
+  }
+  // At a depth edge the nearest sample wins: silhouettes fray by a pixel or so.
+  const std::size_t c = buf.at (static_cast<int> (std::lround (fu)), static_cast<int> (std::lround (fv)));
+  if (c >= n || state[c] != OBJECT)
+    return false;
+  z = depth[c];
+  th = theta[c];
+  return true;
+}
+
+/// Dropout at grazing angles (draw \a drop), axial noise (draw \a gz) and disparity quantization of the
+/// measured depth \a z; false if the pixel gets no depth.
+bool
+noisyDepth (const KinectNoiseModel& noise, double focal, double z, double th, double drop, double gz, double& zq)
+{
+  // Dropout at grazing angles.
+  if (th >= noise.dropout_end)
+    return false;
+  if (th > noise.dropout_begin && drop < (th - noise.dropout_begin) / (noise.dropout_end - noise.dropout_begin))
+    return false;
+  // Axial noise. The model's sigma was fit to real (quantized) Kinect
+  // depth, so the Gaussian part is reduced by the quantization's own
+  // variance (dz^2 / 12): the total then follows the model.
+  const double sigma = noise.sigmaAt (z, th, focal);
+  const double step = noise.depthStep (z, focal);
+  const double sg = std::sqrt (std::max (sigma * sigma - step * step / 12.0, 0.25 * sigma * sigma));
+  const double zn = z + sg * gz;
+  if (zn <= 0.0)
+    return false;
+  zq = zn;
+  if (noise.disparity_step > 0.0)
+  {
+    const double fb = focal * noise.baseline;
+    const double d = std::round (fb / zn / noise.disparity_step) * noise.disparity_step;
+    if (d <= 0.0)
+      return false;
+    zq = fb / d;
+  }
+  return true;
+}
+
+/// With noise: every pixel's measurement, in pixel order.
+void
+emitNoisy (const KinectNoiseModel& noise, double focal, const PixelDraws& draws, const RenderBuffers& buf,
+           const PointEmitter& emit)
+{
+  for (int v = buf.v0; v < buf.v1; ++v)
+    for (int u = buf.u0; u < buf.u1; ++u)
+    {
+      const std::size_t self = buf.at (u, v);
+      double z, th, zq;
+      if (measureSurface (buf, u, v, draws.u[self], draws.v[self], z, th) &&
+          noisyDepth (noise, focal, z, th, draws.drop[self], draws.z[self], zq))
+        emit (u, v, zq);
+    }
+}
+
 /// Noise-free buffers of the render rectangle, then the Kinect noise model.
 void
 render (const KinectIntrinsics& K, const KinectNoiseModel& noise, RenderInput in, Random& rng,
@@ -768,199 +1038,21 @@ render (const KinectIntrinsics& K, const KinectNoiseModel& noise, RenderInput in
 {
   cloud.clear ();
   pixels.clear ();
-  const int W = in.u1 - in.u0, Hh = in.v1 - in.v0;
-  if (W <= 0 || Hh <= 0)
+  if (in.u1 - in.u0 <= 0 || in.v1 - in.v0 <= 0)
     return;
-  const std::size_t n = static_cast<std::size_t> (W) * Hh;
-  std::vector<std::uint8_t> state (n, EMPTY);
-  std::vector<float> depth (n, 0.f), theta (n, 0.f);
-  std::vector<Vec3> point (n, Vec3::Zero ());
-  const Vec3 eye = in.camera.pose.translation ();
-  const Vec3 optical = in.camera.pose.linear ().col (2);
-
-  for (int v = in.v0; v < in.v1; ++v)
-    for (int u = in.u0; u < in.u1; ++u)
-    {
-      const std::size_t i = static_cast<std::size_t> (v - in.v0) * W + (u - in.u0);
-      const Ray ray (eye, in.camera.ray (K, u, v));
-      Hit hit;
-      if (!in.object->intersect (ray, 1e-6, 1e3, hit))
-        continue;
-      state[i] = OBJECT;
-      point[i] = ray.o + hit.t * ray.d;
-      depth[i] = static_cast<float> (hit.t * ray.d.dot (optical));
-      const double c = std::min (1.0, std::abs (hit.n.dot (ray.d)));
-      theta[i] = static_cast<float> (std::acos (c));
-      ++out.object_pixels;
-    }
-
-  // Occluder: slide it sideways (bisection on its offset) until it hides the
-  // target fraction; the hidden fraction grows monotonically with the offset.
+  RenderBuffers buf (in);
+  castObjectRays (K, in, buf, out);
+  // The occluder hides its target fraction of the object's pixels.
   internal::SolidUnion occluder_storage;
   if (in.has_occluder && out.object_pixels > 0)
-  {
-    auto hiddenBy = [&] (double slide, std::vector<std::uint8_t>* mark) {
-      internal::SolidUnion occ;
-      occ.add (
-          internal::makeBox (in.occluder_base + in.occluder_side * slide, rotZ (in.occluder_yaw), in.occluder_half));
-      std::size_t hidden = 0;
-      for (std::size_t i = 0; i < n; ++i)
-      {
-        if (state[i] != OBJECT)
-          continue;
-        const Vec3 to = point[i] - eye;
-        const double len = to.norm ();
-        if (occ.occludes (Ray (eye, to / len), 1e-6, len - 1e-6))
-        {
-          ++hidden;
-          if (mark)
-            (*mark)[i] = 1;
-        }
-      }
-      return static_cast<double> (hidden) / static_cast<double> (out.object_pixels);
-    };
-    // Start far to the side (nothing hidden) and move towards the centre.
-    double lo = in.occluder_slide, hi = 0.0;
-    if (hiddenBy (hi, nullptr) > in.occlusion_target)
-      for (int it = 0; it < 22; ++it)
-      {
-        const double mid = 0.5 * (lo + hi);
-        (hiddenBy (mid, nullptr) >= in.occlusion_target ? hi : lo) = mid;
-      }
-    std::vector<std::uint8_t> mark (n, 0);
-    hiddenBy (hi, &mark);
-    for (std::size_t i = 0; i < n; ++i)
-      if (mark[i])
-      {
-        state[i] = OCCLUDED;
-        ++out.occluded_pixels;
-      }
-    // Keep the placed occluder for the projector shadows below.
-    occluder_storage.add (
-        internal::makeBox (in.occluder_base + in.occluder_side * hi, rotZ (in.occluder_yaw), in.occluder_half));
-    in.occluder = &occluder_storage;
-  }
-
-  // Projector shadows: the IR projector sits one baseline to the camera's
-  // right; surfaces it cannot see carry no speckle and get no depth.
+    placeOccluder (in, buf, out, occluder_storage);
   if (noise.enabled && noise.projector_shadow)
-  {
-    const Vec3 projector = eye + in.camera.pose.linear ().col (0) * noise.baseline;
-    for (std::size_t i = 0; i < n; ++i)
-    {
-      if (state[i] != OBJECT)
-        continue;
-      const Vec3 to = projector - point[i];
-      const double len = to.norm ();
-      const Ray ray (point[i], to / len);
-      if (in.object->occludes (ray, 1e-4, len) || (in.occluder && in.occluder->occludes (ray, 1e-4, len)))
-        state[i] = SHADOWED;
-    }
-  }
-
-  const double focal = K.fx;
-  const Mat3 Rwc = in.camera.pose.linear ();
-  auto emit = [&] (int u, int v, double z) {
-    if (z < kMinRange || z > kMaxRange)
-      return;
-    const Vec3 pc ((u - K.cx) * z / K.fx, (v - K.cy) * z / K.fy, z);
-    if (in.remove_plane && (Rwc * pc + eye).z () < kPlaneRemovalThreshold)
-      return;
-    cloud.push_back (
-        pcl::PointXYZ (static_cast<float> (pc.x ()), static_cast<float> (pc.y ()), static_cast<float> (pc.z ())));
-    pixels.emplace_back (static_cast<std::uint16_t> (u), static_cast<std::uint16_t> (v));
-  };
-
+    markProjectorShadows (noise, in, buf);
+  const PointEmitter emit{K, in.camera.pose.translation (), in.camera.pose.linear (), in.remove_plane, cloud, pixels};
   if (!noise.enabled)
-  {
-    for (int v = in.v0; v < in.v1; ++v)
-      for (int u = in.u0; u < in.u1; ++u)
-      {
-        const std::size_t i = static_cast<std::size_t> (v - in.v0) * W + (u - in.u0);
-        if (state[i] == OBJECT)
-          emit (u, v, depth[i]);
-      }
-    return;
-  }
-
-  auto at = [&] (int u, int v) -> std::size_t {
-    if (u < in.u0 || u >= in.u1 || v < in.v0 || v >= in.v1)
-      return n;
-    return static_cast<std::size_t> (v - in.v0) * W + (u - in.u0);
-  };
-  // Four draws per pixel, always, in pixel order, so the streams of
-  // neighbouring pixels never shift; then the correlated part (if any).
-  std::vector<double> draw_u (n), draw_v (n), draw_drop (n), draw_z (n);
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    draw_u[i] = rng.normal ();
-    draw_v[i] = rng.normal ();
-    draw_drop[i] = rng.uniform ();
-    draw_z[i] = rng.normal ();
-  }
-  if (noise.correlation_pixels > 0.0)
-  {
-    correlateNoise (draw_u, W, Hh, noise.correlation_pixels, noise.white_fraction);
-    correlateNoise (draw_v, W, Hh, noise.correlation_pixels, noise.white_fraction);
-    correlateNoise (draw_z, W, Hh, noise.correlation_pixels, noise.white_fraction);
-  }
-  for (int v = in.v0; v < in.v1; ++v)
-    for (int u = in.u0; u < in.u1; ++u)
-    {
-      const std::size_t self = at (u, v);
-      const double gu = draw_u[self], gv = draw_v[self], drop = draw_drop[self], gz = draw_z[self];
-      const double th0 = state[self] == OBJECT ? theta[self] : 0.0;
-      // Lateral noise: the pixel measures the surface at a jittered position.
-      const double sl = KinectNoiseModel::lateralSigmaPixels (th0);
-      const double fu = u + sl * gu, fv = v + sl * gv;
-      const int iu = static_cast<int> (std::floor (fu)), iv = static_cast<int> (std::floor (fv));
-      const std::size_t c00 = at (iu, iv), c10 = at (iu + 1, iv), c01 = at (iu, iv + 1), c11 = at (iu + 1, iv + 1);
-      double z, th;
-      const bool all = c00 < n && c10 < n && c01 < n && c11 < n && state[c00] == OBJECT && state[c10] == OBJECT &&
-                       state[c01] == OBJECT && state[c11] == OBJECT;
-      if (all && std::max ({depth[c00], depth[c10], depth[c01], depth[c11]}) -
-                         std::min ({depth[c00], depth[c10], depth[c01], depth[c11]}) <
-                     0.02f)
-      {
-        // On one surface: interpolate.
-        const double a = fu - iu, b = fv - iv;
-        z = (1 - a) * (1 - b) * depth[c00] + a * (1 - b) * depth[c10] + (1 - a) * b * depth[c01] + a * b * depth[c11];
-        th = (1 - a) * (1 - b) * theta[c00] + a * (1 - b) * theta[c10] + (1 - a) * b * theta[c01] + a * b * theta[c11];
-      }
-      else
-      {
-        // At a depth edge the nearest sample wins: silhouettes fray by a pixel or so.
-        const std::size_t c = at (static_cast<int> (std::lround (fu)), static_cast<int> (std::lround (fv)));
-        if (c >= n || state[c] != OBJECT)
-          continue;
-        z = depth[c];
-        th = theta[c];
-      }
-      // Dropout at grazing angles.
-      if (th >= noise.dropout_end)
-        continue;
-      if (th > noise.dropout_begin && drop < (th - noise.dropout_begin) / (noise.dropout_end - noise.dropout_begin))
-        continue;
-      // Axial noise. The model's sigma was fit to real (quantized) Kinect
-      // depth, so the Gaussian part is reduced by the quantization's own
-      // variance (dz^2 / 12): the total then follows the model.
-      const double sigma = noise.sigmaAt (z, th, focal);
-      const double step = noise.depthStep (z, focal);
-      const double sg = std::sqrt (std::max (sigma * sigma - step * step / 12.0, 0.25 * sigma * sigma));
-      const double zn = z + sg * gz;
-      if (zn <= 0.0)
-        continue;
-      double zq = zn;
-      if (noise.disparity_step > 0.0)
-      {
-        const double fb = focal * noise.baseline;
-        const double d = std::round (fb / zn / noise.disparity_step) * noise.disparity_step;
-        if (d <= 0.0)
-          continue;
-        zq = fb / d;
-      }
-      emit (u, v, zq);
-    }
+    emitNoiseFree (buf, emit);
+  else
+    emitNoisy (noise, K.fx, drawPixelNoise (rng, noise, buf), buf, emit);
 }
 } // namespace
 
