@@ -1412,6 +1412,201 @@ unknownKindName (UnknownKind kind)
   return i < sizeof (names) / sizeof (names[0]) ? names[i] : "invalid";
 }
 
+namespace
+{
+/// The description of an unknown candidate, written by its draw.
+using UnknownText = char[160];
+
+/// A candidate of no category before rendering: the solid, where the camera looks from, what is kept.
+struct UnknownScene
+{
+  // World: support plane z = 0; the candidate around the origin.
+  SolidUnion solid;
+  Vec3 target = Vec3::Zero ();
+  double distance = 0.0, elevation = 0.0, view_azimuth = 0.0;
+  bool remove_plane = true;
+  Eigen::Vector2d wall_half = Eigen::Vector2d::Zero (); // > 0: only this piece of a wall is kept
+  Vec3 wall_axis = Vec3::UnitY ();
+};
+
+/// Not a surface: points scattered around a centre in front of the camera.
+void
+drawNoiseBlob (Random& rng, pcl::PointCloud<pcl::PointXYZ>& cloud, UnknownText& text)
+{
+  const double sd = rng.uniform (0.02, 0.08), range = rng.uniform (0.6, 1.5);
+  const int n = static_cast<int> (rng.uniform (1000.0, 5000.0));
+  const Vec3 c (rng.uniform (-0.2, 0.2) * range, rng.uniform (-0.15, 0.15) * range, range);
+  cloud.reserve (n);
+  for (int i = 0; i < n; ++i)
+  {
+    const Vec3 p = c + sd * Vec3 (rng.normal (), rng.normal (), rng.normal ());
+    cloud.push_back (
+        pcl::PointXYZ (static_cast<float> (p.x ()), static_cast<float> (p.y ()), static_cast<float> (p.z ())));
+  }
+  std::snprintf (text, sizeof (text), "noise blob: %d points, std %.3f m, at %.2f m", n, sd, range);
+}
+
+/// A piece w x h of a large wall: only the face, cut out of it the way a
+/// clustering step cuts a patch out of a scene.
+void
+wallScene (Random& rng, double azimuth, UnknownScene& sc, UnknownText& text)
+{
+  const double w = rng.logUniform (0.1, 2.0), h = rng.logUniform (0.1, 1.5);
+  const double yaw = azimuth + rng.uniform (-1.0, 1.0);
+  const Mat3 R = rotZ (yaw);
+  sc.target = Vec3 (0, 0, 1.0);
+  sc.solid.add (internal::makeBox (sc.target - R * Vec3 (0.05, 0, 0), R, Vec3 (0.05, 5.0, 5.0)));
+  sc.elevation = rng.uniform (0.0, 0.7);
+  sc.distance = std::max (sc.distance, 0.8 * std::max (w, h) + 0.5);
+  // Crop below: half extents along the wall and up.
+  sc.wall_half = Eigen::Vector2d (0.5 * w, 0.5 * h);
+  sc.wall_axis = R * Vec3::UnitY ();
+  sc.remove_plane = false;
+  std::snprintf (text, sizeof (text), "wall: %.2f x %.2f m", w, h);
+}
+
+/// A slab raised above the support plane: its top strip and front face.
+void
+tableEdgeScene (Random& rng, double azimuth, UnknownScene& sc, UnknownText& text)
+{
+  const double length = rng.uniform (0.6, 1.5), top = rng.uniform (0.05, 0.3), face = rng.uniform (0.03, 0.3);
+  const double yaw = azimuth + rng.uniform (-0.6, 0.6);
+  const Mat3 R = rotZ (yaw);
+  const double z = face + 0.3;
+  sc.solid.add (internal::makeBox (Vec3 (0, 0, z) + R * Vec3 (-0.5 * top, 0, -0.5 * face), R,
+                                   Vec3 (0.5 * top, 0.5 * length, 0.5 * face)));
+  sc.target = Vec3 (0, 0, z - 0.5 * face);
+  std::snprintf (text, sizeof (text), "table edge: %.2f m long, top %.2f m, face %.2f m", length, top, face);
+}
+
+/// Two walls meeting at the origin and the floor between them, seen from inside the corner.
+void
+roomCornerScene (Random& rng, double azimuth, UnknownScene& sc, UnknownText& text)
+{
+  const double a = rng.uniform (0.3, 1.0), b = rng.uniform (0.3, 1.0), h = rng.uniform (0.3, 1.0);
+  const double yaw = azimuth;
+  const Mat3 R = rotZ (yaw);
+  sc.solid.add (internal::makeBox (R * Vec3 (0.5 * a, -0.01, 0.5 * h), R, Vec3 (0.5 * a, 0.01, 0.5 * h)));
+  sc.solid.add (internal::makeBox (R * Vec3 (-0.01, 0.5 * b, 0.5 * h), R, Vec3 (0.01, 0.5 * b, 0.5 * h)));
+  sc.solid.add (internal::makeBox (R * Vec3 (0.5 * a, 0.5 * b, -0.01), R, Vec3 (0.5 * a, 0.5 * b, 0.01)));
+  sc.remove_plane = false;
+  sc.target = R * Vec3 (0.3 * a, 0.3 * b, 0.3 * h);
+  // Seen from inside the corner: towards its open side.
+  sc.view_azimuth = yaw + 0.25 * kPi + rng.uniform (-0.4, 0.4);
+  std::snprintf (text, sizeof (text), "room corner: walls %.2f and %.2f m, %.2f m high", a, b, h);
+}
+
+/// A thin rod (a capsule) lying or leaning, lifted onto the plane.
+void
+rodScene (Random& rng, UnknownScene& sc, UnknownText& text)
+{
+  const double r = rng.uniform (0.005, 0.025), length = rng.uniform (0.4, 1.2);
+  const double yaw = rng.uniform (0.0, kPi), tilt = rng.chance (0.5) ? 0.0 : rng.uniform (0.2, 1.4);
+  const Vec3 axis (std::cos (tilt) * std::cos (yaw), std::cos (tilt) * std::sin (yaw), std::sin (tilt));
+  const Vec3 a = Vec3 (0, 0, r + 0.002) - 0.5 * length * axis, b = a + length * axis;
+  const Vec3 lift (0, 0, std::max (0.0, -std::min (a.z (), b.z ()) + r + 0.002));
+  sc.solid.add (internal::makeCapsule (a + lift, b + lift, r));
+  sc.target = 0.5 * (a + b) + lift;
+  std::snprintf (text, sizeof (text), "rod: radius %.3f m, %.2f m long, tilt %.2f rad", r, length, tilt);
+}
+
+/// A large dome: a sphere half sunk into the plane.
+void
+domeScene (Random& rng, UnknownScene& sc, UnknownText& text)
+{
+  const double r = rng.uniform (0.4, 0.6);
+  sc.solid.add (internal::makeEllipsoid (Vec3::Zero (), Mat3::Identity (), Vec3 (r, r, r)));
+  sc.target = Vec3 (0, 0, 0.4 * r);
+  sc.distance = std::max (sc.distance, 2.2 * r + 0.4);
+  std::snprintf (text, sizeof (text), "dome: radius %.2f m", r);
+}
+
+/// Clutter: small boxes and ellipsoids scattered over and above the plane.
+void
+clutterScene (Random& rng, UnknownScene& sc, UnknownText& text)
+{
+  const int pieces = 5 + rng.index (16);
+  const double spread = rng.uniform (0.2, 0.5);
+  for (int i = 0; i < pieces; ++i)
+  {
+    const Vec3 c (rng.uniform (-0.5, 0.5) * spread, rng.uniform (-0.5, 0.5) * spread, rng.uniform (0.01, 0.3));
+    const Vec3 half (rng.uniform (0.005, 0.02), rng.uniform (0.005, 0.02), rng.uniform (0.005, 0.02));
+    if (rng.chance (0.5))
+      sc.solid.add (internal::makeBox (c, rotZ (rng.uniform (0.0, kPi)) * rotX (rng.uniform (0.0, kPi)), half));
+    else
+      sc.solid.add (internal::makeEllipsoid (c, rotZ (rng.uniform (0.0, kPi)), half));
+  }
+  sc.target = Vec3 (0, 0, 0.15);
+  std::snprintf (text, sizeof (text), "clutter: %d fragments over %.2f m", pieces, spread);
+}
+
+/// The camera's distance, elevation and azimuth, then the solid of the kind (a surface, not a noise blob).
+void
+drawUnknownScene (UnknownKind kind, Random& rng, UnknownScene& sc, UnknownText& text)
+{
+  sc.distance = rng.uniform (0.8, 1.8);
+  sc.elevation = rng.uniform (0.26, 1.05);
+  const double azimuth = rng.uniform (0.0, 2.0 * kPi);
+  sc.view_azimuth = azimuth;
+  switch (kind)
+  {
+  case UnknownKind::WALL:
+    wallScene (rng, azimuth, sc, text);
+    break;
+  case UnknownKind::TABLE_EDGE:
+    tableEdgeScene (rng, azimuth, sc, text);
+    break;
+  case UnknownKind::ROOM_CORNER:
+    roomCornerScene (rng, azimuth, sc, text);
+    break;
+  case UnknownKind::ROD:
+    rodScene (rng, sc, text);
+    break;
+  case UnknownKind::DOME:
+    domeScene (rng, sc, text);
+    break;
+  case UnknownKind::CLUTTER:
+  default:
+    clutterScene (rng, sc, text);
+    break;
+  }
+}
+
+/// Keeps the w x h piece of the wall around the target (world frame).
+void
+keepWallPiece (const UnknownScene& sc, const Camera& camera, pcl::PointCloud<pcl::PointXYZ>& cloud)
+{
+  pcl::PointCloud<pcl::PointXYZ> kept;
+  for (const auto& p : cloud)
+  {
+    const Vec3 d = camera.pose * p.getVector3fMap ().cast<double> () - sc.target;
+    if (std::abs (d.dot (sc.wall_axis)) <= sc.wall_half.x () && std::abs (d.z ()) <= sc.wall_half.y ())
+      kept.push_back (p);
+  }
+  cloud.swap (kept);
+}
+
+/// Renders the scene through the whole image, looking at its target (a wall cropped to its piece).
+void
+renderUnknownScene (const KinectIntrinsics& K, const KinectNoiseModel& noise, const UnknownScene& sc, Random& noise_rng,
+                    pcl::PointCloud<pcl::PointXYZ>& cloud)
+{
+  const Vec3 dir (std::cos (sc.elevation) * std::cos (sc.view_azimuth),
+                  std::cos (sc.elevation) * std::sin (sc.view_azimuth), std::sin (sc.elevation));
+  RenderInput in;
+  in.object = &sc.solid;
+  in.camera = lookAt (sc.target + dir * sc.distance, sc.target, 0.0);
+  in.u1 = K.width;
+  in.v1 = K.height;
+  in.remove_plane = sc.remove_plane;
+  std::vector<std::pair<std::uint16_t, std::uint16_t>> pixels;
+  RenderOutput out;
+  render (K, noise, in, noise_rng, cloud, pixels, out);
+  if (sc.wall_half.x () > 0.0)
+    keepWallPiece (sc, in.camera, cloud);
+}
+} // namespace
+
 bool
 SyntheticScanGenerator::generateUnknown (UnknownKind kind, int instance, pcl::PointCloud<pcl::PointXYZ>& cloud,
                                          std::string* description) const
@@ -1430,146 +1625,14 @@ SyntheticScanGenerator::generateUnknown (UnknownKind kind, int instance, pcl::Po
   const auto k = static_cast<std::uint64_t> (kind), inst = static_cast<std::uint64_t> (instance);
   Random rng (internal::hashIds ({seed_, kUnknownStream, k, inst}));
   Random noise_rng (internal::hashIds ({seed_, kUnknownStream, k, inst, 1}));
-  char text[160] = "";
-
+  UnknownText text = "";
   if (kind == UnknownKind::NOISE_BLOB)
-  {
-    // Not a surface: points scattered around a centre in front of the camera.
-    const double sd = rng.uniform (0.02, 0.08), range = rng.uniform (0.6, 1.5);
-    const int n = static_cast<int> (rng.uniform (1000.0, 5000.0));
-    const Vec3 c (rng.uniform (-0.2, 0.2) * range, rng.uniform (-0.15, 0.15) * range, range);
-    cloud.reserve (n);
-    for (int i = 0; i < n; ++i)
-    {
-      const Vec3 p = c + sd * Vec3 (rng.normal (), rng.normal (), rng.normal ());
-      cloud.push_back (
-          pcl::PointXYZ (static_cast<float> (p.x ()), static_cast<float> (p.y ()), static_cast<float> (p.z ())));
-    }
-    std::snprintf (text, sizeof (text), "noise blob: %d points, std %.3f m, at %.2f m", n, sd, range);
-  }
+    drawNoiseBlob (rng, cloud, text);
   else
   {
-    // World: support plane z = 0; the candidate around the origin.
-    SolidUnion solid;
-    Vec3 target = Vec3::Zero ();
-    double distance = rng.uniform (0.8, 1.8), elevation = rng.uniform (0.26, 1.05);
-    const double azimuth = rng.uniform (0.0, 2.0 * kPi);
-    double view_azimuth = azimuth;
-    bool remove_plane = true;
-    Eigen::Vector2d wall_half = Eigen::Vector2d::Zero ();
-    Vec3 wall_axis = Vec3::UnitY ();
-    switch (kind)
-    {
-    case UnknownKind::WALL:
-    {
-      // A piece w x h of a large wall: only the face, cut out of it the way a
-      // clustering step cuts a patch out of a scene.
-      const double w = rng.logUniform (0.1, 2.0), h = rng.logUniform (0.1, 1.5);
-      const double yaw = azimuth + rng.uniform (-1.0, 1.0);
-      const Mat3 R = rotZ (yaw);
-      target = Vec3 (0, 0, 1.0);
-      solid.add (internal::makeBox (target - R * Vec3 (0.05, 0, 0), R, Vec3 (0.05, 5.0, 5.0)));
-      elevation = rng.uniform (0.0, 0.7);
-      distance = std::max (distance, 0.8 * std::max (w, h) + 0.5);
-      // Crop below: half extents along the wall and up.
-      wall_half = Eigen::Vector2d (0.5 * w, 0.5 * h);
-      wall_axis = R * Vec3::UnitY ();
-      remove_plane = false;
-      std::snprintf (text, sizeof (text), "wall: %.2f x %.2f m", w, h);
-      break;
-    }
-    case UnknownKind::TABLE_EDGE:
-    {
-      const double length = rng.uniform (0.6, 1.5), top = rng.uniform (0.05, 0.3), face = rng.uniform (0.03, 0.3);
-      const double yaw = azimuth + rng.uniform (-0.6, 0.6);
-      const Mat3 R = rotZ (yaw);
-      // A slab raised above the support plane: its top strip and front face.
-      const double z = face + 0.3;
-      solid.add (internal::makeBox (Vec3 (0, 0, z) + R * Vec3 (-0.5 * top, 0, -0.5 * face), R,
-                                    Vec3 (0.5 * top, 0.5 * length, 0.5 * face)));
-      target = Vec3 (0, 0, z - 0.5 * face);
-      std::snprintf (text, sizeof (text), "table edge: %.2f m long, top %.2f m, face %.2f m", length, top, face);
-      break;
-    }
-    case UnknownKind::ROOM_CORNER:
-    {
-      const double a = rng.uniform (0.3, 1.0), b = rng.uniform (0.3, 1.0), h = rng.uniform (0.3, 1.0);
-      // Two walls meeting at the origin and the floor between them, seen from inside the corner.
-      const double yaw = azimuth;
-      const Mat3 R = rotZ (yaw);
-      solid.add (internal::makeBox (R * Vec3 (0.5 * a, -0.01, 0.5 * h), R, Vec3 (0.5 * a, 0.01, 0.5 * h)));
-      solid.add (internal::makeBox (R * Vec3 (-0.01, 0.5 * b, 0.5 * h), R, Vec3 (0.01, 0.5 * b, 0.5 * h)));
-      solid.add (internal::makeBox (R * Vec3 (0.5 * a, 0.5 * b, -0.01), R, Vec3 (0.5 * a, 0.5 * b, 0.01)));
-      remove_plane = false;
-      target = R * Vec3 (0.3 * a, 0.3 * b, 0.3 * h);
-      // Seen from inside the corner: towards its open side.
-      view_azimuth = yaw + 0.25 * kPi + rng.uniform (-0.4, 0.4);
-      std::snprintf (text, sizeof (text), "room corner: walls %.2f and %.2f m, %.2f m high", a, b, h);
-      break;
-    }
-    case UnknownKind::ROD:
-    {
-      const double r = rng.uniform (0.005, 0.025), length = rng.uniform (0.4, 1.2);
-      const double yaw = rng.uniform (0.0, kPi), tilt = rng.chance (0.5) ? 0.0 : rng.uniform (0.2, 1.4);
-      const Vec3 axis (std::cos (tilt) * std::cos (yaw), std::cos (tilt) * std::sin (yaw), std::sin (tilt));
-      const Vec3 a = Vec3 (0, 0, r + 0.002) - 0.5 * length * axis, b = a + length * axis;
-      const Vec3 lift (0, 0, std::max (0.0, -std::min (a.z (), b.z ()) + r + 0.002));
-      solid.add (internal::makeCapsule (a + lift, b + lift, r));
-      target = 0.5 * (a + b) + lift;
-      std::snprintf (text, sizeof (text), "rod: radius %.3f m, %.2f m long, tilt %.2f rad", r, length, tilt);
-      break;
-    }
-    case UnknownKind::DOME:
-    {
-      const double r = rng.uniform (0.4, 0.6);
-      solid.add (internal::makeEllipsoid (Vec3::Zero (), Mat3::Identity (), Vec3 (r, r, r)));
-      target = Vec3 (0, 0, 0.4 * r);
-      distance = std::max (distance, 2.2 * r + 0.4);
-      std::snprintf (text, sizeof (text), "dome: radius %.2f m", r);
-      break;
-    }
-    case UnknownKind::CLUTTER:
-    default:
-    {
-      const int pieces = 5 + rng.index (16);
-      const double spread = rng.uniform (0.2, 0.5);
-      for (int i = 0; i < pieces; ++i)
-      {
-        const Vec3 c (rng.uniform (-0.5, 0.5) * spread, rng.uniform (-0.5, 0.5) * spread, rng.uniform (0.01, 0.3));
-        const Vec3 half (rng.uniform (0.005, 0.02), rng.uniform (0.005, 0.02), rng.uniform (0.005, 0.02));
-        if (rng.chance (0.5))
-          solid.add (internal::makeBox (c, rotZ (rng.uniform (0.0, kPi)) * rotX (rng.uniform (0.0, kPi)), half));
-        else
-          solid.add (internal::makeEllipsoid (c, rotZ (rng.uniform (0.0, kPi)), half));
-      }
-      target = Vec3 (0, 0, 0.15);
-      std::snprintf (text, sizeof (text), "clutter: %d fragments over %.2f m", pieces, spread);
-      break;
-    }
-    }
-    const Vec3 dir (std::cos (elevation) * std::cos (view_azimuth), std::cos (elevation) * std::sin (view_azimuth),
-                    std::sin (elevation));
-    RenderInput in;
-    in.object = &solid;
-    in.camera = lookAt (target + dir * distance, target, 0.0);
-    in.u1 = intrinsics_.width;
-    in.v1 = intrinsics_.height;
-    in.remove_plane = remove_plane;
-    std::vector<std::pair<std::uint16_t, std::uint16_t>> pixels;
-    RenderOutput out;
-    render (intrinsics_, noise_, in, noise_rng, cloud, pixels, out);
-    if (wall_half.x () > 0.0)
-    {
-      // Keep the w x h piece of the wall around the target (world frame).
-      pcl::PointCloud<pcl::PointXYZ> kept;
-      for (const auto& p : cloud)
-      {
-        const Vec3 d = in.camera.pose * p.getVector3fMap ().cast<double> () - target;
-        if (std::abs (d.dot (wall_axis)) <= wall_half.x () && std::abs (d.z ()) <= wall_half.y ())
-          kept.push_back (p);
-      }
-      cloud.swap (kept);
-    }
+    UnknownScene scene;
+    drawUnknownScene (kind, rng, scene, text);
+    renderUnknownScene (intrinsics_, noise_, scene, noise_rng, cloud);
   }
   cloud.width = static_cast<std::uint32_t> (cloud.size ());
   cloud.height = 1;
