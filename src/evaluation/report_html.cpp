@@ -513,12 +513,12 @@ mistakeTable (const std::vector<TestRecord>& records, const EvaluationReport& re
     h << "<p class='note'>and " << wrong.size () - max_rows << " more objects (all of them in the JSON report)</p>";
   return h.str ();
 }
-
-std::string
-toHtml (const EvaluationReport& report)
+namespace
 {
-  const std::size_t nc = report.categories.size ();
-  std::ostringstream h;
+/// The page head with its style sheet, the title, the protocol, the report's notes and the category legend.
+void
+writeHeader (std::ostringstream& h, const EvaluationReport& report)
+{
   h << "<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'><title>pcl_shape_motif evaluation</title>\n"
        "<style>body{font-family:sans-serif;margin:24px;color:#111;max-width:1300px}"
        "h1{font-size:22px}h2{font-size:18px;margin-top:32px;border-bottom:1px solid #ccc}"
@@ -529,13 +529,18 @@ toHtml (const EvaluationReport& report)
        ".legend i{display:inline-block;width:12px;height:12px;margin-right:5px;vertical-align:-1px;border-radius:2px}"
        ".note{color:#555;font-size:13px}.warn{color:#9a4a00;font-size:13px}</style></head><body>\n";
   h << "<h1>pcl_shape_motif &mdash; evaluation report</h1>\n";
-  h << "<p class='note'>Dataset <b>" << esc (report.dataset) << "</b>: " << nc << " categories; " << report.repetitions
-    << " stratified random splits, test fraction " << fmt ("%.2f", report.test_fraction) << ", seed " << report.seed
-    << ". Errors are the mean &plusmn; std over the repetitions.</p>\n";
+  h << "<p class='note'>Dataset <b>" << esc (report.dataset) << "</b>: " << report.categories.size () << " categories; "
+    << report.repetitions << " stratified random splits, test fraction " << fmt ("%.2f", report.test_fraction)
+    << ", seed " << report.seed << ". Errors are the mean &plusmn; std over the repetitions.</p>\n";
   for (const auto& n : report.notes)
     h << "<p class='warn'>" << esc (n) << "</p>\n";
   h << legend (report.categories) << "\n";
+}
 
+/// The test error table (one row per method) and its error bars.
+void
+writeTestErrors (std::ostringstream& h, const EvaluationReport& report)
+{
   h << "<h2>Test error</h2>\n<table class='t'><tr><th>method</th><th>error</th><th>rank-1 rate</th><th>rank-2 rate</th>"
        "<th>rejected</th><th>s / object</th><th>train s / split</th>";
   if (!report.extra_dataset.empty ())
@@ -554,19 +559,29 @@ toHtml (const EvaluationReport& report)
     h << "</tr>\n";
   }
   h << "</table>\n" << errorBars (report.methods) << "\n";
+}
 
+/// Every method's confusion matrix on the test splits.
+void
+writeConfusions (std::ostringstream& h, const EvaluationReport& report)
+{
   h << "<h2>Confusion matrices</h2>\n<p class='note'>Rows: true category, columns: predicted; cells: % of the row's "
        "test objects over all repetitions (grey: no test object).</p>\n<div class='row'>";
   for (const auto& m : report.methods)
     h << "<div><h3>" << esc (m.name) << " (error " << pct (m.error_mean) << ")</h3>"
       << heatMap (m.confusion.getRates (), report.categories, report.categories, "true", "predicted", true) << "</div>";
   h << "</div>\n";
+}
 
+/// The rate of every category (rows) for every method (columns).
+void
+writePerCategoryRates (std::ostringstream& h, const EvaluationReport& report)
+{
   h << "<h2>Per-category rates</h2>\n<table class='t'><tr><th>category</th>";
   for (const auto& m : report.methods)
     h << "<th>" << esc (m.name) << "</th>";
   h << "</tr>\n";
-  for (std::size_t c = 0; c < nc; ++c)
+  for (std::size_t c = 0; c < report.categories.size (); ++c)
   {
     h << "<tr><td><i style='display:inline-block;width:10px;height:10px;background:" << categoryColor (c) << "'></i> "
       << esc (report.categories[c]) << "</td>";
@@ -578,7 +593,12 @@ toHtml (const EvaluationReport& report)
     h << "</tr>\n";
   }
   h << "</table>\n";
+}
 
+/// The objects every method labelled wrongly, on the test splits and the extra test.
+void
+writeMistakes (std::ostringstream& h, const EvaluationReport& report)
+{
   h << "<h2>Objects labelled wrongly</h2>\n<p class='note'>Test objects a method labelled wrongly in at least "
        "one repetition (wrong: in how many of the repetitions that tested it), the most often wrong first; "
        "extra-test objects of a training category likewise.</p><div class='row'>";
@@ -590,19 +610,28 @@ toHtml (const EvaluationReport& report)
     h << "</div>";
   }
   h << "</div>\n";
+}
 
-  if (!report.extra_dataset.empty ())
-  {
-    h << "<h2>Extra test: " << esc (report.extra_dataset)
-      << "</h2>\n<p class='note'>Classified by the models of "
-         "each repetition; rows: true category mapped to the training categories by name.</p><div class='row'>";
-    for (const auto& m : report.methods)
-      h << "<div><h3>" << esc (m.name) << " (error " << pct (m.extra_error_mean) << ")</h3>"
-        << heatMap (m.extra_confusion.getRates (), report.categories, report.categories, "true", "predicted", true)
-        << "</div>";
-    h << "</div>\n";
-  }
+/// The extra test's confusion matrices (if there is an extra test).
+void
+writeExtraTest (std::ostringstream& h, const EvaluationReport& report)
+{
+  if (report.extra_dataset.empty ())
+    return;
+  h << "<h2>Extra test: " << esc (report.extra_dataset)
+    << "</h2>\n<p class='note'>Classified by the models of "
+       "each repetition; rows: true category mapped to the training categories by name.</p><div class='row'>";
+  for (const auto& m : report.methods)
+    h << "<div><h3>" << esc (m.name) << " (error " << pct (m.extra_error_mean) << ")</h3>"
+      << heatMap (m.extra_confusion.getRates (), report.categories, report.categories, "true", "predicted", true)
+      << "</div>";
+  h << "</div>\n";
+}
 
+/// Every method's reliability diagram and ECE (a method without confidences says so).
+void
+writeCalibration (std::ostringstream& h, const EvaluationReport& report)
+{
   h << "<h2>Calibration</h2>\n<p class='note'>Reliability of the confidence (largest score over the sum of the "
        "scores) on the test splits: bars = share labelled right per confidence bin, dots at the bins' mean "
        "confidence; a calibrated method follows the diagonal. ECE = expected calibration error.</p><div class='row'>";
@@ -625,6 +654,12 @@ toHtml (const EvaluationReport& report)
     h << "</div>";
   }
   h << "</div>\n";
+}
+
+/// The rejection of unknown objects by the methods that have a familiarity score: ROC curve and kept shares.
+void
+writeRejection (std::ostringstream& h, const EvaluationReport& report)
+{
   std::vector<std::pair<const MethodResult*, RejectionSummary>> rejections;
   for (const auto& m : report.methods)
   {
@@ -632,93 +667,114 @@ toHtml (const EvaluationReport& report)
     if (r.available)
       rejections.emplace_back (&m, std::move (r));
   }
-  if (!rejections.empty ())
+  if (rejections.empty ())
+    return;
+  h << "<h2>Rejection of unknown objects</h2>\n<p class='note'>Familiarity as a score: objects of no category "
+       "(extra-test objects marked unknown) against correctly labelled test and extra-test objects; the dot is "
+       "the threshold each model learned from its training objects.</p><div class='row'>";
+  for (const auto& [m, r] : rejections)
   {
-    h << "<h2>Rejection of unknown objects</h2>\n<p class='note'>Familiarity as a score: objects of no category "
-         "(extra-test objects marked unknown) against correctly labelled test and extra-test objects; the dot is "
-         "the threshold each model learned from its training objects.</p><div class='row'>";
-    for (const auto& [m, r] : rejections)
-    {
-      h << "<div><h3>" << esc (m->name) << (r.roc.empty () ? "" : " (AUC " + fmt ("%.3f", r.auc) + ")") << "</h3>";
-      if (!r.roc.empty ())
-        h << rocCurve (r);
-      h << "<table class='t'><tr><th></th><th>objects</th><th>kept</th></tr>"
-        << "<tr><td>correct, test splits</td><td>" << r.correct_test << "</td><td>" << pct (r.accepted_correct_test)
-        << "</td></tr><tr><td>correct, extra test</td><td>" << r.correct_extra << "</td><td>"
-        << pct (r.accepted_correct_extra) << "</td></tr><tr><td>unknown</td><td>" << r.unknown << "</td><td>"
-        << pct (1.0 - r.rejected_unknown) << "</td></tr><tr><td>other categories</td><td>" << r.other << "</td><td>"
-        << pct (1.0 - r.rejected_other) << "</td></tr></table></div>";
-    }
-    h << "</div>\n";
+    h << "<div><h3>" << esc (m->name) << (r.roc.empty () ? "" : " (AUC " + fmt ("%.3f", r.auc) + ")") << "</h3>";
+    if (!r.roc.empty ())
+      h << rocCurve (r);
+    h << "<table class='t'><tr><th></th><th>objects</th><th>kept</th></tr>"
+      << "<tr><td>correct, test splits</td><td>" << r.correct_test << "</td><td>" << pct (r.accepted_correct_test)
+      << "</td></tr><tr><td>correct, extra test</td><td>" << r.correct_extra << "</td><td>"
+      << pct (r.accepted_correct_extra) << "</td></tr><tr><td>unknown</td><td>" << r.unknown << "</td><td>"
+      << pct (1.0 - r.rejected_unknown) << "</td></tr><tr><td>other categories</td><td>" << r.other << "</td><td>"
+      << pct (1.0 - r.rejected_other) << "</td></tr></table></div>";
   }
+  h << "</div>\n";
+}
 
+/// The incremental learning curve: the plot, then the table of accuracies per added objects (if it was measured).
+void
+writeIncremental (std::ostringstream& h, const EvaluationReport& report)
+{
   const IncrementalCurve& inc = report.incremental;
-  if (!inc.objects_per_category.empty ())
+  if (inc.objects_per_category.empty ())
+    return;
+  const std::size_t runs = inc.overall.empty () ? 0 : inc.overall.front ().size ();
+  h << "<h2>Extra-test objects added by incremental learning</h2>\n<p class='note'>In each of " << runs
+    << " runs the model of one repetition learns k extra-test objects per category (the paper's incremental "
+       "learning) from one half of the extra-test scenes and labels the objects of the other half ("
+    << inc.held_out_objects
+    << " held-out objects over all runs). Lines: mean accuracy; bars: smallest to largest run; dashed: all "
+       "categories.</p><div class='row'><div>"
+    << incrementalPlot (inc, report.categories) << "</div><div><table class='t'><tr><th>added per category</th>";
+  for (const auto& c : inc.categories)
+    h << "<th>" << esc (c) << "</th>";
+  h << "<th>all</th><th>labels changed</th></tr>";
+  for (std::size_t p = 0; p < inc.objects_per_category.size (); ++p)
   {
-    const std::size_t runs = inc.overall.empty () ? 0 : inc.overall.front ().size ();
-    h << "<h2>Extra-test objects added by incremental learning</h2>\n<p class='note'>In each of " << runs
-      << " runs the model of one repetition learns k extra-test objects per category (the paper's incremental "
-         "learning) from one half of the extra-test scenes and labels the objects of the other half ("
-      << inc.held_out_objects
-      << " held-out objects over all runs). Lines: mean accuracy; bars: smallest to largest run; dashed: all "
-         "categories.</p><div class='row'><div>"
-      << incrementalPlot (inc, report.categories) << "</div><div><table class='t'><tr><th>added per category</th>";
-    for (const auto& c : inc.categories)
-      h << "<th>" << esc (c) << "</th>";
-    h << "<th>all</th><th>labels changed</th></tr>";
-    for (std::size_t p = 0; p < inc.objects_per_category.size (); ++p)
-    {
-      h << "<tr><td>" << inc.objects_per_category[p] << "</td>";
-      for (std::size_t c = 0; c < inc.accuracy.size (); ++c)
-        h << "<td>" << pct (p < inc.accuracy[c].size () ? spreadOverRuns (inc.accuracy[c][p]).mean : NAN) << "</td>";
-      h << "<td>" << pct (p < inc.overall.size () ? spreadOverRuns (inc.overall[p]).mean : NAN) << "</td><td>"
-        << (p < inc.labels_changed.size () ? inc.labels_changed[p] : 0) << "</td></tr>";
-    }
-    h << "</table>";
-    for (std::size_t c = 0; c < inc.learn_objects.size () && c < inc.categories.size (); ++c)
-      if (inc.learn_objects[c] < inc.objects_per_category.back ())
-        h << "<p class='warn'>" << esc (inc.categories[c]) << ": a learning half held only " << inc.learn_objects[c]
-          << " objects; larger k add them all</p>";
-    h << "</div></div>\n";
+    h << "<tr><td>" << inc.objects_per_category[p] << "</td>";
+    for (std::size_t c = 0; c < inc.accuracy.size (); ++c)
+      h << "<td>" << pct (p < inc.accuracy[c].size () ? spreadOverRuns (inc.accuracy[c][p]).mean : NAN) << "</td>";
+    h << "<td>" << pct (p < inc.overall.size () ? spreadOverRuns (inc.overall[p]).mean : NAN) << "</td><td>"
+      << (p < inc.labels_changed.size () ? inc.labels_changed[p] : 0) << "</td></tr>";
   }
+  h << "</table>";
+  for (std::size_t c = 0; c < inc.learn_objects.size () && c < inc.categories.size (); ++c)
+    if (inc.learn_objects[c] < inc.objects_per_category.back ())
+      h << "<p class='warn'>" << esc (inc.categories[c]) << ": a learning half held only " << inc.learn_objects[c]
+        << " objects; larger k add them all</p>";
+  h << "</div></div>\n";
+}
 
-  if (!report.levels.empty ())
+/// One method's description level x motif level maps: error, mean confidence, each hierarchy alone.
+void
+writeLevelMaps (std::ostringstream& h, const std::string& method, const LevelTable& grid)
+{
+  std::vector<std::string> rl, cl;
+  for (int l : grid.description_levels)
+    rl.push_back (std::to_string (l));
+  for (int l : grid.motif_levels)
+    cl.push_back (std::to_string (l));
+  h << "<div><h3>" << esc (method) << ": error</h3>"
+    << heatMap (grid.error, rl, cl, "description level", "motif level", true) << "</div>";
+  if (grid.confidence.size () > 0)
+    h << "<div><h3>" << esc (method) << ": mean confidence</h3>"
+      << heatMap (grid.confidence, rl, cl, "description level", "motif level", false) << "</div>";
+  if (grid.hierarchy_error.size () == rl.size () && !rl.empty ())
   {
-    h << "<h2>Description level &times; motif level</h2>\n<p class='note'>Grey: no result.</p><div class='row'>";
-    for (const auto& kv : report.levels)
-    {
-      std::vector<std::string> rl, cl;
-      for (int l : kv.second.description_levels)
-        rl.push_back (std::to_string (l));
-      for (int l : kv.second.motif_levels)
-        cl.push_back (std::to_string (l));
-      h << "<div><h3>" << esc (kv.first) << ": error</h3>"
-        << heatMap (kv.second.error, rl, cl, "description level", "motif level", true) << "</div>";
-      if (kv.second.confidence.size () > 0)
-        h << "<div><h3>" << esc (kv.first) << ": mean confidence</h3>"
-          << heatMap (kv.second.confidence, rl, cl, "description level", "motif level", false) << "</div>";
-      if (kv.second.hierarchy_error.size () == rl.size () && !rl.empty ())
-      {
-        // Each hierarchy alone (Eq. 3), next to the ensemble's error in the table above.
-        Eigen::MatrixXd alone (static_cast<Eigen::Index> (rl.size ()), 1);
-        for (std::size_t i = 0; i < rl.size (); ++i)
-          alone (static_cast<Eigen::Index> (i), 0) = kv.second.hierarchy_error[i];
-        h << "<div><h3>" << esc (kv.first) << ": each hierarchy alone</h3>"
-          << heatMap (alone, rl, {"error"}, "description level", "", true) << "</div>";
-      }
-    }
-    h << "</div>\n";
+    // Each hierarchy alone (Eq. 3), next to the ensemble's error in the table above.
+    Eigen::MatrixXd alone (static_cast<Eigen::Index> (rl.size ()), 1);
+    for (std::size_t i = 0; i < rl.size (); ++i)
+      alone (static_cast<Eigen::Index> (i), 0) = grid.hierarchy_error[i];
+    h << "<div><h3>" << esc (method) << ": each hierarchy alone</h3>"
+      << heatMap (alone, rl, {"error"}, "description level", "", true) << "</div>";
   }
+}
 
-  if (!report.word_distributions.empty ())
-  {
-    h << "<h2>Word&ndash;category distributions (paper Fig. 5a)</h2>\n<p class='note'>For every word of a description "
-         "level: the share of its training segments per category.</p>\n";
-    for (const auto& wd : report.word_distributions)
-      h << "<h3>description level " << wd.level << " (" << wd.counts.size () << " words)</h3>" << wordBars (wd, nc)
-        << "\n";
-  }
+/// The description level x motif level maps of every method that has them.
+void
+writeLevels (std::ostringstream& h, const EvaluationReport& report)
+{
+  if (report.levels.empty ())
+    return;
+  h << "<h2>Description level &times; motif level</h2>\n<p class='note'>Grey: no result.</p><div class='row'>";
+  for (const auto& kv : report.levels)
+    writeLevelMaps (h, kv.first, kv.second);
+  h << "</div>\n";
+}
 
+/// The word-category distributions of every description level (if measured).
+void
+writeWordDistributions (std::ostringstream& h, const EvaluationReport& report)
+{
+  if (report.word_distributions.empty ())
+    return;
+  h << "<h2>Word&ndash;category distributions (paper Fig. 5a)</h2>\n<p class='note'>For every word of a description "
+       "level: the share of its training segments per category.</p>\n";
+  for (const auto& wd : report.word_distributions)
+    h << "<h3>description level " << wd.level << " (" << wd.counts.size () << " words)</h3>"
+      << wordBars (wd, report.categories.size ()) << "\n";
+}
+
+/// Every stimuli-response space, drawn by t-SNE (or why it was not drawn).
+void
+writeResponseSpaces (std::ostringstream& h, const EvaluationReport& report)
+{
   for (const auto& rs : report.response_spaces)
   {
     h << "<h2>Stimuli-response space: " << esc (rs.title)
@@ -726,12 +782,31 @@ toHtml (const EvaluationReport& report)
          "score vectors; points: test objects coloured by true category (small, black-rimmed: extra-test objects); "
          "background: majority category of the 5 % nearest objects, opacity = majority share.</p>\n";
     std::string note;
-    const std::string svg = responseSpace (rs, nc, note);
+    const std::string svg = responseSpace (rs, report.categories.size (), note);
     if (svg.empty ())
       h << "<p class='warn'>not drawn: " << esc (note) << "</p>\n";
     else
       h << svg << legend (report.categories) << "\n";
   }
+}
+} // namespace
+
+std::string
+toHtml (const EvaluationReport& report)
+{
+  std::ostringstream h;
+  writeHeader (h, report);
+  writeTestErrors (h, report);
+  writeConfusions (h, report);
+  writePerCategoryRates (h, report);
+  writeMistakes (h, report);
+  writeExtraTest (h, report);
+  writeCalibration (h, report);
+  writeRejection (h, report);
+  writeIncremental (h, report);
+  writeLevels (h, report);
+  writeWordDistributions (h, report);
+  writeResponseSpaces (h, report);
   h << "<p class='note'>Generated by pcl_shape_motif.</p></body></html>\n";
   return h.str ();
 }
