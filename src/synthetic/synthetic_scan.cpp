@@ -1241,6 +1241,107 @@ SyntheticScanGenerator::checkSettings (const std::string& method) const
   return true;
 }
 
+namespace
+{
+/// The generator's camera ranges and maxima that the draws of a view use.
+struct ViewRanges
+{
+  double min_distance, max_distance, min_elevation, max_elevation, max_occlusion, max_border_cut;
+};
+
+/// The draws of one view, in stream order: the viewpoint, the occluder, the image border.
+struct ViewDraws
+{
+  double azimuth = 0.0, elevation = 0.0, distance = 0.0, roll = 0.0;
+  Vec3 jitter = Vec3::Zero (); // of the camera's target
+  bool occ_wanted = false;
+  double occ_target = 0.0, occ_rel_height = 0.0, occ_thick = 0.0, occ_gap = 0.0, occ_side = 0.0;
+  bool cut_wanted = false;
+  double cut_share = 0.0;
+  int cut_side = 0;
+};
+
+/// Draws a view around an object \a height tall, then its occluder and image border (all always made).
+ViewDraws
+drawView (Random& view_rng, double height, const ViewRanges& r)
+{
+  ViewDraws d;
+  // Viewpoint on the upper hemisphere around the object.
+  d.azimuth = view_rng.uniform (0.0, 2.0 * kPi);
+  d.elevation = view_rng.uniform (r.min_elevation, r.max_elevation);
+  d.distance = view_rng.uniform (r.min_distance, r.max_distance);
+  d.roll = std::clamp (view_rng.normal () * 0.05, -0.15, 0.15);
+  d.jitter =
+      Vec3 (view_rng.uniform (-0.03, 0.03), view_rng.uniform (-0.03, 0.03), view_rng.uniform (-0.25, 0.25) * height);
+  // Occluder draws (always made, so the stream does not depend on the outcome).
+  d.occ_wanted = view_rng.chance (0.5);
+  d.occ_target = view_rng.uniform () * r.max_occlusion;
+  // Relative occluder height: > 1 blocks the line of sight to the object's top.
+  d.occ_rel_height = view_rng.chance (0.5) ? view_rng.uniform (1.0, 1.3) : view_rng.uniform (0.4, 0.9);
+  d.occ_thick = view_rng.uniform (0.02, 0.05);
+  d.occ_gap = view_rng.uniform (0.02, 0.08);
+  d.occ_side = view_rng.chance (0.5) ? 1.0 : -1.0;
+  // Image-border draws: the last of the view stream, so that views without
+  // a cut are the views of before.
+  d.cut_wanted = view_rng.chance (0.5);
+  d.cut_share = view_rng.uniform () * r.max_border_cut;
+  d.cut_side = std::min (3, static_cast<int> (view_rng.uniform () * 4.0));
+  return d;
+}
+
+/// Keeps the whole object in view: backs the camera off (beyond the range if need be) until its box fits;
+/// sets the camera and the render rectangle of \a in.
+void
+fitCamera (const KinectIntrinsics& K, const Aabb& box, const Vec3& centre, const Vec3& dir, ViewDraws& d,
+           RenderInput& in)
+{
+  Camera cam;
+  int u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+  for (int attempt = 0; attempt < 40; ++attempt)
+  {
+    const Vec3 target = centre + (attempt == 0 ? d.jitter : Vec3 (0, 0, 0));
+    cam = lookAt (target + dir * d.distance, target, d.roll);
+    if (projectBox (K, cam, box, 3, u0, u1, v0, v1))
+      break;
+    if (attempt > 0)
+      d.distance *= 1.05;
+  }
+  in.camera = cam;
+  in.u0 = u0;
+  in.u1 = u1;
+  in.v0 = v0;
+  in.v1 = v1;
+}
+
+/// The occluder (if the view wants one) stands on the table between camera and object, facing the camera.
+void
+setOccluder (const ViewDraws& d, const Aabb& box, const Vec3& centre, const Vec3& dir, double max_occlusion,
+             RenderInput& in)
+{
+  const double height = box.hi.z ();
+  const Vec3 horiz = Vec3 (dir.x (), dir.y (), 0.0).normalized ();
+  const double obj_radius = 0.5 * std::hypot (box.hi.x () - box.lo.x (), box.hi.y () - box.lo.y ());
+  const double gap = obj_radius + d.occ_gap + d.occ_thick;
+  const double cam_horizontal = d.distance * std::cos (d.elevation);
+  // It stays in the object's half of the way to the camera and at most 2.5
+  // object heights tall (a wall next to the camera would cast a projector
+  // shadow over the whole object); the fraction it hides is what is reported.
+  if (!(max_occlusion > 0.0 && d.occ_wanted && d.occ_target > 0.0 && gap + d.occ_thick < 0.5 * cam_horizontal))
+    return;
+  // Height at which the line of sight to the object's top crosses the occluder.
+  const double sight = height + (gap + 0.5 * d.occ_thick) * std::tan (d.elevation);
+  const double occ_height = std::min (d.occ_rel_height * sight, std::max (2.5 * height, 0.15));
+  in.has_occluder = true;
+  in.occlusion_target = d.occ_target;
+  const double width = 0.5;
+  in.occluder_half = Vec3 (0.5 * d.occ_thick, 0.5 * width, 0.5 * occ_height);
+  in.occluder_yaw = std::atan2 (horiz.y (), horiz.x ());
+  in.occluder_side = Vec3 (-horiz.y (), horiz.x (), 0.0) * d.occ_side;
+  in.occluder_base = Vec3 (centre.x (), centre.y (), 0.0) + horiz * gap + Vec3 (0, 0, 0.5 * occ_height);
+  in.occluder_slide = -(0.5 * width + 2.0 * obj_radius + 0.1);
+}
+} // namespace
+
 SyntheticInstance
 SyntheticScanGenerator::getInstance (ShapeCategory category, int instance) const
 {
@@ -1272,6 +1373,8 @@ SyntheticScanGenerator::generate (const SyntheticScanId& id, SyntheticScan& scan
   scan.instance = shape.info;
   const auto cat = static_cast<std::uint64_t> (id.category), inst = static_cast<std::uint64_t> (id.instance),
              view = static_cast<std::uint64_t> (id.view);
+  const ViewRanges ranges{min_distance_,  max_distance_,  min_elevation_,
+                          max_elevation_, max_occlusion_, max_border_cut_};
   // A view that shows (almost) nothing -- the object hidden by the occluder
   // or in its projector shadow -- is drawn again from the next sub-stream
   // (attempt 0 is the plain (seed, category, instance, view) stream).
@@ -1286,80 +1389,20 @@ SyntheticScanGenerator::generate (const SyntheticScanId& id, SyntheticScan& scan
     const Aabb& box = object.bounds ();
     scan.instance.extent = box.hi - box.lo;
     const Vec3 centre = 0.5 * (box.lo + box.hi);
-    const double height = box.hi.z ();
-
-    // Viewpoint on the upper hemisphere around the object.
-    const double azimuth = view_rng.uniform (0.0, 2.0 * kPi);
-    const double elevation = view_rng.uniform (min_elevation_, max_elevation_);
-    double distance = view_rng.uniform (min_distance_, max_distance_);
-    const double roll = std::clamp (view_rng.normal () * 0.05, -0.15, 0.15);
-    const Vec3 jitter (view_rng.uniform (-0.03, 0.03), view_rng.uniform (-0.03, 0.03),
-                       view_rng.uniform (-0.25, 0.25) * height);
-    const Vec3 dir (std::cos (elevation) * std::cos (azimuth), std::cos (elevation) * std::sin (azimuth),
-                    std::sin (elevation));
-    // Occluder draws (always made, so the stream does not depend on the outcome).
-    const bool occ_wanted = view_rng.chance (0.5);
-    const double occ_target = view_rng.uniform () * max_occlusion_;
-    // Relative occluder height: > 1 blocks the line of sight to the object's top.
-    const double occ_rel_height = view_rng.chance (0.5) ? view_rng.uniform (1.0, 1.3) : view_rng.uniform (0.4, 0.9);
-    const double occ_thick = view_rng.uniform (0.02, 0.05);
-    const double occ_gap = view_rng.uniform (0.02, 0.08);
-    const double occ_side = view_rng.chance (0.5) ? 1.0 : -1.0;
-    // Image-border draws: the last of the view stream, so that views without
-    // a cut are the views of before.
-    const bool cut_wanted = view_rng.chance (0.5);
-    const double cut_share = view_rng.uniform () * max_border_cut_;
-    const int cut_side = std::min (3, static_cast<int> (view_rng.uniform () * 4.0));
-
-    // Keep the whole object in view: back off (beyond the range if need be) until it fits.
-    Camera cam;
-    int u0 = 0, u1 = 0, v0 = 0, v1 = 0;
-    for (int attempt = 0; attempt < 40; ++attempt)
-    {
-      const Vec3 target = centre + (attempt == 0 ? jitter : Vec3 (0, 0, 0));
-      cam = lookAt (target + dir * distance, target, roll);
-      if (projectBox (intrinsics_, cam, box, 3, u0, u1, v0, v1))
-        break;
-      if (attempt > 0)
-        distance *= 1.05;
-    }
-    scan.camera_pose = cam.pose;
-
+    ViewDraws d = drawView (view_rng, box.hi.z (), ranges);
+    const Vec3 dir (std::cos (d.elevation) * std::cos (d.azimuth), std::cos (d.elevation) * std::sin (d.azimuth),
+                    std::sin (d.elevation));
     RenderInput in;
     in.object = &object;
-    in.camera = cam;
-    in.u0 = u0;
-    in.u1 = u1;
-    in.v0 = v0;
-    in.v1 = v1;
     in.remove_plane = true;
-    // The occluder stands on the table between camera and object, facing the camera.
-    const Vec3 horiz = Vec3 (dir.x (), dir.y (), 0.0).normalized ();
-    const double obj_radius = 0.5 * std::hypot (box.hi.x () - box.lo.x (), box.hi.y () - box.lo.y ());
-    const double gap = obj_radius + occ_gap + occ_thick;
-    const double cam_horizontal = distance * std::cos (elevation);
-    // It stays in the object's half of the way to the camera and at most 2.5
-    // object heights tall (a wall next to the camera would cast a projector
-    // shadow over the whole object); the fraction it hides is what is reported.
-    if (max_occlusion_ > 0.0 && occ_wanted && occ_target > 0.0 && gap + occ_thick < 0.5 * cam_horizontal)
-    {
-      // Height at which the line of sight to the object's top crosses the occluder.
-      const double sight = height + (gap + 0.5 * occ_thick) * std::tan (elevation);
-      const double occ_height = std::min (occ_rel_height * sight, std::max (2.5 * height, 0.15));
-      in.has_occluder = true;
-      in.occlusion_target = occ_target;
-      const double width = 0.5;
-      in.occluder_half = Vec3 (0.5 * occ_thick, 0.5 * width, 0.5 * occ_height);
-      in.occluder_yaw = std::atan2 (horiz.y (), horiz.x ());
-      in.occluder_side = Vec3 (-horiz.y (), horiz.x (), 0.0) * occ_side;
-      in.occluder_base = Vec3 (centre.x (), centre.y (), 0.0) + horiz * gap + Vec3 (0, 0, 0.5 * occ_height);
-      in.occluder_slide = -(0.5 * width + 2.0 * obj_radius + 0.1);
-    }
+    fitCamera (intrinsics_, box, centre, dir, d, in);
+    scan.camera_pose = in.camera.pose;
+    setOccluder (d, box, centre, dir, max_occlusion_, in);
     RenderOutput out;
     render (intrinsics_, noise_, in, noise_rng, *scan.cloud, scan.pixels, out);
     scan.border_cut = 0.0;
-    if (max_border_cut_ > 0.0 && cut_wanted && cut_share > 0.0)
-      scan.border_cut = cutAtImageBorder (cut_share, cut_side, *scan.cloud, scan.pixels);
+    if (max_border_cut_ > 0.0 && d.cut_wanted && d.cut_share > 0.0)
+      scan.border_cut = cutAtImageBorder (d.cut_share, d.cut_side, *scan.cloud, scan.pixels);
     scan.occluded_fraction = out.object_pixels > 0
                                  ? static_cast<double> (out.occluded_pixels) / static_cast<double> (out.object_pixels)
                                  : 0.0;
