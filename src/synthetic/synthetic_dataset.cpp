@@ -405,6 +405,7 @@ prepareOutputFolder (const fs::path& out, std::string& error)
 /// The folders of a dataset, its scan counts, and what each scan leaves for the index, summary and preview.
 struct DatasetPlan
 {
+  /// The folders and scan counts the options ask for (no scan made yet).
   explicit DatasetPlan (const SyntheticDatasetOptions& opt);
   bool unknowns;                          // unknown candidates instead of category scans
   std::vector<std::string> names;         // one folder per category (or unknown kind)
@@ -462,6 +463,7 @@ makeTempFolder (const fs::path& out, const std::vector<std::string>& names, Temp
 /// Generates the scans and writes them into the temporary folder, in parallel over scans.
 struct ScanWriter
 {
+  /// One generator per sensor, all with the options' seed, occlusion, border cut and camera ranges.
   ScanWriter (const SyntheticDatasetOptions& opt, const std::vector<DepthSensor>& sensors, const fs::path& dir,
               DatasetPlan& plan);
   /// Every scan; on a failure or cancellation the error and FAILURE.

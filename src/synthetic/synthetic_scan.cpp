@@ -590,6 +590,7 @@ teddyParts (const InstanceShape& s, Random& view_rng)
   return parts;
 }
 
+/// The solids of an instance, by category (a teddy is re-posed for the view by \a view_rng).
 std::vector<SolidPtr>
 buildParts (const InstanceShape& s, Random& view_rng)
 {
