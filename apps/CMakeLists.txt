@@ -12,7 +12,8 @@ add_library(shape_motif_apps_common STATIC
   common/stats.cpp
   common/model_io.cpp
   common/gap_report.cpp)
-target_link_libraries(shape_motif_apps_common PUBLIC pcl_shape_motif Boost::program_options
+# pcl_shape_motif_internal: the apps save through src/common/atomic_file.h.
+target_link_libraries(shape_motif_apps_common PUBLIC pcl_shape_motif pcl_shape_motif_internal Boost::program_options
                       nlohmann_json::nlohmann_json PRIVATE OpenMP::OpenMP_CXX)
 target_include_directories(shape_motif_apps_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 add_library(shape_motif_apps_eval STATIC

@@ -15,7 +15,7 @@
 #include "common/model_io.h"
 #include "common/stats.h"
 
-#include <pcl_shape_motif/atomic_file.h>
+#include "common/atomic_file.h"
 #include <pcl_shape_motif/over_segmentation.h>
 #include <pcl_shape_motif/segment_description.h>
 #include <pcl_shape_motif/segment_graph_builder.h>

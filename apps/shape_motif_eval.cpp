@@ -7,7 +7,7 @@
 
 #include <pcl/console/print.h>
 
-#include <pcl_shape_motif/atomic_file.h>
+#include "common/atomic_file.h"
 #include <pcl_shape_motif/evaluation/report.h>
 
 #include <boost/program_options.hpp>

@@ -3,7 +3,7 @@
 
 #include "common/app_util.h"
 
-#include <pcl_shape_motif/atomic_file.h>
+#include "common/atomic_file.h"
 #include <pcl_shape_motif/dataset.h>
 #include <pcl_shape_motif/labeled_scene.h>
 #include <pcl_shape_motif/voxel_grid.h>

@@ -6,7 +6,7 @@
 #include "common/gap_report.h"
 #include "common/model_io.h"
 
-#include <pcl_shape_motif/atomic_file.h>
+#include "common/atomic_file.h"
 
 #include <pcl/console/print.h>
 

@@ -3,7 +3,7 @@
 
 #include "common/model_io.h"
 
-#include <pcl_shape_motif/atomic_file.h>
+#include "common/atomic_file.h"
 
 #include <pcl/console/print.h>
 

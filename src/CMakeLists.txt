@@ -42,8 +42,9 @@ foreach(stage segmentation description dictionary motif classifier)
 endforeach()
 
 # The internal headers of src/ (binary reader and writer, model container,
-# front end, motif internals) for the white-box tests and measurement tools:
-# not installed, not exported; their functions are exported from the core.
+# atomic file output, front end, stage internals) for the apps, the
+# white-box tests and measurement tools: not installed, not exported; their
+# functions are exported from the core.
 add_library(pcl_shape_motif_internal INTERFACE)
 target_include_directories(pcl_shape_motif_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pcl_shape_motif_internal INTERFACE pcl_shape_motif)

@@ -1,4 +1,4 @@
-#include <pcl_shape_motif/atomic_file.h>
+#include "common/atomic_file.h"
 
 #include <cerrno>
 #include <cstdio>

@@ -5,7 +5,7 @@
 #include "common/model_container.h"
 #include "common/test_shapes.h"
 
-#include <pcl_shape_motif/atomic_file.h>
+#include "common/atomic_file.h"
 #include <pcl_shape_motif/shape_motif_hierarchy.h>
 #include <pcl_shape_motif/synthetic_scan.h>
 

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include <pcl_shape_motif/atomic_file.h>
+#include "common/atomic_file.h"
 #include <pcl_shape_motif/common.h>
 #include <pcl_shape_motif/object_graph.h>
 #include <pcl_shape_motif/segment_graph.h>

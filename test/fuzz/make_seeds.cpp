@@ -19,7 +19,7 @@
 // tiny_model_condensed.smh is
 // the model with condensed prototypes.
 //   make_seeds <corpus dir>
-#include <pcl_shape_motif/atomic_file.h>
+#include "common/atomic_file.h"
 #include <pcl_shape_motif/shape_motif_hierarchy.h>
 
 #include "common/model_container.h"

@@ -7,7 +7,7 @@
 #include "common/run_app.h"
 #include "common/temp_dir.h"
 
-#include <pcl_shape_motif/atomic_file.h>
+#include "common/atomic_file.h"
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>

@@ -4,7 +4,7 @@
 // payload) never crash and never make a huge allocation.
 #include <gtest/gtest.h>
 
-#include <pcl_shape_motif/atomic_file.h>
+#include "common/atomic_file.h"
 #include <pcl_shape_motif/shape_motif_hierarchy.h>
 
 #include "common/model_container.h"

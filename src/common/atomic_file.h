@@ -1,8 +1,9 @@
 #pragma once
-/// \file atomic_file.h
-/// Crash-safe file output: write to a temporary file in the target's folder,
-/// fsync, then rename over the target, so that a failed or interrupted save
-/// never leaves a half-written file nor destroys the previous one.
+// Internal (not installed): crash-safe file output. Write to a temporary
+// file in the target's folder, fsync, then rename over the target, so that a
+// failed or interrupted save never leaves a half-written file nor destroys
+// the previous one. Exported from the core for the apps, the other
+// components and the tests.
 
 #include <pcl_shape_motif/export.h>
 
