@@ -20,12 +20,6 @@ namespace pcl
 {
 namespace shape_motif
 {
-namespace internal
-{
-class BinaryWriter;
-class BinaryReader;
-} // namespace internal
-
 /** \brief Divisive binary k-means dictionary of segment descriptions.
  *
  * Training (train()): the whole set is split by k-means (k = 2, L2,
@@ -265,10 +259,6 @@ private:
   std::string class_name_ = "HierarchicalDictionary";
   std::uint32_t
   nearest (const Description& p, unsigned int f) const;
-  void
-  serialize (internal::BinaryWriter& out) const;
-  bool
-  deserialize (internal::BinaryReader& in, std::string* error);
 
   unsigned int levels_requested_ = kDefaultLevels;
   std::uint64_t seed_ = 42;

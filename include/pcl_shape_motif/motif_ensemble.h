@@ -381,10 +381,6 @@ public:
 
 private:
   void
-  serialize (internal::BinaryWriter& writer) const;
-  bool
-  deserialize (internal::BinaryReader& reader, std::string* error);
-  void
   rebuildHierarchies ();
   bool
   validate (const ObjectGraph& object, std::string& error) const;

@@ -380,31 +380,7 @@ HierarchicalDictionary::categoryDistribution (const std::vector<Description>& de
 std::string
 HierarchicalDictionary::toBytes () const
 {
-  internal::BinaryWriter w;
-  serialize (w);
-  return w.bytes ();
-}
-
-bool
-HierarchicalDictionary::fromBytes (const std::string& bytes, std::string* error)
-{
-  internal::BinaryReader r (bytes);
-  HierarchicalDictionary d;
-  if (!d.deserialize (r, error))
-    return false;
-  if (r.remaining () != 0)
-  {
-    if (error)
-      *error = "HierarchicalDictionary: trailing bytes after the dictionary";
-    return false;
-  }
-  *this = std::move (d);
-  return true;
-}
-
-void
-HierarchicalDictionary::serialize (internal::BinaryWriter& out) const
-{
+  internal::BinaryWriter out;
   std::vector<double> all;
   for (const auto& level : words_)
     for (const auto& word : level)
@@ -428,11 +404,13 @@ HierarchicalDictionary::serialize (internal::BinaryWriter& out) const
     out.writeVector (internal::resizeRows (flat, kDescriptionSize, bins));
     out.writeVector (word_sizes_[f]);
   }
+  return out.bytes ();
 }
 
 bool
-HierarchicalDictionary::deserialize (internal::BinaryReader& in, std::string* error)
+HierarchicalDictionary::fromBytes (const std::string& bytes, std::string* error)
 {
+  internal::BinaryReader in (bytes);
   auto fail = [&] (const std::string& msg) {
     if (error)
       *error = "HierarchicalDictionary: " + msg;
@@ -480,6 +458,8 @@ HierarchicalDictionary::deserialize (internal::BinaryReader& in, std::string* er
       if (sizes[f - 1].size () != count)
         return fail ("level " + std::to_string (f) + " has a wrong number of word sizes");
     }
+    if (in.remaining () != 0)
+      return fail ("trailing bytes after the dictionary");
     words_ = std::move (words);
     word_sizes_ = std::move (sizes);
     levels_requested_ = requested;

@@ -513,42 +513,6 @@ std::string
 MotifEnsemble::toBytes () const
 {
   internal::BinaryWriter w;
-  serialize (w);
-  return w.bytes ();
-}
-
-bool
-MotifEnsemble::fromBytes (const std::string& bytes, std::string* error)
-{
-  internal::BinaryReader r (bytes);
-  MotifEnsemble e;
-  e.threads_ = threads_;
-  if (!e.deserialize (r, error))
-    return false;
-  if (r.remaining () != 0)
-  {
-    fail (error, "motif ensemble: trailing bytes after the ensemble");
-    return false;
-  }
-  *this = std::move (e);
-  return true;
-}
-
-std::size_t
-MotifEnsemble::getNumberOfDistinctPrototypes () const
-{
-  internal::PrototypePool pool;
-  for (const auto& h : hierarchies_)
-    for (const auto& lv : h.d_->levels)
-      for (const auto& v : lv.vertices)
-        for (const auto& set : v.prototypes)
-          pool.addRows (set.sqrt_values);
-  return pool.size ();
-}
-
-void
-MotifEnsemble::serialize (internal::BinaryWriter& w) const
-{
   const bool condensed = max_prototypes_ > 0 || condense_radius_ > 0.0;
   w.write<std::uint32_t> (kEnsembleTag);
   w.write<std::uint32_t> (pool_prototypes_ ? kEnsembleVersion : condensed ? 3u : 2u);
@@ -574,7 +538,7 @@ MotifEnsemble::serialize (internal::BinaryWriter& w) const
   {
     for (const auto& h : hierarchies_)
       h.serialize (w);
-    return;
+    return w.bytes ();
   }
   // The hierarchies fill the pool as they are written; the pool goes first.
   internal::PrototypePool pool;
@@ -585,11 +549,13 @@ MotifEnsemble::serialize (internal::BinaryWriter& w) const
   w.write<std::uint32_t> (static_cast<std::uint32_t> (bins));
   w.writeVector (internal::resizeRows (pool.rows, kDescriptionSize, bins));
   w.writeBytes (hierarchies.bytes ());
+  return w.bytes ();
 }
 
 bool
-MotifEnsemble::deserialize (internal::BinaryReader& r, std::string* error)
+MotifEnsemble::fromBytes (const std::string& bytes, std::string* error)
 {
+  internal::BinaryReader r (bytes);
   try
   {
     if (r.read<std::uint32_t> ("ensemble tag") != kEnsembleTag)
@@ -662,6 +628,11 @@ MotifEnsemble::deserialize (internal::BinaryReader& r, std::string* error)
         throw internal::FormatError ("hierarchy inconsistent with the ensemble parameters");
       e.hierarchies_.push_back (std::move (h));
     }
+    if (r.remaining () != 0)
+    {
+      fail (error, "motif ensemble: trailing bytes after the ensemble");
+      return false;
+    }
     e.threads_ = threads_;
     *this = std::move (e);
     return true;
@@ -671,6 +642,18 @@ MotifEnsemble::deserialize (internal::BinaryReader& r, std::string* error)
     fail (error, std::string ("motif ensemble: ") + ex.what ());
     return false;
   }
+}
+
+std::size_t
+MotifEnsemble::getNumberOfDistinctPrototypes () const
+{
+  internal::PrototypePool pool;
+  for (const auto& h : hierarchies_)
+    for (const auto& lv : h.d_->levels)
+      for (const auto& v : lv.vertices)
+        for (const auto& set : v.prototypes)
+          pool.addRows (set.sqrt_values);
+  return pool.size ();
 }
 
 } // namespace shape_motif
