@@ -84,15 +84,6 @@ namespace pcl
 {
 namespace shape_motif
 {
-namespace internal
-{
-class BinaryWriter;
-class BinaryReader;
-struct Propagation;
-struct MotifHierarchyData;
-struct PrototypePool;
-} // namespace internal
-
 /// When two occurrences share a motif vertex (MotifHierarchy::setIdentity).
 enum class MotifIdentity : std::uint8_t
 {
@@ -375,24 +366,11 @@ public:
 
 private:
   friend class MotifEnsemble;
-  /// With \a pool, prototypes are written as indices of its rows (added as
-  /// they come) and read back from them.
-  void
-  serialize (internal::BinaryWriter& writer, internal::PrototypePool* pool = nullptr) const;
-  bool
-  deserialize (internal::BinaryReader& reader, std::string* error, const internal::PrototypePool* pool = nullptr);
-  bool
-  addPropagated (const ObjectGraph& object, const internal::Propagation& prop, int label);
-  /// \a own_label >= 0: \a object is a training object of that label; its
-  /// own prototypes and counts are left out (exact leave one out).
-  bool
-  classifyPropagated (const ObjectGraph& object, const internal::Propagation& prop, MotifHierarchyResponse& response,
-                      int own_label = -1) const;
-  void
-  insert (const internal::Propagation& prop, const std::vector<std::vector<std::vector<std::uint32_t>>>& keys,
-          int label);
-
-  std::unique_ptr<internal::MotifHierarchyData> d_;
+  /// The hierarchy's state, with the training, inference and persistence
+  /// steps that MotifEnsemble runs on its hierarchies (defined in
+  /// src/motif/motif_hierarchy_data.h).
+  struct Data;
+  std::unique_ptr<Data> d_;
 };
 
 } // namespace shape_motif

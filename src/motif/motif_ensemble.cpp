@@ -346,7 +346,7 @@ MotifEnsemble::addTrainingInstances (const std::vector<ObjectGraph>& objects, co
     }
     for (long i = 0; i < count; ++i)
       for (std::size_t h = 0; h < num_h; ++h)
-        hierarchies_[h].insert (props[i], keys[i * num_h + h], labels[start + i]);
+        hierarchies_[h].d_->insert (props[i], keys[i * num_h + h], labels[start + i]);
     condense (true);
   }
   // Every hierarchy knows every category, even one absent from this shard.
@@ -441,7 +441,7 @@ MotifEnsemble::classify (const ObjectGraph& object, MotifEnsembleResult& result,
   for (std::size_t h = 0; h < hierarchies_.size (); ++h)
   {
     auto& r = result.hierarchies[h];
-    hierarchies_[h].classifyPropagated (object, prop, r, leave_out_label);
+    hierarchies_[h].d_->classifyPropagated (object, prop, r, leave_out_label);
     r.gamma.resize (num_labels, 0.0);
     for (auto& b : r.beta)
       b.resize (num_labels, 0.0);
@@ -537,14 +537,14 @@ MotifEnsemble::toBytes () const
   if (!pool_prototypes_)
   {
     for (const auto& h : hierarchies_)
-      h.serialize (w);
+      h.d_->serialize (w);
     return w.bytes ();
   }
   // The hierarchies fill the pool as they are written; the pool goes first.
   internal::PrototypePool pool;
   internal::BinaryWriter hierarchies;
   for (const auto& h : hierarchies_)
-    h.serialize (hierarchies, &pool);
+    h.d_->serialize (hierarchies, &pool);
   const std::size_t bins = internal::storedBins (pool.rows);
   w.write<std::uint32_t> (static_cast<std::uint32_t> (bins));
   w.writeVector (internal::resizeRows (pool.rows, kDescriptionSize, bins));
@@ -619,7 +619,7 @@ MotifEnsemble::fromBytes (const std::string& bytes, std::string* error)
     {
       MotifHierarchy h;
       std::string herror;
-      if (!h.deserialize (r, &herror, e.pool_prototypes_ ? &pool : nullptr))
+      if (!h.d_->deserialize (r, &herror, e.pool_prototypes_ ? &pool : nullptr))
         throw internal::FormatError (herror);
       if (h.getDescriptionLevel () != f || h.getMaxLevel () != e.max_level_ ||
           h.getMaxOccurrencesPerLevel () != e.max_occurrences_ || h.getIdentity () != e.identity_ ||

@@ -65,18 +65,18 @@ fail (std::string* error, const std::string& message)
 }
 } // namespace
 
-MotifHierarchy::MotifHierarchy (unsigned description_level) : d_ (new MotifHierarchyData)
+MotifHierarchy::MotifHierarchy (unsigned description_level) : d_ (new Data)
 {
   d_->description_level = std::max (1u, description_level);
 }
 
-MotifHierarchy::MotifHierarchy (const MotifHierarchy& other) : d_ (new MotifHierarchyData (*other.d_)) {}
+MotifHierarchy::MotifHierarchy (const MotifHierarchy& other) : d_ (new Data (*other.d_)) {}
 
 MotifHierarchy&
 MotifHierarchy::operator= (const MotifHierarchy& other)
 {
   if (this != &other)
-    d_.reset (new MotifHierarchyData (*other.d_));
+    d_.reset (new Data (*other.d_));
   return *this;
 }
 
@@ -341,22 +341,22 @@ MotifHierarchy::stimulus (std::size_t level, std::size_t vertex, int label, cons
 // ---------------------------------------------------------------- training
 
 void
-MotifHierarchy::insert (const internal::Propagation& prop,
-                        const std::vector<std::vector<std::vector<std::uint32_t>>>& keys, int label)
+MotifHierarchy::Data::insert (const internal::Propagation& prop,
+                              const std::vector<std::vector<std::vector<std::uint32_t>>>& keys, int label)
 {
   const auto y = static_cast<std::size_t> (label);
-  if (d_->objects.size () <= y)
-    d_->objects.resize (y + 1, 0);
-  ++d_->objects[y];
+  if (this->objects.size () <= y)
+    this->objects.resize (y + 1, 0);
+  ++this->objects[y];
   std::vector<std::uint32_t> vid, whole_vid;
-  for (std::size_t l = 0; l < prop.levels.size () && l < d_->max_level; ++l)
+  for (std::size_t l = 0; l < prop.levels.size () && l < this->max_level; ++l)
   {
     const auto& pl = prop.levels[l];
     if (pl.occurrences.empty ())
       break;
-    if (d_->levels.size () <= l)
-      d_->levels.emplace_back ();
-    auto& lv = d_->levels[l];
+    if (this->levels.size () <= l)
+      this->levels.emplace_back ();
+    auto& lv = this->levels[l];
     if (lv.reached.size () <= y)
       lv.reached.resize (y + 1, 0);
     ++lv.reached[y];
@@ -375,7 +375,7 @@ MotifHierarchy::insert (const internal::Propagation& prop,
     {
       const auto& occ = pl.occurrences[i];
       vid[i] = addPrototype (keys[l][i], occ);
-      if (l < d_->whole_object_levels && occ.segments.size () == prop.num_segments)
+      if (l < this->whole_object_levels && occ.segments.size () == prop.num_segments)
         whole_vid.push_back (addPrototype (internal::wholeObjectKey (keys[l][i]), occ));
     }
     // n_y(v) counts objects, not occurrences.
@@ -423,10 +423,10 @@ buildIndexes (MotifHierarchyData& d)
 } // namespace
 
 bool
-MotifHierarchy::addPropagated (const ObjectGraph& object, const internal::Propagation& prop, int label)
+MotifHierarchy::Data::addPropagated (const ObjectGraph& object, const internal::Propagation& prop, int label)
 {
   std::vector<std::vector<MotifKey>> keys;
-  internal::computeKeys (object, prop, d_->description_level, d_->identity == MotifIdentity::LABELED_GRAPH, keys);
+  internal::computeKeys (object, prop, description_level, identity == MotifIdentity::LABELED_GRAPH, keys);
   insert (prop, keys, label);
   return true;
 }
@@ -446,7 +446,7 @@ MotifHierarchy::addTrainingInstance (const ObjectGraph& object, int label)
   }
   internal::Propagation prop;
   internal::propagate (object, d_->max_level, d_->max_occurrences, prop);
-  addPropagated (object, prop, label);
+  d_->addPropagated (object, prop, label);
   buildIndexes (*d_);
   return true;
 }
@@ -508,10 +508,10 @@ MotifHierarchy::merge (const MotifHierarchy& other_in, std::string* error)
 // ---------------------------------------------------------------- inference
 
 bool
-MotifHierarchy::classifyPropagated (const ObjectGraph& object, const internal::Propagation& prop,
-                                    MotifHierarchyResponse& response, int own_label) const
+MotifHierarchy::Data::classifyPropagated (const ObjectGraph& object, const internal::Propagation& prop,
+                                          MotifHierarchyResponse& response, int own_label) const
 {
-  const auto& d = *d_;
+  const auto& d = *this;
   const std::size_t num_labels = d.objects.size ();
   const std::size_t num_levels = d.levels.size ();
   response.beta.assign (num_levels, std::vector<double> (num_labels, 0.0));
@@ -704,7 +704,7 @@ MotifHierarchy::classify (const ObjectGraph& object, MotifHierarchyResponse& res
   }
   internal::Propagation prop;
   internal::propagate (object, d_->max_level, d_->max_occurrences, prop);
-  return classifyPropagated (object, prop, response);
+  return d_->classifyPropagated (object, prop, response);
 }
 
 // ---------------------------------------------------------------- persistence
@@ -713,7 +713,7 @@ std::string
 MotifHierarchy::toBytes () const
 {
   internal::BinaryWriter w;
-  serialize (w);
+  d_->serialize (w);
   return w.bytes ();
 }
 
@@ -722,7 +722,7 @@ MotifHierarchy::fromBytes (const std::string& bytes, std::string* error)
 {
   internal::BinaryReader r (bytes);
   MotifHierarchy h;
-  if (!h.deserialize (r, error))
+  if (!h.d_->deserialize (r, error))
     return false;
   if (r.remaining () != 0)
   {
@@ -734,9 +734,9 @@ MotifHierarchy::fromBytes (const std::string& bytes, std::string* error)
 }
 
 void
-MotifHierarchy::serialize (internal::BinaryWriter& w, internal::PrototypePool* pool) const
+MotifHierarchy::Data::serialize (internal::BinaryWriter& w, internal::PrototypePool* pool) const
 {
-  const auto& d = *d_;
+  const auto& d = *this;
   const std::size_t num_labels = d.objects.size ();
   const bool condensed = internal::condenses (d);
   // A pool's rows have their own bins: only an unpooled hierarchy looks.
@@ -818,7 +818,7 @@ MotifHierarchy::serialize (internal::BinaryWriter& w, internal::PrototypePool* p
 }
 
 bool
-MotifHierarchy::deserialize (internal::BinaryReader& r, std::string* error, const internal::PrototypePool* pool)
+MotifHierarchy::Data::deserialize (internal::BinaryReader& r, std::string* error, const internal::PrototypePool* pool)
 {
   try
   {
@@ -958,7 +958,7 @@ MotifHierarchy::deserialize (internal::BinaryReader& r, std::string* error, cons
       }
     }
     buildIndexes (d);
-    *d_ = std::move (d);
+    static_cast<MotifHierarchyData&> (*this) = std::move (d);
     return true;
   }
   catch (const internal::FormatError& e)

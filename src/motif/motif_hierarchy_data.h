@@ -1,5 +1,5 @@
 #pragma once
-// Internal: the state of one MotifHierarchy.
+// Internal: the state of one MotifHierarchy (MotifHierarchy::Data).
 
 #include <pcl_shape_motif/motif_hierarchy.h>
 
@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <algorithm>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -17,6 +18,11 @@ namespace shape_motif
 {
 namespace internal
 {
+class BinaryWriter;
+class BinaryReader;
+struct Propagation;
+struct PrototypePool;
+
 struct MotifVertex
 {
   MotifKey key;
@@ -114,5 +120,29 @@ collectSetsToCondense (MotifHierarchyData& d, bool streaming, std::vector<Protot
 }
 
 } // namespace internal
+
+/// The state of one MotifHierarchy, with the steps that MotifEnsemble runs
+/// on its hierarchies (it propagates an object once for all of them).
+struct MotifHierarchy::Data : internal::MotifHierarchyData
+{
+  /// With \a pool, prototypes are written as indices of its rows (added as
+  /// they come) and read back from them.
+  void
+  serialize (internal::BinaryWriter& writer, internal::PrototypePool* pool = nullptr) const;
+  /// Replaces the state on success; unchanged on failure, with \a error set.
+  bool
+  deserialize (internal::BinaryReader& reader, std::string* error, const internal::PrototypePool* pool = nullptr);
+  bool
+  addPropagated (const ObjectGraph& object, const internal::Propagation& prop, int label);
+  /// \a own_label >= 0: \a object is a training object of that label; its
+  /// own prototypes and counts are left out (exact leave one out).
+  bool
+  classifyPropagated (const ObjectGraph& object, const internal::Propagation& prop, MotifHierarchyResponse& response,
+                      int own_label = -1) const;
+  void
+  insert (const internal::Propagation& prop, const std::vector<std::vector<std::vector<std::uint32_t>>>& keys,
+          int label);
+};
+
 } // namespace shape_motif
 } // namespace pcl
