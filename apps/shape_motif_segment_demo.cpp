@@ -9,6 +9,7 @@
 
 #include "common/app_util.h"
 #include "common/stats.h"
+#include "segmentation/segment_refinement.h"
 
 #include <pcl_shape_motif/labeled_scene.h>
 #include <pcl_shape_motif/object_segmentation.h>

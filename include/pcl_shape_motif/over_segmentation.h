@@ -60,41 +60,67 @@ struct OverSegmentationParameters
   float sv_normal_importance = 4.0f;  ///< weight of the normal difference in the VCCS distance
 };
 
-namespace internal
-{
-/// Normals of radius \a radius for the points \a valid of \a cloud, scattered
-/// back to a cloud of cloud.size() normals (NaN for points not in \a valid).
-/// \a search (may be null -> KdTree) is used for the neighbourhoods.
+/// \brief pcl::NormalEstimation normals (KdTree, radius \a radius) of the
+/// points \a valid of \a cloud, scattered back to one normal per point of
+/// \a cloud (what OverSegmentation::segment computes when no normals are given
+/// and no shared neighbourhoods cover the radius).
+/// \param[in] cloud the cloud; the whole cloud is the search surface
+/// \param[in] valid the points to estimate normals for
+/// \param[in] radius normal estimation radius [m]
+/// \param[out] normals cloud->size () normals, NaN for the points not in \a valid
 PCL_SHAPE_MOTIF_EXPORT void
 computeNormals (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const pcl::Indices& valid, float radius,
                 pcl::PointCloud<pcl::Normal>& normals);
 
-/// Region-growing patches of the points \a valid (finite point and normal).
+/// \brief The back-end of RegionGrowingOverSegmentation: pcl::RegionGrowing
+/// patches of the points \a valid.
+/// \param[in] cloud the cloud
+/// \param[in] normals one normal per point of \a cloud
+/// \param[in] valid the points to split, with a finite position and normal
+/// \param[in] params the rg_* parameters
+/// \param[out] patches index lists into \a cloud (not canonicalized)
+/// \return false if \a valid is empty or region growing yields no patch
 PCL_SHAPE_MOTIF_EXPORT bool
 regionGrowingPatches (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
                       const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
                       const OverSegmentationParameters& params, std::vector<pcl::Indices>& patches);
 
-/// Supervoxel patches of the points \a valid; points VCCS leaves unlabeled
-/// join the patch of their nearest labeled point.
+/// \brief The back-end of SupervoxelOverSegmentation: supervoxel (VCCS)
+/// patches of the points \a valid; points VCCS leaves unlabeled join the
+/// patch of their nearest labeled point.
+/// \param[in] cloud the cloud
+/// \param[in] normals one normal per point of \a cloud
+/// \param[in] valid the points to split, with a finite position and normal
+/// \param[in] params the sv_* parameters
+/// \param[out] patches index lists into \a cloud (not canonicalized)
+/// \return false if \a valid is empty or VCCS labels no cloud
 PCL_SHAPE_MOTIF_EXPORT bool
 supervoxelPatches (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
                    const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
                    const OverSegmentationParameters& params, std::vector<pcl::Indices>& patches);
 
-/// Seeded-growing patches of the points \a valid (see
-/// SeededGrowingOverSegmentation). \a neighbourhoods (lists over \a cloud of
-/// radius >= 2 x sv_voxel_resolution) may be null: then they are searched here.
+/// \brief The back-end of SeededGrowingOverSegmentation: seeded-growing
+/// patches of the points \a valid.
+/// \param[in] cloud the cloud
+/// \param[in] normals one normal per point of \a cloud
+/// \param[in] valid the points to split, with a finite position and normal
+/// \param[in] params the sv_* parameters (seed resolution, importances, voxel resolution)
+/// \param[in] neighbourhoods lists over \a cloud of radius >= 2 x sv_voxel_resolution,
+/// or null: then they are searched here
+/// \param[out] patches index lists into \a cloud (not canonicalized)
+/// \return false if \a valid is empty, the resolutions are not finite and > 0
+/// (PCL_ERROR) or the neighbourhood search fails
 PCL_SHAPE_MOTIF_EXPORT bool
 seededGrowingPatches (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
                       const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
                       const OverSegmentationParameters& params, const PointNeighbourhoods* neighbourhoods,
                       std::vector<pcl::Indices>& patches);
 
-/// Sorts each patch and the patches by their first index, drops empty ones.
+/// \brief Puts patches in the order OverSegmentation::segment returns them:
+/// drops empty patches, sorts each patch, then the patches by their first index.
+/// \param[in,out] patches the patches
 PCL_SHAPE_MOTIF_EXPORT void
 canonicalizePatches (std::vector<pcl::Indices>& patches);
-} // namespace internal
 
 /// \brief Abstract over-segmentation of an object candidate into patches.
 ///
@@ -257,6 +283,15 @@ protected:
   OverSegmentationParameters params_;               ///< Back-end parameters.
   pcl::PointCloud<pcl::Normal> used_normals_;       ///< Normals of the last segment() call.
   pcl::PointCloud<pcl::PointXYZ>::Ptr xyz_;         ///< PointXYZ copy of the input of the last segment() call.
+
+private:
+  /// PointXYZ copy of \a in, index for index, with its header and sensor
+  /// pose; not dense (kd-trees skip NaN points).
+  static pcl::PointCloud<pcl::PointXYZ>::Ptr
+  copyXYZ (const pcl::PointCloud<PointT>& in);
+  /// Copies normal_x/y/z and curvature of \a in into \a out, index for index.
+  static void
+  copyNormals (const PointCloudN& in, pcl::PointCloud<pcl::Normal>& out);
 };
 
 /// pcl::RegionGrowing back-end (min cluster size 1: every valid point ends in a patch).
@@ -282,7 +317,7 @@ protected:
                      const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
                      std::vector<pcl::Indices>& patches) override
   {
-    return internal::regionGrowingPatches (cloud, normals, valid, this->params_, patches);
+    return regionGrowingPatches (cloud, normals, valid, this->params_, patches);
   }
 };
 
@@ -309,7 +344,7 @@ protected:
                      const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
                      std::vector<pcl::Indices>& patches) override
   {
-    return internal::supervoxelPatches (cloud, normals, valid, this->params_, patches);
+    return supervoxelPatches (cloud, normals, valid, this->params_, patches);
   }
 };
 
@@ -352,7 +387,7 @@ protected:
                      const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const pcl::Indices& valid,
                      std::vector<pcl::Indices>& patches) override
   {
-    return internal::seededGrowingPatches (cloud, normals, valid, this->params_, this->neighbourhoods_.get (), patches);
+    return seededGrowingPatches (cloud, normals, valid, this->params_, this->neighbourhoods_.get (), patches);
   }
 };
 

@@ -123,8 +123,8 @@ struct RefinementParameters
 };
 
 /// \brief Checks the parameters of Alg. 1 against the values they may take:
-/// the one check SegmentRefinement::refine, internal::refineSegmentGraph and
-/// the apps make.
+/// the one check SegmentRefinement::refine, refineSegmentGraph and the apps
+/// make.
 /// \param[in] params the parameters to check
 /// \param[out] why when given, what is wrong, naming the member, e.g.
 /// "merge_threshold 1.5 is outside [0, 1]"
@@ -132,26 +132,20 @@ struct RefinementParameters
 PCL_SHAPE_MOTIF_EXPORT bool
 validateRefinementParameters (const RefinementParameters& params, std::string* why = nullptr);
 
-namespace internal
-{
-/// The curvature at or below which a point counts as flat for \a graph's
-/// candidate: params.curvature_threshold, raised to curvature_noise_factor
-/// times the curvature_noise_quantile of the finite curvatures (of points
-/// with a finite normal) of \a graph's segments when the factor is > 0.
-/// \param[in] normals the candidate's normals (the segments index them)
-/// \param[in] graph the segments whose points count (indices must be in range)
-/// \param[in] params the curvature threshold and the noise-relative rule
-/// \return the flat threshold (params.curvature_threshold when no point counts)
-PCL_SHAPE_MOTIF_EXPORT float
-flatCurvatureThreshold (const pcl::PointCloud<pcl::Normal>& normals, const SegmentGraph& graph,
-                        const RefinementParameters& params);
-
-/// Alg. 1 on \a input (segments and border regions index \a normals).
-/// Returns false (output cleared) if a segment index is out of range.
+/// \brief Alg. 1 on a segment graph with its normals: what
+/// SegmentRefinement::refine runs once it has the normals and a graph with
+/// border regions. Point-type free, for callers that hold the normals already.
+/// \param[in] normals one normal (with curvature) per point the segments and border regions index
+/// \param[in] input the over-segmentation g^os, every edge with its border regions
+/// \param[in] params the parameters of Alg. 1 (see validateRefinementParameters)
+/// \param[out] output the refined segment graph (cleared first)
+/// \param[out] merges if not null, receives the number of merges
+/// \return false (PCL_ERROR, \a output cleared) on an empty graph, invalid
+/// parameters, an index outside \a normals, a point in two segments, a border
+/// region with points of other segments, or no segment point with a finite normal
 PCL_SHAPE_MOTIF_EXPORT bool
 refineSegmentGraph (const pcl::PointCloud<pcl::Normal>& normals, const SegmentGraph& input,
                     const RefinementParameters& params, SegmentGraph& output, std::size_t* merges = nullptr);
-} // namespace internal
 
 /// \brief Refines an over-segmented object candidate (paper Alg. 1).
 ///
@@ -443,6 +437,11 @@ protected:
   float contact_radius_ = defaults::kContactRadius; ///< Contact radius of re-derived borders [m].
   std::size_t merges_ = 0;                          ///< Merges of the last refine().
   pcl::PointCloud<pcl::Normal> used_normals_;       ///< Normals of the last refine().
+
+private:
+  /// Copies normal_x/y/z and curvature of \a in into \a out, index for index.
+  static void
+  copyNormals (const PointCloudN& in, pcl::PointCloud<pcl::Normal>& out);
 };
 
 } // namespace shape_motif

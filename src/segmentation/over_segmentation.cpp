@@ -17,8 +17,6 @@ namespace pcl
 {
 namespace shape_motif
 {
-namespace internal
-{
 void
 computeNormals (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const pcl::Indices& valid, float radius,
                 pcl::PointCloud<pcl::Normal>& normals)
@@ -341,7 +339,6 @@ canonicalizePatches (std::vector<pcl::Indices>& patches)
   std::sort (patches.begin (), patches.end (),
              [] (const pcl::Indices& a, const pcl::Indices& b) { return a.front () < b.front (); });
 }
-} // namespace internal
 } // namespace shape_motif
 } // namespace pcl
 

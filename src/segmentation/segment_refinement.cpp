@@ -1,6 +1,10 @@
 #include <pcl_shape_motif/segment_refinement.h>
 #include <pcl_shape_motif/impl/segment_refinement.hpp>
 
+#include "segmentation/segment_refinement.h"
+
+#include <pcl/common/point_tests.h>
+
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -117,7 +121,7 @@ public:
     for (std::size_t i = 0; i < normals.size (); ++i)
     {
       const auto& n = normals[i];
-      finite_[i] = finiteNormal (n);
+      finite_[i] = pcl::isNormalFinite (n);
       flat_[i] = finite_[i] && std::isfinite (n.curvature) && n.curvature <= flat_threshold;
     }
   }
@@ -410,7 +414,7 @@ flatCurvatureThreshold (const pcl::PointCloud<pcl::Normal>& normals, const Segme
     for (const auto i : graph.segment (s))
     {
       const auto& n = normals[static_cast<std::size_t> (i)];
-      if (finiteNormal (n) && std::isfinite (n.curvature))
+      if (pcl::isNormalFinite (n) && std::isfinite (n.curvature))
         curvatures.push_back (n.curvature);
     }
   if (curvatures.empty ())
@@ -422,6 +426,7 @@ flatCurvatureThreshold (const pcl::PointCloud<pcl::Normal>& normals, const Segme
       params.curvature_noise_factor * static_cast<double> (curvatures[static_cast<std::size_t> (k)]);
   return std::max (params.curvature_threshold, static_cast<float> (relative));
 }
+} // namespace internal
 
 bool
 refineSegmentGraph (const pcl::PointCloud<pcl::Normal>& normals, const SegmentGraph& input,
@@ -494,7 +499,7 @@ refineSegmentGraph (const pcl::PointCloud<pcl::Normal>& normals, const SegmentGr
   bool any_finite = false;
   for (std::uint32_t s = 0; s < input.size () && !any_finite; ++s)
     for (const auto i : input.segment (s))
-      if (finiteNormal (normals[i]))
+      if (pcl::isNormalFinite (normals[i]))
       {
         any_finite = true;
         break;
@@ -504,7 +509,7 @@ refineSegmentGraph (const pcl::PointCloud<pcl::Normal>& normals, const SegmentGr
     PCL_ERROR ("[pcl::shape_motif::refineSegmentGraph] No segment point has a finite normal.\n");
     return false;
   }
-  Refiner refiner (normals, params, flatCurvatureThreshold (normals, input, params));
+  internal::Refiner refiner (normals, params, internal::flatCurvatureThreshold (normals, input, params));
   refiner.load (input);
   const std::size_t m = refiner.run ();
   refiner.write (output);
@@ -512,7 +517,6 @@ refineSegmentGraph (const pcl::PointCloud<pcl::Normal>& normals, const SegmentGr
     *merges = m;
   return true;
 }
-} // namespace internal
 } // namespace shape_motif
 } // namespace pcl
 

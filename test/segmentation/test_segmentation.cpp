@@ -8,6 +8,7 @@
 #include <pcl_shape_motif/segment_refinement.h>
 
 #include "common/test_shapes.h"
+#include "segmentation/segment_refinement.h"
 
 #include <pcl/common/point_tests.h>
 #include <pcl/console/print.h>
@@ -356,10 +357,10 @@ TEST (SegmentRefinement, FewFlatBorderPointsDoNotStandForTheirFace)
   any_flat.min_flat_border_points = 1;
   SegmentGraph out;
   std::size_t merges = 0;
-  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, any_flat, out, &merges));
+  ASSERT_TRUE (refineSegmentGraph (normals, g, any_flat, out, &merges));
   EXPECT_EQ (out.size (), 1u) << "one flat point stands for the face, so lid and side merge";
 
-  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, crease_only, out, &merges));
+  ASSERT_TRUE (refineSegmentGraph (normals, g, crease_only, out, &merges));
   EXPECT_EQ (out.size (), 2u) << "the segments' flat means are perpendicular";
   EXPECT_EQ (merges, 0u);
 
@@ -369,19 +370,19 @@ TEST (SegmentRefinement, FewFlatBorderPointsDoNotStandForTheirFace)
     normals[static_cast<std::size_t> (lid_border[static_cast<std::size_t> (i)])].curvature = 0.001f;
     normals[static_cast<std::size_t> (side_border[static_cast<std::size_t> (i)])].curvature = 0.001f;
   }
-  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, crease_only, out, &merges));
+  ASSERT_TRUE (refineSegmentGraph (normals, g, crease_only, out, &merges));
   EXPECT_EQ (out.size (), 1u);
   // ... unless a share asks for more (5 of 10).
   RefinementParameters half = crease_only;
   half.min_flat_border_share = 0.5;
-  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, half, out, &merges));
+  ASSERT_TRUE (refineSegmentGraph (normals, g, half, out, &merges));
   EXPECT_EQ (out.size (), 2u);
 
   RefinementParameters bad = crease_only;
   bad.min_flat_border_share = 1.5;
-  EXPECT_FALSE (internal::refineSegmentGraph (normals, g, bad, out, &merges));
+  EXPECT_FALSE (refineSegmentGraph (normals, g, bad, out, &merges));
   bad.min_flat_border_share = std::numeric_limits<double>::quiet_NaN ();
-  EXPECT_FALSE (internal::refineSegmentGraph (normals, g, bad, out, &merges));
+  EXPECT_FALSE (refineSegmentGraph (normals, g, bad, out, &merges));
 }
 
 TEST (SegmentRefinement, FaceGuardStopsAChainThroughARim)
@@ -427,10 +428,10 @@ TEST (SegmentRefinement, FaceGuardStopsAChainThroughARim)
   no_guard.min_face_alignment = 0.0;
   SegmentGraph out;
   std::size_t merges = 0;
-  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, no_guard, out, &merges));
+  ASSERT_TRUE (refineSegmentGraph (normals, g, no_guard, out, &merges));
   EXPECT_EQ (out.size (), 1u) << "every border step passes theta, so the chain joins lid and side";
 
-  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, defaults, out, &merges));
+  ASSERT_TRUE (refineSegmentGraph (normals, g, defaults, out, &merges));
   ASSERT_EQ (out.size (), 2u) << "the lid face keeps apart from the side";
   EXPECT_EQ (merges, 2u); // lid with rim, the side's halves (curved: no face, merged as before)
   const std::set<pcl::index_t> first (out.segment (0).begin (), out.segment (0).end ());
@@ -440,25 +441,25 @@ TEST (SegmentRefinement, FaceGuardStopsAChainThroughARim)
   // A face needs min_face_points flat points and agreeing normals.
   RefinementParameters few = defaults;
   few.min_face_points = 50; // the lid with the rim has 45 flat points
-  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, few, out, &merges));
+  ASSERT_TRUE (refineSegmentGraph (normals, g, few, out, &merges));
   EXPECT_EQ (out.size (), 1u);
   RefinementParameters strict = defaults;
   strict.face_planarity = 0.99; // its flat normals' |sum n| / n is 0.97
-  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, strict, out, &merges));
+  ASSERT_TRUE (refineSegmentGraph (normals, g, strict, out, &merges));
   EXPECT_EQ (out.size (), 1u);
   // The guard belongs to the crease-guarded reading only.
   RefinementParameters literal = defaults;
   literal.mode = RefinementMode::BORDER_NORMALS;
   literal.merge_threshold = 0.3;
-  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, literal, out, &merges));
+  ASSERT_TRUE (refineSegmentGraph (normals, g, literal, out, &merges));
   EXPECT_EQ (out.size (), 1u);
 
   RefinementParameters bad = defaults;
   bad.min_face_alignment = 1.5;
-  EXPECT_FALSE (internal::refineSegmentGraph (normals, g, bad, out, &merges));
+  EXPECT_FALSE (refineSegmentGraph (normals, g, bad, out, &merges));
   bad = defaults;
   bad.face_planarity = std::numeric_limits<double>::quiet_NaN ();
-  EXPECT_FALSE (internal::refineSegmentGraph (normals, g, bad, out, &merges));
+  EXPECT_FALSE (refineSegmentGraph (normals, g, bad, out, &merges));
 }
 
 TEST (SegmentRefinement, FlatRelativeToTheNoiseKeepsANoisyCreaseApart)
@@ -507,9 +508,9 @@ TEST (SegmentRefinement, FlatRelativeToTheNoiseKeepsANoisyCreaseApart)
   EXPECT_FLOAT_EQ (internal::flatCurvatureThreshold (normals, g, relative), 0.06f);
 
   SegmentGraph out;
-  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, absolute, out));
+  ASSERT_TRUE (refineSegmentGraph (normals, g, absolute, out));
   EXPECT_EQ (out.size (), 1u) << "no point is flat: the creases join a face, tilt its mean, and the other follows";
-  ASSERT_TRUE (internal::refineSegmentGraph (normals, g, relative, out));
+  ASSERT_TRUE (refineSegmentGraph (normals, g, relative, out));
   EXPECT_EQ (out.size (), 2u) << "flat relative to the noise, a face's normal stands for it after the creases join";
 
   // A clean candidate keeps the absolute threshold (the larger one wins).

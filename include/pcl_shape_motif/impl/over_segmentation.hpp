@@ -1,7 +1,6 @@
 #pragma once
 
 #include <pcl_shape_motif/over_segmentation.h>
-#include <pcl_shape_motif/impl/point_copy.hpp>
 #include <pcl_shape_motif/segment_graph_builder.h>
 
 #include <pcl/common/point_tests.h>
@@ -16,6 +15,36 @@ namespace pcl
 {
 namespace shape_motif
 {
+
+template <typename PointT, typename PointNT>
+pcl::PointCloud<pcl::PointXYZ>::Ptr
+OverSegmentation<PointT, PointNT>::copyXYZ (const pcl::PointCloud<PointT>& in)
+{
+  pcl::PointCloud<pcl::PointXYZ>::Ptr out (new pcl::PointCloud<pcl::PointXYZ>);
+  out->resize (in.size ());
+  for (std::size_t i = 0; i < in.size (); ++i)
+    (*out)[i].getVector3fMap () = in[i].getVector3fMap ();
+  out->is_dense = false; // let kd-trees skip NaN points
+  out->header = in.header;
+  out->sensor_origin_ = in.sensor_origin_; // normals face the sensor
+  out->sensor_orientation_ = in.sensor_orientation_;
+  return out;
+}
+
+template <typename PointT, typename PointNT>
+void
+OverSegmentation<PointT, PointNT>::copyNormals (const PointCloudN& in, pcl::PointCloud<pcl::Normal>& out)
+{
+  out.resize (in.size ());
+  for (std::size_t i = 0; i < in.size (); ++i)
+  {
+    out[i].normal_x = in[i].normal_x;
+    out[i].normal_y = in[i].normal_y;
+    out[i].normal_z = in[i].normal_z;
+    out[i].curvature = in[i].curvature;
+  }
+  out.is_dense = false;
+}
 
 template <typename PointT, typename PointNT>
 bool
@@ -53,7 +82,7 @@ OverSegmentation<PointT, PointNT>::segment (std::vector<pcl::Indices>& patches)
       return false;
     }
 
-  xyz_ = internal::copyXYZ (*input_);
+  xyz_ = copyXYZ (*input_);
   pcl::Indices finite;
   finite.reserve (indices_->size ());
   for (const auto idx : *indices_)
@@ -63,7 +92,7 @@ OverSegmentation<PointT, PointNT>::segment (std::vector<pcl::Indices>& patches)
   finite.erase (std::unique (finite.begin (), finite.end ()), finite.end ());
 
   if (normals_)
-    internal::copyNormals (*normals_, used_normals_);
+    copyNormals (*normals_, used_normals_);
   else if (!finite.empty ())
   {
     // The shared lists give pcl::NormalEstimation's normals when they cover
@@ -84,13 +113,13 @@ OverSegmentation<PointT, PointNT>::segment (std::vector<pcl::Indices>& patches)
       used_normals_.is_dense = false;
     }
     else
-      internal::computeNormals (xyz_, finite, normal_radius_, used_normals_);
+      computeNormals (xyz_, finite, normal_radius_, used_normals_);
   }
 
   pcl::Indices valid;
   valid.reserve (finite.size ());
   for (const auto idx : finite)
-    if (internal::finiteNormal (used_normals_[idx]))
+    if (pcl::isNormalFinite (used_normals_[idx]))
       valid.push_back (idx);
   if (valid.empty ())
   {
@@ -109,7 +138,7 @@ OverSegmentation<PointT, PointNT>::segment (std::vector<pcl::Indices>& patches)
     PCL_ERROR ("[pcl::shape_motif::%s::segment] Back-end produced no patches.\n", getClassName ().c_str ());
     return false;
   }
-  internal::canonicalizePatches (patches);
+  canonicalizePatches (patches);
   return !patches.empty ();
 }
 

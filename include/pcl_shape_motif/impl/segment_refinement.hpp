@@ -1,6 +1,5 @@
 #pragma once
 
-#include <pcl_shape_motif/impl/point_copy.hpp>
 #include <pcl_shape_motif/segment_graph_builder.h>
 #include <pcl_shape_motif/segment_refinement.h>
 
@@ -16,6 +15,21 @@ namespace pcl
 {
 namespace shape_motif
 {
+template <typename PointT, typename PointNT>
+void
+SegmentRefinement<PointT, PointNT>::copyNormals (const PointCloudN& in, pcl::PointCloud<pcl::Normal>& out)
+{
+  out.resize (in.size ());
+  for (std::size_t i = 0; i < in.size (); ++i)
+  {
+    out[i].normal_x = in[i].normal_x;
+    out[i].normal_y = in[i].normal_y;
+    out[i].normal_z = in[i].normal_z;
+    out[i].curvature = in[i].curvature;
+  }
+  out.is_dense = false;
+}
+
 template <typename PointT, typename PointNT>
 bool
 SegmentRefinement<PointT, PointNT>::refine (const SegmentGraph& input, SegmentGraph& output)
@@ -81,7 +95,7 @@ SegmentRefinement<PointT, PointNT>::refine (const SegmentGraph& input, SegmentGr
 
   // Normals: given, or PCL's NormalEstimation over the indices with the search method.
   if (normals_)
-    internal::copyNormals (*normals_, used_normals_);
+    copyNormals (*normals_, used_normals_);
   else
   {
     pcl::NormalEstimation<PointT, pcl::Normal> ne;
@@ -127,7 +141,7 @@ SegmentRefinement<PointT, PointNT>::refine (const SegmentGraph& input, SegmentGr
     graph = &rebuilt;
   }
 
-  const bool ok = internal::refineSegmentGraph (used_normals_, *graph, params_, output, &merges_);
+  const bool ok = refineSegmentGraph (used_normals_, *graph, params_, output, &merges_);
   this->deinitCompute ();
   if (!ok)
     PCL_ERROR ("[pcl::shape_motif::%s::refine] Refinement failed (see above).\n", name.c_str ());
