@@ -113,5 +113,18 @@ computeNormalsFromNeighbourhoods (const pcl::PointCloud<pcl::PointXYZ>& cloud,
                                   const PointNeighbourhoods& neighbourhoods, double radius,
                                   pcl::PointCloud<pcl::Normal>& normals);
 
+/// \brief The lists of \a neighbourhoods (over a cloud C) restricted to the
+/// points \a members of C and to the radius \a radius, renumbered to
+/// positions in \a members: what a pcl::search::KdTree over C[members]
+/// returns for a search of that radius around each member, in the same order.
+/// \param[in] neighbourhoods neighbour lists of C of a radius >= \a radius
+/// \param[in] members points of C, ascending and unique
+/// \param[in] radius the search radius [m]
+/// \param[out] nn one list per member: the neighbours' positions in \a members
+/// \param[out] nd one list per member: the neighbours' squared distances
+PCL_SHAPE_MOTIF_EXPORT void
+restrictNeighbourhoods (const PointNeighbourhoods& neighbourhoods, const pcl::Indices& members, double radius,
+                        std::vector<pcl::Indices>& nn, std::vector<std::vector<float>>& nd);
+
 } // namespace shape_motif
 } // namespace pcl

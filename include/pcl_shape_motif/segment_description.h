@@ -293,7 +293,33 @@ public:
     return class_name_;
   }
 
+  /// \brief FPFH of every point of \a surface from given neighbour lists:
+  /// PCL's own SPFH and weighting code, so the histograms equal
+  /// pcl::FPFHEstimation(OMP)'s bit for bit when the lists are what a
+  /// pcl::search::KdTree over \a surface returns for the FPFH radius (sorted;
+  /// no entry beyond the radius, see restrictNeighbourhoods).
+  /// \param[in] surface the points to describe, also the search surface
+  /// \param[in] normals one normal per point of \a surface
+  /// \param[in] nn nn[i]: the neighbours of point i, indices into \a surface
+  /// \param[in] nd nd[i]: their squared distances
+  /// \param[in] threads OpenMP threads (0 or 1: one)
+  /// \param[out] out one histogram per point of \a surface (NaN for a point with an empty list)
+  static void
+  computeFPFHFromNeighbourLists (const PointCloud& surface, const NormalCloud& normals,
+                                 const std::vector<pcl::Indices>& nn, const std::vector<std::vector<float>>& nd,
+                                 unsigned int threads, pcl::PointCloud<pcl::FPFHSignature33>& out);
+
 private:
+  /// What the literal-mode closure needs, shared so that it outlives the estimator.
+  struct LiteralUnionData;
+
+  /// FPFH of every point of \a surface against \a surface: the numbers of
+  /// pcl::FPFHEstimation(OMP) with a KdTree and radius \a radius, each
+  /// neighbourhood searched once (PCL searches twice).
+  static void
+  computeFPFHOnce (const PointCloudConstPtr& surface, const NormalCloud& normals, double radius, unsigned int threads,
+                   pcl::PointCloud<pcl::FPFHSignature33>& out);
+
   std::string class_name_ = "SegmentDescriptionEstimation";
   void
   clearResults (ObjectGraph& output);
@@ -314,13 +340,13 @@ private:
   double fpfh_ms_ = 0.0;
 };
 
-namespace internal
-{
-/// Normalize a 33-bin FPFH histogram to sum 1. Returns false (and leaves
-/// \a out unspecified) if a bin is non-finite or the sum is not positive.
+/// \brief Normalizes a 33-bin FPFH histogram to sum 1 (the per-point
+/// histograms of SegmentDescriptionEstimation).
+/// \param[in] histogram the 33 bins (pcl::FPFHSignature33::histogram)
+/// \param[out] out the normalized bins 0..32, the other bins 0 (unspecified on failure)
+/// \return false if a bin is negative or not finite, or the sum is not positive
 PCL_SHAPE_MOTIF_EXPORT bool
 normalizeHistogram (const float* histogram, Description& out);
-} // namespace internal
 
 /// \brief The package's FPFH pass over shared neighbourhoods: the FPFH of the
 /// points \a members of \a cloud, bit for bit what pcl::FPFHEstimation (with

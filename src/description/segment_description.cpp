@@ -6,8 +6,6 @@ namespace pcl
 {
 namespace shape_motif
 {
-namespace internal
-{
 bool
 normalizeHistogram (const float* histogram, Description& out)
 {
@@ -26,13 +24,21 @@ normalizeHistogram (const float* histogram, Description& out)
   out /= sum;
   return true;
 }
-} // namespace internal
 } // namespace shape_motif
 } // namespace pcl
 
 #include <pcl_shape_motif/impl/segment_description.hpp>
 
 #include <pcl/common/io.h>
+
+// The explicit instantiations come before any use of the class below, which
+// would instantiate it implicitly first, and its members would not be exported.
+#ifndef PCL_NO_PRECOMPILE
+#include <pcl/impl/instantiate.hpp>
+
+PCL_INSTANTIATE (SegmentDescriptionEstimation,
+                 (pcl::PointXYZ) (pcl::PointXYZRGB) (pcl::PointXYZRGBA) (pcl::PointXYZRGBL) (pcl::PointNormal))
+#endif
 
 namespace pcl
 {
@@ -64,16 +70,10 @@ computeFPFHFromNeighbourhoods (const pcl::PointCloud<pcl::PointXYZ>& cloud, cons
   pcl::copyPointCloud (normals, members, surface_normals);
   std::vector<pcl::Indices> nn;
   std::vector<std::vector<float>> nd;
-  internal::restrictNeighbourhoods (neighbourhoods, members, radius, nn, nd);
-  internal::computeFPFHFromNeighbourhoods<pcl::PointXYZ, pcl::Normal> (surface, surface_normals, nn, nd, threads, fpfh);
+  restrictNeighbourhoods (neighbourhoods, members, radius, nn, nd);
+  SegmentDescriptionEstimation<pcl::PointXYZ, pcl::Normal>::computeFPFHFromNeighbourLists (surface, surface_normals, nn,
+                                                                                           nd, threads, fpfh);
   return true;
 }
 } // namespace shape_motif
 } // namespace pcl
-
-#ifndef PCL_NO_PRECOMPILE
-#include <pcl/impl/instantiate.hpp>
-
-PCL_INSTANTIATE (SegmentDescriptionEstimation,
-                 (pcl::PointXYZ) (pcl::PointXYZRGB) (pcl::PointXYZRGBA) (pcl::PointXYZRGBL) (pcl::PointNormal))
-#endif

@@ -85,5 +85,32 @@ computeNormalsFromNeighbourhoods (const pcl::PointCloud<pcl::PointXYZ>& cloud,
   return true;
 }
 
+void
+restrictNeighbourhoods (const PointNeighbourhoods& cache, const pcl::Indices& members, double radius,
+                        std::vector<pcl::Indices>& nn, std::vector<std::vector<float>>& nd)
+{
+  std::vector<int> position (cache.size (), -1);
+  for (std::size_t k = 0; k < members.size (); ++k)
+    position[static_cast<std::size_t> (members[k])] = static_cast<int> (k);
+  const float bound = PointNeighbourhoods::sqrBound (radius);
+  nn.assign (members.size (), pcl::Indices ());
+  nd.assign (members.size (), std::vector<float> ());
+  for (std::size_t k = 0; k < members.size (); ++k)
+  {
+    const auto& idx = cache.indices[static_cast<std::size_t> (members[k])];
+    const auto& d2 = cache.sqr_distances[static_cast<std::size_t> (members[k])];
+    nn[k].reserve (idx.size ());
+    nd[k].reserve (idx.size ());
+    for (std::size_t j = 0; j < idx.size () && d2[j] < bound; ++j)
+    {
+      const int p = position[static_cast<std::size_t> (idx[j])];
+      if (p >= 0)
+      {
+        nn[k].push_back (p);
+        nd[k].push_back (d2[j]);
+      }
+    }
+  }
+}
 } // namespace shape_motif
 } // namespace pcl

@@ -10,7 +10,7 @@
 #include <pcl_shape_motif/segment_graph_builder.h>
 #include <pcl_shape_motif/segment_refinement.h>
 
-#include <pcl_shape_motif/impl/segment_description.hpp> // internal::computeFPFHFromNeighbourhoods
+#include <pcl_shape_motif/impl/segment_description.hpp>
 
 #include "common/test_shapes.h"
 
@@ -290,7 +290,7 @@ TEST (PointNeighbourhoods, FpfhHistogramsEqualPclBitForBit)
         for (std::size_t k = 0; k < valid.size (); ++k)
         {
           Description h;
-          ASSERT_TRUE (internal::normalizeHistogram (ref[k].histogram, h));
+          ASSERT_TRUE (normalizeHistogram (ref[k].histogram, h));
           EXPECT_EQ (std::memcmp (h.data (), est.getPointHistograms ()[k].data (), sizeof (double) * 33), 0)
               << "point " << valid[k] << (shared ? " (shared lists)" : " (own search)");
         }

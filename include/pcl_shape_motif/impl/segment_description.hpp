@@ -19,11 +19,8 @@ namespace pcl
 {
 namespace shape_motif
 {
-namespace internal
-{
-/// What the literal-mode closure needs, shared so that it outlives the estimator.
 template <typename PointT, typename PointNT>
-struct LiteralUnionData
+struct SegmentDescriptionEstimation<PointT, PointNT>::LiteralUnionData
 {
   typename pcl::PointCloud<PointT>::ConstPtr cloud; // points with finite position and normal
   typename pcl::PointCloud<PointNT>::ConstPtr normals;
@@ -72,18 +69,11 @@ struct LiteralUnionData
   }
 };
 
-/// FPFH of every point of \a surface from given neighbourhoods: \a nn[i] and
-/// \a nd[i] are the neighbours of surface point i within the FPFH radius and
-/// their squared distances, in the order pcl::search::KdTree returns them
-/// (sorted) for a search over \a surface. PCL's own SPFH and weighting code,
-/// so the histograms equal pcl::FPFHEstimation(OMP)'s bit for bit. A point
-/// with an empty list gets a NaN histogram. Entries beyond the radius must
-/// not be in the lists (restrictNeighbourhoods cuts them).
 template <typename PointT, typename PointNT>
 void
-computeFPFHFromNeighbourhoods (const pcl::PointCloud<PointT>& surface, const pcl::PointCloud<PointNT>& normals,
-                               const std::vector<pcl::Indices>& nn, const std::vector<std::vector<float>>& nd,
-                               unsigned int threads, pcl::PointCloud<pcl::FPFHSignature33>& out)
+SegmentDescriptionEstimation<PointT, PointNT>::computeFPFHFromNeighbourLists (
+    const PointCloud& surface, const NormalCloud& normals, const std::vector<pcl::Indices>& nn,
+    const std::vector<std::vector<float>>& nd, unsigned int threads, pcl::PointCloud<pcl::FPFHSignature33>& out)
 {
   const auto n = static_cast<std::ptrdiff_t> (surface.size ());
   pcl::FPFHEstimation<PointT, PointNT, pcl::FPFHSignature33> fpfh; // for its public SPFH/weighting steps
@@ -159,15 +149,15 @@ computeFPFHFromNeighbourhoods (const pcl::PointCloud<PointT>& surface, const pcl
       out.is_dense = false;
 }
 
-/// FPFH of every point of \a surface against \a surface: the same numbers as
-/// pcl::FPFHEstimation(OMP) with a KdTree and radius \a radius (PCL's own
-/// SPFH and weighting code, same neighbour order), but each neighbourhood is
-/// searched once and kept, where PCL searches twice (SPFH pass and
-/// weighting pass). Measured: the radius search is about half of the FPFH cost.
+// Same neighbour order as PCL's search, but each neighbourhood is searched
+// once and kept, where PCL searches twice (SPFH pass and weighting pass).
+// Measured: the radius search is about half of the FPFH cost.
 template <typename PointT, typename PointNT>
 void
-computeFPFHOnce (const typename pcl::PointCloud<PointT>::ConstPtr& surface, const pcl::PointCloud<PointNT>& normals,
-                 double radius, unsigned int threads, pcl::PointCloud<pcl::FPFHSignature33>& out)
+SegmentDescriptionEstimation<PointT, PointNT>::computeFPFHOnce (const PointCloudConstPtr& surface,
+                                                                const NormalCloud& normals, double radius,
+                                                                unsigned int threads,
+                                                                pcl::PointCloud<pcl::FPFHSignature33>& out)
 {
   const auto n = static_cast<std::ptrdiff_t> (surface->size ());
   pcl::search::KdTree<PointT> tree;
@@ -185,41 +175,8 @@ computeFPFHOnce (const typename pcl::PointCloud<PointT>::ConstPtr& surface, cons
       nd[k].clear ();
     }
   }
-  computeFPFHFromNeighbourhoods<PointT, PointNT> (*surface, normals, nn, nd, threads, out);
+  computeFPFHFromNeighbourLists (*surface, normals, nn, nd, threads, out);
 }
-
-/// The lists of \a cache (over a cloud C) restricted to the points \a members
-/// of C (ascending, unique) and to the radius \a radius, renumbered to
-/// positions in \a members: what a pcl::search::KdTree over C[members] returns
-/// for a search of that radius around each member.
-inline void
-restrictNeighbourhoods (const PointNeighbourhoods& cache, const pcl::Indices& members, double radius,
-                        std::vector<pcl::Indices>& nn, std::vector<std::vector<float>>& nd)
-{
-  std::vector<int> position (cache.size (), -1);
-  for (std::size_t k = 0; k < members.size (); ++k)
-    position[static_cast<std::size_t> (members[k])] = static_cast<int> (k);
-  const float bound = PointNeighbourhoods::sqrBound (radius);
-  nn.assign (members.size (), pcl::Indices ());
-  nd.assign (members.size (), std::vector<float> ());
-  for (std::size_t k = 0; k < members.size (); ++k)
-  {
-    const auto& idx = cache.indices[static_cast<std::size_t> (members[k])];
-    const auto& d2 = cache.sqr_distances[static_cast<std::size_t> (members[k])];
-    nn[k].reserve (idx.size ());
-    nd[k].reserve (idx.size ());
-    for (std::size_t j = 0; j < idx.size () && d2[j] < bound; ++j)
-    {
-      const int p = position[static_cast<std::size_t> (idx[j])];
-      if (p >= 0)
-      {
-        nn[k].push_back (p);
-        nd[k].push_back (d2[j]);
-      }
-    }
-  }
-}
-} // namespace internal
 
 template <typename PointT, typename PointNT>
 void
@@ -346,19 +303,18 @@ SegmentDescriptionEstimation<PointT, PointNT>::compute (ObjectGraph& output)
       if (members.size () == cloud_size && neighbourhoods_->radius == fpfh_radius_)
         // Every cloud point is on the surface (members[k] == k) and the lists
         // have the FPFH radius: they are the search's answer as they are.
-        internal::computeFPFHFromNeighbourhoods<PointT, PointNT> (*surface, *surface_normals, neighbourhoods_->indices,
-                                                                  neighbourhoods_->sqr_distances, threads_, fpfh_out);
+        computeFPFHFromNeighbourLists (*surface, *surface_normals, neighbourhoods_->indices,
+                                       neighbourhoods_->sqr_distances, threads_, fpfh_out);
       else
       {
         std::vector<pcl::Indices> nn;
         std::vector<std::vector<float>> nd;
-        internal::restrictNeighbourhoods (*neighbourhoods_, members, fpfh_radius_, nn, nd);
-        internal::computeFPFHFromNeighbourhoods<PointT, PointNT> (*surface, *surface_normals, nn, nd, threads_,
-                                                                  fpfh_out);
+        restrictNeighbourhoods (*neighbourhoods_, members, fpfh_radius_, nn, nd);
+        computeFPFHFromNeighbourLists (*surface, *surface_normals, nn, nd, threads_, fpfh_out);
       }
     }
     else
-      internal::computeFPFHOnce<PointT, PointNT> (surface, *surface_normals, fpfh_radius_, threads_, fpfh_out);
+      computeFPFHOnce (surface, *surface_normals, fpfh_radius_, threads_, fpfh_out);
   }
   fpfh_ms_ = std::chrono::duration<double, std::milli> (std::chrono::steady_clock::now () - fpfh_start).count ();
 
@@ -372,7 +328,7 @@ SegmentDescriptionEstimation<PointT, PointNT>::compute (ObjectGraph& output)
   {
     const pcl::index_t cloud_idx = object[static_cast<std::size_t> (valid[k])];
     surface_pos[static_cast<std::size_t> (cloud_idx)] = static_cast<int> (k);
-    if (!internal::normalizeHistogram (fpfh_out[k].histogram, h))
+    if (!normalizeHistogram (fpfh_out[k].histogram, h))
       continue;
     row_of[static_cast<std::size_t> (cloud_idx)] = static_cast<int> (point_histograms_.size ());
     described_indices_.push_back (cloud_idx);
@@ -417,7 +373,7 @@ SegmentDescriptionEstimation<PointT, PointNT>::compute (ObjectGraph& output)
 
   if (literal_unions_)
   {
-    auto data = std::make_shared<internal::LiteralUnionData<PointT, PointNT>> ();
+    auto data = std::make_shared<LiteralUnionData> ();
     data->cloud = surface;
     data->normals = surface_normals;
     data->segment_points = std::move (literal_points);
