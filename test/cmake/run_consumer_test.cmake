@@ -25,6 +25,7 @@ run("configure consumer" ${CMAKE_COMMAND} -S "${SOURCE_DIR}" -B "${WORK_DIR}/bui
     -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}")
 run("build consumer" ${CMAKE_COMMAND} --build "${WORK_DIR}/build")
 run("run consumer" "${WORK_DIR}/build/consumer")
+run("run templates consumer" "${WORK_DIR}/build/consumer_templates")
 run("run synthetic consumer" "${WORK_DIR}/build/consumer_synthetic")
 # Linking the core pulls in neither component.
 execute_process(COMMAND readelf -d "${WORK_DIR}/build/consumer" OUTPUT_VARIABLE needed RESULT_VARIABLE rc)
