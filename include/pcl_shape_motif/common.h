@@ -33,17 +33,16 @@ constexpr std::size_t kDescriptionSize = kFpfhBins + kScatterBins;
 using Description = Eigen::Matrix<double, static_cast<int> (kDescriptionSize), 1>;
 
 /// Defaults shared by several stages, each defined once here (every value
-/// was measured; the README says how). The structs and classes that take
-/// these parameters initialize from them.
+/// was chosen by measurement). The structs and classes that take these
+/// parameters initialize from them.
 namespace defaults
 {
 /// Radius [m] of the normals and curvature of segmentation and refinement.
 constexpr float kNormalRadius = 0.015f;
 /// Crease guard of the refinement: the fewest flat points a border region
 /// needs for its mean normal to count (else the segment's flat mean counts).
-/// Models of format 10 and older ran with 1 (any flat point); 3 keeps more
-/// real cans' lids apart from their sides (README, "A crease guard that
-/// needs several flat points").
+/// 1 accepts any flat point; 3 keeps more real cans' lids apart from their
+/// sides.
 constexpr std::uint32_t kMinFlatBorderPoints = 3;
 /// Crease guard of the refinement: the least share of a border region's
 /// points that must be flat for its mean normal to count (0: none).
@@ -51,9 +50,8 @@ constexpr double kMinFlatBorderShare = 0.0;
 /// Face guard of the refinement: a merge with a plane face also needs the
 /// mean squared cosine between the face's normal and the other segment's
 /// flat normals to be at least this (0.2: an RMS angle below about 63 deg;
-/// 0: no guard, the rule of format-11 and older models). Border means alone
-/// let a chain of small steps round a rounded rim carry a can's lid into its
-/// side (README, "A face guard against merge chains").
+/// 0: no guard). Border means alone let a chain of small steps round a
+/// rounded rim carry a can's lid into its side.
 constexpr double kMinFaceAlignment = 0.2;
 /// Face guard: the fewest flat points a segment needs to count as a face.
 constexpr std::uint32_t kMinFacePoints = 30;
@@ -63,10 +61,9 @@ constexpr double kFacePlanarity = 0.95;
 /// Noise-relative flatness of the refinement: a point is flat when its
 /// curvature is at most the larger of the absolute curvature threshold and
 /// this factor times kCurvatureNoiseQuantile of the candidate's curvatures
-/// (0: the absolute threshold alone, the rule of format-12 and older models).
-/// On a noisier sensor's candidate the flattest of its points set what flat
-/// means, so the crease and face guards keep working (README, "Flat relative
-/// to the sensor's noise").
+/// (0: the absolute threshold alone). On a noisier sensor's candidate the
+/// flattest of its points set what flat means, so the crease and face guards
+/// keep working.
 constexpr double kCurvatureNoiseFactor = 3.0;
 /// Noise-relative flatness: the quantile of the candidate's curvatures that
 /// kCurvatureNoiseFactor multiplies (0.1: the flattest tenth of its points,

@@ -128,7 +128,7 @@ public:
   /// with the lowest sum of squared distances is kept. Default 10: with a
   /// single run (plain k-means, as in the paper) the level-1 split of mOSD
   /// segments often cuts off a small outlier group instead of separating
-  /// planar from curved (README, "Segment descriptions and dictionary").
+  /// planar from curved.
   /// \param[in] n runs per split (0 is taken as 1)
   void
   setNumberOfRestarts (unsigned int n)

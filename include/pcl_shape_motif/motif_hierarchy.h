@@ -250,8 +250,7 @@ public:
   /// \brief Kernel bandwidth sigma of Eq. 1 (> 0). Default 0.005, chosen by
   /// measurement: the paper's 0.025 is wide for this package's segment
   /// descriptions (means of many FPFH histograms, so small JS divergences):
-  /// broad categories (sack) collected stimuli from every query. See the
-  /// README, "Choosing sigma".
+  /// broad categories (sack) collected stimuli from every query.
   /// \param[in] sigma finite and > 0; otherwise PCL_ERROR and unchanged
   void
   setSigma (double sigma);

@@ -27,8 +27,8 @@ namespace shape_motif
 /// gives (1, 0, 0), a cylinder's side (a, b, 0), a sphere cap a spread over
 /// all three: the curvature of the whole segment, which the FPFH radius sees
 /// only locally. The square roots weigh the small spreads (doubly against
-/// singly curved) more than the eigenvalues would (measured: README,
-/// "Synthetic to real"). With w = 0 the description is left as it is (the paper's).
+/// singly curved) more than the eigenvalues would (measured). With w = 0 the
+/// description is left as it is (the paper's).
 /// \param[in] mean_scatter mean n n^T of the unit normals described
 /// \param[in] weight share w of the description given to the scatter bins, in [0, 1]
 /// \param[in,out] d the description: mean FPFH in, completed description out

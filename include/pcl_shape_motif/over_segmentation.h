@@ -10,10 +10,10 @@
 ///    XYZ/XYZRGB/XYZRGBA only, and colour is not used (shape only);
 ///  - SeededGrowingOverSegmentation: VCCS's seeds and distance grown over the
 ///    shared point neighbourhoods (point_neighbourhoods.h), about 3x cheaper
-///    than VCCS, slightly worse on the mOSD cans (README).
+///    than VCCS, slightly worse on the mOSD cans.
 ///
-/// Defaults were chosen on the mOSD learn objects at the working point
-/// "5 mm voxel grid, normals r = 1.5 cm" (README, "Segmentation and refinement").
+/// Defaults were chosen on the mOSD learn objects at a 5 mm voxel grid with
+/// normals of radius 1.5 cm.
 /// NaN policy: points with a non-finite position or normal are left out of
 /// every patch.
 

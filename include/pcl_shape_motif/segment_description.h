@@ -81,7 +81,7 @@ public:
   using pcl::PCLBase<PointT>::indices_;
 
   /// Default radii (metres), chosen on mOSD learn objects at a 5 mm voxel
-  /// grid; see README "Segment descriptions and dictionary (measured)".
+  /// grid.
   static constexpr double kDefaultNormalRadius = defaults::kNormalRadius;
   /// Default FPFH radius [m] (the paper's 3 cm).
   static constexpr double kDefaultFPFHRadius = defaults::kFpfhRadius;

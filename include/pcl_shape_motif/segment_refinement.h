@@ -18,7 +18,7 @@
 ///
 /// What mu is (RefinementMode):
 ///  - BORDER_NORMALS: paper-literal, mu = mean normal of the border region of
-///    each side of the edge. Measured on mOSD boxes (README): at a crease the
+///    each side of the edge. Measured on mOSD boxes: at a crease the
 ///    normal estimation blends both faces into the border normals, crease
 ///    fragments chain the faces, and almost every box collapses into one
 ///    segment.
@@ -93,8 +93,7 @@ struct RefinementParameters
   float curvature_threshold = 0.01f;
   /// GUARDED_BORDER_NORMALS: the fewest flat points a side's border region
   /// needs for its mean to be mu (else the segment's flat mean is used);
-  /// 1 with a share of 0 is the rule of format-10 and older models (any
-  /// flat point).
+  /// 1 with a share of 0 accepts any flat point.
   std::uint32_t min_flat_border_points = defaults::kMinFlatBorderPoints;
   /// GUARDED_BORDER_NORMALS: the least share of a side's border points
   /// (with a finite normal) that must be flat for its mean to be mu, in [0, 1].
@@ -103,8 +102,7 @@ struct RefinementParameters
   /// plane face also needs the mean squared cosine between the face's normal
   /// and the other segment's flat normals to be at least this, in [0, 1];
   /// the other segment needs min_flat_border_points flat points, else the
-  /// guard does not apply. 0 turns the guard off (the rule of format-11 and
-  /// older models).
+  /// guard does not apply. 0 turns the guard off.
   double min_face_alignment = defaults::kMinFaceAlignment;
   /// Face guard: the fewest flat points a plane face has.
   std::uint32_t min_face_points = defaults::kMinFacePoints;
@@ -114,8 +112,7 @@ struct RefinementParameters
   /// Noise-relative flatness (>= 0): a point is flat when its curvature is
   /// at most max(curvature_threshold, curvature_noise_factor x the
   /// curvature_noise_quantile of the curvatures of the candidate's points).
-  /// 0 keeps the absolute threshold alone (the rule of format-12 and older
-  /// models).
+  /// 0 keeps the absolute threshold alone.
   double curvature_noise_factor = defaults::kCurvatureNoiseFactor;
   /// Noise-relative flatness: the quantile, in [0, 1], of the candidate's
   /// curvatures that curvature_noise_factor multiplies.
@@ -260,7 +257,7 @@ public:
   /// \brief How many flat points a border region needs before its mean is
   /// trusted as mu (GUARDED_BORDER_NORMALS; defaults 3 points and share 0,
   /// which keep real cans' lids and sides apart more often than 1 point,
-  /// any flat point, the rule of format-10 and older models).
+  /// any flat point).
   /// \param[in] points the fewest flat border points (0 acts as 1)
   /// \param[in] share the least share of the border's points that are flat, in [0, 1]
   void
@@ -291,7 +288,7 @@ public:
   /// cosine between the face's normal and the other segment's flat normals
   /// to be at least \a alignment.
   /// \param[in] alignment least mean squared cosine, in [0, 1]; 0 turns the
-  /// guard off (the rule of format-11 and older models)
+  /// guard off
   /// \param[in] min_points the fewest flat points of a plane face
   /// \param[in] planarity the least |sum n| / n of a face's flat normals, in [0, 1]
   void
@@ -314,8 +311,7 @@ public:
   /// point is flat when its curvature is at most the larger of the curvature
   /// threshold and \a factor times the \a quantile of the candidate's
   /// curvatures, so that a noisier sensor's planes still count as flat.
-  /// \param[in] factor >= 0; 0 keeps the absolute threshold alone (the rule
-  /// of format-12 and older models)
+  /// \param[in] factor >= 0; 0 keeps the absolute threshold alone
   /// \param[in] quantile in [0, 1]
   void
   setCurvatureNoise (double factor, double quantile)
