@@ -346,7 +346,7 @@ MotifEnsemble::addTrainingInstances (const std::vector<ObjectGraph>& objects, co
     }
     for (long i = 0; i < count; ++i)
       for (std::size_t h = 0; h < num_h; ++h)
-        hierarchies_[h].insert (props[i], keys[i * num_h + h], labels[start + i]);
+        hierarchies_[h].d_->insert (props[i], keys[i * num_h + h], labels[start + i]);
     condense (true);
   }
   // Every hierarchy knows every category, even one absent from this shard.
@@ -441,7 +441,7 @@ MotifEnsemble::classify (const ObjectGraph& object, MotifEnsembleResult& result,
   for (std::size_t h = 0; h < hierarchies_.size (); ++h)
   {
     auto& r = result.hierarchies[h];
-    hierarchies_[h].classifyPropagated (object, prop, r, leave_out_label);
+    hierarchies_[h].d_->classifyPropagated (object, prop, r, leave_out_label);
     r.gamma.resize (num_labels, 0.0);
     for (auto& b : r.beta)
       b.resize (num_labels, 0.0);
@@ -513,42 +513,6 @@ std::string
 MotifEnsemble::toBytes () const
 {
   internal::BinaryWriter w;
-  serialize (w);
-  return w.bytes ();
-}
-
-bool
-MotifEnsemble::fromBytes (const std::string& bytes, std::string* error)
-{
-  internal::BinaryReader r (bytes);
-  MotifEnsemble e;
-  e.threads_ = threads_;
-  if (!e.deserialize (r, error))
-    return false;
-  if (r.remaining () != 0)
-  {
-    fail (error, "motif ensemble: trailing bytes after the ensemble");
-    return false;
-  }
-  *this = std::move (e);
-  return true;
-}
-
-std::size_t
-MotifEnsemble::getNumberOfDistinctPrototypes () const
-{
-  internal::PrototypePool pool;
-  for (const auto& h : hierarchies_)
-    for (const auto& lv : h.d_->levels)
-      for (const auto& v : lv.vertices)
-        for (const auto& set : v.prototypes)
-          pool.addRows (set.sqrt_values);
-  return pool.size ();
-}
-
-void
-MotifEnsemble::serialize (internal::BinaryWriter& w) const
-{
   const bool condensed = max_prototypes_ > 0 || condense_radius_ > 0.0;
   w.write<std::uint32_t> (kEnsembleTag);
   w.write<std::uint32_t> (pool_prototypes_ ? kEnsembleVersion : condensed ? 3u : 2u);
@@ -573,23 +537,25 @@ MotifEnsemble::serialize (internal::BinaryWriter& w) const
   if (!pool_prototypes_)
   {
     for (const auto& h : hierarchies_)
-      h.serialize (w);
-    return;
+      h.d_->serialize (w);
+    return w.bytes ();
   }
   // The hierarchies fill the pool as they are written; the pool goes first.
   internal::PrototypePool pool;
   internal::BinaryWriter hierarchies;
   for (const auto& h : hierarchies_)
-    h.serialize (hierarchies, &pool);
+    h.d_->serialize (hierarchies, &pool);
   const std::size_t bins = internal::storedBins (pool.rows);
   w.write<std::uint32_t> (static_cast<std::uint32_t> (bins));
   w.writeVector (internal::resizeRows (pool.rows, kDescriptionSize, bins));
   w.writeBytes (hierarchies.bytes ());
+  return w.bytes ();
 }
 
 bool
-MotifEnsemble::deserialize (internal::BinaryReader& r, std::string* error)
+MotifEnsemble::fromBytes (const std::string& bytes, std::string* error)
 {
+  internal::BinaryReader r (bytes);
   try
   {
     if (r.read<std::uint32_t> ("ensemble tag") != kEnsembleTag)
@@ -653,7 +619,7 @@ MotifEnsemble::deserialize (internal::BinaryReader& r, std::string* error)
     {
       MotifHierarchy h;
       std::string herror;
-      if (!h.deserialize (r, &herror, e.pool_prototypes_ ? &pool : nullptr))
+      if (!h.d_->deserialize (r, &herror, e.pool_prototypes_ ? &pool : nullptr))
         throw internal::FormatError (herror);
       if (h.getDescriptionLevel () != f || h.getMaxLevel () != e.max_level_ ||
           h.getMaxOccurrencesPerLevel () != e.max_occurrences_ || h.getIdentity () != e.identity_ ||
@@ -661,6 +627,11 @@ MotifEnsemble::deserialize (internal::BinaryReader& r, std::string* error)
           h.getCondenseRadius () != e.condense_radius_ || h.getNumberOfLabels () > e.names_.size ())
         throw internal::FormatError ("hierarchy inconsistent with the ensemble parameters");
       e.hierarchies_.push_back (std::move (h));
+    }
+    if (r.remaining () != 0)
+    {
+      fail (error, "motif ensemble: trailing bytes after the ensemble");
+      return false;
     }
     e.threads_ = threads_;
     *this = std::move (e);
@@ -671,6 +642,18 @@ MotifEnsemble::deserialize (internal::BinaryReader& r, std::string* error)
     fail (error, std::string ("motif ensemble: ") + ex.what ());
     return false;
   }
+}
+
+std::size_t
+MotifEnsemble::getNumberOfDistinctPrototypes () const
+{
+  internal::PrototypePool pool;
+  for (const auto& h : hierarchies_)
+    for (const auto& lv : h.d_->levels)
+      for (const auto& v : lv.vertices)
+        for (const auto& set : v.prototypes)
+          pool.addRows (set.sqrt_values);
+  return pool.size ();
 }
 
 } // namespace shape_motif
