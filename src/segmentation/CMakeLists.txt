@@ -4,4 +4,5 @@ target_sources(pcl_shape_motif PRIVATE
   point_neighbourhoods.cpp
   over_segmentation.cpp
   segment_refinement.cpp
-  object_segmentation.cpp)
+  object_segmentation.cpp
+  candidate_extraction.cpp)

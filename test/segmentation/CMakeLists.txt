@@ -1,6 +1,7 @@
 shape_motif_add_gtest(test_segmentation test_segmentation.cpp)
 shape_motif_add_gtest(test_segmentation_mosd test_segmentation_mosd.cpp)
 shape_motif_add_gtest(test_shared_neighbourhoods test_shared_neighbourhoods.cpp)
+shape_motif_add_gtest(test_candidate_extraction test_candidate_extraction.cpp)
 
 # find_package consumer: install this build into a staging prefix and build a
 # downstream project against it (needs the whole build, as ctest after cmake --build).
