@@ -7,7 +7,10 @@
 #include "common/app_util.h"
 #include "common/model_io.h"
 
+#include "common/atomic_file.h"
+#include <pcl_shape_motif/candidate_extraction.h>
 #include <pcl_shape_motif/dataset.h>
+#include <pcl_shape_motif/evaluation/scene_score.h>
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
@@ -15,8 +18,8 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
-#include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/point_types.h>
+#include <pcl/register_point_struct.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include <boost/program_options.hpp>
@@ -27,6 +30,8 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
+#include <map>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -34,6 +39,24 @@
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+
+namespace shape_motif_apps
+{
+/// A point of the --out scene: category label and colour as PointXYZRGBL,
+/// plus the index of its candidate (-1 for none).
+struct EIGEN_ALIGN16 ScenePoint
+{
+  PCL_ADD_POINT4D;
+  PCL_ADD_RGB;
+  std::uint32_t label;
+  std::int32_t candidate;
+  PCL_MAKE_ALIGNED_OPERATOR_NEW
+};
+} // namespace shape_motif_apps
+
+POINT_CLOUD_REGISTER_POINT_STRUCT (shape_motif_apps::ScenePoint,
+                                   (float, x, x) (float, y, y) (float, z, z) (float, rgb, rgb) (
+                                       std::uint32_t, label, label) (std::int32_t, candidate, candidate))
 
 namespace po = boost::program_options;
 using namespace shape_motif_apps;
@@ -80,7 +103,7 @@ struct Candidate
 /// Writes \a cloud as binary PCD to a temporary next to \a path and renames it
 /// over \a path, so that a failed write never leaves a partial file.
 bool
-writePcdAtomic (const std::string& path, const pcl::PointCloud<pcl::PointXYZRGBL>& cloud, std::string& problem)
+writePcdAtomic (const std::string& path, const pcl::PointCloud<ScenePoint>& cloud, std::string& problem)
 {
   const std::string tmp = path + ".tmp" + std::to_string (::getpid ());
   pcl::PCDWriter writer;
@@ -116,12 +139,13 @@ round6 (double v)
 /// The command line.
 struct Options
 {
-  std::string model_path, scene_path, out_path;
+  std::string model_path, scene_path, out_path, candidates = "convexity", report_path;
   double min_confidence = 0.3, plane_distance = 0.015, cluster_tolerance = 0.015, min_plane_fraction = 0.1;
   int plane_iterations = 1000;
-  std::size_t min_points = 500, max_points = 200000;
+  std::size_t min_points = 500, max_points = 200000, min_object_points = 1500;
   unsigned threads = 0;
-  bool json = false, keep_below = false, no_plane = false, verbose = false;
+  bool json = false, keep_below = false, no_plane = false, verbose = false, ground_truth = false;
+  pcl::shape_motif::CandidateExtractionParameters extraction; ///< from the flags above
 };
 
 /// Parses and checks the command line into \a o. Returns -1 to go on, or the
@@ -134,20 +158,27 @@ parseOptions (int argc, char** argv, Options& o)
     "Usage: shape_motif_scene --model FILE --scene FILE.pcd --out FILE.pcd [options]\n"
     "Categorizes the objects of one scene (paper Fig. 1): removes the dominant plane\n"
     "(RANSAC, pcl::SACSegmentation) and the points below it (the side away from the\n"
-    "PCD's VIEWPOINT), clusters the rest (pcl::EuclideanClusterExtraction) into object\n"
-    "candidates, classifies every candidate and rejects as background those the model\n"
+    "PCD's VIEWPOINT), splits the rest into object candidates (pcl::shape_motif::\n"
+    "CandidateExtraction: Euclidean clusters cut where surfaces meet concavely, so that\n"
+    "touching objects are candidates of their own; --candidates euclidean: the clusters\n"
+    "alone), classifies every candidate and rejects as background those the model\n"
     "finds unfamiliar (familiarity under its learned threshold) and those with a\n"
     "confidence under --min-confidence.\n"
     "\n"
     "Input: any PCD with x/y/z fields, organized or not; non-finite points are dropped.\n"
     "Output (--out, binary PCD, written atomically): the scene's finite points in input\n"
     "order (unorganized, so as many points as the input has finite points) as\n"
-    "PointXYZRGBL:\n"
+    "PointXYZRGBL plus a field `candidate`:\n"
     "  label = category index + 1 (index in the model's category list) for points of an\n"
     "          accepted candidate; 0 for everything else (plane and below, rejected\n"
     "          candidates, points in no candidate);\n"
     "  rgb   = a fixed color per category index (12 colors, repeating); grey 90 for the\n"
-    "          plane and below, grey 170 for rejected candidates, grey 50 for the rest.\n"
+    "          plane and below, grey 170 for rejected candidates, grey 50 for the rest;\n"
+    "  candidate = the index of the point's candidate (as on stdout), -1 for none.\n"
+    "--ground-truth: the scene's `label` field is its ground truth (mOSD: object id =\n"
+    "label / 10 for labels >= 20); every object gets a line: found (one candidate\n"
+    "overlaps it with IoU >= 0.5), split over candidates, merged with another object,\n"
+    "and the label of its candidate; --report FILE writes it as JSON.\n"
     "stdout: one line per candidate (largest first); with --json one JSON object:\n"
     "  {\"candidate\": i, \"centroid\": [x, y, z], \"points\": n, \"label\": category or\n"
     "   \"background\", \"best\": best category, \"confidence\": c, \"responses\":\n"
@@ -171,9 +202,17 @@ parseOptions (int argc, char** argv, Options& o)
     ("min-plane-fraction", po::value (&o.min_plane_fraction)->default_value (0.1, "0.1"), "a plane needs this fraction of the points as inliers")
     ("keep-below-plane", po::bool_switch (&o.keep_below), "remove only the plane's inliers, keep the points below it")
     ("no-plane", po::bool_switch (&o.no_plane), "do not remove a plane")
+    ("candidates", po::value (&o.candidates)->default_value ("convexity"), "how candidates are made: convexity (Euclidean clusters cut at concave joints, LCCP on supervoxels) | euclidean (the clusters alone)")
     ("cluster-tolerance", po::value (&o.cluster_tolerance)->default_value (0.015, "0.015"), "Euclidean clustering distance [m]")
+    ("concavity-tolerance", po::value (&o.extraction.concavity_tolerance)->default_value (o.extraction.concavity_tolerance), "convexity: a joint between supervoxels concave by more than this (degrees) cuts")
+    ("k-factor", po::value (&o.extraction.k_factor)->default_value (o.extraction.k_factor), "convexity: LCCP's extended convexity (0: the plain criterion)")
+    ("voxel-resolution", po::value (&o.extraction.voxel_resolution)->default_value (o.extraction.voxel_resolution), "convexity: voxel leaf of the supervoxels [m]")
+    ("seed-resolution", po::value (&o.extraction.seed_resolution)->default_value (o.extraction.seed_resolution), "convexity: seed spacing of the supervoxels [m]")
     ("min-points", po::value (&o.min_points)->default_value (500), "smallest candidate (points)")
     ("max-points", po::value (&o.max_points)->default_value (200000), "largest candidate (points); larger clusters are ignored")
+    ("ground-truth", po::bool_switch (&o.ground_truth), "score the candidates against the scene's `label` field (mOSD scheme)")
+    ("min-object-points", po::value (&o.min_object_points)->default_value (1500), "with --ground-truth: objects of fewer points are listed but not counted in the summary")
+    ("report", po::value (&o.report_path), "with --ground-truth: write the scores as JSON here (atomically)")
     ("threads", po::value (&o.threads)->default_value (0), "threads (0 = all cores); results do not depend on it")
     ("verbose", po::bool_switch (&o.verbose), "show PCL's warnings");
   // clang-format on
@@ -194,13 +233,26 @@ parseOptions (int argc, char** argv, Options& o)
     return fail (kApp, "--threads must be in [0, 1024]", kExitBadInput);
   if (o.min_points < 1 || o.max_points < o.min_points)
     return fail (kApp, "need 1 <= --min-points <= --max-points", kExitBadInput);
-  return -1;
+  if (o.candidates != "convexity" && o.candidates != "euclidean")
+    return fail (kApp, "--candidates must be convexity or euclidean (got '" + o.candidates + "')", kExitBadInput);
+  if (!o.report_path.empty () && !o.ground_truth)
+    return fail (kApp, "--report needs --ground-truth", kExitBadInput);
+  o.extraction.method = o.candidates == "euclidean" ? pcl::shape_motif::CandidateMethod::EUCLIDEAN
+                                                    : pcl::shape_motif::CandidateMethod::CONVEXITY;
+  o.extraction.cluster_tolerance = static_cast<float> (o.cluster_tolerance);
+  o.extraction.min_points = o.min_points;
+  o.extraction.max_points = o.max_points;
+  std::string why;
+  if (!pcl::shape_motif::validateCandidateParameters (o.extraction, &why))
+    return fail (kApp, asFlagMessage (why), kExitBadInput);
+  return checkOutputFile (kApp, "--report", o.report_path);
 }
 
 /// The scene's finite points and the viewpoint of its PCD header.
 struct Scene
 {
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
+  std::vector<std::uint32_t> labels; ///< the `label` field of every point, empty without one
   Eigen::Vector3d viewpoint = Eigen::Vector3d::Zero ();
 };
 
@@ -220,11 +272,12 @@ loadInputs (const Options& o, Classifier& model, Scene& scene)
 
   // Finite points only (loadObjectCloud drops the others and checks the file
   // first; PCDReader crashes on some non-PCD text files).
-  std::vector<std::uint32_t> unused_labels;
-  if (!pcl::shape_motif::loadObjectCloud (o.scene_path, *scene.cloud, unused_labels, &err))
+  if (!pcl::shape_motif::loadObjectCloud (o.scene_path, *scene.cloud, scene.labels, &err))
     return fail (kApp, err, kExitBadInput);
   if (scene.cloud->empty ())
     return fail (kApp, "'" + o.scene_path + "': no finite points", kExitBadInput);
+  if (o.ground_truth && scene.labels.size () != scene.cloud->size ())
+    return fail (kApp, "'" + o.scene_path + "': --ground-truth needs a `label` field", kExitBadInput);
   scene.viewpoint = scene.cloud->sensor_origin_.head<3> ().cast<double> ();
   pcl::console::setVerbosityLevel (level);
   return -1;
@@ -302,11 +355,12 @@ removePlane (const Options& o, const Scene& scene, std::vector<PointRole>& role)
             << std::defaultfloat << std::setprecision (static_cast<int> (precision));
 }
 
-/// Euclidean clusters of the points off the plane: the object candidates,
+/// The object candidates of the points off the plane (CandidateExtraction),
 /// largest first, their points marked CANDIDATE. \a remaining_points gets the
 /// number of points off the plane.
 std::vector<Candidate>
-clusterCandidates (const Options& o, const Scene& scene, std::vector<PointRole>& role, std::size_t& remaining_points)
+extractSceneCandidates (const Options& o, const Scene& scene, std::vector<PointRole>& role,
+                        std::size_t& remaining_points)
 {
   const auto& cloud = *scene.cloud;
   auto remaining = std::make_shared<pcl::Indices> ();
@@ -315,24 +369,16 @@ clusterCandidates (const Options& o, const Scene& scene, std::vector<PointRole>&
       remaining->push_back (static_cast<pcl::index_t> (i));
   remaining_points = remaining->size ();
   std::vector<Candidate> candidates;
-  if (remaining->size () < o.min_points)
-    return candidates;
-
-  auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>> ();
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-  ec.setClusterTolerance (o.cluster_tolerance);
-  ec.setMinClusterSize (static_cast<pcl::uindex_t> (std::min<std::size_t> (o.min_points, 0xffffffffu)));
-  ec.setMaxClusterSize (static_cast<pcl::uindex_t> (std::min<std::size_t> (o.max_points, 0xffffffffu)));
-  ec.setSearchMethod (tree);
-  ec.setInputCloud (scene.cloud);
-  ec.setIndices (remaining);
-  std::vector<pcl::PointIndices> clusters;
-  ec.extract (clusters);
-  for (auto& c : clusters)
+  pcl::shape_motif::CandidateExtraction<pcl::PointXYZ> extraction;
+  extraction.setParameters (o.extraction);
+  extraction.setInputCloud (scene.cloud);
+  extraction.setIndices (remaining);
+  std::vector<pcl::PointIndices> parts;
+  extraction.extract (parts); // the parameters were checked with the flags
+  for (auto& part : parts)
   {
     Candidate cand;
-    cand.indices = std::move (c.indices);
-    std::sort (cand.indices.begin (), cand.indices.end ());
+    cand.indices = std::move (part.indices);
     for (const auto i : cand.indices)
     {
       cand.centroid += cloud[static_cast<std::size_t> (i)].getVector3fMap ().cast<double> ();
@@ -341,11 +387,6 @@ clusterCandidates (const Options& o, const Scene& scene, std::vector<PointRole>&
     cand.centroid /= static_cast<double> (cand.indices.size ());
     candidates.push_back (std::move (cand));
   }
-  // A fixed order, whatever order the clustering gave: largest first.
-  std::sort (candidates.begin (), candidates.end (), [] (const Candidate& a, const Candidate& b) {
-    return a.indices.size () != b.indices.size () ? a.indices.size () > b.indices.size ()
-                                                  : a.indices.front () < b.indices.front ();
-  });
   return candidates;
 }
 
@@ -380,7 +421,7 @@ classifyCandidates (const Classifier& model, const pcl::PointCloud<pcl::PointXYZ
 
 /// Sets the color (opaque) and label of one output point.
 void
-paint (pcl::PointXYZRGBL& p, const std::array<std::uint8_t, 3>& c, std::uint32_t label)
+paint (ScenePoint& p, const std::array<std::uint8_t, 3>& c, std::uint32_t label)
 {
   p.r = c[0];
   p.g = c[1];
@@ -390,12 +431,12 @@ paint (pcl::PointXYZRGBL& p, const std::array<std::uint8_t, 3>& c, std::uint32_t
 }
 
 /// The scene's points labeled and colored by what became of them (see --help).
-pcl::PointCloud<pcl::PointXYZRGBL>
+pcl::PointCloud<ScenePoint>
 labeledScene (const Scene& scene, const std::vector<PointRole>& role, const std::vector<Candidate>& candidates)
 {
   const auto& cloud = *scene.cloud;
   const std::size_t n = cloud.size ();
-  pcl::PointCloud<pcl::PointXYZRGBL> out;
+  pcl::PointCloud<ScenePoint> out;
   out.resize (n);
   out.width = static_cast<std::uint32_t> (n);
   out.height = 1;
@@ -408,11 +449,15 @@ labeledScene (const Scene& scene, const std::vector<PointRole>& role, const std:
     out[i].x = cloud[i].x;
     out[i].y = cloud[i].y;
     out[i].z = cloud[i].z;
+    out[i].candidate = -1;
     paint (out[i], role[i] == PointRole::PLANE ? kPlaneGrey : kOtherGrey, 0);
   }
-  for (const auto& cand : candidates)
+  for (std::size_t k = 0; k < candidates.size (); ++k)
+  {
+    const auto& cand = candidates[k];
     for (const auto i : cand.indices)
     {
+      out[static_cast<std::size_t> (i)].candidate = static_cast<std::int32_t> (k);
       if (cand.accepted)
         paint (out[static_cast<std::size_t> (i)],
                kPalette[static_cast<std::size_t> (cand.result.label) % kPalette.size ()],
@@ -420,6 +465,7 @@ labeledScene (const Scene& scene, const std::vector<PointRole>& role, const std:
       else
         paint (out[static_cast<std::size_t> (i)], kRejectedGrey, 0);
     }
+  }
   return out;
 }
 
@@ -451,6 +497,116 @@ candidateJson (std::size_t k, const Candidate& cand, const std::vector<std::stri
   return j;
 }
 
+/// Wall time of the scene's stages [ms].
+struct StageTimes
+{
+  double plane_ms = 0.0, candidates_ms = 0.0, classification_ms = 0.0;
+};
+
+/// Laps of wall time.
+class Stopwatch
+{
+public:
+  /// Milliseconds since the last lap (or since construction).
+  double
+  lap ()
+  {
+    const auto now = std::chrono::steady_clock::now ();
+    const double ms = std::chrono::duration<double, std::milli> (now - last_).count ();
+    last_ = now;
+    return ms;
+  }
+
+private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now ();
+};
+
+/// --ground-truth: every object of the scene's `label` field (mOSD scheme)
+/// scored against the candidates, with the label its candidate got.
+nlohmann::json
+groundTruthReport (const Options& o, const Scene& scene, const std::vector<Candidate>& candidates,
+                   const StageTimes& times)
+{
+  std::vector<pcl::PointIndices> parts (candidates.size ());
+  for (std::size_t k = 0; k < candidates.size (); ++k)
+    parts[k].indices = candidates[k].indices;
+  const auto score = pcl::shape_motif::evaluation::scoreSceneCandidates (scene.labels, parts);
+  nlohmann::json objects = nlohmann::json::array ();
+  std::size_t counted = 0, found = 0, split = 0, merged = 0;
+  std::map<std::string, std::size_t> labels;
+  for (const auto& obj : score.objects)
+  {
+    const bool counts = obj.points >= o.min_object_points;
+    std::string label = "none";
+    if (obj.candidate >= 0)
+    {
+      const Candidate& c = candidates[static_cast<std::size_t> (obj.candidate)];
+      label = c.accepted ? c.result.name : "background";
+    }
+    if (counts)
+    {
+      ++counted;
+      found += obj.candidate >= 0;
+      split += obj.over_segmented;
+      merged += obj.under_segmented;
+      ++labels[label];
+    }
+    objects.push_back ({{"object", obj.object},
+                        {"points", obj.points},
+                        {"counted", counts},
+                        {"found", obj.candidate >= 0},
+                        {"candidate", obj.candidate},
+                        {"iou", round6 (obj.iou)},
+                        {"over_segmented", obj.over_segmented},
+                        {"under_segmented", obj.under_segmented},
+                        {"label", label}});
+  }
+  return {{"scene", o.scene_path},
+          {"candidates", score.candidates},
+          {"merged_candidates", score.merged_candidates},
+          {"min_object_points", o.min_object_points},
+          {"objects", objects},
+          {"summary",
+           {{"objects", counted},
+            {"found", found},
+            {"over_segmented", split},
+            {"under_segmented", merged},
+            {"labels", labels}}},
+          {"timings_ms",
+           {{"plane", round6 (times.plane_ms)},
+            {"candidates", round6 (times.candidates_ms)},
+            {"classification", round6 (times.classification_ms)}}}};
+}
+
+/// The ground-truth report as text on stdout: a line per object, then the summary.
+void
+printGroundTruth (const nlohmann::json& report)
+{
+  for (const auto& obj : report["objects"])
+  {
+    std::cout << "object " << obj["object"] << ": " << obj["points"] << " points, ";
+    if (obj["found"].get<bool> ())
+      std::cout << "found as candidate " << obj["candidate"] << " (IoU " << std::fixed << std::setprecision (2)
+                << obj["iou"].get<double> () << ") -> " << obj["label"].get<std::string> ();
+    else
+      std::cout << "not found (best IoU " << std::fixed << std::setprecision (2) << obj["iou"].get<double> () << ")";
+    if (obj["over_segmented"].get<bool> ())
+      std::cout << ", split over candidates";
+    if (obj["under_segmented"].get<bool> ())
+      std::cout << ", merged with another object";
+    if (!obj["counted"].get<bool> ())
+      std::cout << " (under " << report["min_object_points"] << " points: not counted)";
+    std::cout << "\n";
+  }
+  const auto& s = report["summary"];
+  std::cout << "ground truth: " << s["found"] << " of " << s["objects"]
+            << " objects of >= " << report["min_object_points"] << " points found as their own candidate, "
+            << s["over_segmented"] << " split, " << s["under_segmented"] << " merged; labels:";
+  for (const auto& [label, n] : s["labels"].items ())
+    std::cout << " " << label << " " << n;
+  std::cout << "\n";
+}
+
 /// One line per candidate on stdout, text or JSON.
 void
 printCandidates (const std::vector<Candidate>& candidates, const std::vector<std::string>& categories, bool json)
@@ -476,7 +632,7 @@ printCandidates (const std::vector<Candidate>& candidates, const std::vector<std
 /// others were not, or why there were none.
 void
 printSummary (const Options& o, const std::vector<Candidate>& candidates, std::size_t remaining_points,
-              std::size_t scene_points)
+              std::size_t scene_points, const StageTimes& times)
 {
   if (candidates.empty ())
   {
@@ -491,7 +647,9 @@ printSummary (const Options& o, const std::vector<Candidate>& candidates, std::s
   std::cerr << kApp << ": " << candidates.size () << " candidates, " << accepted << " accepted, "
             << candidates.size () - accepted << " rejected as background (" << unfamiliar
             << " unfamiliar to the model, the rest with confidence < " << o.min_confidence << "); wrote '" << o.out_path
-            << "' (" << scene_points << " points)\n";
+            << "' (" << scene_points << " points); " << std::fixed << std::setprecision (0) << times.plane_ms
+            << " ms plane, " << times.candidates_ms << " ms candidates, " << times.classification_ms
+            << " ms classification\n";
 }
 } // namespace
 
@@ -514,15 +672,28 @@ main (int argc, char** argv)
     return code;
   std::vector<PointRole> role (scene.cloud->size (), PointRole::OTHER);
 
+  StageTimes times;
+  Stopwatch watch;
   if (!opt.no_plane)
     removePlane (opt, scene, role);
+  times.plane_ms = watch.lap ();
   std::size_t remaining_points = 0;
-  std::vector<Candidate> candidates = clusterCandidates (opt, scene, role, remaining_points);
+  std::vector<Candidate> candidates = extractSceneCandidates (opt, scene, role, remaining_points);
+  times.candidates_ms = watch.lap ();
   classifyCandidates (model, *scene.cloud, opt.min_confidence, opt.threads, candidates);
+  times.classification_ms = watch.lap ();
 
   if (!writePcdAtomic (opt.out_path, labeledScene (scene, role, candidates), problem))
     return fail (kApp, problem, kExitFailure);
   printCandidates (candidates, model.getCategoryNames (), opt.json);
-  printSummary (opt, candidates, remaining_points, scene.cloud->size ());
+  if (opt.ground_truth)
+  {
+    const nlohmann::json report = groundTruthReport (opt, scene, candidates, times);
+    printGroundTruth (report);
+    if (!opt.report_path.empty () &&
+        !pcl::shape_motif::writeFileAtomic (opt.report_path, report.dump (2) + "\n", &problem))
+      return fail (kApp, problem, kExitFailure);
+  }
+  printSummary (opt, candidates, remaining_points, scene.cloud->size (), times);
   return kExitOk;
 }

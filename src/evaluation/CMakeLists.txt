@@ -10,5 +10,6 @@ shape_motif_add_component(evaluation
   sac_primitives.cpp
   tsne.cpp
   report_json.cpp
-  report_html.cpp)
+  report_html.cpp
+  scene_score.cpp)
 target_link_libraries(pcl_shape_motif_evaluation PRIVATE nlohmann_json::nlohmann_json)

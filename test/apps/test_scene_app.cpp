@@ -28,6 +28,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <limits>
@@ -377,6 +378,33 @@ checkCandidates (const std::vector<nlohmann::json>& lines, const pcl::PointCloud
 
 const std::vector<std::string> kTinyCategories{"ball", "box", "can"}; // sorted folder names
 
+/// The --out file's `candidate` field: every candidate's points carry its
+/// index (as many as its JSON line says), every other point -1 and label 0.
+void
+expectCandidateField (const std::string& path, const std::vector<nlohmann::json>& lines,
+                      const pcl::PointCloud<pcl::PointXYZRGBL>& cloud)
+{
+  pcl::PCLPointCloud2 blob;
+  ASSERT_EQ (pcl::io::loadPCDFile (path, blob), 0);
+  const auto field = std::find_if (blob.fields.begin (), blob.fields.end (),
+                                   [] (const pcl::PCLPointField& f) { return f.name == "candidate"; });
+  ASSERT_NE (field, blob.fields.end ()) << "no candidate field in " << path;
+  ASSERT_EQ (field->datatype, pcl::PCLPointField::INT32);
+  ASSERT_EQ (blob.width * blob.height, cloud.size ());
+  std::map<int, std::size_t> points;
+  for (std::size_t i = 0; i < cloud.size (); ++i)
+  {
+    std::int32_t c = 0;
+    std::memcpy (&c, &blob.data[i * blob.point_step + field->offset], sizeof (c));
+    ++points[c];
+    if (c < 0)
+      EXPECT_EQ (cloud[i].label, 0u) << "point " << i;
+  }
+  for (std::size_t k = 0; k < lines.size (); ++k)
+    EXPECT_EQ (points[static_cast<int> (k)], lines[k]["points"].get<std::size_t> ()) << "candidate " << k;
+  EXPECT_EQ (points.size (), lines.size () + (points.count (-1) ? 1u : 0u)) << "indices beyond the candidates";
+}
+
 TEST_F (SceneApp, Help)
 {
   std::string out;
@@ -403,6 +431,7 @@ TEST_F (SceneApp, ComposedSceneTwoObjects)
   ASSERT_TRUE (loadOutput (out_path, cloud, problem)) << problem;
   EXPECT_EQ (cloud.size (), finite); // NaN points dropped, everything else kept
   checkCandidates (lines, cloud, kTinyCategories);
+  expectCandidateField (out_path, lines, cloud);
 
   // Each object is one candidate near its centroid, labeled with its category
   // (both are training scans, so a working pipeline must recognize them).
@@ -518,7 +547,48 @@ TEST_F (SceneApp, MosdLearnScenes)
     for (const auto& p : cloud)
       labeled += p.label != 0 ? 1 : 0;
     EXPECT_LT (labeled, cloud.size () / 2) << name;
+    expectCandidateField (out_path, lines, cloud);
+
+    // --ground-truth: every object of the label field scored; learn0's and
+    // learn35's objects of 1 500 points or more are found as their own candidates.
+    const std::string report = kWork + "/" + name + "_gt.json";
+    std::string gt_out, gt_err;
+    ASSERT_EQ (runForExitCode (kScene,
+                               scene (modelPath (), scene_path, out_path, {"--ground-truth", "--report", report}),
+                               &gt_out, &gt_err),
+               0)
+        << gt_err;
+    EXPECT_NE (gt_out.find ("ground truth: "), std::string::npos) << gt_out;
+    std::ifstream in (report);
+    const auto j = nlohmann::json::parse (in);
+    EXPECT_GE (j.at ("summary").at ("objects").get<int> (), 2) << j.dump ();
+    EXPECT_EQ (j.at ("summary").at ("found"), j.at ("summary").at ("objects")) << j.dump ();
+    EXPECT_EQ (j.at ("summary").at ("under_segmented").get<int> (), 0) << j.dump ();
+    for (const char* stage : {"plane", "candidates", "classification"})
+      EXPECT_GE (j.at ("timings_ms").at (stage).get<double> (), 0.0);
   }
+}
+
+TEST_F (SceneApp, GroundTruthNeedsALabelField)
+{
+  const std::string scene_path = kWork + "/gt_no_labels.pcd";
+  pcl::PointCloud<pcl::PointXYZ> blob;
+  for (int i = 0; i < 2000; ++i)
+    blob.push_back (pcl::PointXYZ (0.001f * static_cast<float> (i % 50), 0.001f * static_cast<float> (i / 50), 1.f));
+  ASSERT_EQ (pcl::io::savePCDFileBinary (scene_path, blob), 0);
+  std::string out, err;
+  EXPECT_EQ (
+      runForExitCode (kScene, scene (modelPath (), scene_path, kWork + "/gt_out.pcd", {"--ground-truth"}), &out, &err),
+      2);
+  EXPECT_NE (err.find ("label"), std::string::npos) << err;
+  EXPECT_EQ (runForExitCode (kScene, scene (modelPath (), scene_path, kWork + "/gt_out.pcd", {"--report", "r.json"}),
+                             &out, &err),
+             2)
+      << "--report without --ground-truth";
+  EXPECT_EQ (runForExitCode (kScene, scene (modelPath (), scene_path, kWork + "/gt_out.pcd", {"--candidates", "lccp"}),
+                             &out, &err),
+             2);
+  EXPECT_NE (err.find ("--candidates"), std::string::npos) << err;
 }
 
 TEST_F (SceneApp, BadUsageExitsTwoWithoutOutput)
