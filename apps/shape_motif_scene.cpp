@@ -36,6 +36,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -139,7 +141,7 @@ round6 (double v)
 /// The command line.
 struct Options
 {
-  std::string model_path, scene_path, out_path, candidates = "convexity", report_path;
+  std::string model_path, scene_path, scenes_dir, kinds_path, out_path, candidates = "convexity", report_path;
   double min_confidence = 0.3, plane_distance = 0.015, cluster_tolerance = 0.015, min_plane_fraction = 0.1;
   int plane_iterations = 1000;
   std::size_t min_points = 500, max_points = 200000, min_object_points = 1500;
@@ -194,6 +196,8 @@ parseOptions (int argc, char** argv, Options& o)
     ("help,h", "show this help")
     ("model", po::value (&o.model_path), "trained model file (shape_motif_train)")
     ("scene", po::value (&o.scene_path), "scene PCD file")
+    ("scenes", po::value (&o.scenes_dir), "instead of --scene: every *.pcd of this folder, in name order; --out is then a folder (one output PCD per scene, same names)")
+    ("kinds", po::value (&o.kinds_path), "with --scenes --ground-truth: a CSV of lines `scene,kind,category` (scene = file name without .pcd; category empty when the scene's objects mix categories) for a summary per kind, with how many objects were labelled their kind's category")
     ("out", po::value (&o.out_path), "output PCD file (PointXYZRGBL)")
     ("min-confidence", po::value (&o.min_confidence)->default_value (0.3, "0.3"), "reject candidates with a lower confidence, in [0, 1]")
     ("json", po::bool_switch (&o.json), "one JSON object per candidate on stdout")
@@ -219,8 +223,10 @@ parseOptions (int argc, char** argv, Options& o)
   po::variables_map vm;
   if (const int code = parseCommandLine (argc, argv, kApp, opts, vm); code >= 0)
     return code;
-  if (o.model_path.empty () || o.scene_path.empty () || o.out_path.empty ())
-    return fail (kApp, "--model, --scene and --out are required (see --help)", kExitBadInput);
+  if (o.model_path.empty () || o.scene_path.empty () == o.scenes_dir.empty () || o.out_path.empty ())
+    return fail (kApp, "--model, one of --scene or --scenes, and --out are required (see --help)", kExitBadInput);
+  if (!o.kinds_path.empty () && (o.scenes_dir.empty () || !o.ground_truth))
+    return fail (kApp, "--kinds needs --scenes and --ground-truth", kExitBadInput);
   if (!(o.min_confidence >= 0.0 && o.min_confidence <= 1.0))
     return fail (kApp, "--min-confidence must be in [0, 1]", kExitBadInput);
   if (!(o.plane_distance > 0.0) || !(o.cluster_tolerance > 0.0) || o.plane_iterations < 1 ||
@@ -245,7 +251,11 @@ parseOptions (int argc, char** argv, Options& o)
   std::string why;
   if (!pcl::shape_motif::validateCandidateParameters (o.extraction, &why))
     return fail (kApp, asFlagMessage (why), kExitBadInput);
-  return checkOutputFile (kApp, "--report", o.report_path);
+  if (const int code = checkOutputFile (kApp, "--report", o.report_path); code >= 0)
+    return code;
+  // --out is checked before any work.
+  return o.scenes_dir.empty () ? checkOutputFile (kApp, "--out", o.out_path)
+                               : checkOutputFolder (kApp, "--out", o.out_path);
 }
 
 /// The scene's finite points and the viewpoint of its PCD header.
@@ -256,19 +266,31 @@ struct Scene
   Eigen::Vector3d viewpoint = Eigen::Vector3d::Zero ();
 };
 
-/// Loads the model and the scene. Returns -1 to go on, or the exit code (2)
-/// after a one-line message.
+/// Loads the model. Returns -1 to go on, or the exit code (2) after a
+/// one-line message.
 int
-loadInputs (const Options& o, Classifier& model, Scene& scene)
+loadModel (const Options& o, Classifier& model)
 {
-  // The loaders return their own one-line reasons; PCL's messages on the way
-  // (PCDReader, model parsing) would only repeat them.
+  // The loader returns its own one-line reason; PCL's messages would only repeat it.
   const auto level = pcl::console::getVerbosityLevel ();
   if (!o.verbose)
     pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);
   std::string err;
-  if (!model.load (o.model_path, &err))
-    return fail (kApp, err, kExitBadInput);
+  const bool loaded = model.load (o.model_path, &err);
+  pcl::console::setVerbosityLevel (level);
+  return loaded ? -1 : fail (kApp, err, kExitBadInput);
+}
+
+/// Loads the scene. Returns -1 to go on, or the exit code (2) after a
+/// one-line message.
+int
+loadScene (const Options& o, Scene& scene)
+{
+  // The loader returns its own one-line reason; PCDReader's messages would only repeat it.
+  const auto level = pcl::console::getVerbosityLevel ();
+  if (!o.verbose)
+    pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);
+  std::string err;
 
   // Finite points only (loadObjectCloud drops the others and checks the file
   // first; PCDReader crashes on some non-PCD text files).
@@ -651,6 +673,155 @@ printSummary (const Options& o, const std::vector<Candidate>& candidates, std::s
             << " ms plane, " << times.candidates_ms << " ms candidates, " << times.classification_ms
             << " ms classification\n";
 }
+/// One scene (o.scene_path) through the pipeline: o.out_path written, the
+/// candidates printed and, with --ground-truth, \a report filled and printed.
+/// Returns -1 when done, or the exit code.
+int
+runScene (const Options& o, const Classifier& model, nlohmann::json& report)
+{
+  Scene scene;
+  if (const int code = loadScene (o, scene); code >= 0)
+    return code;
+  std::vector<PointRole> role (scene.cloud->size (), PointRole::OTHER);
+  StageTimes times;
+  Stopwatch watch;
+  if (!o.no_plane)
+    removePlane (o, scene, role);
+  times.plane_ms = watch.lap ();
+  std::size_t remaining_points = 0;
+  std::vector<Candidate> candidates = extractSceneCandidates (o, scene, role, remaining_points);
+  times.candidates_ms = watch.lap ();
+  classifyCandidates (model, *scene.cloud, o.min_confidence, o.threads, candidates);
+  times.classification_ms = watch.lap ();
+
+  std::string problem;
+  if (!writePcdAtomic (o.out_path, labeledScene (scene, role, candidates), problem))
+    return fail (kApp, problem, kExitFailure);
+  printCandidates (candidates, model.getCategoryNames (), o.json);
+  if (o.ground_truth)
+  {
+    report = groundTruthReport (o, scene, candidates, times);
+    printGroundTruth (report);
+  }
+  printSummary (o, candidates, remaining_points, scene.cloud->size (), times);
+  return -1;
+}
+
+/// --kinds: scene name -> (kind, category; empty when the scene mixes categories).
+int
+readKinds (const std::string& path, std::map<std::string, std::pair<std::string, std::string>>& kinds)
+{
+  std::ifstream in (path);
+  if (!in)
+    return fail (kApp, "--kinds '" + path + "' cannot be read", kExitBadInput);
+  std::string line;
+  for (std::size_t n = 1; std::getline (in, line); ++n)
+  {
+    if (line.empty () || line[0] == '#')
+      continue;
+    auto items = splitList (line);
+    if (line.back () == ',')
+      items.emplace_back (); // getline drops a trailing empty item
+
+    if (items.size () != 3 || items[0].empty () || items[1].empty ())
+      return fail (kApp, "--kinds '" + path + "' line " + std::to_string (n) + ": not `scene,kind,category`",
+                   kExitBadInput);
+    kinds[items[0]] = {items[1], items[2]};
+  }
+  return -1;
+}
+
+/// --scenes: every scene of the folder, then (with --ground-truth) the summary
+/// per kind in text and, with --report, as JSON.
+int
+runFolder (const Options& o, const Classifier& model)
+{
+  std::map<std::string, std::pair<std::string, std::string>> kinds;
+  if (!o.kinds_path.empty ())
+    if (const int code = readKinds (o.kinds_path, kinds); code >= 0)
+      return code;
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator (o.scenes_dir, ec))
+    if (entry.is_regular_file () && entry.path ().extension () == ".pcd")
+      names.push_back (entry.path ().stem ().string ());
+  if (ec)
+    return fail (kApp, "--scenes '" + o.scenes_dir + "' cannot be read: " + ec.message (), kExitBadInput);
+  if (names.empty ())
+    return fail (kApp, "--scenes '" + o.scenes_dir + "' holds no .pcd file", kExitBadInput);
+  std::sort (names.begin (), names.end ());
+  std::filesystem::create_directories (o.out_path, ec);
+  if (ec)
+    return fail (kApp, "cannot create --out '" + o.out_path + "': " + ec.message (), kExitFailure);
+
+  struct KindSummary
+  {
+    std::string category;
+    std::size_t scenes = 0, objects = 0, found = 0, split = 0, merged = 0, right = 0;
+    std::vector<double> ms;
+  };
+  std::map<std::string, KindSummary> summary;
+  nlohmann::json scenes = nlohmann::json::array ();
+  for (const auto& name : names)
+  {
+    Options one = o;
+    one.scene_path = o.scenes_dir + "/" + name + ".pcd";
+    one.out_path = o.out_path + "/" + name + ".pcd";
+    std::cout << "scene " << name << "\n";
+    nlohmann::json report;
+    if (const int code = runScene (one, model, report); code >= 0)
+      return code;
+    if (!o.ground_truth)
+      continue;
+    const auto it = kinds.find (name);
+    KindSummary& k = summary[it == kinds.end () ? std::string ("all") : it->second.first];
+    k.category = it == kinds.end () ? std::string () : it->second.second;
+    ++k.scenes;
+    const auto& t = report["timings_ms"];
+    k.ms.push_back (t["plane"].get<double> () + t["candidates"].get<double> () + t["classification"].get<double> ());
+    for (const auto& obj : report["objects"])
+      if (obj["counted"].get<bool> ())
+      {
+        ++k.objects;
+        k.found += obj["found"].get<bool> ();
+        k.split += obj["over_segmented"].get<bool> ();
+        k.merged += obj["under_segmented"].get<bool> ();
+        k.right += !k.category.empty () && obj["found"].get<bool> () && obj["label"] == k.category;
+      }
+    report["kind"] = it == kinds.end () ? nlohmann::json () : nlohmann::json (it->second.first);
+    scenes.push_back (std::move (report));
+  }
+  if (!o.ground_truth)
+    return kExitOk;
+  nlohmann::json by_kind = nlohmann::json::object ();
+  std::cout << "per kind (objects of >= " << o.min_object_points << " points):\n";
+  for (auto& [kind, k] : summary)
+  {
+    std::sort (k.ms.begin (), k.ms.end ());
+    const double median = k.ms.empty () ? 0.0 : k.ms[k.ms.size () / 2];
+    auto share = [&] (std::size_t n) { return k.objects ? 100.0 * static_cast<double> (n) / k.objects : 0.0; };
+    std::cout << "  " << kind << ": " << k.scenes << " scenes, " << k.objects << " objects, found " << k.found << " ("
+              << std::fixed << std::setprecision (1) << share (k.found) << " %)";
+    if (!k.category.empty ())
+      std::cout << ", labelled " << k.category << " " << k.right << " (" << share (k.right) << " %)";
+    std::cout << ", split " << k.split << ", merged " << k.merged << ", median " << std::setprecision (0) << median
+              << " ms a scene\n";
+    by_kind[kind] = {{"scenes", k.scenes},
+                     {"objects", k.objects},
+                     {"found", k.found},
+                     {"over_segmented", k.split},
+                     {"under_segmented", k.merged},
+                     {"category", k.category.empty () ? nlohmann::json () : nlohmann::json (k.category)},
+                     {"labelled_right", k.category.empty () ? nlohmann::json () : nlohmann::json (k.right)},
+                     {"median_ms", round6 (median)}};
+  }
+  std::string problem;
+  if (!o.report_path.empty () &&
+      !pcl::shape_motif::writeFileAtomic (
+          o.report_path, nlohmann::json ({{"scenes", scenes}, {"kinds", by_kind}}).dump (2) + "\n", &problem))
+    return fail (kApp, problem, kExitFailure);
+  return kExitOk;
+}
 } // namespace
 
 int
@@ -661,39 +832,19 @@ main (int argc, char** argv)
     return code;
   pcl::console::setVerbosityLevel (opt.verbose ? pcl::console::L_WARN : pcl::console::L_ERROR);
 
-  // --out is checked before any work.
-  std::string problem;
-  if (!folderWritable (opt.out_path, problem))
-    return fail (kApp, "cannot write --out '" + opt.out_path + "': " + problem, kExitBadInput);
-
   Classifier model;
-  Scene scene;
-  if (const int code = loadInputs (opt, model, scene); code >= 0)
+  if (const int code = loadModel (opt, model); code >= 0)
     return code;
-  std::vector<PointRole> role (scene.cloud->size (), PointRole::OTHER);
-
-  StageTimes times;
-  Stopwatch watch;
-  if (!opt.no_plane)
-    removePlane (opt, scene, role);
-  times.plane_ms = watch.lap ();
-  std::size_t remaining_points = 0;
-  std::vector<Candidate> candidates = extractSceneCandidates (opt, scene, role, remaining_points);
-  times.candidates_ms = watch.lap ();
-  classifyCandidates (model, *scene.cloud, opt.min_confidence, opt.threads, candidates);
-  times.classification_ms = watch.lap ();
-
-  if (!writePcdAtomic (opt.out_path, labeledScene (scene, role, candidates), problem))
-    return fail (kApp, problem, kExitFailure);
-  printCandidates (candidates, model.getCategoryNames (), opt.json);
-  if (opt.ground_truth)
+  if (opt.scenes_dir.empty ())
   {
-    const nlohmann::json report = groundTruthReport (opt, scene, candidates, times);
-    printGroundTruth (report);
+    nlohmann::json report;
+    if (const int code = runScene (opt, model, report); code >= 0)
+      return code;
+    std::string problem;
     if (!opt.report_path.empty () &&
         !pcl::shape_motif::writeFileAtomic (opt.report_path, report.dump (2) + "\n", &problem))
       return fail (kApp, problem, kExitFailure);
+    return kExitOk;
   }
-  printSummary (opt, candidates, remaining_points, scene.cloud->size (), times);
-  return kExitOk;
+  return runFolder (opt, model);
 }

@@ -569,6 +569,41 @@ TEST_F (SceneApp, MosdLearnScenes)
   }
 }
 
+TEST_F (SceneApp, MosdFolderPerKind)
+{
+  SHAPE_MOTIF_REQUIRE_MOSD ();
+  // Two scenes of the learn set in a folder of their own, summarized per kind.
+  const std::string dir = kWork + "/mosd_folder", out = kWork + "/mosd_folder_out", report = kWork + "/mosd_kinds.json";
+  ::mkdir (dir.c_str (), 0755);
+  for (const char* name : {"learn5", "learn21"})
+  {
+    const std::string link = dir + "/" + name + ".pcd";
+    std::remove (link.c_str ());
+    ASSERT_EQ (::symlink ((pcl::shape_motif::test::mosdDir () + "/" + name + ".pcd").c_str (), link.c_str ()), 0);
+  }
+  const std::string kinds = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/mosd_learn_kinds.csv";
+  std::string text, err;
+  ASSERT_EQ (runForExitCode (kScene,
+                             {"--model", modelPath (), "--scenes", dir, "--kinds", kinds, "--ground-truth", "--out",
+                              out, "--report", report, "--threads", "2"},
+                             &text, &err),
+             0)
+      << err;
+  EXPECT_NE (text.find ("per kind"), std::string::npos) << text;
+  std::ifstream in (report);
+  const auto j = nlohmann::json::parse (in);
+  ASSERT_EQ (j.at ("scenes").size (), 2u);
+  const auto& box = j.at ("kinds").at ("box");
+  EXPECT_EQ (box.at ("scenes"), 1);
+  EXPECT_EQ (box.at ("found"), box.at ("objects")) << box.dump ();
+  // learn21's three stacked boxes touch: convexity cuts them apart.
+  const auto& stacked = j.at ("kinds").at ("stacked_boxes");
+  EXPECT_EQ (stacked.at ("under_segmented"), 0) << stacked.dump ();
+  EXPECT_EQ (stacked.at ("found"), stacked.at ("objects")) << stacked.dump ();
+  struct stat st;
+  EXPECT_EQ (::stat ((out + "/learn21.pcd").c_str (), &st), 0);
+}
+
 TEST_F (SceneApp, GroundTruthNeedsALabelField)
 {
   const std::string scene_path = kWork + "/gt_no_labels.pcd";
