@@ -146,6 +146,18 @@ TEST (CandidateExtraction, EmptyNaNSmallAndBadInput)
   EXPECT_TRUE (ce.extract (out));
   EXPECT_TRUE (out.empty ()) << "fewer points than the smallest candidate";
 
+  // A cluster over the point budget (a wall, a heap) is dropped, not split.
+  std::vector<int> part;
+  const auto cans = touchingCans (part);
+  CandidateExtraction<pcl::PointXYZ> budget;
+  CandidateExtractionParameters small_budget;
+  small_budget.max_points = cans->size () / 4;
+  budget.setParameters (small_budget);
+  budget.setInputCloud (cans);
+  EXPECT_TRUE (budget.extract (out));
+  EXPECT_TRUE (out.empty ()) << "a cluster of " << cans->size () << " points over a budget of "
+                             << small_budget.max_points;
+
   auto out_of_range = std::make_shared<pcl::Indices> (pcl::Indices{0, 1, 100});
   ce.setIndices (out_of_range);
   EXPECT_FALSE (ce.extract (out));
