@@ -78,11 +78,11 @@ main (int argc, char** argv)
     o.loaded = pcl::shape_motif::loadObjectCloud (files[static_cast<std::size_t> (i)], *cloud, *labels, &o.error);
     if (o.loaded)
     {
+      std::string why;
       o.classified =
-          model.classify (cloud, o.result, nullptr, segments_from_label && !labels->empty () ? labels : nullptr);
+          model.classify (cloud, o.result, nullptr, segments_from_label && !labels->empty () ? labels : nullptr, &why);
       if (!o.classified)
-        o.error = "'" + files[static_cast<std::size_t> (i)] +
-                  "': could not be classified (too few valid points or normals; --verbose says more)";
+        o.error = "'" + files[static_cast<std::size_t> (i)] + "': could not be classified: " + why;
     }
 #pragma omp critical
     bar.update (++done, files.size ());

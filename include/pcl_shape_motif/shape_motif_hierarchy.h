@@ -496,21 +496,44 @@ public:
     return threads_;
   }
 
+  /// Largest extent [m] an object candidate may have: the largest side of
+  /// the axis-aligned bounding box of its finite points. The pipeline works
+  /// in metres; depth cameras see less than about 10 m, the categories'
+  /// objects are 3 cm to 1 m, and a 10 cm object in millimetres is 100
+  /// units across, so a larger candidate is taken for a cloud in other
+  /// units (describe and classify fail on it, saying so).
+  static constexpr float kMaxCandidateExtent = 10.0f;
+
+  /// \brief Checks that \a cloud is no larger than kMaxCandidateExtent (the
+  /// first check of describe).
+  /// \param[in] cloud an object candidate (non-finite points are ignored)
+  /// \param[out] error when given and the check fails, the reason (its size
+  /// and the bound) as one sentence
+  /// \return false (PCL_ERROR) if the largest side of the bounding box of its
+  /// finite points exceeds kMaxCandidateExtent; true otherwise (also without
+  /// any finite point)
+  static bool
+  checkCandidateExtent (const pcl::PointCloud<pcl::PointXYZ>& cloud, std::string* error = nullptr);
+
   /// \brief Front end on one candidate: voxel grid, segmentation, refinement,
   /// descriptions; words assigned too when the dictionary is trained.
-  /// Non-finite points are dropped first; at least 3 points must remain
+  /// The candidate must be at most kMaxCandidateExtent across (checked
+  /// first); non-finite points are dropped; at least 3 points must remain
   /// after the voxel grid and at least one segment must be described.
   /// \param[in] cloud the object candidate (plane removed)
   /// \param[in] normals optional (null: computed), one per point of \a cloud
   /// \param[in] segment_labels optional (null: over-segmentation) pre-computed
   /// segment label per point of \a cloud (same size)
   /// \param[out] out the description (reset first)
+  /// \param[out] error when given and describing fails, the problem as one
+  /// sentence with its numbers, e.g. "The object candidate is empty (0
+  /// points)." (what PCL_ERROR prints, without its prefix)
   /// \return false (PCL_ERROR naming the problem) on bad input or when a
   /// stage fails
   bool
   describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
             const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const std::vector<std::uint32_t>* segment_labels,
-            ObjectDescription& out) const;
+            ObjectDescription& out, std::string* error = nullptr) const;
 
   /// \brief Trains dictionary and ensemble on described objects (labels index
   /// \a categories).
@@ -803,10 +826,13 @@ public:
   /// Uses the indices of setIndices when given, and the input normals and
   /// segments when set.
   /// \param[out] result label, calibrated confidence, familiarity and evidence
+  /// \param[out] error when given and classifying fails, the problem as one
+  /// sentence (what PCL_ERROR prints, without its prefix; see
+  /// ShapeMotifModel::describe)
   /// \return false on an untrained model, no input cloud, normals, segments
   /// or indices that do not fit the cloud, or when a stage fails
   bool
-  classify (ShapeMotifResult& result);
+  classify (ShapeMotifResult& result, std::string* error = nullptr);
 
   /// \brief Const, thread-safe: classifies \a cloud (all its points).
   /// \param[in] cloud the object candidate (plane removed)
@@ -814,11 +840,14 @@ public:
   /// \param[in] normals optional, one per point of \a cloud (null: computed)
   /// \param[in] segment_labels optional pre-computed segment label per point
   /// (null: over-segmentation)
+  /// \param[out] error when given and classifying fails, the problem as one
+  /// sentence (what PCL_ERROR prints, without its prefix; see
+  /// ShapeMotifModel::describe)
   /// \return false (PCL_ERROR) on an untrained model, bad input or when a
   /// stage fails
   bool
   classify (const PointCloudConstPtr& cloud, ShapeMotifResult& result, const NormalCloudConstPtr& normals = nullptr,
-            const SegmentLabelsConstPtr& segment_labels = nullptr) const;
+            const SegmentLabelsConstPtr& segment_labels = nullptr, std::string* error = nullptr) const;
   using ShapeMotifModel::classify;
 
   /// \brief Describes \a cloud (front end only; words assigned if trained).
@@ -827,10 +856,12 @@ public:
   /// \param[in] normals optional, one per point of \a cloud (null: computed)
   /// \param[in] segment_labels optional pre-computed segment label per point
   /// (null: over-segmentation)
+  /// \param[out] error when given and describing fails, the problem as one
+  /// sentence (see ShapeMotifModel::describe)
   /// \return false (PCL_ERROR) on a null cloud, bad input or when a stage fails
   bool
   describe (const PointCloudConstPtr& cloud, ObjectDescription& out, const NormalCloudConstPtr& normals = nullptr,
-            const SegmentLabelsConstPtr& segment_labels = nullptr) const;
+            const SegmentLabelsConstPtr& segment_labels = nullptr, std::string* error = nullptr) const;
   using ShapeMotifModel::describe;
 
   /// \brief Trains on labeled candidates (labels index \a categories), in parallel
@@ -864,6 +895,15 @@ public:
   }
 
 protected:
+  /// \brief ShapeMotifModel::classify of a described candidate, with a
+  /// sentence on failure.
+  /// \param[in,out] object the described candidate
+  /// \param[out] result label, calibrated confidence, familiarity and evidence
+  /// \param[out] error when given and classifying fails, the problem as one sentence
+  /// \return false (PCL_ERROR) when the model cannot classify \a object
+  bool
+  classifyDescribed (ObjectDescription& object, ShapeMotifResult& result, std::string* error) const;
+
   using pcl::PCLBase<PointT>::input_;
   using pcl::PCLBase<PointT>::indices_;
 

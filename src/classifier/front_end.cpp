@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <utility>
@@ -63,11 +65,56 @@ dropUndescribed (ObjectGraph& graph, SegmentGraph& segments)
     };
   graph = std::move (g);
 }
+
+bool
+hasFiniteNormal (const pcl::PointCloud<pcl::Normal>& normals)
+{
+  return std::any_of (normals.begin (), normals.end (), [] (const pcl::Normal& n) {
+    return std::isfinite (n.normal_x) && std::isfinite (n.normal_y) && std::isfinite (n.normal_z);
+  });
+}
+
+std::string
+noFiniteNormal (std::size_t points, bool given, float normal_radius)
+{
+  if (given)
+    return formatMessage ("None of the object candidate's given normals is finite (%zu points after the voxel grid).",
+                          points);
+  return formatMessage ("No point of the object candidate has a finite normal (%zu points after the voxel grid, "
+                        "normal radius %.4f m).",
+                        points, static_cast<double> (normal_radius));
+}
 } // namespace
+
+std::string
+formatMessage (const char* format, ...)
+{
+  va_list args;
+  va_start (args, format);
+  va_list copy;
+  va_copy (copy, args);
+  const int n = std::vsnprintf (nullptr, 0, format, copy);
+  va_end (copy);
+  std::string text (n > 0 ? static_cast<std::size_t> (n) : 0u, '\0');
+  if (n > 0)
+    std::vsnprintf (&text[0], text.size () + 1, format, args);
+  va_end (args);
+  return text;
+}
+
+bool
+reportFailure (const char* prefix, const std::string& why, std::string* error)
+{
+  if (error)
+    *error = why;
+  PCL_ERROR ("%s %s\n", prefix, why.c_str ());
+  return false;
+}
 
 bool
 sampleCandidate (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::PointCloud<pcl::Normal>* normals,
-                 const std::vector<std::uint32_t>* labels, float leaf, unsigned point_budget, SampledCandidate& out)
+                 const std::vector<std::uint32_t>* labels, float leaf, unsigned point_budget, SampledCandidate& out,
+                 std::string* error)
 {
   out = SampledCandidate ();
   pcl::PointCloud<pcl::PointXYZ> finite;
@@ -79,12 +126,10 @@ sampleCandidate (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::PointCl
   // over-segmentation's seeds) follow its axes, whatever the caller's frame.
   if (!cloud.sensor_origin_.head<3> ().allFinite () || !cloud.sensor_orientation_.coeffs ().allFinite () ||
       cloud.sensor_orientation_.norm () < 1e-6f)
-  {
-    PCL_ERROR ("%s The candidate's sensor pose (sensor_origin_, sensor_orientation_) is not finite or its rotation is "
-               "zero.\n",
-               kClass);
-    return false;
-  }
+    return reportFailure (kClass,
+                          "The object candidate's sensor pose (sensor_origin_, sensor_orientation_) is not finite or "
+                          "its rotation is zero.",
+                          error);
   out.sensor_pose = Eigen::Translation3f (cloud.sensor_origin_.head<3> ()) * cloud.sensor_orientation_.normalized ();
   const bool moved = !out.sensor_pose.matrix ().isIdentity (0.f);
   const Eigen::Affine3f to_sensor = out.sensor_pose.inverse (Eigen::Isometry);
@@ -105,11 +150,19 @@ sampleCandidate (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::PointCl
     if (labels)
       finite_labels.push_back ((*labels)[i]);
   }
+  if (finite.empty ())
+    return reportFailure (
+        kClass,
+        formatMessage ("The object candidate has no point with a finite position (%zu points, all NaN or infinite).",
+                       cloud.size ()),
+        error);
   if (finite.size () < 3)
-  {
-    PCL_ERROR ("%s The object candidate has %zu finite points; at least 3 are needed.\n", kClass, finite.size ());
-    return false;
-  }
+    return reportFailure (kClass,
+                          formatMessage ("The object candidate has only %zu point%s with a finite position (of %zu "
+                                         "points); at least 3 are needed.",
+                                         finite.size (), finite.size () == 1 ? "" : "s", cloud.size ()),
+                          error);
+  const std::size_t finite_points = finite.size ();
   out.cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
   out.normals = std::make_shared<pcl::PointCloud<pcl::Normal>> ();
   float used_leaf = leaf;
@@ -148,31 +201,44 @@ sampleCandidate (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::PointCl
     out.labels = std::move (finite_labels);
   }
   if (out.cloud->size () < 3)
-  {
-    PCL_ERROR ("%s Only %zu points remain after the %.4f m voxel grid.\n", kClass, out.cloud->size (), used_leaf);
-    return false;
-  }
+    return reportFailure (kClass,
+                          formatMessage ("Only %zu point%s of the object candidate remain%s after the %.4f m voxel "
+                                         "grid (of %zu points with a finite position); at least 3 are needed.",
+                                         out.cloud->size (), out.cloud->size () == 1 ? "" : "s",
+                                         out.cloud->size () == 1 ? "s" : "", static_cast<double> (used_leaf),
+                                         finite_points),
+                          error);
   return true;
 }
 
 bool
 segmentCandidate (SampledCandidate& sampled, const PointNeighbourhoods::ConstPtr& neighbourhoods,
                   const ObjectSegmentationParameters& params, ObjectDescription& out,
-                  pcl::PointCloud<pcl::Normal>::Ptr& used_normals)
+                  pcl::PointCloud<pcl::Normal>::Ptr& used_normals, std::string* error)
 {
   // Normals once, here (timed apart); the over-segmentation, Alg. 1 and the
   // descriptions all use them. The same numbers as pcl::NormalEstimation on
   // the (dense) downsampled cloud.
   pcl::PointCloud<pcl::Normal>::Ptr normals = sampled.normals;
-  if (normals->empty ())
+  const bool given = !normals->empty ();
+  if (!given)
   {
     ScopedTimer timer (out.timings.normals_ms);
     if (!computeNormalsFromNeighbourhoods (*sampled.cloud, *neighbourhoods, params.normal_radius, *normals))
-      return false;
+      return reportFailure (kClass, "The normals of the object candidate could not be computed.", error);
   }
+  // The over-segmentation needs a point with a finite normal; said here, with
+  // the numbers, rather than by the over-segmentation.
+  if (!hasFiniteNormal (*normals))
+    return reportFailure (kClass, noFiniteNormal (sampled.cloud->size (), given, params.normal_radius), error);
   ObjectSegmentation seg;
   if (!segmentObjectCandidate<pcl::PointXYZ> (sampled.cloud, nullptr, normals, neighbourhoods, params, seg))
-    return false;
+    return reportFailure (
+        kClass,
+        formatMessage ("The over-segmentation or the refinement of the object candidate (%zu points after the voxel "
+                       "grid) failed.",
+                       sampled.cloud->size ()),
+        error);
   out.patches = seg.patches.size ();
   out.segments = std::move (seg.segments);
   out.timings.over_segmentation_ms = seg.over_segmentation_ms;
@@ -185,7 +251,7 @@ segmentCandidate (SampledCandidate& sampled, const PointNeighbourhoods::ConstPtr
 bool
 segmentFromLabels (SampledCandidate& sampled, const PointNeighbourhoods::ConstPtr& neighbourhoods,
                    const ObjectSegmentationParameters& params, bool refine, ObjectDescription& out,
-                   pcl::PointCloud<pcl::Normal>::Ptr& used_normals)
+                   pcl::PointCloud<pcl::Normal>::Ptr& used_normals, std::string* error)
 {
   SegmentGraph patch_graph;
   {
@@ -195,7 +261,7 @@ segmentFromLabels (SampledCandidate& sampled, const PointNeighbourhoods::ConstPt
       used_normals = sampled.normals;
       if (used_normals->empty () &&
           !computeNormalsFromNeighbourhoods (*sampled.cloud, *neighbourhoods, params.normal_radius, *used_normals))
-        return false;
+        return reportFailure (kClass, "The normals of the object candidate could not be computed.", error);
     }
     ScopedTimer graph_timer (out.timings.over_segmentation_ms);
     std::map<std::uint32_t, pcl::Indices> by_label;
@@ -205,7 +271,11 @@ segmentFromLabels (SampledCandidate& sampled, const PointNeighbourhoods::ConstPt
     for (auto& kv : by_label)
       patches.push_back (std::move (kv.second));
     if (!buildSegmentGraph (*sampled.cloud, patches, params.contact_radius, neighbourhoods.get (), patch_graph))
-      return false;
+      return reportFailure (kClass,
+                            formatMessage ("The segment graph of the object candidate's %zu given segments could not "
+                                           "be built.",
+                                           patches.size ()),
+                            error);
     out.patches = patch_graph.size ();
   }
   ScopedTimer timer (out.timings.refinement_ms);
@@ -219,14 +289,19 @@ segmentFromLabels (SampledCandidate& sampled, const PointNeighbourhoods::ConstPt
   refinement.setInputNormals (used_normals);
   refinement.setParameters (params.refinement);
   refinement.setContactRadius (params.contact_radius);
-  return refinement.refine (patch_graph, out.segments);
+  if (!refinement.refine (patch_graph, out.segments))
+    return reportFailure (
+        kClass,
+        formatMessage ("The refinement of the object candidate's %zu given segments failed.", patch_graph.size ()),
+        error);
+  return true;
 }
 
 bool
 describeSegments (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
                   const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
                   const PointNeighbourhoods::ConstPtr& neighbourhoods, const ShapeMotifParameters& params,
-                  ObjectDescription& out)
+                  ObjectDescription& out, std::string* error)
 {
   ScopedTimer timer (out.timings.description_ms);
   SegmentDescriptionEstimation<pcl::PointXYZ, pcl::Normal> est;
@@ -239,18 +314,20 @@ describeSegments (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
   est.setLiteralUnions (params.literal_unions);
   est.setScatterWeight (params.scatter_weight);
   est.setInputNeighbourhoods (neighbourhoods);
+  const std::size_t segments = out.segments.size ();
   if (!est.compute (out.graph))
-  {
-    PCL_ERROR ("%s The segment descriptions could not be computed.\n", kClass);
-    return false;
-  }
+    return reportFailure (
+        kClass,
+        formatMessage ("The descriptions of the object candidate's %zu segments could not be computed.", segments),
+        error);
   out.timings.fpfh_ms += est.getFPFHTime ();
   dropUndescribed (out.graph, out.segments);
   if (out.graph.size () == 0)
-  {
-    PCL_ERROR ("%s No segment of the candidate could be described (no finite normal/FPFH).\n", kClass);
-    return false;
-  }
+    return reportFailure (kClass,
+                          formatMessage ("None of the object candidate's %zu segments could be described (no point "
+                                         "with a finite normal and FPFH).",
+                                         segments),
+                          error);
   return true;
 }
 

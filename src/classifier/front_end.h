@@ -7,8 +7,9 @@
 ///   segmentCandidate     normals, over-segmentation, Alg. 1
 ///   segmentFromLabels    or: the given labels as patches (+ Alg. 1)
 ///   describeSegments     per-point FPFH once, per-segment sums, graph g^o
-/// Each stage reports its problem with PCL_ERROR and returns false, and adds
-/// its time to ObjectDescription::timings. Internal (not installed).
+/// Each stage reports its problem with PCL_ERROR (and, when asked, as one
+/// sentence into an error string) and returns false, and adds its time to
+/// ObjectDescription::timings. Internal (not installed).
 
 #include <pcl_shape_motif/point_neighbourhoods.h>
 #include <pcl_shape_motif/shape_motif_hierarchy.h>
@@ -18,6 +19,7 @@
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace pcl
@@ -41,6 +43,20 @@ private:
   pcl::StopWatch watch_;
 };
 
+/// printf-style formatting into a string.
+std::string
+formatMessage (const char* format, ...)
+#if defined(__GNUC__)
+    __attribute__ ((format (printf, 1, 2)))
+#endif
+    ;
+
+/// Reports a failure: PCL_ERROR ("<prefix> <why>\n") and \a why into
+/// *\a error when given. \a why is one sentence, ending with a full stop.
+/// Returns false.
+bool
+reportFailure (const char* prefix, const std::string& why, std::string* error);
+
 /// A candidate after the first stage: its finite points on the voxel grid,
 /// with the given normals and segment labels carried along.
 struct SampledCandidate
@@ -62,10 +78,12 @@ struct SampledCandidate
 /// the voxel grid of \a leaf (0: none). When the
 /// grid leaves more than \a point_budget (0: no budget), the leaf grows by
 /// sqrt(points / point_budget), at least by 10 %, until they fit. \a normals
-/// and \a labels are optional, one per point of \a cloud.
+/// and \a labels are optional, one per point of \a cloud. On failure the
+/// reason goes to PCL_ERROR and into *\a error when given.
 bool
 sampleCandidate (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::PointCloud<pcl::Normal>* normals,
-                 const std::vector<std::uint32_t>* labels, float leaf, unsigned point_budget, SampledCandidate& out);
+                 const std::vector<std::uint32_t>* labels, float leaf, unsigned point_budget, SampledCandidate& out,
+                 std::string* error = nullptr);
 
 /// Normals (unless given), over-segmentation and Alg. 1 on the sampled
 /// candidate: fills out.patches, out.segments and the segmentation timings;
@@ -74,7 +92,7 @@ sampleCandidate (const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::PointCl
 bool
 segmentCandidate (SampledCandidate& sampled, const PointNeighbourhoods::ConstPtr& neighbourhoods,
                   const ObjectSegmentationParameters& params, ObjectDescription& out,
-                  pcl::PointCloud<pcl::Normal>::Ptr& used_normals);
+                  pcl::PointCloud<pcl::Normal>::Ptr& used_normals, std::string* error = nullptr);
 
 /// The given labels as over-segmentation patches, refined by Alg. 1 when
 /// \a refine: fills out.patches, out.segments and the segmentation timings.
@@ -82,7 +100,7 @@ segmentCandidate (SampledCandidate& sampled, const PointNeighbourhoods::ConstPtr
 bool
 segmentFromLabels (SampledCandidate& sampled, const PointNeighbourhoods::ConstPtr& neighbourhoods,
                    const ObjectSegmentationParameters& params, bool refine, ObjectDescription& out,
-                   pcl::PointCloud<pcl::Normal>::Ptr& used_normals);
+                   pcl::PointCloud<pcl::Normal>::Ptr& used_normals, std::string* error = nullptr);
 
 /// Per-point FPFH once and per-segment sums into out.graph; segments without
 /// a described point are dropped from out.segments and out.graph alike.
@@ -90,7 +108,7 @@ bool
 describeSegments (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
                   const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
                   const PointNeighbourhoods::ConstPtr& neighbourhoods, const ShapeMotifParameters& params,
-                  ObjectDescription& out);
+                  ObjectDescription& out, std::string* error = nullptr);
 
 } // namespace internal
 } // namespace shape_motif

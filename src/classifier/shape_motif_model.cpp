@@ -901,30 +901,32 @@ ShapeMotifModel::setParameters (const ShapeMotifParameters& params)
 bool
 ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
                            const pcl::PointCloud<pcl::Normal>::ConstPtr& normals,
-                           const std::vector<std::uint32_t>* segment_labels, ObjectDescription& out) const
+                           const std::vector<std::uint32_t>* segment_labels, ObjectDescription& out,
+                           std::string* error) const
 {
   out = ObjectDescription ();
   const char* cls = "[pcl::shape_motif::ShapeMotifModel::describe]";
-  if (!cloud || cloud->empty ())
-  {
-    PCL_ERROR ("%s The object candidate is empty.\n", cls);
+  if (!cloud)
+    return internal::reportFailure (cls, "No object candidate given (a null cloud).", error);
+  if (cloud->empty ())
+    return internal::reportFailure (cls, "The object candidate is empty (0 points).", error);
+  // The extent first: a cloud in other units than metres fails here, with
+  // its size, instead of somewhere in the pipeline.
+  if (!checkCandidateExtent (*cloud, error))
     return false;
-  }
   if (normals && normals->size () != cloud->size ())
-  {
-    PCL_ERROR ("%s %zu normals given for %zu points.\n", cls, normals->size (), cloud->size ());
-    return false;
-  }
+    return internal::reportFailure (
+        cls, internal::formatMessage ("%zu normals given for %zu points.", normals->size (), cloud->size ()), error);
   if (segment_labels && segment_labels->size () != cloud->size ())
-  {
-    PCL_ERROR ("%s %zu segment labels given for %zu points.\n", cls, segment_labels->size (), cloud->size ());
-    return false;
-  }
+    return internal::reportFailure (
+        cls,
+        internal::formatMessage ("%zu segment labels given for %zu points.", segment_labels->size (), cloud->size ()),
+        error);
   internal::SampledCandidate sampled;
   {
     internal::ScopedTimer timer (out.timings.downsample_ms);
     if (!internal::sampleCandidate (*cloud, normals.get (), segment_labels, params_.voxel_leaf, params_.point_budget,
-                                    sampled))
+                                    sampled, error))
       return false;
   }
 
@@ -939,15 +941,17 @@ ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
     const double radius = std::max ({params_.fpfh_radius, static_cast<double> (params_.segmentation.normal_radius),
                                      static_cast<double> (params_.segmentation.contact_radius)});
     if (!computePointNeighbourhoods (sampled.cloud, radius, *neighbourhoods))
-      return false;
+      return internal::reportFailure (cls, "The point neighbourhoods of the object candidate could not be computed.",
+                                      error);
   }
 
   pcl::PointCloud<pcl::Normal>::Ptr used_normals;
   const bool segmented =
-      segment_labels ? internal::segmentFromLabels (sampled, neighbourhoods, params_.segmentation,
-                                                    params_.refine_given_segments, out, used_normals)
-                     : internal::segmentCandidate (sampled, neighbourhoods, params_.segmentation, out, used_normals);
-  if (!segmented || !internal::describeSegments (sampled.cloud, used_normals, neighbourhoods, params_, out))
+      segment_labels
+          ? internal::segmentFromLabels (sampled, neighbourhoods, params_.segmentation, params_.refine_given_segments,
+                                         out, used_normals, error)
+          : internal::segmentCandidate (sampled, neighbourhoods, params_.segmentation, out, used_normals, error);
+  if (!segmented || !internal::describeSegments (sampled.cloud, used_normals, neighbourhoods, params_, out, error))
     return false;
   neighbourhoods.reset ();
   out.timings.description_ms += search_ms;
@@ -974,10 +978,41 @@ ShapeMotifModel::describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
   {
     internal::ScopedTimer timer (out.timings.words_ms);
     if (!dictionary_.assign (out.graph))
-      return false;
+      return internal::reportFailure (
+          cls,
+          internal::formatMessage ("The words of the object candidate's %zu segments could not be assigned.",
+                                   out.graph.size ()),
+          error);
     out.words_dictionary = dictionary_id_;
   }
   return true;
+}
+
+bool
+ShapeMotifModel::checkCandidateExtent (const pcl::PointCloud<pcl::PointXYZ>& cloud, std::string* error)
+{
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant (std::numeric_limits<float>::max ()), hi = -lo;
+  bool any = false;
+  for (const auto& p : cloud)
+  {
+    if (!std::isfinite (p.x) || !std::isfinite (p.y) || !std::isfinite (p.z))
+      continue;
+    lo = lo.cwiseMin (p.getVector3fMap ());
+    hi = hi.cwiseMax (p.getVector3fMap ());
+    any = true;
+  }
+  if (!any)
+    return true; // nothing to measure; the front end says what is wrong
+  const float side = (hi - lo).maxCoeff ();
+  if (!(side > kMaxCandidateExtent))
+    return true;
+  return internal::reportFailure (
+      "[pcl::shape_motif::ShapeMotifModel::describe]",
+      internal::formatMessage ("The object candidate is %.1f m across (its bounding box's largest side); "
+                               "pcl_shape_motif works in metres and object candidates are at most %g m across -- is "
+                               "the cloud in millimetres?",
+                               static_cast<double> (side), static_cast<double> (kMaxCandidateExtent)),
+      error);
 }
 
 void

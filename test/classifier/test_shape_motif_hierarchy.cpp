@@ -1264,6 +1264,104 @@ TEST (ShapeMotifHierarchyBadInput, UntrainedEmptyNaNAndMismatches)
   EXPECT_FALSE (m.isTrained ());
 }
 
+TEST (ShapeMotifHierarchyBadInput, ErrorsSayWhichProblemAndHowMany)
+{
+  ShapeMotifHierarchy<pcl::PointXYZ> m;
+  ObjectDescription d;
+  std::string err;
+
+  EXPECT_FALSE (m.describe (std::make_shared<Cloud> (), d, nullptr, nullptr, &err));
+  EXPECT_EQ (err, "The object candidate is empty (0 points).");
+
+  auto nan = std::make_shared<Cloud> ();
+  for (int i = 0; i < 100; ++i)
+    nan->push_back (pcl::PointXYZ (NAN, NAN, NAN));
+  nan->push_back (pcl::PointXYZ (0, std::numeric_limits<float>::infinity (), 1));
+  EXPECT_FALSE (m.describe (nan, d, nullptr, nullptr, &err));
+  EXPECT_EQ (err, "The object candidate has no point with a finite position (101 points, all NaN or infinite).");
+
+  auto two = std::make_shared<Cloud> (*nan);
+  two->push_back (pcl::PointXYZ (0, 0, 1));
+  two->push_back (pcl::PointXYZ (0.01f, 0, 1));
+  EXPECT_FALSE (m.describe (two, d, nullptr, nullptr, &err));
+  EXPECT_EQ (err, "The object candidate has only 2 points with a finite position (of 103 points); at least 3 are "
+                  "needed.");
+
+  // Four points in one voxel: one point remains after the grid.
+  auto one_voxel = std::make_shared<Cloud> ();
+  for (int i = 0; i < 4; ++i)
+    one_voxel->push_back (pcl::PointXYZ (0.0021f, 0.0021f, 1.0021f));
+  EXPECT_FALSE (m.describe (one_voxel, d, nullptr, nullptr, &err));
+  EXPECT_EQ (err, "Only 1 point of the object candidate remains after the 0.0050 m voxel grid (of 4 points with a "
+                  "finite position); at least 3 are needed.");
+
+  // Points 10 cm apart: none has a neighbour within the normal radius.
+  auto sparse = std::make_shared<Cloud> ();
+  for (int i = 0; i < 20; ++i)
+    sparse->push_back (pcl::PointXYZ (0.1f * static_cast<float> (i), 0, 1));
+  EXPECT_FALSE (m.describe (sparse, d, nullptr, nullptr, &err));
+  EXPECT_EQ (err, "No point of the object candidate has a finite normal (20 points after the voxel grid, normal "
+                  "radius 0.0150 m).");
+
+  std::mt19937 rng (3);
+  const auto box = makeBox (rng);
+  auto normals = std::make_shared<pcl::PointCloud<pcl::Normal>> (5, 1);
+  EXPECT_FALSE (m.describe (box, d, normals, nullptr, &err));
+  EXPECT_EQ (err, "5 normals given for " + std::to_string (box->size ()) + " points.");
+
+  // The same box in millimetres: about 100 to 200 units across.
+  auto millimetres = std::make_shared<Cloud> (*box);
+  for (auto& p : *millimetres)
+    p.getVector3fMap () *= 1000.f;
+  EXPECT_FALSE (m.describe (millimetres, d, nullptr, nullptr, &err));
+  EXPECT_EQ (err.rfind ("The object candidate is ", 0), 0u) << err;
+  EXPECT_NE (err.find (" m across (its bounding box's largest side); pcl_shape_motif works in metres and object "
+                       "candidates are at most 10 m across -- is the cloud in millimetres?"),
+             std::string::npos)
+      << err;
+  EXPECT_FALSE (ShapeMotifModel::checkCandidateExtent (*millimetres));
+  EXPECT_TRUE (ShapeMotifModel::checkCandidateExtent (*box));
+  EXPECT_TRUE (m.describe (box, d, nullptr, nullptr, &err)); // a real candidate still describes
+  // Exactly at the bound is fine; a bit more is not.
+  auto line = std::make_shared<Cloud> ();
+  line->push_back (pcl::PointXYZ (0, 0, 1));
+  line->push_back (pcl::PointXYZ (ShapeMotifModel::kMaxCandidateExtent, 0, 1));
+  EXPECT_TRUE (ShapeMotifModel::checkCandidateExtent (*line));
+  line->push_back (pcl::PointXYZ (0, 0, 1.f + 1.05f * ShapeMotifModel::kMaxCandidateExtent));
+  EXPECT_FALSE (ShapeMotifModel::checkCandidateExtent (*line, &err));
+  EXPECT_EQ (err.rfind ("The object candidate is 10.5 m across", 0), 0u) << err;
+}
+
+TEST_F (ShapeMotifHierarchyTest, ClassifyGivesTheSameErrorsAsDescribe)
+{
+  std::mt19937 rng (4);
+  auto millimetres = makeBox (rng);
+  for (auto& p : *millimetres)
+    p.getVector3fMap () *= 1000.f;
+  ShapeMotifResult r;
+  std::string err, described;
+  ObjectDescription d;
+  EXPECT_FALSE (model_->describe (millimetres, d, nullptr, nullptr, &described));
+  EXPECT_FALSE (model_->classify (millimetres, r, nullptr, nullptr, &err));
+  EXPECT_EQ (err, described);
+  EXPECT_NE (err.find ("is the cloud in millimetres?"), std::string::npos) << err;
+  EXPECT_EQ (r.label, -1);
+
+  ShapeMotifHierarchy<pcl::PointXYZ> m;
+  ASSERT_TRUE (m.fromBytes (model_->toBytes ()));
+  m.setInputCloud (millimetres);
+  err.clear ();
+  EXPECT_FALSE (m.classify (r, &err));
+  EXPECT_EQ (err, described);
+  m.setInputCloud (std::make_shared<Cloud> ());
+  EXPECT_FALSE (m.classify (r, &err));
+  EXPECT_EQ (err, "The object candidate is empty (0 points).");
+
+  ShapeMotifHierarchy<pcl::PointXYZ> untrained;
+  EXPECT_FALSE (untrained.classify (millimetres, r, nullptr, nullptr, &err));
+  EXPECT_EQ (err, "The model is not trained (train or load one).");
+}
+
 TEST (ShapeMotifHierarchyFrontEnd, UndescribedSegmentsLeaveBothGraphsAlike)
 {
   // A lone point far from the object is a given segment of its own with no
@@ -1273,7 +1371,7 @@ TEST (ShapeMotifHierarchyFrontEnd, UndescribedSegmentsLeaveBothGraphsAlike)
   std::mt19937 rng (5);
   const auto box = makeBox (rng);
   auto with_lone = std::make_shared<Cloud> ();
-  with_lone->push_back (pcl::PointXYZ (10.f, 10.f, 10.f));
+  with_lone->push_back (pcl::PointXYZ (3.f, 3.f, 3.f));
   auto labels = std::make_shared<std::vector<std::uint32_t>> (1, 0u);
   auto plain_labels = std::make_shared<std::vector<std::uint32_t>> ();
   for (const auto& p : *box)

@@ -5,6 +5,7 @@
 #include <pcl/console/print.h>
 
 #include <algorithm>
+#include <string>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -37,82 +38,71 @@ toXYZ (const pcl::PointCloud<PointT>& cloud, const pcl::Indices* indices)
   out->sensor_orientation_ = cloud.sensor_orientation_;
   return out;
 }
+
+/// PCL_ERROR ("[pcl::shape_motif::<cls>::<method>] <why>") and \a why into
+/// *\a error when given; returns false.
+inline bool
+reportFailure (const std::string& cls, const char* method, const std::string& why, std::string* error)
+{
+  if (error)
+    *error = why;
+  PCL_ERROR ("[pcl::shape_motif::%s::%s] %s\n", cls.c_str (), method, why.c_str ());
+  return false;
+}
 } // namespace internal
 
 template <typename PointT>
 bool
 ShapeMotifHierarchy<PointT>::describe (const PointCloudConstPtr& cloud, ObjectDescription& out,
-                                       const NormalCloudConstPtr& normals,
-                                       const SegmentLabelsConstPtr& segment_labels) const
+                                       const NormalCloudConstPtr& normals, const SegmentLabelsConstPtr& segment_labels,
+                                       std::string* error) const
 {
   if (!cloud)
   {
     out = ObjectDescription ();
-    PCL_ERROR ("[pcl::shape_motif::%s::describe] No input cloud.\n", class_name_.c_str ());
-    return false;
+    return internal::reportFailure (class_name_, "describe", "No input cloud given (a null cloud).", error);
   }
-  return ShapeMotifModel::describe (internal::toXYZ (*cloud, nullptr), normals, segment_labels.get (), out);
+  return ShapeMotifModel::describe (internal::toXYZ (*cloud, nullptr), normals, segment_labels.get (), out, error);
 }
 
 template <typename PointT>
 bool
 ShapeMotifHierarchy<PointT>::classify (const PointCloudConstPtr& cloud, ShapeMotifResult& result,
-                                       const NormalCloudConstPtr& normals,
-                                       const SegmentLabelsConstPtr& segment_labels) const
+                                       const NormalCloudConstPtr& normals, const SegmentLabelsConstPtr& segment_labels,
+                                       std::string* error) const
 {
   result = ShapeMotifResult ();
   if (!isTrained ())
-  {
-    PCL_ERROR ("[pcl::shape_motif::%s::classify] The model is not trained (train or load one).\n",
-               class_name_.c_str ());
-    return false;
-  }
+    return internal::reportFailure (class_name_, "classify", "The model is not trained (train or load one).", error);
   ObjectDescription object;
-  if (!describe (cloud, object, normals, segment_labels))
+  if (!describe (cloud, object, normals, segment_labels, error))
     return false;
-  return ShapeMotifModel::classify (object, result);
+  return classifyDescribed (object, result, error);
 }
 
 template <typename PointT>
 bool
-ShapeMotifHierarchy<PointT>::classify (ShapeMotifResult& result)
+ShapeMotifHierarchy<PointT>::classify (ShapeMotifResult& result, std::string* error)
 {
   result = ShapeMotifResult ();
+  auto fail = [&] (const std::string& why) { return internal::reportFailure (class_name_, "classify", why, error); };
   // The model first: an untrained one cannot classify whatever the input is.
   if (!isTrained ())
-  {
-    PCL_ERROR ("[pcl::shape_motif::%s::classify] The model is not trained (train or load one).\n",
-               class_name_.c_str ());
-    return false;
-  }
+    return fail ("The model is not trained (train or load one).");
   if (!input_)
-  {
-    PCL_ERROR ("[pcl::shape_motif::%s::classify] No input cloud given (setInputCloud).\n", class_name_.c_str ());
-    return false;
-  }
+    return fail ("No input cloud given (setInputCloud).");
   const std::size_t n = input_->size ();
   if (normals_ && normals_->size () != n)
-  {
-    PCL_ERROR ("[pcl::shape_motif::%s::classify] %zu normals for %zu points.\n", class_name_.c_str (),
-               normals_->size (), n);
-    return false;
-  }
+    return fail (std::to_string (normals_->size ()) + " normals given for " + std::to_string (n) + " points.");
   if (segment_labels_ && segment_labels_->size () != n)
-  {
-    PCL_ERROR ("[pcl::shape_motif::%s::classify] %zu segment labels for %zu points.\n", class_name_.c_str (),
-               segment_labels_->size (), n);
-    return false;
-  }
+    return fail (std::to_string (segment_labels_->size ()) + " segment labels given for " + std::to_string (n) +
+                 " points.");
   const pcl::Indices* indices = nullptr;
   if (indices_) // set only through setIndices (initCompute is not used here)
   {
     for (const auto i : *indices_)
       if (i < 0 || static_cast<std::size_t> (i) >= n)
-      {
-        PCL_ERROR ("[pcl::shape_motif::%s::classify] Index %d is out of range for %zu points.\n", class_name_.c_str (),
-                   static_cast<int> (i), n);
-        return false;
-      }
+        return fail ("Index " + std::to_string (i) + " is out of range for " + std::to_string (n) + " points.");
     indices = indices_.get ();
   }
   auto xyz = internal::toXYZ (*input_, indices);
@@ -131,9 +121,22 @@ ShapeMotifHierarchy<PointT>::classify (ShapeMotifResult& result)
       labels->push_back ((*segment_labels_)[indices ? static_cast<std::size_t> ((*indices)[i]) : i]);
   }
   ObjectDescription object;
-  if (!ShapeMotifModel::describe (xyz, normals, labels.get (), object))
+  if (!ShapeMotifModel::describe (xyz, normals, labels.get (), object, error))
     return false;
-  return ShapeMotifModel::classify (object, result);
+  return classifyDescribed (object, result, error);
+}
+
+template <typename PointT>
+bool
+ShapeMotifHierarchy<PointT>::classifyDescribed (ObjectDescription& object, ShapeMotifResult& result,
+                                                std::string* error) const
+{
+  if (ShapeMotifModel::classify (object, result))
+    return true;
+  return internal::reportFailure (class_name_, "classify",
+                                  "The motif hierarchies could not classify the object candidate (" +
+                                      std::to_string (object.graph.size ()) + " described segments).",
+                                  error);
 }
 
 template <typename PointT>
