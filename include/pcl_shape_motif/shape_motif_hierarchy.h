@@ -799,6 +799,7 @@ public:
   using Ptr = std::shared_ptr<ShapeMotifHierarchy<PointT>>;            ///< Shared pointer.
   using ConstPtr = std::shared_ptr<const ShapeMotifHierarchy<PointT>>; ///< Shared pointer to const.
   using PointCloud = pcl::PointCloud<PointT>;                          ///< Input cloud type.
+  using PointCloudPtr = typename PointCloud::Ptr;                      ///< Pointer to an input cloud.
   using PointCloudConstPtr = typename PointCloud::ConstPtr;            ///< Pointer to a const input cloud.
   using NormalCloudConstPtr = pcl::PointCloud<pcl::Normal>::ConstPtr;  ///< Pointer to const normals.
   using SegmentLabels = std::vector<std::uint32_t>;                    ///< One segment label per point.
@@ -875,6 +876,18 @@ public:
   bool
   train (const std::vector<PointCloudConstPtr>& clouds, const std::vector<int>& labels,
          const std::vector<std::string>& categories);
+  /// \brief The same for clouds held by non-const pointers (the model is the
+  /// same as with the clouds as const pointers).
+  /// \param[in] clouds the training candidates
+  /// \param[in] labels per candidate, an index into \a categories
+  /// \param[in] categories the category names
+  /// \return false (PCL_ERROR) as the overload taking const pointers
+  bool
+  train (const std::vector<PointCloudPtr>& clouds, const std::vector<int>& labels,
+         const std::vector<std::string>& categories)
+  {
+    return train (std::vector<PointCloudConstPtr> (clouds.begin (), clouds.end ()), labels, categories);
+  }
   using ShapeMotifModel::train;
 
   /// \brief Incremental learning of one more labeled candidate.

@@ -1264,6 +1264,19 @@ TEST (ShapeMotifHierarchyBadInput, UntrainedEmptyNaNAndMismatches)
   EXPECT_FALSE (m.isTrained ());
 }
 
+TEST_F (ShapeMotifHierarchyTest, TrainTakesCloudsAsPtrOrConstPtrAlike)
+{
+  std::vector<Cloud::Ptr> clouds;
+  for (const auto& c : train_->clouds)
+    clouds.push_back (std::make_shared<Cloud> (*c));
+  ShapeMotifHierarchy<pcl::PointXYZ> m;
+  m.setNumberOfThreads (2);
+  ASSERT_TRUE (m.setRejectionQuantile (0.1));
+  ASSERT_TRUE (m.setParameters (model_->getParameters ()));
+  ASSERT_TRUE (m.train (clouds, train_->labels, kCategories));
+  EXPECT_EQ (m.toBytes (), model_->toBytes ()); // model_ was trained on the same clouds as ConstPtr
+}
+
 TEST (ShapeMotifHierarchyBadInput, ErrorsSayWhichProblemAndHowMany)
 {
   ShapeMotifHierarchy<pcl::PointXYZ> m;
