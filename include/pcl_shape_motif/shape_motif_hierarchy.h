@@ -542,10 +542,16 @@ public:
   /// calibration are learned from the training objects, each classified
   /// leave one out. (Candidates that cannot be described are skipped by
   /// ShapeMotifHierarchy::train, before this.)
+  ///
+  /// The model stores the categories sorted by name (std::string's order)
+  /// and the labels remapped to them, whatever order \a categories lists
+  /// them in: getCategoryNames(), the labels and responses of results and the
+  /// model file do not depend on it, so models trained on shards with their
+  /// categories in different orders agree (and merge).
   /// \param[in,out] objects described training objects; their scatter weight
   /// and words are set to this model's
   /// \param[in] labels per object, an index into \a categories
-  /// \param[in] categories the category names
+  /// \param[in] categories the category names (distinct), in any order
   /// \return false (PCL_ERROR; dictionary and ensemble unchanged) on invalid
   /// parameters, no or mismatched objects and labels, no categories, a label
   /// that is not a category index, or when training a stage fails
@@ -554,11 +560,12 @@ public:
          const std::vector<std::string>& categories);
 
   /// \brief Trains the ensemble only, keeping the current dictionary (shards that
-  /// will be merged must share one dictionary).
+  /// will be merged must share one dictionary). The categories are stored
+  /// sorted by name, as train does.
   /// \param[in,out] objects described training objects; their scatter weight
   /// and words are set to this model's
   /// \param[in] labels per object, an index into \a categories
-  /// \param[in] categories the category names
+  /// \param[in] categories the category names (distinct), in any order
   /// \return false (PCL_ERROR; ensemble unchanged) without a trained
   /// dictionary, with no or mismatched objects and labels, or when training
   /// the ensemble fails
@@ -741,7 +748,8 @@ public:
 protected:
   /// \brief Assigns the words of \a objects with the current dictionary, trains
   /// a new ensemble on them and learns familiarity and calibration; the
-  /// ensemble is replaced only on success.
+  /// ensemble is replaced only on success. The ensemble gets the categories
+  /// sorted by name, the labels remapped to them.
   /// \param[in,out] objects described training objects; their scatter weight
   /// and words are set to this model's
   /// \param[in] labels per object, an index into \a categories
@@ -868,9 +876,12 @@ public:
   /// \brief Trains on labeled candidates (labels index \a categories), in parallel
   /// over objects; the model does not depend on the thread count.
   /// Candidates that cannot be described are skipped with a PCL_WARN.
+  /// The model stores the categories sorted by name, the labels remapped
+  /// (see ShapeMotifModel::train): it does not depend on the order of
+  /// \a categories.
   /// \param[in] clouds the training candidates
   /// \param[in] labels per candidate, an index into \a categories
-  /// \param[in] categories the category names
+  /// \param[in] categories the category names (distinct), in any order
   /// \return false (PCL_ERROR) if clouds and labels are empty or differ in
   /// size, no candidate could be described, or ShapeMotifModel::train fails
   bool
@@ -880,7 +891,7 @@ public:
   /// same as with the clouds as const pointers).
   /// \param[in] clouds the training candidates
   /// \param[in] labels per candidate, an index into \a categories
-  /// \param[in] categories the category names
+  /// \param[in] categories the category names (distinct), in any order
   /// \return false (PCL_ERROR) as the overload taking const pointers
   bool
   train (const std::vector<PointCloudPtr>& clouds, const std::vector<int>& labels,

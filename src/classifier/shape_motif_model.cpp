@@ -1033,9 +1033,28 @@ ShapeMotifModel::configureEnsemble (MotifEnsemble& ensemble) const
 }
 
 bool
-ShapeMotifModel::trainEnsemble (std::vector<ObjectDescription>& objects, const std::vector<int>& labels,
-                                const std::vector<std::string>& categories)
+ShapeMotifModel::trainEnsemble (std::vector<ObjectDescription>& objects, const std::vector<int>& given_labels,
+                                const std::vector<std::string>& given_categories)
 {
+  // The categories are stored sorted by name, the labels remapped to them:
+  // the model does not depend on the order a caller lists its categories in
+  // (the apps list a dataset's category folders by name too).
+  std::vector<std::size_t> order (given_categories.size ());
+  std::iota (order.begin (), order.end (), std::size_t{0});
+  std::stable_sort (order.begin (), order.end (),
+                    [&] (std::size_t a, std::size_t b) { return given_categories[a] < given_categories[b]; });
+  std::vector<std::string> categories;
+  std::vector<int> rank (given_categories.size (), 0);
+  for (std::size_t k = 0; k < order.size (); ++k)
+  {
+    categories.push_back (given_categories[order[k]]);
+    rank[order[k]] = static_cast<int> (k);
+  }
+  std::vector<int> labels = given_labels;
+  for (auto& y : labels)
+    if (y >= 0 && static_cast<std::size_t> (y) < rank.size ())
+      y = rank[static_cast<std::size_t> (y)];
+
   std::vector<ObjectGraph> graphs;
   graphs.reserve (objects.size ());
   for (auto& o : objects)

@@ -44,16 +44,17 @@ makeData (unsigned per_category, unsigned seed)
   for (unsigned i = 0; i < per_category; ++i)
   {
     d.clouds.push_back (makeBox (rng));
-    d.labels.push_back (0);
-    d.clouds.push_back (makeBall (rng));
     d.labels.push_back (1);
+    d.clouds.push_back (makeBall (rng));
+    d.labels.push_back (0);
     d.clouds.push_back (makeCan (rng));
     d.labels.push_back (2);
   }
   return d;
 }
 
-const std::vector<std::string> kCategories{"box", "ball", "can"};
+// Sorted by name, as a trained model stores them: labels index both.
+const std::vector<std::string> kCategories{"ball", "box", "can"};
 
 /// Each of \a values, set by \a set on a copy of \a p, is refused by
 /// validateParameters with a message naming \a member.
@@ -1275,6 +1276,43 @@ TEST_F (ShapeMotifHierarchyTest, TrainTakesCloudsAsPtrOrConstPtrAlike)
   ASSERT_TRUE (m.setParameters (model_->getParameters ()));
   ASSERT_TRUE (m.train (clouds, train_->labels, kCategories));
   EXPECT_EQ (m.toBytes (), model_->toBytes ()); // model_ was trained on the same clouds as ConstPtr
+}
+
+TEST_F (ShapeMotifHierarchyTest, CategoryOrderOfTheCallerDoesNotChangeTheModel)
+{
+  // The suite's categories listed in another order, each label remapped to
+  // its name's index in that list.
+  const std::vector<std::string> reordered{"can", "box", "ball"};
+  ASSERT_NE (reordered, kCategories);
+  std::vector<int> labels;
+  for (const int y : train_->labels)
+    labels.push_back (
+        static_cast<int> (std::find (reordered.begin (), reordered.end (), kCategories[static_cast<std::size_t> (y)]) -
+                          reordered.begin ()));
+  ShapeMotifHierarchy<pcl::PointXYZ> m;
+  m.setNumberOfThreads (2);
+  ASSERT_TRUE (m.setRejectionQuantile (0.1));
+  ASSERT_TRUE (m.setParameters (model_->getParameters ()));
+  ASSERT_TRUE (m.train (train_->clouds, labels, reordered));
+  EXPECT_EQ (m.getCategoryNames (), (std::vector<std::string>{"ball", "box", "can"}));
+  EXPECT_EQ (model_->getCategoryNames (), m.getCategoryNames ());
+  EXPECT_EQ (m.toBytes (), model_->toBytes ());
+
+  // Keeping a dictionary, as shards do: the same.
+  std::vector<ObjectDescription> first, second;
+  for (const auto& c : train_->clouds)
+  {
+    first.emplace_back ();
+    ASSERT_TRUE (model_->describe (c, first.back ()));
+  }
+  second = first;
+  ShapeMotifHierarchy<pcl::PointXYZ> a, b;
+  ASSERT_TRUE (a.adoptDictionary (*model_));
+  ASSERT_TRUE (b.adoptDictionary (*model_));
+  ASSERT_TRUE (a.trainWithCurrentDictionary (first, train_->labels, kCategories));
+  ASSERT_TRUE (b.trainWithCurrentDictionary (second, labels, reordered));
+  EXPECT_EQ (a.getCategoryNames (), m.getCategoryNames ());
+  EXPECT_EQ (a.toBytes (), b.toBytes ());
 }
 
 TEST (ShapeMotifHierarchyBadInput, ErrorsSayWhichProblemAndHowMany)
