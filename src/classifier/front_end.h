@@ -12,7 +12,8 @@
 /// ObjectDescription::timings. Internal (not installed).
 
 #include <pcl_shape_motif/point_neighbourhoods.h>
-#include <pcl_shape_motif/shape_motif_hierarchy.h>
+#include <pcl_shape_motif/object_description.h>
+#include <pcl_shape_motif/shape_motif_parameters.h>
 
 #include <pcl/common/time.h> // pcl::StopWatch
 

@@ -1,6 +1,6 @@
 #include <pcl_shape_motif/atomic_file.h>
 #include <pcl_shape_motif/segment_refinement.h>
-#include <pcl_shape_motif/shape_motif_hierarchy.h>
+#include <pcl_shape_motif/shape_motif_model.h>
 
 #include "classifier/front_end.h"
 #include "common/binary_io.h"
