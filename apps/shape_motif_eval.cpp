@@ -126,7 +126,7 @@ struct Options
   std::uint64_t seed = 42;
   int k = 1, threads = 0;
   ModelFlags model;
-  double rejection_quantile = sm::FamiliarityModel ().rejection_quantile;
+  double rejection_quantile = sm::ShapeMotifModel::kDefaultRejectionQuantile;
   bool skip_bad = false, verbose = false, segments_from_label = false, group_by_scene = false;
 };
 
@@ -171,7 +171,7 @@ parseOptions (int argc, char** argv, const std::string& all_names, Options& opt)
     ("shape-distribution-floor", po::value<double> ()->default_value (sm::ShapeMotifParameters ().shape_distribution_floor), "shape_motif: floor of the motif ensemble's scores before the shape distribution weighs them, in [0, 1]: the hierarchies alone favour one category over another at most about 1/floor : 1; 0: their scores as they are")
     ("shape-distribution-bound", po::value<double> ()->default_value (sm::ShapeMotifParameters ().shape_distribution_bound), "shape_motif: familiarity bound of the shape distribution, in units of the training objects' median nearest-signature distance, in [0, 1000]: a candidate whose nearest training signature of its label's category is farther is less familiar (a heap of clutter whose parts look familiar is rejected); 0: no bound (the rule of format-13 models)")
     ("shape-distribution-single-segment-weight", po::value<double> ()->default_value (sm::ShapeMotifParameters ().shape_distribution_single_segment_weight), "shape_motif: weight of the shape distribution evidence for an object refined into a single segment, whose motif evidence is then one word, in [0, 1000]; 0: the shape distribution weight for every object (the rule of format-14 models)")
-    ("rejection-quantile", po::value<double> ()->default_value (sm::FamiliarityModel ().rejection_quantile), ("shape_motif: share of the training objects (leave one out) the learned familiarity threshold would reject, in " + rejectionQuantileRange () + " (the rejection figures of --unknown)").c_str ())
+    ("rejection-quantile", po::value<double> ()->default_value (sm::ShapeMotifModel::kDefaultRejectionQuantile), ("shape_motif: share of the training objects (leave one out) the learned familiarity threshold would reject, in " + rejectionQuantileRange () + " (the rejection figures of --unknown)").c_str ())
     ("test-fraction", po::value<double> ()->default_value (0.25), "test share of every category")
     ("seed", po::value<std::uint64_t> ()->default_value (42), "seed of the splits and of the methods")
     ("methods", po::value<std::string> (), "comma-separated methods (default: every method available in this build)")
@@ -353,7 +353,7 @@ makeContext (const Options& opt, const Datasets& ds, EvalContext& ctx)
   ctx.seed = opt.seed;
   ctx.threads = opt.threads;
   ctx.k = opt.k;
-  if (!sm::FamiliarityModel::isValidRejectionQuantile (opt.rejection_quantile))
+  if (!sm::ShapeMotifModel::isValidRejectionQuantile (opt.rejection_quantile))
     return fail (kApp, "--rejection-quantile must be in " + rejectionQuantileRange (), kExitBadInput);
   ctx.rejection_quantile = opt.rejection_quantile;
   auto& params = ctx.params;

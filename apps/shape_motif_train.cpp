@@ -54,7 +54,7 @@ struct Options
   unsigned threads = 0, dictionary_levels = 7;
   ModelFlags model;
   double fpfh_radius = pcl::shape_motif::ShapeMotifParameters ().fpfh_radius;
-  double rejection_quantile = pcl::shape_motif::FamiliarityModel ().rejection_quantile;
+  double rejection_quantile = pcl::shape_motif::ShapeMotifModel::kDefaultRejectionQuantile;
   std::uint64_t seed = 1;
   bool skip_bad = false, verbose = false, segments_from_label = false;
   /// The first model-parameter flag given explicitly, empty when none.
@@ -200,7 +200,7 @@ prepareModel (const Options& opt, Classifier& model)
                                                    : setFreshParameters (opt, model);
   if (code >= 0)
     return code;
-  if (!pcl::shape_motif::FamiliarityModel::isValidRejectionQuantile (opt.rejection_quantile))
+  if (!pcl::shape_motif::ShapeMotifModel::isValidRejectionQuantile (opt.rejection_quantile))
     return fail (kApp, "--rejection-quantile must be in " + rejectionQuantileRange (), kExitBadInput);
   // An incremental run keeps the source model's quantile unless given.
   if (opt.incremental_from.empty () || opt.rejection_quantile_given)
@@ -362,7 +362,7 @@ printTrainingReport (const Options& opt, const Classifier& model, const Training
             << " s; model written to " << opt.model_path << "\n";
   printDistribution (summary);
   std::cout << "familiarity threshold " << std::setprecision (3) << model.getFamiliarityThreshold () << " (rejects "
-            << std::setprecision (1) << 100.0 * model.getFamiliarityModel ().rejection_quantile
+            << std::setprecision (1) << 100.0 * model.getRejectionQuantile ()
             << " % of the training objects, each left out of the model)\n";
   printHierarchies (summary);
   std::cout << summary["distinct_prototypes"] << " distinct prototypes stored"

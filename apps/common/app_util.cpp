@@ -72,7 +72,7 @@ std::string
 rejectionQuantileRange ()
 {
   std::ostringstream os;
-  os << "[0, " << pcl::shape_motif::FamiliarityModel::kMaxRejectionQuantile << "]";
+  os << "[0, " << pcl::shape_motif::ShapeMotifModel::kMaxRejectionQuantile << "]";
   return os.str ();
 }
 

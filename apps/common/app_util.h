@@ -30,7 +30,7 @@ folderWritable (const std::string& path, std::string& problem);
 std::string
 asFlagMessage (const std::string& why);
 
-/// The values --rejection-quantile takes, "[0, max]" (FamiliarityModel::kMaxRejectionQuantile).
+/// The values --rejection-quantile takes, "[0, max]" (ShapeMotifModel::kMaxRejectionQuantile).
 std::string
 rejectionQuantileRange ();
 

@@ -43,7 +43,7 @@ struct EvalContext
   /// Pipeline parameters of shape_motif.
   pcl::shape_motif::ShapeMotifParameters params;
   /// Share of its training objects shape_motif's familiarity threshold rejects.
-  double rejection_quantile = pcl::shape_motif::FamiliarityModel ().rejection_quantile;
+  double rejection_quantile = pcl::shape_motif::ShapeMotifModel::kDefaultRejectionQuantile;
   std::uint64_t seed = 42;
   int threads = 0;
   int k = 1;

@@ -36,7 +36,7 @@ ShapeMotifMethod::evidence (std::size_t object)
     return e;
   e.confidence = last_confidence_;
   e.familiarity = last_familiarity_;
-  e.threshold = model_->getFamiliarityModel ().threshold ();
+  e.threshold = model_->getLearnedFamiliarityThreshold ();
   return e;
 }
 

@@ -27,209 +27,6 @@ namespace pcl
 {
 namespace shape_motif
 {
-/// What a model keeps about its own training objects to tell a candidate
-/// unlike all of them (stored in the model file, merged with it).
-struct PCL_SHAPE_MOTIF_EXPORT FamiliarityModel
-{
-  static constexpr std::size_t kBins = 1000; ///< Number of bins of histogram.
-  /// Histogram over [0, 1] (kBins bins) of the training objects'
-  /// leave-one-out description familiarity; empty for models that predate it.
-  std::vector<std::uint64_t> histogram;
-  /// Smallest and largest PCA extents of the training objects [m], per
-  /// axis (largest first); zero for models that predate it.
-  Eigen::Vector3f min_extents = Eigen::Vector3f::Zero ();
-  Eigen::Vector3f max_extents = Eigen::Vector3f::Zero (); ///< largest extents per axis [m] (see min_extents)
-  /// Smallest ratio of the second to the largest extent of the training
-  /// objects (how elongated they get); 0 for models that predate it.
-  float min_elongation = 0.f;
-  /// The range of one category's training objects' central extents
-  /// (ObjectDescription::central_extents).
-  struct CategoryExtents
-  {
-    std::uint64_t count = 0;                        ///< training objects the range comes from
-    Eigen::Vector3f min = Eigen::Vector3f::Zero (); ///< smallest central extents [m], largest first
-    Eigen::Vector3f max = Eigen::Vector3f::Zero (); ///< largest central extents [m], largest first
-
-    /// \brief Widens the range by \a n objects whose extents span [\a lo, \a hi].
-    /// \param[in] n number of objects (0: nothing changes)
-    /// \param[in] lo their smallest extents [m]
-    /// \param[in] hi their largest extents [m]
-    void
-    widen (std::uint64_t n, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi)
-    {
-      if (n == 0)
-        return;
-      min = count == 0 ? lo : Eigen::Vector3f (min.cwiseMin (lo));
-      max = count == 0 ? hi : Eigen::Vector3f (max.cwiseMax (hi));
-      count += n;
-    }
-    /// \brief Equal counts and ranges.
-    /// \param[in] o the other range
-    /// \return true if both are the same
-    bool
-    operator== (const CategoryExtents& o) const
-    {
-      return count == o.count && min == o.min && max == o.max;
-    }
-  };
-  /// Per category (index = label): the range of its training objects'
-  /// central extents; count 0 for a category without any. Empty for models
-  /// that predate it (formats 1-5).
-  std::vector<CategoryExtents> category_extents;
-  /// Fewest training objects of a category whose extents are compared: the
-  /// range of fewer says little about the category.
-  static constexpr std::uint64_t kMinCategoryObjects = 20;
-  /// Share of the training objects the learned threshold rejects.
-  double rejection_quantile = 0.04;
-  /// Largest rejection_quantile a model takes: rejecting more than half of
-  /// its own training objects is no threshold of the unfamiliar.
-  static constexpr double kMaxRejectionQuantile = 0.5;
-
-  /// \brief Whether a rejection_quantile may be set: in [0, kMaxRejectionQuantile]
-  /// (the one check of ShapeMotifModel::setRejectionQuantile, the model
-  /// reader and the apps).
-  /// \param[in] quantile the share to check
-  /// \return true when it is valid (NaN is not)
-  static bool
-  isValidRejectionQuantile (double quantile)
-  {
-    return quantile >= 0.0 && quantile <= kMaxRejectionQuantile;
-  }
-
-  /// \brief The learned threshold on ShapeMotifResult::familiarity.
-  /// \return the rejection_quantile of the histogram (lower edge of the bin
-  /// where it falls), in [0, 1]; 0 (reject nothing) without a histogram or
-  /// with a quantile of 0
-  double
-  threshold () const;
-  /// \brief Size familiarity of extents in [0, 1].
-  /// 1 inside [min / 2, 1.1 max] on every axis and no more elongated than
-  /// half the training objects' smallest second-to-largest extent ratio,
-  /// falling as exp(-x / 0.1) with x the largest log-ratio by which it lies
-  /// outside; 1 when nothing is known. With a \a label and central extents,
-  /// these must also lie within [min / 2, 1.2 max] of that category's
-  /// training objects' (category_extents), when
-  /// it had at least kMinCategoryObjects of them.
-  /// \param[in] extents PCA extents of the candidate [m], largest first
-  /// \param[in] label the category the candidate is labelled (-1: none)
-  /// \param[in] central_extents its 5-95 % spans [m], largest first (zero: none)
-  /// \return the size familiarity in [0, 1]
-  double
-  sizeFamiliarity (const Eigen::Vector3f& extents, int label = -1,
-                   const Eigen::Vector3f& central_extents = Eigen::Vector3f::Zero ()) const;
-  /// \brief Adds one training object.
-  /// \param[in] description_familiarity its leave-one-out description
-  /// familiarity (MotifEnsembleResult::description_familiarity), clamped to [0, 1]
-  /// \param[in] extents its PCA extents [m], largest first
-  /// \param[in] label its category (-1: none; the per-category extents stay as they are)
-  /// \param[in] central_extents its 5-95 % spans [m], largest first (zero: the
-  /// per-category extents stay as they are)
-  void
-  add (double description_familiarity, const Eigen::Vector3f& extents, int label = -1,
-       const Eigen::Vector3f& central_extents = Eigen::Vector3f::Zero ());
-  /// \brief Adds the training objects of another model (histograms summed,
-  /// extent ranges widened; the own rejection_quantile is kept).
-  /// \param[in] other the familiarity record of the other model
-  void
-  merge (const FamiliarityModel& other);
-  /// \brief Number of training objects recorded.
-  /// \return the sum of the histogram (0 for models that predate it)
-  std::uint64_t
-  count () const;
-};
-
-/// Calibration of the confidence: p_y = s_y^(1/T) / sum_y' s_y'^(1/T) over the
-/// normalized Eq. 4 scores s (T = 1: the paper's confidence). T is fitted at
-/// training time to the training objects' leave-one-out scores (least
-/// negative log-likelihood of the true category, scores floored at 1e-6).
-struct PCL_SHAPE_MOTIF_EXPORT ConfidenceCalibration
-{
-  double temperature = 1.0; ///< Temperature T (> 0); 1 gives the paper's confidence.
-  /// Training objects T was fitted on (0: not fitted).
-  std::uint64_t objects = 0;
-
-  /// \brief Calibrated probability of \a label given the scores.
-  /// \param[in] scores normalized Eq. 4 score per label (non-positive ones count 0)
-  /// \param[in] label index into \a scores
-  /// \return p_label in [0, 1]; 0 if \a label is out of range or its score is
-  /// not positive
-  double
-  probability (const std::vector<double>& scores, std::size_t label) const;
-  /// \brief Fits T to leave-one-out \a scores and true \a labels (a grid of 241
-  /// log-spaced values in [0.05, 5]); objects without a positive score are left out.
-  /// Without any usable object T = 1 and objects = 0.
-  /// \param[in] scores per training object, the normalized Eq. 4 score per label
-  /// \param[in] labels per training object, its true label (index into its scores)
-  void
-  fit (const std::vector<std::vector<double>>& scores, const std::vector<int>& labels);
-  /// \brief Combines the calibration of another shard (object-weighted mean of log T).
-  /// \param[in] other the calibration of the other shard (ignored if not fitted)
-  void
-  merge (const ConfidenceCalibration& other);
-};
-
-/// \brief Shape distribution evidence: the training objects' whole-object
-/// shape distributions per category, and the distance scale that makes the
-/// evidence's weight independent of the number of samples. Signatures are
-/// stored rounded to half precision (as the model file keeps them), so a
-/// model classifies the same before and after save and load.
-struct PCL_SHAPE_MOTIF_EXPORT ShapeDistributionModel
-{
-  /// Per category, the signatures of its training objects, rows of 640 bins.
-  std::vector<std::vector<float>> signatures;
-  /// Distance scale s: the median L1 distance of a training object to its
-  /// nearest other training object of its category (0: not fitted).
-  double scale = 0.0;
-  /// Training objects the scale was measured on (the weight when merging).
-  std::uint64_t scale_objects = 0;
-
-  /// \brief Number of stored signatures.
-  /// \return the signatures of all categories
-  std::size_t
-  count () const;
-  /// \brief Stores \a signature (rounded to half precision) for \a label.
-  /// \param[in] signature 640 bins
-  /// \param[in] label category index (>= 0; the category lists grow)
-  /// \return false (nothing stored) for a wrong size or a negative label
-  bool
-  add (const std::vector<float>& signature, int label);
-  /// \brief L1 distance of \a signature to the nearest stored signature of
-  /// every category (infinity for a category without one).
-  /// \param[in] signature 640 bins
-  /// \param[in] skip_category with \a skip_row, one stored signature to
-  /// leave out (-1: none)
-  /// \param[in] skip_row row of \a skip_category to leave out
-  /// \return one distance per category
-  std::vector<double>
-  nearestDistances (const std::vector<float>& signature, int skip_category = -1, std::size_t skip_row = 0) const;
-  /// \brief Floors \a scores at \a floor (S_c -> (S_c + floor) / (1 + C floor)
-  /// for C categories), multiplies them by exp(-weight (d_c - min d) / scale)
-  /// and normalizes them to sum 1. A category without a finite distance gets
-  /// the smallest factor of the others. Nothing changes when no distance is
-  /// finite, the scale is not positive or the scores are all 0.
-  /// \param[in,out] scores normalized ensemble scores per category
-  /// \param[in] distances nearestDistances of the object
-  /// \param[in] weight w >= 0
-  /// \param[in] floor in [0, 1]: the least score a category keeps before it
-  /// is weighed (0: the scores as they are)
-  void
-  weigh (std::vector<double>& scores, const std::vector<double>& distances, double weight, double floor = 0.0) const;
-  /// \brief Familiarity of a nearest distance \a distance under \a bound:
-  /// 1 up to bound x scale, exp(-x / 0.1) beyond it, x = log (distance /
-  /// (bound x scale)) (as FamiliarityModel::sizeFamiliarity treats extents).
-  /// \param[in] distance L1 distance to the nearest training signature of a category
-  /// \param[in] bound b >= 0 (0: no bound)
-  /// \return in [0, 1]; 1 when the bound or the scale is not positive or the
-  /// distance is not finite (the category has no training signature)
-  double
-  familiarity (double distance, double bound) const;
-  /// \brief Adds the other model's signatures; the scale becomes the
-  /// geometric mean of both, weighted by their scale_objects.
-  /// \param[in] other another model's shape distributions
-  void
-  merge (const ShapeDistributionModel& other);
-};
-
 /// Non-template core: parameters, dictionary, ensemble, persistence.
 class PCL_SHAPE_MOTIF_EXPORT ShapeMotifModel
 {
@@ -237,8 +34,31 @@ public:
   using Ptr = std::shared_ptr<ShapeMotifModel>;            ///< Shared pointer to a model.
   using ConstPtr = std::shared_ptr<const ShapeMotifModel>; ///< Shared pointer to a const model.
 
-  ShapeMotifModel () = default;
-  virtual ~ShapeMotifModel () = default;
+  /// What a model learned about its training objects besides its ensemble:
+  /// the familiarity record, the confidence calibration and the shape
+  /// distributions. Defined inside the library (opaque to users, who read it
+  /// through the accessors below).
+  struct LearnedState;
+
+  /// \brief An untrained model with the default parameters.
+  ShapeMotifModel ();
+  /// \brief A copy of \a other (parameters, dictionary, ensemble and learned state).
+  /// \param[in] other the model to copy
+  ShapeMotifModel (const ShapeMotifModel& other);
+  /// \brief Takes over \a other (left as a valid, untrained-or-not model).
+  /// \param[in,out] other the model to move from
+  ShapeMotifModel (ShapeMotifModel&& other);
+  /// \brief Makes this a copy of \a other.
+  /// \param[in] other the model to copy
+  /// \return this model
+  ShapeMotifModel&
+  operator= (const ShapeMotifModel& other);
+  /// \brief Takes over \a other.
+  /// \param[in,out] other the model to move from
+  /// \return this model
+  ShapeMotifModel&
+  operator= (ShapeMotifModel&& other);
+  virtual ~ShapeMotifModel ();
 
   /// \brief Pipeline parameters; they are fixed once trained (false then).
   /// A trained model refuses any parameters that differ from its own.
@@ -431,8 +251,26 @@ public:
     return ensemble_;
   }
 
+  /// Default share of the training objects the learned familiarity
+  /// threshold rejects (see setRejectionQuantile).
+  static constexpr double kDefaultRejectionQuantile = 0.04;
+  /// Largest rejection quantile a model takes: rejecting more than half of
+  /// its own training objects is no threshold of the unfamiliar.
+  static constexpr double kMaxRejectionQuantile = 0.5;
+
+  /// \brief Whether a rejection quantile may be set: in [0,
+  /// kMaxRejectionQuantile] (the one check of setRejectionQuantile, the
+  /// model reader and the apps).
+  /// \param[in] quantile the share to check
+  /// \return true when it is valid (NaN is not)
+  static bool
+  isValidRejectionQuantile (double quantile)
+  {
+    return quantile >= 0.0 && quantile <= kMaxRejectionQuantile;
+  }
+
   /// Rejection of unfamiliar candidates. The threshold is learned in
-  /// training (FamiliarityModel::threshold); setFamiliarityThreshold
+  /// training (getLearnedFamiliarityThreshold); setFamiliarityThreshold
   /// overrides it for this object (0 rejects nothing; negative: back to the
   /// learned one). Not stored.
   /// \param[in] threshold familiarity threshold in [0, 1]; negative: use the
@@ -444,41 +282,45 @@ public:
   }
   /// \brief The familiarity threshold in effect.
   /// \return the override of setFamiliarityThreshold when set (>= 0), else the
-  /// learned FamiliarityModel::threshold
+  /// learned one (getLearnedFamiliarityThreshold)
   double
-  getFamiliarityThreshold () const
-  {
-    return threshold_override_ >= 0.0 ? threshold_override_ : familiarity_.threshold ();
-  }
+  getFamiliarityThreshold () const;
+  /// \brief The familiarity threshold learned in training.
+  /// \return the rejection quantile of the training objects' leave-one-out
+  /// description familiarity (lower edge of the histogram bin of 1000 where
+  /// it falls), in [0, 1]; 0 (reject nothing) without training objects or
+  /// with a quantile of 0
+  double
+  getLearnedFamiliarityThreshold () const;
   /// Share of the training objects the learned threshold rejects (default
-  /// 0.04, in [0, 0.5]); stored with the model. False if out of range.
-  /// Takes effect at once: the learned threshold is computed from it.
+  /// kDefaultRejectionQuantile, in [0, kMaxRejectionQuantile]); stored with
+  /// the model. False if out of range. Takes effect at once: the learned
+  /// threshold is computed from it.
   /// \param[in] quantile share of the training objects to reject, in [0, 0.5]
   /// \return false (PCL_ERROR, unchanged) if \a quantile is out of range
   bool
   setRejectionQuantile (double quantile);
-  /// \brief What the model keeps about its training objects for rejection.
-  /// \return the familiarity record
-  const FamiliarityModel&
-  getFamiliarityModel () const
-  {
-    return familiarity_;
-  }
-  /// \brief The calibration of the confidence.
-  /// \return the confidence calibration (T = 1 when not fitted)
-  const ConfidenceCalibration&
-  getConfidenceCalibration () const
-  {
-    return calibration_;
-  }
-  /// \brief The training objects' shape distributions (empty when the
-  /// shape distribution weight is 0).
-  /// \return the shape distribution evidence
-  const ShapeDistributionModel&
-  getShapeDistributionModel () const
-  {
-    return shape_distribution_;
-  }
+  /// \brief The share of the training objects the learned threshold rejects.
+  /// \return the quantile set or loaded (kDefaultRejectionQuantile by default)
+  double
+  getRejectionQuantile () const;
+  /// \brief Number of training objects the model's familiarity record holds
+  /// (those of training, of merged shards and of incremental learning).
+  /// \return the count; 0 for an untrained model and for model files that
+  /// keep no familiarity record
+  std::uint64_t
+  getTrainingObjectCount () const;
+  /// \brief The temperature T of the confidence calibration: the confidence
+  /// is s_y^(1/T) / sum_y' s_y'^(1/T) over the normalized Eq. 4 scores s.
+  /// \return T (> 0); 1 (the paper's confidence) when not fitted
+  double
+  getConfidenceTemperature () const;
+  /// \brief What the model learned about its training objects besides the
+  /// ensemble; its type is opaque outside the library (for the library's
+  /// own tools and tests).
+  /// \return the learned state
+  const LearnedState&
+  getLearnedState () const;
 
   /// Single-file persistence (magic, format version, CRC-32). save() writes a
   /// temporary file and renames it, so a failed save never destroys an
@@ -507,7 +349,7 @@ public:
   /// union's, so after a merge they look less familiar than after training on
   /// the union -- the learned threshold is then lower, i.e. rejects less.
   /// Counts and extents are the same. The scale of merged shards is their
-  /// scales' weighted geometric mean, see ShapeDistributionModel::merge.)
+  /// scales' geometric mean, weighted by the objects each was measured on.)
   /// \return the serialized parameters, dictionary, motif hierarchies and shape distributions
   std::string
   learnedBytes () const;
@@ -555,11 +397,9 @@ protected:
   HierarchicalDictionary dictionary_; ///< hierarchical dictionary of segment descriptions
   /// FNV-1a fingerprint of the serialized dictionary (0: untrained).
   std::uint64_t dictionary_id_ = 0;
-  MotifEnsemble ensemble_;                    ///< one motif hierarchy per description level
-  FamiliarityModel familiarity_;              ///< training objects' familiarity and extents
-  ConfidenceCalibration calibration_;         ///< temperature of the confidence
-  ShapeDistributionModel shape_distribution_; ///< training objects' shape distributions
-  double threshold_override_ = -1.0;          ///< familiarity threshold override (negative: none)
+  MotifEnsemble ensemble_;                ///< one motif hierarchy per description level
+  std::unique_ptr<LearnedState> learned_; ///< familiarity record, calibration, shape distributions (never null)
+  double threshold_override_ = -1.0;      ///< familiarity threshold override (negative: none)
 
 private:
   /// Familiarity record and confidence calibration from the training

@@ -51,7 +51,7 @@ struct ShapeMotifParameters
   /// Size familiarity against the training objects of the category a
   /// candidate is labelled too, not only against all of them: a wall piece
   /// labelled plate but larger than every training plate is unfamiliar
-  /// (FamiliarityModel::sizeFamiliarity). false: all training objects only
+  /// (ShapeMotifResult::size_familiarity). false: all training objects only
   /// (models of formats 1-5).
   bool category_size_familiarity = true;
   /// Paper-literal descriptions of segment unions (FPFH recomputed on the
@@ -101,7 +101,7 @@ struct ShapeMotifParameters
   /// ESF of its voxel grid points); the ensemble's scores are multiplied by
   /// exp(-w d_c / s), d_c the L1 distance to the nearest training object of
   /// category c, s the training objects' median distance to their nearest
-  /// same-category neighbour (see ShapeDistributionModel). 0 in models of
+  /// same-category neighbour. 0 in models of
   /// formats 1-8.
   double shape_distribution_weight = defaults::kShapeDistributionWeight;
   /// Point triples sampled for a shape distribution (> 0; PCL's ESF samples
@@ -116,7 +116,7 @@ struct ShapeMotifParameters
   /// Shape distribution familiarity bound b, in units of the scale s: a
   /// candidate whose nearest training signature of the category it is
   /// labelled lies farther than b s is less familiar (see
-  /// ShapeDistributionModel::familiarity), so a heap of clutter that the
+  /// ShapeMotifResult::shape_distribution_familiarity), so a heap of clutter that the
   /// part descriptions find familiar is still rejected. In [0, 1000]; 0: no
   /// bound (models of formats 1-13, and models without shape distribution
   /// evidence, which have no signatures).

@@ -2,7 +2,7 @@
 // (exact linear L1 search, so the result does not depend on an index or on
 // threads) and the evidence it adds to the ensemble's scores.
 
-#include <pcl_shape_motif/shape_motif_model.h>
+#include "classifier/shape_distribution_model.h"
 
 #include "description/shape_distribution.h"
 

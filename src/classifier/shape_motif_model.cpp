@@ -3,6 +3,7 @@
 #include <pcl_shape_motif/shape_motif_model.h>
 
 #include "classifier/front_end.h"
+#include "classifier/learned_state.h"
 #include "common/binary_io.h"
 #include "common/model_container.h"
 #include "description/shape_distribution.h"
@@ -137,7 +138,7 @@ readFamiliarity (internal::BinaryReader& r, std::uint32_t format)
   if (!(f.min_elongation >= 0.f && f.min_elongation <= 1.f))
     throw internal::FormatError ("invalid training elongation");
   f.histogram = r.readVector<std::uint64_t> ("familiarity histogram");
-  if (!FamiliarityModel::isValidRejectionQuantile (f.rejection_quantile))
+  if (!ShapeMotifModel::isValidRejectionQuantile (f.rejection_quantile))
     throw internal::FormatError ("invalid rejection quantile");
   if (!f.histogram.empty () && f.histogram.size () != FamiliarityModel::kBins)
     throw internal::FormatError ("familiarity histogram has " + std::to_string (f.histogram.size ()) + " bins");
@@ -737,16 +738,101 @@ FamiliarityModel::count () const
   return std::accumulate (histogram.begin (), histogram.end (), std::uint64_t{0});
 }
 
+ShapeMotifModel::ShapeMotifModel () : learned_ (std::make_unique<LearnedState> ()) {}
+
+ShapeMotifModel::ShapeMotifModel (const ShapeMotifModel& other)
+    : params_ (other.params_), threads_ (other.threads_), dictionary_ (other.dictionary_),
+      dictionary_id_ (other.dictionary_id_), ensemble_ (other.ensemble_),
+      learned_ (std::make_unique<LearnedState> (*other.learned_)), threshold_override_ (other.threshold_override_)
+{}
+
+ShapeMotifModel::ShapeMotifModel (ShapeMotifModel&& other)
+    : params_ (std::move (other.params_)), threads_ (other.threads_), dictionary_ (std::move (other.dictionary_)),
+      dictionary_id_ (other.dictionary_id_), ensemble_ (std::move (other.ensemble_)),
+      learned_ (std::make_unique<LearnedState> (std::move (*other.learned_))),
+      threshold_override_ (other.threshold_override_)
+{}
+
+ShapeMotifModel&
+ShapeMotifModel::operator= (const ShapeMotifModel& other)
+{
+  if (this != &other)
+  {
+    params_ = other.params_;
+    threads_ = other.threads_;
+    dictionary_ = other.dictionary_;
+    dictionary_id_ = other.dictionary_id_;
+    ensemble_ = other.ensemble_;
+    *learned_ = *other.learned_;
+    threshold_override_ = other.threshold_override_;
+  }
+  return *this;
+}
+
+ShapeMotifModel&
+ShapeMotifModel::operator= (ShapeMotifModel&& other)
+{
+  if (this != &other)
+  {
+    params_ = std::move (other.params_);
+    threads_ = other.threads_;
+    dictionary_ = std::move (other.dictionary_);
+    dictionary_id_ = other.dictionary_id_;
+    ensemble_ = std::move (other.ensemble_);
+    *learned_ = std::move (*other.learned_);
+    threshold_override_ = other.threshold_override_;
+  }
+  return *this;
+}
+
+ShapeMotifModel::~ShapeMotifModel () = default;
+
+const ShapeMotifModel::LearnedState&
+ShapeMotifModel::getLearnedState () const
+{
+  return *learned_;
+}
+
+double
+ShapeMotifModel::getFamiliarityThreshold () const
+{
+  return threshold_override_ >= 0.0 ? threshold_override_ : getLearnedFamiliarityThreshold ();
+}
+
+double
+ShapeMotifModel::getLearnedFamiliarityThreshold () const
+{
+  return learned_->familiarity.threshold ();
+}
+
+double
+ShapeMotifModel::getRejectionQuantile () const
+{
+  return learned_->familiarity.rejection_quantile;
+}
+
+std::uint64_t
+ShapeMotifModel::getTrainingObjectCount () const
+{
+  return learned_->familiarity.count ();
+}
+
+double
+ShapeMotifModel::getConfidenceTemperature () const
+{
+  return learned_->calibration.temperature;
+}
+
 bool
 ShapeMotifModel::setRejectionQuantile (double quantile)
 {
-  if (!FamiliarityModel::isValidRejectionQuantile (quantile))
+  if (!ShapeMotifModel::isValidRejectionQuantile (quantile))
   {
     PCL_ERROR ("[pcl::shape_motif::ShapeMotifModel::setRejectionQuantile] %g is not in [0, %g].\n", quantile,
-               FamiliarityModel::kMaxRejectionQuantile);
+               ShapeMotifModel::kMaxRejectionQuantile);
     return false;
   }
-  familiarity_.rejection_quantile = quantile;
+  learned_->familiarity.rejection_quantile = quantile;
   return true;
 }
 
@@ -811,23 +897,23 @@ void
 ShapeMotifModel::learnFromTrainingObjects (const std::vector<ObjectDescription>& objects,
                                            const std::vector<int>& labels)
 {
-  const double quantile = familiarity_.rejection_quantile;
-  familiarity_ = FamiliarityModel ();
-  familiarity_.rejection_quantile = quantile;
+  const double quantile = learned_->familiarity.rejection_quantile;
+  learned_->familiarity = FamiliarityModel ();
+  learned_->familiarity.rejection_quantile = quantile;
   const long n = static_cast<long> (objects.size ());
   // The shape distributions first: the calibration sees the scores the
   // model will give, each training object's own signature left out.
-  shape_distribution_ = ShapeDistributionModel ();
+  learned_->shape_distribution = ShapeDistributionModel ();
   std::vector<std::size_t> row (objects.size (), 0);
   const bool weigh = params_.shape_distribution_weight > 0.0;
   if (weigh)
   {
-    shape_distribution_.signatures.resize (ensemble_.getCategoryNames ().size ());
+    learned_->shape_distribution.signatures.resize (ensemble_.getCategoryNames ().size ());
     for (std::size_t i = 0; i < objects.size (); ++i)
     {
-      row[i] = shape_distribution_.signatures[static_cast<std::size_t> (labels[i])].size () /
+      row[i] = learned_->shape_distribution.signatures[static_cast<std::size_t> (labels[i])].size () /
                internal::kShapeDistributionBins;
-      if (!shape_distribution_.add (objects[i].shape_distribution, labels[i]))
+      if (!learned_->shape_distribution.add (objects[i].shape_distribution, labels[i]))
         row[i] = std::numeric_limits<std::size_t>::max ();
     }
   }
@@ -835,7 +921,7 @@ ShapeMotifModel::learnFromTrainingObjects (const std::vector<ObjectDescription>&
 #pragma omp parallel for schedule(dynamic, 4) num_threads(threads_ > 0 ? threads_ : omp_get_max_threads())
   for (long i = 0; i < n; ++i)
     if (weigh && row[i] != std::numeric_limits<std::size_t>::max ())
-      distances[i] = shape_distribution_.nearestDistances (objects[i].shape_distribution, labels[i], row[i]);
+      distances[i] = learned_->shape_distribution.nearestDistances (objects[i].shape_distribution, labels[i], row[i]);
   if (weigh)
   {
     std::vector<double> own;
@@ -845,8 +931,8 @@ ShapeMotifModel::learnFromTrainingObjects (const std::vector<ObjectDescription>&
     if (!own.empty ())
     {
       std::nth_element (own.begin (), own.begin () + own.size () / 2, own.end ());
-      shape_distribution_.scale = own[own.size () / 2];
-      shape_distribution_.scale_objects = own.size ();
+      learned_->shape_distribution.scale = own[own.size () / 2];
+      learned_->shape_distribution.scale_objects = own.size ();
     }
   }
   std::vector<double> f (objects.size (), 0.0);
@@ -860,13 +946,14 @@ ShapeMotifModel::learnFromTrainingObjects (const std::vector<ObjectDescription>&
       f[i] = r.description_familiarity;
       scores[i] = r.scores;
       if (!distances[i].empty () && r.label >= 0)
-        shape_distribution_.weigh (scores[i], distances[i], shapeDistributionWeight (params_, objects[i].graph.size ()),
-                                   params_.shape_distribution_floor);
+        learned_->shape_distribution.weigh (scores[i], distances[i],
+                                            shapeDistributionWeight (params_, objects[i].graph.size ()),
+                                            params_.shape_distribution_floor);
     }
   }
   for (std::size_t i = 0; i < objects.size (); ++i)
-    familiarity_.add (f[i], objects[i].extents, labels[i], objects[i].central_extents);
-  calibration_.fit (scores, labels);
+    learned_->familiarity.add (f[i], objects[i].extents, labels[i], objects[i].central_extents);
+  learned_->calibration.fit (scores, labels);
 }
 
 bool
@@ -1173,8 +1260,9 @@ ShapeMotifModel::addTrainingInstance (ObjectDescription& object, int label)
   if (!ensemble_.addTrainingInstance (object.graph, label))
     return false;
   if (params_.shape_distribution_weight > 0.0)
-    shape_distribution_.add (object.shape_distribution, label);
-  familiarity_.add (known ? before.description_familiarity : 0.0, object.extents, label, object.central_extents);
+    learned_->shape_distribution.add (object.shape_distribution, label);
+  learned_->familiarity.add (known ? before.description_familiarity : 0.0, object.extents, label,
+                             object.central_extents);
   return true;
 }
 
@@ -1200,9 +1288,9 @@ ShapeMotifModel::merge (const ShapeMotifModel& other, std::string* error)
   std::string why;
   if (!ensemble_.merge (other.ensemble_, &why))
     return fail (why);
-  familiarity_.merge (other.familiarity_);
-  calibration_.merge (other.calibration_);
-  shape_distribution_.merge (other.shape_distribution_);
+  learned_->familiarity.merge (other.learned_->familiarity);
+  learned_->calibration.merge (other.learned_->calibration);
+  learned_->shape_distribution.merge (other.learned_->shape_distribution);
   return true;
 }
 
@@ -1218,11 +1306,11 @@ ShapeMotifModel::adoptDictionary (const ShapeMotifModel& other)
   dictionary_ = other.dictionary_;
   dictionary_id_ = other.dictionary_id_;
   ensemble_.clear ();
-  calibration_ = ConfidenceCalibration ();
-  shape_distribution_ = ShapeDistributionModel ();
-  const double quantile = familiarity_.rejection_quantile;
-  familiarity_ = FamiliarityModel ();
-  familiarity_.rejection_quantile = quantile;
+  learned_->calibration = ConfidenceCalibration ();
+  learned_->shape_distribution = ShapeDistributionModel ();
+  const double quantile = learned_->familiarity.rejection_quantile;
+  learned_->familiarity = FamiliarityModel ();
+  learned_->familiarity.rejection_quantile = quantile;
   return true;
 }
 
@@ -1284,16 +1372,16 @@ ShapeMotifModel::classify (const ObjectDescription& object, ShapeMotifResult& re
   timings.stimulus_ms = result.stimulus_ms;
   timings.fusion_ms = result.fusion_ms;
   if (ok && result.label >= 0 && params_.shape_distribution_weight > 0.0 && !object.shape_distribution.empty () &&
-      shape_distribution_.count () > 0)
+      learned_->shape_distribution.count () > 0)
   {
     internal::ScopedTimer timer (timings.shape_distribution_ms);
-    const std::vector<double> distances = shape_distribution_.nearestDistances (object.shape_distribution);
-    shape_distribution_.weigh (result.scores, distances, shapeDistributionWeight (params_, graph->size ()),
-                               params_.shape_distribution_floor);
+    const std::vector<double> distances = learned_->shape_distribution.nearestDistances (object.shape_distribution);
+    learned_->shape_distribution.weigh (result.scores, distances, shapeDistributionWeight (params_, graph->size ()),
+                                        params_.shape_distribution_floor);
     const auto best = std::max_element (result.scores.begin (), result.scores.end ());
     result.label = static_cast<int> (best - result.scores.begin ());
     if (static_cast<std::size_t> (result.label) < distances.size ())
-      result.shape_distribution_familiarity = shape_distribution_.familiarity (
+      result.shape_distribution_familiarity = learned_->shape_distribution.familiarity (
           distances[static_cast<std::size_t> (result.label)], params_.shape_distribution_bound);
     result.name = ensemble_.getCategoryNames ()[static_cast<std::size_t> (result.label)];
     result.confidence = *best;
@@ -1303,8 +1391,8 @@ ShapeMotifModel::classify (const ObjectDescription& object, ShapeMotifResult& re
   result.timings = timings;
   result.uncalibrated_confidence = result.confidence;
   if (result.label >= 0)
-    result.confidence = calibration_.probability (result.scores, static_cast<std::size_t> (result.label));
-  result.size_familiarity = familiarity_.sizeFamiliarity (
+    result.confidence = learned_->calibration.probability (result.scores, static_cast<std::size_t> (result.label));
+  result.size_familiarity = learned_->familiarity.sizeFamiliarity (
       object.extents, params_.category_size_familiarity ? result.label : -1, object.central_extents);
   result.familiarity = result.description_familiarity * result.size_familiarity * result.shape_distribution_familiarity;
   if (ok && leave_out_label < 0 && result.familiarity < getFamiliarityThreshold ())
@@ -1350,7 +1438,7 @@ ShapeMotifModel::learnedBytes () const
   w.writeString (dictionary_.toBytes ());
   w.writeString (ensemble_.toBytes ());
   if (modelFormat (params_, ensemble_) >= kShapeDistributionFormat)
-    writeSignatures (shape_distribution_, w);
+    writeSignatures (learned_->shape_distribution, w);
   return w.bytes ();
 }
 
@@ -1359,13 +1447,13 @@ ShapeMotifModel::toBytes () const
 {
   internal::BinaryWriter w;
   const std::uint32_t format = modelFormat (params_, ensemble_);
-  writeFamiliarity (familiarity_, w, format);
-  w.write<double> (calibration_.temperature);
-  w.write<std::uint64_t> (calibration_.objects);
+  writeFamiliarity (learned_->familiarity, w, format);
+  w.write<double> (learned_->calibration.temperature);
+  w.write<std::uint64_t> (learned_->calibration.objects);
   if (format >= kShapeDistributionFormat)
   {
-    w.write<double> (shape_distribution_.scale);
-    w.write<std::uint64_t> (shape_distribution_.scale_objects);
+    w.write<double> (learned_->shape_distribution.scale);
+    w.write<std::uint64_t> (learned_->shape_distribution.scale_objects);
   }
   return internal::wrapModel (learnedBytes () + w.bytes (), format);
 }
@@ -1424,14 +1512,14 @@ ShapeMotifModel::fromBytes (const std::string& bytes, std::string* error)
     if (shapes.signatures.size () > ensemble.getCategoryNames ().size ())
       throw internal::FormatError ("shape distributions of more categories than the model has");
     params_ = std::move (params);
-    shape_distribution_ = std::move (shapes);
+    learned_->shape_distribution = std::move (shapes);
     dictionary_ = std::move (dictionary);
     updateDictionaryId ();
     ensemble_ = std::move (ensemble);
     ensemble_.setNumberOfThreads (threads_);
     ensemble_.setSupportUnit (supportUnitFor (params_));
-    familiarity_ = std::move (familiarity);
-    calibration_ = calibration;
+    learned_->familiarity = std::move (familiarity);
+    learned_->calibration = calibration;
     return true;
   }
   catch (const internal::FormatError& e)

@@ -440,7 +440,7 @@ TEST_F (PipelineApps, IncrementalLearningEqualsMergingAShard)
   ASSERT_TRUE (before.load (base));
   EXPECT_NE (incr.learnedBytes (), before.learnedBytes ()) << "nothing was learned";
   EXPECT_EQ (incr.learnedBytes (), merged.learnedBytes ());
-  EXPECT_EQ (incr.getFamiliarityModel ().count (), merged.getFamiliarityModel ().count ());
+  EXPECT_EQ (incr.getTrainingObjectCount (), merged.getTrainingObjectCount ());
   // A category the model does not know, or parameters given with it: exit 2, nothing written.
   ASSERT_EQ (
       runForExitCode (kSynth, {"--out", kWork + "/plates", "--scans-per-category", "1", "--categories", "plate"}), 0);

@@ -2,6 +2,7 @@
 // and load, determinism, shards and merge, incremental learning, bad input.
 #include <gtest/gtest.h>
 
+#include "classifier/learned_state.h"
 #include "common/model_container.h"
 #include "common/test_shapes.h"
 
@@ -291,7 +292,7 @@ TEST_F (ShapeMotifHierarchyTest, TrainingIsDeterministicWhateverTheThreadCount)
   ShapeMotifHierarchy<pcl::PointXYZ> one;
   one.setNumberOfThreads (1);
   ASSERT_TRUE (one.setParameters (model_->getParameters ()));
-  ASSERT_TRUE (one.setRejectionQuantile (model_->getFamiliarityModel ().rejection_quantile));
+  ASSERT_TRUE (one.setRejectionQuantile (getFamiliarityModel (*model_).rejection_quantile));
   ASSERT_TRUE (one.train (train_->clouds, train_->labels, kCategories));
   EXPECT_TRUE (one.toBytes () == model_->toBytes ()); // (bytes not printed)
   // Condensed prototypes too.
@@ -373,9 +374,9 @@ TEST_F (ShapeMotifHierarchyTest, ShardsWithSharedDictionaryMergeToUnion)
   EXPECT_EQ (shard_a.learnedBytes (), full.learnedBytes ());
   // The familiarity record: same objects and extents; each shard's objects
   // were left out of their shard only, so the thresholds may differ.
-  EXPECT_EQ (shard_a.getFamiliarityModel ().count (), full.getFamiliarityModel ().count ());
-  EXPECT_EQ (shard_a.getFamiliarityModel ().max_extents, full.getFamiliarityModel ().max_extents);
-  EXPECT_EQ (shard_a.getFamiliarityModel ().min_extents, full.getFamiliarityModel ().min_extents);
+  EXPECT_EQ (getFamiliarityModel (shard_a).count (), getFamiliarityModel (full).count ());
+  EXPECT_EQ (getFamiliarityModel (shard_a).max_extents, getFamiliarityModel (full).max_extents);
+  EXPECT_EQ (getFamiliarityModel (shard_a).min_extents, getFamiliarityModel (full).min_extents);
   shard_a.setFamiliarityThreshold (0.0);
   full.setFamiliarityThreshold (0.0);
   for (std::size_t i = 0; i < test_->clouds.size (); ++i)
@@ -392,8 +393,8 @@ TEST_F (ShapeMotifHierarchyTest, ShardsWithSharedDictionaryMergeToUnion)
       for (std::size_t y = 0; y < r1.hierarchies[h].gamma.size (); ++y)
         EXPECT_NEAR (r1.hierarchies[h].gamma[y], r2.hierarchies[h].gamma[y], 1e-12);
   }
-  const auto& sa = shard_a.getShapeDistributionModel ();
-  EXPECT_EQ (sa.scale_objects, full.getShapeDistributionModel ().scale_objects);
+  const auto& sa = getShapeDistributionModel (shard_a);
+  EXPECT_EQ (sa.scale_objects, getShapeDistributionModel (full).scale_objects);
   EXPECT_GT (sa.scale, 0.0);
   // Incremental: A, then B's objects one by one, equals the union.
   ShapeMotifHierarchy<pcl::PointXYZ> inc;
@@ -403,7 +404,7 @@ TEST_F (ShapeMotifHierarchyTest, ShardsWithSharedDictionaryMergeToUnion)
   for (std::size_t i = 0; i < b.clouds.size (); ++i)
     ASSERT_TRUE (inc.addTrainingInstance (b.clouds[i], b.labels[i]));
   EXPECT_EQ (inc.learnedBytes (), full.learnedBytes ());
-  EXPECT_EQ (inc.getFamiliarityModel ().count (), full.getFamiliarityModel ().count ());
+  EXPECT_EQ (getFamiliarityModel (inc).count (), getFamiliarityModel (full).count ());
   inc.setFamiliarityThreshold (0.0);
   for (std::size_t i = 0; i < test_->clouds.size (); ++i)
   {
@@ -434,7 +435,7 @@ TEST_F (ShapeMotifHierarchyTest, UnknownCandidatesAreRejectedKnownOnesAccepted)
   const double threshold = model_->getFamiliarityThreshold ();
   EXPECT_GT (threshold, 0.0);
   EXPECT_LT (threshold, 1.0);
-  EXPECT_EQ (model_->getFamiliarityModel ().count (), train_->clouds.size ());
+  EXPECT_EQ (getFamiliarityModel (*model_).count (), train_->clouds.size ());
   // Held-out objects of the trained categories: the correctly labelled ones stay accepted.
   int correct = 0, kept = 0;
   for (std::size_t i = 0; i < test_->clouds.size (); ++i)
@@ -484,8 +485,8 @@ TEST_F (ShapeMotifHierarchyTest, FamiliarityThresholdIsStoredAndOverridable)
   ShapeMotifHierarchy<pcl::PointXYZ> loaded;
   ASSERT_TRUE (loaded.load (path));
   EXPECT_EQ (loaded.getFamiliarityThreshold (), model_->getFamiliarityThreshold ());
-  EXPECT_EQ (loaded.getFamiliarityModel ().histogram, model_->getFamiliarityModel ().histogram);
-  EXPECT_EQ (loaded.getFamiliarityModel ().max_extents, model_->getFamiliarityModel ().max_extents);
+  EXPECT_EQ (getFamiliarityModel (loaded).histogram, getFamiliarityModel (*model_).histogram);
+  EXPECT_EQ (getFamiliarityModel (loaded).max_extents, getFamiliarityModel (*model_).max_extents);
   Cloud::Ptr blob (new Cloud);
   ASSERT_TRUE (SyntheticScanGenerator ().generateUnknown (UnknownKind::ROOM_CORNER, 0, *blob));
   ShapeMotifResult r;
@@ -507,7 +508,7 @@ TEST_F (ShapeMotifHierarchyTest, FamiliarityThresholdIsStoredAndOverridable)
   EXPECT_GE (strict.getFamiliarityThreshold (), model_->getFamiliarityThreshold ());
   ShapeMotifModel reread;
   ASSERT_TRUE (reread.fromBytes (strict.toBytes ()));
-  EXPECT_EQ (reread.getFamiliarityModel ().rejection_quantile, 0.5);
+  EXPECT_EQ (getFamiliarityModel (reread).rejection_quantile, 0.5);
   // A format-1 model (no familiarity record) loads and rejects nothing.
   ShapeMotifModel old;
   std::string err;
@@ -515,7 +516,7 @@ TEST_F (ShapeMotifHierarchyTest, FamiliarityThresholdIsStoredAndOverridable)
       old.load (std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/tiny_model_format1.smh", &err))
       << err;
   EXPECT_EQ (old.getFamiliarityThreshold (), 0.0);
-  EXPECT_EQ (old.getFamiliarityModel ().count (), 0u);
+  EXPECT_EQ (getFamiliarityModel (old).count (), 0u);
   EXPECT_EQ (old.getParameters ().whole_object_levels, 0u);
   // A format-2 model (before whole-object motifs) loads as the paper's hierarchy.
   ShapeMotifModel two;
@@ -523,7 +524,7 @@ TEST_F (ShapeMotifHierarchyTest, FamiliarityThresholdIsStoredAndOverridable)
       two.load (std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/tiny_model_format2.smh", &err))
       << err;
   EXPECT_EQ (two.getParameters ().whole_object_levels, 0u);
-  EXPECT_GT (two.getFamiliarityModel ().count (), 0u);
+  EXPECT_GT (getFamiliarityModel (two).count (), 0u);
   // A condensed model keeps its radius, budget and bound through a file.
   ShapeMotifModel condensed;
   ASSERT_TRUE (condensed.load (
@@ -666,20 +667,20 @@ TEST (FamiliarityModel, SizeOfTheLabelledCategory)
 
 TEST_F (ShapeMotifHierarchyTest, CategoryExtentsAreStoredAndOldFormatsGoWithout)
 {
-  const auto& fam = model_->getFamiliarityModel ();
+  const auto& fam = getFamiliarityModel (*model_);
   ASSERT_EQ (fam.category_extents.size (), kCategories.size ());
   for (const auto& e : fam.category_extents)
     EXPECT_GT (e.max[0], 0.f);
   EXPECT_TRUE (model_->getParameters ().category_size_familiarity);
   ShapeMotifModel reread;
   ASSERT_TRUE (reread.fromBytes (model_->toBytes ()));
-  EXPECT_EQ (reread.getFamiliarityModel ().category_extents, fam.category_extents);
+  EXPECT_EQ (getFamiliarityModel (reread).category_extents, fam.category_extents);
   std::string err;
   const std::string path = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/tiny_model_format4.smh";
   ShapeMotifModel old;
   ASSERT_TRUE (old.load (path, &err)) << err;
   EXPECT_FALSE (old.getParameters ().category_size_familiarity);
-  EXPECT_TRUE (old.getFamiliarityModel ().category_extents.empty ());
+  EXPECT_TRUE (getFamiliarityModel (old).category_extents.empty ());
   // Format 5 (normal scatter, before per-category sizes) loads and writes its own bytes.
   const std::string path5 =
       std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/tiny_model_format5.smh";
@@ -747,7 +748,7 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionsAreFormat10AndWeighTheEnsembl
   const ShapeMotifParameters p = model_->getParameters ();
   ASSERT_GT (p.shape_distribution_weight, 0.0);
   ASSERT_GT (p.shape_distribution_floor, 0.0);
-  const ShapeDistributionModel& sd = model_->getShapeDistributionModel ();
+  const ShapeDistributionModel& sd = getShapeDistributionModel (*model_);
   EXPECT_EQ (sd.count (), train_->clouds.size ()); // one per training object
   EXPECT_GT (sd.scale, 0.0);
   EXPECT_EQ (sd.scale_objects, train_->clouds.size ());
@@ -770,10 +771,10 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionsAreFormat10AndWeighTheEnsembl
   EXPECT_EQ (ten.getParameters ().shape_distribution_floor, defaults::kShapeDistributionFloor);
   EXPECT_EQ (nine.getParameters ().shape_distribution_floor, 0.0);
   EXPECT_GT (nine.getParameters ().shape_distribution_weight, 0.0);
-  EXPECT_EQ (ten.getShapeDistributionModel ().count (), 2u);
-  EXPECT_EQ (nine.getShapeDistributionModel ().count (), 2u);
+  EXPECT_EQ (getShapeDistributionModel (ten).count (), 2u);
+  EXPECT_EQ (getShapeDistributionModel (nine).count (), 2u);
   EXPECT_EQ (eight.getParameters ().shape_distribution_weight, 0.0);
-  EXPECT_EQ (eight.getShapeDistributionModel ().count (), 0u);
+  EXPECT_EQ (getShapeDistributionModel (eight).count (), 0u);
   // A format-9 model (its payload found by the fuzzer) whose shape
   // distribution category count is corrupt fails with an error instead of
   // allocating for it.
@@ -791,9 +792,9 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionsAreFormat10AndWeighTheEnsembl
   ShapeMotifHierarchy<pcl::PointXYZ> plain;
   plain.setNumberOfThreads (2);
   ASSERT_TRUE (plain.setParameters (q));
-  ASSERT_TRUE (plain.setRejectionQuantile (model_->getFamiliarityModel ().rejection_quantile));
+  ASSERT_TRUE (plain.setRejectionQuantile (getFamiliarityModel (*model_).rejection_quantile));
   ASSERT_TRUE (plain.train (train_->clouds, train_->labels, kCategories));
-  EXPECT_EQ (plain.getShapeDistributionModel ().count (), 0u);
+  EXPECT_EQ (getShapeDistributionModel (plain).count (), 0u);
   // Nothing rejected here: the scores are what is compared.
   ShapeMotifHierarchy<pcl::PointXYZ> weighed;
   ASSERT_TRUE (weighed.fromBytes (model_->toBytes ()));
@@ -1013,7 +1014,7 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionBoundIsFormat14AndRejectsAnUnf
   // follows the distance to the nearest training signature of the label's
   // category. The same parts with a whole shape no training object has are
   // rejected, whatever their descriptions' familiarity.
-  const ShapeDistributionModel& sd = model_->getShapeDistributionModel ();
+  const ShapeDistributionModel& sd = getShapeDistributionModel (*model_);
   int accepted = 0;
   for (std::size_t i = 0; i < test_->clouds.size (); ++i)
   {
