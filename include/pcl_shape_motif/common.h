@@ -41,9 +41,8 @@ namespace defaults
 constexpr float kNormalRadius = 0.015f;
 /// Crease guard of the refinement: the fewest flat points a border region
 /// needs for its mean normal to count (else the segment's flat mean counts).
-/// Models of format 10 and older ran with 1 (any flat point); 3 keeps more
-/// real cans' lids apart from their sides (README, "A crease guard that
-/// needs several flat points").
+/// Older model files read with 1 (any flat point); 3 keeps more real cans'
+/// lids apart from their sides.
 constexpr std::uint32_t kMinFlatBorderPoints = 3;
 /// Crease guard of the refinement: the least share of a border region's
 /// points that must be flat for its mean normal to count (0: none).
@@ -51,9 +50,9 @@ constexpr double kMinFlatBorderShare = 0.0;
 /// Face guard of the refinement: a merge with a plane face also needs the
 /// mean squared cosine between the face's normal and the other segment's
 /// flat normals to be at least this (0.2: an RMS angle below about 63 deg;
-/// 0: no guard, the rule of format-11 and older models). Border means alone
+/// 0: no guard, as older model files read). Border means alone
 /// let a chain of small steps round a rounded rim carry a can's lid into its
-/// side (README, "A face guard against merge chains").
+/// side.
 constexpr double kMinFaceAlignment = 0.2;
 /// Face guard: the fewest flat points a segment needs to count as a face.
 constexpr std::uint32_t kMinFacePoints = 30;
@@ -63,10 +62,9 @@ constexpr double kFacePlanarity = 0.95;
 /// Noise-relative flatness of the refinement: a point is flat when its
 /// curvature is at most the larger of the absolute curvature threshold and
 /// this factor times kCurvatureNoiseQuantile of the candidate's curvatures
-/// (0: the absolute threshold alone, the rule of format-12 and older models).
+/// (0: the absolute threshold alone, as older model files read).
 /// On a noisier sensor's candidate the flattest of its points set what flat
-/// means, so the crease and face guards keep working (README, "Flat relative
-/// to the sensor's noise").
+/// means, so the crease and face guards keep working.
 constexpr double kCurvatureNoiseFactor = 3.0;
 /// Noise-relative flatness: the quantile of the candidate's curvatures that
 /// kCurvatureNoiseFactor multiplies (0.1: the flattest tenth of its points,

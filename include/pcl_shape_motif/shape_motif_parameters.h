@@ -30,8 +30,7 @@ struct ShapeMotifParameters
   /// gridded again with the leaf grown by sqrt(points / point_budget) until it
   /// fits: its cost stays that of the largest objects, its extents (and so
   /// its size familiarity) are kept; the radii are not scaled. Objects of
-  /// the seven categories stay far below the default. 0 in models of
-  /// formats 1-6.
+  /// the seven categories stay far below the default.
   unsigned point_budget = defaults::kPointBudget;
   /// Over-segmentation, contact radius, normals and Alg. 1 (radii in [m];
   /// see ObjectSegmentationParameters).
@@ -45,14 +44,13 @@ struct ShapeMotifParameters
   /// Share w in [0, 1) of every segment description given to the segment's
   /// normal scatter eigenvalues (addNormalScatter): the curvature of the
   /// whole segment, which the 3 cm FPFH does not see on a large can. 0: the
-  /// paper's mean FPFH alone (models of formats 1-4). 0.6 measured (README,
-  /// "Synthetic to real").
+  /// paper's mean FPFH alone. The default was measured on synthetic and real
+  /// objects.
   double scatter_weight = defaults::kScatterWeight;
   /// Size familiarity against the training objects of the category a
   /// candidate is labelled too, not only against all of them: a wall piece
   /// labelled plate but larger than every training plate is unfamiliar
-  /// (ShapeMotifResult::size_familiarity). false: all training objects only
-  /// (models of formats 1-5).
+  /// (ShapeMotifResult::size_familiarity). false: all training objects only.
   bool category_size_familiarity = true;
   /// Paper-literal descriptions of segment unions (FPFH recomputed on the
   /// merged cloud) instead of the O(33) sums. Much slower.
@@ -75,7 +73,7 @@ struct ShapeMotifParameters
   /// Whole-object motifs at motif levels 1..whole_object_levels (0: the
   /// paper's hierarchy; more than max_motif_level: every level): a
   /// candidate of n segments is compared with training objects that were n
-  /// segments (see MotifHierarchy::setWholeObjectLevels and the README).
+  /// segments (see MotifHierarchy::setWholeObjectLevels).
   unsigned whole_object_levels = defaults::kWholeObjectLevels;
   /// Condensation of the prototypes per motif vertex and category: a
   /// budget (0: none) and a radius in Jensen-Shannon distance (0: none);
@@ -101,8 +99,7 @@ struct ShapeMotifParameters
   /// ESF of its voxel grid points); the ensemble's scores are multiplied by
   /// exp(-w d_c / s), d_c the L1 distance to the nearest training object of
   /// category c, s the training objects' median distance to their nearest
-  /// same-category neighbour. 0 in models of
-  /// formats 1-8.
+  /// same-category neighbour.
   double shape_distribution_weight = defaults::kShapeDistributionWeight;
   /// Point triples sampled for a shape distribution (> 0; PCL's ESF samples
   /// 20 000, which costs about 8 ms per object).
@@ -111,22 +108,22 @@ struct ShapeMotifParameters
   /// distribution weighs them, S_c -> (S_c + f) / (1 + C f) (C categories):
   /// the hierarchies alone can favour one category over another at most
   /// about 1/f : 1, so a clear shape distribution can overrule a confident
-  /// but wrong ensemble. In [0, 1]; 0 in models of formats 1-9.
+  /// but wrong ensemble. In [0, 1]; 0: no floor.
   double shape_distribution_floor = defaults::kShapeDistributionFloor;
   /// Shape distribution familiarity bound b, in units of the scale s: a
   /// candidate whose nearest training signature of the category it is
   /// labelled lies farther than b s is less familiar (see
   /// ShapeMotifResult::shape_distribution_familiarity), so a heap of clutter that the
   /// part descriptions find familiar is still rejected. In [0, 1000]; 0: no
-  /// bound (models of formats 1-13, and models without shape distribution
-  /// evidence, which have no signatures).
+  /// bound (nor is there one without shape distribution evidence, whose
+  /// models keep no signatures).
   double shape_distribution_bound = defaults::kShapeDistributionBound;
   /// Weight of the shape distribution evidence, in place of
   /// shape_distribution_weight, for an object refined into a single segment.
   /// Its motif evidence is then one word at level 1, with no constellation
   /// to tell, say, a small ball from a teddy's head, while its whole-object
   /// shape distribution sees as much as that of any object. In [0, 1000];
-  /// 0: shape_distribution_weight for every object (models of formats 1-14).
+  /// 0: shape_distribution_weight for every object.
   double shape_distribution_single_segment_weight = defaults::kShapeDistributionSingleSegmentWeight;
 };
 

@@ -64,7 +64,7 @@ struct PCL_SHAPE_MOTIF_EXPORT FamiliarityModel
   };
   /// Per category (index = label): the range of its training objects'
   /// central extents; count 0 for a category without any. Empty for models
-  /// that predate it (formats 1-5).
+  /// that predate it (they keep none).
   std::vector<CategoryExtents> category_extents;
   /// Fewest training objects of a category whose extents are compared: the
   /// range of fewer says little about the category.

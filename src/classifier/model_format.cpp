@@ -38,7 +38,8 @@ writeFamiliarity (const FamiliarityModel& f, internal::BinaryWriter& w, std::uin
     w.write<float> (f.max_extents[k]);
   w.write<float> (f.min_elongation);
   w.writeVector (f.histogram);
-  // Format 6: the extents of every category's training objects.
+  // The extents of every category's training objects, from the format that
+  // introduced per-category size familiarity on.
   if (format >= 6)
   {
     w.write<std::uint32_t> (static_cast<std::uint32_t> (f.category_extents.size ()));
@@ -96,8 +97,8 @@ readFamiliarity (internal::BinaryReader& r, std::uint32_t format)
   return f;
 }
 
-// Shape distributions of format 9: per category the rows' bins as IEEE half
-// precision bits (the model keeps them rounded so, see ShapeDistributionModel).
+// Shape distributions: per category the rows' bins as IEEE half precision
+// bits (the model keeps them rounded so, see ShapeDistributionModel).
 void
 writeSignatures (const ShapeDistributionModel& m, internal::BinaryWriter& w)
 {
@@ -142,19 +143,18 @@ condensing (const ShapeMotifParameters& p)
   return p.max_prototypes > 0 || p.condense_radius > 0.0;
 }
 
-// Format 9 is written for models with shape distribution evidence only,
-// format 10 for those with a floor under the ensemble's scores too.
+// The formats that introduced, in turn: shape distribution evidence (written
+// for models with it only), a floor under the ensemble's scores, a crease
+// guard that needs several flat border points, the refinement's face guard,
+// flatness relative to the candidate's noise, a bound on the shape
+// distribution familiarity, a shape distribution weight of its own for
+// single-segment objects.
 constexpr std::uint32_t kShapeDistributionFormat = 9u;
 constexpr std::uint32_t kScoreFloorFormat = 10u;
-// Format 11: a crease guard that needs several flat border points.
 constexpr std::uint32_t kFlatBorderFormat = 11u;
-// Format 12: the refinement's face guard.
 constexpr std::uint32_t kFaceGuardFormat = 12u;
-// Format 13: flatness relative to the candidate's noise.
 constexpr std::uint32_t kCurvatureNoiseFormat = 13u;
-// Format 14: a bound on the shape distribution familiarity.
 constexpr std::uint32_t kShapeBoundFormat = 14u;
-// Format 15: a shape distribution weight of its own for single-segment objects.
 constexpr std::uint32_t kSingleSegmentWeightFormat = 15u;
 
 bool
@@ -188,8 +188,8 @@ flatBorderRule (const ShapeMotifParameters& p)
   return p.segmentation.refinement.min_flat_border_points > 1 || p.segmentation.refinement.min_flat_border_share > 0.0;
 }
 
-// The oldest format that holds the parameters: exact models of the paper's
-// descriptions stay format 3.
+// The oldest format that holds the parameters (models of the paper's
+// descriptions get the oldest one written).
 std::uint32_t
 formatFor (const ShapeMotifParameters& p)
 {
@@ -214,8 +214,9 @@ formatFor (const ShapeMotifParameters& p)
   return condensing (p) ? 4u : 3u;
 }
 
-// Format 8 stores every distinct prototype once (MotifEnsemble::getPoolsPrototypes),
-// whatever the parameters; ensembles read from older formats keep theirs.
+// The format that stores every distinct prototype once
+// (MotifEnsemble::getPoolsPrototypes), whatever the parameters; ensembles
+// read from older model files keep theirs.
 constexpr std::uint32_t kPooledFormat = 8u;
 
 std::uint32_t
@@ -264,7 +265,7 @@ const Range kRefinement{-kInf, kInf, false, false, true};
 // (parameterBytes) and validating (checkParameters) all walk this list, so
 // they cannot disagree. Each entry names its stored type, its name (the
 // ShapeMotifParameters member), the values it may take, the format that
-// introduced it and the value models of older formats imply; enumerations
+// introduced it and the value older model files are read with; enumerations
 // name their largest valid value.
 template <typename Params, typename Visitor>
 void
@@ -273,8 +274,8 @@ forEachParameter (Params& p, Visitor& v)
   auto& s = p.segmentation;
   auto& os = s.over_segmentation;
   v.template field<float> (p.voxel_leaf, "voxel_leaf", kNonNegative);
-  // 0 region growing, 1 supervoxels, 2 seeded growing (added in the same
-  // format version: older readers reject a 2 as an invalid value).
+  // 0 region growing, 1 supervoxels, 2 seeded growing (a value older
+  // readers reject as invalid).
   v.enumeration (s.method, 2, "over-segmentation method");
   v.template field<float> (os.rg_smoothness_angle, "rg_smoothness_angle", Range{0.0, 3.1416, false, false});
   v.template field<float> (os.rg_curvature_threshold, "rg_curvature_threshold", kNonNegative);
@@ -304,46 +305,50 @@ forEachParameter (Params& p, Visitor& v)
   v.enumeration (p.pooling, 1, "pooling");
   v.enumeration (p.voting, 1, "voting");
   v.template field<std::uint64_t> (p.seed, "seed", kAny);
-  // Formats 1-2 predate whole-object motifs: their hierarchies are the paper's.
+  // Older model files predate whole-object motifs: read as the paper's hierarchies.
   v.template field<std::uint32_t> (p.whole_object_levels, "whole_object_levels", kNonNegative, 3, 0u);
-  // Format 4 is written for condensed models only.
+  // Written for condensed models only; older model files read as uncondensed.
   v.template field<std::uint32_t> (p.max_prototypes, "max_prototypes", kAny, 4, 0u);
   v.template field<double> (p.condense_radius, "condense_radius", kShare, 4, 0.0);
-  // Format 5 is written for models with normal scatter descriptions only.
+  // Written for models with normal scatter descriptions only; older model
+  // files read with the paper's descriptions (a weight of 0).
   v.template field<double> (p.scatter_weight, "scatter_weight", kShare, 5, 0.0);
-  // Format 6 is written for models with per-category size familiarity only.
+  // Written for models with per-category size familiarity only; older model
+  // files read without it.
   v.template field<std::uint8_t> (p.category_size_familiarity, "category_size_familiarity", kAny, 6, false);
-  // Format 7 is written for models with a point budget only.
+  // Written for models with a point budget only; older model files read without one.
   v.template field<std::uint32_t> (p.point_budget, "point_budget", kNonNegative, 7, 0u);
-  // Format 9 is written for models with shape distribution evidence only.
+  // Written for models with shape distribution evidence only; older model
+  // files read without it (a weight of 0).
   v.template field<double> (p.shape_distribution_weight, "shape_distribution_weight", kNonNegative, 9, 0.0);
   v.template field<std::uint32_t> (p.shape_distribution_samples, "shape_distribution_samples",
                                    Range{1.0, 1e6, false, false}, 9, defaults::kShapeDistributionSamples);
-  // Format 10 is written for models with a floor under the ensemble's scores only.
+  // Written for models with a floor under the ensemble's scores only; older
+  // model files read without one.
   v.template field<double> (p.shape_distribution_floor, "shape_distribution_floor", Range{0.0, 1.0, false, false}, 10,
                             0.0);
-  // Format 11 is written for models whose crease guard needs several flat
-  // border points; older models trusted any one.
+  // Written for models whose crease guard needs several flat border points;
+  // older model files read with any one.
   v.template field<std::uint32_t> (s.refinement.min_flat_border_points, "min_flat_border_points",
                                    Range{0.0, 1e6, false, false}, 11, 1u);
   v.template field<double> (s.refinement.min_flat_border_share, "min_flat_border_share", kRefinement, 11, 0.0);
-  // Format 12 is written for models with the refinement's face guard; older
-  // models had none (an alignment of 0).
+  // Written for models with the refinement's face guard; older model files
+  // read without one (an alignment of 0).
   v.template field<double> (s.refinement.min_face_alignment, "min_face_alignment", kRefinement, 12, 0.0);
   v.template field<std::uint32_t> (s.refinement.min_face_points, "min_face_points", Range{0.0, 1e6, false, false}, 12,
                                    defaults::kMinFacePoints);
   v.template field<double> (s.refinement.face_planarity, "face_planarity", kRefinement, 12, defaults::kFacePlanarity);
-  // Format 13 is written for models whose flatness follows the candidate's
-  // noise; older models used the absolute curvature threshold (a factor of 0).
+  // Written for models whose flatness follows the candidate's noise; older
+  // model files read with the absolute curvature threshold (a factor of 0).
   v.template field<double> (s.refinement.curvature_noise_factor, "curvature_noise_factor", kRefinement, 13, 0.0);
   v.template field<double> (s.refinement.curvature_noise_quantile, "curvature_noise_quantile", kRefinement, 13,
                             defaults::kCurvatureNoiseQuantile);
-  // Format 14 is written for models with a shape distribution familiarity
-  // bound; older models had none (a bound of 0).
+  // Written for models with a shape distribution familiarity bound; older
+  // model files read without one (a bound of 0).
   v.template field<double> (p.shape_distribution_bound, "shape_distribution_bound", Range{0.0, 1000.0, false, false},
                             14, 0.0);
-  // Format 15 is written for models that weigh the shape distribution of a
-  // single-segment object on its own; older models weighed every object alike.
+  // Written for models that weigh the shape distribution of a single-segment
+  // object on its own; older model files read with every object weighed alike.
   v.template field<double> (p.shape_distribution_single_segment_weight, "shape_distribution_single_segment_weight",
                             Range{0.0, 1000.0, false, false}, 15, 0.0);
 }
@@ -635,7 +640,7 @@ ShapeMotifModel::fromBytes (const std::string& bytes, std::string* error)
     ShapeDistributionModel shapes;
     if (version >= kShapeDistributionFormat)
       readSignatures (r, shapes);
-    // Format 1 models end here: no familiarity, nothing is rejected.
+    // The oldest model files end here: no familiarity, nothing is rejected.
     FamiliarityModel familiarity;
     ConfidenceCalibration calibration;
     if (version >= 2)

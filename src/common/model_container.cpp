@@ -14,8 +14,8 @@ namespace internal
 {
 namespace
 {
-// From format 3 on the checksum covers the version too, so that a damaged
-// version field cannot pass for an older format.
+// The checksum covers the version too (except in the oldest model files), so
+// that a damaged version field cannot pass for an older format.
 std::uint32_t
 containerChecksum (std::uint32_t version, const char* payload, std::size_t size)
 {
