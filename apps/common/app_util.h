@@ -42,7 +42,7 @@ checkOutputFolder (const char* app, const char* flag, const std::string& path);
 std::string
 asFlagMessage (const std::string& why);
 
-/// The values --rejection-quantile takes, "[0, max]" (FamiliarityModel::kMaxRejectionQuantile).
+/// The values --rejection-quantile takes, "[0, max]" (ShapeMotifModel::kMaxRejectionQuantile).
 std::string
 rejectionQuantileRange ();
 

@@ -22,13 +22,18 @@
 /// The template is a thin front door: the point type only matters for
 /// reading x, y, z (and the normals, when given). Everything else is the
 /// non-template ShapeMotifModel, so instantiating a new point type is cheap.
+///
+/// This header includes the classifier's other public headers, one per
+/// type: shape_motif_parameters.h (ShapeMotifParameters,
+/// validateParameters), shape_motif_timings.h (ShapeMotifTimings),
+/// object_description.h (ObjectDescription), shape_motif_result.h
+/// (ShapeMotifResult) and shape_motif_model.h (ShapeMotifModel).
 
-#include <pcl_shape_motif/export.h>
-#include <pcl_shape_motif/hierarchical_dictionary.h>
-#include <pcl_shape_motif/motif_ensemble.h>
-#include <pcl_shape_motif/object_graph.h>
-#include <pcl_shape_motif/object_segmentation.h>
-#include <pcl_shape_motif/segment_graph.h>
+#include <pcl_shape_motif/object_description.h>
+#include <pcl_shape_motif/shape_motif_model.h>
+#include <pcl_shape_motif/shape_motif_parameters.h>
+#include <pcl_shape_motif/shape_motif_result.h>
+#include <pcl_shape_motif/shape_motif_timings.h>
 
 #include <pcl/pcl_base.h>
 #include <pcl/point_cloud.h>
@@ -43,725 +48,6 @@ namespace pcl
 {
 namespace shape_motif
 {
-/// Every parameter of the pipeline. All of it is stored in the model file, so
-/// a loaded model describes queries exactly as its training objects were.
-struct ShapeMotifParameters
-{
-  /// Voxel grid leaf [m] applied to every candidate first; 0 disables it.
-  /// The segmentation and description defaults were measured at 5 mm.
-  float voxel_leaf = defaults::kVoxelLeaf;
-  /// Point budget after the voxel grid (0: none; needs voxel_leaf > 0). A
-  /// candidate the grid leaves with more points (a wall, a room corner) is
-  /// gridded again with the leaf grown by sqrt(points / point_budget) until it
-  /// fits: its cost stays that of the largest objects, its extents (and so
-  /// its size familiarity) are kept; the radii are not scaled. Objects of
-  /// the seven categories stay far below the default. 0 in models of
-  /// formats 1-6.
-  unsigned point_budget = defaults::kPointBudget;
-  /// Over-segmentation, contact radius, normals and Alg. 1 (radii in [m];
-  /// see ObjectSegmentationParameters).
-  ObjectSegmentationParameters segmentation;
-  /// Refine pre-computed segments (a label field) with Alg. 1 too; false:
-  /// the given segments are used as they are.
-  bool refine_given_segments = true;
-  /// FPFH radius [m] of the per-point descriptors, in (0, 0.2] and larger
-  /// than segmentation.normal_radius.
-  double fpfh_radius = defaults::kFpfhRadius;
-  /// Share w in [0, 1) of every segment description given to the segment's
-  /// normal scatter eigenvalues (addNormalScatter): the curvature of the
-  /// whole segment, which the 3 cm FPFH does not see on a large can. 0: the
-  /// paper's mean FPFH alone (models of formats 1-4). 0.6 measured (README,
-  /// "Synthetic to real").
-  double scatter_weight = defaults::kScatterWeight;
-  /// Size familiarity against the training objects of the category a
-  /// candidate is labelled too, not only against all of them: a wall piece
-  /// labelled plate but larger than every training plate is unfamiliar
-  /// (FamiliarityModel::sizeFamiliarity). false: all training objects only
-  /// (models of formats 1-5).
-  bool category_size_familiarity = true;
-  /// Paper-literal descriptions of segment unions (FPFH recomputed on the
-  /// merged cloud) instead of the O(33) sums. Much slower.
-  bool literal_unions = false;
-  /// Description levels of the dictionary (level f has 2^f words), in
-  /// 1..HierarchicalDictionary::kMaxLevels.
-  unsigned dictionary_levels = 7;
-  /// How a segment description gets its word at each level
-  /// (HierarchicalDictionary::setWordAssignment).
-  HierarchicalDictionary::WordAssignment word_assignment = HierarchicalDictionary::WordAssignment::NEAREST;
-  /// One motif hierarchy per description level listed here (not empty,
-  /// distinct, each in 1..dictionary_levels).
-  std::vector<unsigned> description_levels{1, 2, 3};
-  /// Deepest motif level m of every hierarchy (>= 1; MotifHierarchy::setMaxLevel).
-  unsigned max_motif_level = defaults::kMaxMotifLevel;
-  /// Occurrences kept per motif level K (>= 1; MotifHierarchy::setMaxOccurrencesPerLevel).
-  unsigned max_occurrences_per_level = defaults::kMaxOccurrencesPerLevel;
-  /// When two occurrences share a motif vertex (MotifHierarchy::setIdentity).
-  MotifIdentity identity = MotifIdentity::LABELED_GRAPH;
-  /// Whole-object motifs at motif levels 1..whole_object_levels (0: the
-  /// paper's hierarchy; more than max_motif_level: every level): a
-  /// candidate of n segments is compared with training objects that were n
-  /// segments (see MotifHierarchy::setWholeObjectLevels and the README).
-  unsigned whole_object_levels = defaults::kWholeObjectLevels;
-  /// Condensation of the prototypes per motif vertex and category: a
-  /// budget (0: none) and a radius in Jensen-Shannon distance (0: none);
-  /// both 0 keep every training description (the paper). See
-  /// MotifHierarchy::setMaxPrototypes.
-  unsigned max_prototypes = 0;
-  /// Condensation radius in Jensen-Shannon distance, in [0, 1) (0: none);
-  /// see max_prototypes and MotifHierarchy::setCondenseRadius.
-  double condense_radius = 0.0;
-  /// Kernel bandwidth of Eq. 1; 0.005 measured (the paper's 0.025 gives
-  /// 18.2 % instead of 4.9 % error on the default synthetic data, 4.8 % instead
-  /// of 0.8 % on mOSD boxes/cans): see MotifHierarchy::setSigma.
-  double sigma = defaults::kSigma;
-  /// How the alphas of several query occurrences activating one motif vertex
-  /// are combined (MotifHierarchy::setPooling).
-  ActivationPooling pooling = ActivationPooling::MAX;
-  /// How the hierarchies' gamma are fused into the label (MotifEnsemble::setVoting).
-  EnsembleVoting voting = EnsembleVoting::SUM;
-  /// Seed of the dictionary's k-means++.
-  std::uint64_t seed = 1;
-  /// Weight w of the shape distribution evidence (0: the paper's ensemble
-  /// alone). Every object also gets a whole-object shape distribution (PCL's
-  /// ESF of its voxel grid points); the ensemble's scores are multiplied by
-  /// exp(-w d_c / s), d_c the L1 distance to the nearest training object of
-  /// category c, s the training objects' median distance to their nearest
-  /// same-category neighbour (see ShapeDistributionModel). 0 in models of
-  /// formats 1-8.
-  double shape_distribution_weight = defaults::kShapeDistributionWeight;
-  /// Point triples sampled for a shape distribution (> 0; PCL's ESF samples
-  /// 20 000, which costs about 8 ms per object).
-  unsigned shape_distribution_samples = defaults::kShapeDistributionSamples;
-  /// Floor f of the ensemble's normalized scores before the shape
-  /// distribution weighs them, S_c -> (S_c + f) / (1 + C f) (C categories):
-  /// the hierarchies alone can favour one category over another at most
-  /// about 1/f : 1, so a clear shape distribution can overrule a confident
-  /// but wrong ensemble. In [0, 1]; 0 in models of formats 1-9.
-  double shape_distribution_floor = defaults::kShapeDistributionFloor;
-  /// Shape distribution familiarity bound b, in units of the scale s: a
-  /// candidate whose nearest training signature of the category it is
-  /// labelled lies farther than b s is less familiar (see
-  /// ShapeDistributionModel::familiarity), so a heap of clutter that the
-  /// part descriptions find familiar is still rejected. In [0, 1000]; 0: no
-  /// bound (models of formats 1-13, and models without shape distribution
-  /// evidence, which have no signatures).
-  double shape_distribution_bound = defaults::kShapeDistributionBound;
-  /// Weight of the shape distribution evidence, in place of
-  /// shape_distribution_weight, for an object refined into a single segment.
-  /// Its motif evidence is then one word at level 1, with no constellation
-  /// to tell, say, a small ball from a teddy's head, while its whole-object
-  /// shape distribution sees as much as that of any object. In [0, 1000];
-  /// 0: shape_distribution_weight for every object (models of formats 1-14).
-  double shape_distribution_single_segment_weight = defaults::kShapeDistributionSingleSegmentWeight;
-};
-
-/// \brief Checks every parameter against the values it may take (one list
-/// in the library drives this, the model file and the comparison of models).
-/// \param[in] params the parameters to check
-/// \param[out] why when given, what is wrong, naming the member, e.g.
-/// "scatter_weight must be in [0, 1)"
-/// \return true when ShapeMotifModel::setParameters accepts \a params
-PCL_SHAPE_MOTIF_EXPORT bool
-validateParameters (const ShapeMotifParameters& params, std::string* why = nullptr);
-
-/// Wall time of the stages for one object [ms].
-struct ShapeMotifTimings
-{
-  double downsample_ms = 0.0;   ///< finite-point filter + voxel grid
-  double segmentation_ms = 0.0; ///< normals + over-segmentation + graph
-  double refinement_ms = 0.0;   ///< Alg. 1
-  double description_ms = 0.0;  ///< per-point FPFH + per-segment sums
-  double words_ms = 0.0;        ///< dictionary assignment
-  double motif_ms = 0.0;        ///< propagation, stimuli and fusion
-  // Finer split of the above (cost breakdown of the benchmark).
-  double normals_ms = 0.0;           ///< part of segmentation_ms: normal estimation
-  double over_segmentation_ms = 0.0; ///< part of segmentation_ms: patches + segment graph
-  double fpfh_ms = 0.0;              ///< part of description_ms: the one per-point FPFH pass, including its
-                                     ///< radius search (done first and shared with normals and graphs)
-  double propagation_ms = 0.0;       ///< part of motif_ms: occurrences of the query (shared by all H)
-  double stimulus_ms = 0.0;          ///< part of motif_ms: word motif keys, Eq. 1 stimuli, Eqs. 2-3
-  double fusion_ms = 0.0;            ///< part of motif_ms: Eqs. 4-5 over the hierarchies
-  /// Shape distribution: the signature (front end) plus the nearest
-  /// training signatures (classification); not part of the stages above.
-  double shape_distribution_ms = 0.0;
-};
-
-/// One object candidate as the front end describes it.
-struct ObjectDescription
-{
-  /// The downsampled cloud the segments index, in the candidate's frame
-  /// (described in its sensor's frame: sensor_origin_ and
-  /// sensor_orientation_ of the input, where the normals face the sensor).
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;
-  /// Number of over-segmentation patches before Alg. 1.
-  std::size_t patches = 0;
-  /// Refined segments g^os.
-  SegmentGraph segments;
-  /// The symbolic graph g^o: adjacency, FPFH sums; words once assigned.
-  ObjectGraph graph;
-  /// Fingerprint of the dictionary whose words graph.words holds (0: none).
-  /// A model classifying an object described by another model (another
-  /// dictionary) re-assigns the words instead of trusting foreign ones.
-  std::uint64_t words_dictionary = 0;
-  /// PCA extents of \a cloud [m], largest first (the size the familiarity
-  /// check compares with the training objects').
-  Eigen::Vector3f extents = Eigen::Vector3f::Zero ();
-  /// 5-95 % spans of \a cloud along its principal axes [m], largest first:
-  /// the size, robust to stray points, the per-category size familiarity
-  /// compares with the training objects of a category.
-  Eigen::Vector3f central_extents = Eigen::Vector3f::Zero ();
-  /// Whole-object shape distribution of \a cloud (ESF, 640 bins summing to
-  /// 1), computed in the sensor's frame when the model's
-  /// shape_distribution_weight is > 0; empty otherwise or for a degenerate
-  /// cloud (the object is then classified by the ensemble alone).
-  std::vector<float> shape_distribution;
-  /// Stage timings [ms] of the front end; ShapeMotifModel::classify
-  /// (ObjectDescription&, ShapeMotifResult&) adds the classification stages.
-  ShapeMotifTimings timings;
-};
-
-/// What a model keeps about its own training objects to tell a candidate
-/// unlike all of them (stored in the model file, merged with it).
-struct PCL_SHAPE_MOTIF_EXPORT FamiliarityModel
-{
-  static constexpr std::size_t kBins = 1000; ///< Number of bins of histogram.
-  /// Histogram over [0, 1] (kBins bins) of the training objects'
-  /// leave-one-out description familiarity; empty for models that predate it.
-  std::vector<std::uint64_t> histogram;
-  /// Smallest and largest PCA extents of the training objects [m], per
-  /// axis (largest first); zero for models that predate it.
-  Eigen::Vector3f min_extents = Eigen::Vector3f::Zero ();
-  Eigen::Vector3f max_extents = Eigen::Vector3f::Zero (); ///< largest extents per axis [m] (see min_extents)
-  /// Smallest ratio of the second to the largest extent of the training
-  /// objects (how elongated they get); 0 for models that predate it.
-  float min_elongation = 0.f;
-  /// The range of one category's training objects' central extents
-  /// (ObjectDescription::central_extents).
-  struct CategoryExtents
-  {
-    std::uint64_t count = 0;                        ///< training objects the range comes from
-    Eigen::Vector3f min = Eigen::Vector3f::Zero (); ///< smallest central extents [m], largest first
-    Eigen::Vector3f max = Eigen::Vector3f::Zero (); ///< largest central extents [m], largest first
-
-    /// \brief Widens the range by \a n objects whose extents span [\a lo, \a hi].
-    /// \param[in] n number of objects (0: nothing changes)
-    /// \param[in] lo their smallest extents [m]
-    /// \param[in] hi their largest extents [m]
-    void
-    widen (std::uint64_t n, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi)
-    {
-      if (n == 0)
-        return;
-      min = count == 0 ? lo : Eigen::Vector3f (min.cwiseMin (lo));
-      max = count == 0 ? hi : Eigen::Vector3f (max.cwiseMax (hi));
-      count += n;
-    }
-    /// \brief Equal counts and ranges.
-    /// \param[in] o the other range
-    /// \return true if both are the same
-    bool
-    operator== (const CategoryExtents& o) const
-    {
-      return count == o.count && min == o.min && max == o.max;
-    }
-  };
-  /// Per category (index = label): the range of its training objects'
-  /// central extents; count 0 for a category without any. Empty for models
-  /// that predate it (formats 1-5).
-  std::vector<CategoryExtents> category_extents;
-  /// Fewest training objects of a category whose extents are compared: the
-  /// range of fewer says little about the category.
-  static constexpr std::uint64_t kMinCategoryObjects = 20;
-  /// Share of the training objects the learned threshold rejects.
-  double rejection_quantile = 0.04;
-  /// Largest rejection_quantile a model takes: rejecting more than half of
-  /// its own training objects is no threshold of the unfamiliar.
-  static constexpr double kMaxRejectionQuantile = 0.5;
-
-  /// \brief Whether a rejection_quantile may be set: in [0, kMaxRejectionQuantile]
-  /// (the one check of ShapeMotifModel::setRejectionQuantile, the model
-  /// reader and the apps).
-  /// \param[in] quantile the share to check
-  /// \return true when it is valid (NaN is not)
-  static bool
-  isValidRejectionQuantile (double quantile)
-  {
-    return quantile >= 0.0 && quantile <= kMaxRejectionQuantile;
-  }
-
-  /// \brief The learned threshold on ShapeMotifResult::familiarity.
-  /// \return the rejection_quantile of the histogram (lower edge of the bin
-  /// where it falls), in [0, 1]; 0 (reject nothing) without a histogram or
-  /// with a quantile of 0
-  double
-  threshold () const;
-  /// \brief Size familiarity of extents in [0, 1].
-  /// 1 inside [min / 2, 1.1 max] on every axis and no more elongated than
-  /// half the training objects' smallest second-to-largest extent ratio,
-  /// falling as exp(-x / 0.1) with x the largest log-ratio by which it lies
-  /// outside; 1 when nothing is known. With a \a label and central extents,
-  /// these must also lie within [min / 2, 1.2 max] of that category's
-  /// training objects' (category_extents), when
-  /// it had at least kMinCategoryObjects of them.
-  /// \param[in] extents PCA extents of the candidate [m], largest first
-  /// \param[in] label the category the candidate is labelled (-1: none)
-  /// \param[in] central_extents its 5-95 % spans [m], largest first (zero: none)
-  /// \return the size familiarity in [0, 1]
-  double
-  sizeFamiliarity (const Eigen::Vector3f& extents, int label = -1,
-                   const Eigen::Vector3f& central_extents = Eigen::Vector3f::Zero ()) const;
-  /// \brief Adds one training object.
-  /// \param[in] description_familiarity its leave-one-out description
-  /// familiarity (MotifEnsembleResult::description_familiarity), clamped to [0, 1]
-  /// \param[in] extents its PCA extents [m], largest first
-  /// \param[in] label its category (-1: none; the per-category extents stay as they are)
-  /// \param[in] central_extents its 5-95 % spans [m], largest first (zero: the
-  /// per-category extents stay as they are)
-  void
-  add (double description_familiarity, const Eigen::Vector3f& extents, int label = -1,
-       const Eigen::Vector3f& central_extents = Eigen::Vector3f::Zero ());
-  /// \brief Adds the training objects of another model (histograms summed,
-  /// extent ranges widened; the own rejection_quantile is kept).
-  /// \param[in] other the familiarity record of the other model
-  void
-  merge (const FamiliarityModel& other);
-  /// \brief Number of training objects recorded.
-  /// \return the sum of the histogram (0 for models that predate it)
-  std::uint64_t
-  count () const;
-};
-
-/// Calibration of the confidence: p_y = s_y^(1/T) / sum_y' s_y'^(1/T) over the
-/// normalized Eq. 4 scores s (T = 1: the paper's confidence). T is fitted at
-/// training time to the training objects' leave-one-out scores (least
-/// negative log-likelihood of the true category, scores floored at 1e-6).
-struct PCL_SHAPE_MOTIF_EXPORT ConfidenceCalibration
-{
-  double temperature = 1.0; ///< Temperature T (> 0); 1 gives the paper's confidence.
-  /// Training objects T was fitted on (0: not fitted).
-  std::uint64_t objects = 0;
-
-  /// \brief Calibrated probability of \a label given the scores.
-  /// \param[in] scores normalized Eq. 4 score per label (non-positive ones count 0)
-  /// \param[in] label index into \a scores
-  /// \return p_label in [0, 1]; 0 if \a label is out of range or its score is
-  /// not positive
-  double
-  probability (const std::vector<double>& scores, std::size_t label) const;
-  /// \brief Fits T to leave-one-out \a scores and true \a labels (a grid of 241
-  /// log-spaced values in [0.05, 5]); objects without a positive score are left out.
-  /// Without any usable object T = 1 and objects = 0.
-  /// \param[in] scores per training object, the normalized Eq. 4 score per label
-  /// \param[in] labels per training object, its true label (index into its scores)
-  void
-  fit (const std::vector<std::vector<double>>& scores, const std::vector<int>& labels);
-  /// \brief Combines the calibration of another shard (object-weighted mean of log T).
-  /// \param[in] other the calibration of the other shard (ignored if not fitted)
-  void
-  merge (const ConfidenceCalibration& other);
-};
-
-/// \brief Shape distribution evidence: the training objects' whole-object
-/// shape distributions per category, and the distance scale that makes the
-/// evidence's weight independent of the number of samples. Signatures are
-/// stored rounded to half precision (as the model file keeps them), so a
-/// model classifies the same before and after save and load.
-struct PCL_SHAPE_MOTIF_EXPORT ShapeDistributionModel
-{
-  /// Per category, the signatures of its training objects, rows of 640 bins.
-  std::vector<std::vector<float>> signatures;
-  /// Distance scale s: the median L1 distance of a training object to its
-  /// nearest other training object of its category (0: not fitted).
-  double scale = 0.0;
-  /// Training objects the scale was measured on (the weight when merging).
-  std::uint64_t scale_objects = 0;
-
-  /// \brief Number of stored signatures.
-  /// \return the signatures of all categories
-  std::size_t
-  count () const;
-  /// \brief Stores \a signature (rounded to half precision) for \a label.
-  /// \param[in] signature 640 bins
-  /// \param[in] label category index (>= 0; the category lists grow)
-  /// \return false (nothing stored) for a wrong size or a negative label
-  bool
-  add (const std::vector<float>& signature, int label);
-  /// \brief L1 distance of \a signature to the nearest stored signature of
-  /// every category (infinity for a category without one).
-  /// \param[in] signature 640 bins
-  /// \param[in] skip_category with \a skip_row, one stored signature to
-  /// leave out (-1: none)
-  /// \param[in] skip_row row of \a skip_category to leave out
-  /// \return one distance per category
-  std::vector<double>
-  nearestDistances (const std::vector<float>& signature, int skip_category = -1, std::size_t skip_row = 0) const;
-  /// \brief Floors \a scores at \a floor (S_c -> (S_c + floor) / (1 + C floor)
-  /// for C categories), multiplies them by exp(-weight (d_c - min d) / scale)
-  /// and normalizes them to sum 1. A category without a finite distance gets
-  /// the smallest factor of the others. Nothing changes when no distance is
-  /// finite, the scale is not positive or the scores are all 0.
-  /// \param[in,out] scores normalized ensemble scores per category
-  /// \param[in] distances nearestDistances of the object
-  /// \param[in] weight w >= 0
-  /// \param[in] floor in [0, 1]: the least score a category keeps before it
-  /// is weighed (0: the scores as they are)
-  void
-  weigh (std::vector<double>& scores, const std::vector<double>& distances, double weight, double floor = 0.0) const;
-  /// \brief Familiarity of a nearest distance \a distance under \a bound:
-  /// 1 up to bound x scale, exp(-x / 0.1) beyond it, x = log (distance /
-  /// (bound x scale)) (as FamiliarityModel::sizeFamiliarity treats extents).
-  /// \param[in] distance L1 distance to the nearest training signature of a category
-  /// \param[in] bound b >= 0 (0: no bound)
-  /// \return in [0, 1]; 1 when the bound or the scale is not positive or the
-  /// distance is not finite (the category has no training signature)
-  double
-  familiarity (double distance, double bound) const;
-  /// \brief Adds the other model's signatures; the scale becomes the
-  /// geometric mean of both, weighted by their scale_objects.
-  /// \param[in] other another model's shape distributions
-  void
-  merge (const ShapeDistributionModel& other);
-};
-
-/// Classification of one object candidate.
-/// With shape distribution evidence (ShapeMotifParameters::shape_distribution_weight
-/// > 0), scores and responses (inherited) are the ensemble's, floored
-/// (shape_distribution_floor), weighed by it and normalized
-/// (ShapeDistributionModel::weigh), and label, name and confidence follow
-/// them; hierarchies keep
-/// the motif hierarchies' own beta and gamma (Eqs. 2-3).
-struct PCL_SHAPE_MOTIF_EXPORT ShapeMotifResult : MotifEnsembleResult
-{
-  /// Number of refined segments of the candidate.
-  std::size_t segments = 0;
-  /// confidence (inherited) is the calibrated probability of the label
-  /// (ConfidenceCalibration); this is the paper's, the normalized Eq. 4 score.
-  double uncalibrated_confidence = 0.0;
-  /// Size familiarity (FamiliarityModel::sizeFamiliarity of the candidate's extents).
-  double size_familiarity = 1.0;
-  /// Shape distribution familiarity (ShapeDistributionModel::familiarity of
-  /// the distance to the nearest training signature of the label's category,
-  /// under ShapeMotifParameters::shape_distribution_bound); 1 without a bound.
-  double shape_distribution_familiarity = 1.0;
-  /// Familiarity in [0, 1]: description_familiarity x size_familiarity x
-  /// shape_distribution_familiarity.
-  double familiarity = 0.0;
-  /// The candidate's familiarity is below the model's threshold: label -1,
-  /// name "unknown", confidence 0; scores and responses are still reported
-  /// and \a rejected_name says which category they favour (empty when the
-  /// candidate activated nothing at all).
-  bool rejected = false;
-  std::string rejected_name; ///< category the scores favour when rejected (else empty)
-  ShapeMotifTimings timings; ///< description of the candidate plus classification stages [ms]
-};
-
-/// Non-template core: parameters, dictionary, ensemble, persistence.
-class PCL_SHAPE_MOTIF_EXPORT ShapeMotifModel
-{
-public:
-  using Ptr = std::shared_ptr<ShapeMotifModel>;            ///< Shared pointer to a model.
-  using ConstPtr = std::shared_ptr<const ShapeMotifModel>; ///< Shared pointer to a const model.
-
-  ShapeMotifModel () = default;
-  virtual ~ShapeMotifModel () = default;
-
-  /// \brief Pipeline parameters; they are fixed once trained (false then).
-  /// A trained model refuses any parameters that differ from its own.
-  /// \param[in] params the parameters (checked as validateParameters does)
-  /// \return true if set; false (PCL_ERROR naming the problem) if \a params
-  /// are invalid or differ from those of a trained model
-  bool
-  setParameters (const ShapeMotifParameters& params);
-  /// \brief The pipeline parameters.
-  /// \return the parameters set, or those of the loaded model
-  const ShapeMotifParameters&
-  getParameters () const
-  {
-    return params_;
-  }
-
-  /// \brief Threads for batch work (training, batch classification); 0 = OpenMP default.
-  /// Results do not depend on it.
-  /// \param[in] threads number of threads, 0 for the OpenMP default
-  void
-  setNumberOfThreads (unsigned threads)
-  {
-    threads_ = threads;
-  }
-  /// \brief Threads for batch work.
-  /// \return the number set with setNumberOfThreads (0 = OpenMP default)
-  unsigned
-  getNumberOfThreads () const
-  {
-    return threads_;
-  }
-
-  /// \brief Front end on one candidate: voxel grid, segmentation, refinement,
-  /// descriptions; words assigned too when the dictionary is trained.
-  /// Non-finite points are dropped first; at least 3 points must remain
-  /// after the voxel grid and at least one segment must be described.
-  /// \param[in] cloud the object candidate (plane removed)
-  /// \param[in] normals optional (null: computed), one per point of \a cloud
-  /// \param[in] segment_labels optional (null: over-segmentation) pre-computed
-  /// segment label per point of \a cloud (same size)
-  /// \param[out] out the description (reset first)
-  /// \return false (PCL_ERROR naming the problem) on bad input or when a
-  /// stage fails
-  bool
-  describe (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
-            const pcl::PointCloud<pcl::Normal>::ConstPtr& normals, const std::vector<std::uint32_t>* segment_labels,
-            ObjectDescription& out) const;
-
-  /// \brief Trains dictionary and ensemble on described objects (labels index
-  /// \a categories).
-  /// The dictionary is trained on every described segment of \a objects, then
-  /// the ensemble; finally the familiarity record and the confidence
-  /// calibration are learned from the training objects, each classified
-  /// leave one out. (Candidates that cannot be described are skipped by
-  /// ShapeMotifHierarchy::train, before this.)
-  /// \param[in,out] objects described training objects; their scatter weight
-  /// and words are set to this model's
-  /// \param[in] labels per object, an index into \a categories
-  /// \param[in] categories the category names
-  /// \return false (PCL_ERROR; dictionary and ensemble unchanged) on invalid
-  /// parameters, no or mismatched objects and labels, no categories, a label
-  /// that is not a category index, or when training a stage fails
-  bool
-  train (std::vector<ObjectDescription>& objects, const std::vector<int>& labels,
-         const std::vector<std::string>& categories);
-
-  /// \brief Trains the ensemble only, keeping the current dictionary (shards that
-  /// will be merged must share one dictionary).
-  /// \param[in,out] objects described training objects; their scatter weight
-  /// and words are set to this model's
-  /// \param[in] labels per object, an index into \a categories
-  /// \param[in] categories the category names
-  /// \return false (PCL_ERROR; ensemble unchanged) without a trained
-  /// dictionary, with no or mismatched objects and labels, or when training
-  /// the ensemble fails
-  bool
-  trainWithCurrentDictionary (std::vector<ObjectDescription>& objects, const std::vector<int>& labels,
-                              const std::vector<std::string>& categories);
-
-  /// \brief Incremental learning on a trained model: the dictionary stays fixed.
-  /// The object is added to the ensemble and to the familiarity record; the
-  /// confidence calibration is not refitted.
-  /// \param[in,out] object a described object; its words are assigned here
-  /// \param[in] label its category, an index into getCategoryNames()
-  /// \return false (PCL_ERROR) on an untrained model, an invalid label or an
-  /// object that cannot be used
-  bool
-  addTrainingInstance (ObjectDescription& object, int label);
-
-  /// \brief Merges a model trained on another shard with the same dictionary and
-  /// parameters. False (this model unchanged) with a reason otherwise.
-  /// Ensemble, familiarity record and confidence calibration are combined.
-  /// \param[in] other the trained model of the other shard
-  /// \param[out] error when given, the reason of a failure
-  /// \return false (PCL_ERROR, this model unchanged) if either model is
-  /// untrained or parameters, dictionaries or ensembles do not match
-  bool
-  merge (const ShapeMotifModel& other, std::string* error = nullptr);
-
-  /// \brief Copies the dictionary (and the pipeline parameters) of \a other; the
-  /// ensemble is cleared. For training shards that will be merged.
-  /// The familiarity record and the calibration are reset too (the
-  /// rejection quantile is kept).
-  /// \param[in] other a model with a trained dictionary
-  /// \return false (PCL_ERROR, this model unchanged) if \a other has no dictionary
-  bool
-  adoptDictionary (const ShapeMotifModel& other);
-
-  /// \brief Classifies a described object (words are assigned here). Const and
-  /// thread-safe.
-  /// \param[in,out] object a described object; gets this model's words (kept
-  /// for later calls) and, in its timings, the classification stages
-  /// \param[out] result label, calibrated confidence, familiarity and evidence
-  /// \return false (PCL_ERROR) on an untrained model or an object whose
-  /// words cannot be assigned or that the ensemble cannot classify
-  bool
-  classify (ObjectDescription& object, ShapeMotifResult& result) const;
-  /// \brief The same without touching \a object (its words are assigned on a copy
-  /// of the graph when they are not this model's); result.timings holds the
-  /// description timings of \a object plus the classification stages.
-  /// \param[in] object a described object
-  /// \param[out] result label, calibrated confidence, familiarity and evidence
-  /// \param[in] leave_out_label >= 0: \a object is a training object of that
-  /// label; its familiarity is computed as if it had not been trained on (and
-  /// the candidate is never rejected)
-  /// \return false (PCL_ERROR) on an untrained model or an object whose
-  /// words cannot be assigned or that the ensemble cannot classify
-  bool
-  classify (const ObjectDescription& object, ShapeMotifResult& result, int leave_out_label = -1) const;
-
-  /// \brief Whether the model can classify.
-  /// \return true when both the dictionary and the ensemble are trained
-  bool
-  isTrained () const
-  {
-    return dictionary_.isTrained () && ensemble_.isTrained ();
-  }
-
-  /// \brief The trained categories.
-  /// \return the category names; labels index this list
-  const std::vector<std::string>&
-  getCategoryNames () const
-  {
-    return ensemble_.getCategoryNames ();
-  }
-
-  /// \brief The hierarchical dictionary of the model.
-  /// \return the dictionary (untrained before training or loading)
-  const HierarchicalDictionary&
-  getDictionary () const
-  {
-    return dictionary_;
-  }
-
-  /// \brief The motif hierarchy ensemble of the model.
-  /// \return the ensemble (untrained before training or loading)
-  const MotifEnsemble&
-  getEnsemble () const
-  {
-    return ensemble_;
-  }
-
-  /// Rejection of unfamiliar candidates. The threshold is learned in
-  /// training (FamiliarityModel::threshold); setFamiliarityThreshold
-  /// overrides it for this object (0 rejects nothing; negative: back to the
-  /// learned one). Not stored.
-  /// \param[in] threshold familiarity threshold in [0, 1]; negative: use the
-  /// learned one
-  void
-  setFamiliarityThreshold (double threshold)
-  {
-    threshold_override_ = threshold;
-  }
-  /// \brief The familiarity threshold in effect.
-  /// \return the override of setFamiliarityThreshold when set (>= 0), else the
-  /// learned FamiliarityModel::threshold
-  double
-  getFamiliarityThreshold () const
-  {
-    return threshold_override_ >= 0.0 ? threshold_override_ : familiarity_.threshold ();
-  }
-  /// Share of the training objects the learned threshold rejects (default
-  /// 0.04, in [0, 0.5]); stored with the model. False if out of range.
-  /// Takes effect at once: the learned threshold is computed from it.
-  /// \param[in] quantile share of the training objects to reject, in [0, 0.5]
-  /// \return false (PCL_ERROR, unchanged) if \a quantile is out of range
-  bool
-  setRejectionQuantile (double quantile);
-  /// \brief What the model keeps about its training objects for rejection.
-  /// \return the familiarity record
-  const FamiliarityModel&
-  getFamiliarityModel () const
-  {
-    return familiarity_;
-  }
-  /// \brief The calibration of the confidence.
-  /// \return the confidence calibration (T = 1 when not fitted)
-  const ConfidenceCalibration&
-  getConfidenceCalibration () const
-  {
-    return calibration_;
-  }
-  /// \brief The training objects' shape distributions (empty when the
-  /// shape distribution weight is 0).
-  /// \return the shape distribution evidence
-  const ShapeDistributionModel&
-  getShapeDistributionModel () const
-  {
-    return shape_distribution_;
-  }
-
-  /// Single-file persistence (magic, format version, CRC-32). save() writes a
-  /// temporary file and renames it, so a failed save never destroys an
-  /// existing model. load() leaves the model unchanged on failure.
-  /// \param[in] path the model file to write
-  /// \param[out] error when given, the reason of a failure
-  /// \return false if the model is untrained or the file cannot be written
-  bool
-  save (const std::string& path, std::string* error = nullptr) const;
-  /// \brief Loads a model file written by save(); unchanged on failure.
-  /// \param[in] path the model file to read
-  /// \param[out] error when given, the reason of a failure (naming \a path)
-  /// \return false if the file cannot be read or is not a valid model
-  bool
-  load (const std::string& path, std::string* error = nullptr);
-
-  /// \brief The model file image (what save() writes) and its inverse.
-  /// \return the bytes of the model file
-  std::string
-  toBytes () const;
-  /// Parameters, dictionary, motif hierarchies and the training objects'
-  /// shape distributions serialized, without the familiarity record, the
-  /// calibration and the shape distributions' scale: what merge and
-  /// incremental learning reproduce exactly. (The familiarity record differs:
-  /// a shard's objects are left out of their shard's model, not of the
-  /// union's, so after a merge they look less familiar than after training on
-  /// the union -- the learned threshold is then lower, i.e. rejects less.
-  /// Counts and extents are the same. The scale of merged shards is their
-  /// scales' weighted geometric mean, see ShapeDistributionModel::merge.)
-  /// \return the serialized parameters, dictionary, motif hierarchies and shape distributions
-  std::string
-  learnedBytes () const;
-  /// \brief Replaces the model by the one in \a bytes (a model file image as
-  /// written by toBytes()); unchanged on failure.
-  /// \param[in] bytes the model file image
-  /// \param[out] error when given, the reason of a failure (damaged,
-  /// truncated or unsupported data, invalid parameters)
-  /// \return false if \a bytes is not a valid model
-  bool
-  fromBytes (const std::string& bytes, std::string* error = nullptr);
-
-protected:
-  /// \brief Assigns the words of \a objects with the current dictionary, trains
-  /// a new ensemble on them and learns familiarity and calibration; the
-  /// ensemble is replaced only on success.
-  /// \param[in,out] objects described training objects; their scatter weight
-  /// and words are set to this model's
-  /// \param[in] labels per object, an index into \a categories
-  /// \param[in] categories the category names
-  /// \return false (PCL_ERROR) if words cannot be assigned or ensemble
-  /// training fails
-  bool
-  trainEnsemble (std::vector<ObjectDescription>& objects, const std::vector<int>& labels,
-                 const std::vector<std::string>& categories);
-  /// \brief Sets the ensemble parameters (levels, motif structure, kernel,
-  /// pooling, voting, support unit, threads) from params_.
-  /// \param[in,out] ensemble the untrained ensemble to configure
-  void
-  configureEnsemble (MotifEnsemble& ensemble) const;
-
-  /// Recomputes dictionary_id_ after dictionary_ changed.
-  void
-  updateDictionaryId ();
-  /// \brief Whether \a object's words can be used as they are.
-  /// \param[in] object a described object
-  /// \return true when \a object's words were assigned by this model's dictionary to
-  /// descriptions of this model's scatter weight
-  bool
-  hasOurWords (const ObjectDescription& object) const;
-
-  ShapeMotifParameters params_;       ///< pipeline parameters (stored in the model)
-  unsigned threads_ = 0;              ///< threads for batch work (0: OpenMP default)
-  HierarchicalDictionary dictionary_; ///< hierarchical dictionary of segment descriptions
-  /// FNV-1a fingerprint of the serialized dictionary (0: untrained).
-  std::uint64_t dictionary_id_ = 0;
-  MotifEnsemble ensemble_;                    ///< one motif hierarchy per description level
-  FamiliarityModel familiarity_;              ///< training objects' familiarity and extents
-  ConfidenceCalibration calibration_;         ///< temperature of the confidence
-  ShapeDistributionModel shape_distribution_; ///< training objects' shape distributions
-  double threshold_override_ = -1.0;          ///< familiarity threshold override (negative: none)
-
-private:
-  /// Familiarity record and confidence calibration from the training
-  /// objects, each classified leave one out (after the ensemble is trained).
-  void
-  learnFromTrainingObjects (const std::vector<ObjectDescription>& objects, const std::vector<int>& labels);
-};
-
 /** \brief PCL front door of the classifier for point type \a PointT.
  *
  * Input: setInputCloud (one object candidate, plane removed), optional
@@ -776,6 +62,7 @@ public:
   using Ptr = std::shared_ptr<ShapeMotifHierarchy<PointT>>;            ///< Shared pointer.
   using ConstPtr = std::shared_ptr<const ShapeMotifHierarchy<PointT>>; ///< Shared pointer to const.
   using PointCloud = pcl::PointCloud<PointT>;                          ///< Input cloud type.
+  using PointCloudPtr = typename PointCloud::Ptr;                      ///< Pointer to an input cloud.
   using PointCloudConstPtr = typename PointCloud::ConstPtr;            ///< Pointer to a const input cloud.
   using NormalCloudConstPtr = pcl::PointCloud<pcl::Normal>::ConstPtr;  ///< Pointer to const normals.
   using SegmentLabels = std::vector<std::uint32_t>;                    ///< One segment label per point.
@@ -803,10 +90,13 @@ public:
   /// Uses the indices of setIndices when given, and the input normals and
   /// segments when set.
   /// \param[out] result label, calibrated confidence, familiarity and evidence
+  /// \param[out] error when given and classifying fails, the problem as one
+  /// sentence (what PCL_ERROR prints, without its prefix; see
+  /// ShapeMotifModel::describe)
   /// \return false on an untrained model, no input cloud, normals, segments
   /// or indices that do not fit the cloud, or when a stage fails
   bool
-  classify (ShapeMotifResult& result);
+  classify (ShapeMotifResult& result, std::string* error = nullptr);
 
   /// \brief Const, thread-safe: classifies \a cloud (all its points).
   /// \param[in] cloud the object candidate (plane removed)
@@ -814,11 +104,14 @@ public:
   /// \param[in] normals optional, one per point of \a cloud (null: computed)
   /// \param[in] segment_labels optional pre-computed segment label per point
   /// (null: over-segmentation)
+  /// \param[out] error when given and classifying fails, the problem as one
+  /// sentence (what PCL_ERROR prints, without its prefix; see
+  /// ShapeMotifModel::describe)
   /// \return false (PCL_ERROR) on an untrained model, bad input or when a
   /// stage fails
   bool
   classify (const PointCloudConstPtr& cloud, ShapeMotifResult& result, const NormalCloudConstPtr& normals = nullptr,
-            const SegmentLabelsConstPtr& segment_labels = nullptr) const;
+            const SegmentLabelsConstPtr& segment_labels = nullptr, std::string* error = nullptr) const;
   using ShapeMotifModel::classify;
 
   /// \brief Describes \a cloud (front end only; words assigned if trained).
@@ -827,23 +120,40 @@ public:
   /// \param[in] normals optional, one per point of \a cloud (null: computed)
   /// \param[in] segment_labels optional pre-computed segment label per point
   /// (null: over-segmentation)
+  /// \param[out] error when given and describing fails, the problem as one
+  /// sentence (see ShapeMotifModel::describe)
   /// \return false (PCL_ERROR) on a null cloud, bad input or when a stage fails
   bool
   describe (const PointCloudConstPtr& cloud, ObjectDescription& out, const NormalCloudConstPtr& normals = nullptr,
-            const SegmentLabelsConstPtr& segment_labels = nullptr) const;
+            const SegmentLabelsConstPtr& segment_labels = nullptr, std::string* error = nullptr) const;
   using ShapeMotifModel::describe;
 
   /// \brief Trains on labeled candidates (labels index \a categories), in parallel
   /// over objects; the model does not depend on the thread count.
   /// Candidates that cannot be described are skipped with a PCL_WARN.
+  /// The model stores the categories sorted by name, the labels remapped
+  /// (see ShapeMotifModel::train): it does not depend on the order of
+  /// \a categories.
   /// \param[in] clouds the training candidates
   /// \param[in] labels per candidate, an index into \a categories
-  /// \param[in] categories the category names
+  /// \param[in] categories the category names (distinct), in any order
   /// \return false (PCL_ERROR) if clouds and labels are empty or differ in
   /// size, no candidate could be described, or ShapeMotifModel::train fails
   bool
   train (const std::vector<PointCloudConstPtr>& clouds, const std::vector<int>& labels,
          const std::vector<std::string>& categories);
+  /// \brief The same for clouds held by non-const pointers (the model is the
+  /// same as with the clouds as const pointers).
+  /// \param[in] clouds the training candidates
+  /// \param[in] labels per candidate, an index into \a categories
+  /// \param[in] categories the category names (distinct), in any order
+  /// \return false (PCL_ERROR) as the overload taking const pointers
+  bool
+  train (const std::vector<PointCloudPtr>& clouds, const std::vector<int>& labels,
+         const std::vector<std::string>& categories)
+  {
+    return train (std::vector<PointCloudConstPtr> (clouds.begin (), clouds.end ()), labels, categories);
+  }
   using ShapeMotifModel::train;
 
   /// \brief Incremental learning of one more labeled candidate.
@@ -864,6 +174,15 @@ public:
   }
 
 protected:
+  /// \brief ShapeMotifModel::classify of a described candidate, with a
+  /// sentence on failure.
+  /// \param[in,out] object the described candidate
+  /// \param[out] result label, calibrated confidence, familiarity and evidence
+  /// \param[out] error when given and classifying fails, the problem as one sentence
+  /// \return false (PCL_ERROR) when the model cannot classify \a object
+  bool
+  classifyDescribed (ObjectDescription& object, ShapeMotifResult& result, std::string* error) const;
+
   using pcl::PCLBase<PointT>::input_;
   using pcl::PCLBase<PointT>::indices_;
 

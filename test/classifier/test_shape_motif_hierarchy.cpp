@@ -2,6 +2,7 @@
 // and load, determinism, shards and merge, incremental learning, bad input.
 #include <gtest/gtest.h>
 
+#include "classifier/learned_state.h"
 #include "common/model_container.h"
 #include "common/test_shapes.h"
 
@@ -44,16 +45,17 @@ makeData (unsigned per_category, unsigned seed)
   for (unsigned i = 0; i < per_category; ++i)
   {
     d.clouds.push_back (makeBox (rng));
-    d.labels.push_back (0);
-    d.clouds.push_back (makeBall (rng));
     d.labels.push_back (1);
+    d.clouds.push_back (makeBall (rng));
+    d.labels.push_back (0);
     d.clouds.push_back (makeCan (rng));
     d.labels.push_back (2);
   }
   return d;
 }
 
-const std::vector<std::string> kCategories{"box", "ball", "can"};
+// Sorted by name, as a trained model stores them: labels index both.
+const std::vector<std::string> kCategories{"ball", "box", "can"};
 
 /// Each of \a values, set by \a set on a copy of \a p, is refused by
 /// validateParameters with a message naming \a member.
@@ -290,7 +292,7 @@ TEST_F (ShapeMotifHierarchyTest, TrainingIsDeterministicWhateverTheThreadCount)
   ShapeMotifHierarchy<pcl::PointXYZ> one;
   one.setNumberOfThreads (1);
   ASSERT_TRUE (one.setParameters (model_->getParameters ()));
-  ASSERT_TRUE (one.setRejectionQuantile (model_->getFamiliarityModel ().rejection_quantile));
+  ASSERT_TRUE (one.setRejectionQuantile (getFamiliarityModel (*model_).rejection_quantile));
   ASSERT_TRUE (one.train (train_->clouds, train_->labels, kCategories));
   EXPECT_TRUE (one.toBytes () == model_->toBytes ()); // (bytes not printed)
   // Condensed prototypes too.
@@ -372,9 +374,9 @@ TEST_F (ShapeMotifHierarchyTest, ShardsWithSharedDictionaryMergeToUnion)
   EXPECT_EQ (shard_a.learnedBytes (), full.learnedBytes ());
   // The familiarity record: same objects and extents; each shard's objects
   // were left out of their shard only, so the thresholds may differ.
-  EXPECT_EQ (shard_a.getFamiliarityModel ().count (), full.getFamiliarityModel ().count ());
-  EXPECT_EQ (shard_a.getFamiliarityModel ().max_extents, full.getFamiliarityModel ().max_extents);
-  EXPECT_EQ (shard_a.getFamiliarityModel ().min_extents, full.getFamiliarityModel ().min_extents);
+  EXPECT_EQ (getFamiliarityModel (shard_a).count (), getFamiliarityModel (full).count ());
+  EXPECT_EQ (getFamiliarityModel (shard_a).max_extents, getFamiliarityModel (full).max_extents);
+  EXPECT_EQ (getFamiliarityModel (shard_a).min_extents, getFamiliarityModel (full).min_extents);
   shard_a.setFamiliarityThreshold (0.0);
   full.setFamiliarityThreshold (0.0);
   for (std::size_t i = 0; i < test_->clouds.size (); ++i)
@@ -391,8 +393,8 @@ TEST_F (ShapeMotifHierarchyTest, ShardsWithSharedDictionaryMergeToUnion)
       for (std::size_t y = 0; y < r1.hierarchies[h].gamma.size (); ++y)
         EXPECT_NEAR (r1.hierarchies[h].gamma[y], r2.hierarchies[h].gamma[y], 1e-12);
   }
-  const auto& sa = shard_a.getShapeDistributionModel ();
-  EXPECT_EQ (sa.scale_objects, full.getShapeDistributionModel ().scale_objects);
+  const auto& sa = getShapeDistributionModel (shard_a);
+  EXPECT_EQ (sa.scale_objects, getShapeDistributionModel (full).scale_objects);
   EXPECT_GT (sa.scale, 0.0);
   // Incremental: A, then B's objects one by one, equals the union.
   ShapeMotifHierarchy<pcl::PointXYZ> inc;
@@ -402,7 +404,7 @@ TEST_F (ShapeMotifHierarchyTest, ShardsWithSharedDictionaryMergeToUnion)
   for (std::size_t i = 0; i < b.clouds.size (); ++i)
     ASSERT_TRUE (inc.addTrainingInstance (b.clouds[i], b.labels[i]));
   EXPECT_EQ (inc.learnedBytes (), full.learnedBytes ());
-  EXPECT_EQ (inc.getFamiliarityModel ().count (), full.getFamiliarityModel ().count ());
+  EXPECT_EQ (getFamiliarityModel (inc).count (), getFamiliarityModel (full).count ());
   inc.setFamiliarityThreshold (0.0);
   for (std::size_t i = 0; i < test_->clouds.size (); ++i)
   {
@@ -433,7 +435,7 @@ TEST_F (ShapeMotifHierarchyTest, UnknownCandidatesAreRejectedKnownOnesAccepted)
   const double threshold = model_->getFamiliarityThreshold ();
   EXPECT_GT (threshold, 0.0);
   EXPECT_LT (threshold, 1.0);
-  EXPECT_EQ (model_->getFamiliarityModel ().count (), train_->clouds.size ());
+  EXPECT_EQ (getFamiliarityModel (*model_).count (), train_->clouds.size ());
   // Held-out objects of the trained categories: the correctly labelled ones stay accepted.
   int correct = 0, kept = 0;
   for (std::size_t i = 0; i < test_->clouds.size (); ++i)
@@ -483,8 +485,8 @@ TEST_F (ShapeMotifHierarchyTest, FamiliarityThresholdIsStoredAndOverridable)
   ShapeMotifHierarchy<pcl::PointXYZ> loaded;
   ASSERT_TRUE (loaded.load (path));
   EXPECT_EQ (loaded.getFamiliarityThreshold (), model_->getFamiliarityThreshold ());
-  EXPECT_EQ (loaded.getFamiliarityModel ().histogram, model_->getFamiliarityModel ().histogram);
-  EXPECT_EQ (loaded.getFamiliarityModel ().max_extents, model_->getFamiliarityModel ().max_extents);
+  EXPECT_EQ (getFamiliarityModel (loaded).histogram, getFamiliarityModel (*model_).histogram);
+  EXPECT_EQ (getFamiliarityModel (loaded).max_extents, getFamiliarityModel (*model_).max_extents);
   Cloud::Ptr blob (new Cloud);
   ASSERT_TRUE (SyntheticScanGenerator ().generateUnknown (UnknownKind::ROOM_CORNER, 0, *blob));
   ShapeMotifResult r;
@@ -506,7 +508,7 @@ TEST_F (ShapeMotifHierarchyTest, FamiliarityThresholdIsStoredAndOverridable)
   EXPECT_GE (strict.getFamiliarityThreshold (), model_->getFamiliarityThreshold ());
   ShapeMotifModel reread;
   ASSERT_TRUE (reread.fromBytes (strict.toBytes ()));
-  EXPECT_EQ (reread.getFamiliarityModel ().rejection_quantile, 0.5);
+  EXPECT_EQ (getFamiliarityModel (reread).rejection_quantile, 0.5);
   // A format-1 model (no familiarity record) loads and rejects nothing.
   ShapeMotifModel old;
   std::string err;
@@ -514,7 +516,7 @@ TEST_F (ShapeMotifHierarchyTest, FamiliarityThresholdIsStoredAndOverridable)
       old.load (std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/tiny_model_format1.smh", &err))
       << err;
   EXPECT_EQ (old.getFamiliarityThreshold (), 0.0);
-  EXPECT_EQ (old.getFamiliarityModel ().count (), 0u);
+  EXPECT_EQ (getFamiliarityModel (old).count (), 0u);
   EXPECT_EQ (old.getParameters ().whole_object_levels, 0u);
   // A format-2 model (before whole-object motifs) loads as the paper's hierarchy.
   ShapeMotifModel two;
@@ -522,7 +524,7 @@ TEST_F (ShapeMotifHierarchyTest, FamiliarityThresholdIsStoredAndOverridable)
       two.load (std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/tiny_model_format2.smh", &err))
       << err;
   EXPECT_EQ (two.getParameters ().whole_object_levels, 0u);
-  EXPECT_GT (two.getFamiliarityModel ().count (), 0u);
+  EXPECT_GT (getFamiliarityModel (two).count (), 0u);
   // A condensed model keeps its radius, budget and bound through a file.
   ShapeMotifModel condensed;
   ASSERT_TRUE (condensed.load (
@@ -665,20 +667,20 @@ TEST (FamiliarityModel, SizeOfTheLabelledCategory)
 
 TEST_F (ShapeMotifHierarchyTest, CategoryExtentsAreStoredAndOldFormatsGoWithout)
 {
-  const auto& fam = model_->getFamiliarityModel ();
+  const auto& fam = getFamiliarityModel (*model_);
   ASSERT_EQ (fam.category_extents.size (), kCategories.size ());
   for (const auto& e : fam.category_extents)
     EXPECT_GT (e.max[0], 0.f);
   EXPECT_TRUE (model_->getParameters ().category_size_familiarity);
   ShapeMotifModel reread;
   ASSERT_TRUE (reread.fromBytes (model_->toBytes ()));
-  EXPECT_EQ (reread.getFamiliarityModel ().category_extents, fam.category_extents);
+  EXPECT_EQ (getFamiliarityModel (reread).category_extents, fam.category_extents);
   std::string err;
   const std::string path = std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/tiny_model_format4.smh";
   ShapeMotifModel old;
   ASSERT_TRUE (old.load (path, &err)) << err;
   EXPECT_FALSE (old.getParameters ().category_size_familiarity);
-  EXPECT_TRUE (old.getFamiliarityModel ().category_extents.empty ());
+  EXPECT_TRUE (getFamiliarityModel (old).category_extents.empty ());
   // Format 5 (normal scatter, before per-category sizes) loads and writes its own bytes.
   const std::string path5 =
       std::string (PCL_SHAPE_MOTIF_TEST_DATA_DIR) + "/../fuzz/corpus/model/tiny_model_format5.smh";
@@ -746,7 +748,7 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionsAreFormat10AndWeighTheEnsembl
   const ShapeMotifParameters p = model_->getParameters ();
   ASSERT_GT (p.shape_distribution_weight, 0.0);
   ASSERT_GT (p.shape_distribution_floor, 0.0);
-  const ShapeDistributionModel& sd = model_->getShapeDistributionModel ();
+  const ShapeDistributionModel& sd = getShapeDistributionModel (*model_);
   EXPECT_EQ (sd.count (), train_->clouds.size ()); // one per training object
   EXPECT_GT (sd.scale, 0.0);
   EXPECT_EQ (sd.scale_objects, train_->clouds.size ());
@@ -769,10 +771,10 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionsAreFormat10AndWeighTheEnsembl
   EXPECT_EQ (ten.getParameters ().shape_distribution_floor, defaults::kShapeDistributionFloor);
   EXPECT_EQ (nine.getParameters ().shape_distribution_floor, 0.0);
   EXPECT_GT (nine.getParameters ().shape_distribution_weight, 0.0);
-  EXPECT_EQ (ten.getShapeDistributionModel ().count (), 2u);
-  EXPECT_EQ (nine.getShapeDistributionModel ().count (), 2u);
+  EXPECT_EQ (getShapeDistributionModel (ten).count (), 2u);
+  EXPECT_EQ (getShapeDistributionModel (nine).count (), 2u);
   EXPECT_EQ (eight.getParameters ().shape_distribution_weight, 0.0);
-  EXPECT_EQ (eight.getShapeDistributionModel ().count (), 0u);
+  EXPECT_EQ (getShapeDistributionModel (eight).count (), 0u);
   // A format-9 model (its payload found by the fuzzer) whose shape
   // distribution category count is corrupt fails with an error instead of
   // allocating for it.
@@ -790,9 +792,9 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionsAreFormat10AndWeighTheEnsembl
   ShapeMotifHierarchy<pcl::PointXYZ> plain;
   plain.setNumberOfThreads (2);
   ASSERT_TRUE (plain.setParameters (q));
-  ASSERT_TRUE (plain.setRejectionQuantile (model_->getFamiliarityModel ().rejection_quantile));
+  ASSERT_TRUE (plain.setRejectionQuantile (getFamiliarityModel (*model_).rejection_quantile));
   ASSERT_TRUE (plain.train (train_->clouds, train_->labels, kCategories));
-  EXPECT_EQ (plain.getShapeDistributionModel ().count (), 0u);
+  EXPECT_EQ (getShapeDistributionModel (plain).count (), 0u);
   // Nothing rejected here: the scores are what is compared.
   ShapeMotifHierarchy<pcl::PointXYZ> weighed;
   ASSERT_TRUE (weighed.fromBytes (model_->toBytes ()));
@@ -1012,7 +1014,7 @@ TEST_F (ShapeMotifHierarchyTest, ShapeDistributionBoundIsFormat14AndRejectsAnUnf
   // follows the distance to the nearest training signature of the label's
   // category. The same parts with a whole shape no training object has are
   // rejected, whatever their descriptions' familiarity.
-  const ShapeDistributionModel& sd = model_->getShapeDistributionModel ();
+  const ShapeDistributionModel& sd = getShapeDistributionModel (*model_);
   int accepted = 0;
   for (std::size_t i = 0; i < test_->clouds.size (); ++i)
   {
@@ -1264,6 +1266,154 @@ TEST (ShapeMotifHierarchyBadInput, UntrainedEmptyNaNAndMismatches)
   EXPECT_FALSE (m.isTrained ());
 }
 
+TEST_F (ShapeMotifHierarchyTest, TrainTakesCloudsAsPtrOrConstPtrAlike)
+{
+  std::vector<Cloud::Ptr> clouds;
+  for (const auto& c : train_->clouds)
+    clouds.push_back (std::make_shared<Cloud> (*c));
+  ShapeMotifHierarchy<pcl::PointXYZ> m;
+  m.setNumberOfThreads (2);
+  ASSERT_TRUE (m.setRejectionQuantile (0.1));
+  ASSERT_TRUE (m.setParameters (model_->getParameters ()));
+  ASSERT_TRUE (m.train (clouds, train_->labels, kCategories));
+  EXPECT_EQ (m.toBytes (), model_->toBytes ()); // model_ was trained on the same clouds as ConstPtr
+}
+
+TEST_F (ShapeMotifHierarchyTest, CategoryOrderOfTheCallerDoesNotChangeTheModel)
+{
+  // The suite's categories listed in another order, each label remapped to
+  // its name's index in that list.
+  const std::vector<std::string> reordered{"can", "box", "ball"};
+  ASSERT_NE (reordered, kCategories);
+  std::vector<int> labels;
+  for (const int y : train_->labels)
+    labels.push_back (
+        static_cast<int> (std::find (reordered.begin (), reordered.end (), kCategories[static_cast<std::size_t> (y)]) -
+                          reordered.begin ()));
+  ShapeMotifHierarchy<pcl::PointXYZ> m;
+  m.setNumberOfThreads (2);
+  ASSERT_TRUE (m.setRejectionQuantile (0.1));
+  ASSERT_TRUE (m.setParameters (model_->getParameters ()));
+  ASSERT_TRUE (m.train (train_->clouds, labels, reordered));
+  EXPECT_EQ (m.getCategoryNames (), (std::vector<std::string>{"ball", "box", "can"}));
+  EXPECT_EQ (model_->getCategoryNames (), m.getCategoryNames ());
+  EXPECT_EQ (m.toBytes (), model_->toBytes ());
+
+  // Keeping a dictionary, as shards do: the same.
+  std::vector<ObjectDescription> first, second;
+  for (const auto& c : train_->clouds)
+  {
+    first.emplace_back ();
+    ASSERT_TRUE (model_->describe (c, first.back ()));
+  }
+  second = first;
+  ShapeMotifHierarchy<pcl::PointXYZ> a, b;
+  ASSERT_TRUE (a.adoptDictionary (*model_));
+  ASSERT_TRUE (b.adoptDictionary (*model_));
+  ASSERT_TRUE (a.trainWithCurrentDictionary (first, train_->labels, kCategories));
+  ASSERT_TRUE (b.trainWithCurrentDictionary (second, labels, reordered));
+  EXPECT_EQ (a.getCategoryNames (), m.getCategoryNames ());
+  EXPECT_EQ (a.toBytes (), b.toBytes ());
+}
+
+TEST (ShapeMotifHierarchyBadInput, ErrorsSayWhichProblemAndHowMany)
+{
+  ShapeMotifHierarchy<pcl::PointXYZ> m;
+  ObjectDescription d;
+  std::string err;
+
+  EXPECT_FALSE (m.describe (std::make_shared<Cloud> (), d, nullptr, nullptr, &err));
+  EXPECT_EQ (err, "The object candidate is empty (0 points).");
+
+  auto nan = std::make_shared<Cloud> ();
+  for (int i = 0; i < 100; ++i)
+    nan->push_back (pcl::PointXYZ (NAN, NAN, NAN));
+  nan->push_back (pcl::PointXYZ (0, std::numeric_limits<float>::infinity (), 1));
+  EXPECT_FALSE (m.describe (nan, d, nullptr, nullptr, &err));
+  EXPECT_EQ (err, "The object candidate has no point with a finite position (101 points, all NaN or infinite).");
+
+  auto two = std::make_shared<Cloud> (*nan);
+  two->push_back (pcl::PointXYZ (0, 0, 1));
+  two->push_back (pcl::PointXYZ (0.01f, 0, 1));
+  EXPECT_FALSE (m.describe (two, d, nullptr, nullptr, &err));
+  EXPECT_EQ (err, "The object candidate has only 2 points with a finite position (of 103 points); at least 3 are "
+                  "needed.");
+
+  // Four points in one voxel: one point remains after the grid.
+  auto one_voxel = std::make_shared<Cloud> ();
+  for (int i = 0; i < 4; ++i)
+    one_voxel->push_back (pcl::PointXYZ (0.0021f, 0.0021f, 1.0021f));
+  EXPECT_FALSE (m.describe (one_voxel, d, nullptr, nullptr, &err));
+  EXPECT_EQ (err, "Only 1 point of the object candidate remains after the 0.0050 m voxel grid (of 4 points with a "
+                  "finite position); at least 3 are needed.");
+
+  // Points 10 cm apart: none has a neighbour within the normal radius.
+  auto sparse = std::make_shared<Cloud> ();
+  for (int i = 0; i < 20; ++i)
+    sparse->push_back (pcl::PointXYZ (0.1f * static_cast<float> (i), 0, 1));
+  EXPECT_FALSE (m.describe (sparse, d, nullptr, nullptr, &err));
+  EXPECT_EQ (err, "No point of the object candidate has a finite normal (20 points after the voxel grid, normal "
+                  "radius 0.0150 m).");
+
+  std::mt19937 rng (3);
+  const auto box = makeBox (rng);
+  auto normals = std::make_shared<pcl::PointCloud<pcl::Normal>> (5, 1);
+  EXPECT_FALSE (m.describe (box, d, normals, nullptr, &err));
+  EXPECT_EQ (err, "5 normals given for " + std::to_string (box->size ()) + " points.");
+
+  // The same box in millimetres: about 100 to 200 units across.
+  auto millimetres = std::make_shared<Cloud> (*box);
+  for (auto& p : *millimetres)
+    p.getVector3fMap () *= 1000.f;
+  EXPECT_FALSE (m.describe (millimetres, d, nullptr, nullptr, &err));
+  EXPECT_EQ (err.rfind ("The object candidate is ", 0), 0u) << err;
+  EXPECT_NE (err.find (" m across (its bounding box's largest side); pcl_shape_motif works in metres and object "
+                       "candidates are at most 10 m across -- is the cloud in millimetres?"),
+             std::string::npos)
+      << err;
+  EXPECT_FALSE (ShapeMotifModel::checkCandidateExtent (*millimetres));
+  EXPECT_TRUE (ShapeMotifModel::checkCandidateExtent (*box));
+  EXPECT_TRUE (m.describe (box, d, nullptr, nullptr, &err)); // a real candidate still describes
+  // Exactly at the bound is fine; a bit more is not.
+  auto line = std::make_shared<Cloud> ();
+  line->push_back (pcl::PointXYZ (0, 0, 1));
+  line->push_back (pcl::PointXYZ (ShapeMotifModel::kMaxCandidateExtent, 0, 1));
+  EXPECT_TRUE (ShapeMotifModel::checkCandidateExtent (*line));
+  line->push_back (pcl::PointXYZ (0, 0, 1.f + 1.05f * ShapeMotifModel::kMaxCandidateExtent));
+  EXPECT_FALSE (ShapeMotifModel::checkCandidateExtent (*line, &err));
+  EXPECT_EQ (err.rfind ("The object candidate is 10.5 m across", 0), 0u) << err;
+}
+
+TEST_F (ShapeMotifHierarchyTest, ClassifyGivesTheSameErrorsAsDescribe)
+{
+  std::mt19937 rng (4);
+  auto millimetres = makeBox (rng);
+  for (auto& p : *millimetres)
+    p.getVector3fMap () *= 1000.f;
+  ShapeMotifResult r;
+  std::string err, described;
+  ObjectDescription d;
+  EXPECT_FALSE (model_->describe (millimetres, d, nullptr, nullptr, &described));
+  EXPECT_FALSE (model_->classify (millimetres, r, nullptr, nullptr, &err));
+  EXPECT_EQ (err, described);
+  EXPECT_NE (err.find ("is the cloud in millimetres?"), std::string::npos) << err;
+  EXPECT_EQ (r.label, -1);
+
+  ShapeMotifHierarchy<pcl::PointXYZ> m;
+  ASSERT_TRUE (m.fromBytes (model_->toBytes ()));
+  m.setInputCloud (millimetres);
+  err.clear ();
+  EXPECT_FALSE (m.classify (r, &err));
+  EXPECT_EQ (err, described);
+  m.setInputCloud (std::make_shared<Cloud> ());
+  EXPECT_FALSE (m.classify (r, &err));
+  EXPECT_EQ (err, "The object candidate is empty (0 points).");
+
+  ShapeMotifHierarchy<pcl::PointXYZ> untrained;
+  EXPECT_FALSE (untrained.classify (millimetres, r, nullptr, nullptr, &err));
+  EXPECT_EQ (err, "The model is not trained (train or load one).");
+}
+
 TEST (ShapeMotifHierarchyFrontEnd, UndescribedSegmentsLeaveBothGraphsAlike)
 {
   // A lone point far from the object is a given segment of its own with no
@@ -1273,7 +1423,7 @@ TEST (ShapeMotifHierarchyFrontEnd, UndescribedSegmentsLeaveBothGraphsAlike)
   std::mt19937 rng (5);
   const auto box = makeBox (rng);
   auto with_lone = std::make_shared<Cloud> ();
-  with_lone->push_back (pcl::PointXYZ (10.f, 10.f, 10.f));
+  with_lone->push_back (pcl::PointXYZ (3.f, 3.f, 3.f));
   auto labels = std::make_shared<std::vector<std::uint32_t>> (1, 0u);
   auto plain_labels = std::make_shared<std::vector<std::uint32_t>> ();
   for (const auto& p : *box)
