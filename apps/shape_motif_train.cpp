@@ -264,9 +264,9 @@ loadAndDescribe (const Options& opt, const Classifier& model, TrainingSet& set)
     std::cerr << kApp << ": warning: " << w << "\n";
 
   std::vector<char> ok;
-  std::vector<std::string> problems;
+  std::vector<std::string> problems, reasons;
   auto described = describeDataset (model, set.dataset, opt.threads, ok, "describing", &problems,
-                                    load_options.min_points, opt.segments_from_label);
+                                    load_options.min_points, opt.segments_from_label, &reasons);
   for (std::size_t i = 0; i < described.size (); ++i)
   {
     if (!problems[i].empty ())
@@ -278,8 +278,8 @@ loadAndDescribe (const Options& opt, const Classifier& model, TrainingSet& set)
     }
     if (!ok[i])
     {
-      std::cerr << kApp << ": warning: '" << set.dataset.objects[i].path
-                << "': could not be described (too few valid points or normals); skipped\n";
+      std::cerr << kApp << ": warning: '" << set.dataset.objects[i].path << "': could not be described: " << reasons[i]
+                << " Skipped.\n";
       continue;
     }
     set.objects.push_back (std::move (described[i]));

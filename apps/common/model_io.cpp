@@ -55,13 +55,15 @@ parseLevels (const std::string& text, std::vector<unsigned>& levels)
 std::vector<pcl::shape_motif::ObjectDescription>
 describeDataset (const Classifier& model, const pcl::shape_motif::Dataset& dataset, unsigned threads,
                  std::vector<char>& ok, const char* label, std::vector<std::string>* problems, std::size_t min_points,
-                 bool segments_from_label)
+                 bool segments_from_label, std::vector<std::string>* reasons)
 {
   const int n = static_cast<int> (dataset.objects.size ());
   std::vector<pcl::shape_motif::ObjectDescription> out (dataset.objects.size ());
   ok.assign (dataset.objects.size (), 0);
   if (problems)
     problems->assign (dataset.objects.size (), std::string ());
+  if (reasons)
+    reasons->assign (dataset.objects.size (), std::string ());
   ProgressBar bar (label);
   std::size_t done = 0;
   const int nthreads = threads > 0 ? static_cast<int> (threads) : 0;
@@ -99,7 +101,7 @@ describeDataset (const Classifier& model, const pcl::shape_motif::Dataset& datas
       std::shared_ptr<const std::vector<std::uint32_t>> labels;
       if (!point_labels->empty ())
         labels = std::make_shared<const std::vector<std::uint32_t>> (*point_labels);
-      ok[k] = model.describe (cloud, out[k], nullptr, labels);
+      ok[k] = model.describe (cloud, out[k], nullptr, labels, reasons ? &(*reasons)[k] : nullptr);
       if (streamed)
       {
         out[k].cloud.reset ();

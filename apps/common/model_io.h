@@ -63,11 +63,14 @@ parseLevels (const std::string& text, std::vector<unsigned>& levels);
 /// released once described (the graph and extents are what training needs):
 /// memory then follows the descriptions, not the point clouds. A file that
 /// cannot be loaded, or has fewer than \a min_points finite points, gets
-/// ok[i] = 0 and its message in problems[i] (empty otherwise).
+/// ok[i] = 0 and its message in problems[i] (empty otherwise). An object the
+/// front end cannot describe gets ok[i] = 0 and, in reasons[i] when given,
+/// the library's sentence why.
 std::vector<pcl::shape_motif::ObjectDescription>
 describeDataset (const Classifier& model, const pcl::shape_motif::Dataset& dataset, unsigned threads,
                  std::vector<char>& ok, const char* label, std::vector<std::string>* problems = nullptr,
-                 std::size_t min_points = 1, bool segments_from_label = false);
+                 std::size_t min_points = 1, bool segments_from_label = false,
+                 std::vector<std::string>* reasons = nullptr);
 
 /// The training summary: categories, object count, word category
 /// distributions per description level, hierarchy sizes per motif level.

@@ -183,6 +183,23 @@ protected:
   bool
   classifyDescribed (ObjectDescription& object, ShapeMotifResult& result, std::string* error) const;
 
+  /// \brief The x y z of \a cloud (of its \a indices when given), with its
+  /// header and sensor pose; all other fields are ignored.
+  /// \param[in] cloud the points
+  /// \param[in] indices the points to copy, or null for all of them
+  /// \return the copy
+  static pcl::PointCloud<pcl::PointXYZ>::Ptr
+  copyXYZ (const pcl::PointCloud<PointT>& cloud, const pcl::Indices* indices);
+
+  /// \brief PCL_ERROR ("[pcl::shape_motif::<class>::<method>] <why>") and
+  /// \a why into *\a error when given.
+  /// \param[in] method the failing method's name
+  /// \param[in] why the problem as one sentence
+  /// \param[out] error when given, receives \a why
+  /// \return false
+  bool
+  reportFailure (const char* method, const std::string& why, std::string* error) const;
+
   using pcl::PCLBase<PointT>::input_;
   using pcl::PCLBase<PointT>::indices_;
 

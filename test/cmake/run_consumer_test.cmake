@@ -51,6 +51,19 @@ message(STATUS "unknown component refused: ok")
 # An installed app starts from the staging prefix without LD_LIBRARY_PATH.
 run("run installed app" ${CMAKE_COMMAND} -E env --unset=LD_LIBRARY_PATH "${prefix}/bin/shape_motif_synth" --help)
 
+# The installed headers are API only: nothing of namespace internal, no file utility.
+file(GLOB_RECURSE installed_headers "${prefix}/include/pcl_shape_motif/*")
+foreach(header IN LISTS installed_headers)
+  file(READ "${header}" text)
+  if(text MATCHES "internal::|namespace internal")
+    message(FATAL_ERROR "installed header ${header} carries namespace internal")
+  endif()
+endforeach()
+if(EXISTS "${prefix}/include/pcl_shape_motif/atomic_file.h")
+  message(FATAL_ERROR "the file utility atomic_file.h is installed")
+endif()
+message(STATUS "installed headers without internals: ok")
+
 # What the installed package carries besides code: licence, docs, example, pkg-config.
 include(GNUInstallDirs)
 foreach(f "${CMAKE_INSTALL_DATAROOTDIR}/doc/pcl_shape_motif/LICENSE"

@@ -30,9 +30,9 @@ main (int argc, char** argv)
   }
   smh.setInputCloud (cloud); // the sensor pose comes from the file's VIEWPOINT
   pcl::shape_motif::ShapeMotifResult result;
-  if (!smh.classify (result))
+  if (!smh.classify (result, &error)) // e.g. an empty cloud, or one in millimetres
   {
-    std::cerr << argv[2] << ": could not be classified\n";
+    std::cerr << argv[2] << ": " << error << "\n";
     return 2;
   }
   std::cout << "label " << result.name << ", confidence " << result.confidence << "\n";

@@ -15,12 +15,10 @@ namespace pcl
 {
 namespace shape_motif
 {
-namespace internal
-{
 /// x, y, z of any PCL point type (all other fields are ignored).
 template <typename PointT>
 pcl::PointCloud<pcl::PointXYZ>::Ptr
-toXYZ (const pcl::PointCloud<PointT>& cloud, const pcl::Indices* indices)
+ShapeMotifHierarchy<PointT>::copyXYZ (const pcl::PointCloud<PointT>& cloud, const pcl::Indices* indices)
 {
   auto out = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
   const std::size_t n = indices ? indices->size () : cloud.size ();
@@ -39,17 +37,15 @@ toXYZ (const pcl::PointCloud<PointT>& cloud, const pcl::Indices* indices)
   return out;
 }
 
-/// PCL_ERROR ("[pcl::shape_motif::<cls>::<method>] <why>") and \a why into
-/// *\a error when given; returns false.
-inline bool
-reportFailure (const std::string& cls, const char* method, const std::string& why, std::string* error)
+template <typename PointT>
+bool
+ShapeMotifHierarchy<PointT>::reportFailure (const char* method, const std::string& why, std::string* error) const
 {
   if (error)
     *error = why;
-  PCL_ERROR ("[pcl::shape_motif::%s::%s] %s\n", cls.c_str (), method, why.c_str ());
+  PCL_ERROR ("[pcl::shape_motif::%s::%s] %s\n", class_name_.c_str (), method, why.c_str ());
   return false;
 }
-} // namespace internal
 
 template <typename PointT>
 bool
@@ -60,9 +56,9 @@ ShapeMotifHierarchy<PointT>::describe (const PointCloudConstPtr& cloud, ObjectDe
   if (!cloud)
   {
     out = ObjectDescription ();
-    return internal::reportFailure (class_name_, "describe", "No input cloud given (a null cloud).", error);
+    return reportFailure ("describe", "No input cloud given (a null cloud).", error);
   }
-  return ShapeMotifModel::describe (internal::toXYZ (*cloud, nullptr), normals, segment_labels.get (), out, error);
+  return ShapeMotifModel::describe (copyXYZ (*cloud, nullptr), normals, segment_labels.get (), out, error);
 }
 
 template <typename PointT>
@@ -73,7 +69,7 @@ ShapeMotifHierarchy<PointT>::classify (const PointCloudConstPtr& cloud, ShapeMot
 {
   result = ShapeMotifResult ();
   if (!isTrained ())
-    return internal::reportFailure (class_name_, "classify", "The model is not trained (train or load one).", error);
+    return reportFailure ("classify", "The model is not trained (train or load one).", error);
   ObjectDescription object;
   if (!describe (cloud, object, normals, segment_labels, error))
     return false;
@@ -85,7 +81,7 @@ bool
 ShapeMotifHierarchy<PointT>::classify (ShapeMotifResult& result, std::string* error)
 {
   result = ShapeMotifResult ();
-  auto fail = [&] (const std::string& why) { return internal::reportFailure (class_name_, "classify", why, error); };
+  auto fail = [&] (const std::string& why) { return reportFailure ("classify", why, error); };
   // The model first: an untrained one cannot classify whatever the input is.
   if (!isTrained ())
     return fail ("The model is not trained (train or load one).");
@@ -105,7 +101,7 @@ ShapeMotifHierarchy<PointT>::classify (ShapeMotifResult& result, std::string* er
         return fail ("Index " + std::to_string (i) + " is out of range for " + std::to_string (n) + " points.");
     indices = indices_.get ();
   }
-  auto xyz = internal::toXYZ (*input_, indices);
+  auto xyz = copyXYZ (*input_, indices);
   pcl::PointCloud<pcl::Normal>::Ptr normals;
   std::shared_ptr<SegmentLabels> labels;
   if (normals_)
@@ -133,10 +129,10 @@ ShapeMotifHierarchy<PointT>::classifyDescribed (ObjectDescription& object, Shape
 {
   if (ShapeMotifModel::classify (object, result))
     return true;
-  return internal::reportFailure (class_name_, "classify",
-                                  "The motif hierarchies could not classify the object candidate (" +
-                                      std::to_string (object.graph.size ()) + " described segments).",
-                                  error);
+  return reportFailure ("classify",
+                        "The motif hierarchies could not classify the object candidate (" +
+                            std::to_string (object.graph.size ()) + " described segments).",
+                        error);
 }
 
 template <typename PointT>
