@@ -289,9 +289,6 @@ private:
   /// pose; not dense (kd-trees skip NaN points).
   static pcl::PointCloud<pcl::PointXYZ>::Ptr
   copyXYZ (const pcl::PointCloud<PointT>& in);
-  /// Copies normal_x/y/z and curvature of \a in into \a out, index for index.
-  static void
-  copyNormals (const PointCloudN& in, pcl::PointCloud<pcl::Normal>& out);
 };
 
 /// pcl::RegionGrowing back-end (min cluster size 1: every valid point ends in a patch).

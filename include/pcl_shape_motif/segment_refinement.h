@@ -433,11 +433,6 @@ protected:
   float contact_radius_ = defaults::kContactRadius; ///< Contact radius of re-derived borders [m].
   std::size_t merges_ = 0;                          ///< Merges of the last refine().
   pcl::PointCloud<pcl::Normal> used_normals_;       ///< Normals of the last refine().
-
-private:
-  /// Copies normal_x/y/z and curvature of \a in into \a out, index for index.
-  static void
-  copyNormals (const PointCloudN& in, pcl::PointCloud<pcl::Normal>& out);
 };
 
 } // namespace shape_motif

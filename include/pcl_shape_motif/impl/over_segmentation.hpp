@@ -4,6 +4,7 @@
 #include <pcl_shape_motif/segment_graph_builder.h>
 
 #include <pcl/common/point_tests.h>
+#include <pcl/common/io.h>
 #include <pcl/console/print.h>
 
 #include <algorithm>
@@ -29,21 +30,6 @@ OverSegmentation<PointT, PointNT>::copyXYZ (const pcl::PointCloud<PointT>& in)
   out->sensor_origin_ = in.sensor_origin_; // normals face the sensor
   out->sensor_orientation_ = in.sensor_orientation_;
   return out;
-}
-
-template <typename PointT, typename PointNT>
-void
-OverSegmentation<PointT, PointNT>::copyNormals (const PointCloudN& in, pcl::PointCloud<pcl::Normal>& out)
-{
-  out.resize (in.size ());
-  for (std::size_t i = 0; i < in.size (); ++i)
-  {
-    out[i].normal_x = in[i].normal_x;
-    out[i].normal_y = in[i].normal_y;
-    out[i].normal_z = in[i].normal_z;
-    out[i].curvature = in[i].curvature;
-  }
-  out.is_dense = false;
 }
 
 template <typename PointT, typename PointNT>
@@ -92,7 +78,10 @@ OverSegmentation<PointT, PointNT>::segment (std::vector<pcl::Indices>& patches)
   finite.erase (std::unique (finite.begin (), finite.end ()), finite.end ());
 
   if (normals_)
-    copyNormals (*normals_, used_normals_);
+  {
+    pcl::copyPointCloud (*normals_, used_normals_); // normal_x/y/z and curvature, index for index
+    used_normals_.is_dense = false;
+  }
   else if (!finite.empty ())
   {
     // The shared lists give pcl::NormalEstimation's normals when they cover

@@ -3,6 +3,7 @@
 #include <pcl_shape_motif/segment_graph_builder.h>
 #include <pcl_shape_motif/segment_refinement.h>
 
+#include <pcl/common/io.h>
 #include <pcl/console/print.h>
 #include <pcl/features/normal_3d.h>
 #include <pcl/search/kdtree.h>
@@ -15,21 +16,6 @@ namespace pcl
 {
 namespace shape_motif
 {
-template <typename PointT, typename PointNT>
-void
-SegmentRefinement<PointT, PointNT>::copyNormals (const PointCloudN& in, pcl::PointCloud<pcl::Normal>& out)
-{
-  out.resize (in.size ());
-  for (std::size_t i = 0; i < in.size (); ++i)
-  {
-    out[i].normal_x = in[i].normal_x;
-    out[i].normal_y = in[i].normal_y;
-    out[i].normal_z = in[i].normal_z;
-    out[i].curvature = in[i].curvature;
-  }
-  out.is_dense = false;
-}
-
 template <typename PointT, typename PointNT>
 bool
 SegmentRefinement<PointT, PointNT>::refine (const SegmentGraph& input, SegmentGraph& output)
@@ -95,7 +81,10 @@ SegmentRefinement<PointT, PointNT>::refine (const SegmentGraph& input, SegmentGr
 
   // Normals: given, or PCL's NormalEstimation over the indices with the search method.
   if (normals_)
-    copyNormals (*normals_, used_normals_);
+  {
+    pcl::copyPointCloud (*normals_, used_normals_); // normal_x/y/z and curvature, index for index
+    used_normals_.is_dense = false;
+  }
   else
   {
     pcl::NormalEstimation<PointT, pcl::Normal> ne;
