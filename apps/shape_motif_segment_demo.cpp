@@ -241,7 +241,7 @@ main (int argc, char** argv)
        "crease guard: fewest flat points a border needs for its mean normal (else the segment's)") //
       ("min-flat-share",
        po::value (&params.refinement.min_flat_border_share)->default_value (params.refinement.min_flat_border_share),
-       "crease guard: least flat share of a border's points, in [0, 1] (1 point, share 0: format-10 rule)") //
+       "crease guard: least flat share of a border's points, in [0, 1] (1 point, share 0: as older models read)") //
       ("face-alignment",
        po::value (&params.refinement.min_face_alignment)->default_value (params.refinement.min_face_alignment),
        "face guard: least mean (f . n)^2 of a face's normal f and its neighbour's flat normals (0: off)") //
