@@ -519,6 +519,35 @@ TEST_F (SceneApp, NoPlaneFoundContinues)
   checkCandidates (lines, cloud, kTinyCategories);
 }
 
+TEST_F (SceneApp, AClusterOverThePointBudgetIsNoCandidate)
+{
+  // One blob of 6 000 points with a budget of 5 000: dropped (a wall, a heap),
+  // the scene still written, every point in no candidate.
+  const std::string scene_path = kWork + "/over_budget.pcd", out_path = kWork + "/over_budget_out.pcd";
+  pcl::PointCloud<pcl::PointXYZ> blob;
+  std::mt19937 rng (5);
+  std::normal_distribution<float> g (0.0f, 1.0f);
+  for (int i = 0; i < 6000; ++i)
+  {
+    const Eigen::Vector3f d = Eigen::Vector3f (g (rng), g (rng), g (rng)).normalized () * 0.1f;
+    blob.push_back (pcl::PointXYZ (d.x (), d.y (), d.z () + 1.0f));
+  }
+  ASSERT_EQ (pcl::io::savePCDFileBinary (scene_path, blob), 0);
+  std::string out, err;
+  ASSERT_EQ (runForExitCode (
+                 kScene, scene (modelPath (), scene_path, out_path, {"--json", "--no-plane", "--max-points", "5000"}),
+                 &out, &err),
+             0)
+      << err;
+  EXPECT_TRUE (out.empty ()) << out;
+  EXPECT_NE (err.find ("no object candidates"), std::string::npos) << err;
+  pcl::PointCloud<pcl::PointXYZRGBL> cloud;
+  std::string problem;
+  ASSERT_TRUE (loadOutput (out_path, cloud, problem)) << problem;
+  EXPECT_EQ (cloud.size (), blob.size ());
+  expectCandidateField (out_path, {}, cloud);
+}
+
 TEST_F (SceneApp, MosdLearnScenes)
 {
   SHAPE_MOTIF_REQUIRE_MOSD ();
