@@ -52,10 +52,10 @@ main (int argc, char** argv)
   if (synthetic_dir.empty () || real_dir.empty ())
     return fail (kApp, "--synthetic and --real are required (see --help)", kExitBadInput);
   pcl::console::setVerbosityLevel (verbose ? pcl::console::L_WARN : pcl::console::L_ALWAYS);
+  for (const auto& [flag, path] : {std::make_pair ("--json", &json_path), std::make_pair ("--html", &html_path)})
+    if (const int code = checkOutputFile (kApp, flag, *path); code >= 0)
+      return code;
   std::string err;
-  for (const std::string* out : {&json_path, &html_path})
-    if (!out->empty () && !folderWritable (*out, err))
-      return fail (kApp, "cannot write '" + *out + "': " + err, kExitBadInput);
 
   Classifier model;
   model.setNumberOfThreads (threads);

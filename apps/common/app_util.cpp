@@ -25,6 +25,8 @@ splitList (const std::string& text, bool skip_empty)
   return items;
 }
 
+namespace
+{
 /// True when \a path can be written: its folder exists and is writable and
 /// \a path is not a folder; otherwise false with the reason in \a problem.
 bool
@@ -55,6 +57,7 @@ folderWritable (const std::string& path, std::string& problem)
   }
   return true;
 }
+} // namespace
 
 int
 checkOutputFile (const char* app, const char* flag, const std::string& path)

@@ -19,15 +19,10 @@ constexpr int kExitBadInput = 2;
 std::vector<std::string>
 splitList (const std::string& text, bool skip_empty = false);
 
-/// True when \a path can be written: its folder exists and is writable and
-/// \a path is not a folder; otherwise false with the reason in \a problem.
-bool
-folderWritable (const std::string& path, std::string& problem);
-
 /// Checks, before any work, that the output file \a path of \a flag can be
-/// written (folderWritable). Returns -1 to go on (also for an empty \a path:
-/// the output was not asked for), or exit code 2 after a one-line error of
-/// \a app naming the flag, the path and the problem.
+/// written: its folder exists and is writable and \a path is not a folder. Returns -1 to go on (also for an empty \a
+/// path: the output was not asked for), or exit code 2 after a one-line error of \a app naming the flag, the path and
+/// the problem.
 int
 checkOutputFile (const char* app, const char* flag, const std::string& path);
 
