@@ -378,6 +378,20 @@ checkCandidates (const std::vector<nlohmann::json>& lines, const pcl::PointCloud
 
 const std::vector<std::string> kTinyCategories{"ball", "box", "can"}; // sorted folder names
 
+/// \a n points drawn at random on a sphere of \a radius round \a centre.
+void
+addSphereShell (pcl::PointCloud<pcl::PointXYZ>& cloud, int n, const Eigen::Vector3f& centre, float radius,
+                std::mt19937& rng)
+{
+  std::normal_distribution<float> g (0.0f, 1.0f);
+  for (int i = 0; i < n; ++i)
+  {
+    Eigen::Vector3f d (g (rng), g (rng), g (rng));
+    d = centre + d.normalized () * radius;
+    cloud.push_back (pcl::PointXYZ (d.x (), d.y (), d.z ()));
+  }
+}
+
 /// The --out file's `candidate` field: every candidate's points carry its
 /// index (as many as its JSON line says), every other point -1 and label 0.
 void
@@ -494,14 +508,8 @@ TEST_F (SceneApp, NoPlaneFoundContinues)
   const std::string scene_path = kWork + "/no_plane.pcd", out_path = kWork + "/no_plane_out.pcd";
   pcl::PointCloud<pcl::PointXYZ> blobs;
   std::mt19937 rng (3);
-  std::normal_distribution<float> g (0.0f, 1.0f);
   for (int o = 0; o < 2; ++o)
-    for (int i = 0; i < 1500; ++i)
-    {
-      Eigen::Vector3f d (g (rng), g (rng), g (rng));
-      d = d.normalized () * 0.08f;
-      blobs.push_back (pcl::PointXYZ (d.x () + (o ? 0.3f : -0.3f), d.y (), d.z () + 1.0f));
-    }
+    addSphereShell (blobs, 1500, Eigen::Vector3f (o ? 0.3f : -0.3f, 0.f, 1.f), 0.08f, rng);
   ASSERT_EQ (pcl::io::savePCDFileBinary (scene_path, blobs), 0);
   std::string out, err;
   ASSERT_EQ (runForExitCode (kScene,
@@ -526,12 +534,7 @@ TEST_F (SceneApp, AClusterOverThePointBudgetIsNoCandidate)
   const std::string scene_path = kWork + "/over_budget.pcd", out_path = kWork + "/over_budget_out.pcd";
   pcl::PointCloud<pcl::PointXYZ> blob;
   std::mt19937 rng (5);
-  std::normal_distribution<float> g (0.0f, 1.0f);
-  for (int i = 0; i < 6000; ++i)
-  {
-    const Eigen::Vector3f d = Eigen::Vector3f (g (rng), g (rng), g (rng)).normalized () * 0.1f;
-    blob.push_back (pcl::PointXYZ (d.x (), d.y (), d.z () + 1.0f));
-  }
+  addSphereShell (blob, 6000, Eigen::Vector3f (0.f, 0.f, 1.f), 0.1f, rng);
   ASSERT_EQ (pcl::io::savePCDFileBinary (scene_path, blob), 0);
   std::string out, err;
   ASSERT_EQ (runForExitCode (
