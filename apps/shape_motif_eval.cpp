@@ -57,7 +57,7 @@ printOutOfCategory (const ev::EvaluationReport& report, const sm::Dataset& extra
       {
         Fate& f = where[extra.categories[extra.objects[t.object - first_extra_id].category]];
         ++f.objects;
-        if (t.familiarity < t.threshold) // false when the method has no familiarity (NaN)
+        if (ev::isRejected (t))
           ++f.rejected;
         else
           f.labels[t.predicted >= 0 ? report.categories[static_cast<std::size_t> (t.predicted)] : "none"]++;

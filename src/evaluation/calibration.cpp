@@ -65,7 +65,6 @@ rejection (const MethodResult& result)
   RejectionSummary s;
   std::vector<double> positives, negatives;
   std::size_t kept_test = 0, kept_extra = 0, rejected_unknown = 0, rejected_other = 0;
-  auto rejected = [] (const TestRecord& r) { return r.familiarity < r.threshold; };
   auto correct = [] (const TestRecord& r) {
     return r.predicted >= 0 && static_cast<std::size_t> (r.predicted) == r.truth;
   };
@@ -74,7 +73,7 @@ rejection (const MethodResult& result)
     {
       s.available = true;
       ++s.correct_test;
-      kept_test += rejected (r) ? 0 : 1;
+      kept_test += isRejected (r) ? 0 : 1;
       positives.push_back (r.familiarity);
     }
   for (const auto& r : result.extra_records)
@@ -85,18 +84,18 @@ rejection (const MethodResult& result)
     if (r.unknown)
     {
       ++s.unknown;
-      rejected_unknown += rejected (r) ? 1 : 0;
+      rejected_unknown += isRejected (r) ? 1 : 0;
       negatives.push_back (r.familiarity);
     }
     else if (r.truth >= static_cast<std::size_t> (r.scores.size ()))
     {
       ++s.other;
-      rejected_other += rejected (r) ? 1 : 0;
+      rejected_other += isRejected (r) ? 1 : 0;
     }
     else if (correct (r))
     {
       ++s.correct_extra;
-      kept_extra += rejected (r) ? 0 : 1;
+      kept_extra += isRejected (r) ? 0 : 1;
       positives.push_back (r.familiarity);
     }
   }

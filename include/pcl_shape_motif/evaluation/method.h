@@ -113,6 +113,16 @@ struct TestRecord
   bool unknown = false;
 };
 
+/// \brief Whether the method rejected \a record's object as unfamiliar.
+/// \param[in] record a test outcome
+/// \return true when its familiarity is below its threshold; false for a
+/// method without a familiarity (NaN)
+inline bool
+isRejected (const TestRecord& record)
+{
+  return record.familiarity < record.threshold;
+}
+
 /// Everything the report needs about one method.
 struct MethodResult
 {
