@@ -146,7 +146,7 @@ struct Options
   int plane_iterations = 1000;
   std::size_t min_points = 500, max_points = 200000, min_object_points = 1500;
   unsigned threads = 0;
-  bool json = false, keep_below = false, no_plane = false, verbose = false, ground_truth = false;
+  bool json = false, keep_below = false, no_plane = false, verbose = false, ground_truth = false, no_merge_interiors = false, no_merge_occluded = false;
   pcl::shape_motif::CandidateExtractionParameters extraction; ///< from the flags above
 };
 
@@ -212,6 +212,11 @@ parseOptions (int argc, char** argv, Options& o)
     ("k-factor", po::value (&o.extraction.k_factor)->default_value (o.extraction.k_factor), "convexity: LCCP's extended convexity (0: the plain criterion)")
     ("voxel-resolution", po::value (&o.extraction.voxel_resolution)->default_value (o.extraction.voxel_resolution), "convexity: voxel leaf of the supervoxels [m]")
     ("seed-resolution", po::value (&o.extraction.seed_resolution)->default_value (o.extraction.seed_resolution), "convexity: seed spacing of the supervoxels [m]")
+    ("interior-max-gap", po::value (&o.extraction.interior_max_gap)->default_value (o.extraction.interior_max_gap), "a candidate hollow toward the sensor (a container's inside seen over its rim) joins the nearest candidate in front of it within this distance [m]")
+    ("interior-min-hollowness", po::value (&o.extraction.interior_min_hollowness)->default_value (o.extraction.interior_min_hollowness), "hollowness from which a candidate is an interior, in (0, 1]")
+    ("no-merge-interiors", po::bool_switch (&o.no_merge_interiors), "keep interiors as candidates of their own")
+    ("occlusion-max-gap", po::value (&o.extraction.occlusion_max_gap)->default_value (o.extraction.occlusion_max_gap), "two candidates with faces on one plane join when the plane between them, up to this wide, is hidden by something nearer [m]")
+    ("no-merge-occluded", po::bool_switch (&o.no_merge_occluded), "keep the pieces of an occluded surface apart")
     ("min-points", po::value (&o.min_points)->default_value (500), "smallest candidate (points)")
     ("max-points", po::value (&o.max_points)->default_value (200000), "largest candidate (points); larger clusters are ignored")
     ("ground-truth", po::bool_switch (&o.ground_truth), "score the candidates against the scene's `label` field (mOSD scheme)")
@@ -248,6 +253,8 @@ parseOptions (int argc, char** argv, Options& o)
   o.extraction.cluster_tolerance = static_cast<float> (o.cluster_tolerance);
   o.extraction.min_points = o.min_points;
   o.extraction.max_points = o.max_points;
+  o.extraction.merge_interiors = !o.no_merge_interiors;
+  o.extraction.merge_occluded = !o.no_merge_occluded;
   std::string why;
   if (!pcl::shape_motif::validateCandidateParameters (o.extraction, &why))
     return fail (kApp, asFlagMessage (why), kExitBadInput);

@@ -1,5 +1,6 @@
 # The library mirrors the pipeline; each stage adds its sources from its own folder:
-#   segmentation/  over-segmentation, segment graph, SegmentRefinement (paper Alg. 1)
+#   segmentation/  over-segmentation, segment graph, SegmentRefinement (paper Alg. 1),
+#                  scene candidates (CandidateExtraction, joining parts of one object)
 #   description/   per-point FPFH once, per-segment sums -> segment descriptions kappa
 #   dictionary/    HierarchicalDictionary (divisive binary k-means, words per level)
 #   motif/         motif hierarchies (Alg. 2, Eqs. 1-3) and the ensemble (Eqs. 4-5)

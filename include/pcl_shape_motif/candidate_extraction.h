@@ -39,18 +39,34 @@ struct CandidateExtractionParameters
   std::size_t max_points = 200000;                     ///< largest cluster kept (points); larger ones are dropped
   float voxel_resolution = 0.0075f;                    ///< supervoxels' voxel leaf [m]
   float seed_resolution = 0.03f;                       ///< supervoxels' seed spacing [m]
-  float concavity_tolerance = 35.0f;                   ///< LCCP: a joint concave by more than this (degrees) cuts
+  float concavity_tolerance = 28.0f;                   ///< LCCP: a joint concave by more than this (degrees) cuts
   /// LCCP's extended convexity: a convex joint holds only when the two
   /// supervoxels also share this many convexly joined neighbours (0: the plain
   /// criterion, which noisy normals at a joint's ends let through).
   std::uint32_t k_factor = 1;
   /// LCCP's smallest segment (supervoxels); smaller ones join a neighbour.
   std::uint32_t min_segment_supervoxels = 3;
+  /// Interiors: a part whose surface is hollow toward the sensor (the inside
+  /// of a bowl or a pot seen over its rim) joins the nearest part that is
+  /// nearer to the sensor, when one is within interior_max_gap. A container's
+  /// inside and outside meet only at the rim, convexly at a fold that LCCP
+  /// cannot see, or not at all when the rim hides the joint.
+  bool merge_interiors = true;
+  /// Hollowness from which a part is an interior, in (0, 1]: the mean of
+  /// n . (c - x) / rms |c - x| over its points (normals toward the sensor,
+  /// c its centroid); convex surfaces score below 0, flat ones about 0.
+  float interior_min_hollowness = 0.15f;
+  float interior_max_gap = 0.06f; ///< largest distance from an interior to its part [m]
+  /// Occluded surfaces: two parts with faces on one plane join when the plane
+  /// between them is hidden from the sensor by something nearer (a box seen
+  /// on both sides of a box standing on it or in front of it).
+  bool merge_occluded = true;
+  float occlusion_max_gap = 0.25f; ///< widest hidden stretch of plane between the two [m]
 };
 
 /// \brief Checks \a params: positive distances and resolutions, seed
 /// resolution above the voxel resolution, 1 <= min_points <= max_points,
-/// concavity tolerance in [0, 90].
+/// concavity tolerance in [0, 90], interior hollowness in (0, 1] and a gap >= 0.
 /// \param[in] params the parameters to check
 /// \param[out] why when given and the check fails, the problem in one sentence
 /// \return true when the parameters can be used
@@ -65,7 +81,10 @@ validateCandidateParameters (const CandidateExtractionParameters& params, std::s
  * CandidateMethod::CONVEXITY (the default) each cluster is then
  * over-segmented into supervoxels (pcl::SupervoxelClustering) and cut where
  * neighbouring supervoxels meet concavely (pcl::LCCPSegmentation): two cans
- * standing side by side, a box on a box. Candidates come largest first
+ * standing side by side, a box on a box. With merge_interiors (the default)
+ * the inside of a container seen over its rim then joins the part in front
+ * of it (its outside), seen from the input cloud's sensor_origin_.
+ * Candidates come largest first
  * (ties: smallest first index), each with sorted indices into the input
  * cloud; the result does not depend on the thread count.
  */
@@ -123,10 +142,12 @@ protected:
 /// \param[in] cloud the points
 /// \param[in] indices the points to split (all finite)
 /// \param[in] params checked parameters
+/// \param[in] sensor the sensor's position in the cloud's frame (interiors face it)
 /// \param[out] candidates the candidates, largest first
 PCL_SHAPE_MOTIF_EXPORT void
 extractCandidates (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const pcl::Indices& indices,
-                   const CandidateExtractionParameters& params, std::vector<pcl::PointIndices>& candidates);
+                   const CandidateExtractionParameters& params, const Eigen::Vector3f& sensor,
+                   std::vector<pcl::PointIndices>& candidates);
 } // namespace shape_motif
 } // namespace pcl
 

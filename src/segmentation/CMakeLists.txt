@@ -5,4 +5,5 @@ target_sources(pcl_shape_motif PRIVATE
   over_segmentation.cpp
   segment_refinement.cpp
   object_segmentation.cpp
-  candidate_extraction.cpp)
+  candidate_extraction.cpp
+  part_joining.cpp)

@@ -3,12 +3,16 @@
 #include <pcl_shape_motif/candidate_extraction.h>
 #include <pcl_shape_motif/impl/candidate_extraction.hpp>
 
+#include "segmentation/part_joining.h"
+
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/lccp_segmentation.h>
 #include <pcl/segmentation/supervoxel_clustering.h>
 
 #include <algorithm>
+#include <cmath>
+#include <memory>
 #include <map>
 #include <sstream>
 
@@ -30,6 +34,12 @@ validateCandidateParameters (const CandidateExtractionParameters& p, std::string
             << ")";
   else if (!(p.concavity_tolerance >= 0.0f && p.concavity_tolerance <= 90.0f))
     problem << "concavity_tolerance must be in [0, 90] degrees (got " << p.concavity_tolerance << ")";
+  else if (!(p.interior_min_hollowness > 0.0f && p.interior_min_hollowness <= 1.0f))
+    problem << "interior_min_hollowness must be in (0, 1] (got " << p.interior_min_hollowness << ")";
+  else if (!(p.interior_max_gap >= 0.0f && std::isfinite (p.interior_max_gap)))
+    problem << "interior_max_gap must be >= 0 (got " << p.interior_max_gap << ")";
+  else if (!(p.occlusion_max_gap >= 0.0f && std::isfinite (p.occlusion_max_gap)))
+    problem << "occlusion_max_gap must be >= 0 (got " << p.occlusion_max_gap << ")";
   if (why)
     *why = problem.str ();
   return problem.str ().empty ();
@@ -63,8 +73,8 @@ euclideanClusters (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const 
   return clusters;
 }
 
-/// \a cluster cut where its supervoxels meet concavely (LCCP); the parts of at
-/// least min_points points. Points in no supervoxel are left out.
+/// \a cluster cut where its supervoxels meet concavely (LCCP), parts of any
+/// size. Points in no supervoxel are left out.
 std::vector<pcl::Indices>
 convexParts (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const pcl::Indices& cluster,
              const CandidateExtractionParameters& p)
@@ -106,15 +116,16 @@ convexParts (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const pcl::I
     if ((*labelled)[k].label != 0)
       by_label[(*labelled)[k].label].push_back (cluster[k]);
   for (auto& [label, indices] : by_label)
-    if (indices.size () >= p.min_points)
-      parts.push_back (std::move (indices));
+    parts.push_back (std::move (indices));
   return parts;
 }
+
 } // namespace
 
 void
 extractCandidates (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const pcl::Indices& indices,
-                   const CandidateExtractionParameters& params, std::vector<pcl::PointIndices>& candidates)
+                   const CandidateExtractionParameters& params, const Eigen::Vector3f& sensor,
+                   std::vector<pcl::PointIndices>& candidates)
 {
   candidates.clear ();
   std::vector<pcl::Indices> clusters = euclideanClusters (cloud, indices, params);
@@ -130,11 +141,21 @@ extractCandidates (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const 
       parts.push_back (std::move (part));
   }
   // A fixed order: largest first, then by first index.
-  std::sort (parts.begin (), parts.end (), [] (const pcl::Indices& a, const pcl::Indices& b) {
-    return a.size () != b.size () ? a.size () > b.size () : a.front () < b.front ();
-  });
+  auto order = [&parts] {
+    std::sort (parts.begin (), parts.end (), [] (const pcl::Indices& a, const pcl::Indices& b) {
+      return a.size () != b.size () ? a.size () > b.size () : a.front () < b.front ();
+    });
+  };
+  order ();
+  if ((params.merge_interiors || params.merge_occluded) && parts.size () > 1)
+  {
+    parts = internal::joinObjectParts (cloud, std::move (parts), params, sensor);
+    order ();
+  }
   for (auto& part : parts)
   {
+    if (part.size () < params.min_points)
+      continue;
     pcl::PointIndices c;
     c.indices = std::move (part);
     candidates.push_back (std::move (c));

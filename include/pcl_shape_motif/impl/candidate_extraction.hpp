@@ -55,7 +55,7 @@ CandidateExtraction<PointT>::extract (std::vector<pcl::PointIndices>& candidates
   else
     for (std::size_t i = 0; i < n; ++i)
       keep (static_cast<pcl::index_t> (i));
-  extractCandidates (xyz, finite, params_, candidates);
+  extractCandidates (xyz, finite, params_, input_->sensor_origin_.template head<3> (), candidates);
   return true;
 }
 } // namespace shape_motif
