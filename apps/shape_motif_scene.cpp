@@ -146,7 +146,8 @@ struct Options
   int plane_iterations = 1000;
   std::size_t min_points = 500, max_points = 200000, min_object_points = 1500;
   unsigned threads = 0;
-  bool json = false, keep_below = false, no_plane = false, verbose = false, ground_truth = false, no_merge_interiors = false, no_merge_occluded = false;
+  bool json = false, keep_below = false, no_plane = false, verbose = false, ground_truth = false,
+       no_merge_interiors = false, no_merge_occluded = false;
   pcl::shape_motif::CandidateExtractionParameters extraction; ///< from the flags above
 };
 
@@ -163,9 +164,10 @@ parseOptions (int argc, char** argv, Options& o)
     "PCD's VIEWPOINT), splits the rest into object candidates (pcl::shape_motif::\n"
     "CandidateExtraction: Euclidean clusters cut where surfaces meet concavely, so that\n"
     "touching objects are candidates of their own; --candidates euclidean: the clusters\n"
-    "alone), classifies every candidate and rejects as background those the model\n"
-    "finds unfamiliar (familiarity under its learned threshold) and those with a\n"
-    "confidence under --min-confidence.\n"
+    "alone; then a container's inside joins its outside and the pieces of a box hidden\n"
+    "in between by a nearer object join), classifies every candidate and rejects as\n"
+    "background those the model finds unfamiliar (familiarity under its learned\n"
+    "threshold) and those with a confidence under --min-confidence.\n"
     "\n"
     "Input: any PCD with x/y/z fields, organized or not; non-finite points are dropped.\n"
     "Output (--out, binary PCD, written atomically): the scene's finite points in input\n"

@@ -1,7 +1,9 @@
 #pragma once
 // Object candidates of a scene whose support plane is removed: Euclidean
 // clusters, each split where its surfaces meet concavely (LCCP on supervoxels),
-// so that objects that touch or stand close become candidates of their own.
+// so that objects that touch or stand close become candidates of their own;
+// then the parts of one object (a container's inside and outside, the pieces
+// of a box hidden in between by a nearer one) are joined again.
 
 #include <pcl_shape_motif/export.h>
 
@@ -30,7 +32,7 @@ enum class CandidateMethod : std::uint8_t
 };
 
 /// Parameters of CandidateExtraction; the defaults are the ones measured on
-/// the mOSD learn scenes (doc/pipeline.md).
+/// the mOSD learn scenes (doc/scenes.md).
 struct CandidateExtractionParameters
 {
   CandidateMethod method = CandidateMethod::CONVEXITY; ///< how clusters are split

@@ -636,6 +636,37 @@ TEST_F (SceneApp, MosdFolderPerKind)
   EXPECT_EQ (::stat ((out + "/learn21.pcd").c_str (), &st), 0);
 }
 
+TEST_F (SceneApp, CommittedMosdScenes)
+{
+  // The four real scenes committed as a fixture (no ../shared needed): every
+  // object of 1 500 points or more is found as its own candidate, none split
+  // or merged: the pot's and the mug's insides join their outsides, the
+  // stacked box seen on both sides of the box on it is one candidate.
+  const std::string data = PCL_SHAPE_MOTIF_TEST_DATA_DIR;
+  const std::string out = kWork + "/committed_scenes_out", report = kWork + "/committed_scenes.json";
+  std::string text, err;
+  ASSERT_EQ (runForExitCode (kScene,
+                             {"--model", modelPath (), "--scenes", data + "/mosd_scenes", "--kinds",
+                              data + "/mosd_learn_kinds.csv", "--ground-truth", "--out", out, "--report", report,
+                              "--threads", "2"},
+                             &text, &err),
+             0)
+      << err;
+  std::ifstream in (report);
+  const auto j = nlohmann::json::parse (in);
+  ASSERT_EQ (j.at ("scenes").size (), 4u);
+  int objects = 0;
+  for (const char* kind : {"box", "stacked_boxes", "cylinder"})
+  {
+    const auto& k = j.at ("kinds").at (kind);
+    objects += k.at ("objects").get<int> ();
+    EXPECT_EQ (k.at ("found"), k.at ("objects")) << kind << " " << k.dump ();
+    EXPECT_EQ (k.at ("over_segmented"), 0) << kind << " " << k.dump ();
+    EXPECT_EQ (k.at ("under_segmented"), 0) << kind << " " << k.dump ();
+  }
+  EXPECT_EQ (objects, 11) << j.at ("kinds").dump ();
+}
+
 TEST_F (SceneApp, GroundTruthNeedsALabelField)
 {
   const std::string scene_path = kWork + "/gt_no_labels.pcd";
