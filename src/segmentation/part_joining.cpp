@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <memory>
 #include <utility>
 
@@ -25,54 +26,67 @@ namespace internal
 {
 namespace
 {
-/// What the interior merge needs of a part: its points at the front end's
-/// 5 mm voxels with their normals toward the sensor, and their bounds.
+/// The sums behind a part's hollowness, the mean of n . (c - x) / rms |c - x|
+/// over its voxels with a normal (c the centroid of all its voxels): below 0
+/// for a convex surface seen from the sensor, about 0 for a flat one, above 0
+/// for a hollow. Sums add, so two parts together cost no pass over points.
+struct HollowSums
+{
+  Eigen::Vector3d all = Eigen::Vector3d::Zero (); ///< every voxel: the centroid
+  double voxels = 0.0;
+  double count = 0.0; ///< voxels with a normal, and their sums:
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero (), position = Eigen::Vector3d::Zero ();
+  double normal_dot_position = 0.0, squared_position = 0.0;
+
+  HollowSums&
+  operator+= (const HollowSums& o)
+  {
+    all += o.all;
+    voxels += o.voxels;
+    count += o.count;
+    normal += o.normal;
+    position += o.position;
+    normal_dot_position += o.normal_dot_position;
+    squared_position += o.squared_position;
+    return *this;
+  }
+
+  float
+  hollowness () const
+  {
+    if (!(count > 0.0) || !(voxels > 0.0))
+      return 0.0f;
+    const Eigen::Vector3d c = all / voxels;
+    const double toward = c.dot (normal) - normal_dot_position;
+    const double spread = count * c.squaredNorm () - 2.0 * c.dot (position) + squared_position;
+    if (!(spread > 0.0))
+      return 0.0f;
+    return static_cast<float> (toward / count / std::sqrt (spread / count));
+  }
+};
+
+/// What the joins need of a part: its points at the front end's 5 mm voxels
+/// (a cloud, for searches), their bounds and its hollowness sums.
 struct PartShape
 {
-  std::vector<Eigen::Vector3f> voxels;
-  std::vector<Eigen::Vector3f> normals; ///< one per voxel, NaN where it has too few neighbours
+  pcl::PointCloud<pcl::PointXYZ>::Ptr voxels = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
   Eigen::Vector3f low = Eigen::Vector3f::Constant (std::numeric_limits<float>::max ());
   Eigen::Vector3f high = Eigen::Vector3f::Constant (std::numeric_limits<float>::lowest ());
+  HollowSums sums;
 
   Eigen::Vector3f
   centroid () const
   {
-    Eigen::Vector3f c = Eigen::Vector3f::Zero ();
-    for (const auto& v : voxels)
-      c += v;
-    return voxels.empty () ? c : Eigen::Vector3f (c / static_cast<float> (voxels.size ()));
-  }
-
-  /// The mean of n . (c - x) / rms |c - x| over the voxels (c the centroid):
-  /// below 0 for a convex surface seen from the sensor, about 0 for a flat
-  /// one, above 0 for a hollow.
-  float
-  hollowness () const
-  {
-    const Eigen::Vector3f c = centroid ();
-    double toward = 0.0, spread = 0.0;
-    std::size_t used = 0;
-    for (std::size_t i = 0; i < voxels.size (); ++i)
-    {
-      if (!normals[i].allFinite ())
-        continue;
-      const Eigen::Vector3f r = c - voxels[i];
-      toward += normals[i].dot (r);
-      spread += r.squaredNorm ();
-      ++used;
-    }
-    if (used == 0 || !(spread > 0.0))
-      return 0.0f;
-    return static_cast<float> (toward / static_cast<double> (used) / std::sqrt (spread / static_cast<double> (used)));
+    return sums.voxels > 0.0 ? Eigen::Vector3f ((sums.all / sums.voxels).cast<float> ()) : Eigen::Vector3f::Zero ();
   }
 
   void
   absorb (const PartShape& other)
   {
-    voxels.insert (voxels.end (), other.voxels.begin (), other.voxels.end ());
-    normals.insert (normals.end (), other.normals.begin (), other.normals.end ());
+    *voxels += *other.voxels;
     low = low.cwiseMin (other.low);
     high = high.cwiseMax (other.high);
+    sums += other.sums;
   }
 };
 
@@ -83,55 +97,63 @@ PartShape
 partShape (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const pcl::Indices& part,
            const Eigen::Vector3f& sensor)
 {
-  auto voxels = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
+  PartShape shape;
   pcl::VoxelGrid<pcl::PointXYZ> grid;
   grid.setInputCloud (cloud);
   grid.setIndices (std::make_shared<pcl::Indices> (part));
   grid.setLeafSize (kShapeLeaf, kShapeLeaf, kShapeLeaf);
-  grid.filter (*voxels);
-  PartShape shape;
-  const Eigen::Vector3f none = Eigen::Vector3f::Constant (std::numeric_limits<float>::quiet_NaN ());
-  shape.normals.assign (voxels->size (), none);
-  constexpr std::size_t kMinVoxels = 10; // fewer: no surface to judge
-  if (voxels->size () >= kMinVoxels)
+  grid.filter (*shape.voxels);
+  const auto& voxels = *shape.voxels;
+  for (const auto& v : voxels)
   {
-    pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> estimation;
-    estimation.setInputCloud (voxels);
-    estimation.setSearchMethod (std::make_shared<pcl::search::KdTree<pcl::PointXYZ>> ());
-    estimation.setRadiusSearch (kShapeNormalRadius);
-    estimation.setViewPoint (sensor.x (), sensor.y (), sensor.z ());
-    pcl::PointCloud<pcl::Normal> normals;
-    estimation.compute (normals);
-    for (std::size_t i = 0; i < voxels->size (); ++i)
-      shape.normals[i] = normals[i].getNormalVector3fMap ();
+    shape.low = shape.low.cwiseMin (v.getVector3fMap ());
+    shape.high = shape.high.cwiseMax (v.getVector3fMap ());
+    shape.sums.all += v.getVector3fMap ().cast<double> ();
   }
-  for (const auto& v : *voxels)
+  shape.sums.voxels = static_cast<double> (voxels.size ());
+  constexpr std::size_t kMinVoxels = 10; // fewer: no surface to judge
+  if (voxels.size () < kMinVoxels)
+    return shape;
+  pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> estimation;
+  estimation.setInputCloud (shape.voxels);
+  estimation.setSearchMethod (std::make_shared<pcl::search::KdTree<pcl::PointXYZ>> ());
+  estimation.setRadiusSearch (kShapeNormalRadius);
+  estimation.setViewPoint (sensor.x (), sensor.y (), sensor.z ());
+  pcl::PointCloud<pcl::Normal> normals;
+  estimation.compute (normals);
+  for (std::size_t i = 0; i < voxels.size (); ++i)
   {
-    shape.voxels.push_back (v.getVector3fMap ());
-    shape.low = shape.low.cwiseMin (shape.voxels.back ());
-    shape.high = shape.high.cwiseMax (shape.voxels.back ());
+    const Eigen::Vector3d n = normals[i].getNormalVector3fMap ().cast<double> ();
+    if (!n.allFinite ())
+      continue;
+    const Eigen::Vector3d x = voxels[i].getVector3fMap ().cast<double> ();
+    shape.sums.count += 1.0;
+    shape.sums.normal += n;
+    shape.sums.position += x;
+    shape.sums.normal_dot_position += n.dot (x);
+    shape.sums.squared_position += x.squaredNorm ();
   }
   return shape;
 }
 
-/// Smallest distance between the voxels of \a a and \a b, at most \a limit
-/// (\a limit when none is nearer, or when their bounds are farther apart).
-float
-gapBetween (const PartShape& a, const PartShape& b, float limit)
+/// Whether the bounds of \a a and \a b are at least \a limit apart.
+bool
+boundsApart (const PartShape& a, const PartShape& b, float limit)
 {
-  const Eigen::Vector3f apart = (a.low - b.high).cwiseMax (b.low - a.high).cwiseMax (0.0f);
-  if (a.voxels.empty () || b.voxels.empty () || apart.norm () >= limit)
-    return limit;
-  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
-  for (const auto& v : b.voxels)
-    cloud->push_back (pcl::PointXYZ (v.x (), v.y (), v.z ()));
-  pcl::search::KdTree<pcl::PointXYZ> tree;
-  tree.setInputCloud (cloud);
+  return a.voxels->empty () || b.voxels->empty () ||
+         (a.low - b.high).cwiseMax (b.low - a.high).cwiseMax (0.0f).norm () >= limit;
+}
+
+/// Smallest distance from the voxels of \a from to \a to (searched with \a
+/// tree), at most \a limit.
+float
+gapBetween (const PartShape& from, const pcl::search::KdTree<pcl::PointXYZ>& tree, float limit)
+{
   float best = limit * limit;
   pcl::Indices nearest (1);
   std::vector<float> distance (1);
-  for (const auto& v : a.voxels)
-    if (tree.nearestKSearch (pcl::PointXYZ (v.x (), v.y (), v.z ()), 1, nearest, distance) == 1)
+  for (const auto& v : *from.voxels)
+    if (tree.nearestKSearch (v, 1, nearest, distance) == 1)
       best = std::min (best, distance[0]);
   return std::sqrt (best);
 }
@@ -159,9 +181,7 @@ std::vector<Face>
 facesOf (const PartShape& shape, const Eigen::Vector3f& sensor)
 {
   std::vector<Face> faces;
-  auto rest = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
-  for (const auto& v : shape.voxels)
-    rest->push_back (pcl::PointXYZ (v.x (), v.y (), v.z ()));
+  auto rest = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> (*shape.voxels);
   const std::size_t total = rest->size ();
   while (faces.size () < 3 && rest->size () >= kMinFaceVoxels)
   {
@@ -247,25 +267,23 @@ nearestPair (const Face& a, const Face& b)
 /// The parts of a cluster set, joined where one object was cut: the inside
 /// of a container to its outside, and the pieces of a surface that a nearer
 /// object hides in between. Parts are given largest first and taken in that
-/// order, so the result is fixed.
+/// order, so the result is fixed. Distances are searched only between parts
+/// whose bounds are near, and each part's search tree is built once (again
+/// after a join), so that scenes of many parts stay cheap.
 class PartJoiner
 {
 public:
   PartJoiner (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, std::vector<pcl::Indices> parts,
               const CandidateExtractionParameters& p, const Eigen::Vector3f& sensor)
-      : parts_ (std::move (parts)), p_ (p), sensor_ (sensor), n_ (parts_.size ()), alive_ (n_, true)
+      : parts_ (std::move (parts)), p_ (p), sensor_ (sensor), n_ (parts_.size ()), alive_ (n_, true), trees_ (n_),
+        version_ (n_, 0)
   {
     shapes_.reserve (n_);
     for (const auto& part : parts_)
       shapes_.push_back (partShape (cloud, part, sensor));
-    const float limit = std::max ({p.interior_max_gap, p.cluster_tolerance, p.occlusion_max_gap});
-    gap_.assign (n_, std::vector<float> (n_, limit));
-    for (std::size_t a = 0; a < n_; ++a)
-      for (std::size_t b = a + 1; b < n_; ++b)
-        gap_[a][b] = gap_[b][a] = gapBetween (shapes_[a], shapes_[b], limit);
     hollow_.resize (n_);
     for (std::size_t k = 0; k < n_; ++k)
-      hollow_[k] = shapes_[k].hollowness ();
+      hollow_[k] = shapes_[k].sums.hollowness ();
   }
 
   /// Two touching parts, each somewhat hollow, join when together they are
@@ -274,29 +292,47 @@ public:
   void
   joinFragments ()
   {
+    std::vector<std::pair<std::size_t, std::size_t>> touching;
+    for (std::size_t a = 0; a < n_; ++a)
+      for (std::size_t b = a + 1; b < n_; ++b)
+        if (hollow_[a] > 0.0f && hollow_[b] > 0.0f && gap (a, b, p_.cluster_tolerance) <= p_.cluster_tolerance)
+          touching.emplace_back (a, b);
+    // Parts stand for the union they joined into: owner_ of a joined part.
+    std::vector<std::size_t> owner (n_);
+    for (std::size_t k = 0; k < n_; ++k)
+      owner[k] = k;
+    auto root = [&owner] (std::size_t k) {
+      while (owner[k] != k)
+        k = owner[k];
+      return k;
+    };
     for (;;)
     {
       std::size_t best_a = n_, best_b = n_;
       float best = 0.0f;
-      for (std::size_t a = 0; a < n_; ++a)
-        for (std::size_t b = a + 1; b < n_; ++b)
+      for (const auto& [x, y] : touching)
+      {
+        std::size_t a = root (x), b = root (y);
+        if (a == b)
+          continue;
+        if (a > b)
+          std::swap (a, b);
+        if (!(hollow_[a] > 0.0f && hollow_[b] > 0.0f))
+          continue;
+        HollowSums both = shapes_[a].sums;
+        both += shapes_[b].sums;
+        const float gain = both.hollowness () - std::max (hollow_[a], hollow_[b]);
+        if (gain > best || (gain == best && gain > 0.0f && std::make_pair (a, b) < std::make_pair (best_a, best_b)))
         {
-          if (!alive_[a] || !alive_[b] || !(hollow_[a] > 0.0f && hollow_[b] > 0.0f) ||
-              gap_[a][b] > p_.cluster_tolerance)
-            continue;
-          PartShape both = shapes_[a];
-          both.absorb (shapes_[b]);
-          const float gain = both.hollowness () - std::max (hollow_[a], hollow_[b]);
-          if (gain > best)
-          {
-            best = gain;
-            best_a = a;
-            best_b = b;
-          }
+          best = gain;
+          best_a = a;
+          best_b = b;
         }
+      }
       if (best_a == n_)
         return;
       join (best_a, best_b);
+      owner[best_b] = best_a;
     }
   }
 
@@ -315,10 +351,14 @@ public:
       std::size_t best = n_;
       float best_gap = p_.interior_max_gap;
       for (std::size_t a = 0; a < n_; ++a)
-        if (a != b && alive_[a] && range[a] < range[b] && gap_[b][a] < best_gap)
+        if (a != b && alive_[a] && range[a] < range[b])
         {
-          best_gap = gap_[b][a];
-          best = a;
+          const float g = gap (b, a, p_.interior_max_gap);
+          if (g < best_gap)
+          {
+            best_gap = g;
+            best = a;
+          }
         }
       if (best != n_)
         join (best, b);
@@ -338,19 +378,30 @@ public:
       if (alive_[k])
         faces[k] = facesOf (shapes_[k], sensor_);
     buildSight ();
+    // Pairs found apart, by the versions of the two parts then: not tried again.
+    std::map<std::pair<std::size_t, std::size_t>, std::pair<std::size_t, std::size_t>> apart;
     bool joined = true;
     while (joined)
     {
       joined = false;
       for (std::size_t a = 0; a < n_ && !joined; ++a)
         for (std::size_t b = a + 1; b < n_ && !joined; ++b)
-          if (alive_[a] && alive_[b] && gap_[a][b] < p_.occlusion_max_gap && bridged (faces[a], faces[b]))
+        {
+          if (!alive_[a] || !alive_[b] || faces[a].empty () || faces[b].empty ())
+            continue;
+          const auto seen = apart.find ({a, b});
+          if (seen != apart.end () && seen->second == std::make_pair (version_[a], version_[b]))
+            continue;
+          if (gap (a, b, p_.occlusion_max_gap) < p_.occlusion_max_gap && bridged (faces[a], faces[b]))
           {
             join (a, b);
             faces[a].insert (faces[a].end (), faces[b].begin (), faces[b].end ());
             faces[b].clear ();
             joined = true;
           }
+          else
+            apart[{a, b}] = {version_[a], version_[b]};
+        }
     }
   }
 
@@ -375,9 +426,27 @@ private:
     parts_[into].insert (parts_[into].end (), parts_[from].begin (), parts_[from].end ());
     parts_[from].clear ();
     alive_[from] = false;
-    for (std::size_t k = 0; k < n_; ++k)
-      gap_[into][k] = gap_[k][into] = std::min (gap_[into][k], gap_[from][k]);
-    hollow_[into] = shapes_[into].hollowness ();
+    trees_[into].reset ();
+    trees_[from].reset ();
+    ++version_[into];
+    hollow_[into] = shapes_[into].sums.hollowness ();
+  }
+
+  /// The smallest distance between parts \a a and \a b, at most \a limit.
+  float
+  gap (std::size_t a, std::size_t b, float limit)
+  {
+    if (boundsApart (shapes_[a], shapes_[b], limit))
+      return limit;
+    // Search the larger part's tree with the smaller part's voxels.
+    if (shapes_[a].voxels->size () > shapes_[b].voxels->size ())
+      std::swap (a, b);
+    if (!trees_[b])
+    {
+      trees_[b] = std::make_unique<pcl::search::KdTree<pcl::PointXYZ>> ();
+      trees_[b]->setInputCloud (shapes_[b].voxels);
+    }
+    return gapBetween (shapes_[a], *trees_[b], limit);
   }
 
   /// The lines of sight to every voxel of every part: directions from the
@@ -387,9 +456,9 @@ private:
   {
     auto directions = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
     for (const auto& shape : shapes_)
-      for (const auto& v : shape.voxels)
+      for (const auto& v : *shape.voxels)
       {
-        const Eigen::Vector3f ray = v - sensor_;
+        const Eigen::Vector3f ray = v.getVector3fMap () - sensor_;
         const float range = ray.norm ();
         if (!(range > 0.0f))
           continue;
@@ -449,8 +518,9 @@ private:
   std::size_t n_;
   std::vector<bool> alive_;
   std::vector<PartShape> shapes_;
-  std::vector<std::vector<float>> gap_;
   std::vector<float> hollow_;
+  std::vector<std::unique_ptr<pcl::search::KdTree<pcl::PointXYZ>>> trees_; ///< built when first searched
+  std::vector<std::size_t> version_;                                       ///< counts a part's joins
   std::unique_ptr<pcl::search::KdTree<pcl::PointXYZ>> sight_;
   std::vector<float> range_;
 };

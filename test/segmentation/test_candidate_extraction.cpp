@@ -250,6 +250,29 @@ TEST (CandidateExtraction, ABoxSeenOnBothSidesOfABoxInFrontIsOneCandidate)
   EXPECT_EQ (extract (apart, CandidateMethod::CONVEXITY).size (), 2u);
 }
 
+TEST (CandidateExtraction, AHeapOfNoiseGivesDisjointCandidates)
+{
+  // 150 000 points of uniform noise in a 40 cm cube: one Euclidean cluster
+  // that supervoxels and LCCP cut into hundreds of parts, which the joins
+  // must handle (each candidate's points distinct, none in two).
+  std::mt19937 rng (5);
+  std::uniform_real_distribution<float> u (-0.2f, 0.2f);
+  auto heap = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
+  for (int i = 0; i < 150000; ++i)
+    heap->push_back (pcl::PointXYZ (u (rng), u (rng), 1.0f + u (rng)));
+  const auto candidates = extract (heap, CandidateMethod::CONVEXITY);
+  std::vector<bool> used (heap->size (), false);
+  for (const auto& c : candidates)
+  {
+    EXPECT_GE (c.indices.size (), CandidateExtractionParameters ().min_points);
+    for (const auto i : c.indices)
+    {
+      ASSERT_FALSE (used[static_cast<std::size_t> (i)]) << "point " << i << " in two candidates";
+      used[static_cast<std::size_t> (i)] = true;
+    }
+  }
+}
+
 TEST (CandidateExtraction, IndicesSelectThePointsAndKeepTheirNumbers)
 {
   std::vector<int> part;
