@@ -145,11 +145,11 @@ boundsApart (const PartShape& a, const PartShape& b, float limit)
 }
 
 /// Smallest distance from the voxels of \a from to \a to (searched with \a
-/// tree), at most \a limit.
+/// tree); infinity when \a from has none.
 float
-gapBetween (const PartShape& from, const pcl::search::KdTree<pcl::PointXYZ>& tree, float limit)
+gapBetween (const PartShape& from, const pcl::search::KdTree<pcl::PointXYZ>& tree)
 {
-  float best = limit * limit;
+  float best = std::numeric_limits<float>::infinity ();
   pcl::Indices nearest (1);
   std::vector<float> distance (1);
   for (const auto& v : *from.voxels)
@@ -432,12 +432,13 @@ private:
     hollow_[into] = shapes_[into].sums.hollowness ();
   }
 
-  /// The smallest distance between parts \a a and \a b, at most \a limit.
+  /// The smallest distance between parts \a a and \a b; infinity when their
+  /// bounds are \a limit or more apart (no search then).
   float
   gap (std::size_t a, std::size_t b, float limit)
   {
     if (boundsApart (shapes_[a], shapes_[b], limit))
-      return limit;
+      return std::numeric_limits<float>::infinity ();
     // Search the larger part's tree with the smaller part's voxels.
     if (shapes_[a].voxels->size () > shapes_[b].voxels->size ())
       std::swap (a, b);
@@ -446,7 +447,7 @@ private:
       trees_[b] = std::make_unique<pcl::search::KdTree<pcl::PointXYZ>> ();
       trees_[b]->setInputCloud (shapes_[b].voxels);
     }
-    return gapBetween (shapes_[a], *trees_[b], limit);
+    return gapBetween (shapes_[a], *trees_[b]);
   }
 
   /// The lines of sight to every voxel of every part: directions from the
