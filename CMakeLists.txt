@@ -14,6 +14,7 @@ option(PCL_SHAPE_MOTIF_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PCL_SHAPE_MOTIF_BUILD_APPS "Build the sample apps" ON)
 option(PCL_SHAPE_MOTIF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PCL_SHAPE_MOTIF_FUZZ "Build the libFuzzer targets in test/fuzz (clang only; implies PCL_SHAPE_MOTIF_SANITIZE)" OFF)
+option(PCL_SHAPE_MOTIF_WITH_TORCH "Build the deep baselines (component deep: cnn_range, pointnet) when libtorch is found" ON)
 
 set(PCL_SHAPE_MOTIF_PCL_COMPONENTS common io search kdtree features filters segmentation sample_consensus)
 find_package(PCL 1.13 REQUIRED COMPONENTS ${PCL_SHAPE_MOTIF_PCL_COMPONENTS})
@@ -22,6 +23,17 @@ if(NOT "${PCL_VERSION_MAJOR}.${PCL_VERSION_MINOR}" VERSION_EQUAL "1.13")
 endif()
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# The deep baselines: Debian's libtorch-dev (PyTorch 1.13, CPU). Without it
+# everything else builds, and the eval reports the two methods unavailable.
+set(PCL_SHAPE_MOTIF_HAVE_DEEP OFF)
+if(PCL_SHAPE_MOTIF_WITH_TORCH)
+  find_package(Torch QUIET)
+  if(Torch_FOUND)
+    set(PCL_SHAPE_MOTIF_HAVE_DEEP ON)
+  else()
+    message(STATUS "pcl_shape_motif: libtorch not found (apt-get install libtorch-dev): no deep baselines")
+  endif()
+endif()
 
 if(PCL_SHAPE_MOTIF_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -87,12 +99,19 @@ endif()
 # ---- install and export (find_package(pcl_shape_motif)) ----
 include(CMakePackageConfigHelpers)
 set(PCL_SHAPE_MOTIF_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_shape_motif)
-install(TARGETS pcl_shape_motif pcl_shape_motif_synthetic pcl_shape_motif_evaluation EXPORT pcl_shape_motifTargets
+set(PCL_SHAPE_MOTIF_INSTALLED pcl_shape_motif pcl_shape_motif_synthetic pcl_shape_motif_evaluation)
+set(PCL_SHAPE_MOTIF_NOT_INSTALLED_HEADERS)
+if(PCL_SHAPE_MOTIF_HAVE_DEEP)
+  list(APPEND PCL_SHAPE_MOTIF_INSTALLED pcl_shape_motif_deep)
+else()
+  set(PCL_SHAPE_MOTIF_NOT_INSTALLED_HEADERS PATTERN deep EXCLUDE)
+endif()
+install(TARGETS ${PCL_SHAPE_MOTIF_INSTALLED} EXPORT pcl_shape_motifTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY include/pcl_shape_motif DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/pcl_shape_motif DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} ${PCL_SHAPE_MOTIF_NOT_INSTALLED_HEADERS})
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/pcl_shape_motif/export.h
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pcl_shape_motif)
 install(EXPORT pcl_shape_motifTargets NAMESPACE pcl_shape_motif:: DESTINATION ${PCL_SHAPE_MOTIF_CMAKE_DIR})

@@ -22,6 +22,10 @@ add_library(shape_motif_apps_eval STATIC
   common/eval_methods.cpp)
 target_link_libraries(shape_motif_apps_eval PUBLIC shape_motif_apps_common pcl_shape_motif::evaluation
                       PRIVATE OpenMP::OpenMP_CXX)
+if(PCL_SHAPE_MOTIF_HAVE_DEEP)
+  target_link_libraries(shape_motif_apps_eval PUBLIC pcl_shape_motif::deep)
+  target_compile_definitions(shape_motif_apps_eval PRIVATE PCL_SHAPE_MOTIF_HAVE_DEEP)
+endif()
 
 # shape_motif_add_app(<name> <sources>... [LINK <libraries>...]): an app on
 # top of shape_motif_apps_common, installed.

@@ -136,6 +136,8 @@ struct Options
   double test_fraction = 0.25;
   std::uint64_t seed = 42;
   int k = 1, threads = 0;
+  int deep_epochs = 0, deep_points = 256;
+  std::string deep_normalization = "metric";
   ModelFlags model;
   double rejection_quantile = sm::ShapeMotifModel::kDefaultRejectionQuantile;
   bool skip_bad = false, verbose = false, segments_from_label = false, group_by_scene = false;
@@ -192,7 +194,10 @@ parseOptions (int argc, char** argv, const std::string& all_names, Options& opt)
     ("unknown", po::value<std::string> (), "objects of no category (DIR/<kind>/*.pcd, e.g. from shape_motif_synth --unknown) classified with the extra-test objects: the report gives where they go and, for methods with a familiarity, how many are rejected against how many correctly labelled objects are kept (ROC)")
     ("extra-train", po::value<std::string> (), "a dataset added to the training side of every split, never tested (e.g. synthetic scans beside real objects); its categories join the dataset's")
     ("k", po::value<int> ()->default_value (1), "neighbours of vfh_nn/esf_nn")
-    ("threads", po::value<int> ()->default_value (0), "threads for descriptor computation (0: OpenMP default)")
+    ("threads", po::value<int> ()->default_value (0), "threads for descriptor computation (0: OpenMP default); the deep baselines' torch threads (0: 1)")
+    ("deep-epochs", po::value<int> ()->default_value (0), "cnn_range, pointnet: training epochs per split (0: each network's default, doc/deep_baselines.md)")
+    ("deep-points", po::value<int> ()->default_value (256), "pointnet: points per candidate, in [16, 8192]")
+    ("deep-normalization", po::value<std::string> ()->default_value ("metric"), "pointnet: metric (centred, metres / 0.25) | unit_sphere (centred, scaled into the unit sphere)")
     ("skip-bad-files", "skip unreadable object files with a warning instead of failing")
     ("verbose", "show PCL's errors and warnings (RANSAC's degenerate samples, undescribed segments, ...)")
     ("segments-from-label", "use a file's `label` field as pre-computed segments (default: every object is over-segmented by the front end and a label field is ignored)")
@@ -220,6 +225,18 @@ parseOptions (int argc, char** argv, const std::string& all_names, Options& opt)
   opt.seed = vm["seed"].as<std::uint64_t> ();
   opt.k = vm["k"].as<int> ();
   opt.threads = vm["threads"].as<int> ();
+  opt.deep_epochs = vm["deep-epochs"].as<int> ();
+  opt.deep_points = vm["deep-points"].as<int> ();
+  opt.deep_normalization = vm["deep-normalization"].as<std::string> ();
+  if (opt.deep_epochs < 0 || opt.deep_epochs > 10000)
+    return fail (kApp, "--deep-epochs must be in [0, 10000] (got " + std::to_string (opt.deep_epochs) + ")",
+                 kExitBadInput);
+  if (opt.deep_points < 16 || opt.deep_points > 8192)
+    return fail (kApp, "--deep-points must be in [16, 8192] (got " + std::to_string (opt.deep_points) + ")",
+                 kExitBadInput);
+  if (opt.deep_normalization != "metric" && opt.deep_normalization != "unit_sphere")
+    return fail (kApp, "--deep-normalization must be metric or unit_sphere (got '" + opt.deep_normalization + "')",
+                 kExitBadInput);
   opt.model.sigma = vm["sigma"].as<double> ();
   opt.model.condense_radius = vm["condense-radius"].as<double> ();
   opt.model.scatter_weight = vm["scatter-weight"].as<double> ();
@@ -367,6 +384,9 @@ makeContext (const Options& opt, const Datasets& ds, EvalContext& ctx)
   ctx.clouds = pool;
   ctx.seed = opt.seed;
   ctx.threads = opt.threads;
+  ctx.deep_epochs = opt.deep_epochs;
+  ctx.deep_points = opt.deep_points;
+  ctx.deep_unit_sphere = opt.deep_normalization == "unit_sphere";
   ctx.k = opt.k;
   if (!sm::ShapeMotifModel::isValidRejectionQuantile (opt.rejection_quantile))
     return fail (kApp, "--rejection-quantile must be in " + rejectionQuantileRange (), kExitBadInput);
@@ -631,6 +651,11 @@ runMethods (const std::vector<ev::Method::Ptr>& methods, const EvalContext& ctx,
       for (const auto& [f, e] : smm->hierarchyErrors ())
         line += " H" + std::to_string (f) + " " + pct (e);
       line += "; ensemble " + pct (res.error_mean);
+      report.notes.push_back (line);
+      hierarchy_lines.push_back (line);
+    }
+    for (const auto& line : methodNotes (*m, res))
+    {
       report.notes.push_back (line);
       hierarchy_lines.push_back (line);
     }

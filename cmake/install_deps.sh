@@ -12,6 +12,10 @@ packages=(
   libnauty2-dev pkg-config
   zlib1g-dev
   nlohmann-json3-dev
+  # the deep baselines (component deep): PyTorch 1.13's C++ API, and an
+  # optimized BLAS behind Debian's generic libblas.so.3 (the reference BLAS
+  # runs torch's fully connected layers several times slower)
+  libtorch-dev libopenblas0-pthread
   # CI's format check (.clang-format, clang-format-14 --dry-run -Werror)
   clang-format-14
   # the API documentation (cmake --build build --target doc), warning-free in CI

@@ -47,6 +47,11 @@ struct EvalContext
   std::uint64_t seed = 42;
   int threads = 0;
   int k = 1;
+  /// The deep baselines (cnn_range, pointnet): epochs (0: each network's
+  /// default), pointnet's points per candidate and normalization.
+  int deep_epochs = 0;
+  int deep_points = 256;
+  bool deep_unit_sphere = false;
 };
 
 struct MethodEntry
@@ -59,4 +64,10 @@ struct MethodEntry
 /// Every method of shape_motif_eval, in the default order.
 std::vector<MethodEntry>
 registeredMethods ();
+
+/// Lines for the report's notes about \a method after its evaluation (the
+/// deep baselines' schedule, training curve, threads and BLAS); empty for
+/// the others.
+std::vector<std::string>
+methodNotes (const ev::Method& method, const ev::MethodResult& result);
 } // namespace shape_motif_apps

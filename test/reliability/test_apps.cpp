@@ -75,6 +75,7 @@ copyFile (const std::string& from, const std::string& to)
 const std::string kSynth = PCL_SHAPE_MOTIF_APP_SYNTH;
 const std::string kTrain = PCL_SHAPE_MOTIF_APP_TRAIN;
 const std::string kClassify = PCL_SHAPE_MOTIF_APP_CLASSIFY;
+const std::string kEval = PCL_SHAPE_MOTIF_APP_EVAL;
 
 class Apps : public ::testing::Test
 {
@@ -136,6 +137,39 @@ expectBadInput (const AppRun& r, const std::string& names, const char* what)
   EXPECT_NE (r.err.find (names), std::string::npos) << what << ": " << r.err;
 }
 } // namespace
+
+TEST_F (Apps, DeepBaselinesRunOrSayWhyNot)
+{
+  // With libtorch the two networks train and test on a split; without it
+  // (-DPCL_SHAPE_MOTIF_WITH_TORCH=OFF, as CI's sanitizer build) asking for
+  // one exits 2 naming the reason, and the default run notes both as not run.
+  const std::vector<std::string> base{"--dataset",     dataset_, "--repetitions", "1", "--test-fraction", "0.34",
+                                      "--deep-epochs", "1",      "--threads",     "1"};
+  auto with = [&base] (std::vector<std::string> more) {
+    more.insert (more.begin (), base.begin (), base.end ());
+    return more;
+  };
+#ifdef PCL_SHAPE_MOTIF_HAVE_DEEP
+  const AppRun r = runApp (kEval, with ({"--methods", "cnn_range,pointnet"}));
+  ASSERT_EQ (r.code, 0) << r.err;
+  EXPECT_NE (r.out.find ("cnn_range"), std::string::npos) << r.out;
+  EXPECT_NE (r.out.find ("pointnet"), std::string::npos) << r.out;
+  EXPECT_NE (r.out.find ("BLAS"), std::string::npos) << "the report names the BLAS: " << r.out;
+#else
+  for (const char* name : {"cnn_range", "pointnet"})
+  {
+    const AppRun r = runApp (kEval, with ({"--methods", name}));
+    expectBadInput (r, name, name);
+    EXPECT_NE (r.err.find ("libtorch"), std::string::npos) << r.err;
+  }
+  const AppRun r = runApp (kEval, with ({"--methods", "esf_nn,pointnet"}));
+  EXPECT_EQ (r.code, 2) << r.err;
+  const AppRun all = runApp (kEval, base);
+  ASSERT_EQ (all.code, 0) << all.err;
+  EXPECT_NE (all.err.find ("not run: cnn_range"), std::string::npos) << all.err;
+  EXPECT_NE (all.err.find ("not run: pointnet"), std::string::npos) << all.err;
+#endif
+}
 
 TEST_F (Apps, TrainingAndClassificationAreIdenticalWithOneAndTwoThreads)
 {
