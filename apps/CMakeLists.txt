@@ -47,4 +47,7 @@ shape_motif_add_app(shape_motif_eval shape_motif_eval.cpp LINK shape_motif_apps_
 shape_motif_add_app(shape_motif_scene shape_motif_scene.cpp LINK pcl_shape_motif::evaluation)
 shape_motif_add_app(shape_motif_merge shape_motif_merge.cpp)
 shape_motif_add_app(shape_motif_bench shape_motif_bench.cpp LINK pcl_shape_motif::synthetic)
+if(PCL_SHAPE_MOTIF_HAVE_DEEP)
+  shape_motif_add_app(shape_motif_deep shape_motif_deep.cpp LINK pcl_shape_motif::deep)
+endif()
 shape_motif_add_app(shape_motif_gap shape_motif_gap.cpp)

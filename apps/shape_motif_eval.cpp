@@ -673,13 +673,13 @@ printErrorTable (const ev::EvaluationReport& report, std::size_t main_objects, b
   std::printf ("%zu objects, %zu categories, %zu repetitions, test fraction %.2f, seed %llu\n", main_objects,
                report.categories.size (), report.repetitions, report.test_fraction,
                static_cast<unsigned long long> (report.seed));
-  std::printf ("%-16s %-20s %-9s %-9s %-10s%s\n", "method", "error (mean +- std)", "rank-1", "rank-2", "s/object",
-               have_extra ? " extra-test error" : "");
+  std::printf ("%-16s %-20s %-9s %-9s %-10s %-9s%s\n", "method", "error (mean +- std)", "rank-1", "rank-2", "s/object",
+               "train s", have_extra ? " extra-test error" : "");
   for (const auto& r : report.methods)
   {
-    std::printf ("%-16s %s +- %s  %s  %s  %-10.4f", r.name.c_str (), pct (r.error_mean).c_str (),
+    std::printf ("%-16s %s +- %s  %s  %s  %-10.4f %-9.1f", r.name.c_str (), pct (r.error_mean).c_str (),
                  pct (r.error_std).c_str (), pct (r.rank1_rate).c_str (), pct (r.rank2_rate).c_str (),
-                 r.seconds_per_object);
+                 r.seconds_per_object, r.train_seconds);
     if (have_extra)
       std::printf (" %s +- %s", pct (r.extra_error_mean).c_str (), pct (r.extra_error_std).c_str ());
     std::printf ("\n");

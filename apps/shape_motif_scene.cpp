@@ -839,7 +839,9 @@ main (int argc, char** argv)
   Options opt;
   if (const int code = parseOptions (argc, argv, opt); code >= 0)
     return code;
-  pcl::console::setVerbosityLevel (opt.verbose ? pcl::console::L_WARN : pcl::console::L_ERROR);
+  // Our messages name the scene and the problem; PCL's (RANSAC's degenerate
+  // samples, supervoxels' warnings) only with --verbose.
+  pcl::console::setVerbosityLevel (opt.verbose ? pcl::console::L_WARN : pcl::console::L_ALWAYS);
 
   Classifier model;
   if (const int code = loadModel (opt, model); code >= 0)

@@ -561,6 +561,12 @@ DeepClassifier::load (const std::string& path, std::string* error)
   return true;
 }
 
+void
+DeepClassifier::setThreads (int threads)
+{
+  impl_->params.threads = std::max (1, std::min (threads, 256));
+}
+
 bool
 DeepClassifier::isTrained () const
 {

@@ -76,6 +76,7 @@ const std::string kSynth = PCL_SHAPE_MOTIF_APP_SYNTH;
 const std::string kTrain = PCL_SHAPE_MOTIF_APP_TRAIN;
 const std::string kClassify = PCL_SHAPE_MOTIF_APP_CLASSIFY;
 const std::string kEval = PCL_SHAPE_MOTIF_APP_EVAL;
+const std::string kDeep = PCL_SHAPE_MOTIF_APP_DEEP;
 
 class Apps : public ::testing::Test
 {
@@ -155,6 +156,21 @@ TEST_F (Apps, DeepBaselinesRunOrSayWhyNot)
   EXPECT_NE (r.out.find ("cnn_range"), std::string::npos) << r.out;
   EXPECT_NE (r.out.find ("pointnet"), std::string::npos) << r.out;
   EXPECT_NE (r.out.find ("BLAS"), std::string::npos) << "the report names the BLAS: " << r.out;
+  // shape_motif_deep: train, save, classify in shape_motif_classify's lines;
+  // a missing or foreign network file exits 2 naming it.
+  const std::string net = root_ + "/pointnet.smd";
+  const AppRun t = runApp (kDeep, {"--dataset", dataset_, "--network", "pointnet", "--model", net, "--epochs", "2"});
+  ASSERT_EQ (t.code, 0) << t.err;
+  std::vector<std::string> args{"--model", net};
+  args.insert (args.end (), files_.begin (), files_.end ());
+  const AppRun c = runApp (kDeep, args);
+  ASSERT_EQ (c.code, 0) << c.err;
+  EXPECT_EQ (lines (c.out), files_.size ()) << c.out;
+  EXPECT_NE (c.out.find ("familiarity="), std::string::npos) << c.out;
+  expectBadInput (runApp (kDeep, {"--model", root_ + "/none.smd", files_[0]}), "none.smd", "missing network");
+  expectBadInput (runApp (kDeep, {"--model", model_, files_[0]}), "model.smh", "a shape_motif model");
+  expectBadInput (runApp (kDeep, {"--dataset", dataset_, "--network", "alexnet", "--model", net}), "alexnet",
+                  "unknown network");
 #else
   for (const char* name : {"cnn_range", "pointnet"})
   {

@@ -29,7 +29,7 @@ public:
               const DeepParameters& params);
   ~DeepMethod () override;
 
-  /// networkName of the parameters' network.
+  /// \return networkName of the parameters' network
   std::string
   getName () const override;
   bool
@@ -40,14 +40,14 @@ public:
   Evidence
   evidence (std::size_t object) override;
 
-  /// The parameters every split trains with.
+  /// \return the parameters every split trains with
   const DeepParameters&
   getParameters () const
   {
     return params_;
   }
 
-  /// The epochs of every training so far, one vector per train() call.
+  /// \return the epochs of every training so far, one vector per train() call
   const std::vector<std::vector<EpochRecord>>&
   getTrainingLogs () const
   {
