@@ -14,6 +14,7 @@ option(PCL_SHAPE_MOTIF_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PCL_SHAPE_MOTIF_BUILD_APPS "Build the sample apps" ON)
 option(PCL_SHAPE_MOTIF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PCL_SHAPE_MOTIF_FUZZ "Build the libFuzzer targets in test/fuzz (clang only; implies PCL_SHAPE_MOTIF_SANITIZE)" OFF)
+option(PCL_SHAPE_MOTIF_WITH_PYTHON "Build the Python module (pybind11, numpy) when they are found" ON)
 option(PCL_SHAPE_MOTIF_WITH_TORCH "Build the deep baselines (component deep: cnn_range, pointnet) when libtorch is found" ON)
 
 set(PCL_SHAPE_MOTIF_PCL_COMPONENTS common io search kdtree features filters segmentation sample_consensus)
@@ -23,6 +24,23 @@ if(NOT "${PCL_VERSION_MAJOR}.${PCL_VERSION_MINOR}" VERSION_EQUAL "1.13")
 endif()
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# The Python module: Debian's pybind11-dev, python3-dev and python3-numpy, for
+# Debian's own interpreter (/usr/bin/python3, which has python3-numpy) unless
+# Python3_EXECUTABLE says otherwise.
+set(PCL_SHAPE_MOTIF_HAVE_PYTHON OFF)
+if(PCL_SHAPE_MOTIF_WITH_PYTHON AND PCL_SHAPE_MOTIF_BUILD_APPS)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module NumPy QUIET)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND)
+    set(PCL_SHAPE_MOTIF_HAVE_PYTHON ON)
+  else()
+    message(STATUS "pcl_shape_motif: no Python module (apt-get install pybind11-dev python3-dev python3-numpy)")
+  endif()
+endif()
 # The deep baselines: Debian's libtorch-dev (PyTorch 1.13, CPU). Without it
 # everything else builds, and the eval reports the two methods unavailable.
 set(PCL_SHAPE_MOTIF_HAVE_DEEP OFF)

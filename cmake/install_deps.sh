@@ -16,6 +16,8 @@ packages=(
   # optimized BLAS behind Debian's generic libblas.so.3 (the reference BLAS
   # runs torch's fully connected layers several times slower)
   libtorch-dev libopenblas0-pthread
+  # the Python module (pybind11, numpy) and its pytest suite
+  pybind11-dev python3-dev python3-numpy python3-pytest
   # CI's format check (.clang-format, clang-format-14 --dry-run -Werror)
   clang-format-14
   # the API documentation (cmake --build build --target doc), warning-free in CI

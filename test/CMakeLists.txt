@@ -15,7 +15,7 @@ shape_motif_add_gtest(test_common common/test_common.cpp)
 add_test(NAME readme_example
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_readme.cmake)
 
-foreach(stage segmentation description dictionary motif classifier synthetic evaluation deep apps reliability)
+foreach(stage segmentation description dictionary motif classifier synthetic evaluation deep apps reliability python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
     add_subdirectory(${stage})
   endif()
