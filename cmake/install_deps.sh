@@ -18,6 +18,8 @@ packages=(
   libtorch-dev libopenblas0-pthread
   # the Python module (pybind11, numpy) and its pytest suite
   pybind11-dev python3-dev python3-numpy python3-pytest
+  # the Open3D interop test of the Python module (doc/python.md)
+  python3-open3d
   # CI's format check (.clang-format, clang-format-14 --dry-run -Werror)
   clang-format-14
   # the API documentation (cmake --build build --target doc), warning-free in CI

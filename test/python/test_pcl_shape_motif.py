@@ -170,3 +170,18 @@ def test_many_calls_do_not_leak(work):
         psm.Model.categories.__get__(model)
     after = rss_kib()
     assert after - before < 20 * 1024, f"RSS grew by {after - before} KiB over 10,000 calls"
+
+
+def test_open3d_points_in_colours_by_segment_out(work):
+    """doc/python.md's Open3D snippet (Debian's python3-open3d)."""
+    o3d = pytest.importorskip("open3d", reason="python3-open3d is not installed: the Open3D interop is not tested")
+    model = work["model"]
+    cloud = o3d.io.read_point_cloud(FILES[0])
+    points = np.asarray(cloud.points)
+    assert points.dtype == np.float64
+    r = model.classify(points, segment_ids=True)
+    ref = model.classify(psm.read_pcd(FILES[0])[0])
+    assert (r.label, r.confidence, r.responses) == (ref.label, ref.confidence, ref.responses)
+    colors = np.random.default_rng(0).random((r.segments + 1, 3))
+    cloud.colors = o3d.utility.Vector3dVector(colors[r.segment_ids])
+    assert len(cloud.colors) == len(cloud.points)
