@@ -11,7 +11,8 @@ add_library(shape_motif_apps_common STATIC
   common/app_util.cpp
   common/stats.cpp
   common/model_io.cpp
-  common/gap_report.cpp)
+  common/gap_report.cpp
+  common/work_floor.cpp)
 # pcl_shape_motif_internal: the apps save through src/common/atomic_file.h.
 target_link_libraries(shape_motif_apps_common PUBLIC pcl_shape_motif pcl_shape_motif_internal Boost::program_options
                       nlohmann_json::nlohmann_json PRIVATE OpenMP::OpenMP_CXX)

@@ -13,6 +13,7 @@
 
 #include "common/app_util.h"
 #include "common/model_io.h"
+#include "common/work_floor.h"
 #include "common/stats.h"
 
 #include "common/atomic_file.h"
@@ -930,6 +931,7 @@ struct FpfhCheck
 {
   std::vector<double> pcl_ms, own_ms;
   bool fpfh_identical = true, normals_identical = true;
+  std::vector<double> points, normal_visits, pair_features, floor_ms; ///< the work and its floor per object
 };
 
 /// A/B of one object: PCL's normals and FPFH pass against the package's path
@@ -982,6 +984,11 @@ checkFpfhOn (const Classifier& model, const pcl::PointCloud<pcl::PointXYZ>::Cons
   t0 = Clock::now ();
   pcl::shape_motif::computeFPFHFromNeighbourhoods (*base.cloud, normals, nbh, valid, p.fpfh_radius, 1, b);
   check.own_ms.push_back (search_ms + msSince (t0));
+  const WorkFloor floor = measureWorkFloor (*base.cloud, nbh, p.segmentation.normal_radius, p.fpfh_radius, 3);
+  check.points.push_back (static_cast<double> (floor.points));
+  check.normal_visits.push_back (static_cast<double> (floor.normal_visits));
+  check.pair_features.push_back (static_cast<double> (floor.pair_features));
+  check.floor_ms.push_back (floor.floor_ms);
   check.fpfh_identical = check.fpfh_identical && a.size () == b.size () &&
                          (a.empty () || std::memcmp (&a[0], &b[0], a.size () * sizeof (pcl::FPFHSignature33)) == 0);
 }
@@ -1033,6 +1040,18 @@ printReport (const BenchOptions& o, const nlohmann::json& out, const BenchInput&
               << (v.is_null () ? std::string ("n/a") : fmt (v.get<double> (), 1)) << " ms CPU; words + motifs "
               << fmt (seg.motif.at (count), 2) << " ms wall (propagation " << fmt (seg.split.at (count).first, 2)
               << ", stimuli " << fmt (seg.split.at (count).second, 2) << ")\n";
+  }
+  if (out.contains ("work_floor"))
+  {
+    const auto& w = out.at ("work_floor");
+    std::cout << "work per object (median of " << w.at ("objects")
+              << "): " << fmt (w.at ("points_median").get<double> (), 0) << " points, "
+              << fmt (w.at ("normal_visits_median").get<double> (), 0) << " normal neighbour visits, "
+              << fmt (w.at ("pair_features_median").get<double> (), 0)
+              << " pair features; the arithmetic alone (the floor) " << fmt (w.at ("floor_ms_median").get<double> (), 2)
+              << " ms; FPFH pass " << fmt (w.at ("fpfh_pass_over_floor").get<double> (), 1) << " x, PCL's "
+              << fmt (w.at ("pcl_fpfh_over_floor").get<double> (), 1) << " x, classify "
+              << fmt (w.at ("classify_over_floor").get<double> (), 1) << " x the floor\n";
   }
   if (!ab.pcl_ms.empty ())
     std::cout << "FPFH pass on " << ab.pcl_ms.size () << " objects: pcl::FPFHEstimationOMP (1 thread) median "
@@ -1090,6 +1109,19 @@ main (int argc, char** argv)
   for (std::size_t j = 0; j < std::min<std::size_t> (o.fpfh_check, n); ++j)
     checkFpfhOn (in.model, objects.clouds[j], fpfh);
   const double peak_mib = selfPeakMiB ();
+  if (!fpfh.floor_ms.empty ())
+  {
+    const double floor = median (fpfh.floor_ms);
+    out["work_floor"] = {
+        {"objects", fpfh.floor_ms.size ()},
+        {"points_median", median (fpfh.points)},
+        {"normal_visits_median", median (fpfh.normal_visits)},
+        {"pair_features_median", median (fpfh.pair_features)},
+        {"floor_ms_median", floor},
+        {"fpfh_pass_over_floor", floor > 0.0 ? median (fpfh.own_ms) / floor : 0.0},
+        {"pcl_fpfh_over_floor", floor > 0.0 ? median (fpfh.pcl_ms) / floor : 0.0},
+        {"classify_over_floor", floor > 0.0 ? out.at ("classify_ms_median").get<double> () / floor : 0.0}};
+  }
 
   printReport (o, out, in, agreement, totals, peak_mib, training, segments, fpfh);
   if (!o.json_path.empty ())
