@@ -504,7 +504,7 @@ parseOptions (int argc, char** argv, BenchOptions& o)
     ("shape-distribution-weight", po::value (&p.shape_distribution_weight)->default_value (p.shape_distribution_weight), "weight of the shape distribution evidence of the models trained here (0: the paper's ensemble alone)")
     ("shape-distribution-floor", po::value (&p.shape_distribution_floor)->default_value (p.shape_distribution_floor), "floor of the ensemble's scores before the shape distribution weighs them, of the models trained here, in [0, 1]")
     ("over-segmentation", po::value (&o.over_segmentation)->default_value ("sv"), "over-segmentation of the models trained here: sv (supervoxels) | sg (seeded growing) | rg (region growing)")
-    ("fpfh-check", po::value (&o.fpfh_check)->default_value (10), "objects on which pcl::FPFHEstimationOMP and the package's FPFH pass (shared search + FPFH) are timed and compared, and PCL's normals with the ones from the shared search")
+    ("fpfh-check", po::value (&o.fpfh_check)->default_value (10), "objects on which pcl::FPFHEstimationOMP and the package's FPFH pass (shared search + FPFH) are timed and compared, PCL's normals with the ones from the shared search, and the pass's work counted and its floor timed (the arithmetic alone; JSON work_floor)")
     ("verbose", po::bool_switch (&o.verbose), "show PCL's warnings");
   // clang-format on
   po::variables_map vm;
