@@ -5,8 +5,8 @@
 
 namespace shape_motif_apps
 {
-int
-applyModelFlags (const char* app, const ModelFlags& flags, pcl::shape_motif::ShapeMotifParameters& params)
+bool
+setModelFlags (const ModelFlags& flags, pcl::shape_motif::ShapeMotifParameters& params, std::string& why)
 {
   params.sigma = flags.sigma;
   params.whole_object_levels = flags.whole_object_levels;
@@ -22,10 +22,14 @@ applyModelFlags (const char* app, const ModelFlags& flags, pcl::shape_motif::Sha
   params.segmentation.refinement.min_flat_border_points = flags.min_flat_border_points;
   params.segmentation.refinement.min_face_alignment = flags.min_face_alignment;
   params.segmentation.refinement.curvature_noise_factor = flags.curvature_noise_factor;
+  return pcl::shape_motif::validateParameters (params, &why);
+}
+
+int
+applyModelFlags (const char* app, const ModelFlags& flags, pcl::shape_motif::ShapeMotifParameters& params)
+{
   std::string why;
-  if (!pcl::shape_motif::validateParameters (params, &why))
-    return fail (app, asFlagMessage (why), kExitBadInput);
-  return -1;
+  return setModelFlags (flags, params, why) ? -1 : fail (app, asFlagMessage (why), kExitBadInput);
 }
 
 nlohmann::json

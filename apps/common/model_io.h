@@ -40,8 +40,12 @@ struct ModelFlags
 };
 
 /// Sets \a flags on \a params and validates the whole (validateParameters).
-/// Returns -1 to go on, or exit code 2 after a one-line error of \a app
-/// naming the flag.
+/// Returns false with the library's sentence (naming the parameter) in \a why.
+bool
+setModelFlags (const ModelFlags& flags, pcl::shape_motif::ShapeMotifParameters& params, std::string& why);
+
+/// setModelFlags for an app. Returns -1 to go on, or exit code 2 after a
+/// one-line error of \a app naming the flag.
 int
 applyModelFlags (const char* app, const ModelFlags& flags, pcl::shape_motif::ShapeMotifParameters& params);
 

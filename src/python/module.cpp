@@ -18,8 +18,10 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -221,53 +223,41 @@ parametersFrom (const py::kwargs& kwargs, int& threads, double& rejection_quanti
   shape_motif_apps::ModelFlags flags;
   threads = 0;
   rejection_quantile = sm::ShapeMotifModel::kDefaultRejectionQuantile;
+  // The keywords, in the order the unknown-parameter message lists them.
+  using Setter = std::function<void (const py::handle&)>;
+  const std::vector<std::pair<std::string, Setter>> known{
+      {"sigma", [&] (const py::handle& v) { flags.sigma = v.cast<double> (); }},
+      {"description_levels",
+       [&] (const py::handle& v) { params.description_levels = v.cast<std::vector<unsigned>> (); }},
+      {"dictionary_levels", [&] (const py::handle& v) { params.dictionary_levels = v.cast<unsigned> (); }},
+      {"seed", [&] (const py::handle& v) { params.seed = v.cast<std::uint64_t> (); }},
+      {"fpfh_radius", [&] (const py::handle& v) { params.fpfh_radius = v.cast<double> (); }},
+      {"whole_object_levels", [&] (const py::handle& v) { flags.whole_object_levels = v.cast<unsigned> (); }},
+      {"max_prototypes", [&] (const py::handle& v) { flags.max_prototypes = v.cast<unsigned> (); }},
+      {"condense_radius", [&] (const py::handle& v) { flags.condense_radius = v.cast<double> (); }},
+      {"scatter_weight", [&] (const py::handle& v) { flags.scatter_weight = v.cast<double> (); }},
+      {"point_budget", [&] (const py::handle& v) { flags.point_budget = v.cast<unsigned> (); }},
+      {"shape_distribution_weight", [&] (const py::handle& v) { flags.shape_distribution_weight = v.cast<double> (); }},
+      {"rejection_quantile", [&] (const py::handle& v) { rejection_quantile = v.cast<double> (); }},
+      {"threads", [&] (const py::handle& v) { threads = v.cast<int> (); }}};
   for (const auto& [key, value] : kwargs)
   {
     const std::string k = py::str (key);
-    if (k == "sigma")
-      flags.sigma = value.cast<double> ();
-    else if (k == "description_levels")
-      params.description_levels = value.cast<std::vector<unsigned>> ();
-    else if (k == "dictionary_levels")
-      params.dictionary_levels = value.cast<unsigned> ();
-    else if (k == "seed")
-      params.seed = value.cast<std::uint64_t> ();
-    else if (k == "fpfh_radius")
-      params.fpfh_radius = value.cast<double> ();
-    else if (k == "whole_object_levels")
-      flags.whole_object_levels = value.cast<unsigned> ();
-    else if (k == "max_prototypes")
-      flags.max_prototypes = value.cast<unsigned> ();
-    else if (k == "condense_radius")
-      flags.condense_radius = value.cast<double> ();
-    else if (k == "scatter_weight")
-      flags.scatter_weight = value.cast<double> ();
-    else if (k == "point_budget")
-      flags.point_budget = value.cast<unsigned> ();
-    else if (k == "shape_distribution_weight")
-      flags.shape_distribution_weight = value.cast<double> ();
-    else if (k == "rejection_quantile")
-      rejection_quantile = value.cast<double> ();
-    else if (k == "threads")
-      threads = value.cast<int> ();
-    else
-      throw py::type_error ("unknown parameter '" + k +
-                            "' (known: sigma, description_levels, dictionary_levels, seed, fpfh_radius, "
-                            "whole_object_levels, max_prototypes, condense_radius, scatter_weight, point_budget, "
-                            "shape_distribution_weight, rejection_quantile, threads)");
+    const auto it = std::find_if (known.begin (), known.end (), [&k] (const auto& e) { return e.first == k; });
+    if (it == known.end ())
+    {
+      std::string names;
+      for (const auto& e : known)
+        names += (names.empty () ? "" : ", ") + e.first;
+      throw py::type_error ("unknown parameter '" + k + "' (known: " + names + ")");
+    }
+    it->second (value);
   }
   if (threads < 0)
     throw py::value_error ("threads must be >= 0 (0: all cores)");
-  // The apps' own check and message (a flag name in it is the keyword's).
-  params.sigma = flags.sigma;
-  params.whole_object_levels = flags.whole_object_levels;
-  params.max_prototypes = flags.max_prototypes;
-  params.condense_radius = flags.condense_radius;
-  params.scatter_weight = flags.scatter_weight;
-  params.point_budget = flags.point_budget;
-  params.shape_distribution_weight = flags.shape_distribution_weight;
+  // The apps' own setting and check (a parameter named in the message is the keyword).
   std::string why;
-  if (!sm::validateParameters (params, &why))
+  if (!shape_motif_apps::setModelFlags (flags, params, why))
     throw py::value_error (why);
   if (!sm::ShapeMotifModel::isValidRejectionQuantile (rejection_quantile))
     throw py::value_error ("rejection_quantile must be in " + shape_motif_apps::rejectionQuantileRange ());
