@@ -282,14 +282,6 @@ blasLibrary ()
   return name;
 }
 
-bool
-deepAvailable (std::string* why)
-{
-  if (why)
-    why->clear ();
-  return true;
-}
-
 struct DeepClassifier::Impl
 {
   DeepParameters params;

@@ -90,12 +90,6 @@ struct EpochRecord
 PCL_SHAPE_MOTIF_EXPORT std::string
 blasLibrary ();
 
-/// \brief Whether this build has the deep baselines (linked with libtorch).
-/// \param[out] why the reason when not (may be null)
-/// \return true in every build of this component
-PCL_SHAPE_MOTIF_EXPORT bool
-deepAvailable (std::string* why = nullptr);
-
 /** \brief A network trained on labelled candidates; softmax probabilities
  * over its categories out. Deterministic: the same inputs, parameters and
  * thread count give the same weights and outputs.
